@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+project(blocksim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BLOCKSIM_BUILD_TESTS "Build the doctest suite" ON)
+option(BLOCKSIM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(Boost 1.71 REQUIRED COMPONENTS graph)
+find_package(pugixml REQUIRED)
+find_package(muparser REQUIRED)
+
+# Warnings for our own targets only.
+add_library(blocksim_warnings INTERFACE)
+# -Wno-restrict: GCC 12 false positives in std::string concatenation (GCC bug 105329).
+target_compile_options(blocksim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+add_subdirectory(solvers)
+add_subdirectory(engine)
+add_subdirectory(blocks)
+add_subdirectory(cli)
+add_subdirectory(examples)
+if(BLOCKSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(BLOCKSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Install the Debian packages blocksim needs, only those missing. Idempotent: when everything
+# is installed it changes nothing and needs no network; `apt-get update` runs only when a
+# package is missing. Runs apt-get as root, or through sudo when not root.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make
+  libeigen3-dev libsundials-dev libboost-graph-dev libpugixml-dev libmuparser-dev
+  doctest-dev
+  gnuplot-nox
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "install-deps: missing ${missing[*]} and not root (no sudo): install them as root" >&2
+    exit 1
+  fi
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
