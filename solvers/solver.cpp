@@ -1,0 +1,34 @@
+#include "solvers/solver.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "solvers/cvode_solver.h"
+#include "solvers/rk4_solver.h"
+
+namespace solvers {
+
+std::vector<std::string> solver_names() {
+  return {"cvode-bdf", "cvode-adams", "rk4", "euler"};
+}
+
+std::unique_ptr<Solver> make_solver(const SolverSettings& settings) {
+  const std::string& m = settings.method;
+  if (m == "cvode-bdf")
+    return std::make_unique<CvodeSolver>(CvodeSolver::Method::kBdf, settings);
+  if (m == "cvode-adams") {
+    return std::make_unique<CvodeSolver>(CvodeSolver::Method::kAdams, settings);
+  }
+  if (m == "rk4")
+    return std::make_unique<FixedStepSolver>(FixedStepSolver::Method::kRk4, settings);
+  if (m == "euler") {
+    return std::make_unique<FixedStepSolver>(FixedStepSolver::Method::kEuler, settings);
+  }
+  std::string known;
+  for (const auto& name : solver_names()) known += (known.empty() ? "" : ", ") + name;
+  throw std::invalid_argument("unknown solver method '" + m + "' (known: " + known + ")");
+}
+
+}  // namespace solvers
