@@ -1,0 +1,141 @@
+#include "engine/attributes.h"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/registry.h"
+
+namespace engine {
+
+namespace {
+
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos)
+    return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+Attributes::Attributes(std::string block_id, std::string block_type, Raw raw,
+                       const ExpressionScope& scope)
+    : id_(std::move(block_id)), type_(std::move(block_type)), raw_(std::move(raw)), scope_(scope) {}
+
+const std::string* Attributes::find(const std::string& name) const {
+  for (const auto& [k, v] : raw_)
+    if (k == name)
+      return &v;
+  return nullptr;
+}
+
+bool Attributes::has(const std::string& name) const {
+  return find(name) != nullptr;
+}
+
+void Attributes::mark_known(const std::string& name) {
+  if (known_.insert(name).second)
+    known_order_.push_back(name);
+}
+
+void Attributes::fail(const std::string& name, const std::string& message) const {
+  throw ParameterError(name, "attribute " + quote(name) + ": " + message);
+}
+
+std::string Attributes::raw(const std::string& name) {
+  mark_known(name);
+  const std::string* v = find(name);
+  if (!v)
+    throw ParameterError(name, "missing required attribute " + quote(name));
+  return *v;
+}
+
+template <>
+double Attributes::require<double>(const std::string& name) {
+  const std::string text = raw(name);
+  try {
+    return scope_.evaluate_scalar(text);
+  } catch (const ExpressionError& e) {
+    fail(name, e.what());
+  }
+}
+
+template <>
+long Attributes::require<long>(const std::string& name) {
+  const double v = require<double>(name);
+  if (!(std::floor(v) == v) || std::fabs(v) > 9.007199254740992e15)
+    throw ParameterError(name, "attribute " + quote(name) + " must be an integer, got " +
+                                   format_value(Value::Constant(1, 1, v)));
+  return static_cast<long>(v);
+}
+
+template <>
+int Attributes::require<int>(const std::string& name) {
+  const long v = require<long>(name);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw ParameterError(
+        name, "attribute " + quote(name) + " is out of range for an integer: " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
+template <>
+bool Attributes::require<bool>(const std::string& name) {
+  const std::string text = trim(raw(name));
+  if (text == "true" || text == "1")
+    return true;
+  if (text == "false" || text == "0")
+    return false;
+  throw ParameterError(
+      name, "attribute " + quote(name) + " must be true, false, 1 or 0, got " + quote(text));
+}
+
+template <>
+std::string Attributes::require<std::string>(const std::string& name) {
+  return raw(name);
+}
+
+template <>
+Eigen::MatrixXd Attributes::require<Eigen::MatrixXd>(const std::string& name) {
+  const std::string text = raw(name);
+  try {
+    return scope_.evaluate(text);
+  } catch (const ExpressionError& e) {
+    fail(name, e.what());
+  }
+}
+
+template <>
+Eigen::VectorXd Attributes::require<Eigen::VectorXd>(const std::string& name) {
+  const Eigen::MatrixXd m = require<Eigen::MatrixXd>(name);
+  if (m.cols() == 1)
+    return m.col(0);
+  if (m.rows() == 1)
+    return m.row(0).transpose();
+  fail(name, "expected a vector, got " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+}
+
+void Attributes::finish() const {
+  for (const auto& [name, value] : raw_) {
+    if (known_.count(name))
+      continue;
+    std::string msg = "unknown attribute " + quote(name);
+    if (known_order_.empty()) {
+      msg += " (block type " + quote(type_) + " takes no attributes)";
+    } else {
+      std::string list;
+      for (const auto& k : known_order_) list += (list.empty() ? "" : ", ") + k;
+      msg += " (known: " + list + ")";
+    }
+    const auto close = closest_names(name, known_order_, 2, 1);
+    if (!close.empty())
+      msg += "; " + did_you_mean(close);
+    throw ParameterError(name, msg);
+  }
+}
+
+}  // namespace engine

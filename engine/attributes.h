@@ -1,0 +1,80 @@
+#pragma once
+/// Typed access to a block's XML attributes for block factories.
+///
+///   double k = p.get<double>("k", 1.0);          // optional, with default
+///   int wheel = p.require<int>("wheel");         // required
+///   Eigen::VectorXd x0 = p.get<Eigen::VectorXd>("x0", Eigen::VectorXd::Zero(1));
+///   p.finish();                                  // any attribute nobody read is an error
+///
+/// Numeric values are expressions over the diagram's parameters (engine/expression.h).
+/// Every failure throws ParameterError naming the attribute and what was expected vs found;
+/// the loader adds the XML file:line, block id and type.
+
+#include <Eigen/Core>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/errors.h"
+#include "engine/expression.h"
+
+namespace engine {
+
+class Attributes {
+ public:
+  using Raw = std::vector<std::pair<std::string, std::string>>;
+
+  Attributes(std::string block_id, std::string block_type, Raw raw, const ExpressionScope& scope);
+
+  const std::string& block_id() const { return id_; }
+  const std::string& block_type() const { return type_; }
+  const ExpressionScope& scope() const { return scope_; }
+
+  bool has(const std::string& name) const;
+  /// Raw text of an attribute (marks it as read). Throws if absent.
+  std::string raw(const std::string& name);
+
+  /// T in {double, int, long, bool, std::string, Eigen::VectorXd, Eigen::MatrixXd}.
+  template <class T>
+  T require(const std::string& name);
+  template <class T>
+  T get(const std::string& name, T fallback) {
+    mark_known(name);
+    return has(name) ? require<T>(name) : fallback;
+  }
+
+  /// Throws ParameterError for the first attribute that no get/require asked for:
+  /// "unknown attribute 'kd_filter' (known: kp, ki, kd, tau_d)".
+  void finish() const;
+
+ private:
+  const std::string* find(const std::string& name) const;
+  // Record `name` as asked for (keeps the order of first request for "known: ..." lists).
+  void mark_known(const std::string& name);
+  // Throws ParameterError(name, "attribute 'name': message").
+  [[noreturn]] void fail(const std::string& name, const std::string& message) const;
+
+  std::string id_, type_;
+  Raw raw_;
+  const ExpressionScope& scope_;
+  std::set<std::string> known_;
+  std::vector<std::string> known_order_;
+};
+
+template <>
+double Attributes::require<double>(const std::string& name);
+template <>
+int Attributes::require<int>(const std::string& name);
+template <>
+long Attributes::require<long>(const std::string& name);
+template <>
+bool Attributes::require<bool>(const std::string& name);
+template <>
+std::string Attributes::require<std::string>(const std::string& name);
+template <>
+Eigen::VectorXd Attributes::require<Eigen::VectorXd>(const std::string& name);
+template <>
+Eigen::MatrixXd Attributes::require<Eigen::MatrixXd>(const std::string& name);
+
+}  // namespace engine

@@ -1,0 +1,203 @@
+#pragma once
+/// Block: an immutable description of one diagram element.
+///
+/// A block declares, in its constructor, everything the engine needs: input and output ports
+/// (name, shape, unit), the calc function of each output and the inputs it depends on *now*
+/// (direct feedthrough), continuous states, discrete states with a sample time, major-step
+/// memory ("modes"), and zero-crossing functions. Blocks never hold time, state or signal
+/// values: those live in buffers owned by the Simulation and are reached through `Eval`, so
+/// every calc function is a pure function of (t, x, u, memory).
+///
+/// Sizes may be inherited: a port declared `Shape::inherited()` gets its shape at compile time
+/// from its connection, and `infer_sizes()` derives the remaining ones.
+
+#include <Eigen/Core>
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/sample_time.h"
+#include "engine/shape.h"
+
+namespace engine {
+
+class Eval;
+class SizeContext;
+class MajorStep;
+
+/// Writable view of an output, a derivative or a discrete-state slice (no allocation).
+using VectorRef = Eigen::Map<Eigen::VectorXd>;
+/// Read-only view of an input, a state or a memory slice.
+using ConstVectorRef = Eigen::Map<const Eigen::VectorXd>;
+using MatrixRef = Eigen::Map<Eigen::MatrixXd>;
+using ConstMatrixRef = Eigen::Map<const Eigen::MatrixXd>;
+
+/// Small handles returned by the declare_* calls (index into the block's own lists).
+struct InputPort {
+  int index = -1;
+  bool operator==(const InputPort&) const = default;
+};
+struct OutputPort {
+  int index = -1;
+  bool operator==(const OutputPort&) const = default;
+};
+struct StateSlot {
+  int index = -1;
+};
+struct DiscreteSlot {
+  int index = -1;
+};
+struct ModeSlot {
+  int index = -1;
+};
+struct ZeroCrossingSlot {
+  int index = -1;
+};
+
+/// The inputs an output depends on at the same instant. Default: all inputs (safe: a missing
+/// dependency would hide an algebraic loop).
+class Feedthrough {
+ public:
+  Feedthrough() = default;  // all inputs
+  Feedthrough(std::initializer_list<InputPort> ports) : all_(false), ports_(ports) {}
+  explicit Feedthrough(std::vector<InputPort> ports) : all_(false), ports_(std::move(ports)) {}
+  static Feedthrough all() { return {}; }
+  static Feedthrough none() { return Feedthrough(std::vector<InputPort>{}); }
+  bool is_all() const { return all_; }
+  bool contains(InputPort p) const;
+  const std::vector<InputPort>& ports() const { return ports_; }
+
+ private:
+  bool all_ = true;
+  std::vector<InputPort> ports_;
+};
+
+/// The output depends on no input now (states, memory or time only).
+inline const Feedthrough kNoFeedthrough = Feedthrough::none();
+
+/// How many elements a state/memory/zero-crossing slot has: fixed, or `factor` times the
+/// width of a port (known after size inference).
+struct SizeRule {
+  enum class Kind { kFixed, kInput, kOutput };
+  Kind kind = Kind::kFixed;
+  int index = 0;   ///< port index for kInput/kOutput, element count for kFixed
+  int factor = 1;
+  static SizeRule fixed(int n) { return {Kind::kFixed, n, 1}; }
+  static SizeRule like(InputPort p, int factor = 1) { return {Kind::kInput, p.index, factor}; }
+  static SizeRule like(OutputPort p, int factor = 1) { return {Kind::kOutput, p.index, factor}; }
+};
+
+class Block {
+ public:
+  /// Type-erased output calc: called as calc(block, eval, y).
+  using CalcFn = std::function<void(const Block&, const Eval&, VectorRef)>;
+
+  struct InputDecl {
+    std::string name;
+    Shape shape;
+    std::string unit;
+  };
+  struct OutputDecl {
+    std::string name;
+    Shape shape;
+    CalcFn calc;
+    Feedthrough feedthrough;
+    std::string unit;
+  };
+  /// Continuous or discrete state vector: initial value x0, broadcast to `size` when x0 has a
+  /// single element and the size rule gives more.
+  struct StateDecl {
+    std::string name;
+    Eigen::VectorXd x0;
+    std::optional<SizeRule> size;  ///< empty: x0.size()
+  };
+  struct ModeDecl {
+    std::string name;
+    SizeRule size;
+    double initial = 0.0;
+  };
+  struct ZeroCrossingDecl {
+    std::string name;
+    SizeRule size;
+  };
+
+  Block(std::string id, std::string type) : id_(std::move(id)), type_(std::move(type)) {}
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  const std::string& id() const { return id_; }
+  const std::string& type() const { return type_; }
+  const SampleTime& sample_time() const { return sample_time_; }
+
+  const std::vector<InputDecl>& inputs() const { return inputs_; }
+  const std::vector<OutputDecl>& outputs() const { return outputs_; }
+  const std::vector<StateDecl>& states() const { return states_; }
+  const std::vector<StateDecl>& discrete_states() const { return discrete_states_; }
+  const std::vector<ModeDecl>& modes() const { return modes_; }
+  const std::vector<ZeroCrossingDecl>& zero_crossings() const { return zero_crossings_; }
+
+  /// Port lookup by name; -1 when absent.
+  int input_index(const std::string& name) const;
+  int output_index(const std::string& name) const;
+
+  // ---- behaviour, overridden as needed; all default to "nothing to do" -------------------
+
+  /// Derive inherited shapes from known ones (called repeatedly until nothing changes; on the
+  /// final pass `ctx.final_pass()` is true and defaults may be applied). The default copies a
+  /// single known input shape to every inherited output when the block has exactly one input.
+  virtual void infer_sizes(SizeContext& ctx) const;
+  /// x' for this block's continuous states (all slots, concatenated in declaration order).
+  virtual void calc_derivatives(const Eval& ev, VectorRef xdot) const;
+  /// New discrete state at a sample hit; `xd` holds the current value on entry.
+  virtual void update_discrete(const Eval& ev, VectorRef xd) const;
+  /// Zero-crossing functions (all slots, concatenated); a sign change is an event.
+  virtual void calc_zero_crossings(const Eval& ev, VectorRef g) const;
+  /// Called at every major step (after each accepted step, event and sample hit, and at t0):
+  /// may update memory and reset continuous states through `m`. Returns true if it changed
+  /// anything (the engine then re-evaluates outputs and calls again until nothing changes).
+  virtual bool update_major(const Eval& ev, MajorStep& m) const;
+  /// Non-fatal findings about the block's own parameters, printed by `blocksim check`
+  /// (e.g. a user path whose tangent disagrees with finite differences of its position).
+  virtual std::vector<std::string> check_warnings() const { return {}; }
+
+ protected:
+  InputPort declare_input(std::string name, Shape shape, std::string unit = "");
+
+  template <class B>
+  OutputPort declare_output(std::string name, Shape shape,
+                            void (B::*calc)(const Eval&, VectorRef) const,
+                            Feedthrough feedthrough = Feedthrough::all(), std::string unit = "") {
+    CalcFn fn = [calc](const Block& b, const Eval& ev, VectorRef y) {
+      (static_cast<const B&>(b).*calc)(ev, y);
+    };
+    return add_output(std::move(name), shape, std::move(fn), std::move(feedthrough),
+                      std::move(unit));
+  }
+  OutputPort add_output(std::string name, Shape shape, CalcFn fn, Feedthrough feedthrough,
+                        std::string unit);
+
+  StateSlot declare_state(std::string name, Eigen::VectorXd x0,
+                          std::optional<SizeRule> size = std::nullopt);
+  DiscreteSlot declare_discrete_state(std::string name, Eigen::VectorXd x0,
+                                      std::optional<SizeRule> size = std::nullopt);
+  ModeSlot declare_mode(std::string name, SizeRule size, double initial = 0.0);
+  ZeroCrossingSlot declare_zero_crossing(std::string name, SizeRule size);
+  void set_sample_time(SampleTime st) { sample_time_ = st; }
+
+ private:
+  std::string id_;
+  std::string type_;
+  SampleTime sample_time_;
+  std::vector<InputDecl> inputs_;
+  std::vector<OutputDecl> outputs_;
+  std::vector<StateDecl> states_;
+  std::vector<StateDecl> discrete_states_;
+  std::vector<ModeDecl> modes_;
+  std::vector<ZeroCrossingDecl> zero_crossings_;
+};
+
+}  // namespace engine

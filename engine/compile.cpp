@@ -1,0 +1,686 @@
+#include "engine/compile.h"
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <boost/graph/topological_sort.hpp>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "engine/layout.h"
+#include "engine/registry.h"
+
+namespace engine {
+namespace {
+
+using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+
+/// A resolved signal source: output `output` of flat block `block`.
+struct Src {
+  int block = -1;
+  int output = -1;
+  bool ok() const { return block >= 0; }
+};
+
+/// One diagram instance in the hierarchy being flattened.
+struct Scope {
+  const Diagram* diagram = nullptr;
+  std::string prefix;            ///< "" for the root, "a.b." below
+  Scope* parent = nullptr;
+  std::string id;                ///< id in the parent ("" for the root)
+  SourceLoc loc;                 ///< where the parent declared it
+  std::map<std::string, int> blocks;                      ///< local id -> flat block
+  std::map<std::string, std::unique_ptr<Scope>> children;
+  /// Inport bindings, set by the parent's connections: name -> (connection in parent).
+  std::map<std::string, const Connection*> bindings;
+  std::map<std::string, Src> resolved;                    ///< memo of resolved inports
+  std::set<std::string> resolving;                        ///< cycle guard
+
+  std::string qualified(const std::string& local) const { return prefix + local; }
+  std::string label() const {
+    return parent ? "subsystem '" + prefix.substr(0, prefix.size() - 1) + "'"
+                  : "diagram '" + diagram->name() + "'";
+  }
+};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& c : candidates) {
+    const int d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const int limit = std::max(2, static_cast<int>(word.size()) / 3);
+  return best_d <= limit ? best : "";
+}
+
+class Compiler {
+ public:
+  explicit Compiler(std::shared_ptr<const Diagram> d) : diagram_(std::move(d)) {}
+
+  std::shared_ptr<const CompiledDiagram> run(const std::vector<LogRequest>& extra_logs);
+
+ private:
+  // ---- flattening and resolution -------------------------------------------------------
+  void flatten(Scope& scope);
+  Src resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
+                     int depth = 0);
+  Src resolve_inport(Scope& scope, const std::string& name, const SourceLoc& loc, int depth);
+  void connect_all(Scope& scope);
+  void error(const SourceLoc& loc, std::string message, std::string hint = "",
+             int block = -1, std::string port = "");
+
+  // ---- later phases --------------------------------------------------------------------
+  void check_unconnected();
+  void infer_shapes();
+  void layout();
+  void order();
+  void collect_rates();
+  void resolve_logs(const std::vector<LogRequest>& extra_logs);
+
+  std::string port_name(int b, int k, bool output) const {
+    const Block& blk = *flat_[b].block;
+    return flat_[b].qid + "." + (output ? blk.outputs()[k].name : blk.inputs()[k].name);
+  }
+  std::string describe_block(int b) const {
+    return "block '" + flat_[b].qid + "' (" + flat_[b].block->type() + ")";
+  }
+
+  struct Flat {
+    const Block* block;
+    std::string qid;
+    SourceLoc loc;
+  };
+  struct FlatEdge {
+    Src src;
+    int dst_block, dst_input;
+    SourceLoc loc;
+    std::string text;  ///< "connect 'a.out' -> 'b.in'"
+  };
+
+  std::shared_ptr<const Diagram> diagram_;
+  std::unique_ptr<Scope> root_;
+  std::vector<Flat> flat_;
+  std::vector<FlatEdge> edges_;
+  std::vector<std::vector<int>> driver_;  ///< per block, per input: index into edges_ or -1
+  std::vector<std::vector<Shape>> in_shape_, out_shape_;
+  std::vector<Diagnostic> problems_;
+  std::shared_ptr<CompiledDiagram> out_ = std::make_shared<CompiledDiagram>();
+};
+
+void Compiler::error(const SourceLoc& loc, std::string message, std::string hint, int block,
+                     std::string port) {
+  Diagnostic d;
+  d.loc = loc;
+  if (block >= 0) {
+    d.block = flat_[block].qid;
+    d.block_type = flat_[block].block->type();
+  }
+  d.port = std::move(port);
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  problems_.push_back(std::move(d));
+}
+
+void Compiler::flatten(Scope& scope) {
+  for (const auto& entry : scope.diagram->blocks()) {
+    scope.blocks[entry.block->id()] = static_cast<int>(flat_.size());
+    flat_.push_back({entry.block.get(), scope.qualified(entry.block->id()), entry.loc});
+  }
+  for (const auto& sub : scope.diagram->subsystems()) {
+    auto child = std::make_unique<Scope>();
+    child->diagram = sub.diagram.get();
+    child->prefix = scope.qualified(sub.id) + ".";
+    child->parent = &scope;
+    child->id = sub.id;
+    child->loc = sub.loc;
+    Scope& ref = *child;
+    scope.children[sub.id] = std::move(child);
+    flatten(ref);
+  }
+}
+
+Src Compiler::resolve_inport(Scope& scope, const std::string& name, const SourceLoc& loc,
+                             int depth) {
+  if (auto it = scope.resolved.find(name); it != scope.resolved.end()) return it->second;
+  if (!scope.diagram->find_inport(name)) return {};
+  auto b = scope.bindings.find(name);
+  if (b == scope.bindings.end()) {
+    error(scope.parent ? scope.loc : loc,
+          "inport '" + name + "' of " + scope.label() + " is not connected",
+          "connect a signal to '" + scope.prefix + name + "' in the enclosing diagram");
+    scope.resolved[name] = {};
+    return {};
+  }
+  if (scope.resolving.count(name)) {
+    error(b->second->loc, "inport '" + scope.prefix + name +
+                              "' is driven, through its subsystem, by itself",
+          "a subsystem output that passes an input straight through cannot drive that input");
+    return {};
+  }
+  scope.resolving.insert(name);
+  const Src s = resolve_source(*scope.parent, b->second->from, b->second->loc, depth + 1);
+  scope.resolving.erase(name);
+  scope.resolved[name] = s;
+  return s;
+}
+
+Src Compiler::resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
+                             int depth) {
+  if (depth > 64) {
+    error(loc, "address '" + address + "' does not resolve (nesting too deep or circular)");
+    return {};
+  }
+  const std::vector<std::string> parts = split(address, '.');
+  for (const auto& p : parts) {
+    if (p.empty()) {
+      error(loc, "malformed address '" + address + "'", "write 'block.port'");
+      return {};
+    }
+  }
+  if (parts.size() == 1) {
+    if (scope.diagram->find_inport(address)) return resolve_inport(scope, address, loc, depth);
+    std::vector<std::string> names;
+    for (const auto& in : scope.diagram->inports()) names.push_back(in.name);
+    std::string hint = "a source is 'block.port'";
+    if (!names.empty()) hint += ", or one of the inports: " + join(names);
+    error(loc, "'" + address + "' is neither 'block.port' nor an inport of " + scope.label(),
+          hint);
+    return {};
+  }
+  const std::string& head = parts[0];
+  if (auto it = scope.blocks.find(head); it != scope.blocks.end()) {
+    const Block& blk = *flat_[it->second].block;
+    if (parts.size() > 2) {
+      error(loc, "'" + address + "': '" + head + "' is a block, not a subsystem");
+      return {};
+    }
+    const int k = blk.output_index(parts[1]);
+    if (k < 0) {
+      std::vector<std::string> outs;
+      for (const auto& o : blk.outputs()) outs.push_back(o.name);
+      std::string hint;
+      if (std::string c = closest(parts[1], outs); !c.empty()) hint = "did you mean '" + c + "'?";
+      std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(it->second);
+      msg += outs.empty() ? " (it has no outputs)" : " (outputs: " + join(outs) + ")";
+      if (blk.input_index(parts[1]) >= 0) msg += "; '" + parts[1] + "' is an input";
+      error(loc, msg, hint);
+      return {};
+    }
+    return {it->second, k};
+  }
+  if (auto it = scope.children.find(head); it != scope.children.end()) {
+    Scope& child = *it->second;
+    if (parts.size() == 2) {
+      if (const Outport* op = child.diagram->find_outport(parts[1])) {
+        return resolve_source(child, op->from, op->loc, depth + 1);
+      }
+      if (child.diagram->find_inport(parts[1]))
+        return resolve_inport(child, parts[1], loc, depth + 1);
+      std::vector<std::string> outs;
+      for (const auto& o : child.diagram->outports()) outs.push_back(o.name);
+      error(loc, "subsystem '" + child.prefix.substr(0, child.prefix.size() - 1) +
+                     "' has no outport '" + parts[1] + "'" +
+                     (outs.empty() ? "" : " (outports: " + join(outs) + ")"));
+      return {};
+    }
+    std::string rest = address.substr(head.size() + 1);
+    return resolve_source(child, rest, loc, depth + 1);
+  }
+  std::vector<std::string> names;
+  for (const auto& [id, _] : scope.blocks) names.push_back(id);
+  for (const auto& [id, _] : scope.children) names.push_back(id);
+  std::string hint;
+  if (std::string c = closest(head, names); !c.empty()) hint = "did you mean '" + c + "'?";
+  error(loc, "unknown block or subsystem '" + head + "' in " + scope.label() + " (address '" +
+                 address + "')",
+        hint);
+  return {};
+}
+
+void Compiler::connect_all(Scope& scope) {
+  // Subsystem inport bindings first (destinations "sub.in").
+  for (const Connection& c : scope.diagram->connections()) {
+    const std::vector<std::string> to = split(c.to, '.');
+    if (to.size() == 2 && scope.children.count(to[0])) {
+      Scope& child = *scope.children[to[0]];
+      if (!child.diagram->find_inport(to[1])) {
+        std::vector<std::string> ins;
+        for (const auto& i : child.diagram->inports()) ins.push_back(i.name);
+        error(c.loc, "subsystem '" + to[0] + "' has no inport '" + to[1] + "'" +
+                         (ins.empty() ? "" : " (inports: " + join(ins) + ")"));
+        continue;
+      }
+      if (auto prev = child.bindings.find(to[1]); prev != child.bindings.end()) {
+        error(c.loc, "inport '" + c.to + "' is driven twice: by '" + prev->second->from +
+                         "' (" + prev->second->loc.str() + ") and by '" + c.from + "'",
+              "an input has exactly one source; remove one of the connections");
+        continue;
+      }
+      child.bindings[to[1]] = &c;
+    }
+  }
+  for (auto& [_, child] : scope.children) connect_all(*child);
+  // Block inputs of this scope.
+  for (const Connection& c : scope.diagram->connections()) {
+    const std::vector<std::string> to = split(c.to, '.');
+    if (to.size() == 2 && scope.children.count(to[0])) continue;  // handled above
+    const std::string text = "connect '" + c.from + "' -> '" + c.to + "'";
+    if (to.size() != 2 || to[0].empty() || to[1].empty()) {
+      std::string hint = "a destination is 'block.port' or 'subsystem.inport'";
+      if (to.size() > 2 && scope.children.count(to[0]))
+        hint = "connections drive ports of their own level; declare an <inport> in subsystem '" +
+               to[0] + "' and connect to '" + to[0] + ".<inport>'";
+      error(c.loc, text + ": malformed destination '" + c.to + "'", hint);
+      continue;
+    }
+    auto it = scope.blocks.find(to[0]);
+    if (it == scope.blocks.end()) {
+      std::vector<std::string> names;
+      for (const auto& [id, __] : scope.blocks) names.push_back(id);
+      for (const auto& [id, __] : scope.children) names.push_back(id);
+      std::string hint;
+      if (std::string cl = closest(to[0], names); !cl.empty()) hint = "did you mean '" + cl + "'?";
+      error(c.loc, text + ": unknown block '" + to[0] + "' in " + scope.label(), hint);
+      continue;
+    }
+    const int b = it->second;
+    const Block& blk = *flat_[b].block;
+    const int k = blk.input_index(to[1]);
+    if (k < 0) {
+      std::vector<std::string> ins;
+      for (const auto& i : blk.inputs()) ins.push_back(i.name);
+      std::string msg = text + ": unknown input port '" + to[1] + "' of " + describe_block(b);
+      msg += ins.empty() ? " (it has no inputs)" : " (inputs: " + join(ins) + ")";
+      if (blk.output_index(to[1]) >= 0) msg += "; '" + to[1] + "' is an output";
+      std::string hint;
+      if (std::string cl = closest(to[1], ins); !cl.empty()) hint = "did you mean '" + cl + "'?";
+      error(c.loc, msg, hint, -1, to[1]);
+      continue;
+    }
+    const Src src = resolve_source(scope, c.from, c.loc);
+    if (!src.ok()) continue;
+    if (driver_[b][k] >= 0) {
+      const FlatEdge& prev = edges_[driver_[b][k]];
+      error(c.loc, "input '" + to[1] + "' of " + describe_block(b) + " is driven twice: by '" +
+                       port_name(prev.src.block, prev.src.output, true) + "' (" +
+                       prev.loc.str() + ") and by '" +
+                       port_name(src.block, src.output, true) + "'",
+            "an input has exactly one source; remove one of the connections", -1, to[1]);
+      continue;
+    }
+    driver_[b][k] = static_cast<int>(edges_.size());
+    edges_.push_back({src, b, k, c.loc, text});
+  }
+  // Outports must resolve even when nobody uses them (a typo there is still a typo).
+  for (const Outport& op : scope.diagram->outports()) {
+    if (scope.parent) resolve_source(scope, op.from, op.loc);
+  }
+}
+
+void Compiler::check_unconnected() {
+  for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
+    const Block& blk = *flat_[b].block;
+    for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
+      if (driver_[b][k] < 0) {
+        error(flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
+              "every input needs a source; connect '" + port_name(b, k, false) + "'", b,
+              blk.inputs()[k].name);
+      }
+    }
+  }
+}
+
+void Compiler::infer_shapes() {
+  const int nb = static_cast<int>(flat_.size());
+  in_shape_.resize(nb);
+  out_shape_.resize(nb);
+  for (int b = 0; b < nb; ++b) {
+    for (const auto& i : flat_[b].block->inputs()) in_shape_[b].push_back(i.shape);
+    for (const auto& o : flat_[b].block->outputs()) out_shape_[b].push_back(o.shape);
+  }
+  auto pass = [&](bool final_pass, bool collect) {
+    bool changed = false;
+    for (const FlatEdge& e : edges_) {
+      const Shape s = out_shape_[e.src.block][e.src.output];
+      Shape& d = in_shape_[e.dst_block][e.dst_input];
+      if (s.known() && !d.known()) {
+        d = s;
+        changed = true;
+      }
+    }
+    for (int b = 0; b < nb; ++b) {
+      SizeContext ctx(*flat_[b].block, in_shape_[b], out_shape_[b], final_pass);
+      flat_[b].block->infer_sizes(ctx);
+      changed = changed || ctx.changed();
+      if (collect) {
+        for (const auto& m : ctx.errors()) error(flat_[b].loc, m, "", b);
+      }
+    }
+    return changed;
+  };
+  const int limit = 4 * nb + 16;
+  int n = 0;
+  while (pass(false, false) && ++n < limit) {
+  }
+  n = 0;
+  while (pass(true, false) && ++n < limit) {
+  }
+  pass(true, true);  // one last pass reports the blocks' own size errors
+
+  for (const FlatEdge& e : edges_) {
+    const Shape s = out_shape_[e.src.block][e.src.output];
+    const Shape d = in_shape_[e.dst_block][e.dst_input];
+    if (s.known() && d.known() && !(s == d)) {
+      const std::string in_name = flat_[e.dst_block].block->inputs()[e.dst_input].name;
+      error(e.loc,
+            e.text + ":\n  input '" + in_name + "' of " + describe_block(e.dst_block) +
+                " expects size " + d.str() + ", got " + s.str() + " from '" +
+                port_name(e.src.block, e.src.output, true) + "'",
+            "", -1, in_name);
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    const Block& blk = *flat_[b].block;
+    for (int k = 0; k < static_cast<int>(blk.outputs().size()); ++k) {
+      if (!out_shape_[b][k].known())
+        error(flat_[b].loc, "cannot infer the size of output '" + blk.outputs()[k].name + "'",
+              "connect its inputs, or give the size through the block's parameters", b);
+    }
+    for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
+      if (!in_shape_[b][k].known() && driver_[b][k] >= 0)
+        error(flat_[b].loc, "cannot infer the size of input '" + blk.inputs()[k].name + "'", "",
+              b);
+    }
+  }
+}
+
+void Compiler::layout() {
+  EvalTables& t = out_->tables;
+  const int nb = static_cast<int>(flat_.size());
+  t.blocks.resize(nb);
+  // Outputs first: their offsets are needed for the inputs.
+  for (int b = 0; b < nb; ++b) {
+    BlockLayout& L = t.blocks[b];
+    L.block = flat_[b].block;
+    L.id = flat_[b].qid;
+    L.loc = flat_[b].loc;
+    L.output_begin = static_cast<int>(t.output_offset.size());
+    for (const Shape& s : out_shape_[b]) {
+      t.output_offset.push_back(t.num_signals);
+      t.output_shape.push_back(s);
+      t.num_signals += std::max(0, s.size());
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    BlockLayout& L = t.blocks[b];
+    L.input_begin = static_cast<int>(t.input_offset.size());
+    for (int k = 0; k < static_cast<int>(in_shape_[b].size()); ++k) {
+      const int e = driver_[b][k];
+      int offset = 0;
+      if (e >= 0) {
+        const BlockLayout& S = t.blocks[edges_[e].src.block];
+        offset = t.output_offset[S.output_begin + edges_[e].src.output];
+      }
+      t.input_offset.push_back(offset);
+      t.input_shape.push_back(in_shape_[b][k]);
+    }
+  }
+  // States, memory and zero crossings.
+  detail::InitialValues init;
+  for (int b = 0; b < nb; ++b) {
+    BlockLayout& L = t.blocks[b];
+    std::vector<std::string> errors;
+    detail::place_slots(t, L, *flat_[b].block, in_shape_[b], out_shape_[b], flat_[b].qid, init,
+                        errors);
+    for (const auto& m : errors) error(flat_[b].loc, m, "", b);
+    if (L.x_size > 0) out_->state_blocks.push_back(b);
+    if (L.g_size > 0) out_->zc_blocks.push_back(b);
+    if (L.mem_size > 0 || L.x_size > 0) out_->major_blocks.push_back(b);
+  }
+  std::vector<double>& x0 = init.x;
+  std::vector<double>& xd0 = init.xd;
+  std::vector<double>& mem0 = init.mem;
+  out_->state_names = std::move(init.state_names);
+  t.num_x = static_cast<int>(x0.size());
+  t.num_xd = static_cast<int>(xd0.size());
+  t.num_mem = static_cast<int>(mem0.size());
+  out_->x0 = Eigen::Map<Eigen::VectorXd>(x0.data(), static_cast<Eigen::Index>(x0.size()));
+  out_->xd0 = Eigen::Map<Eigen::VectorXd>(xd0.data(), static_cast<Eigen::Index>(xd0.size()));
+  out_->mem0 = Eigen::Map<Eigen::VectorXd>(mem0.data(), static_cast<Eigen::Index>(mem0.size()));
+  for (const FlatEdge& e : edges_)
+    out_->edges.push_back({e.src.block, e.src.output, e.dst_block, e.dst_input, e.loc});
+}
+
+void Compiler::collect_rates() {
+  for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
+    const SampleTime& st = flat_[b].block->sample_time();
+    BlockLayout& L = out_->tables.blocks[b];
+    if (st.kind == SampleTime::Kind::kConstant) {
+      L.rate = -2;
+      if (!flat_[b].block->inputs().empty())
+        error(flat_[b].loc, "a block with constant sample time cannot have inputs", "", b);
+      continue;
+    }
+    if (!st.is_discrete()) continue;
+    if (!(st.period > 0.0) || !(st.offset >= 0.0) || !(st.offset < st.period)) {
+      error(flat_[b].loc,
+            "sample time needs period > 0 and 0 <= offset < period, got period " +
+                std::to_string(st.period) + " s, offset " + std::to_string(st.offset) + " s",
+            "", b);
+      continue;
+    }
+    int r = -1;
+    for (int k = 0; k < static_cast<int>(out_->rates.size()); ++k)
+      if (out_->rates[k].period == st.period && out_->rates[k].offset == st.offset) r = k;
+    if (r < 0) {
+      r = static_cast<int>(out_->rates.size());
+      out_->rates.push_back({st.period, st.offset});
+      out_->discrete_blocks.emplace_back();
+    }
+    L.rate = r;
+    out_->discrete_blocks[r].push_back(b);
+  }
+}
+
+void Compiler::order() {
+  const int nb = static_cast<int>(flat_.size());
+  std::vector<int> base(nb + 1, 0);
+  for (int b = 0; b < nb; ++b)
+    base[b + 1] = base[b] + static_cast<int>(flat_[b].block->inputs().size() +
+                                              flat_[b].block->outputs().size());
+  auto in_v = [&](int b, int k) { return base[b] + k; };
+  auto out_v = [&](int b, int k) {
+    return base[b] + static_cast<int>(flat_[b].block->inputs().size()) + k;
+  };
+  PortGraph g(base[nb]);
+  // Which connection drives an input vertex (for loop reports).
+  std::vector<int> edge_of_input(base[nb], -1);
+  for (int e = 0; e < static_cast<int>(edges_.size()); ++e) {
+    const FlatEdge& fe = edges_[e];
+    boost::add_edge(out_v(fe.src.block, fe.src.output), in_v(fe.dst_block, fe.dst_input), g);
+    edge_of_input[in_v(fe.dst_block, fe.dst_input)] = e;
+  }
+  for (int b = 0; b < nb; ++b) {
+    const Block& blk = *flat_[b].block;
+    for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o)
+      for (int i = 0; i < static_cast<int>(blk.inputs().size()); ++i)
+        if (blk.outputs()[o].feedthrough.contains(InputPort{i}))
+          boost::add_edge(in_v(b, i), out_v(b, o), g);
+  }
+  std::vector<int> component(base[nb]);
+  const int ncomp = boost::strong_components(
+      g, boost::make_iterator_property_map(component.begin(),
+                                           boost::get(boost::vertex_index, g)));
+  std::vector<int> comp_size(ncomp, 0);
+  for (int c : component) ++comp_size[c];
+  auto owner = [&](int v) {
+    const int b = static_cast<int>(std::upper_bound(base.begin(), base.end(), v) - base.begin()) - 1;
+    return std::pair<int, int>{b, v - base[b]};
+  };
+  bool loops = false;
+  for (int c = 0; c < ncomp; ++c) {
+    if (comp_size[c] < 2) continue;
+    loops = true;
+    std::set<int> blocks_in;
+    std::ostringstream lines;
+    for (int v = 0; v < base[nb]; ++v) {
+      if (component[v] != c) continue;
+      auto [b, k] = owner(v);
+      blocks_in.insert(b);
+      const int nin = static_cast<int>(flat_[b].block->inputs().size());
+      if (k >= nin || edge_of_input[v] < 0) continue;  // report per driven input
+      const FlatEdge& fe = edges_[edge_of_input[v]];
+      const Block& blk = *flat_[b].block;
+      std::string through;
+      for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o)
+        if (component[out_v(b, o)] == c && blk.outputs()[o].feedthrough.contains(InputPort{k}))
+          through = port_name(b, o, true);
+      lines << "\n  " << (fe.loc.line > 0 ? "line " + std::to_string(fe.loc.line) : "?")
+            << "  '" << port_name(fe.src.block, fe.src.output, true) << "' -> '"
+            << port_name(b, k, false) << "'   ('" << port_name(b, k, false)
+            << "' feeds through to '" << through << "')";
+    }
+    std::vector<std::string> names;
+    for (int b : blocks_in) names.push_back("'" + flat_[b].qid + "' (" + flat_[b].block->type() + ")");
+    Diagnostic d;
+    d.loc.file = diagram_->file().empty() ? diagram_->name() : diagram_->file();
+    d.message = "algebraic loop through " + std::to_string(blocks_in.size()) + " block" +
+                (blocks_in.size() == 1 ? "" : "s") + ": " + join(names) + lines.str();
+    d.hint = "put a block with state in the loop (Integrator, UnitDelay, ...), or narrow a "
+             "block's declared feedthrough";
+    problems_.push_back(std::move(d));
+  }
+  if (loops) return;
+  std::vector<PortGraph::vertex_descriptor> rev;
+  boost::topological_sort(g, std::back_inserter(rev));
+  for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
+    auto [b, k] = owner(static_cast<int>(*it));
+    const int nin = static_cast<int>(flat_[b].block->inputs().size());
+    if (k < nin) continue;
+    const int rate = out_->tables.blocks[b].rate;
+    if (rate == -1) out_->minor_order.push_back(static_cast<int>(out_->order.size()));
+    out_->order.push_back({b, k - nin, rate});
+  }
+}
+
+void Compiler::resolve_logs(const std::vector<LogRequest>& extra_logs) {
+  std::vector<LogRequest> all = diagram_->logs();
+  all.insert(all.end(), extra_logs.begin(), extra_logs.end());
+  std::set<std::string> seen{"t"};
+  for (const LogRequest& lr : all) {
+    const Src s = resolve_source(*root_, lr.signal, lr.loc);
+    if (!s.ok()) continue;
+    LoggedSignal ls;
+    ls.name = lr.name.empty() ? lr.signal : lr.name;
+    ls.address = port_name(s.block, s.output, true);
+    const BlockLayout& L = out_->tables.blocks[s.block];
+    ls.offset = out_->tables.output_offset[L.output_begin + s.output];
+    ls.shape = out_->tables.output_shape[L.output_begin + s.output];
+    if (!ls.shape.known()) continue;  // already reported
+    if (ls.shape.size() == 1) {
+      ls.columns.push_back(ls.name);
+    } else if (ls.shape.cols == 1) {
+      for (int j = 0; j < ls.shape.rows; ++j)
+        ls.columns.push_back(ls.name + "[" + std::to_string(j + 1) + "]");
+    } else {
+      for (int c = 0; c < ls.shape.cols; ++c)
+        for (int r = 0; r < ls.shape.rows; ++r)
+          ls.columns.push_back(ls.name + "[" + std::to_string(r + 1) + "][" +
+                               std::to_string(c + 1) + "]");
+    }
+    bool clash = false;
+    for (const auto& col : ls.columns) {
+      if (!seen.insert(col).second) {
+        error(lr.loc, "log column '" + col + "' is already used", "give the log a unique name");
+        clash = true;
+      }
+    }
+    if (!clash) out_->logs.push_back(std::move(ls));
+  }
+}
+
+std::shared_ptr<const CompiledDiagram> Compiler::run(const std::vector<LogRequest>& extra_logs) {
+  root_ = std::make_unique<Scope>();
+  root_->diagram = diagram_.get();
+  flatten(*root_);
+  driver_.resize(flat_.size());
+  for (std::size_t b = 0; b < flat_.size(); ++b)
+    driver_[b].assign(flat_[b].block->inputs().size(), -1);
+  connect_all(*root_);
+  check_unconnected();
+  // Shapes need every connection; go on only if resolution succeeded.
+  if (problems_.empty()) infer_shapes();
+  if (problems_.empty()) {
+    layout();
+    collect_rates();
+    order();
+    resolve_logs(extra_logs);
+  }
+  if (!problems_.empty()) throw DiagramError(std::move(problems_));
+  out_->source = diagram_;
+  out_->name = diagram_->name();
+  out_->file = diagram_->file();
+  return out_;
+}
+
+}  // namespace
+
+int CompiledDiagram::find_block(const std::string& qualified_id) const {
+  for (int b = 0; b < num_blocks(); ++b)
+    if (tables.blocks[b].id == qualified_id) return b;
+  return -1;
+}
+
+std::pair<int, int> CompiledDiagram::find_output(const std::string& address) const {
+  const auto dot = address.rfind('.');
+  if (dot != std::string::npos) {
+    const int b = find_block(address.substr(0, dot));
+    if (b >= 0) {
+      const int k = tables.blocks[b].block->output_index(address.substr(dot + 1));
+      if (k >= 0) return {b, k};
+    }
+  }
+  Diagnostic d;
+  d.loc.file = file;
+  d.message = "no output '" + address + "' in the flattened diagram";
+  throw DiagramError(d);
+}
+
+std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> diagram) {
+  return compile(std::move(diagram), {});
+}
+
+std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> diagram,
+                                               const std::vector<LogRequest>& extra_logs) {
+  ENGINE_DEMAND(diagram != nullptr);
+  Compiler c(std::move(diagram));
+  return c.run(extra_logs);
+}
+
+}  // namespace engine

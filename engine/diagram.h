@@ -1,0 +1,150 @@
+#pragma once
+/// Diagram: blocks, subsystems, connections and logged signals, with where each came from.
+///
+/// A Diagram is hierarchical: a subsystem is a child Diagram with named inports and outports.
+/// compile() flattens it. Addresses inside a scope:
+///   "blk.port"        port of a block of this scope
+///   "sub.name"        inport (as a destination) or outport (as a source) of a subsystem
+///   "sub.blk.port"    any output deeper down (sources only: logs, taps)
+///   "name"            (no dot) an inport of this scope, as a source
+/// Diagrams are built by the XML loader or directly in C++ (see examples/).
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/errors.h"
+
+namespace engine {
+
+struct Connection {
+  std::string from;  ///< source address (an output)
+  std::string to;    ///< destination address (an input or a subsystem inport)
+  SourceLoc loc;
+};
+
+struct LogRequest {
+  std::string signal;  ///< source address
+  std::string name;    ///< CSV column name (vector signals expand to name[1]..name[n])
+  SourceLoc loc;
+};
+
+struct Inport {
+  std::string name;
+  SourceLoc loc;
+};
+
+struct Outport {
+  std::string name;
+  std::string from;  ///< source address inside the subsystem
+  SourceLoc loc;
+};
+
+/// Run settings as written in the diagram (root attributes); unset means "not given".
+/// The command line may override each; nothing falls back to a silent default.
+struct SimSettings {
+  std::optional<double> t_end;        ///< s
+  std::optional<double> output_step;  ///< s, logging interval
+  std::optional<std::string> solver;  ///< cvode-bdf | cvode-adams | rk4 | euler
+  std::optional<double> rtol, atol;   ///< variable-step solvers
+  std::optional<double> max_step;     ///< s, variable-step solvers (absent: unlimited)
+  std::optional<double> step;         ///< s, fixed-step solvers
+};
+
+/// A diagram parameter as it was resolved (for metadata and `check`).
+struct ParamRecord {
+  std::string name;
+  std::string expression;
+  std::string value;  ///< printed value
+};
+
+/// Free-form extra elements a block library may attach to a diagram (e.g. figure declarations),
+/// kept as raw attributes + children so the engine needs no knowledge of them.
+struct ExtraElement {
+  std::string tag;
+  std::vector<std::pair<std::string, std::string>> attributes;
+  std::vector<ExtraElement> children;
+  SourceLoc loc;
+  /// Attribute value or `fallback` when absent.
+  std::string get(const std::string& key, const std::string& fallback = "") const;
+  bool has(const std::string& key) const;
+};
+
+class Diagram {
+ public:
+  struct Subsystem {
+    std::string id;
+    std::unique_ptr<Diagram> diagram;
+    SourceLoc loc;
+  };
+  struct BlockEntry {
+    std::unique_ptr<Block> block;
+    SourceLoc loc;
+  };
+
+  explicit Diagram(std::string name = "diagram") : name_(std::move(name)) {}
+  Diagram(const Diagram&) = delete;
+  Diagram& operator=(const Diagram&) = delete;
+  Diagram(Diagram&&) = default;
+  Diagram& operator=(Diagram&&) = default;
+
+  /// Add a block; returns a reference of the block's own type. Throws DiagramError when the id
+  /// is already taken in this scope.
+  template <class B>
+  B& add(std::unique_ptr<B> block, SourceLoc loc = SourceLoc::here()) {
+    B& ref = *block;
+    add_block(std::unique_ptr<Block>(std::move(block)), std::move(loc));
+    return ref;
+  }
+  void add_block(std::unique_ptr<Block> block, SourceLoc loc = SourceLoc::here());
+  Diagram& add_subsystem(std::string id, std::unique_ptr<Diagram> sub,
+                         SourceLoc loc = SourceLoc::here());
+  void add_inport(std::string name, SourceLoc loc = SourceLoc::here());
+  void add_outport(std::string name, std::string from, SourceLoc loc = SourceLoc::here());
+  void connect(std::string from, std::string to, SourceLoc loc = SourceLoc::here());
+  void log(std::string signal, std::string name = "", SourceLoc loc = SourceLoc::here());
+
+  const std::string& name() const { return name_; }
+  void set_name(std::string n) { name_ = std::move(n); }
+  /// File this diagram was loaded from ("" when built in C++).
+  const std::string& file() const { return file_; }
+  void set_file(std::string f) { file_ = std::move(f); }
+  SourceLoc loc() const { return loc_; }
+  void set_loc(SourceLoc l) { loc_ = std::move(l); }
+
+  const std::vector<BlockEntry>& blocks() const { return blocks_; }
+  const std::vector<Subsystem>& subsystems() const { return subsystems_; }
+  const std::vector<Inport>& inports() const { return inports_; }
+  const std::vector<Outport>& outports() const { return outports_; }
+  const std::vector<Connection>& connections() const { return connections_; }
+  const std::vector<LogRequest>& logs() const { return logs_; }
+
+  const Block* find_block(const std::string& id) const;
+  const Diagram* find_subsystem(const std::string& id) const;
+  const Inport* find_inport(const std::string& name) const;
+  const Outport* find_outport(const std::string& name) const;
+
+  SimSettings settings;
+  std::map<std::string, std::string> attributes;  ///< other root attributes (figure, title, ...)
+  std::vector<ParamRecord> params;
+  std::vector<ExtraElement> extras;
+  std::string source_hash;  ///< content hash of the file(s) loaded, "" when built in C++
+
+ private:
+  void check_new_id(const std::string& id, const SourceLoc& loc) const;
+
+  std::string name_;
+  std::string file_;
+  SourceLoc loc_;
+  std::vector<BlockEntry> blocks_;
+  std::vector<Subsystem> subsystems_;
+  std::vector<Inport> inports_;
+  std::vector<Outport> outports_;
+  std::vector<Connection> connections_;
+  std::vector<LogRequest> logs_;
+};
+
+}  // namespace engine

@@ -1,0 +1,180 @@
+#pragma once
+/// Views handed to a block's functions:
+///   Eval         read-only: t, inputs, own outputs, states, discrete states, memory
+///   MajorStep    at major steps: write memory, reset continuous states
+///   SizeContext  at compile time: read known shapes, set inherited ones
+/// and the flat tables behind them (EvalTables, part of a CompiledDiagram; RunState, owned by
+/// a Simulation). All signal values live in one contiguous buffer; a view is an Eigen::Map
+/// into it, so reading an input or writing an output never allocates.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/errors.h"
+
+namespace engine {
+
+/// Where one block's data sits in the flat tables and run-time buffers.
+struct BlockLayout {
+  const Block* block = nullptr;
+  std::string id;     ///< qualified id, e.g. "kin.tan_1"
+  SourceLoc loc;      ///< where the block was declared
+  int input_begin = 0, output_begin = 0;    ///< into EvalTables::input_* / output_*
+  int state_slot_begin = 0, discrete_slot_begin = 0, mode_slot_begin = 0, zc_slot_begin = 0;
+  int x_begin = 0, x_size = 0;              ///< continuous states in x
+  int xd_begin = 0, xd_size = 0;            ///< discrete states in xd
+  int mem_begin = 0, mem_size = 0;          ///< memory ("modes") in mem
+  int g_begin = 0, g_size = 0;              ///< zero-crossing functions in g
+  int rate = -1;  ///< -1 continuous/inherited, -2 constant, >= 0 index of a discrete rate
+};
+
+/// Immutable lookup tables built by compile().
+struct EvalTables {
+  std::vector<BlockLayout> blocks;
+  std::vector<int> input_offset;   ///< per (block, input): offset of the driving output's value
+  std::vector<Shape> input_shape;
+  std::vector<int> output_offset;  ///< per (block, output): offset of its value in `signals`
+  std::vector<Shape> output_shape;
+  std::vector<int> slot_offset;    ///< per state/discrete/mode/zc slot: offset in its buffer
+  std::vector<int> slot_size;
+  int num_signals = 0, num_x = 0, num_xd = 0, num_mem = 0, num_g = 0;
+};
+
+/// Mutable run-time values, owned by a Simulation (or a test harness).
+struct RunState {
+  double t = 0.0;
+  const double* x = nullptr;   ///< continuous state (the solver's vector during a step)
+  double* signals = nullptr;   ///< every output value
+  double* xd = nullptr;        ///< discrete states
+  double* mem = nullptr;       ///< major-step memory
+  const int* g_fired = nullptr;///< per zero-crossing: +1 rising, -1 falling, 0 (major steps only)
+  const bool* rate_hit = nullptr;  ///< per discrete rate: hit now (major steps only)
+  bool major = false;          ///< true while handling a major step
+};
+
+class Eval {
+ public:
+  Eval(const EvalTables& tab, const RunState& rs, int block)
+      : tab_(&tab), rs_(&rs), lay_(&tab.blocks[block]) {}
+
+  double t() const { return rs_->t; }
+  const std::string& block_id() const { return lay_->id; }
+
+  ConstVectorRef input(InputPort p) const {
+    const int k = lay_->input_begin + p.index;
+    return {rs_->signals + tab_->input_offset[k], tab_->input_shape[k].size()};
+  }
+  ConstMatrixRef input_matrix(InputPort p) const {
+    const int k = lay_->input_begin + p.index;
+    const Shape& s = tab_->input_shape[k];
+    return {rs_->signals + tab_->input_offset[k], s.rows, s.cols};
+  }
+  Shape input_shape(InputPort p) const { return tab_->input_shape[lay_->input_begin + p.index]; }
+  int input_size(InputPort p) const { return input_shape(p).size(); }
+
+  /// Current (last computed or held) value of one of this block's outputs.
+  ConstVectorRef output(OutputPort p) const {
+    const int k = lay_->output_begin + p.index;
+    return {rs_->signals + tab_->output_offset[k], tab_->output_shape[k].size()};
+  }
+  Shape output_shape(OutputPort p) const {
+    return tab_->output_shape[lay_->output_begin + p.index];
+  }
+
+  ConstVectorRef state(StateSlot s) const {
+    const int k = lay_->state_slot_begin + s.index;
+    return {rs_->x + tab_->slot_offset[k], tab_->slot_size[k]};
+  }
+  /// All continuous states of the block, concatenated.
+  ConstVectorRef states() const { return {rs_->x + lay_->x_begin, lay_->x_size}; }
+  ConstVectorRef discrete_state(DiscreteSlot s) const {
+    const int k = lay_->discrete_slot_begin + s.index;
+    return {rs_->xd + tab_->slot_offset[k], tab_->slot_size[k]};
+  }
+  ConstVectorRef memory(ModeSlot s) const {
+    const int k = lay_->mode_slot_begin + s.index;
+    return {rs_->mem + tab_->slot_offset[k], tab_->slot_size[k]};
+  }
+  int zero_crossing_size(ZeroCrossingSlot z) const {
+    return tab_->slot_size[lay_->zc_slot_begin + z.index];
+  }
+  /// At a major step: direction (+1 rising, -1 falling) in which element j of zero-crossing
+  /// slot z changed sign in the step just taken, 0 if it did not.
+  int zero_crossing_fired(ZeroCrossingSlot z, int j = 0) const {
+    if (!rs_->g_fired) return 0;
+    const int k = lay_->zc_slot_begin + z.index;
+    return rs_->g_fired[tab_->slot_offset[k] + j];
+  }
+  /// True while the engine handles a major step (memory may change only then).
+  bool major_step() const { return rs_->major; }
+  /// True at a sample hit of this block's own discrete rate.
+  bool sample_hit() const {
+    return lay_->rate >= 0 && rs_->rate_hit != nullptr && rs_->rate_hit[lay_->rate];
+  }
+
+ private:
+  const EvalTables* tab_;
+  const RunState* rs_;
+  const BlockLayout* lay_;
+};
+
+/// Write access at a major step: memory and continuous-state resets.
+class MajorStep {
+ public:
+  MajorStep(const EvalTables& tab, RunState& rs, double* x, int block)
+      : tab_(&tab), rs_(&rs), x_(x), lay_(&tab.blocks[block]) {}
+
+  VectorRef memory(ModeSlot s) {
+    const int k = lay_->mode_slot_begin + s.index;
+    return {rs_->mem + tab_->slot_offset[k], tab_->slot_size[k]};
+  }
+  /// Reset (part of) a continuous state; the solver is re-initialised afterwards.
+  void reset_state(StateSlot s, int element, double value) {
+    const int k = lay_->state_slot_begin + s.index;
+    ENGINE_DEMAND(element >= 0 && element < tab_->slot_size[k]);
+    x_[tab_->slot_offset[k] + element] = value;
+    state_reset_ = true;
+  }
+  bool state_reset() const { return state_reset_; }
+
+ private:
+  const EvalTables* tab_;
+  RunState* rs_;
+  double* x_;
+  const BlockLayout* lay_;
+  bool state_reset_ = false;
+};
+
+/// Compile-time shape inference for one block.
+class SizeContext {
+ public:
+  SizeContext(const Block& block, std::vector<Shape>& in, std::vector<Shape>& out,
+              bool final_pass)
+      : block_(block), in_(in), out_(out), final_(final_pass) {}
+  int num_inputs() const { return static_cast<int>(in_.size()); }
+  int num_outputs() const { return static_cast<int>(out_.size()); }
+  Shape input(InputPort p) const { return in_[p.index]; }
+  Shape output(OutputPort p) const { return out_[p.index]; }
+  /// Set an output's shape (it must be inherited or equal). Conflicts are reported.
+  void set_output(OutputPort p, Shape s);
+  /// Constrain an inherited input (checked against its connection).
+  void set_input(InputPort p, Shape s);
+  /// Last pass: blocks may fall back to defaults for shapes still unknown.
+  bool final_pass() const { return final_; }
+  /// Record a size problem of this block (e.g. "inputs of Sum differ: 3 and 2").
+  void fail(std::string message) { errors_.push_back(std::move(message)); }
+  bool changed() const { return changed_; }
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  const Block& block_;
+  std::vector<Shape>& in_;
+  std::vector<Shape>& out_;
+  bool final_;
+  bool changed_ = false;
+  std::vector<std::string> errors_;
+};
+
+}  // namespace engine

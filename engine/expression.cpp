@@ -1,0 +1,379 @@
+#include "engine/expression.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <string_view>
+
+#include <muParser.h>
+
+namespace engine {
+
+namespace {
+
+constexpr const char* kConstants[] = {"pi", "e"};
+
+std::string trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::string shape_str(const Value& v) {
+  return std::to_string(v.rows()) + "x" + std::to_string(v.cols());
+}
+
+std::string count(std::size_t n) {
+  return std::to_string(n) + (n == 1 ? " element" : " elements");
+}
+
+double fn_atan2(double y, double x) {
+  return std::atan2(y, x);
+}
+double fn_floor(double x) {
+  return std::floor(x);
+}
+double fn_ceil(double x) {
+  return std::ceil(x);
+}
+double fn_fmod(double x, double y) {
+  return std::fmod(x, y);
+}
+double fn_pow(double x, double y) {
+  return std::pow(x, y);
+}
+double fn_hypot(double x, double y) {
+  return std::hypot(x, y);
+}
+
+// Problem found while evaluating; the public entry points prefix "in '<text>': ".
+struct EvalProblem {
+  std::string message;
+};
+
+// Names for "known: ..." lists: user names (sorted), then the constants.
+std::string known_names(const std::map<std::string, Value>& values) {
+  std::string s;
+  auto append = [&s](const std::string& n) { s += (s.empty() ? "" : ", ") + n; };
+  for (const auto& [name, value] : values)
+    if (name != "pi" && name != "e")
+      append(name);
+  for (const char* c : kConstants)
+    if (values.count(c))
+      append(c);
+  return s;
+}
+
+std::string strip_period(std::string s) {
+  while (!s.empty() && (s.back() == '.' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+// True if the character can only continue an expression (never starts an element).
+bool is_binary_only(char c) {
+  return std::string_view("*/^)<>=&|?:").find(c) != std::string_view::npos;
+}
+// True if a preceding character leaves the expression unfinished.
+bool is_continuing(char c) {
+  return std::string_view("+-*/^(<>=!&|?:").find(c) != std::string_view::npos;
+}
+
+// Split a literal row into elements, MATLAB-style: commas always separate; a blank separates
+// unless the expression obviously continues across it ("a - b", "a* b", "a *b" are one element,
+// "a -b" is two).
+std::vector<std::string> split_elements(const std::string& row) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  auto flush = [&] {
+    std::string t = trim(cur);
+    if (!t.empty())
+      out.push_back(std::move(t));
+    cur.clear();
+  };
+  const std::size_t n = row.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = row[i];
+    if (c == '(' || c == '[')
+      ++depth;
+    if (c == ')' || c == ']')
+      --depth;
+    if (depth == 0 && c == ',') {
+      flush();
+      continue;
+    }
+    if (depth == 0 && std::isspace(static_cast<unsigned char>(c))) {
+      std::size_t j = i;
+      while (j < n && std::isspace(static_cast<unsigned char>(row[j]))) ++j;
+      const std::string so_far = trim(cur);
+      bool separate = !so_far.empty() && j < n;
+      if (separate && is_continuing(so_far.back()))
+        separate = false;
+      if (separate && is_binary_only(row[j]))
+        separate = false;
+      if (separate && row[j] == '!' && j + 1 < n && row[j + 1] == '=')
+        separate = false;
+      if (separate && (row[j] == '+' || row[j] == '-')) {
+        // "a - b": binary; "a -b": a new element starting with a unary sign.
+        const bool blank_after = j + 1 >= n || std::isspace(static_cast<unsigned char>(row[j + 1]));
+        if (blank_after)
+          separate = false;
+      }
+      if (separate) {
+        flush();
+      } else {
+        cur += ' ';
+      }
+      i = j - 1;
+      continue;
+    }
+    cur += c;
+  }
+  flush();
+  return out;
+}
+
+// Split at top-level occurrences of `sep` (outside parentheses and brackets).
+std::vector<std::string> split_top(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  for (char c : s) {
+    if (c == '(' || c == '[')
+      ++depth;
+    if (c == ')' || c == ']')
+      --depth;
+    if (depth == 0 && c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+class Evaluator {
+ public:
+  explicit Evaluator(const std::map<std::string, Value>& values) : values_(values) {}
+
+  Value eval(const std::string& raw) const {
+    const std::string text = trim(raw);
+    if (text.empty())
+      throw EvalProblem{"empty expression"};
+    if (text.front() == '[')
+      return literal(text);
+    if (is_identifier(text)) {
+      auto it = values_.find(text);
+      if (it != values_.end())
+        return it->second;
+    }
+    return Value::Constant(1, 1, scalar(text));
+  }
+
+ private:
+  Value literal(const std::string& text) const {
+    int depth = 0;
+    std::size_t close = std::string::npos;
+    for (std::size_t i = 0; i < text.size() && close == std::string::npos; ++i) {
+      if (text[i] == '[' || text[i] == '(')
+        ++depth;
+      if (text[i] == ']' || text[i] == ')') {
+        if (--depth == 0) {
+          if (text[i] != ']')
+            throw EvalProblem{"')' closes '[' at position " + std::to_string(i)};
+          close = i;
+        }
+      }
+    }
+    if (close == std::string::npos)
+      throw EvalProblem{"missing ']'"};
+    if (close + 1 != text.size())
+      throw EvalProblem{"unexpected text after ']' at position " + std::to_string(close + 1)};
+
+    std::vector<std::vector<double>> rows;
+    const auto row_texts = split_top(text.substr(1, close - 1), ';');
+    for (std::size_t r = 0; r < row_texts.size(); ++r) {
+      std::vector<double> row;
+      const auto elements = split_elements(row_texts[r]);
+      for (std::size_t k = 0; k < elements.size(); ++k) append(elements[k], k + 1, row);
+      if (row.empty() && elements.empty())
+        continue;  // "[1 2;]": empty rows are dropped
+      if (!rows.empty() && row.size() != rows.front().size())
+        throw EvalProblem{"row " + std::to_string(rows.size() + 1) + " has " + count(row.size()) +
+                          ", row 1 has " + count(rows.front().size())};
+      rows.push_back(std::move(row));
+    }
+    if (rows.empty())
+      return Value(0, 1);
+    if (rows.size() == 1) {
+      Value v(rows[0].size(), 1);
+      for (std::size_t i = 0; i < rows[0].size(); ++i) v(i, 0) = rows[0][i];
+      return v;
+    }
+    Value m(rows.size(), rows[0].size());
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      for (std::size_t c = 0; c < rows[r].size(); ++c) m(r, c) = rows[r][c];
+    return m;
+  }
+
+  // Evaluate one literal element and append its entries (a vector concatenates).
+  void append(const std::string& element, std::size_t index, std::vector<double>& row) const {
+    Value v;
+    try {
+      v = eval(element);
+    } catch (const EvalProblem& p) {
+      throw EvalProblem{"element " + std::to_string(index) + " '" + element + "': " + p.message};
+    }
+    if (v.rows() != 1 && v.cols() != 1 && v.size() != 0)
+      throw EvalProblem{"element " + std::to_string(index) + " '" + element + "' is " +
+                        shape_str(v) + "; only scalars and vectors can be concatenated"};
+    for (Eigen::Index i = 0; i < v.size(); ++i) row.push_back(v(i));
+  }
+
+  double scalar(const std::string& text) const {
+    mu::Parser p;
+    try {
+      for (const auto& [name, value] : values_)
+        if (value.size() == 1)
+          p.DefineConst(name, value(0, 0));
+      p.DefineFun("atan2", fn_atan2);
+      p.DefineFun("floor", fn_floor);
+      p.DefineFun("ceil", fn_ceil);
+      p.DefineFun("fmod", fn_fmod);
+      p.DefineFun("pow", fn_pow);
+      p.DefineFun("hypot", fn_hypot);
+      p.SetExpr(text);
+      const double v = p.Eval();
+      if (p.GetNumResults() != 1)
+        throw EvalProblem{"one value expected, got " + std::to_string(p.GetNumResults()) +
+                          " separated by ','"};
+      if (std::isnan(v))
+        throw EvalProblem{"result is NaN"};
+      return v;
+    } catch (const mu::Parser::exception_type& e) {
+      throw EvalProblem{describe(e, text)};
+    }
+  }
+
+  std::string describe(const mu::Parser::exception_type& e, const std::string& text) const {
+    const std::string token = e.GetToken();
+    if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && is_identifier(token)) {
+      auto it = values_.find(token);
+      if (it != values_.end())
+        return "'" + token + "' is " + shape_str(it->second) +
+               "; only scalar names can be used in an expression";
+      std::size_t after = static_cast<std::size_t>(std::max(0, e.GetPos())) + token.size();
+      while (after < text.size() && std::isspace(static_cast<unsigned char>(text[after]))) ++after;
+      if (after < text.size() && text[after] == '(')
+        return "unknown function '" + token + "'";
+      return "unknown name '" + token + "' (known: " + known_names(values_) + ")";
+    }
+    if (e.GetCode() == mu::ecUNEXPECTED_EOF)
+      return "Unexpected end of expression at position " + std::to_string(text.size());
+    return strip_period(e.GetMsg());
+  }
+
+  const std::map<std::string, Value>& values_;
+};
+
+// Shortest round-trip text of one number: fixed notation for moderate magnitudes, else
+// exponent notation without '+' and leading exponent zeros ("1e-8", "1e20").
+std::string format_number(double x) {
+  if (x == 0.0)
+    return "0";
+  char buf[64];
+  const double a = std::fabs(x);
+  std::to_chars_result r;
+  if (std::isfinite(x) && a >= 1e-5 && a < 1e16) {
+    r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
+  } else {
+    r = std::to_chars(buf, buf + sizeof buf, x);
+  }
+  std::string s(buf, r.ptr);
+  const auto epos = s.find('e');
+  if (epos != std::string::npos) {
+    std::string mant = s.substr(0, epos), exp = s.substr(epos + 1);
+    std::string sign;
+    if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
+      if (exp[0] == '-')
+        sign = "-";
+      exp.erase(0, 1);
+    }
+    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
+    s = mant + "e" + sign + exp;
+  }
+  return s;
+}
+
+}  // namespace
+
+ExpressionScope::ExpressionScope() {
+  set("pi", std::numbers::pi);
+  set("e", std::numbers::e);
+}
+
+void ExpressionScope::set(const std::string& name, Value value) {
+  values_[name] = std::move(value);
+}
+
+const Value* ExpressionScope::find(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> ExpressionScope::names() const {
+  std::vector<std::string> out;
+  for (const auto& kv : values_) out.push_back(kv.first);
+  return out;
+}
+
+Value ExpressionScope::evaluate(const std::string& text) const {
+  try {
+    return Evaluator(values_).eval(text);
+  } catch (const EvalProblem& p) {
+    throw ExpressionError("in '" + trim(text) + "': " + p.message);
+  }
+}
+
+double ExpressionScope::evaluate_scalar(const std::string& text) const {
+  const Value v = evaluate(text);
+  if (v.rows() != 1 || v.cols() != 1)
+    throw ExpressionError("in '" + trim(text) + "': expected a scalar, got " + shape_str(v));
+  return v(0, 0);
+}
+
+std::string format_value(const Value& v) {
+  if (v.rows() == 1 && v.cols() == 1)
+    return format_number(v(0, 0));
+  std::string s = "[";
+  if (v.rows() == 1 || v.cols() == 1) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? " " : "") + format_number(v(i));
+    return s + "]";
+  }
+  for (Eigen::Index r = 0; r < v.rows(); ++r) {
+    if (r)
+      s += "; ";
+    for (Eigen::Index c = 0; c < v.cols(); ++c) s += (c ? " " : "") + format_number(v(r, c));
+  }
+  return s + "]";
+}
+
+bool is_identifier(const std::string& name) {
+  if (name.empty())
+    return false;
+  const auto alpha = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  if (!alpha(name[0]))
+    return false;
+  for (char c : name)
+    if (!alpha(c) && !std::isdigit(static_cast<unsigned char>(c)))
+      return false;
+  return true;
+}
+
+}  // namespace engine

@@ -1,0 +1,58 @@
+#pragma once
+/// Parameter expressions (muparser) over named values.
+///
+/// A value is a real matrix: a scalar is 1x1, an n-vector n x 1. Text forms accepted by
+/// evaluate():
+///   "mu*(1-2^2)"          scalar expression over scalar names and constants (pi, e)
+///   "[a b c]" "[1, 2, 3]" row literal -> returned as an n x 1 column vector
+///   "[a b; c d]"          matrix literal, rows separated by ';'
+///   "v"                   a vector/matrix name on its own
+/// Inside brackets, elements are separated by spaces or commas, MATLAB-style: "a - b" is one
+/// element, "a -b" two. An element may be a vector name (concatenated into the row).
+/// Functions: muparser's built-ins (sin cos tan asin acos atan sinh cosh tanh sqrt exp ln log
+/// log10 log2 abs sign rint min max sum avg, "?:") plus atan2(y,x), floor, ceil, fmod, pow,
+/// hypot.
+
+#include <Eigen/Core>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+using Value = Eigen::MatrixXd;
+
+/// A malformed or unevaluable expression; what() names the expression and the problem, e.g.
+/// "in 'mu*(1-': Unexpected end of expression at position 6" (muparser's wording).
+class ExpressionError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class ExpressionScope {
+ public:
+  /// A scope with the constants pi and e.
+  ExpressionScope();
+
+  void set(const std::string& name, Value value);
+  void set(const std::string& name, double value) { set(name, Value::Constant(1, 1, value)); }
+  const Value* find(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+  /// Evaluate an expression or a bracket literal. Throws ExpressionError.
+  Value evaluate(const std::string& text) const;
+  /// Evaluate and demand a scalar. Throws ExpressionError.
+  double evaluate_scalar(const std::string& text) const;
+
+ private:
+  std::map<std::string, Value> values_;
+};
+
+/// Format a value for messages and metadata: "2", "[1 2 3]", "[1 2; 3 4]".
+std::string format_value(const Value& v);
+
+/// True if `name` is a valid identifier for parameters and ids ([A-Za-z_][A-Za-z0-9_]*).
+bool is_identifier(const std::string& name);
+
+}  // namespace engine

@@ -1,0 +1,178 @@
+#include "engine/registry.h"
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "engine/errors.h"
+
+namespace engine {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Rows of cells printed as aligned columns, each line indented by `indent`; the last column is
+// not padded.
+std::string table(const std::vector<std::vector<std::string>>& rows, const std::string& indent) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    if (width.size() < row.size())
+      width.resize(row.size(), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line = indent;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size())
+        line += std::string(width[c] - row[c].size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+  }
+  return out;
+}
+
+// Text with every line indented (for multi-line notes and equations).
+std::string indented(const std::string& text, const std::string& indent) {
+  std::string out = indent;
+  for (char c : text) {
+    out += c;
+    if (c == '\n')
+      out += indent;
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == '\n')) out.pop_back();
+  return out + "\n";
+}
+
+std::string or_dash(const std::string& s) {
+  return s.empty() ? "-" : s;
+}
+
+}  // namespace
+
+void Registry::add(BlockDoc doc, BlockFactory factory) {
+  ENGINE_DEMAND(!doc.type.empty());
+  ENGINE_DEMAND(factory != nullptr);
+  ENGINE_DEMAND(entries_.count(doc.type) == 0);
+  std::string type = doc.type;
+  entries_.emplace(std::move(type), Entry{std::move(doc), std::move(factory)});
+}
+
+const Registry::Entry* Registry::find(const std::string& type) const {
+  auto it = entries_.find(type);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> Registry::types() const {
+  std::vector<std::string> out;
+  out.reserve(entries_.size());
+  for (const auto& kv : entries_) out.push_back(kv.first);
+  return out;
+}
+
+std::vector<std::string> Registry::suggestions(const std::string& type, int max) const {
+  const int max_distance = std::max(2, static_cast<int>(type.size()) / 3);
+  return closest_names(type, types(), max_distance, max);
+}
+
+std::unique_ptr<Block> Registry::create(const std::string& type, const std::string& id,
+                                        Attributes& attrs) const {
+  const Entry* e = find(type);
+  if (!e)
+    throw std::out_of_range("unknown block type '" + type + "'");
+  std::unique_ptr<Block> block = e->factory(id, attrs);
+  ENGINE_DEMAND(block != nullptr);
+  attrs.finish();
+  return block;
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::vector<std::string> closest_names(const std::string& name,
+                                       const std::vector<std::string>& candidates, int max_distance,
+                                       int max_count) {
+  const std::string key = lower(name);
+  std::vector<std::pair<int, std::size_t>> scored;  // (distance, candidate index)
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const int d = edit_distance(key, lower(candidates[i]));
+    if (d <= max_distance && candidates[i] != name)
+      scored.emplace_back(d, i);
+  }
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> out;
+  for (const auto& [d, i] : scored) {
+    if (static_cast<int>(out.size()) >= max_count)
+      break;
+    out.push_back(candidates[i]);
+  }
+  return out;
+}
+
+std::string did_you_mean(const std::vector<std::string>& names) {
+  if (names.empty())
+    return "";
+  std::string s = "did you mean ";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0)
+      s += (i + 1 == names.size()) ? " or " : ", ";
+    s += "'" + names[i] + "'";
+  }
+  return s + "?";
+}
+
+std::string format_doc(const BlockDoc& doc) {
+  std::string s = doc.type;
+  if (!doc.category.empty())
+    s += " (" + doc.category + ")";
+  s += "\n";
+  if (!doc.summary.empty())
+    s += indented(doc.summary, "  ");
+  if (!doc.equation.empty()) {
+    s += "\n  equation:\n" + indented(doc.equation, "    ");
+    if (!doc.reference.empty())
+      s += "  reference: " + doc.reference + "\n";
+  } else if (!doc.reference.empty()) {
+    s += "\n  reference: " + doc.reference + "\n";
+  }
+  if (!doc.ports.empty()) {
+    std::vector<std::vector<std::string>> rows{{"name", "dir", "size", "unit", "description"}};
+    for (const auto& p : doc.ports)
+      rows.push_back({p.name, p.dir, or_dash(p.size), or_dash(p.unit), p.description});
+    s += "\n  ports:\n" + table(rows, "    ");
+  }
+  if (!doc.params.empty()) {
+    std::vector<std::vector<std::string>> rows{{"name", "type", "default", "unit", "description"}};
+    for (const auto& p : doc.params)
+      rows.push_back(
+          {p.name, or_dash(p.type),
+           p.default_value.empty()
+               ? (p.example.empty() ? "(required)" : "(required, e.g. " + p.example + ")")
+               : p.default_value,
+           or_dash(p.unit), p.description});
+    s += "\n  parameters:\n" + table(rows, "    ");
+  }
+  if (!doc.notes.empty())
+    s += "\n  notes:\n" + indented(doc.notes, "    ");
+  return s;
+}
+
+}  // namespace engine

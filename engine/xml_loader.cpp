@@ -1,0 +1,572 @@
+#include "engine/xml_loader.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include <pugixml.hpp>
+
+#include "engine/attributes.h"
+#include "engine/expression.h"
+
+namespace engine {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Raw = Attributes::Raw;
+
+// ---- vocabulary of the format ----------------------------------------------------------------
+
+const std::vector<std::string> kElements = {"param",   "block",   "subsystem", "inport",
+                                            "outport", "connect", "log"};
+const std::vector<std::string> kSettings = {"t_end", "output_step", "solver", "rtol",
+                                            "atol",  "max_step",    "step"};
+const std::vector<std::string> kMetadata = {"figure", "title", "description"};
+
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string tag_of(const pugi::xml_node& n) {
+  return std::string("<") + n.name() + ">";
+}
+
+bool blank(const std::string& s) {
+  return s.find_first_not_of(" \t\r\n") == std::string::npos;
+}
+
+[[noreturn]] void fail(SourceLoc loc, std::string message, std::string hint = "",
+                       std::string block = "", std::string block_type = "") {
+  Diagnostic d;
+  d.loc = std::move(loc);
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  d.block = std::move(block);
+  d.block_type = std::move(block_type);
+  throw DiagramError(std::move(d));
+}
+
+// FNV-1a, 64 bit, over every file text in load order.
+class ContentHash {
+ public:
+  void add(const std::string& text) {
+    for (unsigned char c : text) mix(c);
+    mix(0);  // file separator
+  }
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  void mix(unsigned char c) {
+    h_ ^= c;
+    h_ *= 1099511628211ull;
+  }
+  std::uint64_t h_ = 14695981039346656037ull;
+};
+
+// ---- one parsed file ---------------------------------------------------------------------------
+
+// An XML text, its tree, and the offset -> line mapping for messages.
+struct Source {
+  std::string path;  // as shown in messages
+  std::string text;
+  pugi::xml_document doc;
+  std::vector<std::size_t> line_starts;
+
+  Source(std::string p, std::string t) : path(std::move(p)), text(std::move(t)) {
+    line_starts.push_back(0);
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n')
+        line_starts.push_back(i + 1);
+  }
+
+  SourceLoc at_offset(std::ptrdiff_t offset, bool with_column) const {
+    SourceLoc loc{path, 0, 0};
+    if (offset < 0)
+      return loc;
+    const auto it =
+        std::upper_bound(line_starts.begin(), line_starts.end(), static_cast<std::size_t>(offset));
+    const std::size_t line = static_cast<std::size_t>(it - line_starts.begin());
+    loc.line = static_cast<int>(line);
+    if (with_column)
+      loc.column = static_cast<int>(offset - line_starts[line - 1]) + 1;
+    return loc;
+  }
+  // file:line of an element (offset_debug points at its name).
+  SourceLoc at(const pugi::xml_node& n) const { return at_offset(n.offset_debug(), false); }
+};
+
+// Attributes of a node in document order; a repeated name is an error.
+Raw raw_attributes(const Source& src, const pugi::xml_node& node) {
+  Raw raw;
+  for (const pugi::xml_attribute& a : node.attributes()) {
+    for (const auto& kv : raw)
+      if (kv.first == a.name())
+        fail(src.at(node), "duplicate attribute " + quote(a.name()) + " of " + tag_of(node));
+    raw.emplace_back(a.name(), a.value());
+  }
+  return raw;
+}
+
+// The attributes of a structural element, checked against the names it accepts.
+class NodeAttrs {
+ public:
+  NodeAttrs(const Source& src, const pugi::xml_node& node, const std::vector<std::string>& known)
+      : src_(src), node_(node), raw_(raw_attributes(src, node)) {
+    for (const auto& [name, value] : raw_) {
+      if (std::find(known.begin(), known.end(), name) != known.end())
+        continue;
+      std::string msg = "unknown attribute " + quote(name) + " of " + tag_of(node) +
+                        " (known: " + join(known) + ")";
+      const auto close = closest_names(name, known, 2, 1);
+      if (!close.empty())
+        msg += "; " + did_you_mean(close);
+      fail(src.at(node), msg);
+    }
+  }
+
+  std::optional<std::string> get(const std::string& name) const {
+    for (const auto& [k, v] : raw_)
+      if (k == name)
+        return v;
+    return std::nullopt;
+  }
+  std::string require(const std::string& name) const {
+    const auto v = get(name);
+    if (!v)
+      fail(loc(), tag_of(node_) + " is missing required attribute " + quote(name));
+    if (blank(*v))
+      fail(loc(), "attribute " + quote(name) + " of " + tag_of(node_) + " is empty");
+    return *v;
+  }
+  SourceLoc loc() const { return src_.at(node_); }
+
+ private:
+  const Source& src_;
+  pugi::xml_node node_;
+  Raw raw_;
+};
+
+// Leaf elements (param, block, connect, ...) take attributes only.
+void expect_empty(const Source& src, const pugi::xml_node& node) {
+  for (const pugi::xml_node& c : node.children()) {
+    if (c.type() == pugi::node_element)
+      fail(src.at(c), "unexpected element " + tag_of(c) + " inside " + tag_of(node),
+           tag_of(node) + " takes attributes only");
+    if ((c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) && !blank(c.value()))
+      fail(src.at(node), "unexpected text inside " + tag_of(node),
+           tag_of(node) + " takes attributes only");
+  }
+}
+
+ExtraElement to_extra(const Source& src, const pugi::xml_node& node) {
+  ExtraElement e;
+  e.tag = node.name();
+  e.attributes = raw_attributes(src, node);
+  e.loc = src.at(node);
+  for (const pugi::xml_node& c : node.children())
+    if (c.type() == pugi::node_element)
+      e.children.push_back(to_extra(src, c));
+  return e;
+}
+
+// ---- parameter overrides ------------------------------------------------------------------------
+
+// Values replacing a diagram's <param>s: `--set` (text, evaluated where the param stands) or a
+// subsystem element's attributes (already evaluated in the including scope).
+struct Overrides {
+  struct Item {
+    std::string name;
+    std::string text;
+    std::optional<Value> value;
+  };
+  std::string origin;  // "--set" or "subsystem 'k1' (file.xml)"
+  SourceLoc loc;       // where the overrides were written
+  std::vector<Item> items;
+
+  const Item* find(const std::string& name) const {
+    const Item* found = nullptr;
+    for (const auto& it : items)
+      if (it.name == name)
+        found = &it;  // the last one wins
+    return found;
+  }
+};
+
+// ---- the loader ---------------------------------------------------------------------------------
+
+class Loader {
+ public:
+  Loader(const Registry& registry, const LoadOptions& options)
+      : registry_(registry), options_(options) {}
+
+  std::unique_ptr<Diagram> load_top(std::string text, const std::string& path) {
+    Overrides set;
+    set.origin = "--set";
+    set.loc = SourceLoc{path, 0, 0};
+    for (const auto& [name, value] : options_.overrides) set.items.push_back({name, value, {}});
+    const Source& src = parse(std::move(text), path);
+    chain_.push_back({canonical(path), path});
+    auto d = load_root(src, set, "", /*top=*/true);
+    chain_.pop_back();
+    d->source_hash = hash_.hex();
+    return d;
+  }
+
+ private:
+  struct ChainEntry {
+    std::string canonical, display;
+  };
+
+  static std::string canonical(const std::string& path) {
+    if (path.empty())
+      return "";
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::path(path), ec);
+    return ec ? fs::absolute(path).lexically_normal().string() : p.string();
+  }
+
+  const Source& parse(std::string text, const std::string& path) {
+    hash_.add(text);
+    sources_.push_back(std::make_unique<Source>(path, std::move(text)));
+    Source& src = *sources_.back();
+    const pugi::xml_parse_result r = src.doc.load_buffer(src.text.data(), src.text.size(),
+                                                         pugi::parse_default, pugi::encoding_utf8);
+    if (!r)
+      fail(src.at_offset(r.offset, true), std::string("malformed XML: ") + r.description());
+    int roots = 0;
+    for (const pugi::xml_node& n : src.doc.children()) {
+      if (n.type() != pugi::node_element)
+        continue;
+      if (++roots > 1)
+        fail(src.at(n), "more than one root element (" + tag_of(n) + ")");
+      if (std::string(n.name()) != "diagram")
+        fail(src.at(n), "root element must be <diagram>, got " + tag_of(n));
+    }
+    if (roots == 0)
+      fail(SourceLoc{path, 0, 0}, "no <diagram> element");
+    return src;
+  }
+
+  // A <diagram> root: of the top file (`top`) or of a subsystem file.
+  std::unique_ptr<Diagram> load_root(const Source& src, const Overrides& overrides,
+                                     const std::string& prefix, bool top) {
+    const pugi::xml_node root = src.doc.document_element();
+    std::vector<std::string> known{"name"};
+    known.insert(known.end(), kSettings.begin(), kSettings.end());
+    known.insert(known.end(), kMetadata.begin(), kMetadata.end());
+    const NodeAttrs attrs(src, root, known);
+
+    const std::string stem = fs::path(src.path).stem().string();
+    auto d = std::make_unique<Diagram>(attrs.get("name").value_or(stem.empty() ? "diagram" : stem));
+    d->set_file(src.path);
+    d->set_loc(src.at(root));
+    for (const auto& key : kMetadata)
+      if (auto v = attrs.get(key))
+        d->attributes[key] = *v;
+
+    ExpressionScope scope;
+    load_params(src, root, *d, scope, overrides);
+    if (top)
+      load_settings(attrs, scope, *d);  // subsystem files' settings are ignored
+    load_elements(src, root, *d, scope, prefix);
+    return d;
+  }
+
+  void load_settings(const NodeAttrs& attrs, const ExpressionScope& scope, Diagram& d) {
+    auto number = [&](const char* key, std::optional<double>& out) {
+      const auto text = attrs.get(key);
+      if (!text)
+        return;
+      try {
+        out = scope.evaluate_scalar(*text);
+      } catch (const ExpressionError& e) {
+        fail(attrs.loc(), std::string("attribute '") + key + "' of <diagram>: " + e.what());
+      }
+    };
+    number("t_end", d.settings.t_end);
+    number("output_step", d.settings.output_step);
+    number("rtol", d.settings.rtol);
+    number("atol", d.settings.atol);
+    number("max_step", d.settings.max_step);
+    number("step", d.settings.step);
+    if (auto s = attrs.get("solver"))
+      d.settings.solver = *s;
+  }
+
+  // Every <param> child of `body`, in order, with overrides applied.
+  void load_params(const Source& src, const pugi::xml_node& body, Diagram& d,
+                   ExpressionScope& scope, const Overrides& overrides) {
+    struct Param {
+      std::string name, value;
+      SourceLoc loc;
+    };
+    std::vector<Param> params;
+    for (const pugi::xml_node& n : body.children("param")) {
+      const NodeAttrs a(src, n, {"name", "value", "unit", "description"});
+      expect_empty(src, n);
+      Param p{a.require("name"), a.require("value"), a.loc()};
+      if (!is_identifier(p.name))
+        fail(p.loc, "parameter name " + quote(p.name) + " is not an identifier",
+             "use letters, digits and '_', not starting with a digit");
+      for (const auto& q : params)
+        if (q.name == p.name)
+          fail(p.loc, "duplicate parameter " + quote(p.name) + " (first at line " +
+                          std::to_string(q.loc.line) + ")");
+      params.push_back(std::move(p));
+    }
+
+    std::vector<std::string> names;
+    for (const auto& p : params) names.push_back(p.name);
+    for (const auto& item : overrides.items) {
+      if (std::find(names.begin(), names.end(), item.name) != names.end())
+        continue;
+      std::string msg = overrides.origin + ": unknown parameter " + quote(item.name) +
+                        (names.empty() ? " (the diagram has no parameters)"
+                                       : " (parameters: " + join(names) + ")");
+      const auto close = closest_names(item.name, names, 2, 1);
+      if (!close.empty())
+        msg += "; " + did_you_mean(close);
+      fail(overrides.loc, msg);
+    }
+
+    for (const auto& p : params) {
+      const Overrides::Item* o = overrides.find(p.name);
+      ParamRecord rec{p.name, o ? o->text : p.value, ""};
+      Value v;
+      if (o && o->value) {
+        v = *o->value;
+      } else {
+        try {
+          v = scope.evaluate(rec.expression);
+        } catch (const ExpressionError& e) {
+          const std::string via =
+              o ? " (" + overrides.origin + " " + p.name + "=" + o->text + ")" : "";
+          fail(p.loc, "parameter " + quote(p.name) + via + ": " + e.what());
+        }
+      }
+      rec.value = format_value(v);
+      scope.set(p.name, std::move(v));
+      d.params.push_back(std::move(rec));
+    }
+  }
+
+  // Every non-<param> child of `body` in document order.
+  void load_elements(const Source& src, const pugi::xml_node& body, Diagram& d,
+                     const ExpressionScope& scope, const std::string& prefix) {
+    for (const pugi::xml_node& n : body.children()) {
+      if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
+        if (!blank(n.value()))
+          fail(src.at(body), "unexpected text inside " + tag_of(body),
+               "only elements belong here; use <!-- --> for comments");
+        continue;
+      }
+      if (n.type() != pugi::node_element)
+        continue;
+      const std::string tag = n.name();
+      if (tag == "param")
+        continue;  // done by load_params
+      if (tag == "block") {
+        load_block(src, n, d, scope, prefix);
+      } else if (tag == "subsystem") {
+        load_subsystem(src, n, d, scope, prefix);
+      } else if (tag == "inport") {
+        const NodeAttrs a(src, n, {"name"});
+        expect_empty(src, n);
+        d.add_inport(a.require("name"), a.loc());
+      } else if (tag == "outport") {
+        const NodeAttrs a(src, n, {"name", "from"});
+        expect_empty(src, n);
+        d.add_outport(a.require("name"), a.require("from"), a.loc());
+      } else if (tag == "connect") {
+        const NodeAttrs a(src, n, {"from", "to"});
+        expect_empty(src, n);
+        d.connect(a.require("from"), a.require("to"), a.loc());
+      } else if (tag == "log") {
+        const NodeAttrs a(src, n, {"signal", "name"});
+        expect_empty(src, n);
+        d.log(a.require("signal"), a.get("name").value_or(""), a.loc());
+      } else if (options_.extra_tags.count(tag)) {
+        d.extras.push_back(to_extra(src, n));
+      } else {
+        unknown_element(src, n);
+      }
+    }
+  }
+
+  [[noreturn]] void unknown_element(const Source& src, const pugi::xml_node& n) const {
+    std::vector<std::string> known = kElements;
+    known.insert(known.end(), options_.extra_tags.begin(), options_.extra_tags.end());
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    std::string msg = "unknown element " + tag_of(n) + " (known: " + list + ")";
+    const auto close = closest_names(n.name(), known, 2, 1);
+    if (!close.empty())
+      msg += "; did you mean <" + close.front() + ">?";
+    fail(src.at(n), msg);
+  }
+
+  void load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
+                  const ExpressionScope& scope, const std::string& prefix) {
+    expect_empty(src, n);
+    const SourceLoc loc = src.at(n);
+    std::string id, type;
+    Raw rest;
+    for (auto& [k, v] : raw_attributes(src, n)) {
+      if (k == "id") {
+        id = v;
+      } else if (k == "type") {
+        type = v;
+      } else {
+        rest.emplace_back(std::move(k), std::move(v));
+      }
+    }
+    if (id.empty())
+      fail(loc, "<block> is missing required attribute 'id'", "", "", type);
+    const std::string qid = prefix + id;
+    if (type.empty())
+      fail(loc, "<block> is missing required attribute 'type'", "", qid);
+    if (!registry_.find(type)) {
+      const auto close = registry_.suggestions(type);
+      fail(loc,
+           "unknown block type " + quote(type) +
+               (close.empty() ? "" : " (" + did_you_mean(close) + ")"),
+           "`blocksim blocks` lists the registered types", qid);
+    }
+
+    Attributes attrs(id, type, std::move(rest), scope);
+    std::unique_ptr<Block> block;
+    try {
+      block = registry_.create(type, id, attrs);
+      attrs.finish();
+    } catch (const DiagramError&) {
+      throw;
+    } catch (const ParameterError& e) {
+      std::string msg = e.what();
+      if (msg.find(quote(e.parameter())) == std::string::npos && !e.parameter().empty())
+        msg = "attribute " + quote(e.parameter()) + ": " + msg;
+      const bool unknown = msg.rfind("unknown attribute", 0) == 0;
+      fail(loc, msg, unknown ? "`blocksim blocks " + type + "` lists its parameters" : "", qid,
+           type);
+    } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
+      fail(loc, e.what(), "", qid, type);
+    }
+    d.add_block(std::move(block), loc);
+  }
+
+  void load_subsystem(const Source& src, const pugi::xml_node& n, Diagram& d,
+                      const ExpressionScope& scope, const std::string& prefix) {
+    const SourceLoc loc = src.at(n);
+    std::string id;
+    std::optional<std::string> file;
+    Overrides overrides;
+    overrides.loc = loc;
+    for (auto& [k, v] : raw_attributes(src, n)) {
+      if (k == "id") {
+        id = v;
+      } else if (k == "file") {
+        file = v;
+      } else {
+        overrides.items.push_back({k, v, {}});
+      }
+    }
+    if (id.empty())
+      fail(loc, "<subsystem> is missing required attribute 'id'");
+    overrides.origin = "subsystem " + quote(id);
+    for (auto& item : overrides.items) {
+      try {
+        item.value = scope.evaluate(item.text);
+      } catch (const ExpressionError& e) {
+        fail(loc, overrides.origin + ": attribute " + quote(item.name) + ": " + e.what());
+      }
+    }
+
+    std::unique_ptr<Diagram> child;
+    const std::string inner_prefix = prefix + id + ".";
+    if (file) {
+      for (const pugi::xml_node& c : n.children())
+        if (c.type() == pugi::node_element)
+          fail(src.at(c), "subsystem " + quote(id) + " has both file= and child elements",
+               "use either file=\"...\" or inline content");
+      child = load_file(src, *file, loc, overrides, inner_prefix);
+    } else {
+      child = std::make_unique<Diagram>(id);
+      child->set_file(src.path);
+      child->set_loc(loc);
+      ExpressionScope inner = scope;  // inline subsystems see the enclosing parameters
+      load_params(src, n, *child, inner, overrides);
+      load_elements(src, n, *child, inner, inner_prefix);
+    }
+    d.add_subsystem(id, std::move(child), loc);
+  }
+
+  std::unique_ptr<Diagram> load_file(const Source& including, const std::string& file,
+                                     const SourceLoc& from, Overrides& overrides,
+                                     const std::string& prefix) {
+    const std::string path =
+        (fs::path(including.path).parent_path() / fs::path(file)).lexically_normal().string();
+    const std::string canon = canonical(path);
+    for (std::size_t i = 0; i < chain_.size(); ++i) {
+      if (chain_[i].canonical != canon)
+        continue;
+      std::string cycle;
+      for (std::size_t j = i; j < chain_.size(); ++j) cycle += chain_[j].display + " -> ";
+      fail(from, "include cycle: " + cycle + path);
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+      fail(SourceLoc{}, "cannot open " + quote(path) + " (included from " + from.str() + ")",
+           "subsystem files are found relative to the including file's directory");
+    std::ostringstream text;
+    text << in.rdbuf();
+
+    overrides.origin += " (" + path + ")";
+    const Source& src = parse(text.str(), path);
+    chain_.push_back({canon, path});
+    auto d = load_root(src, overrides, prefix, /*top=*/false);
+    chain_.pop_back();
+    return d;
+  }
+
+  const Registry& registry_;
+  const LoadOptions& options_;
+  ContentHash hash_;
+  std::vector<std::unique_ptr<Source>> sources_;  // kept alive for the whole load
+  std::vector<ChainEntry> chain_;                 // files being loaded, for include cycles
+};
+
+}  // namespace
+
+std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
+                                      const LoadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    Diagnostic d;
+    d.message = "cannot open " + quote(path);
+    throw DiagramError(std::move(d));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return Loader(registry, options).load_top(text.str(), path);
+}
+
+std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,
+                                           const Registry& registry, const LoadOptions& options) {
+  return Loader(registry, options).load_top(text, path);
+}
+
+}  // namespace engine
