@@ -1,0 +1,3 @@
+<diagram>
+  <subsystem id="b" file="cycle_b.xml"/>
+</diagram>
