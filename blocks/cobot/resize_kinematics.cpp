@@ -1,0 +1,159 @@
+#include "blocks/cobot/resize_kinematics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace blocks::cobot {
+namespace {
+
+// SPEC 2.9 guard: sigma_i, t_i and phi_i are undefined and phi_dot_i unbounded at |v_i| = 0.
+void require_wheel_moves(double speed, const std::string& who) {
+  if (std::isfinite(speed) && speed >= kMinWheelPathSpeed) {
+    return;
+  }
+  std::ostringstream msg;
+  msg.precision(6);
+  if (!std::isfinite(speed)) {
+    msg << who << ": |v_i| = |dr_i/ds| is not finite (" << speed
+        << "); check R, T, kappaN, E_i, E_i', E_i''";
+  } else {
+    msg << who
+        << ": wheel is at the instantaneous centre of rotation: |v_i| = |dr_i/ds| = " << speed
+        << " < " << kMinWheelPathSpeed
+        << " (sigma_i, t_i, phi_i undefined, phi_dot_i unbounded; SPEC 2.9 guard)";
+  }
+  throw std::domain_error(msg.str());
+}
+
+// Rows T^T H_(R) + E'^T H_(R,E) of M_R,i, eq. (4.22) corrected / S-28.
+Eigen::Matrix<double, 2, 3> m_r(const WheelDerivatives& w, const PathPoint& p,
+                                const ResizePoint& e) {
+  Eigen::Matrix<double, 2, 3> M;
+  M.row(0) = p.T.transpose() * w.H_xR + e.dE.transpose() * w.H_xRE;
+  M.row(1) = p.T.transpose() * w.H_yR + e.dE.transpose() * w.H_yRE;
+  return M;
+}
+
+// Rows T^T H_(E,R) + E'^T H_(E) of M_E,i, eq. (4.24) / S-29, with H_(E,R) = H_(R,E)^T.
+Eigen::Matrix2d m_e(const WheelDerivatives& w, const PathPoint& p, const ResizePoint& e) {
+  Eigen::Matrix2d M;
+  M.row(0) = p.T.transpose() * w.H_xRE.transpose() + e.dE.transpose() * w.H_xE;
+  M.row(1) = p.T.transpose() * w.H_yRE.transpose() + e.dE.transpose() * w.H_yE;
+  return M;
+}
+
+}  // namespace
+
+WheelKinematics chapter4_route(const WheelGeometry& geometry, const PathPoint& path,
+                               const ResizePoint& resize, double U) {
+  const Eigen::Vector3d& T = path.T;
+  const Eigen::Vector3d& kN = path.kN;
+  const Eigen::Vector2d& dE = resize.dE;
+  const Eigen::Vector2d& ddE = resize.ddE;
+  const WheelDerivatives w = geometry.eval(path.R, resize.E);  // J_i(R), J_i(E), H, (4.4)-(4.5)
+
+  WheelKinematics k;
+  k.r = w.r;                                               // r_i, eq. (4.2) / S-14
+  const Eigen::Vector2d JRT = w.J_R * T;                   // J_i(R) T
+  const Eigen::Vector2d JEE = w.J_E * dE;                  // J_i(E) E_i'
+  k.Q = JRT.dot(JRT) + 2.0 * JEE.dot(JRT) + JEE.dot(JEE);  // Q_i, eq. (4.13) corrected / S-23
+  k.v = JRT + JEE;                                         // v_i, S-39
+  require_wheel_moves(std::sqrt(std::max(k.Q, 0.0)), "chapter4_route(" + geometry.name() + ")");
+  k.sigma = 1.0 / std::sqrt(k.Q);       // sigma_i = Q_i^(-1/2), S-23 (ER-1)
+  k.t = JRT * k.sigma + JEE * k.sigma;  // t_i, eq. (4.6) / S-17
+
+  k.M_iR = m_r(w, path, resize);                        // M_R,i, eq. (4.22) corrected / S-28 (ER-3)
+  k.M_iE = m_e(w, path, resize);                        // M_E,i, eq. (4.24) / S-29
+  const Eigen::Vector2d B_R = k.M_iR * T + w.J_R * kN;  // M_R T + J_R kappaN, S-33
+  const Eigen::Vector2d B_E = k.M_iE * dE + w.J_E * ddE;  // M_E E' + J_E E'', S-35
+  const double dQ1 = 2.0 * JRT.dot(B_R) * k.sigma;        // dQ_1/ds_i, eq. (4.29) corrected / S-33
+  const double dQ2 = 2.0 * (JEE.dot(B_R) + JRT.dot(B_E)) * k.sigma;  // dQ_2/ds_i, (4.30) / S-34
+  const double dQ3 = 2.0 * JEE.dot(B_E) * k.sigma;                   // dQ_3/ds_i, eq. (4.31) / S-35
+  const double dQ = dQ1 + dQ2 + dQ3;                                 // dQ_i/ds_i, eq. (4.27) / S-32
+  k.d2s_dsi2 = -dQ / (2.0 * std::pow(k.Q, 1.5));  // d2s/ds_i^2, eq. (4.26) / S-31
+
+  const double s2 = k.sigma * k.sigma;
+  k.kn = k.M_iR * T * s2 + w.J_R * kN * s2 + JRT * k.d2s_dsi2  // kappa_i n_i, (4.25) / S-30
+         + k.M_iE * dE * s2 + w.J_E * ddE * s2 + JEE * k.d2s_dsi2;
+  k.a = B_R + B_E;                      // a_i, S-40
+  k.kappa = cross2(k.t, k.kn);          // signed curvature t_i x kappa_i n_i, S-45
+  k.u = U / k.sigma;                    // u_i = U / sigma_i, eq. (4.14) corrected / S-24 (ER-2)
+  k.phi_dot = k.u * cross2(k.t, k.kn);  // phi_dot_i = u_i t_i x kappa_i n_i, eq. (4.1) / S-13
+  k.phi = std::atan2(k.t(1), k.t(0));   // phi_i, S-75
+  return k;
+}
+
+WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, double U,
+                            double l_u) {
+  if (!(l_u > 0.0) || !std::isfinite(l_u)) {
+    std::ostringstream msg;
+    msg << "closed_form: unit constant l_u must be finite and > 0 [m/rad], got " << l_u;
+    throw std::invalid_argument(msg.str());
+  }
+  const Eigen::Vector3d& T = path.T;
+  const Eigen::Vector3d& kN = path.kN;
+  const double l = resize.E(0);
+  const double l_p = resize.dE(0);
+  const double l_pp = resize.ddE(0);
+  const double psi = path.R(2) / l_u + resize.E(1);  // psi_i = theta + alpha_i, SPEC 2.1
+  const double c = std::cos(psi);
+  const double s_ = std::sin(psi);
+  const Eigen::Vector2d e_r(c, s_);                    // radial unit vector e_r,i, SPEC 2.1
+  const Eigen::Vector2d e_t(-s_, c);                   // tangential unit vector e_t,i, SPEC 2.1
+  const double omega = T(2) / l_u + resize.dE(1);      // omega_i, SPEC 2.9
+  const double omega_p = kN(2) / l_u + resize.ddE(1);  // omega_i', SPEC 2.9
+
+  WheelKinematics k;
+  k.r = path.R.head<2>() + l * e_r;                      // r_i, S-73 / eqs. (5.1), (5.2)
+  k.v = T.head<2>() + l_p * e_r + l * omega * e_t;       // v_i, S-48
+  k.a = kN.head<2>() + (l_pp - l * omega * omega) * e_r  // a_i, S-49
+        + (2.0 * l_p * omega + l * omega_p) * e_t;
+  k.Q = k.v.squaredNorm();  // Q_i = |v_i|^2, S-23
+  const double speed = std::sqrt(k.Q);
+  require_wheel_moves(speed, "closed_form");
+  k.sigma = 1.0 / speed;  // sigma_i = 1/|v_i|, S-41
+  k.t = k.v / speed;      // t_i, S-42
+
+  const double lc = (l * c * omega + s_ * l_p);  // SPEC 2.8, M_R,i and M_E,i entries
+  const double ls = (l * s_ * omega - c * l_p);
+  k.M_iR << 0.0, 0.0, -lc / l_u,  // M_R,i, SPEC 2.8
+      0.0, 0.0, -ls / l_u;
+  k.M_iE << -s_ * omega, -lc,  // M_E,i, SPEC 2.8
+      c * omega, -ls;
+
+  const double va = k.v.dot(k.a);
+  const double vxa = cross2(k.v, k.a);
+  k.d2s_dsi2 = -va / (k.Q * k.Q);             // d2s/ds_i^2, S-43
+  k.kn = k.a / k.Q - va * k.v / (k.Q * k.Q);  // kappa_i n_i, S-44
+  k.kappa = vxa / (k.Q * speed);              // kappa_i, S-45
+  k.u = U * speed;                            // u_i = U |v_i|, S-41
+  k.phi_dot = U * vxa / k.Q;                  // phi_dot_i, S-46
+  k.phi = std::atan2(k.v(1), k.v(0));         // phi_i, S-47 / S-75
+  return k;
+}
+
+Eigen::Vector2d direct_wheel_velocity(const WheelGeometry& geometry, const PathPoint& path,
+                                      const ResizePoint& resize) {
+  const WheelDerivatives w = geometry.eval(path.R, resize.E);
+  return w.J_R * path.T + w.J_E * resize.dE;  // v_i, S-39
+}
+
+Eigen::Vector2d direct_wheel_acceleration(const WheelGeometry& geometry, const PathPoint& path,
+                                          const ResizePoint& resize) {
+  const WheelDerivatives w = geometry.eval(path.R, resize.E);
+  return m_r(w, path, resize) * path.T + w.J_R * path.kN  // a_i, S-40
+         + m_e(w, path, resize) * resize.dE + w.J_E * resize.ddE;
+}
+
+double theta_dot(double U, const PathPoint& path, double l_u) {
+  return U * path.T(2) / l_u;  // thetadot, S-66
+}
+
+double body_rate(double phi_dot, double U, const PathPoint& path, double l_u) {
+  return phi_dot - theta_dot(U, path, l_u);  // phi_dot_i^C, S-67
+}
+
+}  // namespace blocks::cobot
