@@ -1,0 +1,90 @@
+#include "cli/options.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace cli {
+namespace {
+
+double parse_number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
+    throw UsageError(flag + " expects a number, got '" + text + "'");
+  return v;
+}
+
+}  // namespace
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 0; i < argc; ++i) o.argv.emplace_back(argv[i]);
+  if (argc < 2) throw UsageError("no command given");
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    o.command = "help";
+    return o;
+  }
+  if (cmd == "--version") {
+    o.command = "version";
+    return o;
+  }
+  o.command = cmd;
+  if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph")
+    throw UsageError("unknown command '" + cmd + "'");
+  auto value = [&](int& i, const std::string& flag) -> std::string {
+    if (i + 1 >= argc) throw UsageError(flag + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" || a == "-o") {
+      o.out = value(i, a);
+    } else if (a == "--figures") {
+      o.figures = value(i, a);
+    } else if (a == "--set") {
+      const std::string kv = value(i, a);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError("--set expects NAME=VALUE, got '" + kv + "'");
+      o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a == "--log") {
+      const std::string kv = value(i, a);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos)
+        o.logs.emplace_back(kv, kv);
+      else
+        o.logs.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a == "--t-end") {
+      o.settings.t_end = parse_number(a, value(i, a));
+    } else if (a == "--solver") {
+      o.settings.solver = value(i, a);
+    } else if (a == "--rtol") {
+      o.settings.rtol = parse_number(a, value(i, a));
+    } else if (a == "--atol") {
+      o.settings.atol = parse_number(a, value(i, a));
+    } else if (a == "--max-step") {
+      o.settings.max_step = parse_number(a, value(i, a));
+    } else if (a == "--step") {
+      o.settings.step = parse_number(a, value(i, a));
+    } else if (a == "--output-step") {
+      o.settings.output_step = parse_number(a, value(i, a));
+    } else if (a == "--quiet" || a == "-q") {
+      o.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (o.file.empty()) {
+      o.file = a;
+    } else {
+      throw UsageError("unexpected argument '" + a + "'");
+    }
+  }
+  if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
+  if (cmd != "run" && cmd != "graph" && o.out)
+    throw UsageError("--out is an option of run and graph");
+  return o;
+}
+
+}  // namespace cli

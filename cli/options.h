@@ -1,0 +1,49 @@
+#pragma once
+// Command-line options of `blocksim` and the hooks through which domain features (figures,
+// check warnings) join the run and check commands.
+
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/compile.h"
+#include "engine/diagram.h"
+#include "engine/simulation.h"
+
+namespace cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string command;  ///< run | check | blocks | graph | help | version
+  std::string file;     ///< diagram file (or block type for `blocks`)
+  std::optional<std::string> out;
+  std::optional<std::string> figures;  ///< --figures DIR
+  std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<std::pair<std::string, std::string>> logs;  ///< address, name
+  engine::SimSettings settings;                            ///< CLI overrides
+  bool quiet = false;
+  std::vector<std::string> argv;
+};
+
+/// Parse argv; throws UsageError with a precise message.
+Options parse(int argc, char** argv);
+
+/// Element tags the loader keeps for the CLI's own use (e.g. "figure").
+std::set<std::string> extra_tags();
+
+/// After a run (complete or not) and after the CSV/JSON are written: render figures etc.
+void after_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd,
+               const engine::RunResult& r, const std::string& base);
+
+/// Extra warnings for `blocksim check`.
+std::vector<std::string> check_warnings(const engine::Diagram& d,
+                                        const engine::CompiledDiagram& cd);
+
+}  // namespace cli
