@@ -182,8 +182,71 @@ struct Simulation::Impl {
 
   RunStats stats;
   std::function<void(double, double)> progress;
+  bool prepared = false;
 
   Impl(const CompiledDiagram& c, RunSettings s) : cd(c), tab(c.tables), settings(std::move(s)) {}
+
+  /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
+  void prepare(const std::string& where) {
+    // Tick grid: rates, output step, fixed step.
+    std::vector<double> durations{settings.output_step};
+    for (const Rate& r : cd.rates) {
+      durations.push_back(r.period);
+      if (r.offset > 0.0) durations.push_back(r.offset);
+    }
+    const bool fixed = settings.solver.method == "rk4" || settings.solver.method == "euler";
+    if (fixed) durations.push_back(settings.solver.fixed_step);
+    tick = common_tick(durations, where);
+    auto ticks_of = [&](double d) {
+      return std::llround(d * static_cast<double>(tick.den) / static_cast<double>(tick.num));
+    };
+    out_ticks = ticks_of(settings.output_step);
+    out_k_max = static_cast<long long>(
+        std::floor(settings.t_end / settings.output_step * (1.0 + 1e-12)));
+    while (out_k_max > 0 && out_time(out_k_max) > settings.t_end) --out_k_max;
+    rate_period.clear();
+    rate_offset.clear();
+    next_hit.clear();
+    out_k = 0;
+    stats = RunStats{};
+    for (const Rate& r : cd.rates) {
+      rate_period.push_back(ticks_of(r.period));
+      rate_offset.push_back(ticks_of(r.offset));
+      next_hit.push_back(ticks_of(r.offset));
+    }
+
+    // Buffers.
+    signals.assign(tab.num_signals, 0.0);
+    x.assign(cd.x0.data(), cd.x0.data() + cd.x0.size());
+    xd.assign(cd.xd0.data(), cd.xd0.data() + cd.xd0.size());
+    mem.assign(cd.mem0.data(), cd.mem0.data() + cd.mem0.size());
+    g.assign(tab.num_g, 0.0);
+    g_fired.assign(tab.num_g, 0);
+    xi.assign(tab.num_x, 0.0);
+    held.assign(tab.num_signals, 0.0);
+    rate_hit = std::make_unique<bool[]>(std::max<std::size_t>(1, cd.rates.size()));
+    for (std::size_t r = 0; r < cd.rates.size(); ++r) rate_hit[r] = false;
+    rs = RunState{};
+    rs.signals = signals.data();
+    rs.x = x.data();
+    rs.xd = xd.data();
+    rs.mem = mem.data();
+    rs.g_fired = g_fired.data();
+    rs.rate_hit = rate_hit.get();
+
+    log.columns = {"t"};
+    for (const LoggedSignal& ls : cd.logs)
+      log.columns.insert(log.columns.end(), ls.columns.begin(), ls.columns.end());
+    log_width = log.columns.size();
+    log.data.clear();
+    log.data.reserve(static_cast<std::size_t>(out_k_max + 1) * log_width);
+
+    system.num_states = tab.num_x;
+    system.num_roots = tab.num_g;
+    system.rhs = [this](double t, const double* xs, double* xdot) { return rhs(t, xs, xdot); };
+    system.roots = [this](double t, const double* xs, double* gout) { return roots(t, xs, gout); };
+    prepared = true;
+  }
 
   void compute_outputs(bool major, bool only_minor) {
     for (std::size_t i = 0; i < (only_minor ? cd.minor_order.size() : cd.order.size()); ++i) {
@@ -421,58 +484,7 @@ RunResult Simulation::run() {
   RunResult result;
   result.settings = m.settings;
 
-  // Tick grid: rates, output step, fixed step.
-  std::vector<double> durations{m.settings.output_step};
-  for (const Rate& r : cd.rates) {
-    durations.push_back(r.period);
-    if (r.offset > 0.0) durations.push_back(r.offset);
-  }
-  const bool fixed = m.settings.solver.method == "rk4" || m.settings.solver.method == "euler";
-  if (fixed) durations.push_back(m.settings.solver.fixed_step);
-  m.tick = common_tick(durations, where);
-  auto ticks_of = [&](double d) {
-    return std::llround(d * static_cast<double>(m.tick.den) / static_cast<double>(m.tick.num));
-  };
-  m.out_ticks = ticks_of(m.settings.output_step);
-  m.out_k_max = static_cast<long long>(
-      std::floor(m.settings.t_end / m.settings.output_step * (1.0 + 1e-12)));
-  while (m.out_k_max > 0 && m.out_time(m.out_k_max) > m.settings.t_end) --m.out_k_max;
-  for (const Rate& r : cd.rates) {
-    m.rate_period.push_back(ticks_of(r.period));
-    m.rate_offset.push_back(ticks_of(r.offset));
-    m.next_hit.push_back(ticks_of(r.offset));
-  }
-
-  // Buffers.
-  m.signals.assign(tab.num_signals, 0.0);
-  m.x.assign(cd.x0.data(), cd.x0.data() + cd.x0.size());
-  m.xd.assign(cd.xd0.data(), cd.xd0.data() + cd.xd0.size());
-  m.mem.assign(cd.mem0.data(), cd.mem0.data() + cd.mem0.size());
-  m.g.assign(tab.num_g, 0.0);
-  m.g_fired.assign(tab.num_g, 0);
-  m.xi.assign(tab.num_x, 0.0);
-  m.held.assign(tab.num_signals, 0.0);
-  m.rate_hit = std::make_unique<bool[]>(std::max<std::size_t>(1, cd.rates.size()));
-  for (std::size_t r = 0; r < cd.rates.size(); ++r) m.rate_hit[r] = false;
-  m.rs = RunState{};
-  m.rs.signals = m.signals.data();
-  m.rs.x = m.x.data();
-  m.rs.xd = m.xd.data();
-  m.rs.mem = m.mem.data();
-  m.rs.g_fired = m.g_fired.data();
-  m.rs.rate_hit = m.rate_hit.get();
-
-  m.log.columns = {"t"};
-  for (const LoggedSignal& ls : cd.logs)
-    m.log.columns.insert(m.log.columns.end(), ls.columns.begin(), ls.columns.end());
-  m.log_width = m.log.columns.size();
-  m.log.data.clear();
-  m.log.data.reserve(static_cast<std::size_t>(m.out_k_max + 1) * m.log_width);
-
-  m.system.num_states = tab.num_x;
-  m.system.num_roots = tab.num_g;
-  m.system.rhs = [&m](double t, const double* xs, double* xdot) { return m.rhs(t, xs, xdot); };
-  m.system.roots = [&m](double t, const double* xs, double* g) { return m.roots(t, xs, g); };
+  m.prepare(where);
 
   double t = 0.0;
   auto fail = [&](const SimulationError& e) {
@@ -601,6 +613,19 @@ RunResult Simulation::run() {
     fail(m.make_error("", 0, m.rs.t, e.what()));
   }
   return finish();
+}
+
+void Simulation::derivatives(double t, std::span<const double> x, std::span<double> xdot) {
+  Impl& m = *impl_;
+  ENGINE_DEMAND(static_cast<int>(x.size()) == cd_->tables.num_x);
+  ENGINE_DEMAND(static_cast<int>(xdot.size()) == cd_->tables.num_x);
+  if (!m.prepared) {
+    m.prepare(cd_->file.empty() ? cd_->name : cd_->file);
+    m.rs.t = 0.0;
+    m.compute_constants();
+    m.major_step(false);
+  }
+  m.rhs(t, x.data(), xdot.data());
 }
 
 Eigen::VectorXd Simulation::final_state() const {

@@ -19,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,11 @@ class Simulation {
   /// Run from 0 to t_end. Solver and block failures do not throw: the result says
   /// completed = false and carries the error and every row computed before it.
   RunResult run();
+
+  /// x' = f(t, x) of the diagram with memory and discrete outputs as they are now (after a run,
+  /// or as initialised at t = 0 if it has not run): for linearisation, custom solvers and
+  /// benchmarks. Allocation-free after the first call.
+  void derivatives(double t, std::span<const double> x, std::span<double> xdot);
 
   /// After run(): final continuous state, and a signal's final value by address.
   Eigen::VectorXd final_state() const;
