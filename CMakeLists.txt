@@ -27,6 +27,7 @@ target_compile_options(blocksim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno
 add_subdirectory(solvers)
 add_subdirectory(engine)
 add_subdirectory(blocks)
+add_subdirectory(plot)
 add_subdirectory(cli)
 add_subdirectory(examples)
 if(BLOCKSIM_BUILD_BENCH)

@@ -1,4 +1,4 @@
 file(GLOB BLOCKSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(blocksim ${BLOCKSIM_CLI_SOURCES})
-target_link_libraries(blocksim PRIVATE blocksim_blocks blocksim_engine blocksim_warnings)
+target_link_libraries(blocksim PRIVATE blocksim_plot blocksim_blocks blocksim_engine blocksim_warnings)
 set_target_properties(blocksim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,17 +1,49 @@
-// Domain hooks of the run and check commands. The engine knows nothing of figures or path
-// checks; the CLI links the libraries that do and calls them here.
+// Domain hooks of the run and check commands. The engine knows nothing of figures; the CLI
+// links the plot library and calls it here.
+
+#include <iostream>
 
 #include "cli/options.h"
+#include "plot/gnuplot.h"
 
 namespace cli {
 
-std::set<std::string> extra_tags() { return {}; }
+std::set<std::string> extra_tags() { return {"figure"}; }
 
-void after_run(const Options&, const engine::Diagram&, const engine::CompiledDiagram&,
-               const engine::RunResult&, const std::string&) {}
+void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd) {
+  // A misspelt column in a figure fails now, not after the whole simulation.
+  if (o.figures) plot::check_figures(d, plot::logged_columns(cd));
+}
 
-std::vector<std::string> check_warnings(const engine::Diagram&, const engine::CompiledDiagram&) {
-  return {};
+void after_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram&,
+               const engine::RunResult& r, const std::string& base) {
+  if (!o.figures) return;
+  if (r.log.rows() == 0) {
+    std::cerr << "blocksim: no rows logged: figures not drawn\n";
+    return;
+  }
+  try {
+    for (const plot::Rendered& f : plot::render_all(d, r.log, base + ".csv", *o.figures)) {
+      if (!f.warnings.empty()) std::cerr << "blocksim: gnuplot (" << f.script << "):\n" << f.warnings;
+      if (!o.quiet) std::cout << "wrote " << f.png << " and " << f.svg << "\n";
+    }
+  } catch (const std::exception& e) {
+    if (r.completed) throw;  // an incomplete run's own error is the one to report
+    std::cerr << "blocksim: figures not drawn: " << e.what() << "\n";
+  }
+}
+
+std::vector<std::string> check_warnings(const engine::Diagram& d,
+                                        const engine::CompiledDiagram& cd) {
+  plot::check_figures(d, plot::logged_columns(cd));  // throws DiagramError per problem
+  std::vector<std::string> out;
+  for (int b = 0; b < cd.num_blocks(); ++b) {
+    const auto& L = cd.layout(b);
+    for (const auto& w : L.block->check_warnings())
+      out.push_back((L.loc.known() ? L.loc.str() + ": " : "") + "block '" + L.id + "' (" +
+                    L.block->type() + "): " + w);
+  }
+  return out;
 }
 
 }  // namespace cli

@@ -87,6 +87,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   Loaded l = load_and_compile(o, reg);
   const engine::RunSettings settings =
       engine::resolve_settings(l.diagram->settings, o.settings, o.file);
+  cli::before_run(o, *l.diagram, *l.compiled);
   const std::string dir = o.out.value_or("results");
   std::filesystem::create_directories(dir);
   const std::string base = (std::filesystem::path(dir) / stem(o.file)).string();

@@ -38,6 +38,9 @@ Options parse(int argc, char** argv);
 /// Element tags the loader keeps for the CLI's own use (e.g. "figure").
 std::set<std::string> extra_tags();
 
+/// After compile, before the run: validate what the run will need (figure columns).
+void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd);
+
 /// After a run (complete or not) and after the CSV/JSON are written: render figures etc.
 void after_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd,
                const engine::RunResult& r, const std::string& base);

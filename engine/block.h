@@ -158,7 +158,9 @@ class Block {
   virtual void calc_zero_crossings(const Eval& ev, VectorRef g) const;
   /// Called at every major step (after each accepted step, event and sample hit, and at t0):
   /// may update memory and reset continuous states through `m`. Returns true if it changed
-  /// anything (the engine then re-evaluates outputs and calls again until nothing changes).
+  /// something that affects outputs, derivatives or zero-crossing functions (the engine then
+  /// re-evaluates outputs, calls again until nothing changes, and restarts the solver); pure
+  /// bookkeeping (histories, edge memory) is written silently and returns false.
   virtual bool update_major(const Eval& ev, MajorStep& m) const;
   /// Non-fatal findings about the block's own parameters, printed by `blocksim check`
   /// (e.g. a user path whose tangent disagrees with finite differences of its position).

@@ -341,6 +341,45 @@ Value ExpressionScope::evaluate(const std::string& text) const {
   }
 }
 
+void ExpressionScope::set_string(const std::string& name, std::string text) {
+  strings_[name] = std::move(text);
+}
+
+const std::string* ExpressionScope::find_string(const std::string& name) const {
+  const auto it = strings_.find(name);
+  return it == strings_.end() ? nullptr : &it->second;
+}
+
+std::string ExpressionScope::substitute(const std::string& text) const {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t open = text.find("${", i);
+    if (open == std::string::npos) {
+      out.append(text, i, std::string::npos);
+      break;
+    }
+    out.append(text, i, open - i);
+    const std::size_t close = text.find('}', open + 2);
+    if (close == std::string::npos)
+      throw ExpressionError("in '" + text + "': unterminated '${' at position " +
+                            std::to_string(open + 1));
+    const std::string name = text.substr(open + 2, close - open - 2);
+    if (const std::string* sv = find_string(name)) {
+      out += *sv;
+    } else if (const Value* v = find(name)) {
+      out += format_value(*v);
+    } else {
+      std::string known;
+      for (const auto& [k, _] : strings_) known += (known.empty() ? "" : ", ") + k;
+      throw ExpressionError("in '" + text + "': unknown parameter '" + name + "' in '${" + name +
+                            "}'" + (known.empty() ? "" : " (string parameters: " + known + ")"));
+    }
+    i = close + 1;
+  }
+  return out;
+}
+
 double ExpressionScope::evaluate_scalar(const std::string& text) const {
   const Value v = evaluate(text);
   if (v.rows() != 1 || v.cols() != 1)

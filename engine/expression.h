@@ -45,8 +45,17 @@ class ExpressionScope {
   /// Evaluate and demand a scalar. Throws ExpressionError.
   double evaluate_scalar(const std::string& text) const;
 
+  /// String parameters (`<param type="string">`): used as text, never evaluated.
+  void set_string(const std::string& name, std::string text);
+  const std::string* find_string(const std::string& name) const;
+  /// Replace every `${name}` in `text` by the string parameter `name` (a numeric parameter is
+  /// written as its formatted value). Throws ExpressionError for an unknown name or an
+  /// unterminated `${`.
+  std::string substitute(const std::string& text) const;
+
  private:
   std::map<std::string, Value> values_;
+  std::map<std::string, std::string> strings_;
 };
 
 /// Format a value for messages and metadata: "2", "[1 2 3]", "[1 2; 3 4]".

@@ -193,6 +193,7 @@ struct Overrides {
     std::string name;
     std::string text;
     std::optional<Value> value;
+    std::string error;  // why `text` did not evaluate (fine if the param is a string)
   };
   std::string origin;  // "--set" or "subsystem 'k1' (file.xml)"
   SourceLoc loc;       // where the overrides were written
@@ -218,7 +219,7 @@ class Loader {
     Overrides set;
     set.origin = "--set";
     set.loc = SourceLoc{path, 0, 0};
-    for (const auto& [name, value] : options_.overrides) set.items.push_back({name, value, {}});
+    for (const auto& [name, value] : options_.overrides) set.items.push_back({name, value, {}, {}});
     const Source& src = parse(std::move(text), path);
     chain_.push_back({canonical(path), path});
     auto d = load_root(src, set, "", /*top=*/true);
@@ -314,12 +315,18 @@ class Loader {
     struct Param {
       std::string name, value;
       SourceLoc loc;
+      bool is_string = false;
     };
     std::vector<Param> params;
     for (const pugi::xml_node& n : body.children("param")) {
-      const NodeAttrs a(src, n, {"name", "value", "unit", "description"});
+      const NodeAttrs a(src, n, {"name", "value", "type", "unit", "description"});
       expect_empty(src, n);
       Param p{a.require("name"), a.require("value"), a.loc()};
+      const std::string type = a.get("type").value_or("number");
+      if (type != "number" && type != "string")
+        fail(p.loc, "parameter " + quote(p.name) + ": type must be 'number' or 'string', got " +
+                        quote(type));
+      p.is_string = type == "string";
       if (!is_identifier(p.name))
         fail(p.loc, "parameter name " + quote(p.name) + " is not an identifier",
              "use letters, digits and '_', not starting with a digit");
@@ -347,6 +354,18 @@ class Loader {
     for (const auto& p : params) {
       const Overrides::Item* o = overrides.find(p.name);
       ParamRecord rec{p.name, o ? o->text : p.value, ""};
+      if (p.is_string) {  // text as written (or as overridden), `${...}` substituted
+        try {
+          rec.value = o ? o->text : scope.substitute(p.value);
+        } catch (const ExpressionError& e) {
+          fail(p.loc, "parameter " + quote(p.name) + ": " + e.what());
+        }
+        scope.set_string(p.name, rec.value);
+        d.params.push_back(std::move(rec));
+        continue;
+      }
+      if (o && !o->value && !o->error.empty())
+        fail(overrides.loc, overrides.origin + ": attribute " + quote(p.name) + ": " + o->error);
       Value v;
       if (o && o->value) {
         v = *o->value;
@@ -435,6 +454,12 @@ class Loader {
         rest.emplace_back(std::move(k), std::move(v));
       }
     }
+    try {  // `${name}` refers to string (or numeric) parameters, in every attribute
+      type = scope.substitute(type);
+      for (auto& kv : rest) kv.second = scope.substitute(kv.second);
+    } catch (const ExpressionError& e) {
+      fail(loc, e.what(), "", prefix + id, type);
+    }
     if (id.empty())
       fail(loc, "<block> is missing required attribute 'id'", "", "", type);
     const std::string qid = prefix + id;
@@ -481,17 +506,20 @@ class Loader {
       } else if (k == "file") {
         file = v;
       } else {
-        overrides.items.push_back({k, v, {}});
+        overrides.items.push_back({k, v, {}, {}});
       }
     }
     if (id.empty())
       fail(loc, "<subsystem> is missing required attribute 'id'");
     overrides.origin = "subsystem " + quote(id);
     for (auto& item : overrides.items) {
+      // Substituted and evaluated here, in the including scope; a string parameter of the
+      // subsystem takes the substituted text instead of the value.
       try {
+        item.text = scope.substitute(item.text);
         item.value = scope.evaluate(item.text);
       } catch (const ExpressionError& e) {
-        fail(loc, overrides.origin + ": attribute " + quote(item.name) + ": " + e.what());
+        item.error = e.what();
       }
     }
 

@@ -254,8 +254,9 @@ bool BlockHarness::major_step(const std::vector<int>& fired) {
 }
 
 void BlockHarness::settle(const std::vector<int>& fired) {
+  // Like the engine: the directions hold for every call within one major step.
   bool changed = major_step(fired);
-  for (int i = 0; changed && i < 10; ++i) changed = major_step({});
+  for (int i = 0; changed && i < 10; ++i) changed = major_step(fired);
   impl_->eval_outputs();
 }
 

@@ -49,7 +49,8 @@ class BlockHarness {
   /// Run update_major once with the given zero-crossing directions (+1, -1, 0 per element of
   /// all zero-crossing slots; empty means none fired). Returns what the block returned.
   bool major_step(const std::vector<int>& fired = {});
-  /// Repeat output evaluation + update_major until the block reports no change (max 10).
+  /// Repeat output evaluation + update_major until the block reports no change (max 10), with
+  /// the same zero-crossing directions at every call (as the engine does within a major step).
   void settle(const std::vector<int>& fired = {});
 
   Eigen::VectorXd states() const;

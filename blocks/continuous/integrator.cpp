@@ -1,0 +1,167 @@
+#include "blocks/continuous/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
+    : Block(std::move(id), "Integrator"), x0_(std::move(x0)), opt_(options) {
+  if (x0_.size() == 0)
+    throw engine::ParameterError("x0", "expected a scalar or a vector");
+  checks::finite("x0", Eigen::MatrixXd(x0_));
+  if (std::isnan(opt_.lower) || std::isnan(opt_.upper) || !(opt_.lower < opt_.upper))
+    throw engine::ParameterError("lower",
+                                 "expected lower < upper, got lower = " + checks::num(opt_.lower) +
+                                     ", upper = " + checks::num(opt_.upper));
+  for (Eigen::Index i = 0; i < x0_.size(); ++i)
+    if (x0_[i] < opt_.lower || x0_[i] > opt_.upper)
+      throw engine::ParameterError(
+          "x0", "expected x0 within [lower, upper] = [" + checks::num(opt_.lower) + ", " +
+                    checks::num(opt_.upper) + "], got " + checks::num(x0_[i]));
+  if (opt_.reset_value_port && !opt_.reset)
+    throw engine::ParameterError("reset_value",
+                                 "a reset_value port needs external_reset (rising, falling or "
+                                 "either)");
+  limited_ = std::isfinite(opt_.lower) || std::isfinite(opt_.upper);
+
+  const engine::Shape n = x0_.size() > 1 ? engine::Shape::vector(static_cast<int>(x0_.size()))
+                                         : engine::Shape::inherited();
+  in_ = declare_input("in", n);
+  if (opt_.reset)
+    reset_ = declare_input("reset", engine::Shape::inherited());
+  if (opt_.reset_value_port)
+    reset_value_ = declare_input("reset_value", n);
+  out_ = declare_output("out", n, &Integrator::calc_y, engine::kNoFeedthrough);
+  x_ = declare_state("x", x0_, engine::SizeRule::like(out_));
+  if (limited_) {
+    limit_ = declare_mode("limit", engine::SizeRule::like(out_), 0.0);
+    upper_zc_ = declare_zero_crossing("upper", engine::SizeRule::like(out_));
+    lower_zc_ = declare_zero_crossing("lower", engine::SizeRule::like(out_));
+  }
+  if (opt_.reset) {
+    reset_side_ = declare_mode("reset_side", engine::SizeRule::like(reset_), kSideUnknown);
+    reset_zc_ = declare_zero_crossing("reset", engine::SizeRule::like(reset_));
+  }
+}
+
+void Integrator::infer_sizes(engine::SizeContext& ctx) const {
+  engine::Shape n = ctx.output(out_);
+  if (!n.known())
+    n = ctx.input(in_);
+  if (!n.known() && opt_.reset_value_port)
+    n = ctx.input(reset_value_);
+  if (!n.known() && ctx.final_pass())
+    n = engine::Shape::scalar();  // e.g. a loop of integrators
+  if (!n.known())
+    return;
+  ctx.set_output(out_, n);
+  if (opt_.reset) {
+    const engine::Shape r = ctx.input(reset_);
+    if (r.known() && r.size() != 1 && r.size() != n.size())
+      ctx.fail("input 'reset' must be a scalar or have " + std::to_string(n.size()) +
+               " elements like the state, got " + r.str());
+  }
+}
+
+void Integrator::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  y = ev.state(x_);  // y = x
+}
+
+void Integrator::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
+  xdot = ev.input(in_);  // ẋ = u
+  if (!limited_)
+    return;
+  const auto mode = ev.memory(limit_);
+  for (Eigen::Index i = 0; i < xdot.size(); ++i)
+    if (mode[i] != 0.0)
+      xdot[i] = 0.0;  // held at a limit
+}
+
+void Integrator::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
+  Eigen::Index at = 0;
+  if (limited_) {
+    const auto x = ev.state(x_);
+    const auto u = ev.input(in_);
+    const auto mode = ev.memory(limit_);
+    const Eigen::Index n = x.size();
+    const bool hi = std::isfinite(opt_.upper), lo = std::isfinite(opt_.lower);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // Signs match across a switch: x − upper > 0 on arrival, u > 0 while held, and so on.
+      g[i] = mode[i] > 0 ? u[i] : (hi ? x[i] - opt_.upper : -1.0);
+      g[n + i] = mode[i] < 0 ? u[i] : (lo ? x[i] - opt_.lower : 1.0);
+    }
+    at = 2 * n;
+  }
+  if (opt_.reset)
+    g.segment(at, ev.input_size(reset_)) = ev.input(reset_);
+}
+
+bool Integrator::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  bool changed = false;
+  const auto x = ev.state(x_);
+  const auto u = ev.input(in_);
+  const Eigen::Index n = x.size();
+
+  // External reset: edge of r since the last major step (side memory is bookkeeping only).
+  bool reset_all = false;
+  const int nr = opt_.reset ? ev.input_size(reset_) : 0;
+  auto reset_fires = [&](int j) {
+    auto side = m.memory(reset_side_);
+    const int now = side_of_zero(ev.input(reset_)[j], ev.zero_crossing_fired(reset_zc_, j));
+    const int edge = edge_between(side[j], now);
+    side[j] = now;
+    return edge_matches(*opt_.reset, edge);
+  };
+  if (nr == 1)
+    reset_all = reset_fires(0);
+
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double xi = x[i];
+    const bool reset = reset_all || (nr > 1 && reset_fires(static_cast<int>(i)));
+    if (reset) {
+      const double target =
+          opt_.reset_value_port ? ev.input(reset_value_)[i] : x0_[x0_.size() == 1 ? 0 : i];
+      xi = std::clamp(target, opt_.lower, opt_.upper);
+      m.reset_state(x_, static_cast<int>(i), xi);
+      changed = true;
+    }
+    if (!limited_)
+      continue;
+    auto mode = m.memory(limit_);
+    const double held = reset ? 0.0 : mode[i];
+    const int f_up = reset ? 0 : ev.zero_crossing_fired(upper_zc_, static_cast<int>(i));
+    const int f_lo = reset ? 0 : ev.zero_crossing_fired(lower_zc_, static_cast<int>(i));
+    double next = held;
+    double xn = xi;
+    if (held > 0) {
+      if (u[i] < 0 || f_up < 0)
+        next = 0.0;  // input points inward again: release
+    } else if (held < 0) {
+      if (u[i] > 0 || f_lo > 0)
+        next = 0.0;
+    } else if (xi >= opt_.upper || f_up > 0) {
+      xn = opt_.upper;  // reached the upper limit: clamp, hold while u pushes outward
+      if (u[i] > 0)
+        next = 1.0;
+    } else if (xi <= opt_.lower || f_lo < 0) {
+      xn = opt_.lower;
+      if (u[i] < 0)
+        next = -1.0;
+    }
+    if (xn != xi) {
+      m.reset_state(x_, static_cast<int>(i), xn);
+      changed = true;
+    }
+    if (next != mode[i]) {
+      mode[i] = next;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace blocks

@@ -1,0 +1,66 @@
+#pragma once
+/// Integrator, optionally limited and with an external reset.
+///
+///   ẋ = u                      (free)
+///   ẋ = 0, x = lower|upper     (held at a limit while u points outward)
+///   y = x
+///
+///   port         dir  size                 unit  symbol
+///   in           in   n (inherited)        –     u
+///   reset        in   1 or n               –     r      only with external_reset
+///   reset_value  in   n                    –     x_r    only with reset_value = port
+///   out          out  n                    –     y = x
+///
+/// State x (n, initial x0, a scalar x0 is broadcast). No feedthrough: y depends on x only.
+/// Limits: memory "limit" per element (0 free, +1 held at upper, −1 held at lower) and two
+/// zero-crossing slots "upper", "lower": x − upper / x − lower while free, u while held there
+/// (the hold ends when u points back inward). At a major step a free element that reached a
+/// limit is clamped onto it (a state reset) and held if u points outward.
+/// External reset: at a major step where r crossed 0 in the chosen direction since the last
+/// major step (Simulink trigger rule, blocks/nonlinear/edge.h; zero-crossing slot "reset"
+/// locates continuous crossings), x is reset to x_r (reset_value port) or to x0, clamped into
+/// the limits. A scalar r resets every element.
+
+#include <limits>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "blocks/nonlinear/edge.h"
+#include "engine/block.h"
+
+namespace blocks {
+
+class Integrator final : public engine::Block {
+ public:
+  struct Options {
+    double lower = -std::numeric_limits<double>::infinity();
+    double upper = std::numeric_limits<double>::infinity();
+    std::optional<EdgeDirection> reset;  ///< external reset direction; empty: no reset input
+    bool reset_value_port = false;       ///< reset to the reset_value input instead of x0
+  };
+
+  Integrator(std::string id, Eigen::VectorXd x0, Options options);
+  Integrator(std::string id, Eigen::VectorXd x0) : Integrator(std::move(id), std::move(x0), {}) {}
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
+  void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
+  bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+  bool limited() const { return limited_; }
+
+  Eigen::VectorXd x0_;
+  Options opt_;
+  bool limited_ = false;
+  engine::InputPort in_, reset_, reset_value_;
+  engine::OutputPort out_;
+  engine::StateSlot x_;
+  engine::ModeSlot limit_, reset_side_;
+  engine::ZeroCrossingSlot upper_zc_, lower_zc_, reset_zc_;
+};
+
+}  // namespace blocks

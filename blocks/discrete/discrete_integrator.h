@@ -1,0 +1,38 @@
+#pragma once
+/// DiscreteIntegrator: forward-Euler accumulation.
+///
+///   y[k] = x[k],   x[k+1] = x[k] + T u[k],   x[0] = x0            T = period
+///
+///   port  dir  size                   unit  symbol
+///   in    in   inherited (n)          –     u[k]
+///   out   out  n                      –     y[k]
+///
+/// Discrete state x (n, initial x0, a scalar is broadcast); sample time (period, offset).
+/// No feedthrough (forward Euler).
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class DiscreteIntegrator final : public engine::Block {
+ public:
+  DiscreteIntegrator(std::string id, Eigen::VectorXd x0, double period, double offset = 0.0);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  Eigen::VectorXd x0_;
+  double period_;
+  engine::InputPort in_;
+  engine::OutputPort out_;
+  engine::DiscreteSlot x_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,38 @@
+#pragma once
+/// UnitDelay: the input one sample period ago.
+///
+///   y[k] = x[k],   x[k+1] = u[k],   x[0] = x0                     (z^-1)
+///
+///   port  dir  size                   unit  symbol
+///   in    in   inherited (n)          –     u[k]
+///   out   out  n                      –     y[k]
+///
+/// Discrete state x (n, initial x0, a scalar is broadcast); sample time (period, offset):
+/// outputs computed at hits t = offset + k·period and held in between, x updated after them.
+/// No feedthrough, so a UnitDelay breaks algebraic loops.
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class UnitDelay final : public engine::Block {
+ public:
+  UnitDelay(std::string id, Eigen::VectorXd x0, double period, double offset = 0.0);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  Eigen::VectorXd x0_;
+  engine::InputPort in_;
+  engine::OutputPort out_;
+  engine::DiscreteSlot x_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,29 @@
+#pragma once
+/// ZeroOrderHold: samples its input at the hits and holds it in between.
+///
+///   y(t) = u(t_k)   for t_k <= t < t_{k+1},   t_k = offset + k·period
+///
+///   port  dir  size       unit  symbol
+///   in    in   inherited  –     u
+///   out   out  as in      –     y
+///
+/// No state: the engine computes a discrete block's outputs at its hits only and holds them.
+/// out feeds through from in (at the hits).
+
+#include <string>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class ZeroOrderHold final : public engine::Block {
+ public:
+  ZeroOrderHold(std::string id, double period, double offset = 0.0);
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  engine::InputPort in_;
+};
+
+}  // namespace blocks

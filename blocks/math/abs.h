@@ -1,0 +1,33 @@
+#pragma once
+/// Abs: element-wise absolute value.
+///
+///   y[k] = |u[k]|
+///
+///   port  dir  size       unit  symbol
+///   in    in   inherited  –     u
+///   out   out  as in      –     y
+///
+/// Stateless; out feeds through from in. No zero crossing: |u| is continuous, and its kink at
+/// u = 0 only costs the variable-step solver a smaller step.
+
+#include <string>
+
+#include "engine/block.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+class Abs final : public engine::Block {
+ public:
+  explicit Abs(std::string id) : Block(std::move(id), "Abs") {
+    in_ = declare_input("in", engine::Shape::inherited());
+    declare_output("out", engine::Shape::inherited(), &Abs::calc_y, {in_});
+  }
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const { y = ev.input(in_).cwiseAbs(); }
+
+  engine::InputPort in_;
+};
+
+}  // namespace blocks

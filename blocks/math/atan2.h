@@ -1,0 +1,32 @@
+#pragma once
+/// Atan2: four-quadrant arctangent, element-wise.
+///
+///   y[k] = atan2(y_in[k], x_in[k])  in (−π, π]
+///
+///   port  dir  size                     unit  symbol
+///   in1   in   inherited (or scalar)    –     y   (ordinate)
+///   in2   in   as in1 (or scalar)       –     x   (abscissa)
+///   out   out  common shape             rad   angle
+///
+/// Scalars are expanded. The output jumps by 2π where the point crosses the negative x axis;
+/// follow it with Unwrap for a continuous angle. Stateless; out feeds through from both inputs.
+
+#include <string>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class Atan2 final : public engine::Block {
+ public:
+  explicit Atan2(std::string id);
+  void infer_sizes(engine::SizeContext& ctx) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  engine::InputPort y_, x_;
+  engine::OutputPort out_;
+};
+
+}  // namespace blocks

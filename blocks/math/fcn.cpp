@@ -1,0 +1,139 @@
+#include "blocks/math/fcn.h"
+
+#include <cmath>
+#include <regex>
+
+#include "blocks/math/checks.h"
+#include "blocks/math/port_names.h"
+#include "engine/eval.h"
+#include <muParser.h>
+
+namespace blocks {
+namespace {
+
+double mu_floor(double x) {
+  return std::floor(x);
+}
+double mu_ceil(double x) {
+  return std::ceil(x);
+}
+double mu_fmod(double x, double y) {
+  return std::fmod(x, y);
+}
+double mu_pow(double x, double y) {
+  return std::pow(x, y);
+}
+double mu_hypot(double x, double y) {
+  return std::hypot(x, y);
+}
+
+// "name[k]" -> "name__k" (muparser has no indexing; '_' is a valid name character).
+const std::regex kIndexed(R"(\b([A-Za-z_]\w*)\[\s*(\d+)\s*\])");
+
+}  // namespace
+
+Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params)
+    : Block(std::move(id), "Fcn"), expr_(expr), parser_(std::make_unique<mu::Parser>()) {
+  const int n = checks::count("inputs", inputs);
+  for (int i = 0; i < n; ++i)
+    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
+  const std::string text = std::regex_replace(expr, kIndexed, "$1__$2");
+
+  // Which elements of each input the expression uses: uI, uI__k (and u, u__k when N = 1).
+  vars_of_.resize(n);
+  const std::regex use(n == 1 ? R"(\bu(1?)(__(\d+))?\b)" : R"(\bu(\d+)(__(\d+))?\b)");
+  for (std::sregex_iterator it(text.begin(), text.end(), use), end; it != end; ++it) {
+    const int i = (*it)[1].length() == 0 ? 1 : std::stoi((*it)[1].str().substr(0, 6));
+    if (i < 1 || i > n)
+      continue;  // unknown name: muparser reports it below
+    if ((*it)[3].matched)
+      vars_of_[i - 1].count = std::max(
+          vars_of_[i - 1].count, checks::index1("expr", std::stod((*it)[3].str().substr(0, 10))));
+    else
+      vars_of_[i - 1].plain = true;
+  }
+  int total = 0;
+  for (auto& v : vars_of_) {
+    v.offset = total;
+    total += v.count;
+  }
+  vars_.assign(total + 1, 0.0);  // last slot: t; never resized again (the parser holds pointers)
+
+  mu::Parser& p = *parser_;
+  try {
+    p.DefineFun("floor", mu_floor);
+    p.DefineFun("ceil", mu_ceil);
+    p.DefineFun("fmod", mu_fmod);
+    p.DefineFun("pow", mu_pow);
+    p.DefineFun("hypot", mu_hypot);
+    p.DefineVar("t", &vars_[total]);
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::string> stems{"u" + std::to_string(i + 1)};
+      if (n == 1)
+        stems.push_back("u");
+      for (const auto& stem : stems) {
+        p.DefineVar(stem, &vars_[vars_of_[i].offset]);
+        for (int k = 1; k <= vars_of_[i].count; ++k)
+          p.DefineVar(stem + "__" + std::to_string(k), &vars_[vars_of_[i].offset + k - 1]);
+      }
+    }
+    if (params) {
+      const auto& own = p.GetVar();  // the block's own names shadow parameters
+      for (const std::string& name : params->names()) {
+        const engine::Value* v = params->find(name);
+        if (!v || own.count(name))
+          continue;
+        if (v->size() == 1) {
+          p.DefineConst(name, (*v)(0, 0));
+        } else if (v->cols() == 1) {
+          for (Eigen::Index k = 0; k < v->rows(); ++k)
+            if (!own.count(name + "__" + std::to_string(k + 1)))
+              p.DefineConst(name + "__" + std::to_string(k + 1), (*v)(k, 0));
+        }
+      }
+    }
+    p.SetExpr(text);
+    int m = 0;
+    p.Eval(m);  // compiles to bytecode once; later evaluations reuse it
+    out_ =
+        declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all());
+  } catch (const mu::Parser::exception_type& e) {
+    // Show rewritten names as written: "u1__2" -> "u1[2]".
+    const std::string msg = std::regex_replace(e.GetMsg(), std::regex(R"((\w+)__(\d+))"), "$1[$2]");
+    throw engine::ParameterError("expr", "in '" + expr + "': " + msg + " (names: u1..u" +
+                                             std::to_string(n) + ", u1[k], t, diagram parameters)");
+  }
+}
+
+Fcn::~Fcn() = default;
+
+void Fcn::infer_sizes(engine::SizeContext& ctx) const {
+  for (std::size_t i = 0; i < in_.size(); ++i) {
+    const engine::Shape s = ctx.input(in_[i]);
+    if (!s.known())
+      continue;
+    const std::string name = "u" + std::to_string(i + 1);
+    if (vars_of_[i].plain && s.size() != 1)
+      ctx.fail("input '" + inputs()[i].name + "' has " + std::to_string(s.size()) +
+               " elements but '" + expr_ + "' uses " + name + " as a scalar; write its elements " +
+               name + "[1].." + name + "[" + std::to_string(s.size()) + "]");
+    if (vars_of_[i].count > 1 && s.size() < vars_of_[i].count)
+      ctx.fail("'" + expr_ + "' uses " + name + "[" + std::to_string(vars_of_[i].count) +
+               "] but input '" + inputs()[i].name + "' has " + std::to_string(s.size()) +
+               " elements");
+  }
+}
+
+void Fcn::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  for (std::size_t i = 0; i < in_.size(); ++i) {
+    const auto u = ev.input(in_[i]);
+    const auto& v = vars_of_[i];
+    for (int k = 0; k < v.count && k < u.size(); ++k) vars_[v.offset + k] = u[k];
+  }
+  vars_.back() = ev.t();
+  int m = 0;
+  const double* r = parser_->Eval(m);
+  for (int k = 0; k < y.size() && k < m; ++k) y[k] = r[k];
+}
+
+}  // namespace blocks

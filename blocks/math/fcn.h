@@ -1,0 +1,57 @@
+#pragma once
+/// Fcn: a scalar or vector expression of the inputs (muparser).
+///
+///   y = f(u1, ..., uN, t)          e.g. "sin(u1) * k",  "u1[1]*u2, u1[2] - u2"
+///
+///   port      dir  size       unit  symbol
+///   in1..inN  in   inherited  –     u_i     ("in" when N = 1)
+///   out       out  m          –     y       m = number of comma-separated expressions
+///
+/// Names in `expr`: uI (input I, a scalar), uI[k] (element k, 1-based, of a vector input I),
+/// u and u[k] as aliases of u1 when N = 1, t (time [s]), the diagram parameters (scalars, and
+/// elements p[k] of vector parameters) bound as constants at construction, pi, e, and
+/// muparser's functions plus floor, ceil, fmod, pow, hypot. A non-scalar input must be used
+/// through its elements. The expression is compiled once; evaluation does not allocate.
+/// Stateless; out feeds through from every input.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/expression.h"
+
+namespace mu {
+class Parser;
+}
+
+namespace blocks {
+
+class Fcn final : public engine::Block {
+ public:
+  /// params: values bound as constants (block names u*, t take precedence).
+  Fcn(std::string id, int inputs, const std::string& expr,
+      const engine::ExpressionScope* params = nullptr);
+  ~Fcn() override;
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  /// The expression as given.
+  const std::string& expr() const { return expr_; }
+
+ private:
+  struct InputVars {
+    int offset = 0;      // into vars_
+    int count = 1;       // elements bound: 1..max referenced index
+    bool plain = false;  // used as a whole ("u1"), so must be a scalar
+  };
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  std::string expr_;
+  std::vector<InputVars> vars_of_;
+  mutable std::vector<double> vars_;  // scratch: input elements and t, bound to the parser
+  std::unique_ptr<mu::Parser> parser_;
+  std::vector<engine::InputPort> in_;
+  engine::OutputPort out_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,44 @@
+#include "blocks/math/min_max.h"
+
+#include <algorithm>
+
+#include "blocks/math/checks.h"
+#include "blocks/math/elementwise.h"
+#include "blocks/math/port_names.h"
+
+namespace blocks {
+
+MinMax::MinMax(std::string id, const std::string& function, int inputs)
+    : Block(std::move(id), "MinMax") {
+  if (function != "min" && function != "max")
+    throw engine::ParameterError("function", "expected 'min' or 'max', got '" + function + "'");
+  max_ = function == "max";
+  const int n = checks::count("inputs", inputs);
+  for (int i = 0; i < n; ++i)
+    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
+  out_ = declare_output("out", n == 1 ? engine::Shape::scalar() : engine::Shape::inherited(),
+                        &MinMax::calc_y, engine::Feedthrough(in_));
+}
+
+void MinMax::infer_sizes(engine::SizeContext& ctx) const {
+  if (in_.size() > 1)
+    infer_elementwise(*this, ctx, out_);
+}
+
+void MinMax::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  if (in_.size() == 1) {
+    const auto u = ev.input(in_[0]);
+    y[0] = max_ ? u.maxCoeff() : u.minCoeff();
+    return;
+  }
+  for (Eigen::Index k = 0; k < y.size(); ++k) {
+    double v = expand(ev.input(in_[0]), k);
+    for (std::size_t i = 1; i < in_.size(); ++i) {
+      const double w = expand(ev.input(in_[i]), k);
+      v = max_ ? std::max(v, w) : std::min(v, w);
+    }
+    y[k] = v;
+  }
+}
+
+}  // namespace blocks

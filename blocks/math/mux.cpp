@@ -1,0 +1,120 @@
+#include "blocks/math/mux.h"
+
+#include <numeric>
+
+#include "blocks/math/checks.h"
+#include "blocks/math/port_names.h"
+#include "engine/eval.h"
+
+namespace blocks {
+namespace {
+
+std::string list(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+Mux::Mux(std::string id, std::vector<int> widths) : Block(std::move(id), "Mux") {
+  const int n = checks::count("widths", static_cast<int>(widths.size()));
+  bool all_known = true;
+  for (int w : widths) {
+    if (w < 1 && w != -1)
+      throw engine::ParameterError("widths",
+                                   "expected widths >= 1 (or -1: inherited), got " + list(widths));
+    all_known = all_known && w > 0;
+  }
+  for (int i = 0; i < n; ++i) {
+    const int w = widths[i];
+    in_.push_back(declare_input(numbered_port("in", i, n),
+                                w > 0 ? engine::Shape::vector(w) : engine::Shape::inherited()));
+  }
+  const int total = std::accumulate(widths.begin(), widths.end(), 0);
+  out_ =
+      declare_output("out", all_known ? engine::Shape::vector(total) : engine::Shape::inherited(),
+                     &Mux::calc_y, engine::Feedthrough::all());
+}
+
+void Mux::infer_sizes(engine::SizeContext& ctx) const {
+  int total = 0;
+  for (auto p : in_) {
+    const engine::Shape s = ctx.input(p);
+    if (!s.known())
+      return;
+    total += s.size();
+  }
+  ctx.set_output(out_, engine::Shape::vector(total));
+}
+
+void Mux::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  Eigen::Index at = 0;
+  for (auto p : in_) {
+    const auto u = ev.input(p);
+    y.segment(at, u.size()) = u;
+    at += u.size();
+  }
+}
+
+Demux::Demux(std::string id, std::vector<int> widths)
+    : Block(std::move(id), "Demux"), widths_(std::move(widths)) {
+  const int n = checks::count("widths", static_cast<int>(widths_.size()));
+  int at = 0;
+  for (int w : widths_) {
+    if (w < 1)
+      throw engine::ParameterError("widths", "expected widths >= 1, got " + list(widths_));
+    offset_.push_back(at);
+    at += w;
+  }
+  declare_ports(n);
+}
+
+Demux::Demux(std::string id, int outputs) : Block(std::move(id), "Demux") {
+  declare_ports(checks::count("outputs", outputs));
+}
+
+void Demux::declare_ports(int n) {
+  in_ = declare_input("in", engine::Shape::inherited());
+  for (int k = 0; k < n; ++k) {
+    const engine::Shape s =
+        widths_.empty() ? engine::Shape::inherited() : engine::Shape::vector(widths_[k]);
+    add_output(
+        numbered_port("out", k, n), s,
+        [k](const engine::Block& b, const engine::Eval& ev, engine::VectorRef y) {
+          static_cast<const Demux&>(b).calc_part(k, ev, y);
+        },
+        engine::Feedthrough::all(), "");
+    out_.push_back(engine::OutputPort{k});
+  }
+}
+
+void Demux::infer_sizes(engine::SizeContext& ctx) const {
+  const engine::Shape u = ctx.input(in_);
+  const int n = static_cast<int>(out_.size());
+  if (!widths_.empty()) {
+    const int total = std::accumulate(widths_.begin(), widths_.end(), 0);
+    if (u.known() && u.size() != total)
+      ctx.fail("widths " + list(widths_) + " sum to " + std::to_string(total) +
+               " but input 'in' has " + std::to_string(u.size()) + " elements");
+    else if (!u.known() && ctx.final_pass())
+      ctx.set_input(in_, engine::Shape::vector(total));
+    return;
+  }
+  if (!u.known())
+    return;
+  if (u.size() % n != 0) {
+    ctx.fail("input 'in' has " + std::to_string(u.size()) + " elements, which do not split into " +
+             std::to_string(n) + " equal outputs; give widths instead");
+    return;
+  }
+  for (auto p : out_) ctx.set_output(p, engine::Shape::vector(u.size() / n));
+}
+
+void Demux::calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const {
+  const auto u = ev.input(in_);
+  const Eigen::Index at = widths_.empty() ? k * y.size() : offset_[k];
+  y = u.segment(at, y.size());
+}
+
+}  // namespace blocks

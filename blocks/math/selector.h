@@ -1,0 +1,35 @@
+#pragma once
+/// Selector: picks elements of a vector by 1-based index (repeats and any order allowed).
+///
+///   y[j] = u[indices[j]]
+///
+///   port  dir  size                         unit  symbol
+///   in    in   inherited, >= max(indices)   –     u
+///   out   out  number of indices            –     y
+///
+/// Matrix inputs are indexed column-major. Stateless; out feeds through from in.
+
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+class Selector final : public engine::Block {
+ public:
+  /// indices: 1-based, each >= 1 (the upper bound is checked against the input's size).
+  Selector(std::string id, std::vector<int> indices);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  std::vector<int> indices_;  // 1-based
+  engine::InputPort in_;
+  engine::OutputPort out_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,42 @@
+#pragma once
+/// Sum: adds and subtracts its inputs element-wise, or sums the elements of a single input.
+///
+///   signs "+-+"  (inputs in1..in3)   y = u1 − u2 + u3      element-wise, scalars expanded
+///   signs "+"    (one input in)      y = Σ_k u[k]          scalar output ("-": −Σ)
+///
+///   port        dir  size                      unit  symbol
+///   in1..inN    in   inherited (equal/scalar)  –     u_i   ("in" when N = 1)
+///   out         out  common input shape / 1    –     y
+///
+/// `signs` holds one '+' or '-' per input; '|' is a spacer and ignored (Simulink "|+-"); a
+/// number N means N '+' signs. Stateless; out feeds through from every input.
+
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class Sum final : public engine::Block {
+ public:
+  /// inputs: expected number of inputs, checked against signs; -1 = as many as signs.
+  Sum(std::string id, const std::string& signs, int inputs = -1);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  std::vector<double> signs_;  // +1 / -1 per input
+  std::vector<engine::InputPort> in_;
+  engine::OutputPort out_;
+};
+
+/// Parses a Simulink sign/operator list: keeps the characters in `allowed`, drops '|', and
+/// expands a plain number N to N copies of allowed[0]. Throws ParameterError(param) on any
+/// other character or an empty list.
+std::string parse_operator_list(const std::string& param, const std::string& text,
+                                const std::string& allowed);
+
+}  // namespace blocks

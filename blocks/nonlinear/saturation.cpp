@@ -1,0 +1,85 @@
+#include "blocks/nonlinear/saturation.h"
+
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+Saturation::Saturation(std::string id, Eigen::VectorXd lower, Eigen::VectorXd upper)
+    : Block(std::move(id), "Saturation"), lower_(std::move(lower)), upper_(std::move(upper)) {
+  if (lower_.size() == 0)
+    throw engine::ParameterError("lower", "expected a scalar or a vector");
+  if (upper_.size() == 0)
+    throw engine::ParameterError("upper", "expected a scalar or a vector");
+  checks::finite("lower", Eigen::MatrixXd(lower_));
+  checks::finite("upper", Eigen::MatrixXd(upper_));
+  if (lower_.size() != 1 && upper_.size() != 1 && lower_.size() != upper_.size())
+    throw engine::ParameterError("upper", "expected as many elements as lower (" +
+                                              std::to_string(lower_.size()) + "), got " +
+                                              std::to_string(upper_.size()));
+  const Eigen::Index n = std::max(lower_.size(), upper_.size());
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (lo(i) > hi(i))
+      throw engine::ParameterError("lower",
+                                   "expected lower <= upper, got lower = " + checks::num(lo(i)) +
+                                       " > upper = " + checks::num(hi(i)));
+  in_ = declare_input("in", engine::Shape::inherited());
+  out_ = declare_output("out", engine::Shape::inherited(), &Saturation::calc_y, {in_});
+  region_ = declare_mode("region", engine::SizeRule::like(in_), 0.0);
+  lower_zc_ = declare_zero_crossing("lower", engine::SizeRule::like(in_));
+  upper_zc_ = declare_zero_crossing("upper", engine::SizeRule::like(in_));
+}
+
+void Saturation::infer_sizes(engine::SizeContext& ctx) const {
+  const engine::Shape u = ctx.input(in_);
+  if (!u.known())
+    return;
+  ctx.set_output(out_, u);
+  const Eigen::Index n = std::max(lower_.size(), upper_.size());
+  if (n > 1 && u.size() != n)
+    ctx.fail("lower/upper have " + std::to_string(n) + " elements but input 'in' has " +
+             std::to_string(u.size()));
+}
+
+void Saturation::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  const auto u = ev.input(in_);
+  const auto region = ev.memory(region_);
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    y[i] = region[i] < 0 ? lo(i) : region[i] > 0 ? hi(i) : u[i];
+}
+
+void Saturation::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
+  const auto u = ev.input(in_);
+  const Eigen::Index n = u.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    g[i] = u[i] - lo(i);
+    g[n + i] = u[i] - hi(i);
+  }
+}
+
+bool Saturation::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  const auto u = ev.input(in_);
+  auto region = m.memory(region_);
+  bool changed = false;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const int j = static_cast<int>(i);
+    const int f_lo = ev.zero_crossing_fired(lower_zc_, j);
+    const int f_hi = ev.zero_crossing_fired(upper_zc_, j);
+    double next;
+    if (f_hi > 0)
+      next = 1.0;  // crossed the upper edge upward (even if u is a rounding error short)
+    else if (f_lo < 0)
+      next = -1.0;
+    else if (f_hi < 0 || f_lo > 0)
+      next = 0.0;  // came back inside through an edge
+    else
+      next = u[i] > hi(i) ? 1.0 : u[i] < lo(i) ? -1.0 : 0.0;
+    if (next != region[i]) {
+      region[i] = next;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace blocks

@@ -1,0 +1,68 @@
+#include "blocks/nonlinear/switch.h"
+
+#include "blocks/math/checks.h"
+#include "blocks/math/elementwise.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+Switch::Switch(std::string id, double threshold)
+    : Block(std::move(id), "Switch"), threshold_(checks::finite("threshold", threshold)) {
+  u1_ = declare_input("in1", engine::Shape::inherited());
+  u2_ = declare_input("in2", engine::Shape::inherited());
+  u3_ = declare_input("in3", engine::Shape::inherited());
+  out_ = declare_output("out", engine::Shape::inherited(), &Switch::calc_y, {u1_, u3_});
+  pass_first_ = declare_mode("pass_first", engine::SizeRule::like(u2_), 0.0);
+  control_ = declare_zero_crossing("u2 - threshold", engine::SizeRule::like(u2_));
+}
+
+void Switch::infer_sizes(engine::SizeContext& ctx) const {
+  const engine::Shape a = ctx.input(u1_), b = ctx.input(u3_), c = ctx.input(u2_);
+  if (a.known() && b.known() && !(a == b) && !a.is_scalar() && !b.is_scalar()) {
+    ctx.fail("inputs 'in1' and 'in3' must have the same size (or be scalars), got " + a.str() +
+             " and " + b.str());
+    return;
+  }
+  engine::Shape y = engine::Shape::inherited();
+  if (a.known() && !a.is_scalar())
+    y = a;
+  else if (b.known() && !b.is_scalar())
+    y = b;
+  else if (a.known() && b.known())
+    y = engine::Shape::scalar();
+  if (!y.known())
+    return;
+  ctx.set_output(out_, y);
+  if (c.known() && c.size() != 1 && c.size() != y.size())
+    ctx.fail("control input 'in2' must be a scalar or have " + std::to_string(y.size()) +
+             " elements like the output, got " + c.str());
+}
+
+void Switch::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  const auto u1 = ev.input(u1_);
+  const auto u3 = ev.input(u3_);
+  const auto pass = ev.memory(pass_first_);
+  for (Eigen::Index k = 0; k < y.size(); ++k)
+    y[k] = expand(pass, k) != 0.0 ? expand(u1, k) : expand(u3, k);  // from memory, not from u2
+}
+
+void Switch::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
+  g = ev.input(u2_).array() - threshold_;
+}
+
+bool Switch::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  const auto u2 = ev.input(u2_);
+  auto pass = m.memory(pass_first_);
+  bool changed = false;
+  for (Eigen::Index k = 0; k < u2.size(); ++k) {
+    const int fired = ev.zero_crossing_fired(control_, static_cast<int>(k));
+    const double next = fired != 0 ? (fired > 0 ? 1.0 : 0.0) : (u2[k] >= threshold_ ? 1.0 : 0.0);
+    if (next != pass[k]) {
+      pass[k] = next;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace blocks

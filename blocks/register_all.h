@@ -1,0 +1,18 @@
+#pragma once
+/// Registration of every block library. Each category has its own register function in
+/// blocks/<category>/register.cpp.
+
+#include "engine/registry.h"
+
+namespace blocks {
+
+void register_sources(engine::Registry& r);
+void register_math(engine::Registry& r);
+void register_continuous(engine::Registry& r);
+void register_discrete(engine::Registry& r);
+void register_nonlinear(engine::Registry& r);
+
+/// All of the above (and the domain libraries as they are added).
+void register_all(engine::Registry& r);
+
+}  // namespace blocks

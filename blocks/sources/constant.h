@@ -1,0 +1,30 @@
+#pragma once
+/// Constant: a fixed scalar, vector or matrix.
+///
+///   y = value
+///
+///   port  dir  size                 unit  symbol
+///   out   out  shape of `value`     –     y
+///
+/// Stateless, no inputs, constant sample time (computed once before the run).
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class Constant final : public engine::Block {
+ public:
+  /// value: any r x c matrix (an n x 1 value is an n-vector). Non-finite entries are rejected.
+  Constant(std::string id, Eigen::MatrixXd value);
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  Eigen::MatrixXd value_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,36 @@
+#include "blocks/sources/step.h"
+
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+Step::Step(std::string id, double time, double before, double after)
+    : Block(std::move(id), "Step"),
+      time_(checks::finite("time", time)),
+      before_(checks::finite("before", before)),
+      after_(checks::finite("after", after)) {
+  declare_output("out", engine::Shape::scalar(), &Step::calc_y, engine::kNoFeedthrough);
+  stepped_ = declare_mode("stepped", engine::SizeRule::fixed(1), 0.0);
+  at_time_ = declare_zero_crossing("t - time", engine::SizeRule::fixed(1));
+}
+
+void Step::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  y[0] = ev.memory(stepped_)[0] != 0.0 ? after_ : before_;  // from memory, never from t
+}
+
+void Step::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
+  g[0] = ev.t() - time_;
+}
+
+bool Step::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  // A located crossing counts even if the root time is a rounding error short of `time`.
+  const double stepped = (ev.zero_crossing_fired(at_time_) > 0 || ev.t() >= time_) ? 1.0 : 0.0;
+  auto mem = m.memory(stepped_);
+  if (mem[0] == stepped)
+    return false;
+  mem[0] = stepped;
+  return true;
+}
+
+}  // namespace blocks

@@ -1,0 +1,470 @@
+#include "plot/gnuplot.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/output.h"
+
+extern char** environ;
+
+namespace plot {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Colour cycle for elements without a colour (MATLAB's, which prints well in colour and grey).
+const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
+                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
+
+constexpr double kSeriesWidth = 1.5;
+constexpr double kMarkerWidth = 1.2;
+constexpr double kArrowsWidth = 1.0;
+constexpr double kPolygonWidth = 1.0;
+constexpr double kPointSize = 1.2;
+constexpr double kDotSize = 0.5;
+constexpr const char* kDefaultLegend = "above";
+constexpr const char* kDefaultEqualLegend = "outside right top";  // a path leaves room beside it
+constexpr const char* kPngFont = "sans,11";         // fontconfig: DejaVu Sans or the like
+constexpr const char* kSvgFont = "sans-serif,11";   // CSS generic family: browsers know it
+
+std::string num(double v) {
+  return engine::format_double(v);
+}
+
+// Control characters (a newline from "&#10;") would end a gnuplot command or comment.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
+  return out;
+}
+
+// gnuplot single-quoted string: no escapes, '' is a quote. For paths.
+std::string single_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : printable(s)) out += (c == '\'') ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+// gnuplot double-quoted string shown literally (used with `noenhanced`).
+std::string literal(const std::string& s) {
+  std::string out = "\"";
+  for (char c : printable(s)) {
+    if (c == '\\' || c == '"')
+      out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Body of a double-quoted string for enhanced text, every markup character escaped.
+std::string enhanced_body(const std::string& s) {
+  std::string out;
+  for (char c : printable(s)) {
+    if (c == '\\')
+      out += "\\\\\\\\";
+    else if (c == '"')
+      out += "\\\"";
+    else if (std::string("^_@&~{}").find(c) != std::string::npos)
+      out += std::string("\\\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string range(const Range& r) {
+  return "[" + (r.lo ? num(*r.lo) : std::string("*")) + ":" +
+         (r.hi ? num(*r.hi) : std::string("*")) + "]";
+}
+
+std::string every(int n) {
+  return n > 1 ? " every " + std::to_string(n) : std::string();
+}
+
+std::string dash(Style s) {
+  switch (s) {
+    case Style::kDashed:
+      return "dt 2";
+    case Style::kDotted:
+      return "dt 3";
+    default:
+      return "dt solid";
+  }
+}
+
+std::string title(const std::string& t) {
+  return t.empty() ? std::string("notitle") : "title " + literal(t) + " noenhanced";
+}
+
+class ClauseWriter {
+ public:
+  explicit ClauseWriter(const std::vector<std::string>& columns) : columns_(columns) {}
+
+  std::vector<std::string> clauses(const Panel& p) {
+    std::vector<std::string> out;
+    next_color_ = 0;
+    for (const Item& item : p.items) {
+      if (const auto* s = std::get_if<Series>(&item))
+        out.push_back(series(*s));
+      if (const auto* a = std::get_if<Arrows>(&item))
+        out.push_back(arrows(*a));
+      if (const auto* g = std::get_if<Polygon>(&item))
+        for (auto& c : polygon(*g)) out.push_back(std::move(c));
+    }
+    return out;
+  }
+
+ private:
+  std::string e(const std::string& expr) const {
+    return "(" + translate_expression(expr, columns_) + ")";
+  }
+  std::string color(const Pen& pen) {
+    const std::string c = pen.color.empty() ? kCycle[next_color_++ % kCycle.size()] : pen.color;
+    return "lc rgb " + single_quoted(c);
+  }
+  static std::string source(const Pen& pen) { return "csv skip 1" + every(pen.every); }
+
+  std::string series(const Series& s) {
+    std::string c = source(s.pen) + " using " + e(s.x) + ":" + e(s.y);
+    const Style st = s.pen.style;
+    if (st == Style::kLine || st == Style::kDashed || st == Style::kDotted) {
+      c += " with lines lw " + num(s.pen.width.value_or(kSeriesWidth)) + " " + dash(st);
+    } else {
+      const int pt = st == Style::kCross ? 2 : st == Style::kCircle ? 6 : 7;
+      const double ps = s.point_size.value_or(st == Style::kPoints ? kDotSize : kPointSize);
+      c += " with points pt " + std::to_string(pt) + " ps " + num(ps) + " lw " +
+           num(s.pen.width.value_or(kMarkerWidth));
+    }
+    return c + " " + color(s.pen) + " " + title(s.pen.title);
+  }
+
+  std::string arrows(const Arrows& a) {
+    const std::string k = num(a.scale);
+    return source(a.pen) + " using " + e(a.x) + ":" + e(a.y) + ":(" + k + "*" + e(a.dx) + "):(" +
+           k + "*" + e(a.dy) + ") with vectors head filled size screen 0.012,20 lw " +
+           num(a.pen.width.value_or(kArrowsWidth)) + " " + dash(a.pen.style) + " " + color(a.pen) +
+           " " + title(a.pen.title);
+  }
+
+  // One `with vectors nohead` clause per edge: every vertex may be an expression, and the
+  // script keeps reading the CSV (re-running it on another run's data redraws the polygons).
+  std::vector<std::string> polygon(const Polygon& g) {
+    const std::string col = color(g.pen);
+    const std::size_t n = g.x.size();
+    const std::size_t edges = n >= 3 ? n : n - 1;
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < edges; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const std::string x0 = e(g.x[i]), y0 = e(g.y[i]), x1 = e(g.x[j]), y1 = e(g.y[j]);
+      out.push_back(source(g.pen) + " using " + x0 + ":" + y0 + ":(" + x1 + "-" + x0 + "):(" + y1 +
+                    "-" + y0 + ") with vectors nohead lw " +
+                    num(g.pen.width.value_or(kPolygonWidth)) + " " + dash(g.pen.style) + " " + col +
+                    " " + (i == 0 ? title(g.pen.title) : std::string("notitle")));
+    }
+    return out;
+  }
+
+  const std::vector<std::string>& columns_;
+  std::size_t next_color_ = 0;
+};
+
+std::string multiplot_title(const Figure& f) {
+  const std::string t = f.title();
+  std::string body = enhanced_body(t);
+  if (!f.note.empty())
+    body += (t.empty() ? "" : "\\n") + ("{/*0.8 " + enhanced_body(f.note) + "}");
+  if (body.empty())
+    return "";
+  return " title \"" + body + "\" enhanced font ',13'";
+}
+
+std::string read_first_line(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw std::runtime_error("cannot read data file '" + path + "': " + std::strerror(errno));
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r')
+    line.pop_back();
+  return line;
+}
+
+std::string gnuplot_program() {
+  const char* env = std::getenv("BLOCKSIM_GNUPLOT");
+  return env && *env ? env : "gnuplot";
+}
+
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+}
+
+}  // namespace
+
+std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& columns,
+                           const ScriptPaths& paths) {
+  check_columns(fig, columns);
+  std::ostringstream s;
+  s << "# " << printable(fig.title().empty() ? fig.id : fig.title()) << "\n"
+    << "# Figure '" << fig.id << "'"
+    << (paths.origin.empty() ? "" : " declared at " + printable(paths.origin))
+    << ", written by blocksim. Edit and re-run:\n"
+    << "#   gnuplot " << fig.id << ".gp                        (rewrites the PNG and SVG)\n"
+    << "#   gnuplot -e \"csv='other.csv'\" " << fig.id << ".gp   (same figure, another run)\n"
+    << "# Data columns are addressed by number: ";
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    s << (i ? ", " : "") << i + 1 << " " << printable(columns[i]);
+  s << "\n\n"
+    << "if (!exists(\"csv\")) csv = " << single_quoted(paths.csv) << "\n"
+    << "if (!exists(\"png_out\")) png_out = " << single_quoted(paths.png) << "\n"
+    << "if (!exists(\"svg_out\")) svg_out = " << single_quoted(paths.svg) << "\n\n"
+    << "set encoding utf8\n"
+    << "set datafile separator ','\n"
+    << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\n"
+    << "set border lw 1\n";
+
+  // Per panel: its settings and plot command, written once for the pre-pass and once per
+  // terminal.
+  ClauseWriter writer(columns);
+  const bool grid = fig.panels.size() > 1;
+  std::vector<std::string> settings, plots;
+  for (const Panel& p : fig.panels) {
+    std::ostringstream c;
+    c << (p.xlabel.empty() ? "unset xlabel" : "set xlabel " + literal(p.xlabel) + " noenhanced")
+      << "\n"
+      << (p.ylabel.empty() ? "unset ylabel" : "set ylabel " + literal(p.ylabel) + " noenhanced")
+      << "\n"
+      << "set xrange " << range(p.x_range) << "\n"
+      << "set yrange " << range(p.y_range) << "\n"
+      << (p.aspect_equal ? "set size ratio -1\n" : "set size noratio\n")
+      // stacked panels share a fixed left margin so that their y axes line up
+      << (grid ? "set lmargin 11\n" : "set lmargin\n");
+    const bool titled = std::any_of(p.items.begin(), p.items.end(), [](const Item& item) {
+      return !std::visit([](const auto& i) { return i.pen.title; }, item).empty();
+    });
+    const std::string placement = !p.legend.empty() ? p.legend
+                                  : p.aspect_equal  ? kDefaultEqualLegend
+                                                    : kDefaultLegend;
+    if (p.legend == "off" || !titled)
+      c << "unset key\n";
+    else
+      c << "set key default\nset key " << placement
+        << " Left reverse noenhanced samplen 2.5 spacing 1.1\n";
+    settings.push_back(c.str());
+    std::string plot;
+    const auto clauses = writer.clauses(p);
+    for (std::size_t k = 0; k < clauses.size(); ++k)
+      plot += (k == 0 ? "plot " : ", \\\n     ") + clauses[k];
+    plots.push_back(plot + "\n");
+  }
+  auto indented = [](const std::string& text, const std::string& pad) {
+    std::string out = pad;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      out += text[i];
+      if (text[i] == '\n' && i + 1 < text.size())
+        out += pad;
+    }
+    return out;
+  };
+
+  // With aspect="equal" both axes get one tic step, chosen from the longer side: gnuplot's own
+  // choice depends on the span only and crowds the labels of the short side of a long path.
+  bool any_equal = false;
+  for (std::size_t i = 0; i < fig.panels.size(); ++i) {
+    if (!fig.panels[i].aspect_equal)
+      continue;
+    if (!any_equal) {
+      s << "\n# Pre-pass (no output): ranges of the equal-aspect panels, for a common tic step.\n"
+        << "tic_step(span) = span > 0 ? (tic_m = 10.0**floor(log10(span / 6.0)), "
+           "tic_f = span / 6.0 / tic_m, (tic_f < 1.5 ? 1 : tic_f < 3.5 ? 2 : tic_f < 7.5 ? 5 "
+           ": 10) * tic_m) : 1\n"
+        << "set table $tic_discard\n";
+      any_equal = true;
+    }
+    const std::string step = "tic_step_" + std::to_string(i + 1);
+    s << settings[i] << plots[i] << step
+      << " = tic_step(GPVAL_X_MAX - GPVAL_X_MIN > GPVAL_Y_MAX - GPVAL_Y_MIN ? "
+         "GPVAL_X_MAX - GPVAL_X_MIN : GPVAL_Y_MAX - GPVAL_Y_MIN)\n";
+  }
+  if (any_equal)
+    s << "unset table\nundefine $tic_discard\n";
+
+  const std::string size = std::to_string(fig.width) + "," + std::to_string(fig.height);
+  s << "\ndo for [pass = 1:2] {\n"
+    << "  if (pass == 1) {\n"
+    << "    set terminal pngcairo size " << size << " enhanced font '" << kPngFont << "'\n"
+    << "    set output png_out\n"
+    << "  } else {\n"
+    << "    set terminal svg size " << size << " enhanced font '" << kSvgFont
+    << "' background rgb 'white'\n"
+    << "    set output svg_out\n"
+    << "  }\n"
+    << "  set multiplot layout " << fig.rows << "," << fig.cols << " rowsfirst"
+    << multiplot_title(fig) << "\n";
+  for (std::size_t i = 0; i < fig.panels.size(); ++i) {
+    const Panel& p = fig.panels[i];
+    s << "\n  # panel " << i + 1 << (p.loc.known() ? " (" + printable(p.loc.str()) + ")" : "")
+      << "\n"
+      << indented(settings[i], "  ");
+    if (p.aspect_equal) {
+      const std::string step = "tic_step_" + std::to_string(i + 1);
+      s << "  set xtics " << step << "\n  set ytics " << step << "\n";
+    } else {
+      s << "  set xtics autofreq\n  set ytics autofreq\n";
+    }
+    s << indented(plots[i], "  ");
+  }
+  s << "\n  unset multiplot\n"
+    << "  unset output\n"
+    << "}\n";
+  return s.str();
+}
+
+std::string run_gnuplot(const std::string& script, const std::string& commands) {
+  const std::string program = gnuplot_program();
+  std::string log_path = (fs::temp_directory_path() / "blocksim-gnuplot-XXXXXX").string();
+  const int fd = mkstemp(log_path.data());
+  if (fd < 0)
+    throw std::runtime_error("cannot create a temporary file for gnuplot's messages: " +
+                             std::string(std::strerror(errno)));
+
+  std::vector<std::string> args = {program};
+  if (!commands.empty()) {
+    args.push_back("-e");
+    args.push_back(commands);
+  }
+  args.push_back(script);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, fd, 2);
+  posix_spawn_file_actions_addclose(&actions, fd);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fd);
+
+  auto messages = [&] {
+    std::ifstream in(log_path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    remove_quietly(log_path);
+    return text.str();
+  };
+  if (rc != 0) {
+    messages();
+    if (rc == ENOENT)
+      throw std::runtime_error("gnuplot not found: install gnuplot-nox (looked for '" + program +
+                               "' on PATH; set BLOCKSIM_GNUPLOT to use another program)");
+    throw std::runtime_error("cannot start '" + program + "': " + std::strerror(rc));
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      messages();
+      throw std::runtime_error("waiting for gnuplot failed: " + std::string(std::strerror(errno)));
+    }
+  }
+  const std::string text = messages();
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+    return text;
+  const std::string how = WIFEXITED(status)
+                              ? "exit status " + std::to_string(WEXITSTATUS(status))
+                              : "killed by signal " + std::to_string(WTERMSIG(status));
+  throw std::runtime_error("gnuplot failed on '" + script + "' (" + how + "):\n" +
+                           (text.empty() ? std::string("(no message)") : text));
+}
+
+Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
+                const std::string& dir) {
+  const std::string what =
+      "figure '" + fig.id + "'" + (fig.loc.known() ? " (" + fig.loc.str() + ")" : "");
+  if (log.rows() == 0)
+    throw std::runtime_error(what + ": the run logged no rows; nothing to plot");
+  const fs::path csv = fs::absolute(csv_path).lexically_normal();
+  std::string header;
+  for (int c = 0; c < log.cols(); ++c) header += (c ? "," : "") + log.columns[c];
+  const std::string found = read_first_line(csv.string());
+  if (found != header)
+    throw std::runtime_error(what + ": the header of '" + csv.string() +
+                             "' does not match the run's columns (expected \"" +
+                             header.substr(0, 200) + "\", found \"" + found.substr(0, 200) + "\")");
+
+  fs::create_directories(dir);
+  const fs::path base = fs::absolute(dir).lexically_normal() / fig.id;
+  Rendered r;
+  r.script = base.string() + ".gp";
+  r.png = base.string() + ".png";
+  r.svg = base.string() + ".svg";
+  const ScriptPaths paths{csv.string(), r.png, r.svg, fig.loc.str()};
+  engine::write_file_atomic(r.script, gnuplot_script(fig, log.columns, paths));
+
+  const std::string png_part = r.png + ".part", svg_part = r.svg + ".part";
+  const std::string commands =
+      "png_out=" + single_quoted(png_part) + "; svg_out=" + single_quoted(svg_part);
+  try {
+    r.warnings = run_gnuplot(r.script, commands);
+    for (const auto& part : {png_part, svg_part}) {
+      std::error_code ec;
+      if (fs::file_size(part, ec) == 0 || ec)
+        throw std::runtime_error("gnuplot wrote no image '" + part + "' from '" + r.script + "'");
+    }
+    fs::rename(png_part, r.png);
+    fs::rename(svg_part, r.svg);
+  } catch (const std::exception& e) {
+    remove_quietly(png_part);
+    remove_quietly(svg_part);
+    throw std::runtime_error(what + ": " + e.what());
+  }
+  return r;
+}
+
+std::vector<std::string> logged_columns(const engine::CompiledDiagram& cd) {
+  std::vector<std::string> columns = {"t"};
+  for (const auto& ls : cd.logs)
+    columns.insert(columns.end(), ls.columns.begin(), ls.columns.end());
+  return columns;
+}
+
+std::vector<Figure> check_figures(const engine::Diagram& d,
+                                  const std::vector<std::string>& columns) {
+  std::vector<Figure> figures = parse_figures(d);
+  std::vector<engine::Diagnostic> problems;
+  for (const Figure& f : figures) {
+    try {
+      check_columns(f, columns);
+    } catch (const engine::DiagramError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  if (!problems.empty())
+    throw engine::DiagramError(problems);
+  return figures;
+}
+
+std::vector<Rendered> render_all(const engine::Diagram& d, const engine::Log& log,
+                                 const std::string& csv_path, const std::string& dir) {
+  std::vector<Rendered> out;
+  for (const Figure& f : check_figures(d, log.columns))
+    out.push_back(render(f, log, csv_path, dir));
+  return out;
+}
+
+}  // namespace plot

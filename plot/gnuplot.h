@@ -1,0 +1,72 @@
+#pragma once
+/// Render figures (plot/figure.h) with gnuplot, from the CSV a run wrote.
+///
+/// For a figure with id ID, render() writes into DIR:
+///   ID.gp    the gnuplot script, kept so the user can edit and re-run it:
+///              gnuplot ID.gp                        rewrites ID.png and ID.svg
+///              gnuplot -e "csv='other.csv'" ID.gp   the same figure from another run's CSV
+///   ID.png   pngcairo, exactly the figure's size in pixels
+///   ID.svg   svg, same size and content
+/// The script reads the data from the CSV (absolute path written into it), skipping its header
+/// row and addressing columns by number (column(N)), so it does not depend on gnuplot's header
+/// parsing. Images are rendered to "ID.png.part"/"ID.svg.part" and renamed only when gnuplot
+/// succeeded: a reader never sees a half-written image, and a failure leaves the old images.
+///
+/// gnuplot (>= 5.2, with the pngcairo and svg terminals: Debian package gnuplot-nox) is found
+/// on PATH, or taken from the environment variable BLOCKSIM_GNUPLOT when set.
+
+#include <string>
+#include <vector>
+
+#include "engine/compile.h"
+#include "engine/diagram.h"
+#include "engine/simulation.h"
+#include "plot/figure.h"
+
+namespace plot {
+
+/// Files written for one figure (absolute paths), and what gnuplot printed while succeeding
+/// (warnings such as "Skipping data file with no valid points"; empty when quiet).
+struct Rendered {
+  std::string png, svg, script;
+  std::string warnings;
+};
+
+/// Paths a script reads and writes (defaults of its `csv`, `png_out`, `svg_out` variables).
+struct ScriptPaths {
+  std::string csv, png, svg;
+  std::string origin;  ///< where the figure was declared, for the script's header comment
+};
+
+/// The gnuplot script of `fig`. Throws engine::DiagramError (via check_columns) when an
+/// expression names a column that is not in `columns`.
+std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& columns,
+                           const ScriptPaths& paths);
+
+/// Run gnuplot on a script; `commands` run first (`gnuplot -e "<commands>" script`). Returns what
+/// gnuplot printed. Throws std::runtime_error when gnuplot is missing ("gnuplot not found:
+/// install gnuplot-nox") or fails (its exit status and messages, and the script's path).
+std::string run_gnuplot(const std::string& script, const std::string& commands = "");
+
+/// Write DIR/<id>.gp, DIR/<id>.png and DIR/<id>.svg (DIR is created if needed), reading the
+/// data from `csv_path`, which must hold csv_text(log) (its header is checked against
+/// log.columns). Throws engine::DiagramError for an unknown column, std::runtime_error when the
+/// log has no rows, the CSV does not match, or gnuplot fails.
+Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
+                const std::string& dir);
+
+/// The CSV columns a run of `cd` will write: "t", then every logged signal's columns, in order
+/// (the same list Simulation puts in Log::columns). For checking figures before a run.
+std::vector<std::string> logged_columns(const engine::CompiledDiagram& cd);
+
+/// Parse every <figure> of `d` and check all of them against `columns`: one DiagramError listing
+/// every problem. Call it before a run so that a misspelt figure does not wait for the results.
+std::vector<Figure> check_figures(const engine::Diagram& d,
+                                  const std::vector<std::string>& columns);
+
+/// check_figures() against the log's columns (nothing is drawn if any figure is wrong), then
+/// render each figure in file order.
+std::vector<Rendered> render_all(const engine::Diagram& d, const engine::Log& log,
+                                 const std::string& csv_path, const std::string& dir);
+
+}  // namespace plot

@@ -1,0 +1,33 @@
+find_package(doctest REQUIRED)
+include(${doctest_DIR}/doctest.cmake)
+
+add_library(blocksim_test_support STATIC
+  support/doctest_main.cpp
+  support/tolerances.cpp
+  support/block_harness.cpp
+  support/run_diagram.cpp
+)
+target_include_directories(blocksim_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(blocksim_test_support PUBLIC blocksim_blocks blocksim_engine doctest::doctest)
+target_compile_definitions(blocksim_test_support PUBLIC
+  BLOCKSIM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  BLOCKSIM_DIAGRAMS_DIR="${PROJECT_SOURCE_DIR}/diagrams"
+  BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One executable per area; every doctest case becomes its own ctest test.
+function(blocksim_test name)
+  file(GLOB sources CONFIGURE_DEPENDS ${ARGN})
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE blocksim_test_support blocksim_blocks blocksim_warnings)
+  doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+blocksim_test(solver_tests ${CMAKE_CURRENT_SOURCE_DIR}/solvers/*.cpp)
+blocksim_test(engine_tests ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+blocksim_test(block_tests ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
+blocksim_test(diagram_tests ${CMAKE_CURRENT_SOURCE_DIR}/diagrams/*.cpp)
+blocksim_test(plot_tests ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
+target_link_libraries(plot_tests PRIVATE blocksim_plot)
