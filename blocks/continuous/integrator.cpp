@@ -17,7 +17,7 @@ Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
     throw engine::ParameterError("lower",
                                  "expected lower < upper, got lower = " + checks::num(opt_.lower) +
                                      ", upper = " + checks::num(opt_.upper));
-  for (Eigen::Index i = 0; i < x0_.size(); ++i)
+  for (Eigen::Index i = 0; i < x0_.size() && !opt_.x0_port; ++i)
     if (x0_[i] < opt_.lower || x0_[i] > opt_.upper)
       throw engine::ParameterError(
           "x0", "expected x0 within [lower, upper] = [" + checks::num(opt_.lower) + ", " +
@@ -35,6 +35,8 @@ Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
     reset_ = declare_input("reset", engine::Shape::inherited());
   if (opt_.reset_value_port)
     reset_value_ = declare_input("reset_value", n);
+  if (opt_.x0_port)
+    x0_in_ = declare_input("x0", n);
   out_ = declare_output("out", n, &Integrator::calc_y, engine::kNoFeedthrough);
   x_ = declare_state("x", x0_, engine::SizeRule::like(out_));
   if (limited_) {
@@ -46,6 +48,8 @@ Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
     reset_side_ = declare_mode("reset_side", engine::SizeRule::like(reset_), kSideUnknown);
     reset_zc_ = declare_zero_crossing("reset", engine::SizeRule::like(reset_));
   }
+  if (opt_.x0_port)
+    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(1), 0.0);
 }
 
 void Integrator::infer_sizes(engine::SizeContext& ctx) const {
@@ -54,6 +58,8 @@ void Integrator::infer_sizes(engine::SizeContext& ctx) const {
     n = ctx.input(in_);
   if (!n.known() && opt_.reset_value_port)
     n = ctx.input(reset_value_);
+  if (!n.known() && opt_.x0_port)
+    n = ctx.input(x0_in_);
   if (!n.known() && ctx.final_pass())
     n = engine::Shape::scalar();  // e.g. a loop of integrators
   if (!n.known())
@@ -102,6 +108,13 @@ void Integrator::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g
 
 bool Integrator::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
   bool changed = false;
+  if (opt_.x0_port && ev.memory(ic_loaded_)[0] == 0.0) {  // external initial condition, at t0
+    const auto x0 = ev.input(x0_in_);
+    for (Eigen::Index i = 0; i < x0.size(); ++i)
+      m.reset_state(x_, static_cast<int>(i), std::clamp(x0[i], opt_.lower, opt_.upper));
+    m.memory(ic_loaded_)[0] = 1.0;
+    return true;  // the engine re-evaluates and calls again for limits and resets
+  }
   const auto x = ev.state(x_);
   const auto u = ev.input(in_);
   const Eigen::Index n = x.size();

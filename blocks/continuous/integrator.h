@@ -9,6 +9,7 @@
 ///   in           in   n (inherited)        –     u
 ///   reset        in   1 or n               –     r      only with external_reset
 ///   reset_value  in   n                    –     x_r    only with reset_value = port
+///   x0           in   n                    –     x(0)   only with x0 = port (external IC)
 ///   out          out  n                    –     y = x
 ///
 /// State x (n, initial x0, a scalar x0 is broadcast). No feedthrough: y depends on x only.
@@ -20,6 +21,11 @@
 /// major step (Simulink trigger rule, blocks/nonlinear/edge.h; zero-crossing slot "reset"
 /// locates continuous crossings), x is reset to x_r (reset_value port) or to x0, clamped into
 /// the limits. A scalar r resets every element.
+/// External initial condition (Simulink's "initial condition source: external", x0 = port):
+/// at the first major step (t0) the state is set to input x0 (clamped into the limits); memory
+/// "ic_loaded" records that it happened. The output at t0 is then x0; x0 has no feedthrough in
+/// the dependency graph (it acts through the major step), so x0 may come from blocks that
+/// depend on this integrator's output only through state.
 
 #include <limits>
 #include <optional>
@@ -39,6 +45,7 @@ class Integrator final : public engine::Block {
     double upper = std::numeric_limits<double>::infinity();
     std::optional<EdgeDirection> reset;  ///< external reset direction; empty: no reset input
     bool reset_value_port = false;       ///< reset to the reset_value input instead of x0
+    bool x0_port = false;                ///< take the initial state from input x0 at t0
   };
 
   Integrator(std::string id, Eigen::VectorXd x0, Options options);
@@ -56,10 +63,10 @@ class Integrator final : public engine::Block {
   Eigen::VectorXd x0_;
   Options opt_;
   bool limited_ = false;
-  engine::InputPort in_, reset_, reset_value_;
+  engine::InputPort in_, reset_, reset_value_, x0_in_;
   engine::OutputPort out_;
   engine::StateSlot x_;
-  engine::ModeSlot limit_, reset_side_;
+  engine::ModeSlot limit_, reset_side_, ic_loaded_;
   engine::ZeroCrossingSlot upper_zc_, lower_zc_, reset_zc_;
 };
 

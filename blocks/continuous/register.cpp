@@ -16,8 +16,12 @@ using Made = std::unique_ptr<engine::Block>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Made make_integrator(const std::string& id, Attributes& p) {
-  Eigen::VectorXd x0 = p.get<Eigen::VectorXd>("x0", Eigen::VectorXd::Zero(1));
   Integrator::Options o;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(1);
+  if (p.has("x0") && p.raw("x0") == "port")
+    o.x0_port = true;  // the state starts from input 'x0'
+  else
+    x0 = p.get<Eigen::VectorXd>("x0", x0);
   o.lower = p.get<double>("lower", -kInf);
   o.upper = p.get<double>("upper", kInf);
   const std::string reset = p.get<std::string>("external_reset", "none");
@@ -40,8 +44,11 @@ void register_continuous(engine::Registry& r) {
                    {"reset", "in", "1 or n", "-", "reset trigger r (only with external_reset)"},
                    {"reset_value", "in", "n", "-",
                     "value after a reset (only with reset_value=\"port\")"},
+                   {"x0", "in", "n", "-", "initial state, read at t0 (only with x0=\"port\")"},
                    {"out", "out", "n", "-", "y = x"}},
-         .params = {{"x0", "vector", "0", "-", "initial state (a scalar is broadcast)", ""},
+         .params = {{"x0", "vector", "0", "-",
+                     "initial state (a scalar is broadcast), or \"port\": from input 'x0' at t0",
+                     ""},
                     {"lower", "double", "-inf (none)", "-", "lower limit of the state", ""},
                     {"upper", "double", "+inf (none)", "-", "upper limit of the state", ""},
                     {"external_reset", "string", "none", "-",
@@ -54,7 +61,8 @@ void register_continuous(engine::Registry& r) {
                   "'upper'/'lower'; the state is clamped onto a reached limit and held while u "
                   "points outward. Reset at a major step where 'reset' crossed 0 in the chosen "
                   "direction since the last major step (Simulink trigger rule); zero crossing "
-                  "'reset' locates continuous crossings."},
+                  "'reset' locates continuous crossings. x0=\"port\": the state is set from "
+                  "input 'x0' at the first major step (external initial condition)."},
         make_integrator);
 
   r.add(

@@ -210,6 +210,23 @@ TEST_CASE("Integrator: rejected reset attributes and reset sizes") {
 
 // ---- Derivative ----------------------------------------------------------------------------
 
+TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 once, at t0") {
+  auto b = make("Integrator", {{"x0", "port"}, {"lower", "-1"}, {"upper", "10"}});
+  tests::BlockHarness h(*b);
+  CHECK(h.input_names() == Strings{"in", "x0"});
+  CHECK_FALSE(h.feeds_through("x0", "out"));
+  h.set("in", {0.5, 0.5}).set("x0", {3.0, 20.0});
+  CHECK(h.states() == vec({0.0, 0.0}));  // before the first major step: placeholder zeros
+  h.settle();
+  CHECK(h.take_state_reset());
+  // Loaded from the port and clamped into [lower, upper].
+  CHECK_NEAR(h.eval("out"), vec({3.0, 10.0}), tests::kExact);
+  // Later changes of x0 do nothing: the initial condition is read at t0 only.
+  h.set("x0", {7.0, 7.0}).set_states(vec({4.0, 5.0}));
+  h.settle();
+  CHECK_NEAR(h.eval("out"), vec({4.0, 5.0}), tests::kExact);
+}
+
 TEST_CASE("Derivative: secant from the last major step; 0 at t0") {
   auto block = make("Derivative", {});
   tests::BlockHarness h(*block);

@@ -246,3 +246,20 @@ TEST_CASE("bouncing ball: HitCrossing + integrator reset bounce at the analytic 
   // One event per impact, plus the upward re-crossings of h = 0 right after each reset.
   CHECK(run.result.stats.zero_crossing_events >= static_cast<long>(impacts.size()));
 }
+
+TEST_CASE("external initial condition: an integrator starts from a signal computed at t0") {
+  // x(0) = c(0) = cos(0) * 2 = 2 comes from a signal; x' = -x then gives 2 exp(-t).
+  const auto run = tests::run_text(diagram(
+      "t_end=\"2\" output_step=\"0.1\" solver=\"cvode-bdf\" rtol=\"1e-9\" atol=\"1e-11\"",
+      R"(<block id="c" type="Sine" amplitude="2" frequency="1" phase="pi/2"/>
+         <block id="x" type="Integrator" x0="port"/>
+         <block id="g" type="Gain" k="-1"/>
+         <connect from="c.out" to="x.x0"/>
+         <connect from="x.out" to="g.in"/>
+         <connect from="g.out" to="x.in"/>
+         <log signal="x.out" name="x"/>)"));
+  REQUIRE(run.result.completed);
+  const Eigen::VectorXd t = run.col("t");
+  CHECK_NEAR(run.col("x"), Eigen::VectorXd(2.0 * (-t.array()).exp()),
+             tests::solver_tol(1e-9, 1e-11));
+}

@@ -18,11 +18,62 @@
 #include <doctest/doctest.h>
 
 // Counts global operator new calls so the tests can check that our per-step code does not
-// allocate. CVODE's own C allocations (malloc) are not seen here: its finite-difference
-// Jacobian allocates an empty N_Vector header per Jacobian evaluation, see cvode_solver.h.
+// allocate. CVODE's own C allocations are counted separately by the malloc interposition below.
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
+
+// Counts the C heap allocations (malloc, calloc, realloc) of the whole process, SUNDIALS'
+// included, while g_count_mallocs is set. Link-time interposition: a malloc defined in the
+// executable takes precedence over libc's for every shared library too; each function forwards
+// to glibc's own allocator (__libc_*), so memory from any entry point can be released by any
+// other, and behaviour is unchanged when counting is off. free is defined as well, as glibc
+// requires of a malloc replacement. Not built under sanitizers, which replace malloc themselves
+// (the test is then skipped); under valgrind, whose replacements take over the __libc_* entry
+// points, the counts are still right.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define BLOCKSIM_NO_MALLOC_COUNT 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__GLIBC__)
+#define BLOCKSIM_NO_MALLOC_COUNT 1
+#endif
+
+namespace {
+std::atomic<bool> g_count_mallocs{false};
+std::atomic<long> g_mallocs{0};
+[[maybe_unused]] void note_malloc() {
+  if (g_count_mallocs.load(std::memory_order_relaxed))
+    g_mallocs.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+#ifndef BLOCKSIM_NO_MALLOC_COUNT
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) noexcept {
+  note_malloc();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  note_malloc();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  note_malloc();
+  return __libc_realloc(p, size);
+}
+void free(void* p) noexcept {
+  __libc_free(p);
+}
+}  // extern "C"
+#endif
 
 // noinline: an inlined delete would call free() directly, which valgrind reports as a mismatch
 // with the operator new it intercepts.
@@ -69,6 +120,35 @@ OdeSystem oscillator_system() {
   sys.rhs = [](double, const double* x, double* xdot) {
     xdot[0] = x[1];
     xdot[1] = -x[0];
+    return solvers::kCallbackOk;
+  };
+  return sys;
+}
+
+// x'' = -x with the root function g = x0 (two crossings per period).
+OdeSystem oscillator_with_root() {
+  OdeSystem sys = oscillator_system();
+  sys.num_roots = 1;
+  sys.roots = [](double, const double* x, double* g) {
+    g[0] = x[0];
+    return solvers::kCallbackOk;
+  };
+  return sys;
+}
+
+// Robertson's stiff chemical kinetics (Hairer & Wanner II, IV.1): rate constants 0.04, 1e4, 3e7;
+// from (1, 0, 0) the fast species y2 peaks at 3.65e-5 near t = 0.04, then everything relaxes
+// over decades of t, so BDF takes growing steps with many Jacobian updates.
+OdeSystem robertson_system() {
+  OdeSystem sys;
+  sys.num_states = 3;
+  sys.rhs = [](double, const double* y, double* ydot) {
+    const double r1 = 0.04 * y[0];
+    const double r2 = 1e4 * y[1] * y[2];
+    const double r3 = 3e7 * y[1] * y[1];
+    ydot[0] = -r1 + r2;
+    ydot[1] = r1 - r2 - r3;
+    ydot[2] = r3;
     return solvers::kCallbackOk;
   };
   return sys;
@@ -666,4 +746,108 @@ TEST_CASE("max_num_steps limits the steps over the whole run, across reinitializ
   SolverSettings bad = cvode_settings("cvode-bdf", 1e-6, 1e-9);
   bad.max_num_steps = 0;
   CHECK_THROWS_AS(solvers::make_solver(bad), std::invalid_argument);
+}
+
+namespace {
+
+// Sets g_count_mallocs for its lifetime and returns the C heap allocations counted meanwhile.
+class MallocCounter {
+ public:
+  MallocCounter() {
+    g_mallocs.store(0);
+    g_count_mallocs.store(true);
+  }
+  ~MallocCounter() { g_count_mallocs.store(false); }
+  MallocCounter(const MallocCounter&) = delete;
+  MallocCounter& operator=(const MallocCounter&) = delete;
+  long count() const { return g_mallocs.load(); }
+};
+
+template <class F>
+long count_mallocs(F&& f) {
+  const MallocCounter counter;
+  f();
+  return counter.count();
+}
+
+// C heap allocations per phase of a run 0 -> t_mid, reinitialize at t_mid, t_mid -> t_end,
+// with dense output at the middle of every step.
+struct MallocPhases {
+  long initialize = 0;
+  long first_step = 0;
+  long later_steps = 0;
+  long reinitialize = 0;
+  long first_step_after_reinit = 0;
+  long later_steps_after_reinit = 0;
+};
+
+MallocPhases malloc_phases(Solver& solver, const OdeSystem& sys, const std::vector<double>& x0,
+                           double t_mid, double t_end) {
+  std::vector<double> x(x0.size());  // allocated before counting
+  MallocPhases m;
+  const auto step_with_output = [&](double t_stop) {
+    const double t_prev = solver.time();
+    const auto r = solver.step(t_stop);
+    solver.interpolate(0.5 * (t_prev + r.t), x);
+  };
+  const auto steps_to = [&](double t_stop) {
+    while (solver.time() < t_stop) step_with_output(t_stop);
+  };
+  m.initialize = count_mallocs([&] { solver.initialize(sys, 0.0, x0); });
+  m.first_step = count_mallocs([&] { step_with_output(t_mid); });
+  m.later_steps = count_mallocs([&] { steps_to(t_mid); });
+  const auto state = solver.state();
+  std::copy(state.begin(), state.end(), x.begin());
+  m.reinitialize = count_mallocs([&] { solver.reinitialize(t_mid, x); });
+  m.first_step_after_reinit = count_mallocs([&] { step_with_output(t_end); });
+  m.later_steps_after_reinit = count_mallocs([&] { steps_to(t_end); });
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("CVODE: no C heap allocation in step() after the first, Jacobians included") {
+#ifdef BLOCKSIM_NO_MALLOC_COUNT
+  MESSAGE("malloc interposition not available in this build (sanitizer or not glibc): skipped");
+#else
+  // The interposition sees SUNDIALS' and our own mallocs.
+  CHECK(count_mallocs([] {
+          void* volatile p = std::malloc(16);
+          std::free(p);
+        }) == 1);
+  struct Case {
+    std::string what;
+    OdeSystem sys;
+    std::vector<double> x0;
+    SolverSettings settings;
+    double t_mid, t_end;
+    long min_jac_evals;
+  };
+  const double pi = std::numbers::pi;
+  const std::vector<Case> cases = {
+      {"oscillator with root, BDF", oscillator_with_root(), {1.0, 0.0},
+       cvode_settings("cvode-bdf", 1e-8, 1e-10), 10 * pi, 20 * pi, 20},
+      {"oscillator with root, Adams", oscillator_with_root(), {1.0, 0.0},
+       cvode_settings("cvode-adams", 1e-8, 1e-10), 10 * pi, 20 * pi, 8},
+      {"Robertson, BDF", robertson_system(), {1.0, 0.0, 0.0},
+       cvode_settings("cvode-bdf", 1e-6, 1e-12), 1e3, 4e10, 15},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.what);
+    auto solver = solvers::make_solver(c.settings);
+    const MallocPhases m = malloc_phases(*solver, c.sys, c.x0, c.t_mid, c.t_end);
+    const auto s = solver->stats();
+    MESSAGE(c.what << ": mallocs initialize " << m.initialize << ", first step " << m.first_step
+                   << ", later steps " << m.later_steps << ", reinitialize " << m.reinitialize
+                   << ", first step after it " << m.first_step_after_reinit << ", later steps "
+                   << m.later_steps_after_reinit << "; steps " << s.steps << ", jac_evals "
+                   << s.jac_evals << ", rhs_evals " << s.rhs_evals);
+    CHECK(solver->time() == c.t_end);
+    CHECK(s.jac_evals >= c.min_jac_evals);
+    CHECK(m.later_steps == 0);
+    CHECK(m.reinitialize == 0);
+    CHECK(m.first_step_after_reinit == 0);
+    CHECK(m.later_steps_after_reinit == 0);
+  }
+#endif
 }

@@ -261,14 +261,17 @@ void BlockHarness::settle(const std::vector<int>& fired) {
 }
 
 Eigen::VectorXd BlockHarness::states() const {
+  impl_->relayout();  // lays the block out if nothing has yet
   return Eigen::Map<const Eigen::VectorXd>(impl_->x.data(),
                                            static_cast<Eigen::Index>(impl_->x.size()));
 }
 Eigen::VectorXd BlockHarness::discrete_states() const {
+  impl_->relayout();  // lays the block out if nothing has yet
   return Eigen::Map<const Eigen::VectorXd>(impl_->xd.data(),
                                            static_cast<Eigen::Index>(impl_->xd.size()));
 }
 Eigen::VectorXd BlockHarness::memory() const {
+  impl_->relayout();  // lays the block out if nothing has yet
   return Eigen::Map<const Eigen::VectorXd>(impl_->mem.data(),
                                            static_cast<Eigen::Index>(impl_->mem.size()));
 }
