@@ -33,6 +33,11 @@ void ignore_cvode_error(int /*error_code*/, const char* /*module*/, const char* 
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr double kMinStepUlps = 10.0;  // hmin = kMinStepUlps * eps * |t|
+// Finite-difference Jacobian, as cvLsDenseDQJac: CVODE's unit roundoff (UNIT_ROUNDOFF), its
+// square root, and the multiplier of the smallest increment (MIN_INC_MULT in cvode_ls.c).
+constexpr double kUround = kEpsilon;
+const double kSqrtUround = std::sqrt(kUround);
+constexpr double kMinIncMult = 1000.0;
 
 struct FreeDeleter {
   void operator()(char* p) const { std::free(p); }
@@ -120,6 +125,51 @@ int CvodeSolver::root_trampoline(double t, N_Vector y, double* gout, void* user_
   }
 }
 
+int CvodeSolver::jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
+                                N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  // Operation for operation cvLsDenseDQJac of SUNDIALS 6.4.1 (without its constraint handling,
+  // as no constraints are set), on work vectors allocated in initialize(). Nothing here throws:
+  // rhs runs in rhs_trampoline, which stores an exception and returns kCallbackFatal.
+  auto* self = static_cast<CvodeSolver*>(user_data);
+  void* mem = self->mem_.get();
+  N_Vector ewt = self->jac_ewt_.get();
+  double h = 0.0;
+  // Cannot fail with a valid CVODE memory. CVodeGetCurrentStep is the step being attempted
+  // (CVODE sets it whenever it changes h), i.e. cv_h, which cvLsDenseDQJac uses.
+  if (CVodeGetErrWeights(mem, ewt) != CV_SUCCESS || CVodeGetCurrentStep(mem, &h) != CV_SUCCESS)
+    return kCallbackFatal;
+
+  const sunindextype n = SM_COLUMNS_D(jac);
+  const double fnorm = N_VWrmsNorm(fy, ewt);
+  const double min_inc =
+      fnorm != 0.0 ? kMinIncMult * std::abs(h) * kUround * static_cast<double>(n) * fnorm : 1.0;
+
+  N_Vector y_pert = self->jac_y_.get();
+  N_Vector f_pert = self->jac_f_.get();
+  N_VScale(1.0, y, y_pert);  // copy: CVODE's y is left untouched
+  double* yp = N_VGetArrayPointer(y_pert);
+  const double* w = N_VGetArrayPointer(ewt);
+  const double* f0 = N_VGetArrayPointer(fy);
+  const double* f1 = N_VGetArrayPointer(f_pert);
+  for (sunindextype j = 0; j < n; ++j) {
+    const double yj = yp[j];
+    const double a = kSqrtUround * std::abs(yj);
+    const double b = min_inc / w[j];
+    const double inc = a > b ? a : b;  // SUNMAX, also for NaN
+    yp[j] += inc;
+    ++self->jac_rhs_evals_;
+    const int flag = rhs_trampoline(t, y_pert, f_pert, self);
+    if (flag != kCallbackOk)
+      return flag;
+    yp[j] = yj;
+    // cvLsDenseDQJac's N_VLinearSum(1/inc, f1, -1/inc, f0, column) computes 1/inc * (f1 - f0).
+    const double inc_inv = 1.0 / inc;
+    double* col = SM_COLUMN_D(jac, j);
+    for (sunindextype i = 0; i < n; ++i) col[i] = inc_inv * (f1[i] - f0[i]);
+  }
+  return 0;
+}
+
 void CvodeSolver::rethrow_pending() {
   if (pending_)
     std::rethrow_exception(std::exchange(pending_, nullptr));
@@ -151,6 +201,9 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   mem_.reset();
   ls_.reset();
   jac_.reset();
+  jac_ewt_.reset();
+  jac_f_.reset();
+  jac_y_.reset();
   ewt_.reset();
   ele_.reset();
   dky_.reset();
@@ -162,6 +215,7 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   live_ = false;
   base_ = SolverStats{};
   pending_ = nullptr;
+  jac_rhs_evals_ = 0;
   roots_fired_.assign(static_cast<std::size_t>(system.num_roots), 0);
   const sunindextype n = system.num_states;
 
@@ -178,6 +232,10 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   check(ele_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
   ewt_.reset(N_VClone(y_.get()));
   check(ewt_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
+  for (VectorPtr* v : {&jac_y_, &jac_f_, &jac_ewt_}) {
+    v->reset(N_VClone(y_.get()));
+    check(*v ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
+  }
 
   // CVodeCreate attaches a Newton nonlinear solver by default, for BDF and Adams alike.
   mem_.reset(CVodeCreate(method_ == Method::kBdf ? CV_BDF : CV_ADAMS, ctx_.get()));
@@ -192,9 +250,10 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNDenseMatrix");
   ls_.reset(SUNLinSol_Dense(y_.get(), jac_.get(), ctx_.get()));
   check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_Dense");
-  // No Jacobian function: CVODE builds the dense Jacobian by finite differences of rhs.
   check(CVodeSetLinearSolver(mem, ls_.get(), jac_.get()), "CVodeSetLinearSolver",
         FlagKind::kLinearSolver);
+  // Our finite-difference Jacobian instead of CVODE's, which allocates on every evaluation.
+  check(CVodeSetJacFn(mem, jac_trampoline), "CVodeSetJacFn", FlagKind::kLinearSolver);
 
   if (settings_.max_step > 0.0)
     check(CVodeSetMaxStep(mem, settings_.max_step), "CVodeSetMaxStep");
@@ -218,6 +277,7 @@ void CvodeSolver::reinitialize(double t, std::span<const double> x) {
   // CVodeReInit resets CVODE's counters: keep what they counted so far.
   base_ = stats();
   live_ = false;
+  jac_rhs_evals_ = 0;
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(y_.get()));
   check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");  // root functions stay attached
   t_ = t;
@@ -321,12 +381,11 @@ SolverStats CvodeSolver::stats() const {
   long v = 0;
   check(CVodeGetNumSteps(mem, &v), "CVodeGetNumSteps");
   s.steps += v;
-  // rhs_evals = rhs calls by the integrator (CVodeGetNumRhsEvals) + rhs calls made to build
-  // the finite-difference Jacobian (CVodeGetNumLinRhsEvals); the first excludes the second.
+  // rhs_evals = rhs calls by the integrator (CVodeGetNumRhsEvals, which excludes the Jacobian's)
+  // + rhs calls made by jac_trampoline (CVodeGetNumLinRhsEvals counts only CVODE's own
+  // finite-difference Jacobian, unused here, and stays 0).
   check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals");
-  s.rhs_evals += v;
-  check(CVodeGetNumLinRhsEvals(mem, &v), "CVodeGetNumLinRhsEvals", FlagKind::kLinearSolver);
-  s.rhs_evals += v;
+  s.rhs_evals += v + jac_rhs_evals_;
   check(CVodeGetNumJacEvals(mem, &v), "CVodeGetNumJacEvals", FlagKind::kLinearSolver);
   s.jac_evals += v;
   check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails");

@@ -1,8 +1,19 @@
 #pragma once
 /// CVODE (SUNDIALS 6) behind the `Solver` interface: variable-step, variable-order BDF
 /// ("cvode-bdf", stiff) or Adams-Moulton ("cvode-adams", non-stiff), both with a Newton
-/// nonlinear solver and the SUNDIALS dense direct linear solver; the Jacobian is computed by
-/// CVODE's finite differences. Driven in one-step mode with a stop time per step.
+/// nonlinear solver and the SUNDIALS dense direct linear solver. Driven in one-step mode with a
+/// stop time per step.
+///
+/// Jacobian: a dense forward-difference approximation supplied through CVodeSetJacFn
+/// (`jac_trampoline`), the same algorithm as CVODE's internal cvLsDenseDQJac (which mallocs per
+/// call): column j is (f(t, y + inc_j e_j) - f(t, y)) / inc_j with
+/// inc_j = max(sqrt(uround) |y_j|, r0 / ewt_j), r0 = 1000 |h| uround N ||f(t, y)||_wrms(ewt)
+/// (r0 = 1 if that norm is 0), uround = DBL_EPSILON, ewt CVODE's error weights and h the step
+/// being attempted. The arithmetic is operation for operation that of cvLsDenseDQJac, so the
+/// run is bit for bit the same as with CVODE's own finite differences (checked on Robertson's
+/// problem and x'' = -x, BDF and Adams: same states, steps and counters). Its N rhs calls count in
+/// stats().rhs_evals; an exception or error code from rhs inside it stops the step as anywhere
+/// else (a recoverable code makes CVODE retry with a smaller step).
 ///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught
@@ -15,11 +26,14 @@
 /// CV_CONV_FAILURE or CV_REPTD_RHSFUNC_ERR instead of creeping on with steps below roundoff.
 ///
 /// Allocation: this class allocates nothing in `step()`, `interpolate()` or the trampolines
-/// (all vectors are created in `initialize()`). CVODE itself, in SUNDIALS 6.4.1, clones the
-/// Jacobian matrix once on the first step after `initialize()`, and its finite-difference
-/// Jacobian (cvLsDenseDQJac) mallocs and frees an empty N_Vector header (3 small blocks) per
-/// Jacobian evaluation, i.e. every few tens of steps. Only a user-supplied Jacobian function
-/// would avoid that.
+/// (all vectors are created in `initialize()`), and neither does CVODE on any step but the first
+/// after `initialize()`: there the first CVode() call runs CVODE's initial setup, whose linear
+/// solver interface (cvLsInitialize) clones the Jacobian matrix for its saved copy (savedJ):
+/// 5 blocks in SUNDIALS 6.4.1 (matrix, ops, content and column pointers by malloc, data by
+/// calloc). CVodeSetLinearSolver does not allocate it; cvLsInitialize runs again on the first
+/// step after CVodeReInit but keeps the existing copy, so neither `reinitialize()` nor the step
+/// after it allocates. Error paths allocate (the message of a SolverError). Measured with a
+/// malloc interposition in tests/solvers/solver_test.cpp.
 
 #include <exception>
 #include <memory>
@@ -91,6 +105,10 @@ class CvodeSolver final : public Solver {
 
   static int rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_data);
   static int root_trampoline(double t, N_Vector y, double* gout, void* user_data);
+  /// CVLsJacFn: the dense finite-difference Jacobian of rhs at (t, y), fy = rhs(t, y), into
+  /// `jac`. Returns 0, or the first non-zero code of rhs (exceptions stored as in rhs).
+  static int jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
+                            N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
 
   /// Throws SolverError when flag < 0: "<call> failed at t = ... s: <FLAG_NAME> (<flag>)".
   void check(int flag, const char* call, FlagKind kind = FlagKind::kCvode) const;
@@ -112,6 +130,8 @@ class CvodeSolver final : public Solver {
   bool ready_ = false;  // initialize() completed
   SolverStats base_;    // counters accumulated over previous (re)initializations
   std::exception_ptr pending_;
+  // rhs calls made by jac_trampoline since the last (re)initialization.
+  long jac_rhs_evals_ = 0;
   std::vector<int> roots_fired_;
 
   // Declaration order = reverse destruction order: CVODE memory goes first, context last.
@@ -120,6 +140,10 @@ class CvodeSolver final : public Solver {
   VectorPtr dky_;  // interpolation target
   VectorPtr ele_;  // estimated local errors
   VectorPtr ewt_;  // error weights
+  // Work vectors of jac_trampoline: perturbed state, rhs at it, CVODE's current error weights.
+  VectorPtr jac_y_;
+  VectorPtr jac_f_;
+  VectorPtr jac_ewt_;
   MatrixPtr jac_;
   LinearSolverPtr ls_;
   CvodePtr mem_;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <new>
@@ -28,9 +29,9 @@ std::atomic<long> g_allocations{0};
 // executable takes precedence over libc's for every shared library too; each function forwards
 // to glibc's own allocator (__libc_*), so memory from any entry point can be released by any
 // other, and behaviour is unchanged when counting is off. free is defined as well, as glibc
-// requires of a malloc replacement. Not built under sanitizers, which replace malloc themselves
-// (the test is then skipped); under valgrind, whose replacements take over the __libc_* entry
-// points, the counts are still right.
+// requires of a malloc replacement. Not built under sanitizers, which replace malloc themselves;
+// under valgrind, whose own malloc then serves the shared libraries, SUNDIALS' calls bypass it.
+// In both cases the test that needs it says so and checks nothing.
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
     __has_feature(memory_sanitizer)
@@ -75,18 +76,20 @@ void free(void* p) noexcept {
 }  // extern "C"
 #endif
 
-// noinline: an inlined delete would call free() directly, which valgrind reports as a mismatch
-// with the operator new it intercepts.
-[[gnu::noinline]] void* operator new(std::size_t size) {
+// noipa (noinline, noclone): an inlined delete, or a clone specialised for a constant size
+// ("operator delete(void*, unsigned long) [clone .constprop.0]"), would call free() from a
+// function valgrind does not recognise as operator delete, which it reports as a mismatch with
+// the operator new it intercepts.
+[[gnu::noipa]] void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size))
     return p;
   throw std::bad_alloc();
 }
-[[gnu::noinline]] void operator delete(void* p) noexcept {
+[[gnu::noipa]] void operator delete(void* p) noexcept {
   std::free(p);
 }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
+[[gnu::noipa]] void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
 
@@ -406,6 +409,71 @@ TEST_CASE("An exception thrown by rhs inside CVODE is rethrown from step() uncha
     const double x1[] = {std::exp(-0.5)};
     solver->reinitialize(0.5, x1);
     CHECK(solver->step(0.9).t > 0.5);
+  }
+}
+
+TEST_CASE("CVODE: rhs failing at any call, Jacobian's included, stops step() as it should") {
+  // Every rhs call of the first steps fails in turn, once returning kCallbackFatal and once
+  // throwing. A fatal code from a call made by the finite-difference Jacobian fails the linear
+  // solver setup (CV_LSETUP_FAIL), one from any other call CV_RHSFUNC_FAIL (or
+  // CV_FIRST_RHSFUNC_ERR for the very first call); so the calls failing with CV_LSETUP_FAIL are
+  // the Jacobian's, 2 per Jacobian evaluation here, and the same calls must rethrow the exception.
+  constexpr int kSteps = 5;
+  for (const std::string method : {"cvode-bdf", "cvode-adams"}) {
+    CAPTURE(method);
+    long calls = 0;
+    long fail_at = 0;  // 1-based index of the failing call; 0: none
+    bool throw_it = false;
+    OdeSystem sys = oscillator_system();
+    const auto plain_rhs = sys.rhs;
+    sys.rhs = [&](double t, const double* x, double* xdot) {
+      if (++calls == fail_at) {
+        if (throw_it)
+          throw std::runtime_error("boom " + std::to_string(calls));
+        return solvers::kCallbackFatal;
+      }
+      return plain_rhs(t, x, xdot);
+    };
+    const double x0[] = {1.0, 0.0};
+    auto solver = solvers::make_solver(cvode_settings(method, 1e-6, 1e-9));
+    solver->initialize(sys, 0.0, x0);
+    for (int i = 0; i < kSteps; ++i) solver->step(10.0);
+    const long total = calls;
+    const auto clean = solver->stats();
+    CHECK(clean.rhs_evals == total);  // the Jacobian's calls included
+    REQUIRE(clean.jac_evals >= 1);
+
+    long jacobian_calls = 0;
+    for (fail_at = 1; fail_at <= total; ++fail_at) {
+      CAPTURE(fail_at);
+      throw_it = false;
+      calls = 0;
+      solver->initialize(sys, 0.0, x0);
+      std::string flag;
+      try {
+        for (int i = 0; i < kSteps; ++i) solver->step(10.0);
+      } catch (const SolverError& e) {
+        flag = e.flag_name();
+      }
+      if (flag == "CV_LSETUP_FAIL")
+        ++jacobian_calls;
+      else
+        CHECK((flag == "CV_RHSFUNC_FAIL" || flag == "CV_FIRST_RHSFUNC_ERR"));
+
+      throw_it = true;
+      calls = 0;
+      solver->initialize(sys, 0.0, x0);
+      const std::string expected = "boom " + std::to_string(fail_at);
+      CHECK_THROWS_WITH_AS(
+          [&] {
+            for (int i = 0; i < kSteps; ++i) solver->step(10.0);
+          }(),
+          expected.c_str(), std::runtime_error);
+      // Usable again after a restart.
+      solver->reinitialize(0.0, x0);
+      CHECK(solver->step(10.0).t > 0.0);
+    }
+    CHECK(jacobian_calls == 2 * clean.jac_evals);
   }
 }
 
@@ -807,14 +875,29 @@ MallocPhases malloc_phases(Solver& solver, const OdeSystem& sys, const std::vect
 }  // namespace
 
 TEST_CASE("CVODE: no C heap allocation in step() after the first, Jacobians included") {
+  // Before: SUNDIALS 6.4.1's own finite-difference Jacobian mallocs 3 blocks per evaluation.
+  // Now the only allocations from initialize() on are CVODE's clone of the Jacobian matrix
+  // (5 blocks) in the first step after initialize(); see cvode_solver.h.
 #ifdef BLOCKSIM_NO_MALLOC_COUNT
   MESSAGE("malloc interposition not available in this build (sanitizer or not glibc): skipped");
 #else
-  // The interposition sees SUNDIALS' and our own mallocs.
+  // The interposition must see our mallocs and SUNDIALS' (which valgrind diverts to its own).
   CHECK(count_mallocs([] {
           void* volatile p = std::malloc(16);
           std::free(p);
         }) == 1);
+  {
+    const OdeSystem sys = oscillator_system();
+    auto solver = solvers::make_solver(cvode_settings("cvode-bdf", 1e-6, 1e-9));
+    const double x0[] = {1.0, 0.0};
+    const long in_sundials = count_mallocs([&] { solver->initialize(sys, 0.0, x0); });
+    const char* preload = std::getenv("LD_PRELOAD");
+    if (in_sundials == 0 && preload != nullptr && std::strstr(preload, "vgpreload") != nullptr) {
+      MESSAGE("under valgrind SUNDIALS' mallocs bypass the interposition: skipped");
+      return;
+    }
+    REQUIRE(in_sundials > 0);
+  }
   struct Case {
     std::string what;
     OdeSystem sys;
@@ -844,6 +927,7 @@ TEST_CASE("CVODE: no C heap allocation in step() after the first, Jacobians incl
                    << s.jac_evals << ", rhs_evals " << s.rhs_evals);
     CHECK(solver->time() == c.t_end);
     CHECK(s.jac_evals >= c.min_jac_evals);
+    CHECK(m.first_step == 5);  // CVODE's saved Jacobian copy
     CHECK(m.later_steps == 0);
     CHECK(m.reinitialize == 0);
     CHECK(m.first_step_after_reinit == 0);
