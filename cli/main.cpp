@@ -38,7 +38,7 @@ void on_sigint(int) { g_stop.store(true); }
 constexpr const char* kUsage = R"(usage:
   blocksim run FILE [options]      simulate; write DIR/<name>.csv and DIR/<name>.json
   blocksim check FILE [--set ...]  validate; print the flattened blocks and execution order
-  blocksim blocks [TYPE]           block library reference (ports, parameters, equations)
+  blocksim blocks [TYPE | --list]  block library reference (ports, parameters, equations)
   blocksim graph FILE [-o OUT]     Graphviz DOT of the flattened diagram
   blocksim --version | --help
 
@@ -173,6 +173,12 @@ int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
   }
   std::map<std::string, std::vector<std::string>> by_category;
   for (const auto& t : reg.types()) by_category[reg.find(t)->doc.category].push_back(t);
+  if (o.list) {
+    for (const auto& [cat, types] : by_category)
+      for (const auto& t : types)
+        std::cout << cat << "\t" << t << "\t" << reg.find(t)->doc.summary << "\n";
+    return 0;
+  }
   for (const auto& [cat, types] : by_category) {
     std::cout << "== " << cat << " ==\n";
     for (const auto& t : types) std::cout << engine::format_doc(reg.find(t)->doc) << "\n";

@@ -71,6 +71,8 @@ Options parse(int argc, char** argv) {
       o.settings.step = parse_number(a, value(i, a));
     } else if (a == "--output-step") {
       o.settings.output_step = parse_number(a, value(i, a));
+    } else if (a == "--list" && cmd == "blocks") {
+      o.list = true;
     } else if (a == "--quiet" || a == "-q") {
       o.quiet = true;
     } else if (!a.empty() && a[0] == '-') {

@@ -29,6 +29,7 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> logs;  ///< address, name
   engine::SimSettings settings;                            ///< CLI overrides
   bool quiet = false;
+  bool list = false;  ///< blocks --list: one line per type
   std::vector<std::string> argv;
 };
 
