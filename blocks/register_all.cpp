@@ -11,7 +11,8 @@ void register_all(engine::Registry& r) {
   register_nonlinear(r);
 
   // Domain libraries: added here by the lead as they land (declare their register functions
-  // in blocks/register_all.h), e.g. register_control(r); register_cobot(r); register_arm(r);
+  // in blocks/register_all.h), e.g. register_control(r); register_arm(r);
+  register_cobot(r);
 }
 
 }  // namespace blocks

@@ -11,6 +11,8 @@ void register_math(engine::Registry& r);
 void register_continuous(engine::Registry& r);
 void register_discrete(engine::Registry& r);
 void register_nonlinear(engine::Registry& r);
+/// Resize kinematics of the cobot (blocks/cobot/register.cpp).
+void register_cobot(engine::Registry& r);
 
 /// All of the above (and the domain libraries as they are added).
 void register_all(engine::Registry& r);

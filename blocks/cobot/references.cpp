@@ -135,7 +135,37 @@ double bump_dd(double x) {
   return 384.0 * x * (1.0 - x) * (1.0 - 5.0 * x + 5.0 * x * x);  // b''(x), P-1
 }
 
+double smoothstep(double x) {
+  if (!(x > 0.0)) {
+    return 0.0;
+  }
+  if (!(x < 1.0)) {
+    return 1.0;
+  }
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));  // S(x) = 6x^5 - 15x^4 + 10x^3, SPEC 5.2
+}
+
+double smoothstep_d(double x) {
+  if (!(x > 0.0 && x < 1.0)) {
+    return 0.0;
+  }
+  const double y = x * (1.0 - x);
+  return 30.0 * y * y;  // S'(x), SPEC 5.2
+}
+
+double smoothstep_dd(double x) {
+  if (!(x > 0.0 && x < 1.0)) {
+    return 0.0;
+  }
+  return 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x);  // S''(x), SPEC 5.2
+}
+
 ResizePoint free_resize(double s, double l0, std::optional<FreeResizeWindow> window, double alpha) {
+  return free_resize(s, l0, window, alpha, ResizeProfile::kBump);
+}
+
+ResizePoint free_resize(double s, double l0, std::optional<FreeResizeWindow> window, double alpha,
+                        ResizeProfile profile) {
   ResizePoint e;
   e.E << l0, alpha;
   e.dE.setZero();
@@ -149,10 +179,14 @@ ResizePoint free_resize(double s, double l0, std::optional<FreeResizeWindow> win
     msg << "free_resize: window length w must be > 0 m, got " << win.w;
     throw std::invalid_argument(msg.str());
   }
-  const double x = (s - win.s0) / win.w;             // x, P-1
-  e.E(0) = l0 + win.dl * bump(x);                    // l_i, P-1
-  e.dE(0) = win.dl / win.w * bump_d(x);              // l_i', P-1
-  e.ddE(0) = win.dl / (win.w * win.w) * bump_dd(x);  // l_i'', P-1
+  const double x = (s - win.s0) / win.w;  // x, P-1
+  const bool bump_shape = profile == ResizeProfile::kBump;
+  const double b = bump_shape ? bump(x) : smoothstep(x);
+  const double b_d = bump_shape ? bump_d(x) : smoothstep_d(x);
+  const double b_dd = bump_shape ? bump_dd(x) : smoothstep_dd(x);
+  e.E(0) = l0 + win.dl * b;                    // l_i, P-1
+  e.dE(0) = win.dl / win.w * b_d;              // l_i', P-1
+  e.ddE(0) = win.dl / (win.w * win.w) * b_dd;  // l_i'', P-1
   return e;
 }
 

@@ -63,6 +63,18 @@ double bump_d(double x);
 /// d2b/dx2 = 384 x (1-x) (1 - 5x + 5x^2) inside (0, 1), else 0 (SPEC 5.2). [P]
 double bump_dd(double x);
 
+/// P-1 alternative: C^2 smoothstep S(x) = 6x^5 - 15x^4 + 10x^3 on (0, 1), 0 for x <= 0 and
+/// 1 for x >= 1 (SPEC 5.2, monotone expansion). [P]
+double smoothstep(double x);
+/// dS/dx = 30 x^2 (1-x)^2 inside (0, 1), else 0. [P]
+double smoothstep_d(double x);
+/// d2S/dx2 = 60 x (1-x) (1-2x) inside (0, 1), else 0. [P]
+double smoothstep_dd(double x);
+
+/// Shape of a free-resize window (SPEC 5.2): the P-1 bump (expand and retract) or the
+/// smoothstep (expand and stay). [P]
+enum class ResizeProfile { kBump, kSmoothstep };
+
 /// One free-resize window of proposal P-1 (SPEC 5.2): expansion starts at s0, lasts w, peak
 /// amplitude dl. [P]
 struct FreeResizeWindow {
@@ -75,6 +87,11 @@ struct FreeResizeWindow {
 /// l_i'' = (dl/w^2) b''(x); l_i = l0 without a window; alpha_i constant. l0 in m, alpha in rad.
 /// Throws std::invalid_argument if the window has w <= 0. [P]
 ResizePoint free_resize(double s, double l0, std::optional<FreeResizeWindow> window, double alpha);
+
+/// `free_resize` with the window shape chosen: kBump as above, kSmoothstep with S(x) in place
+/// of b(x) (l_i = l0 + dl S(x) stays at l0 + dl after the window). [P]
+ResizePoint free_resize(double s, double l0, std::optional<FreeResizeWindow> window, double alpha,
+                        ResizeProfile profile);
 
 /// Constant size: E_i = [l, alpha], E_i' = E_i'' = 0 (E-5.4.1, chapter 7 size references).
 ResizePoint constant_size(double l, double alpha);

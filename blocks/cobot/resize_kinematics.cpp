@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -10,10 +11,8 @@ namespace blocks::cobot {
 namespace {
 
 // SPEC 2.9 guard: sigma_i, t_i and phi_i are undefined and phi_dot_i unbounded at |v_i| = 0.
-void require_wheel_moves(double speed, const std::string& who) {
-  if (std::isfinite(speed) && speed >= kMinWheelPathSpeed) {
-    return;
-  }
+// Reports the failure; `who` is built only here, so the passing path does not allocate.
+[[noreturn]] void wheel_does_not_move(double speed, const std::string& who) {
   std::ostringstream msg;
   msg.precision(6);
   if (!std::isfinite(speed)) {
@@ -26,6 +25,31 @@ void require_wheel_moves(double speed, const std::string& who) {
         << " (sigma_i, t_i, phi_i undefined, phi_dot_i unbounded; SPEC 2.9 guard)";
   }
   throw std::domain_error(msg.str());
+}
+
+bool wheel_moves(double speed) {
+  return std::isfinite(speed) && speed >= kMinWheelPathSpeed;
+}
+
+// S-75: atan2 in (-pi, pi]; std::atan2 returns -pi for y = -0, x < 0.
+double angle_of(const Eigen::Vector2d& v) {
+  const double phi = std::atan2(v(1), v(0));
+  return phi <= -std::numbers::pi ? std::numbers::pi : phi;
+}
+
+// Q_i, sigma_i, t_i from J_i(R) T and J_i(E) E_i' (shared by chapter4_route and
+// chapter4_tangent so both give the same bits).
+void tangent_terms(const Eigen::Vector2d& JRT, const Eigen::Vector2d& JEE,
+                   const WheelGeometry& geometry, const char* who, double& Q, double& sigma,
+                   Eigen::Vector2d& v, Eigen::Vector2d& t) {
+  Q = JRT.dot(JRT) + 2.0 * JEE.dot(JRT) + JEE.dot(JEE);  // Q_i, eq. (4.13) corrected / S-23
+  v = JRT + JEE;                                         // v_i, S-39
+  const double speed = std::sqrt(std::max(Q, 0.0));
+  if (!wheel_moves(speed)) {
+    wheel_does_not_move(speed, std::string(who) + "(" + geometry.name() + ")");
+  }
+  sigma = 1.0 / std::sqrt(Q);     // sigma_i = Q_i^(-1/2), S-23 (ER-1)
+  t = JRT * sigma + JEE * sigma;  // t_i, eq. (4.6) / S-17
 }
 
 // Rows T^T H_(R) + E'^T H_(R,E) of M_R,i, eq. (4.22) corrected / S-28.
@@ -56,14 +80,11 @@ WheelKinematics chapter4_route(const WheelGeometry& geometry, const PathPoint& p
   const WheelDerivatives w = geometry.eval(path.R, resize.E);  // J_i(R), J_i(E), H, (4.4)-(4.5)
 
   WheelKinematics k;
-  k.r = w.r;                                               // r_i, eq. (4.2) / S-14
-  const Eigen::Vector2d JRT = w.J_R * T;                   // J_i(R) T
-  const Eigen::Vector2d JEE = w.J_E * dE;                  // J_i(E) E_i'
-  k.Q = JRT.dot(JRT) + 2.0 * JEE.dot(JRT) + JEE.dot(JEE);  // Q_i, eq. (4.13) corrected / S-23
-  k.v = JRT + JEE;                                         // v_i, S-39
-  require_wheel_moves(std::sqrt(std::max(k.Q, 0.0)), "chapter4_route(" + geometry.name() + ")");
-  k.sigma = 1.0 / std::sqrt(k.Q);       // sigma_i = Q_i^(-1/2), S-23 (ER-1)
-  k.t = JRT * k.sigma + JEE * k.sigma;  // t_i, eq. (4.6) / S-17
+  k.r = w.r;                               // r_i, eq. (4.2) / S-14
+  const Eigen::Vector2d JRT = w.J_R * T;   // J_i(R) T
+  const Eigen::Vector2d JEE = w.J_E * dE;  // J_i(E) E_i'
+  // Q_i, sigma_i, v_i, t_i: (4.13) corrected / S-23, S-39, (4.6) / S-17
+  tangent_terms(JRT, JEE, geometry, "chapter4_route", k.Q, k.sigma, k.v, k.t);
 
   k.M_iR = m_r(w, path, resize);                        // M_R,i, eq. (4.22) corrected / S-28 (ER-3)
   k.M_iE = m_e(w, path, resize);                        // M_E,i, eq. (4.24) / S-29
@@ -82,15 +103,35 @@ WheelKinematics chapter4_route(const WheelGeometry& geometry, const PathPoint& p
   k.kappa = cross2(k.t, k.kn);          // signed curvature t_i x kappa_i n_i, S-45
   k.u = U / k.sigma;                    // u_i = U / sigma_i, eq. (4.14) corrected / S-24 (ER-2)
   k.phi_dot = k.u * cross2(k.t, k.kn);  // phi_dot_i = u_i t_i x kappa_i n_i, eq. (4.1) / S-13
-  k.phi = std::atan2(k.t(1), k.t(0));   // phi_i, S-75
+  k.phi = angle_of(k.t);                // phi_i, S-75
+  return k;
+}
+
+WheelTangentTerms chapter4_tangent(const WheelGeometry& geometry, const Eigen::Vector3d& R,
+                                   const Eigen::Vector3d& T, const Eigen::Vector2d& E,
+                                   const Eigen::Vector2d& dE) {
+  const WheelDerivatives w = geometry.eval(R, E);  // J_i(R), J_i(E), (4.4)-(4.5) / S-16
+  WheelTangentTerms k;
+  k.J_R = w.J_R;
+  k.J_E = w.J_E;
+  const Eigen::Vector2d JRT = w.J_R * T;   // J_i(R) T
+  const Eigen::Vector2d JEE = w.J_E * dE;  // J_i(E) E_i'
+  // Q_i, sigma_i, v_i, t_i: (4.13) corrected / S-23, S-39, (4.6) / S-17
+  tangent_terms(JRT, JEE, geometry, "chapter4_tangent", k.Q, k.sigma, k.v, k.t);
   return k;
 }
 
 WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, double U,
                             double l_u) {
+  return closed_form_offset(path, resize, U, 0.0, l_u);
+}
+
+WheelKinematics closed_form_offset(const PathPoint& path, const ResizePoint& resize, double U,
+                                   double d, double l_u) {
   if (!(l_u > 0.0) || !std::isfinite(l_u)) {
     std::ostringstream msg;
-    msg << "closed_form: unit constant l_u must be finite and > 0 [m/rad], got " << l_u;
+    msg << (d == 0.0 ? "closed_form" : "closed_form_offset")
+        << ": unit constant l_u must be finite and > 0 [m/rad], got " << l_u;
     throw std::invalid_argument(msg.str());
   }
   const Eigen::Vector3d& T = path.T;
@@ -107,22 +148,35 @@ WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, do
   const double omega_p = kN(2) / l_u + resize.ddE(1);  // omega_i', SPEC 2.9
 
   WheelKinematics k;
-  k.r = path.R.head<2>() + l * e_r;                      // r_i, S-73 / eqs. (5.1), (5.2)
-  k.v = T.head<2>() + l_p * e_r + l * omega * e_t;       // v_i, S-48
-  k.a = kN.head<2>() + (l_pp - l * omega * omega) * e_r  // a_i, S-49
-        + (2.0 * l_p * omega + l * omega_p) * e_t;
+  k.r = path.R.head<2>() + l * e_r;  // r_i, S-73 / eqs. (5.1), (5.2)
+  if (d != 0.0) {
+    k.r += d * e_t;  // + d e_t (offset operator, header)
+  }
+  k.v = T.head<2>() + (l_p - d * omega) * e_r + l * omega * e_t;       // v_i, S-48 (+ offset terms)
+  k.a = kN.head<2>() + (l_pp - d * omega_p - l * omega * omega) * e_r  // a_i, S-49 (+ offset)
+        + (2.0 * l_p * omega + l * omega_p - d * omega * omega) * e_t;
   k.Q = k.v.squaredNorm();  // Q_i = |v_i|^2, S-23
   const double speed = std::sqrt(k.Q);
-  require_wheel_moves(speed, "closed_form");
+  if (!wheel_moves(speed)) {
+    std::ostringstream who;
+    who << "closed_form";
+    if (d != 0.0) {
+      who << "_offset(d=" << d << ")";
+    }
+    wheel_does_not_move(speed, who.str());
+  }
   k.sigma = 1.0 / speed;  // sigma_i = 1/|v_i|, S-41
   k.t = k.v / speed;      // t_i, S-42
 
-  const double lc = (l * c * omega + s_ * l_p);  // SPEC 2.8, M_R,i and M_E,i entries
-  const double ls = (l * s_ * omega - c * l_p);
-  k.M_iR << 0.0, 0.0, -lc / l_u,  // M_R,i, SPEC 2.8
-      0.0, 0.0, -ls / l_u;
-  k.M_iE << -s_ * omega, -lc,  // M_E,i, SPEC 2.8
-      c * omega, -ls;
+  const double q_x = -l * c + d * s_;         // d2x/dpsi2, wheel_geometry.h
+  const double q_y = -l * s_ - d * c;         // d2y/dpsi2
+  const double A_x = q_x * omega - s_ * l_p;  // SPEC 2.8 (d = 0: -(l c omega + s_ l'))
+  const double A_y = q_y * omega + c * l_p;   // SPEC 2.8 (d = 0: -(l s_ omega - c l'))
+
+  k.M_iR << 0.0, 0.0, A_x / l_u,  // M_R,i, SPEC 2.8 / header
+      0.0, 0.0, A_y / l_u;
+  k.M_iE << -s_ * omega, A_x,  // M_E,i, SPEC 2.8 / header
+      c * omega, A_y;
 
   const double va = k.v.dot(k.a);
   const double vxa = cross2(k.v, k.a);
@@ -131,7 +185,7 @@ WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, do
   k.kappa = vxa / (k.Q * speed);              // kappa_i, S-45
   k.u = U * speed;                            // u_i = U |v_i|, S-41
   k.phi_dot = U * vxa / k.Q;                  // phi_dot_i, S-46
-  k.phi = std::atan2(k.v(1), k.v(0));         // phi_i, S-47 / S-75
+  k.phi = angle_of(k.v);                      // phi_i, S-47 / S-75
   return k;
 }
 

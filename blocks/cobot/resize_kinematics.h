@@ -7,7 +7,7 @@
 ///   * `chapter4_route`: the dissertation's route through the Jacobians and Hessians of any
 ///     wheel operator L_i (S-17, S-23..S-35, S-30, S-24, S-13), corrected forms ER-1..ER-6;
 ///   * `closed_form`: the prototype operator only, through v_i = dr_i/ds and a_i = d2r_i/ds2
-///     (S-41..S-49).
+///     (S-41..S-49); `closed_form_offset` the same for the offset operator of OffsetGeometry.
 /// They agree to rounding (SPEC A.1); the tests hold them to each other and to finite
 /// differences of r_i(s).
 ///
@@ -73,12 +73,54 @@ inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 WheelKinematics chapter4_route(const WheelGeometry& geometry, const PathPoint& path,
                                const ResizePoint& resize, double U);
 
+/// The first-order part of the chapter-4 route (what Fig 5.4's WheelTangent computes).
+struct WheelTangentTerms {
+  Eigen::Matrix<double, 2, 3> J_R;  ///< J_i(R), eq. (4.4) / S-16 [-]
+  Eigen::Matrix2d J_E;              ///< J_i(E), eq. (4.5) / S-16 [-, m/rad]
+  Eigen::Vector2d v;                ///< v_i = J_i(R) T + J_i(E) E_i', S-39 [-]
+  double Q = 0.0;                   ///< Q_i = |v_i|^2, eq. (4.13) corrected / S-23 [-]
+  double sigma = 0.0;               ///< sigma_i = ds/ds_i = Q_i^(-1/2), S-23 (ER-1) [-]
+  Eigen::Vector2d t;                ///< t_i, eq. (4.6) / S-17 [-]
+};
+
+/// J_i(R), J_i(E) of `geometry` at (R, E_i), then Q_i (4.13)/S-23, sigma_i = Q_i^(-1/2) and
+/// t_i (4.6)/S-17 exactly as `chapter4_route` computes them (same operations, same bits).
+/// Throws std::domain_error like `chapter4_route`.
+WheelTangentTerms chapter4_tangent(const WheelGeometry& geometry, const Eigen::Vector3d& R,
+                                   const Eigen::Vector3d& T, const Eigen::Vector2d& E,
+                                   const Eigen::Vector2d& dE);
+
 /// Closed form for the prototype operator (5.1), (5.2): v_i (S-48), a_i (S-49), then
 /// sigma_i, u_i (S-41), t_i (S-42), d2s/ds_i^2 (S-43), kappa_i n_i (S-44), kappa_i (S-45),
 /// phi_dot_i (S-46), phi_i (S-47, S-75); M_R,i, M_E,i from the products of SPEC 2.8.
 /// l_u: unit constant [m/rad]. Throws std::domain_error like `chapter4_route`.
+/// Same as `closed_form_offset(path, resize, U, 0.0, l_u)`.
 WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, double U,
                             double l_u = 1.0);
+
+/// Closed form for the offset operator of `OffsetGeometry` (wheel at perpendicular offset d
+/// from its slide; d = 0 is the prototype). Not in the dissertation; derived like S-48/S-49.
+/// With psi_i = R_3/l_u + alpha_i, e_r = [cos psi_i, sin psi_i], e_t = [-sin psi_i, cos psi_i],
+/// de_r/ds = omega_i e_t, de_t/ds = -omega_i e_r, omega_i = T_3/l_u + alpha_i',
+/// omega_i' = kappaN_3/l_u + alpha_i'':
+///
+///   r_i = [X, Y] + l_i e_r + d e_t
+///   v_i = [T_1, T_2] + (l_i' - d omega_i) e_r + l_i omega_i e_t
+///   a_i = [kN_1, kN_2] + (l_i'' - d omega_i' - l_i omega_i^2) e_r
+///                      + (2 l_i' omega_i + l_i omega_i' - d omega_i^2) e_t
+///
+/// (differentiate v_i once more: d/ds[(l' - d omega) e_r] = (l'' - d omega') e_r +
+/// (l' - d omega) omega e_t, d/ds[l omega e_t] = (l' omega + l omega') e_t - l omega^2 e_r).
+/// Then S-41..S-47 as for the prototype. The M matrices follow from the Hessians in
+/// wheel_geometry.h, with q_x = -l c + d s_, q_y = -l s_ - d c (c = cos psi_i, s_ = sin psi_i),
+/// A_x = q_x omega_i - s_ l_i', A_y = q_y omega_i + c l_i':
+///
+///   M_R,i = [[0, 0, A_x/l_u], [0, 0, A_y/l_u]]      M_E,i = [[-s_ omega_i, A_x], [c omega_i, A_y]]
+///
+/// (with d = 0 these are the SPEC 2.8 products). d [m], l_u [m/rad] > 0. Throws
+/// std::domain_error like `chapter4_route`, std::invalid_argument for l_u <= 0.
+WheelKinematics closed_form_offset(const PathPoint& path, const ResizePoint& resize, double U,
+                                   double d, double l_u = 1.0);
 
 /// v_i = dr_i/ds = J_i(R) T + J_i(E) E_i', S-39 (no guard).
 Eigen::Vector2d direct_wheel_velocity(const WheelGeometry& geometry, const PathPoint& path,

@@ -269,3 +269,10 @@ TEST_CASE("Both routes match FD of r_i(s) with l_u = 0.8 m/rad (theta = R_3 / l_
     return blocks::cobot::closed_form(p, e, 0.5, 0.8);
   });
 }
+
+TEST_CASE("closed_form_offset (d = 0.03) matches FD of the offset r_i(s)") {
+  const blocks::cobot::OffsetGeometry g(0.03);
+  check_against_fd(g, [](const PathPoint& p, const ResizePoint& e) {
+    return blocks::cobot::closed_form_offset(p, e, 0.5, 0.03);
+  });
+}

@@ -45,6 +45,7 @@ constexpr Tol kFiniteDiff{1e-7, 1e-7};  // central differences, h ~ 1e-5
 constexpr Tol kPrinted10{1e-9, 0.0};    // SPEC A.8 prints 10 decimals (rounding <= 5e-11)
 constexpr Tol kPrinted5{5e-6, 0.0};     // half a unit in the 5th printed decimal
 constexpr Tol kPrinted4{5e-5, 0.0};     // half a unit in the 4th printed decimal
+constexpr Tol kExactTol{0.0, 0.0};      // the same operations on the same numbers
 
 // "" when |got - want| <= tol element-wise, else a report with both values and the worst index.
 template <class A, class B>
@@ -553,4 +554,138 @@ TEST_CASE("Fig 5.10: line + free resize: phi_2 = pi/2, u_2 = U, ranges of wheels
   constexpr Tol kPrinted2{5e-3, 0.0};
   CHECK_NEAR(pd_min, -3.49, kPrinted2);
   CHECK_NEAR(pd_max, 3.49, kPrinted2);
+}
+
+// =============================================================================================
+// Offset operator: closed form (resize_kinematics.h) against the chapter-4 route
+
+namespace {
+
+// Random workspace and resize states in the ranges of the route test above.
+PathPoint path_point_random(std::mt19937& rng) {
+  std::uniform_real_distribution<double> U1(-1.0, 1.0);
+  return path_point(Vector3d(U1(rng), U1(rng), kPi * U1(rng)), Vector3d(U1(rng), U1(rng), U1(rng)),
+                    2.0 * Vector3d(U1(rng), U1(rng), U1(rng)));
+}
+
+ResizePoint resize_point_random(std::mt19937& rng) {
+  std::uniform_real_distribution<double> U1(-1.0, 1.0);
+  ResizePoint e;
+  e.E = Vector2d(0.2 + 0.15 * U1(rng), kPi * U1(rng));
+  e.dE = Vector2d(U1(rng), U1(rng));
+  e.ddE = 2.0 * Vector2d(U1(rng), U1(rng));
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("chapter4_route(OffsetGeometry) equals closed_form_offset on random states") {
+  // The brief's "Jacobian/Hessian route equals direct differentiation of r_i(s)" for the second
+  // geometry: same measure and tolerance as the prototype test above (SPEC A.1: relative 1e-10
+  // between routes; states with |v_i| < 0.05 skipped).
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> U1(-1.0, 1.0);
+  double worst = 0.0;
+  int used = 0;
+  const auto rel = [](const auto& got, const auto& want) {
+    return Eigen::Matrix<double, Eigen::Dynamic, 1>((got - want).reshaped()).norm() /
+           (Eigen::Matrix<double, Eigen::Dynamic, 1>(want.reshaped()).norm() + 1e-3);
+  };
+  const auto rel1 = [](double got, double want) {
+    return std::abs(got - want) / (std::abs(want) + 1e-3);
+  };
+  for (const double d : {0.03, -0.05, 0.12}) {
+    for (const double l_u : {1.0, 0.5, 2.0}) {
+      const blocks::cobot::OffsetGeometry g(d, l_u);
+      for (int n = 0; n < 1000; ++n) {
+        PathPoint p;
+        p.R = Vector3d(U1(rng), U1(rng), kPi * U1(rng));
+        p.T = Vector3d(U1(rng), U1(rng), U1(rng));
+        p.kN = 2.0 * Vector3d(U1(rng), U1(rng), U1(rng));
+        ResizePoint e;
+        e.E = Vector2d(0.2 + 0.15 * U1(rng), kPi * U1(rng));
+        e.dE = Vector2d(U1(rng), U1(rng));
+        e.ddE = 2.0 * Vector2d(U1(rng), U1(rng));
+        const double U = U1(rng);
+        if (blocks::cobot::direct_wheel_velocity(g, p, e).norm() < 0.05) {
+          continue;
+        }
+        ++used;
+        const WheelKinematics a = blocks::cobot::chapter4_route(g, p, e, U);
+        const WheelKinematics b = blocks::cobot::closed_form_offset(p, e, U, d, l_u);
+        for (const double err :
+             {rel(a.r, b.r), rel(a.v, b.v), rel(a.a, b.a), rel1(a.Q, b.Q), rel1(a.sigma, b.sigma),
+              rel(a.t, b.t), rel(a.M_iR, b.M_iR), rel(a.M_iE, b.M_iE), rel1(a.d2s_dsi2, b.d2s_dsi2),
+              rel(a.kn, b.kn), rel1(a.kappa, b.kappa), rel1(a.u, b.u), rel1(a.phi_dot, b.phi_dot),
+              std::abs(std::remainder(a.phi - b.phi, 2.0 * kPi))}) {
+          worst = std::max(worst, err);
+        }
+      }
+    }
+  }
+  MESSAGE("offset closed form vs chapter-4 route: worst relative difference " << worst);
+  CHECK(used > 7000);
+  CHECK(worst <= 1e-10);
+}
+
+TEST_CASE("closed_form_offset with d = 0 is closed_form; r_i is OffsetGeometry::position") {
+  std::mt19937 rng(44);
+  for (int n = 0; n < 200; ++n) {
+    const PathPoint p = path_point_random(rng);
+    const ResizePoint e = resize_point_random(rng);
+    const WheelKinematics a = blocks::cobot::closed_form(p, e, 0.4, 0.7);
+    const WheelKinematics b = blocks::cobot::closed_form_offset(p, e, 0.4, 0.0, 0.7);
+    CHECK_NEAR(a.r, b.r, kExactTol);  // same operations: identical
+    CHECK_NEAR(a.a, b.a, kExactTol);
+    CHECK_NEAR(a.kn, b.kn, kExactTol);
+    CHECK_NEAR(a.M_iE, b.M_iE, kExactTol);
+    CHECK(a.phi_dot == b.phi_dot);
+    const blocks::cobot::OffsetGeometry g(0.04, 0.7);
+    CHECK_NEAR(blocks::cobot::closed_form_offset(p, e, 0.4, 0.04, 0.7).r, g.position(p.R, e.E),
+               kRoundoff);
+  }
+}
+
+TEST_CASE("chapter4_tangent gives chapter4_route's J, Q_i, sigma_i, t_i bit for bit") {
+  std::mt19937 rng(45);
+  const blocks::cobot::OffsetGeometry g(0.03, 0.9);
+  for (int n = 0; n < 100; ++n) {
+    const PathPoint p = path_point_random(rng);
+    const ResizePoint e = resize_point_random(rng);
+    const WheelKinematics k = blocks::cobot::chapter4_route(g, p, e, 0.5);
+    const blocks::cobot::WheelTangentTerms t =
+        blocks::cobot::chapter4_tangent(g, p.R, p.T, e.E, e.dE);
+    const blocks::cobot::WheelDerivatives w = g.eval(p.R, e.E);
+    CHECK_NEAR(t.J_R, w.J_R, kExactTol);
+    CHECK_NEAR(t.J_E, w.J_E, kExactTol);
+    CHECK_NEAR(t.v, k.v, kExactTol);
+    CHECK_NEAR(t.t, k.t, kExactTol);
+    CHECK(t.Q == k.Q);
+    CHECK(t.sigma == k.sigma);
+  }
+}
+
+TEST_CASE("Guard: closed_form_offset and chapter4_tangent at |v_i| = 0 throw std::domain_error") {
+  // Offset wheel, psi = 0: v_i = [T_1 - d T_3, T_2 + l T_3] = 0 for T = [d, -l, 1].
+  const PathPoint q = path_point(Vector3d::Zero(), Vector3d(0.03, -0.2, 1), Vector3d::Zero());
+  const ResizePoint e = blocks::cobot::constant_size(0.2, 0.0);
+  CHECK_THROWS_WITH_AS(blocks::cobot::closed_form_offset(q, e, 0.5, 0.03),
+                       doctest::Contains("closed_form_offset(d=0.03): wheel is at the "
+                                         "instantaneous centre of rotation"),
+                       std::domain_error);
+  const blocks::cobot::OffsetGeometry off(0.03);
+  CHECK_THROWS_WITH_AS(blocks::cobot::chapter4_tangent(off, q.R, q.T, e.E, e.dE),
+                       doctest::Contains("instantaneous centre of rotation"), std::domain_error);
+}
+
+TEST_CASE("phi_i excludes -pi: a tangent along -X gives +pi on both routes (S-75)") {
+  // alpha = pi, l' = -0, T = [-1, -0, 0]: the closed form's v_i = [-1, -0] exactly, and
+  // std::atan2(-0.0, -1) = -pi, which S-75 excludes.
+  const PathPoint p = path_point(Vector3d::Zero(), Vector3d(-1, -0.0, 0), Vector3d::Zero());
+  ResizePoint e = blocks::cobot::constant_size(0.2, kPi);
+  e.dE << -0.0, 0.0;
+  REQUIRE(std::atan2(blocks::cobot::closed_form(p, e, 0.5).v(1), -1.0) == -kPi);
+  for (const WheelKinematics& k : both_routes(p, e, 0.5)) {
+    CHECK(k.phi == kPi);
+  }
 }

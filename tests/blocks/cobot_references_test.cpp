@@ -301,3 +301,42 @@ TEST_CASE("free_resize without a window, constant_size, rejected window length")
       blocks::cobot::free_resize(0.3, 0.2, blocks::cobot::FreeResizeWindow{0.1, 0.0, 0.05}, 1.0),
       doctest::Contains("window length w must be > 0 m, got 0"), std::invalid_argument);
 }
+
+TEST_CASE("P-1 smoothstep S(x) = 6x^5 - 15x^4 + 10x^3: monotone, C^2, FD consistency") {
+  using blocks::cobot::smoothstep;
+  using blocks::cobot::smoothstep_d;
+  using blocks::cobot::smoothstep_dd;
+  CHECK_CLOSE(smoothstep(0.5), 0.5, kRoundoff);
+  CHECK_CLOSE(smoothstep_d(0.5), 1.875, kRoundoff);  // max S' = 30/16
+  double prev = 0.0;
+  for (const double x : linspace(0.0, 1.0, 1001)) {
+    CHECK(smoothstep(x) >= prev);  // monotone
+    prev = smoothstep(x);
+  }
+  for (const double x : linspace(0.01, 0.99, 50)) {
+    CHECK_CLOSE(central(smoothstep, x), smoothstep_d(x), fd_tol(smoothstep_d(x)));
+    CHECK_CLOSE(central(smoothstep_d, x), smoothstep_dd(x), fd_tol(smoothstep_dd(x)));
+  }
+  // Held at 0 before and 1 after; S' and S'' vanish at both ends (C^2 joins).
+  for (const double x : {-0.5, 0.0}) {
+    CHECK(smoothstep(x) == 0.0);
+  }
+  for (const double x : {1.0, 1.5}) {
+    CHECK(smoothstep(x) == 1.0);
+  }
+  for (const double x : {-0.5, 0.0, 1.0, 1.5}) {
+    CHECK(smoothstep_d(x) == 0.0);
+    CHECK(smoothstep_dd(x) == 0.0);
+  }
+  CHECK_CLOSE(smoothstep(1e-6), 0.0, kRoundoff);
+  CHECK_CLOSE(smoothstep(1.0 - 1e-6), 1.0, kRoundoff);
+  // free_resize with the smoothstep: l0 + dl after the window, l0 before.
+  const blocks::cobot::FreeResizeWindow win{0.1, 0.4, 0.05};
+  const auto e = [&](double s) {
+    return blocks::cobot::free_resize(s, 0.2, win, 1.0, blocks::cobot::ResizeProfile::kSmoothstep);
+  };
+  CHECK(e(0.05).E(0) == 0.2);
+  CHECK_CLOSE(e(0.7).E(0), 0.25, kRoundoff);
+  CHECK(e(0.7).dE(0) == 0.0);
+  CHECK_CLOSE(e(0.3).E(0), 0.225, kRoundoff);  // S(0.5) = 0.5
+}

@@ -1,0 +1,40 @@
+#pragma once
+/// Arc length of the workspace reference as a ramp in time, and its slope (Fig 5.7, Fig 5.1
+/// "ArcLength" and "Speed").
+///
+///   s = s0 + U t,   U constant                                                Fig 5.7 / S-60
+///
+///   port  dir  size  unit  symbol
+///   s     out  1     m     s   arc length of the reference motion
+///   U     out  1     m/s   U = ds/dt (signed; negative runs the path backwards, SPEC 3.7)
+///
+/// Parameters U [m/s] (0.5, SPEC 5.1), s0 [m] (0). No inputs, no state: s is a function of
+/// time only (continuous sample time), U is constant.
+
+#include <string>
+
+#include "engine/block.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+class ArcLengthSource final : public engine::Block {
+ public:
+  ArcLengthSource(std::string id, double U = 0.5, double s0 = 0.0)
+      : Block(std::move(id), "ArcLengthSource"), U_(U), s0_(s0) {
+    declare_output("s", engine::Shape::scalar(), &ArcLengthSource::calc_s,
+                   engine::Feedthrough::all(), "m");
+    declare_output("U", engine::Shape::scalar(), &ArcLengthSource::calc_U,
+                   engine::Feedthrough::all(), "m/s");
+  }
+
+ private:
+  void calc_s(const engine::Eval& ev, engine::VectorRef s) const {
+    s[0] = s0_ + U_ * ev.t();  // s = s0 + U t, Fig 5.7 / S-60
+  }
+  void calc_U(const engine::Eval&, engine::VectorRef U) const { U[0] = U_; }
+
+  double U_, s0_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,67 @@
+#pragma once
+/// WheelKinematics: the closed-form route of SPEC 2.9 in one block, prototype operator
+/// (eqs. (5.1), (5.2) / S-37, S-38). Same numbers as WheelTangent + WheelCurvature +
+/// WheelSpeed + SteeringRate + RefWheelPosition + Atan2 (SPEC A.1: equal to rounding).
+///
+///   v_i = [T_1, T_2] + l_i' e_r,i + l_i omega_i e_t,i                                  S-48
+///   a_i = [kN_1, kN_2] + (l_i'' - l_i omega_i^2) e_r,i + (2 l_i' omega_i + l_i omega_i') e_t,i
+///                                                                                    S-49
+///   sigma_i = 1/|v_i|,  u_i = U |v_i|                                                  S-41
+///   t_i = v_i/|v_i|                                                                    S-42
+///   kappa_i n_i = a_i/|v_i|^2 - (v_i . a_i) v_i/|v_i|^4                                S-44
+///   phi_dot_i = U (v_i x a_i)/|v_i|^2                                                  S-46
+///   phi_i = atan2(t_i,y, t_i,x) in (-pi, pi]                                     S-47, S-75
+///   r_i = [X, Y] + l_i e_r,i                                                           S-73
+///
+/// with psi_i = R_3/l_u + alpha_i, e_r,i = [cos psi_i, sin psi_i], e_t,i = [-sin psi_i,
+/// cos psi_i], omega_i = T_3/l_u + alpha_i', omega_i' = kN_3/l_u + alpha_i''.
+///
+///   port       dir  size  unit            symbol
+///   R          in   3     m               R = [X, Y, l_u theta]
+///   T          in   3     –               T = dR/ds
+///   kN         in   3     1/m             kappaN = d2R/ds2
+///   E          in   2     [m, rad]        E_i = [l_i, alpha_i]
+///   dE         in   2     [–, rad/m]      E_i'
+///   ddE        in   2     [1/m, rad/m^2]  E_i''
+///   U          in   1     m/s             U = ds/dt (signed)
+///   t_i        out  2     –               wheel unit tangent
+///   kn_i       out  2     1/m             kappa_i n_i
+///   sigma_i    out  1     –               ds/ds_i
+///   u_i        out  1     m/s             wheel speed
+///   phi_dot_i  out  1     rad/s           world steering rate
+///   r_i        out  2     m               wheel position
+///   phi_i      out  1     rad             world steering angle (checking only, SPEC 3.6)
+///
+/// Parameter l_u [m/rad] (> 0). Stateless. Feedthrough: r_i from R, E; t_i, sigma_i, phi_i
+/// from R, T, E, dE; u_i from those and U; kn_i from R, T, kN, E, dE, ddE; phi_dot_i from all.
+/// Every output but r_i throws std::domain_error when |v_i| < 1e-9 (SPEC 2.9 guard). Each
+/// output evaluates the closed form on its own (one sin/cos pair and ~60 flops, no allocation).
+
+#include <string>
+
+#include "blocks/cobot/wheel_geometry.h"
+#include "engine/block.h"
+
+namespace blocks {
+
+class WheelKinematics final : public engine::Block {
+ public:
+  /// l_u: unit constant [m/rad], > 0 (engine::ParameterError otherwise).
+  WheelKinematics(std::string id, double l_u = 1.0);
+  /// Unit constant l_u [m/rad].
+  double l_u() const { return geometry_.l_u(); }
+
+ private:
+  void calc_t(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_kn(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_sigma(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_u(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_phi_dot(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_r(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_phi(const engine::Eval& ev, engine::VectorRef y) const;
+
+  cobot::PrototypeGeometry geometry_;  // r_i only; the other outputs use the closed form
+  engine::InputPort R_, T_, kN_, E_, dE_, ddE_, U_;
+};
+
+}  // namespace blocks

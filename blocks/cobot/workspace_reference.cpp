@@ -1,0 +1,247 @@
+#include "blocks/cobot/workspace_reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <regex>
+#include <sstream>
+
+#include "blocks/cobot/references.h"
+#include "blocks/math/checks.h"
+#include "engine/errors.h"
+#include "engine/eval.h"
+#include <muParser.h>
+
+namespace blocks {
+namespace {
+
+double mu_floor(double x) {
+  return std::floor(x);
+}
+double mu_ceil(double x) {
+  return std::ceil(x);
+}
+double mu_fmod(double x, double y) {
+  return std::fmod(x, y);
+}
+double mu_pow(double x, double y) {
+  return std::pow(x, y);
+}
+double mu_hypot(double x, double y) {
+  return std::hypot(x, y);
+}
+
+// "name[k]" -> "name__k" (muparser has no indexing), as Fcn does.
+const std::regex kIndexed(R"(\b([A-Za-z_]\w*)\[\s*(\d+)\s*\])");
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string fmt(const Eigen::Vector3d& v) {
+  return "[" + fmt(v(0)) + ", " + fmt(v(1)) + ", " + fmt(v(2)) + "]";
+}
+
+}  // namespace
+
+// Three comma-separated muparser expressions in s, compiled once; eval() does not allocate.
+class WorkspaceReference::UserExpr {
+ public:
+  UserExpr(const std::string& attr, const std::string& text, const engine::ExpressionScope* params,
+           double s_probe) {
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+      throw engine::ParameterError(attr, "attribute '" + attr +
+                                             "': required for path=\"user\" (three "
+                                             "comma-separated expressions in s)");
+    try {
+      parser_.DefineFun("floor", mu_floor);
+      parser_.DefineFun("ceil", mu_ceil);
+      parser_.DefineFun("fmod", mu_fmod);
+      parser_.DefineFun("pow", mu_pow);
+      parser_.DefineFun("hypot", mu_hypot);
+      parser_.DefineVar("s", &s_);
+      parser_.DefineConst("pi", std::numbers::pi);
+      parser_.DefineConst("e", std::numbers::e);
+      if (params) {
+        for (const std::string& name : params->names()) {
+          const engine::Value* v = params->find(name);
+          if (!v || name == "s")
+            continue;  // the block's own s shadows a parameter of that name
+          if (v->size() == 1) {
+            parser_.DefineConst(name, (*v)(0, 0));
+          } else if (v->cols() == 1) {
+            for (Eigen::Index k = 0; k < v->rows(); ++k)
+              parser_.DefineConst(name + "__" + std::to_string(k + 1), (*v)(k, 0));
+          }
+        }
+      }
+      parser_.SetExpr(std::regex_replace(text, kIndexed, "$1__$2"));
+      s_ = s_probe;
+      int n = 0;
+      parser_.Eval(n);  // compiles to bytecode once; later evaluations reuse it
+      if (n != 3)
+        throw engine::ParameterError(attr, "attribute '" + attr +
+                                               "': expected 3 comma-separated expressions in s " +
+                                               "(X, Y and l_u theta components), got " +
+                                               std::to_string(n) + " in '" + text + "'");
+    } catch (const mu::Parser::exception_type& e) {
+      const std::string msg =
+          std::regex_replace(e.GetMsg(), std::regex(R"((\w+)__(\d+))"), "$1[$2]");
+      throw engine::ParameterError(attr, "attribute '" + attr + "': in '" + text + "': " + msg +
+                                             " (names: s, pi, e, diagram parameters)");
+    }
+  }
+
+  Eigen::Vector3d eval(double s) const {
+    s_ = s;
+    int n = 0;
+    const double* r = parser_.Eval(n);
+    return {r[0], r[1], r[2]};
+  }
+
+ private:
+  mutable double s_ = 0.0;  // bound to the parser by address; UserExpr is heap-held and unmoved
+  mu::Parser parser_;
+};
+
+WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
+                                       const engine::ExpressionScope* params)
+    : Block(std::move(id), "WorkspaceReference"), p_(p) {
+  checks::finite("x0", p.x0);
+  checks::finite("y0", p.y0);
+  checks::finite("heading", p.heading);
+  checks::finite("theta0", p.theta0);
+  checks::finite("a", p.a);
+  checks::finite("c", p.c);
+  checks::finite("check_range", p.check_from);
+  checks::finite("check_range", p.check_to);
+  if (!(p.l_u > 0.0) || !std::isfinite(p.l_u))
+    throw engine::ParameterError(
+        "l_u", "attribute 'l_u': expected a unit constant > 0 m/rad, got " + checks::num(p.l_u));
+  if (!(p.check_from < p.check_to))
+    throw engine::ParameterError("check_range",
+                                 "attribute 'check_range': expected [from to] with "
+                                 "from < to (m), got [" +
+                                     checks::num(p.check_from) + " " + checks::num(p.check_to) +
+                                     "]");
+  switch (p.path) {
+    case Path::kLine:
+      cos_h_ = std::cos(p.heading);
+      sin_h_ = std::sin(p.heading);
+      break;
+    case Path::kHelix:
+      if (!(std::hypot(p.a, p.c) > 0.0))
+        throw engine::ParameterError(
+            "a", "attribute 'a': a helix needs a > 0 or c != 0 (k = sqrt(a^2 + c^2) = 0, S-58)");
+      break;
+    case Path::kUser:
+      R_expr_ = std::make_unique<UserExpr>("R", p.R, params, p.check_from);
+      T_expr_ = std::make_unique<UserExpr>("T", p.T, params, p.check_from);
+      kN_expr_ = std::make_unique<UserExpr>("kN", p.kN, params, p.check_from);
+      break;
+  }
+  s_ = declare_input("s", engine::Shape::scalar(), "m");
+  declare_output("R", engine::Shape::vector(3), &WorkspaceReference::calc_R, {s_}, "m");
+  declare_output("T", engine::Shape::vector(3), &WorkspaceReference::calc_T, {s_}, "-");
+  declare_output("kN", engine::Shape::vector(3), &WorkspaceReference::calc_kN, {s_}, "1/m");
+}
+
+WorkspaceReference::~WorkspaceReference() = default;
+
+cobot::PathPoint WorkspaceReference::at(double s) const {
+  switch (p_.path) {
+    case Path::kLine: {
+      cobot::PathPoint q;
+      q.R << p_.x0 + s * cos_h_, p_.y0 + s * sin_h_, p_.l_u * p_.theta0;  // R, (5.64) / S-57
+      q.T << cos_h_, sin_h_, 0.0;                                         // T, (5.65) / S-57
+      q.kN.setZero();                                                     // kN, (5.66) / S-57
+      return q;
+    }
+    case Path::kHelix:
+      return cobot::helix_path(s, p_.a, p_.c);  // (5.67)-(5.69) / S-58
+    case Path::kUser:
+      break;
+  }
+  return {R_expr_->eval(s), T_expr_->eval(s), kN_expr_->eval(s)};
+}
+
+void WorkspaceReference::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
+  const double s = ev.input(s_)[0];
+  y = p_.path == Path::kUser ? R_expr_->eval(s) : at(s).R;
+}
+
+void WorkspaceReference::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
+  const double s = ev.input(s_)[0];
+  y = p_.path == Path::kUser ? T_expr_->eval(s) : at(s).T;
+}
+
+void WorkspaceReference::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
+  const double s = ev.input(s_)[0];
+  y = p_.path == Path::kUser ? kN_expr_->eval(s) : at(s).kN;
+}
+
+std::vector<std::string> WorkspaceReference::check_warnings() const {
+  if (p_.path != Path::kUser)
+    return {};  // line and helix are exact (SPEC 2.11)
+  constexpr int kPoints = 21;
+  constexpr double h = 1e-4;          // difference step [m]
+  constexpr double kTolDeriv = 1e-5;  // relative to max(1, |value|_inf), see the header
+  constexpr double kTolUnit = 1e-6;   // ||T| - 1|
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  struct Worst {
+    double err = -1.0, s = 0.0;
+    int component = 0;
+    Eigen::Vector3d value = Eigen::Vector3d::Zero(), fd = Eigen::Vector3d::Zero();
+    void add(double s_at, const Eigen::Vector3d& v, const Eigen::Vector3d& d) {
+      const double scale = std::max(1.0, v.cwiseAbs().maxCoeff());
+      for (int j = 0; j < 3; ++j) {
+        double e = std::abs(v(j) - d(j)) / scale;
+        if (!std::isfinite(e))
+          e = std::numeric_limits<double>::infinity();  // NaN or inf: the worst disagreement
+        if (e > err) {
+          err = e, s = s_at, component = j, value = v, fd = d;
+        }
+      }
+    }
+  };
+  Worst wT, wK;
+  double unit_err = -1.0, unit_s = 0.0, unit_norm = 1.0;
+  for (int j = 0; j < kPoints; ++j) {
+    const double s = p_.check_from + (p_.check_to - p_.check_from) * j / (kPoints - 1);
+    const Eigen::Vector3d T = T_expr_->eval(s);
+    wT.add(s, T, (R_expr_->eval(s + h) - R_expr_->eval(s - h)) / (2.0 * h));
+    wK.add(s, kN_expr_->eval(s), (T_expr_->eval(s + h) - T_expr_->eval(s - h)) / (2.0 * h));
+    double e = std::abs(T.norm() - 1.0);
+    if (!std::isfinite(e))
+      e = kInf;
+    if (e > unit_err) {
+      unit_err = e, unit_s = s, unit_norm = T.norm();
+    }
+  }
+
+  static const char* const kComponent[] = {"1 (X)", "2 (Y)", "3 (l_u theta)"};
+  std::vector<std::string> out;
+  const auto report = [&](const Worst& w, const char* name, const char* of) {
+    if (w.err <= kTolDeriv)
+      return;
+    out.push_back(std::string("user path: ") + name + " does not match the central difference of " +
+                  of + " (h = 1e-4 m) in check_range [" + fmt(p_.check_from) + ", " +
+                  fmt(p_.check_to) + "] m: worst at s = " + fmt(w.s) + " m, component " +
+                  kComponent[w.component] + ": " + name + " = " + fmt(w.value) + ", d" + of +
+                  "/ds = " + fmt(w.fd) + ", relative difference " + fmt(w.err) + " > 1e-05");
+  };
+  report(wT, "T", "R");
+  report(wK, "kN", "T");
+  if (unit_err > kTolUnit)
+    out.push_back("user path: |T| = " + fmt(unit_norm) + " at s = " + fmt(unit_s) +
+                  " m differs from 1 by " + fmt(unit_err) +
+                  " > 1e-06: s is not the arc length of R (SPEC 1.1; the kinematics assume "
+                  "|T| = 1)");
+  return out;
+}
+
+}  // namespace blocks
