@@ -1,0 +1,123 @@
+<?xml version="1.0"?>
+<!-- E-5.4.3 (SPEC 5.3): helix a = 0.464 m, c = 1 (inferred, SPEC 5.3) with free resize: wheel 1
+     expands from s = 2.375 m, wheel 3 from s = 4.75 m (less), both return to the base size;
+     profile, widths and amplitudes are SPEC proposals P-1/P-3 (w = 1.5 m, dl_1 = 0.10 m,
+     dl_3 = 0.05 m, l0 = 0.2 m). One helix turn. Figures 5.21-5.24. -->
+<diagram name="exp_5_4_3_helix_free_resize" title="E-5.4.3: helix with free resize" t_end="2*pi*sqrt(a^2+c^2)/U" solver="rk4" step="0.001" output_step="0.01">
+  <!-- Solver: fixed-step RK4 at 1 ms (Simulink ode4, SPEC P-11); the wheel path integrated
+       from the steering rate then matches the reference wheel path to ~1e-11 m. -->
+  <param name="U" value="0.5"/>
+  <param name="a" value="0.464"/>
+  <param name="c" value="1"/>
+  <param name="l0" value="0.2"/>
+  <param name="w" value="1.5"/>
+  <subsystem id="ws" file="fig_5_2_workspace_reference.xml" path="helix" a="a" c="c"/>
+  <subsystem id="rs" file="fig_5_3_resize_reference.xml" l0="l0"
+             s0_1="2.375" w_1="w" dl_1="0.10" s0_3="4.75" w_3="w" dl_3="0.05"/>
+  <subsystem id="kin" file="fig_5_1_kinematics.xml"/>
+  <block id="arc" type="ArcLengthSource" U="U"/>
+  <connect from="arc.s" to="ws.s"/>
+  <connect from="arc.s" to="rs.s"/>
+  <connect from="arc.U" to="kin.U"/>
+  <connect from="ws.R" to="kin.R"/>
+  <connect from="ws.T" to="kin.T"/>
+  <connect from="ws.kN" to="kin.kN"/>
+  <connect from="rs.E1" to="kin.E1"/> <connect from="rs.dE1" to="kin.dE1"/> <connect from="rs.ddE1" to="kin.ddE1"/>
+  <connect from="rs.E2" to="kin.E2"/> <connect from="rs.dE2" to="kin.dE2"/> <connect from="rs.ddE2" to="kin.ddE2"/>
+  <connect from="rs.E3" to="kin.E3"/> <connect from="rs.dE3" to="kin.dE3"/> <connect from="rs.ddE3" to="kin.ddE3"/>
+  <!-- logged columns (contract: s, X, Y, theta, phi{i}, phi{i}_ref, phidot{i}, u{i}, x{i},
+       y{i}, x{i}_ref, y{i}_ref, l{i}; the rest are for the figures) -->
+  <log signal="arc.s" name="s"/>
+  <log signal="arc.U" name="U"/>
+  <log signal="kin.X" name="X"/>
+  <log signal="kin.Y" name="Y"/>
+  <log signal="kin.theta" name="theta"/>
+  <log signal="kin.theta_dot" name="theta_dot"/>
+  <log signal="kin.phi1" name="phi1"/>
+  <log signal="kin.phi1_ref" name="phi1_ref"/>
+  <log signal="kin.phi1_c" name="phi1_c"/>
+  <log signal="kin.phi1_atan2" name="phi1_atan2"/>
+  <log signal="kin.phidot1" name="phidot1"/>
+  <log signal="kin.u1" name="u1"/>
+  <log signal="kin.x1" name="x1"/>
+  <log signal="kin.y1" name="y1"/>
+  <log signal="kin.x1_ref" name="x1_ref"/>
+  <log signal="kin.y1_ref" name="y1_ref"/>
+  <log signal="kin.l1" name="l1"/>
+  <log signal="rs.E1" name="E1"/>
+  <log signal="rs.dE1" name="dE1"/>
+  <log signal="kin.phi2" name="phi2"/>
+  <log signal="kin.phi2_ref" name="phi2_ref"/>
+  <log signal="kin.phi2_c" name="phi2_c"/>
+  <log signal="kin.phi2_atan2" name="phi2_atan2"/>
+  <log signal="kin.phidot2" name="phidot2"/>
+  <log signal="kin.u2" name="u2"/>
+  <log signal="kin.x2" name="x2"/>
+  <log signal="kin.y2" name="y2"/>
+  <log signal="kin.x2_ref" name="x2_ref"/>
+  <log signal="kin.y2_ref" name="y2_ref"/>
+  <log signal="kin.l2" name="l2"/>
+  <log signal="rs.E2" name="E2"/>
+  <log signal="rs.dE2" name="dE2"/>
+  <log signal="kin.phi3" name="phi3"/>
+  <log signal="kin.phi3_ref" name="phi3_ref"/>
+  <log signal="kin.phi3_c" name="phi3_c"/>
+  <log signal="kin.phi3_atan2" name="phi3_atan2"/>
+  <log signal="kin.phidot3" name="phidot3"/>
+  <log signal="kin.u3" name="u3"/>
+  <log signal="kin.x3" name="x3"/>
+  <log signal="kin.y3" name="y3"/>
+  <log signal="kin.x3_ref" name="x3_ref"/>
+  <log signal="kin.y3_ref" name="y3_ref"/>
+  <log signal="kin.l3" name="l3"/>
+  <log signal="rs.E3" name="E3"/>
+  <log signal="rs.dE3" name="dE3"/>
+
+  <figure id="fig_5_21" number="5.21" caption="Free-resize reference speed dl_i/ds, helix" note="profile and amplitudes: SPEC proposals P-1, P-3 (caption of the original says straight line: ER-12)"
+          xlabel="s [m]" ylabel="dl_i/ds [-]">
+    <series x="s" y="dE1[1]" style="line" color="#1f77b4" title="wheel 1"/>
+    <series x="s" y="dE2[1]" style="line" color="#d62728" title="wheel 2"/>
+    <series x="s" y="dE3[1]" style="line" color="#2ca02c" title="wheel 3"/>
+  </figure>
+  <figure id="fig_5_22" number="5.22" caption="Helix with free resize: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
+          xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
+    <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
+    <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
+    <series x="x2" y="y2" style="line" color="#d62728" title="wheel 2 (integrated)"/>
+    <series x="x3" y="y3" style="line" color="#2ca02c" title="wheel 3 (integrated)"/>
+    <series x="x1_ref" y="y1_ref" style="cross" every="25" color="#1f77b4" title="wheel 1 reference"/>
+    <series x="x2_ref" y="y2_ref" style="cross" every="25" color="#d62728" title="wheel 2 reference"/>
+    <series x="x3_ref" y="y3_ref" style="cross" every="25" color="#2ca02c" title="wheel 3 reference"/>
+    <arrows x="x1" y="y1" dx="cos(phi1)" dy="sin(phi1)" scale="0.05" every="100" color="#1f77b4" title="wheel tangents"/>
+    <arrows x="x2" y="y2" dx="cos(phi2)" dy="sin(phi2)" scale="0.05" every="100" color="#d62728"/>
+    <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.05" every="100" color="#2ca02c"/>
+    <polygon x="x1 x2 x3" y="y1 y2 y3" every="200" style="dashed" color="gray40" title="robot outline"/>
+  </figure>
+  <figure id="fig_5_23" number="5.23" caption="Helix with free resize: steering angles" layout="2x1" size="900x900">
+    <panel xlabel="s [m]" ylabel="world steering angle [rad]">
+      <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
+      <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>
+      <series x="s" y="phi3" style="line" color="#2ca02c" title="phi3 integrated"/>
+      <series x="s" y="phi1_atan2" style="dashed" color="#1f77b4" title="phi1 atan2"/>
+      <series x="s" y="phi2_atan2" style="dashed" color="#d62728" title="phi2 atan2"/>
+      <series x="s" y="phi3_atan2" style="dashed" color="#2ca02c" title="phi3 atan2"/>
+      <series x="s" y="phi1_ref" style="cross" every="25" color="#1f77b4" title="phi1 unwrapped atan2"/>
+      <series x="s" y="phi2_ref" style="cross" every="25" color="#d62728" title="phi2 unwrapped atan2"/>
+      <series x="s" y="phi3_ref" style="cross" every="25" color="#2ca02c" title="phi3 unwrapped atan2"/>
+    </panel>
+    <panel xlabel="s [m]" ylabel="body-frame steering angle [rad]">
+      <series x="s" y="phi1_c" style="line" color="#1f77b4" title="phi1^C body frame"/>
+      <series x="s" y="phi2_c" style="line" color="#d62728" title="phi2^C body frame"/>
+      <series x="s" y="phi3_c" style="line" color="#2ca02c" title="phi3^C body frame"/>
+    </panel>
+  </figure>
+  <figure id="fig_5_24" number="5.24" caption="Helix with free resize: wheel distances L_i"
+          xlabel="s [m]" ylabel="l_i [m]">
+    <series x="s" y="l1" style="line" color="#1f77b4" title="l1 = |r1 - [X,Y]| (simulated)"/>
+    <series x="s" y="l2" style="line" color="#d62728" title="l2 = |r2 - [X,Y]| (simulated)"/>
+    <series x="s" y="l3" style="line" color="#2ca02c" title="l3 = |r3 - [X,Y]| (simulated)"/>
+    <series x="s" y="E1[1]" style="cross" every="40" color="#1f77b4" title="l1 reference"/>
+    <series x="s" y="E2[1]" style="cross" every="40" color="#d62728" title="l2 reference"/>
+    <series x="s" y="E3[1]" style="cross" every="40" color="#2ca02c" title="l3 reference"/>
+  </figure>
+</diagram>
