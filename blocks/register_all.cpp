@@ -10,9 +10,11 @@ void register_all(engine::Registry& r) {
   register_discrete(r);
   register_nonlinear(r);
 
-  // Domain libraries: added here by the lead as they land (declare their register functions
-  // in blocks/register_all.h), e.g. register_control(r); register_arm(r);
+  register_control(r);
+
+  // Domain libraries (declare their register functions in blocks/register_all.h).
   register_cobot(r);
+  register_cobot_hardware(r);
 }
 
 }  // namespace blocks

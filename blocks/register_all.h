@@ -11,8 +11,14 @@ void register_math(engine::Registry& r);
 void register_continuous(engine::Registry& r);
 void register_discrete(engine::Registry& r);
 void register_nonlinear(engine::Registry& r);
+/// Generic control blocks: PID, first-order lag, backward difference, angle wrap
+/// (blocks/control/register.cpp).
+void register_control(engine::Registry& r);
 /// Resize kinematics of the cobot (blocks/cobot/register.cpp).
 void register_cobot(engine::Registry& r);
+/// The cobot's plant model, steering motor and sensors of chapter 7
+/// (blocks/cobot/register_hardware.cpp).
+void register_cobot_hardware(engine::Registry& r);
 
 /// All of the above (and the domain libraries as they are added).
 void register_all(engine::Registry& r);

@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and reproduce every result under results/.
+# The main job: set up, build, and reproduce every result under results/:
+#   results/demo/     the Van der Pol demo (CSV + JSON)
+#   results/cobot/    every experiment of the dissertation (CSV + JSON per experiment)
+#   results/figures/  every figure they declare (PNG + SVG + the gnuplot script)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 BUILD_DIR="${BLOCKSIM_BUILD_DIR:-build}"
-"$BUILD_DIR/blocksim" run diagrams/demo/van_der_pol.xml --out results --quiet
-echo "main: results in $(pwd)/results"
+BLOCKSIM="$BUILD_DIR/blocksim"
+
+"$BLOCKSIM" run diagrams/demo/van_der_pol.xml --out results/demo --quiet
+for exp in diagrams/cobot/exp_*.xml; do
+  echo "main: $exp"
+  "$BLOCKSIM" run "$exp" --out results/cobot --figures results/figures --quiet
+done
+echo "main: $(ls results/cobot/*.csv | wc -l) experiments, $(ls results/figures/*.png | wc -l) figures in $(pwd)/results"

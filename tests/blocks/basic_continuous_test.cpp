@@ -56,7 +56,7 @@ blocks::Integrator::Options limits(double lower, double upper) {
 
 // ---- Integrator ----------------------------------------------------------------------------
 
-TEST_CASE("Integrator: x' = u, y = x, no feedthrough; scalar x0 broadcast to the input") {
+TEST_CASE("Integrator: x' = u, y = x, no feedthrough - scalar x0 broadcast to the input") {
   blocks::Integrator block("i", vec({0.5}));
   tests::BlockHarness h(block);
   CHECK(h.input_names() == Strings{"in"});
@@ -70,7 +70,7 @@ TEST_CASE("Integrator: x' = u, y = x, no feedthrough; scalar x0 broadcast to the
   CHECK_NEAR(h.eval("out"), vec({1.0, 2.0, 3.0}), tests::kExact);
 }
 
-TEST_CASE("Integrator: a vector x0 fixes the sizes; default path x0 = 0 without extra ports") {
+TEST_CASE("Integrator: a vector x0 fixes the sizes - default path x0 = 0 without extra ports") {
   blocks::Integrator fixed("i", vec({1.0, 2.0}));
   CHECK(fixed.inputs()[0].shape == Shape::vector(2));
   auto block = make("Integrator", {});
@@ -120,7 +120,7 @@ TEST_CASE("Integrator: reaching a limit with u pointing inward clamps but does n
   CHECK_NEAR(h.derivatives(), vec({1.0}), tests::kExact);
 }
 
-TEST_CASE("Integrator: one-sided limit; the other side's zero crossing is a constant") {
+TEST_CASE("Integrator: one-sided limit - the other side's zero crossing is a constant") {
   blocks::Integrator::Options o;
   o.upper = 2.0;
   blocks::Integrator block("i", vec({0.0}), o);
@@ -227,7 +227,7 @@ TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 once, a
   CHECK_NEAR(h.eval("out"), vec({4.0, 5.0}), tests::kExact);
 }
 
-TEST_CASE("Derivative: secant from the last major step; 0 at t0") {
+TEST_CASE("Derivative: secant from the last major step - 0 at t0") {
   auto block = make("Derivative", {});
   tests::BlockHarness h(*block);
   CHECK(h.feeds_through("in", "out"));
@@ -277,7 +277,7 @@ TEST_CASE("TransferFcn: biproper (s + 1)/(s + 2) feeds through with D = 1") {
   CHECK_NEAR(h.derivatives(), vec({-1.0 + 2.0}), tests::kRoundoff);
 }
 
-TEST_CASE("TransferFcn: den is normalised; a constant den is a pure gain") {
+TEST_CASE("TransferFcn: den is normalised - a constant den is a pure gain") {
   blocks::TransferFcn tf("tf", vec({2.0}), vec({2.0, 4.0}));  // = 1/(s + 2)
   CHECK_NEAR(tf.A(), Eigen::MatrixXd::Constant(1, 1, -2.0), tests::kExact);
   CHECK_NEAR(tf.C(), Eigen::MatrixXd::Constant(1, 1, 1.0), tests::kExact);
@@ -302,7 +302,7 @@ TEST_CASE("TransferFcn: leading zero in den and improper num are rejected") {
 
 // ---- StateSpace ----------------------------------------------------------------------------
 
-TEST_CASE("StateSpace: x' = A x + B u, y = C x; a row literal C is a 1 x n row") {
+TEST_CASE("StateSpace: x' = A x + B u, y = C x - a row literal C is a 1 x n row") {
   auto block = make(
       "StateSpace",
       {{"A", "[0 1; -4 -0.5]"}, {"B", "[0; 1]"}, {"C", "[1 0]"}, {"D", "0"}, {"x0", "[1 -1]"}});
@@ -315,7 +315,7 @@ TEST_CASE("StateSpace: x' = A x + B u, y = C x; a row literal C is a 1 x n row")
   CHECK_NEAR(h.eval_scalar("out"), 1.0, tests::kRoundoff);
 }
 
-TEST_CASE("StateSpace: a non-zero D feeds through; two inputs, two outputs") {
+TEST_CASE("StateSpace: a non-zero D feeds through - two inputs, two outputs") {
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2) * -1.0;
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(2, 2);
   Eigen::MatrixXd C = Eigen::MatrixXd::Identity(2, 2);

@@ -92,7 +92,7 @@ TEST_CASE("Gain: vector k [a b c] multiplies element-wise, or scales a scalar in
                        std::runtime_error);
 }
 
-TEST_CASE("Gain: k is required; matrix literal through the registry") {
+TEST_CASE("Gain: k is required - matrix literal through the registry") {
   CHECK_THROWS_WITH_AS(make("Gain", {}), doctest::Contains("missing required attribute 'k'"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(make("Gain", {{"k", "[]"}}), doctest::Contains("expected a scalar"),
@@ -156,7 +156,7 @@ TEST_CASE("Sum: rejected signs and differing input sizes") {
                        std::runtime_error);
 }
 
-TEST_CASE("Sum: registry defaults to '++'; inputs alone gives N plus signs") {
+TEST_CASE("Sum: registry defaults to '++' - inputs alone gives N plus signs") {
   auto two = make("Sum", {});
   CHECK(two->inputs().size() == 2);
   auto three = make("Sum", {{"inputs", "3"}});
@@ -191,7 +191,7 @@ TEST_CASE("Product: one operator multiplies (or divides by) the elements of its 
   CHECK_NEAR(d.eval_scalar("out"), 0.125, tests::kRoundoff);
 }
 
-TEST_CASE("Product: rejected operators; registry default '**'") {
+TEST_CASE("Product: rejected operators - registry default '**'") {
   CHECK_THROWS_WITH_AS(blocks::Product("p", "*+"), doctest::Contains("expected only '*/'"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::Product("p", "**", 1), doctest::Contains("expected 1 operators"),
@@ -213,7 +213,7 @@ TEST_CASE("Fcn: scalar expression of two inputs and time") {
   CHECK_NEAR(h.eval_scalar("out"), -6.0 + 1.0 + 2.0, tests::kRoundoff);
 }
 
-TEST_CASE("Fcn: comma-separated expressions give a vector; u1[k] reads element k") {
+TEST_CASE("Fcn: comma-separated expressions give a vector - u1[k] reads element k") {
   blocks::Fcn block("f", 2, "u1[1]*u2, u1[2] - u2, u1[3]");
   tests::BlockHarness h(block);
   h.set("in1", {2.0, 5.0, 7.0}).set("in2", 3.0);
@@ -276,7 +276,7 @@ TEST_CASE("Mux: widths [1 2] concatenate into a 3-vector") {
   CHECK_NEAR(h.eval("out"), vec({7.0, 8.0, 9.0}), tests::kExact);
 }
 
-TEST_CASE("Mux: inherited widths from 'inputs'; default two inputs") {
+TEST_CASE("Mux: inherited widths from 'inputs' - default two inputs") {
   auto block = make("Mux", {{"inputs", "3"}});
   tests::BlockHarness h(*block);
   h.set("in1", {1.0, 2.0}).set("in2", 3.0).set("in3", {4.0, 5.0, 6.0});
@@ -316,7 +316,7 @@ TEST_CASE("Demux: widths must sum to the input size") {
                        doctest::Contains("expected widths >= 1"), engine::ParameterError);
 }
 
-TEST_CASE("Demux: outputs N splits equally; the input must be a multiple of N") {
+TEST_CASE("Demux: outputs N splits equally - the input must be a multiple of N") {
   auto block = make("Demux", {});  // default: 2 outputs
   tests::BlockHarness h(*block);
   h.set("in", {1.0, 2.0, 3.0, 4.0});
@@ -354,7 +354,7 @@ TEST_CASE("Selector: index 0 and indices past the input are rejected") {
 
 // ---- DotProduct / CrossProduct / Norm ------------------------------------------------------
 
-TEST_CASE("DotProduct: [1 2 3] . [4 5 6] = 32; sizes must match") {
+TEST_CASE("DotProduct: [1 2 3] . [4 5 6] = 32 - sizes must match") {
   auto block = make("DotProduct", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in1", "in2"});
@@ -394,7 +394,7 @@ TEST_CASE("Norm: |[3 4]| = 5") {
 
 // ---- Atan2 / Unwrap ------------------------------------------------------------------------
 
-TEST_CASE("Atan2: four quadrants, in1 = y and in2 = x; a scalar x is expanded") {
+TEST_CASE("Atan2: four quadrants, in1 = y and in2 = x - a scalar x is expanded") {
   auto block = make("Atan2", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in1", "in2"});

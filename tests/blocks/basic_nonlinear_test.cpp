@@ -122,7 +122,7 @@ TEST_CASE("HitCrossing: 1 exactly at the major step of a rising crossing, 0 arou
   CHECK(h.eval_scalar("out") == 0.0);
 }
 
-TEST_CASE("HitCrossing: default level 0, direction either; a jump across counts too") {
+TEST_CASE("HitCrossing: default level 0, direction either - a jump across counts too") {
   auto block = make("HitCrossing", {});
   tests::BlockHarness h(*block);
   h.set_time(0.0).set("in", 2.0);
@@ -154,7 +154,7 @@ TEST_CASE("Switch: in1 while in2 >= threshold, else in3, from memory") {
   CHECK(h.eval_scalar("out") == -10.0);
 }
 
-TEST_CASE("Switch: a located crossing decides; vector data with scalar expansion") {
+TEST_CASE("Switch: a located crossing decides - vector data with scalar expansion") {
   auto block = make("Switch", {});  // threshold 0
   tests::BlockHarness h(*block);
   h.set("in1", {1.0, 2.0}).set("in2", -1e-16).set("in3", 0.0);

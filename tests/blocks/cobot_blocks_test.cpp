@@ -89,7 +89,7 @@ void check_derivative_chain(tests::BlockHarness& h, const std::string& value,
 
 // ---- ArcLengthSource -----------------------------------------------------------------------
 
-TEST_CASE("ArcLengthSource: s = s0 + U t, Fig 5.7 / S-60; default U = 0.5 m/s") {
+TEST_CASE("ArcLengthSource: s = s0 + U t, Fig 5.7 / S-60 - default U = 0.5 m/s") {
   auto block = make("ArcLengthSource", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names().empty());
@@ -321,7 +321,7 @@ TEST_CASE("FreeResize: P-1 defaults (dl = 0: constant size l0), ports, feedthrou
   CHECK_NEAR(h.eval("ddE"), vec({0.0, 0.0}), tests::kExact);
 }
 
-TEST_CASE("FreeResize: E-5.3 wheel 1 window (P-2) equals free_resize; peak l0 + dl at x = 1/2") {
+TEST_CASE("FreeResize: E-5.3 wheel 1 window (P-2) equals free_resize - peak l0 + dl at x = 1/2") {
   auto block =
       make("FreeResize",
            {{"alpha", "-pi/6"}, {"l0", "0.2"}, {"s0", "0.1"}, {"w", "0.4"}, {"dl", "0.05"}});
@@ -375,7 +375,7 @@ TEST_CASE("FreeResize: rejected parameters") {
                        engine::ParameterError);
 }
 
-TEST_CASE("ConstantSize: E = [l, alpha], E' = E'' = 0; s unused, no feedthrough") {
+TEST_CASE("ConstantSize: E = [l, alpha], E' = E'' = 0 - s unused, no feedthrough") {
   auto block = make("ConstantSize", {{"alpha", "pi/2"}});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"s"});
@@ -507,7 +507,7 @@ TEST_CASE("SwashPlate: rejected mechanism parameters") {
                        engine::ParameterError);
 }
 
-TEST_CASE("ResizeAssemble (Fig 5.17): E, dE, ddE equal forced_resize; FD consistency") {
+TEST_CASE("ResizeAssemble (Fig 5.17): E, dE, ddE equal forced_resize - FD consistency") {
   auto block = make("ResizeAssemble", {{"alpha", "-pi/6"}});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"l", "dl", "ddl"});

@@ -628,7 +628,7 @@ TEST_CASE("chapter4_route(OffsetGeometry) equals closed_form_offset on random st
   CHECK(worst <= 1e-10);
 }
 
-TEST_CASE("closed_form_offset with d = 0 is closed_form; r_i is OffsetGeometry::position") {
+TEST_CASE("closed_form_offset with d = 0 is closed_form - r_i is OffsetGeometry::position") {
   std::mt19937 rng(44);
   for (int n = 0; n < 200; ++n) {
     const PathPoint p = path_point_random(rng);

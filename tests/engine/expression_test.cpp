@@ -80,7 +80,7 @@ TEST_CASE("expression: a bare vector or matrix name returns it") {
   CHECK(s.evaluate("M")(1, 0) == 3.0);
 }
 
-TEST_CASE("expression: row literals are column vectors; ';' separates matrix rows") {
+TEST_CASE("expression: row literals are column vectors - ' -' separates matrix rows") {
   const auto s = scope_with_names();
   CHECK(s.evaluate("[1 2 3]") == col({1, 2, 3}));
   CHECK(s.evaluate("[1, 2, 3]") == col({1, 2, 3}));

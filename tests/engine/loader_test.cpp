@@ -415,7 +415,7 @@ TEST_CASE("loader: duplicate ids and params") {
 
 // ---- subsystems ---------------------------------------------------------------------------------
 
-TEST_CASE("loader: an inline subsystem sees the enclosing params; its attributes override") {
+TEST_CASE("loader: an inline subsystem sees the enclosing params - its attributes override") {
   const auto d = load_text(R"(<diagram>
   <param name="gain" value="4"/>
   <subsystem id="inner" offset="gain + 1">
@@ -538,7 +538,7 @@ TEST_CASE("loader: an include cycle names the chain") {
                        DiagramError);
 }
 
-TEST_CASE("loader: extra elements are kept with their children; others are errors") {
+TEST_CASE("loader: extra elements are kept with their children - others are errors") {
   engine::LoadOptions options;
   options.extra_tags = {"figure"};
   const auto d = load_text(R"(<diagram>
@@ -583,7 +583,7 @@ TEST_CASE("loader: the source hash follows the text") {
 
 // ---- attributes and registry --------------------------------------------------------------------
 
-TEST_CASE("Attributes: get marks absent names known; finish lists them in asked order") {
+TEST_CASE("Attributes: get marks absent names known - finish lists them in asked order") {
   engine::ExpressionScope scope;
   engine::Attributes p("pid_1", "Pid", {{"kp", "1"}, {"kd_filter", "2"}}, scope);
   CHECK(p.get<double>("kp", 0.0) == 1.0);

@@ -203,7 +203,7 @@ TEST_CASE("parse_figures: panels take the figure's attributes as defaults, Fig. 
   CHECK(f.panels[1].loc.str() == "figs.xml:8");
 }
 
-TEST_CASE("parse_figures: panels without layout stack as Nx1; defaults of a bare figure") {
+TEST_CASE("parse_figures: panels without layout stack as Nx1 - defaults of a bare figure") {
   const auto figs = plot::parse_figures(*load(
       "<figure id='a'><panel><series x='t' y='X'/></panel><panel><series x='t' y='Y'/></panel>"
       "</figure>\n<figure id='b'><series x='t' y='X'/></figure>\n"));
@@ -537,7 +537,7 @@ TEST_CASE("render_all: column errors of all figures are reported before anything
   CHECK(!fs::exists(dir / "a.png"));
 }
 
-TEST_CASE("render: a gnuplot failure reports gnuplot's message and the script; old images stay") {
+TEST_CASE("render: a gnuplot failure reports gnuplot's message and the script - old images stay") {
   const fs::path dir = fresh_dir("render_failure");
   const engine::Log log = circle_log();
   const std::string csv = write_csv(dir, log);

@@ -1,0 +1,82 @@
+#include "blocks/cobot/steering_motor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+SteeringMotor::SteeringMotor(std::string id, Params p)
+    : Block(std::move(id), "SteeringMotor"), p_(std::move(p)) {
+  if (!(p_.tau > 0.0) || !std::isfinite(p_.tau))
+    throw engine::ParameterError(
+        "tau", "expected a finite motor time constant tau > 0 s, got " + checks::num(p_.tau));
+  checks::finite("gain", p_.gain);
+  for (const auto& [name, v] :
+       {std::pair<const char*, const Eigen::VectorXd*>{"phi0", &p_.phi0}, {"omega0", &p_.omega0}}) {
+    if (v->size() == 0)
+      throw engine::ParameterError(name, "expected a scalar or a vector");
+    checks::finite(name, Eigen::MatrixXd(*v));
+  }
+  const Eigen::Index n0 = std::max(p_.phi0_port ? 1 : p_.phi0.size(), p_.omega0.size());
+  if ((!p_.phi0_port && p_.phi0.size() > 1 && p_.phi0.size() != n0) ||
+      (p_.omega0.size() > 1 && p_.omega0.size() != n0))
+    throw engine::ParameterError(
+        "omega0", "expected as many values as phi0 (" + std::to_string(p_.phi0.size()) +
+                      ") or a scalar, got " + std::to_string(p_.omega0.size()));
+  const engine::Shape n =
+      n0 > 1 ? engine::Shape::vector(static_cast<int>(n0)) : engine::Shape::inherited();
+  cmd_ = declare_input("cmd", n);
+  if (p_.phi0_port)
+    phi0_in_ = declare_input("phi0", n, "rad");
+  phi_out_ = declare_output("phi_c", n, &SteeringMotor::calc_phi, engine::kNoFeedthrough, "rad");
+  declare_output("omega", n, &SteeringMotor::calc_omega, engine::kNoFeedthrough, "rad/s");
+  const auto like = engine::SizeRule::like(phi_out_);
+  phi_ = declare_state("phi_c", p_.phi0_port ? Eigen::VectorXd::Zero(1) : p_.phi0, like);
+  omega_ = declare_state("omega", p_.omega0, like);
+  if (p_.phi0_port)
+    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(1), 0.0);
+}
+
+void SteeringMotor::infer_sizes(engine::SizeContext& ctx) const {
+  engine::Shape n = ctx.output(phi_out_);
+  if (!n.known())
+    n = ctx.input(cmd_);
+  if (!n.known() && p_.phi0_port)
+    n = ctx.input(phi0_in_);
+  if (!n.known() && ctx.final_pass())
+    n = engine::Shape::scalar();
+  if (!n.known())
+    return;
+  ctx.set_output(phi_out_, n);
+  ctx.set_output(engine::OutputPort{1}, n);
+}
+
+void SteeringMotor::calc_phi(const engine::Eval& ev, engine::VectorRef y) const {
+  y = ev.state(phi_);  // φ^C
+}
+
+void SteeringMotor::calc_omega(const engine::Eval& ev, engine::VectorRef y) const {
+  y = ev.state(omega_);  // ω
+}
+
+void SteeringMotor::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
+  const auto omega = ev.state(omega_);
+  const Eigen::Index n = omega.size();
+  xdot.head(n) = omega;                                        // φ̇^C = ω
+  xdot.tail(n) = (p_.gain * ev.input(cmd_) - omega) / p_.tau;  // τ ω̇ = K cmd − ω
+}
+
+bool SteeringMotor::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  if (!p_.phi0_port || ev.memory(ic_loaded_)[0] != 0.0)
+    return false;
+  const auto phi0 = ev.input(phi0_in_);  // external initial angles, at t0
+  for (Eigen::Index i = 0; i < phi0.size(); ++i) m.reset_state(phi_, static_cast<int>(i), phi0[i]);
+  m.memory(ic_loaded_)[0] = 1.0;
+  return true;
+}
+
+}  // namespace blocks

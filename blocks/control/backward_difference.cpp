@@ -1,0 +1,36 @@
+#include "blocks/control/backward_difference.h"
+
+#include "blocks/discrete/sample_period.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+BackwardDifference::BackwardDifference(std::string id, double period, double offset)
+    : Block(std::move(id), "BackwardDifference"), period_(period) {
+  set_sample_time(checked_sample_time(period, offset));
+  in_ = declare_input("in", engine::Shape::inherited());
+  out_ = declare_output("out", engine::Shape::inherited(), &BackwardDifference::calc_y, {in_});
+  u_prev_ =
+      declare_discrete_state("u_prev", Eigen::VectorXd::Zero(1), engine::SizeRule::like(out_));
+  primed_ = declare_discrete_state("primed", Eigen::VectorXd::Zero(1), engine::SizeRule::fixed(1));
+}
+
+void BackwardDifference::infer_sizes(engine::SizeContext& ctx) const {
+  infer_like_input(ctx, in_, out_);
+}
+
+void BackwardDifference::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  if (ev.discrete_state(primed_)[0] == 0.0) {
+    y.setZero();  // y[0] = 0: no previous sample
+    return;
+  }
+  y = (ev.input(in_) - ev.discrete_state(u_prev_)) / period_;  // (u[k] − u[k−1]) / T
+}
+
+void BackwardDifference::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
+  const auto u = ev.input(in_);
+  xd.head(u.size()) = u;  // u_prev ← u[k]
+  xd[u.size()] = 1.0;     // primed
+}
+
+}  // namespace blocks

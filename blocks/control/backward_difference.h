@@ -1,0 +1,39 @@
+#pragma once
+/// BackwardDifference: sampled rate estimate, element-wise. The "Derivative" of the feedback
+/// signal chain, Fig 7.2 (SPEC 4.10); the method is not given (ER-30), proposal P-6: backward
+/// difference at the 1 ms sample.
+///
+///   y[k] = (u[k] − u[k−1]) / T   (k ≥ 1),    y[0] = 0           T = period
+///
+///   port  dir  size       unit         symbol
+///   in    in   inherited  –            u[k]
+///   out   out  as in      (unit of u)/s  y[k]
+///
+/// Discrete states "u_prev" (n, the input at the previous hit) and "primed" (1: 0 until the
+/// first hit has stored u_prev); sample time (period, offset). The first output is 0 because
+/// there is no previous sample (a rate estimate from power-up, not a jump from an assumed
+/// u[−1] = 0). out feeds through from in (y[k] uses u[k]).
+
+#include <string>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class BackwardDifference final : public engine::Block {
+ public:
+  BackwardDifference(std::string id, double period, double offset = 0.0);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  double period_;
+  engine::InputPort in_;
+  engine::OutputPort out_;
+  engine::DiscreteSlot u_prev_, primed_;
+};
+
+}  // namespace blocks

@@ -1,0 +1,56 @@
+#include "blocks/control/first_order.h"
+
+#include <cmath>
+
+#include "blocks/discrete/sample_period.h"
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period, double offset)
+    : Block(std::move(id), "FirstOrder"), tau_(tau), period_(period) {
+  if (!(tau_ > 0.0) || !std::isfinite(tau_))
+    throw engine::ParameterError(
+        "tau", "expected a finite time constant tau > 0 s, got " + checks::num(tau_));
+  if (!(period_ >= 0.0) || !std::isfinite(period_))
+    throw engine::ParameterError("period",
+                                 "expected period = 0 (continuous) or a finite "
+                                 "period > 0 s, got " +
+                                     checks::num(period_));
+  if (period_ == 0.0 && offset != 0.0)
+    throw engine::ParameterError("offset",
+                                 "an offset needs a discrete filter (period > 0), got "
+                                 "offset = " +
+                                     checks::num(offset) + " with period = 0");
+  if (y0.size() == 0)
+    throw engine::ParameterError("y0", "expected a scalar or a vector");
+  checks::finite("y0", Eigen::MatrixXd(y0));
+  in_ = declare_input("in", discrete_io_shape(y0));
+  out_ = declare_output("out", discrete_io_shape(y0), &FirstOrder::calc_y, engine::kNoFeedthrough);
+  if (period_ > 0.0) {
+    set_sample_time(checked_sample_time(period_, offset));
+    gain_ = -std::expm1(-period_ / tau_);  // 1 − e^(−T/τ), accurate for T << τ
+    xd_ = declare_discrete_state("y", std::move(y0), engine::SizeRule::like(out_));
+  } else {
+    x_ = declare_state("y", std::move(y0), engine::SizeRule::like(out_));
+  }
+}
+
+void FirstOrder::infer_sizes(engine::SizeContext& ctx) const {
+  infer_like_input(ctx, in_, out_);
+}
+
+void FirstOrder::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  y = period_ > 0.0 ? ev.discrete_state(xd_) : ev.state(x_);  // y = x
+}
+
+void FirstOrder::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
+  xdot = (ev.input(in_) - ev.state(x_)) / tau_;  // y' = (u − y)/τ
+}
+
+void FirstOrder::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
+  xd += gain_ * (ev.input(in_) - xd);  // x[k+1] = x[k] + (1 − e^(−T/τ)) (u[k] − x[k])
+}
+
+}  // namespace blocks

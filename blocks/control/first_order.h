@@ -1,0 +1,48 @@
+#pragma once
+/// FirstOrder: first-order low-pass (lag) 1/(τ s + 1), element-wise. The "LowPass" of the
+/// feedback signal chain, Fig 7.2 (SPEC 4.10); its type and cut-off are not given (ER-30),
+/// proposal P-6: first order, τ = 20 ms, sampled at 1 ms.
+///
+///   continuous (period = 0):  y' = (u − y) / τ,   y(0) = y0
+///   discrete   (period T > 0), exact for an input held over each sample (zero-order hold):
+///             y[k] = x[k],   x[k+1] = x[k] + (1 − e^(−T/τ)) (u[k] − x[k]),   x[0] = y0
+///
+///   port  dir  size            unit  symbol
+///   in    in   inherited (n)   –     u
+///   out   out  n               –     y
+///
+/// State "y" (n, initial y0, a scalar is broadcast; a vector y0 fixes n): continuous, or
+/// discrete with sample time (period, offset). No feedthrough in either form (y is the state;
+/// the discrete y[k] depends on u up to k − 1, which is exactly the continuous filter's value
+/// at t_k for a held input).
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/block.h"
+
+namespace blocks {
+
+class FirstOrder final : public engine::Block {
+ public:
+  /// tau > 0 [s]; period 0 (continuous) or > 0 [s] (discrete, with 0 <= offset < period).
+  FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period = 0.0,
+             double offset = 0.0);
+
+  void infer_sizes(engine::SizeContext& ctx) const override;
+  void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
+  void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+
+ private:
+  void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+
+  double tau_, period_;
+  double gain_ = 0.0;  // 1 − e^(−T/τ), discrete only
+  engine::InputPort in_;
+  engine::OutputPort out_;
+  engine::StateSlot x_;
+  engine::DiscreteSlot xd_;
+};
+
+}  // namespace blocks

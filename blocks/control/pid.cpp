@@ -1,0 +1,201 @@
+#include "blocks/control/pid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "blocks/discrete/sample_period.h"
+#include "blocks/math/checks.h"
+#include "engine/eval.h"
+
+namespace blocks {
+namespace {
+
+// Side of a switching surface g = 0 after a major step: the crossing direction when the
+// solver located one (+1 rising: now positive), else the sign of g, else the previous side.
+bool positive_side(double g, int fired, bool was_positive) {
+  if (fired > 0)
+    return true;
+  if (fired < 0)
+    return false;
+  if (g > 0.0)
+    return true;
+  if (g < 0.0)
+    return false;
+  return was_positive;
+}
+
+}  // namespace
+
+Pid::Pid(std::string id, Params p) : Block(std::move(id), "Pid"), p_(std::move(p)) {
+  checks::finite("kp", p_.kp);
+  checks::finite("ki", p_.ki);
+  checks::finite("kd", p_.kd);
+  if (!(p_.n > 0.0) || !std::isfinite(p_.n))
+    throw engine::ParameterError("n",
+                                 "expected a finite derivative filter coefficient N > 0 "
+                                 "1/s, got " +
+                                     checks::num(p_.n));
+  if (std::isnan(p_.lower) || std::isnan(p_.upper) || !(p_.lower < p_.upper))
+    throw engine::ParameterError("lower",
+                                 "expected lower < upper, got lower = " + checks::num(p_.lower) +
+                                     ", upper = " + checks::num(p_.upper));
+  if (!(p_.period >= 0.0) || !std::isfinite(p_.period))
+    throw engine::ParameterError("period",
+                                 "expected period = 0 (continuous) or a finite "
+                                 "period > 0 s, got " +
+                                     checks::num(p_.period));
+  if (p_.period == 0.0 && p_.offset != 0.0)
+    throw engine::ParameterError("offset",
+                                 "an offset needs a discrete PID (period > 0), got "
+                                 "offset = " +
+                                     checks::num(p_.offset) + " with period = 0");
+  checked_x0(p_.x0);
+  has_filter_ = p_.kd != 0.0;
+  if (discrete() && has_filter_ && !(p_.n * p_.period < 2.0))
+    throw engine::ParameterError(
+        "n",
+        "expected n * period < 2 (the forward-Euler derivative filter is unstable "
+        "otherwise), got n * period = " +
+            checks::num(p_.n * p_.period) + "; hint: lower n or the period");
+  limited_ = std::isfinite(p_.lower) || std::isfinite(p_.upper);
+  clamp_modes_ = !discrete() && limited_ && p_.anti_windup == AntiWindup::kClamping && p_.ki != 0.0;
+
+  const engine::Shape n = discrete_io_shape(p_.x0);
+  e_ = declare_input("e", n);
+  const bool feeds = p_.kp != 0.0 || p_.kd != 0.0;  // v uses e now through Kp e and N Kd e
+  u_ = declare_output("u", n, &Pid::calc_u,
+                      feeds ? engine::Feedthrough{e_} : engine::kNoFeedthrough);
+  const auto like_u = engine::SizeRule::like(u_);
+  if (discrete()) {
+    set_sample_time(checked_sample_time(p_.period, p_.offset));
+    dintegral_ = declare_discrete_state("integral", p_.x0, like_u);
+    if (has_filter_)
+      dfilter_ = declare_discrete_state("filter", Eigen::VectorXd::Zero(1), like_u);
+    return;
+  }
+  integral_ = declare_state("integral", p_.x0, like_u);
+  if (has_filter_)
+    filter_ = declare_state("filter", Eigen::VectorXd::Zero(1), like_u);
+  if (limited_) {
+    saturation_ = declare_mode("saturation", like_u, 0.0);
+    upper_zc_ = declare_zero_crossing("upper", like_u);
+    lower_zc_ = declare_zero_crossing("lower", like_u);
+  }
+  if (clamp_modes_) {
+    clamped_ = declare_mode("clamped", like_u, 0.0);
+    integrand_zc_ = declare_zero_crossing("integrand", like_u);
+  }
+}
+
+void Pid::infer_sizes(engine::SizeContext& ctx) const {
+  infer_like_input(ctx, e_, u_);
+}
+
+double Pid::v_of(double e, double integral, double filter) const {
+  const double d = has_filter_ ? p_.n * (p_.kd * e - filter) : 0.0;  // D = N (Kd e − F)
+  return p_.kp * e + integral + d;                                   // v = Kp e + I + D
+}
+
+double Pid::integral_of(const engine::Eval& ev, Eigen::Index i) const {
+  return discrete() ? ev.discrete_state(dintegral_)[i] : ev.state(integral_)[i];
+}
+
+double Pid::filter_of(const engine::Eval& ev, Eigen::Index i) const {
+  if (!has_filter_)
+    return 0.0;
+  return discrete() ? ev.discrete_state(dfilter_)[i] : ev.state(filter_)[i];
+}
+
+void Pid::calc_u(const engine::Eval& ev, engine::VectorRef u) const {
+  const auto e = ev.input(e_);
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const double v = v_of(e[i], integral_of(ev, i), filter_of(ev, i));
+    if (discrete() || !limited_) {
+      u[i] = std::clamp(v, p_.lower, p_.upper);  // u = sat(v)
+      continue;
+    }
+    const double mode = ev.memory(saturation_)[i];  // mode-based saturation (continuous)
+    u[i] = mode > 0 ? p_.upper : (mode < 0 ? p_.lower : v);
+  }
+}
+
+void Pid::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
+  const auto e = ev.input(e_);
+  const Eigen::Index n = e.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const bool clamped = clamp_modes_ && ev.memory(clamped_)[i] != 0.0;
+    xdot[i] = clamped ? 0.0 : p_.ki * e[i];  // I' = Ki e
+    if (has_filter_)
+      xdot[n + i] = p_.n * (p_.kd * e[i] - ev.state(filter_)[i]);  // F' = D
+  }
+}
+
+void Pid::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
+  const auto e = ev.input(e_);
+  const Eigen::Index n = e.size();
+  const double T = p_.period;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double I = xd[i], F = has_filter_ ? xd[n + i] : 0.0;
+    const double v = v_of(e[i], I, F);
+    const double q = p_.ki * e[i];  // integrand
+    const bool clamped = p_.anti_windup == AntiWindup::kClamping &&
+                         ((v > p_.upper && q > 0.0) || (v < p_.lower && q < 0.0));
+    xd[i] = clamped ? I : I + T * q;  // I[k+1] = I[k] + T Ki e[k]
+    if (has_filter_)
+      xd[n + i] = F + T * p_.n * (p_.kd * e[i] - F);  // F[k+1] = F[k] + T D[k]
+  }
+}
+
+void Pid::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
+  if (!limited_)
+    return;
+  const auto e = ev.input(e_);
+  const auto sat = ev.memory(saturation_);
+  const Eigen::Index n = e.size();
+  const bool hi = std::isfinite(p_.upper), lo = std::isfinite(p_.lower);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double v = v_of(e[i], ev.state(integral_)[i], filter_of(ev, i));
+    g[i] = hi ? v - p_.upper : -1.0;
+    g[n + i] = lo ? v - p_.lower : 1.0;
+    if (clamp_modes_)
+      g[2 * n + i] = sat[i] != 0.0 ? p_.ki * e[i] : 1.0;  // integrand, while saturated
+  }
+}
+
+bool Pid::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  if (!limited_)
+    return false;
+  const auto e = ev.input(e_);
+  auto sat = m.memory(saturation_);
+  const bool hi = std::isfinite(p_.upper), lo = std::isfinite(p_.lower);
+  bool changed = false;
+  for (Eigen::Index i = 0; i < e.size(); ++i) {
+    const int k = static_cast<int>(i);
+    const double v = v_of(e[i], ev.state(integral_)[i], filter_of(ev, i));
+    const bool above =
+        hi && positive_side(v - p_.upper, ev.zero_crossing_fired(upper_zc_, k), sat[i] > 0);
+    const bool below =
+        !above && lo &&
+        !positive_side(v - p_.lower, ev.zero_crossing_fired(lower_zc_, k), !(sat[i] < 0));
+    const double next = above ? 1.0 : (below ? -1.0 : 0.0);
+    if (next != sat[i]) {
+      sat[i] = next;
+      changed = true;
+    }
+    if (!clamp_modes_)
+      continue;
+    // Clamp while saturated and the integrand Ki e drives v further out.
+    const double q = p_.ki * e[i];
+    const int fired = ev.zero_crossing_fired(integrand_zc_, k);
+    const int sign_q = fired != 0 ? fired : (q > 0.0 ? 1 : (q < 0.0 ? -1 : 0));
+    const double clamp = next != 0.0 && sign_q == static_cast<int>(next) ? 1.0 : 0.0;
+    auto clamped = m.memory(clamped_);
+    if (clamp != clamped[i]) {
+      clamped[i] = clamp;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace blocks
