@@ -14,6 +14,7 @@ void register_all(engine::Registry& r) {
 
   // Domain libraries (declare their register functions in blocks/register_all.h).
   register_cobot(r);
+  register_cobot_feedback(r);
   register_cobot_hardware(r);
 }
 

@@ -16,6 +16,9 @@ void register_nonlinear(engine::Registry& r);
 void register_control(engine::Registry& r);
 /// Resize kinematics of the cobot (blocks/cobot/register.cpp).
 void register_cobot(engine::Registry& r);
+/// Feedback of chapter 6: arc-length estimator, workspace and resize compensation
+/// (blocks/cobot/register_feedback.cpp).
+void register_cobot_feedback(engine::Registry& r);
 /// The cobot's plant model, steering motor and sensors of chapter 7
 /// (blocks/cobot/register_hardware.cpp).
 void register_cobot_hardware(engine::Registry& r);

@@ -59,40 +59,7 @@ std::vector<PortDoc> with(std::vector<PortDoc> a, const std::vector<PortDoc>& b)
 }
 
 Made make_workspace_reference(const std::string& id, Attributes& p) {
-  WorkspaceReference::Params q;
-  const std::string path = p.require<std::string>("path");
-  if (path == "line") {
-    q.path = WorkspaceReference::Path::kLine;
-  } else if (path == "helix") {
-    q.path = WorkspaceReference::Path::kHelix;
-  } else if (path == "user") {
-    q.path = WorkspaceReference::Path::kUser;
-  } else {
-    const auto close = engine::closest_names(path, {"line", "helix", "user"}, 2, 1);
-    throw engine::ParameterError(
-        "path", "attribute 'path': expected 'line', 'helix' or 'user', got '" + path + "'" +
-                    (close.empty() ? "" : "; " + engine::did_you_mean(close)));
-  }
-  q.x0 = p.get<double>("x0", q.x0);
-  q.y0 = p.get<double>("y0", q.y0);
-  q.heading = p.get<double>("heading", q.heading);
-  q.theta0 = p.get<double>("theta0", q.theta0);
-  q.a = p.get<double>("a", q.a);
-  q.c = p.get<double>("c", q.c);
-  q.R = p.get<std::string>("R", "");
-  q.T = p.get<std::string>("T", "");
-  q.kN = p.get<std::string>("kN", "");
-  q.l_u = p.get<double>("l_u", q.l_u);
-  Eigen::VectorXd range(2);
-  range << q.check_from, q.check_to;
-  range = p.get<Eigen::VectorXd>("check_range", range);
-  if (range.size() != 2)
-    throw engine::ParameterError("check_range",
-                                 "attribute 'check_range': expected [from to] (2 values, m), got " +
-                                     std::to_string(range.size()) + " values");
-  q.check_from = range(0);
-  q.check_to = range(1);
-  return std::make_unique<WorkspaceReference>(id, q, &p.scope());
+  return std::make_unique<WorkspaceReference>(id, read_path_params(p), &p.scope());
 }
 
 Made make_free_resize(const std::string& id, Attributes& p) {
@@ -141,24 +108,7 @@ void register_cobot(engine::Registry& r) {
                    port("R", "out", "3", "m", "R = [X, Y, l_u theta]"),
                    port("T", "out", "3", "-", "T = dR/ds (|T| = 1)"),
                    port("kN", "out", "3", "1/m", "kappaN = d2R/ds2")},
-         .params = {{"path", "string", "", "-", "line | helix | user", "helix"},
-                    {"x0", "double", "0.464", "m", "line: X of the start point", ""},
-                    {"y0", "double", "0", "m", "line: Y of the start point", ""},
-                    {"heading", "double", "pi/2", "rad", "line: direction of travel in the plane",
-                     ""},
-                    {"theta0", "double", "0", "rad", "line: constant orientation", ""},
-                    {"a", "double", "0.464", "m", "helix: radius", ""},
-                    {"c", "double", "1", "m", "helix: orientation pitch (theta = c s / k)", ""},
-                    {"R", "expr", "(user: required)", "m",
-                     "user: 3 comma-separated expressions in s and the diagram parameters, e.g. "
-                     "\"a*cos(s/k), a*sin(s/k), c*s/k\"",
-                     ""},
-                    {"T", "expr", "(user: required)", "-", "user: dR/ds, 3 expressions in s", ""},
-                    {"kN", "expr", "(user: required)", "1/m", "user: d2R/ds2, 3 expressions in s",
-                     ""},
-                    {"l_u", "double", "1", "m/rad", "unit constant (line: R_3 = l_u theta0)", ""},
-                    {"check_range", "vector", "[0 1]", "m",
-                     "user: s interval of the consistency check of `blocksim check`", ""}},
+         .params = path_param_docs(),
          .equation = "line: R = [x0 + s cos h, y0 + s sin h, l_u theta0], T = [cos h, sin h, 0], "
                      "kN = 0; helix (k = sqrt(a^2+c^2), p = s/k): R = [a cos p, a sin p, c p], "
                      "T = dR/ds, kN = [-(a/k^2) cos p, -(a/k^2) sin p, 0]; user: the expressions",

@@ -8,8 +8,10 @@
 
 #include "blocks/cobot/references.h"
 #include "blocks/math/checks.h"
+#include "engine/attributes.h"
 #include "engine/errors.h"
 #include "engine/eval.h"
+#include "engine/registry.h"
 #include <muParser.h>
 
 namespace blocks {
@@ -181,6 +183,62 @@ void WorkspaceReference::calc_T(const engine::Eval& ev, engine::VectorRef y) con
 void WorkspaceReference::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
   const double s = ev.input(s_)[0];
   y = p_.path == Path::kUser ? kN_expr_->eval(s) : at(s).kN;
+}
+
+WorkspaceReference::Params read_path_params(engine::Attributes& p) {
+  WorkspaceReference::Params q;
+  const std::string path = p.require<std::string>("path");
+  if (path == "line") {
+    q.path = WorkspaceReference::Path::kLine;
+  } else if (path == "helix") {
+    q.path = WorkspaceReference::Path::kHelix;
+  } else if (path == "user") {
+    q.path = WorkspaceReference::Path::kUser;
+  } else {
+    const auto close = engine::closest_names(path, {"line", "helix", "user"}, 2, 1);
+    throw engine::ParameterError(
+        "path", "attribute 'path': expected 'line', 'helix' or 'user', got '" + path + "'" +
+                    (close.empty() ? "" : "; " + engine::did_you_mean(close)));
+  }
+  q.x0 = p.get<double>("x0", q.x0);
+  q.y0 = p.get<double>("y0", q.y0);
+  q.heading = p.get<double>("heading", q.heading);
+  q.theta0 = p.get<double>("theta0", q.theta0);
+  q.a = p.get<double>("a", q.a);
+  q.c = p.get<double>("c", q.c);
+  q.R = p.get<std::string>("R", "");
+  q.T = p.get<std::string>("T", "");
+  q.kN = p.get<std::string>("kN", "");
+  q.l_u = p.get<double>("l_u", q.l_u);
+  Eigen::VectorXd range(2);
+  range << q.check_from, q.check_to;
+  range = p.get<Eigen::VectorXd>("check_range", range);
+  if (range.size() != 2)
+    throw engine::ParameterError("check_range",
+                                 "attribute 'check_range': expected [from to] (2 values, m), got " +
+                                     std::to_string(range.size()) + " values");
+  q.check_from = range(0);
+  q.check_to = range(1);
+  return q;
+}
+
+std::vector<engine::ParamDoc> path_param_docs() {
+  return {{"path", "string", "", "-", "line | helix | user", "helix"},
+          {"x0", "double", "0.464", "m", "line: X of the start point", ""},
+          {"y0", "double", "0", "m", "line: Y of the start point", ""},
+          {"heading", "double", "pi/2", "rad", "line: direction of travel in the plane", ""},
+          {"theta0", "double", "0", "rad", "line: constant orientation", ""},
+          {"a", "double", "0.464", "m", "helix: radius", ""},
+          {"c", "double", "1", "m", "helix: orientation pitch (theta = c s / k)", ""},
+          {"R", "expr", "(user: required)", "m",
+           "user: 3 comma-separated expressions in s and the diagram parameters, e.g. "
+           "\"a*cos(s/k), a*sin(s/k), c*s/k\"",
+           ""},
+          {"T", "expr", "(user: required)", "-", "user: dR/ds, 3 expressions in s", ""},
+          {"kN", "expr", "(user: required)", "1/m", "user: d2R/ds2, 3 expressions in s", ""},
+          {"l_u", "double", "1", "m/rad", "unit constant (line: R_3 = l_u theta0)", ""},
+          {"check_range", "vector", "[0 1]", "m",
+           "user: s interval of the consistency check of `blocksim check`", ""}};
 }
 
 std::vector<std::string> WorkspaceReference::check_warnings() const {

@@ -47,8 +47,10 @@
 #include <vector>
 
 #include "blocks/cobot/resize_kinematics.h"
+#include "engine/attributes.h"
 #include "engine/block.h"
 #include "engine/expression.h"
+#include "engine/registry.h"
 
 namespace blocks {
 
@@ -86,5 +88,12 @@ class WorkspaceReference final : public engine::Block {
   std::unique_ptr<UserExpr> R_expr_, T_expr_, kN_expr_;
   engine::InputPort s_;
 };
+
+/// Reads the reference-path attributes (path, x0, y0, heading, theta0, a, c, R, T, kN, l_u,
+/// check_range) shared by WorkspaceReference and the blocks that carry their own reference
+/// path (ArcLengthEstimator). Throws engine::ParameterError.
+WorkspaceReference::Params read_path_params(engine::Attributes& p);
+/// The datasheet entries of those attributes.
+std::vector<engine::ParamDoc> path_param_docs();
 
 }  // namespace blocks

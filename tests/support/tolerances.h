@@ -31,16 +31,17 @@ NearResult near(double a, double b, Tol tol);
 
 }  // namespace tests
 
-/// CHECK_NEAR(a, b, tol): doctest check printing the near() message on failure.
-#define CHECK_NEAR(a, b, tol)                     \
-  do {                                            \
-    const auto near_result_ = ::tests::near((a), (b), (tol)); \
-    INFO(near_result_.message);                   \
-    CHECK(near_result_.ok);                       \
+/// CHECK_NEAR(a, b, tol): doctest check printing the near() message on failure. The
+/// tolerance may be written inline: CHECK_NEAR(x, y, tests::Tol{1e-9, 0}).
+#define CHECK_NEAR(a, b, ...)                                         \
+  do {                                                                \
+    const auto near_result_ = ::tests::near((a), (b), (__VA_ARGS__)); \
+    INFO(near_result_.message);                                       \
+    CHECK(near_result_.ok);                                           \
   } while (0)
-#define REQUIRE_NEAR(a, b, tol)                   \
-  do {                                            \
-    const auto near_result_ = ::tests::near((a), (b), (tol)); \
-    INFO(near_result_.message);                   \
-    REQUIRE(near_result_.ok);                     \
+#define REQUIRE_NEAR(a, b, ...)                                       \
+  do {                                                                \
+    const auto near_result_ = ::tests::near((a), (b), (__VA_ARGS__)); \
+    INFO(near_result_.message);                                       \
+    REQUIRE(near_result_.ok);                                         \
   } while (0)

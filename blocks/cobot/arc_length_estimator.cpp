@@ -1,0 +1,74 @@
+#include "blocks/cobot/arc_length_estimator.h"
+
+#include <cmath>
+
+#include "blocks/math/checks.h"
+#include "engine/errors.h"
+#include "engine/eval.h"
+
+namespace blocks {
+
+ArcLengthEstimator::ArcLengthEstimator(std::string id, const Params& p,
+                                       const WorkspaceReference::Params& path,
+                                       const engine::ExpressionScope* scope)
+    : Block(std::move(id), "ArcLengthEstimator"), p_(p) {
+  if (!(p.period > 0.0) || !std::isfinite(p.period))
+    throw engine::ParameterError(
+        "period", "attribute 'period': expected a sample time > 0 s, got " + checks::num(p.period));
+  if (!(p.offset >= 0.0 && p.offset < p.period))
+    throw engine::ParameterError(
+        "offset",
+        "attribute 'offset': expected 0 <= offset < period, got " + checks::num(p.offset));
+  checks::finite("s0", p.s0);
+  if (p.init_iterations < 0 || p.init_iterations > 100000)
+    throw engine::ParameterError("init_iterations",
+                                 "attribute 'init_iterations': expected 0..100000, got " +
+                                     std::to_string(p.init_iterations));
+  path_ = std::make_unique<WorkspaceReference>(this->id() + ".path", path, scope);
+  R_c_ = declare_input("R_c", engine::Shape::vector(3), "m");
+  s_hat_ =
+      declare_output("s_hat", engine::Shape::scalar(), &ArcLengthEstimator::calc_s, {R_c_}, "m");
+  declare_output("R_ref", engine::Shape::vector(3), &ArcLengthEstimator::calc_R, {R_c_}, "m");
+  declare_output("T_ref", engine::Shape::vector(3), &ArcLengthEstimator::calc_T, {R_c_}, "-");
+  declare_output("kN_ref", engine::Shape::vector(3), &ArcLengthEstimator::calc_kN, {R_c_}, "1/m");
+  x_ = declare_discrete_state("s_prev_primed", Eigen::Vector2d(p.s0, 0.0));
+  set_sample_time(engine::SampleTime::discrete(p.period, p.offset));
+}
+
+double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c) const {
+  const cobot::PathPoint ref = path_->at(s_prev);
+  return s_prev + (R_c - ref.R).dot(ref.T);  // eq. (6.1) / S-61
+}
+
+double ArcLengthEstimator::estimate(const engine::Eval& ev) const {
+  const auto x = ev.discrete_state(x_);
+  const Eigen::Vector3d R_c = ev.input(R_c_);
+  double s = x[0];
+  const int n = x[1] == 0.0 ? p_.init_iterations + 1 : 1;  // first sample: settle at rest
+  for (int k = 0; k < n; ++k) s = step(s, R_c);
+  return s;
+}
+
+void ArcLengthEstimator::calc_s(const engine::Eval& ev, engine::VectorRef y) const {
+  y[0] = estimate(ev);
+}
+
+void ArcLengthEstimator::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
+  // Each output recomputes s_hat: outputs have no order among themselves (all depend on R_c).
+  y = path_->at(estimate(ev)).R;  // R_r(s_hat)
+}
+
+void ArcLengthEstimator::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
+  y = path_->at(estimate(ev)).T;
+}
+
+void ArcLengthEstimator::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
+  y = path_->at(estimate(ev)).kN;
+}
+
+void ArcLengthEstimator::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
+  xd[0] = ev.output(s_hat_)[0];  // s^(0) <- s^(1)
+  xd[1] = 1.0;                   // primed
+}
+
+}  // namespace blocks
