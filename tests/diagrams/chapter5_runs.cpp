@@ -68,10 +68,11 @@ Crank crank(double beta) {
   const double sb = std::sin(beta), cb = std::cos(beta);
   const double D = std::sqrt(1.0 - k * k * sb * sb);
   Crank c;
-  c.l = d_r * D + d_c * cb;                                     // S-5
-  c.l_b = -d_c * sb * (1.0 + k * cb / D);                       // S-6
-  c.l_bb = -d_c * cb - d_c * k * (std::cos(2.0 * beta) / D +    // S-7
-                                  k * k * sb * sb * cb * cb / (D * D * D));
+  c.l = d_r * D + d_c * cb;                // S-5
+  c.l_b = -d_c * sb * (1.0 + k * cb / D);  // S-6
+  // S-7
+  c.l_bb =
+      -d_c * cb - d_c * k * (std::cos(2.0 * beta) / D + k * k * sb * sb * cb * cb / (D * D * D));
   return c;
 }
 
@@ -103,9 +104,9 @@ Validation validate(const Run& r) {
 std::string describe(const std::string& name, const Validation& v) {
   std::ostringstream os;
   os.precision(3);
-  os << name << ": max |r_i,s - r_i,r| = " << v.max_position << " m (wheel "
-     << v.position_wheel << ", t = " << v.position_t << " s), max |phi_i - unwrap(atan2)| = "
-     << v.max_angle << " rad (wheel " << v.angle_wheel << ", t = " << v.angle_t << " s)";
+  os << name << ": max |r_i,s - r_i,r| = " << v.max_position << " m (wheel " << v.position_wheel
+     << ", t = " << v.position_t << " s), max |phi_i - unwrap(atan2)| = " << v.max_angle
+     << " rad (wheel " << v.angle_wheel << ", t = " << v.angle_t << " s)";
   return os.str();
 }
 
@@ -155,11 +156,20 @@ Validation check_experiment(const std::string& name, const Run& r, double t_end,
   return v;
 }
 
+Extrapolated extrapolate(const Eigen::VectorXd& t, const Eigen::VectorXd& f,
+                         const Eigen::VectorXd& fdot, double t_target) {
+  const Eigen::Index n = t.size();
+  const double h = t[n - 1] - t[n - 2], dt = t_target - t[n - 1];
+  const double K = 2.0 * std::abs(f[n - 1] - 2.0 * f[n - 2] + f[n - 3]) / (h * h);
+  return {f[n - 1] + fdot[n - 1] * dt, 0.5 * K * dt * dt};
+}
+
 namespace {
 
 Extremum extremum(const Eigen::VectorXd& f, int first, int last, bool want_max) {
   const int n = static_cast<int>(f.size());
-  if (last < 0 || last >= n) last = n - 1;
+  if (last < 0 || last >= n)
+    last = n - 1;
   Extremum e;
   for (int k = first; k <= last; ++k) {
     if (e.row < 0 || (want_max ? f[k] > e.value : f[k] < e.value)) {
@@ -179,8 +189,8 @@ std::string extremum_message(const std::string& what, const char* kind, const Ex
                              double printed, double half) {
   std::ostringstream os;
   os.precision(10);
-  os << what << ": sampled " << kind << " " << m.value << " (row " << m.row << "), SPEC "
-     << printed << " +- " << half << ", sampling error <= " << m.sampling_error;
+  os << what << ": sampled " << kind << " " << m.value << " (row " << m.row << "), SPEC " << printed
+     << " +- " << half << ", sampling error <= " << m.sampling_error;
   return os.str();
 }
 
@@ -193,15 +203,13 @@ Extremum sampled_min(const Eigen::VectorXd& f, int first, int last) {
   return extremum(f, first, last, false);
 }
 
-void check_printed_max(const std::string& what, const Extremum& m, double printed,
-                       double half) {
+void check_printed_max(const std::string& what, const Extremum& m, double printed, double half) {
   INFO(extremum_message(what, "max", m, printed, half));
   CHECK(m.value <= printed + half);
   CHECK(m.value >= printed - half - m.sampling_error);
 }
 
-void check_printed_min(const std::string& what, const Extremum& m, double printed,
-                       double half) {
+void check_printed_min(const std::string& what, const Extremum& m, double printed, double half) {
   INFO(extremum_message(what, "min", m, printed, half));
   CHECK(m.value >= printed - half);
   CHECK(m.value <= printed + half + m.sampling_error);
