@@ -120,7 +120,7 @@ class Eval {
   const BlockLayout* lay_;
 };
 
-/// Write access at a major step: memory and continuous-state resets.
+/// Write access at a major step: memory, continuous-state resets, discrete-state resets.
 class MajorStep {
  public:
   MajorStep(const EvalTables& tab, RunState& rs, double* x, int block)
@@ -138,6 +138,12 @@ class MajorStep {
     state_reset_ = true;
   }
   bool state_reset() const { return state_reset_; }
+  /// Set (part of) a discrete state, e.g. to initialise it from an input at t0.
+  void reset_discrete(DiscreteSlot s, int element, double value) {
+    const int k = lay_->discrete_slot_begin + s.index;
+    ENGINE_DEMAND(element >= 0 && element < tab_->slot_size[k]);
+    rs_->xd[tab_->slot_offset[k] + element] = value;
+  }
 
  private:
   const EvalTables* tab_;

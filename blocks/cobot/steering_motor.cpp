@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "blocks/math/checks.h"
+#include "blocks/continuous/initial_condition.h"
 #include "engine/eval.h"
 
 namespace blocks {
@@ -38,7 +39,7 @@ SteeringMotor::SteeringMotor(std::string id, Params p)
   phi_ = declare_state("phi_c", p_.phi0_port ? Eigen::VectorXd::Zero(1) : p_.phi0, like);
   omega_ = declare_state("omega", p_.omega0, like);
   if (p_.phi0_port)
-    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(1), 0.0);
+    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(2), 0.0);  // [loaded, t0]
 }
 
 void SteeringMotor::infer_sizes(engine::SizeContext& ctx) const {
@@ -71,12 +72,9 @@ void SteeringMotor::calc_derivatives(const engine::Eval& ev, engine::VectorRef x
 }
 
 bool SteeringMotor::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
-  if (!p_.phi0_port || ev.memory(ic_loaded_)[0] != 0.0)
+  if (!p_.phi0_port)
     return false;
-  const auto phi0 = ev.input(phi0_in_);  // external initial angles, at t0
-  for (Eigen::Index i = 0; i < phi0.size(); ++i) m.reset_state(phi_, static_cast<int>(i), phi0[i]);
-  m.memory(ic_loaded_)[0] = 1.0;
-  return true;
+  return load_initial_state(ev, m, ic_loaded_, phi_, ev.input(phi0_in_));  // angles at t0
 }
 
 }  // namespace blocks

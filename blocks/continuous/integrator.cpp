@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "blocks/continuous/initial_condition.h"
 #include "blocks/math/checks.h"
 #include "engine/eval.h"
 
@@ -48,8 +49,8 @@ Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
     reset_side_ = declare_mode("reset_side", engine::SizeRule::like(reset_), kSideUnknown);
     reset_zc_ = declare_zero_crossing("reset", engine::SizeRule::like(reset_));
   }
-  if (opt_.x0_port)
-    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(1), 0.0);
+  if (opt_.x0_port)  // [loaded, t of the load]
+    ic_loaded_ = declare_mode("ic_loaded", engine::SizeRule::fixed(2), 0.0);
 }
 
 void Integrator::infer_sizes(engine::SizeContext& ctx) const {
@@ -108,12 +109,19 @@ void Integrator::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g
 
 bool Integrator::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
   bool changed = false;
-  if (opt_.x0_port && ev.memory(ic_loaded_)[0] == 0.0) {  // external initial condition, at t0
+  if (opt_.x0_port && in_initial_step(ev, m, ic_loaded_)) {
+    // External initial condition (initial_condition.h), clamped into the limits.
     const auto x0 = ev.input(x0_in_);
-    for (Eigen::Index i = 0; i < x0.size(); ++i)
-      m.reset_state(x_, static_cast<int>(i), std::clamp(x0[i], opt_.lower, opt_.upper));
-    m.memory(ic_loaded_)[0] = 1.0;
-    return true;  // the engine re-evaluates and calls again for limits and resets
+    const auto xs = ev.state(x_);
+    for (Eigen::Index i = 0; i < x0.size(); ++i) {
+      const double v = std::clamp(x0[i], opt_.lower, opt_.upper);
+      if (xs[i] != v) {
+        m.reset_state(x_, static_cast<int>(i), v);
+        changed = true;
+      }
+    }
+    if (changed)
+      return true;  // the engine re-evaluates and calls again for limits and resets
   }
   const auto x = ev.state(x_);
   const auto u = ev.input(in_);

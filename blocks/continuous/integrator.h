@@ -22,8 +22,8 @@
 /// locates continuous crossings), x is reset to x_r (reset_value port) or to x0, clamped into
 /// the limits. A scalar r resets every element.
 /// External initial condition (Simulink's "initial condition source: external", x0 = port):
-/// at the first major step (t0) the state is set to input x0 (clamped into the limits); memory
-/// "ic_loaded" records that it happened. The output at t0 is then x0; x0 has no feedthrough in
+/// during the first major step (t0) the state follows input x0 (clamped into the limits), until
+/// x0 has settled within that step; memory "ic_loaded" = [loaded, t0] records it. The output at t0 is then x0; x0 has no feedthrough in
 /// the dependency graph (it acts through the major step), so x0 may come from blocks that
 /// depend on this integrator's output only through state.
 

@@ -2,14 +2,16 @@
 
 #include <cmath>
 
+#include "blocks/continuous/initial_condition.h"
 #include "blocks/discrete/sample_period.h"
 #include "blocks/math/checks.h"
 #include "engine/eval.h"
 
 namespace blocks {
 
-FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period, double offset)
-    : Block(std::move(id), "FirstOrder"), tau_(tau), period_(period) {
+FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period, double offset,
+                       bool start_from_input)
+    : Block(std::move(id), "FirstOrder"), tau_(tau), period_(period), from_input_(start_from_input) {
   if (!(tau_ > 0.0) || !std::isfinite(tau_))
     throw engine::ParameterError(
         "tau", "expected a finite time constant tau > 0 s, got " + checks::num(tau_));
@@ -35,6 +37,16 @@ FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double pe
   } else {
     x_ = declare_state("y", std::move(y0), engine::SizeRule::like(out_));
   }
+  if (from_input_)  // [started, t of the start]
+    started_ = declare_mode("started", engine::SizeRule::fixed(2), 0.0);
+}
+
+bool FirstOrder::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
+  if (!from_input_)
+    return false;
+  const auto u = ev.input(in_);  // start at the input (blocks/continuous/initial_condition.h)
+  return period_ > 0.0 ? load_initial_state(ev, m, started_, xd_, u)
+                       : load_initial_state(ev, m, started_, x_, u);
 }
 
 void FirstOrder::infer_sizes(engine::SizeContext& ctx) const {

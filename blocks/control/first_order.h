@@ -15,6 +15,9 @@
 /// discrete with sample time (period, offset). No feedthrough in either form (y is the state;
 /// the discrete y[k] depends on u up to k − 1, which is exactly the continuous filter's value
 /// at t_k for a held input).
+/// With start_from_input, the state is set to the input at the first major step (t0), so a
+/// filter on a measured angle starts at that angle instead of y0 (memory "started"); the
+/// output at t0 is then u(t0). This acts through the major step, not through feedthrough.
 
 #include <string>
 
@@ -28,21 +31,24 @@ class FirstOrder final : public engine::Block {
  public:
   /// tau > 0 [s]; period 0 (continuous) or > 0 [s] (discrete, with 0 <= offset < period).
   FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period = 0.0,
-             double offset = 0.0);
+             double offset = 0.0, bool start_from_input = false);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
   double tau_, period_;
   double gain_ = 0.0;  // 1 − e^(−T/τ), discrete only
+  bool from_input_ = false;
   engine::InputPort in_;
   engine::OutputPort out_;
   engine::StateSlot x_;
   engine::DiscreteSlot xd_;
+  engine::ModeSlot started_;
 };
 
 }  // namespace blocks

@@ -93,7 +93,10 @@ void register_control(engine::Registry& r) {
          .summary = "First-order low-pass 1/(tau s + 1), continuous or exactly discretised",
          .ports = {{"in", "in", "inherited (n)", "-", "u"}, {"out", "out", "n", "-", "y"}},
          .params = {{"tau", "double", "", "s", "time constant tau > 0 (P-6: 0.02)", "0.02"},
-                    {"y0", "vector", "0", "-", "initial output (a scalar is broadcast)", ""},
+                    {"y0", "vector", "0", "-",
+                     "initial output (a scalar is broadcast), or \"input\": start at the input "
+                     "at t0",
+                     ""},
                     {"period", "double", "0", "s",
                      "0: continuous; > 0: discrete (exact for a held input)", ""},
                     kOffset},
@@ -102,10 +105,12 @@ void register_control(engine::Registry& r) {
          .notes = "State 'y' (continuous or discrete). No feedthrough."},
         [](const std::string& id, Attributes& p) -> Made {
           const double tau = p.require<double>("tau");
-          Eigen::VectorXd y0 = p.get<Eigen::VectorXd>("y0", Eigen::VectorXd::Zero(1));
+          Eigen::VectorXd y0 = Eigen::VectorXd::Zero(1);
+          const bool from_input = p.has("y0") && p.raw("y0") == "input";
+          if (!from_input) y0 = p.get<Eigen::VectorXd>("y0", y0);
           const double period = p.get<double>("period", 0.0);
           return std::make_unique<FirstOrder>(id, tau, std::move(y0), period,
-                                              p.get<double>("offset", 0.0));
+                                              p.get<double>("offset", 0.0), from_input);
         });
 
   r.add({.type = "BackwardDifference",

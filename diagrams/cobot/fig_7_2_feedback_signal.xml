@@ -4,7 +4,8 @@
      calibration offset, a low-pass filter smooths it and a backward difference gives its rate.
      Resolution, offset, filter and derivative method are not given in the dissertation (ER-30);
      defaults are SPEC proposal P-6 (first-order low-pass, 20 ms; backward difference; 1 ms
-     sampling) with a 2000-count encoder behind a 1:10 belt. -->
+     sampling) with a 2000-count encoder behind a 1:10 belt. The filter starts at the first
+     sample it sees (y0 = input), not at 0. -->
 <diagram figure="7.2" title="Feedback signal acquisition (one channel)">
   <param name="counts_per_rev" value="2000"/>   <!-- encoder resolution [counts/rev] -->
   <param name="ratio" value="10"/>              <!-- encoder turns per joint turn (1:10 belt) -->
@@ -15,7 +16,7 @@
   <block id="enc" type="Encoder" counts_per_rev="counts_per_rev" ratio="ratio" period="period"/>
   <block id="to_rad" type="EncoderToAngle" counts_per_rev="counts_per_rev" ratio="ratio"
          offset="offset"/>
-  <block id="lowpass" type="FirstOrder" tau="tau" period="period"/>
+  <block id="lowpass" type="FirstOrder" tau="tau" period="period" y0="input"/>
   <block id="rate" type="BackwardDifference" period="period"/>
   <connect from="angle" to="enc.angle"/>
   <connect from="enc.counts" to="to_rad.counts"/>

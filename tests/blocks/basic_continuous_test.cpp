@@ -210,7 +210,7 @@ TEST_CASE("Integrator: rejected reset attributes and reset sizes") {
 
 // ---- Derivative ----------------------------------------------------------------------------
 
-TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 once, at t0") {
+TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 during the first major step") {
   auto b = make("Integrator", {{"x0", "port"}, {"lower", "-1"}, {"upper", "10"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"in", "x0"});
@@ -221,8 +221,12 @@ TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 once, a
   CHECK(h.take_state_reset());
   // Loaded from the port and clamped into [lower, upper].
   CHECK_NEAR(h.eval("out"), vec({3.0, 10.0}), tests::kExact);
-  // Later changes of x0 do nothing: the initial condition is read at t0 only.
-  h.set("x0", {7.0, 7.0}).set_states(vec({4.0, 5.0}));
+  // Within the first major step (same t) x0 may still settle: the state follows it.
+  h.set("x0", {6.0, 2.0});
+  h.settle();
+  CHECK_NEAR(h.eval("out"), vec({6.0, 2.0}), tests::kExact);
+  // Later changes of x0 do nothing: the initial condition belongs to t0 only.
+  h.set_time(0.5).set("x0", {7.0, 7.0}).set_states(vec({4.0, 5.0}));
   h.settle();
   CHECK_NEAR(h.eval("out"), vec({4.0, 5.0}), tests::kExact);
 }

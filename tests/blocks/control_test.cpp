@@ -518,3 +518,25 @@ TEST_CASE("control datasheets: documented ports match, required parameters have 
     for (const auto& out : block->outputs()) CHECK(names.count(out.name) == 1);
   }
 }
+
+TEST_CASE("FirstOrder y0=\"input\": starts at its input during the first major step, then filters") {
+  for (const char* period : {"0", "0.01"}) {
+    CAPTURE(period);
+    engine::Registry r;
+    blocks::register_all(r);
+    const engine::ExpressionScope scope;
+    engine::Attributes a("f", "FirstOrder", {{"tau", "0.1"}, {"y0", "input"}, {"period", period}},
+                         scope);
+    const auto b = r.create("FirstOrder", "f", a);
+    tests::BlockHarness h(*b);
+    h.set("in", 1.5).set_sample_hit(true);
+    h.settle();
+    CHECK(h.eval_scalar("out") == 1.5);  // exact: the state is set to the input
+    h.set("in", 2.5);                    // the input still settles within t0: followed
+    h.settle();
+    CHECK(h.eval_scalar("out") == 2.5);
+    h.set_time(0.01).set("in", 3.5);  // a later step: no reload, the filter acts
+    h.settle();
+    CHECK(h.eval_scalar("out") == 2.5);
+  }
+}
