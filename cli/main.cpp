@@ -112,6 +112,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
 
   if (!r.completed) {
     std::cerr << "blocksim: " << r.error->what() << "\n";
+    std::cerr.precision(10);
     std::cerr << "blocksim: results are INCOMPLETE (t = " << r.t_reached << " of "
               << settings.t_end << " s, " << r.log.rows() << " rows): " << base << ".csv, "
               << base << ".json\n";
