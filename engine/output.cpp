@@ -108,6 +108,7 @@ std::string metadata_json(const CompiledDiagram& cd, const RunResult& r,
   o << "  \"error\": " << (r.error ? json_string(r.error->what()) : "null") << ",\n";
   o << "  \"solver\": {\n";
   o << "    \"method\": " << json_string(s.solver.method) << ",\n";
+  o << "    \"integrator\": " << json_string(r.integrator) << ",\n";
   const bool adaptive = s.solver.method.rfind("cvode", 0) == 0;
   o << "    \"rtol\": " << (adaptive ? num(s.solver.rtol) : "null") << ",\n";
   o << "    \"atol\": " << (adaptive ? num(s.solver.atol) : "null") << ",\n";

@@ -493,7 +493,10 @@ RunResult Simulation::run() {
     result.t_reached = t;
   };
   auto finish = [&]() {
-    if (m.solver) result.stats.solver = m.solver->stats();
+    if (m.solver) {
+      result.stats.solver = m.solver->stats();
+      result.integrator = m.solver->name();
+    }
     m.stats.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const solvers::SolverStats ss = result.stats.solver;

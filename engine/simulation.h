@@ -84,6 +84,7 @@ struct RunResult {
   double t_reached = 0.0;
   std::optional<SimulationError> error;  ///< set when !completed
   bool interrupted = false;               ///< stopped by request (e.g. Ctrl-C)
+  std::string integrator;                 ///< the solver that ran (no states: "none ...")
   Log log;
   RunStats stats;
   RunSettings settings;

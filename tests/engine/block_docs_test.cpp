@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <cctype>
+#include <fstream>
+#include <sstream>
 #include <set>
 #include <string>
 
@@ -83,4 +85,16 @@ TEST_CASE("format_doc prints ports, parameters and the equation") {
   CHECK(text.find("ports:") != std::string::npos);
   CHECK(text.find("parameters:") != std::string::npos);
   CHECK(text.find("dx/dt = u") != std::string::npos);
+}
+
+TEST_CASE("the README's block list names every registered block type") {
+  std::ifstream f(std::string(BLOCKSIM_SOURCE_DIR) + "/README.md");
+  REQUIRE(f.good());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string readme = ss.str();
+  for (const std::string& type : tests::registry().types()) {
+    CAPTURE(type);
+    CHECK(readme.find("| `" + type + "` |") != std::string::npos);
+  }
 }
