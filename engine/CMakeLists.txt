@@ -9,6 +9,7 @@ add_library(blocksim_engine
   compile.cpp
   compile_report.cpp
   layout.cpp
+  muparser_support.cpp
   simulation.cpp
   output.cpp
 )

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string_view>
 
-#include <muParser.h>
+#include "engine/muparser_support.h"
 
 namespace engine {
 
@@ -29,25 +29,6 @@ std::string shape_str(const Value& v) {
 
 std::string count(std::size_t n) {
   return std::to_string(n) + (n == 1 ? " element" : " elements");
-}
-
-double fn_atan2(double y, double x) {
-  return std::atan2(y, x);
-}
-double fn_floor(double x) {
-  return std::floor(x);
-}
-double fn_ceil(double x) {
-  return std::ceil(x);
-}
-double fn_fmod(double x, double y) {
-  return std::fmod(x, y);
-}
-double fn_pow(double x, double y) {
-  return std::pow(x, y);
-}
-double fn_hypot(double x, double y) {
-  return std::hypot(x, y);
 }
 
 // Problem found while evaluating; the public entry points prefix "in '<text>': ".
@@ -242,12 +223,7 @@ class Evaluator {
       for (const auto& [name, value] : values_)
         if (value.size() == 1)
           p.DefineConst(name, value(0, 0));
-      p.DefineFun("atan2", fn_atan2);
-      p.DefineFun("floor", fn_floor);
-      p.DefineFun("ceil", fn_ceil);
-      p.DefineFun("fmod", fn_fmod);
-      p.DefineFun("pow", fn_pow);
-      p.DefineFun("hypot", fn_hypot);
+      mup::define_functions(p);
       p.SetExpr(text);
       const double v = p.Eval();
       if (p.GetNumResults() != 1)

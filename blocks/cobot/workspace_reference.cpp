@@ -11,30 +11,11 @@
 #include "engine/attributes.h"
 #include "engine/errors.h"
 #include "engine/eval.h"
+#include "engine/muparser_support.h"
 #include "engine/registry.h"
-#include <muParser.h>
 
 namespace blocks {
 namespace {
-
-double mu_floor(double x) {
-  return std::floor(x);
-}
-double mu_ceil(double x) {
-  return std::ceil(x);
-}
-double mu_fmod(double x, double y) {
-  return std::fmod(x, y);
-}
-double mu_pow(double x, double y) {
-  return std::pow(x, y);
-}
-double mu_hypot(double x, double y) {
-  return std::hypot(x, y);
-}
-
-// "name[k]" -> "name__k" (muparser has no indexing), as Fcn does.
-const std::regex kIndexed(R"(\b([A-Za-z_]\w*)\[\s*(\d+)\s*\])");
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -59,28 +40,14 @@ class WorkspaceReference::UserExpr {
                                              "': required for path=\"user\" (three "
                                              "comma-separated expressions in s)");
     try {
-      parser_.DefineFun("floor", mu_floor);
-      parser_.DefineFun("ceil", mu_ceil);
-      parser_.DefineFun("fmod", mu_fmod);
-      parser_.DefineFun("pow", mu_pow);
-      parser_.DefineFun("hypot", mu_hypot);
+      engine::mup::define_functions(parser_);
       parser_.DefineVar("s", &s_);
       parser_.DefineConst("pi", std::numbers::pi);
       parser_.DefineConst("e", std::numbers::e);
-      if (params) {
-        for (const std::string& name : params->names()) {
-          const engine::Value* v = params->find(name);
-          if (!v || name == "s")
-            continue;  // the block's own s shadows a parameter of that name
-          if (v->size() == 1) {
-            parser_.DefineConst(name, (*v)(0, 0));
-          } else if (v->cols() == 1) {
-            for (Eigen::Index k = 0; k < v->rows(); ++k)
-              parser_.DefineConst(name + "__" + std::to_string(k + 1), (*v)(k, 0));
-          }
-        }
-      }
-      parser_.SetExpr(std::regex_replace(text, kIndexed, "$1__$2"));
+      if (params)  // the block's own s shadows a parameter of that name
+        engine::mup::define_parameters(parser_, *params,
+                                       [](const std::string& name) { return name == "s"; });
+      parser_.SetExpr(engine::mup::rewrite_indexing(text));
       s_ = s_probe;
       int n = 0;
       parser_.Eval(n);  // compiles to bytecode once; later evaluations reuse it
@@ -90,8 +57,7 @@ class WorkspaceReference::UserExpr {
                                                "(X, Y and l_u theta components), got " +
                                                std::to_string(n) + " in '" + text + "'");
     } catch (const mu::Parser::exception_type& e) {
-      const std::string msg =
-          std::regex_replace(e.GetMsg(), std::regex(R"((\w+)__(\d+))"), "$1[$2]");
+      const std::string msg = engine::mup::restore_indexing(e.GetMsg());
       throw engine::ParameterError(attr, "attribute '" + attr + "': in '" + text + "': " + msg +
                                              " (names: s, pi, e, diagram parameters)");
     }

@@ -6,38 +6,17 @@
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
 #include "engine/eval.h"
-#include <muParser.h>
+#include "engine/muparser_support.h"
 
 namespace blocks {
-namespace {
-
-double mu_floor(double x) {
-  return std::floor(x);
-}
-double mu_ceil(double x) {
-  return std::ceil(x);
-}
-double mu_fmod(double x, double y) {
-  return std::fmod(x, y);
-}
-double mu_pow(double x, double y) {
-  return std::pow(x, y);
-}
-double mu_hypot(double x, double y) {
-  return std::hypot(x, y);
-}
-
-// "name[k]" -> "name__k" (muparser has no indexing; '_' is a valid name character).
-const std::regex kIndexed(R"(\b([A-Za-z_]\w*)\[\s*(\d+)\s*\])");
-
-}  // namespace
+namespace {}  // namespace
 
 Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params)
     : Block(std::move(id), "Fcn"), expr_(expr), parser_(std::make_unique<mu::Parser>()) {
   const int n = checks::count("inputs", inputs);
   for (int i = 0; i < n; ++i)
     in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
-  const std::string text = std::regex_replace(expr, kIndexed, "$1__$2");
+  const std::string text = engine::mup::rewrite_indexing(expr);
 
   // Which elements of each input the expression uses: uI, uI__k (and u, u__k when N = 1).
   vars_of_.resize(n);
@@ -61,11 +40,7 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
 
   mu::Parser& p = *parser_;
   try {
-    p.DefineFun("floor", mu_floor);
-    p.DefineFun("ceil", mu_ceil);
-    p.DefineFun("fmod", mu_fmod);
-    p.DefineFun("pow", mu_pow);
-    p.DefineFun("hypot", mu_hypot);
+    engine::mup::define_functions(p);
     p.DefineVar("t", &vars_[total]);
     for (int i = 0; i < n; ++i) {
       std::vector<std::string> stems{"u" + std::to_string(i + 1)};
@@ -79,18 +54,8 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     }
     if (params) {
       const auto& own = p.GetVar();  // the block's own names shadow parameters
-      for (const std::string& name : params->names()) {
-        const engine::Value* v = params->find(name);
-        if (!v || own.count(name))
-          continue;
-        if (v->size() == 1) {
-          p.DefineConst(name, (*v)(0, 0));
-        } else if (v->cols() == 1) {
-          for (Eigen::Index k = 0; k < v->rows(); ++k)
-            if (!own.count(name + "__" + std::to_string(k + 1)))
-              p.DefineConst(name + "__" + std::to_string(k + 1), (*v)(k, 0));
-        }
-      }
+      engine::mup::define_parameters(p, *params,
+                                     [&](const std::string& name) { return own.count(name) > 0; });
     }
     p.SetExpr(text);
     int m = 0;
@@ -99,7 +64,7 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
         declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all());
   } catch (const mu::Parser::exception_type& e) {
     // Show rewritten names as written: "u1__2" -> "u1[2]".
-    const std::string msg = std::regex_replace(e.GetMsg(), std::regex(R"((\w+)__(\d+))"), "$1[$2]");
+    const std::string msg = engine::mup::restore_indexing(e.GetMsg());
     throw engine::ParameterError("expr", "in '" + expr + "': " + msg + " (names: u1..u" +
                                              std::to_string(n) + ", u1[k], t, diagram parameters)");
   }

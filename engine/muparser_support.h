@@ -1,0 +1,30 @@
+#pragma once
+/// muparser conventions shared by every expression in blocksim: diagram parameters
+/// (engine/expression.cpp), Fcn blocks and user paths (blocks/). One place defines the extra
+/// functions, how parameters are bound as constants, and how `name[k]` indexing is written.
+
+#include <functional>
+#include <string>
+
+#include "engine/expression.h"
+#include <muParser.h>
+
+namespace engine::mup {
+
+/// Adds blocksim's functions to muparser's built-ins: atan2(y, x), floor, ceil, fmod, pow,
+/// hypot.
+void define_functions(mu::Parser& p);
+
+/// Binds the scope's parameters as constants: scalars by name, the elements of vector
+/// parameters as `name__k` (written `name[k]`, see rewrite_indexing). Names for which
+/// `skip(name)` is true (e.g. a block's own variables) are left out.
+void define_parameters(mu::Parser& p, const ExpressionScope& scope,
+                       const std::function<bool(const std::string&)>& skip = {});
+
+/// "name[k]" -> "name__k": muparser has no indexing, and '_' is a valid name character.
+std::string rewrite_indexing(const std::string& text);
+
+/// The inverse, for messages: "u1__2" -> "u1[2]".
+std::string restore_indexing(const std::string& message);
+
+}  // namespace engine::mup
