@@ -248,35 +248,35 @@ struct Simulation::Impl {
     prepared = true;
   }
 
+  /// One output calculation, into its slot of the signal buffer.
+  void calc_output(const ExecEntry& e) {
+    const BlockLayout& L = tab.blocks[e.block];
+    current_block = e.block;
+    const int k = L.output_begin + e.output;
+    Eval ev(tab, rs, e.block);
+    L.block->outputs()[e.output].calc(*L.block, ev,
+                                      VectorRef(rs.signals + tab.output_offset[k],
+                                                tab.output_shape[k].size()));
+  }
+
+  /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
+  /// rates that hit now. Constant outputs are computed once, by compute_constants().
   void compute_outputs(bool major, bool only_minor) {
-    for (std::size_t i = 0; i < (only_minor ? cd.minor_order.size() : cd.order.size()); ++i) {
-      const ExecEntry& e = only_minor ? cd.order[cd.minor_order[i]] : cd.order[i];
-      if (!only_minor) {
+    if (only_minor) {
+      for (const int i : cd.minor_order) calc_output(cd.order[i]);
+    } else {
+      for (const ExecEntry& e : cd.order) {
         if (e.rate == -2) continue;
         if (e.rate >= 0 && !(major && rate_hit[e.rate])) continue;
+        calc_output(e);
       }
-      const BlockLayout& L = tab.blocks[e.block];
-      current_block = e.block;
-      const int k = L.output_begin + e.output;
-      Eval ev(tab, rs, e.block);
-      L.block->outputs()[e.output].calc(*L.block, ev,
-                                        VectorRef(rs.signals + tab.output_offset[k],
-                                                  tab.output_shape[k].size()));
     }
     current_block = -1;
   }
 
   void compute_constants() {
-    for (const ExecEntry& e : cd.order) {
-      if (e.rate != -2) continue;
-      const BlockLayout& L = tab.blocks[e.block];
-      current_block = e.block;
-      const int k = L.output_begin + e.output;
-      Eval ev(tab, rs, e.block);
-      L.block->outputs()[e.output].calc(*L.block, ev,
-                                        VectorRef(rs.signals + tab.output_offset[k],
-                                                  tab.output_shape[k].size()));
-    }
+    for (const ExecEntry& e : cd.order)
+      if (e.rate == -2) calc_output(e);
     current_block = -1;
   }
 
