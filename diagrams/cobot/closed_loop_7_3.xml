@@ -112,6 +112,7 @@
   <outport name="phi" from="plant.phi"/>               <!-- world steering angles [3] -->
   <outport name="phi_c" from="steer.out"/>               <!-- body-frame steering angles [3] -->
   <outport name="phi_c_ref" from="ctrl.phi_c_ref"/>      <!-- reference body angles [3] -->
+  <outport name="phi_ref" from="ctrl.phi_nominal"/>      <!-- reference world angles [3] -->
   <outport name="phidot_c_cmd" from="ctrl.phidot_c_cmd"/>  <!-- commanded body rates [3] -->
   <outport name="phidot_c_meas" from="ctrl.phidot_c_cmd"/>   <!-- measured body rates [3] -->
   <outport name="s_hat" from="ctrl.s_hat"/>

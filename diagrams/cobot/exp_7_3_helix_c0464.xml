@@ -14,12 +14,13 @@
        Y_ref, theta_ref). phi{i}/phidot{i} are body-frame steering angles and rates, what the
        steering encoders measure (Fig. 7.9, 7.10): phi{i} measured, phi{i}_ref the reference
        angle (nominal, at s_hat), phidot{i} the commanded rate (compensation included) and
-       phidot{i}_meas the measured one; phi{i}_world is the world angle. -->
+       phidot{i}_meas the measured one; phi{i}_world and phi{i}_world_ref are the world angles. -->
   <block id="R_split" type="Demux" outputs="3"/>
   <block id="Rref_split" type="Demux" outputs="3"/>
   <block id="phi_split" type="Demux" outputs="3"/>
   <block id="phiw_split" type="Demux" outputs="3"/>
   <block id="phiref_split" type="Demux" outputs="3"/>
+  <block id="phiwref_split" type="Demux" outputs="3"/>
   <block id="cmd_split" type="Demux" outputs="3"/>
   <block id="meas_split" type="Demux" outputs="3"/>
   <block id="l_err" type="Sum" signs="+-"/>
@@ -28,6 +29,7 @@
   <connect from="loop.phi_c" to="phi_split.in"/>
   <connect from="loop.phi" to="phiw_split.in"/>
   <connect from="loop.phi_c_ref" to="phiref_split.in"/>
+  <connect from="loop.phi_ref" to="phiwref_split.in"/>
   <connect from="loop.phidot_c_cmd" to="cmd_split.in"/>
   <connect from="loop.phidot_c_meas" to="meas_split.in"/>
   <connect from="loop.l" to="l_err.in1"/>
@@ -47,6 +49,7 @@
   <log signal="phi_split.out1" name="phi1"/>
   <log signal="phiref_split.out1" name="phi1_ref"/>
   <log signal="phiw_split.out1" name="phi1_world"/>
+  <log signal="phiwref_split.out1" name="phi1_world_ref"/>
   <log signal="cmd_split.out1" name="phidot1"/>
   <log signal="meas_split.out1" name="phidot1_meas"/>
   <log signal="loop.r1" name="r1"/>
@@ -54,6 +57,7 @@
   <log signal="phi_split.out2" name="phi2"/>
   <log signal="phiref_split.out2" name="phi2_ref"/>
   <log signal="phiw_split.out2" name="phi2_world"/>
+  <log signal="phiwref_split.out2" name="phi2_world_ref"/>
   <log signal="cmd_split.out2" name="phidot2"/>
   <log signal="meas_split.out2" name="phidot2_meas"/>
   <log signal="loop.r2" name="r2"/>
@@ -61,6 +65,7 @@
   <log signal="phi_split.out3" name="phi3"/>
   <log signal="phiref_split.out3" name="phi3_ref"/>
   <log signal="phiw_split.out3" name="phi3_world"/>
+  <log signal="phiwref_split.out3" name="phi3_world_ref"/>
   <log signal="cmd_split.out3" name="phidot3"/>
   <log signal="meas_split.out3" name="phidot3_meas"/>
   <log signal="loop.r3" name="r3"/>
@@ -89,13 +94,24 @@
     <panel xlabel="t [s]" ylabel="Y [m]"> <series x="t" y="Y" title="Y"/> <series x="t" y="Y_ref" style="cross" every="40" title="Y reference"/> </panel>
     <panel xlabel="t [s]" ylabel="theta [rad]"> <series x="t" y="theta" title="theta"/> <series x="t" y="theta_ref" style="cross" every="40" title="theta reference"/> </panel>
   </figure>
-  <figure id="fig_7_15" number="7.15" caption="Helix c = 0.464: steering angles (body frame)" xlabel="t [s]" ylabel="steering angle [rad]">
-    <series x="t" y="phi1" color="#1f77b4" title="wheel 1"/>
-    <series x="t" y="phi2" color="#d62728" title="wheel 2"/>
-    <series x="t" y="phi3" color="#2ca02c" title="wheel 3"/>
-    <series x="t" y="phi1_ref" style="cross" every="40" color="#1f77b4" title="wheel 1 reference"/>
-    <series x="t" y="phi2_ref" style="cross" every="40" color="#d62728" title="wheel 2 reference"/>
-    <series x="t" y="phi3_ref" style="cross" every="40" color="#2ca02c" title="wheel 3 reference"/>
+  <figure id="fig_7_15" number="7.15" caption="Helix c = 0.464: steering angles" layout="2x1" size="900x950"
+          note="top: world frame; bottom: body frame (what the steering encoders measure)">
+    <panel xlabel="t [s]" ylabel="world steering angle [rad]">
+      <series x="t" y="phi1_world" color="#1f77b4" title="wheel 1"/>
+      <series x="t" y="phi2_world" color="#d62728" title="wheel 2"/>
+      <series x="t" y="phi3_world" color="#2ca02c" title="wheel 3"/>
+      <series x="t" y="phi1_world_ref" style="cross" every="40" color="#1f77b4" title="wheel 1 reference"/>
+      <series x="t" y="phi2_world_ref" style="cross" every="40" color="#d62728" title="wheel 2 reference"/>
+      <series x="t" y="phi3_world_ref" style="cross" every="40" color="#2ca02c" title="wheel 3 reference"/>
+    </panel>
+    <panel xlabel="t [s]" ylabel="body-frame steering angle [rad]">
+      <series x="t" y="phi1" color="#1f77b4" title="wheel 1"/>
+      <series x="t" y="phi2" color="#d62728" title="wheel 2"/>
+      <series x="t" y="phi3" color="#2ca02c" title="wheel 3"/>
+      <series x="t" y="phi1_ref" style="cross" every="40" color="#1f77b4" title="wheel 1 reference"/>
+      <series x="t" y="phi2_ref" style="cross" every="40" color="#d62728" title="wheel 2 reference"/>
+      <series x="t" y="phi3_ref" style="cross" every="40" color="#2ca02c" title="wheel 3 reference"/>
+    </panel>
   </figure>
   <figure id="fig_7_16" number="7.16" caption="Helix c = 0.464: steering rates (body frame)" xlabel="t [s]" ylabel="steering rate [rad/s]">
     <series x="t" y="phidot1_meas" color="#1f77b4" title="wheel 1 measured"/>
