@@ -249,6 +249,11 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
       << "set xrange " << range(p.x_range) << "\n"
       << "set yrange " << range(p.y_range) << "\n"
       << (p.aspect_equal ? "set size ratio -1\n" : "set size noratio\n")
+      // an automatic y range gets 5 % headroom, so that markers on the extremes (a constant
+      // reference, say) are not drawn on the border
+      << (!p.aspect_equal && !p.y_range.lo && !p.y_range.hi
+              ? "set offsets 0, 0, graph 0.05, graph 0.05\n"
+              : "set offsets 0, 0, 0, 0\n")
       // stacked panels share a fixed left margin so that their y axes line up
       << (grid ? "set lmargin 11\n" : "set lmargin\n");
     const bool titled = std::any_of(p.items.begin(), p.items.end(), [](const Item& item) {
