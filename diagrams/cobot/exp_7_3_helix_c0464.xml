@@ -72,7 +72,7 @@
   <log signal="loop.r3_ref" name="r3_ref"/>
 
   <figure id="fig_7_12" number="7.12" caption="Helix c = 0.464: workspace path" xlabel="X [m]" ylabel="Y [m]" aspect="equal"
-          note="solid: simulated robot centre; crosses: reference at s_hat; arrows: tangents">
+          note="solid: simulated robot centre; crosses: reference at s_hat; arrows: orientation theta (robot black, reference red)">
     <series x="X" y="Y" style="line" width="2" color="black" title="robot centre"/>
     <series x="X_ref" y="Y_ref" style="cross" every="20" color="#d62728" title="reference R(s_hat)"/>
     <arrows x="X" y="Y" dx="cos(theta)" dy="sin(theta)" scale="0.03" every="50" color="black" title="robot orientation"/>
