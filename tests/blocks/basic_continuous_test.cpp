@@ -17,33 +17,13 @@
 #include "engine/attributes.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace {
 
 using Strings = std::vector<std::string>;
 using engine::Shape;
-
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  engine::Registry registry;
-  blocks::register_continuous(registry);
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("c", type, std::move(raw), scope);
-  return registry.create(type, "c", attrs);
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
-}
-
-// The engine keeps the fired directions for every update_major call of one major step.
-void settle_fired(tests::BlockHarness& h, const std::vector<int>& fired) {
-  for (int i = 0; i < 10 && h.major_step(fired); ++i) {
-  }
-}
 
 blocks::Integrator::Options limits(double lower, double upper) {
   blocks::Integrator::Options o;
@@ -57,103 +37,103 @@ blocks::Integrator::Options limits(double lower, double upper) {
 // ---- Integrator ----------------------------------------------------------------------------
 
 TEST_CASE("Integrator: x' = u, y = x, no feedthrough - scalar x0 broadcast to the input") {
-  blocks::Integrator block("i", vec({0.5}));
+  blocks::Integrator block("i", tests::vec({0.5}));
   tests::BlockHarness h(block);
   CHECK(h.input_names() == Strings{"in"});
   CHECK(h.output_names() == Strings{"out"});
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set("in", {1.0, -2.0, 3.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.states(), vec({0.5, 0.5, 0.5}), tests::kExact);
-  CHECK_NEAR(h.derivatives(), vec({1.0, -2.0, 3.0}), tests::kExact);
-  h.set_states(vec({1.0, 2.0, 3.0}));
-  CHECK_NEAR(h.eval("out"), vec({1.0, 2.0, 3.0}), tests::kExact);
+  CHECK_NEAR(h.states(), tests::vec({0.5, 0.5, 0.5}), tests::kExact);
+  CHECK_NEAR(h.derivatives(), tests::vec({1.0, -2.0, 3.0}), tests::kExact);
+  h.set_states(tests::vec({1.0, 2.0, 3.0}));
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 2.0, 3.0}), tests::kExact);
 }
 
 TEST_CASE("Integrator: a vector x0 fixes the sizes - default path x0 = 0 without extra ports") {
-  blocks::Integrator fixed("i", vec({1.0, 2.0}));
+  blocks::Integrator fixed("i", tests::vec({1.0, 2.0}));
   CHECK(fixed.inputs()[0].shape == Shape::vector(2));
-  auto block = make("Integrator", {});
+  auto block = tests::make_block("Integrator", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in"});
   h.set("in", 4.0);
-  CHECK_NEAR(h.derivatives(), vec({4.0}), tests::kExact);
-  CHECK_NEAR(h.states(), vec({0.0}), tests::kExact);  // (states() does not lay out by itself)
+  CHECK_NEAR(h.derivatives(), tests::vec({4.0}), tests::kExact);
+  CHECK_NEAR(h.states(), tests::vec({0.0}), tests::kExact);  // (states() does not lay out by itself)
   CHECK(h.zero_crossings().size() == 0);
 }
 
 TEST_CASE("Integrator: at the upper limit the state is clamped and held while u > 0") {
-  blocks::Integrator block("i", vec({0.0}), limits(-1.0, 1.0));
+  blocks::Integrator block("i", tests::vec({0.0}), limits(-1.0, 1.0));
   tests::BlockHarness h(block);
   h.set("in", 2.0);
   h.settle();
   CHECK(h.memory()[0] == 0.0);                                         // free
-  CHECK_NEAR(h.zero_crossings(), vec({-1.0, 1.0}), tests::kRoundoff);  // x - upper, x - lower
+  CHECK_NEAR(h.zero_crossings(), tests::vec({-1.0, 1.0}), tests::kRoundoff);  // x - upper, x - lower
   // The solver located x = upper (overshooting by rounding): clamp and hold.
-  h.set_states(vec({1.0 + 1e-13}));
-  settle_fired(h, {+1, 0});
+  h.set_states(tests::vec({1.0 + 1e-13}));
+  h.settle({+1, 0});
   CHECK(h.take_state_reset());
   CHECK(h.states()[0] == 1.0);
   CHECK(h.memory()[0] == 1.0);
-  CHECK_NEAR(h.derivatives(), vec({0.0}), tests::kExact);
-  CHECK_NEAR(h.zero_crossings(), vec({2.0, 2.0}), tests::kRoundoff);  // held: g_upper = u
+  CHECK_NEAR(h.derivatives(), tests::vec({0.0}), tests::kExact);
+  CHECK_NEAR(h.zero_crossings(), tests::vec({2.0, 2.0}), tests::kRoundoff);  // held: g_upper = u
   // The input turns inward: released, x' = u again.
   h.set("in", -0.5);
-  settle_fired(h, {-1, 0});
+  h.settle({-1, 0});
   CHECK(h.memory()[0] == 0.0);
-  CHECK_NEAR(h.derivatives(), vec({-0.5}), tests::kExact);
+  CHECK_NEAR(h.derivatives(), tests::vec({-0.5}), tests::kExact);
   CHECK_FALSE(h.take_state_reset());
 }
 
 TEST_CASE("Integrator: reaching a limit with u pointing inward clamps but does not hold") {
-  blocks::Integrator block("i", vec({0.0}), limits(-1.0, 1.0));
+  blocks::Integrator block("i", tests::vec({0.0}), limits(-1.0, 1.0));
   tests::BlockHarness h(block);
   h.set("in", -3.0);
-  h.set_states(vec({-1.0 - 1e-12}));
+  h.set_states(tests::vec({-1.0 - 1e-12}));
   h.settle();
   CHECK(h.states()[0] == -1.0);
   CHECK(h.memory()[0] == -1.0);  // u < 0 pushes outward at the lower limit: held
-  CHECK_NEAR(h.zero_crossings(), vec({-2.0, -3.0}), tests::kRoundoff);  // held: g_lower = u
+  CHECK_NEAR(h.zero_crossings(), tests::vec({-2.0, -3.0}), tests::kRoundoff);  // held: g_lower = u
   h.set("in", 1.0);
   h.settle();
   CHECK(h.memory()[0] == 0.0);
-  CHECK_NEAR(h.derivatives(), vec({1.0}), tests::kExact);
+  CHECK_NEAR(h.derivatives(), tests::vec({1.0}), tests::kExact);
 }
 
 TEST_CASE("Integrator: one-sided limit - the other side's zero crossing is a constant") {
   blocks::Integrator::Options o;
   o.upper = 2.0;
-  blocks::Integrator block("i", vec({0.0}), o);
+  blocks::Integrator block("i", tests::vec({0.0}), o);
   tests::BlockHarness h(block);
   h.set("in", 1.0);
-  CHECK_NEAR(h.zero_crossings(), vec({-2.0, 1.0}), tests::kRoundoff);
+  CHECK_NEAR(h.zero_crossings(), tests::vec({-2.0, 1.0}), tests::kRoundoff);
 }
 
 TEST_CASE("Integrator: rejected limits and x0 outside them") {
-  CHECK_THROWS_WITH_AS(blocks::Integrator("i", vec({0.0}), limits(1.0, -1.0)),
+  CHECK_THROWS_WITH_AS(blocks::Integrator("i", tests::vec({0.0}), limits(1.0, -1.0)),
                        doctest::Contains("expected lower < upper"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Integrator", {{"lower", "0"}, {"upper", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Integrator", {{"lower", "0"}, {"upper", "0"}}),
                        doctest::Contains("expected lower < upper"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Integrator", {{"x0", "2"}, {"upper", "1"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Integrator", {{"x0", "2"}, {"upper", "1"}}),
                        doctest::Contains("expected x0 within [lower, upper]"),
                        engine::ParameterError);
 }
 
 TEST_CASE("Integrator: rising external reset returns the state to x0 at the edge only") {
-  auto block = make("Integrator", {{"x0", "0.25"}, {"external_reset", "rising"}});
+  auto block = tests::make_block("Integrator", {{"x0", "0.25"}, {"external_reset", "rising"}});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in", "reset"});
   CHECK_FALSE(h.feeds_through("reset", "out"));
   h.set("in", 1.0).set("reset", -1.0);
   h.settle();  // t0: the reset side is recorded, no reset
   CHECK_FALSE(h.take_state_reset());
-  h.set_states(vec({3.0}));
-  CHECK_NEAR(h.zero_crossings(), vec({-1.0}), tests::kExact);  // g = r
+  h.set_states(tests::vec({3.0}));
+  CHECK_NEAR(h.zero_crossings(), tests::vec({-1.0}), tests::kExact);  // g = r
   h.set("reset", 0.5);  // rose through 0 since the last major step
   h.settle();
   CHECK(h.take_state_reset());
   CHECK(h.states()[0] == 0.25);
-  h.set_states(vec({2.0}));
+  h.set_states(tests::vec({2.0}));
   h.set("reset", -0.5);  // falling: ignored
   h.settle();
   CHECK(h.states()[0] == 2.0);
@@ -161,18 +141,18 @@ TEST_CASE("Integrator: rising external reset returns the state to x0 at the edge
 
 TEST_CASE("Integrator: a located falling crossing resets once, to the reset_value input") {
   auto block =
-      make("Integrator", {{"external_reset", "falling"}, {"reset_value", "port"}, {"x0", "1"}});
+      tests::make_block("Integrator", {{"external_reset", "falling"}, {"reset_value", "port"}, {"x0", "1"}});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in", "reset", "reset_value"});
   CHECK_FALSE(h.feeds_through("reset_value", "out"));
   h.set("in", -9.81).set("reset", 0.1).set("reset_value", 4.0);
   h.settle();
-  h.set_states(vec({-2.0}));
+  h.set_states(tests::vec({-2.0}));
   h.set("reset", 1e-15);  // the root lies a rounding error before r = 0
-  settle_fired(h, {-1});
+  h.settle({-1});
   CHECK(h.take_state_reset());
   CHECK(h.states()[0] == 4.0);
-  h.set_states(vec({-1.0}));
+  h.set_states(tests::vec({-1.0}));
   h.set("reset", -1e-3);  // the next major step: still the same crossing, no second reset
   h.settle();
   CHECK(h.states()[0] == -1.0);
@@ -181,27 +161,27 @@ TEST_CASE("Integrator: a located falling crossing resets once, to the reset_valu
 TEST_CASE("Integrator: 'either' resets on both edges, element-wise with a vector reset") {
   blocks::Integrator::Options o;
   o.reset = blocks::EdgeDirection::kEither;
-  blocks::Integrator block("i", vec({0.0, 0.0}), o);
+  blocks::Integrator block("i", tests::vec({0.0, 0.0}), o);
   tests::BlockHarness h(block);
   h.set("in", {0.0, 0.0}).set("reset", {1.0, 1.0});
   h.settle();
-  h.set_states(vec({5.0, 6.0}));
+  h.set_states(tests::vec({5.0, 6.0}));
   h.set("reset", {1.0, -1.0});
   h.settle();
-  CHECK_NEAR(h.states(), vec({5.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.states(), tests::vec({5.0, 0.0}), tests::kExact);
 }
 
 TEST_CASE("Integrator: rejected reset attributes and reset sizes") {
-  CHECK_THROWS_WITH_AS(make("Integrator", {{"external_reset", "up"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Integrator", {{"external_reset", "up"}}),
                        doctest::Contains("expected 'rising', 'falling' or 'either'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Integrator", {{"reset_value", "port"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Integrator", {{"reset_value", "port"}}),
                        doctest::Contains("needs external_reset"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Integrator", {{"external_reset", "rising"}, {"reset_value", "zero"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Integrator", {{"external_reset", "rising"}, {"reset_value", "zero"}}),
                        doctest::Contains("expected 'x0' or 'port'"), engine::ParameterError);
   blocks::Integrator::Options o;
   o.reset = blocks::EdgeDirection::kRising;
-  blocks::Integrator block("i", vec({0.0}), o);
+  blocks::Integrator block("i", tests::vec({0.0}), o);
   tests::BlockHarness h(block);
   h.set("in", {1.0, 2.0, 3.0}).set("reset", {1.0, 2.0});
   CHECK_THROWS_WITH_AS(h.eval("out"), doctest::Contains("must be a scalar or have 3 elements"),
@@ -211,28 +191,28 @@ TEST_CASE("Integrator: rejected reset attributes and reset sizes") {
 // ---- Derivative ----------------------------------------------------------------------------
 
 TEST_CASE("Integrator: x0=\"port\" takes the initial state from input x0 during the first major step") {
-  auto b = make("Integrator", {{"x0", "port"}, {"lower", "-1"}, {"upper", "10"}});
+  auto b = tests::make_block("Integrator", {{"x0", "port"}, {"lower", "-1"}, {"upper", "10"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"in", "x0"});
   CHECK_FALSE(h.feeds_through("x0", "out"));
   h.set("in", {0.5, 0.5}).set("x0", {3.0, 20.0});
-  CHECK(h.states() == vec({0.0, 0.0}));  // before the first major step: placeholder zeros
+  CHECK(h.states() == tests::vec({0.0, 0.0}));  // before the first major step: placeholder zeros
   h.settle();
   CHECK(h.take_state_reset());
   // Loaded from the port and clamped into [lower, upper].
-  CHECK_NEAR(h.eval("out"), vec({3.0, 10.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({3.0, 10.0}), tests::kExact);
   // Within the first major step (same t) x0 may still settle: the state follows it.
   h.set("x0", {6.0, 2.0});
   h.settle();
-  CHECK_NEAR(h.eval("out"), vec({6.0, 2.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({6.0, 2.0}), tests::kExact);
   // Later changes of x0 do nothing: the initial condition belongs to t0 only.
-  h.set_time(0.5).set("x0", {7.0, 7.0}).set_states(vec({4.0, 5.0}));
+  h.set_time(0.5).set("x0", {7.0, 7.0}).set_states(tests::vec({4.0, 5.0}));
   h.settle();
-  CHECK_NEAR(h.eval("out"), vec({4.0, 5.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({4.0, 5.0}), tests::kExact);
 }
 
 TEST_CASE("Derivative: secant from the last major step - 0 at t0") {
-  auto block = make("Derivative", {});
+  auto block = tests::make_block("Derivative", {});
   tests::BlockHarness h(*block);
   CHECK(h.feeds_through("in", "out"));
   h.set_time(0.0).set("in", 1.0);
@@ -254,38 +234,38 @@ TEST_CASE("Derivative: vector input, element-wise") {
   h.set_time(1.0).set("in", {0.0, 4.0});
   h.major_step();
   h.set_time(1.1).set("in", {0.1, 3.0});
-  CHECK_NEAR(h.eval("out"), vec({1.0, -10.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, -10.0}), tests::kRoundoff);
 }
 
 // ---- TransferFcn ---------------------------------------------------------------------------
 
 TEST_CASE("TransferFcn: 1/(s^2 + 3s + 2) in controllable canonical form, no feedthrough") {
-  blocks::TransferFcn block("tf", vec({1.0}), vec({1.0, 3.0, 2.0}));
+  blocks::TransferFcn block("tf", tests::vec({1.0}), tests::vec({1.0, 3.0, 2.0}));
   CHECK_NEAR(block.A(), (Eigen::Matrix2d() << -3, -2, 1, 0).finished(), tests::kExact);
   CHECK_NEAR(block.B(), Eigen::Vector2d(1, 0), tests::kExact);
   CHECK_NEAR(block.C(), (Eigen::MatrixXd(1, 2) << 0, 1).finished(), tests::kExact);
   CHECK_NEAR(block.D(), Eigen::MatrixXd::Zero(1, 1), tests::kExact);
   tests::BlockHarness h(block);
   CHECK_FALSE(h.feeds_through("in", "out"));
-  h.set("in", 1.0).set_states(vec({1.0, 2.0}));
-  CHECK_NEAR(h.derivatives(), vec({-3.0 - 4.0 + 1.0, 1.0}), tests::kRoundoff);
+  h.set("in", 1.0).set_states(tests::vec({1.0, 2.0}));
+  CHECK_NEAR(h.derivatives(), tests::vec({-3.0 - 4.0 + 1.0, 1.0}), tests::kRoundoff);
   CHECK_NEAR(h.eval_scalar("out"), 2.0, tests::kRoundoff);
 }
 
 TEST_CASE("TransferFcn: biproper (s + 1)/(s + 2) feeds through with D = 1") {
-  auto block = make("TransferFcn", {{"num", "[1 1]"}, {"den", "[1 2]"}});
+  auto block = tests::make_block("TransferFcn", {{"num", "[1 1]"}, {"den", "[1 2]"}});
   tests::BlockHarness h(*block);
   CHECK(h.feeds_through("in", "out"));
-  h.set("in", 2.0).set_states(vec({0.5}));
+  h.set("in", 2.0).set_states(tests::vec({0.5}));
   CHECK_NEAR(h.eval_scalar("out"), -0.5 + 2.0, tests::kRoundoff);  // C = b1 - a1 b0 = -1
-  CHECK_NEAR(h.derivatives(), vec({-1.0 + 2.0}), tests::kRoundoff);
+  CHECK_NEAR(h.derivatives(), tests::vec({-1.0 + 2.0}), tests::kRoundoff);
 }
 
 TEST_CASE("TransferFcn: den is normalised - a constant den is a pure gain") {
-  blocks::TransferFcn tf("tf", vec({2.0}), vec({2.0, 4.0}));  // = 1/(s + 2)
+  blocks::TransferFcn tf("tf", tests::vec({2.0}), tests::vec({2.0, 4.0}));  // = 1/(s + 2)
   CHECK_NEAR(tf.A(), Eigen::MatrixXd::Constant(1, 1, -2.0), tests::kExact);
   CHECK_NEAR(tf.C(), Eigen::MatrixXd::Constant(1, 1, 1.0), tests::kExact);
-  blocks::TransferFcn gain("g", vec({3.0}), vec({2.0}));
+  blocks::TransferFcn gain("g", tests::vec({3.0}), tests::vec({2.0}));
   tests::BlockHarness h(gain);
   h.set("in", 4.0);
   CHECK(h.states().size() == 0);
@@ -293,13 +273,13 @@ TEST_CASE("TransferFcn: den is normalised - a constant den is a pure gain") {
 }
 
 TEST_CASE("TransferFcn: leading zero in den and improper num are rejected") {
-  CHECK_THROWS_WITH_AS(blocks::TransferFcn("tf", vec({1.0}), vec({0.0, 1.0})),
+  CHECK_THROWS_WITH_AS(blocks::TransferFcn("tf", tests::vec({1.0}), tests::vec({0.0, 1.0})),
                        doctest::Contains("expected a non-zero leading coefficient"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::TransferFcn("tf", vec({1.0, 0.0, 0.0}), vec({1.0, 1.0})),
+  CHECK_THROWS_WITH_AS(blocks::TransferFcn("tf", tests::vec({1.0, 0.0, 0.0}), tests::vec({1.0, 1.0})),
                        doctest::Contains("expected a proper transfer function"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("TransferFcn", {{"num", "1"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("TransferFcn", {{"num", "1"}}),
                        doctest::Contains("missing required attribute 'den'"),
                        engine::ParameterError);
 }
@@ -307,15 +287,15 @@ TEST_CASE("TransferFcn: leading zero in den and improper num are rejected") {
 // ---- StateSpace ----------------------------------------------------------------------------
 
 TEST_CASE("StateSpace: x' = A x + B u, y = C x - a row literal C is a 1 x n row") {
-  auto block = make(
+  auto block = tests::make_block(
       "StateSpace",
       {{"A", "[0 1; -4 -0.5]"}, {"B", "[0; 1]"}, {"C", "[1 0]"}, {"D", "0"}, {"x0", "[1 -1]"}});
   tests::BlockHarness h(*block);
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set("in", 2.0);
   CHECK(h.output_shape("out") == Shape::scalar());
-  CHECK_NEAR(h.states(), vec({1.0, -1.0}), tests::kExact);
-  CHECK_NEAR(h.derivatives(), vec({-1.0, -4.0 + 0.5 + 2.0}), tests::kRoundoff);
+  CHECK_NEAR(h.states(), tests::vec({1.0, -1.0}), tests::kExact);
+  CHECK_NEAR(h.derivatives(), tests::vec({-1.0, -4.0 + 0.5 + 2.0}), tests::kRoundoff);
   CHECK_NEAR(h.eval_scalar("out"), 1.0, tests::kRoundoff);
 }
 
@@ -327,9 +307,9 @@ TEST_CASE("StateSpace: a non-zero D feeds through - two inputs, two outputs") {
   blocks::StateSpace block("ss", A, B, C, D);
   tests::BlockHarness h(block);
   CHECK(h.feeds_through("in", "out"));
-  h.set("in", {1.0, 2.0}).set_states(vec({0.5, 0.25}));
-  CHECK_NEAR(h.eval("out"), vec({0.5, 0.25 + 6.0}), tests::kRoundoff);
-  CHECK_NEAR(h.derivatives(), vec({0.5, 1.75}), tests::kRoundoff);
+  h.set("in", {1.0, 2.0}).set_states(tests::vec({0.5, 0.25}));
+  CHECK_NEAR(h.eval("out"), tests::vec({0.5, 0.25 + 6.0}), tests::kRoundoff);
+  CHECK_NEAR(h.derivatives(), tests::vec({0.5, 1.75}), tests::kRoundoff);
 }
 
 TEST_CASE("StateSpace: inconsistent sizes are rejected with the expected dimensions") {
@@ -349,9 +329,9 @@ TEST_CASE("StateSpace: inconsistent sizes are rejected with the expected dimensi
   CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, Eigen::MatrixXd::Ones(2, 1)),
                        doctest::Contains("expected 1x1 (rows of C x columns of B), got 2x1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, D1, vec({1.0, 2.0, 3.0})),
+  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, D1, tests::vec({1.0, 2.0, 3.0})),
                        doctest::Contains("expected 2 initial states, got 3"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("StateSpace", {{"A", "1"}, {"B", "1"}, {"C", "1"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("StateSpace", {{"A", "1"}, {"B", "1"}, {"C", "1"}}),
                        doctest::Contains("missing required attribute 'D'"), engine::ParameterError);
 }

@@ -15,6 +15,7 @@
 #include "engine/attributes.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace {
@@ -22,25 +23,10 @@ namespace {
 using Strings = std::vector<std::string>;
 using engine::Shape;
 
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  engine::Registry registry;
-  blocks::register_discrete(registry);
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("d", type, std::move(raw), scope);
-  return registry.create(type, "d", attrs);
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
-}
-
 }  // namespace
 
 TEST_CASE("UnitDelay: y[k] = x[k], x[k+1] = u[k], no feedthrough") {
-  blocks::UnitDelay block("z", vec({-1.0}), 0.1, 0.05);
+  blocks::UnitDelay block("z", tests::vec({-1.0}), 0.1, 0.05);
   CHECK(block.sample_time().is_discrete());
   CHECK(block.sample_time().period == 0.1);
   CHECK(block.sample_time().offset == 0.05);
@@ -50,63 +36,63 @@ TEST_CASE("UnitDelay: y[k] = x[k], x[k+1] = u[k], no feedthrough") {
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set_sample_hit(true).set("in", 3.0);
   CHECK(h.eval_scalar("out") == -1.0);  // x0
-  CHECK_NEAR(h.update_discrete(), vec({3.0}), tests::kExact);
+  CHECK_NEAR(h.update_discrete(), tests::vec({3.0}), tests::kExact);
   h.set("in", 5.0);
   CHECK(h.eval_scalar("out") == 3.0);  // the previous sample
 }
 
 TEST_CASE("UnitDelay: a scalar x0 is broadcast to a 3-vector input") {
-  auto block = make("UnitDelay", {{"period", "0.5"}});  // default x0 = 0, offset = 0
+  auto block = tests::make_block("UnitDelay", {{"period", "0.5"}});  // default x0 = 0, offset = 0
   CHECK(block->sample_time().offset == 0.0);
   tests::BlockHarness h(*block);
   h.set("in", {1.0, 2.0, 3.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({0.0, 0.0, 0.0}), tests::kExact);
-  CHECK_NEAR(h.update_discrete(), vec({1.0, 2.0, 3.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, 0.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.update_discrete(), tests::vec({1.0, 2.0, 3.0}), tests::kExact);
 }
 
 TEST_CASE("Discrete blocks: period and offset are checked") {
-  CHECK_THROWS_WITH_AS(make("UnitDelay", {}),
+  CHECK_THROWS_WITH_AS(tests::make_block("UnitDelay", {}),
                        doctest::Contains("missing required attribute 'period'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::UnitDelay("z", vec({0.0}), 0.0),
+  CHECK_THROWS_WITH_AS(blocks::UnitDelay("z", tests::vec({0.0}), 0.0),
                        doctest::Contains("expected a finite period > 0 s, got 0"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::ZeroOrderHold("h", 0.1, 0.1),
                        doctest::Contains("expected 0 <= offset < period"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", vec({0.0}), 1.0, -0.5),
+  CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", tests::vec({0.0}), 1.0, -0.5),
                        doctest::Contains("expected 0 <= offset < period"), engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", Eigen::VectorXd(), 1.0),
                        doctest::Contains("expected a scalar or a vector"), engine::ParameterError);
 }
 
 TEST_CASE("ZeroOrderHold: y = u at a hit, feedthrough, no state") {
-  auto block = make("ZeroOrderHold", {{"period", "0.2"}, {"offset", "0.1"}});
+  auto block = tests::make_block("ZeroOrderHold", {{"period", "0.2"}, {"offset", "0.1"}});
   CHECK(block->sample_time().is_discrete());
   CHECK(block->sample_time().period == 0.2);
   tests::BlockHarness h(*block);
   CHECK(h.feeds_through("in", "out"));
   h.set_sample_hit(true).set("in", {4.0, -1.0});
-  CHECK_NEAR(h.eval("out"), vec({4.0, -1.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({4.0, -1.0}), tests::kExact);
   CHECK(h.discrete_states().size() == 0);
 }
 
 TEST_CASE("DiscreteIntegrator: forward Euler y[k] = x[k], x[k+1] = x[k] + T u[k]") {
-  blocks::DiscreteIntegrator block("di", vec({1.0}), 0.1);
+  blocks::DiscreteIntegrator block("di", tests::vec({1.0}), 0.1);
   tests::BlockHarness h(block);
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set_sample_hit(true).set("in", 2.0);
   CHECK(h.eval_scalar("out") == 1.0);
-  CHECK_NEAR(h.update_discrete(), vec({1.2}), tests::kRoundoff);
+  CHECK_NEAR(h.update_discrete(), tests::vec({1.2}), tests::kRoundoff);
   CHECK_NEAR(h.eval_scalar("out"), 1.2, tests::kRoundoff);
   h.set("in", -4.0);
-  CHECK_NEAR(h.update_discrete(), vec({0.8}), tests::kRoundoff);
+  CHECK_NEAR(h.update_discrete(), tests::vec({0.8}), tests::kRoundoff);
 }
 
 TEST_CASE("DiscreteIntegrator: default x0 = 0 broadcast, vector input") {
-  auto block = make("DiscreteIntegrator", {{"period", "0.5"}});
+  auto block = tests::make_block("DiscreteIntegrator", {{"period", "0.5"}});
   tests::BlockHarness h(*block);
   h.set("in", {2.0, -2.0});
-  CHECK_NEAR(h.eval("out"), vec({0.0, 0.0}), tests::kExact);
-  CHECK_NEAR(h.update_discrete(), vec({1.0, -1.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.update_discrete(), tests::vec({1.0, -1.0}), tests::kRoundoff);
 }

@@ -26,6 +26,7 @@
 #include "engine/attributes.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace {
@@ -33,21 +34,6 @@ namespace {
 using Strings = std::vector<std::string>;
 using engine::Shape;
 constexpr double kPi = std::numbers::pi;
-
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw,
-                                    const engine::ExpressionScope& scope = {}) {
-  engine::Registry registry;
-  blocks::register_math(registry);
-  engine::Attributes attrs("m", type, std::move(raw), scope);
-  return registry.create(type, "m", attrs);
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
-}
 
 }  // namespace
 
@@ -61,7 +47,7 @@ TEST_CASE("Gain: scalar k scales any input shape, y = k u") {
   CHECK(h.feeds_through("in", "out"));
   h.set("in", {1.0, -2.0, 4.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({2.5, -5.0, 10.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({2.5, -5.0, 10.0}), tests::kRoundoff);
 }
 
 TEST_CASE("Gain: matrix k gives y = K u with sizes from K (3x2 times a 2-vector)") {
@@ -71,7 +57,7 @@ TEST_CASE("Gain: matrix k gives y = K u with sizes from K (3x2 times a 2-vector)
   tests::BlockHarness h(block);
   h.set("in", {1.0, -1.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({-1.0, -1.0, -1.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({-1.0, -1.0, -1.0}), tests::kRoundoff);
   tests::BlockHarness wrong(block);
   wrong.set("in", {1.0, 2.0, 3.0});
   CHECK_THROWS_WITH_AS(wrong.eval("out"), doctest::Contains("expects size 2, got 3"),
@@ -79,13 +65,13 @@ TEST_CASE("Gain: matrix k gives y = K u with sizes from K (3x2 times a 2-vector)
 }
 
 TEST_CASE("Gain: vector k [a b c] multiplies element-wise, or scales a scalar input") {
-  auto block = make("Gain", {{"k", "[1 2 3]"}});
+  auto block = tests::make_block("Gain", {{"k", "[1 2 3]"}});
   tests::BlockHarness h(*block);
   h.set("in", {4.0, 5.0, 6.0});
-  CHECK_NEAR(h.eval("out"), vec({4.0, 10.0, 18.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({4.0, 10.0, 18.0}), tests::kRoundoff);
   tests::BlockHarness s(*block);
   s.set("in", 2.0);
-  CHECK_NEAR(s.eval("out"), vec({2.0, 4.0, 6.0}), tests::kRoundoff);
+  CHECK_NEAR(s.eval("out"), tests::vec({2.0, 4.0, 6.0}), tests::kRoundoff);
   tests::BlockHarness wrong(*block);
   wrong.set("in", {1.0, 2.0});
   CHECK_THROWS_WITH_AS(wrong.eval("out"), doctest::Contains("element-wise gain k has 3 elements"),
@@ -93,14 +79,14 @@ TEST_CASE("Gain: vector k [a b c] multiplies element-wise, or scales a scalar in
 }
 
 TEST_CASE("Gain: k is required - matrix literal through the registry") {
-  CHECK_THROWS_WITH_AS(make("Gain", {}), doctest::Contains("missing required attribute 'k'"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Gain", {}), doctest::Contains("missing required attribute 'k'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Gain", {{"k", "[]"}}), doctest::Contains("expected a scalar"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Gain", {{"k", "[]"}}), doctest::Contains("expected a scalar"),
                        engine::ParameterError);
-  auto block = make("Gain", {{"k", "[1 2; 3 4]"}});
+  auto block = tests::make_block("Gain", {{"k", "[1 2; 3 4]"}});
   tests::BlockHarness h(*block);
   h.set("in", {1.0, 1.0});
-  CHECK_NEAR(h.eval("out"), vec({3.0, 7.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({3.0, 7.0}), tests::kRoundoff);
 }
 
 // ---- Sum -----------------------------------------------------------------------------------
@@ -112,7 +98,7 @@ TEST_CASE("Sum: signs +-+ over 3-vectors, y = u1 - u2 + u3") {
   CHECK(h.feeds_through("in2", "out"));
   h.set("in1", {1.0, 2.0, 3.0}).set("in2", {10.0, 20.0, 30.0}).set("in3", {0.5, 0.5, 0.5});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({-8.5, -17.5, -26.5}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({-8.5, -17.5, -26.5}), tests::kRoundoff);
 }
 
 TEST_CASE("Sum: a scalar input is expanded over a vector one") {
@@ -120,7 +106,7 @@ TEST_CASE("Sum: a scalar input is expanded over a vector one") {
   tests::BlockHarness h(block);
   h.set("in1", {1.0, 2.0}).set("in2", 3.0);
   CHECK(h.output_shape("out") == Shape::vector(2));
-  CHECK_NEAR(h.eval("out"), vec({-2.0, -1.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({-2.0, -1.0}), tests::kRoundoff);
 }
 
 TEST_CASE("Sum: one sign sums the elements of its single input 'in'") {
@@ -157,15 +143,15 @@ TEST_CASE("Sum: rejected signs and differing input sizes") {
 }
 
 TEST_CASE("Sum: registry defaults to '++' - inputs alone gives N plus signs") {
-  auto two = make("Sum", {});
+  auto two = tests::make_block("Sum", {});
   CHECK(two->inputs().size() == 2);
-  auto three = make("Sum", {{"inputs", "3"}});
+  auto three = tests::make_block("Sum", {{"inputs", "3"}});
   tests::BlockHarness h(*three);
   h.set("in1", 1.0).set("in2", 2.0).set("in3", 3.0);
   CHECK_NEAR(h.eval_scalar("out"), 6.0, tests::kRoundoff);
-  CHECK_THROWS_WITH_AS(make("Sum", {{"signs", "+-"}, {"inputs", "3"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Sum", {{"signs", "+-"}, {"inputs", "3"}}),
                        doctest::Contains("expected 3 signs"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Sum", {{"inputs", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Sum", {{"inputs", "0"}}),
                        doctest::Contains("expected an integer >= 1"), engine::ParameterError);
 }
 
@@ -176,7 +162,7 @@ TEST_CASE("Product: ops */ multiplies and divides element-wise") {
   tests::BlockHarness h(block);
   CHECK(h.input_names() == Strings{"in1", "in2", "in3"});
   h.set("in1", {2.0, 3.0}).set("in2", 4.0).set("in3", {8.0, 0.5});
-  CHECK_NEAR(h.eval("out"), vec({1.0, 24.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 24.0}), tests::kRoundoff);
 }
 
 TEST_CASE("Product: one operator multiplies (or divides by) the elements of its input") {
@@ -196,7 +182,7 @@ TEST_CASE("Product: rejected operators - registry default '**'") {
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::Product("p", "**", 1), doctest::Contains("expected 1 operators"),
                        engine::ParameterError);
-  auto block = make("Product", {});
+  auto block = tests::make_block("Product", {});
   tests::BlockHarness h(*block);
   h.set("in1", 3.0).set("in2", 5.0);
   CHECK_NEAR(h.eval_scalar("out"), 15.0, tests::kRoundoff);
@@ -218,7 +204,7 @@ TEST_CASE("Fcn: comma-separated expressions give a vector - u1[k] reads element 
   tests::BlockHarness h(block);
   h.set("in1", {2.0, 5.0, 7.0}).set("in2", 3.0);
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({6.0, 2.0, 7.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({6.0, 2.0, 7.0}), tests::kRoundoff);
 }
 
 TEST_CASE("Fcn: with one input, u and u[k] alias u1 and the port is 'in'") {
@@ -232,9 +218,9 @@ TEST_CASE("Fcn: with one input, u and u[k] alias u1 and the port is 'in'") {
 TEST_CASE("Fcn: diagram parameters are bound as constants, vector elements as p[k]") {
   engine::ExpressionScope scope;
   scope.set("k", 3.0);
-  scope.set("p", engine::Value(vec({10.0, 20.0})));
+  scope.set("p", engine::Value(tests::vec({10.0, 20.0})));
   scope.set("u_max", 100.0);  // a name starting with 'u' is still a parameter
-  auto block = make("Fcn", {{"expr", "k*u1 + p[2] + u_max"}}, scope);
+  auto block = tests::make_block("Fcn", {{"expr", "k*u1 + p[2] + u_max"}}, scope);
   tests::BlockHarness h(*block);
   h.set("in", 2.0);
   CHECK_NEAR(h.eval_scalar("out"), 6.0 + 20.0 + 100.0, tests::kRoundoff);
@@ -249,7 +235,7 @@ TEST_CASE("Fcn: rejected expressions name the expression") {
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::Fcn("f", 0, "1"), doctest::Contains("expected an integer >= 1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Fcn", {}), doctest::Contains("missing required attribute 'expr'"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Fcn", {}), doctest::Contains("missing required attribute 'expr'"),
                        engine::ParameterError);
 }
 
@@ -268,30 +254,30 @@ TEST_CASE("Fcn: a vector input used as a scalar or indexed past its end is a siz
 // ---- Mux / Demux ---------------------------------------------------------------------------
 
 TEST_CASE("Mux: widths [1 2] concatenate into a 3-vector") {
-  auto block = make("Mux", {{"widths", "[1 2]"}});
+  auto block = tests::make_block("Mux", {{"widths", "[1 2]"}});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in1", "in2"});
   h.set("in1", 7.0).set("in2", {8.0, 9.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({7.0, 8.0, 9.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({7.0, 8.0, 9.0}), tests::kExact);
 }
 
 TEST_CASE("Mux: inherited widths from 'inputs' - default two inputs") {
-  auto block = make("Mux", {{"inputs", "3"}});
+  auto block = tests::make_block("Mux", {{"inputs", "3"}});
   tests::BlockHarness h(*block);
   h.set("in1", {1.0, 2.0}).set("in2", 3.0).set("in3", {4.0, 5.0, 6.0});
   CHECK(h.output_shape("out") == Shape::vector(6));
-  CHECK_NEAR(h.eval("out"), vec({1.0, 2.0, 3.0, 4.0, 5.0, 6.0}), tests::kExact);
-  CHECK(make("Mux", {})->inputs().size() == 2);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 2.0, 3.0, 4.0, 5.0, 6.0}), tests::kExact);
+  CHECK(tests::make_block("Mux", {})->inputs().size() == 2);
 }
 
 TEST_CASE("Mux: rejected widths") {
   CHECK_THROWS_WITH_AS(blocks::Mux("m", std::vector<int>{1, 0}),
                        doctest::Contains("expected widths >= 1"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Mux", {{"widths", "[1 2]"}, {"inputs", "3"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Mux", {{"widths", "[1 2]"}, {"inputs", "3"}}),
                        doctest::Contains("expected 2 (the number of widths), got 3"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Mux", {{"widths", "[1.5 2]"}}), doctest::Contains("expected integers"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Mux", {{"widths", "[1.5 2]"}}), doctest::Contains("expected integers"),
                        engine::ParameterError);
 }
 
@@ -301,8 +287,8 @@ TEST_CASE("Demux: widths [1 2] split a 3-vector") {
   CHECK(h.output_names() == Strings{"out1", "out2"});
   CHECK(h.feeds_through("in", "out2"));
   h.set("in", {1.0, 2.0, 3.0});
-  CHECK_NEAR(h.eval("out1"), vec({1.0}), tests::kExact);
-  CHECK_NEAR(h.eval("out2"), vec({2.0, 3.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out1"), tests::vec({1.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out2"), tests::vec({2.0, 3.0}), tests::kExact);
 }
 
 TEST_CASE("Demux: widths must sum to the input size") {
@@ -317,33 +303,33 @@ TEST_CASE("Demux: widths must sum to the input size") {
 }
 
 TEST_CASE("Demux: outputs N splits equally - the input must be a multiple of N") {
-  auto block = make("Demux", {});  // default: 2 outputs
+  auto block = tests::make_block("Demux", {});  // default: 2 outputs
   tests::BlockHarness h(*block);
   h.set("in", {1.0, 2.0, 3.0, 4.0});
   CHECK(h.output_shape("out2") == Shape::vector(2));
-  CHECK_NEAR(h.eval("out2"), vec({3.0, 4.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out2"), tests::vec({3.0, 4.0}), tests::kExact);
   tests::BlockHarness odd(*block);
   odd.set("in", {1.0, 2.0, 3.0});
   CHECK_THROWS_WITH_AS(odd.eval("out1"), doctest::Contains("do not split into 2 equal outputs"),
                        std::runtime_error);
-  CHECK_THROWS_WITH_AS(make("Demux", {{"outputs", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Demux", {{"outputs", "0"}}),
                        doctest::Contains("expected an integer >= 1"), engine::ParameterError);
 }
 
 // ---- Selector ------------------------------------------------------------------------------
 
 TEST_CASE("Selector: 1-based indices, any order") {
-  auto block = make("Selector", {{"indices", "[3 1 3]"}});
+  auto block = tests::make_block("Selector", {{"indices", "[3 1 3]"}});
   tests::BlockHarness h(*block);
   h.set("in", {10.0, 20.0, 30.0});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({30.0, 10.0, 30.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({30.0, 10.0, 30.0}), tests::kExact);
 }
 
 TEST_CASE("Selector: index 0 and indices past the input are rejected") {
   CHECK_THROWS_WITH_AS(blocks::Selector("s", {0, 1}), doctest::Contains("expected 1-based indices"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Selector", {}), doctest::Contains("missing required attribute"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Selector", {}), doctest::Contains("missing required attribute"),
                        engine::ParameterError);
   blocks::Selector block("s", {4});
   tests::BlockHarness h(block);
@@ -355,7 +341,7 @@ TEST_CASE("Selector: index 0 and indices past the input are rejected") {
 // ---- DotProduct / CrossProduct / Norm ------------------------------------------------------
 
 TEST_CASE("DotProduct: [1 2 3] . [4 5 6] = 32 - sizes must match") {
-  auto block = make("DotProduct", {});
+  auto block = tests::make_block("DotProduct", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in1", "in2"});
   h.set("in1", {1.0, 2.0, 3.0}).set("in2", {4.0, 5.0, 6.0});
@@ -375,9 +361,9 @@ TEST_CASE("CrossProduct: planar a_x b_y - a_y b_x and spatial a x b") {
   tests::BlockHarness spatial(block);
   spatial.set("in1", {1.0, 2.0, 3.0}).set("in2", {4.0, 5.0, 6.0});
   CHECK(spatial.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(spatial.eval("out"), vec({-3.0, 6.0, -3.0}), tests::kRoundoff);
+  CHECK_NEAR(spatial.eval("out"), tests::vec({-3.0, 6.0, -3.0}), tests::kRoundoff);
   spatial.set("in1", {1.0, 0.0, 0.0}).set("in2", {0.0, 1.0, 0.0});  // e_x x e_y = e_z
-  CHECK_NEAR(spatial.eval("out"), vec({0.0, 0.0, 1.0}), tests::kRoundoff);
+  CHECK_NEAR(spatial.eval("out"), tests::vec({0.0, 0.0, 1.0}), tests::kRoundoff);
   tests::BlockHarness four(block);
   four.set("in1", {1.0, 2.0, 3.0, 4.0}).set("in2", {1.0, 2.0, 3.0, 4.0});
   CHECK_THROWS_WITH_AS(four.eval("out"), doctest::Contains("must be 2- or 3-vectors"),
@@ -385,7 +371,7 @@ TEST_CASE("CrossProduct: planar a_x b_y - a_y b_x and spatial a x b") {
 }
 
 TEST_CASE("Norm: |[3 4]| = 5") {
-  auto block = make("Norm", {});
+  auto block = tests::make_block("Norm", {});
   tests::BlockHarness h(*block);
   h.set("in", {3.0, -4.0});
   CHECK(h.output_shape("out") == Shape::scalar());
@@ -395,13 +381,13 @@ TEST_CASE("Norm: |[3 4]| = 5") {
 // ---- Atan2 / Unwrap ------------------------------------------------------------------------
 
 TEST_CASE("Atan2: four quadrants, in1 = y and in2 = x - a scalar x is expanded") {
-  auto block = make("Atan2", {});
+  auto block = tests::make_block("Atan2", {});
   tests::BlockHarness h(*block);
   CHECK(h.input_names() == Strings{"in1", "in2"});
   h.set("in1", {1.0, -1.0, 1.0}).set("in2", -1.0);
-  CHECK_NEAR(h.eval("out"), vec({3 * kPi / 4, -3 * kPi / 4, 3 * kPi / 4}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({3 * kPi / 4, -3 * kPi / 4, 3 * kPi / 4}), tests::kRoundoff);
   h.set("in1", {0.0, 1.0, -2.0}).set("in2", {1.0, 0.0, 2.0});
-  CHECK_NEAR(h.eval("out"), vec({0.0, kPi / 2, -kPi / 4}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, kPi / 2, -kPi / 4}), tests::kRoundoff);
 }
 
 TEST_CASE("Unwrap: a wrap of atan2 across -pi/pi is removed, in minor and major steps") {
@@ -433,17 +419,17 @@ TEST_CASE("Unwrap: changes below pi are not wraps") {
   h.settle();
   h.set("in", {3.0, -4.0});  // |change| = 3 < pi
   h.settle();
-  CHECK_NEAR(h.eval("out"), vec({3.0, -4.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({3.0, -4.0}), tests::kRoundoff);
 }
 
 // ---- Abs / MinMax --------------------------------------------------------------------------
 
 TEST_CASE("Abs: element-wise |u|") {
-  auto block = make("Abs", {});
+  auto block = tests::make_block("Abs", {});
   tests::BlockHarness h(*block);
   h.set("in", {-1.5, 0.0, 2.0});
-  CHECK_NEAR(h.eval("out"), vec({1.5, 0.0, 2.0}), tests::kExact);
-  CHECK_THROWS_WITH_AS(make("Abs", {{"k", "1"}}), doctest::Contains("takes no attributes"),
+  CHECK_NEAR(h.eval("out"), tests::vec({1.5, 0.0, 2.0}), tests::kExact);
+  CHECK_THROWS_WITH_AS(tests::make_block("Abs", {{"k", "1"}}), doctest::Contains("takes no attributes"),
                        engine::ParameterError);
 }
 
@@ -452,8 +438,8 @@ TEST_CASE("MinMax: element-wise over inputs, or over the elements of one input")
   tests::BlockHarness h(two);
   CHECK(h.input_names() == Strings{"in1", "in2"});
   h.set("in1", {1.0, 5.0}).set("in2", {3.0, 2.0});
-  CHECK_NEAR(h.eval("out"), vec({3.0, 5.0}), tests::kExact);
-  auto one = make("MinMax", {});  // default: min over the elements of one input
+  CHECK_NEAR(h.eval("out"), tests::vec({3.0, 5.0}), tests::kExact);
+  auto one = tests::make_block("MinMax", {});  // default: min over the elements of one input
   tests::BlockHarness o(*one);
   CHECK(o.input_names() == Strings{"in"});
   o.set("in", {4.0, -2.0, 7.0});

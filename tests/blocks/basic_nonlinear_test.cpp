@@ -15,33 +15,13 @@
 #include "engine/attributes.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace {
 
 using Strings = std::vector<std::string>;
 using engine::Shape;
-
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  engine::Registry registry;
-  blocks::register_nonlinear(registry);
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("n", type, std::move(raw), scope);
-  return registry.create(type, "n", attrs);
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
-}
-
-// The engine keeps the fired directions for every update_major call of one major step.
-void settle_fired(tests::BlockHarness& h, const std::vector<int>& fired) {
-  for (int i = 0; i < 10 && h.major_step(fired); ++i) {
-  }
-}
 
 }  // namespace
 
@@ -54,7 +34,7 @@ TEST_CASE("Saturation: y = clamp(u) with the region switched at major steps only
   h.set("in", 0.5);
   h.settle();
   CHECK(h.eval_scalar("out") == 0.5);
-  CHECK_NEAR(h.zero_crossings(), vec({1.5, -1.5}), tests::kRoundoff);  // u - lower, u - upper
+  CHECK_NEAR(h.zero_crossings(), tests::vec({1.5, -1.5}), tests::kRoundoff);  // u - lower, u - upper
   h.set("in", 3.0);
   CHECK(h.eval_scalar("out") == 3.0);  // inside a step: still the linear branch
   h.settle();
@@ -69,19 +49,19 @@ TEST_CASE("Saturation: a located crossing decides the region even a rounding err
   blocks::Saturation block("sat", -1.0, 2.0);
   tests::BlockHarness h(block);
   h.set("in", 2.0 - 1e-15);
-  settle_fired(h, {0, +1});
+  h.settle({0, +1});
   CHECK(h.eval_scalar("out") == 2.0);
   h.set("in", 2.0 + 1e-15);
-  settle_fired(h, {0, -1});  // back inside through the upper edge
+  h.settle({0, -1});  // back inside through the upper edge
   CHECK(h.eval_scalar("out") == 2.0 + 1e-15);
 }
 
 TEST_CASE("Saturation: vector limits apply per element") {
-  auto block = make("Saturation", {{"lower", "[0 -1]"}, {"upper", "[1 1]"}});
+  auto block = tests::make_block("Saturation", {{"lower", "[0 -1]"}, {"upper", "[1 1]"}});
   tests::BlockHarness h(*block);
   h.set("in", {-2.0, -2.0});
   h.settle();
-  CHECK_NEAR(h.eval("out"), vec({0.0, -1.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, -1.0}), tests::kExact);
   tests::BlockHarness wrong(*block);
   wrong.set("in", {1.0, 2.0, 3.0});
   CHECK_THROWS_WITH_AS(wrong.eval("out"), doctest::Contains("lower/upper have 2 elements"),
@@ -92,10 +72,10 @@ TEST_CASE("Saturation: lower > upper and missing limits are rejected") {
   CHECK_THROWS_WITH_AS(blocks::Saturation("sat", 1.0, -1.0),
                        doctest::Contains("expected lower <= upper, got lower = 1 > upper = -1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Saturation", {{"lower", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Saturation", {{"lower", "0"}}),
                        doctest::Contains("missing required attribute 'upper'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Saturation", {{"lower", "[0 0]"}, {"upper", "[1 1 1]"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Saturation", {{"lower", "[0 0]"}, {"upper", "[1 1 1]"}}),
                        doctest::Contains("expected as many elements as lower (2), got 3"),
                        engine::ParameterError);
 }
@@ -109,28 +89,28 @@ TEST_CASE("HitCrossing: 1 exactly at the major step of a rising crossing, 0 arou
   h.set_time(0.0).set("in", 0.0);
   h.settle();
   CHECK(h.eval_scalar("out") == 0.0);
-  CHECK_NEAR(h.zero_crossings(), vec({-1.0}), tests::kExact);
+  CHECK_NEAR(h.zero_crossings(), tests::vec({-1.0}), tests::kExact);
   h.set_time(0.4).set("in", 1.0 - 1e-15);  // the located root
-  settle_fired(h, {+1});
+  h.settle({+1});
   CHECK(h.eval_scalar("out") == 1.0);
   h.set_time(0.41).set("in", 1.01);  // the next solver step
   CHECK(h.eval_scalar("out") == 0.0);
   h.settle();
   CHECK(h.eval_scalar("out") == 0.0);
   h.set_time(0.5).set("in", 0.5);  // falling: not counted for "rising"
-  settle_fired(h, {-1});
+  h.settle({-1});
   CHECK(h.eval_scalar("out") == 0.0);
 }
 
 TEST_CASE("HitCrossing: default level 0, direction either - a jump across counts too") {
-  auto block = make("HitCrossing", {});
+  auto block = tests::make_block("HitCrossing", {});
   tests::BlockHarness h(*block);
   h.set_time(0.0).set("in", 2.0);
   h.settle();
   h.set_time(1.0).set("in", -3.0);  // e.g. a discrete input: no located root
   h.settle();
   CHECK(h.eval_scalar("out") == 1.0);
-  CHECK_THROWS_WITH_AS(make("HitCrossing", {{"direction", "up"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("HitCrossing", {{"direction", "up"}}),
                        doctest::Contains("expected 'rising', 'falling' or 'either', got 'up'"),
                        engine::ParameterError);
 }
@@ -147,7 +127,7 @@ TEST_CASE("Switch: in1 while in2 >= threshold, else in3, from memory") {
   h.set("in1", 10.0).set("in2", 0.5).set("in3", -10.0);
   h.settle();
   CHECK(h.eval_scalar("out") == 10.0);  // u2 >= threshold, equality included
-  CHECK_NEAR(h.zero_crossings(), vec({0.0}), tests::kExact);
+  CHECK_NEAR(h.zero_crossings(), tests::vec({0.0}), tests::kExact);
   h.set("in2", 0.0);
   CHECK(h.eval_scalar("out") == 10.0);  // inside a step: no switch
   h.settle();
@@ -155,14 +135,14 @@ TEST_CASE("Switch: in1 while in2 >= threshold, else in3, from memory") {
 }
 
 TEST_CASE("Switch: a located crossing decides - vector data with scalar expansion") {
-  auto block = make("Switch", {});  // threshold 0
+  auto block = tests::make_block("Switch", {});  // threshold 0
   tests::BlockHarness h(*block);
   h.set("in1", {1.0, 2.0}).set("in2", -1e-16).set("in3", 0.0);
-  settle_fired(h, {+1});
+  h.settle({+1});
   CHECK(h.output_shape("out") == Shape::vector(2));
-  CHECK_NEAR(h.eval("out"), vec({1.0, 2.0}), tests::kExact);
-  settle_fired(h, {-1});
-  CHECK_NEAR(h.eval("out"), vec({0.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 2.0}), tests::kExact);
+  h.settle({-1});
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, 0.0}), tests::kExact);
 }
 
 TEST_CASE("Switch: element-wise control and size checks") {
@@ -170,7 +150,7 @@ TEST_CASE("Switch: element-wise control and size checks") {
   tests::BlockHarness h(block);
   h.set("in1", {1.0, 2.0}).set("in2", {1.0, -1.0}).set("in3", {3.0, 4.0});
   h.settle();
-  CHECK_NEAR(h.eval("out"), vec({1.0, 4.0}), tests::kExact);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 4.0}), tests::kExact);
   tests::BlockHarness bad(block);
   bad.set("in1", {1.0, 2.0}).set("in2", 0.0).set("in3", {1.0, 2.0, 3.0});
   CHECK_THROWS_WITH_AS(bad.eval("out"),
@@ -180,7 +160,7 @@ TEST_CASE("Switch: element-wise control and size checks") {
   ctl.set("in1", {1.0, 2.0}).set("in2", {0.0, 0.0, 0.0}).set("in3", 0.0);
   CHECK_THROWS_WITH_AS(ctl.eval("out"), doctest::Contains("control input 'in2' must be a scalar"),
                        std::runtime_error);
-  CHECK_THROWS_WITH_AS(make("Switch", {{"threshold", "1/0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Switch", {{"threshold", "1/0"}}),
                        doctest::Contains("expected a finite number, got inf"),
                        engine::ParameterError);
 }

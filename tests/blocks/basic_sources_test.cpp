@@ -19,28 +19,13 @@
 #include "engine/attributes.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace {
 
 using Strings = std::vector<std::string>;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Builds a block through the registry, as the XML loader does (factory + finish()).
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  engine::Registry registry;
-  blocks::register_sources(registry);
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("src", type, std::move(raw), scope);
-  return registry.create(type, "src", attrs);
-}
-
-// The engine keeps the fired directions for every update_major call of one major step
-// (BlockHarness::settle passes them to the first call only), so repeat with the same ones.
-void settle_fired(tests::BlockHarness& h, const std::vector<int>& fired) {
-  for (int i = 0; i < 10 && h.major_step(fired); ++i) {
-  }
-}
 
 }  // namespace
 
@@ -54,14 +39,14 @@ TEST_CASE("Constant: y = value for a vector, no inputs, constant sample time") {
 }
 
 TEST_CASE("Constant: a matrix value keeps its shape and is stored column-major") {
-  auto block = make("Constant", {{"value", "[1 2; 3 4]"}});
+  auto block = tests::make_block("Constant", {{"value", "[1 2; 3 4]"}});
   tests::BlockHarness h(*block);
   CHECK(h.output_shape("out") == engine::Shape::matrix(2, 2));
   CHECK_NEAR(h.eval("out"), Eigen::Vector4d(1.0, 3.0, 2.0, 4.0), tests::kExact);
 }
 
 TEST_CASE("Constant: value is required and must be finite") {
-  CHECK_THROWS_WITH_AS(make("Constant", {}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Constant", {}),
                        doctest::Contains("missing required attribute 'value'"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::Constant("c", Eigen::MatrixXd::Constant(1, 2, kNaN)),
@@ -74,7 +59,7 @@ TEST_CASE("Clock: y = t") {
   CHECK(h.output_names() == Strings{"out"});
   h.set_time(2.75);
   CHECK(h.eval_scalar("out") == 2.75);
-  auto made = make("Clock", {});
+  auto made = tests::make_block("Clock", {});
   CHECK(made->type() == "Clock");
 }
 
@@ -98,12 +83,12 @@ TEST_CASE("Step: a located crossing switches even a rounding error before t = ti
   blocks::Step block("st", 1.0, 0.0, 1.0);
   tests::BlockHarness h(block);
   h.set_time(1.0 - 1e-15);
-  settle_fired(h, {+1});
+  h.settle({+1});
   CHECK(h.eval_scalar("out") == 1.0);
 }
 
 TEST_CASE("Step: default parameters time = 1, before = 0, after = 1") {
-  auto block = make("Step", {});
+  auto block = tests::make_block("Step", {});
   tests::BlockHarness h(*block);
   h.set_time(0.5);
   h.settle();
@@ -117,7 +102,7 @@ TEST_CASE("Step: non-finite parameters are rejected") {
   CHECK_THROWS_WITH_AS(blocks::Step("st", kNaN), doctest::Contains("expected a finite number"),
                        engine::ParameterError);
   try {
-    make("Step", {{"after", "1/0"}});
+    tests::make_block("Step", {{"after", "1/0"}});
     FAIL("after = 1/0 accepted");
   } catch (const engine::ParameterError& e) {
     CHECK(e.parameter() == "after");
@@ -140,7 +125,7 @@ TEST_CASE("Ramp: initial before start_time, initial + slope (t - start_time) aft
 }
 
 TEST_CASE("Ramp: defaults slope 1, start 0, initial 0 give y = t") {
-  auto block = make("Ramp", {});
+  auto block = tests::make_block("Ramp", {});
   tests::BlockHarness h(*block);
   h.set_time(0.0);
   h.settle();
@@ -161,7 +146,7 @@ TEST_CASE("Sine: y = A sin(w t + phase) + bias at the crest and a zero") {
 }
 
 TEST_CASE("Sine: defaults amplitude 1, frequency 1 rad/s, phase 0, bias 0") {
-  auto block = make("Sine", {{"frequency", "2"}});
+  auto block = tests::make_block("Sine", {{"frequency", "2"}});
   tests::BlockHarness h(*block);
   h.set_time(std::numbers::pi / 4);
   CHECK_NEAR(h.eval_scalar("out"), 1.0, tests::kRoundoff);
@@ -170,6 +155,6 @@ TEST_CASE("Sine: defaults amplitude 1, frequency 1 rad/s, phase 0, bias 0") {
 }
 
 TEST_CASE("Source registry: unknown attributes are rejected") {
-  CHECK_THROWS_WITH_AS(make("Sine", {{"freq", "2"}}), doctest::Contains("unknown attribute 'freq'"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Sine", {{"freq", "2"}}), doctest::Contains("unknown attribute 'freq'"),
                        engine::ParameterError);
 }

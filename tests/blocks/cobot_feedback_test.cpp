@@ -21,6 +21,7 @@
 #include "engine/expression.h"
 #include "engine/registry.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/run_diagram.h"
 #include "tests/support/tolerances.h"
 
@@ -34,16 +35,10 @@ using Raw = engine::Attributes::Raw;
 constexpr double kPi = std::numbers::pi;
 constexpr tests::Tol kPrinted6{5e-7, 0.0};  // half a unit in the 6th printed decimal (SPEC A.6)
 
-std::unique_ptr<engine::Block> make(const std::string& type, Raw raw,
-                                    const engine::ExpressionScope& scope = {}) {
-  engine::Attributes attrs("b", type, std::move(raw), scope);
-  return tests::registry().create(type, "b", attrs);  // every library (register_all)
-}
-
 void rejects(const std::string& type, const Raw& raw, const std::string& text) {
   CAPTURE(type);
   CAPTURE(text);
-  CHECK_THROWS_WITH_AS(make(type, raw), doctest::Contains(text.c_str()), engine::ParameterError);
+  CHECK_THROWS_WITH_AS(tests::make_block(type, raw), doctest::Contains(text.c_str()), engine::ParameterError);
 }
 
 // ---- the helix S-58, typed from SPEC 2.11 (a = 0.464 m) -----------------------------------
@@ -89,7 +84,7 @@ const Vector3d kA6Point(0.50, 0.10, 0.30);  // SPEC A.6: robot at rest off the c
 // ArcLengthEstimator, eq. (6.1) = S-61
 
 TEST_CASE("ArcLengthEstimator: ports, feedthrough from R_c, discrete state and registry defaults") {
-  auto est = make("ArcLengthEstimator", {{"path", "helix"}});
+  auto est = tests::make_block("ArcLengthEstimator", {{"path", "helix"}});
   tests::BlockHarness h(*est);
   CHECK(h.input_names() == Strings{"R_c"});
   CHECK(h.output_names() == Strings{"s_hat", "R_ref", "T_ref", "kN_ref"});
@@ -106,7 +101,7 @@ TEST_CASE("ArcLengthEstimator: ports, feedthrough from R_c, discrete state and r
   CHECK_NEAR(sample(h, kA6Point), 0.314222, kPrinted6);
   CHECK(h.discrete_states()[1] == 1.0);  // primed after the first hit
 
-  auto shifted = make("ArcLengthEstimator",
+  auto shifted = tests::make_block("ArcLengthEstimator",
                       {{"path", "helix"}, {"period", "0.01"}, {"offset", "0.005"}, {"s0", "0.3"}});
   CHECK(shifted->sample_time().period == 0.01);
   CHECK(shifted->sample_time().offset == 0.005);
@@ -157,7 +152,7 @@ TEST_CASE(
   std::mt19937 rng(6061);  // fixed seed
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   for (const Line& line : lines) {
-    auto est = make("ArcLengthEstimator", line.raw);
+    auto est = tests::make_block("ArcLengthEstimator", line.raw);
     tests::BlockHarness h(*est);
     const Vector3d T(std::cos(line.h), std::sin(line.h), 0.0);
     const Vector3d start(line.x0, line.y0, line.theta0);
@@ -179,7 +174,7 @@ TEST_CASE(
 }
 
 TEST_CASE("ArcLengthEstimator on the helix c = 1: SPEC A.6 iterates and the Newton nearest point") {
-  auto est = make("ArcLengthEstimator", {{"path", "helix"}, {"a", "0.464"}, {"c", "1"}});
+  auto est = tests::make_block("ArcLengthEstimator", {{"path", "helix"}, {"a", "0.464"}, {"c", "1"}});
   tests::BlockHarness h(*est);
   // SPEC A.6: from s0 = 0 the iterates are 0.314222, 0.309014, 0.309102 -> 0.309100.
   CHECK_NEAR(sample(h, kA6Point), 0.314222, kPrinted6);
@@ -206,7 +201,7 @@ TEST_CASE("ArcLengthEstimator at rest: no drift, on and off the path (SPEC 2.12,
   const double expected[] = {s_on, nearest_helix_point(kA6Point, 1.0, 0.3)};
   for (int j = 0; j < 2; ++j) {
     CAPTURE(j);
-    auto est = make("ArcLengthEstimator", {{"path", "helix"}});
+    auto est = tests::make_block("ArcLengthEstimator", {{"path", "helix"}});
     tests::BlockHarness h(*est);
     double s = 0.0;
     for (int k = 0; k < 50; ++k) s = sample(h, points[j]);  // converge (contraction < 0.2)
@@ -221,7 +216,7 @@ TEST_CASE("ArcLengthEstimator at rest: no drift, on and off the path (SPEC 2.12,
 TEST_CASE(
     "ArcLengthEstimator init_iterations: the first sample starts at the fixed point (Appendix B)") {
   const double s_star = nearest_helix_point(kA6Point, 1.0, 0.3);
-  auto est = make("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "50"}});
+  auto est = tests::make_block("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "50"}});
   tests::BlockHarness h(*est);
   CHECK_NEAR(sample(h, kA6Point), s_star, tests::kRoundoff);  // 51 steps at the first sample
   // Only the first sample iterates: the next one is a single S-61 step from s_star.
@@ -230,7 +225,7 @@ TEST_CASE(
   CHECK_NEAR(sample(h, moved), s_star + (moved - at.R).dot(at.T), tests::kRoundoff);
 
   // init_iterations = 2: the first sample applies S-61 three times (A.6's third iterate).
-  auto three = make("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "2"}});
+  auto three = tests::make_block("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "2"}});
   tests::BlockHarness h3(*three);
   CHECK_NEAR(sample(h3, kA6Point), 0.309102, kPrinted6);
 }
@@ -240,14 +235,14 @@ TEST_CASE("ArcLengthEstimator with a user path equal to the helix equals path=he
   scope.set("a", 0.464);
   scope.set("c", 1.0);
   scope.set("k", std::hypot(0.464, 1.0));
-  auto user = make("ArcLengthEstimator",
+  auto user = tests::make_block("ArcLengthEstimator",
                    {{"path", "user"},
                     {"R", "a*cos(s/k), a*sin(s/k), c*s/k"},
                     {"T", "-(a/k)*sin(s/k), (a/k)*cos(s/k), c/k"},
                     {"kN", "-(a/k^2)*cos(s/k), -(a/k^2)*sin(s/k), 0"},
                     {"init_iterations", "5"}},
                    scope);
-  auto hel = make("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "5"}});
+  auto hel = tests::make_block("ArcLengthEstimator", {{"path", "helix"}, {"init_iterations", "5"}});
   tests::BlockHarness hu(*user), hh(*hel);
   // A robot off the path by a decaying error while the path point moves (the E-6.1 setting).
   for (int k = 0; k < 200; ++k) {
@@ -267,7 +262,7 @@ TEST_CASE("ArcLengthEstimator with a user path equal to the helix equals path=he
 
 TEST_CASE(
     "WorkspaceFeedback: ports, feedthrough, and the registry defaults L = 1, tangent_sign none") {
-  auto b = make("WorkspaceFeedback", {{"G1", "50"}, {"G2", "20"}});
+  auto b = tests::make_block("WorkspaceFeedback", {{"G1", "50"}, {"G2", "20"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"R_ref", "T_ref", "R_c", "T_c", "U"});
   CHECK(h.output_names() == Strings{"dkN"});
@@ -286,7 +281,7 @@ TEST_CASE(
 }
 
 TEST_CASE("WorkspaceFeedback (6.2): hand-worked dkN, errors are reference minus actual") {
-  auto b = make("WorkspaceFeedback", {{"G1", "[50 40 30]"}, {"G2", "[20 10 5]"}, {"L", "2"}});
+  auto b = tests::make_block("WorkspaceFeedback", {{"G1", "[50 40 30]"}, {"G2", "[20 10 5]"}, {"L", "2"}});
   tests::BlockHarness h(*b);
   // dR = R_ref - R_c = (0.464 - 0.45, 0.3 - 0.31, 0.1 - 0.12) = (0.014, -0.01, -0.02)
   // dT = T_ref - T_c = (0 - 0.1, 1 - 0.99, 0 - 0)             = (-0.1, 0.01, 0)
@@ -304,7 +299,7 @@ TEST_CASE("WorkspaceFeedback (6.2): hand-worked dkN, errors are reference minus 
 }
 
 TEST_CASE("WorkspaceFeedback tangent_sign=U flips the tangent term for U < 0 only (SPEC C.6)") {
-  auto b = make("WorkspaceFeedback",
+  auto b = tests::make_block("WorkspaceFeedback",
                 {{"G1", "[50 40 30]"}, {"G2", "[20 10 5]"}, {"L", "2"}, {"tangent_sign", "U"}});
   tests::BlockHarness h(*b);
   h.set("R_ref", {0.464, 0.3, 0.1}).set("R_c", {0.45, 0.31, 0.12});
@@ -336,7 +331,7 @@ TEST_CASE("WorkspaceFeedback: rejected parameters and their messages") {
 // ResizeFeedback, eq. (6.5) = S-65, optional damping
 
 TEST_CASE("ResizeFeedback (6.5): printed law, ports without G4, hand-worked output") {
-  auto b = make("ResizeFeedback", {{"G3", "10"}, {"L", "2"}});
+  auto b = tests::make_block("ResizeFeedback", {{"G3", "10"}, {"L", "2"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"E_ref", "E_c"});  // no damping inputs
   CHECK(h.output_names() == Strings{"ddE_fb"});
@@ -347,14 +342,14 @@ TEST_CASE("ResizeFeedback (6.5): printed law, ports without G4, hand-worked outp
   h.set("E_ref", {0.2, 0.5}).set("E_c", {0.226, 0.4});
   CHECK_NEAR(h.eval("ddE_fb"), Vector2d(-0.065, 0.25), tests::kRoundoff);
   // Default L = 1.
-  auto d = make("ResizeFeedback", {{"G3", "10"}});
+  auto d = tests::make_block("ResizeFeedback", {{"G3", "10"}});
   tests::BlockHarness hd(*d);
   hd.set("E_ref", {0.2, 0.5}).set("E_c", {0.226, 0.4});
   CHECK_NEAR(hd.eval("ddE_fb"), Vector2d(-0.26, 1.0), tests::kRoundoff);
 }
 
 TEST_CASE("ResizeFeedback with G4: damping term G4/L (dE_ref - dE_c) and its inputs") {
-  auto b = make("ResizeFeedback", {{"G3", "10"}, {"L", "2"}, {"G4", "6"}});
+  auto b = tests::make_block("ResizeFeedback", {{"G3", "10"}, {"L", "2"}, {"G4", "6"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"E_ref", "E_c", "dE_ref", "dE_c"});
   for (const std::string in : {"E_ref", "E_c", "dE_ref", "dE_c"}) {
@@ -367,7 +362,7 @@ TEST_CASE("ResizeFeedback with G4: damping term G4/L (dE_ref - dE_c) and its inp
   h.set("dE_ref", {0.01, 0.0}).set("dE_c", {0.05, 0.02});
   CHECK_NEAR(h.eval("ddE_fb"), Vector2d(-0.185, 0.19), tests::kRoundoff);
   // G4 = 0 (what fig_6_5_feedback.xml passes for the printed law) gives the printed output.
-  auto z = make("ResizeFeedback", {{"G3", "10"}, {"L", "2"}, {"G4", "0"}});
+  auto z = tests::make_block("ResizeFeedback", {{"G3", "10"}, {"L", "2"}, {"G4", "0"}});
   tests::BlockHarness hz(*z);
   hz.set("E_ref", {0.2, 0.5}).set("E_c", {0.226, 0.4});
   hz.set("dE_ref", {0.01, 0.0}).set("dE_c", {0.05, 0.02});
@@ -385,7 +380,7 @@ TEST_CASE("ResizeFeedback: rejected parameters and their messages") {
 // MeasuredMotion and MeasuredResize (Fig. 6.5 RobotFeedback / SizeFeedback)
 
 TEST_CASE("MeasuredMotion: T_c = R_dot/|R_dot|, U = T_ref . R_dot, T_c = T_ref at rest") {
-  auto b = make("MeasuredMotion", {});
+  auto b = tests::make_block("MeasuredMotion", {});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"R_dot", "T_ref"});
   CHECK(h.output_names() == Strings{"T_c", "U"});
@@ -413,7 +408,7 @@ TEST_CASE("MeasuredMotion: T_c = R_dot/|R_dot|, U = T_ref . R_dot, T_c = T_ref a
   h.set("R_dot", {2e-9, 0.0, 0.0});
   CHECK_NEAR(h.eval("T_c"), Vector3d(1.0, 0.0, 0.0), tests::kRoundoff);
 
-  auto slow = make("MeasuredMotion", {{"min_speed", "1e-3"}});
+  auto slow = tests::make_block("MeasuredMotion", {{"min_speed", "1e-3"}});
   tests::BlockHarness hs(*slow);
   hs.set("R_dot", {5e-4, 0.0, 0.0}).set("T_ref", {0.0, 1.0, 0.0});
   CHECK_NEAR(hs.eval("T_c"), Vector3d(0.0, 1.0, 0.0), tests::kExact);
@@ -421,7 +416,7 @@ TEST_CASE("MeasuredMotion: T_c = R_dot/|R_dot|, U = T_ref . R_dot, T_c = T_ref a
 }
 
 TEST_CASE("MeasuredResize: E_c = [l_c, alpha], dE_c = [l_dot/U, 0], 0 at rest") {
-  auto b = make("MeasuredResize", {{"alpha", "-pi/6"}});
+  auto b = tests::make_block("MeasuredResize", {{"alpha", "-pi/6"}});
   tests::BlockHarness h(*b);
   CHECK(h.input_names() == Strings{"l_c", "l_dot", "U"});
   CHECK(h.output_names() == Strings{"E_c", "dE_c"});

@@ -25,6 +25,7 @@
 #include "engine/simulation.h"
 #include "engine/xml_loader.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace blocks {
@@ -54,25 +55,12 @@ const engine::Registry& registry() {
   return reg;
 }
 
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("c", type, std::move(raw), scope);
-  return registry().create(type, "c", attrs);
-}
-
 // Load, compile and run a diagram with this file's registry (tests/support/run_diagram.cpp).
 engine::RunResult run(const std::string& attrs, const std::string& body) {
   const std::string xml = "<diagram name=\"t\" " + attrs + ">\n" + body + "</diagram>\n";
   std::shared_ptr<engine::Diagram> d = engine::load_diagram_text(xml, "test.xml", registry());
   engine::Simulation sim(engine::compile(d), engine::resolve_settings(d->settings, {}, "test.xml"));
   return sim.run();
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
 }
 
 std::string lit(const Eigen::VectorXd& v) {
@@ -96,7 +84,7 @@ Vec3 helix_c1_angles(double a, double l) {
 // ---- CobotPlant -----------------------------------------------------------------------------
 
 TEST_CASE("CobotPlant: ports, state and declared feedthrough (Appendix B)") {
-  auto p = make("CobotPlant", {{"q0", "[0.464 0 0 0.2]"}});
+  auto p = tests::make_block("CobotPlant", {{"q0", "[0.464 0 0 0.2]"}});
   tests::BlockHarness h(*p);
   CHECK(h.input_names() == Strings{"U_push", "phi_c", "T_ref"});
   CHECK(h.output_names() == Strings{"R", "l", "R_dot", "l_dot", "phi", "theta_dot"});
@@ -110,12 +98,12 @@ TEST_CASE("CobotPlant: ports, state and declared feedthrough (Appendix B)") {
   }
   CHECK(h.feeds_through("phi_c", "phi"));
   CHECK_FALSE(h.feeds_through("U_push", "phi"));
-  CHECK_NEAR(h.states(), vec({0.464, 0, 0, 0.2}), tests::kExact);
+  CHECK_NEAR(h.states(), tests::vec({0.464, 0, 0, 0.2}), tests::kExact);
   // Default alpha is SPEC 5.1's; q0's theta is scaled by l_u into the state R_3 = l_u theta.
   const auto& plant = dynamic_cast<const blocks::CobotPlant&>(*p);
   CHECK_NEAR(plant.alpha(), kAlpha, tests::kRoundoff);
-  auto q = make("CobotPlant", {{"q0", "[1 2 0.5 0.2]"}, {"l_u", "2"}});
-  CHECK_NEAR(tests::BlockHarness(*q).states(), vec({1, 2, 1.0, 0.2}), tests::kExact);
+  auto q = tests::make_block("CobotPlant", {{"q0", "[1 2 0.5 0.2]"}, {"l_u", "2"}});
+  CHECK_NEAR(tests::BlockHarness(*q).states(), tests::vec({1, 2, 1.0, 0.2}), tests::kExact);
 }
 
 TEST_CASE("CobotPlant: the null vector satisfies A w = 0 (B-1), |w| = 1, T_ref . w > 0") {
@@ -153,19 +141,19 @@ TEST_CASE("CobotPlant: the null vector satisfies A w = 0 (B-1), |w| = 1, T_ref .
 TEST_CASE("CobotPlant: straight line, all phi = pi/2, theta = 0: moves along +Y at U_push") {
   // E-7.3L nominal: the reference steering angles of the line are pi/2 (Fig 7.9); with theta
   // = 0 the body and world angles agree.
-  auto p = make("CobotPlant", {{"q0", "[0.464 0.1 0 0.2]"}});
+  auto p = tests::make_block("CobotPlant", {{"q0", "[0.464 0.1 0 0.2]"}});
   tests::BlockHarness h(*p);
   h.set("U_push", 0.1).set("phi_c", {kPi / 2, kPi / 2, kPi / 2}).set("T_ref", {0.0, 1.0, 0.0});
-  CHECK_NEAR(h.eval("R_dot"), vec({0.0, 0.1, 0.0}), tests::kRoundoff);
-  CHECK_NEAR(h.eval("l_dot"), vec({0.0}), tests::kRoundoff);
-  CHECK_NEAR(h.eval("theta_dot"), vec({0.0}), tests::kRoundoff);
-  CHECK_NEAR(h.derivatives(), vec({0.0, 0.1, 0.0, 0.0}), tests::kRoundoff);
-  CHECK_NEAR(h.eval("phi"), vec({kPi / 2, kPi / 2, kPi / 2}), tests::kRoundoff);
-  CHECK_NEAR(h.eval("R"), vec({0.464, 0.1, 0.0}), tests::kExact);
+  CHECK_NEAR(h.eval("R_dot"), tests::vec({0.0, 0.1, 0.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("l_dot"), tests::vec({0.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("theta_dot"), tests::vec({0.0}), tests::kRoundoff);
+  CHECK_NEAR(h.derivatives(), tests::vec({0.0, 0.1, 0.0, 0.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("phi"), tests::vec({kPi / 2, kPi / 2, kPi / 2}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("R"), tests::vec({0.464, 0.1, 0.0}), tests::kExact);
   CHECK(h.eval_scalar("l") == 0.2);
   // Pulled back: the same steering, negative speed.
   h.set("U_push", -0.1);
-  CHECK_NEAR(h.eval("R_dot"), vec({0.0, -0.1, 0.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("R_dot"), tests::vec({0.0, -0.1, 0.0}), tests::kRoundoff);
 
   // Through the engine (CVODE): Y = 0.1 + 0.1 t, X, theta and l constant.
   const double rtol = 1e-10, atol = 1e-12;
@@ -242,14 +230,14 @@ TEST_CASE("CobotPlant: helix c = 1 steering (Fig 7.15 facts) rotates the robot r
 }
 
 TEST_CASE("CobotPlant: singular configurations throw std::domain_error - the run stops") {
-  auto p = make("CobotPlant", {{"q0", "[0 0 0 0]"}});
+  auto p = tests::make_block("CobotPlant", {{"q0", "[0 0 0 0]"}});
   tests::BlockHarness h(*p);
   // l = 0 with parallel wheels: every row is [-sin phi, cos phi, 0, sin(psi_i - phi)], rank 2.
   h.set("U_push", 0.1).set("phi_c", {0.3, 0.3, 0.3}).set("T_ref", {0.0, 1.0, 0.0});
   CHECK_THROWS_WITH_AS(h.eval("R_dot"), doctest::Contains("rank < 3"), std::domain_error);
   CHECK_THROWS_AS(h.derivatives(), std::domain_error);
   // The line steering moves along Y only: a push direction along X cannot be met.
-  auto line = make("CobotPlant", {{"q0", "[0.464 0 0 0.2]"}});
+  auto line = tests::make_block("CobotPlant", {{"q0", "[0.464 0 0 0.2]"}});
   tests::BlockHarness g(*line);
   g.set("U_push", 0.1).set("phi_c", {kPi / 2, kPi / 2, kPi / 2}).set("T_ref", {1.0, 0.0, 0.0});
   CHECK_THROWS_WITH_AS(g.eval("R_dot"), doctest::Contains("orthogonal to T_ref"),
@@ -272,37 +260,37 @@ TEST_CASE("CobotPlant: singular configurations throw std::domain_error - the run
 
 TEST_CASE("CobotPlant: rejected parameters") {
   using doctest::Contains;
-  CHECK_THROWS_WITH_AS(make("CobotPlant", {}), Contains("q0"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("CobotPlant", {{"q0", "[0 0 0]"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("CobotPlant", {}), Contains("q0"), engine::ParameterError);
+  CHECK_THROWS_WITH_AS(tests::make_block("CobotPlant", {{"q0", "[0 0 0]"}}),
                        Contains("expected 4 values [X0 Y0 theta0 l0] (m, m, rad, m), got 3"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("CobotPlant", {{"q0", "[0 0 0 0.2]"}, {"alpha", "[0 1]"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("CobotPlant", {{"q0", "[0 0 0 0.2]"}, {"alpha", "[0 1]"}}),
                        Contains("expected 3 module angles [rad], got 2 values"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("CobotPlant", {{"q0", "[0 0 0 0.2]"}, {"l_u", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("CobotPlant", {{"q0", "[0 0 0 0.2]"}, {"l_u", "0"}}),
                        Contains("l_u > 0 m/rad, got 0"), engine::ParameterError);
 }
 
 // ---- SteeringMotor --------------------------------------------------------------------------
 
 TEST_CASE("SteeringMotor: tau omega' = K cmd - omega, phi' = omega - analytic step response") {
-  auto m = make("SteeringMotor", {{"tau", "0.05"}, {"gain", "2"}, {"phi0", "[0.1 0.2 0.3]"}});
+  auto m = tests::make_block("SteeringMotor", {{"tau", "0.05"}, {"gain", "2"}, {"phi0", "[0.1 0.2 0.3]"}});
   tests::BlockHarness h(*m);
   CHECK(h.input_names() == Strings{"cmd"});
   CHECK(h.output_names() == Strings{"phi_c", "omega"});
   CHECK_FALSE(h.feeds_through("cmd", "phi_c"));
   CHECK_FALSE(h.feeds_through("cmd", "omega"));
   h.set("cmd", {1.0, 2.0, -1.0});
-  h.set_states(vec({0.1, 0.2, 0.3, 0.5, 0.0, -1.0}));
+  h.set_states(tests::vec({0.1, 0.2, 0.3, 0.5, 0.0, -1.0}));
   CHECK_NEAR(h.derivatives(),
-             vec({0.5, 0.0, -1.0, (2 * 1.0 - 0.5) / 0.05, (2 * 2.0) / 0.05, (-2.0 + 1.0) / 0.05}),
+             tests::vec({0.5, 0.0, -1.0, (2 * 1.0 - 0.5) / 0.05, (2 * 2.0) / 0.05, (-2.0 + 1.0) / 0.05}),
              tests::kRoundoff);
   // Defaults: tau = 0.02, K = 1, phi0 = 0 broadcast to the command's size.
-  auto d = make("SteeringMotor", {});
+  auto d = tests::make_block("SteeringMotor", {});
   tests::BlockHarness hd(*d);
   hd.set("cmd", {1.0, 1.0, 1.0});
   CHECK_NEAR(hd.states(), Eigen::VectorXd::Zero(6), tests::kExact);
-  CHECK_NEAR(hd.derivatives(), vec({0, 0, 0, 50, 50, 50}), tests::kRoundoff);
+  CHECK_NEAR(hd.derivatives(), tests::vec({0, 0, 0, 50, 50, 50}), tests::kRoundoff);
 
   // Step from rest: omega = K c (1 - e^(-t/tau)), phi = phi0 + K c (t - tau (1 - e^(-t/tau))).
   // The initial angles come through the phi0 port (read at t0).
@@ -332,44 +320,44 @@ TEST_CASE("SteeringMotor: tau omega' = K cmd - omega, phi' = omega - analytic st
     CHECK_NEAR(r.log.column("phi" + j), Eigen::VectorXd(phi_exact),
                (tests::Tol{10 * (atol + rtol * scale), 0.0}));
   }
-  CHECK_THROWS_WITH_AS(make("SteeringMotor", {{"tau", "0"}}), doctest::Contains("tau > 0 s"),
+  CHECK_THROWS_WITH_AS(tests::make_block("SteeringMotor", {{"tau", "0"}}), doctest::Contains("tau > 0 s"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("SteeringMotor", {{"phi0", "[0 0 0]"}, {"omega0", "[0 0]"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("SteeringMotor", {{"phi0", "[0 0 0]"}, {"omega0", "[0 0]"}}),
                        doctest::Contains("or a scalar, got 2"), engine::ParameterError);
 }
 
 // ---- Encoder and EncoderToAngle -------------------------------------------------------------
 
 TEST_CASE("Encoder: counts = floor(ratio angle N / 2 pi), sampled (Fig 7.2)") {
-  auto e = make("Encoder", {{"counts_per_rev", "1000"}, {"period", "0.001"}});
+  auto e = tests::make_block("Encoder", {{"counts_per_rev", "1000"}, {"period", "0.001"}});
   CHECK(e->sample_time().is_discrete());
   CHECK(e->sample_time().period == 0.001);
   tests::BlockHarness h(*e);
   CHECK(h.feeds_through("angle", "counts"));
   const double step = 2 * kPi / 1000;  // one count
   h.set("angle", {0.0, 0.5 * step, step, 2.5 * step, -0.1 * step, -step, 1000 * step});
-  CHECK_NEAR(h.eval("counts"), vec({0, 0, 1, 2, -1, -1, 1000}), tests::kExact);
+  CHECK_NEAR(h.eval("counts"), tests::vec({0, 0, 1, 2, -1, -1, 1000}), tests::kExact);
   // Gear 1:10 (the encoder turns 10 times per joint turn, SPEC 4.10).
-  auto g = make("Encoder", {{"counts_per_rev", "1000"}, {"period", "0.001"}, {"ratio", "10"}});
+  auto g = tests::make_block("Encoder", {{"counts_per_rev", "1000"}, {"period", "0.001"}, {"ratio", "10"}});
   tests::BlockHarness hg(*g);
   hg.set("angle", {step, 0.05 * step});
-  CHECK_NEAR(hg.eval("counts"), vec({10, 0}), tests::kExact);
-  CHECK_THROWS_WITH_AS(make("Encoder", {{"counts_per_rev", "10.5"}, {"period", "0.001"}}),
+  CHECK_NEAR(hg.eval("counts"), tests::vec({10, 0}), tests::kExact);
+  CHECK_THROWS_WITH_AS(tests::make_block("Encoder", {{"counts_per_rev", "10.5"}, {"period", "0.001"}}),
                        doctest::Contains("integer number of counts per revolution >= 1, got 10.5"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Encoder", {{"counts_per_rev", "100"}}), doctest::Contains("period"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Encoder", {{"counts_per_rev", "100"}}), doctest::Contains("period"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(
-      make("Encoder", {{"counts_per_rev", "100"}, {"period", "0.001"}, {"ratio", "0"}}),
+      tests::make_block("Encoder", {{"counts_per_rev", "100"}, {"period", "0.001"}, {"ratio", "0"}}),
       doctest::Contains("non-zero gear ratio"), engine::ParameterError);
 }
 
 TEST_CASE("EncoderToAngle inverts Encoder within one count - counts -> angle -> counts exact") {
   const double N = 2048, ratio = 10, offset = 0.25;
-  auto enc = make("Encoder", {{"counts_per_rev", "2048"}, {"period", "0.001"}, {"ratio", "10"}});
-  auto toa = make("EncoderToAngle", {{"counts_per_rev", "2048"}, {"ratio", "10"}});
+  auto enc = tests::make_block("Encoder", {{"counts_per_rev", "2048"}, {"period", "0.001"}, {"ratio", "10"}});
+  auto toa = tests::make_block("EncoderToAngle", {{"counts_per_rev", "2048"}, {"ratio", "10"}});
   auto toa_off =
-      make("EncoderToAngle", {{"counts_per_rev", "2048"}, {"ratio", "10"}, {"offset", "0.25"}});
+      tests::make_block("EncoderToAngle", {{"counts_per_rev", "2048"}, {"ratio", "10"}, {"offset", "0.25"}});
   tests::BlockHarness he(*enc), ha(*toa), hao(*toa_off);
   CHECK(ha.feeds_through("counts", "angle"));
   const double resolution = 2 * kPi / (N * ratio);  // joint angle per count
@@ -391,7 +379,7 @@ TEST_CASE("EncoderToAngle inverts Encoder within one count - counts -> angle -> 
     CHECK(he.eval_scalar("counts") == counts);
   }
   ha.set("counts", {0.0, 1.0, -2048.0 * 10});
-  CHECK_NEAR(ha.eval("angle"), vec({0.0, resolution, -2 * kPi}), tests::kRoundoff);
+  CHECK_NEAR(ha.eval("angle"), tests::vec({0.0, resolution, -2 * kPi}), tests::kRoundoff);
 }
 
 TEST_CASE("Fig 7.2 chain: encoder, to-angle, low-pass (P-6), backward difference on a ramp") {
@@ -426,7 +414,7 @@ TEST_CASE("Fig 7.2 chain: encoder, to-angle, low-pass (P-6), backward difference
 // ---- ArmKinematics --------------------------------------------------------------------------
 
 TEST_CASE("ArmKinematics: hand cases of (3.6)-(3.8) / S-9..S-11") {
-  auto arm = make("ArmKinematics", {{"d1", "0.3"}, {"d2", "0.25"}});
+  auto arm = tests::make_block("ArmKinematics", {{"d1", "0.3"}, {"d2", "0.25"}});
   tests::BlockHarness h(*arm);
   CHECK(h.input_names() == Strings{"q", "q_dot"});
   CHECK(h.output_names() == Strings{"R", "R_dot"});
@@ -434,24 +422,24 @@ TEST_CASE("ArmKinematics: hand cases of (3.6)-(3.8) / S-9..S-11") {
   CHECK_FALSE(h.feeds_through("q_dot", "R"));
   CHECK(h.feeds_through("q_dot", "R_dot"));
   h.set("q", {0.0, 0.0, 0.0}).set("q_dot", {1.0, 0.0, 0.0});
-  CHECK_NEAR(h.eval("R"), vec({0.55, 0.0, 0.0}), tests::kRoundoff);      // arm stretched along X
-  CHECK_NEAR(h.eval("R_dot"), vec({0.0, 0.55, 1.0}), tests::kRoundoff);  // rigid turn about base
+  CHECK_NEAR(h.eval("R"), tests::vec({0.55, 0.0, 0.0}), tests::kRoundoff);      // arm stretched along X
+  CHECK_NEAR(h.eval("R_dot"), tests::vec({0.0, 0.55, 1.0}), tests::kRoundoff);  // rigid turn about base
   h.set("q", {kPi / 2, -kPi / 2, 0.4}).set("q_dot", {0.0, 1.0, -1.0});
-  CHECK_NEAR(h.eval("R"), vec({0.25, 0.3, 0.4}), tests::kRoundoff);  // elbow at (0, d1)
-  CHECK_NEAR(h.eval("R_dot"), vec({0.0, 0.25, 0.0}), tests::kRoundoff);
-  auto lu = make("ArmKinematics", {{"d1", "0.3"}, {"d2", "0.25"}, {"l_u", "2"}});
+  CHECK_NEAR(h.eval("R"), tests::vec({0.25, 0.3, 0.4}), tests::kRoundoff);  // elbow at (0, d1)
+  CHECK_NEAR(h.eval("R_dot"), tests::vec({0.0, 0.25, 0.0}), tests::kRoundoff);
+  auto lu = tests::make_block("ArmKinematics", {{"d1", "0.3"}, {"d2", "0.25"}, {"l_u", "2"}});
   tests::BlockHarness g(*lu);
   g.set("q", {0.1, 0.2, 0.3}).set("q_dot", {1.0, 1.0, 1.0});
   CHECK(g.eval("R")[2] == doctest::Approx(2 * 0.6));
   CHECK(g.eval("R_dot")[2] == doctest::Approx(2 * 3.0));
-  CHECK_THROWS_WITH_AS(make("ArmKinematics", {{"d1", "0"}, {"d2", "0.25"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("ArmKinematics", {{"d1", "0"}, {"d2", "0.25"}}),
                        doctest::Contains("link length > 0 m, got 0"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("ArmKinematics", {{"d1", "0.3"}}), doctest::Contains("d2"),
+  CHECK_THROWS_WITH_AS(tests::make_block("ArmKinematics", {{"d1", "0.3"}}), doctest::Contains("d2"),
                        engine::ParameterError);
 }
 
 TEST_CASE("ArmKinematics: R_dot (S-12) equals central differences of R along q + t q_dot") {
-  auto arm = make("ArmKinematics", {{"d1", "0.35"}, {"d2", "0.3"}});
+  auto arm = tests::make_block("ArmKinematics", {{"d1", "0.35"}, {"d2", "0.3"}});
   tests::BlockHarness h(*arm);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> angle(-kPi, kPi), rate(-2.0, 2.0);

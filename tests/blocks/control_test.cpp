@@ -24,6 +24,7 @@
 #include "engine/simulation.h"
 #include "engine/xml_loader.h"
 #include "tests/support/block_harness.h"
+#include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
 namespace blocks {
@@ -46,12 +47,6 @@ const engine::Registry& registry() {
     return r;
   }();
   return reg;
-}
-
-std::unique_ptr<engine::Block> make(const std::string& type, engine::Attributes::Raw raw) {
-  const engine::ExpressionScope scope;
-  engine::Attributes attrs("c", type, std::move(raw), scope);
-  return registry().create(type, "c", attrs);
 }
 
 struct Run {
@@ -79,13 +74,6 @@ Run run(const std::string& attrs, const std::string& body) {
   r.final_state = sim.final_state();
   r.state_names = cd->state_names;
   return r;
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v) x[i++] = d;
-  return x;
 }
 
 std::string num(double v) {
@@ -116,23 +104,23 @@ const std::string kTight = R"(solver="cvode-bdf" rtol="1e-10" atol="1e-12")";
 // ---- Pid: ports, algebra, parameters ---------------------------------------------------------
 
 TEST_CASE("Pid: ports - feedthrough e -> u exactly when kp or kd is non-zero") {
-  auto p = make("Pid", {{"kp", "2"}});
+  auto p = tests::make_block("Pid", {{"kp", "2"}});
   tests::BlockHarness h(*p);
   CHECK(h.input_names() == Strings{"e"});
   CHECK(h.output_names() == Strings{"u"});
   CHECK(h.feeds_through("e", "u"));
-  auto d = make("Pid", {{"kd", "0.1"}});
+  auto d = tests::make_block("Pid", {{"kd", "0.1"}});
   CHECK(tests::BlockHarness(*d).feeds_through("e", "u"));
-  auto i = make("Pid", {{"ki", "3"}});
+  auto i = tests::make_block("Pid", {{"ki", "3"}});
   CHECK_FALSE(tests::BlockHarness(*i).feeds_through("e", "u"));  // u = I: a pure integrator
-  auto di = make("Pid", {{"ki", "3"}, {"period", "0.01"}});
+  auto di = tests::make_block("Pid", {{"ki", "3"}, {"period", "0.01"}});
   CHECK_FALSE(tests::BlockHarness(*di).feeds_through("e", "u"));
-  auto dp = make("Pid", {{"kp", "1"}, {"period", "0.01"}});
+  auto dp = tests::make_block("Pid", {{"kp", "1"}, {"period", "0.01"}});
   CHECK(tests::BlockHarness(*dp).feeds_through("e", "u"));  // u[k] uses e[k]
 }
 
 TEST_CASE("Pid: default path is u = 0 with one state (integral) and no modes") {
-  auto p = make("Pid", {});
+  auto p = tests::make_block("Pid", {});
   tests::BlockHarness h(*p);
   h.set("e", 3.0);
   CHECK(h.eval_scalar("u") == 0.0);
@@ -143,15 +131,15 @@ TEST_CASE("Pid: default path is u = 0 with one state (integral) and no modes") {
 
 TEST_CASE("Pid: u = Kp e + I + N (Kd e - F), I' = Ki e, F' = N (Kd e - F) - element-wise") {
   const double kp = 2, ki = 3, kd = 0.5, n = 10;
-  auto p = make("Pid", {{"kp", "2"}, {"ki", "3"}, {"kd", "0.5"}, {"n", "10"}});
+  auto p = tests::make_block("Pid", {{"kp", "2"}, {"ki", "3"}, {"kd", "0.5"}, {"n", "10"}});
   tests::BlockHarness h(*p);
   h.set("e", {0.4, -1.0});
   CHECK(h.output_shape("u") == Shape::vector(2));
-  const Eigen::VectorXd I = vec({0.1, 0.2}), F = vec({0.05, -0.3});
+  const Eigen::VectorXd I = tests::vec({0.1, 0.2}), F = tests::vec({0.05, -0.3});
   Eigen::VectorXd x(4);
   x << I, F;
   h.set_states(x);
-  const Eigen::VectorXd e = vec({0.4, -1.0});
+  const Eigen::VectorXd e = tests::vec({0.4, -1.0});
   const Eigen::VectorXd u = kp * e + I + n * (kd * e - F);
   CHECK_NEAR(h.eval("u"), u, tests::kRoundoff);
   Eigen::VectorXd xdot(4);
@@ -161,57 +149,57 @@ TEST_CASE("Pid: u = Kp e + I + N (Kd e - F), I' = Ki e, F' = N (Kd e - F) - elem
 
 TEST_CASE("Pid: rejected parameters name the attribute and what was expected") {
   using doctest::Contains;
-  CHECK_THROWS_WITH_AS(make("Pid", {{"n", "0"}}), Contains("N > 0"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"lower", "1"}, {"upper", "1"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"n", "0"}}), Contains("N > 0"), engine::ParameterError);
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"lower", "1"}, {"upper", "1"}}),
                        Contains("expected lower < upper, got lower = 1, upper = 1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"period", "-0.1"}}), Contains("got -0.1"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"period", "-0.1"}}), Contains("got -0.1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"offset", "0.1"}}), Contains("needs a discrete PID"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"offset", "0.1"}}), Contains("needs a discrete PID"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"kd", "1"}, {"n", "300"}, {"period", "0.01"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"kd", "1"}, {"n", "300"}, {"period", "0.01"}}),
                        Contains("expected n * period < 2"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"anti_windup", "back"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"anti_windup", "back"}}),
                        Contains("expected 'clamping' or 'none', got 'back'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("Pid", {{"kp", "1"}, {"kq", "1"}}), Contains("unknown attribute 'kq'"),
+  CHECK_THROWS_WITH_AS(tests::make_block("Pid", {{"kp", "1"}, {"kq", "1"}}), Contains("unknown attribute 'kq'"),
                        engine::ParameterError);
 }
 
 TEST_CASE("Pid continuous limits: saturation and clamping modes at major steps") {
   // e = 2, I = 0: v = 2 > upper = 1 and Ki e > 0 -> saturated high and clamped.
-  auto p = make("Pid", {{"kp", "1"}, {"ki", "1"}, {"lower", "-1"}, {"upper", "1"}});
+  auto p = tests::make_block("Pid", {{"kp", "1"}, {"ki", "1"}, {"lower", "-1"}, {"upper", "1"}});
   tests::BlockHarness h(*p);
   h.set("e", 2.0);
   CHECK(h.memory().size() == 2);          // saturation, clamped
   CHECK(h.zero_crossings().size() == 3);  // upper, lower, integrand
   CHECK(h.eval_scalar("u") == 2.0);       // linear mode until the major step decides
   h.settle();
-  CHECK_NEAR(h.memory(), vec({1.0, 1.0}), tests::kExact);
+  CHECK_NEAR(h.memory(), tests::vec({1.0, 1.0}), tests::kExact);
   CHECK(h.eval_scalar("u") == 1.0);
   CHECK(h.derivatives()[0] == 0.0);                                     // clamped: I' = 0
-  CHECK_NEAR(h.zero_crossings(), vec({1.0, 3.0, 2.0}), tests::kExact);  // v - 1, v + 1, Ki e
+  CHECK_NEAR(h.zero_crossings(), tests::vec({1.0, 3.0, 2.0}), tests::kExact);  // v - 1, v + 1, Ki e
   // v still above the limit but the error reverses sign: the integrator unwinds.
-  h.set_states(vec({3.0}));
+  h.set_states(tests::vec({3.0}));
   h.set("e", -0.5);
   h.settle();
-  CHECK_NEAR(h.memory(), vec({1.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.memory(), tests::vec({1.0, 0.0}), tests::kExact);
   CHECK(h.derivatives()[0] == -0.5);
   // A located falling crossing of 'upper' returns to the linear mode even at v = upper.
-  h.set_states(vec({1.5}));  // v = -0.5 + 1.5 = 1
+  h.set_states(tests::vec({1.5}));  // v = -0.5 + 1.5 = 1
   h.settle({-1, 0, 0});
-  CHECK_NEAR(h.memory(), vec({0.0, 0.0}), tests::kExact);
+  CHECK_NEAR(h.memory(), tests::vec({0.0, 0.0}), tests::kExact);
   CHECK(h.eval_scalar("u") == 1.0);
   // Lower limit.
-  h.set_states(vec({-2.0}));
+  h.set_states(tests::vec({-2.0}));
   h.settle();
-  CHECK_NEAR(h.memory(), vec({-1.0, 1.0}), tests::kExact);  // Ki e < 0 drives v further down
+  CHECK_NEAR(h.memory(), tests::vec({-1.0, 1.0}), tests::kExact);  // Ki e < 0 drives v further down
   CHECK(h.eval_scalar("u") == -1.0);
 }
 
 TEST_CASE("Pid discrete: forward-Euler updates, u[k] = sat(v[k]), clamping at the hit") {
   const double T = 0.01, kp = 2, ki = 5, kd = 0.1, n = 50;
-  auto p = make("Pid", {{"kp", "2"},
+  auto p = tests::make_block("Pid", {{"kp", "2"},
                         {"ki", "5"},
                         {"kd", "0.1"},
                         {"n", "50"},
@@ -222,25 +210,25 @@ TEST_CASE("Pid discrete: forward-Euler updates, u[k] = sat(v[k]), clamping at th
   CHECK(p->sample_time().period == T);
   tests::BlockHarness h(*p);
   h.set("e", 0.3);
-  CHECK_NEAR(h.discrete_states(), vec({0.2, 0.0}), tests::kExact);
+  CHECK_NEAR(h.discrete_states(), tests::vec({0.2, 0.0}), tests::kExact);
   const double d0 = n * (kd * 0.3 - 0.0), v0 = kp * 0.3 + 0.2 + d0;  // 0.6 + 0.2 + 1.5 = 2.3
   CHECK(h.eval_scalar("u") == 1.5);                                  // saturated
   CHECK(v0 > 1.5);
   // Saturated with Ki e > 0: I is held; F advances by T D.
-  CHECK_NEAR(h.update_discrete(), vec({0.2, T * d0}), tests::kRoundoff);
+  CHECK_NEAR(h.update_discrete(), tests::vec({0.2, T * d0}), tests::kRoundoff);
   // Small error: linear, both integrate.
   h.set("e", 0.01);
   const double F1 = T * d0, d1 = n * (kd * 0.01 - F1), v1 = kp * 0.01 + 0.2 + d1;
-  CHECK_NEAR(h.eval("u"), vec({v1}), tests::kRoundoff);
-  CHECK_NEAR(h.update_discrete(), vec({0.2 + T * ki * 0.01, F1 + T * d1}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("u"), tests::vec({v1}), tests::kRoundoff);
+  CHECK_NEAR(h.update_discrete(), tests::vec({0.2 + T * ki * 0.01, F1 + T * d1}), tests::kRoundoff);
   // Without clamping the saturated integrator keeps integrating.
-  auto q = make(
+  auto q = tests::make_block(
       "Pid",
       {{"ki", "5"}, {"period", "0.01"}, {"upper", "0.1"}, {"x0", "0.2"}, {"anti_windup", "none"}});
   tests::BlockHarness g(*q);
   g.set("e", 1.0);
   CHECK(g.eval_scalar("u") == 0.1);
-  CHECK_NEAR(g.update_discrete(), vec({0.2 + T * 5.0}), tests::kRoundoff);
+  CHECK_NEAR(g.update_discrete(), tests::vec({0.2 + T * 5.0}), tests::kRoundoff);
 }
 
 // ---- Pid: closed-loop responses ---------------------------------------------------------------
@@ -404,23 +392,23 @@ TEST_CASE("WrapAngle: wrap(x) in (-pi, pi), pi included, SPEC 0.3 - element-wise
     const double turns = (x - w) / (2 * kPi);
     CHECK(std::abs(turns - std::round(turns)) < 1e-12);
   }
-  auto b = make("WrapAngle", {});
+  auto b = tests::make_block("WrapAngle", {});
   tests::BlockHarness h(*b);
   CHECK(h.feeds_through("in", "out"));
   h.set("in", {1.0, 4.0, -kPi});
   CHECK(h.output_shape("out") == Shape::vector(3));
-  CHECK_NEAR(h.eval("out"), vec({1.0, 4.0 - 2 * kPi, kPi}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({1.0, 4.0 - 2 * kPi, kPi}), tests::kRoundoff);
 }
 
 // ---- FirstOrder -------------------------------------------------------------------------------
 
 TEST_CASE("FirstOrder continuous: y' = (u - y)/tau, no feedthrough - step response exact") {
-  blocks::FirstOrder block("f", 0.02, vec({0.5}));
+  blocks::FirstOrder block("f", 0.02, tests::vec({0.5}));
   tests::BlockHarness h(block);
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set("in", {1.0, 2.0});
-  CHECK_NEAR(h.eval("out"), vec({0.5, 0.5}), tests::kExact);
-  CHECK_NEAR(h.derivatives(), vec({25.0, 75.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({0.5, 0.5}), tests::kExact);
+  CHECK_NEAR(h.derivatives(), tests::vec({25.0, 75.0}), tests::kRoundoff);
   const double tau = 0.02, rtol = 1e-10, atol = 1e-12;
   const Run r = run(R"(t_end="0.2" output_step="0.001" )" + kTight,
                     R"(<block id="s" type="Step" time="0"/>
@@ -433,12 +421,12 @@ TEST_CASE("FirstOrder continuous: y' = (u - y)/tau, no feedthrough - step respon
 }
 
 TEST_CASE("FirstOrder discrete: exact at the samples for a held input, P-6 (20 ms, 1 ms)") {
-  auto b = make("FirstOrder", {{"tau", "0.02"}, {"period", "0.001"}});
+  auto b = tests::make_block("FirstOrder", {{"tau", "0.02"}, {"period", "0.001"}});
   CHECK(b->sample_time().is_discrete());
   tests::BlockHarness h(*b);
   h.set("in", 1.0);
   CHECK(h.eval_scalar("out") == 0.0);
-  CHECK_NEAR(h.update_discrete(), vec({1 - std::exp(-0.05)}), tests::kRoundoff);
+  CHECK_NEAR(h.update_discrete(), tests::vec({1 - std::exp(-0.05)}), tests::kRoundoff);
   const Run r = run(R"(t_end="0.2" output_step="0.001" )" + kTight,
                     R"(<block id="s" type="Step" time="0"/>
                        <block id="f" type="FirstOrder" tau="0.02" period="0.001"/>
@@ -452,33 +440,33 @@ TEST_CASE("FirstOrder discrete: exact at the samples for a held input, P-6 (20 m
 
 TEST_CASE("FirstOrder: rejected parameters") {
   using doctest::Contains;
-  CHECK_THROWS_WITH_AS(make("FirstOrder", {{"tau", "0"}}), Contains("tau > 0 s, got 0"),
+  CHECK_THROWS_WITH_AS(tests::make_block("FirstOrder", {{"tau", "0"}}), Contains("tau > 0 s, got 0"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("FirstOrder", {}), Contains("tau"), engine::ParameterError);
+  CHECK_THROWS_WITH_AS(tests::make_block("FirstOrder", {}), Contains("tau"), engine::ParameterError);
   try {
-    blocks::FirstOrder f("f", 1.0, vec({0.0, std::nan("")}));
+    blocks::FirstOrder f("f", 1.0, tests::vec({0.0, std::nan("")}));
     FAIL("expected a ParameterError");
   } catch (const engine::ParameterError& e) {
     CHECK(e.parameter() == "y0");
     CHECK(std::string(e.what()) == "expected finite entries, got nan at element 2");
   }
-  CHECK_THROWS_WITH_AS(make("FirstOrder", {{"tau", "1"}, {"period", "-1"}}), Contains("got -1"),
+  CHECK_THROWS_WITH_AS(tests::make_block("FirstOrder", {{"tau", "1"}, {"period", "-1"}}), Contains("got -1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(make("FirstOrder", {{"tau", "1"}, {"period", "0.1"}, {"offset", "0.1"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("FirstOrder", {{"tau", "1"}, {"period", "0.1"}, {"offset", "0.1"}}),
                        Contains("0 <= offset < period"), engine::ParameterError);
 }
 
 // ---- BackwardDifference -----------------------------------------------------------------------
 
 TEST_CASE("BackwardDifference: (u[k] - u[k-1]) / T, first output 0 - exact on a ramp") {
-  auto b = make("BackwardDifference", {{"period", "0.01"}});
+  auto b = tests::make_block("BackwardDifference", {{"period", "0.01"}});
   tests::BlockHarness h(*b);
   CHECK(h.feeds_through("in", "out"));
   h.set("in", {1.0, 2.0});
-  CHECK_NEAR(h.eval("out"), vec({0.0, 0.0}), tests::kExact);  // no previous sample yet
+  CHECK_NEAR(h.eval("out"), tests::vec({0.0, 0.0}), tests::kExact);  // no previous sample yet
   h.update_discrete();
   h.set("in", {1.5, 1.0});
-  CHECK_NEAR(h.eval("out"), vec({50.0, -100.0}), tests::kRoundoff);
+  CHECK_NEAR(h.eval("out"), tests::vec({50.0, -100.0}), tests::kRoundoff);
   const Run r = run(R"(t_end="1" output_step="0.01" )" + kTight,
                     R"(<block id="ramp" type="Ramp" slope="3" start_time="0"/>
                        <block id="d" type="BackwardDifference" period="0.01"/>
@@ -489,7 +477,7 @@ TEST_CASE("BackwardDifference: (u[k] - u[k-1]) / T, first output 0 - exact on a 
   expected[0] = 0.0;
   // The sample times are exact tick multiples; differencing 3 t_k loses ~1e-16 / 0.01.
   CHECK_NEAR(r.col("y"), expected, tests::kRoundoff);
-  CHECK_THROWS_WITH_AS(make("BackwardDifference", {{"period", "0"}}),
+  CHECK_THROWS_WITH_AS(tests::make_block("BackwardDifference", {{"period", "0"}}),
                        doctest::Contains("period > 0"), engine::ParameterError);
 }
 
