@@ -458,27 +458,11 @@ TEST_CASE("ArmKinematics: R_dot (S-12) equals central differences of R along q +
 
 // ---- Datasheets -----------------------------------------------------------------------------
 
-TEST_CASE("hardware datasheets: documented ports match, equations cited, examples valid") {
+// The datasheets themselves (ports, examples, equation references) are checked for every
+// registered type by tests/engine/block_docs_test.cpp.
+TEST_CASE("cobot family: register_cobot_hardware registers exactly these types, category cobot") {
   engine::Registry reg;
   blocks::register_cobot_hardware(reg);
-  CHECK(reg.types() ==
-        Strings{"ArmKinematics", "CobotPlant", "Encoder", "EncoderToAngle", "SteeringMotor"});
-  for (const std::string& type : reg.types()) {
-    CAPTURE(type);
-    const engine::BlockDoc& doc = reg.find(type)->doc;
-    CHECK(doc.category == "cobot");
-    CHECK_FALSE(doc.reference.empty());
-    engine::Attributes::Raw raw;
-    for (const engine::ParamDoc& p : doc.params)
-      if (p.default_value.empty())
-        raw.emplace_back(p.name, p.example);
-    const engine::ExpressionScope scope;
-    engine::Attributes attrs("b", type, raw, scope);
-    std::unique_ptr<engine::Block> block;
-    REQUIRE_NOTHROW(block = reg.create(type, "b", attrs));
-    std::set<std::string> names;
-    for (const engine::PortDoc& p : doc.ports) names.insert(p.name);
-    for (const auto& in : block->inputs()) CHECK(names.count(in.name) == 1);
-    for (const auto& out : block->outputs()) CHECK(names.count(out.name) == 1);
-  }
+  CHECK(reg.types() == Strings{"ArmKinematics", "CobotPlant", "Encoder", "EncoderToAngle", "SteeringMotor"});
+  for (const std::string& type : reg.types()) CHECK(reg.find(type)->doc.category == "cobot");
 }

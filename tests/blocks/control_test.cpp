@@ -483,28 +483,13 @@ TEST_CASE("BackwardDifference: (u[k] - u[k-1]) / T, first output 0 - exact on a 
 
 // ---- Datasheets -------------------------------------------------------------------------------
 
-TEST_CASE("control datasheets: documented ports match, required parameters have examples") {
+// The datasheets themselves (ports, examples, equation references) are checked for every
+// registered type by tests/engine/block_docs_test.cpp.
+TEST_CASE("control family: register_control registers exactly these types, category control") {
   engine::Registry reg;
   blocks::register_control(reg);
   CHECK(reg.types() == Strings{"BackwardDifference", "FirstOrder", "Pid", "WrapAngle"});
-  for (const std::string& type : reg.types()) {
-    CAPTURE(type);
-    const engine::BlockDoc& doc = reg.find(type)->doc;
-    CHECK(doc.category == "control");
-    CHECK_FALSE(doc.reference.empty());
-    engine::Attributes::Raw raw;
-    for (const engine::ParamDoc& p : doc.params)
-      if (p.default_value.empty())
-        raw.emplace_back(p.name, p.example);
-    const engine::ExpressionScope scope;
-    engine::Attributes attrs("b", type, raw, scope);
-    std::unique_ptr<engine::Block> block;
-    REQUIRE_NOTHROW(block = reg.create(type, "b", attrs));
-    std::set<std::string> names;
-    for (const engine::PortDoc& p : doc.ports) names.insert(p.name);
-    for (const auto& in : block->inputs()) CHECK(names.count(in.name) == 1);
-    for (const auto& out : block->outputs()) CHECK(names.count(out.name) == 1);
-  }
+  for (const std::string& type : reg.types()) CHECK(reg.find(type)->doc.category == "control");
 }
 
 TEST_CASE("FirstOrder y0=\"input\": starts at its input during the first major step, then filters") {

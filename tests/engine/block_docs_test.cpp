@@ -47,7 +47,8 @@ TEST_CASE("every registered block has a complete datasheet matching its ports") 
     CHECK_FALSE(doc.category.empty());
     CHECK_FALSE(doc.summary.empty());
     CHECK_FALSE(doc.equation.empty());
-    if (doc.category == "cobot") CHECK_FALSE(doc.reference.empty());  // equation numbers
+    if (doc.category == "cobot" || doc.category == "control")
+      CHECK_FALSE(doc.reference.empty());  // equation numbers / SPEC sections
     // Build an instance from the documented examples of the required parameters.
     engine::Attributes::Raw raw;
     for (const engine::ParamDoc& p : doc.params) {
