@@ -266,6 +266,19 @@ TEST_CASE("SPEC A.8 unit-test vector: helix c = 1, s = 1, wheel 1, forced resize
 // =============================================================================================
 // The two routes against each other
 
+namespace {
+
+// The measure of both route-agreement tests: |got - want| / (|want| + 1e-3), as a norm for
+// vectors and matrices.
+template <class A, class B>
+double rel(const A& got, const B& want) {
+  return Eigen::Matrix<double, Eigen::Dynamic, 1>((got - want).reshaped()).norm() /
+         (Eigen::Matrix<double, Eigen::Dynamic, 1>(want.reshaped()).norm() + 1e-3);
+}
+double rel1(double got, double want) { return std::abs(got - want) / (std::abs(want) + 1e-3); }
+
+}  // namespace
+
 TEST_CASE("chapter4_route(PrototypeGeometry) equals closed_form S-41..S-49 on random states") {
   // SPEC A.1: relative 1e-10 between routes. Errors are measured as |got - want| / (|want| +
   // 1e-3): states with |v_i| < 0.05 are skipped, so 1/|v_i|^4 amplifies rounding by < 1e6.
@@ -273,13 +286,6 @@ TEST_CASE("chapter4_route(PrototypeGeometry) equals closed_form S-41..S-49 on ra
   std::uniform_real_distribution<double> U1(-1.0, 1.0);
   double worst = 0.0;
   int used = 0;
-  const auto rel = [](const auto& got, const auto& want) {
-    return Eigen::Matrix<double, Eigen::Dynamic, 1>((got - want).reshaped()).norm() /
-           (Eigen::Matrix<double, Eigen::Dynamic, 1>(want.reshaped()).norm() + 1e-3);
-  };
-  const auto rel1 = [](double got, double want) {
-    return std::abs(got - want) / (std::abs(want) + 1e-3);
-  };
   for (const double l_u : {1.0, 0.5, 2.0}) {
     const blocks::cobot::PrototypeGeometry g(l_u);
     for (int n = 0; n < 2000; ++n) {
@@ -587,13 +593,6 @@ TEST_CASE("chapter4_route(OffsetGeometry) equals closed_form_offset on random st
   std::uniform_real_distribution<double> U1(-1.0, 1.0);
   double worst = 0.0;
   int used = 0;
-  const auto rel = [](const auto& got, const auto& want) {
-    return Eigen::Matrix<double, Eigen::Dynamic, 1>((got - want).reshaped()).norm() /
-           (Eigen::Matrix<double, Eigen::Dynamic, 1>(want.reshaped()).norm() + 1e-3);
-  };
-  const auto rel1 = [](double got, double want) {
-    return std::abs(got - want) / (std::abs(want) + 1e-3);
-  };
   for (const double d : {0.03, -0.05, 0.12}) {
     for (const double l_u : {1.0, 0.5, 2.0}) {
       const blocks::cobot::OffsetGeometry g(d, l_u);
