@@ -2,6 +2,7 @@
 # The main job: set up, build, and reproduce every result under results/:
 #   results/demo/     the Van der Pol demo (CSV + JSON)
 #   results/cobot/    every experiment of the dissertation (CSV + JSON per experiment)
+#   results/arm/      every experiment of the KUKA chapter (diagrams/arm/exp_*.xml)
 #   results/figures/  every figure they declare (PNG + SVG + the gnuplot script)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,5 +14,9 @@ BLOCKSIM="$BUILD_DIR/blocksim"
 for exp in diagrams/cobot/exp_*.xml; do
   echo "main: $exp"
   "$BLOCKSIM" run "$exp" --out results/cobot --figures results/figures --quiet
+done
+for exp in diagrams/arm/exp_*.xml; do
+  echo "main: $exp"
+  "$BLOCKSIM" run "$exp" --out results/arm --figures results/figures --quiet
 done
 echo "main: $(ls results/cobot/*.csv | wc -l) experiments, $(ls results/figures/*.png | wc -l) figures in $(pwd)/results"

@@ -445,8 +445,10 @@ void register_arm(engine::Registry& r) {
                     {"gain", "double", "1", "-", "K", ""},
                     {"tau", "double", "0.01", "s", "speed-loop time constant (order 2)", ""},
                     {"v_max", "vector", "inf", "rad/s",
-                     "axis speed limits (SPEC 8.6: 100 100 100 154 167 251 deg/s)", ""},
-                    {"q0", "vector", "0", "rad, m", "initial joint positions", ""}},
+                     "axis speed limits in `angles`/s (SPEC 8.6: 100 100 100 154 167 251 deg/s)", ""},
+                    {"q0", "vector", "0", "angles", "initial joint positions", ""},
+                    {"angles", "string", "rad", "-",
+                     "unit of q0 and v_max: rad | deg (signals are always rad, rad/s)", ""}},
          .equation = "order 1: q' = sat(K u, -v_max, v_max); order 2: tau w' = sat(K u, -v_max, "
                      "v_max) - w, q' = w",
          .reference = "Fig 2.14 motor driver / motor dynamics (SPEC 4.14, 8.5); speed limits "
@@ -455,11 +457,12 @@ void register_arm(engine::Registry& r) {
                   "u for order 1 only. Doc B gives no drive data: gain and tau are parameters."},
         [](const std::string& id, Attributes& p) -> Made {
           arm::JointMotor::Params q;
+          const double unit = angle_unit(p);
           q.order = p.get<int>("order", 1);
           q.gain = p.get<double>("gain", 1.0);
           q.tau = p.get<double>("tau", 0.01);
-          q.v_max = p.get<Eigen::VectorXd>("v_max", q.v_max);
-          q.q0 = p.get<Eigen::VectorXd>("q0", q.q0);
+          q.v_max = p.get<Eigen::VectorXd>("v_max", q.v_max) * unit;
+          q.q0 = p.get<Eigen::VectorXd>("q0", q.q0) * unit;
           return std::make_unique<arm::JointMotor>(id, std::move(q));
         });
 
