@@ -42,7 +42,8 @@ double angle_unit(Attributes& p) {
 
 // dh = n x 7 [a alpha d theta_off direction lower upper] or n x 5 (no limits); joints = "RRP..".
 arm::DhTable read_table(Attributes& p, double unit) {
-  const Eigen::MatrixXd m = p.require<Eigen::MatrixXd>("dh");
+  Eigen::MatrixXd m = p.require<Eigen::MatrixXd>("dh");
+  if (m.cols() == 1 && (m.rows() == 7 || m.rows() == 5)) m.transposeInPlace();  // one row "[...]"
   if (m.cols() != 7 && m.cols() != 5)
     throw engine::ParameterError(
         "dh", "expected one row per joint with 7 columns [a alpha d theta_off direction lower "
