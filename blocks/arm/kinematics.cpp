@@ -174,6 +174,12 @@ void clamp_to_limits(const DhTable& table, JointVector& q) {
 
 }  // namespace
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's SSE loads for the fixed-capacity
+// JointVector dq (every element is assigned by the product); silenced here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 IkResult solve_ik(const DhTable& table, const Eigen::Matrix4d& target,
                   const Eigen::Ref<const Eigen::VectorXd>& q_start, const IkOptions& opt) {
   IkResult r;
@@ -194,7 +200,8 @@ IkResult solve_ik(const DhTable& table, const Eigen::Matrix4d& target,
     const Jacobian J = jacobian(table, r.q);
     const Eigen::Matrix<double, 6, 6> A =
         J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
-    JointVector dq = J.transpose() * A.ldlt().solve(pe.e);
+    const Eigen::Matrix<double, 6, 1> y = A.ldlt().solve(pe.e);
+    JointVector dq = J.transpose() * y;
     const double biggest = dq.cwiseAbs().maxCoeff();
     if (biggest > opt.max_step) dq *= opt.max_step / biggest;
     // Backtrack while the error grows (far from the solution, or against a joint limit).
@@ -212,5 +219,8 @@ IkResult solve_ik(const DhTable& table, const Eigen::Matrix4d& target,
     pe = pe_new;
   }
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace blocks::arm

@@ -172,7 +172,7 @@ std::vector<ParamDoc> trajectory_params(bool quintic) {
     d.push_back({"af", "vector", "0", "/s^2", "end acceleration", ""});
   }
   d.push_back({"t0", "double", "0", "s", "start time of the move", ""});
-  d.push_back({"ports", "string", "", "-",
+  d.push_back({"ports", "string", "none", "-",
                std::string("boundary values read from inputs of the same name instead of "
                            "parameters, e.g. \"q0 qf\" (any of q0 qf v0 vf ") +
                    (quintic ? "a0 af " : "") + "tf)",

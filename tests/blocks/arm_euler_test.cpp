@@ -124,7 +124,7 @@ TEST_CASE("EK-10: RPR is R_z R_y' R_z'' (not the printed R_RYR label's z-x-z)") 
   CHECK(max_diff(got, Rz(q[0]) * Rx(q[1]) * Rz(q[2])) > 0.1);  // the printed label's reading
 }
 
-TEST_CASE("EK-11: RPR at lam = 180 deg has (3,3) = -1; the printed +1 is not a rotation") {
+TEST_CASE("EK-11: RPR at lam = 180 deg has (3,3) = -1, the printed +1 is not a rotation") {
   const double v = 0.8, s = -0.3;
   Matrix3d printed;  // SPEC 8.3 K-12 lam = 180 as printed, (3,3) = +1
   printed << -std::cos(v - s), -std::sin(v - s), 0, -std::sin(v - s), std::cos(v - s), 0, 0, 0, 1;
@@ -138,7 +138,7 @@ TEST_CASE("EK-11: RPR at lam = 180 deg has (3,3) = -1; the printed +1 is not a r
   CHECK_NEAR(corrected, truth, tests::kRoundoff);
 }
 
-TEST_CASE("EK-14: RYR (alpha+180, -beta, gamma+180) is the same matrix; (alpha, -beta, gamma) is not") {
+TEST_CASE("EK-14: RYR (alpha+180, -beta, gamma+180) is the same matrix, (alpha, -beta, gamma) is not") {
   std::mt19937 rng(14);
   for (int k = 0; k < 100; ++k) {
     const Vector3d q = random_triple(EulerConvention::kRYR, rng);

@@ -120,7 +120,7 @@ TEST_CASE("K-8: dh_link equals the product T(theta) T(b) T(a) T(alpha) written o
   }
 }
 
-TEST_CASE("EK-7: the printed K-8 (+cos th sin al in element (2,3)) is wrong; the block is not") {
+TEST_CASE("EK-7: the printed K-8 (+cos th sin al in element (2,3)) is wrong, the block is not") {
   const double a = 0.41, al = -1.25, d = 0.865, th = 0.6;
   Matrix4d printed = blocks::arm::dh_link(a, al, d, th);
   printed(1, 2) = std::cos(th) * std::sin(al);  // the printed sign
@@ -170,7 +170,7 @@ TEST_CASE("SPEC 8.6: KR 125 flange at A = 0 and A = (0,-90,90,0,0,0), rotation [
   CHECK_NEAR(T.row(3), Eigen::RowVector4d(0, 0, 0, 1), tests::kExact);
 }
 
-TEST_CASE("K-9, K-6: link frames are the running product; ^i_nT from the links") {
+TEST_CASE("K-9, K-6: link frames are the running product, ^i_nT from the links") {
   const auto chain = kr125_chain({{"frames", "true"}, {"links", "true"}, {"jacobian", "true"}});
   tests::BlockHarness h(*chain);
   CHECK(h.output_names() ==
@@ -230,7 +230,7 @@ TEST_CASE("DhChain: the Jacobian equals central differences of the flange pose")
   }
 }
 
-TEST_CASE("DhChain: prismatic joints move d; direction flips the joint; bad tables are rejected") {
+TEST_CASE("DhChain: prismatic joints move d, direction flips the joint, bad tables are rejected") {
   // One prismatic joint along z: d = direction q + d0.
   const auto p = tests::make_block("DhChain", {{"dh", "[0.5 0 0.1 0 -1]"}, {"joints", "P"}});
   tests::BlockHarness h(*p);

@@ -74,7 +74,7 @@ TEST_CASE("E-2.7 (Fig. 2.14): the planned Cartesian path is a straight line with
   CHECK(r.col("ik_status[3]").maxCoeff() <= 1e-11);
 }
 
-TEST_CASE("E-2.7 (Fig. 2.14): the actual TCP follows within the drive-loop bound; final error < 1e-4 m") {
+TEST_CASE("E-2.7 (Fig. 2.14): the actual TCP follows within the drive-loop bound, final error < 1e-4 m") {
   // Bound. Each axis i: q' = Kp (q_c - q) (first-order motor behind a P loop, below its speed
   // limit), q_c the IK output held over the sample period T, q_r(t) the exact IK solution of
   // the planned point. With e = q_r - q:  e' = q_r' - Kp e + Kp (q_r - q_c), |q_r - q_c| <=
@@ -112,7 +112,7 @@ TEST_CASE("E-2.7 (Fig. 2.14): the actual TCP follows within the drive-loop bound
   CHECK((p.row(p.rows() - 1).transpose() - b).norm() < 1e-4);
 }
 
-TEST_CASE("E-2.6: the joint-space quintic leaves the straight line; the drives still arrive") {
+TEST_CASE("E-2.6: the joint-space quintic leaves the straight line, the drives still arrive") {
   const tests::Run r = tests::run_file("diagrams/arm/exp_2_6_joint_quintic.xml");
   REQUIRE(r.result.completed);
   const Eigen::MatrixXd p_ref = columns(r, "p_ref", 3);
@@ -134,7 +134,7 @@ TEST_CASE("E-2.6: the joint-space quintic leaves the straight line; the drives s
   CHECK(r.col("err")[r.result.log.rows() - 1] < 1e-4);
 }
 
-TEST_CASE("E-2.2 (Fig. 2.3): the moved cuboid is T times the cuboid, T = [R_RPY k; 0 1]") {
+TEST_CASE("E-2.2 (Fig. 2.3): the moved cuboid is T times the cuboid, T = [R_RPY k, 0 1]") {
   const tests::Run r = tests::run_file("diagrams/arm/exp_2_2_cuboid_transform.xml");
   REQUIRE(r.result.completed);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
