@@ -43,7 +43,7 @@
   <figure id="fig_2_14_cartesian_joints" number="2.14" caption="Cartesian cubic move: axis values and their limits"
           layout="3x2" size="1100x1000" xlabel="t [s]"
           note="solid: actual; dashed: IK command; dotted: SPEC 8.6 limits (provisional)">
-    <panel ylabel="A1 [deg]">
+    <panel ylabel="A1 [deg]" legend="bottom right horizontal">
       <series x="t" y="q[1]*180/pi" color="black" title="actual"/>
       <series x="t" y="q_ref[1]*180/pi" style="dashed" color="#d62728" title="command"/>
       <series x="t" y="185" style="dotted" color="#777777" title="limits"/>
