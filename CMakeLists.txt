@@ -9,8 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(BLOCKSIM_BUILD_TESTS "Build the doctest suite" ON)
-option(BLOCKSIM_BUILD_BENCH "Build the benchmarks" ON)
+option(BLOCKSIM_BUILD_TESTS "Build the doctest suite" ${PROJECT_IS_TOP_LEVEL})
+option(BLOCKSIM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
@@ -27,9 +27,11 @@ target_compile_options(blocksim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno
 add_subdirectory(solvers)
 add_subdirectory(engine)
 add_subdirectory(blocks)
+add_subdirectory(blocksim ${PROJECT_BINARY_DIR}/blocksim_api)  # build/blocksim is the command
 add_subdirectory(plot)
 add_subdirectory(cli)
 add_subdirectory(examples)
+include(cmake/install.cmake)
 if(BLOCKSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -12,7 +12,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -23,9 +25,17 @@
 #include <vector>
 
 #include "blocks/register_all.h"
+#include <fstream>
+#include <sstream>
+
+#include "cli/json_read.h"
+#include "cli/mat_output.h"
 #include "cli/options.h"
 #include "engine/compile.h"
 #include "engine/output.h"
+#include "engine/parameters.h"
+#include "engine/run_record.h"
+#include "engine/sha256.h"
 #include "engine/simulation.h"
 #include "engine/xml_loader.h"
 
@@ -40,11 +50,20 @@ constexpr const char* kUsage = R"(usage:
   blocksim check FILE [--set ...]  validate; print the flattened blocks and execution order
   blocksim blocks [TYPE | --list]  block library reference (ports, parameters, equations)
   blocksim graph FILE [-o OUT]     Graphviz DOT of the flattened diagram
+  blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
+  blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
+                                   run a recorded run again; refuses if a diagram file changed
   blocksim --version | --help
 
 run options:
   --out DIR            output directory (default: results)
-  --set NAME=VALUE     override a top-level <param> (repeatable; VALUE is an expression)
+  --set PATH=VALUE     set a parameter or block attribute by its dotted path: a top-level
+                       <param> (mu), a subsystem's <param> (loop.G3), a block attribute
+                       (loop.plant.q0); repeatable; VALUE is an expression
+  --run-name NAME      base name of the result files (default: the file stem, followed by
+                       the --set values when any are given)
+  --format F           csv | mat | both (default csv); .mat is MATLAB v5
+  --log-state ID       log the internal states of block ID, e.g. loop.ctrl.est (repeatable)
   --t-end T            end time [s]
   --solver S           cvode-bdf | cvode-adams | rk4 | euler
   --rtol R, --atol A   tolerances (CVODE)
@@ -68,11 +87,41 @@ Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
   l.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(o.file, reg, lo));
   std::vector<engine::LogRequest> extra;
   for (const auto& [addr, name] : o.logs) extra.push_back({addr, name, {"--log", 0, 0}});
+  for (const auto& id : o.log_states) {
+    engine::LogRequest lr;
+    lr.name = lr.state = id;
+    lr.loc = engine::SourceLoc{"--log-state", 0, 0};
+    extra.push_back(std::move(lr));
+  }
   l.compiled = engine::compile(l.diagram, extra);
   return l;
 }
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+// Default base name of a run's files: the file stem, then each --set as path=value, every
+// character other than [A-Za-z0-9._=+-] replaced by '_'; long names end in a digest instead.
+std::string default_run_name(const std::string& file,
+                             const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::string name = stem(file);
+  if (sets.empty()) return name;
+  std::string tail;
+  for (const auto& [k, v] : sets) tail += "__" + k + "=" + v;
+  for (char& c : tail)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
+          c == '+' || c == '-'))
+      c = '_';
+  if (tail.size() > 120) tail = tail.substr(0, 100) + "__" + engine::sha256_hex(tail).substr(0, 12);
+  return name + tail;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 void progress_bar(double t, double t_end) {
   const int width = 40;
@@ -90,7 +139,12 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   cli::before_run(o, *l.diagram, *l.compiled);
   const std::string dir = o.out.value_or("results");
   std::filesystem::create_directories(dir);
-  const std::string base = (std::filesystem::path(dir) / stem(o.file)).string();
+  const std::string run_name = o.run_name.value_or(default_run_name(o.file, o.sets));
+  const std::string base = (std::filesystem::path(dir) / run_name).string();
+  const std::string start_time = engine::utc_now_iso8601();
+  if (o.format != "csv" && !cli::mat_supported())
+    throw std::runtime_error("--format " + o.format +
+                             ": this blocksim was built without matio (Debian: libmatio-dev)");
 
   engine::Simulation sim(l.compiled, settings);
   const bool tty = isatty(fileno(stderr)) && !o.quiet;
@@ -104,10 +158,28 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   std::string cmdline;
   for (const auto& a : o.argv) cmdline += (cmdline.empty() ? "" : " ") + a;
   extras.push_back({"command", cmdline});
-  for (const auto& [k, v] : o.sets) extras.push_back({"set " + k, v});
+  engine::RecordInfo info;
+  info.run_name = run_name;
+  info.start_time = start_time;
+  info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
+  info.overrides = o.sets;
+  const auto fields = engine::record_fields(*l.diagram, info);
+  const std::string json = engine::metadata_json(*l.compiled, r, extras, fields);
   // Results first, metadata last: the metadata records what was written.
-  engine::write_file_atomic(base + ".csv", engine::csv_text(r.log));
-  engine::write_file_atomic(base + ".json", engine::metadata_json(*l.compiled, r, extras));
+  if (o.format != "mat") engine::write_file_atomic(base + ".csv", engine::csv_text(r.log));
+  if (o.format != "csv") {
+    std::vector<std::pair<std::string, std::string>> rec{
+        {"diagram", l.compiled->file}, {"name", l.compiled->name}, {"run_name", run_name},
+        {"blocksim_version", engine::blocksim_version()},
+        {"source_commit", engine::blocksim_source_commit()}, {"start_time", start_time},
+        {"completed", r.completed ? "true" : "false"}, {"solver", settings.solver.method}};
+    std::string ov;
+    for (const auto& [k, v] : o.sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
+    rec.emplace_back("overrides", ov);
+    rec.emplace_back("json", json);
+    cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+  }
+  engine::write_file_atomic(base + ".json", json);
   cli::after_run(o, *l.diagram, *l.compiled, r, base);
 
   if (!r.completed) {
@@ -119,7 +191,10 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     return r.interrupted ? 130 : 3;
   }
   if (!o.quiet) {
-    std::cout << "wrote " << base << ".csv (" << r.log.rows() << " rows, " << r.log.cols()
+    const std::string data = o.format == "csv"   ? base + ".csv"
+                             : o.format == "mat" ? base + ".mat"
+                                                 : base + ".csv, " + base + ".mat";
+    std::cout << "wrote " << data << " (" << r.log.rows() << " rows, " << r.log.cols()
               << " columns) and " << base << ".json in " << r.stats.wall_seconds << " s ("
               << r.stats.solver.steps << " steps, " << r.stats.solver.rhs_evals
               << " rhs evaluations)\n";
@@ -146,6 +221,84 @@ int cmd_check(const cli::Options& o, const engine::Registry& reg) {
   }
   std::cout << "ok\n";
   return 0;
+}
+
+// `blocksim params FILE`: one row per settable path.
+int cmd_params(const cli::Options& o, const engine::Registry& reg) {
+  engine::LoadOptions lo;
+  lo.overrides = o.sets;
+  lo.extra_tags = cli::extra_tags();
+  const auto d = engine::load_diagram(o.file, reg, lo);
+  std::vector<std::vector<std::string>> rows{{"path", "value", "unit", "type", "defined", "feeds"}};
+  for (const auto& e : d->parameters->entries()) {
+    std::string value = e.value;
+    if (value.size() > 40) value = value.substr(0, 37) + "...";
+    std::string where = e.defined.str();
+    if (e.origin == "--set") where += " (--set)";
+    else if (e.set_at.known()) where += " (set at " + e.set_at.str() + ")";
+    std::string feeds;
+    for (const auto& f : e.feeds) feeds += (feeds.empty() ? "" : ", ") + f;
+    rows.push_back({e.path, value, e.unit.empty() ? "-" : e.unit, e.type.empty() ? "-" : e.type,
+                    where, feeds.empty() ? "-" : feeds});
+  }
+  std::vector<std::size_t> w(6, 0);
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size(); ++c) w[c] = std::max(w[c], r[c].size());
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c)
+      line += r[c] + (c + 1 < r.size() ? std::string(w[c] - r[c].size() + 2, ' ') : "");
+    std::cout << line << "\n";
+  }
+  return 0;
+}
+
+int cmd_run(const cli::Options& o, const engine::Registry& reg);
+
+// `blocksim rerun RUN.json`: the recorded command again, after checking every recorded file
+// still has its SHA-256.
+int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
+  const cli::Json rec = cli::parse_json(read_text(o.file));
+  const cli::Json* argv = rec.get("argv");
+  const cli::Json* files = rec.get("files");
+  const cli::Json* diagram = rec.get("diagram");
+  if (!argv || !files || !diagram || argv->kind != cli::Json::Kind::kArray)
+    throw std::runtime_error(o.file + ": not a blocksim run record with argv, files and diagram "
+                             "(written by blocksim run since version 0.1.0 with records)");
+  const std::filesystem::path top_dir = std::filesystem::path(diagram->string).parent_path();
+  for (const cli::Json& f : files->array) {
+    const cli::Json* p = f.get("path");
+    const cli::Json* h = f.get("sha256");
+    if (!p || !h) continue;
+    const std::string path = (top_dir / p->string).lexically_normal().string();
+    std::string now;
+    try {
+      now = engine::sha256_hex(read_text(path));
+    } catch (const std::exception&) {
+      now = "(missing)";
+    }
+    if (now == h->string) continue;
+    const std::string msg = "rerun: " + path + " changed since the run (sha256 recorded " +
+                            h->string.substr(0, 12) + "..., now " + now.substr(0, 12) + "...)";
+    if (!o.force) {
+      engine::Diagnostic d;
+      d.loc = engine::SourceLoc{o.file, 0, 0};
+      d.message = msg;
+      d.hint = "pass --force to run it anyway";
+      throw engine::DiagramError(std::move(d));
+    }
+    std::cerr << "blocksim: " << msg << " (--force: running anyway)\n";
+  }
+  std::vector<std::string> args{"blocksim"};
+  for (const cli::Json& a : argv->array) args.push_back(a.string);
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cli::Options again = cli::parse(static_cast<int>(cargs.size()), cargs.data());
+  if (again.command != "run") throw std::runtime_error(o.file + ": the recorded command is not a run");
+  if (o.out) again.out = o.out;
+  if (o.run_name) again.run_name = o.run_name;
+  if (o.quiet) again.quiet = true;
+  return cmd_run(again, reg);
 }
 
 int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
@@ -211,6 +364,8 @@ int main(int argc, char** argv) {
     if (o.command == "run") return cmd_run(o, reg);
     if (o.command == "check") return cmd_check(o, reg);
     if (o.command == "graph") return cmd_graph(o, reg);
+    if (o.command == "params") return cmd_params(o, reg);
+    if (o.command == "rerun") return cmd_rerun(o, reg);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

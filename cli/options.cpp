@@ -32,7 +32,8 @@ Options parse(int argc, char** argv) {
     return o;
   }
   o.command = cmd;
-  if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph")
+  if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
+      cmd != "rerun")
     throw UsageError("unknown command '" + cmd + "'");
   auto value = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw UsageError(flag + " needs a value");
@@ -71,6 +72,19 @@ Options parse(int argc, char** argv) {
       o.settings.step = parse_number(a, value(i, a));
     } else if (a == "--output-step") {
       o.settings.output_step = parse_number(a, value(i, a));
+    } else if (a == "--run-name") {
+      o.run_name = value(i, a);
+      const std::string& n = *o.run_name;
+      if (n.empty() || n == "." || n == ".." || n.find('/') != std::string::npos)
+        throw UsageError("--run-name expects a file name without '/', got '" + n + "'");
+    } else if (a == "--format") {
+      o.format = value(i, a);
+      if (o.format != "csv" && o.format != "mat" && o.format != "both")
+        throw UsageError("--format expects csv, mat or both, got '" + o.format + "'");
+    } else if (a == "--log-state") {
+      o.log_states.push_back(value(i, a));
+    } else if (a == "--force" && cmd == "rerun") {
+      o.force = true;
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -84,8 +98,8 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
-  if (cmd != "run" && cmd != "graph" && o.out)
-    throw UsageError("--out is an option of run and graph");
+  if (cmd != "run" && cmd != "graph" && cmd != "rerun" && o.out)
+    throw UsageError("--out is an option of run, rerun and graph");
   return o;
 }
 

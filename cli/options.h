@@ -30,6 +30,10 @@ struct Options {
   engine::SimSettings settings;                            ///< CLI overrides
   bool quiet = false;
   bool list = false;  ///< blocks --list: one line per type
+  std::optional<std::string> run_name;  ///< --run-name NAME: base name of the result files
+  std::string format = "csv";           ///< --format csv | mat | both
+  std::vector<std::string> log_states;  ///< --log-state ID (repeatable)
+  bool force = false;                   ///< rerun --force: run even if a file changed
   std::vector<std::string> argv;
 };
 

@@ -26,6 +26,9 @@ struct LoggedSignal {
   int offset = 0;       ///< into the signal buffer
   Shape shape;
   std::vector<std::string> columns;
+  /// Where `offset` points: the signal buffer, or (state logs) the continuous or discrete state.
+  enum class Buffer { kSignals, kStates, kDiscreteStates };
+  Buffer buffer = Buffer::kSignals;
 };
 
 /// A discrete rate: hits at t = offset + k * period (counted in integer ticks by Simulation).

@@ -74,6 +74,11 @@ void Diagram::log(std::string signal, std::string name, SourceLoc loc) {
   logs_.push_back({std::move(signal), std::move(name), std::move(loc)});
 }
 
+void Diagram::log_state(std::string block, std::string name, SourceLoc loc) {
+  if (name.empty()) name = block;
+  logs_.push_back({"", std::move(name), std::move(loc), std::move(block)});
+}
+
 const Block* Diagram::find_block(const std::string& id) const {
   for (const auto& b : blocks_)
     if (b.block->id() == id) return b.block.get();

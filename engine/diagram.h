@@ -20,6 +20,8 @@
 
 namespace engine {
 
+class ParameterTable;  // engine/parameters.h
+
 struct Connection {
   std::string from;  ///< source address (an output)
   std::string to;    ///< destination address (an input or a subsystem inport)
@@ -30,6 +32,10 @@ struct LogRequest {
   std::string signal;  ///< source address
   std::string name;    ///< CSV column name (vector signals expand to name[1]..name[n])
   SourceLoc loc;
+  /// Non-empty: log the internal states of this block (qualified id from the top diagram)
+  /// instead of a signal; columns "<name>.<state>" (name defaults to the block id), vectors
+  /// "<name>.<state>[k]" — continuous states, then discrete states, in declaration order.
+  std::string state = {};
 };
 
 struct Inport {
@@ -106,6 +112,8 @@ class Diagram {
   void add_outport(std::string name, std::string from, SourceLoc loc = SourceLoc::here());
   void connect(std::string from, std::string to, SourceLoc loc = SourceLoc::here());
   void log(std::string signal, std::string name = "", SourceLoc loc = SourceLoc::here());
+  /// Log the internal states of block `block` (qualified id), see LogRequest::state.
+  void log_state(std::string block, std::string name = "", SourceLoc loc = SourceLoc::here());
 
   const std::string& name() const { return name_; }
   void set_name(std::string n) { name_ = std::move(n); }
@@ -132,6 +140,9 @@ class Diagram {
   std::vector<ParamRecord> params;
   std::vector<ExtraElement> extras;
   std::string source_hash;  ///< content hash of the file(s) loaded, "" when built in C++
+  /// Every settable parameter by dotted path, and the files read (set by the XML loader on the
+  /// top diagram; null when built in C++).
+  std::shared_ptr<const ParameterTable> parameters;
 
  private:
   void check_new_id(const std::string& id, const SourceLoc& loc) const;

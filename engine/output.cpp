@@ -92,7 +92,7 @@ std::string num(double v) {
 }  // namespace
 
 std::string metadata_json(const CompiledDiagram& cd, const RunResult& r,
-                          const MetadataExtras& extras) {
+                          const MetadataExtras& extras, const MetadataExtras& json_fields) {
   std::ostringstream o;
   const auto& s = r.settings;
   const auto& st = r.stats;
@@ -144,6 +144,7 @@ std::string metadata_json(const CompiledDiagram& cd, const RunResult& r,
     o << (i ? ", " : "") << json_string(d.params[i].name) << ": " << json_string(d.params[i].value);
   o << "}";
   for (const auto& [k, v] : extras) o << ",\n  " << json_string(k) << ": " << json_string(v);
+  for (const auto& [k, v] : json_fields) o << ",\n  " << json_string(k) << ": " << v;
   o << "\n}\n";
   return o.str();
 }

@@ -26,8 +26,9 @@ std::string csv_text(const Log& log);
 using MetadataExtras = std::vector<std::pair<std::string, std::string>>;
 
 /// JSON metadata of a run.
+/// `json_fields` are written as they are (values already JSON, e.g. engine/run_record.h).
 std::string metadata_json(const CompiledDiagram& cd, const RunResult& result,
-                          const MetadataExtras& extras = {});
+                          const MetadataExtras& extras = {}, const MetadataExtras& json_fields = {});
 
 /// Shortest round-trip decimal form of a double ("0.1", "1e-10", "nan", "inf").
 std::string format_double(double v);

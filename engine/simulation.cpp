@@ -331,8 +331,12 @@ struct Simulation::Impl {
   void write_row(double t) {
     ENGINE_DEMAND(log.data.size() + log_width <= log.data.capacity());
     log.data.push_back(t);
-    for (const LoggedSignal& ls : cd.logs)
-      for (int j = 0; j < ls.shape.size(); ++j) log.data.push_back(rs.signals[ls.offset + j]);
+    for (const LoggedSignal& ls : cd.logs) {
+      const double* from = ls.buffer == LoggedSignal::Buffer::kSignals ? rs.signals
+                           : ls.buffer == LoggedSignal::Buffer::kStates ? rs.x
+                                                                         : rs.xd;
+      for (int j = 0; j < ls.shape.size(); ++j) log.data.push_back(from[ls.offset + j]);
+    }
     ++stats.output_rows;
   }
 

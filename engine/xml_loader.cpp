@@ -12,6 +12,8 @@
 
 #include "engine/attributes.h"
 #include "engine/expression.h"
+#include "engine/parameters.h"
+#include "engine/sha256.h"
 
 namespace engine {
 
@@ -213,18 +215,23 @@ struct Overrides {
 class Loader {
  public:
   Loader(const Registry& registry, const LoadOptions& options)
-      : registry_(registry), options_(options) {}
+      : registry_(registry), options_(options), paths_(options.overrides),
+        table_(std::make_shared<ParameterTable>()) {}
 
   std::unique_ptr<Diagram> load_top(std::string text, const std::string& path) {
     Overrides set;
     set.origin = "--set";
     set.loc = SourceLoc{path, 0, 0};
-    for (const auto& [name, value] : options_.overrides) set.items.push_back({name, value, {}, {}});
+    // --set values are taken by path where each parameter or attribute is loaded (paths_).
+    top_path_ = path;
+    table_->add_scope("", "", false);
     const Source& src = parse(std::move(text), path);
     chain_.push_back({canonical(path), path});
     auto d = load_root(src, set, "", /*top=*/true);
     chain_.pop_back();
+    paths_.check_all_used(*table_, path);
     d->source_hash = hash_.hex();
+    d->parameters = table_;
     return d;
   }
 
@@ -243,6 +250,7 @@ class Loader {
 
   const Source& parse(std::string text, const std::string& path) {
     hash_.add(text);
+    table_->files.push_back({path, sha256_hex(text)});
     sources_.push_back(std::make_unique<Source>(path, std::move(text)));
     Source& src = *sources_.back();
     const pugi::xml_parse_result r = src.doc.load_buffer(src.text.data(), src.text.size(),
@@ -281,7 +289,7 @@ class Loader {
         d->attributes[key] = *v;
 
     ExpressionScope scope;
-    load_params(src, root, *d, scope, overrides);
+    load_params(src, root, *d, scope, overrides, prefix);
     if (top)
       load_settings(attrs, scope, *d);  // subsystem files' settings are ignored
     load_elements(src, root, *d, scope, prefix);
@@ -311,22 +319,24 @@ class Loader {
 
   // Every <param> child of `body`, in order, with overrides applied.
   void load_params(const Source& src, const pugi::xml_node& body, Diagram& d,
-                   ExpressionScope& scope, const Overrides& overrides) {
+                   ExpressionScope& scope, const Overrides& overrides, const std::string& prefix) {
     struct Param {
       std::string name, value;
       SourceLoc loc;
       bool is_string = false;
+      std::string unit;
     };
     std::vector<Param> params;
     for (const pugi::xml_node& n : body.children("param")) {
       const NodeAttrs a(src, n, {"name", "value", "type", "unit", "description"});
       expect_empty(src, n);
-      Param p{a.require("name"), a.require("value"), a.loc()};
+      Param p{a.require("name"), a.require("value"), a.loc(), false, ""};
       const std::string type = a.get("type").value_or("number");
       if (type != "number" && type != "string")
         fail(p.loc, "parameter " + quote(p.name) + ": type must be 'number' or 'string', got " +
                         quote(type));
       p.is_string = type == "string";
+      p.unit = a.get("unit").value_or("");
       if (!is_identifier(p.name))
         fail(p.loc, "parameter name " + quote(p.name) + " is not an identifier",
              "use letters, digits and '_', not starting with a digit");
@@ -352,8 +362,25 @@ class Loader {
     }
 
     for (const auto& p : params) {
-      const Overrides::Item* o = overrides.find(p.name);
+      // `--set prefix.name=V` (engine/parameters.h) beats the subsystem element's attribute.
+      std::optional<Overrides::Item> cli;
+      if (auto text = paths_.take(prefix + p.name))
+        cli = Overrides::Item{p.name, *text, {}, {}};
+      const Overrides::Item* o = cli ? &*cli : overrides.find(p.name);
+      const std::string origin = cli ? "--set" : overrides.origin;
+      const SourceLoc origin_loc = cli ? SourceLoc{top_path_, 0, 0} : overrides.loc;
       ParamRecord rec{p.name, o ? o->text : p.value, ""};
+      ParameterEntry entry;
+      entry.path = prefix + p.name;
+      entry.type = p.is_string ? "string" : "number";
+      entry.unit = p.unit;
+      entry.defined = p.loc;
+      entry.origin = cli ? "--set" : (o ? "subsystem" : "file");
+      if (o)
+        entry.set_at = origin_loc;
+      entry.expression = rec.expression;
+      if (!o)
+        table_->note_uses(prefix, p.value, entry.path);
       if (p.is_string) {  // text as written (or as overridden), `${...}` substituted
         try {
           rec.value = o ? o->text : scope.substitute(p.value);
@@ -361,11 +388,13 @@ class Loader {
           fail(p.loc, "parameter " + quote(p.name) + ": " + e.what());
         }
         scope.set_string(p.name, rec.value);
+        entry.value = rec.value;
+        table_->add(std::move(entry));
         d.params.push_back(std::move(rec));
         continue;
       }
       if (o && !o->value && !o->error.empty())
-        fail(overrides.loc, overrides.origin + ": attribute " + quote(p.name) + ": " + o->error);
+        fail(origin_loc, origin + ": attribute " + quote(p.name) + ": " + o->error);
       Value v;
       if (o && o->value) {
         v = *o->value;
@@ -374,11 +403,15 @@ class Loader {
           v = scope.evaluate(rec.expression);
         } catch (const ExpressionError& e) {
           const std::string via =
-              o ? " (" + overrides.origin + " " + p.name + "=" + o->text + ")" : "";
+              o ? " (" + origin + " " + (cli ? prefix : "") + p.name + "=" + o->text + ")" : "";
           fail(p.loc, "parameter " + quote(p.name) + via + ": " + e.what());
         }
       }
       rec.value = format_value(v);
+      if (cli)  // a --set value is an expression over the params before it
+        table_->note_uses(prefix, o->text, entry.path);
+      entry.value = rec.value;
+      table_->add(std::move(entry));
       scope.set(p.name, std::move(v));
       d.params.push_back(std::move(rec));
     }
@@ -416,9 +449,14 @@ class Loader {
         expect_empty(src, n);
         d.connect(a.require("from"), a.require("to"), a.loc());
       } else if (tag == "log") {
-        const NodeAttrs a(src, n, {"signal", "name"});
+        const NodeAttrs a(src, n, {"signal", "name", "state"});
         expect_empty(src, n);
-        d.log(a.require("signal"), a.get("name").value_or(""), a.loc());
+        if (a.get("state") && a.get("signal"))
+          fail(a.loc(), "<log> takes signal= or state=, not both");
+        if (a.get("state"))
+          d.log_state(prefix + a.require("state"), a.get("name").value_or(""), a.loc());
+        else
+          d.log(a.require("signal"), a.get("name").value_or(""), a.loc());
       } else if (options_.extra_tags.count(tag)) {
         d.extras.push_back(to_extra(src, n));
       } else {
@@ -454,6 +492,9 @@ class Loader {
         rest.emplace_back(std::move(k), std::move(v));
       }
     }
+    if (!id.empty())  // `--set qid.attr=V` replaces or adds an attribute
+      apply_attribute_overrides(loc, prefix + id, type, rest);
+    const Raw written = rest;
     try {  // `${name}` refers to string (or numeric) parameters, in every attribute
       type = scope.substitute(type);
       for (auto& kv : rest) kv.second = scope.substitute(kv.second);
@@ -473,7 +514,7 @@ class Loader {
            "`blocksim blocks` lists the registered types", qid);
     }
 
-    Attributes attrs(id, type, std::move(rest), scope);
+    Attributes attrs(id, type, rest, scope);  // rest is recorded below
     std::unique_ptr<Block> block;
     try {
       block = registry_.create(type, id, attrs);
@@ -490,7 +531,83 @@ class Loader {
     } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
       fail(loc, e.what(), "", qid, type);
     }
+    record_attributes(loc, qid, type, written, rest, scope, prefix);
     d.add_block(std::move(block), loc);
+  }
+
+  // `--set qid.attr=V` for block `qid`: V replaces the written attribute or adds it; an
+  // attribute the block type does not document is an unknown path.
+  void apply_attribute_overrides(const SourceLoc& loc, const std::string& qid,
+                                 const std::string& type, Raw& rest) {
+    for (auto& [name, value] : paths_.take_children(qid + ".", {"id", "type"})) {
+      set_by_cli_.insert(qid + "." + name);
+      bool found = false;
+      for (auto& kv : rest)
+        if (kv.first == name) {
+          kv.second = value;
+          found = true;
+        }
+      if (found)
+        continue;
+      std::vector<std::string> known;
+      if (const Registry::Entry* e = registry_.find(type))
+        for (const auto& pd : e->doc.params) known.push_back(pd.name);
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        std::string msg = "--set: unknown parameter " + quote(qid + "." + name) + ": block " +
+                          quote(qid) + " (" + type + ") has no attribute " + quote(name);
+        if (!known.empty())
+          msg += " (known: " + join(known) + ")";
+        const auto close = closest_names(name, known, 2, 3);
+        std::vector<std::string> paths;
+        for (const auto& c : close) paths.push_back(qid + "." + c);
+        if (!paths.empty())
+          msg += "; " + did_you_mean(paths);
+        fail(loc, msg, "`blocksim params FILE` lists every settable parameter by its path", qid,
+             type);
+      }
+      rest.emplace_back(name, value);
+    }
+  }
+
+  // One ParameterTable entry per attribute of a loaded block (its resolved value).
+  void record_attributes(const SourceLoc& loc, const std::string& qid, const std::string& type,
+                         const Raw& written, const Raw& substituted, const ExpressionScope& scope,
+                         const std::string& prefix) {
+    const Registry::Entry* reg = registry_.find(type);
+    for (std::size_t i = 0; i < substituted.size(); ++i) {
+      const auto& [name, text] = substituted[i];
+      ParameterEntry e;
+      e.path = qid + "." + name;
+      e.kind = ParameterEntry::Kind::kAttribute;
+      e.defined = loc;
+      e.expression = text;
+      const bool cli = set_by_cli_.count(e.path) > 0;
+      e.origin = cli ? "--set" : "file";
+      if (cli)
+        e.set_at = SourceLoc{top_path_, 0, 0};
+      const ParamDoc* doc = nullptr;
+      if (reg)
+        for (const auto& pd : reg->doc.params)
+          if (pd.name == name)
+            doc = &pd;
+      e.type = doc ? doc->type : "";
+      e.unit = doc && doc->unit != "-" ? doc->unit : "";
+      const bool textual = doc && (doc->type == "string" || doc->type == "bool" ||
+                                   doc->type == "expr");
+      e.value = text;
+      if (!textual) {
+        try {
+          e.value = format_value(scope.evaluate(text));
+          if (e.type.empty())
+            e.type = "number";
+        } catch (const ExpressionError&) {
+          if (e.type.empty())
+            e.type = "string";  // text the block reads as such (signs="+-", path="line")
+        }
+      }
+      table_->note_uses(prefix, written[i].second, e.path);
+      table_->add(std::move(e));
+    }
   }
 
   void load_subsystem(const Source& src, const pugi::xml_node& n, Diagram& d,
@@ -512,7 +629,11 @@ class Loader {
     if (id.empty())
       fail(loc, "<subsystem> is missing required attribute 'id'");
     overrides.origin = "subsystem " + quote(id);
+    const std::string inner_prefix = prefix + id + ".";
+    table_->add_scope(inner_prefix, prefix, /*inherits=*/!file);
     for (auto& item : overrides.items) {
+      if (!paths_.has(inner_prefix + item.name))  // else --set replaces it
+        table_->note_uses(prefix, item.text, inner_prefix + item.name);
       // Substituted and evaluated here, in the including scope; a string parameter of the
       // subsystem takes the substituted text instead of the value.
       try {
@@ -524,7 +645,6 @@ class Loader {
     }
 
     std::unique_ptr<Diagram> child;
-    const std::string inner_prefix = prefix + id + ".";
     if (file) {
       for (const pugi::xml_node& c : n.children())
         if (c.type() == pugi::node_element)
@@ -536,7 +656,7 @@ class Loader {
       child->set_file(src.path);
       child->set_loc(loc);
       ExpressionScope inner = scope;  // inline subsystems see the enclosing parameters
-      load_params(src, n, *child, inner, overrides);
+      load_params(src, n, *child, inner, overrides, inner_prefix);
       load_elements(src, n, *child, inner, inner_prefix);
     }
     d.add_subsystem(id, std::move(child), loc);
@@ -573,6 +693,10 @@ class Loader {
   const Registry& registry_;
   const LoadOptions& options_;
   ContentHash hash_;
+  PathOverrides paths_;                    // --set by dotted path (engine/parameters.h)
+  std::shared_ptr<ParameterTable> table_;  // filled while loading, left on the top Diagram
+  std::set<std::string> set_by_cli_;       // attribute paths --set replaced or added
+  std::string top_path_;
   std::vector<std::unique_ptr<Source>> sources_;  // kept alive for the whole load
   std::vector<ChainEntry> chain_;                 // files being loaded, for include cycles
 };

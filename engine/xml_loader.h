@@ -12,7 +12,10 @@
 ///
 /// Parameters: `<param>` values are expressions over earlier parameters. A file subsystem sees
 /// only its own parameters (its attributes override them, evaluated in the including scope); an
-/// inline subsystem also sees the enclosing scope. `--set` overrides top-level parameters.
+/// inline subsystem also sees the enclosing scope. `--set` overrides parameters and block
+/// attributes by their dotted path in the flattened diagram ("mu", "loop.G3", "loop.plant.q0";
+/// engine/parameters.h says what each means); the table of every settable path is left on the
+/// top Diagram (Diagram::parameters).
 /// Every problem throws DiagramError with file:line[:column], block id/type and a hint.
 
 #include <memory>
@@ -27,10 +30,12 @@
 namespace engine {
 
 struct LoadOptions {
-  /// Top-level parameter overrides (`--set name=value`); an unknown name is an error.
+  /// Overrides by path (`--set path=value`, engine/parameters.h); an unknown path is an error
+  /// with the closest paths as suggestions.
   std::vector<std::pair<std::string, std::string>> overrides;
-  /// Extra element tags kept verbatim in Diagram::extras (e.g. "figure"); any other unknown
-  /// element is an error.
+  /// Element tags the engine does not use but keeps verbatim in Diagram::extras: set {"figure"}
+  /// to load experiment files (their <figure> declarations, plot/figure.h). Any other unknown
+  /// element is an error. blocksim::Model (engine/model.h) keeps figures by default.
   std::set<std::string> extra_tags;
 };
 

@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libsundials-dev libboost-graph-dev libpugixml-dev libmuparser-dev
   doctest-dev
   gnuplot-nox
+  libmatio-dev python3-scipy
 )
 
 missing=()

@@ -1,0 +1,98 @@
+#pragma once
+/// blocksim as a library: load an experiment file, set parameters by path, run, read a logged
+/// signal as an Eigen vector.
+///
+///   auto m = blocksim::Model::load("diagrams/cobot/exp_5_3_line_free_resize.xml");
+///   m.set("kin.l_u", 1.0).set("rs.dl_1", 0.04);     // dotted paths, engine/parameters.h
+///   blocksim::Result r = m.run();                    // the file's run settings
+///   Eigen::VectorXd l1 = r.column("l1");
+///
+/// Link with `find_package(blocksim REQUIRED)` and `target_link_libraries(app PRIVATE
+/// blocksim::blocksim)`. Every block library is registered. A set() that changes no size or
+/// structure swaps re-initialised blocks into the compiled model (engine/reinit.h); one that
+/// does recompiles. Errors throw engine::DiagramError (load, compile, unknown path) with the
+/// file:line and a suggestion.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/compile.h"
+#include "engine/diagram.h"
+#include "engine/parameters.h"
+#include "engine/registry.h"
+#include "engine/reinit.h"
+#include "engine/simulation.h"
+
+namespace blocksim {
+
+struct Options {
+  /// Keep the <figure> elements of experiment files (Diagram::extras, plot/figure.h); when
+  /// false they are an error like any other element the engine does not know.
+  bool figures = true;
+  /// Extra signals to log: (address, column name), as `--log ADDR=NAME`.
+  std::vector<std::pair<std::string, std::string>> logs;
+  /// Blocks whose internal states are logged (qualified ids), as `--log-state ID`.
+  std::vector<std::string> log_states;
+};
+
+/// One run's logged columns and statistics.
+class Result {
+ public:
+  explicit Result(engine::RunResult r) : r_(std::move(r)) {}
+  bool completed() const { return r_.completed; }
+  Eigen::VectorXd t() const { return r_.log.column("t"); }
+  /// A logged column by name; throws std::out_of_range naming the known columns.
+  Eigen::VectorXd column(const std::string& name) const { return r_.log.column(name); }
+  const std::vector<std::string>& columns() const { return r_.log.columns; }
+  const engine::RunResult& raw() const { return r_; }
+
+ private:
+  engine::RunResult r_;
+};
+
+class Model {
+ public:
+  /// Load and compile `file` (subsystem files relative to it).
+  static Model load(const std::string& file, Options options = {});
+
+  /// Set a parameter or block attribute by its dotted path ("loop.G3", "mu"); `expression` is
+  /// evaluated where the parameter stands. Throws engine::DiagramError for an unknown path
+  /// (with the closest paths), leaving the model as it was.
+  Model& set(const std::string& path, const std::string& expression);
+  Model& set(const std::string& path, const char* expression) {
+    return set(path, std::string(expression));
+  }
+  Model& set(const std::string& path, double value);
+  Model& set(const std::string& path, const Eigen::VectorXd& value);
+
+  /// Run with the file's settings, each overridden by `settings` where given.
+  Result run(const engine::SimSettings& settings = {}) const;
+
+  const engine::Diagram& diagram() const { return *diagram_; }
+  std::shared_ptr<const engine::CompiledDiagram> compiled() const { return compiled_; }
+  const engine::ParameterTable& parameters() const { return *diagram_->parameters; }
+  const std::vector<std::pair<std::string, std::string>>& overrides() const { return sets_; }
+  /// How the last set() was applied: recompiled, or the report of the re-initialisation.
+  bool last_recompiled() const { return recompiled_; }
+  const engine::ReinitReport& last_reinit() const { return reinit_; }
+
+ private:
+  Model() = default;
+  std::shared_ptr<engine::Diagram> load_with(
+      const std::vector<std::pair<std::string, std::string>>& sets) const;
+  std::vector<engine::LogRequest> extra_logs() const;
+
+  std::string file_;
+  Options options_;
+  std::shared_ptr<const engine::Registry> registry_;
+  std::vector<std::pair<std::string, std::string>> sets_;
+  std::shared_ptr<const engine::Diagram> diagram_;
+  std::shared_ptr<const engine::CompiledDiagram> compiled_;
+  bool recompiled_ = true;
+  engine::ReinitReport reinit_;
+};
+
+}  // namespace blocksim

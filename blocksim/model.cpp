@@ -1,0 +1,75 @@
+#include "blocksim/blocksim.h"
+
+#include <cstdio>
+
+#include "blocks/register_all.h"
+#include "engine/output.h"
+#include "engine/xml_loader.h"
+
+namespace blocksim {
+
+Model Model::load(const std::string& file, Options options) {
+  Model m;
+  m.file_ = file;
+  m.options_ = std::move(options);
+  auto reg = std::make_shared<engine::Registry>();
+  blocks::register_all(*reg);
+  m.registry_ = std::move(reg);
+  auto d = m.load_with({});
+  m.compiled_ = engine::compile(d, m.extra_logs());
+  m.diagram_ = std::move(d);
+  return m;
+}
+
+std::shared_ptr<engine::Diagram> Model::load_with(
+    const std::vector<std::pair<std::string, std::string>>& sets) const {
+  engine::LoadOptions lo;
+  lo.overrides = sets;
+  if (options_.figures) lo.extra_tags = {"figure"};
+  return std::shared_ptr<engine::Diagram>(engine::load_diagram(file_, *registry_, lo));
+}
+
+std::vector<engine::LogRequest> Model::extra_logs() const {
+  std::vector<engine::LogRequest> out;
+  for (const auto& [addr, name] : options_.logs) out.push_back({addr, name, {"log", 0, 0}});
+  for (const auto& id : options_.log_states) {
+    engine::LogRequest lr;
+    lr.name = lr.state = id;
+    lr.loc = engine::SourceLoc{"log-state", 0, 0};
+    out.push_back(std::move(lr));
+  }
+  return out;
+}
+
+Model& Model::set(const std::string& path, const std::string& expression) {
+  auto sets = sets_;
+  sets.emplace_back(path, expression);
+  auto fresh = load_with(sets);  // throws for an unknown path; nothing changed yet
+  engine::ReinitReport rep;
+  std::shared_ptr<const engine::CompiledDiagram> cd = engine::reinitialize(*compiled_, fresh, &rep);
+  recompiled_ = cd == nullptr;
+  if (!cd) cd = engine::compile(fresh, extra_logs());
+  compiled_ = std::move(cd);
+  diagram_ = std::move(fresh);
+  sets_ = std::move(sets);
+  reinit_ = std::move(rep);
+  return *this;
+}
+
+Model& Model::set(const std::string& path, double value) {
+  return set(path, engine::format_double(value));
+}
+
+Model& Model::set(const std::string& path, const Eigen::VectorXd& value) {
+  std::string text = "[";
+  for (Eigen::Index i = 0; i < value.size(); ++i)
+    text += (i ? " " : "") + engine::format_double(value[i]);
+  return set(path, text + "]");
+}
+
+Result Model::run(const engine::SimSettings& settings) const {
+  engine::Simulation sim(compiled_, engine::resolve_settings(diagram_->settings, settings, file_));
+  return Result(sim.run());
+}
+
+}  // namespace blocksim

@@ -1,0 +1,129 @@
+#include "cli/json_read.h"
+
+#include <cstdlib>
+
+namespace cli {
+
+const Json* Json::get(const std::string& key) const {
+  for (const auto& [k, v] : object)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(const std::string& t) : t_(t) {}
+  Json document() {
+    Json v = value();
+    ws();
+    if (i_ != t_.size()) fail("trailing text");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(i_));
+  }
+  void ws() {
+    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\t' || t_[i_] == '\r')) ++i_;
+  }
+  bool eat(char c) {
+    ws();
+    if (i_ < t_.size() && t_[i_] == c) {
+      ++i_;
+      return true;
+    }
+    return false;
+  }
+  std::string str() {
+    if (!eat('"')) fail("expected a string");
+    std::string s;
+    while (i_ < t_.size() && t_[i_] != '"') {
+      char c = t_[i_++];
+      if (c == '\\') {
+        if (i_ >= t_.size()) fail("bad escape");
+        const char e = t_[i_++];
+        switch (e) {
+          case 'n': s += '\n'; break;
+          case 't': s += '\t'; break;
+          case 'r': s += '\r'; break;
+          case 'b': s += '\b'; break;
+          case 'f': s += '\f'; break;
+          case 'u': {
+            if (i_ + 4 > t_.size()) fail("bad \\u escape");
+            const unsigned cp = static_cast<unsigned>(std::strtoul(t_.substr(i_, 4).c_str(), nullptr, 16));
+            i_ += 4;
+            if (cp < 0x80) {
+              s += static_cast<char>(cp);
+            } else if (cp < 0x800) {
+              s += static_cast<char>(0xC0 | (cp >> 6));
+              s += static_cast<char>(0x80 | (cp & 0x3F));
+            } else {
+              s += static_cast<char>(0xE0 | (cp >> 12));
+              s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+              s += static_cast<char>(0x80 | (cp & 0x3F));
+            }
+            break;
+          }
+          default: s += e;
+        }
+      } else {
+        s += c;
+      }
+    }
+    if (i_ >= t_.size()) fail("unterminated string");
+    ++i_;
+    return s;
+  }
+  Json value() {
+    ws();
+    if (i_ >= t_.size()) fail("unexpected end");
+    Json v;
+    const char c = t_[i_];
+    if (c == '{') {
+      ++i_;
+      v.kind = Json::Kind::kObject;
+      if (eat('}')) return v;
+      do {
+        std::string k = str();
+        if (!eat(':')) fail("expected ':'");
+        v.object.emplace_back(std::move(k), value());
+      } while (eat(','));
+      if (!eat('}')) fail("expected '}'");
+    } else if (c == '[') {
+      ++i_;
+      v.kind = Json::Kind::kArray;
+      if (eat(']')) return v;
+      do v.array.push_back(value());
+      while (eat(','));
+      if (!eat(']')) fail("expected ']'");
+    } else if (c == '"') {
+      v.kind = Json::Kind::kString;
+      v.string = str();
+    } else if (t_.compare(i_, 4, "true") == 0 || t_.compare(i_, 5, "false") == 0) {
+      v.kind = Json::Kind::kBool;
+      v.boolean = t_[i_] == 't';
+      i_ += v.boolean ? 4 : 5;
+    } else if (t_.compare(i_, 4, "null") == 0) {
+      i_ += 4;
+    } else {
+      char* end = nullptr;
+      v.kind = Json::Kind::kNumber;
+      v.number = std::strtod(t_.c_str() + i_, &end);
+      if (end == t_.c_str() + i_) fail("unexpected character");
+      i_ = static_cast<std::size_t>(end - t_.c_str());
+    }
+    return v;
+  }
+
+  const std::string& t_;
+  std::size_t i_ = 0;
+};
+
+}  // namespace
+
+Json parse_json(const std::string& text) { return Parser(text).document(); }
+
+}  // namespace cli

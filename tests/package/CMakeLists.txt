@@ -1,0 +1,23 @@
+# Tests of what blocksim installs and writes for other programs (run by ctest, so CI needs no
+# script change): the installed package used by examples/consumer, and the .mat round trip.
+
+# Install into a temporary prefix, configure and build examples/consumer against it, run it.
+add_test(NAME package_consumer_builds_and_runs_against_the_install_tree
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(package_consumer_builds_and_runs_against_the_install_tree PROPERTIES
+  TIMEOUT 900 RUN_SERIAL TRUE)
+
+# blocksim run --format both, then scipy.io.loadmat against the CSV of the same run.
+find_program(BLOCKSIM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BLOCKSIM_SCIPY_PYTHON)
+  execute_process(COMMAND ${BLOCKSIM_SCIPY_PYTHON} -c "import scipy.io"
+    RESULT_VARIABLE blocksim_scipy_rc OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(TARGET PkgConfig::MATIO AND BLOCKSIM_SCIPY_PYTHON AND blocksim_scipy_rc EQUAL 0)
+  add_test(NAME mat_file_reads_back_with_scipy_loadmat
+    COMMAND ${BLOCKSIM_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mat_roundtrip.py
+            $<TARGET_FILE:blocksim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mat)
+else()
+  message(STATUS "matio or python3-scipy missing: the .mat round-trip test is not registered")
+endif()

@@ -1,0 +1,26 @@
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -P consumer_test.cmake
+file(REMOVE_RECURSE ${WORK_DIR})
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
+foreach(f include/blocksim/blocksim/blocksim.h include/blocksim/engine/diagram.h
+          lib/cmake/blocksim/blocksimConfig.cmake lib/cmake/blocksim/blocksimTargets.cmake)
+  if(NOT EXISTS ${WORK_DIR}/prefix/${f})
+    message(FATAL_ERROR "the install tree lacks ${f}")
+  endif()
+endforeach()
+run("configure the consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer
+    -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
+run("build the consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run("run the consumer" ${WORK_DIR}/build/consumer
+    ${SOURCE_DIR}/diagrams/cobot/exp_5_3_line_free_resize.xml)
+# dl = 0.04 (set by the consumer): l1 rises from l0 = 0.2 m to 0.2 + 0.04 m at most.
+if(NOT last_out MATCHES "completed 1, 201 rows, l1 in \\[0\\.2, 0\\.24")
+  message(FATAL_ERROR "unexpected consumer output: ${last_out}")
+endif()
+message(STATUS "${last_out}")
