@@ -76,7 +76,7 @@ TEST_CASE("run: --set, --t-end and --solver override the file, and the metadata 
       blocksim("run " + tests::source_path("diagrams/demo/van_der_pol.xml") + " --out " +
                dir.string() + " --set mu=2 --t-end 1 --solver rk4 --step 0.001 --quiet");
   CHECK(r.status == 0);
-  const std::string json = read(dir / "van_der_pol.json");
+  const std::string json = read(dir / "van_der_pol__mu=2.json");  // run name from --set
   CHECK(json.find("\"method\": \"rk4\"") != std::string::npos);
   CHECK(json.find("\"t_end\": 1,") != std::string::npos);
   CHECK(json.find("\"mu\": \"2\"") != std::string::npos);
@@ -170,4 +170,80 @@ TEST_CASE("check warns when a user path's kN disagrees with finite differences o
                    "difference of T") != std::string::npos);
   CHECK(r.out.find("component 2 (Y)") != std::string::npos);
   CHECK(r.out.find("T does not match") == std::string::npos);  // T itself is right
+}
+
+TEST_CASE("run: --set by path, run names, and the record's version, commit, files and values") {
+  const fs::path dir = fresh_dir("record");
+  const std::string exp = tests::source_path("diagrams/cobot/exp_7_3_line.xml");
+  // The G3 sweep of the README: each run keeps its own files.
+  for (const char* g3 : {"5", "20"}) {
+    const Result r = blocksim("run " + exp + " --set loop.G3=" + g3 + " --t-end 0.05 --out " +
+                              dir.string() + " --quiet");
+    CHECK(r.status == 0);
+  }
+  REQUIRE(fs::exists(dir / "exp_7_3_line__loop.G3=5.csv"));
+  REQUIRE(fs::exists(dir / "exp_7_3_line__loop.G3=20.csv"));
+  const std::string json = read(dir / "exp_7_3_line__loop.G3=20.json");
+  CHECK(json.find("\"blocksim_version\": \"0.1.0\"") != std::string::npos);
+  CHECK(json.find("\"source_commit\": \"") != std::string::npos);
+  CHECK(json.find("\"start_time\": \"20") != std::string::npos);
+  CHECK(json.find("Z\",") != std::string::npos);  // UTC
+  CHECK(json.find("\"overrides\": {\"loop.G3\": \"20\"}") != std::string::npos);
+  CHECK(json.find("{\"path\": \"closed_loop_7_3.xml\", \"sha256\": \"") != std::string::npos);
+  CHECK(json.find("\"loop.ctrl.rfb_1.G3\": \"20\"") != std::string::npos);  // as evaluated
+  CHECK(json.find("\"loop.ctrl.G4\": \"0\"") != std::string::npos);
+  CHECK(json.find("\"set loop.G3\"") == std::string::npos);  // the overrides once
+  // --run-name.
+  CHECK(blocksim("run " + exp + " --set loop.G3=5 --t-end 0.01 --run-name mine --out " +
+                 dir.string() + " --quiet").status == 0);
+  CHECK(fs::exists(dir / "mine.csv"));
+  CHECK(blocksim("run " + exp + " --run-name a/b --out " + dir.string()).status == 2);
+  // The user's first try names the paths that exist.
+  const Result bad = blocksim("check " + exp + " --set G3=5");
+  CHECK(bad.status == 1);
+  CHECK(bad.out.find("unknown parameter 'G3' (the diagram has no parameters); did you mean "
+                     "'loop.G3' or 'loop.ctrl.G3'?") != std::string::npos);
+}
+
+TEST_CASE("params: path, value, unit, type, where defined and what it feeds") {
+  const Result r = blocksim("params " + tests::source_path("diagrams/cobot/exp_7_3_line.xml"));
+  CHECK(r.status == 0);
+  CHECK(r.out.find("path ") == 0);
+  const auto line = [&](const std::string& path) {
+    const auto at = r.out.find("\n" + path + " ");
+    REQUIRE_MESSAGE(at != std::string::npos, path);
+    return r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1);
+  };
+  const std::string g3 = line("loop.G3");
+  CHECK(g3.find(" 10 ") != std::string::npos);
+  CHECK(g3.find("closed_loop_7_3.xml:23 (set at ") != std::string::npos);
+  CHECK(g3.find("exp_7_3_line.xml:11)") != std::string::npos);
+  CHECK(g3.find("loop.ctrl.G3") != std::string::npos);
+  const std::string q0 = line("loop.plant.q0");
+  CHECK(q0.find("m, m, rad, m") != std::string::npos);
+  CHECK(q0.find("vector") != std::string::npos);
+}
+
+TEST_CASE("rerun: runs a record again, refuses when a diagram file changed unless --force") {
+  const fs::path dir = fresh_dir("rerun");
+  fs::create_directories(dir / "d");
+  fs::copy_file(tests::source_path("diagrams/demo/van_der_pol.xml"), dir / "d" / "vdp.xml");
+  const std::string out = (dir / "out").string();
+  REQUIRE(blocksim("run " + (dir / "d" / "vdp.xml").string() + " --set mu=2 --t-end 1 --out " +
+                   out + " --quiet").status == 0);
+  const fs::path record = dir / "out" / "vdp__mu=2.json";
+  const std::string first = read(dir / "out" / "vdp__mu=2.csv");
+  fs::remove(dir / "out" / "vdp__mu=2.csv");
+  CHECK(blocksim("rerun " + record.string() + " --quiet").status == 0);
+  CHECK(read(dir / "out" / "vdp__mu=2.csv") == first);  // same command, same numbers
+  {
+    std::ofstream f(dir / "d" / "vdp.xml", std::ios::app);
+    f << "<!-- edited -->\n";
+  }
+  const Result changed = blocksim("rerun " + record.string() + " --quiet");
+  CHECK(changed.status == 1);
+  CHECK(changed.out.find("rerun: " + (dir / "d" / "vdp.xml").string() + " changed since the run") !=
+        std::string::npos);
+  CHECK(changed.out.find("--force") != std::string::npos);
+  CHECK(blocksim("rerun " + record.string() + " --force --quiet").status == 0);
 }
