@@ -39,5 +39,7 @@ else()
     string(APPEND BLOCKSIM_SOURCE_COMMIT "-dirty")
   endif()
 endif()
-set_source_files_properties(run_record.cpp PROPERTIES COMPILE_DEFINITIONS
-  "BLOCKSIM_VERSION=\"${PROJECT_VERSION}\";BLOCKSIM_SOURCE_COMMIT=\"${BLOCKSIM_SOURCE_COMMIT}\"")
+# A generated header (rewritten only when its text changes), so a new commit recompiles only
+# run_record.cpp.
+configure_file(run_record_version.h.in ${PROJECT_BINARY_DIR}/generated/engine/run_record_version.h @ONLY)
+target_include_directories(blocksim_engine PRIVATE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

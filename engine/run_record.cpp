@@ -6,12 +6,7 @@
 #include "engine/output.h"
 #include "engine/parameters.h"
 
-#ifndef BLOCKSIM_VERSION
-#define BLOCKSIM_VERSION "unknown"
-#endif
-#ifndef BLOCKSIM_SOURCE_COMMIT
-#define BLOCKSIM_SOURCE_COMMIT "unknown"
-#endif
+#include "engine/run_record_version.h"  // generated at configure time (engine/CMakeLists.txt)
 
 namespace engine {
 

@@ -202,7 +202,7 @@ TEST_CASE("run: --set by path, run names, and the record's version, commit, file
   const Result bad = blocksim("check " + exp + " --set G3=5");
   CHECK(bad.status == 1);
   CHECK(bad.out.find("unknown parameter 'G3' (the diagram has no parameters); did you mean "
-                     "'loop.G3' or 'loop.ctrl.G3'?") != std::string::npos);
+                     "'loop.G3', 'loop.ctrl.G3'") != std::string::npos);
 }
 
 TEST_CASE("params: path, value, unit, type, where defined and what it feeds") {

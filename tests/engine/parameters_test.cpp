@@ -97,7 +97,12 @@ TEST_CASE("parameters: every param and block attribute has a dotted path, a valu
   CHECK(d->parameters->find("g")->feeds == std::vector<std::string>{"outer.k"});
   CHECK(d->parameters->find("outer.inner.gain")->feeds ==
         std::vector<std::string>{"outer.inner.amp.k"});
-  CHECK(d->parameters->find("outer.inner.amp.k")->type == "double");
+  // An attribute's type and unit come from the block's datasheet.
+  std::string doc_type;
+  for (const auto& pd : tests::registry().find("Gain")->doc.params)
+    if (pd.name == "k") doc_type = pd.type;
+  CHECK_FALSE(doc_type.empty());
+  CHECK(d->parameters->find("outer.inner.amp.k")->type == doc_type);
 }
 
 TEST_CASE("--set by path: number, vector, string, expression, two levels down") {

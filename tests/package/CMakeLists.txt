@@ -21,3 +21,8 @@ if(TARGET PkgConfig::MATIO AND BLOCKSIM_SCIPY_PYTHON AND blocksim_scipy_rc EQUAL
 else()
   message(STATUS "matio or python3-scipy missing: the .mat round-trip test is not registered")
 endif()
+
+# The library entry point itself.
+add_executable(model_tests model_test.cpp)
+target_link_libraries(model_tests PRIVATE blocksim::blocksim blocksim_test_support blocksim_warnings)
+doctest_discover_tests(model_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,36 @@
+// blocksim::Model (blocksim/blocksim.h): load an experiment file with its figures, set by path,
+// re-initialise or recompile, run, read columns.
+
+#include <doctest/doctest.h>
+
+#include "blocksim/blocksim.h"
+#include "engine/errors.h"
+
+namespace {
+const std::string kLine = std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/cobot/exp_5_3_line_free_resize.xml";
+}
+
+TEST_CASE("Model: an experiment file loads with its figures, and set by path re-initialises") {
+  auto m = blocksim::Model::load(kLine);
+  CHECK_FALSE(m.diagram().extras.empty());  // the <figure> declarations are kept
+  const auto before = m.compiled();
+  m.set("dl", 0.04);
+  CHECK_FALSE(m.last_recompiled());  // no size changed: the blocks were swapped in
+  CHECK(m.last_reinit().changed_blocks > 0);
+  CHECK(m.compiled()->order.size() == before->order.size());
+  const blocksim::Result r = m.run();
+  REQUIRE(r.completed());
+  const Eigen::VectorXd l1 = r.column("l1");
+  // Free resize of wheel 1 by dl (P-1): l1 rises from l0 = 0.2 m to at most l0 + dl.
+  CHECK(l1.minCoeff() == doctest::Approx(0.2).epsilon(1e-9));
+  CHECK(l1.maxCoeff() == doctest::Approx(0.24).epsilon(1e-6));
+  CHECK(r.t().size() == l1.size());
+}
+
+TEST_CASE("Model: an unknown path throws with a suggestion and leaves the model as it was") {
+  auto m = blocksim::Model::load(kLine);
+  CHECK_THROWS_WITH_AS(m.set("rs.s0", 0.2), doctest::Contains("did you mean"),
+                       engine::DiagramError);
+  CHECK(m.overrides().empty());
+  CHECK_THROWS_AS(blocksim::Model::load(kLine, {false, {}, {}}), engine::DiagramError);  // figures off
+}
