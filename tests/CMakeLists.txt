@@ -35,3 +35,5 @@ target_link_libraries(plot_tests PRIVATE blocksim_plot)
 blocksim_test(cli_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 target_compile_definitions(cli_tests PRIVATE BLOCKSIM_EXE="$<TARGET_FILE:blocksim>")
 add_dependencies(cli_tests blocksim)
+
+add_subdirectory(bad)

@@ -1,0 +1,369 @@
+#include "tests/bad/bad_case.h"
+
+#include <glob.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace badcorpus {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+[[noreturn]] void fail_at(const std::string& file, int line, const std::string& msg) {
+  throw std::runtime_error(file + ":" + std::to_string(line) + ": " + msg);
+}
+
+long long to_int(const std::string& s, const std::string& file, int line, const std::string& what) {
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) fail_at(file, line, what + ": expected an integer, got '" + s + "'");
+  return v;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  f << text;
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+constexpr const char* kRoot =
+    R"(<diagram name="generated" t_end="1" solver="rk4" step="0.5" output_step="0.5">)";
+
+// Generators. Each writes a diagram that is valid except for the one flaw it exists for, so
+// the message a case expects is about that flaw and nothing else.
+
+void gen_nest_inline(long long n, const std::string& path) {
+  std::string s;
+  s.reserve(static_cast<std::size_t>(n) * 120 + 400);
+  s += "<?xml version=\"1.0\"?>\n<!-- generated: inline subsystems nested " + std::to_string(n) +
+       " deep, a Gain at the bottom -->\n";
+  s += kRoot;
+  s += "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  for (long long i = 1; i <= n; ++i) s += "<subsystem id=\"s" + std::to_string(i) + "\"><inport name=\"u\"/>\n";
+  s += "<block id=\"g\" type=\"Gain\" k=\"2\"/><connect from=\"u\" to=\"g.in\"/><outport name=\"y\" from=\"g.out\"/>\n";
+  for (long long i = n; i >= 1; --i) {
+    s += "</subsystem>";
+    if (i > 1) {
+      const std::string inner = "s" + std::to_string(i);
+      s += "<connect from=\"u\" to=\"" + inner + ".u\"/><outport name=\"y\" from=\"" + inner + ".y\"/>";
+    }
+    s += "\n";
+  }
+  if (n >= 1) s += "<connect from=\"src.out\" to=\"s1.u\"/>\n<log signal=\"s1.y\" name=\"y\"/>\n";
+  s += "</diagram>\n";
+  write_text(path, s);
+}
+
+void gen_nest_files(long long n, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  auto sub = [&](long long i) { return stem + "_sub" + std::to_string(i) + ".xml"; };
+  std::string top = "<?xml version=\"1.0\"?>\n<!-- generated: " + std::to_string(n) +
+                    " subsystem files, each including the next -->\n";
+  top += kRoot;
+  top += "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  if (n >= 1) {
+    top += "<subsystem id=\"s1\" file=\"" + sub(1) + "\"/>\n";
+    top += "<connect from=\"src.out\" to=\"s1.u\"/>\n<log signal=\"s1.y\" name=\"y\"/>\n";
+  }
+  top += "</diagram>\n";
+  write_text(path, top);
+  for (long long i = 1; i <= n; ++i) {
+    std::string s = "<diagram><inport name=\"u\"/>\n";
+    if (i < n) {
+      s += "<subsystem id=\"s\" file=\"" + sub(i + 1) + "\"/><connect from=\"u\" to=\"s.u\"/>"
+           "<outport name=\"y\" from=\"s.y\"/>\n";
+    } else {
+      s += "<block id=\"g\" type=\"Gain\" k=\"2\"/><connect from=\"u\" to=\"g.in\"/>"
+           "<outport name=\"y\" from=\"g.out\"/>\n";
+    }
+    s += "</diagram>\n";
+    write_text((p.parent_path() / sub(i)).string(), s);
+  }
+}
+
+void gen_long_id(long long bytes, const std::string& path) {
+  const std::size_t n = static_cast<std::size_t>(std::max<long long>(bytes, 2));
+  const std::string id(n, 'a');
+  const std::string misspelt = std::string(n - 1, 'a') + "b";
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += kRoot;
+  s += "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  s += "<block id=\"" + id + "\" type=\"Gain\" k=\"2\"/>\n";
+  s += "<connect from=\"src.out\" to=\"" + misspelt + ".in\"/>\n";
+  s += "</diagram>\n";
+  write_text(path, s);
+}
+
+void gen_long_expr(long long bytes, const std::string& path) {
+  // "1+1+...+1+" : valid up to the trailing operator, which fails at the very end.
+  const std::size_t n = static_cast<std::size_t>(std::max<long long>(bytes, 2));
+  std::string e;
+  e.reserve(n);
+  while (e.size() + 2 <= n) e += "1+";
+  if (e.size() < n) e += "1";
+  if (e.empty() || e.back() != '+') e += "+";
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += kRoot;
+  s += "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  s += "<block id=\"g\" type=\"Gain\" k=\"" + e + "\"/>\n";
+  s += "<connect from=\"src.out\" to=\"g.in\"/>\n<log signal=\"g.out\" name=\"y\"/>\n";
+  s += "</diagram>\n";
+  write_text(path, s);
+}
+
+void gen_chain_params(long long n, const std::string& path) {
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += kRoot;
+  s += "\n<param name=\"p0\" value=\"0\"/>\n";
+  for (long long i = 1; i < n; ++i)
+    s += "<param name=\"p" + std::to_string(i) + "\" value=\"p" + std::to_string(i - 1) + " + 1\"/>\n";
+  const std::string last = "p" + std::to_string(std::max<long long>(n - 1, 0));
+  s += "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  s += "<block id=\"g\" type=\"Gain\" k=\"" + last + "\"/>\n";
+  s += "<connect from=\"src.out\" to=\"g.in\"/>\n<log signal=\"g.out\" name=\"y\"/>\n";
+  s += "</diagram>\n";
+  write_text(path, s);
+}
+
+void gen_chain_blocks(long long n, const std::string& path) {
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += kRoot;
+  s += "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  std::string prev = "src";
+  for (long long i = 1; i <= n; ++i) {
+    const std::string id = "g" + std::to_string(i);
+    s += "<block id=\"" + id + "\" type=\"Gain\" k=\"1\"/><connect from=\"" + prev + ".out\" to=\"" + id + ".in\"/>\n";
+    prev = id;
+  }
+  s += "<log signal=\"" + prev + ".out\" name=\"y\"/>\n</diagram>\n";
+  write_text(path, s);
+}
+
+struct Generator {
+  const char* name;
+  void (*fn)(long long, const std::string&);
+};
+constexpr Generator kGenerators[] = {
+    {"nest_inline", gen_nest_inline}, {"nest_files", gen_nest_files},
+    {"long_id", gen_long_id},         {"long_expr", gen_long_expr},
+    {"chain_params", gen_chain_params}, {"chain_blocks", gen_chain_blocks},
+};
+
+// ECMAScript, with ^ and $ at line boundaries (stderr is many lines).
+constexpr auto kSyntax = std::regex::ECMAScript | std::regex::multiline;
+
+bool has_glob_chars(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+std::vector<std::string> glob_paths(const std::string& pattern) {
+  std::vector<std::string> out;
+  glob_t g{};
+  if (glob(pattern.c_str(), 0, nullptr, &g) == 0)
+    for (std::size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(g.gl_pathv[i]);
+  globfree(&g);
+  return out;
+}
+
+std::string signal_name(int sig) {
+  const char* d = strsignal(sig);
+  return "signal " + std::to_string(sig) + (d ? std::string(" (") + d + ")" : "");
+}
+
+}  // namespace
+
+Case parse_case(const std::string& text, const std::string& file) {
+  Case c;
+  c.file = file;
+  c.dir = std::filesystem::path(file).parent_path().string();
+  std::istringstream in(text);
+  std::string raw;
+  int line = 0;
+  bool have_exit = false, have_args = false;
+  while (std::getline(in, raw)) {
+    ++line;
+    const std::string l = trim(raw);
+    if (l.empty() || l[0] == '#') continue;
+    const auto colon = l.find(':');
+    if (colon == std::string::npos) fail_at(file, line, "expected 'key: value', got '" + l + "'");
+    const std::string key = trim(l.substr(0, colon));
+    const std::string value = trim(l.substr(colon + 1));
+    if (key == "args") {
+      if (have_args) fail_at(file, line, "args: given twice");
+      c.args = value;
+      have_args = true;
+    } else if (key == "exit") {
+      if (have_exit) fail_at(file, line, "exit: given twice");
+      c.exit = static_cast<int>(to_int(value, file, line, "exit"));
+      have_exit = true;
+    } else if (key == "match" || key == "nomatch") {
+      if (value.empty()) fail_at(file, line, key + ": empty regex");
+      try {
+        std::regex re(value, kSyntax);
+      } catch (const std::regex_error& e) {
+        fail_at(file, line, key + ": invalid regex '" + value + "': " + e.what());
+      }
+      (key == "match" ? c.match : c.nomatch).push_back(value);
+    } else if (key == "gen") {
+      if (!c.gen_name.empty()) fail_at(file, line, "gen: given twice");
+      const auto parts = split_args(value);
+      if (parts.empty()) fail_at(file, line, "gen: needs a generator name");
+      bool known = false;
+      for (const auto& g : kGenerators) known = known || parts[0] == g.name;
+      if (!known) {
+        std::string names;
+        for (const auto& g : kGenerators) names += (names.empty() ? "" : ", ") + std::string(g.name);
+        fail_at(file, line, "gen: unknown generator '" + parts[0] + "' (known: " + names + ")");
+      }
+      if (parts.size() != 2) fail_at(file, line, "gen: " + parts[0] + " takes one integer argument");
+      c.gen_name = parts[0];
+      for (std::size_t i = 1; i < parts.size(); ++i) c.gen_args.push_back(to_int(parts[i], file, line, "gen"));
+    } else if (key == "env") {
+      if (value.find('=') == std::string::npos || value[0] == '=')
+        fail_at(file, line, "env: expected NAME=VALUE, got '" + value + "'");
+      c.env.push_back(value);
+    } else if (key == "timeout") {
+      c.timeout = static_cast<double>(to_int(value, file, line, "timeout"));
+      if (c.timeout <= 0) fail_at(file, line, "timeout: must be > 0");
+    } else if (key == "files") {
+      c.files.push_back(value);
+    } else if (key == "nofiles") {
+      c.nofiles.push_back(value);
+    } else {
+      fail_at(file, line,
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, files, nofiles)");
+    }
+  }
+  if (!have_exit) fail_at(file, line, "missing required key 'exit:'");
+  if (!have_args) fail_at(file, line, "missing required key 'args:'");
+  if (c.args.find("{gen}") != std::string::npos && c.gen_name.empty())
+    fail_at(file, line, "args use {gen} but no gen: is given");
+  return c;
+}
+
+std::string substitute(const std::string& s, const std::string& out, const std::string& gen,
+                       const std::string& dir) {
+  std::string r;
+  for (std::size_t i = 0; i < s.size();) {
+    if (s.compare(i, 5, "{out}") == 0) {
+      r += out;
+      i += 5;
+    } else if (s.compare(i, 5, "{gen}") == 0) {
+      r += gen;
+      i += 5;
+    } else if (s.compare(i, 5, "{dir}") == 0) {
+      r += dir;
+      i += 5;
+    } else {
+      r += s[i++];
+    }
+  }
+  return r;
+}
+
+std::vector<std::string> split_args(const std::string& s) {
+  std::vector<std::string> v;
+  std::istringstream in(s);
+  std::string w;
+  while (in >> w) v.push_back(w);
+  return v;
+}
+
+void generate(const std::string& name, const std::vector<long long>& args, const std::string& path) {
+  for (const auto& g : kGenerators) {
+    if (name != g.name) continue;
+    if (args.size() != 1) throw std::runtime_error("generator " + name + " takes one integer argument");
+    if (args[0] < 0) throw std::runtime_error("generator " + name + ": argument must be >= 0");
+    g.fn(args[0], path);
+    return;
+  }
+  throw std::runtime_error("unknown generator '" + name + "'");
+}
+
+std::vector<std::string> generator_names() {
+  std::vector<std::string> v;
+  for (const auto& g : kGenerators) v.emplace_back(g.name);
+  return v;
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char ch : s) n += ch == '\n';
+  if (!s.empty() && s.back() != '\n') ++n;
+  return n;
+}
+
+std::vector<std::string> check(const Case& c, const Outcome& o, const std::string& out,
+                               const std::string& gen) {
+  std::vector<std::string> problems;
+  const std::string& err = o.stderr_text;
+  if (o.timed_out) {
+    problems.push_back("timed out after " + std::to_string(static_cast<int>(c.timeout)) +
+                       " s (process group killed)");
+  } else if (o.signal != 0) {
+    problems.push_back("killed by " + signal_name(o.signal) + " (a crash fails whatever exit: says)");
+  } else if (o.exit_status != c.exit) {
+    problems.push_back("exit status: expected " + std::to_string(c.exit) + ", got " +
+                       std::to_string(o.exit_status));
+  }
+  // A sanitizer report fails the case even when the exit status happens to match.
+  static const std::regex sanitizer(
+      R"(ERROR: (AddressSanitizer|LeakSanitizer)|SUMMARY: (Address|Leak|UndefinedBehavior)Sanitizer|: runtime error: )");
+  if (std::regex_search(err, sanitizer)) problems.push_back("stderr contains a sanitizer report");
+  for (const auto& m : c.match)
+    if (!std::regex_search(err, std::regex(m, kSyntax)))
+      problems.push_back("match: /" + m + "/ not found in stderr");
+  for (const auto& m : c.nomatch)
+    if (std::regex_search(err, std::regex(m, kSyntax)))
+      problems.push_back("nomatch: /" + m + "/ found in stderr");
+  const int lines = count_lines(err);
+  if (lines > kMaxStderrLines)
+    problems.push_back("stderr has " + std::to_string(lines) + " lines (at most " +
+                       std::to_string(kMaxStderrLines) + ")");
+  if (err.size() > kMaxStderrBytes)
+    problems.push_back("stderr has " + std::to_string(err.size()) + " bytes (at most " +
+                       std::to_string(kMaxStderrBytes) + ")");
+  for (const auto& f : c.files) {
+    const std::string p = substitute(f, out, gen, c.dir);
+    const bool present = has_glob_chars(p) ? !glob_paths(p).empty() : std::filesystem::exists(p);
+    if (!present) problems.push_back("files: " + p + " does not exist");
+  }
+  for (const auto& f : c.nofiles) {
+    const std::string p = substitute(f, out, gen, c.dir);
+    for (const auto& hit : has_glob_chars(p) ? glob_paths(p)
+                                             : (std::filesystem::exists(p) ? std::vector<std::string>{p}
+                                                                           : std::vector<std::string>{}))
+      problems.push_back("nofiles: " + hit + " exists");
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(out, ec)) {
+    for (auto it = std::filesystem::recursive_directory_iterator(out, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (name.size() >= 5 && name.compare(name.size() - 5, 5, ".part") == 0)
+        problems.push_back("left a half-written file: " + it->path().string());
+    }
+  }
+  return problems;
+}
+
+}  // namespace badcorpus

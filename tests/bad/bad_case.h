@@ -1,0 +1,64 @@
+#pragma once
+/// The bad-input corpus: one `.case` file describes one blocksim run and what it must produce
+/// (format: tests/bad/README.md). Parsing, generators and the checks of a finished run live
+/// here; run_bad.cpp spawns the process.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace badcorpus {
+
+/// Limits every case obeys, whatever it says (issue 7: every message <= 30 lines, 16 KiB).
+inline constexpr int kMaxStderrLines = 30;
+inline constexpr std::size_t kMaxStderrBytes = 16 * 1024;
+inline constexpr double kDefaultTimeout = 20.0;
+
+struct Case {
+  std::string file;   ///< the .case file (absolute)
+  std::string dir;    ///< its directory (absolute): working directory and {dir}
+  std::string args;   ///< raw `args:` value (split on spaces after substitution)
+  int exit = -1;      ///< expected exit status (required)
+  std::vector<std::string> match, nomatch;  ///< ECMAScript regexes searched in stderr
+  std::string gen_name;                     ///< generator, empty if none
+  std::vector<long long> gen_args;
+  std::vector<std::string> env;             ///< NAME=VALUE (raw)
+  double timeout = kDefaultTimeout;         ///< s
+  std::vector<std::string> files, nofiles;  ///< raw paths / globs
+};
+
+/// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
+/// `exit:`, a bad number or an invalid regex.
+Case parse_case(const std::string& text, const std::string& file);
+
+/// Replace {out}, {gen} and {dir} in `s`.
+std::string substitute(const std::string& s, const std::string& out, const std::string& gen,
+                       const std::string& dir);
+
+/// Split on runs of spaces/tabs (no quoting: a case that needs a space uses a generator).
+std::vector<std::string> split_args(const std::string& s);
+
+/// Write the generator's input to `path` (and, for nest_files, its siblings). Throws
+/// std::runtime_error for an unknown generator or wrong argument count.
+void generate(const std::string& name, const std::vector<long long>& args, const std::string& path);
+
+/// Names of the known generators (for messages).
+std::vector<std::string> generator_names();
+
+/// How the process ended.
+struct Outcome {
+  bool timed_out = false;
+  int exit_status = -1;  ///< when it exited normally
+  int signal = 0;        ///< when killed by a signal (also set on timeout: SIGKILL)
+  std::string stdout_text, stderr_text;
+};
+
+/// Every way the run disagrees with the case (empty: the case passes). `out` is the expanded
+/// {out} directory, `gen` the expanded {gen} path.
+std::vector<std::string> check(const Case& c, const Outcome& o, const std::string& out,
+                               const std::string& gen);
+
+/// Lines of `s` as a reader counts them (a last line without '\n' counts).
+int count_lines(const std::string& s);
+
+}  // namespace badcorpus

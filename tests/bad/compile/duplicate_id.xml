@@ -1,0 +1,5 @@
+<diagram name="duplicate_id" t_end="1" solver="rk4" step="0.1" output_step="0.1">
+  <block id="src" type="Constant" value="1"/>
+  <block id="src" type="Constant" value="2"/>
+  <log signal="src.out" name="y"/>
+</diagram>

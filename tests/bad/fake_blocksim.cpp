@@ -1,0 +1,36 @@
+// bad_corpus_fake: a stand-in for blocksim in the runner's own tests (tests/bad/meta/): it does
+// exactly what its arguments say, so each meta case breaks one rule of the corpus on purpose.
+//
+//   --say TEXT        write TEXT and a newline to stderr, each '_' as a space (case args
+//                     are split on spaces)
+//   --lines N         write N numbered lines to stderr
+//   --bytes N         write N bytes ('x', no newline) to stderr
+//   --touch PATH      create an empty file PATH
+//   --sleep S         sleep S seconds (in a child process too, to test the group kill)
+//   --abort           die by SIGABRT
+//   --exit N          exit with status N (default 0), after everything else
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+int main(int argc, char** argv) {
+  int code = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : "";
+    if (a == "--say") { std::string t = v; for (char& ch : t) if (ch == '_') ch = ' '; std::fprintf(stderr, "%s\n", t.c_str()); ++i; }
+    else if (a == "--lines") { for (int k = 0; k < std::atoi(v); ++k) std::fprintf(stderr, "line %d\n", k + 1); ++i; }
+    else if (a == "--bytes") { for (long k = 0; k < std::atol(v); ++k) std::fputc('x', stderr); ++i; }
+    else if (a == "--touch") { std::ofstream{v}; ++i; }
+    else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
+    else if (a == "--abort") { std::fflush(stderr); std::abort(); }
+    else if (a == "--exit") { code = std::atoi(v); ++i; }
+    else { std::fprintf(stderr, "bad_corpus_fake: unknown argument '%s'\n", a.c_str()); return 99; }
+  }
+  return code;
+}

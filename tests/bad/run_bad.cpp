@@ -1,0 +1,250 @@
+// bad_corpus_runner: run one tests/bad/ case (format: tests/bad/README.md).
+//
+//   bad_corpus_runner --blocksim PATH --work DIR [--meta] CASE_FILE
+//
+// Runs PATH directly (fork + execve, no shell) in the case's directory, in its own process
+// group, with the case's timeout (the whole group is killed on timeout), stdout and stderr
+// captured to files in DIR. {out} is DIR/out, emptied first; {gen} is DIR/<generator>_<N>.xml.
+// Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
+// file or the command line is broken.
+//
+// --meta inverts the verdict, for the runner's own tests (tests/bad/meta/): the case must fail,
+// and every "# meta-expect: TEXT" comment's TEXT must occur in the failure report.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/bad/bad_case.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using badcorpus::Case;
+using badcorpus::Outcome;
+
+constexpr std::size_t kShownStderr = 4096;  // bytes of stderr a failure report shows
+
+std::string read_file(const std::string& path, std::size_t limit = std::string::npos) {
+  std::ifstream f(path, std::ios::binary);
+  std::string s;
+  if (!f) return s;
+  if (limit == std::string::npos) {
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }
+  s.resize(limit);
+  f.read(s.data(), static_cast<std::streamsize>(limit));
+  s.resize(static_cast<std::size_t>(f.gcount()));
+  return s;
+}
+
+std::string shell_quote(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:{},+@%") == std::string::npos)
+    return a;
+  std::string r = "'";
+  for (char c : a) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return r + "'";
+}
+
+/// Environment of the child: ours, with the case's NAME=VALUE entries replacing or adding.
+std::vector<std::string> child_env(const std::vector<std::string>& extra) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    const std::string name = kv.substr(0, kv.find('='));
+    bool overridden = false;
+    for (const auto& x : extra) overridden = overridden || x.substr(0, x.find('=')) == name;
+    if (!overridden) env.push_back(kv);
+  }
+  env.insert(env.end(), extra.begin(), extra.end());
+  return env;
+}
+
+/// Run argv[0] with argv in `cwd`, stdout/stderr to files, killed (as a group) after `timeout`.
+Outcome run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+                    const std::string& cwd, double timeout, const std::string& out_file,
+                    const std::string& err_file) {
+  std::vector<char*> cargv, cenv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  for (const auto& e : env) cenv.push_back(const_cast<char*>(e.c_str()));
+  cenv.push_back(nullptr);
+
+  const int ofd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int efd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int nfd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (ofd < 0 || efd < 0 || nfd < 0) throw std::runtime_error("cannot open capture files in " + err_file);
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Child: only async-signal-safe calls until execve.
+    ::setpgid(0, 0);
+    ::dup2(nfd, 0);
+    ::dup2(ofd, 1);
+    ::dup2(efd, 2);
+    if (::chdir(cwd.c_str()) != 0) {
+      const char msg[] = "bad_corpus_runner: chdir to the case directory failed\n";
+      (void)!::write(2, msg, sizeof msg - 1);
+      ::_exit(127);
+    }
+    ::execve(cargv[0], cargv.data(), cenv.data());
+    const char msg[] = "bad_corpus_runner: execve of the blocksim binary failed\n";
+    (void)!::write(2, msg, sizeof msg - 1);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also from the parent: no race with the kill below
+  ::close(ofd);
+  ::close(efd);
+  ::close(nfd);
+
+  Outcome o;
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  auto pause = std::chrono::milliseconds(1);
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    if (std::chrono::steady_clock::now() >= deadline) {
+      o.timed_out = true;
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(pause);
+    if (pause < std::chrono::milliseconds(20)) pause *= 2;
+  }
+  ::kill(-pid, SIGKILL);  // anything the child left running in its group
+  if (WIFEXITED(status)) o.exit_status = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
+  o.stdout_text = read_file(out_file, 1 << 20);
+  o.stderr_text = read_file(err_file, 8 << 20);
+  return o;
+}
+
+int usage() {
+  std::cerr << "usage: bad_corpus_runner --blocksim PATH --work DIR [--meta] CASE_FILE\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string blocksim, work, case_file;
+  bool meta = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--blocksim" && i + 1 < argc) blocksim = argv[++i];
+    else if (a == "--work" && i + 1 < argc) work = argv[++i];
+    else if (a == "--meta") meta = true;
+    else if (!a.empty() && a[0] != '-' && case_file.empty()) case_file = a;
+    else return usage();
+  }
+  if (blocksim.empty() || work.empty() || case_file.empty()) return usage();
+
+  Case c;
+  std::string text;
+  try {
+    case_file = fs::absolute(case_file).lexically_normal().string();
+    text = read_file(case_file);
+    if (text.empty()) throw std::runtime_error(case_file + ": empty or unreadable case file");
+    c = badcorpus::parse_case(text, case_file);
+  } catch (const std::exception& e) {
+    std::cerr << "bad_corpus_runner: broken case: " << e.what() << "\n";
+    return 2;
+  }
+
+  const fs::path wdir = fs::absolute(work);
+  const std::string out = (wdir / "out").string();
+  std::string gen;
+  std::vector<std::string> args;
+  Outcome o;
+  try {
+    fs::remove_all(wdir);
+    fs::create_directories(out);
+    if (!c.gen_name.empty()) {
+      gen = (wdir / (c.gen_name + "_" + std::to_string(c.gen_args.at(0)) + ".xml")).string();
+      badcorpus::generate(c.gen_name, c.gen_args, gen);
+    }
+    args.push_back(fs::absolute(blocksim).string());
+    for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.args, out, gen, c.dir)))
+      args.push_back(a);
+    std::vector<std::string> env;
+    for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
+    o = run_process(args, child_env(env), c.dir, c.timeout, (wdir / "stdout.txt").string(),
+                    (wdir / "stderr.txt").string());
+  } catch (const std::exception& e) {
+    std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
+    return 2;
+  }
+
+  const auto problems = badcorpus::check(c, o, out, gen);
+
+  std::ostringstream report;
+  std::string cmd;
+  for (std::size_t i = 0; i < args.size(); ++i) cmd += (i ? " " : "") + shell_quote(i ? args[i] : "blocksim");
+  report << "case:    " << case_file << "\n"
+         << "command: (cd " << shell_quote(c.dir) << " && " << cmd << ")\n"
+         << "binary:  " << args[0] << "\n";
+  for (const auto& e : c.env) report << "env:     " << badcorpus::substitute(e, out, gen, c.dir) << "\n";
+  report << "exit:    expected " << c.exit << ", got ";
+  if (o.timed_out) report << "timeout after " << c.timeout << " s (process group killed)";
+  else if (o.signal) report << "signal " << o.signal << " (" << strsignal(o.signal) << ")";
+  else report << o.exit_status;
+  report << "\n";
+  for (const auto& p : problems) report << "FAILED:  " << p << "\n";
+  const std::string& err = o.stderr_text;
+  report << "stderr (" << err.size() << " bytes, " << badcorpus::count_lines(err) << " lines):\n"
+         << err.substr(0, kShownStderr);
+  if (err.size() > kShownStderr) report << "\n... (" << err.size() - kShownStderr << " more bytes)";
+  if (!err.empty() && err.back() != '\n') report << "\n";
+  report << "work dir: " << wdir.string() << " (stdout.txt, stderr.txt, out/)\n";
+
+  if (meta) {
+    // The runner's own tests: this case is wrong on purpose; prove the runner says so.
+    std::vector<std::string> expects;
+    std::istringstream in(text);
+    std::string line;
+    const std::string tag = "# meta-expect:";
+    while (std::getline(in, line))
+      if (line.rfind(tag, 0) == 0) {
+        std::string v = line.substr(tag.size());
+        v.erase(0, v.find_first_not_of(' '));
+        expects.push_back(v);
+      }
+    const std::string r = report.str();
+    bool ok = !problems.empty() && !expects.empty();
+    for (const auto& x : expects)
+      if (r.find(x) == std::string::npos) {
+        ok = false;
+        std::cout << "meta: expected the report to contain '" << x << "'\n";
+      }
+    std::cout << (ok ? "meta case failed as it must:\n" : "META CASE DID NOT FAIL AS EXPECTED:\n") << r;
+    return ok ? 0 : 1;
+  }
+  if (problems.empty()) {
+    std::cout << "ok: " << case_file << "\n";
+    return 0;
+  }
+  std::cout << report.str();
+  return 1;
+}
