@@ -2,6 +2,11 @@
 # Install the Debian packages blocksim needs, only those missing. Idempotent: when everything
 # is installed it changes nothing and needs no network; `apt-get update` runs only when a
 # package is missing. Runs apt-get as root, or through sudo when not root.
+#
+#   bash scripts/install-deps.sh            the packages to build and test
+#   bash scripts/install-deps.sh sanitize   those plus the optional group for scripts/sanitize.sh
+#                                           (clang 16, its sanitizer/libFuzzer runtimes, OpenMP
+#                                           for SUNDIALS' CMake config, llvm-symbolizer)
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +15,12 @@ PACKAGES=(
   doctest-dev
   gnuplot-nox
 )
+for group in "$@"; do
+  case "$group" in
+    sanitize) PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev llvm-16) ;;
+    *) echo "install-deps: unknown package group '$group' (known: sanitize)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -37,3 +37,8 @@ target_compile_definitions(cli_tests PRIVATE BLOCKSIM_EXE="$<TARGET_FILE:blocksi
 add_dependencies(cli_tests blocksim)
 
 add_subdirectory(bad)
+
+option(BLOCKSIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; see scripts/sanitize.sh)" OFF)
+if(BLOCKSIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

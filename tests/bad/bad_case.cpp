@@ -244,15 +244,25 @@ Case parse_case(const std::string& text, const std::string& file) {
     } else if (key == "timeout") {
       c.timeout = static_cast<double>(to_int(value, file, line, "timeout"));
       if (c.timeout <= 0) fail_at(file, line, "timeout: must be > 0");
+    } else if (key == "interrupt") {
+      std::size_t used = 0;
+      try {
+        c.interrupt = std::stod(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != value.size() || !(c.interrupt > 0))
+        fail_at(file, line, "interrupt: expected seconds > 0, got '" + value + "'");
     } else if (key == "files") {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, files, nofiles)");
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
     }
   }
+  if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
   if (!have_exit) fail_at(file, line, "missing required key 'exit:'");
   if (!have_args) fail_at(file, line, "missing required key 'args:'");
   if (c.args.find("{gen}") != std::string::npos && c.gen_name.empty())

@@ -24,6 +24,7 @@ struct Case {
   std::vector<long long> gen_args;
   std::vector<std::string> env;             ///< NAME=VALUE (raw)
   double timeout = kDefaultTimeout;         ///< s
+  double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
 };
 

@@ -3,7 +3,8 @@
 //   bad_corpus_runner --blocksim PATH --work DIR [--meta] CASE_FILE
 //
 // Runs PATH directly (fork + execve, no shell) in the case's directory, in its own process
-// group, with the case's timeout (the whole group is killed on timeout), stdout and stderr
+// group, with the case's timeout (the whole group is killed on timeout) and, if the case says
+// `interrupt: S`, a SIGINT to the group S seconds after the start, stdout and stderr
 // captured to files in DIR. {out} is DIR/out, emptied first; {gen} is DIR/<generator>_<N>.xml.
 // Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
 // file or the command line is broken.
@@ -80,7 +81,8 @@ std::vector<std::string> child_env(const std::vector<std::string>& extra) {
 
 /// Run argv[0] with argv in `cwd`, stdout/stderr to files, killed (as a group) after `timeout`.
 Outcome run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                    const std::string& cwd, double timeout, const std::string& out_file,
+                    const std::string& cwd, double timeout, double interrupt,
+                    const std::string& out_file,
                     const std::string& err_file) {
   std::vector<char*> cargv, cenv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
@@ -118,12 +120,19 @@ Outcome run_process(const std::vector<std::string>& argv, const std::vector<std:
 
   Outcome o;
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::duration<double>(timeout);
+  const auto interrupt_at = start + std::chrono::duration<double>(interrupt);
+  bool interrupted = interrupt <= 0.0;
   auto pause = std::chrono::milliseconds(1);
   for (;;) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    if (!interrupted && std::chrono::steady_clock::now() >= interrupt_at) {
+      ::kill(-pid, SIGINT);  // as Ctrl-C in a terminal: to the whole foreground group
+      interrupted = true;
+    }
     if (std::chrono::steady_clock::now() >= deadline) {
       o.timed_out = true;
       ::kill(-pid, SIGKILL);
@@ -190,7 +199,7 @@ int main(int argc, char** argv) {
       args.push_back(a);
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
-    o = run_process(args, child_env(env), c.dir, c.timeout, (wdir / "stdout.txt").string(),
+    o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
                     (wdir / "stderr.txt").string());
   } catch (const std::exception& e) {
     std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
