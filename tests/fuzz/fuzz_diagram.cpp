@@ -32,11 +32,11 @@
 
 namespace {
 
-constexpr double kMaxTEnd = 2.0;            // s of simulated time
+constexpr double kMaxTEnd = 1.0;            // s of simulated time
 constexpr double kMaxRows = 200.0;          // logged rows
 constexpr double kMaxSteps = 20000.0;       // fixed steps (rk4, euler)
 constexpr std::size_t kMaxInput = 1 << 16;  // bytes of XML
-constexpr auto kWallBudget = std::chrono::milliseconds(500);
+constexpr auto kWallBudget = std::chrono::milliseconds(250);
 
 const engine::Registry& registry() {
   static const engine::Registry* reg = [] {
