@@ -7,7 +7,8 @@
 //
 // The run is bounded here so that the fuzzer measures crashes, not slowness: t_end is capped
 // at kMaxTEnd, the logged rows at kMaxRows, fixed steps at kMaxSteps per run, and each run
-// stops (through the engine's stop flag) after kWallBudget of wall time.
+// stops (a watchdog thread sets the engine's stop flag, checked at every major step) after
+// kWallBudget of wall time.
 //
 // Relative subsystem files resolve against the directory of BLOCKSIM_FUZZ_ANCHOR (a file
 // path; default: diagrams/cobot/fuzz-input.xml of the source tree), so the seeds taken from
@@ -17,6 +18,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <stop_token>
+#include <thread>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -90,12 +95,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bound(s);
     engine::Simulation sim(cd, s);
     std::atomic<bool> stop{false};
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.set_progress([&](double, double) {
-      if (std::chrono::steady_clock::now() - t0 > kWallBudget) stop.store(true);
-    });
     sim.set_stop_flag(&stop);
-    const engine::RunResult r = sim.run();
+    engine::RunResult r;
+    {
+      std::mutex m;
+      std::condition_variable_any cv;
+      std::jthread watchdog([&](std::stop_token st) {
+        std::unique_lock lock(m);
+        if (!cv.wait_for(lock, st, kWallBudget, [] { return false; })) stop.store(true);
+      });
+      r = sim.run();
+    }  // the jthread's destructor requests stop, which wakes the watchdog at once
     (void)engine::csv_text(r.log);
     (void)engine::metadata_json(*cd, r);
   } catch (const engine::DiagramError&) {
