@@ -5,6 +5,7 @@ add_library(blocksim_engine
   expression.cpp
   attributes.cpp
   registry.cpp
+  text.cpp
   xml_loader.cpp
   compile.cpp
   compile_report.cpp

@@ -4,22 +4,14 @@
 #include <limits>
 
 #include "engine/registry.h"
+#include "engine/text.h"
 
 namespace engine {
 
 namespace {
 
-std::string quote(const std::string& s) {
-  return "'" + s + "'";
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using text::quote;
+using text::trim;
 
 }  // namespace
 
@@ -119,6 +111,14 @@ Eigen::VectorXd Attributes::require<Eigen::VectorXd>(const std::string& name) {
   fail(name, "expected a vector, got " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
 }
 
+std::vector<std::string> Attributes::unread() const {
+  std::vector<std::string> out;
+  for (const auto& kv : raw_)
+    if (!known_.count(kv.first))
+      out.push_back(kv.first);
+  return out;
+}
+
 void Attributes::finish() const {
   for (const auto& [name, value] : raw_) {
     if (known_.count(name))
@@ -127,9 +127,7 @@ void Attributes::finish() const {
     if (known_order_.empty()) {
       msg += " (block type " + quote(type_) + " takes no attributes)";
     } else {
-      std::string list;
-      for (const auto& k : known_order_) list += (list.empty() ? "" : ", ") + k;
-      msg += " (known: " + list + ")";
+      msg += " (known: " + text::list(known_order_) + ")";
     }
     const auto close = closest_names(name, known_order_, 2, 1);
     if (!close.empty())

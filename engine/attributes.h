@@ -48,6 +48,11 @@ class Attributes {
   /// "unknown attribute 'kd_filter' (known: kp, ki, kd, tau_d)".
   void finish() const;
 
+  /// Names asked for so far by get/require, in the order of first request.
+  const std::vector<std::string>& asked() const { return known_order_; }
+  /// Attributes present that no get/require asked for (yet), in document order.
+  std::vector<std::string> unread() const;
+
  private:
   const std::string* find(const std::string& name) const;
   // Record `name` as asked for (keeps the order of first request for "known: ..." lists).

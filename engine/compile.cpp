@@ -10,6 +10,7 @@
 
 #include "engine/layout.h"
 #include "engine/registry.h"
+#include "engine/text.h"
 
 namespace engine {
 namespace {
@@ -65,19 +66,19 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
   return s;
 }
 
+// The best "did you mean" candidate, "" when none is close: the shared closest_names (one
+// implementation, bounded work), with the tolerance the compiler always used.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  int best_d = 1 << 30;
-  for (const auto& c : candidates) {
-    const int d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const int limit = std::max(2, static_cast<int>(word.size()) / 3);
-  return best_d <= limit ? best : "";
+  const auto close =
+      closest_names(word, candidates, std::max(2, static_cast<int>(word.size()) / 3), 1);
+  return close.empty() ? "" : close.front();
 }
+
+// Steps (port to port, level to level) one address may take to reach its block output. The
+// loader nests at most 256 levels, and a path goes up and down each at most once, so a real
+// diagram stays far below; the limit only keeps the recursion's stack bounded (cycles are
+// caught by Scope::resolving).
+constexpr int kMaxResolveSteps = 4096;
 
 class Compiler {
  public:
@@ -127,9 +128,13 @@ class Compiler {
   std::unique_ptr<Scope> root_;
   std::vector<Flat> flat_;
   std::vector<FlatEdge> edges_;
-  std::vector<std::vector<int>> driver_;  ///< per block, per input: index into edges_ or -1
+  /// Per block, per input: index into edges_, -1 (not connected) or kUnresolved (connected, but
+  /// its source did not resolve and was reported).
+  std::vector<std::vector<int>> driver_;
+  static constexpr int kUnresolved = -2;
   std::vector<std::vector<Shape>> in_shape_, out_shape_;
   std::vector<Diagnostic> problems_;
+  bool resolve_limit_reported_ = false;
   std::shared_ptr<CompiledDiagram> out_ = std::make_shared<CompiledDiagram>();
 };
 
@@ -192,8 +197,12 @@ Src Compiler::resolve_inport(Scope& scope, const std::string& name, const Source
 
 Src Compiler::resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
                              int depth) {
-  if (depth > 64) {
-    error(loc, "address '" + address + "' does not resolve (nesting too deep or circular)");
+  if (depth > kMaxResolveSteps) {
+    if (!resolve_limit_reported_)  // one cause, one message
+      error(loc, "address " + text::quote(address) + " does not resolve within " +
+                     std::to_string(kMaxResolveSteps) + " steps through subsystem ports",
+            "shorten the chain of subsystems the signal passes through");
+    resolve_limit_reported_ = true;
     return {};
   }
   const std::vector<std::string> parts = split(address, '.');
@@ -324,7 +333,10 @@ void Compiler::connect_all(Scope& scope) {
       continue;
     }
     const Src src = resolve_source(scope, c.from, c.loc);
-    if (!src.ok()) continue;
+    if (!src.ok()) {
+      driver_[b][k] = kUnresolved;  // reported already: not "not connected" as well
+      continue;
+    }
     if (driver_[b][k] >= 0) {
       const FlatEdge& prev = edges_[driver_[b][k]];
       error(c.loc, "input '" + to[1] + "' of " + describe_block(b) + " is driven twice: by '" +
@@ -347,7 +359,7 @@ void Compiler::check_unconnected() {
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
     const Block& blk = *flat_[b].block;
     for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
-      if (driver_[b][k] < 0) {
+      if (driver_[b][k] == -1) {
         error(flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
               "every input needs a source; connect '" + port_name(b, k, false) + "'", b,
               blk.inputs()[k].name);

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "engine/text.h"
+
 namespace engine {
 
 std::string SourceLoc::str() const {
@@ -15,15 +17,17 @@ std::string SourceLoc::str() const {
 }
 
 std::string Diagnostic::str() const {
+  // Quoted user text (ids, addresses, expressions) is clipped here as well as where it is
+  // quoted: a 1 MB id pasted into a compile message still prints as 200 characters.
   std::string s;
-  if (loc.known()) s += loc.str() + ": ";
+  if (loc.known()) s += text::clip(loc.str()) + ": ";
   if (!block.empty()) {
-    s += "block '" + block + "'";
+    s += "block " + text::quote(block);
     if (!block_type.empty()) s += " (" + block_type + ")";
     s += ": ";
   }
-  s += message;
-  if (!hint.empty()) s += "\n  hint: " + hint;
+  s += text::clip_quoted(message);
+  if (!hint.empty()) s += "\n  hint: " + text::clip_quoted(hint);
   return s;
 }
 

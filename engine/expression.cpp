@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "engine/muparser_support.h"
+#include "engine/text.h"
 
 namespace engine {
 
@@ -16,12 +17,9 @@ namespace {
 
 constexpr const char* kConstants[] = {"pi", "e"};
 
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return std::string(s.substr(b, e - b));
-}
+using text::clip;
+using text::format_number;
+using text::trim;
 
 std::string shape_str(const Value& v) {
   return std::to_string(v.rows()) + "x" + std::to_string(v.cols());
@@ -38,15 +36,40 @@ struct EvalProblem {
 
 // Names for "known: ..." lists: user names (sorted), then the constants.
 std::string known_names(const std::map<std::string, Value>& values) {
-  std::string s;
-  auto append = [&s](const std::string& n) { s += (s.empty() ? "" : ", ") + n; };
+  std::vector<std::string> names;
   for (const auto& [name, value] : values)
     if (name != "pi" && name != "e")
-      append(name);
+      names.push_back(name);
   for (const char* c : kConstants)
     if (values.count(c))
-      append(c);
-  return s;
+      names.push_back(c);
+  return text::list(names);
+}
+
+// Defines, as muparser constants, the scalar values whose names occur in `text` (an identifier
+// scan): the work per expression grows with its length, not with the number of parameters, so
+// N chained parameters evaluate in O(N log N), not O(N^2).
+void define_used_constants(mu::Parser& p, const std::string& text,
+                           const std::map<std::string, Value>& values) {
+  const auto start = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto part = [&](char c) { return start(c) || std::isdigit(static_cast<unsigned char>(c)); };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.') {
+      // a number, with its exponent ("1e5", "2.5E-3"): not a name
+      while (i < text.size() && (part(text[i]) || text[i] == '.')) ++i;
+      continue;
+    }
+    if (!start(text[i])) {
+      ++i;
+      continue;
+    }
+    const std::size_t b = i;
+    while (i < text.size() && part(text[i])) ++i;
+    const auto it = values.find(text.substr(b, i - b));
+    if (it != values.end() && it->second.size() == 1)
+      p.DefineConst(it->first, it->second(0, 0));
+  }
 }
 
 std::string strip_period(std::string s) {
@@ -141,7 +164,9 @@ std::vector<std::string> split_top(const std::string& s, char sep) {
 
 class Evaluator {
  public:
-  explicit Evaluator(const std::map<std::string, Value>& values) : values_(values) {}
+  Evaluator(const std::map<std::string, Value>& values,
+            const std::map<std::string, std::string>& strings)
+      : values_(values), strings_(strings) {}
 
   Value eval(const std::string& raw) const {
     const std::string text = trim(raw);
@@ -209,10 +234,11 @@ class Evaluator {
     try {
       v = eval(element);
     } catch (const EvalProblem& p) {
-      throw EvalProblem{"element " + std::to_string(index) + " '" + element + "': " + p.message};
+      throw EvalProblem{"element " + std::to_string(index) + " " + text::quote(element) + ": " +
+                        p.message};
     }
     if (v.rows() != 1 && v.cols() != 1 && v.size() != 0)
-      throw EvalProblem{"element " + std::to_string(index) + " '" + element + "' is " +
+      throw EvalProblem{"element " + std::to_string(index) + " " + text::quote(element) + " is " +
                         shape_str(v) + "; only scalars and vectors can be concatenated"};
     for (Eigen::Index i = 0; i < v.size(); ++i) row.push_back(v(i));
   }
@@ -220,9 +246,7 @@ class Evaluator {
   double scalar(const std::string& text) const {
     mu::Parser p;
     try {
-      for (const auto& [name, value] : values_)
-        if (value.size() == 1)
-          p.DefineConst(name, value(0, 0));
+      define_used_constants(p, text, values_);
       mup::define_functions(p);
       p.SetExpr(text);
       const double v = p.Eval();
@@ -247,45 +271,21 @@ class Evaluator {
       std::size_t after = static_cast<std::size_t>(std::max(0, e.GetPos())) + token.size();
       while (after < text.size() && std::isspace(static_cast<unsigned char>(text[after]))) ++after;
       if (after < text.size() && text[after] == '(')
-        return "unknown function '" + token + "'";
-      return "unknown name '" + token + "' (known: " + known_names(values_) + ")";
+        return "unknown function " + text::quote(token);
+      if (strings_.count(token))
+        return "parameter " + text::quote(token) +
+               " is a string (type=\"string\"), not a number; use it as ${" + clip(token) +
+               "} in a text attribute";
+      return "unknown name " + text::quote(token) + " (known: " + known_names(values_) + ")";
     }
     if (e.GetCode() == mu::ecUNEXPECTED_EOF)
       return "Unexpected end of expression at position " + std::to_string(text.size());
-    return strip_period(e.GetMsg());
+    return clip(strip_period(e.GetMsg()), 2 * text::kEchoLimit);
   }
 
   const std::map<std::string, Value>& values_;
+  const std::map<std::string, std::string>& strings_;
 };
-
-// Shortest round-trip text of one number: fixed notation for moderate magnitudes, else
-// exponent notation without '+' and leading exponent zeros ("1e-8", "1e20").
-std::string format_number(double x) {
-  if (x == 0.0)
-    return "0";
-  char buf[64];
-  const double a = std::fabs(x);
-  std::to_chars_result r;
-  if (std::isfinite(x) && a >= 1e-5 && a < 1e16) {
-    r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
-  } else {
-    r = std::to_chars(buf, buf + sizeof buf, x);
-  }
-  std::string s(buf, r.ptr);
-  const auto epos = s.find('e');
-  if (epos != std::string::npos) {
-    std::string mant = s.substr(0, epos), exp = s.substr(epos + 1);
-    std::string sign;
-    if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
-      if (exp[0] == '-')
-        sign = "-";
-      exp.erase(0, 1);
-    }
-    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
-    s = mant + "e" + sign + exp;
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -311,9 +311,9 @@ std::vector<std::string> ExpressionScope::names() const {
 
 Value ExpressionScope::evaluate(const std::string& text) const {
   try {
-    return Evaluator(values_).eval(text);
+    return Evaluator(values_, strings_).eval(text);
   } catch (const EvalProblem& p) {
-    throw ExpressionError("in '" + trim(text) + "': " + p.message);
+    throw ExpressionError("in " + text::quote(trim(text)) + ": " + p.message);
   }
 }
 
@@ -338,7 +338,7 @@ std::string ExpressionScope::substitute(const std::string& text) const {
     out.append(text, i, open - i);
     const std::size_t close = text.find('}', open + 2);
     if (close == std::string::npos)
-      throw ExpressionError("in '" + text + "': unterminated '${' at position " +
+      throw ExpressionError("in " + text::quote(text) + ": unterminated '${' at position " +
                             std::to_string(open + 1));
     const std::string name = text.substr(open + 2, close - open - 2);
     if (const std::string* sv = find_string(name)) {
@@ -346,10 +346,10 @@ std::string ExpressionScope::substitute(const std::string& text) const {
     } else if (const Value* v = find(name)) {
       out += format_value(*v);
     } else {
-      std::string known;
-      for (const auto& [k, _] : strings_) known += (known.empty() ? "" : ", ") + k;
-      throw ExpressionError("in '" + text + "': unknown parameter '" + name + "' in '${" + name +
-                            "}'" + (known.empty() ? "" : " (string parameters: " + known + ")"));
+      std::vector<std::string> known;
+      for (const auto& [k, _] : strings_) known.push_back(k);
+      throw ExpressionError("in " + text::quote(text) + ": unknown parameter " + text::quote(name) +
+                            (known.empty() ? "" : " (string parameters: " + text::list(known) + ")"));
     }
     i = close + 1;
   }
@@ -359,7 +359,8 @@ std::string ExpressionScope::substitute(const std::string& text) const {
 double ExpressionScope::evaluate_scalar(const std::string& text) const {
   const Value v = evaluate(text);
   if (v.rows() != 1 || v.cols() != 1)
-    throw ExpressionError("in '" + trim(text) + "': expected a scalar, got " + shape_str(v));
+    throw ExpressionError("in " + text::quote(trim(text)) + ": expected a scalar, got " +
+                          shape_str(v));
   return v(0, 0);
 }
 

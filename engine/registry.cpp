@@ -2,17 +2,43 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "engine/errors.h"
+#include "engine/text.h"
 
 namespace engine {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
+using text::lower;
+
+// Edit distance of `a` and `b` if it is at most `limit`, else limit + 1: only the diagonal band
+// |i - j| <= limit of the table is computed, so the work is O(min(|a|, |b|) * limit).
+int edit_distance_within(const std::string& a, const std::string& b, int limit) {
+  const int n = static_cast<int>(a.size()), m = static_cast<int>(b.size());
+  if (std::abs(n - m) > limit)
+    return limit + 1;
+  const int big = limit + 1;
+  std::vector<int> prev(m + 1, big), cur(m + 1, big);
+  for (int j = 0; j <= std::min(m, limit); ++j) prev[j] = j;
+  for (int i = 1; i <= n; ++i) {
+    const int lo = std::max(1, i - limit), hi = std::min(m, i + limit);
+    std::fill(cur.begin(), cur.end(), big);
+    if (i <= limit)
+      cur[0] = i;
+    int row_min = cur[0];
+    for (int j = lo; j <= hi; ++j) {
+      const int subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst, big});
+      row_min = std::min(row_min, cur[j]);
+    }
+    if (row_min > limit)
+      return big;  // every path through this row is already too long
+    std::swap(prev, cur);
+  }
+  return std::min(prev[m], big);
 }
 
 // Rows of cells printed as aligned columns, each line indented by `indent`; the last column is
@@ -109,11 +135,21 @@ int edit_distance(const std::string& a, const std::string& b) {
 std::vector<std::string> closest_names(const std::string& name,
                                        const std::vector<std::string>& candidates, int max_distance,
                                        int max_count) {
+  // Bounded work: no suggestion for a name longer than kSuggestMaxLength, a candidate whose
+  // length differs by more than max_distance is skipped unread, and the distance is computed
+  // only in the band that can stay within max_distance.
+  if (name.size() > kSuggestMaxLength || max_distance < 0)
+    return {};
+  max_distance = std::min(max_distance, static_cast<int>(kSuggestMaxLength));
   const std::string key = lower(name);
   std::vector<std::pair<int, std::size_t>> scored;  // (distance, candidate index)
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const int d = edit_distance(key, lower(candidates[i]));
-    if (d <= max_distance && candidates[i] != name)
+    const std::string& c = candidates[i];
+    const long diff = static_cast<long>(c.size()) - static_cast<long>(name.size());
+    if (diff > max_distance || -diff > max_distance || c == name)
+      continue;
+    const int d = edit_distance_within(key, lower(c), max_distance);
+    if (d <= max_distance)
       scored.emplace_back(d, i);
   }
   std::stable_sort(scored.begin(), scored.end(),
