@@ -3,15 +3,17 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <sstream>
+#include <unordered_map>
 
 #include <pugixml.hpp>
 
 #include "engine/attributes.h"
 #include "engine/expression.h"
+#include "engine/text.h"
 
 namespace engine {
 
@@ -28,22 +30,18 @@ const std::vector<std::string> kSettings = {"t_end", "output_step", "solver", "r
                                             "atol",  "max_step",    "step"};
 const std::vector<std::string> kMetadata = {"figure", "title", "description"};
 
-std::string quote(const std::string& s) {
-  return "'" + s + "'";
-}
+using text::quote;
 
 std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
+  return text::list(v);
 }
 
 std::string tag_of(const pugi::xml_node& n) {
-  return std::string("<") + n.name() + ">";
+  return "<" + text::clip(n.name()) + ">";
 }
 
 bool blank(const std::string& s) {
-  return s.find_first_not_of(" \t\r\n") == std::string::npos;
+  return text::is_blank(s);
 }
 
 [[noreturn]] void fail(SourceLoc loc, std::string message, std::string hint = "",
@@ -55,6 +53,50 @@ bool blank(const std::string& s) {
   d.block = std::move(block);
   d.block_type = std::move(block_type);
   throw DiagramError(std::move(d));
+}
+
+std::string mib(long long bytes) {
+  return std::to_string(bytes / (1024 * 1024)) + " MiB";
+}
+
+// The text of a diagram file: a regular file of at most kMaxFileBytes. `from` is where it is
+// included (the subsystem element; unknown for the top file). Checked before opening, so a
+// FIFO or device is never opened, and read with a bound, so a file growing meanwhile cannot
+// exceed the limit.
+std::string read_diagram_file(const std::string& path, const SourceLoc& from) {
+  auto refuse = [&](std::string msg, std::string hint = "") {
+    fail(from, std::move(msg), std::move(hint));
+  };
+  if (path.empty())
+    refuse("empty file name");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st))
+    refuse("cannot open " + quote(path) + ": no such file");
+  if (fs::is_directory(st))
+    refuse(quote(path) + " is a directory, not a diagram file");
+  if (!fs::is_regular_file(st))
+    refuse(quote(path) + " is not a regular file", "a diagram is read from a regular XML file");
+  const auto size = fs::file_size(path, ec);
+  const std::string too_big = quote(path) + " is larger than the " + mib(kMaxFileBytes) +
+                              " a diagram file may have";
+  if (!ec && size > static_cast<std::uintmax_t>(kMaxFileBytes))
+    refuse(too_big + " (" + std::to_string(size) + " bytes)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    refuse("cannot open " + quote(path));
+  std::string text;
+  if (!ec)
+    text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > static_cast<std::size_t>(kMaxFileBytes))
+      refuse(too_big);
+  }
+  if (in.bad())
+    refuse("cannot read " + quote(path));
+  return text;
 }
 
 // FNV-1a, 64 bit, over every file text in load order.
@@ -155,11 +197,59 @@ class NodeAttrs {
   }
   SourceLoc loc() const { return src_.at(node_); }
 
+  // The same with every `${name}` substituted from `scope` (README: in any attribute).
+  std::string require(const std::string& name, const ExpressionScope& scope) const {
+    return substituted(name, require(name), scope);
+  }
+  std::optional<std::string> get(const std::string& name, const ExpressionScope& scope) const {
+    const auto v = get(name);
+    if (!v)
+      return v;
+    return substituted(name, *v, scope);
+  }
+
  private:
+  std::string substituted(const std::string& name, const std::string& value,
+                          const ExpressionScope& scope) const {
+    try {
+      return scope.substitute(value);
+    } catch (const ExpressionError& e) {
+      fail(loc(), "attribute " + quote(name) + " of " + tag_of(node_) + ": " + e.what());
+    }
+  }
+
   const Source& src_;
   pugi::xml_node node_;
   Raw raw_;
 };
+
+// `s` with CR, LF and tab shown as \r, \n, \t, so a message stays on its lines.
+std::string visible(const std::string& s) {
+  std::string out;
+  for (char c : text::clip(s)) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// A CSV column name must need no quoting (RFC 4180): no ',', '"', CR or LF.
+void check_column_name(const std::string& name, const SourceLoc& loc) {
+  const auto bad = name.find_first_of(",\"\r\n");
+  if (bad == std::string::npos)
+    return;
+  const char c = name[bad];
+  const std::string what = c == ',' ? "a comma" : c == '"' ? "a double quote" : c == '\r' ? "a CR" : "a line break";
+  fail(loc, "log name '" + visible(name) + "' contains " + what,
+       "a CSV column name may not contain ',', '\"', CR or LF; choose another name");
+}
 
 // Leaf elements (param, block, connect, ...) take attributes only.
 void expect_empty(const Source& src, const pugi::xml_node& node) {
@@ -173,14 +263,17 @@ void expect_empty(const Source& src, const pugi::xml_node& node) {
   }
 }
 
-ExtraElement to_extra(const Source& src, const pugi::xml_node& node) {
+ExtraElement to_extra(const Source& src, const pugi::xml_node& node, int depth = 0) {
+  if (depth > kMaxNesting)
+    fail(src.at(node), tag_of(node) + ": elements nested deeper than " +
+                           std::to_string(kMaxNesting));
   ExtraElement e;
   e.tag = node.name();
   e.attributes = raw_attributes(src, node);
   e.loc = src.at(node);
   for (const pugi::xml_node& c : node.children())
     if (c.type() == pugi::node_element)
-      e.children.push_back(to_extra(src, c));
+      e.children.push_back(to_extra(src, c, depth + 1));
   return e;
 }
 
@@ -216,12 +309,13 @@ class Loader {
       : registry_(registry), options_(options) {}
 
   std::unique_ptr<Diagram> load_top(std::string text, const std::string& path) {
+    set_roots(path);
     Overrides set;
     set.origin = "--set";
     set.loc = SourceLoc{path, 0, 0};
     for (const auto& [name, value] : options_.overrides) set.items.push_back({name, value, {}, {}});
     const Source& src = parse(std::move(text), path);
-    chain_.push_back({canonical(path), path});
+    chain_.push_back({path.empty() ? "" : canonical(path), path});
     auto d = load_root(src, set, "", /*top=*/true);
     chain_.pop_back();
     d->source_hash = hash_.hex();
@@ -234,11 +328,49 @@ class Loader {
   };
 
   static std::string canonical(const std::string& path) {
-    if (path.empty())
-      return "";
     std::error_code ec;
-    const fs::path p = fs::weakly_canonical(fs::path(path), ec);
+    const fs::path p = fs::weakly_canonical(fs::path(path.empty() ? "." : path), ec);
     return ec ? fs::absolute(path).lexically_normal().string() : p.string();
+  }
+
+  // The directories includes may read: the top file's directory tree, then
+  // LoadOptions::include_paths, then BLOCKSIM_PATH (all canonical).
+  void set_roots(const std::string& top_path) {
+    const fs::path parent = fs::path(top_path).parent_path();
+    roots_.push_back(canonical(parent.empty() ? "." : parent.string()));
+    for (const auto& dir : options_.include_paths) {
+      std::error_code ec;
+      if (dir.empty() || !fs::is_directory(dir, ec))
+        fail(SourceLoc{}, "include path " + quote(dir) + " is not a directory");
+      search_.push_back(canonical(dir));
+    }
+    if (options_.use_blocksim_path) {
+      if (const char* env = std::getenv("BLOCKSIM_PATH")) {
+        const std::string all = env;
+        std::size_t b = 0;
+        while (b <= all.size()) {
+          std::size_t e = all.find(':', b);
+          if (e == std::string::npos)
+            e = all.size();
+          const std::string dir = all.substr(b, e - b);
+          std::error_code ec;
+          if (!dir.empty() && fs::is_directory(dir, ec))
+            search_.push_back(canonical(dir));
+          b = e + 1;
+        }
+      }
+    }
+    roots_.insert(roots_.end(), search_.begin(), search_.end());
+  }
+
+  bool allowed(const fs::path& canon) const {
+    for (const auto& root : roots_) {
+      const fs::path r(root);
+      auto [ri, ci] = std::mismatch(r.begin(), r.end(), canon.begin(), canon.end());
+      if (ri == r.end() || (std::next(ri) == r.end() && ri->empty()))
+        return true;  // `canon` is `root` or below it
+    }
+    return false;
   }
 
   const Source& parse(std::string text, const std::string& path) {
@@ -318,6 +450,7 @@ class Loader {
       bool is_string = false;
     };
     std::vector<Param> params;
+    std::unordered_map<std::string, int> first_line;  // name -> line, for duplicates
     for (const pugi::xml_node& n : body.children("param")) {
       const NodeAttrs a(src, n, {"name", "value", "type", "unit", "description"});
       expect_empty(src, n);
@@ -330,17 +463,16 @@ class Loader {
       if (!is_identifier(p.name))
         fail(p.loc, "parameter name " + quote(p.name) + " is not an identifier",
              "use letters, digits and '_', not starting with a digit");
-      for (const auto& q : params)
-        if (q.name == p.name)
-          fail(p.loc, "duplicate parameter " + quote(p.name) + " (first at line " +
-                          std::to_string(q.loc.line) + ")");
+      if (const auto [it, fresh] = first_line.emplace(p.name, p.loc.line); !fresh)
+        fail(p.loc, "duplicate parameter " + quote(p.name) + " (first at line " +
+                        std::to_string(it->second) + ")");
       params.push_back(std::move(p));
     }
 
     std::vector<std::string> names;
     for (const auto& p : params) names.push_back(p.name);
     for (const auto& item : overrides.items) {
-      if (std::find(names.begin(), names.end(), item.name) != names.end())
+      if (first_line.count(item.name))
         continue;
       std::string msg = overrides.origin + ": unknown parameter " + quote(item.name) +
                         (names.empty() ? " (the diagram has no parameters)"
@@ -375,7 +507,7 @@ class Loader {
         } catch (const ExpressionError& e) {
           const std::string via =
               o ? " (" + overrides.origin + " " + p.name + "=" + o->text + ")" : "";
-          fail(p.loc, "parameter " + quote(p.name) + via + ": " + e.what());
+          fail(p.loc, "parameter " + quote(p.name) + text::clip(via) + ": " + e.what());
         }
       }
       rec.value = format_value(v);
@@ -406,19 +538,22 @@ class Loader {
       } else if (tag == "inport") {
         const NodeAttrs a(src, n, {"name"});
         expect_empty(src, n);
-        d.add_inport(a.require("name"), a.loc());
+        d.add_inport(a.require("name", scope), a.loc());
       } else if (tag == "outport") {
         const NodeAttrs a(src, n, {"name", "from"});
         expect_empty(src, n);
-        d.add_outport(a.require("name"), a.require("from"), a.loc());
+        d.add_outport(a.require("name", scope), a.require("from", scope), a.loc());
       } else if (tag == "connect") {
         const NodeAttrs a(src, n, {"from", "to"});
         expect_empty(src, n);
-        d.connect(a.require("from"), a.require("to"), a.loc());
+        d.connect(a.require("from", scope), a.require("to", scope), a.loc());
       } else if (tag == "log") {
         const NodeAttrs a(src, n, {"signal", "name"});
         expect_empty(src, n);
-        d.log(a.require("signal"), a.get("name").value_or(""), a.loc());
+        const std::string signal = a.require("signal", scope);
+        const std::string name = a.get("name", scope).value_or("");
+        check_column_name(name.empty() ? signal : name, a.loc());
+        d.log(signal, name, a.loc());
       } else if (options_.extra_tags.count(tag)) {
         d.extras.push_back(to_extra(src, n));
       } else {
@@ -430,9 +565,7 @@ class Loader {
   [[noreturn]] void unknown_element(const Source& src, const pugi::xml_node& n) const {
     std::vector<std::string> known = kElements;
     known.insert(known.end(), options_.extra_tags.begin(), options_.extra_tags.end());
-    std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    std::string msg = "unknown element " + tag_of(n) + " (known: " + list + ")";
+    std::string msg = "unknown element <" + text::clip(n.name()) + "> (known: " + join(known) + ")";
     const auto close = closest_names(n.name(), known, 2, 1);
     if (!close.empty())
       msg += "; did you mean <" + close.front() + ">?";
@@ -485,12 +618,56 @@ class Loader {
       if (msg.find(quote(e.parameter())) == std::string::npos && !e.parameter().empty())
         msg = "attribute " + quote(e.parameter()) + ": " + msg;
       const bool unknown = msg.rfind("unknown attribute", 0) == 0;
-      fail(loc, msg, unknown ? "`blocksim blocks " + type + "` lists its parameters" : "", qid,
-           type);
+      const std::string hint = "`blocksim blocks " + type + "` lists its parameters";
+      if (!unknown && msg.rfind("missing required attribute", 0) == 0)
+        missing_and_unknown(loc, msg, hint, attrs, e.parameter(), qid, type);
+      fail(loc, msg, unknown ? hint : "", qid, type);
     } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
       fail(loc, e.what(), "", qid, type);
     }
     d.add_block(std::move(block), loc);
+  }
+
+  // The factory stopped at a missing required attribute; an attribute it never read may be
+  // that one misspelt (`<block type="Gain" gian="2"/>`): report the missing one and every
+  // unknown one (checked against the type's documented parameters), with suggestions.
+  [[noreturn]] void missing_and_unknown(const SourceLoc& loc, const std::string& missing_msg,
+                                        const std::string& hint, const Attributes& attrs,
+                                        const std::string& missing, const std::string& qid,
+                                        const std::string& type) const {
+    std::vector<std::string> known = attrs.asked();
+    if (const Registry::Entry* e = registry_.find(type))
+      for (const auto& p : e->doc.params)
+        if (std::find(known.begin(), known.end(), p.name) == known.end())
+          known.push_back(p.name);
+    std::vector<Diagnostic> ds;
+    auto add = [&](std::string msg, std::string h) {
+      Diagnostic d;
+      d.loc = loc;
+      d.block = qid;
+      d.block_type = type;
+      d.message = std::move(msg);
+      d.hint = std::move(h);
+      ds.push_back(std::move(d));
+    };
+    add(missing_msg, "");
+    std::vector<std::string> unknown;
+    for (const auto& name : attrs.unread())
+      if (std::find(known.begin(), known.end(), name) == known.end())
+        unknown.push_back(name);
+    for (const auto& name : unknown) {
+      std::string msg = "unknown attribute " + quote(name) +
+                        (known.empty() ? "" : " (known: " + join(known) + ")");
+      auto close = closest_names(name, known, 2, 1);
+      if (close.empty() && unknown.size() == 1 && !missing.empty())
+        close = {missing};  // the one unknown attribute is likely the missing one misspelt
+      if (!close.empty())
+        msg += "; " + did_you_mean(close);
+      add(msg, hint);
+    }
+    if (ds.size() == 1)
+      ds.front().hint = hint;
+    throw DiagramError(std::move(ds));
   }
 
   void load_subsystem(const Source& src, const pugi::xml_node& n, Diagram& d,
@@ -511,6 +688,23 @@ class Loader {
     }
     if (id.empty())
       fail(loc, "<subsystem> is missing required attribute 'id'");
+    // Checked before recursing: the loader's stack stays bounded whatever the input.
+    if (depth_ >= kMaxNesting)
+      fail(loc, "subsystems nested deeper than " + std::to_string(kMaxNesting) + " (at " +
+                    quote(id) + ")",
+           "the loader allows " + std::to_string(kMaxNesting) +
+               " levels of <subsystem> below the top diagram");
+    if (file) {
+      try {
+        file = scope.substitute(*file);
+      } catch (const ExpressionError& e) {
+        fail(loc, "subsystem " + quote(id) + ": attribute 'file': " + e.what());
+      }
+      if (blank(*file))
+        fail(loc, "subsystem " + quote(id) + ": attribute 'file' is empty",
+             "give the diagram file to include (relative to this file), or write the subsystem "
+             "inline");
+    }
     overrides.origin = "subsystem " + quote(id);
     for (auto& item : overrides.items) {
       // Substituted and evaluated here, in the including scope; a string parameter of the
@@ -530,40 +724,74 @@ class Loader {
         if (c.type() == pugi::node_element)
           fail(src.at(c), "subsystem " + quote(id) + " has both file= and child elements",
                "use either file=\"...\" or inline content");
+      ++depth_;
       child = load_file(src, *file, loc, overrides, inner_prefix);
+      --depth_;
     } else {
       child = std::make_unique<Diagram>(id);
       child->set_file(src.path);
       child->set_loc(loc);
       ExpressionScope inner = scope;  // inline subsystems see the enclosing parameters
       load_params(src, n, *child, inner, overrides);
+      ++depth_;
       load_elements(src, n, *child, inner, inner_prefix);
+      --depth_;
     }
     d.add_subsystem(id, std::move(child), loc);
+  }
+
+  // Where `file` (as written in a subsystem of `including`) is: beside the including file,
+  // else in the first include directory that has it. "" when nowhere.
+  std::string locate(const Source& including, const std::string& file) const {
+    const fs::path f(file);
+    const fs::path beside = (fs::path(including.path).parent_path() / f).lexically_normal();
+    std::error_code ec;
+    if (f.is_absolute() || fs::exists(beside, ec))
+      return beside.string();
+    for (const auto& dir : search_) {
+      const fs::path p = (fs::path(dir) / f).lexically_normal();
+      if (fs::exists(p, ec))
+        return p.string();
+    }
+    return "";
   }
 
   std::unique_ptr<Diagram> load_file(const Source& including, const std::string& file,
                                      const SourceLoc& from, Overrides& overrides,
                                      const std::string& prefix) {
-    const std::string path =
-        (fs::path(including.path).parent_path() / fs::path(file)).lexically_normal().string();
-    const std::string canon = canonical(path);
+    std::string path = locate(including, file);
+    if (path.empty()) {
+      const std::string beside =
+          (fs::path(including.path).parent_path() / fs::path(file)).lexically_normal().string();
+      fail(SourceLoc{},
+           "cannot open " + quote(beside) + " (included from " + from.str() + ")" +
+               (search_.empty() ? "" : "; not in the include directories either (" +
+                                           join(search_) + ")"),
+           "subsystem files are found relative to the including file, then in the --include-path "
+           "and BLOCKSIM_PATH directories");
+    }
+    std::error_code ec;
+    const fs::path real = fs::canonical(path, ec);  // symlinks and `..` resolved
+    const std::string canon = ec ? canonical(path) : real.string();
+    if (!allowed(fs::path(canon)))
+      fail(from,
+           "subsystem file " + quote(file) + " (" + quote(canon) +
+               ") is outside the directories a diagram may include from: " + join(roots_),
+           "includes stay inside the top diagram's directory tree; allow another directory "
+           "with --include-path DIR (repeatable) or BLOCKSIM_PATH=DIR1:DIR2 "
+           "(LoadOptions::include_paths from C++)");
     for (std::size_t i = 0; i < chain_.size(); ++i) {
       if (chain_[i].canonical != canon)
         continue;
       std::string cycle;
       for (std::size_t j = i; j < chain_.size(); ++j) cycle += chain_[j].display + " -> ";
-      fail(from, "include cycle: " + cycle + path);
+      fail(from, "include cycle: " + cycle + path,
+           "a subsystem file cannot include itself, directly or through other files");
     }
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-      fail(SourceLoc{}, "cannot open " + quote(path) + " (included from " + from.str() + ")",
-           "subsystem files are found relative to the including file's directory");
-    std::ostringstream text;
-    text << in.rdbuf();
+    std::string text = read_diagram_file(path, from);
 
     overrides.origin += " (" + path + ")";
-    const Source& src = parse(text.str(), path);
+    const Source& src = parse(std::move(text), path);
     chain_.push_back({canon, path});
     auto d = load_root(src, overrides, prefix, /*top=*/false);
     chain_.pop_back();
@@ -575,21 +803,16 @@ class Loader {
   ContentHash hash_;
   std::vector<std::unique_ptr<Source>> sources_;  // kept alive for the whole load
   std::vector<ChainEntry> chain_;                 // files being loaded, for include cycles
+  std::vector<std::string> roots_;   // directories includes may read (canonical)
+  std::vector<std::string> search_;  // include directories searched (canonical), in order
+  int depth_ = 0;                    // subsystem levels below the top diagram being loaded
 };
 
 }  // namespace
 
 std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
                                       const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    Diagnostic d;
-    d.message = "cannot open " + quote(path);
-    throw DiagramError(std::move(d));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return Loader(registry, options).load_top(text.str(), path);
+  return Loader(registry, options).load_top(read_diagram_file(path, SourceLoc{}), path);
 }
 
 std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,

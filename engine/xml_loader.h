@@ -14,6 +14,14 @@
 /// only its own parameters (its attributes override them, evaluated in the including scope); an
 /// inline subsystem also sees the enclosing scope. `--set` overrides top-level parameters.
 /// Every problem throws DiagramError with file:line[:column], block id/type and a hint.
+///
+/// Limits and include policy (README "Limits and include policy"):
+/// - subsystems (inline or file) nest at most kMaxNesting levels below the top diagram;
+/// - a diagram file is a regular file of at most kMaxFileBytes (no directory, device, FIFO);
+/// - `<subsystem file=...>` is found relative to the including file, else in the include
+///   directories in order; after canonicalisation (symlinks, `..`) it must lie inside the top
+///   diagram's directory tree or an include directory: LoadOptions::include_paths (the CLI's
+///   `--include-path DIR`), then the colon-separated `BLOCKSIM_PATH` environment variable.
 
 #include <memory>
 #include <set>
@@ -26,19 +34,32 @@
 
 namespace engine {
 
+/// Deepest nesting of subsystems below the top diagram ("subsystems nested deeper than 256").
+inline constexpr int kMaxNesting = 256;
+/// Largest diagram file read (64 MiB); a larger file is refused before it is read.
+inline constexpr long long kMaxFileBytes = 64ll * 1024 * 1024;
+
 struct LoadOptions {
   /// Top-level parameter overrides (`--set name=value`); an unknown name is an error.
   std::vector<std::pair<std::string, std::string>> overrides;
   /// Extra element tags kept verbatim in Diagram::extras (e.g. "figure"); any other unknown
   /// element is an error.
   std::set<std::string> extra_tags;
+  /// Directories `<subsystem file=...>` may read besides the top diagram's directory tree
+  /// (searched, in order, for a relative file not found beside the including file). Each must
+  /// be an existing directory.
+  std::vector<std::string> include_paths;
+  /// Also allow (and search) the directories of the `BLOCKSIM_PATH` environment variable
+  /// (colon-separated; empty and non-existent entries are skipped), after include_paths.
+  bool use_blocksim_path = true;
 };
 
 /// Load `path` and every subsystem file it includes (relative to the including file).
 std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
                                       const LoadOptions& options = {});
 
-/// Load from text; `path` names it in messages and anchors relative subsystem files.
+/// Load from text; `path` names it in messages and anchors relative subsystem files: the
+/// include root is the directory of `path` (the current directory when `path` has none).
 std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,
                                            const Registry& registry,
                                            const LoadOptions& options = {});
