@@ -3,7 +3,7 @@
 //   blocksim run FILE [--out DIR] [--set name=value]... [--t-end T] [--solver S] [--rtol R]
 //                [--atol A] [--max-step H] [--step H] [--output-step H] [--log ADDR[=NAME]]...
 //                [--quiet]
-//   blocksim check FILE [--set name=value]...
+//   blocksim check FILE [--set name=value]... [--include-path DIR]...
 //   blocksim blocks [TYPE]
 //   blocksim graph FILE [--set name=value]... [-o FILE.dot]
 //
@@ -52,6 +52,8 @@ run options:
   --step H             fixed step [s] (rk4, euler)
   --output-step H      logging interval [s]
   --log ADDR[=NAME]    log one more signal, e.g. --log f.out=force (repeatable)
+  --include-path DIR   let <subsystem file=...> read DIR too (repeatable; run, check, graph;
+                       also BLOCKSIM_PATH=DIR1:DIR2); by default only the diagram's own tree
   --quiet              no progress bar
 )";
 
@@ -64,6 +66,7 @@ Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
   engine::LoadOptions lo;
   lo.overrides = o.sets;
   lo.extra_tags = cli::extra_tags();
+  lo.include_paths = o.include_paths;
   Loaded l;
   l.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(o.file, reg, lo));
   std::vector<engine::LogRequest> extra;

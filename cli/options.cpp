@@ -57,6 +57,13 @@ Options parse(int argc, char** argv) {
         o.logs.emplace_back(kv, kv);
       else
         o.logs.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      if (o.logs.back().second.find_first_of(",\"\r\n") != std::string::npos)
+        throw UsageError("--log " + kv.substr(0, 200) +
+                         ": a CSV column name may not contain ',', '\"', CR or LF");
+    } else if (a == "--include-path") {
+      const std::string dir = value(i, a);
+      if (dir.empty()) throw UsageError(a + " needs a directory");
+      o.include_paths.push_back(dir);
     } else if (a == "--t-end") {
       o.settings.t_end = parse_number(a, value(i, a));
     } else if (a == "--solver") {
@@ -84,6 +91,8 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
+  if (cmd == "blocks" && !o.include_paths.empty())
+    throw UsageError("--include-path is an option of run, check and graph");
   if (cmd != "run" && cmd != "graph" && o.out)
     throw UsageError("--out is an option of run and graph");
   return o;

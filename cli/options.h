@@ -27,6 +27,7 @@ struct Options {
   std::optional<std::string> figures;  ///< --figures DIR
   std::vector<std::pair<std::string, std::string>> sets;
   std::vector<std::pair<std::string, std::string>> logs;  ///< address, name
+  std::vector<std::string> include_paths;  ///< --include-path DIR (repeatable)
   engine::SimSettings settings;                            ///< CLI overrides
   bool quiet = false;
   bool list = false;  ///< blocks --list: one line per type
