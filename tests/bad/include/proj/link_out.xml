@@ -1,0 +1,1 @@
+../lib/gain3.xml

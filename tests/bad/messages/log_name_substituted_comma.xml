@@ -1,0 +1,5 @@
+<diagram t_end="1" solver="rk4" step="0.5" output_step="0.5">
+  <param name="col" value="a,b" type="string"/>
+  <block id="c" type="Constant" value="1"/>
+  <log signal="c.out" name="${col}"/>
+</diagram>
