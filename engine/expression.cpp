@@ -348,8 +348,9 @@ std::string ExpressionScope::substitute(const std::string& text) const {
     } else {
       std::vector<std::string> known;
       for (const auto& [k, _] : strings_) known.push_back(k);
-      throw ExpressionError("in " + text::quote(text) + ": unknown parameter " + text::quote(name) +
-                            (known.empty() ? "" : " (string parameters: " + text::list(known) + ")"));
+      throw ExpressionError(
+          "in " + text::quote(text) + ": unknown parameter " + text::quote(name) +
+          (known.empty() ? "" : " (string parameters: " + text::list(known) + ")"));
     }
     i = close + 1;
   }

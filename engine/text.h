@@ -50,6 +50,8 @@ std::string lower(std::string_view s);
 std::string format_number(double x);
 
 /// A time in seconds for messages: format_number(t) (the caller writes the unit).
-inline std::string format_time(double t) { return format_number(t); }
+inline std::string format_time(double t) {
+  return format_number(t);
+}
 
 }  // namespace engine::text

@@ -246,7 +246,10 @@ void check_column_name(const std::string& name, const SourceLoc& loc) {
   if (bad == std::string::npos)
     return;
   const char c = name[bad];
-  const std::string what = c == ',' ? "a comma" : c == '"' ? "a double quote" : c == '\r' ? "a CR" : "a line break";
+  const std::string what = c == ','    ? "a comma"
+                           : c == '"'  ? "a double quote"
+                           : c == '\r' ? "a CR"
+                                       : "a line break";
   fail(loc, "log name '" + visible(name) + "' contains " + what,
        "a CSV column name may not contain ',', '\"', CR or LF; choose another name");
 }

@@ -2,9 +2,6 @@
 // files, the include policy, bounded "did you mean" work, linear parameter chains, capped
 // echoes, and messages that name every cause. Each case checks the message a user would read.
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -24,6 +21,8 @@
 #include "engine/registry.h"
 #include "engine/text.h"
 #include "engine/xml_loader.h"
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace {
 
@@ -83,9 +82,11 @@ int count(const std::string& s, const std::string& what) {
 // Inline subsystems nested `n` deep, a Gain at the bottom, its input passed down and its output
 // passed up through every level (as tests/bad's nest_inline generator).
 std::string nested_inline(int n) {
-  std::string s = "<diagram t_end=\"1\" solver=\"rk4\" step=\"0.5\" output_step=\"0.5\">\n"
-                  "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
-  for (int i = 1; i <= n; ++i) s += "<subsystem id=\"s" + std::to_string(i) + "\"><inport name=\"u\"/>\n";
+  std::string s =
+      "<diagram t_end=\"1\" solver=\"rk4\" step=\"0.5\" output_step=\"0.5\">\n"
+      "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n";
+  for (int i = 1; i <= n; ++i)
+    s += "<subsystem id=\"s" + std::to_string(i) + "\"><inport name=\"u\"/>\n";
   s += "<block id=\"g\" type=\"Gain\" k=\"2\"/><connect from=\"u\" to=\"g.in\"/>"
        "<outport name=\"y\" from=\"g.out\"/>\n";
   for (int i = n; i >= 1; --i) {
@@ -118,7 +119,7 @@ TEST_CASE("loader: inline subsystems nest up to kMaxNesting and one level more i
   const std::string m = load_message(deep);
   CHECK(m.find("subsystems nested deeper than 256") != std::string::npos);
   CHECK(m.find("deep.xml:259: subsystems nested deeper than 256 (at 's257')") !=
-        std::string::npos);  // the line of s257
+        std::string::npos);    // the line of s257
   CHECK(count(m, "\n") <= 1);  // one message (and its hint)
 
   // Far deeper (this crashed with SIGSEGV): the same single message.
@@ -131,8 +132,9 @@ TEST_CASE("loader: subsystem files nested deeper than kMaxNesting, and an includ
   const int n = engine::kMaxNesting + 1;
   dir.write("top.xml", wrap("<subsystem id=\"s\" file=\"f1.xml\"/>\n"));
   for (int i = 1; i <= n; ++i)
-    dir.write("f" + std::to_string(i) + ".xml",
-              "<diagram>\n<subsystem id=\"s\" file=\"f" + std::to_string(i + 1) + ".xml\"/>\n</diagram>\n");
+    dir.write("f" + std::to_string(i) + ".xml", "<diagram>\n<subsystem id=\"s\" file=\"f" +
+                                                    std::to_string(i + 1) +
+                                                    ".xml\"/>\n</diagram>\n");
   const std::string m = load_message((dir.path / "top.xml").string());
   CHECK(m.find("f256.xml:2: subsystems nested deeper than 256") != std::string::npos);
 
@@ -151,8 +153,9 @@ TEST_CASE("compile: passthrough chains resolve, and the resolve step limit is on
   for (int i = 0; i < n; ++i)
     body += "<subsystem id=\"p" + std::to_string(i) +
             "\"><inport name=\"u\"/><outport name=\"y\" from=\"u\"/></subsystem>"
-            "<connect from=\"" + (i ? "p" + std::to_string(i - 1) + ".y" : std::string("src.out")) +
-            "\" to=\"p" + std::to_string(i) + ".u\"/>\n";
+            "<connect from=\"" +
+            (i ? "p" + std::to_string(i - 1) + ".y" : std::string("src.out")) + "\" to=\"p" +
+            std::to_string(i) + ".u\"/>\n";
   body += "<block id=\"g\" type=\"Gain\" k=\"1\"/><connect from=\"p" + std::to_string(n - 1) +
           ".y\" to=\"g.in\"/>\n";
   std::shared_ptr<engine::Diagram> chain =
@@ -220,15 +223,17 @@ TEST_CASE("loader: non-regular, missing, empty-named and oversized diagram files
 
 TEST_CASE("loader: include policy: the top file's tree, include_paths, BLOCKSIM_PATH") {
   TempDir dir;
-  const std::string lib_file = "<diagram><inport name=\"u\"/><block id=\"g\" type=\"Gain\" k=\"3\"/>"
-                               "<connect from=\"u\" to=\"g.in\"/><outport name=\"y\" from=\"g.out\"/>"
-                               "</diagram>\n";
+  const std::string lib_file =
+      "<diagram><inport name=\"u\"/><block id=\"g\" type=\"Gain\" k=\"3\"/>"
+      "<connect from=\"u\" to=\"g.in\"/><outport name=\"y\" from=\"g.out\"/>"
+      "</diagram>\n";
   dir.write("lib/gain3.xml", lib_file);
   dir.write("proj/sub/inner.xml", lib_file);
   dir.write("proj/sibling.xml", lib_file);
-  const std::string body = "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
-                           "<subsystem id=\"s\" file=\"FILE\"/>\n"
-                           "<connect from=\"src.out\" to=\"s.u\"/>\n";
+  const std::string body =
+      "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
+      "<subsystem id=\"s\" file=\"FILE\"/>\n"
+      "<connect from=\"src.out\" to=\"s.u\"/>\n";
   auto top_with = [&](const std::string& file) {
     std::string b = body;
     b.replace(b.find("FILE"), 4, file);
@@ -265,14 +270,15 @@ TEST_CASE("loader: include policy: the top file's tree, include_paths, BLOCKSIM_
   const std::string env = "::" + (dir.path / "lib").string() + ":";
   REQUIRE(setenv("BLOCKSIM_PATH", env.c_str(), 1) == 0);
   CHECK_NOTHROW(engine::load_diagram(top_with("gain3.xml"), registry()));
-  CHECK(load_message(top_with("gain3.xml"), no_env).find("cannot open '" + (dir.path / "proj/gain3.xml").string() +
-                                                          "' (included from ") !=
+  CHECK(load_message(top_with("gain3.xml"), no_env)
+            .find("cannot open '" + (dir.path / "proj/gain3.xml").string() + "' (included from ") !=
         std::string::npos);
   unsetenv("BLOCKSIM_PATH");
 
   // load_diagram_text: the root is the directory of `path`.
   const std::string text = wrap("<subsystem id=\"s\" file=\"sibling.xml\"/>\n");
-  CHECK_NOTHROW(engine::load_diagram_text(text, (dir.path / "proj/x.xml").string(), registry(), no_env));
+  CHECK_NOTHROW(
+      engine::load_diagram_text(text, (dir.path / "proj/x.xml").string(), registry(), no_env));
   CHECK(message_of([&] {
           engine::load_diagram_text(text, (dir.path / "lib/x.xml").string(), registry(), no_env);
         }).find("lib/sibling.xml' (included from ") != std::string::npos);
@@ -285,7 +291,8 @@ TEST_CASE("closest_names: bounded work on a 1 MB name, and compile's suggestions
   // No suggestion for a name longer than kSuggestMaxLength (and no quadratic table).
   CHECK(engine::closest_names(huge, candidates, 1 << 20, 3).empty());
   // Length filter: a candidate more than max_distance longer is skipped; within it, found.
-  CHECK(engine::closest_names("gain", {"gian", "gainxxxxxxxxxx"}, 2) == std::vector<std::string>{"gian"});
+  CHECK(engine::closest_names("gain", {"gian", "gainxxxxxxxxxx"}, 2) ==
+        std::vector<std::string>{"gian"});
   CHECK(engine::closest_names("Gain", {"gain"}, 0) == std::vector<std::string>{"gain"});
   CHECK(engine::closest_names("abcdef", {"abcxyz"}, 2).empty());  // distance 3 > 2
   CHECK(engine::closest_names("abcdef", {"abcxyz"}, 3) == std::vector<std::string>{"abcxyz"});
@@ -293,8 +300,8 @@ TEST_CASE("closest_names: bounded work on a 1 MB name, and compile's suggestions
   // A connect that misspells a 1 MB id: compile's "did you mean" no longer takes a minute and
   // the message does not echo the id whole.
   const std::string id(1 << 20, 'a');
-  const std::string text = wrap("<block id=\"src\" type=\"Constant\" value=\"1\"/>\n<block id=\"" + id +
-                                "\" type=\"Gain\" k=\"2\"/>\n<connect from=\"src.out\" to=\"" +
+  const std::string text = wrap("<block id=\"src\" type=\"Constant\" value=\"1\"/>\n<block id=\"" +
+                                id + "\" type=\"Gain\" k=\"2\"/>\n<connect from=\"src.out\" to=\"" +
                                 id.substr(1) + "b.in\"/>\n");
   std::shared_ptr<engine::Diagram> d = engine::load_diagram_text(text, "long.xml", registry());
   const std::string m = message_of([&] { engine::compile(d); });
@@ -302,18 +309,21 @@ TEST_CASE("closest_names: bounded work on a 1 MB name, and compile's suggestions
   CHECK(m.size() < 16384);
 
   // compile's suggestions are case-insensitive now (the shared implementation).
-  const std::string t2 = wrap("<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
-                              "<block id=\"Gain1\" type=\"Gain\" k=\"2\"/>\n"
-                              "<connect from=\"src.out\" to=\"gain1.in\"/>\n");
+  const std::string t2 = wrap(
+      "<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
+      "<block id=\"Gain1\" type=\"Gain\" k=\"2\"/>\n"
+      "<connect from=\"src.out\" to=\"gain1.in\"/>\n");
   std::shared_ptr<engine::Diagram> d2 = engine::load_diagram_text(t2, "case.xml", registry());
-  CHECK(message_of([&] { engine::compile(d2); }).find("did you mean 'Gain1'?") != std::string::npos);
+  CHECK(message_of([&] { engine::compile(d2); }).find("did you mean 'Gain1'?") !=
+        std::string::npos);
 }
 
 TEST_CASE("parameters: a chain of 20,000 evaluates (each expression defines only its names)") {
   std::string body = "<param name=\"p0\" value=\"0\"/>\n";
   const int n = 20000;
   for (int i = 1; i < n; ++i)
-    body += "<param name=\"p" + std::to_string(i) + "\" value=\"p" + std::to_string(i - 1) + " + 1\"/>\n";
+    body += "<param name=\"p" + std::to_string(i) + "\" value=\"p" + std::to_string(i - 1) +
+            " + 1\"/>\n";
   auto d = engine::load_diagram_text(wrap(body), "chain.xml", registry());
   REQUIRE(d->params.size() == static_cast<std::size_t>(n));
   CHECK(d->params.back().value == std::to_string(n - 1));
@@ -326,17 +336,18 @@ TEST_CASE("parameters: a chain of 20,000 evaluates (each expression defines only
 }
 
 TEST_CASE("messages: a string parameter used as a number names its type") {
-  const std::string text = wrap("<param name=\"k\" value=\"abc\" type=\"string\"/>\n"
-                                "<block id=\"g\" type=\"Gain\" k=\"2*k\"/>\n");
-  const std::string m =
-      message_of([&] { engine::load_diagram_text(text, "s.xml", registry()); });
+  const std::string text = wrap(
+      "<param name=\"k\" value=\"abc\" type=\"string\"/>\n"
+      "<block id=\"g\" type=\"Gain\" k=\"2*k\"/>\n");
+  const std::string m = message_of([&] { engine::load_diagram_text(text, "s.xml", registry()); });
   CHECK(m.find("s.xml:3: block 'g' (Gain): attribute 'k': in '2*k': parameter 'k' is a string "
                "(type=\"string\"), not a number; use it as ${k} in a text attribute") == 0);
   CHECK(m.find("unknown name") == std::string::npos);
 }
 
 TEST_CASE("messages: echoed user text is capped at 200 characters") {
-  CHECK(engine::text::clip(std::string(250, 'x')) == std::string(200, 'x') + "\xE2\x80\xA6 (50 more characters)");
+  CHECK(engine::text::clip(std::string(250, 'x')) ==
+        std::string(200, 'x') + "\xE2\x80\xA6 (50 more characters)");
   CHECK(engine::text::clip("short") == "short");
   // A cut never splits a UTF-8 character (ä is 2 bytes; the cut backs up before it).
   CHECK(engine::text::clip(std::string(199, 'x') + "\xC3\xA4" + "yy").substr(0, 199) ==
@@ -369,10 +380,11 @@ TEST_CASE("messages: a missing required attribute and a misspelt one are both re
 }
 
 TEST_CASE("<log>: ${name} is substituted and a name unsafe for a CSV header is refused") {
-  const std::string ok = wrap("<param name=\"col\" value=\"force\" type=\"string\"/>\n"
-                              "<param name=\"src\" value=\"c\" type=\"string\"/>\n"
-                              "<block id=\"c\" type=\"Constant\" value=\"1\"/>\n"
-                              "<log signal=\"${src}.out\" name=\"${col}_x\"/>\n");
+  const std::string ok = wrap(
+      "<param name=\"col\" value=\"force\" type=\"string\"/>\n"
+      "<param name=\"src\" value=\"c\" type=\"string\"/>\n"
+      "<block id=\"c\" type=\"Constant\" value=\"1\"/>\n"
+      "<log signal=\"${src}.out\" name=\"${col}_x\"/>\n");
   auto d = engine::load_diagram_text(ok, "l.xml", registry());
   REQUIRE(d->logs().size() == 1);
   CHECK(d->logs()[0].signal == "c.out");
@@ -380,16 +392,21 @@ TEST_CASE("<log>: ${name} is substituted and a name unsafe for a CSV header is r
 
   for (const std::string& bad : {std::string("a,b"), std::string("a&quot;b"),
                                  std::string("a&#10;b"), std::string("a&#13;b")}) {
-    const std::string t = wrap("<block id=\"c\" type=\"Constant\" value=\"1\"/>\n"
-                               "<log signal=\"c.out\" name=\"" + bad + "\"/>\n");
+    const std::string t = wrap(
+        "<block id=\"c\" type=\"Constant\" value=\"1\"/>\n"
+        "<log signal=\"c.out\" name=\"" +
+        bad + "\"/>\n");
     const std::string m = message_of([&] { engine::load_diagram_text(t, "l.xml", registry()); });
     CHECK_MESSAGE(m.find("l.xml:3: log name '") == 0, m);
     CHECK(m.find("CSV column name") != std::string::npos);
     CHECK(count(m, "\n") == 1);  // CR/LF shown as \r, \n: the message keeps its lines
   }
   const std::string unknown = wrap("<log signal=\"${nope}.out\"/>\n");
-  CHECK(message_of([&] { engine::load_diagram_text(unknown, "l.xml", registry()); })
-            .find("l.xml:2: attribute 'signal' of <log>: in '${nope}.out': unknown parameter 'nope'") == 0);
+  CHECK(
+      message_of([&] {
+        engine::load_diagram_text(unknown, "l.xml", registry());
+      }).find("l.xml:2: attribute 'signal' of <log>: in '${nope}.out': unknown parameter 'nope'") ==
+      0);
 }
 
 TEST_CASE("text: quote, join, list, trim, is_blank, lower, format_number") {
