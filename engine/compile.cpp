@@ -60,11 +60,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return parts;
 }
 
-std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
+using text::join;
 
 // The best "did you mean" candidate, "" when none is close: the shared closest_names (one
 // implementation, bounded work), with the tolerance the compiler always used.
