@@ -35,12 +35,14 @@ void Diagram::check_new_id(const std::string& id, const SourceLoc& loc) const {
 void Diagram::add_block(std::unique_ptr<Block> block, SourceLoc loc) {
   ENGINE_DEMAND(block != nullptr);
   check_new_id(block->id(), loc);
+  block_index_.emplace(block->id(), static_cast<int>(blocks_.size()));
   blocks_.push_back({std::move(block), std::move(loc)});
 }
 
 Diagram& Diagram::add_subsystem(std::string id, std::unique_ptr<Diagram> sub, SourceLoc loc) {
   ENGINE_DEMAND(sub != nullptr);
   check_new_id(id, loc);
+  subsystem_index_.emplace(id, static_cast<int>(subsystems_.size()));
   subsystems_.push_back({std::move(id), std::move(sub), std::move(loc)});
   return *subsystems_.back().diagram;
 }
@@ -52,6 +54,7 @@ void Diagram::add_inport(std::string name, SourceLoc loc) {
     d.message = "duplicate inport '" + name + "'";
     throw DiagramError(d);
   }
+  inport_index_.emplace(name, static_cast<int>(inports_.size()));
   inports_.push_back({std::move(name), std::move(loc)});
 }
 
@@ -62,6 +65,7 @@ void Diagram::add_outport(std::string name, std::string from, SourceLoc loc) {
     d.message = "duplicate outport '" + name + "'";
     throw DiagramError(d);
   }
+  outport_index_.emplace(name, static_cast<int>(outports_.size()));
   outports_.push_back({std::move(name), std::move(from), std::move(loc)});
 }
 
@@ -75,27 +79,28 @@ void Diagram::log(std::string signal, std::string name, SourceLoc loc) {
 }
 
 const Block* Diagram::find_block(const std::string& id) const {
-  for (const auto& b : blocks_)
-    if (b.block->id() == id) return b.block.get();
-  return nullptr;
+  const auto it = block_index_.find(id);
+  return it == block_index_.end() ? nullptr : blocks_[it->second].block.get();
+}
+
+int Diagram::find_block_index(const std::string& id) const {
+  const auto it = block_index_.find(id);
+  return it == block_index_.end() ? -1 : it->second;
 }
 
 const Diagram* Diagram::find_subsystem(const std::string& id) const {
-  for (const auto& s : subsystems_)
-    if (s.id == id) return s.diagram.get();
-  return nullptr;
+  const auto it = subsystem_index_.find(id);
+  return it == subsystem_index_.end() ? nullptr : subsystems_[it->second].diagram.get();
 }
 
 const Inport* Diagram::find_inport(const std::string& name) const {
-  for (const auto& p : inports_)
-    if (p.name == name) return &p;
-  return nullptr;
+  const auto it = inport_index_.find(name);
+  return it == inport_index_.end() ? nullptr : &inports_[it->second];
 }
 
 const Outport* Diagram::find_outport(const std::string& name) const {
-  for (const auto& p : outports_)
-    if (p.name == name) return &p;
-  return nullptr;
+  const auto it = outport_index_.find(name);
+  return it == outport_index_.end() ? nullptr : &outports_[it->second];
 }
 
 }  // namespace engine

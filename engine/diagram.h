@@ -13,6 +13,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/block.h"
@@ -122,7 +124,10 @@ class Diagram {
   const std::vector<Connection>& connections() const { return connections_; }
   const std::vector<LogRequest>& logs() const { return logs_; }
 
+  /// Lookups by id or name (hashed: constant time); nullptr when absent.
   const Block* find_block(const std::string& id) const;
+  /// Position of block `id` in blocks(), -1 when absent.
+  int find_block_index(const std::string& id) const;
   const Diagram* find_subsystem(const std::string& id) const;
   const Inport* find_inport(const std::string& name) const;
   const Outport* find_outport(const std::string& name) const;
@@ -145,6 +150,10 @@ class Diagram {
   std::vector<Outport> outports_;
   std::vector<Connection> connections_;
   std::vector<LogRequest> logs_;
+  // Index into blocks_ / subsystems_ / inports_ / outports_ by id or name. Block ids are viewed
+  // in place (a Block never moves and its id never changes).
+  std::unordered_map<std::string_view, int> block_index_;
+  std::unordered_map<std::string, int> subsystem_index_, inport_index_, outport_index_;
 };
 
 }  // namespace engine
