@@ -5,7 +5,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <numbers>
+#include <optional>
 #include <string_view>
 
 #include "engine/muparser_support.h"
@@ -139,14 +141,34 @@ std::vector<std::string> split_top(const std::string& s, char sep) {
   return out;
 }
 
+// A plain decimal number, optionally negated ("2", "-1.5e-3", ".5"): its value, read as
+// muparser reads it (correctly rounded; "-x" is the exact negation). Anything else (names,
+// operators, "inf", out-of-range exponents) is left to the parser.
+std::optional<double> plain_number(std::string_view text) {
+  const bool negative = !text.empty() && text.front() == '-';
+  if (negative)
+    text.remove_prefix(1);
+  if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text.front())) || text.front() == '.'))
+    return std::nullopt;
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size())
+    return std::nullopt;
+  return negative ? -v : v;
+}
+
 class Evaluator {
  public:
-  explicit Evaluator(const std::map<std::string, Value>& values) : values_(values) {}
+  // `parser` gives the scope's parser (built on first use; it may throw muparser's errors).
+  Evaluator(const std::map<std::string, Value>& values, std::function<mu::Parser&()> parser)
+      : values_(values), parser_(std::move(parser)) {}
 
   Value eval(const std::string& raw) const {
     const std::string text = trim(raw);
     if (text.empty())
       throw EvalProblem{"empty expression"};
+    if (const auto v = plain_number(text))
+      return Value::Constant(1, 1, *v);
     if (text.front() == '[')
       return literal(text);
     if (is_identifier(text)) {
@@ -218,12 +240,8 @@ class Evaluator {
   }
 
   double scalar(const std::string& text) const {
-    mu::Parser p;
     try {
-      for (const auto& [name, value] : values_)
-        if (value.size() == 1)
-          p.DefineConst(name, value(0, 0));
-      mup::define_functions(p);
+      mu::Parser& p = parser_();
       p.SetExpr(text);
       const double v = p.Eval();
       if (p.GetNumResults() != 1)
@@ -256,6 +274,7 @@ class Evaluator {
   }
 
   const std::map<std::string, Value>& values_;
+  std::function<mu::Parser&()> parser_;
 };
 
 // Shortest round-trip text of one number: fixed notation for moderate magnitudes, else
@@ -289,13 +308,30 @@ std::string format_number(double x) {
 
 }  // namespace
 
+struct ExpressionScope::Parser {
+  mu::Parser p;
+};
+
 ExpressionScope::ExpressionScope() {
   set("pi", std::numbers::pi);
   set("e", std::numbers::e);
 }
 
+ExpressionScope::~ExpressionScope() = default;
+ExpressionScope::ExpressionScope(const ExpressionScope& other)
+    : values_(other.values_), strings_(other.strings_) {}
+ExpressionScope& ExpressionScope::operator=(const ExpressionScope& other) {
+  values_ = other.values_;
+  strings_ = other.strings_;
+  parser_.reset();
+  return *this;
+}
+ExpressionScope::ExpressionScope(ExpressionScope&&) noexcept = default;
+ExpressionScope& ExpressionScope::operator=(ExpressionScope&&) noexcept = default;
+
 void ExpressionScope::set(const std::string& name, Value value) {
   values_[name] = std::move(value);
+  parser_.reset();
 }
 
 const Value* ExpressionScope::find(const std::string& name) const {
@@ -310,8 +346,21 @@ std::vector<std::string> ExpressionScope::names() const {
 }
 
 Value ExpressionScope::evaluate(const std::string& text) const {
+  if (const auto v = plain_number(trim(text)))  // the common case: no parser needed
+    return Value::Constant(1, 1, *v);
+  auto parser = [this]() -> mu::Parser& {
+    if (!parser_) {
+      auto cache = std::make_unique<Parser>();
+      for (const auto& [name, value] : values_)
+        if (value.size() == 1)
+          cache->p.DefineConst(name, value(0, 0));
+      mup::define_functions(cache->p);
+      parser_ = std::move(cache);
+    }
+    return parser_->p;
+  };
   try {
-    return Evaluator(values_).eval(text);
+    return Evaluator(values_, parser).eval(text);
   } catch (const EvalProblem& p) {
     throw ExpressionError("in '" + trim(text) + "': " + p.message);
   }

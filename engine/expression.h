@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,10 +31,22 @@ class ExpressionError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Named values and the evaluation of expressions over them.
+///
+/// Plain numbers ("2", "-1.5e-3", and the elements of "[1 2; 3 4]") are read directly
+/// (std::from_chars, the same correctly rounded value muparser reads); anything else goes
+/// through one muparser instance per scope, built on first use and rebuilt after set() (so
+/// evaluate() is not safe to call on one scope from two threads at once; copies do not share
+/// it).
 class ExpressionScope {
  public:
   /// A scope with the constants pi and e.
   ExpressionScope();
+  ~ExpressionScope();
+  ExpressionScope(const ExpressionScope& other);
+  ExpressionScope& operator=(const ExpressionScope& other);
+  ExpressionScope(ExpressionScope&&) noexcept;
+  ExpressionScope& operator=(ExpressionScope&&) noexcept;
 
   void set(const std::string& name, Value value);
   void set(const std::string& name, double value) { set(name, Value::Constant(1, 1, value)); }
@@ -54,8 +67,11 @@ class ExpressionScope {
   std::string substitute(const std::string& text) const;
 
  private:
+  struct Parser;  // muparser with the scalar values defined as constants
+
   std::map<std::string, Value> values_;
   std::map<std::string, std::string> strings_;
+  mutable std::unique_ptr<Parser> parser_;  // cache for evaluate(); reset by set()
 };
 
 /// Format a value for messages and metadata: "2", "[1 2 3]", "[1 2; 3 4]".
