@@ -245,8 +245,9 @@ class Loader {
     hash_.add(text);
     sources_.push_back(std::make_unique<Source>(path, std::move(text)));
     Source& src = *sources_.back();
-    const pugi::xml_parse_result r = src.doc.load_buffer(src.text.data(), src.text.size(),
-                                                         pugi::parse_default, pugi::encoding_utf8);
+    // In place: the text is not needed after parsing (line_starts holds what messages need).
+    const pugi::xml_parse_result r = src.doc.load_buffer_inplace(
+        src.text.data(), src.text.size(), pugi::parse_default, pugi::encoding_utf8);
     if (!r)
       fail(src.at_offset(r.offset, true), std::string("malformed XML: ") + r.description());
     int roots = 0;
