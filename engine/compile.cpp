@@ -1,7 +1,7 @@
 #include "engine/compile.h"
 
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 #include <map>
@@ -14,7 +14,7 @@
 namespace engine {
 namespace {
 
-using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+using PortGraph = boost::compressed_sparse_row_graph<boost::directedS>;
 
 /// A resolved signal source: output `output` of flat block `block`.
 struct Src {
@@ -30,7 +30,7 @@ struct Scope {
   Scope* parent = nullptr;
   std::string id;                ///< id in the parent ("" for the root)
   SourceLoc loc;                 ///< where the parent declared it
-  std::map<std::string, int> blocks;                      ///< local id -> flat block
+  int first_block = 0;  ///< flat index of the diagram's first block (its blocks are consecutive)
   std::map<std::string, std::unique_ptr<Scope>> children;
   /// Inport bindings, set by the parent's connections: name -> (connection in parent).
   std::map<std::string, const Connection*> bindings;
@@ -38,6 +38,19 @@ struct Scope {
   std::set<std::string> resolving;                        ///< cycle guard
 
   std::string qualified(const std::string& local) const { return prefix + local; }
+  /// Flat index of the block with local id `local`, -1 if there is none.
+  int block(const std::string& local) const {
+    const int i = diagram->find_block_index(local);
+    return i < 0 ? -1 : first_block + i;
+  }
+  /// Local ids of blocks (sorted), then of subsystems (sorted), for "did you mean".
+  std::vector<std::string> local_names() const {
+    std::vector<std::string> names;
+    for (const auto& entry : diagram->blocks()) names.push_back(entry.block->id());
+    std::sort(names.begin(), names.end());
+    for (const auto& [id, _] : children) names.push_back(id);
+    return names;
+  }
   std::string label() const {
     return parent ? "subsystem '" + prefix.substr(0, prefix.size() - 1) + "'"
                   : "diagram '" + diagram->name() + "'";
@@ -100,6 +113,9 @@ class Compiler {
   void infer_shapes();
   void layout();
   void order();
+  template <class OutV, class Owner>
+  void report_loops(const PortGraph& g, int nv, const std::vector<int>& edge_of_input, OutV out_v,
+                    Owner owner);
   void collect_rates();
   void resolve_logs(const std::vector<LogRequest>& extra_logs);
 
@@ -111,16 +127,19 @@ class Compiler {
     return "block '" + flat_[b].qid + "' (" + flat_[b].block->type() + ")";
   }
 
+  // Blocks and connections point at their declarations (the diagram outlives the compiler).
   struct Flat {
     const Block* block;
     std::string qid;
-    SourceLoc loc;
+    const SourceLoc* loc;
   };
   struct FlatEdge {
     Src src;
     int dst_block, dst_input;
-    SourceLoc loc;
-    std::string text;  ///< "connect 'a.out' -> 'b.in'"
+    const Connection* conn;
+    const SourceLoc& loc() const { return conn->loc; }
+    /// "connect 'a.out' -> 'b.in'"
+    std::string text() const { return "connect '" + conn->from + "' -> '" + conn->to + "'"; }
   };
 
   std::shared_ptr<const Diagram> diagram_;
@@ -148,9 +167,9 @@ void Compiler::error(const SourceLoc& loc, std::string message, std::string hint
 }
 
 void Compiler::flatten(Scope& scope) {
+  scope.first_block = static_cast<int>(flat_.size());
   for (const auto& entry : scope.diagram->blocks()) {
-    scope.blocks[entry.block->id()] = static_cast<int>(flat_.size());
-    flat_.push_back({entry.block.get(), scope.qualified(entry.block->id()), entry.loc});
+    flat_.push_back({entry.block.get(), scope.qualified(entry.block->id()), &entry.loc});
   }
   for (const auto& sub : scope.diagram->subsystems()) {
     auto child = std::make_unique<Scope>();
@@ -214,8 +233,8 @@ Src Compiler::resolve_source(Scope& scope, const std::string& address, const Sou
     return {};
   }
   const std::string& head = parts[0];
-  if (auto it = scope.blocks.find(head); it != scope.blocks.end()) {
-    const Block& blk = *flat_[it->second].block;
+  if (const int b = scope.block(head); b >= 0) {
+    const Block& blk = *flat_[b].block;
     if (parts.size() > 2) {
       error(loc, "'" + address + "': '" + head + "' is a block, not a subsystem");
       return {};
@@ -226,13 +245,13 @@ Src Compiler::resolve_source(Scope& scope, const std::string& address, const Sou
       for (const auto& o : blk.outputs()) outs.push_back(o.name);
       std::string hint;
       if (std::string c = closest(parts[1], outs); !c.empty()) hint = "did you mean '" + c + "'?";
-      std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(it->second);
+      std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(b);
       msg += outs.empty() ? " (it has no outputs)" : " (outputs: " + join(outs) + ")";
       if (blk.input_index(parts[1]) >= 0) msg += "; '" + parts[1] + "' is an input";
       error(loc, msg, hint);
       return {};
     }
-    return {it->second, k};
+    return {b, k};
   }
   if (auto it = scope.children.find(head); it != scope.children.end()) {
     Scope& child = *it->second;
@@ -252,9 +271,7 @@ Src Compiler::resolve_source(Scope& scope, const std::string& address, const Sou
     std::string rest = address.substr(head.size() + 1);
     return resolve_source(child, rest, loc, depth + 1);
   }
-  std::vector<std::string> names;
-  for (const auto& [id, _] : scope.blocks) names.push_back(id);
-  for (const auto& [id, _] : scope.children) names.push_back(id);
+  const std::vector<std::string> names = scope.local_names();
   std::string hint;
   if (std::string c = closest(head, names); !c.empty()) hint = "did you mean '" + c + "'?";
   error(loc, "unknown block or subsystem '" + head + "' in " + scope.label() + " (address '" +
@@ -290,32 +307,29 @@ void Compiler::connect_all(Scope& scope) {
   for (const Connection& c : scope.diagram->connections()) {
     const std::vector<std::string> to = split(c.to, '.');
     if (to.size() == 2 && scope.children.count(to[0])) continue;  // handled above
-    const std::string text = "connect '" + c.from + "' -> '" + c.to + "'";
+    auto text = [&c] { return "connect '" + c.from + "' -> '" + c.to + "'"; };  // for messages
     if (to.size() != 2 || to[0].empty() || to[1].empty()) {
       std::string hint = "a destination is 'block.port' or 'subsystem.inport'";
       if (to.size() > 2 && scope.children.count(to[0]))
         hint = "connections drive ports of their own level; declare an <inport> in subsystem '" +
                to[0] + "' and connect to '" + to[0] + ".<inport>'";
-      error(c.loc, text + ": malformed destination '" + c.to + "'", hint);
+      error(c.loc, text() + ": malformed destination '" + c.to + "'", hint);
       continue;
     }
-    auto it = scope.blocks.find(to[0]);
-    if (it == scope.blocks.end()) {
-      std::vector<std::string> names;
-      for (const auto& [id, __] : scope.blocks) names.push_back(id);
-      for (const auto& [id, __] : scope.children) names.push_back(id);
+    const int b = scope.block(to[0]);
+    if (b < 0) {
+      const std::vector<std::string> names = scope.local_names();
       std::string hint;
       if (std::string cl = closest(to[0], names); !cl.empty()) hint = "did you mean '" + cl + "'?";
-      error(c.loc, text + ": unknown block '" + to[0] + "' in " + scope.label(), hint);
+      error(c.loc, text() + ": unknown block '" + to[0] + "' in " + scope.label(), hint);
       continue;
     }
-    const int b = it->second;
     const Block& blk = *flat_[b].block;
     const int k = blk.input_index(to[1]);
     if (k < 0) {
       std::vector<std::string> ins;
       for (const auto& i : blk.inputs()) ins.push_back(i.name);
-      std::string msg = text + ": unknown input port '" + to[1] + "' of " + describe_block(b);
+      std::string msg = text() + ": unknown input port '" + to[1] + "' of " + describe_block(b);
       msg += ins.empty() ? " (it has no inputs)" : " (inputs: " + join(ins) + ")";
       if (blk.output_index(to[1]) >= 0) msg += "; '" + to[1] + "' is an output";
       std::string hint;
@@ -329,13 +343,13 @@ void Compiler::connect_all(Scope& scope) {
       const FlatEdge& prev = edges_[driver_[b][k]];
       error(c.loc, "input '" + to[1] + "' of " + describe_block(b) + " is driven twice: by '" +
                        port_name(prev.src.block, prev.src.output, true) + "' (" +
-                       prev.loc.str() + ") and by '" +
+                       prev.loc().str() + ") and by '" +
                        port_name(src.block, src.output, true) + "'",
             "an input has exactly one source; remove one of the connections", -1, to[1]);
       continue;
     }
     driver_[b][k] = static_cast<int>(edges_.size());
-    edges_.push_back({src, b, k, c.loc, text});
+    edges_.push_back({src, b, k, &c});
   }
   // Outports must resolve even when nobody uses them (a typo there is still a typo).
   for (const Outport& op : scope.diagram->outports()) {
@@ -348,7 +362,7 @@ void Compiler::check_unconnected() {
     const Block& blk = *flat_[b].block;
     for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
       if (driver_[b][k] < 0) {
-        error(flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
+        error(*flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
               "every input needs a source; connect '" + port_name(b, k, false) + "'", b,
               blk.inputs()[k].name);
       }
@@ -356,50 +370,110 @@ void Compiler::check_unconnected() {
   }
 }
 
+// Shapes are inferred as a synchronous fixed point, in rounds: first every connection copies a
+// known source shape to an unknown destination, then every block derives what it can from its
+// own ports (SizeContext). A block reads and writes only its own ports, so within a round the
+// blocks are independent and the result does not depend on the order they are visited in.
+// Phase 1 repeats rounds until nothing changes; phase 2 does the same with final_pass() true
+// (defaults allowed), so a default is applied only where phase 1 left a shape unknown, and
+// applied by every such block in the same round. A last round reports the blocks' errors.
+//
+// Only what can change is visited: a round propagates the connections whose source became
+// known in the previous round and calls the blocks whose ports changed since their last call
+// (a block's result depends on its ports alone). Every port changes at most once (from unknown
+// to known), so the whole inference is linear in ports + connections, whatever the depth.
 void Compiler::infer_shapes() {
   const int nb = static_cast<int>(flat_.size());
   in_shape_.resize(nb);
   out_shape_.resize(nb);
+  std::vector<int> out_base(nb + 1, 0);  // flat index of (block, output): out_base[b] + k
   for (int b = 0; b < nb; ++b) {
     for (const auto& i : flat_[b].block->inputs()) in_shape_[b].push_back(i.shape);
     for (const auto& o : flat_[b].block->outputs()) out_shape_[b].push_back(o.shape);
+    out_base[b + 1] = out_base[b] + static_cast<int>(out_shape_[b].size());
   }
-  auto pass = [&](bool final_pass, bool collect) {
+  // Connections leaving each output (compressed rows, in connection order).
+  std::vector<int> fanout_begin(out_base[nb] + 1, 0), fanout(edges_.size());
+  for (const FlatEdge& e : edges_) ++fanout_begin[out_base[e.src.block] + e.src.output + 1];
+  for (int k = 0; k < out_base[nb]; ++k) fanout_begin[k + 1] += fanout_begin[k];
+  {
+    std::vector<int> fill(fanout_begin.begin(), fanout_begin.end() - 1);
+    for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
+      fanout[fill[out_base[edges_[e].src.block] + edges_[e].src.output]++] = e;
+  }
+
+  std::vector<int> pending_edges;  // connections to propagate in the next round
+  std::vector<int> blocks_now, next_blocks;    // blocks to call this / next round
+  std::vector<int> queued(nb, -1);             // round a block is queued for (no duplicates)
+  std::vector<char> was_known;
+  int round = 0;
+  auto queue = [&](int b, int r, std::vector<int>& list) {
+    if (queued[b] == r) return;
+    queued[b] = r;
+    list.push_back(b);
+  };
+  // One round; returns whether anything changed.
+  auto run_round = [&](bool final_pass) {
+    ++round;
     bool changed = false;
-    for (const FlatEdge& e : edges_) {
-      const Shape s = out_shape_[e.src.block][e.src.output];
-      Shape& d = in_shape_[e.dst_block][e.dst_input];
+    blocks_now.swap(next_blocks);  // queued for this round already
+    for (int e : pending_edges) {
+      const FlatEdge& fe = edges_[e];
+      const Shape s = out_shape_[fe.src.block][fe.src.output];
+      Shape& d = in_shape_[fe.dst_block][fe.dst_input];
       if (s.known() && !d.known()) {
         d = s;
         changed = true;
+        queue(fe.dst_block, round, blocks_now);
       }
     }
-    for (int b = 0; b < nb; ++b) {
-      SizeContext ctx(*flat_[b].block, in_shape_[b], out_shape_[b], final_pass);
+    pending_edges.clear();
+    for (int b : blocks_now) {
+      std::vector<Shape>& outs = out_shape_[b];
+      was_known.resize(outs.size());
+      for (std::size_t k = 0; k < outs.size(); ++k) was_known[k] = outs[k].known();
+      SizeContext ctx(*flat_[b].block, in_shape_[b], outs, final_pass);
       flat_[b].block->infer_sizes(ctx);
-      changed = changed || ctx.changed();
-      if (collect) {
-        for (const auto& m : ctx.errors()) error(flat_[b].loc, m, "", b);
+      if (!ctx.changed()) continue;
+      changed = true;
+      queue(b, round + 1, next_blocks);
+      for (std::size_t k = 0; k < outs.size(); ++k) {
+        if (was_known[k] || !outs[k].known()) continue;
+        const int o = out_base[b] + static_cast<int>(k);
+        pending_edges.insert(pending_edges.end(), fanout.begin() + fanout_begin[o],
+                             fanout.begin() + fanout_begin[o + 1]);
       }
     }
+    blocks_now.clear();
     return changed;
   };
+  auto all_blocks = [&] {
+    for (int b = 0; b < nb; ++b) queue(b, round + 1, next_blocks);
+  };
+  // The same round limit as a plain sweep would need at most (a guard; never reached).
   const int limit = 4 * nb + 16;
+  for (int e = 0; e < static_cast<int>(edges_.size()); ++e) pending_edges.push_back(e);
+  all_blocks();
   int n = 0;
-  while (pass(false, false) && ++n < limit) {
+  while (run_round(false) && ++n < limit) {
   }
+  all_blocks();  // final_pass() differs: every block is asked again
   n = 0;
-  while (pass(true, false) && ++n < limit) {
+  while (run_round(true) && ++n < limit) {
   }
-  pass(true, true);  // one last pass reports the blocks' own size errors
+  for (int b = 0; b < nb; ++b) {  // one last round reports the blocks' own size errors
+    SizeContext ctx(*flat_[b].block, in_shape_[b], out_shape_[b], true);
+    flat_[b].block->infer_sizes(ctx);
+    for (const auto& m : ctx.errors()) error(*flat_[b].loc, m, "", b);
+  }
 
   for (const FlatEdge& e : edges_) {
     const Shape s = out_shape_[e.src.block][e.src.output];
     const Shape d = in_shape_[e.dst_block][e.dst_input];
     if (s.known() && d.known() && !(s == d)) {
       const std::string in_name = flat_[e.dst_block].block->inputs()[e.dst_input].name;
-      error(e.loc,
-            e.text + ":\n  input '" + in_name + "' of " + describe_block(e.dst_block) +
+      error(e.loc(),
+            e.text() + ":\n  input '" + in_name + "' of " + describe_block(e.dst_block) +
                 " expects size " + d.str() + ", got " + s.str() + " from '" +
                 port_name(e.src.block, e.src.output, true) + "'",
             "", -1, in_name);
@@ -409,12 +483,12 @@ void Compiler::infer_shapes() {
     const Block& blk = *flat_[b].block;
     for (int k = 0; k < static_cast<int>(blk.outputs().size()); ++k) {
       if (!out_shape_[b][k].known())
-        error(flat_[b].loc, "cannot infer the size of output '" + blk.outputs()[k].name + "'",
+        error(*flat_[b].loc, "cannot infer the size of output '" + blk.outputs()[k].name + "'",
               "connect its inputs, or give the size through the block's parameters", b);
     }
     for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
       if (!in_shape_[b][k].known() && driver_[b][k] >= 0)
-        error(flat_[b].loc, "cannot infer the size of input '" + blk.inputs()[k].name + "'", "",
+        error(*flat_[b].loc, "cannot infer the size of input '" + blk.inputs()[k].name + "'", "",
               b);
     }
   }
@@ -424,12 +498,22 @@ void Compiler::layout() {
   EvalTables& t = out_->tables;
   const int nb = static_cast<int>(flat_.size());
   t.blocks.resize(nb);
+  std::size_t num_in = 0, num_out = 0;
+  for (int b = 0; b < nb; ++b) {
+    num_in += in_shape_[b].size();
+    num_out += out_shape_[b].size();
+  }
+  t.input_offset.reserve(num_in);
+  t.input_shape.reserve(num_in);
+  t.output_offset.reserve(num_out);
+  t.output_shape.reserve(num_out);
+  out_->edges.reserve(edges_.size());
   // Outputs first: their offsets are needed for the inputs.
   for (int b = 0; b < nb; ++b) {
     BlockLayout& L = t.blocks[b];
     L.block = flat_[b].block;
     L.id = flat_[b].qid;
-    L.loc = flat_[b].loc;
+    L.loc = *flat_[b].loc;
     L.output_begin = static_cast<int>(t.output_offset.size());
     for (const Shape& s : out_shape_[b]) {
       t.output_offset.push_back(t.num_signals);
@@ -458,7 +542,7 @@ void Compiler::layout() {
     std::vector<std::string> errors;
     detail::place_slots(t, L, *flat_[b].block, in_shape_[b], out_shape_[b], flat_[b].qid, init,
                         errors);
-    for (const auto& m : errors) error(flat_[b].loc, m, "", b);
+    for (const auto& m : errors) error(*flat_[b].loc, m, "", b);
     if (L.x_size > 0) out_->state_blocks.push_back(b);
     if (L.g_size > 0) out_->zc_blocks.push_back(b);
     if (L.mem_size > 0 || L.x_size > 0) out_->major_blocks.push_back(b);
@@ -474,32 +558,33 @@ void Compiler::layout() {
   out_->xd0 = Eigen::Map<Eigen::VectorXd>(xd0.data(), static_cast<Eigen::Index>(xd0.size()));
   out_->mem0 = Eigen::Map<Eigen::VectorXd>(mem0.data(), static_cast<Eigen::Index>(mem0.size()));
   for (const FlatEdge& e : edges_)
-    out_->edges.push_back({e.src.block, e.src.output, e.dst_block, e.dst_input, e.loc});
+    out_->edges.push_back({e.src.block, e.src.output, e.dst_block, e.dst_input, e.loc()});
 }
 
 void Compiler::collect_rates() {
+  std::map<std::pair<double, double>, int> rate_index;
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
     const SampleTime& st = flat_[b].block->sample_time();
     BlockLayout& L = out_->tables.blocks[b];
     if (st.kind == SampleTime::Kind::kConstant) {
       L.rate = -2;
       if (!flat_[b].block->inputs().empty())
-        error(flat_[b].loc, "a block with constant sample time cannot have inputs", "", b);
+        error(*flat_[b].loc, "a block with constant sample time cannot have inputs", "", b);
       continue;
     }
     if (!st.is_discrete()) continue;
     if (!(st.period > 0.0) || !(st.offset >= 0.0) || !(st.offset < st.period)) {
-      error(flat_[b].loc,
+      error(*flat_[b].loc,
             "sample time needs period > 0 and 0 <= offset < period, got period " +
                 std::to_string(st.period) + " s, offset " + std::to_string(st.offset) + " s",
             "", b);
       continue;
     }
-    int r = -1;
-    for (int k = 0; k < static_cast<int>(out_->rates.size()); ++k)
-      if (out_->rates[k].period == st.period && out_->rates[k].offset == st.offset) r = k;
-    if (r < 0) {
-      r = static_cast<int>(out_->rates.size());
+    // Rates in order of first use; period and offset are finite here, so `<` is a strict order.
+    const auto [it, is_new] = rate_index.try_emplace({st.period, st.offset},
+                                                      static_cast<int>(out_->rates.size()));
+    const int r = it->second;
+    if (is_new) {
       out_->rates.push_back({st.period, st.offset});
       out_->discrete_blocks.emplace_back();
     }
@@ -514,43 +599,107 @@ void Compiler::order() {
   for (int b = 0; b < nb; ++b)
     base[b + 1] = base[b] + static_cast<int>(flat_[b].block->inputs().size() +
                                               flat_[b].block->outputs().size());
+  const int nv = base[nb];
   auto in_v = [&](int b, int k) { return base[b] + k; };
   auto out_v = [&](int b, int k) {
     return base[b] + static_cast<int>(flat_[b].block->inputs().size()) + k;
   };
-  PortGraph g(base[nb]);
-  // Which connection drives an input vertex (for loop reports).
-  std::vector<int> edge_of_input(base[nb], -1);
+  // Arcs in the order they are declared: connections (output -> input), then per block and
+  // output the feedthrough arcs (input -> output), each once. The graph keeps, per vertex, its
+  // out-arcs in this order, which fixes the order the searches below visit them in.
+  std::vector<std::pair<int, int>> arcs;
+  arcs.reserve(edges_.size() + static_cast<std::size_t>(nv));
+  std::vector<int> edge_of_input(nv, -1);  // which connection drives an input (loop reports)
   for (int e = 0; e < static_cast<int>(edges_.size()); ++e) {
     const FlatEdge& fe = edges_[e];
-    boost::add_edge(out_v(fe.src.block, fe.src.output), in_v(fe.dst_block, fe.dst_input), g);
+    arcs.emplace_back(out_v(fe.src.block, fe.src.output), in_v(fe.dst_block, fe.dst_input));
     edge_of_input[in_v(fe.dst_block, fe.dst_input)] = e;
   }
+  std::vector<int> ports;
   for (int b = 0; b < nb; ++b) {
     const Block& blk = *flat_[b].block;
-    for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o)
-      for (int i = 0; i < static_cast<int>(blk.inputs().size()); ++i)
-        if (blk.outputs()[o].feedthrough.contains(InputPort{i}))
-          boost::add_edge(in_v(b, i), out_v(b, o), g);
+    const int nin = static_cast<int>(blk.inputs().size());
+    for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o) {
+      const Feedthrough& ft = blk.outputs()[o].feedthrough;
+      ports.clear();
+      if (ft.is_all()) {
+        for (int i = 0; i < nin; ++i) ports.push_back(i);
+      } else {
+        for (InputPort p : ft.ports())
+          if (p.index >= 0 && p.index < nin) ports.push_back(p.index);
+        std::sort(ports.begin(), ports.end());
+        ports.erase(std::unique(ports.begin(), ports.end()), ports.end());
+      }
+      for (int i : ports) arcs.emplace_back(in_v(b, i), out_v(b, o));
+    }
   }
-  std::vector<int> component(base[nb]);
+  // Stable counting sort by source: compressed rows, out-arcs of each vertex in declared order.
+  std::vector<std::pair<int, int>> sorted(arcs.size());
+  {
+    std::vector<int> start(nv + 1, 0);
+    for (const auto& a : arcs) ++start[a.first + 1];
+    for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
+    for (const auto& a : arcs) sorted[start[a.first]++] = a;
+  }
+  arcs.clear();
+  arcs.shrink_to_fit();
+  const PortGraph g(boost::edges_are_sorted, sorted.begin(), sorted.end(),
+                    static_cast<std::size_t>(nv));
+  sorted.clear();
+  sorted.shrink_to_fit();
+
+  std::vector<int> vertex_block(nv);  // owner block of every vertex
+  for (int b = 0; b < nb; ++b)
+    std::fill(vertex_block.begin() + base[b], vertex_block.begin() + base[b + 1], b);
+  auto owner = [&](int v) {
+    const int b = vertex_block[v];
+    return std::pair<int, int>{b, v - base[b]};
+  };
+
+  std::vector<PortGraph::vertex_descriptor> rev;
+  rev.reserve(static_cast<std::size_t>(nv));
+  try {
+    boost::topological_sort(g, std::back_inserter(rev));
+  } catch (const boost::not_a_dag&) {  // a cycle: report every algebraic loop
+    report_loops(g, nv, edge_of_input, out_v, owner);
+    return;
+  }
+  for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
+    auto [b, k] = owner(static_cast<int>(*it));
+    const int nin = static_cast<int>(flat_[b].block->inputs().size());
+    if (k < nin) continue;
+    const int rate = out_->tables.blocks[b].rate;
+    if (rate == -1) out_->minor_order.push_back(static_cast<int>(out_->order.size()));
+    out_->order.push_back({b, k - nin, rate});
+  }
+}
+
+// Every strongly connected component of more than one port vertex is an algebraic loop (the
+// graph has no self-arcs); reported in the order of the components.
+template <class OutV, class Owner>
+void Compiler::report_loops(const PortGraph& g, int nv, const std::vector<int>& edge_of_input,
+                            OutV out_v, Owner owner) {
+  std::vector<int> component(nv);
   const int ncomp = boost::strong_components(
       g, boost::make_iterator_property_map(component.begin(),
                                            boost::get(boost::vertex_index, g)));
   std::vector<int> comp_size(ncomp, 0);
   for (int c : component) ++comp_size[c];
-  auto owner = [&](int v) {
-    const int b = static_cast<int>(std::upper_bound(base.begin(), base.end(), v) - base.begin()) - 1;
-    return std::pair<int, int>{b, v - base[b]};
-  };
-  bool loops = false;
+  // The vertices of each loop, in vertex order.
+  std::vector<int> loop_of(ncomp, -1);
+  std::vector<std::vector<int>> loop_vertices;
   for (int c = 0; c < ncomp; ++c) {
     if (comp_size[c] < 2) continue;
-    loops = true;
+    loop_of[c] = static_cast<int>(loop_vertices.size());
+    loop_vertices.emplace_back();
+  }
+  for (int v = 0; v < nv; ++v)
+    if (loop_of[component[v]] >= 0) loop_vertices[loop_of[component[v]]].push_back(v);
+  for (int c = 0; c < ncomp; ++c) {
+    if (comp_size[c] < 2) continue;
     std::set<int> blocks_in;
     std::ostringstream lines;
-    for (int v = 0; v < base[nb]; ++v) {
-      if (component[v] != c) continue;
+    for (int v : loop_vertices[loop_of[c]]) {
       auto [b, k] = owner(v);
       blocks_in.insert(b);
       const int nin = static_cast<int>(flat_[b].block->inputs().size());
@@ -561,7 +710,7 @@ void Compiler::order() {
       for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o)
         if (component[out_v(b, o)] == c && blk.outputs()[o].feedthrough.contains(InputPort{k}))
           through = port_name(b, o, true);
-      lines << "\n  " << (fe.loc.line > 0 ? "line " + std::to_string(fe.loc.line) : "?")
+      lines << "\n  " << (fe.loc().line > 0 ? "line " + std::to_string(fe.loc().line) : "?")
             << "  '" << port_name(fe.src.block, fe.src.output, true) << "' -> '"
             << port_name(b, k, false) << "'   ('" << port_name(b, k, false)
             << "' feeds through to '" << through << "')";
@@ -575,17 +724,6 @@ void Compiler::order() {
     d.hint = "put a block with state in the loop (Integrator, UnitDelay, ...), or narrow a "
              "block's declared feedthrough";
     problems_.push_back(std::move(d));
-  }
-  if (loops) return;
-  std::vector<PortGraph::vertex_descriptor> rev;
-  boost::topological_sort(g, std::back_inserter(rev));
-  for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
-    auto [b, k] = owner(static_cast<int>(*it));
-    const int nin = static_cast<int>(flat_[b].block->inputs().size());
-    if (k < nin) continue;
-    const int rate = out_->tables.blocks[b].rate;
-    if (rate == -1) out_->minor_order.push_back(static_cast<int>(out_->order.size()));
-    out_->order.push_back({b, k - nin, rate});
   }
 }
 
