@@ -11,6 +11,8 @@ add_library(blocksim_engine
   layout.cpp
   muparser_support.cpp
   simulation.cpp
+  workspace.cpp
+  plan.cpp
   output.cpp
 )
 target_include_directories(blocksim_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,14 +4,32 @@
 /// A block declares, in its constructor, everything the engine needs: input and output ports
 /// (name, shape, unit), the calc function of each output and the inputs it depends on *now*
 /// (direct feedthrough), continuous states, discrete states with a sample time, major-step
-/// memory ("modes"), and zero-crossing functions. Blocks never hold time, state or signal
-/// values: those live in buffers owned by the Simulation and are reached through `Eval`, so
-/// every calc function is a pure function of (t, x, u, memory).
+/// memory ("modes"), zero-crossing functions, per-evaluation caches and scratch. Blocks never
+/// hold time, state or signal values: those live in the per-simulation Workspace
+/// (engine/workspace.h) and are reached through `Eval`, so every calc function is a pure
+/// function of (t, x, u, memory).
+///
+/// THE RULE (what makes one CompiledDiagram shareable by any number of simulations on any
+/// number of threads, as Drake's const System and per-run Context): after construction a
+/// block is never written again. No `mutable` member, no `static` holding a value that
+/// changes, no cache keyed on pointers, no object with hidden internal state (a muparser
+/// `mu::Parser` evaluates on an internal stack: it is run state). What a block needs to write
+/// during a run it declares, and the workspace holds one copy per simulation:
+///   - states, discrete states, memory (modes): declare_state / declare_discrete_state /
+///     declare_mode;
+///   - a value shared by several outputs, computed once per evaluation: declare_cache (read
+///     with `ev.cache(slot)`; see CacheSlot for the feedthrough rule);
+///   - anything else (a parser bound to its own variables, work buffers): override
+///     make_scratch(), read with `ev.scratch<T>()`.
+/// What is parameter-independent (ports, sizes, the plan) belongs to the compiled model; what
+/// a parameter change must rebuild is the block object itself (its members are parameters)
+/// plus the scratch it creates from them (make_scratch is called per workspace).
 ///
 /// Sizes may be inherited: a port declared `Shape::inherited()` gets its shape at compile time
 /// from its connection, and `infer_sizes()` derives the remaining ones.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <memory>
@@ -19,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/kernel.h"
 #include "engine/sample_time.h"
 #include "engine/shape.h"
 
@@ -54,6 +73,32 @@ struct ModeSlot {
   int index = -1;
 };
 struct ZeroCrossingSlot {
+  int index = -1;
+};
+
+/// Per-simulation storage a block creates with make_scratch() (one per workspace): e.g. the
+/// variables and the parser of an expression. Reached with `Eval::scratch<T>()`.
+struct BlockScratch {
+  virtual ~BlockScratch() = default;
+};
+
+/// One cache entry's storage in a workspace: the value and the evaluation pass it belongs to.
+struct CacheCell {
+  virtual ~CacheCell() = default;
+  std::uint64_t pass = 0;  ///< evaluation pass of the value; 0: never computed
+  long fills = 0;          ///< times computed (for tests and benchmarks)
+};
+template <class T>
+struct CacheValue final : CacheCell {
+  T value{};
+};
+
+/// Handle of a per-evaluation cache entry of value type T (declare_cache). The entry is
+/// computed at most once per evaluation pass, by the first of the block's calc functions that
+/// reads it -- in execution order, so it sees current inputs provided every output that reads
+/// it declares (at least) the cache's feedthrough. A cache may read an earlier cache.
+template <class T>
+struct CacheSlot {
   int index = -1;
 };
 
@@ -123,6 +168,12 @@ class Block {
     std::string name;
     SizeRule size;
   };
+  struct CacheDecl {
+    std::string name;
+    Feedthrough feedthrough;  ///< inputs the value depends on now
+    std::function<std::unique_ptr<CacheCell>()> make;
+    std::function<void(const Block&, const Eval&, CacheCell&)> calc;
+  };
 
   Block(std::string id, std::string type) : id_(std::move(id)), type_(std::move(type)) {}
   virtual ~Block() = default;
@@ -139,6 +190,7 @@ class Block {
   const std::vector<StateDecl>& discrete_states() const { return discrete_states_; }
   const std::vector<ModeDecl>& modes() const { return modes_; }
   const std::vector<ZeroCrossingDecl>& zero_crossings() const { return zero_crossings_; }
+  const std::vector<CacheDecl>& caches() const { return caches_; }
 
   /// Port lookup by name; -1 when absent.
   int input_index(const std::string& name) const;
@@ -165,6 +217,14 @@ class Block {
   /// Non-fatal findings about the block's own parameters, printed by `blocksim check`
   /// (e.g. a user path whose tangent disagrees with finite differences of its position).
   virtual std::vector<std::string> check_warnings() const { return {}; }
+  /// Run-time scratch of this block, created once per workspace (default: none). It must
+  /// depend on the block's parameters only; the block reaches it with `ev.scratch<T>()`.
+  virtual std::unique_ptr<BlockScratch> make_scratch() const { return nullptr; }
+  /// The output's behaviour as a kernel descriptor (engine/kernel.h), for the devirtualised
+  /// execution plan; KernelOp::kNone (the default) runs the output's calc function. A block
+  /// that returns a kernel must compute that output with run_kernel() on the same
+  /// descriptor in its calc function too (Eval::kernel_args), so both paths are one code.
+  virtual Kernel kernel(OutputPort) const { return {}; }
 
  protected:
   InputPort declare_input(std::string name, Shape shape, std::string unit = "");
@@ -190,6 +250,23 @@ class Block {
   ZeroCrossingSlot declare_zero_crossing(std::string name, SizeRule size);
   void set_sample_time(SampleTime st) { sample_time_ = st; }
 
+  /// A value of type T computed by `calc` at most once per evaluation and read by any of the
+  /// block's functions through `ev.cache(slot)`. `feedthrough`: the inputs calc reads now;
+  /// every output that reads the cache must declare at least these (see CacheSlot).
+  template <class B, class T>
+  CacheSlot<T> declare_cache(std::string name, void (B::*calc)(const Eval&, T&) const,
+                             Feedthrough feedthrough = Feedthrough::all()) {
+    CacheDecl d;
+    d.name = std::move(name);
+    d.feedthrough = std::move(feedthrough);
+    d.make = [] { return std::unique_ptr<CacheCell>(new CacheValue<T>()); };
+    d.calc = [calc](const Block& b, const Eval& ev, CacheCell& cell) {
+      (static_cast<const B&>(b).*calc)(ev, static_cast<CacheValue<T>&>(cell).value);
+    };
+    caches_.push_back(std::move(d));
+    return CacheSlot<T>{static_cast<int>(caches_.size()) - 1};
+  }
+
  private:
   std::string id_;
   std::string type_;
@@ -200,6 +277,7 @@ class Block {
   std::vector<StateDecl> discrete_states_;
   std::vector<ModeDecl> modes_;
   std::vector<ZeroCrossingDecl> zero_crossings_;
+  std::vector<CacheDecl> caches_;
 };
 
 }  // namespace engine

@@ -646,6 +646,7 @@ std::shared_ptr<const CompiledDiagram> Compiler::run(const std::vector<LogReques
   out_->source = diagram_;
   out_->name = diagram_->name();
   out_->file = diagram_->file();
+  out_->plan = build_plan(*out_);
   return out_;
 }
 

@@ -16,8 +16,11 @@
 
 #include "engine/diagram.h"
 #include "engine/eval.h"
+#include "engine/plan.h"
 
 namespace engine {
+
+class Workspace;
 
 /// One logged column group: a signal (output) and the CSV name(s) it expands to.
 struct LoggedSignal {
@@ -48,6 +51,7 @@ class CompiledDiagram {
   EvalTables tables;
   std::vector<ExecEntry> order;   ///< every output, dependencies first
   std::vector<int> minor_order;   ///< indices into `order` computed at every evaluation
+  ExecPlan plan;                  ///< minor_order as flat steps (engine/plan.h)
   std::vector<int> state_blocks;  ///< blocks with continuous states
   std::vector<int> zc_blocks;     ///< blocks with zero-crossing functions
   std::vector<int> major_blocks;  ///< blocks that may act at major steps (memory/states/zc)
@@ -62,6 +66,10 @@ class CompiledDiagram {
     SourceLoc loc;
   };
   std::vector<Edge> edges;
+
+  /// A new per-simulation workspace (engine/workspace.h) at the initial values. The model is
+  /// immutable and thread-safe to share; each concurrent run needs its own workspace.
+  std::unique_ptr<Workspace> make_workspace() const;
 
   int num_blocks() const { return static_cast<int>(tables.blocks.size()); }
   const BlockLayout& layout(int b) const { return tables.blocks[b]; }

@@ -27,6 +27,7 @@ struct BlockLayout {
   int xd_begin = 0, xd_size = 0;            ///< discrete states in xd
   int mem_begin = 0, mem_size = 0;          ///< memory ("modes") in mem
   int g_begin = 0, g_size = 0;              ///< zero-crossing functions in g
+  int cache_begin = 0;                      ///< first of the block's cache cells
   int rate = -1;  ///< -1 continuous/inherited, -2 constant, >= 0 index of a discrete rate
 };
 
@@ -40,9 +41,10 @@ struct EvalTables {
   std::vector<int> slot_offset;    ///< per state/discrete/mode/zc slot: offset in its buffer
   std::vector<int> slot_size;
   int num_signals = 0, num_x = 0, num_xd = 0, num_mem = 0, num_g = 0;
+  int num_caches = 0;  ///< cache cells of all blocks (Block::caches())
 };
 
-/// Mutable run-time values, owned by a Simulation (or a test harness).
+/// Mutable run-time values, owned by a Workspace (or a test harness).
 struct RunState {
   double t = 0.0;
   const double* x = nullptr;   ///< continuous state (the solver's vector during a step)
@@ -52,12 +54,17 @@ struct RunState {
   const int* g_fired = nullptr;///< per zero-crossing: +1 rising, -1 falling, 0 (major steps only)
   const bool* rate_hit = nullptr;  ///< per discrete rate: hit now (major steps only)
   bool major = false;          ///< true while handling a major step
+  BlockScratch* const* scratch = nullptr;  ///< per block (null: none), see Block::make_scratch
+  CacheCell* const* caches = nullptr;      ///< per cache cell, see Block::declare_cache
+  /// Evaluation pass: bumped whenever t, x or an input may have changed; caches computed in
+  /// an earlier pass are stale. 0 means "no passes counted": every read recomputes.
+  std::uint64_t pass = 0;
 };
 
 class Eval {
  public:
   Eval(const EvalTables& tab, const RunState& rs, int block)
-      : tab_(&tab), rs_(&rs), lay_(&tab.blocks[block]) {}
+      : tab_(&tab), rs_(&rs), lay_(&tab.blocks[block]), block_(block) {}
 
   double t() const { return rs_->t; }
   const std::string& block_id() const { return lay_->id; }
@@ -114,10 +121,46 @@ class Eval {
     return lay_->rate >= 0 && rs_->rate_hit != nullptr && rs_->rate_hit[lay_->rate];
   }
 
+  /// The value of one of this block's caches in this evaluation pass (computed on first read).
+  template <class T>
+  const T& cache(CacheSlot<T> c) const {
+    CacheCell& cell = *rs_->caches[lay_->cache_begin + c.index];
+    if (cell.pass != rs_->pass || rs_->pass == 0) {
+      lay_->block->caches()[c.index].calc(*lay_->block, *this, cell);
+      cell.pass = rs_->pass;
+      ++cell.fills;
+    }
+    return static_cast<const CacheValue<T>&>(cell).value;
+  }
+  /// This block's scratch in the current workspace (created by Block::make_scratch()).
+  template <class S>
+  S& scratch() const {
+    BlockScratch* s = rs_->scratch[block_];
+    ENGINE_DEMAND(s != nullptr);
+    return static_cast<S&>(*s);
+  }
+  /// The buffers of this block for run_kernel() writing output y (see Block::kernel()).
+  KernelArgs kernel_args(VectorRef y) const {
+    KernelArgs a;
+    a.signals = rs_->signals;
+    a.in_offset = tab_->input_offset.data() + lay_->input_begin;
+    a.in_shape = tab_->input_shape.data() + lay_->input_begin;
+    a.nin = static_cast<int>(lay_->block->inputs().size());
+    a.x = rs_->x + lay_->x_begin;
+    a.xd = rs_->xd + lay_->xd_begin;
+    a.mem = rs_->mem + lay_->mem_begin;
+    a.y = y.data();
+    a.ny = static_cast<int>(y.size());
+    return a;
+  }
+  /// This block's scratch, or null when it made none.
+  BlockScratch* scratch_or_null() const { return rs_->scratch ? rs_->scratch[block_] : nullptr; }
+
  private:
   const EvalTables* tab_;
   const RunState* rs_;
   const BlockLayout* lay_;
+  int block_;
 };
 
 /// Write access at a major step: memory, continuous-state resets, discrete-state resets.

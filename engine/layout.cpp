@@ -58,6 +58,8 @@ void place_slots(EvalTables& t, BlockLayout& L, const Block& blk, const std::vec
     t.num_g += n;
   }
   L.g_size = t.num_g - L.g_begin;
+  L.cache_begin = t.num_caches;
+  t.num_caches += static_cast<int>(blk.caches().size());
 }
 
 }  // namespace engine::detail

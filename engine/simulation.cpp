@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/eval.h"
+#include "engine/workspace.h"
 #include "solvers/null_solver.h"
 
 namespace engine {
@@ -159,11 +160,17 @@ struct Simulation::Impl {
   std::unique_ptr<solvers::Solver> solver;
   solvers::OdeSystem system;
 
-  // Run-time buffers (allocated once, before the loop).
-  std::vector<double> signals, x, xd, mem, g, xi, held;
-  std::vector<int> g_fired;
-  std::unique_ptr<bool[]> rate_hit;
-  RunState rs;
+  // Run-time values: the workspace (one per simulation; the model is shared), and the
+  // engine's own buffers. All allocated once, before the loop.
+  std::unique_ptr<Workspace> ws;
+  std::vector<double>& signals;
+  std::vector<double>& x;
+  std::vector<double>& xd;
+  std::vector<double>& mem;
+  std::vector<int>& g_fired;
+  std::unique_ptr<bool[]>& rate_hit;
+  RunState& rs;
+  std::vector<double> g, xi, held;
 
   // Tick bookkeeping.
   Tick tick;
@@ -184,7 +191,18 @@ struct Simulation::Impl {
   std::function<void(double, double)> progress;
   bool prepared = false;
 
-  Impl(const CompiledDiagram& c, RunSettings s) : cd(c), tab(c.tables), settings(std::move(s)) {}
+  Impl(const CompiledDiagram& c, RunSettings s)
+      : cd(c),
+        tab(c.tables),
+        settings(std::move(s)),
+        ws(c.make_workspace()),
+        signals(ws->signals),
+        x(ws->x),
+        xd(ws->xd),
+        mem(ws->mem),
+        g_fired(ws->g_fired),
+        rate_hit(ws->rate_hit),
+        rs(ws->rs) {}
 
   /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
   void prepare(const std::string& where) {
@@ -215,24 +233,11 @@ struct Simulation::Impl {
       next_hit.push_back(ticks_of(r.offset));
     }
 
-    // Buffers.
-    signals.assign(tab.num_signals, 0.0);
-    x.assign(cd.x0.data(), cd.x0.data() + cd.x0.size());
-    xd.assign(cd.xd0.data(), cd.xd0.data() + cd.xd0.size());
-    mem.assign(cd.mem0.data(), cd.mem0.data() + cd.mem0.size());
+    // Buffers: the workspace at the model's initial values, and the engine's own.
+    ws->reset();
     g.assign(tab.num_g, 0.0);
-    g_fired.assign(tab.num_g, 0);
     xi.assign(tab.num_x, 0.0);
     held.assign(tab.num_signals, 0.0);
-    rate_hit = std::make_unique<bool[]>(std::max<std::size_t>(1, cd.rates.size()));
-    for (std::size_t r = 0; r < cd.rates.size(); ++r) rate_hit[r] = false;
-    rs = RunState{};
-    rs.signals = signals.data();
-    rs.x = x.data();
-    rs.xd = xd.data();
-    rs.mem = mem.data();
-    rs.g_fired = g_fired.data();
-    rs.rate_hit = rate_hit.get();
 
     log.columns = {"t"};
     for (const LoggedSignal& ls : cd.logs)
@@ -259,11 +264,38 @@ struct Simulation::Impl {
                                                 tab.output_shape[k].size()));
   }
 
+  /// The continuous outputs through the execution plan: kernels inline, the rest generic.
+  void run_plan() {
+    const ExecPlan& plan = cd.plan;
+    KernelArgs a;
+    a.signals = rs.signals;
+    for (const PlanStep& s : plan.minor) {
+      if (s.kernel.op == KernelOp::kNone) {
+        calc_output(cd.order[s.entry]);
+        continue;
+      }
+      a.in_offset = plan.in_offset.data() + s.in_begin;
+      a.in_size = plan.in_size.data() + s.in_begin;
+      a.nin = s.nin;
+      a.x = rs.x + s.x;
+      a.xd = rs.xd + s.xd;
+      a.mem = rs.mem + s.mem;
+      a.y = rs.signals + s.y;
+      a.ny = s.ny;
+      run_kernel(s.kernel, a);
+    }
+  }
+
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
   /// rates that hit now. Constant outputs are computed once, by compute_constants().
   void compute_outputs(bool major, bool only_minor) {
+    ++rs.pass;  // t, x or memory may have changed: every cache is stale
     if (only_minor) {
-      for (const int i : cd.minor_order) calc_output(cd.order[i]);
+      if (settings.generic_calc) {
+        for (const int i : cd.minor_order) calc_output(cd.order[i]);
+      } else {
+        run_plan();
+      }
     } else {
       for (const ExecEntry& e : cd.order) {
         if (e.rate == -2) continue;
@@ -275,6 +307,7 @@ struct Simulation::Impl {
   }
 
   void compute_constants() {
+    ++rs.pass;
     for (const ExecEntry& e : cd.order)
       if (e.rate == -2) calc_output(e);
     current_block = -1;

@@ -34,6 +34,9 @@ struct RunSettings {
   double t_end = 0.0;        ///< s
   double output_step = 0.0;  ///< s
   solvers::SolverSettings solver;
+  /// Run every output through its block's calc function instead of the execution plan's
+  /// kernels (the same code: for tests and benchmarks of the plan).
+  bool generic_calc = false;
 };
 
 /// Merge the diagram's settings with overrides (CLI); throws DiagramError naming what is

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "engine/layout.h"
+#include "engine/workspace.h"
 
 namespace tests {
 
@@ -20,6 +21,7 @@ struct BlockHarness::Impl {
   std::vector<int> fired;
   bool rate_hit[1] = {false};
   bool state_reset = false;
+  engine::BlockStorage storage;  // the block's scratch and caches, as in a workspace
 
   explicit Impl(const engine::Block& b) : block(b) {
     input_values.resize(b.inputs().size());
@@ -96,6 +98,7 @@ struct BlockHarness::Impl {
       const Eigen::MatrixXd& v = input_values[k];
       std::copy(v.data(), v.data() + v.size(), signals.begin() + tab.input_offset[k]);
     }
+    storage.build(tab);
     dirty = false;
     bind();
   }
@@ -107,10 +110,12 @@ struct BlockHarness::Impl {
     rs.mem = mem.data();
     rs.g_fired = fired.data();
     rs.rate_hit = rate_hit;
+    storage.bind(rs);
   }
 
   void eval_outputs() {
     relayout();
+    ++rs.pass;  // inputs, t or states may have been set: caches are stale
     engine::Eval ev(tab, rs, 0);
     for (std::size_t k = 0; k < block.outputs().size(); ++k) {
       block.outputs()[k].calc(block, ev,
@@ -202,6 +207,10 @@ Eigen::VectorXd BlockHarness::eval(const std::string& output) {
   const int k = m.output(output);
   return Eigen::Map<const Eigen::VectorXd>(m.signals.data() + m.tab.output_offset[k],
                                            m.tab.output_shape[k].size());
+}
+
+long BlockHarness::cache_fills() const {
+  return impl_->storage.cache_fills();
 }
 
 Shape BlockHarness::output_shape(const std::string& output) {

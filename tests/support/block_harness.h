@@ -42,6 +42,8 @@ class BlockHarness {
   Eigen::VectorXd eval(const std::string& output);
   double eval_scalar(const std::string& output) { return eval(output)[0]; }
   engine::Shape output_shape(const std::string& output);
+  /// How many times the block's caches (Block::declare_cache) have been computed so far.
+  long cache_fills() const;
   Eigen::VectorXd derivatives();
   /// The discrete states after one update (the harness keeps them).
   Eigen::VectorXd update_discrete();
