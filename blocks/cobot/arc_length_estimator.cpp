@@ -26,6 +26,7 @@ ArcLengthEstimator::ArcLengthEstimator(std::string id, const Params& p,
                                      std::to_string(p.init_iterations));
   path_ = std::make_unique<WorkspaceReference>(this->id() + ".path", path, scope);
   R_c_ = declare_input("R_c", engine::Shape::vector(3), "m");
+  estimate_ = declare_cache("estimate", &ArcLengthEstimator::calc_estimate, {R_c_});
   s_hat_ =
       declare_output("s_hat", engine::Shape::scalar(), &ArcLengthEstimator::calc_s, {R_c_}, "m");
   declare_output("R_ref", engine::Shape::vector(3), &ArcLengthEstimator::calc_R, {R_c_}, "m");
@@ -35,35 +36,46 @@ ArcLengthEstimator::ArcLengthEstimator(std::string id, const Params& p,
   set_sample_time(engine::SampleTime::discrete(p.period, p.offset));
 }
 
-double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c) const {
-  const cobot::PathPoint ref = path_->at(s_prev);
+std::unique_ptr<engine::BlockScratch> ArcLengthEstimator::make_scratch() const {
+  return path_->make_scratch();
+}
+
+double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c,
+                                engine::BlockScratch* path) const {
+  const cobot::PathPoint ref = path_->at(s_prev, path);
   return s_prev + (R_c - ref.R).dot(ref.T);  // eq. (6.1) / S-61
 }
 
-double ArcLengthEstimator::estimate(const engine::Eval& ev) const {
+double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c) const {
+  const auto path = path_->make_scratch();
+  return step(s_prev, R_c, path.get());
+}
+
+void ArcLengthEstimator::calc_estimate(const engine::Eval& ev, Estimate& e) const {
+  engine::BlockScratch* path = ev.scratch_or_null();
   const auto x = ev.discrete_state(x_);
   const Eigen::Vector3d R_c = ev.input(R_c_);
   double s = x[0];
   const int n = x[1] == 0.0 ? p_.init_iterations + 1 : 1;  // first sample: settle at rest
-  for (int k = 0; k < n; ++k) s = step(s, R_c);
-  return s;
+  for (int k = 0; k < n; ++k) s = step(s, R_c, path);
+  e.s_hat = s;
+  e.ref = path_->at(s, path);  // R_r, T_r, kappaN_r at s_hat
 }
 
 void ArcLengthEstimator::calc_s(const engine::Eval& ev, engine::VectorRef y) const {
-  y[0] = estimate(ev);
+  y[0] = ev.cache(estimate_).s_hat;
 }
 
 void ArcLengthEstimator::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
-  // Each output recomputes s_hat: outputs have no order among themselves (all depend on R_c).
-  y = path_->at(estimate(ev)).R;  // R_r(s_hat)
+  y = ev.cache(estimate_).ref.R;  // R_r(s_hat)
 }
 
 void ArcLengthEstimator::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
-  y = path_->at(estimate(ev)).T;
+  y = ev.cache(estimate_).ref.T;
 }
 
 void ArcLengthEstimator::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
-  y = path_->at(estimate(ev)).kN;
+  y = ev.cache(estimate_).ref.kN;
 }
 
 void ArcLengthEstimator::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {

@@ -24,6 +24,8 @@
 /// Initialisation: s^(0) = `s0` (SPEC [I]: 0, the start of the path); at the first hit
 /// (6.1) is applied `init_iterations` + 1 times, so init_iterations > 0 starts from the
 /// fixed point at rest of Appendix B ("iterate S-61 before the push starts").
+/// The iteration and the reference at s_hat are computed once per evaluation (a cache read
+/// by all four outputs).
 
 #include <memory>
 #include <string>
@@ -46,12 +48,20 @@ class ArcLengthEstimator final : public engine::Block {
                      const engine::ExpressionScope* scope = nullptr);
 
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  /// The reference path's scratch (its parsers, for a user path).
+  std::unique_ptr<engine::BlockScratch> make_scratch() const override;
 
   /// One S-61 step from s_prev for the measured pose R_c.
   double step(double s_prev, const Eigen::Vector3d& R_c) const;
 
  private:
-  double estimate(const engine::Eval& ev) const;  // s^(1) from the state and R_c
+  struct Estimate {
+    double s_hat = 0.0;    // s^(1)
+    cobot::PathPoint ref;  // R_r, T_r, kappaN_r at s_hat
+  };
+  double step(double s_prev, const Eigen::Vector3d& R_c, engine::BlockScratch* path) const;
+  // s^(1) from the state and R_c, and the reference there: once per evaluation, for all outputs.
+  void calc_estimate(const engine::Eval& ev, Estimate& e) const;
   void calc_s(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_R(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_T(const engine::Eval& ev, engine::VectorRef y) const;
@@ -62,6 +72,7 @@ class ArcLengthEstimator final : public engine::Block {
   engine::InputPort R_c_;
   engine::OutputPort s_hat_;
   engine::DiscreteSlot x_;
+  engine::CacheSlot<Estimate> estimate_;
 };
 
 }  // namespace blocks

@@ -128,35 +128,38 @@ WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, do
 
 WheelKinematics closed_form_offset(const PathPoint& path, const ResizePoint& resize, double U,
                                    double d, double l_u) {
+  return closed_form_second(closed_form_first(path, resize, d, l_u), path.kN, resize.ddE, U);
+}
+
+ClosedFormFirst closed_form_first(const PathPoint& path, const ResizePoint& resize, double d,
+                                  double l_u) {
   if (!(l_u > 0.0) || !std::isfinite(l_u)) {
     std::ostringstream msg;
     msg << (d == 0.0 ? "closed_form" : "closed_form_offset")
         << ": unit constant l_u must be finite and > 0 [m/rad], got " << l_u;
     throw std::invalid_argument(msg.str());
   }
+  ClosedFormFirst f;
+  f.d = d;
+  f.l_u = l_u;
   const Eigen::Vector3d& T = path.T;
-  const Eigen::Vector3d& kN = path.kN;
-  const double l = resize.E(0);
-  const double l_p = resize.dE(0);
-  const double l_pp = resize.ddE(0);
+  const double l = f.l = resize.E(0);
+  const double l_p = f.l_p = resize.dE(0);
   const double psi = path.R(2) / l_u + resize.E(1);  // psi_i = theta + alpha_i, SPEC 2.1
-  const double c = std::cos(psi);
-  const double s_ = std::sin(psi);
+  const double c = f.c = std::cos(psi);
+  const double s_ = f.s_ = std::sin(psi);
   const Eigen::Vector2d e_r(c, s_);                    // radial unit vector e_r,i, SPEC 2.1
   const Eigen::Vector2d e_t(-s_, c);                   // tangential unit vector e_t,i, SPEC 2.1
-  const double omega = T(2) / l_u + resize.dE(1);      // omega_i, SPEC 2.9
-  const double omega_p = kN(2) / l_u + resize.ddE(1);  // omega_i', SPEC 2.9
+  const double omega = f.omega = T(2) / l_u + resize.dE(1);  // omega_i, SPEC 2.9
 
-  WheelKinematics k;
+  WheelKinematics& k = f.k;
   k.r = path.R.head<2>() + l * e_r;  // r_i, S-73 / eqs. (5.1), (5.2)
   if (d != 0.0) {
     k.r += d * e_t;  // + d e_t (offset operator, header)
   }
-  k.v = T.head<2>() + (l_p - d * omega) * e_r + l * omega * e_t;       // v_i, S-48 (+ offset terms)
-  k.a = kN.head<2>() + (l_pp - d * omega_p - l * omega * omega) * e_r  // a_i, S-49 (+ offset)
-        + (2.0 * l_p * omega + l * omega_p - d * omega * omega) * e_t;
+  k.v = T.head<2>() + (l_p - d * omega) * e_r + l * omega * e_t;  // v_i, S-48 (+ offset terms)
   k.Q = k.v.squaredNorm();  // Q_i = |v_i|^2, S-23
-  const double speed = std::sqrt(k.Q);
+  const double speed = f.speed = std::sqrt(k.Q);
   if (!wheel_moves(speed)) {
     std::ostringstream who;
     who << "closed_form";
@@ -177,15 +180,28 @@ WheelKinematics closed_form_offset(const PathPoint& path, const ResizePoint& res
       0.0, 0.0, A_y / l_u;
   k.M_iE << -s_ * omega, A_x,  // M_E,i, SPEC 2.8 / header
       c * omega, A_y;
+  k.phi = angle_of(k.v);  // phi_i, S-47 / S-75
+  return f;
+}
 
+WheelKinematics closed_form_second(const ClosedFormFirst& f, const Eigen::Vector3d& kN,
+                                   const Eigen::Vector2d& ddE, double U) {
+  const double l = f.l, l_p = f.l_p, d = f.d, omega = f.omega;
+  const double l_pp = ddE(0);
+  const Eigen::Vector2d e_r(f.c, f.s_);
+  const Eigen::Vector2d e_t(-f.s_, f.c);
+  const double omega_p = kN(2) / f.l_u + ddE(1);  // omega_i', SPEC 2.9
+
+  WheelKinematics k = f.k;
+  k.a = kN.head<2>() + (l_pp - d * omega_p - l * omega * omega) * e_r  // a_i, S-49 (+ offset)
+        + (2.0 * l_p * omega + l * omega_p - d * omega * omega) * e_t;
   const double va = k.v.dot(k.a);
   const double vxa = cross2(k.v, k.a);
   k.d2s_dsi2 = -va / (k.Q * k.Q);             // d2s/ds_i^2, S-43
   k.kn = k.a / k.Q - va * k.v / (k.Q * k.Q);  // kappa_i n_i, S-44
-  k.kappa = vxa / (k.Q * speed);              // kappa_i, S-45
-  k.u = U * speed;                            // u_i = U |v_i|, S-41
+  k.kappa = vxa / (k.Q * f.speed);            // kappa_i, S-45
+  k.u = U * f.speed;                          // u_i = U |v_i|, S-41
   k.phi_dot = U * vxa / k.Q;                  // phi_dot_i, S-46
-  k.phi = angle_of(k.v);                      // phi_i, S-47 / S-75
   return k;
 }
 

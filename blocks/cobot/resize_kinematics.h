@@ -122,6 +122,19 @@ WheelKinematics closed_form(const PathPoint& path, const ResizePoint& resize, do
 WheelKinematics closed_form_offset(const PathPoint& path, const ResizePoint& resize, double U,
                                    double d, double l_u = 1.0);
 
+/// closed_form_offset in two stages, for a block whose outputs depend on fewer inputs than
+/// the whole (WheelKinematics): the first reads R, T, E, E' only (r, v, Q, sigma, t, M_R,i,
+/// M_E,i, phi; throws like closed_form_offset), the second adds kappaN and E'' and the speed U
+/// (a, d2s/ds_i^2, kn, kappa, u, phi_dot). closed_form_offset is exactly first then second.
+struct ClosedFormFirst {
+  WheelKinematics k;  ///< the first-stage fields
+  double c = 1.0, s_ = 0.0, l = 0.0, l_p = 0.0, omega = 0.0, speed = 0.0, d = 0.0, l_u = 1.0;
+};
+ClosedFormFirst closed_form_first(const PathPoint& path, const ResizePoint& resize, double d,
+                                  double l_u);
+WheelKinematics closed_form_second(const ClosedFormFirst& first, const Eigen::Vector3d& kN,
+                                   const Eigen::Vector2d& ddE, double U);
+
 /// v_i = dr_i/ds = J_i(R) T + J_i(E) E_i', S-39 (no guard).
 Eigen::Vector2d direct_wheel_velocity(const WheelGeometry& geometry, const PathPoint& path,
                                       const ResizePoint& resize);

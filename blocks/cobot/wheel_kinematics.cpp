@@ -20,24 +20,6 @@ double checked_l_u(double l_u) {
   return l_u;
 }
 
-// The closed form S-41..S-49 at the block's inputs.
-cobot::WheelKinematics closed(const engine::Eval& ev, InputPort R, InputPort T, InputPort kN,
-                              InputPort E, InputPort dE, InputPort ddE, double U, double l_u) {
-  return cobot::closed_form(cobot_inputs::path(ev, R, T, kN), cobot_inputs::resize(ev, E, dE, ddE),
-                            U, l_u);
-}
-
-// The closed form for outputs that depend on R, T, E, E' only: kappaN and E'' enter a_i alone,
-// so they are passed as zeros (and need not be connected to anything in particular).
-cobot::WheelKinematics first_order(const engine::Eval& ev, InputPort R, InputPort T, InputPort E,
-                                   InputPort dE, double U, double l_u) {
-  const cobot::PathPoint p{cobot_inputs::vec3(ev, R), cobot_inputs::vec3(ev, T),
-                           Eigen::Vector3d::Zero()};
-  const cobot::ResizePoint e{cobot_inputs::vec2(ev, E), cobot_inputs::vec2(ev, dE),
-                             Eigen::Vector2d::Zero()};
-  return cobot::closed_form(p, e, U, l_u);
-}
-
 }  // namespace
 
 WheelKinematics::WheelKinematics(std::string id, double l_u)
@@ -50,6 +32,8 @@ WheelKinematics::WheelKinematics(std::string id, double l_u)
   ddE_ = declare_input("ddE", engine::Shape::vector(2), "1/m, rad/m^2");
   U_ = declare_input("U", engine::Shape::scalar(), "m/s");
   const engine::Feedthrough first{R_, T_, E_, dE_};
+  first_ = declare_cache("first", &WheelKinematics::calc_first, first);
+  second_ = declare_cache("second", &WheelKinematics::calc_second, {R_, T_, kN_, E_, dE_, ddE_});
   declare_output("t_i", engine::Shape::vector(2), &WheelKinematics::calc_t, first, "-");
   declare_output("kn_i", engine::Shape::vector(2), &WheelKinematics::calc_kn,
                  {R_, T_, kN_, E_, dE_, ddE_}, "1/m");
@@ -62,24 +46,40 @@ WheelKinematics::WheelKinematics(std::string id, double l_u)
   declare_output("phi_i", engine::Shape::scalar(), &WheelKinematics::calc_phi, first, "rad");
 }
 
+void WheelKinematics::calc_first(const engine::Eval& ev, cobot::ClosedFormFirst& f) const {
+  // kappaN and E'' enter a_i alone: the first stage reads R, T, E, E' (S-48, S-41, S-42).
+  f = cobot::closed_form_first(
+      cobot::PathPoint{cobot_inputs::vec3(ev, R_), cobot_inputs::vec3(ev, T_),
+                       Eigen::Vector3d::Zero()},
+      cobot::ResizePoint{cobot_inputs::vec2(ev, E_), cobot_inputs::vec2(ev, dE_),
+                         Eigen::Vector2d::Zero()},
+      0.0, l_u());
+}
+
+void WheelKinematics::calc_second(const engine::Eval& ev, cobot::WheelKinematics& k) const {
+  k = cobot::closed_form_second(ev.cache(first_), cobot_inputs::vec3(ev, kN_),
+                                cobot_inputs::vec2(ev, ddE_), 1.0);  // S-49, S-43..S-46
+}
+
 void WheelKinematics::calc_t(const engine::Eval& ev, engine::VectorRef y) const {
-  y = first_order(ev, R_, T_, E_, dE_, 1.0, l_u()).t;  // t_i, S-42
+  y = ev.cache(first_).k.t;  // t_i, S-42
 }
 
 void WheelKinematics::calc_kn(const engine::Eval& ev, engine::VectorRef y) const {
-  y = closed(ev, R_, T_, kN_, E_, dE_, ddE_, 1.0, l_u()).kn;  // kappa_i n_i, S-44
+  y = ev.cache(second_).kn;  // kappa_i n_i, S-44
 }
 
 void WheelKinematics::calc_sigma(const engine::Eval& ev, engine::VectorRef y) const {
-  y[0] = first_order(ev, R_, T_, E_, dE_, 1.0, l_u()).sigma;  // sigma_i = 1/|v_i|, S-41
+  y[0] = ev.cache(first_).k.sigma;  // sigma_i = 1/|v_i|, S-41
 }
 
 void WheelKinematics::calc_u(const engine::Eval& ev, engine::VectorRef y) const {
-  y[0] = first_order(ev, R_, T_, E_, dE_, ev.input(U_)[0], l_u()).u;  // u_i = U |v_i|, S-41
+  y[0] = ev.input(U_)[0] * ev.cache(first_).speed;  // u_i = U |v_i|, S-41
 }
 
 void WheelKinematics::calc_phi_dot(const engine::Eval& ev, engine::VectorRef y) const {
-  y[0] = closed(ev, R_, T_, kN_, E_, dE_, ddE_, ev.input(U_)[0], l_u()).phi_dot;  // S-46
+  const cobot::WheelKinematics& k = ev.cache(second_);
+  y[0] = ev.input(U_)[0] * cobot::cross2(k.v, k.a) / k.Q;  // phi_dot_i = U (v x a)/|v|^2, S-46
 }
 
 void WheelKinematics::calc_r(const engine::Eval& ev, engine::VectorRef y) const {
@@ -87,7 +87,7 @@ void WheelKinematics::calc_r(const engine::Eval& ev, engine::VectorRef y) const 
 }
 
 void WheelKinematics::calc_phi(const engine::Eval& ev, engine::VectorRef y) const {
-  y[0] = first_order(ev, R_, T_, E_, dE_, 1.0, l_u()).phi;  // phi_i, S-47 / S-75
+  y[0] = ev.cache(first_).k.phi;  // phi_i, S-47 / S-75
 }
 
 }  // namespace blocks

@@ -34,11 +34,14 @@
 ///
 /// Parameter l_u [m/rad] (> 0). Stateless. Feedthrough: r_i from R, E; t_i, sigma_i, phi_i
 /// from R, T, E, dE; u_i from those and U; kn_i from R, T, kN, E, dE, ddE; phi_dot_i from all.
-/// Every output but r_i throws std::domain_error when |v_i| < 1e-9 (SPEC 2.9 guard). Each
-/// output evaluates the closed form on its own (one sin/cos pair and ~60 flops, no allocation).
+/// Every output but r_i throws std::domain_error when |v_i| < 1e-9 (SPEC 2.9 guard). The
+/// closed form is evaluated once per evaluation, in two cached stages that follow the
+/// feedthrough: `first` (from R, T, E, dE: v_i, t_i, sigma_i, phi_i, |v_i|) and `second`
+/// (adds kN, ddE: a_i, kappa_i n_i, v_i x a_i); u_i and phi_dot_i multiply by U.
 
 #include <string>
 
+#include "blocks/cobot/resize_kinematics.h"
 #include "blocks/cobot/wheel_geometry.h"
 #include "engine/block.h"
 
@@ -59,9 +62,13 @@ class WheelKinematics final : public engine::Block {
   void calc_phi_dot(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_r(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_phi(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_first(const engine::Eval& ev, cobot::ClosedFormFirst& f) const;
+  void calc_second(const engine::Eval& ev, cobot::WheelKinematics& k) const;
 
   cobot::PrototypeGeometry geometry_;  // r_i only; the other outputs use the closed form
   engine::InputPort R_, T_, kN_, E_, dE_, ddE_, U_;
+  engine::CacheSlot<cobot::ClosedFormFirst> first_;  // from R, T, E, dE
+  engine::CacheSlot<cobot::WheelKinematics> second_;  // from R, T, kN, E, dE, ddE; U = 1
 };
 
 }  // namespace blocks

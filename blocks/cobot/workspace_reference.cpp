@@ -30,27 +30,28 @@ std::string fmt(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-// Three comma-separated muparser expressions in s, compiled once; eval() does not allocate.
+// Three comma-separated muparser expressions in s, checked once at construction (the
+// prototype); each workspace evaluates its own copy, bound to its own s (see Evaluator).
 class WorkspaceReference::UserExpr {
  public:
   UserExpr(const std::string& attr, const std::string& text, const engine::ExpressionScope* params,
-           double s_probe) {
+           double s_probe)
+      : probe_(s_probe) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos)
       throw engine::ParameterError(attr, "attribute '" + attr +
                                              "': required for path=\"user\" (three "
                                              "comma-separated expressions in s)");
     try {
-      engine::mup::define_functions(parser_);
-      parser_.DefineVar("s", &s_);
-      parser_.DefineConst("pi", std::numbers::pi);
-      parser_.DefineConst("e", std::numbers::e);
+      engine::mup::define_functions(prototype_);
+      prototype_.DefineVar("s", &probe_);
+      prototype_.DefineConst("pi", std::numbers::pi);
+      prototype_.DefineConst("e", std::numbers::e);
       if (params)  // the block's own s shadows a parameter of that name
-        engine::mup::define_parameters(parser_, *params,
+        engine::mup::define_parameters(prototype_, *params,
                                        [](const std::string& name) { return name == "s"; });
-      parser_.SetExpr(engine::mup::rewrite_indexing(text));
-      s_ = s_probe;
+      prototype_.SetExpr(engine::mup::rewrite_indexing(text));
       int n = 0;
-      parser_.Eval(n);  // compiles to bytecode once; later evaluations reuse it
+      prototype_.Eval(n);  // checks the expression and counts its results
       if (n != 3)
         throw engine::ParameterError(attr, "attribute '" + attr +
                                                "': expected 3 comma-separated expressions in s " +
@@ -63,16 +64,28 @@ class WorkspaceReference::UserExpr {
     }
   }
 
-  Eigen::Vector3d eval(double s) const {
-    s_ = s;
+  /// A copy of the prototype evaluating at *s, compiled to bytecode now.
+  void instantiate(mu::Parser& p, double* s) const {
+    p = prototype_;
+    p.DefineVar("s", s);
     int n = 0;
-    const double* r = parser_.Eval(n);
-    return {r[0], r[1], r[2]};
+    p.Eval(n);
   }
 
  private:
-  mutable double s_ = 0.0;  // bound to the parser by address; UserExpr is heap-held and unmoved
-  mu::Parser parser_;
+  double probe_;  // the prototype's s while checking; the prototype is never evaluated again
+  mu::Parser prototype_;
+};
+
+// One workspace's parsers of a user path: R, T, kN, each bound to `s` (the block's scratch).
+struct WorkspaceReference::Evaluator final : engine::BlockScratch {
+  double s = 0.0;
+  mu::Parser R, T, kN;
+  static Eigen::Vector3d eval(mu::Parser& p) {
+    int n = 0;
+    const double* r = p.Eval(n);
+    return {r[0], r[1], r[2]};
+  }
 };
 
 WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
@@ -119,7 +132,17 @@ WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
 
 WorkspaceReference::~WorkspaceReference() = default;
 
-cobot::PathPoint WorkspaceReference::at(double s) const {
+std::unique_ptr<engine::BlockScratch> WorkspaceReference::make_scratch() const {
+  if (p_.path != Path::kUser)
+    return nullptr;  // line and helix are closed forms of the parameters
+  auto ev = std::make_unique<Evaluator>();
+  R_expr_->instantiate(ev->R, &ev->s);
+  T_expr_->instantiate(ev->T, &ev->s);
+  kN_expr_->instantiate(ev->kN, &ev->s);
+  return ev;
+}
+
+cobot::PathPoint WorkspaceReference::at(double s, engine::BlockScratch* scratch) const {
   switch (p_.path) {
     case Path::kLine: {
       cobot::PathPoint q;
@@ -133,22 +156,48 @@ cobot::PathPoint WorkspaceReference::at(double s) const {
     case Path::kUser:
       break;
   }
-  return {R_expr_->eval(s), T_expr_->eval(s), kN_expr_->eval(s)};
+  ENGINE_DEMAND(scratch != nullptr);
+  Evaluator& ev = static_cast<Evaluator&>(*scratch);
+  ev.s = s;
+  return {Evaluator::eval(ev.R), Evaluator::eval(ev.T), Evaluator::eval(ev.kN)};
+}
+
+cobot::PathPoint WorkspaceReference::at(double s) const {
+  const auto scratch = make_scratch();
+  return at(s, scratch.get());
 }
 
 void WorkspaceReference::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
   const double s = ev.input(s_)[0];
-  y = p_.path == Path::kUser ? R_expr_->eval(s) : at(s).R;
+  if (p_.path != Path::kUser) {
+    y = at(s, nullptr).R;
+    return;
+  }
+  Evaluator& e = ev.scratch<Evaluator>();
+  e.s = s;
+  y = Evaluator::eval(e.R);
 }
 
 void WorkspaceReference::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
   const double s = ev.input(s_)[0];
-  y = p_.path == Path::kUser ? T_expr_->eval(s) : at(s).T;
+  if (p_.path != Path::kUser) {
+    y = at(s, nullptr).T;
+    return;
+  }
+  Evaluator& e = ev.scratch<Evaluator>();
+  e.s = s;
+  y = Evaluator::eval(e.T);
 }
 
 void WorkspaceReference::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
   const double s = ev.input(s_)[0];
-  y = p_.path == Path::kUser ? kN_expr_->eval(s) : at(s).kN;
+  if (p_.path != Path::kUser) {
+    y = at(s, nullptr).kN;
+    return;
+  }
+  Evaluator& e = ev.scratch<Evaluator>();
+  e.s = s;
+  y = Evaluator::eval(e.kN);
 }
 
 WorkspaceReference::Params read_path_params(engine::Attributes& p) {
@@ -232,13 +281,19 @@ std::vector<std::string> WorkspaceReference::check_warnings() const {
       }
     }
   };
+  const auto scratch = make_scratch();
+  Evaluator& ev = static_cast<Evaluator&>(*scratch);
+  const auto eval = [&ev](mu::Parser& p, double s) {
+    ev.s = s;
+    return Evaluator::eval(p);
+  };
   Worst wT, wK;
   double unit_err = -1.0, unit_s = 0.0, unit_norm = 1.0;
   for (int j = 0; j < kPoints; ++j) {
     const double s = p_.check_from + (p_.check_to - p_.check_from) * j / (kPoints - 1);
-    const Eigen::Vector3d T = T_expr_->eval(s);
-    wT.add(s, T, (R_expr_->eval(s + h) - R_expr_->eval(s - h)) / (2.0 * h));
-    wK.add(s, kN_expr_->eval(s), (T_expr_->eval(s + h) - T_expr_->eval(s - h)) / (2.0 * h));
+    const Eigen::Vector3d T = eval(ev.T, s);
+    wT.add(s, T, (eval(ev.R, s + h) - eval(ev.R, s - h)) / (2.0 * h));
+    wK.add(s, eval(ev.kN, s), (eval(ev.T, s + h) - eval(ev.T, s - h)) / (2.0 * h));
     double e = std::abs(T.norm() - 1.0);
     if (!std::isfinite(e))
       e = kInf;

@@ -74,11 +74,18 @@ class WorkspaceReference final : public engine::Block {
 
   std::vector<std::string> check_warnings() const override;
 
-  /// R, T, kappaN at arc length s [m] (what the outputs give).
+  /// The parsers of a user path, bound to their own s (null for line and helix).
+  std::unique_ptr<engine::BlockScratch> make_scratch() const override;
+
+  /// R, T, kappaN at arc length s [m] (what the outputs give). `scratch`: from make_scratch(),
+  /// owned by the caller's workspace (may be null unless the path is "user").
+  cobot::PathPoint at(double s, engine::BlockScratch* scratch) const;
+  /// The same with a scratch made for this call (slow for a user path: outside runs only).
   cobot::PathPoint at(double s) const;
 
  private:
   class UserExpr;
+  struct Evaluator;
   void calc_R(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_T(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_kN(const engine::Eval& ev, engine::VectorRef y) const;

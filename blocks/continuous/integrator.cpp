@@ -74,8 +74,15 @@ void Integrator::infer_sizes(engine::SizeContext& ctx) const {
   }
 }
 
+engine::Kernel Integrator::kernel(engine::OutputPort p) const {
+  engine::Kernel k;
+  if (p == out_)
+    k.op = engine::KernelOp::kState;  // x_ is the block's first state slot
+  return k;
+}
+
 void Integrator::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  y = ev.state(x_);  // y = x
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = x
 }
 
 void Integrator::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {

@@ -17,8 +17,14 @@ void UnitDelay::infer_sizes(engine::SizeContext& ctx) const {
   infer_like_input(ctx, in_, out_);
 }
 
+engine::Kernel UnitDelay::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kDiscrete;  // x_ is the block's only discrete state
+  return k;
+}
+
 void UnitDelay::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  y = ev.discrete_state(x_);  // y[k] = x[k]
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y[k] = x[k]
 }
 
 void UnitDelay::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {

@@ -26,6 +26,7 @@ class UnitDelay final : public engine::Block {
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 

@@ -12,8 +12,14 @@ ZeroOrderHold::ZeroOrderHold(std::string id, double period, double offset)
   declare_output("out", engine::Shape::inherited(), &ZeroOrderHold::calc_y, {in_});
 }
 
+engine::Kernel ZeroOrderHold::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kCopyInput;
+  return k;
+}
+
 void ZeroOrderHold::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  y = ev.input(in_);  // y = u(t_k), held by the engine until the next hit
+  engine::run_kernel(kernel(engine::OutputPort{0}), ev.kernel_args(y));  // y = u(t_k), held
 }
 
 }  // namespace blocks

@@ -20,6 +20,7 @@ class ZeroOrderHold final : public engine::Block {
  public:
   ZeroOrderHold(std::string id, double period, double offset = 0.0);
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 

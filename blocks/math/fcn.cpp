@@ -9,10 +9,14 @@
 #include "engine/muparser_support.h"
 
 namespace blocks {
-namespace {}  // namespace
+
+struct Fcn::Scratch final : engine::BlockScratch {
+  std::vector<double> vars;  // input elements and t; never resized (the parser holds pointers)
+  mu::Parser parser;
+};
 
 Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params)
-    : Block(std::move(id), "Fcn"), expr_(expr), parser_(std::make_unique<mu::Parser>()) {
+    : Block(std::move(id), "Fcn"), expr_(expr), prototype_(std::make_unique<mu::Parser>()) {
   const int n = checks::count("inputs", inputs);
   for (int i = 0; i < n; ++i)
     in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
@@ -36,20 +40,25 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     v.offset = total;
     total += v.count;
   }
-  vars_.assign(total + 1, 0.0);  // last slot: t; never resized again (the parser holds pointers)
+  num_vars_ = total + 1;  // last slot: t
+  std::vector<double> probe(num_vars_, 0.0);
 
-  mu::Parser& p = *parser_;
+  mu::Parser& p = *prototype_;
+  const auto define_var = [&](const std::string& name, int index) {
+    p.DefineVar(name, &probe[index]);
+    var_names_.emplace_back(name, index);
+  };
   try {
     engine::mup::define_functions(p);
-    p.DefineVar("t", &vars_[total]);
+    define_var("t", total);
     for (int i = 0; i < n; ++i) {
       std::vector<std::string> stems{"u" + std::to_string(i + 1)};
       if (n == 1)
         stems.push_back("u");
       for (const auto& stem : stems) {
-        p.DefineVar(stem, &vars_[vars_of_[i].offset]);
+        define_var(stem, vars_of_[i].offset);
         for (int k = 1; k <= vars_of_[i].count; ++k)
-          p.DefineVar(stem + "__" + std::to_string(k), &vars_[vars_of_[i].offset + k - 1]);
+          define_var(stem + "__" + std::to_string(k), vars_of_[i].offset + k - 1);
       }
     }
     if (params) {
@@ -59,7 +68,7 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     }
     p.SetExpr(text);
     int m = 0;
-    p.Eval(m);  // compiles to bytecode once; later evaluations reuse it
+    p.Eval(m);  // checks the expression and counts its results
     out_ =
         declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all());
   } catch (const mu::Parser::exception_type& e) {
@@ -71,6 +80,16 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
 }
 
 Fcn::~Fcn() = default;
+
+std::unique_ptr<engine::BlockScratch> Fcn::make_scratch() const {
+  auto s = std::make_unique<Scratch>();
+  s->vars.assign(num_vars_, 0.0);
+  s->parser = *prototype_;  // functions, constants and the expression; variables rebound:
+  for (const auto& [name, index] : var_names_) s->parser.DefineVar(name, &s->vars[index]);
+  int m = 0;
+  s->parser.Eval(m);  // compiles to bytecode now, so evaluation in the run does not allocate
+  return s;
+}
 
 void Fcn::infer_sizes(engine::SizeContext& ctx) const {
   for (std::size_t i = 0; i < in_.size(); ++i) {
@@ -90,14 +109,15 @@ void Fcn::infer_sizes(engine::SizeContext& ctx) const {
 }
 
 void Fcn::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  Scratch& s = ev.scratch<Scratch>();
   for (std::size_t i = 0; i < in_.size(); ++i) {
     const auto u = ev.input(in_[i]);
     const auto& v = vars_of_[i];
-    for (int k = 0; k < v.count && k < u.size(); ++k) vars_[v.offset + k] = u[k];
+    for (int k = 0; k < v.count && k < u.size(); ++k) s.vars[v.offset + k] = u[k];
   }
-  vars_.back() = ev.t();
+  s.vars.back() = ev.t();
   int m = 0;
-  const double* r = parser_->Eval(m);
+  const double* r = s.parser.Eval(m);
   for (int k = 0; k < y.size() && k < m; ++k) y[k] = r[k];
 }
 

@@ -11,8 +11,9 @@
 /// u and u[k] as aliases of u1 when N = 1, t (time [s]), the diagram parameters (scalars, and
 /// elements p[k] of vector parameters) bound as constants at construction, pi, e, and
 /// muparser's functions plus floor, ceil, fmod, pow, hypot. A non-scalar input must be used
-/// through its elements. The expression is compiled once; evaluation does not allocate.
-/// Stateless; out feeds through from every input.
+/// through its elements. The expression is compiled once per workspace (a parser evaluates on
+/// an internal stack, so each simulation has its own, bound to its own variables: the block's
+/// scratch); evaluation does not allocate. Stateless; out feeds through from every input.
 
 #include <memory>
 #include <string>
@@ -35,6 +36,8 @@ class Fcn final : public engine::Block {
   ~Fcn() override;
 
   void infer_sizes(engine::SizeContext& ctx) const override;
+  /// The parser and its variables for one workspace (a copy of the checked prototype).
+  std::unique_ptr<engine::BlockScratch> make_scratch() const override;
   /// The expression as given.
   const std::string& expr() const { return expr_; }
 
@@ -47,9 +50,11 @@ class Fcn final : public engine::Block {
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
   std::string expr_;
+  struct Scratch;
   std::vector<InputVars> vars_of_;
-  mutable std::vector<double> vars_;  // scratch: input elements and t, bound to the parser
-  std::unique_ptr<mu::Parser> parser_;
+  int num_vars_ = 0;                                    // input elements, then t
+  std::vector<std::pair<std::string, int>> var_names_;  // parser name -> index into the vars
+  std::unique_ptr<mu::Parser> prototype_;  // checked at construction; never evaluated again
   std::vector<engine::InputPort> in_;
   engine::OutputPort out_;
 };

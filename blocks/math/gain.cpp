@@ -38,22 +38,18 @@ void Gain::infer_sizes(engine::SizeContext& ctx) const {
   }
 }
 
+engine::Kernel Gain::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kGain;
+  k.p0 = k_.data();
+  k.n0 = static_cast<int>(k_.size());
+  k.i0 = kind_ == Kind::kScalar ? 0 : kind_ == Kind::kElementwise ? 1 : 2;
+  k.i1 = static_cast<int>(k_.rows());
+  return k;
+}
+
 void Gain::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  const auto u = ev.input(in_);
-  switch (kind_) {
-    case Kind::kScalar:
-      y = k_(0, 0) * u;
-      break;
-    case Kind::kElementwise:
-      if (u.size() == 1)
-        y = k_.col(0) * u[0];
-      else
-        y = k_.col(0).cwiseProduct(u);
-      break;
-    case Kind::kMatrix:
-      y.noalias() = k_ * u;
-      break;
-  }
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = k u, k .* u or K u
 }
 
 }  // namespace blocks

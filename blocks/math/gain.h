@@ -27,6 +27,7 @@ class Gain final : public engine::Block {
   Gain(std::string id, double k) : Gain(std::move(id), Eigen::MatrixXd::Constant(1, 1, k)) {}
 
   void infer_sizes(engine::SizeContext& ctx) const override;
+  engine::Kernel kernel(engine::OutputPort) const override;
 
  private:
   enum class Kind { kScalar, kElementwise, kMatrix };

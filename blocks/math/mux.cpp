@@ -48,13 +48,14 @@ void Mux::infer_sizes(engine::SizeContext& ctx) const {
   ctx.set_output(out_, engine::Shape::vector(total));
 }
 
+engine::Kernel Mux::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kMux;
+  return k;
+}
+
 void Mux::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  Eigen::Index at = 0;
-  for (auto p : in_) {
-    const auto u = ev.input(p);
-    y.segment(at, u.size()) = u;
-    at += u.size();
-  }
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = [u1; u2; ...]
 }
 
 Demux::Demux(std::string id, std::vector<int> widths)
@@ -111,10 +112,18 @@ void Demux::infer_sizes(engine::SizeContext& ctx) const {
   for (auto p : out_) ctx.set_output(p, engine::Shape::vector(u.size() / n));
 }
 
+engine::Kernel Demux::kernel(engine::OutputPort p) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kCopyInput;  // y = u[i0 + i1 ny ..]
+  if (widths_.empty())
+    k.i1 = p.index;  // equal parts: part k starts at k * size
+  else
+    k.i0 = offset_[p.index];
+  return k;
+}
+
 void Demux::calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const {
-  const auto u = ev.input(in_);
-  const Eigen::Index at = widths_.empty() ? k * y.size() : offset_[k];
-  y = u.segment(at, y.size());
+  engine::run_kernel(kernel(engine::OutputPort{k}), ev.kernel_args(y));
 }
 
 }  // namespace blocks

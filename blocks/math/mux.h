@@ -28,6 +28,7 @@ class Mux final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
@@ -44,6 +45,7 @@ class Demux final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void declare_ports(int n);
   void calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const;

@@ -30,20 +30,16 @@ void Product::infer_sizes(engine::SizeContext& ctx) const {
     infer_elementwise(*this, ctx, out_);
 }
 
+engine::Kernel Product::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kProduct;
+  k.idx = divide_.data();
+  k.n0 = static_cast<int>(divide_.size());
+  return k;
+}
+
 void Product::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  if (in_.size() == 1) {
-    const double p = ev.input(in_[0]).prod();  // y = Π_k u[k]
-    y[0] = divide_[0] ? 1.0 / p : p;
-    return;
-  }
-  y.setOnes();
-  for (std::size_t i = 0; i < in_.size(); ++i) {
-    const auto u = ev.input(in_[i]);
-    for (Eigen::Index k = 0; k < y.size(); ++k) {
-      const double v = expand(u, k);
-      y[k] = divide_[i] ? y[k] / v : y[k] * v;
-    }
-  }
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = Π_i u_i^(±1) (one input: Π u[k])
 }
 
 }  // namespace blocks

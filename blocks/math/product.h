@@ -27,10 +27,11 @@ class Product final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
-  std::vector<bool> divide_;  // per input
+  std::vector<int> divide_;  // per input: 1 = divide
   std::vector<engine::InputPort> in_;
   engine::OutputPort out_;
 };

@@ -26,9 +26,16 @@ void Selector::infer_sizes(engine::SizeContext& ctx) const {
     ctx.fail("index " + std::to_string(top) + " exceeds input 'in' of size " + u.str());
 }
 
+engine::Kernel Selector::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kSelector;
+  k.idx = indices_.data();
+  k.n0 = static_cast<int>(indices_.size());
+  return k;
+}
+
 void Selector::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  const auto u = ev.input(in_);
-  for (std::size_t j = 0; j < indices_.size(); ++j) y[j] = u[indices_[j] - 1];
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y[j] = u[indices[j]]
 }
 
 }  // namespace blocks

@@ -24,6 +24,7 @@ class Selector final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 

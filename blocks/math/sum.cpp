@@ -56,19 +56,16 @@ void Sum::infer_sizes(engine::SizeContext& ctx) const {
     infer_elementwise(*this, ctx, out_);
 }
 
+engine::Kernel Sum::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kSum;
+  k.p0 = signs_.data();
+  k.n0 = static_cast<int>(signs_.size());
+  return k;
+}
+
 void Sum::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  if (in_.size() == 1) {
-    y[0] = signs_[0] * ev.input(in_[0]).sum();  // y = ±Σ_k u[k]
-    return;
-  }
-  y.setZero();
-  for (std::size_t i = 0; i < in_.size(); ++i) {
-    const auto u = ev.input(in_[i]);
-    if (u.size() == 1)
-      y.array() += signs_[i] * u[0];
-    else
-      y += signs_[i] * u;
-  }
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = sum_i s_i u_i (one input: ±Σ u[k])
 }
 
 }  // namespace blocks

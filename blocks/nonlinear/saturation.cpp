@@ -41,11 +41,18 @@ void Saturation::infer_sizes(engine::SizeContext& ctx) const {
              std::to_string(u.size()));
 }
 
+engine::Kernel Saturation::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kSaturation;  // reads the region memory (the block's first mode)
+  k.p0 = lower_.data();
+  k.n0 = static_cast<int>(lower_.size());
+  k.p1 = upper_.data();
+  k.n1 = static_cast<int>(upper_.size());
+  return k;
+}
+
 void Saturation::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
-  const auto u = ev.input(in_);
-  const auto region = ev.memory(region_);
-  for (Eigen::Index i = 0; i < y.size(); ++i)
-    y[i] = region[i] < 0 ? lo(i) : region[i] > 0 ? hi(i) : u[i];
+  engine::run_kernel(kernel(out_), ev.kernel_args(y));  // lo, hi or u by region
 }
 
 void Saturation::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {

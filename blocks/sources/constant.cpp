@@ -15,8 +15,16 @@ Constant::Constant(std::string id, Eigen::MatrixXd value)
   set_sample_time(engine::SampleTime::constant());
 }
 
-void Constant::calc_y(const engine::Eval&, engine::VectorRef y) const {
-  y = Eigen::Map<const Eigen::VectorXd>(value_.data(), value_.size());  // y = value
+engine::Kernel Constant::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  k.op = engine::KernelOp::kConstant;
+  k.p0 = value_.data();
+  k.n0 = static_cast<int>(value_.size());
+  return k;
+}
+
+void Constant::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  engine::run_kernel(kernel(engine::OutputPort{0}), ev.kernel_args(y));  // y = value
 }
 
 }  // namespace blocks

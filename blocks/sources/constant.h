@@ -21,6 +21,7 @@ class Constant final : public engine::Block {
   /// value: any r x c matrix (an n x 1 value is an n-vector). Non-finite entries are rejected.
   Constant(std::string id, Eigen::MatrixXd value);
 
+  engine::Kernel kernel(engine::OutputPort) const override;
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
