@@ -1,0 +1,167 @@
+// The execution plan's devirtualised kernels against the generic calc functions (issue 8,
+// item 2): random diagrams of the primitives, from a fixed seed, run both ways; the logs
+// must be equal to the last bit (same kernel code, same order, same solver path).
+
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "engine/simulation.h"
+#include "tests/support/run_diagram.h"
+
+namespace {
+
+struct Sig {
+  std::string addr;
+  int size;
+};
+
+// A random diagram: `states` 3-element integrators, a clock and a constant, then `blocks`
+// primitives each reading earlier signals (so the only cycles run through integrators).
+std::string random_diagram(unsigned seed, int states, int blocks) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coef(-1.0, 1.0);
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  auto num = [&] {
+    std::ostringstream os;
+    os.precision(17);
+    os << coef(rng);
+    return os.str();
+  };
+  std::ostringstream xml;
+  xml << "<diagram name=\"random_" << seed << "\" t_end=\"0.5\" solver=\"cvode-bdf\" "
+      << "rtol=\"1e-6\" atol=\"1e-8\" output_step=\"0.05\">\n";
+  std::vector<Sig> pool, vec3;
+  auto add = [&](const std::string& addr, int size) {
+    pool.push_back({addr, size});
+    if (size == 3) vec3.push_back({addr, size});
+  };
+  for (int i = 0; i < states; ++i) {
+    xml << "<block id=\"x" << i << "\" type=\"Integrator\" x0=\"[" << num() << " " << num() << " "
+        << num() << "]\"/>\n";
+    add("x" + std::to_string(i) + ".out", 3);
+  }
+  xml << "<block id=\"clk\" type=\"Clock\"/>\n<block id=\"c\" type=\"Constant\" value=\"[1.5 2 "
+         "-2.5]\"/>\n";
+  add("clk.out", 1);
+  add("c.out", 3);
+  std::vector<std::string> conns;
+  auto connect = [&](const std::string& from, const std::string& to) {
+    conns.push_back("<connect from=\"" + from + "\" to=\"" + to + "\"/>");
+  };
+  auto any3 = [&] { return vec3[pick(static_cast<int>(vec3.size()))].addr; };
+  for (int b = 0; b < blocks; ++b) {
+    const std::string id = "b" + std::to_string(b);
+    switch (pick(10)) {
+      case 0:
+        xml << "<block id=\"" << id << "\" type=\"Gain\" k=\"" << num() << "\"/>\n";
+        connect(pool[pick(static_cast<int>(pool.size()))].addr, id + ".in");
+        add(id + ".out", 0);  // shape of the input: fixed below
+        pool.back().size = -1;
+        break;
+      case 1:
+        xml << "<block id=\"" << id << "\" type=\"Gain\" k=\"[" << num() << " " << num() << " "
+            << num() << "]\"/>\n";
+        connect(rng() % 3 == 0 ? "clk.out" : any3(), id + ".in");
+        add(id + ".out", 3);
+        break;
+      case 2:
+        xml << "<block id=\"" << id << "\" type=\"Gain\" k=\"[" << num() << " " << num() << " "
+            << num() << "; " << num() << " " << num() << " " << num() << "; " << num() << " "
+            << num() << " " << num() << "]\"/>\n";
+        connect(any3(), id + ".in");
+        add(id + ".out", 3);
+        break;
+      case 3: {
+        const int n = 1 + pick(3);
+        std::string signs;
+        for (int k = 0; k < n; ++k) signs += rng() % 2 ? '+' : '-';
+        xml << "<block id=\"" << id << "\" type=\"Sum\" signs=\"" << signs << "\"/>\n";
+        for (int k = 0; k < n; ++k)
+          connect(k > 0 && rng() % 4 == 0 ? "clk.out" : any3(),
+                  id + (n == 1 ? std::string(".in") : ".in" + std::to_string(k + 1)));
+        add(id + ".out", n == 1 ? 1 : 3);
+        break;
+      }
+      case 4:
+        xml << "<block id=\"" << id << "\" type=\"Product\" ops=\"*/\"/>\n";
+        connect(any3(), id + ".in1");
+        connect("c.out", id + ".in2");  // divides by a constant away from zero
+        add(id + ".out", 3);
+        break;
+      case 5: {
+        xml << "<block id=\"" << id << "\" type=\"Mux\" inputs=\"2\"/>\n";
+        xml << "<block id=\"" << id << "d\" type=\"Demux\" outputs=\"2\"/>\n";
+        xml << "<block id=\"" << id << "s\" type=\"Selector\" indices=\"[6 1 3]\"/>\n";
+        connect(any3(), id + ".in1");
+        connect(any3(), id + ".in2");
+        connect(id + ".out", id + "d.in");
+        connect(id + ".out", id + "s.in");
+        add(id + "d.out1", 3);
+        add(id + "d.out2", 3);
+        add(id + "s.out", 3);
+        break;
+      }
+      case 6:
+        xml << "<block id=\"" << id << "\" type=\"Saturation\" lower=\"-0.5\" upper=\"[0.5 0.25 "
+                                       "1]\"/>\n";
+        connect(any3(), id + ".in");
+        add(id + ".out", 3);
+        break;
+      case 7:
+        xml << "<block id=\"" << id << "\" type=\"ZeroOrderHold\" period=\"0.1\"/>\n";
+        connect(any3(), id + ".in");
+        add(id + ".out", 3);
+        break;
+      case 8:
+        xml << "<block id=\"" << id << "\" type=\"UnitDelay\" period=\"0.1\" x0=\"[0 1 2]\"/>\n";
+        connect(any3(), id + ".in");
+        add(id + ".out", 3);
+        break;
+      default:
+        xml << "<block id=\"" << id << "\" type=\"Product\" ops=\"**\"/>\n";
+        connect(any3(), id + ".in1");
+        connect(rng() % 2 ? "clk.out" : any3(), id + ".in2");
+        add(id + ".out", 3);
+        break;
+    }
+    if (pool.back().size == -1) pool.pop_back();  // scalar-gain outputs: not reused (shape)
+  }
+  // Each integrator integrates a bounded signal: a saturated random 3-vector.
+  for (int i = 0; i < states; ++i) {
+    const std::string id = "sat" + std::to_string(i);
+    xml << "<block id=\"" << id << "\" type=\"Saturation\" lower=\"-1\" upper=\"1\"/>\n";
+    connect(any3(), id + ".in");
+    connect(id + ".out", "x" + std::to_string(i) + ".in");
+  }
+  for (const auto& c : conns) xml << c << "\n";
+  for (std::size_t k = 0; k < pool.size(); ++k)
+    xml << "<log signal=\"" << pool[k].addr << "\" name=\"s" << k << "\"/>\n";
+  xml << "</diagram>\n";
+  return xml.str();
+}
+
+}  // namespace
+
+TEST_CASE("ExecPlan kernels equal the generic calc functions to the last bit, random diagrams") {
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const std::string xml = random_diagram(seed, 4, 40);
+    INFO("seed " << seed << "\n" << xml);
+    const tests::Run fast = tests::run_text(xml);
+    REQUIRE(fast.result.completed);
+    REQUIRE(fast.compiled->plan.fast_steps > 0);  // the plan did run kernels
+    engine::RunSettings generic = fast.result.settings;
+    generic.generic_calc = true;
+    engine::Simulation sim(fast.compiled, generic);
+    const engine::RunResult slow = sim.run();
+    REQUIRE(slow.completed);
+    REQUIRE(slow.log.data.size() == fast.result.log.data.size());
+    CHECK(std::memcmp(slow.log.data.data(), fast.result.log.data.data(),
+                      slow.log.data.size() * sizeof(double)) == 0);
+    CHECK(slow.stats.rhs_calls == fast.result.stats.rhs_calls);
+  }
+}
