@@ -7,8 +7,9 @@
 // Both runs use solvers::CvodeSolver (BDF, Newton, dense, rtol 1e-6, atol 1e-8) to t = 10 s.
 //
 // Prints: wall times of both runs, their difference in the final state, the cost of one
-// right-hand-side evaluation (engine: ns per block evaluation), heap allocations per solver
-// step (malloc calls, counted by interposing malloc), and last:
+// right-hand-side evaluation (engine: ns per block evaluation, through the execution plan and
+// through the generic calc functions), heap allocations per solver step (malloc calls,
+// counted by interposing malloc), and last:
 //   engine/handwritten wall ratio: X
 
 #include <dlfcn.h>
@@ -189,6 +190,14 @@ int main() {
   }
   const double hand_rhs = seconds_since(t0) / calls;
   const int nblocks = cd->num_blocks();
+  // The same RHS with every output through its generic calc function (no plan kernels).
+  engine::RunSettings generic_settings = engine::resolve_settings(cd->source->settings, {}, "bench");
+  generic_settings.generic_calc = true;
+  engine::Simulation generic(cd, generic_settings);
+  generic.derivatives(0.3, x, xdot);
+  t0 = std::chrono::steady_clock::now();
+  for (int c = 0; c < calls; ++c) generic.derivatives(0.3 + 1e-9 * c, x, xdot);
+  const double generic_rhs = seconds_since(t0) / calls;
 
   std::printf("system: chain of %d first-order lags, %d blocks, %d states; cvode-bdf rtol %g atol %g, t_end %g s\n",
               kStages, nblocks, cd->tables.num_x, kRtol, kAtol, t_end);
@@ -198,6 +207,8 @@ int main() {
               (eng.x - hand.x).cwiseAbs().maxCoeff(), max_diff_rhs);
   std::printf("one rhs evaluation: engine %.0f ns (%.1f ns per block evaluation), handwritten %.0f ns, ratio %.1f\n",
               eng_rhs * 1e9, eng_rhs * 1e9 / nblocks, hand_rhs * 1e9, eng_rhs / hand_rhs);
+  std::printf("one rhs evaluation through the generic calc functions (no plan): %.0f ns (%.1f ns per block)\n",
+              generic_rhs * 1e9, generic_rhs * 1e9 / nblocks);
   std::printf("heap allocations: %.3f per step (engine), %.3f per step (handwritten), %ld in %d rhs evaluations\n",
               eng_per_step, hand_per_step, rhs_mallocs, calls);
   std::printf("engine/handwritten wall ratio: %.2f\n", eng.wall / hand.wall);
