@@ -114,15 +114,18 @@ void Demux::infer_sizes(engine::SizeContext& ctx) const {
 
 engine::Kernel Demux::kernel(engine::OutputPort p) const {
   engine::Kernel k;
-  k.op = engine::KernelOp::kCopyInput;  // y = u[i0 + i1 ny ..]
   if (widths_.empty())
-    k.i1 = p.index;  // equal parts: part k starts at k * size
-  else
-    k.i0 = offset_[p.index];
+    return k;  // equal parts: the offset needs the compiled width, so the generic calc
+  k.op = engine::KernelOp::kCopyInput;  // y = u[offset_k ..]
+  k.i0 = offset_[p.index];
   return k;
 }
 
 void Demux::calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const {
+  if (widths_.empty()) {
+    y = ev.input(in_).segment(k * y.size(), y.size());  // equal parts
+    return;
+  }
   engine::run_kernel(kernel(engine::OutputPort{k}), ev.kernel_args(y));
 }
 

@@ -30,7 +30,7 @@ TEST_CASE("WheelKinematics: the closed form (S-41..S-49) runs once per evaluatio
   const double U = 0.37;
   h.set("R", R).set("T", T).set("kN", kN).set("E", E).set("dE", dE).set("ddE", ddE).set("U", U);
 
-  const cobot::WheelKinematics k = cobot::closed_form({R, T, kN}, {E, dE, ddE}, U, 0.7);
+  const blocks::cobot::WheelKinematics k = blocks::cobot::closed_form({R, T, kN}, {E, dE, ddE}, U, 0.7);
   const long before = h.cache_fills();
   CHECK(same(h.eval("t_i"), k.t));  // evaluates every output once
   // Two stages (first: from R, T, E, dE; second: adds kN, ddE), each filled once for all
@@ -46,7 +46,7 @@ TEST_CASE("WheelKinematics: the closed form (S-41..S-49) runs once per evaluatio
   // A new input is seen: the cache belongs to one evaluation only.
   const Eigen::Vector3d T2(0.1, 0.99, 0.2);
   h.set("T", T2);
-  CHECK(same(h.eval("t_i"), cobot::closed_form({R, T2, kN}, {E, dE, ddE}, U, 0.7).t));
+  CHECK(same(h.eval("t_i"), blocks::cobot::closed_form({R, T2, kN}, {E, dE, ddE}, U, 0.7).t));
 }
 
 TEST_CASE("ArcLengthEstimator: the S-61 iteration runs once per evaluation, same bits") {
