@@ -12,6 +12,8 @@ add_library(blocksim_engine
   layout.cpp
   muparser_support.cpp
   simulation.cpp
+  workspace.cpp
+  plan.cpp
   output.cpp
   parameters.cpp
   sha256.cpp
