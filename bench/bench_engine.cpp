@@ -82,6 +82,7 @@ std::shared_ptr<engine::Diagram> build_diagram(double t_end) {
   d->settings.solver = "cvode-bdf";
   d->settings.rtol = kRtol;
   d->settings.atol = kAtol;
+  d->settings.linear_solver = "dense";  // like the hand-written run (bench_jacobian: sparse)
   return d;
 }
 

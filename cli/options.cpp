@@ -67,6 +67,10 @@ Options parse(int argc, char** argv) {
       o.settings.atol = parse_number(a, value(i, a));
     } else if (a == "--max-step") {
       o.settings.max_step = parse_number(a, value(i, a));
+    } else if (a == "--restart") {
+      o.settings.restart = value(i, a);
+    } else if (a == "--linear-solver") {
+      o.settings.linear_solver = value(i, a);
     } else if (a == "--step") {
       o.settings.step = parse_number(a, value(i, a));
     } else if (a == "--output-step") {

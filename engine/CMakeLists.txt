@@ -11,6 +11,7 @@ add_library(blocksim_engine
   layout.cpp
   muparser_support.cpp
   simulation.cpp
+  jacobian_pattern.cpp
   output.cpp
 )
 target_include_directories(blocksim_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -52,6 +52,8 @@ struct SimSettings {
   std::optional<double> rtol, atol;   ///< variable-step solvers
   std::optional<double> max_step;     ///< s, variable-step solvers (absent: unlimited)
   std::optional<double> step;         ///< s, fixed-step solvers
+  std::optional<std::string> restart;        ///< always | reuse | auto (CVODE at discontinuities)
+  std::optional<std::string> linear_solver;  ///< auto | dense | klu | band (CVODE's Newton)
 };
 
 /// A diagram parameter as it was resolved (for metadata and `check`).

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "engine/eval.h"
+#include "engine/jacobian_pattern.h"
+#include "solvers/cvode_solver.h"
 #include "solvers/null_solver.h"
 
 namespace engine {
@@ -36,6 +38,18 @@ RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const s
   const auto atol = pick(o.atol, d.atol);
   const auto max_step = pick(o.max_step, d.max_step);
   const auto step = pick(o.step, d.step);
+  const auto restart = pick(o.restart, d.restart);
+  const auto linear_solver = pick(o.linear_solver, d.linear_solver);
+  auto one_of = [&](const std::optional<std::string>& v, const std::string& attr,
+                    const std::vector<std::string>& names) {
+    if (v && std::find(names.begin(), names.end(), *v) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      bad("unknown " + attr + " '" + *v + "' (known: " + known + ")");
+    }
+  };
+  one_of(restart, "restart", solvers::restart_policy_names());
+  one_of(linear_solver, "linear_solver", solvers::linear_solver_names());
   if (!t_end) missing("t_end", "--t-end", "");
   else if (!(*t_end > 0.0) || !std::isfinite(*t_end)) bad("t_end must be > 0, got " + std::to_string(*t_end));
   if (!out) missing("output_step", "--output-step", "");
@@ -66,6 +80,9 @@ RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const s
   r.solver.atol = atol.value_or(0.0);
   r.solver.max_step = max_step.value_or(0.0);
   r.solver.fixed_step = step.value_or(0.0);
+  // Documented defaults (README, "Solver"): the measured ones.
+  r.solver.restart = restart.value_or("auto");
+  r.solver.linear_solver = linear_solver.value_or("auto");
   return r;
 }
 
@@ -245,6 +262,17 @@ struct Simulation::Impl {
     system.num_roots = tab.num_g;
     system.rhs = [this](double t, const double* xs, double* xdot) { return rhs(t, xs, xdot); };
     system.roots = [this](double t, const double* xs, double* gout) { return roots(t, xs, gout); };
+    // Structural Jacobian pattern, when a sparse linear solver may use it.
+    system.jac_colptr.clear();
+    system.jac_rows.clear();
+    const std::string& lin = settings.solver.linear_solver;
+    if (lin == "klu" || lin == "band" ||
+        (lin == "auto" && tab.num_x >= solvers::CvodeSolver::kSparseCrossover)) {
+      // A pattern denser than a quarter of the matrix is not worth it under "auto".
+      const std::size_t n = static_cast<std::size_t>(tab.num_x);
+      const std::size_t cap = lin == "auto" ? n * n / 4 : n * n;
+      jacobian_pattern(cd, system.jac_colptr, system.jac_rows, cap);
+    }
     prepared = true;
   }
 
@@ -338,8 +366,10 @@ struct Simulation::Impl {
 
   double out_time(long long k) const { return tick.time(k * out_ticks); }
 
-  /// Steps 1-4 of a major step at rs.t with x. Returns true if the solver must restart.
-  bool major_step(bool any_hit) {
+  /// Steps 1-4 of a major step at rs.t with x. Returns true if the solver must restart; `hard`
+  /// (if given) is set when a state was reset or memory changed, i.e. more than a held discrete
+  /// output changed.
+  bool major_step(bool any_hit, bool* hard = nullptr) {
     ++stats.major_steps;
     rs.major = true;
     rs.x = x.data();
@@ -363,10 +393,12 @@ struct Simulation::Impl {
         MajorStep m(tab, rs, x.data(), b);
         changed = tab.blocks[b].block->update_major(ev, m) || changed;
         restart = restart || m.state_reset();
+        if (hard && m.state_reset()) *hard = true;
       }
       current_block = -1;
       if (!changed) break;
       restart = true;
+      if (hard) *hard = true;
       if (iter > 50) {
         SimulationError::Info info;
         info.diagram = cd.file.empty() ? cd.name : cd.file;
@@ -589,13 +621,20 @@ RunResult Simulation::run() {
         std::copy(fired.begin(), fired.end(), m.g_fired.begin());
         ++m.stats.zero_crossing_events;
       }
-      const bool restart = m.major_step(any_hit) || sr.root_found;
+      bool hard = sr.root_found;
+      const bool restart = m.major_step(any_hit, &hard) || sr.root_found;
       if (sr.root_found) std::fill(m.g_fired.begin(), m.g_fired.end(), 0);
       for (std::size_t r = 0; r < cd.rates.size(); ++r) {
         if (m.rate_hit[r]) m.next_hit[r] += m.rate_period[r];
         m.rate_hit[r] = false;
       }
-      if (restart && t < t_end) m.solver->reinitialize(t, m.x);
+      // Only held discrete outputs changed: the solver may continue (restart policy "auto").
+      if (restart && t < t_end) {
+        if (hard)
+          m.solver->reinitialize(t, m.x);
+        else
+          m.solver->input_changed(t, m.x);
+      }
 
       if (m.progress && (++step_count & 63) == 0) {
         const auto now = std::chrono::steady_clock::now();

@@ -25,7 +25,8 @@ using Raw = Attributes::Raw;
 const std::vector<std::string> kElements = {"param",   "block",   "subsystem", "inport",
                                             "outport", "connect", "log"};
 const std::vector<std::string> kSettings = {"t_end", "output_step", "solver", "rtol",
-                                            "atol",  "max_step",    "step"};
+                                            "atol",  "max_step",    "step",
+                                            "restart", "linear_solver"};
 const std::vector<std::string> kMetadata = {"figure", "title", "description"};
 
 std::string quote(const std::string& s) {
@@ -307,6 +308,10 @@ class Loader {
     number("step", d.settings.step);
     if (auto s = attrs.get("solver"))
       d.settings.solver = *s;
+    if (auto s = attrs.get("restart"))
+      d.settings.restart = *s;
+    if (auto s = attrs.get("linear_solver"))
+      d.settings.linear_solver = *s;
   }
 
   // Every <param> child of `body`, in order, with overrides applied.

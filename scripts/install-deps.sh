@@ -6,7 +6,7 @@ set -euo pipefail
 
 PACKAGES=(
   cmake g++ make
-  libeigen3-dev libsundials-dev libboost-graph-dev libpugixml-dev libmuparser-dev
+  libeigen3-dev libsundials-dev libsuitesparse-dev libboost-graph-dev libpugixml-dev libmuparser-dev
   doctest-dev
   gnuplot-nox
 )

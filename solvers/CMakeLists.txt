@@ -8,4 +8,6 @@ target_include_directories(blocksim_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_solvers
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+         SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared
+         SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   PRIVATE blocksim_warnings)

@@ -13,8 +13,12 @@
 #include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 namespace solvers {
 namespace {
@@ -42,6 +46,18 @@ constexpr double kMinIncMult = 1000.0;
 struct FreeDeleter {
   void operator()(char* p) const { std::free(p); }
 };
+
+// Replaces SUNLinSolInitialize_KLU, which CVODE calls on the first step after every
+// CVodeReInit and which forces a new symbolic analysis and factorisation (both allocate). The
+// matrix pattern never changes during a run, so a factorisation that exists is kept and the next
+// setup refactors numerically (SUNLinSolSetup_KLU still refactors with pivoting when the
+// condition estimate is poor).
+int klu_keep_initialize(SUNLinearSolver S) {
+  auto* c = static_cast<SUNLinearSolverContent_KLU>(S->content);
+  c->first_factorize = (c->symbolic == nullptr || c->numeric == nullptr) ? 1 : 0;
+  c->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
 
 }  // namespace
 
@@ -80,6 +96,21 @@ CvodeSolver::CvodeSolver(Method method, const SolverSettings& settings)
   if (settings.max_num_steps <= 0) {
     throw std::invalid_argument(who + "max_num_steps must be > 0, got " +
                                 std::to_string(settings.max_num_steps));
+  }
+  if (settings.restart == "always") {
+    restart_ = Restart::kAlways;
+  } else if (settings.restart == "reuse") {
+    restart_ = Restart::kReuse;
+  } else if (settings.restart == "auto") {
+    restart_ = Restart::kAuto;
+  } else {
+    throw std::invalid_argument(who + "unknown restart policy '" + settings.restart +
+                                "' (known: always, reuse, auto)");
+  }
+  const auto& lin = linear_solver_names();
+  if (std::find(lin.begin(), lin.end(), settings.linear_solver) == lin.end()) {
+    throw std::invalid_argument(who + "unknown linear solver '" + settings.linear_solver +
+                                "' (known: auto, dense, klu, band)");
   }
 }
 
@@ -127,12 +158,34 @@ int CvodeSolver::root_trampoline(double t, N_Vector y, double* gout, void* user_
 
 int CvodeSolver::jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                                 N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  auto* self = static_cast<CvodeSolver*>(user_data);
+  if (self->reuse_next_) {
+    // The first request after a reinitialization (restart = reuse or auto): the last Jacobian,
+    // if recent enough. CVODE asks again when Newton fails with it, and then gets a fresh one.
+    self->reuse_next_ = false;
+    if (self->saved_valid_ && self->total_steps() - self->jac_step_ <= kMaxJacAgeSteps &&
+        SUNMatCopy(self->saved_jac_.get(), jac) == SUNMAT_SUCCESS) {
+      ++self->jac_reuses_live_;
+      return 0;
+    }
+  }
+  const int flag = self->lin_ == LinearSolver::kDense ? self->dense_jacobian(t, y, fy, jac)
+                                                      : self->coloured_jacobian(t, y, fy, jac);
+  if (flag != 0)
+    return flag;
+  if (self->saved_jac_) {
+    self->saved_valid_ = SUNMatCopy(jac, self->saved_jac_.get()) == SUNMAT_SUCCESS;
+    self->jac_step_ = self->total_steps();
+  }
+  return 0;
+}
+
+int CvodeSolver::dense_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac) {
   // Operation for operation cvLsDenseDQJac of SUNDIALS 6.4.1 (without its constraint handling,
   // as no constraints are set), on work vectors allocated in initialize(). Nothing here throws:
   // rhs runs in rhs_trampoline, which stores an exception and returns kCallbackFatal.
-  auto* self = static_cast<CvodeSolver*>(user_data);
-  void* mem = self->mem_.get();
-  N_Vector ewt = self->jac_ewt_.get();
+  void* mem = mem_.get();
+  N_Vector ewt = jac_ewt_.get();
   double h = 0.0;
   // Cannot fail with a valid CVODE memory. CVodeGetCurrentStep is the step being attempted
   // (CVODE sets it whenever it changes h), i.e. cv_h, which cvLsDenseDQJac uses.
@@ -144,8 +197,8 @@ int CvodeSolver::jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac
   const double min_inc =
       fnorm != 0.0 ? kMinIncMult * std::abs(h) * kUround * static_cast<double>(n) * fnorm : 1.0;
 
-  N_Vector y_pert = self->jac_y_.get();
-  N_Vector f_pert = self->jac_f_.get();
+  N_Vector y_pert = jac_y_.get();
+  N_Vector f_pert = jac_f_.get();
   N_VScale(1.0, y, y_pert);  // copy: CVODE's y is left untouched
   double* yp = N_VGetArrayPointer(y_pert);
   const double* w = N_VGetArrayPointer(ewt);
@@ -157,8 +210,8 @@ int CvodeSolver::jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac
     const double b = min_inc / w[j];
     const double inc = a > b ? a : b;  // SUNMAX, also for NaN
     yp[j] += inc;
-    ++self->jac_rhs_evals_;
-    const int flag = rhs_trampoline(t, y_pert, f_pert, self);
+    ++jac_rhs_evals_;
+    const int flag = rhs_trampoline(t, y_pert, f_pert, this);
     if (flag != kCallbackOk)
       return flag;
     yp[j] = yj;
@@ -168,6 +221,204 @@ int CvodeSolver::jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac
     for (sunindextype i = 0; i < n; ++i) col[i] = inc_inv * (f1[i] - f0[i]);
   }
   return 0;
+}
+
+int CvodeSolver::coloured_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac) {
+  // The increments of dense_jacobian; one rhs call per colour.
+  void* mem = mem_.get();
+  N_Vector ewt = jac_ewt_.get();
+  double h = 0.0;
+  if (CVodeGetErrWeights(mem, ewt) != CV_SUCCESS || CVodeGetCurrentStep(mem, &h) != CV_SUCCESS)
+    return kCallbackFatal;
+  const auto n = static_cast<sunindextype>(system_->num_states);
+  const double fnorm = N_VWrmsNorm(fy, ewt);
+  const double min_inc =
+      fnorm != 0.0 ? kMinIncMult * std::abs(h) * kUround * static_cast<double>(n) * fnorm : 1.0;
+  N_Vector y_pert = jac_y_.get();
+  N_Vector f_pert = jac_f_.get();
+  N_VScale(1.0, y, y_pert);
+  double* yp = N_VGetArrayPointer(y_pert);
+  const double* y0 = N_VGetArrayPointer(y);
+  const double* w = N_VGetArrayPointer(ewt);
+  const double* f0 = N_VGetArrayPointer(fy);
+  const double* f1 = N_VGetArrayPointer(f_pert);
+  for (sunindextype j = 0; j < n; ++j) {
+    const double a = kSqrtUround * std::abs(y0[j]);
+    const double b = min_inc / w[j];
+    inc_[j] = a > b ? a : b;
+  }
+  const bool sparse = lin_ == LinearSolver::kKlu;
+  if (sparse) {
+    // CVODE zeroes the whole matrix, pattern included, before asking for a Jacobian.
+    std::copy(pat_colptr_.begin(), pat_colptr_.end(), SM_INDEXPTRS_S(jac));
+    std::copy(pat_rows_.begin(), pat_rows_.end(), SM_INDEXVALS_S(jac));
+  }
+  double* data = sparse ? SM_DATA_S(jac) : nullptr;
+  for (int c = 0; c < num_colours_; ++c) {
+    for (int k = colour_ptr_[c]; k < colour_ptr_[c + 1]; ++k) {
+      const int j = colour_cols_[k];
+      yp[j] += inc_[j];
+    }
+    ++jac_rhs_evals_;
+    const int flag = rhs_trampoline(t, y_pert, f_pert, this);
+    if (flag != kCallbackOk)
+      return flag;
+    for (int k = colour_ptr_[c]; k < colour_ptr_[c + 1]; ++k) {
+      const int j = colour_cols_[k];
+      yp[j] = y0[j];
+      const double inc_inv = 1.0 / inc_[j];
+      if (sparse) {
+        for (sunindextype p = pat_colptr_[j]; p < pat_colptr_[j + 1]; ++p)
+          data[p] = inc_inv * (f1[pat_rows_[p]] - f0[pat_rows_[p]]);
+      } else {
+        double* col = SM_COLUMN_B(jac, j);
+        for (sunindextype p = pat_colptr_[j]; p < pat_colptr_[j + 1]; ++p) {
+          const sunindextype i = pat_rows_[p];
+          SM_COLUMN_ELEMENT_B(col, i, j) = inc_inv * (f1[i] - f0[i]);
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+void CvodeSolver::setup_pattern() {
+  const int n = system_->num_states;
+  const auto& cp = system_->jac_colptr;
+  const auto& rows = system_->jac_rows;
+  const std::string who = "solver '" + name() + "': ";
+  const bool has_pattern = !cp.empty();
+  if (has_pattern) {
+    if (cp.size() != static_cast<std::size_t>(n) + 1 || cp.front() != 0 ||
+        cp.back() != static_cast<int>(rows.size())) {
+      throw std::invalid_argument(who + "Jacobian pattern: jac_colptr must have num_states + 1 = " +
+                                  std::to_string(n + 1) + " entries from 0 to jac_rows.size()");
+    }
+    for (int j = 0; j < n; ++j) {
+      if (cp[j + 1] < cp[j])
+        throw std::invalid_argument(who + "Jacobian pattern: jac_colptr decreases");
+    }
+    for (int i : rows) {
+      if (i < 0 || i >= n) {
+        throw std::invalid_argument(who + "Jacobian pattern: row " + std::to_string(i) +
+                                    " outside 0.." + std::to_string(n - 1));
+      }
+    }
+  }
+  const std::string& want = settings_.linear_solver;
+  if ((want == "klu" || want == "band") && !has_pattern) {
+    throw std::invalid_argument(who + "linear solver '" + want +
+                                "' needs the Jacobian's sparsity pattern (OdeSystem::jac_colptr)");
+  }
+  lin_ = LinearSolver::kDense;
+  num_colours_ = n;
+  pat_colptr_.clear();
+  pat_rows_.clear();
+  colour_ptr_.clear();
+  colour_cols_.clear();
+  if (want == "dense" || !has_pattern || (want == "auto" && n < kSparseCrossover))
+    return;
+
+  // Matrix pattern: the system's, plus the diagonal, rows sorted and unique per column.
+  pat_colptr_.assign(static_cast<std::size_t>(n) + 1, 0);
+  pat_rows_.reserve(rows.size() + static_cast<std::size_t>(n));
+  mu_ = 0;
+  ml_ = 0;
+  for (int j = 0; j < n; ++j) {
+    const std::size_t begin = pat_rows_.size();
+    pat_rows_.push_back(j);
+    for (int p = cp[j]; p < cp[j + 1]; ++p) pat_rows_.push_back(rows[p]);
+    std::sort(pat_rows_.begin() + static_cast<std::ptrdiff_t>(begin), pat_rows_.end());
+    pat_rows_.erase(std::unique(pat_rows_.begin() + static_cast<std::ptrdiff_t>(begin),
+                                pat_rows_.end()),
+                    pat_rows_.end());
+    pat_colptr_[j + 1] = static_cast<sunindextype>(pat_rows_.size());
+    mu_ = std::max(mu_, static_cast<sunindextype>(j) - pat_rows_[begin]);
+    ml_ = std::max(ml_, pat_rows_.back() - static_cast<sunindextype>(j));
+  }
+  const double nnz = static_cast<double>(pat_rows_.size());
+  if (want == "klu") {
+    lin_ = LinearSolver::kKlu;
+  } else if (want == "band") {
+    lin_ = LinearSolver::kBand;
+  } else {
+    lin_ = static_cast<double>(mu_ + ml_ + 1) * n <= kBandFill * nnz ? LinearSolver::kBand
+                                                                    : LinearSolver::kKlu;
+  }
+
+  // Greedy distance-2 colouring of the column intersection graph: columns j and k conflict
+  // when some row holds both. Rows -> columns (the transpose) first.
+  std::vector<int> row_ptr(static_cast<std::size_t>(n) + 1, 0), row_cols(pat_rows_.size());
+  for (sunindextype i : pat_rows_) ++row_ptr[i + 1];
+  for (int i = 0; i < n; ++i) row_ptr[i + 1] += row_ptr[i];
+  {
+    std::vector<int> fill(row_ptr.begin(), row_ptr.end() - 1);
+    for (int j = 0; j < n; ++j)
+      for (sunindextype p = pat_colptr_[j]; p < pat_colptr_[j + 1]; ++p)
+        row_cols[fill[pat_rows_[p]]++] = j;
+  }
+  std::vector<int> colour(n, -1), forbidden(n, -1);
+  num_colours_ = 0;
+  for (int j = 0; j < n; ++j) {
+    for (sunindextype p = pat_colptr_[j]; p < pat_colptr_[j + 1]; ++p) {
+      const sunindextype i = pat_rows_[p];
+      for (int q = row_ptr[i]; q < row_ptr[i + 1]; ++q)
+        if (colour[row_cols[q]] >= 0)
+          forbidden[colour[row_cols[q]]] = j;
+    }
+    int c = 0;
+    while (forbidden[c] == j) ++c;
+    colour[j] = c;
+    num_colours_ = std::max(num_colours_, c + 1);
+  }
+  colour_ptr_.assign(static_cast<std::size_t>(num_colours_) + 1, 0);
+  for (int j = 0; j < n; ++j) ++colour_ptr_[colour[j] + 1];
+  for (int c = 0; c < num_colours_; ++c) colour_ptr_[c + 1] += colour_ptr_[c];
+  colour_cols_.resize(static_cast<std::size_t>(n));
+  std::vector<int> fill(colour_ptr_.begin(), colour_ptr_.end() - 1);
+  for (int j = 0; j < n; ++j) colour_cols_[fill[colour[j]]++] = j;
+}
+
+std::vector<double> CvodeSolver::jacobian(double t, std::span<const double> x) {
+  if (!ready_ || !live_)
+    throw std::logic_error("solver '" + name() + "': jacobian() before the first step");
+  const auto n = static_cast<std::size_t>(system_->num_states);
+  if (x.size() != n)
+    throw std::invalid_argument("solver '" + name() + "': jacobian: x has the wrong size");
+  const VectorPtr y(N_VClone(y_.get())), fy(N_VClone(y_.get()));
+  const MatrixPtr m(SUNMatClone(jac_.get()));
+  std::copy(x.begin(), x.end(), N_VGetArrayPointer(y.get()));
+  const long rhs_before = jac_rhs_evals_;
+  int flag = rhs_trampoline(t, y.get(), fy.get(), this);
+  SUNMatZero(m.get());
+  if (flag == kCallbackOk) {
+    flag = lin_ == LinearSolver::kDense ? dense_jacobian(t, y.get(), fy.get(), m.get())
+                                        : coloured_jacobian(t, y.get(), fy.get(), m.get());
+  }
+  jac_rhs_evals_ = rhs_before;
+  rethrow_pending();
+  if (flag != kCallbackOk)
+    throw std::runtime_error("solver '" + name() + "': jacobian: rhs failed");
+  std::vector<double> out(n * n, 0.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (lin_ == LinearSolver::kDense) {
+      for (std::size_t i = 0; i < n; ++i) out[j * n + i] = SM_ELEMENT_D(m.get(), i, j);
+    } else if (lin_ == LinearSolver::kBand) {
+      for (sunindextype p = pat_colptr_[j]; p < pat_colptr_[j + 1]; ++p)
+        out[j * n + pat_rows_[p]] = SM_ELEMENT_B(m.get(), pat_rows_[p], j);
+    } else {
+      for (sunindextype p = SM_INDEXPTRS_S(m.get())[j]; p < SM_INDEXPTRS_S(m.get())[j + 1]; ++p)
+        out[j * n + SM_INDEXVALS_S(m.get())[p]] = SM_DATA_S(m.get())[p];
+    }
+  }
+  return out;
+}
+
+long CvodeSolver::total_steps() const {
+  long nst = 0;
+  if (live_)
+    CVodeGetNumSteps(mem_.get(), &nst);
+  return base_.steps + nst;
 }
 
 void CvodeSolver::rethrow_pending() {
@@ -200,7 +451,10 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   ready_ = false;
   mem_.reset();
   ls_.reset();
+  saved_jac_.reset();
   jac_.reset();
+  cont_f_.reset();
+  cont_y_.reset();
   jac_ewt_.reset();
   jac_f_.reset();
   jac_y_.reset();
@@ -216,6 +470,10 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   base_ = SolverStats{};
   pending_ = nullptr;
   jac_rhs_evals_ = 0;
+  jac_reuses_live_ = 0;
+  saved_valid_ = false;
+  reuse_next_ = false;
+  cont_pending_ = false;
   roots_fired_.assign(static_cast<std::size_t>(system.num_roots), 0);
   const sunindextype n = system.num_states;
 
@@ -232,7 +490,7 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   check(ele_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
   ewt_.reset(N_VClone(y_.get()));
   check(ewt_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
-  for (VectorPtr* v : {&jac_y_, &jac_f_, &jac_ewt_}) {
+  for (VectorPtr* v : {&jac_y_, &jac_f_, &jac_ewt_, &cont_y_, &cont_f_}) {
     v->reset(N_VClone(y_.get()));
     check(*v ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
   }
@@ -246,10 +504,34 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   check(CVodeSetUserData(mem, this), "CVodeSetUserData");
   check(CVodeSStolerances(mem, settings_.rtol, settings_.atol), "CVodeSStolerances");
 
-  jac_.reset(SUNDenseMatrix(n, n, ctx_.get()));
-  check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNDenseMatrix");
-  ls_.reset(SUNLinSol_Dense(y_.get(), jac_.get(), ctx_.get()));
-  check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_Dense");
+  setup_pattern();
+  inc_.assign(static_cast<std::size_t>(n), 0.0);
+  switch (lin_) {
+    case LinearSolver::kDense:
+      jac_.reset(SUNDenseMatrix(n, n, ctx_.get()));
+      check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNDenseMatrix");
+      ls_.reset(SUNLinSol_Dense(y_.get(), jac_.get(), ctx_.get()));
+      check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_Dense");
+      break;
+    case LinearSolver::kBand:
+      jac_.reset(SUNBandMatrix(n, mu_, ml_, ctx_.get()));  // storage mu + ml for the LU fill
+      check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNBandMatrix");
+      ls_.reset(SUNLinSol_Band(y_.get(), jac_.get(), ctx_.get()));
+      check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_Band");
+      break;
+    case LinearSolver::kKlu:
+      jac_.reset(SUNSparseMatrix(n, n, static_cast<sunindextype>(pat_rows_.size()), CSC_MAT,
+                                 ctx_.get()));
+      check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNSparseMatrix");
+      ls_.reset(SUNLinSol_KLU(y_.get(), jac_.get(), ctx_.get()));
+      check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_KLU");
+      ls_->ops->initialize = klu_keep_initialize;
+      break;
+  }
+  if (restart_ != Restart::kAlways) {
+    saved_jac_.reset(SUNMatClone(jac_.get()));
+    check(saved_jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNMatClone");
+  }
   check(CVodeSetLinearSolver(mem, ls_.get(), jac_.get()), "CVodeSetLinearSolver",
         FlagKind::kLinearSolver);
   // Our finite-difference Jacobian instead of CVODE's, which allocates on every evaluation.
@@ -274,16 +556,54 @@ void CvodeSolver::reinitialize(double t, std::span<const double> x) {
                                 std::to_string(x.size()) + ", expected " +
                                 std::to_string(system_->num_states));
   }
+  std::copy(x.begin(), x.end(), N_VGetArrayPointer(y_.get()));
+  reinit_at(t);
+}
+
+void CvodeSolver::reinit_at(double t) {
   // CVodeReInit resets CVODE's counters: keep what they counted so far.
   base_ = stats();
   live_ = false;
   jac_rhs_evals_ = 0;
-  std::copy(x.begin(), x.end(), N_VGetArrayPointer(y_.get()));
+  jac_reuses_live_ = 0;
   check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");  // root functions stay attached
   t_ = t;
   pending_ = nullptr;
   std::fill(roots_fired_.begin(), roots_fired_.end(), 0);
   ++base_.reinits;
+  cont_pending_ = false;
+  reuse_next_ = restart_ != Restart::kAlways && saved_valid_;
+}
+
+void CvodeSolver::input_changed(double t, std::span<const double> x) {
+  if (restart_ != Restart::kAuto || !ready_ || !live_ || t != t_ ||
+      x.size() != static_cast<std::size_t>(system_->num_states)) {
+    reinitialize(t, x);
+    return;
+  }
+  void* mem = mem_.get();
+  // f before the change: the derivative of CVODE's interpolant at t; f after it: rhs(t, x).
+  check(CVodeGetDky(mem, t, 1, dky_.get()), "CVodeGetDky");
+  std::copy(x.begin(), x.end(), N_VGetArrayPointer(cont_y_.get()));
+  ++base_.rhs_evals;
+  const int flag = rhs_trampoline(t, cont_y_.get(), cont_f_.get(), this);
+  double h = 0.0;
+  check(CVodeGetCurrentStep(mem, &h), "CVodeGetCurrentStep");
+  check(CVodeGetErrWeights(mem, ewt_.get()), "CVodeGetErrWeights");
+  if (flag != kCallbackOk) {
+    pending_ = nullptr;  // the restarted step meets the same failure and reports it
+    reinitialize(t, x);
+    return;
+  }
+  N_VLinearSum(1.0, cont_f_.get(), -1.0, dky_.get(), cont_f_.get());
+  const double d = std::abs(h) * N_VWrmsNorm(cont_f_.get(), ewt_.get());
+  if (!(d <= kContinueThreshold)) {
+    reinitialize(t, x);
+    return;
+  }
+  cont_pending_ = true;
+  cont_t_ = t;
+  ++base_.continued;
 }
 
 StepResult CvodeSolver::step(double t_stop) {
@@ -313,7 +633,35 @@ StepResult CvodeSolver::step(double t_stop) {
 
   live_ = true;
   double t_reached = t_;
-  const int flag = CVode(mem_.get(), t_stop, y_.get(), &t_reached, CV_ONE_STEP);
+  long netf0 = 0, ncfn0 = 0;
+  const bool checking = cont_pending_;
+  if (checking) {
+    check(CVodeGetNumErrTestFails(mem_.get(), &netf0), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvConvFails(mem_.get(), &ncfn0), "CVodeGetNumNonlinSolvConvFails");
+  }
+  int flag = CVode(mem_.get(), t_stop, y_.get(), &t_reached, CV_ONE_STEP);
+  if (checking && !pending_) {
+    // The first step after a continuation (restart = auto): if it struggled, redo it after a
+    // reinitialization at the discontinuity.
+    cont_pending_ = false;
+    long netf1 = netf0, ncfn1 = ncfn0;
+    CVodeGetNumErrTestFails(mem_.get(), &netf1);
+    CVodeGetNumNonlinSolvConvFails(mem_.get(), &ncfn1);
+    if (flag < 0 || flag == CV_ROOT_RETURN || netf1 > netf0 || ncfn1 > ncfn0) {
+      ++base_.fallbacks;
+      std::copy(N_VGetArrayPointer(cont_y_.get()),
+                N_VGetArrayPointer(cont_y_.get()) + system_->num_states,
+                N_VGetArrayPointer(y_.get()));
+      reinit_at(cont_t_);
+      check(CVodeSetStopTime(mem_.get(), t_stop), "CVodeSetStopTime");
+      check(CVodeSetMinStep(mem_.get(), kMinStepUlps * kEpsilon * std::abs(t_)),
+            "CVodeSetMinStep");
+      live_ = true;
+      t_reached = t_;
+      flag = CVode(mem_.get(), t_stop, y_.get(), &t_reached, CV_ONE_STEP);
+    }
+  }
+  cont_pending_ = false;
   rethrow_pending();  // a callback's exception explains the failure better than the flag
   check(flag, "CVode");
 
@@ -387,7 +735,8 @@ SolverStats CvodeSolver::stats() const {
   check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals");
   s.rhs_evals += v + jac_rhs_evals_;
   check(CVodeGetNumJacEvals(mem, &v), "CVodeGetNumJacEvals", FlagKind::kLinearSolver);
-  s.jac_evals += v;
+  s.jac_evals += v - jac_reuses_live_;  // CVODE counts the requests answered from the kept one
+  s.jac_reuses += jac_reuses_live_;
   check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails");
   s.error_test_failures += v;
   check(CVodeGetNumNonlinSolvIters(mem, &v), "CVodeGetNumNonlinSolvIters");

@@ -15,6 +15,33 @@
 /// stats().rhs_evals; an exception or error code from rhs inside it stops the step as anywhere
 /// else (a recoverable code makes CVODE retry with a smaller step).
 ///
+/// Linear solvers (settings.linear_solver): "dense" as above; "klu" (SUNDIALS's KLU sparse LU,
+/// compressed-column matrix) and "band" (SUNDIALS's banded LU, half-bandwidths from the pattern)
+/// need OdeSystem's structural pattern. Their finite-difference Jacobian is coloured: columns
+/// that share no row (greedy distance-2 colouring of the column intersection graph, columns in
+/// order, smallest free colour) are perturbed together, one rhs call per colour, each with the
+/// increment inc_j above; entry (i, j) of the pattern is (f_i(y + sum_c inc_k e_k) - f_i(y)) /
+/// inc_j, exact in exact arithmetic because no other column of the colour touches row i. The
+/// diagonal is always in the matrix pattern (CVODE forms I - gamma J in place). "auto" picks
+/// dense below kSparseCrossover states or without a pattern, else band when the band holds at
+/// most kBandFill times the pattern's entries, else klu. KLU's symbolic analysis is done once
+/// per initialize() and kept across CVodeReInit (its initialize op is replaced by one that
+/// keeps a valid factorisation's ordering), so re-initialisations allocate nothing.
+///
+/// Discontinuities (settings.restart): "always": reinitialize() is CVodeReInit with a new
+/// Jacobian at the first step (the historic behaviour). "reuse": CVodeReInit, but the first
+/// Jacobian request after it is answered with the last Jacobian computed when that one is at
+/// most kMaxJacAgeSteps steps old (CVODE's own msbj); CVODE asks again, and gets a fresh one,
+/// when Newton fails to converge with it. "auto": as "reuse" for reinitialize(); input_changed()
+/// continues without any restart when d = |h| ||f_new - y'||_wrms <= kContinueThreshold, where
+/// h is the next step CVODE will try, y' the derivative of CVODE's interpolant at t (f before
+/// the change), f_new = rhs(t, x) after it (one rhs call) and the norm CVODE's weighted RMS
+/// norm with its error weights: h f_new - h y' is the change the discontinuity makes to the
+/// first step's increment, in units of the local error test. The step after a continuation is
+/// checked: when it fails an error test, has a nonlinear convergence failure, returns an error
+/// flag or finds a root, it is discarded and redone after a reinitialization at the point of
+/// the discontinuity (a fall-back, counted in stats().fallbacks).
+///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught
 /// in the C trampolines (they never cross CVODE's frames), CVODE is told to stop (-1) and the
@@ -25,7 +52,7 @@
 /// to 10 ulps of the current time, so a step that cannot succeed fails with CV_ERR_FAILURE,
 /// CV_CONV_FAILURE or CV_REPTD_RHSFUNC_ERR instead of creeping on with steps below roundoff.
 ///
-/// Allocation: this class allocates nothing in `step()`, `interpolate()` or the trampolines
+/// Allocation (dense, band and klu alike): this class allocates nothing in `step()`, `interpolate()` or the trampolines
 /// (all vectors are created in `initialize()`), and neither does CVODE on any step but the first
 /// after `initialize()`: there the first CVode() call runs CVODE's initial setup, whose linear
 /// solver interface (cvLsInitialize) clones the Jacobian matrix for its saved copy (savedJ):
@@ -51,11 +78,25 @@
 
 namespace solvers {
 
-/// CVODE BDF or Adams with Newton iteration and a dense finite-difference Jacobian.
+/// CVODE BDF or Adams with Newton iteration and a dense, band or sparse finite-difference
+/// Jacobian.
 class CvodeSolver final : public Solver {
  public:
   /// Linear multistep family.
   enum class Method { kBdf, kAdams };
+  /// Linear solver of the Newton iteration (after resolving "auto").
+  enum class LinearSolver { kDense, kKlu, kBand };
+  /// Discontinuity policy, SolverSettings::restart.
+  enum class Restart { kAlways, kReuse, kAuto };
+
+  /// "auto" uses a sparse solver from this many states on (measured crossover, README).
+  static constexpr int kSparseCrossover = 40;
+  /// "auto" prefers band while (mu + ml + 1) * n <= kBandFill * pattern entries.
+  static constexpr double kBandFill = 4.0;
+  /// A kept Jacobian is reused after CVodeReInit while at most this many steps old.
+  static constexpr long kMaxJacAgeSteps = 50;
+  /// input_changed() continues without a restart while |h| ||f_new - y'||_wrms is at most this.
+  static constexpr double kContinueThreshold = 0.1;
 
   /// Checks the settings: rtol > 0, atol > 0, max_step >= 0 (0 = unlimited),
   /// max_num_steps > 0; throws std::invalid_argument otherwise.
@@ -66,6 +107,7 @@ class CvodeSolver final : public Solver {
 
   void initialize(const OdeSystem& system, double t0, std::span<const double> x0) override;
   void reinitialize(double t, std::span<const double> x) override;
+  void input_changed(double t, std::span<const double> x) override;
   StepResult step(double t_stop) override;
   double time() const override { return t_; }
   std::span<const double> state() const override;
@@ -76,6 +118,15 @@ class CvodeSolver final : public Solver {
   SolverStats stats() const override;
   std::string name() const override;
   bool adaptive() const override { return true; }
+  /// The linear solver in use (after initialize()).
+  LinearSolver linear_solver() const { return lin_; }
+  /// Number of colours of the coloured finite-difference Jacobian (= rhs calls per Jacobian);
+  /// the number of states for the dense one.
+  int jacobian_colours() const { return num_colours_; }
+  /// For tests: the finite-difference Jacobian at (t, x) as the linear solver would receive it
+  /// now (CVODE's current error weights and step: call after a step), dense column-major n x n,
+  /// zeros outside the pattern. Allocates; does not change the run.
+  std::vector<double> jacobian(double t, std::span<const double> x);
 
  private:
   /// Which SUNDIALS module a flag comes from (the flag names differ).
@@ -110,6 +161,17 @@ class CvodeSolver final : public Solver {
   static int jac_trampoline(double t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user_data,
                             N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
 
+  /// Dense forward differences, column by column (cvLsDenseDQJac).
+  int dense_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac);
+  /// Coloured forward differences into the sparse or band matrix.
+  int coloured_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac);
+  /// Pattern (with diagonal), colouring and band widths from system_; picks lin_.
+  void setup_pattern();
+  /// CVodeReInit at (t, y_) with the Jacobian kept per the policy.
+  void reinit_at(double t);
+  /// Total steps so far (over reinitializations).
+  long total_steps() const;
+
   /// Throws SolverError when flag < 0: "<call> failed at t = ... s: <FLAG_NAME> (<flag>)".
   void check(int flag, const char* call, FlagKind kind = FlagKind::kCvode) const;
   /// Rethrows (and clears) an exception stored by a trampoline.
@@ -132,7 +194,28 @@ class CvodeSolver final : public Solver {
   std::exception_ptr pending_;
   // rhs calls made by jac_trampoline since the last (re)initialization.
   long jac_rhs_evals_ = 0;
+  // Jacobian requests answered from saved_jac_ since the last (re)initialization.
+  long jac_reuses_live_ = 0;
   std::vector<int> roots_fired_;
+
+  LinearSolver lin_ = LinearSolver::kDense;
+  Restart restart_ = Restart::kAlways;
+  // Matrix pattern (CSC, diagonal included, rows sorted), colouring (columns grouped by colour,
+  // CSR-like), half-bandwidths of the band solver.
+  std::vector<sunindextype> pat_colptr_, pat_rows_;
+  std::vector<int> colour_ptr_, colour_cols_;
+  int num_colours_ = 0;
+  sunindextype mu_ = 0, ml_ = 0;
+  std::vector<double> inc_;  // per-column increment of the coloured Jacobian
+  // Jacobian kept for reuse: valid, computed at total step jac_step_; answer the next request
+  // from it (set by reinit_at under reuse/auto).
+  bool saved_valid_ = false;
+  bool reuse_next_ = false;
+  long jac_step_ = 0;
+  // A continuation (restart = auto) is pending: the next step is checked; if it fails, CVODE
+  // restarts at (cont_t_, cont_y_).
+  bool cont_pending_ = false;
+  double cont_t_ = 0.0;
 
   // Declaration order = reverse destruction order: CVODE memory goes first, context last.
   ContextPtr ctx_;
@@ -144,7 +227,10 @@ class CvodeSolver final : public Solver {
   VectorPtr jac_y_;
   VectorPtr jac_f_;
   VectorPtr jac_ewt_;
+  VectorPtr cont_y_;  // state at a continuation; also f_new of input_changed()
+  VectorPtr cont_f_;
   MatrixPtr jac_;
+  MatrixPtr saved_jac_;
   LinearSolverPtr ls_;
   CvodePtr mem_;
 };

@@ -14,6 +14,14 @@ std::vector<std::string> solver_names() {
   return {"cvode-bdf", "cvode-adams", "rk4", "euler"};
 }
 
+std::vector<std::string> restart_policy_names() {
+  return {"always", "reuse", "auto"};
+}
+
+std::vector<std::string> linear_solver_names() {
+  return {"auto", "dense", "klu", "band"};
+}
+
 std::unique_ptr<Solver> make_solver(const SolverSettings& settings) {
   const std::string& m = settings.method;
   if (m == "cvode-bdf")

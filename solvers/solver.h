@@ -33,6 +33,11 @@ struct OdeSystem {
   std::function<int(double t, const double* x, double* xdot)> rhs;
   /// g(t, x, g): writes num_roots values whose sign changes are events. May be empty if num_roots == 0.
   std::function<int(double t, const double* x, double* g)> roots;
+  /// Structural sparsity of the Jacobian df/dx in compressed-column form: the rows that may be
+  /// non-zero in column j are jac_rows[jac_colptr[j] .. jac_colptr[j + 1]). A superset of the
+  /// numeric non-zeros (it may hold zeros, never miss a non-zero); the diagonal need not be in
+  /// it. Empty: unknown, every entry may be non-zero (the sparse linear solvers then refuse).
+  std::vector<int> jac_colptr, jac_rows;
 };
 
 /// Settings common to all solvers. Nothing has a silent default: the engine fills every field
@@ -44,7 +49,20 @@ struct SolverSettings {
   double max_step = 0.0;             ///< largest step; 0 means unlimited (recorded as such)
   double fixed_step = 0.0;           ///< step of the fixed-step solvers (rk4, euler)
   long max_num_steps = 100000000;    ///< hard limit on internal steps over the whole run
+  /// What CVODE does at a discontinuity (see CvodeSolver): "always" re-initialises with a new
+  /// Jacobian (the historic behaviour); "reuse" re-initialises keeping the Jacobian; "auto"
+  /// continues without re-initialising when the change is small against the error control,
+  /// else as "reuse", and falls back to a re-initialisation when the step after it fails.
+  std::string restart = "always";
+  /// Linear solver of CVODE's Newton iteration: "dense", "klu" (sparse LU), "band", or "auto"
+  /// (dense below kSparseCrossover states or without a sparsity pattern, else band when the
+  /// pattern's bandwidth is small, else klu).
+  std::string linear_solver = "dense";
 };
+
+/// Names accepted by SolverSettings::restart and ::linear_solver, for messages and `--help`.
+std::vector<std::string> restart_policy_names();
+std::vector<std::string> linear_solver_names();
 
 /// Run statistics, cumulative over initialize/reinitialize.
 struct SolverStats {
@@ -56,6 +74,9 @@ struct SolverStats {
   long nonlinear_conv_failures = 0;///< nonlinear solver convergence failures
   long root_evals = 0;             ///< root function evaluations
   long reinits = 0;                ///< number of reinitializations
+  long continued = 0;              ///< discontinuities passed without a restart (restart = auto)
+  long fallbacks = 0;              ///< of those, steps redone after a restart because they failed
+  long jac_reuses = 0;             ///< Jacobians kept across a reinitialization
   int last_order = 0;              ///< method order used on the last step
   double last_step = 0.0;          ///< size of the last step
 };
@@ -92,6 +113,10 @@ class Solver {
   virtual void initialize(const OdeSystem& system, double t0, std::span<const double> x0) = 0;
   /// Restart at (t, x) after a discontinuity (state reset, discrete update, mode change).
   virtual void reinitialize(double t, std::span<const double> x) = 0;
+  /// After a discontinuity of f at the current time that left the state unchanged (a held
+  /// discrete input changed, nothing else): a solver may continue without a restart when the
+  /// change is small (CvodeSolver with restart = "auto"); by default it restarts.
+  virtual void input_changed(double t, std::span<const double> x) { reinitialize(t, x); }
   /// Take one internal step, never passing t_stop (> current time). Throws SolverError.
   virtual StepResult step(double t_stop) = 0;
   /// Current time and state (after the last step).

@@ -157,6 +157,29 @@ OdeSystem robertson_system() {
   return sys;
 }
 
+// A stiff nonlinear chain with its structural pattern (f_i depends on x_{i-1} and x_i):
+// x_0' = -x_0 + sin t, x_i' = k_i (x_{i-1} - x_i) - x_i^3 / 10, k_i from 1 to 1000.
+OdeSystem chain_system(int n) {
+  OdeSystem sys;
+  sys.num_states = n;
+  sys.rhs = [n](double t, const double* x, double* xdot) {
+    xdot[0] = -x[0] + std::sin(t);
+    for (int i = 1; i < n; ++i) {
+      const double k = std::pow(1000.0, static_cast<double>(i) / (n - 1));
+      xdot[i] = k * (x[i - 1] - x[i]) - x[i] * x[i] * x[i] / 10.0;
+    }
+    return solvers::kCallbackOk;
+  };
+  sys.jac_colptr.push_back(0);
+  for (int j = 0; j < n; ++j) {
+    sys.jac_rows.push_back(j);
+    if (j + 1 < n)
+      sys.jac_rows.push_back(j + 1);
+    sys.jac_colptr.push_back(static_cast<int>(sys.jac_rows.size()));
+  }
+  return sys;
+}
+
 SolverSettings cvode_settings(const std::string& method, double rtol, double atol) {
   SolverSettings s;
   s.method = method;
@@ -915,6 +938,18 @@ TEST_CASE("CVODE: no C heap allocation in step() after the first, Jacobians incl
       {"Robertson, BDF", robertson_system(), {1.0, 0.0, 0.0},
        cvode_settings("cvode-bdf", 1e-6, 1e-12), 1e3, 4e10, 15},
   };
+  // The sparse paths and the restart policies that keep a Jacobian: KLU's first step also
+  // allocates its symbolic analysis and factorisation, so only "some" is required there.
+  std::vector<Case> sparse_cases;
+  for (const std::string lin : {"klu", "band", "dense"}) {
+    for (const std::string restart : {"always", "reuse", "auto"}) {
+      SolverSettings s = cvode_settings("cvode-bdf", 1e-8, 1e-10);
+      s.linear_solver = lin;
+      s.restart = restart;
+      sparse_cases.push_back({"chain of 60, " + lin + ", restart " + restart, chain_system(60),
+                              std::vector<double>(60, 0.5), s, 5.0, 10.0, 5});
+    }
+  }
   for (const auto& c : cases) {
     CAPTURE(c.what);
     auto solver = solvers::make_solver(c.settings);
@@ -928,6 +963,23 @@ TEST_CASE("CVODE: no C heap allocation in step() after the first, Jacobians incl
     CHECK(solver->time() == c.t_end);
     CHECK(s.jac_evals >= c.min_jac_evals);
     CHECK(m.first_step == 5);  // CVODE's saved Jacobian copy
+    CHECK(m.later_steps == 0);
+    CHECK(m.reinitialize == 0);
+    CHECK(m.first_step_after_reinit == 0);
+    CHECK(m.later_steps_after_reinit == 0);
+  }
+  for (const auto& c : sparse_cases) {
+    CAPTURE(c.what);
+    auto solver = solvers::make_solver(c.settings);
+    const MallocPhases m = malloc_phases(*solver, c.sys, c.x0, c.t_mid, c.t_end);
+    const auto s = solver->stats();
+    MESSAGE(c.what << ": mallocs first step " << m.first_step << ", later " << m.later_steps
+                   << ", reinitialize " << m.reinitialize << ", after it " << m.first_step_after_reinit
+                   << " + " << m.later_steps_after_reinit << "; jac_evals " << s.jac_evals
+                   << ", jac_reuses " << s.jac_reuses);
+    CHECK(solver->time() == c.t_end);
+    CHECK(s.jac_evals >= c.min_jac_evals);
+    CHECK(m.first_step > 0);
     CHECK(m.later_steps == 0);
     CHECK(m.reinitialize == 0);
     CHECK(m.first_step_after_reinit == 0);

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Chapter-7 experiments (diagrams/cobot/exp_7_3_*.xml) before/after the restart policy:
+# CPU seconds (user + sys, /usr/bin/time, median of RUNS runs) with restart="always" (the
+# historic full restart with a new Jacobian at every changed sample hit) and the default
+# restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run (restart
+# "always") of the same diagram: max over logged columns of max_t |y - y_ref| / max_t |y_ref|.
+# Usage: bench/bench_chapter7.sh [BUILD_DIR] [RUNS]; prints one line per experiment and last
+#   worst always/auto CPU ratio: X
+set -euo pipefail
+build=${1:-build}
+runs=${2:-3}
+bin="$build/blocksim"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+cpu() {  # median CPU seconds of $runs runs of: blocksim run FILE --out DIR ARGS...
+  local f=$1 dir=$2; shift 2
+  for _ in $(seq "$runs"); do
+    /usr/bin/time -f "%U %S" -o "$out/time" "$bin" run "$f" --out "$dir" --quiet "$@" >/dev/null
+    awk '{print $1 + $2}' "$out/time"
+  done | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'
+}
+
+err() {  # relative max error of CSV $1 against CSV $2
+  awk -F, 'NR == FNR { if (FNR > 1) for (c = 2; c <= NF; ++c) ref[FNR, c] = $c; next }
+           FNR > 1 { for (c = 2; c <= NF; ++c) { d = $c - ref[FNR, c]; if (d < 0) d = -d;
+                                                  if (d > e[c]) e[c] = d;
+                                                  r = ref[FNR, c]; if (r < 0) r = -r;
+                                                  if (r > s[c]) s[c] = r } }
+           END { w = 0; for (c in e) { v = e[c] / (s[c] > 0 ? s[c] : 1); if (v > w) w = v }
+                 printf "%.3e", w }' "$2" "$1"
+}
+
+worst=""
+for f in diagrams/cobot/exp_7_3_*.xml; do
+  name=$(basename "$f" .xml)
+  "$bin" run "$f" --out "$out/ref" --quiet --restart always --rtol 1e-12 --atol 1e-14 >/dev/null
+  before=$(cpu "$f" "$out/always" --restart always)
+  after=$(cpu "$f" "$out/auto" --restart auto)
+  e_before=$(err "$out/always/$name.csv" "$out/ref/$name.csv")
+  e_after=$(err "$out/auto/$name.csv" "$out/ref/$name.csv")
+  ratio=$(awk -v a="$before" -v b="$after" 'BEGIN {printf "%.2f", a / b}')
+  printf '%-30s always %6.2f s err %s | auto %6.2f s err %s | CPU ratio %s\n' \
+    "$name" "$before" "$e_before" "$after" "$e_after" "$ratio"
+  worst=$(awk -v w="$worst" -v r="$ratio" 'BEGIN {print (w == "" || r < w) ? r : w}')
+done
+echo "worst always/auto CPU ratio: $worst"
