@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Chapter-7 experiments (diagrams/cobot/exp_7_3_*.xml) before/after the restart policy:
 # CPU seconds (user + sys, /usr/bin/time, median of RUNS runs) with restart="always" (the
-# historic full restart with a new Jacobian at every changed sample hit) and the default
-# restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run (restart
+# historic full restart with a new Jacobian at every changed sample hit), the default
+# restart="reuse" and restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run (restart
 # "always") of the same diagram: max over logged columns of max_t |y - y_ref| / max_t |y_ref|.
 # Usage: bench/bench_chapter7.sh [BUILD_DIR] [RUNS]; prints one line per experiment and last
-#   worst always/auto CPU ratio: X
+#   worst always/reuse CPU ratio: X
 set -euo pipefail
 build=${1:-build}
 runs=${2:-3}
@@ -36,12 +36,14 @@ for f in diagrams/cobot/exp_7_3_*.xml; do
   name=$(basename "$f" .xml)
   "$bin" run "$f" --out "$out/ref" --quiet --restart always --rtol 1e-12 --atol 1e-14 >/dev/null
   before=$(cpu "$f" "$out/always" --restart always)
-  after=$(cpu "$f" "$out/auto" --restart auto)
+  after=$(cpu "$f" "$out/reuse" --restart reuse)
+  auto=$(cpu "$f" "$out/auto" --restart auto)
   e_before=$(err "$out/always/$name.csv" "$out/ref/$name.csv")
-  e_after=$(err "$out/auto/$name.csv" "$out/ref/$name.csv")
+  e_after=$(err "$out/reuse/$name.csv" "$out/ref/$name.csv")
+  e_auto=$(err "$out/auto/$name.csv" "$out/ref/$name.csv")
   ratio=$(awk -v a="$before" -v b="$after" 'BEGIN {printf "%.2f", a / b}')
-  printf '%-30s always %6.2f s err %s | auto %6.2f s err %s | CPU ratio %s\n' \
-    "$name" "$before" "$e_before" "$after" "$e_after" "$ratio"
+  printf '%-28s always %6.2f s err %s | reuse %6.2f s err %s | auto %6.2f s err %s | always/reuse %s\n' \
+    "$name" "$before" "$e_before" "$after" "$e_after" "$auto" "$e_auto" "$ratio"
   worst=$(awk -v w="$worst" -v r="$ratio" 'BEGIN {print (w == "" || r < w) ? r : w}')
 done
-echo "worst always/auto CPU ratio: $worst"
+echo "worst always/reuse CPU ratio: $worst"

@@ -80,8 +80,8 @@ RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const s
   r.solver.atol = atol.value_or(0.0);
   r.solver.max_step = max_step.value_or(0.0);
   r.solver.fixed_step = step.value_or(0.0);
-  // Documented defaults (README, "Solver"): the measured ones.
-  r.solver.restart = restart.value_or("auto");
+  // Documented defaults (README, root attributes; measurements under Performance).
+  r.solver.restart = restart.value_or("reuse");
   r.solver.linear_solver = linear_solver.value_or("auto");
   return r;
 }
