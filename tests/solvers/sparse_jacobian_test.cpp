@@ -122,7 +122,7 @@ TEST_CASE("coloured FD Jacobian (klu, band) equals the dense FD Jacobian on rand
   }
 }
 
-TEST_CASE("klu and band runs equal dense runs within the solver tolerance; auto picks by size") {
+TEST_CASE("klu and band runs equal dense runs within the solver tolerance, auto picks by size") {
   // Tolerance: solver_tol-like, 10 rtol relative + 10 atol absolute per state, on two runs of
   // the same problem that differ only in the linear algebra of the Newton iteration.
   RandomSystem r = random_system(80, 3, 20, 42);
@@ -161,7 +161,7 @@ TEST_CASE("klu and band runs equal dense runs within the solver tolerance; auto 
                        std::invalid_argument);
 }
 
-TEST_CASE("restart policies: reuse keeps the Jacobian, auto continues; both stay within tolerance") {
+TEST_CASE("restart policies: reuse keeps the Jacobian, auto continues, both stay within tolerance") {
   // A forced system x_i' = f_i(x) + u with u a held input that changes at every 0.01 s hit by
   // a small amount (auto may continue) and by a large one every 0.1 s (auto must restart or
   // fall back). Against the always-restart run: 10 rtol relative + 10 atol absolute per state
