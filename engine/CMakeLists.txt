@@ -14,6 +14,7 @@ add_library(blocksim_engine
   simulation.cpp
   workspace.cpp
   plan.cpp
+  jacobian_pattern.cpp
   output.cpp
   parameters.cpp
   sha256.cpp

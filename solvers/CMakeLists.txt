@@ -10,4 +10,6 @@ target_compile_features(blocksim_solvers PUBLIC cxx_std_20)
 target_link_libraries(blocksim_solvers
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+         SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared
+         SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   PRIVATE blocksim_warnings)
