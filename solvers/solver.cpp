@@ -10,8 +10,29 @@
 
 namespace solvers {
 
+namespace {
+constexpr SolverInfo kSolvers[] = {
+    {"cvode-bdf", SolverInfo::Kind::kAdaptive,
+     "CVODE, variable-order BDF with Newton iteration (stiff systems)"},
+    {"cvode-adams", SolverInfo::Kind::kAdaptive,
+     "CVODE, variable-order Adams-Moulton with Newton iteration (non-stiff systems)"},
+    {"rk4", SolverInfo::Kind::kFixedStep, "classical fourth-order Runge-Kutta, fixed step"},
+    {"euler", SolverInfo::Kind::kFixedStep, "forward Euler, fixed step"},
+};
+}  // namespace
+
+std::span<const SolverInfo> solver_table() { return kSolvers; }
+
+const SolverInfo* find_solver(std::string_view method) {
+  for (const SolverInfo& s : kSolvers)
+    if (method == s.name) return &s;
+  return nullptr;
+}
+
 std::vector<std::string> solver_names() {
-  return {"cvode-bdf", "cvode-adams", "rk4", "euler"};
+  std::vector<std::string> names;
+  for (const SolverInfo& s : kSolvers) names.emplace_back(s.name);
+  return names;
 }
 
 std::unique_ptr<Solver> make_solver(const SolverSettings& settings) {

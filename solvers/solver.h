@@ -13,6 +13,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace solvers {
@@ -109,11 +110,30 @@ class Solver {
   virtual bool adaptive() const = 0;
 };
 
-/// Factory: "cvode-bdf", "cvode-adams", "rk4", "euler". Throws std::invalid_argument naming
-/// the known methods, or when a required setting (tolerances, fixed step) is missing.
+/// The one table of solver methods: every name the engine, the CLI and the metadata accept,
+/// what kind of method it is (which settings it needs) and a one-line description. Code
+/// outside solvers/ asks this table instead of matching method names itself.
+struct SolverInfo {
+  enum class Kind { kAdaptive, kFixedStep };
+  const char* name;         ///< as written in solver="..." and --solver
+  Kind kind;                ///< kAdaptive: needs rtol and atol (max_step optional);
+                            ///< kFixedStep: needs step
+  const char* description;  ///< one line, for documentation and messages
+  bool adaptive() const { return kind == Kind::kAdaptive; }
+  bool fixed_step() const { return kind == Kind::kFixedStep; }
+};
+
+/// Every method, in the order messages list them.
+std::span<const SolverInfo> solver_table();
+
+/// The table entry of `method`, nullptr when unknown.
+const SolverInfo* find_solver(std::string_view method);
+
+/// Factory: a method of solver_table(). Throws std::invalid_argument naming the known
+/// methods, or when a required setting (tolerances, fixed step) is missing.
 std::unique_ptr<Solver> make_solver(const SolverSettings& settings);
 
-/// Names accepted by make_solver, for messages and `--help`.
+/// Names accepted by make_solver, for messages and `--help` (the names of solver_table()).
 std::vector<std::string> solver_names();
 
 }  // namespace solvers
