@@ -32,6 +32,7 @@
 #include "cli/mat_output.h"
 #include "cli/options.h"
 #include "engine/compile.h"
+#include "engine/datasheet.h"
 #include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/run_record.h"
@@ -147,6 +148,16 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
                              ": this blocksim was built without matio (Debian: libmatio-dev)");
 
   engine::Simulation sim(l.compiled, settings);
+  // CSV rows stream to DIR/<name>.csv.part as they are produced (the size is checked against
+  // the free disk space before the run); the figures read the CSV, so with --format csv no row
+  // is kept in memory. A .mat is written at the end from the in-memory log, so --format mat
+  // or both keep it (refused before the run when it cannot fit in memory).
+  std::optional<engine::CsvStream> csv;
+  if (o.format != "mat") {
+    csv.emplace(base + ".csv", sim.columns(), sim.time_grid().rows(), settings.loc);
+    sim.set_row_sink(&*csv);
+  }
+  sim.set_keep_log(o.format != "csv");
   const bool tty = isatty(fileno(stderr)) && !o.quiet;
   if (tty) sim.set_progress(progress_bar);
   std::signal(SIGINT, on_sigint);
@@ -166,7 +177,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   const auto fields = engine::record_fields(*l.diagram, info);
   const std::string json = engine::metadata_json(*l.compiled, r, extras, fields);
   // Results first, metadata last: the metadata records what was written.
-  if (o.format != "mat") engine::write_file_atomic(base + ".csv", engine::csv_text(r.log));
+  if (csv) csv->commit();
   if (o.format != "csv") {
     std::vector<std::pair<std::string, std::string>> rec{
         {"diagram", l.compiled->file}, {"name", l.compiled->name}, {"run_name", run_name},
@@ -210,9 +221,11 @@ int cmd_check(const cli::Options& o, const engine::Registry& reg) {
     const engine::RunSettings s = engine::resolve_settings(l.diagram->settings, o.settings, o.file);
     std::cout << "\nrun settings: t_end " << s.t_end << " s, output_step " << s.output_step
               << " s, solver " << s.solver.method;
-    if (s.solver.method.rfind("cvode", 0) == 0)
+    const solvers::SolverInfo* info = solvers::find_solver(s.solver.method);
+    if (info && info->adaptive())
       std::cout << ", rtol " << s.solver.rtol << ", atol " << s.solver.atol << ", max_step "
-                << (s.solver.max_step > 0 ? std::to_string(s.solver.max_step) : "unlimited");
+                << (s.solver.max_step > 0 ? engine::format_double(s.solver.max_step)
+                                          : "unlimited");
     else
       std::cout << ", step " << s.solver.fixed_step;
     std::cout << "\n";
@@ -322,7 +335,7 @@ int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
       std::cerr << "\n";
       return 2;
     }
-    std::cout << engine::format_doc(e->doc);
+    std::cout << engine::format_datasheet(reg, o.file);
     return 0;
   }
   std::map<std::string, std::vector<std::string>> by_category;
@@ -335,7 +348,7 @@ int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
   }
   for (const auto& [cat, types] : by_category) {
     std::cout << "== " << cat << " ==\n";
-    for (const auto& t : types) std::cout << engine::format_doc(reg.find(t)->doc) << "\n";
+    for (const auto& t : types) std::cout << engine::format_datasheet(reg, t) << "\n";
   }
   return 0;
 }

@@ -58,6 +58,9 @@ struct SimSettings {
   std::optional<double> rtol, atol;   ///< variable-step solvers
   std::optional<double> max_step;     ///< s, variable-step solvers (absent: unlimited)
   std::optional<double> step;         ///< s, fixed-step solvers
+  /// Where the settings were written: the <diagram> element (every setting is an attribute of
+  /// it, so its line locates each of them); unknown for C++-built diagrams and for overrides.
+  SourceLoc loc;
 };
 
 /// A diagram parameter as it was resolved (for metadata and `check`).

@@ -83,6 +83,10 @@ class ParameterError : public std::invalid_argument {
   std::string parameter_;
 };
 
+/// Shortest decimal form of a double that reads back to the same value ("0.1", "1e-10",
+/// "-0", "nan", "inf"), for every number printed in a message (defined in output.cpp).
+std::string format_double(double v);
+
 [[noreturn]] void demand_failed(const char* cond, const char* file, int line);
 
 }  // namespace engine

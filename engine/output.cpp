@@ -1,5 +1,8 @@
 #include "engine/output.h"
 
+#include <sys/statvfs.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -38,29 +41,125 @@ std::string format_double(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string csv_text(const Log& log) {
-  std::string s;
-  s.reserve(static_cast<std::size_t>(log.rows() + 1) * static_cast<std::size_t>(log.cols()) * 12);
-  for (int c = 0; c < log.cols(); ++c) {
+namespace {
+
+void append_header(std::string& s, const std::vector<std::string>& columns) {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
     if (c) s += ',';
-    s += log.columns[c];
+    s += columns[c];
   }
   s += '\n';
+}
+
+/// One CSV row; never allocates when `s` has kCsvBytesPerValue * row.size() spare capacity.
+void append_row(std::string& s, std::span<const double> row) {
   char buf[32];
-  for (int r = 0; r < log.rows(); ++r) {
-    for (int c = 0; c < log.cols(); ++c) {
-      if (c) s += ',';
-      const double v = log.at(r, c);
-      if (std::isfinite(v)) {
-        const auto res = std::to_chars(buf, buf + sizeof buf, v);
-        s.append(buf, res.ptr);
-      } else {
-        s += format_double(v);
-      }
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c) s += ',';
+    const double v = row[c];
+    if (std::isfinite(v)) {
+      const auto res = std::to_chars(buf, buf + sizeof buf, v);
+      s.append(buf, res.ptr);
+    } else {
+      s += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
     }
-    s += '\n';
   }
+  s += '\n';
+}
+
+}  // namespace
+
+std::string csv_text(const Log& log) {
+  ENGINE_DEMAND(log.kept());
+  std::string s;
+  std::size_t header = 1;
+  for (const auto& c : log.columns) header += c.size() + 1;
+  // Values print as up to 24 characters (typically ~18) plus a separator: reserving the bound
+  // means the string never grows while it is written.
+  s.reserve(header + static_cast<std::size_t>(log.rows()) *
+                         static_cast<std::size_t>(log.cols()) * kCsvBytesPerValue);
+  append_header(s, log.columns);
+  const std::size_t w = log.columns.size();
+  for (long long r = 0; r < log.rows(); ++r)
+    append_row(s, std::span<const double>(log.data.data() + static_cast<std::size_t>(r) * w, w));
   return s;
+}
+
+CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns, long long rows,
+                     const SourceLoc& where)
+    : path_(std::move(path)), part_(path_ + ".part") {
+  const std::string dir = [&] {
+    const auto slash = path_.find_last_of('/');
+    return slash == std::string::npos ? std::string(".") : path_.substr(0, slash + 1);
+  }();
+  std::size_t header = 1;
+  for (const auto& c : columns) header += c.size() + 1;
+  const double need = static_cast<double>(header) + static_cast<double>(rows) *
+                                                        static_cast<double>(columns.size()) *
+                                                        static_cast<double>(kCsvBytesPerValue);
+  struct statvfs fs {};
+  if (statvfs(dir.c_str(), &fs) == 0) {
+    const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+    if (need > free_bytes) {
+      Diagnostic dg;
+      dg.loc = where;
+      dg.message = "the CSV of this run may take up to " + format_double(need) + " bytes (" +
+                   std::to_string(rows) + " rows x " + std::to_string(columns.size()) +
+                   " columns x " + std::to_string(kCsvBytesPerValue) +
+                   " bytes), more than the " + format_double(free_bytes) +
+                   " bytes free in '" + dir + "'";
+      dg.hint = "raise output_step, shorten t_end, log fewer signals or write to another --out";
+      throw DiagramError(dg);
+    }
+  }
+  f_ = std::fopen(part_.c_str(), "wb");
+  if (!f_) throw std::runtime_error("cannot write '" + part_ + "': " + std::strerror(errno));
+  const std::size_t row_bytes = columns.size() * kCsvBytesPerValue + 1;
+  flush_at_ = std::max<std::size_t>(std::size_t{1} << 20, 4 * row_bytes);
+  buf_.reserve(flush_at_ + row_bytes + header);
+  append_header(buf_, columns);
+}
+
+CsvStream::~CsvStream() {
+  if (f_) {
+    std::fclose(f_);
+    std::remove(part_.c_str());
+  }
+}
+
+void CsvStream::flush() {
+  if (!buf_.empty() && std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
+    throw OutputWriteError("cannot write '" + part_ + "': " + std::strerror(errno));
+  buf_.clear();  // keeps the capacity: the stepping loop does not allocate
+}
+
+void CsvStream::write_row(std::span<const double> row) {
+  ENGINE_DEMAND(f_ != nullptr);
+  append_row(buf_, row);
+  ++rows_;
+  if (buf_.size() >= flush_at_) flush();
+}
+
+void CsvStream::commit() {
+  ENGINE_DEMAND(f_ != nullptr);
+  try {
+    flush();
+  } catch (const OutputWriteError& e) {
+    throw std::runtime_error(e.what());
+  }
+  const bool ok = std::fflush(f_) == 0;
+  const int close_errno = errno;
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (!ok || !closed) {
+    std::remove(part_.c_str());
+    throw std::runtime_error("cannot write '" + part_ + "': " + std::strerror(close_errno));
+  }
+  if (std::rename(part_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(part_.c_str());
+    throw std::runtime_error("cannot rename '" + part_ + "' to '" + path_ + "': " + why);
+  }
 }
 
 std::string json_string(const std::string& s) {
@@ -109,7 +208,8 @@ std::string metadata_json(const CompiledDiagram& cd, const RunResult& r,
   o << "  \"solver\": {\n";
   o << "    \"method\": " << json_string(s.solver.method) << ",\n";
   o << "    \"integrator\": " << json_string(r.integrator) << ",\n";
-  const bool adaptive = s.solver.method.rfind("cvode", 0) == 0;
+  const solvers::SolverInfo* info = solvers::find_solver(s.solver.method);
+  const bool adaptive = info && info->adaptive();
   o << "    \"rtol\": " << (adaptive ? num(s.solver.rtol) : "null") << ",\n";
   o << "    \"atol\": " << (adaptive ? num(s.solver.atol) : "null") << ",\n";
   o << "    \"max_step\": "

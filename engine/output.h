@@ -7,7 +7,9 @@
 ///   DIR/<name>.json  run metadata: diagram path and content hash, solver and tolerances,
 ///                    parameters, statistics, wall time, whether the run completed, the error
 
+#include <cstdio>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,8 +21,43 @@ namespace engine {
 /// Write `text` to `path` atomically. Throws std::runtime_error naming the path and errno.
 void write_file_atomic(const std::string& path, const std::string& text);
 
-/// CSV text of a log (header + rows).
+/// CSV text of a log (header + rows). The log must have kept its rows (Log::kept()).
 std::string csv_text(const Log& log);
+
+/// Upper bound of the bytes one CSV value takes: the longest shortest-round-trip double
+/// ("-2.2250738585072014e-308", 24 characters) and its separator.
+constexpr long long kCsvBytesPerValue = 25;
+
+/// A CSV file written row by row as the run produces them (a RowSink), so a long run's memory
+/// does not grow with its length. Rows go to "<path>.part" through a fixed buffer; commit()
+/// flushes and renames it to `path` (also after a failed or interrupted run: the rows so far
+/// are kept, the metadata says "completed": false). Destroyed without commit() (an exception
+/// before the run ended), it removes the .part file: no half-written file is left.
+class CsvStream final : public RowSink {
+ public:
+  /// Opens "<path>.part" and writes the header. Throws DiagramError, before anything runs,
+  /// when `rows` rows of these columns (at kCsvBytesPerValue a value) would exceed the free
+  /// space of the file's directory (both numbers in the message; statvfs), and
+  /// std::runtime_error when the file cannot be created.
+  CsvStream(std::string path, const std::vector<std::string>& columns, long long rows,
+            const SourceLoc& where);
+  ~CsvStream() override;
+  CsvStream(const CsvStream&) = delete;
+  CsvStream& operator=(const CsvStream&) = delete;
+
+  void write_row(std::span<const double> row) override;  ///< throws OutputWriteError
+  /// Flush, close and rename to the final path. Throws std::runtime_error naming the path.
+  void commit();
+  long long rows() const { return rows_; }
+
+ private:
+  void flush();
+  std::string path_, part_;
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+  std::size_t flush_at_ = 0;
+  long long rows_ = 0;
+};
 
 /// Extra key/value pairs for the metadata (command line, overrides, ...), written as strings.
 using MetadataExtras = std::vector<std::pair<std::string, std::string>>;

@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "engine/errors.h"
+
 namespace engine {
 
 struct SampleTime {
@@ -31,7 +33,7 @@ struct SampleTime {
       case Kind::kConstant: return "constant";
       case Kind::kInherited: return "inherited";
       case Kind::kDiscrete:
-        return "discrete(" + std::to_string(period) + ", " + std::to_string(offset) + ")";
+        return "discrete(" + format_double(period) + ", " + format_double(offset) + ")";
     }
     return "?";
   }

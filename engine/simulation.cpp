@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "engine/eval.h"
+#include "engine/output.h"
 #include "solvers/null_solver.h"
 
 namespace engine {
@@ -14,72 +18,103 @@ namespace engine {
 
 RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const std::string& where) {
   std::vector<Diagnostic> problems;
+  // Diagram values are located at the <diagram> element; command-line values at the file with
+  // the flag named in the message.
+  SourceLoc diagram_loc = d.loc.known() ? d.loc : SourceLoc{where, 0, 0};
+  if (diagram_loc.file.empty()) diagram_loc.file = where;
   auto missing = [&](const std::string& attr, const std::string& flag, const std::string& why) {
     Diagnostic dg;
-    dg.loc.file = where;
+    dg.loc = diagram_loc;
     dg.message = "no " + attr + " given" + why;
     dg.hint = "set " + attr + "=\"...\" on <diagram>, or pass " + flag;
     problems.push_back(dg);
   };
-  auto bad = [&](const std::string& msg) {
+  struct Value {
+    std::optional<double> v;
+    bool from_cli = false;
+  };
+  auto pick = [](const std::optional<double>& over, const std::optional<double>& base) {
+    return over ? Value{over, true} : Value{base, false};
+  };
+  // "<what> must be <rule>, got <value> (from <origin>)", located at the diagram or the flag.
+  auto bad = [&](const std::string& attr, const std::string& flag, const Value& val,
+                 const std::string& rule, const std::string& hint) {
     Diagnostic dg;
-    dg.loc.file = where;
-    dg.message = msg;
+    dg.loc = val.from_cli ? SourceLoc{where, 0, 0} : diagram_loc;
+    dg.message = attr + " must be " + rule + ", got " + format_double(*val.v) +
+                 (val.from_cli ? " (from " + flag + ")" : " (attribute of <diagram>)");
+    dg.hint = hint;
     problems.push_back(dg);
   };
-  auto pick = [](const auto& over, const auto& base) { return over ? over : base; };
+  // A positive finite duration or tolerance.
+  auto positive = [&](const std::string& attr, const std::string& flag, const Value& val,
+                      const std::string& hint = "") {
+    if (!(*val.v > 0.0) || !std::isfinite(*val.v))
+      bad(attr, flag, val, "finite and > 0", hint);
+  };
   RunSettings r;
-  const auto t_end = pick(o.t_end, d.t_end);
-  const auto out = pick(o.output_step, d.output_step);
-  const auto solver = pick(o.solver, d.solver);
-  const auto rtol = pick(o.rtol, d.rtol);
-  const auto atol = pick(o.atol, d.atol);
-  const auto max_step = pick(o.max_step, d.max_step);
-  const auto step = pick(o.step, d.step);
-  if (!t_end) missing("t_end", "--t-end", "");
-  else if (!(*t_end > 0.0) || !std::isfinite(*t_end)) bad("t_end must be > 0, got " + std::to_string(*t_end));
-  if (!out) missing("output_step", "--output-step", "");
-  else if (!(*out > 0.0)) bad("output_step must be > 0, got " + std::to_string(*out));
-  if (!solver) missing("solver", "--solver", " (cvode-bdf, cvode-adams, rk4 or euler)");
+  r.loc = diagram_loc;
+  const Value t_end = pick(o.t_end, d.t_end);
+  const Value out = pick(o.output_step, d.output_step);
+  const auto solver = o.solver ? o.solver : d.solver;
+  const Value rtol = pick(o.rtol, d.rtol);
+  const Value atol = pick(o.atol, d.atol);
+  const Value max_step = pick(o.max_step, d.max_step);
+  const Value step = pick(o.step, d.step);
+  if (!t_end.v) missing("t_end", "--t-end", "");
+  else positive("t_end", "--t-end", t_end);
+  if (!out.v) missing("output_step", "--output-step", "");
+  else positive("output_step", "--output-step", out);
+  std::string known;
+  for (const auto& n : solvers::solver_names()) known += (known.empty() ? "" : ", ") + n;
+  if (!solver) missing("solver", "--solver", " (" + known + ")");
   if (solver) {
-    const auto names = solvers::solver_names();
-    if (std::find(names.begin(), names.end(), *solver) == names.end()) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      bad("unknown solver '" + *solver + "' (known: " + known + ")");
-    } else if (solver->rfind("cvode", 0) == 0) {
-      if (!rtol) missing("rtol", "--rtol", " for solver " + *solver);
-      else if (!(*rtol > 0.0)) bad("rtol must be > 0");
-      if (!atol) missing("atol", "--atol", " for solver " + *solver);
-      else if (!(*atol > 0.0)) bad("atol must be > 0");
-      if (max_step && !(*max_step >= 0.0)) bad("max_step must be >= 0 (0: unlimited)");
+    const solvers::SolverInfo* info = solvers::find_solver(*solver);
+    if (!info) {
+      Diagnostic dg;
+      dg.loc = o.solver ? SourceLoc{where, 0, 0} : diagram_loc;
+      dg.message = "unknown solver '" + *solver + "'" + (o.solver ? " (from --solver)" : "") +
+                   " (known: " + known + ")";
+      problems.push_back(dg);
+    } else if (info->adaptive()) {
+      if (!rtol.v) missing("rtol", "--rtol", " for solver " + *solver);
+      else positive("rtol", "--rtol", rtol, "a relative tolerance such as 1e-6");
+      if (!atol.v) missing("atol", "--atol", " for solver " + *solver);
+      else positive("atol", "--atol", atol, "an absolute tolerance such as 1e-8");
+      if (max_step.v && !(*max_step.v >= 0.0 && std::isfinite(*max_step.v)))
+        bad("max_step", "--max-step", max_step, "finite and >= 0", "0 means unlimited");
     } else {
-      if (!step) missing("step", "--step", " for fixed-step solver " + *solver);
-      else if (!(*step > 0.0)) bad("step must be > 0");
+      if (!step.v) missing("step", "--step", " for fixed-step solver " + *solver);
+      else positive("step", "--step", step);
     }
   }
   if (!problems.empty()) throw DiagramError(problems);
-  r.t_end = *t_end;
-  r.output_step = *out;
+  r.t_end = *t_end.v;
+  r.output_step = *out.v;
   r.solver.method = *solver;
-  r.solver.rtol = rtol.value_or(0.0);
-  r.solver.atol = atol.value_or(0.0);
-  r.solver.max_step = max_step.value_or(0.0);
-  r.solver.fixed_step = step.value_or(0.0);
+  r.solver.rtol = rtol.v.value_or(0.0);
+  r.solver.atol = atol.v.value_or(0.0);
+  r.solver.max_step = max_step.v.value_or(0.0);
+  r.solver.fixed_step = step.v.value_or(0.0);
   return r;
 }
 
 namespace {
 
-/// Best rational approximation p/q of x with q <= max_den (continued fractions).
+/// Best rational approximation p/q of x with q <= max_den (continued fractions). Every
+/// product is checked; a convergent that would overflow ends the expansion.
 bool to_rational(double x, long long max_den, long long& p, long long& q) {
+  if (!(x > 0.0) || !std::isfinite(x) || x > 1e15) return false;
   long long h0 = 0, h1 = 1, k0 = 1, k1 = 0;
   double v = x;
   for (int i = 0; i < 64; ++i) {
     const double a_d = std::floor(v);
     if (a_d > 1e15) break;
     const long long a = static_cast<long long>(a_d);
-    const long long h2 = a * h1 + h0, k2 = a * k1 + k0;
+    long long h2, k2;
+    if (__builtin_mul_overflow(a, h1, &h2) || __builtin_add_overflow(h2, h0, &h2) ||
+        __builtin_mul_overflow(a, k1, &k2) || __builtin_add_overflow(k2, k0, &k2))
+      break;
     if (k2 > max_den) break;
     h0 = h1;
     h1 = h2;
@@ -95,34 +130,58 @@ bool to_rational(double x, long long max_den, long long& p, long long& q) {
   return q > 0 && std::abs(static_cast<double>(p) / static_cast<double>(q) - x) <= 1e-12 * x;
 }
 
+/// Largest tick count the engine counts to: tick k's time is (k * num) / den in 64 bits.
+constexpr long long kMaxTicks = 4000000000000000000LL;  // 4e18 < 2^63 ~ 9.22e18, with margin
+
+DiagramError grid_error(const SourceLoc& loc, std::string message, std::string hint) {
+  Diagnostic dg;
+  dg.loc = loc;
+  dg.message = std::move(message);
+  dg.hint = std::move(hint);
+  return DiagramError(dg);
+}
+
 }  // namespace
 
 Tick common_tick(const std::vector<double>& durations, const std::string& where) {
+  const SourceLoc loc{where, 0, 0};
+  const std::string hint =
+      "use sample times, output_step and step that are simple multiples of one another "
+      "(e.g. 0.001, 0.01, 0.05)";
   long long num = 0, den = 1;  // running gcd as num/den
+  double first = 0.0;
   for (double d : durations) {
     if (!(d > 0.0)) continue;
     long long p, q;
-    if (!to_rational(d, 1000000000LL, p, q)) {
-      Diagnostic dg;
-      dg.loc.file = where;
-      dg.message = "time " + std::to_string(d) + " s is not a ratio of integers with a "
-                   "denominator <= 1e9; sample times, output_step and step must be commensurate";
-      throw DiagramError(dg);
-    }
+    if (!to_rational(d, 1000000000LL, p, q))
+      throw grid_error(loc,
+                       "time " + format_double(d) +
+                           " s is not a ratio of integers with a denominator <= 1e9 (and a "
+                           "value <= 1e15 s); sample times, output_step and step must be "
+                           "commensurate",
+                       hint);
     if (num == 0) {
       num = p;
       den = q;
+      first = d;
       continue;
     }
-    // gcd(num/den, p/q) = gcd(num*q', p*den') / lcm(den, q)
-    const long long l = std::lcm(den, q);
-    if (l > 4000000000000000000LL / std::max<long long>(1, std::max(num, p))) {
-      Diagnostic dg;
-      dg.loc.file = where;
-      dg.message = "sample times are not commensurate: their common tick would be too fine";
-      throw DiagramError(dg);
-    }
-    num = std::gcd(num * (l / den), p * (l / q));
+    // gcd(num/den, p/q) = gcd(num * (l/den), p * (l/q)) / l with l = lcm(den, q); every
+    // product checked (std::lcm itself would wrap silently).
+    const long long g0 = std::gcd(den, q);
+    long long l = 0, a = 0, b = 0;
+    const bool overflow = __builtin_mul_overflow(den / g0, q, &l) ||
+                          __builtin_mul_overflow(num, l / den, &a) ||
+                          __builtin_mul_overflow(p, l / q, &b) || l > kMaxTicks ||
+                          a > kMaxTicks || b > kMaxTicks;
+    if (overflow)
+      throw grid_error(loc,
+                       "sample times are not commensurate: " + format_double(first) + " s and " +
+                           format_double(d) + " s (with the times before) have a common tick "
+                           "finer than 64-bit tick counting can represent (1/" +
+                           std::to_string(den) + " s and 1/" + std::to_string(q) + " s)",
+                       hint);
+    num = std::gcd(a, b);
     den = l;
     const long long g = std::gcd(num, den);
     num /= g;
@@ -130,6 +189,59 @@ Tick common_tick(const std::vector<double>& durations, const std::string& where)
   }
   if (num == 0) return {1, 1};
   return {num, den};
+}
+
+TimeGrid plan_time_grid(const CompiledDiagram& cd, const RunSettings& s) {
+  const SourceLoc loc = s.loc.known() ? s.loc : SourceLoc{cd.file.empty() ? cd.name : cd.file, 0, 0};
+  TimeGrid g;
+  std::vector<double> durations{s.output_step};
+  for (const Rate& r : cd.rates) {
+    durations.push_back(r.period);
+    if (r.offset > 0.0) durations.push_back(r.offset);
+  }
+  const solvers::SolverInfo* info = solvers::find_solver(s.solver.method);
+  if (info && info->fixed_step()) durations.push_back(s.solver.fixed_step);
+  try {
+    g.tick = common_tick(durations, loc.file);
+  } catch (const DiagramError& e) {
+    std::vector<Diagnostic> ds = e.diagnostics();
+    for (Diagnostic& dg : ds) dg.loc = loc;
+    throw DiagramError(ds);
+  }
+  const double tick_s = static_cast<double>(g.tick.num) / static_cast<double>(g.tick.den);
+  // Ticks of a duration (exact for the durations above: each is a multiple of the tick, and
+  // common_tick bounded their counts).
+  auto ticks_of = [&](double d) {
+    return std::llround(d * static_cast<double>(g.tick.den) / static_cast<double>(g.tick.num));
+  };
+  g.out_ticks = ticks_of(s.output_step);
+  long long max_period = g.out_ticks;
+  for (const Rate& r : cd.rates) {
+    g.rate_period.push_back(ticks_of(r.period));
+    g.rate_offset.push_back(ticks_of(r.offset));
+    max_period = std::max(max_period, g.rate_period.back());
+  }
+  // Every tick the run counts is below end + one period (the next hit after t_end); its time
+  // is computed as (k * num) / den. All of it must fit in 64 bits.
+  const double limit = static_cast<double>(kMaxTicks / g.tick.num - max_period);
+  const double end_ticks = std::ceil(s.t_end / tick_s);
+  if (!(end_ticks < limit)) {
+    const double t_max = limit * tick_s;
+    throw grid_error(
+        loc,
+        "the time grid of this run cannot be represented: t_end = " + format_double(s.t_end) +
+            " s is " + format_double(end_ticks) + " ticks of " + format_double(tick_s) +
+            " s (the common tick of output_step = " + format_double(s.output_step) +
+            " s and the sample times), more than the " + format_double(limit) +
+            " that 64-bit tick counting represents; with this grid t_end can be at most " +
+            format_double(t_max) + " s",
+        "shorten t_end, or use a coarser output_step / sample times");
+  }
+  g.end_ticks = static_cast<long long>(end_ticks);
+  // Output rows: k * out_ticks <= end_ticks, and out_time(k) <= t_end.
+  g.out_k_max = g.end_ticks / g.out_ticks;
+  while (g.out_k_max > 0 && g.tick.time(g.out_k_max * g.out_ticks) > s.t_end) --g.out_k_max;
+  return g;
 }
 
 int Log::find(const std::string& name) const {
@@ -171,8 +283,13 @@ struct Simulation::Impl {
   std::vector<long long> rate_period, rate_offset, next_hit;
 
   // Logging.
+  TimeGrid time_grid;
+  bool grid_ready = false;
   Log log;
   std::size_t log_width = 0;
+  std::vector<double> row;  ///< the row being written (allocated once)
+  RowSink* sink = nullptr;
+  bool keep_log = true;
 
   // Attribution of failures.
   int current_block = -1;
@@ -186,36 +303,54 @@ struct Simulation::Impl {
 
   Impl(const CompiledDiagram& c, RunSettings s) : cd(c), tab(c.tables), settings(std::move(s)) {}
 
-  /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
-  void prepare(const std::string& where) {
-    // Tick grid: rates, output step, fixed step.
-    std::vector<double> durations{settings.output_step};
-    for (const Rate& r : cd.rates) {
-      durations.push_back(r.period);
-      if (r.offset > 0.0) durations.push_back(r.offset);
+  /// The time grid, validated once (throws DiagramError before anything runs).
+  const TimeGrid& grid() {
+    if (!grid_ready) {
+      time_grid = plan_time_grid(cd, settings);
+      grid_ready = true;
     }
-    const bool fixed = settings.solver.method == "rk4" || settings.solver.method == "euler";
-    if (fixed) durations.push_back(settings.solver.fixed_step);
-    tick = common_tick(durations, where);
-    auto ticks_of = [&](double d) {
-      return std::llround(d * static_cast<double>(tick.den) / static_cast<double>(tick.num));
-    };
-    out_ticks = ticks_of(settings.output_step);
-    out_k_max = static_cast<long long>(
-        std::floor(settings.t_end / settings.output_step * (1.0 + 1e-12)));
-    while (out_k_max > 0 && out_time(out_k_max) > settings.t_end) --out_k_max;
-    rate_period.clear();
-    rate_offset.clear();
-    next_hit.clear();
+    return time_grid;
+  }
+
+  std::vector<std::string> columns() const {
+    std::vector<std::string> c{"t"};
+    for (const LoggedSignal& ls : cd.logs) c.insert(c.end(), ls.columns.begin(), ls.columns.end());
+    return c;
+  }
+
+  /// Refuse, before the run, a kept log that could not fit in this machine's memory (instead
+  /// of a bare std::bad_alloc from the reservation, or later).
+  void check_log_memory(long long rows, std::size_t width) const {
+    const long long page = sysconf(_SC_PAGESIZE), pages = sysconf(_SC_PHYS_PAGES);
+    const double memory = page > 0 && pages > 0 ? static_cast<double>(page) * pages : 0.0;
+    const double bytes = static_cast<double>(rows) * static_cast<double>(width) * sizeof(double);
+    if ((memory > 0.0 && bytes > memory) ||
+        bytes > static_cast<double>(std::numeric_limits<std::ptrdiff_t>::max() / 2)) {
+      Diagnostic dg;
+      dg.loc = settings.loc;
+      if (!dg.loc.known()) dg.loc.file = cd.file.empty() ? cd.name : cd.file;
+      dg.message = "the in-memory log of this run would take " + format_double(bytes) +
+                   " bytes (" + std::to_string(rows) + " rows x " + std::to_string(width) +
+                   " columns x 8 bytes), more than this machine's " + format_double(memory) +
+                   " bytes of memory";
+      dg.hint =
+          "raise output_step or shorten t_end; `blocksim run` streams rows to disk instead";
+      throw DiagramError(dg);
+    }
+  }
+
+  /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
+  void prepare(bool for_run) {
+    const TimeGrid& gr = grid();
+    tick = gr.tick;
+    out_ticks = gr.out_ticks;
+    out_k_max = gr.out_k_max;
+    rate_period = gr.rate_period;
+    rate_offset = gr.rate_offset;
+    next_hit = gr.rate_offset;
     out_k = 0;
     stats = RunStats{};
-    for (const Rate& r : cd.rates) {
-      rate_period.push_back(ticks_of(r.period));
-      rate_offset.push_back(ticks_of(r.offset));
-      next_hit.push_back(ticks_of(r.offset));
-    }
 
-    // Buffers.
     signals.assign(tab.num_signals, 0.0);
     x.assign(cd.x0.data(), cd.x0.data() + cd.x0.size());
     xd.assign(cd.xd0.data(), cd.xd0.data() + cd.xd0.size());
@@ -234,12 +369,14 @@ struct Simulation::Impl {
     rs.g_fired = g_fired.data();
     rs.rate_hit = rate_hit.get();
 
-    log.columns = {"t"};
-    for (const LoggedSignal& ls : cd.logs)
-      log.columns.insert(log.columns.end(), ls.columns.begin(), ls.columns.end());
+    log = Log{};
+    log.columns = columns();
     log_width = log.columns.size();
-    log.data.clear();
-    log.data.reserve(static_cast<std::size_t>(out_k_max + 1) * log_width);
+    row.assign(log_width, 0.0);
+    if (for_run && keep_log) {
+      check_log_memory(out_k_max + 1, log_width);
+      log.data.reserve(static_cast<std::size_t>(out_k_max + 1) * log_width);
+    }
 
     system.num_states = tab.num_x;
     system.num_roots = tab.num_g;
@@ -329,15 +466,22 @@ struct Simulation::Impl {
   }
 
   void write_row(double t) {
-    ENGINE_DEMAND(log.data.size() + log_width <= log.data.capacity());
-    log.data.push_back(t);
+    std::size_t c = 0;
+    row[c++] = t;
     for (const LoggedSignal& ls : cd.logs) {
       const double* from = ls.buffer == LoggedSignal::Buffer::kSignals ? rs.signals
                            : ls.buffer == LoggedSignal::Buffer::kStates ? rs.x
                                                                          : rs.xd;
-      for (int j = 0; j < ls.shape.size(); ++j) log.data.push_back(from[ls.offset + j]);
+      for (int j = 0; j < ls.shape.size(); ++j) row[c++] = from[ls.offset + j];
+    }
+    if (keep_log) {
+      ENGINE_DEMAND(log.data.size() + log_width <= log.data.capacity());
+      log.data.insert(log.data.end(), row.begin(), row.end());
+    } else {
+      ++log.rows_not_kept;
     }
     ++stats.output_rows;
+    if (sink) sink->write_row(row);
   }
 
   double out_time(long long k) const { return tick.time(k * out_ticks); }
@@ -488,7 +632,7 @@ RunResult Simulation::run() {
   RunResult result;
   result.settings = m.settings;
 
-  m.prepare(where);
+  m.prepare(true);
 
   double t = 0.0;
   auto fail = [&](const SimulationError& e) {
@@ -616,6 +760,12 @@ RunResult Simulation::run() {
     fail(m.make_error(e.flag_name(), e.flag(), e.t(), ""));
   } catch (const SimulationError& e) {
     fail(e);
+  } catch (const OutputWriteError& e) {  // the sink, not a block: blame nobody
+    SimulationError::Info info;
+    info.diagram = where;
+    info.t = m.rs.t;
+    info.detail = e.what();
+    fail(SimulationError(info));
   } catch (const std::exception& e) {
     fail(m.make_error("", 0, m.rs.t, e.what()));
   }
@@ -627,13 +777,33 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
   ENGINE_DEMAND(static_cast<int>(x.size()) == cd_->tables.num_x);
   ENGINE_DEMAND(static_cast<int>(xdot.size()) == cd_->tables.num_x);
   if (!m.prepared) {
-    m.prepare(cd_->file.empty() ? cd_->name : cd_->file);
+    m.prepare(false);
     m.rs.t = 0.0;
     m.compute_constants();
     m.major_step(false);
   }
-  m.rhs(t, x.data(), xdot.data());
+  int rc = solvers::kCallbackOk;
+  m.nonfinite_block = -1;
+  try {
+    rc = m.rhs(t, x.data(), xdot.data());
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {  // a block failed: name it (current_block)
+    const SimulationError err = m.make_error("", 0, t, e.what());
+    m.current_block = -1;
+    throw err;
+  }
+  if (rc != solvers::kCallbackOk) {  // a non-finite derivative: name its block and state
+    const SimulationError err = m.make_error("", 0, t, "");
+    m.nonfinite_block = -1;
+    throw err;
+  }
 }
+
+void Simulation::set_row_sink(RowSink* sink) { impl_->sink = sink; }
+void Simulation::set_keep_log(bool keep) { impl_->keep_log = keep; }
+const TimeGrid& Simulation::time_grid() { return impl_->grid(); }
+std::vector<std::string> Simulation::columns() const { return impl_->columns(); }
 
 Eigen::VectorXd Simulation::final_state() const {
   return Eigen::Map<const Eigen::VectorXd>(impl_->x.data(),

@@ -307,6 +307,7 @@ class Loader {
         fail(attrs.loc(), std::string("attribute '") + key + "' of <diagram>: " + e.what());
       }
     };
+    d.settings.loc = attrs.loc();
     number("t_end", d.settings.t_end);
     number("output_step", d.settings.output_step);
     number("rtol", d.settings.rtol);
