@@ -23,19 +23,20 @@ int Block::output_index(const std::string& name) const {
   return -1;
 }
 
-InputPort Block::declare_input(std::string name, Shape shape, std::string unit) {
+InputPort Block::declare_input(std::string name, Shape shape, std::string unit,
+                                std::string description) {
   ENGINE_DEMAND(input_index(name) < 0);
-  inputs_.push_back({std::move(name), shape, std::move(unit)});
+  inputs_.push_back({std::move(name), shape, std::move(unit), std::move(description)});
   return InputPort{static_cast<int>(inputs_.size()) - 1};
 }
 
 OutputPort Block::add_output(std::string name, Shape shape, CalcFn fn, Feedthrough feedthrough,
-                             std::string unit) {
+                             std::string unit, std::string description) {
   ENGINE_DEMAND(output_index(name) < 0);
   for (InputPort p : feedthrough.ports())
     ENGINE_DEMAND(p.index >= 0 && p.index < static_cast<int>(inputs_.size()));
   outputs_.push_back({std::move(name), shape, std::move(fn), std::move(feedthrough),
-                      std::move(unit)});
+                      std::move(unit), std::move(description)});
   return OutputPort{static_cast<int>(outputs_.size()) - 1};
 }
 

@@ -57,20 +57,24 @@ struct ZeroCrossingSlot {
   int index = -1;
 };
 
-/// The inputs an output depends on at the same instant. Default: all inputs (safe: a missing
-/// dependency would hide an algebraic loop).
+/// The inputs an output depends on at the same instant: `Feedthrough::all()` (the safe choice:
+/// a missing dependency would hide an algebraic loop), `kNoFeedthrough` / `Feedthrough::none()`,
+/// or a list `{u_, v_}`. There is no default-constructed value: `Feedthrough{}` does not
+/// compile, so neither "all" nor "none" is ever written as empty braces.
 class Feedthrough {
  public:
-  Feedthrough() = default;  // all inputs
+  Feedthrough() = delete;
   Feedthrough(std::initializer_list<InputPort> ports) : all_(false), ports_(ports) {}
   explicit Feedthrough(std::vector<InputPort> ports) : all_(false), ports_(std::move(ports)) {}
-  static Feedthrough all() { return {}; }
+  static Feedthrough all() { return Feedthrough(AllInputs{}); }
   static Feedthrough none() { return Feedthrough(std::vector<InputPort>{}); }
   bool is_all() const { return all_; }
   bool contains(InputPort p) const;
   const std::vector<InputPort>& ports() const { return ports_; }
 
  private:
+  struct AllInputs {};
+  explicit Feedthrough(AllInputs) : all_(true) {}
   bool all_ = true;
   std::vector<InputPort> ports_;
 };
@@ -98,7 +102,8 @@ class Block {
   struct InputDecl {
     std::string name;
     Shape shape;
-    std::string unit;
+    std::string unit;         ///< SI unit, "-" dimensionless, "" not stated
+    std::string description;  ///< one line for the datasheet ("" not stated)
   };
   struct OutputDecl {
     std::string name;
@@ -106,6 +111,7 @@ class Block {
     CalcFn calc;
     Feedthrough feedthrough;
     std::string unit;
+    std::string description;
   };
   /// Continuous or discrete state vector: initial value x0, broadcast to `size` when x0 has a
   /// single element and the size rule gives more.
@@ -157,30 +163,43 @@ class Block {
   /// Zero-crossing functions (all slots, concatenated); a sign change is an event.
   virtual void calc_zero_crossings(const Eval& ev, VectorRef g) const;
   /// Called at every major step (after each accepted step, event and sample hit, and at t0):
-  /// may update memory and reset continuous states through `m`. Returns true if it changed
-  /// something that affects outputs, derivatives or zero-crossing functions (the engine then
-  /// re-evaluates outputs, calls again until nothing changes, and restarts the solver); pure
-  /// bookkeeping (histories, edge memory) is written silently and returns false.
+  /// may update memory and reset continuous or discrete states through `m`. Returns true if
+  /// it changed something that affects outputs, derivatives or zero-crossing functions (the
+  /// engine then re-evaluates outputs, calls again until nothing changes, and restarts the
+  /// solver); pure bookkeeping (histories, edge memory) is written silently and returns false.
+  ///
+  /// Who is called: every block that declares memory (declare_mode), a continuous state or a
+  /// discrete state — exactly the blocks that have something `MajorStep` can write. A block
+  /// with none of them has nothing update_major could change, so overriding it there is
+  /// pointless (it is not called); a block with only zero crossings must declare a mode for
+  /// what it remembers. Discrete-state blocks are called before their update_discrete.
   virtual bool update_major(const Eval& ev, MajorStep& m) const;
   /// Non-fatal findings about the block's own parameters, printed by `blocksim check`
   /// (e.g. a user path whose tangent disagrees with finite differences of its position).
   virtual std::vector<std::string> check_warnings() const { return {}; }
 
  protected:
-  InputPort declare_input(std::string name, Shape shape, std::string unit = "");
+  /// An input: name, shape, unit and a one-line description (the datasheet's port table,
+  /// `blocksim blocks TYPE`, is built from these declarations).
+  InputPort declare_input(std::string name, Shape shape, std::string unit = "",
+                          std::string description = "");
 
+  /// An output: name, shape, calc function, the inputs it feeds through from (omitted:
+  /// Feedthrough::all()), unit and a one-line description (the datasheet's port table,
+  /// `blocksim blocks TYPE`, is built from these declarations).
   template <class B>
   OutputPort declare_output(std::string name, Shape shape,
                             void (B::*calc)(const Eval&, VectorRef) const,
-                            Feedthrough feedthrough = Feedthrough::all(), std::string unit = "") {
+                            Feedthrough feedthrough = Feedthrough::all(), std::string unit = "",
+                            std::string description = "") {
     CalcFn fn = [calc](const Block& b, const Eval& ev, VectorRef y) {
       (static_cast<const B&>(b).*calc)(ev, y);
     };
     return add_output(std::move(name), shape, std::move(fn), std::move(feedthrough),
-                      std::move(unit));
+                      std::move(unit), std::move(description));
   }
   OutputPort add_output(std::string name, Shape shape, CalcFn fn, Feedthrough feedthrough,
-                        std::string unit);
+                        std::string unit, std::string description = "");
 
   StateSlot declare_state(std::string name, Eigen::VectorXd x0,
                           std::optional<SizeRule> size = std::nullopt);

@@ -463,7 +463,9 @@ void Compiler::layout() {
     for (const auto& m : errors) error(flat_[b].loc, m, "", b);
     if (L.x_size > 0) out_->state_blocks.push_back(b);
     if (L.g_size > 0) out_->zc_blocks.push_back(b);
-    if (L.mem_size > 0 || L.x_size > 0) out_->major_blocks.push_back(b);
+    // update_major can write only memory, continuous and discrete states (MajorStep), so
+    // every block that has one of them is called; see Block::update_major.
+    if (L.mem_size > 0 || L.x_size > 0 || L.xd_size > 0) out_->major_blocks.push_back(b);
   }
   std::vector<double>& x0 = init.x;
   std::vector<double>& xd0 = init.xd;
@@ -493,7 +495,7 @@ void Compiler::collect_rates() {
     if (!(st.period > 0.0) || !(st.offset >= 0.0) || !(st.offset < st.period)) {
       error(flat_[b].loc,
             "sample time needs period > 0 and 0 <= offset < period, got period " +
-                std::to_string(st.period) + " s, offset " + std::to_string(st.offset) + " s",
+                format_double(st.period) + " s, offset " + format_double(st.offset) + " s",
             "", b);
       continue;
     }

@@ -53,7 +53,8 @@ class CompiledDiagram {
   std::vector<int> minor_order;   ///< indices into `order` computed at every evaluation
   std::vector<int> state_blocks;  ///< blocks with continuous states
   std::vector<int> zc_blocks;     ///< blocks with zero-crossing functions
-  std::vector<int> major_blocks;  ///< blocks that may act at major steps (memory/states/zc)
+  std::vector<int> major_blocks;  ///< blocks called at major steps: memory, continuous or
+                                  ///< discrete states (Block::update_major)
   std::vector<std::vector<int>> discrete_blocks;  ///< per rate: blocks updated at its hits
   std::vector<Rate> rates;
   std::vector<LoggedSignal> logs;
@@ -77,6 +78,9 @@ class CompiledDiagram {
   /// Graphviz DOT of the flattened diagram (`blocksim graph`).
   std::string to_dot() const;
 };
+
+/// `text` escaped for a DOT double-quoted string (used by to_dot()).
+std::string dot_escape(const std::string& text);
 
 /// Compile a diagram. Throws DiagramError with every problem found.
 std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> diagram);

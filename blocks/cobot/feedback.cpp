@@ -28,7 +28,7 @@ WorkspaceFeedback::WorkspaceFeedback(std::string id, const Eigen::Vector3d& G1,
   R_c_ = declare_input("R_c", engine::Shape::vector(3), "m");
   T_c_ = declare_input("T_c", engine::Shape::vector(3), "-");
   U_ = declare_input("U", engine::Shape::scalar(), "m/s");  // read only with tangent_sign
-  declare_output("dkN", engine::Shape::vector(3), &WorkspaceFeedback::calc, {}, "1/m");
+  declare_output("dkN", engine::Shape::vector(3), &WorkspaceFeedback::calc, engine::Feedthrough::all(), "1/m");
 }
 
 void WorkspaceFeedback::calc(const engine::Eval& ev, engine::VectorRef y) const {
@@ -50,7 +50,7 @@ ResizeFeedback::ResizeFeedback(std::string id, double G3, double L, bool damping
     dE_ref_ = declare_input("dE_ref", engine::Shape::vector(2), "-, rad/m");
     dE_c_ = declare_input("dE_c", engine::Shape::vector(2), "-, rad/m");
   }
-  declare_output("ddE_fb", engine::Shape::vector(2), &ResizeFeedback::calc, {}, "1/m, rad/m^2");
+  declare_output("ddE_fb", engine::Shape::vector(2), &ResizeFeedback::calc, engine::Feedthrough::all(), "1/m, rad/m^2");
 }
 
 void ResizeFeedback::calc(const engine::Eval& ev, engine::VectorRef y) const {
@@ -64,8 +64,8 @@ MeasuredMotion::MeasuredMotion(std::string id, double min_speed)
   positive("min_speed", min_speed, "m/s");
   R_dot_ = declare_input("R_dot", engine::Shape::vector(3), "m/s");
   T_ref_ = declare_input("T_ref", engine::Shape::vector(3), "-");
-  declare_output("T_c", engine::Shape::vector(3), &MeasuredMotion::calc_T, {}, "-");
-  declare_output("U", engine::Shape::scalar(), &MeasuredMotion::calc_U, {}, "m/s");
+  declare_output("T_c", engine::Shape::vector(3), &MeasuredMotion::calc_T, engine::Feedthrough::all(), "-");
+  declare_output("U", engine::Shape::scalar(), &MeasuredMotion::calc_U, engine::Feedthrough::all(), "m/s");
 }
 
 void MeasuredMotion::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
