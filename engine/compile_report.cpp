@@ -51,6 +51,28 @@ std::string CompiledDiagram::describe() const {
   return o.str();
 }
 
+/// Text for a DOT double-quoted string: '"' and '\\' escaped, line breaks as DOT's "\n",
+/// other control characters dropped (DOT has no escape for them).
+std::string dot_escape(const std::string& text) {
+  std::string o;
+  o.reserve(text.size());
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (c == '\n') {
+      o += "\\n";
+    } else if (c == '\r') {
+      continue;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      o += ' ';
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
 std::string CompiledDiagram::to_dot() const {
   struct EdgeLabel {
     std::string text;
@@ -72,13 +94,14 @@ std::string CompiledDiagram::to_dot() const {
   auto vertex_writer = [&](std::ostream& os, std::size_t v) {
     const auto& L = tables.blocks[v];
     std::string shape = L.x_size ? "box3d" : (L.rate >= 0 ? "octagon" : "box");
-    os << "[label=\"" << L.id << "\\n" << L.block->type() << "\", shape=" << shape << "]";
+    os << "[label=\"" << dot_escape(L.id) << "\\n" << dot_escape(L.block->type())
+       << "\", shape=" << shape << "]";
   };
   auto edge_writer = [&](std::ostream& os, const Graph::edge_descriptor& e) {
-    os << "[label=\"" << g[e].text << "\", fontsize=9]";
+    os << "[label=\"" << dot_escape(g[e].text) << "\", fontsize=9]";
   };
   auto graph_writer = [&](std::ostream& os) {
-    os << "rankdir=LR;\nlabel=\"" << name << "\";\nnode [fontname=\"Helvetica\"];\n";
+    os << "rankdir=LR;\nlabel=\"" << dot_escape(name) << "\";\nnode [fontname=\"Helvetica\"];\n";
   };
   std::ostringstream o;
   boost::write_graphviz(o, g, vertex_writer, edge_writer, graph_writer);
