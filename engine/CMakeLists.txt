@@ -8,6 +8,7 @@ add_library(blocksim_engine
   xml_loader.cpp
   compile.cpp
   compile_report.cpp
+  datasheet.cpp
   layout.cpp
   muparser_support.cpp
   simulation.cpp

@@ -16,8 +16,9 @@ bool after(double t, double t_k) {
 }  // namespace
 
 Derivative::Derivative(std::string id) : Block(std::move(id), "Derivative") {
-  in_ = declare_input("in", engine::Shape::inherited());
-  declare_output("out", engine::Shape::inherited(), &Derivative::calc_y, {in_});
+  in_ = declare_input("in", engine::Shape::inherited(), "[u]", "u");
+  declare_output("out", engine::Shape::inherited(), &Derivative::calc_y, {in_}, "[u]/s",
+                 "du/dt, shape of in");
   u_prev_ = declare_mode("u_prev", engine::SizeRule::like(in_), 0.0);  // u_{k-1}
   u_last_ = declare_mode("u_last", engine::SizeRule::like(in_), 0.0);  // u_k
   times_ = declare_mode("times", engine::SizeRule::fixed(2), 0.0);     // t_{k-1}, t_k

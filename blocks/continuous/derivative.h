@@ -7,7 +7,7 @@
 ///
 ///   port  dir  size       unit    symbol
 ///   in    in   inherited  –       u
-///   out   out  as in      1/s·u   y ≈ du/dt
+///   out   out  as in      [u]/s   y ≈ du/dt
 ///
 /// Memory: u_{k−1}, u_k (like in), [t_{k−1}, t_k] and the number of samples kept (0, 1, 2),
 /// shifted at every major step; the shift leaves y unchanged at that instant, so it is not

@@ -69,7 +69,7 @@ void register_continuous(engine::Registry& r) {
       {.type = "Derivative",
        .category = "continuous",
        .summary = "Numerical derivative du/dt (secant from the last major step)",
-       .ports = {{"in", "in", "inherited", "-", "u"}, {"out", "out", "as in", "1/s", "du/dt"}},
+       .ports = {},  // generated from the declarations (derivative.cpp)
        .params = {},
        .equation = "y = (u - u_k)/(t - t_k); at t_k: (u_k - u_{k-1})/(t_k - t_{k-1}); 0 at t0",
        .reference = "",

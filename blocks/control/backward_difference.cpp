@@ -8,8 +8,9 @@ namespace blocks {
 BackwardDifference::BackwardDifference(std::string id, double period, double offset)
     : Block(std::move(id), "BackwardDifference"), period_(period) {
   set_sample_time(checked_sample_time(period, offset));
-  in_ = declare_input("in", engine::Shape::inherited());
-  out_ = declare_output("out", engine::Shape::inherited(), &BackwardDifference::calc_y, {in_});
+  in_ = declare_input("in", engine::Shape::inherited(), "[u]", "u[k]");
+  out_ = declare_output("out", engine::Shape::inherited(), &BackwardDifference::calc_y, {in_},
+                        "[u]/s", "y[k], shape of in");
   u_prev_ =
       declare_discrete_state("u_prev", Eigen::VectorXd::Zero(1), engine::SizeRule::like(out_));
   primed_ = declare_discrete_state("primed", Eigen::VectorXd::Zero(1), engine::SizeRule::fixed(1));

@@ -7,7 +7,7 @@
 ///
 ///   port  dir  size       unit         symbol
 ///   in    in   inherited  –            u[k]
-///   out   out  as in      (unit of u)/s  y[k]
+///   out   out  as in      [u]/s        y[k]
 ///
 /// Discrete states "u_prev" (n, the input at the previous hit) and "primed" (1: 0 until the
 /// first hit has stored u_prev); sample time (period, offset). The first output is 0 because

@@ -116,7 +116,7 @@ void register_control(engine::Registry& r) {
   r.add({.type = "BackwardDifference",
          .category = "control",
          .summary = "Sampled rate estimate (u[k] - u[k-1]) / T, first output 0",
-         .ports = {{"in", "in", "inherited", "-", "u[k]"}, {"out", "out", "as in", "1/s", "y[k]"}},
+         .ports = {},  // generated from the declarations (backward_difference.cpp)
          .params = {{"period", "double", "", "s", "sample period T > 0 (P-6: 0.001)", "0.001"},
                     {"offset", "double", "0", "s", "first hit, 0 <= offset < period", ""}},
          .equation = "y[k] = (u[k] - u[k-1]) / T for k >= 1, y[0] = 0",

@@ -11,31 +11,11 @@
 #include <string>
 
 #include "engine/attributes.h"
+#include "engine/datasheet.h"
 #include "engine/expression.h"
 #include "engine/registry.h"
 #include "tests/support/run_diagram.h"
 
-namespace {
-
-/// A documented port name matches an actual one: exactly, or as a numbered family
-/// "in1..inN", which covers in1, in2, ... and the single-port form "in".
-bool documented(const std::set<std::string>& names, const std::string& port) {
-  if (names.count(port)) return true;
-  for (const std::string& n : names) {
-    const auto dots = n.find("..");
-    if (dots == std::string::npos) continue;
-    std::string prefix = n.substr(0, dots);
-    while (!prefix.empty() && std::isdigit(static_cast<unsigned char>(prefix.back())))
-      prefix.pop_back();
-    if (port == prefix) return true;
-    if (port.rfind(prefix, 0) == 0 && port.size() > prefix.size() &&
-        port.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
-      return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 TEST_CASE("every registered block has a complete datasheet matching its ports") {
   const engine::Registry& reg = tests::registry();
@@ -63,20 +43,58 @@ TEST_CASE("every registered block has a complete datasheet matching its ports") 
     engine::Attributes attrs("b", type, raw, scope);
     std::unique_ptr<engine::Block> block;
     REQUIRE_NOTHROW(block = reg.create(type, "b", attrs));
-    std::set<std::string> documented_in, documented_out;
-    for (const engine::PortDoc& p : doc.ports) {
-      CHECK((p.dir == "in" || p.dir == "out"));
-      (p.dir == "in" ? documented_in : documented_out).insert(p.name);
-    }
-    for (const auto& in : block->inputs()) {
-      CAPTURE(in.name);
-      CHECK(documented(documented_in, in.name));
-    }
-    for (const auto& out : block->outputs()) {
-      CAPTURE(out.name);
-      CHECK(documented(documented_out, out.name));
+    for (const engine::PortDoc& p : doc.ports) CHECK((p.dir == "in" || p.dir == "out"));
+    // The printed table is generated from the declared ports; each needs a description, from
+    // its declaration or from the doc.
+    for (const engine::PortDoc& row : engine::declared_port_rows(doc, *block)) {
+      CAPTURE(row.name);
+      CHECK_FALSE(row.description.empty());
     }
   }
+}
+
+TEST_CASE("documented port rows agree with the declared ports: sizes and units") {
+  // The datasheet's port table is generated from the declarations (engine/datasheet.h); the
+  // BlockDoc rows that remain must not contradict them: a plain-number documented size is the
+  // declared one, and a documented unit is the declared unit (a declared "" or "-" means
+  // dimensionless or unstated, then the doc's unit stands).
+  const engine::Registry& reg = tests::registry();
+  for (const std::string& type : reg.types()) {
+    CAPTURE(type);
+    const engine::BlockDoc& doc = reg.find(type)->doc;
+    std::unique_ptr<engine::Block> block;
+    REQUIRE_NOTHROW(block = engine::example_block(reg, type));
+    auto check = [&](const std::string& dir, const std::string& name, const engine::Shape& shape,
+                     const std::string& unit) {
+      for (const engine::PortDoc& p : doc.ports) {
+        if (p.dir != dir || p.name != name) continue;
+        CAPTURE(name);
+        if (engine::plain_size(p.size) && shape.known()) CHECK(p.size == shape.str());
+        if (!unit.empty() && unit != "-") CHECK(engine::port_unit(p.unit) == unit);
+      }
+    };
+    for (const auto& in : block->inputs()) check("in", in.name, in.shape, in.unit);
+    for (const auto& out : block->outputs()) check("out", out.name, out.shape, out.unit);
+    // The generated table has a row for every declared port.
+    const auto rows = engine::declared_port_rows(doc, *block);
+    CHECK(rows.size() >= block->inputs().size() + block->outputs().size());
+  }
+}
+
+TEST_CASE("the generated port table takes unit and size from the declaration") {
+  // Derivative: the doc once said unit "1/s" while the code declared ""; the printed table
+  // now shows what the block declares.
+  const engine::Registry& reg = tests::registry();
+  const auto block = engine::example_block(reg, "Derivative");
+  const auto rows = engine::declared_port_rows(reg.find("Derivative")->doc, *block);
+  bool found = false;
+  for (const auto& r : rows) {
+    if (r.name != "out") continue;
+    found = true;
+    CHECK(r.unit == engine::port_unit(block->outputs()[0].unit));
+  }
+  CHECK(found);
+  CHECK(engine::format_datasheet(reg, "Gain").find("ports:") != std::string::npos);
 }
 
 TEST_CASE("format_doc prints ports, parameters and the equation") {
