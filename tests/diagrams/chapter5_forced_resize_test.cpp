@@ -197,14 +197,24 @@ TEST_CASE(
     "2.0944") {
   const tests::Run& r = forced_run();
   const VectorXd s = r.col("s");
-  CHECK(std::abs(kPi / 6 - 0.5236) <= kHalf4);
-  CHECK(std::abs(kPi / 2 - 1.5708) <= kHalf4);
-  CHECK(std::abs(2 * kPi / 3 - 2.0944) <= kHalf4);
-  // beta = 0.3 (sin 3s = 1) at pi/6 + 2 pi n/3, beta = 0.1 at pi/2 + 2 pi n/3.
-  CHECK(beta(kPi / 6) == doctest::Approx(0.3));
-  CHECK(beta(kPi / 2) == doctest::Approx(0.1));
-
   const VectorXd l1 = r.col("l1");
+  // The engine's size at the extremal s of the reference: beta = 0.3 (sin 3s = 1) at
+  // s = pi/6 + 2 pi n/3 and beta = 0.1 at pi/2 + 2 pi n/3, so l1 there is the slider-crank
+  // l(0.3) and l(0.1) (S-5). The nearest row is within half a row (0.0025 m) of the
+  // extremum, where l is flat: |l''| (ds/2)^2 / 2 < 2e-7 m, inside kHalf6, plus the
+  // simulation tolerance.
+  auto row_at = [&](double s_target) {
+    Eigen::Index k = 0;
+    (s.array() - s_target).abs().minCoeff(&k);
+    return k;
+  };
+  for (int n = 0; n < 3; ++n) {
+    const double s_hi = kPi / 6 + n * 2 * kPi / 3, s_lo = kPi / 2 + n * 2 * kPi / 3;
+    INFO("turn " << n);
+    CHECK(std::abs(l1[row_at(s_hi)] - crank(0.3).l) <= kHalf6 + kSimTol.abs);
+    CHECK(std::abs(l1[row_at(s_lo)] - crank(0.1).l) <= kHalf6 + kSimTol.abs);
+  }
+
   // Identical for the three wheels (simulated, A.4's tolerance).
   CHECK_NEAR(r.col("l2"), l1, kSimTol);
   CHECK_NEAR(r.col("l3"), l1, kSimTol);

@@ -91,11 +91,15 @@ TEST_CASE(
   const tests::Run& r = line_run();
   const VectorXd s = r.col("s");
 
-  // SPEC's peak factor: max |b'| is at b'' = 0, x* = (5 - sqrt 5)/10 (P-1); printed 3.4346.
-  const double x_peak = (5.0 - std::sqrt(5.0)) / 10.0;
-  CHECK(std::abs(bump_d1(x_peak) - 3.4346) <= kHalf4);
-  // ... and 3.4346 * 0.05 / 0.4 = 0.429 (3 decimals printed).
-  CHECK(std::abs(3.4346 * 0.05 / 0.4 - 0.429) <= kHalf3);
+  // SPEC's peak: max |dl_i/ds| = 3.4346 dl/w = 0.429 (3 decimals printed), taken from the
+  // engine's output. The peak is smooth (b'' = 0 there, P-1), so the largest sampled row is
+  // within max|b^(3)| (dl/w^3) (ds/2)^2 / 2 ~ 4e-5 of it (ds = 0.005 m): inside kHalf3.
+  for (const int i : {1, 3}) {
+    INFO("wheel " << i);
+    const VectorXd dl = r.col("dE" + std::to_string(i) + "[1]");
+    CHECK(std::abs(dl.maxCoeff() - 0.429) <= kHalf3);
+    CHECK(std::abs(-dl.minCoeff() - 0.429) <= kHalf3);
+  }
 
   // Wheel 2 has no resize: its profile (and every dalpha/ds) is exactly zero.
   CHECK_NEAR(r.col("dE2[1]"), VectorXd::Zero(s.size()), tests::kExact);
