@@ -43,7 +43,7 @@ int main() {
       return 3;
     }
     const Eigen::VectorXd x = sim.final_state();
-    std::printf("t = %.2f s: x = %.10f, x' = %.10f (%ld steps, %ld rhs evaluations, %d rows)\n",
+    std::printf("t = %.2f s: x = %.10f, x' = %.10f (%ld steps, %ld rhs evaluations, %lld rows)\n",
                 r.t_reached, x[0], x[1], r.stats.solver.steps, r.stats.solver.rhs_evals,
                 r.log.rows());
   } catch (const std::exception& e) {
