@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<diagram name="atol_inf" t_end="1" output_step="0.1" solver="cvode-bdf" rtol="1e-6" atol="1/0">
+  <block id="x" type="Integrator" x0="1"/>
+  <block id="g" type="Gain" k="-1"/>
+  <connect from="x.out" to="g.in"/>
+  <connect from="g.out" to="x.in"/>
+  <log signal="x.out" name="x"/>
+</diagram>
