@@ -290,6 +290,7 @@ struct Simulation::Impl {
   std::vector<double> row;  ///< the row being written (allocated once)
   RowSink* sink = nullptr;
   bool keep_log = true;
+  bool logging = false;  ///< prepared for a run (not for derivatives() alone)
 
   // Attribution of failures.
   int current_block = -1;
@@ -373,6 +374,7 @@ struct Simulation::Impl {
     log.columns = columns();
     log_width = log.columns.size();
     row.assign(log_width, 0.0);
+    logging = for_run;
     if (for_run && keep_log) {
       check_log_memory(out_k_max + 1, log_width);
       log.data.reserve(static_cast<std::size_t>(out_k_max + 1) * log_width);
@@ -466,6 +468,7 @@ struct Simulation::Impl {
   }
 
   void write_row(double t) {
+    if (!logging) return;  // a standalone derivative evaluation logs nothing
     std::size_t c = 0;
     row[c++] = t;
     for (const LoggedSignal& ls : cd.logs) {
