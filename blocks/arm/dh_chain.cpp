@@ -34,7 +34,7 @@ Eigen::VectorXd joint_vector(const std::string& name, const Eigen::VectorXd& q,
 DhChain::DhChain(std::string id, DhTable table, Outputs extra)
     : Block(std::move(id), "DhChain"), table_(checked(std::move(table))) {
   const int n = static_cast<int>(table_.size());
-  q_ = declare_input("q", Shape::vector(n), "rad");
+  q_ = declare_input("q", Shape::vector(n), "rad, m");
   declare_output("T", Shape::matrix(4, 4), &DhChain::calc_T);
   declare_output("p", Shape::vector(3), &DhChain::calc_p, engine::Feedthrough::all(), "m");
   declare_output("R", Shape::matrix(3, 3), &DhChain::calc_R);
@@ -82,8 +82,8 @@ CartesianPointStorage::CartesianPointStorage(std::string id, const DhTable& tabl
   declare_output("p_end", Shape::vector(3), &CartesianPointStorage::calc_p_end, none, "m");
   declare_output("R_start", Shape::matrix(3, 3), &CartesianPointStorage::calc_R_start, none);
   declare_output("R_end", Shape::matrix(3, 3), &CartesianPointStorage::calc_R_end, none);
-  declare_output("q_start", Shape::vector(n), &CartesianPointStorage::calc_q_start, none, "rad");
-  declare_output("q_end", Shape::vector(n), &CartesianPointStorage::calc_q_end, none, "rad");
+  declare_output("q_start", Shape::vector(n), &CartesianPointStorage::calc_q_start, none, "rad, m");
+  declare_output("q_end", Shape::vector(n), &CartesianPointStorage::calc_q_end, none, "rad, m");
   set_sample_time(engine::SampleTime::constant());
 }
 
@@ -137,7 +137,7 @@ InverseKinematics::InverseKinematics(std::string id, DhTable table, const Eigen:
   p_ = declare_input("p", Shape::vector(3), "m");
   R_ = declare_input("R", Shape::matrix(3, 3));
   q_out_ = declare_output("q", Shape::vector(n), &InverseKinematics::calc_q,
-                          engine::Feedthrough::all(), "rad");
+                          engine::Feedthrough::all(), "rad, m");
   status_out_ = declare_output("status", Shape::vector(3), &InverseKinematics::calc_status);
   q_prev_ = declare_discrete_state("q", q_init);
   set_sample_time(engine::SampleTime::discrete(period));

@@ -33,7 +33,7 @@ JointMotor::JointMotor(std::string id, Params p)
                                            std::to_string(p_.v_max.size()));
   const Shape n = n0 > 1 ? Shape::vector(static_cast<int>(n0)) : Shape::inherited();
   u_ = declare_input("u", n);
-  q_out_ = declare_output("q", n, &JointMotor::calc_q, engine::kNoFeedthrough, "rad");
+  q_out_ = declare_output("q", n, &JointMotor::calc_q, engine::kNoFeedthrough, "rad, m");
   qd_out_ = declare_output("qd", n, &JointMotor::calc_qd,
                            p_.order == 1 ? engine::Feedthrough{u_} : engine::kNoFeedthrough,
                            "rad/s");
