@@ -62,6 +62,9 @@ struct SimSettings {
   std::optional<double> step;         ///< s, fixed-step solvers
   std::optional<std::string> restart;        ///< always | reuse | auto (CVODE at discontinuities)
   std::optional<std::string> linear_solver;  ///< auto | dense | klu | band (CVODE's Newton)
+  /// Where the settings were written: the <diagram> element (every setting is an attribute of
+  /// it, so its line locates each of them); unknown for C++-built diagrams and for overrides.
+  SourceLoc loc;
 };
 
 /// A diagram parameter as it was resolved (for metadata and `check`).
