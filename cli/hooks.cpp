@@ -1,6 +1,7 @@
 // Domain hooks of the run and check commands. The engine knows nothing of figures; the CLI
 // links the plot library and calls it here.
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli/options.h"
@@ -10,9 +11,20 @@ namespace cli {
 
 std::set<std::string> extra_tags() { return {"figure"}; }
 
+std::string run_name_of(const std::string& base) {
+  return std::filesystem::path(base).filename().string();
+}
+
+std::string figure_dir(const Options& o, const std::string& base) {
+  return (std::filesystem::path(o.figures.value_or("figures")) / run_name_of(base)).string();
+}
+
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd) {
+  if (!o.figures) return;
   // A misspelt column in a figure fails now, not after the whole simulation.
-  if (o.figures) plot::check_figures(d, plot::logged_columns(cd));
+  if (plot::check_figures(d, plot::logged_columns(cd)).empty())
+    std::cerr << "blocksim: warning: " << o.file
+              << " declares no <figure>: --figures " << *o.figures << " draws nothing\n";
 }
 
 void after_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram&,
@@ -23,7 +35,8 @@ void after_run(const Options& o, const engine::Diagram& d, const engine::Compile
     return;
   }
   try {
-    for (const plot::Rendered& f : plot::render_all(d, r.log, base + ".csv", *o.figures)) {
+    const plot::RunInfo run{run_name_of(base), o.sets};
+    for (const plot::Rendered& f : plot::render_all(d, r.log, base + ".csv", figure_dir(o, base), run)) {
       if (!f.warnings.empty()) std::cerr << "blocksim: gnuplot (" << f.script << "):\n" << f.warnings;
       if (!o.quiet) std::cout << "wrote " << f.png << " and " << f.svg << "\n";
     }

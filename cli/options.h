@@ -43,6 +43,13 @@ Options parse(int argc, char** argv);
 /// Element tags the loader keeps for the CLI's own use (e.g. "figure").
 std::set<std::string> extra_tags();
 
+/// The run's name: the base name of its result files (`base` is DIR/<run name>, the file stem
+/// or the name given with --run-name).
+std::string run_name_of(const std::string& base);
+
+/// Where a run's figures go: <--figures DIR>/<run name>/, so no run overwrites another's.
+std::string figure_dir(const Options& o, const std::string& base);
+
 /// After compile, before the run: validate what the run will need (figure columns).
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd);
 

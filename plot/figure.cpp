@@ -502,12 +502,69 @@ Figure parse_figure(const ExtraElement& e) {
   return f;
 }
 
+std::string substitute_params(const std::string& text,
+                              const std::vector<engine::ParamRecord>& params,
+                              const engine::SourceLoc& loc, const std::string& what) {
+  auto find = [&](const std::string& name) -> const engine::ParamRecord* {
+    for (const auto& p : params)
+      if (p.name == name)
+        return &p;
+    return nullptr;
+  };
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const bool dollar = text[i] == '$' && i + 1 < text.size() && text[i + 1] == '{';
+    if (dollar || text[i] == '{') {
+      const std::size_t open = dollar ? i + 1 : i;
+      const std::size_t close = text.find('}', open);
+      const std::string name =
+          close == std::string::npos ? "" : trim(text.substr(open + 1, close - open - 1));
+      const bool is_name = !name.empty() && is_name_start(name[0]) &&
+                           std::all_of(name.begin(), name.end(), is_name_char);
+      if (const engine::ParamRecord* p = is_name ? find(name) : nullptr) {
+        out += p->value;
+        i = close + 1;
+        continue;
+      }
+      if (dollar) {
+        std::vector<std::string> names;
+        for (const auto& q : params) names.push_back(q.name);
+        std::string msg = what + ": \"${" + (close == std::string::npos ? text.substr(open + 1)
+                                                                         : name) +
+                          "}\" is not a parameter of the diagram" +
+                          (names.empty() ? " (it has none)" : " (parameters: " + join(names) + ")");
+        const auto near = engine::closest_names(name, names, 2, 1);
+        if (!near.empty())
+          msg += "; " + engine::did_you_mean(near);
+        fail(loc, msg, "write {name} for text that is substituted only when it names a parameter");
+      }
+    }
+    out += text[i++];
+  }
+  return out;
+}
+
+namespace {
+
+// A copy of a <figure> element with parameters substituted in its text attributes.
+ExtraElement with_params(const ExtraElement& e, const std::vector<engine::ParamRecord>& params) {
+  static const std::set<std::string> kText = {"caption", "note", "title", "xlabel", "ylabel"};
+  ExtraElement c = e;
+  for (auto& [name, value] : c.attributes)
+    if (kText.count(name))
+      value = substitute_params(value, params, e.loc, "<" + e.tag + "> attribute " + quote(name));
+  for (auto& child : c.children) child = with_params(child, params);
+  return c;
+}
+
+}  // namespace
+
 std::vector<Figure> parse_figures(const engine::Diagram& d) {
   std::vector<Figure> out;
   for (const auto& e : d.extras) {
     if (e.tag != "figure")
       continue;
-    Figure f = parse_figure(e);
+    Figure f = parse_figure(with_params(e, d.params));
     for (const auto& g : out)
       if (g.id == f.id)
         fail(f.loc,

@@ -143,8 +143,20 @@ struct Figure {
 /// small for its panels.
 Figure parse_figure(const engine::ExtraElement& e);
 
-/// Every <figure> of the diagram's extras, in file order; duplicate ids are an error.
+/// Every <figure> of the diagram's extras, in file order; duplicate ids are an error. The text
+/// attributes (caption, note, title, xlabel, ylabel) first get the diagram's top-level
+/// parameters substituted (substitute_params), with the values the run used (--set included).
 std::vector<Figure> parse_figures(const engine::Diagram& d);
+
+/// Parameter substitution in figure text, with the values actually used (after --set):
+///   ${name}   the value of parameter `name`; an unknown name is an error (file:line, the
+///             parameters, a did-you-mean)
+///   {name}    the same when `name` is a parameter; otherwise kept literally (so "{C}" in a
+///             label stays "{C}")
+/// Numbers print as the loader formats them (ParamRecord::value: "0.464", "1").
+std::string substitute_params(const std::string& text,
+                              const std::vector<engine::ParamRecord>& params,
+                              const engine::SourceLoc& loc, const std::string& what);
 
 /// A name in an expression that is not a column (nor a known function or constant).
 class ColumnError : public std::invalid_argument {

@@ -227,9 +227,14 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
   for (std::size_t i = 0; i < columns.size(); ++i)
     s << (i ? ", " : "") << i + 1 << " " << printable(columns[i]);
   s << "\n\n"
-    << "if (!exists(\"csv\")) csv = " << single_quoted(paths.csv) << "\n"
-    << "if (!exists(\"png_out\")) png_out = " << single_quoted(paths.png) << "\n"
-    << "if (!exists(\"svg_out\")) svg_out = " << single_quoted(paths.svg) << "\n\n"
+    << "# Relative paths are relative to this script's folder (found from ARG0).\n"
+    << "script_dir = ''\n"
+    << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
+       "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
+    << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
+    << "if (!exists(\"csv\")) csv = here(" << single_quoted(paths.csv) << ")\n"
+    << "if (!exists(\"png_out\")) png_out = here(" << single_quoted(paths.png) << ")\n"
+    << "if (!exists(\"svg_out\")) svg_out = here(" << single_quoted(paths.svg) << ")\n\n"
     << "set encoding utf8\n"
     << "set datafile separator ','\n"
     << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\n"
@@ -329,7 +334,12 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
     } else {
       s << "  set xtics autofreq\n  set ytics autofreq\n";
     }
+    if (i == 0 && !paths.footer.empty())
+      s << "  set label 1001 " << literal(paths.footer)
+        << " at screen 0.005, screen 0.012 left front font ',8' tc rgb '#707070' noenhanced\n";
     s << indented(plots[i], "  ");
+    if (i == 0 && !paths.footer.empty())
+      s << "  unset label 1001\n";
   }
   s << "\n  unset multiplot\n"
     << "  unset output\n"
@@ -397,8 +407,19 @@ std::string run_gnuplot(const std::string& script, const std::string& commands) 
                            (text.empty() ? std::string("(no message)") : text));
 }
 
+std::string footer_text(const RunInfo& run) {
+  if (run.name.empty())
+    return "";
+  std::string s = "run " + run.name + " \u00b7 ";
+  if (run.overrides.empty())
+    return s + "parameters as in the file";
+  s += "--set";
+  for (const auto& [k, v] : run.overrides) s += " " + k + "=" + v;
+  return s;
+}
+
 Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
-                const std::string& dir) {
+                const std::string& dir, const RunInfo& run) {
   const std::string what =
       "figure '" + fig.id + "'" + (fig.loc.known() ? " (" + fig.loc.str() + ")" : "");
   if (log.rows() == 0)
@@ -418,7 +439,9 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
   r.script = base.string() + ".gp";
   r.png = base.string() + ".png";
   r.svg = base.string() + ".svg";
-  const ScriptPaths paths{csv.string(), r.png, r.svg, fig.loc.str()};
+  const fs::path here = fs::absolute(dir).lexically_normal();
+  const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg",
+                          fig.loc.str(), footer_text(run)};
   engine::write_file_atomic(r.script, gnuplot_script(fig, log.columns, paths));
 
   const std::string png_part = r.png + ".part", svg_part = r.svg + ".part";
@@ -465,10 +488,11 @@ std::vector<Figure> check_figures(const engine::Diagram& d,
 }
 
 std::vector<Rendered> render_all(const engine::Diagram& d, const engine::Log& log,
-                                 const std::string& csv_path, const std::string& dir) {
+                                 const std::string& csv_path, const std::string& dir,
+                                 const RunInfo& run) {
   std::vector<Rendered> out;
   for (const Figure& f : check_figures(d, log.columns))
-    out.push_back(render(f, log, csv_path, dir));
+    out.push_back(render(f, log, csv_path, dir, run));
   return out;
 }
 

@@ -7,7 +7,7 @@
 ///              gnuplot -e "csv='other.csv'" ID.gp   the same figure from another run's CSV
 ///   ID.png   pngcairo, exactly the figure's size in pixels
 ///   ID.svg   svg, same size and content
-/// The script reads the data from the CSV (absolute path written into it), skipping its header
+/// The script reads the data from the CSV (its path relative to the script), skipping its header
 /// row and addressing columns by number (column(N)), so it does not depend on gnuplot's header
 /// parsing. Images are rendered to "ID.png.part"/"ID.svg.part" and renamed only when gnuplot
 /// succeeded: a reader never sees a half-written image, and a failure leaves the old images.
@@ -16,6 +16,7 @@
 /// on PATH, or taken from the environment variable BLOCKSIM_GNUPLOT when set.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/compile.h"
@@ -33,10 +34,23 @@ struct Rendered {
 };
 
 /// Paths a script reads and writes (defaults of its `csv`, `png_out`, `svg_out` variables).
+/// A relative path is relative to the script's own folder (the script finds it from ARG0), so a
+/// results tree can be moved or copied whole; an absolute path is used as it is.
 struct ScriptPaths {
   std::string csv, png, svg;
   std::string origin;  ///< where the figure was declared, for the script's header comment
+  std::string footer;  ///< small grey line in the image's bottom-left corner; "" = none
 };
+
+/// The run a figure belongs to: its name (the result files' base name) and its --set overrides.
+struct RunInfo {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> overrides;
+};
+
+/// "run exp_5_4_1 · --set a=0.3 c=0.5" or "run exp_5_4_1 · parameters as in the file";
+/// "" for an unnamed run.
+std::string footer_text(const RunInfo& run);
 
 /// The gnuplot script of `fig`. Throws engine::DiagramError (via check_columns) when an
 /// expression names a column that is not in `columns`.
@@ -52,8 +66,10 @@ std::string run_gnuplot(const std::string& script, const std::string& commands =
 /// data from `csv_path`, which must hold csv_text(log) (its header is checked against
 /// log.columns). Throws engine::DiagramError for an unknown column, std::runtime_error when the
 /// log has no rows, the CSV does not match, or gnuplot fails.
+/// The script refers to the CSV and the images by paths relative to DIR; the image carries
+/// footer_text(run).
 Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
-                const std::string& dir);
+                const std::string& dir, const RunInfo& run = {});
 
 /// The CSV columns a run of `cd` will write: "t", then every logged signal's columns, in order
 /// (the same list Simulation puts in Log::columns). For checking figures before a run.
@@ -67,6 +83,7 @@ std::vector<Figure> check_figures(const engine::Diagram& d,
 /// check_figures() against the log's columns (nothing is drawn if any figure is wrong), then
 /// render each figure in file order.
 std::vector<Rendered> render_all(const engine::Diagram& d, const engine::Log& log,
-                                 const std::string& csv_path, const std::string& dir);
+                                 const std::string& csv_path, const std::string& dir,
+                                 const RunInfo& run = {});
 
 }  // namespace plot

@@ -428,7 +428,10 @@ TEST_CASE("render: PNG and SVG of the requested size, and a script that reads co
 
   const std::string gp = read(r.script);
   CAPTURE(gp);
-  CHECK(contains(gp, "csv = '" + fs::absolute(csv).lexically_normal().string() + "'"));
+  // paths relative to the script's folder (issue #12): figures/ is beside the CSV
+  CHECK(contains(gp, "csv = here('../run.csv')"));
+  CHECK(contains(gp, "png_out = here('fig_5_9.png')"));
+  CHECK(!contains(gp, dir.string()));
   CHECK(contains(gp, "using (column(2)):(column(3)) with lines lw 3"));              // centre X, Y
   CHECK(contains(gp, "every 20 using (column(11)):(column(12)) with points pt 2"));  // r[1], r[2]
   CHECK(contains(gp,
@@ -468,7 +471,7 @@ TEST_CASE("gnuplot_script: labels, legend and title text are shown literally") {
   CHECK(contains(gp, "set xlabel \"s_i [m]\" noenhanced"));
   CHECK(contains(gp, "set ylabel \"φ_i^C [rad]\" noenhanced"));
   CHECK(contains(gp, "title \"x_1 \\\"ref\\\"\" noenhanced"));
-  CHECK(contains(gp, "if (!exists(\"csv\")) csv = '/data/run.csv'"));
+  CHECK(contains(gp, "if (!exists(\"csv\")) csv = here('/data/run.csv')"));
   CHECK(contains(gp, "set key above"));  // default placement
   CHECK(!contains(gp, "set table"));     // no pre-pass without aspect="equal"
 }
@@ -593,4 +596,67 @@ TEST_CASE("run_gnuplot: a missing gnuplot binary says what to install") {
   }
   ::unsetenv("BLOCKSIM_GNUPLOT");
   CHECK(contains(msg, "gnuplot not found: install gnuplot-nox"));
+}
+
+// ---- run information: parameters in captions, footer, relative paths (issue #12) -------------
+
+TEST_CASE("parse_figures: ${a} and {a} in captions, notes, labels and titles take the values used") {
+  const std::string body =
+      "<param name='a' value='0.464'/><param name='c' value='1'/><param name='kp' value='2*5'/>\n"
+      "<figure id='f' caption='helix a = ${a} m, c = {c}' note='gain ${kp}, {C} literal'"
+      " xlabel='x {a}' ylabel='y'><series x='t' y='X' title='kp = ${kp}'/></figure>\n";
+  auto figs = plot::parse_figures(*load(body));
+  REQUIRE(figs.size() == 1);
+  CHECK(figs[0].caption == "helix a = 0.464 m, c = 1");
+  CHECK(figs[0].note == "gain 10, {C} literal");  // {C} names no parameter: kept
+  CHECK(figs[0].panels[0].xlabel == "x 0.464");
+  CHECK(std::get<plot::Series>(figs[0].panels[0].items[0]).pen.title == "kp = 10");
+
+  // --set overrides are what the caption shows
+  static const engine::Registry registry;
+  engine::LoadOptions options;
+  options.extra_tags = {"figure"};
+  options.overrides = {{"a", "0.3"}, {"c", "0.5"}};
+  figs = plot::parse_figures(*engine::load_diagram_text(
+      "<diagram name='figs'>\n" + body + "</diagram>\n", "figs.xml", registry, options));
+  CHECK(figs[0].caption == "helix a = 0.3 m, c = 0.5");
+
+  // the gnuplot title has the value, not an escaped "$\{kp\}"
+  const std::string gp =
+      plot::gnuplot_script(figs[0], {"t", "X"}, {"run.csv", "f.png", "f.svg", "", ""});
+  CHECK(contains(gp, "gain 10"));
+  CHECK(!contains(gp, "kp\\\\}"));
+
+  // an unknown ${name} is an error at the figure, with the parameters and a suggestion
+  const std::string e = parse_error("<param name='kp' value='1'/>\n<figure id='f' caption='${kq}'>"
+                                    "<series x='t' y='X'/></figure>\n");
+  CHECK(contains(e, "figs.xml:3"));
+  CHECK(contains(e, "\"${kq}\" is not a parameter"));
+  CHECK(contains(e, "kp"));
+}
+
+TEST_CASE("render: the footer names the run and its overrides; the script runs from anywhere") {
+  CHECK(plot::footer_text({}) == "");
+  CHECK(plot::footer_text({"exp_x", {}}) == "run exp_x \u00b7 parameters as in the file");
+  CHECK(plot::footer_text({"exp_x-a0.3", {{"a", "0.3"}, {"c", "0.5"}}}) ==
+        "run exp_x-a0.3 \u00b7 --set a=0.3 c=0.5");
+
+  const fs::path dir = fresh_dir("footer");
+  const engine::Log log = circle_log();
+  const std::string csv = write_csv(dir, log);
+  const auto figs = plot::parse_figures(*load(kFig59));
+  const plot::Rendered r = plot::render(figs[0], log, csv, (dir / "figures" / "run").string(),
+                                        {"run", {{"a", "0.3"}}});
+  const std::string gp = read(r.script);
+  CHECK(contains(gp, "set label 1001 \"run run \u00b7 --set a=0.3\" at screen"));
+  CHECK(contains(gp, "csv = here('../../run.csv')"));
+
+  // Move the whole tree: the script still finds its CSV and rewrites its own images.
+  const fs::path moved = fresh_dir("footer_moved");
+  fs::rename(dir, moved);
+  const std::string script = (moved / "figures" / "run" / "fig_5_9.gp").string();
+  fs::remove(moved / "figures" / "run" / "fig_5_9.png");
+  CHECK_NOTHROW(plot::run_gnuplot(script));
+  CHECK(png_size(read((moved / "figures" / "run" / "fig_5_9.png").string())) ==
+        std::pair<std::uint32_t, std::uint32_t>{900, 700});
 }
