@@ -246,4 +246,40 @@ TEST_CASE("rerun: runs a record again, refuses when a diagram file changed unles
         std::string::npos);
   CHECK(changed.out.find("--force") != std::string::npos);
   CHECK(blocksim("rerun " + record.string() + " --force --quiet").status == 0);
+
+TEST_CASE("run --figures: one folder per run, caption with the value used, footer; a file "
+          "without figures warns") {
+  const fs::path dir = fresh_dir("figures");
+  const std::string file = tests::source_path("tests/data/cli/vdp_figure.xml");
+  const std::string figs = (dir / "figures").string();
+  Result r = blocksim("run " + file + " --out " + dir.string() + " --figures " + figs + " --quiet");
+  REQUIRE(r.status == 0);
+  const fs::path gp = dir / "figures" / "vdp_figure" / "fig_vdp.gp";
+  CHECK(fs::exists(dir / "figures" / "vdp_figure" / "fig_vdp.png"));
+  std::string script = read(gp);
+  CHECK(script.find("Van der Pol, mu = 1") != std::string::npos);
+  CHECK(script.find("run vdp_figure \u00b7 parameters as in the file") != std::string::npos);
+  CHECK(script.find("csv = here('../../vdp_figure.csv')") != std::string::npos);
+
+  // a --set run shows its value and its override
+  r = blocksim("run " + file + " --out " + dir.string() + " --figures " + figs +
+               " --set mu=2.5 --quiet");
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("warning") == std::string::npos);
+  // (its folder is the run's name: the file stem, or a name derived from --set once runs are
+  // named after their overrides; find it)
+  script.clear();
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    const std::string s = read(e.path() / "fig_vdp.gp");
+    if (s.find("Van der Pol, mu = 2.5") != std::string::npos) script = s;
+  }
+  REQUIRE(!script.empty());
+  CHECK(script.find("--set mu=2.5") != std::string::npos);
+
+  r = blocksim("run " + tests::source_path("diagrams/demo/van_der_pol.xml") + " --out " +
+               dir.string() + " --figures " + figs + " --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.out.find("warning: ") != std::string::npos);
+  CHECK(r.out.find("declares no <figure>") != std::string::npos);
+  CHECK(!fs::exists(dir / "figures" / "van_der_pol"));
 }
