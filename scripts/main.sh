@@ -3,7 +3,8 @@
 #   results/demo/     the Van der Pol demo (CSV + JSON)
 #   results/cobot/    every experiment of the dissertation (CSV + JSON per experiment)
 #   results/arm/      every experiment of the KUKA chapter (diagrams/arm/exp_*.xml)
-#   results/figures/  every figure they declare (PNG + SVG + the gnuplot script)
+#   results/figures/<run>/  every figure they declare (PNG + SVG + the gnuplot script), one
+#                     folder per run so that no run overwrites another's figures
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -19,4 +20,4 @@ for exp in diagrams/arm/exp_*.xml; do
   echo "main: $exp"
   "$BLOCKSIM" run "$exp" --out results/arm --figures results/figures --quiet
 done
-echo "main: $(ls results/cobot/*.csv | wc -l) experiments, $(ls results/figures/*.png | wc -l) figures in $(pwd)/results"
+echo "main: $(ls results/cobot/*.csv | wc -l) experiments, $(ls results/figures/*/*.png | wc -l) figures in $(pwd)/results"
