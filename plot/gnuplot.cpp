@@ -180,11 +180,15 @@ class ClauseWriter {
   std::size_t next_color_ = 0;
 };
 
-std::string multiplot_title(const Figure& f) {
+// `run_strip`: a first, small empty line that reserves room for the run line (the footer label
+// drawn in the top-right corner), so that it never meets a legend, a label or the data.
+std::string multiplot_title(const Figure& f, bool run_strip) {
   const std::string t = f.title();
   std::string body = enhanced_body(t);
   if (!f.note.empty())
     body += (t.empty() ? "" : "\\n") + ("{/*0.8 " + enhanced_body(f.note) + "}");
+  if (run_strip)
+    body = "{/*0.7 \\\\ }\\n" + body;
   if (body.empty())
     return "";
   return " title \"" + body + "\" enhanced font ',13'";
@@ -322,7 +326,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
     << "    set output svg_out\n"
     << "  }\n"
     << "  set multiplot layout " << fig.rows << "," << fig.cols << " rowsfirst"
-    << multiplot_title(fig) << "\n";
+    << multiplot_title(fig, !paths.footer.empty()) << "\n";
   for (std::size_t i = 0; i < fig.panels.size(); ++i) {
     const Panel& p = fig.panels[i];
     s << "\n  # panel " << i + 1 << (p.loc.known() ? " (" + printable(p.loc.str()) + ")" : "")
@@ -336,7 +340,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
     }
     if (i == 0 && !paths.footer.empty())
       s << "  set label 1001 " << literal(paths.footer)
-        << " at screen 0.005, screen 0.012 left front font ',8' tc rgb '#707070' noenhanced\n";
+        << " at screen 0.995, screen 0.99 right front font ',8' tc rgb '#707070' noenhanced\n";
     s << indented(plots[i], "  ");
     if (i == 0 && !paths.footer.empty())
       s << "  unset label 1001\n";

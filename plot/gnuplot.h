@@ -39,7 +39,8 @@ struct Rendered {
 struct ScriptPaths {
   std::string csv, png, svg;
   std::string origin;  ///< where the figure was declared, for the script's header comment
-  std::string footer;  ///< small grey line in the image's bottom-left corner; "" = none
+  std::string footer;  ///< small grey run line in the image's top-right corner, in a strip
+                       ///< reserved above the title; "" = none
 };
 
 /// The run a figure belongs to: its name (the result files' base name) and its --set overrides.

@@ -71,12 +71,18 @@
   <log signal="loop.r3" name="r3"/>
   <log signal="loop.r3_ref" name="r3_ref"/>
 
-  <figure id="fig_7_6" number="7.6" caption="Straight line: workspace path" xlabel="X [m]" ylabel="Y [m]" aspect="equal"
-          note="solid: simulated robot centre; crosses: reference at s_hat; arrows: orientation theta (robot black, reference red)">
-    <series x="X" y="Y" style="line" width="2" color="black" title="robot centre"/>
-    <series x="X_ref" y="Y_ref" style="cross" every="20" color="#d62728" title="reference R(s_hat)"/>
-    <arrows x="X" y="Y" dx="cos(theta)" dy="sin(theta)" scale="0.03" every="40" color="black" title="robot orientation"/>
-    <arrows x="X_ref" y="Y_ref" dx="cos(theta_ref)" dy="sin(theta_ref)" scale="0.03" every="40" color="#d62728" title="reference orientation"/>
+  <figure id="fig_7_6" number="7.6" caption="Straight line: workspace path" layout="1x2" size="1250x700"
+          note="left: path (solid: robot centre; crosses: reference at s_hat; arrows: theta, robot black, reference red); right: the 1 cm start offset, zoomed">
+    <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal">
+      <series x="X" y="Y" style="line" width="2" color="black" title="robot centre"/>
+      <series x="X_ref" y="Y_ref" style="cross" every="20" color="#d62728" title="reference R(s_hat)"/>
+      <arrows x="X" y="Y" dx="cos(theta)" dy="sin(theta)" scale="0.03" every="40" color="black" title="robot orientation"/>
+      <arrows x="X_ref" y="Y_ref" dx="cos(theta_ref)" dy="sin(theta_ref)" scale="0.03" every="40" color="#d62728" title="reference orientation"/>
+    </panel>
+    <panel xlabel="Y [m] (along the line)" ylabel="lateral offset X - X_ref [cm]" legend="below">
+      <series x="Y" y="100*(X - X_ref)" style="line" width="2" color="black" title="robot centre - reference (zoomed)"/>
+      <series x="Y_ref" y="0*Y_ref" style="dashed" color="#d62728" title="reference (offset 0)"/>
+    </panel>
   </figure>
   <figure id="fig_7_7" number="7.7" caption="Straight line: wheel paths" xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800"
           note="solid: simulated wheels; crosses: reference wheel paths (l_ref at s_hat); dashed: robot outline">
