@@ -31,8 +31,8 @@
 
   <figure id="fig_6_3" number="6.3" caption="Arc-length estimation: off-reference motion and the estimated reference points"
           note="SPEC P-4 (helix a = ${a} m, c = ${c}, e0 = [0.05, -0.05, 0.10], tau = 1 s); ticks: orientation"
-          layout="1x2" size="1400x650">
-    <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal">
+          layout="1x2" size="1400x850">
+    <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal" legend="below">
       <series x="X" y="Y" style="line" color="black" title="robot R_c (off the path)"/>
       <series x="X" y="Y" style="circle" every="50" color="black" title="robot, every 0.5 s"/>
       <series x="X_ref" y="Y_ref" style="cross" every="50" color="#d62728" title="reference at s_hat, same instants"/>
