@@ -121,6 +121,7 @@
     </panel>
   </figure>
   <figure id="fig_5_20" number="5.20" caption="Helix with forced resize: wheel distances l_i"
+          note="l1, l2 and l3 coincide (equal to 1e-14 m): the three wheels are resized alike, so one line shows all three"
           xlabel="s [m]" ylabel="l_i [m]">
     <series x="s" y="l1" style="line" color="#1f77b4" title="l1 = |r1 - [X,Y]| (simulated)"/>
     <series x="s" y="l2" style="line" color="#d62728" title="l2 = |r2 - [X,Y]| (simulated)"/>

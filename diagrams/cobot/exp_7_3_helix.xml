@@ -121,7 +121,8 @@
     <series x="t" y="phidot2" style="cross" every="40" color="#d62728" title="wheel 2 reference (with compensation)"/>
     <series x="t" y="phidot3" style="cross" every="40" color="#2ca02c" title="wheel 3 reference (with compensation)"/>
   </figure>
-  <figure id="fig_7_17" number="7.17" caption="Helix c = 1: size" xlabel="t [s]" ylabel="l [m]">
+  <figure id="fig_7_17" number="7.17" caption="Helix c = 1: size" size="1100x650" note="pulled back after t = 4 s: the undamped law (6.5) retraces its oscillation as s runs backwards, so l falls back toward 0.20 m (SPEC: approaches 0.22)"
+          xlabel="t [s]" ylabel="l [m]">
     <series x="t" y="l" title="l (simulated)"/>
     <series x="t" y="l_ref" style="cross" every="40" title="l reference"/>
   </figure>
