@@ -6,6 +6,7 @@
 //   blocksim check FILE [--set name=value]...
 //   blocksim blocks [TYPE]
 //   blocksim graph FILE [--set name=value]... [-o FILE.dot]
+//   blocksim draw FILE [--set name=value]... [-o FILE.svg] [--depth N]
 //
 // Exit status: 0 success, 1 diagram error (load/compile/settings), 2 usage error,
 // 3 simulation failed (partial results written and marked incomplete), 130 interrupted.
@@ -30,6 +31,8 @@
 
 #include "cli/json_read.h"
 #include "cli/mat_output.h"
+#include "cli/draw.h"
+#include "cli/free_inputs.h"
 #include "cli/options.h"
 #include "engine/compile.h"
 #include "engine/output.h"
@@ -53,6 +56,9 @@ constexpr const char* kUsage = R"(usage:
   blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
+  blocksim draw FILE [-o OUT.svg] [--depth N]
+                                   block picture (Graphviz): records with named ports,
+                                   subsystems as clusters (deeper than N levels: one box)
   blocksim --version | --help
 
 run options:
@@ -77,6 +83,7 @@ run options:
 struct Loaded {
   std::shared_ptr<engine::Diagram> diagram;
   std::shared_ptr<const engine::CompiledDiagram> compiled;
+  std::vector<std::string> free_inputs;  ///< inports of a subsystem file (check, graph, draw)
 };
 
 Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
@@ -85,6 +92,11 @@ Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
   lo.extra_tags = cli::extra_tags();
   Loaded l;
   l.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(o.file, reg, lo));
+  if (o.command != "run") {  // a subsystem file on its own: its inports are free inputs
+    cli::FreeInputs f = cli::with_free_inputs(l.diagram);
+    l.diagram = f.diagram;
+    l.free_inputs = f.names;
+  }
   std::vector<engine::LogRequest> extra;
   for (const auto& [addr, name] : o.logs) extra.push_back({addr, name, {"--log", 0, 0}});
   for (const auto& id : o.log_states) {
@@ -204,6 +216,11 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
 
 int cmd_check(const cli::Options& o, const engine::Registry& reg) {
   Loaded l = load_and_compile(o, reg);
+  if (!l.free_inputs.empty()) {
+    std::cout << "free inputs (inports of this subsystem file, bound to zero placeholders):";
+    for (const auto& n : l.free_inputs) std::cout << " " << n;
+    std::cout << "\n\n";
+  }
   std::cout << l.compiled->describe();
   for (const auto& w : cli::check_warnings(*l.diagram, *l.compiled)) std::cout << "warning: " << w << "\n";
   try {
@@ -312,6 +329,18 @@ int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
+int cmd_draw(const cli::Options& o, const engine::Registry& reg) {
+  Loaded l = load_and_compile(o, reg);
+  const std::string out = o.out.value_or(stem(o.file) + ".svg");
+  cli::render_dot(cli::draw_dot(*l.diagram, *l.compiled, o.depth), out);
+  if (!o.quiet) {
+    std::cout << "wrote " << out;
+    if (!l.free_inputs.empty()) std::cout << " (" << l.free_inputs.size() << " free inputs)";
+    std::cout << "\n";
+  }
+  return 0;
+}
+
 int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
   if (!o.file.empty()) {
     const auto* e = reg.find(o.file);
@@ -366,6 +395,7 @@ int main(int argc, char** argv) {
     if (o.command == "graph") return cmd_graph(o, reg);
     if (o.command == "params") return cmd_params(o, reg);
     if (o.command == "rerun") return cmd_rerun(o, reg);
+    if (o.command == "draw") return cmd_draw(o, reg);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

@@ -33,7 +33,7 @@ Options parse(int argc, char** argv) {
   }
   o.command = cmd;
   if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
-      cmd != "rerun")
+      cmd != "rerun" && cmd != "draw")
     throw UsageError("unknown command '" + cmd + "'");
   auto value = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw UsageError(flag + " needs a value");
@@ -85,6 +85,11 @@ Options parse(int argc, char** argv) {
       o.log_states.push_back(value(i, a));
     } else if (a == "--force" && cmd == "rerun") {
       o.force = true;
+    } else if (a == "--depth" && cmd == "draw") {
+      const double d = parse_number(a, value(i, a));
+      if (d < 0 || d != static_cast<int>(d))
+        throw UsageError("--depth expects a whole number >= 0, got '" + std::string(argv[i]) + "'");
+      o.depth = static_cast<int>(d);
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -98,8 +103,8 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
-  if (cmd != "run" && cmd != "graph" && cmd != "rerun" && o.out)
-    throw UsageError("--out is an option of run, rerun and graph");
+  if (cmd != "run" && cmd != "graph" && cmd != "rerun" && cmd != "draw" && o.out)
+    throw UsageError("--out is an option of run, rerun, graph and draw");
   return o;
 }
 

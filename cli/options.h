@@ -21,7 +21,7 @@ class UsageError : public std::runtime_error {
 };
 
 struct Options {
-  std::string command;  ///< run | check | blocks | graph | help | version
+  std::string command;  ///< run | check | blocks | graph | draw | help | version
   std::string file;     ///< diagram file (or block type for `blocks`)
   std::optional<std::string> out;
   std::optional<std::string> figures;  ///< --figures DIR
@@ -34,6 +34,7 @@ struct Options {
   std::string format = "csv";           ///< --format csv | mat | both
   std::vector<std::string> log_states;  ///< --log-state ID (repeatable)
   bool force = false;                   ///< rerun --force: run even if a file changed
+  std::optional<int> depth;  ///< draw --depth N: subsystems nested deeper are one box
   std::vector<std::string> argv;
 };
 

@@ -15,6 +15,7 @@ PACKAGES=(
   doctest-dev
   gnuplot-nox
   libmatio-dev python3-scipy
+  graphviz
 )
 for group in "$@"; do
   case "$group" in

@@ -283,3 +283,67 @@ TEST_CASE("run --figures: one folder per run, caption with the value used, foote
   CHECK(r.out.find("declares no <figure>") != std::string::npos);
   CHECK(!fs::exists(dir / "figures" / "van_der_pol"));
 }
+
+TEST_CASE("draw: every diagram file in diagrams/ renders to SVG (Graphviz), subsystem files too") {
+  const fs::path dir = fresh_dir("draw");
+  fs::create_directories(dir);
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(tests::source_path("diagrams"))) {
+    if (e.path().extension() != ".xml") continue;
+    const fs::path out = dir / (e.path().stem().string() + ".svg");
+    const Result r = blocksim("draw " + e.path().string() + " -o " + out.string() + " --quiet");
+    CAPTURE(e.path().string());
+    CAPTURE(r.out);
+    CHECK(r.status == 0);
+    const std::string svg = read(out);
+    CHECK(svg.find("<svg") != std::string::npos);
+    CHECK(svg.find("</svg>") != std::string::npos);
+    CHECK(!fs::exists(out.string() + ".part"));
+    ++n;
+  }
+  CHECK(n >= 30);  // 24 cobot + 5 arm + 1 demo files when this was written
+}
+
+TEST_CASE("draw: records with named ports, clusters, signal names and sizes; --depth collapses") {
+  const fs::path dir = fresh_dir("draw_dot");
+  fs::create_directories(dir);
+  const std::string file = tests::source_path("diagrams/cobot/fig_5_4_steering_rate.xml");
+  const fs::path dot = dir / "fig.dot";
+  Result r = blocksim("draw " + file + " -o " + dot.string());
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("(7 free inputs)") != std::string::npos);
+  std::string text = read(dot);
+  // SteeringRate's record: its three inputs and its output, by name
+  CHECK(text.find("{{<i_n_u_i> u_i|<i_n_t_i> t_i|<i_n_kn_i> kn_i}|rate\\nSteeringRate|"
+                  "{<o_n_phi_dot_i> phi_dot_i}}") != std::string::npos);
+  CHECK(text.find("subgraph cluster_") != std::string::npos);      // ref: fig_5_6 subsystem
+  CHECK(text.find("ref : fig_5_6_reference_wheel") != std::string::npos);
+  CHECK(text.find("label=\"t_i [2]\"") != std::string::npos);       // name and size
+  CHECK(text.find("label=\"R [3]\"") != std::string::npos);         // a free input, size 3
+  CHECK(text.find("free input R") != std::string::npos);
+
+  r = blocksim("draw " + file + " --depth 0 -o " + dot.string());
+  REQUIRE(r.status == 0);
+  text = read(dot);
+  CHECK(text.find("subgraph cluster_") == std::string::npos);  // everything below is one box
+  CHECK(text.find("subsystem fig_5_4_steering_rate") != std::string::npos);
+
+  r = blocksim("draw " + file + " --depth -1");
+  CHECK(r.status == 2);
+}
+
+TEST_CASE("check and graph accept a subsystem file: its inports are free inputs, not errors") {
+  const std::string file = tests::source_path("diagrams/cobot/fig_6_5_feedback.xml");
+  Result r = blocksim("check " + file);
+  CAPTURE(r.out);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("free inputs (inports of this subsystem file") != std::string::npos);
+  CHECK(r.out.find("not connected") == std::string::npos);
+  r = blocksim("graph " + file);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("digraph") != std::string::npos);
+  // run still refuses it: a simulation needs every input
+  r = blocksim("run " + file + " --out " + fresh_dir("free_run").string() + " --quiet");
+  CHECK(r.status == 1);
+  CHECK(r.out.find("is not connected") != std::string::npos);
+}
