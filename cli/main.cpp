@@ -6,6 +6,7 @@
 //   blocksim check FILE [--set name=value]...
 //   blocksim blocks [TYPE]
 //   blocksim graph FILE [--set name=value]... [-o FILE.dot]
+//   blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... -o FILE.png
 //   blocksim draw FILE [--set name=value]... [-o FILE.svg] [--depth N]
 //
 // Exit status: 0 success, 1 diagram error (load/compile/settings), 2 usage error,
@@ -34,6 +35,7 @@
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
+#include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/output.h"
 #include "engine/parameters.h"
@@ -56,6 +58,8 @@ constexpr const char* kUsage = R"(usage:
   blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
+  blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... [--title T] -o OUT.png
+                                   overlay columns of several runs (one colour per run)
   blocksim draw FILE [-o OUT.svg] [--depth N]
                                    block picture (Graphviz): records with named ports,
                                    subsystems as clusters (deeper than N levels: one box)
@@ -341,6 +345,18 @@ int cmd_draw(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
+int cmd_plot(const cli::Options& o) {
+  plot::Overlay ov;
+  ov.csvs = o.files;
+  ov.labels = o.labels;
+  ov.x = o.x.value_or("t");
+  ov.ys = o.ys;
+  ov.title = o.title.value_or("");
+  plot::render_overlay(ov, *o.out);
+  if (!o.quiet) std::cout << "wrote " << *o.out << "\n";
+  return 0;
+}
+
 int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
   if (!o.file.empty()) {
     const auto* e = reg.find(o.file);
@@ -390,6 +406,7 @@ int main(int argc, char** argv) {
   engine::Registry reg;
   blocks::register_all(reg);
   try {
+    if (o.command == "plot") return cmd_plot(o);
     if (o.command == "run") return cmd_run(o, reg);
     if (o.command == "check") return cmd_check(o, reg);
     if (o.command == "graph") return cmd_graph(o, reg);

@@ -33,7 +33,8 @@ Options parse(int argc, char** argv) {
   }
   o.command = cmd;
   if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
-      cmd != "rerun" && cmd != "draw")
+      cmd != "rerun" && cmd != "draw" &&
+      cmd != "plot")
     throw UsageError("unknown command '" + cmd + "'");
   auto value = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw UsageError(flag + " needs a value");
@@ -90,6 +91,16 @@ Options parse(int argc, char** argv) {
       if (d < 0 || d != static_cast<int>(d))
         throw UsageError("--depth expects a whole number >= 0, got '" + std::string(argv[i]) + "'");
       o.depth = static_cast<int>(d);
+    } else if (a == "--x" && cmd == "plot") {
+      o.x = value(i, a);
+    } else if (a == "--y" && cmd == "plot") {
+      o.ys.push_back(value(i, a));
+    } else if (a == "--label" && cmd == "plot") {
+      o.labels.push_back(value(i, a));
+    } else if (a == "--title" && cmd == "plot") {
+      o.title = value(i, a);
+    } else if (cmd == "plot" && !a.empty() && a[0] != '-') {
+      o.files.push_back(a);
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -101,6 +112,12 @@ Options parse(int argc, char** argv) {
     } else {
       throw UsageError("unexpected argument '" + a + "'");
     }
+  }
+  if (cmd == "plot") {
+    if (o.files.empty()) throw UsageError("plot needs one or more RUN.csv files");
+    if (o.ys.empty()) throw UsageError("plot needs at least one --y COLUMN");
+    if (!o.out) throw UsageError("plot needs -o FILE.png (or .svg)");
+    return o;
   }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
   if (cmd != "run" && cmd != "graph" && cmd != "rerun" && cmd != "draw" && o.out)

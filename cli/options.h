@@ -35,6 +35,11 @@ struct Options {
   std::vector<std::string> log_states;  ///< --log-state ID (repeatable)
   bool force = false;                   ///< rerun --force: run even if a file changed
   std::optional<int> depth;  ///< draw --depth N: subsystems nested deeper are one box
+  std::vector<std::string> files;   ///< plot: the run CSV files
+  std::optional<std::string> x;     ///< plot --x COLUMN
+  std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
+  std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
+  std::optional<std::string> title; ///< plot --title TEXT
   std::vector<std::string> argv;
 };
 

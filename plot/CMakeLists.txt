@@ -3,6 +3,7 @@
 add_library(blocksim_plot
   figure.cpp
   gnuplot.cpp
+  overlay.cpp
 )
 target_include_directories(blocksim_plot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_plot PUBLIC blocksim_engine PRIVATE blocksim_warnings)

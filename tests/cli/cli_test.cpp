@@ -347,3 +347,40 @@ TEST_CASE("check and graph accept a subsystem file: its inports are free inputs,
   CHECK(r.status == 1);
   CHECK(r.out.find("is not connected") != std::string::npos);
 }
+
+TEST_CASE("plot: overlays columns of several runs; a wrong column names the file's columns") {
+  const fs::path dir = fresh_dir("plot");
+  const std::string file = tests::source_path("diagrams/demo/van_der_pol.xml");
+  REQUIRE(blocksim("run " + file + " --out " + (dir / "a").string() + " --quiet").status == 0);
+  REQUIRE(blocksim("run " + file + " --out " + (dir / "b").string() + " --set mu=3 --quiet")
+              .status == 0);
+  const std::string a = (dir / "a" / "van_der_pol.csv").string();
+  const std::string b = (dir / "b" / "van_der_pol.csv").string();
+  const fs::path png = dir / "overlay.png";
+  Result r = blocksim("plot " + a + " " + b + " --x t --y x --y v --label 'mu=1' --label 'mu=3' -o " +
+                      png.string());
+  CAPTURE(r.out);
+  REQUIRE(r.status == 0);
+  const std::string img = read(png);
+  REQUIRE(img.size() > 24);
+  CHECK(img.substr(1, 3) == "PNG");
+  // width and height (big-endian, IHDR): 900 x 600
+  auto be = [&](int at) {
+    return (static_cast<unsigned char>(img[at]) << 24) | (static_cast<unsigned char>(img[at + 1]) << 16) |
+           (static_cast<unsigned char>(img[at + 2]) << 8) | static_cast<unsigned char>(img[at + 3]);
+  };
+  CHECK(be(16) == 900);
+  CHECK(be(20) == 600);
+  CHECK(!fs::exists(png.string() + ".part"));
+  CHECK(!fs::exists(png.string() + ".gp.part"));
+
+  r = blocksim("plot " + a + " --y vv -o " + (dir / "bad.png").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("has no column 'vv'") != std::string::npos);
+  CHECK(r.out.find("did you mean 'v'") != std::string::npos);
+  CHECK(!fs::exists(dir / "bad.png"));
+  r = blocksim("plot " + a + " " + b + " --y v --label one -o " + (dir / "bad.png").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("1 --label for 2 CSV files") != std::string::npos);
+  CHECK(blocksim("plot " + a + " -o x.png").status == 2);  // no --y
+}

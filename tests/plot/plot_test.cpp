@@ -20,6 +20,7 @@
 #include "engine/xml_loader.h"
 #include "plot/figure.h"
 #include "plot/gnuplot.h"
+#include "plot/overlay.h"
 
 namespace {
 
@@ -659,4 +660,24 @@ TEST_CASE("render: the footer names the run and its overrides; the script runs f
   CHECK_NOTHROW(plot::run_gnuplot(script));
   CHECK(png_size(read((moved / "figures" / "run" / "fig_5_9.png").string())) ==
         std::pair<std::uint32_t, std::uint32_t>{900, 700});
+}
+
+TEST_CASE("overlay_script: one line per (run, column), the columns by number, colour per run") {
+  const fs::path dir = fresh_dir("overlay");
+  engine::write_file_atomic((dir / "a.csv").string(), "t,l1,l1_ref\n0,1,2\n1,2,3\n");
+  engine::write_file_atomic((dir / "b.csv").string(), "t,x,l1_ref,l1\n0,1,2,3\n1,2,3,4\n");
+  plot::Overlay o;
+  o.csvs = {(dir / "a.csv").string(), (dir / "b.csv").string()};
+  o.ys = {"l1", "l1_ref"};
+  const std::string gp = plot::overlay_script(o, "/out.png");
+  CAPTURE(gp);
+  // a.csv: l1 is column 2, l1_ref 3; b.csv: l1 is column 4, l1_ref 3
+  CHECK(contains(gp, "a.csv' skip 1 using 1:2 with lines lw 1.5 dt solid lc rgb '#0072bd' title \"a: l1\""));
+  CHECK(contains(gp, "a.csv' skip 1 using 1:3 with lines lw 1.5 dt 2 lc rgb '#0072bd' title \"a: l1_ref\""));
+  CHECK(contains(gp, "b.csv' skip 1 using 1:4 with lines lw 1.5 dt solid lc rgb '#d95319' title \"b: l1\""));
+  CHECK(contains(gp, "b.csv' skip 1 using 1:3 with lines lw 1.5 dt 2 lc rgb '#d95319'"));
+  CHECK(contains(gp, "set terminal pngcairo size 900,600"));
+  o.ys = {"l2"};
+  CHECK_THROWS_WITH_AS(plot::overlay_script(o, "/out.png"),
+                       doctest::Contains("has no column 'l2'"), std::runtime_error);
 }

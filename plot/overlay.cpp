@@ -1,0 +1,120 @@
+#include "plot/overlay.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/output.h"
+#include "engine/registry.h"
+#include "plot/gnuplot.h"
+
+namespace plot {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
+                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
+const std::vector<std::string> kDash = {"dt solid", "dt 2", "dt 3", "dt 4"};
+
+std::vector<std::string> header(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("plot: cannot read '" + path + "'");
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<std::string> cols;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  return cols;
+}
+
+std::string sq(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+std::string dq(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+int column(const std::vector<std::string>& cols, const std::string& name,
+           const std::string& file) {
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == name) return static_cast<int>(i) + 1;
+  std::string msg = "plot: '" + file + "' has no column '" + name + "'";
+  const auto near = engine::closest_names(name, cols, 3, 2);
+  if (!near.empty()) msg += "; " + engine::did_you_mean(near);
+  std::string list;
+  for (std::size_t i = 0; i < cols.size() && i < 40; ++i) list += (i ? ", " : "") + cols[i];
+  throw std::runtime_error(msg + " (columns: " + list + (cols.size() > 40 ? ", ..." : "") + ")");
+}
+
+}  // namespace
+
+std::string overlay_script(const Overlay& o, const std::string& out) {
+  if (o.csvs.empty()) throw std::runtime_error("plot: no CSV file given");
+  if (o.ys.empty()) throw std::runtime_error("plot: no --y column given");
+  if (!o.labels.empty() && o.labels.size() != o.csvs.size())
+    throw std::runtime_error("plot: " + std::to_string(o.labels.size()) + " --label for " +
+                             std::to_string(o.csvs.size()) + " CSV files; give one per file");
+  const fs::path op(out);
+  const bool svg = op.extension() == ".svg" ||
+                   (op.extension() == ".part" && op.stem().extension() == ".svg");
+  std::ostringstream s;
+  s << "set encoding utf8\nset datafile separator ','\n"
+    << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\nset border lw 1\n"
+    << (svg ? "set terminal svg size " : "set terminal pngcairo size ") << o.width << ","
+    << o.height << (svg ? " font 'sans-serif,11' background rgb 'white'\n" : " font 'sans,11'\n")
+    << "set output " << sq(out) << "\n"
+    << "set xlabel " << dq(o.x) << " noenhanced\n"
+    << "set key above Left reverse noenhanced samplen 2.5 spacing 1.1\n"
+    << "set offsets 0, 0, graph 0.05, graph 0.05\n";
+  if (!o.title.empty()) s << "set title " << dq(o.title) << " noenhanced\n";
+  if (o.ys.size() == 1) s << "set ylabel " << dq(o.ys[0]) << " noenhanced\n";
+  std::string plot;
+  for (std::size_t f = 0; f < o.csvs.size(); ++f) {
+    const auto cols = header(o.csvs[f]);
+    const int xc = column(cols, o.x, o.csvs[f]);
+    const std::string label =
+        o.labels.empty() ? fs::path(o.csvs[f]).stem().string() : o.labels[f];
+    for (std::size_t k = 0; k < o.ys.size(); ++k) {
+      const int yc = column(cols, o.ys[k], o.csvs[f]);
+      plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + sq(o.csvs[f]) +
+              " skip 1 using " + std::to_string(xc) + ":" + std::to_string(yc) +
+              " with lines lw 1.5 " + kDash[k % kDash.size()] + " lc rgb '" +
+              kCycle[f % kCycle.size()] + "' title " + dq(label + ": " + o.ys[k]) + " noenhanced";
+    }
+  }
+  s << plot << "\nunset output\n";
+  return s.str();
+}
+
+void render_overlay(const Overlay& o, const std::string& out) {
+  const std::string ext = fs::path(out).extension().string();
+  if (ext != ".png" && ext != ".svg")
+    throw std::runtime_error("plot: -o '" + out + "': use a .png or .svg file name");
+  const std::string part = out + ".part", script = out + ".gp.part";
+  engine::write_file_atomic(script, overlay_script(o, part));
+  try {
+    run_gnuplot(script);
+    std::error_code ec;
+    if (fs::file_size(part, ec) == 0 || ec) throw std::runtime_error("gnuplot wrote no image");
+    fs::rename(part, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(part, ec);
+    fs::remove(script, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::remove(script, ec);
+}
+
+}  // namespace plot
