@@ -246,6 +246,7 @@ TEST_CASE("rerun: runs a record again, refuses when a diagram file changed unles
         std::string::npos);
   CHECK(changed.out.find("--force") != std::string::npos);
   CHECK(blocksim("rerun " + record.string() + " --force --quiet").status == 0);
+}
 
 TEST_CASE("run --figures: one folder per run, caption with the value used, footer; a file "
           "without figures warns") {
@@ -355,7 +356,10 @@ TEST_CASE("plot: overlays columns of several runs; a wrong column names the file
   REQUIRE(blocksim("run " + file + " --out " + (dir / "b").string() + " --set mu=3 --quiet")
               .status == 0);
   const std::string a = (dir / "a" / "van_der_pol.csv").string();
-  const std::string b = (dir / "b" / "van_der_pol.csv").string();
+  std::string b;  // its name follows the run name (the stem, with the --set values once named so)
+  for (const auto& e : fs::directory_iterator(dir / "b"))
+    if (e.path().extension() == ".csv") b = e.path().string();
+  REQUIRE(!b.empty());
   const fs::path png = dir / "overlay.png";
   Result r = blocksim("plot " + a + " " + b + " --x t --y x --y v --label 'mu=1' --label 'mu=3' -o " +
                       png.string());
