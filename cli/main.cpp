@@ -58,11 +58,7 @@ constexpr const char* kUsage = R"(usage:
   blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
-  blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... [--title T] -o OUT.png
-                                   overlay columns of several runs (one colour per run)
-  blocksim draw FILE [-o OUT.svg] [--depth N]
-                                   block picture (Graphviz): records with named ports,
-                                   subsystems as clusters (deeper than N levels: one box)
+  blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
   blocksim --version | --help
 
 run options:

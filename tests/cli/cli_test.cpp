@@ -305,7 +305,7 @@ TEST_CASE("draw: every diagram file in diagrams/ renders to SVG (Graphviz), subs
   CHECK(n >= 30);  // 24 cobot + 5 arm + 1 demo files when this was written
 }
 
-TEST_CASE("draw: records with named ports, clusters, signal names and sizes; --depth collapses") {
+TEST_CASE("draw: records with named ports, clusters, signal names and sizes, --depth collapses") {
   const fs::path dir = fresh_dir("draw_dot");
   fs::create_directories(dir);
   const std::string file = tests::source_path("diagrams/cobot/fig_5_4_steering_rate.xml");
@@ -349,7 +349,7 @@ TEST_CASE("check and graph accept a subsystem file: its inports are free inputs,
   CHECK(r.out.find("is not connected") != std::string::npos);
 }
 
-TEST_CASE("plot: overlays columns of several runs; a wrong column names the file's columns") {
+TEST_CASE("plot: overlays columns of several runs, a wrong column names the file's columns") {
   const fs::path dir = fresh_dir("plot");
   const std::string file = tests::source_path("diagrams/demo/van_der_pol.xml");
   REQUIRE(blocksim("run " + file + " --out " + (dir / "a").string() + " --quiet").status == 0);

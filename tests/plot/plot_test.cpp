@@ -636,7 +636,7 @@ TEST_CASE("parse_figures: ${a} and {a} in captions, notes, labels and titles tak
   CHECK(contains(e, "kp"));
 }
 
-TEST_CASE("render: the footer names the run and its overrides; the script runs from anywhere") {
+TEST_CASE("render: the footer names the run and its overrides, the script runs from anywhere") {
   CHECK(plot::footer_text({}) == "");
   CHECK(plot::footer_text({"exp_x", {}}) == "run exp_x \u00b7 parameters as in the file");
   CHECK(plot::footer_text({"exp_x-a0.3", {{"a", "0.3"}, {"c", "0.5"}}}) ==
