@@ -6,6 +6,8 @@
 //   blocksim check FILE [--set name=value]... [--include-path DIR]...
 //   blocksim blocks [TYPE]
 //   blocksim graph FILE [--set name=value]... [-o FILE.dot]
+//   blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... -o FILE.png
+//   blocksim draw FILE [--set name=value]... [-o FILE.svg] [--depth N]
 //
 // Exit status: 0 success, 1 diagram error (load/compile/settings), 2 usage error,
 // 3 simulation failed (partial results written and marked incomplete), 130 interrupted.
@@ -30,7 +32,10 @@
 
 #include "cli/json_read.h"
 #include "cli/mat_output.h"
+#include "cli/draw.h"
+#include "cli/free_inputs.h"
 #include "cli/options.h"
+#include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/datasheet.h"
 #include "engine/output.h"
@@ -54,6 +59,7 @@ constexpr const char* kUsage = R"(usage:
   blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
+  blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
   blocksim --version | --help
 
 run options:
@@ -82,6 +88,7 @@ run options:
 struct Loaded {
   std::shared_ptr<engine::Diagram> diagram;
   std::shared_ptr<const engine::CompiledDiagram> compiled;
+  std::vector<std::string> free_inputs;  ///< inports of a subsystem file (check, graph, draw)
 };
 
 Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
@@ -91,6 +98,11 @@ Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
   lo.include_paths = o.include_paths;
   Loaded l;
   l.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(o.file, reg, lo));
+  if (o.command != "run") {  // a subsystem file on its own: its inports are free inputs
+    cli::FreeInputs f = cli::with_free_inputs(l.diagram);
+    l.diagram = f.diagram;
+    l.free_inputs = f.names;
+  }
   std::vector<engine::LogRequest> extra;
   for (const auto& [addr, name] : o.logs) extra.push_back({addr, name, {"--log", 0, 0}});
   for (const auto& id : o.log_states) {
@@ -220,6 +232,11 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
 
 int cmd_check(const cli::Options& o, const engine::Registry& reg) {
   Loaded l = load_and_compile(o, reg);
+  if (!l.free_inputs.empty()) {
+    std::cout << "free inputs (inports of this subsystem file, bound to zero placeholders):";
+    for (const auto& n : l.free_inputs) std::cout << " " << n;
+    std::cout << "\n\n";
+  }
   std::cout << l.compiled->describe();
   for (const auto& w : cli::check_warnings(*l.diagram, *l.compiled)) std::cout << "warning: " << w << "\n";
   try {
@@ -330,6 +347,30 @@ int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
+int cmd_draw(const cli::Options& o, const engine::Registry& reg) {
+  Loaded l = load_and_compile(o, reg);
+  const std::string out = o.out.value_or(stem(o.file) + ".svg");
+  cli::render_dot(cli::draw_dot(*l.diagram, *l.compiled, o.depth), out);
+  if (!o.quiet) {
+    std::cout << "wrote " << out;
+    if (!l.free_inputs.empty()) std::cout << " (" << l.free_inputs.size() << " free inputs)";
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+int cmd_plot(const cli::Options& o) {
+  plot::Overlay ov;
+  ov.csvs = o.files;
+  ov.labels = o.labels;
+  ov.x = o.x.value_or("t");
+  ov.ys = o.ys;
+  ov.title = o.title.value_or("");
+  plot::render_overlay(ov, *o.out);
+  if (!o.quiet) std::cout << "wrote " << *o.out << "\n";
+  return 0;
+}
+
 int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
   if (!o.file.empty()) {
     const auto* e = reg.find(o.file);
@@ -379,11 +420,13 @@ int main(int argc, char** argv) {
   engine::Registry reg;
   blocks::register_all(reg);
   try {
+    if (o.command == "plot") return cmd_plot(o);
     if (o.command == "run") return cmd_run(o, reg);
     if (o.command == "check") return cmd_check(o, reg);
     if (o.command == "graph") return cmd_graph(o, reg);
     if (o.command == "params") return cmd_params(o, reg);
     if (o.command == "rerun") return cmd_rerun(o, reg);
+    if (o.command == "draw") return cmd_draw(o, reg);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

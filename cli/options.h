@@ -21,7 +21,7 @@ class UsageError : public std::runtime_error {
 };
 
 struct Options {
-  std::string command;  ///< run | check | blocks | graph | help | version
+  std::string command;  ///< run | check | blocks | graph | draw | help | version
   std::string file;     ///< diagram file (or block type for `blocks`)
   std::optional<std::string> out;
   std::optional<std::string> figures;  ///< --figures DIR
@@ -35,6 +35,12 @@ struct Options {
   std::string format = "csv";           ///< --format csv | mat | both
   std::vector<std::string> log_states;  ///< --log-state ID (repeatable)
   bool force = false;                   ///< rerun --force: run even if a file changed
+  std::optional<int> depth;  ///< draw --depth N: subsystems nested deeper are one box
+  std::vector<std::string> files;   ///< plot: the run CSV files
+  std::optional<std::string> x;     ///< plot --x COLUMN
+  std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
+  std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
+  std::optional<std::string> title; ///< plot --title TEXT
   std::vector<std::string> argv;
 };
 
@@ -43,6 +49,13 @@ Options parse(int argc, char** argv);
 
 /// Element tags the loader keeps for the CLI's own use (e.g. "figure").
 std::set<std::string> extra_tags();
+
+/// The run's name: the base name of its result files (`base` is DIR/<run name>, the file stem
+/// or the name given with --run-name).
+std::string run_name_of(const std::string& base);
+
+/// Where a run's figures go: <--figures DIR>/<run name>/, so no run overwrites another's.
+std::string figure_dir(const Options& o, const std::string& base);
 
 /// After compile, before the run: validate what the run will need (figure columns).
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd);

@@ -247,3 +247,144 @@ TEST_CASE("rerun: runs a record again, refuses when a diagram file changed unles
   CHECK(changed.out.find("--force") != std::string::npos);
   CHECK(blocksim("rerun " + record.string() + " --force --quiet").status == 0);
 }
+
+TEST_CASE("run --figures: one folder per run, caption with the value used, footer; a file "
+          "without figures warns") {
+  const fs::path dir = fresh_dir("figures");
+  const std::string file = tests::source_path("tests/data/cli/vdp_figure.xml");
+  const std::string figs = (dir / "figures").string();
+  Result r = blocksim("run " + file + " --out " + dir.string() + " --figures " + figs + " --quiet");
+  REQUIRE(r.status == 0);
+  const fs::path gp = dir / "figures" / "vdp_figure" / "fig_vdp.gp";
+  CHECK(fs::exists(dir / "figures" / "vdp_figure" / "fig_vdp.png"));
+  std::string script = read(gp);
+  CHECK(script.find("Van der Pol, mu = 1") != std::string::npos);
+  CHECK(script.find("run vdp_figure \u00b7 parameters as in the file") != std::string::npos);
+  CHECK(script.find("csv = here('../../vdp_figure.csv')") != std::string::npos);
+
+  // a --set run shows its value and its override
+  r = blocksim("run " + file + " --out " + dir.string() + " --figures " + figs +
+               " --set mu=2.5 --quiet");
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("warning") == std::string::npos);
+  // (its folder is the run's name: the file stem, or a name derived from --set once runs are
+  // named after their overrides; find it)
+  script.clear();
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    const std::string s = read(e.path() / "fig_vdp.gp");
+    if (s.find("Van der Pol, mu = 2.5") != std::string::npos) script = s;
+  }
+  REQUIRE(!script.empty());
+  CHECK(script.find("--set mu=2.5") != std::string::npos);
+
+  r = blocksim("run " + tests::source_path("diagrams/demo/van_der_pol.xml") + " --out " +
+               dir.string() + " --figures " + figs + " --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.out.find("warning: ") != std::string::npos);
+  CHECK(r.out.find("declares no <figure>") != std::string::npos);
+  CHECK(!fs::exists(dir / "figures" / "van_der_pol"));
+}
+
+TEST_CASE("draw: every diagram file in diagrams/ renders to SVG (Graphviz), subsystem files too") {
+  const fs::path dir = fresh_dir("draw");
+  fs::create_directories(dir);
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(tests::source_path("diagrams"))) {
+    if (e.path().extension() != ".xml") continue;
+    const fs::path out = dir / (e.path().stem().string() + ".svg");
+    const Result r = blocksim("draw " + e.path().string() + " -o " + out.string() + " --quiet");
+    CAPTURE(e.path().string());
+    CAPTURE(r.out);
+    CHECK(r.status == 0);
+    const std::string svg = read(out);
+    CHECK(svg.find("<svg") != std::string::npos);
+    CHECK(svg.find("</svg>") != std::string::npos);
+    CHECK(!fs::exists(out.string() + ".part"));
+    ++n;
+  }
+  CHECK(n >= 30);  // 24 cobot + 5 arm + 1 demo files when this was written
+}
+
+TEST_CASE("draw: records with named ports, clusters, signal names and sizes, --depth collapses") {
+  const fs::path dir = fresh_dir("draw_dot");
+  fs::create_directories(dir);
+  const std::string file = tests::source_path("diagrams/cobot/fig_5_4_steering_rate.xml");
+  const fs::path dot = dir / "fig.dot";
+  Result r = blocksim("draw " + file + " -o " + dot.string());
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("(7 free inputs)") != std::string::npos);
+  std::string text = read(dot);
+  // SteeringRate's record: its three inputs and its output, by name
+  CHECK(text.find("{{<i_n_u_i> u_i|<i_n_t_i> t_i|<i_n_kn_i> kn_i}|rate\\nSteeringRate|"
+                  "{<o_n_phi_dot_i> phi_dot_i}}") != std::string::npos);
+  CHECK(text.find("subgraph cluster_") != std::string::npos);      // ref: fig_5_6 subsystem
+  CHECK(text.find("ref : fig_5_6_reference_wheel") != std::string::npos);
+  CHECK(text.find("label=\"t_i [2]\"") != std::string::npos);       // name and size
+  CHECK(text.find("label=\"R [3]\"") != std::string::npos);         // a free input, size 3
+  CHECK(text.find("free input R") != std::string::npos);
+
+  r = blocksim("draw " + file + " --depth 0 -o " + dot.string());
+  REQUIRE(r.status == 0);
+  text = read(dot);
+  CHECK(text.find("subgraph cluster_") == std::string::npos);  // everything below is one box
+  CHECK(text.find("subsystem fig_5_4_steering_rate") != std::string::npos);
+
+  r = blocksim("draw " + file + " --depth -1");
+  CHECK(r.status == 2);
+}
+
+TEST_CASE("check and graph accept a subsystem file: its inports are free inputs, not errors") {
+  const std::string file = tests::source_path("diagrams/cobot/fig_6_5_feedback.xml");
+  Result r = blocksim("check " + file);
+  CAPTURE(r.out);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("free inputs (inports of this subsystem file") != std::string::npos);
+  CHECK(r.out.find("not connected") == std::string::npos);
+  r = blocksim("graph " + file);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("digraph") != std::string::npos);
+  // run still refuses it: a simulation needs every input
+  r = blocksim("run " + file + " --out " + fresh_dir("free_run").string() + " --quiet");
+  CHECK(r.status == 1);
+  CHECK(r.out.find("is not connected") != std::string::npos);
+}
+
+TEST_CASE("plot: overlays columns of several runs, a wrong column names the file's columns") {
+  const fs::path dir = fresh_dir("plot");
+  const std::string file = tests::source_path("diagrams/demo/van_der_pol.xml");
+  REQUIRE(blocksim("run " + file + " --out " + (dir / "a").string() + " --quiet").status == 0);
+  REQUIRE(blocksim("run " + file + " --out " + (dir / "b").string() + " --set mu=3 --quiet")
+              .status == 0);
+  const std::string a = (dir / "a" / "van_der_pol.csv").string();
+  std::string b;  // its name follows the run name (the stem, with the --set values once named so)
+  for (const auto& e : fs::directory_iterator(dir / "b"))
+    if (e.path().extension() == ".csv") b = e.path().string();
+  REQUIRE(!b.empty());
+  const fs::path png = dir / "overlay.png";
+  Result r = blocksim("plot " + a + " " + b + " --x t --y x --y v --label 'mu=1' --label 'mu=3' -o " +
+                      png.string());
+  CAPTURE(r.out);
+  REQUIRE(r.status == 0);
+  const std::string img = read(png);
+  REQUIRE(img.size() > 24);
+  CHECK(img.substr(1, 3) == "PNG");
+  // width and height (big-endian, IHDR): 900 x 600
+  auto be = [&](int at) {
+    return (static_cast<unsigned char>(img[at]) << 24) | (static_cast<unsigned char>(img[at + 1]) << 16) |
+           (static_cast<unsigned char>(img[at + 2]) << 8) | static_cast<unsigned char>(img[at + 3]);
+  };
+  CHECK(be(16) == 900);
+  CHECK(be(20) == 600);
+  CHECK(!fs::exists(png.string() + ".part"));
+  CHECK(!fs::exists(png.string() + ".gp.part"));
+
+  r = blocksim("plot " + a + " --y vv -o " + (dir / "bad.png").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("has no column 'vv'") != std::string::npos);
+  CHECK(r.out.find("did you mean 'v'") != std::string::npos);
+  CHECK(!fs::exists(dir / "bad.png"));
+  r = blocksim("plot " + a + " " + b + " --y v --label one -o " + (dir / "bad.png").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("1 --label for 2 CSV files") != std::string::npos);
+  CHECK(blocksim("plot " + a + " -o x.png").status == 2);  // no --y
+}
