@@ -401,12 +401,21 @@ int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
 
 }  // namespace
 
+// A usage error shows the commands only (the options are `blocksim --help`): a message stays
+// well under the 30 lines any error may take.
+std::string short_usage() {
+  const std::string all = kUsage;
+  const auto cut = all.find("\nrun options:");
+  return (cut == std::string::npos ? all : all.substr(0, cut + 1)) +
+         "run 'blocksim --help' for every option\n";
+}
+
 int main(int argc, char** argv) {
   cli::Options o;
   try {
     o = cli::parse(argc, argv);
   } catch (const cli::UsageError& e) {
-    std::cerr << "blocksim: " << e.what() << "\n\n" << kUsage;
+    std::cerr << "blocksim: " << e.what() << "\n\n" << short_usage();
     return 2;
   }
   if (o.command == "help") {
@@ -435,6 +444,6 @@ int main(int argc, char** argv) {
     std::cerr << "blocksim: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "blocksim: unknown command '" << o.command << "'\n\n" << kUsage;
+  std::cerr << "blocksim: unknown command '" << o.command << "'\n\n" << short_usage();
   return 2;
 }
