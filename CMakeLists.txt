@@ -31,6 +31,21 @@ add_subdirectory(blocksim ${PROJECT_BINARY_DIR}/blocksim_api)  # build/blocksim 
 add_subdirectory(plot)
 add_subdirectory(cli)
 add_subdirectory(examples)
+# Python module (python/): only when the interpreter, its headers and pybind11 are installed.
+# Debian's interpreter first: scripts/install-deps.sh installs numpy and pytest for it (a pyenv
+# or virtualenv python3 earlier on PATH may lack them); -DPython3_EXECUTABLE=... overrides.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  add_subdirectory(python)
+else()
+  message(STATUS "Python3 development files or pybind11 not found: no Python module")
+endif()
 include(cmake/install.cmake)
 if(BLOCKSIM_BUILD_BENCH)
   add_subdirectory(bench)

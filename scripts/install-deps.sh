@@ -15,6 +15,7 @@ PACKAGES=(
   doctest-dev
   gnuplot-nox
   libmatio-dev python3-scipy
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 for group in "$@"; do
   case "$group" in

@@ -43,3 +43,6 @@ option(BLOCKSIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; see scr
 if(BLOCKSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+if(TARGET _blocksim)
+  add_subdirectory(python)  # pytest over python/tests
+endif()

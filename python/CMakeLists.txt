@@ -1,0 +1,32 @@
+# The Python module (python/blocksim): a package directory with the compiled _blocksim next to
+# the pure-Python part. In the build tree it is build/python/blocksim, so
+#   PYTHONPATH=build/python python3 -c "import blocksim"
+# works without installing; cmake --install puts it in the interpreter's site directory.
+pybind11_add_module(_blocksim module.cpp)
+# The extension is a shared object, so the static libraries it links are position-independent.
+set_target_properties(blocksim_solvers blocksim_engine blocksim_blocks blocksim_api
+  PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine blocksim_warnings)
+set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
+if(MATIO_FOUND)
+  target_sources(_blocksim PRIVATE ${PROJECT_SOURCE_DIR}/cli/mat_output.cpp)
+  target_link_libraries(_blocksim PRIVATE PkgConfig::MATIO)
+  target_compile_definitions(_blocksim PRIVATE BLOCKSIM_HAVE_MATIO)
+endif()
+
+file(GLOB BLOCKSIM_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocksim/*.py)
+foreach(src ${BLOCKSIM_PY_SOURCES})
+  get_filename_component(name ${src} NAME)
+  configure_file(${src} ${CMAKE_CURRENT_BINARY_DIR}/blocksim/${name} COPYONLY)
+endforeach()
+
+if(NOT DEFINED BLOCKSIM_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE _py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(BLOCKSIM_PYTHON_INSTALL_DIR ${_py_site} CACHE PATH
+      "Where cmake --install puts the blocksim package (relative to the prefix)")
+endif()
+install(TARGETS _blocksim LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+# The pytest suite is registered from tests/python (after enable_testing).
