@@ -20,12 +20,20 @@ foreach(src ${BLOCKSIM_PY_SOURCES})
   configure_file(${src} ${CMAKE_CURRENT_BINARY_DIR}/blocksim/${name} COPYONLY)
 endforeach()
 
+# The interpreter's site directory relative to the install prefix (Debian, prefix /usr/local:
+# lib/python3.11/dist-packages), so `cmake --install build --prefix P` stays inside P.
 if(NOT DEFINED BLOCKSIM_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+    "import os, sys, sysconfig
+p = sysconfig.get_path('platlib')
+for pre in (r'${CMAKE_INSTALL_PREFIX}', sys.prefix, sys.base_prefix):
+    if os.path.commonpath([p, pre]) == os.path.normpath(pre):
+        print(os.path.relpath(p, pre)); break
+else:
+    print('lib/python%d.%d/site-packages' % sys.version_info[:2])"
     OUTPUT_VARIABLE _py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(BLOCKSIM_PYTHON_INSTALL_DIR ${_py_site} CACHE PATH
-      "Where cmake --install puts the blocksim package (relative to the prefix)")
+  set(BLOCKSIM_PYTHON_INSTALL_DIR ${_py_site} CACHE STRING
+      "Where cmake --install puts the blocksim package, relative to the install prefix")
 endif()
 install(TARGETS _blocksim LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
 install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)

@@ -134,14 +134,13 @@ def test_diagram_error_carries_the_cli_message(tmp_path, exe):
 
 
 NAN = """<?xml version="1.0"?>
-<diagram name="nan" t_end="2" solver="rk4" step="0.001" output_step="0.01">
-  <param name="one" value="1"/>
-  <block id="c" type="Constant" value="1"/>
+<diagram name="nan" t_end="2" solver="rk4" step="0.01" output_step="0.1">
+  <block id="clock" type="Clock"/>
+  <block id="f" type="Fcn" inputs="1" expr="sqrt(1-u)"/>
   <block id="x" type="Integrator" x0="0"/>
-  <block id="f" type="Fcn" inputs="1" expr="sqrt(one-u1)"/>
-  <connect from="c.out" to="x.in"/>
-  <connect from="x.out" to="f.in1"/>
-  <log signal="f.out" name="f"/>
+  <connect from="clock.out" to="f.in"/>
+  <connect from="f.out" to="x.in"/>
+  <log signal="x.out" name="x"/>
 </diagram>
 """
 
@@ -154,10 +153,11 @@ def test_simulation_error_keeps_the_partial_log(tmp_path, exe):
         m.run()
     r = e.value.result
     assert not r.completed and r.error == str(e.value)
-    assert "f" in str(e.value)  # the block blamed
-    # x = t, f = sqrt(1 - t) is finite up to t = 1: those rows are kept.
-    assert 0.9 <= r.t_reached <= 1.01 and r.rows >= 90
-    np.testing.assert_allclose(r["f"], np.sqrt(1 - r.t), atol=1e-9)
+    assert "is NaN" in str(e.value) and "'f'" in str(e.value)  # the block blamed
+    # x' = sqrt(1 - t) is finite up to t = 1: those rows are kept, x = 2/3 (1 - (1 - t)^1.5).
+    assert 0.9 <= r.t_reached <= 1.01 and r.rows >= 10
+    # RK4 at h = 0.01 loses order near the sqrt's singular derivative at t = 1: 1e-3 is ample.
+    np.testing.assert_allclose(r["x"], 2 / 3 * (1 - (1 - r.t) ** 1.5), atol=1e-3)
     cli = subprocess.run([exe, "run", str(f), "--out", str(tmp_path / "out"), "-q"],
                          capture_output=True, text=True)
     assert cli.returncode == 3 and str(e.value) in cli.stderr
@@ -179,13 +179,13 @@ def test_sigint_interrupts_a_run_with_the_partial_log():
     t0 = time.monotonic()
     try:
         with pytest.raises(KeyboardInterrupt) as e:
-            m.run(t_end=1e7, output_step=1.0)  # minutes of integration if not interrupted
+            m.run(t_end=1e5, output_step=1.0)  # tens of seconds if not interrupted
     finally:
         timer.cancel()
     assert time.monotonic() - t0 < 30
     r = e.value.result
     assert not r.completed and r.interrupted
-    assert 0 < r.t_reached < 1e7 and r.rows > 0
+    assert 0 < r.t_reached < 1e5 and r.rows > 0
     assert r.t[-1] <= r.t_reached
 
 
