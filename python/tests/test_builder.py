@@ -1,4 +1,6 @@
 """Builder: diagrams built in code load back to the same compiled model as the hand-written XML."""
+import re
+
 import numpy as np
 import pytest
 
@@ -18,7 +20,8 @@ def vdp_builder():
 
 
 def normalized(model):
-    return model.describe().replace(model.file, "FILE")
+    """check's description without the file name and line numbers (the only allowed difference)."""
+    return re.sub(r"\(FILE:\d+\)", "(FILE)", model.describe().replace(model.file, "FILE"))
 
 
 def test_builder_reproduces_van_der_pol(vdp, tmp_path):
