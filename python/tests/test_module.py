@@ -153,7 +153,7 @@ def test_simulation_error_keeps_the_partial_log(tmp_path, exe):
         m.run()
     r = e.value.result
     assert not r.completed and r.error == str(e.value)
-    assert "is NaN" in str(e.value) and "'f'" in str(e.value)  # the block blamed
+    assert "is NaN" in str(e.value) and "block 'x' (Integrator)" in str(e.value)  # blamed
     # x' = sqrt(1 - t) is finite up to t = 1: those rows are kept, x = 2/3 (1 - (1 - t)^1.5).
     assert 0.9 <= r.t_reached <= 1.01 and r.rows >= 10
     # RK4 at h = 0.01 loses order near the sqrt's singular derivative at t = 1: 1e-3 is ample.
