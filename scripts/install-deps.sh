@@ -15,11 +15,8 @@ PACKAGES=(
   doctest-dev
   gnuplot-nox
   libmatio-dev python3-scipy
-<<<<<<< HEAD
   graphviz
-=======
   python3-dev pybind11-dev python3-numpy python3-pytest
->>>>>>> i10-python
 )
 for group in "$@"; do
   case "$group" in
