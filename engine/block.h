@@ -176,7 +176,7 @@ class Block {
   };
   struct CacheDecl {
     std::string name;
-    Feedthrough feedthrough;  ///< inputs the value depends on now
+    Feedthrough feedthrough = Feedthrough::all();  ///< inputs the value depends on now
     std::function<std::unique_ptr<CacheCell>()> make;
     std::function<void(const Block&, const Eval&, CacheCell&)> calc;
   };
