@@ -4,6 +4,7 @@
 
 #include "engine/layout.h"
 #include "engine/parameters.h"
+#include "engine/plan.h"
 
 namespace engine {
 
@@ -60,6 +61,7 @@ std::string interface_difference(const Block& a, const Block& b) {
   const SampleTime &s = a.sample_time(), &t = b.sample_time();
   if (s.kind != t.kind || s.period != t.period || s.offset != t.offset)
     return "sample time " + s.str() + " became " + t.str();
+  if (a.caches().size() != b.caches().size()) return "number of caches changed";
   return "";
 }
 
@@ -137,6 +139,9 @@ std::shared_ptr<const CompiledDiagram> reinitialize(const CompiledDiagram& compi
     for (const auto& [qid, c] : changed) rep.changed_blocks += c;
   }
   cd->source = std::move(fresh);
+  // The plan's kernel descriptors point at the blocks' own parameter arrays: rebuild it over
+  // the swapped-in blocks (linear in the order; the graph compile is not re-run).
+  cd->plan = build_plan(*cd);
   rep.blocks = compiled.num_blocks();
   return cd;
 }
