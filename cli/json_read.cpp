@@ -89,7 +89,7 @@ class Parser {
       do {
         std::string k = str();
         if (!eat(':')) fail("expected ':'");
-        v.object.emplace_back(std::move(k), value());
+        v.object.push_back(Json::Member{std::move(k), value()});
       } while (eat(','));
       if (!eat('}')) fail("expected '}'");
     } else if (c == '[') {

@@ -10,14 +10,20 @@
 namespace cli {
 
 struct Json {
+  struct Member;  // (key, value); a std::pair here would need Json complete (clang rejects it)
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
   bool boolean = false;
   double number = 0.0;
   std::string string;
   std::vector<Json> array;
-  std::vector<std::pair<std::string, Json>> object;
+  std::vector<Member> object;
   /// Member by key, nullptr if absent (or not an object).
   const Json* get(const std::string& key) const;
+};
+
+struct Json::Member {
+  std::string first;
+  Json second;
 };
 
 /// Parse `text`; throws std::runtime_error with the offset of the problem.
