@@ -11,6 +11,10 @@
 #   bash scripts/sanitize.sh                 everything (scripts/test.sh runs this after ctest)
 #   FUZZ_SECONDS=900 bash scripts/sanitize.sh   a longer fuzzing run
 set -euo pipefail
+# ASan's frames are several times larger than a release build's: the loader's and compiler's
+# recursion over subsystems nested to the 256-level limit needs more than the default 8 MiB of
+# stack under it (a release build runs the same 256-deep diagram in the default stack).
+ulimit -s 262144 2>/dev/null || ulimit -s unlimited 2>/dev/null || true
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh sanitize
 
