@@ -81,7 +81,7 @@ if [ "$FUZZ_SECONDS" -gt 0 ]; then
   fi
   find diagrams tests/bad -name '*.xml' -exec cp --backup=numbered -t "$tmp/corpus" {} +
   stage "fuzz for $FUZZ_SECONDS s ($(ls "$tmp/corpus" | wc -l) seeds; findings go to $artifacts/)"
-  "$fuzz" "$tmp/corpus" -dict=tests/fuzz/blocksim.dict -max_total_time="$FUZZ_SECONDS" \
+  "$fuzz" "$tmp/corpus" -dict=tests/fuzz/blocksim.dict -max_total_time="$FUZZ_SECONDS" -seed="${FUZZ_SEED:-1}" \
     -timeout=30 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
     2>&1 | grep -Ev '^#[0-9]+\s+(NEW|REDUCE|pulse)' || { echo "sanitize: the fuzzer found something (see above and $artifacts/)" >&2; exit 1; }
 fi
