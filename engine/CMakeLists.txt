@@ -21,6 +21,7 @@ add_library(blocksim_engine
   sha256.cpp
   run_record.cpp
   reinit.cpp
+  metrics.cpp
 )
 target_include_directories(blocksim_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)
