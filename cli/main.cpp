@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "blocks/register_all.h"
+#include "blocksim/sweep.h"
 #include <fstream>
 #include <sstream>
 
@@ -117,21 +118,8 @@ Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-// Default base name of a run's files: the file stem, then each --set as path=value, every
-// character other than [A-Za-z0-9._=+-] replaced by '_'; long names end in a digest instead.
-std::string default_run_name(const std::string& file,
-                             const std::vector<std::pair<std::string, std::string>>& sets) {
-  std::string name = stem(file);
-  if (sets.empty()) return name;
-  std::string tail;
-  for (const auto& [k, v] : sets) tail += "__" + k + "=" + v;
-  for (char& c : tail)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
-          c == '+' || c == '-'))
-      c = '_';
-  if (tail.size() > 120) tail = tail.substr(0, 100) + "__" + engine::sha256_hex(tail).substr(0, 12);
-  return name + tail;
-}
+// Default base name of a run's files (blocksim/sweep.h, shared with `blocksim sweep`).
+using blocksim::default_run_name;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
