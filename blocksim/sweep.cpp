@@ -345,7 +345,8 @@ void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
 }
 
 void write_point_files(const std::string& dir, const Sweep& sweep, const PointResult& r,
-                       const std::vector<std::string>& argv, const std::string& start_time) {
+                       const std::vector<std::string>& argv, const std::string& start_time,
+                       bool write_csv) {
   ENGINE_DEMAND(r.run && r.model);
   const std::string base = (std::filesystem::path(dir) / r.name).string();
   engine::RecordInfo info;
@@ -359,7 +360,7 @@ void write_point_files(const std::string& dir, const Sweep& sweep, const PointRe
   const auto fields = engine::record_fields(r.model->diagram(), info);
   const std::string json = engine::metadata_json(*r.model->compiled(), *r.run, extras, fields);
   // Results first, metadata last: the metadata records what was written.
-  engine::write_file_atomic(base + ".csv", engine::csv_text(r.run->log));
+  if (write_csv) engine::write_file_atomic(base + ".csv", engine::csv_text(r.run->log));
   engine::write_file_atomic(base + ".json", json);
   (void)sweep;
 }
@@ -390,9 +391,11 @@ std::string manifest_row(const Sweep& sweep, const PointResult& r) {
                                                             : std::numeric_limits<double>::quiet_NaN());
   // One line per run: a multi-line message keeps its lines joined by " | ".
   std::string msg;
-  for (char c : r.message) {
+  for (std::size_t i = 0; i < r.message.size(); ++i) {
+    const char c = r.message[i];
     if (c == '\n') {
       msg += " | ";
+      while (i + 1 < r.message.size() && r.message[i + 1] == ' ') ++i;
     } else if (c != '\r') {
       msg += c;
     }

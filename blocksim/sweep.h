@@ -168,10 +168,12 @@ void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
                 const std::function<void(PointResult&&)>& done,
                 const std::atomic<bool>* stop = nullptr);
 
-/// Write a run's DIR/<name>.csv and DIR/<name>.json (the same record `blocksim run` writes,
-/// with `argv` the command and the point's values as overrides), each atomically.
+/// Write a run's DIR/<name>.csv (unless `write_csv` is false) and DIR/<name>.json (the same
+/// record `blocksim run` writes, with `argv` the command without the program name and the
+/// model's overrides, fixed and varied), each atomically. Needs r.run and r.model.
 void write_point_files(const std::string& dir, const Sweep& sweep, const PointResult& r,
-                       const std::vector<std::string>& argv, const std::string& start_time);
+                       const std::vector<std::string>& argv, const std::string& start_time,
+                       bool write_csv = true);
 
 /// The manifest: header `index,run,<one column per varied path>,status,wall_s,<one column per
 /// metric>,message`, then one row per result sorted by index. Numbers in shortest round-trip

@@ -8,6 +8,9 @@
 //   blocksim graph FILE [--set name=value]... [-o FILE.dot]
 //   blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... -o FILE.png
 //   blocksim draw FILE [--set name=value]... [-o FILE.svg] [--depth N]
+//   blocksim sweep FILE --vary PATH=VALUES... --out DIR [--zip] [--jobs N] [--metric N=E]...
+//                [--shard K/N] [run options]         (cli/sweep_cmd.h)
+//   blocksim sweep-merge DIR... [--out DIR]
 //
 // Exit status: 0 success, 1 diagram error (load/compile/settings), 2 usage error,
 // 3 simulation failed (partial results written and marked incomplete), 130 interrupted.
@@ -36,6 +39,7 @@
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
+#include "cli/sweep_cmd.h"
 #include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/datasheet.h"
@@ -61,6 +65,9 @@ constexpr const char* kUsage = R"(usage:
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
   blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
+  blocksim sweep FILE --vary PATH=V1,V2,...|PATH=A:STEP:B... --out DIR [sweep options]
+                                   run every point of a parameter grid; DIR/sweep.csv lists them
+  blocksim sweep-merge DIR... [--out DIR]  merge the manifests of sweep --shard runs
   blocksim --version | --help
 
 run options:
@@ -84,6 +91,16 @@ run options:
   --include-path DIR   let <subsystem file=...> read DIR too (repeatable; run, check, graph;
                        also BLOCKSIM_PATH=DIR1:DIR2); by default only the diagram's own tree
   --quiet              no progress bar
+
+sweep options (and the run options above but --run-name and --include-path):
+  --vary PATH=VALUES   values as a list V1,V2,... (each an expression) or a range A:STEP:B
+                       (B included); repeatable: every combination is run
+  --zip                pair the --vary lists value by value instead (same lengths)
+  --metric NAME=EXPR   a manifest column computed from each run's log, e.g.
+                       e_end=final(l1-l1_ref), peak=max(abs(phidot1)), x4=at(4.0, X)
+  --jobs N             runs at once on N threads (default 1; 0: one per hardware thread)
+  --shard K/N          run only the points with index % N == K-1; writes
+                       DIR/sweep.shard-K-of-N.csv for sweep-merge
 )";
 
 struct Loaded {
@@ -424,6 +441,11 @@ int main(int argc, char** argv) {
     if (o.command == "params") return cmd_params(o, reg);
     if (o.command == "rerun") return cmd_rerun(o, reg);
     if (o.command == "draw") return cmd_draw(o, reg);
+    if (o.command == "sweep") {
+      std::signal(SIGINT, on_sigint);
+      return cli::cmd_sweep(o, g_stop);
+    }
+    if (o.command == "sweep-merge") return cli::cmd_sweep_merge(o);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace cli {
@@ -33,7 +34,7 @@ Options parse(int argc, char** argv) {
   }
   o.command = cmd;
   if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
-      cmd != "rerun" && cmd != "draw" &&
+      cmd != "rerun" && cmd != "draw" && cmd != "sweep" && cmd != "sweep-merge" &&
       cmd != "plot")
     throw UsageError("unknown command '" + cmd + "'");
   auto value = [&](int& i, const std::string& flag) -> std::string {
@@ -112,6 +113,29 @@ Options parse(int argc, char** argv) {
       o.title = value(i, a);
     } else if (cmd == "plot" && !a.empty() && a[0] != '-') {
       o.files.push_back(a);
+    } else if (a == "--vary" && cmd == "sweep") {
+      o.varies.push_back(value(i, a));
+    } else if (a == "--metric" && cmd == "sweep") {
+      o.metrics.push_back(value(i, a));
+    } else if (a == "--zip" && cmd == "sweep") {
+      o.zip = true;
+    } else if (a == "--jobs" && cmd == "sweep") {
+      const double j = parse_number(a, value(i, a));
+      if (j < 0 || j != static_cast<int>(j) || j > 4096)
+        throw UsageError("--jobs expects a whole number 0..4096 (0: one per hardware thread), "
+                         "got '" + std::string(argv[i]) + "'");
+      o.jobs = static_cast<int>(j);
+    } else if (a == "--shard" && cmd == "sweep") {
+      const std::string kn = value(i, a);
+      const auto slash = kn.find('/');
+      int k = 0, n = 0;
+      char extra = 0;
+      if (slash == std::string::npos ||
+          std::sscanf(kn.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 1 || k > n)
+        throw UsageError("--shard expects K/N with 1 <= K <= N (e.g. 3/8), got '" + kn + "'");
+      o.shard = std::make_pair(k, n);
+    } else if (cmd == "sweep-merge" && !a.empty() && a[0] != '-') {
+      o.files.push_back(a);
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -130,7 +154,18 @@ Options parse(int argc, char** argv) {
     if (!o.out) throw UsageError("plot needs -o FILE.png (or .svg)");
     return o;
   }
+  if (cmd == "sweep-merge") {
+    if (o.files.empty()) throw UsageError("sweep-merge needs one or more sweep DIRs");
+    return o;
+  }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
+  if (cmd == "sweep") {
+    if (o.varies.empty()) throw UsageError("sweep needs at least one --vary PATH=VALUES");
+    if (!o.out) throw UsageError("sweep needs --out DIR");
+    if (!o.include_paths.empty()) throw UsageError("--include-path is not supported by sweep yet");
+    if (o.run_name) throw UsageError("--run-name is an option of run and rerun; sweep names each run from its values");
+    return o;
+  }
   if (cmd == "blocks" && !o.include_paths.empty())
     throw UsageError("--include-path is an option of run, check, graph and draw");
   if (cmd != "run" && cmd != "graph" && cmd != "rerun" && cmd != "draw" && o.out)

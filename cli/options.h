@@ -41,6 +41,11 @@ struct Options {
   std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
   std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
   std::optional<std::string> title; ///< plot --title TEXT
+  std::vector<std::string> varies;   ///< sweep --vary PATH=VALUES (repeatable)
+  std::vector<std::string> metrics;  ///< sweep --metric NAME=EXPR (repeatable)
+  bool zip = false;                  ///< sweep --zip
+  int jobs = 1;                      ///< sweep --jobs N (0: hardware threads)
+  std::optional<std::pair<int, int>> shard;  ///< sweep --shard K/N (1-based K)
   std::vector<std::string> argv;
 };
 

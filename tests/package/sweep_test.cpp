@@ -215,6 +215,6 @@ TEST_CASE("sweep: the manifest has one column per path and metric, rows sorted b
   CHECK(blocksim::manifest_csv(s, {&r1, &r0}) ==
         "index,run,a,b,status,wall_s,x_end,x_half,message\n"
         "0,n0,-1,1,completed,0.000000,0.1,2,\n"
-        "1,n1,-1,1.5,failed,0.250000,0.5,nan,\"f.xml: simulation failed, \"\"x\"\" |   hint: "
+        "1,n1,-1,1.5,failed,0.250000,0.5,nan,\"f.xml: simulation failed, \"\"x\"\" | hint: "
         "smaller\"\n");
 }

@@ -1,0 +1,370 @@
+#include "cli/sweep_cmd.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "blocksim/sweep.h"
+#include "cli/json_read.h"
+#include "cli/mat_output.h"
+#include "engine/output.h"
+#include "engine/run_record.h"
+#include "engine/sha256.h"
+#include "engine/text.h"
+
+namespace cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string json_list(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out += (i ? ", " : "") + engine::json_string(items[i]);
+  return out + "]";
+}
+
+std::string manifest_stem(const std::optional<std::pair<int, int>>& shard) {
+  if (!shard) return "sweep";
+  return "sweep.shard-" + std::to_string(shard->first) + "-of-" + std::to_string(shard->second);
+}
+
+// The side JSON of a manifest: what sweep-merge checks.
+std::string sweep_json(const blocksim::Sweep& s, long points, const std::string& fp,
+                       const std::string& file_sha, const std::optional<std::pair<int, int>>& shard,
+                       const std::string& manifest, long listed, bool interrupted,
+                       const std::vector<std::string>& merged_from) {
+  std::vector<std::string> vary, sets, metrics;
+  for (const auto& a : s.axes) vary.push_back(a.spec);
+  for (const auto& [k, v] : s.sets) sets.push_back(k + "=" + v);
+  for (const auto& m : s.metrics) metrics.push_back(m.name + "=" + m.metric.text());
+  std::string j = "{\n";
+  j += "  \"kind\": \"blocksim sweep manifest\",\n";
+  j += "  \"fingerprint\": " + engine::json_string(fp) + ",\n";
+  j += "  \"file\": " + engine::json_string(s.file) + ",\n";
+  j += "  \"file_sha256\": " + engine::json_string(file_sha) + ",\n";
+  j += "  \"vary\": " + json_list(vary) + ",\n";
+  j += std::string("  \"zip\": ") + (s.zip ? "true" : "false") + ",\n";
+  j += "  \"sets\": " + json_list(sets) + ",\n";
+  j += "  \"metrics\": " + json_list(metrics) + ",\n";
+  j += "  \"points\": " + std::to_string(points) + ",\n";
+  j += "  \"shard\": " +
+       (shard ? "{\"k\": " + std::to_string(shard->first) + ", \"n\": " +
+                    std::to_string(shard->second) + "}"
+              : std::string("null")) +
+       ",\n";
+  if (!merged_from.empty()) j += "  \"merged_from\": " + json_list(merged_from) + ",\n";
+  j += "  \"manifest\": " + engine::json_string(manifest) + ",\n";
+  j += "  \"runs_listed\": " + std::to_string(listed) + ",\n";
+  j += std::string("  \"interrupted\": ") + (interrupted ? "true" : "false") + ",\n";
+  j += "  \"blocksim_version\": " + engine::json_string(engine::blocksim_version()) + "\n";
+  return j + "}\n";
+}
+
+// The equivalent `blocksim run` command of one point (so `blocksim rerun RUN.json` works):
+// the sweep's arguments without the sweep options, plus the point's --set values, its --out
+// and --run-name.
+std::vector<std::string> run_argv(const Options& o, const blocksim::PointResult& r) {
+  std::vector<std::string> out{"run"};
+  for (std::size_t i = 2; i < o.argv.size(); ++i) {
+    const std::string& a = o.argv[i];
+    if (a == "--vary" || a == "--metric" || a == "--jobs" || a == "--shard" || a == "--out" ||
+        a == "-o") {
+      ++i;
+      continue;
+    }
+    if (a == "--zip") continue;
+    out.push_back(a);
+  }
+  for (const auto& [k, v] : r.params) {
+    out.push_back("--set");
+    out.push_back(k + "=" + v);
+  }
+  out.insert(out.end(), {"--out", *o.out, "--run-name", r.name});
+  return out;
+}
+
+struct Row {
+  long index;
+  std::string text;  // one manifest line
+  blocksim::PointStatus status;
+};
+
+}  // namespace
+
+int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
+  blocksim::Sweep sweep;
+  sweep.file = o.file;
+  sweep.zip = o.zip;
+  sweep.sets = o.sets;
+  sweep.settings = o.settings;
+  std::optional<blocksim::Grid> grid;
+  std::optional<blocksim::Model> base;
+  try {
+    for (const auto& v : o.varies) sweep.axes.push_back(blocksim::parse_axis(v));
+    for (const auto& m : o.metrics) sweep.metrics.push_back(blocksim::parse_named_metric(m));
+    grid.emplace(sweep.axes, sweep.zip);
+    if (o.format != "csv" && !mat_supported())
+      throw blocksim::SweepError("--format " + o.format +
+                                 ": this blocksim was built without matio (Debian: libmatio-dev)");
+    blocksim::Options mo;
+    mo.logs = o.logs;
+    mo.log_states = o.log_states;
+    base.emplace(blocksim::prepare_base(sweep, mo));
+    (void)engine::resolve_settings(base->diagram().settings, sweep.settings, sweep.file);
+  } catch (const blocksim::SweepError& e) {
+    std::cerr << "blocksim: " << e.what() << "\n";
+    return 2;
+  } catch (const engine::DiagramError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+
+  std::vector<long> indices;
+  for (long i = 0; i < grid->size(); ++i)
+    if (!o.shard || i % o.shard->second == o.shard->first - 1) indices.push_back(i);
+
+  const std::string dir = *o.out;
+  fs::create_directories(dir);
+  const std::string fp = blocksim::fingerprint(sweep, *base);
+  const std::string file_sha = engine::sha256_hex(read_file(sweep.file));
+  const std::string start_time = engine::utc_now_iso8601();
+  const auto t0 = std::chrono::steady_clock::now();
+
+  std::mutex mu;
+  std::vector<Row> rows;
+  long finished = 0;
+  blocksim::run_points(
+      *base, sweep, *grid, indices, o.jobs,
+      [&](blocksim::PointResult&& r) {
+        if (r.interrupted) return;  // not a finished run: not listed, no files
+        if (r.run) {
+          write_point_files(dir, sweep, r, run_argv(o, r), start_time, o.format != "mat");
+          if (o.format != "csv") {
+            const std::string json = read_file((fs::path(dir) / (r.name + ".json")).string());
+            std::vector<std::pair<std::string, std::string>> rec{
+                {"diagram", r.model->compiled()->file}, {"name", r.model->compiled()->name},
+                {"run_name", r.name}, {"start_time", start_time},
+                {"completed", r.run->completed ? "true" : "false"}, {"json", json}};
+            write_mat((fs::path(dir) / (r.name + ".mat")).string(), *r.model->compiled(),
+                      r.run->log, rec);
+          }
+        }
+        Row row{r.index, blocksim::manifest_row(sweep, r), r.status};
+        r.run.reset();
+        r.model.reset();
+        std::lock_guard<std::mutex> lock(mu);
+        rows.push_back(std::move(row));
+        ++finished;
+        if (!o.quiet) {
+          std::fprintf(stderr, "[%ld/%zu] %s %s (%.3g s)%s%s\n", finished, indices.size(),
+                       r.name.c_str(), blocksim::status_name(r.status), r.wall_s,
+                       r.message.empty() ? "" : ": ",
+                       engine::text::clip(r.message.substr(0, r.message.find('\n'))).c_str());
+        }
+      },
+      &stop);
+
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.index < b.index; });
+  std::string csv = blocksim::manifest_header(sweep);
+  long failed = 0;
+  for (const Row& r : rows) {
+    csv += r.text;
+    failed += r.status != blocksim::PointStatus::kCompleted;
+  }
+  const bool interrupted = stop.load() && rows.size() < indices.size();
+  const std::string stem = manifest_stem(o.shard);
+  const std::string manifest = (fs::path(dir) / (stem + ".csv")).string();
+  engine::write_file_atomic(manifest, csv);
+  engine::write_file_atomic((fs::path(dir) / (stem + ".json")).string(),
+                            sweep_json(sweep, grid->size(), fp, file_sha, o.shard, stem + ".csv",
+                                       static_cast<long>(rows.size()), interrupted, {}));
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (interrupted) {
+    std::cerr << "blocksim: sweep interrupted: " << rows.size() << " of " << indices.size()
+              << " runs finished and are listed in " << manifest << "\n";
+    return 130;
+  }
+  if (!o.quiet)
+    std::cout << "sweep: " << rows.size() << " runs (" << rows.size() - failed << " completed, "
+              << failed << " failed) in " << wall << " s; wrote " << manifest << "\n";
+  if (failed > 0) {
+    std::cerr << "blocksim: " << failed << " of " << rows.size() << " runs failed (see the "
+              << "status and message columns of " << manifest << ")\n";
+    return 3;
+  }
+  return 0;
+}
+
+int cmd_sweep_merge(const Options& o) {
+  struct Piece {
+    std::string json_path, csv_path;
+    std::string fingerprint;
+    long points = 0;
+    int k = 0, n = 0;
+    bool interrupted = false;
+    Json record;
+  };
+  const std::regex shard_name(R"(sweep\.shard-([0-9]+)-of-([0-9]+)\.json)");
+  std::vector<Piece> pieces;
+  auto fail = [](const std::string& msg) -> int {
+    std::cerr << "blocksim: sweep-merge: " << msg << "\n";
+    return 2;
+  };
+  for (const auto& d : o.files) {
+    if (!fs::is_directory(d)) return fail("'" + d + "' is not a directory");
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(d))
+      if (std::regex_match(e.path().filename().string(), shard_name)) found.push_back(e.path());
+    std::sort(found.begin(), found.end());
+    if (found.empty())
+      return fail("'" + d + "' holds no sweep.shard-K-of-N.json (written by blocksim sweep "
+                  "--shard K/N)");
+    for (const auto& p : found) {
+      Piece pc;
+      pc.json_path = p.string();
+      try {
+        pc.record = parse_json(read_file(pc.json_path));
+      } catch (const std::exception& e) {
+        return fail(pc.json_path + ": " + e.what());
+      }
+      const Json* fp = pc.record.get("fingerprint");
+      const Json* pts = pc.record.get("points");
+      const Json* sh = pc.record.get("shard");
+      const Json* man = pc.record.get("manifest");
+      const Json* intr = pc.record.get("interrupted");
+      if (!fp || !pts || !sh || !man || !sh->get("k") || !sh->get("n"))
+        return fail(pc.json_path + ": not a shard record of blocksim sweep (fingerprint, points, "
+                    "shard, manifest)");
+      pc.fingerprint = fp->string;
+      pc.points = static_cast<long>(pts->number);
+      pc.k = static_cast<int>(sh->get("k")->number);
+      pc.n = static_cast<int>(sh->get("n")->number);
+      pc.interrupted = intr && intr->boolean;
+      pc.csv_path = (fs::path(d) / man->string).string();
+      pieces.push_back(std::move(pc));
+    }
+  }
+  const Piece& first = pieces.front();
+  for (const auto& p : pieces) {
+    if (p.fingerprint != first.fingerprint)
+      return fail(p.json_path + " and " + first.json_path +
+                  " come from different sweeps (fingerprint " + p.fingerprint.substr(0, 12) +
+                  "... vs " + first.fingerprint.substr(0, 12) +
+                  "...: the diagram files, --vary, --zip, --set, run settings or --metric differ)");
+    if (p.n != first.n)
+      return fail(p.json_path + " is a shard of " + std::to_string(p.n) + ", " + first.json_path +
+                  " of " + std::to_string(first.n));
+  }
+  std::map<int, std::vector<std::string>> shard_sources;
+  for (const auto& p : pieces) shard_sources[p.k].push_back(p.json_path);
+
+  std::string header;
+  std::map<long, std::vector<std::pair<std::string, std::string>>> by_index;  // line, source
+  for (const auto& p : pieces) {
+    std::string text;
+    try {
+      text = read_file(p.csv_path);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    if (header.empty()) header = line;
+    if (line != header)
+      return fail(p.csv_path + ": its header differs from " + pieces.front().csv_path + "'s");
+    int lineno = 1;
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty()) continue;
+      const auto comma = line.find(',');
+      long idx = -1;
+      try {
+        std::size_t used = 0;
+        idx = std::stol(line.substr(0, comma), &used);
+        if (used != comma) idx = -1;
+      } catch (const std::exception&) {
+        idx = -1;
+      }
+      if (idx < 0 || idx >= p.points)
+        return fail(p.csv_path + ":" + std::to_string(lineno) + ": index '" +
+                    engine::text::clip(line.substr(0, comma)) + "' is not in 0.." +
+                    std::to_string(p.points - 1));
+      by_index[idx].emplace_back(line, p.csv_path);
+    }
+  }
+  std::vector<std::string> missing, dup;
+  for (long i = 0; i < first.points; ++i) {
+    const auto it = by_index.find(i);
+    if (it == by_index.end()) {
+      missing.push_back(std::to_string(i));
+    } else if (it->second.size() > 1) {
+      std::string where;
+      for (const auto& [line, src] : it->second) where += (where.empty() ? "" : ", ") + src;
+      dup.push_back(std::to_string(i) + " (in " + where + ")");
+    }
+  }
+  if (!missing.empty() || !dup.empty()) {
+    std::string msg;
+    if (!missing.empty()) {
+      msg += std::to_string(missing.size()) + " of " + std::to_string(first.points) +
+             " indices missing: " + engine::text::list(missing);
+      std::vector<std::string> absent;
+      for (int k = 1; k <= first.n; ++k)
+        if (!shard_sources.count(k)) absent.push_back(std::to_string(k));
+      if (!absent.empty())
+        msg += "; shards not given (of " + std::to_string(first.n) + "): " + engine::text::list(absent);
+      for (const auto& p : pieces)
+        if (p.interrupted) msg += "; " + p.json_path + " was interrupted";
+    }
+    if (!dup.empty())
+      msg += std::string(msg.empty() ? "" : "; ") + "indices listed more than once: " +
+             engine::text::list(dup, 5);
+    return fail(msg);
+  }
+
+  const std::string out = o.out.value_or(o.files.front());
+  fs::create_directories(out);
+  std::string csv = header + "\n";
+  for (const auto& [i, lines] : by_index) csv += lines.front().first + "\n";
+  const std::string manifest = (fs::path(out) / "sweep.csv").string();
+  engine::write_file_atomic(manifest, csv);
+  // The merged record: the first shard's, without its shard, naming the pieces.
+  std::vector<std::string> from;
+  for (const auto& p : pieces) from.push_back(p.csv_path);
+  std::string merged = "{\n  \"kind\": \"blocksim sweep manifest\",\n  \"fingerprint\": " +
+                       engine::json_string(first.fingerprint) + ",\n  \"points\": " +
+                       std::to_string(first.points) + ",\n  \"shard\": null,\n  \"merged_from\": " +
+                       json_list(from) + ",\n  \"manifest\": \"sweep.csv\",\n  \"runs_listed\": " +
+                       std::to_string(by_index.size()) + ",\n  \"interrupted\": false,\n";
+  for (const char* key : {"file", "file_sha256"})
+    if (const Json* v = first.record.get(key))
+      merged += std::string("  \"") + key + "\": " + engine::json_string(v->string) + ",\n";
+  merged += "  \"blocksim_version\": " + engine::json_string(engine::blocksim_version()) + "\n}\n";
+  engine::write_file_atomic((fs::path(out) / "sweep.json").string(), merged);
+  if (!o.quiet)
+    std::cout << "sweep-merge: " << pieces.size() << " shards, " << by_index.size()
+              << " runs; wrote " << manifest << "\n";
+  return 0;
+}
+
+}  // namespace cli

@@ -1,0 +1,23 @@
+#pragma once
+// `blocksim sweep` and `blocksim sweep-merge` (README "Parameter sweeps"; the library part is
+// blocksim/sweep.h).
+//
+//   DIR/<run name>.csv, .json   each run's files, as `blocksim run` writes them
+//   DIR/sweep.csv               index,run,<varied paths>,status,wall_s,<metrics>,message
+//   DIR/sweep.json              what identifies the sweep (fingerprint, file, vary, metrics,
+//                               points) for sweep-merge; with --shard K/N both are named
+//                               sweep.shard-K-of-N.{csv,json}
+//
+// Exit status: 0 every run completed, 3 a run failed or could not run, 2 usage or diagram error
+// before any run, 130 interrupted (the manifest lists the runs that finished).
+
+#include <atomic>
+
+#include "cli/options.h"
+
+namespace cli {
+
+int cmd_sweep(const Options& o, const std::atomic<bool>& stop);
+int cmd_sweep_merge(const Options& o);
+
+}  // namespace cli
