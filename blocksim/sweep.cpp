@@ -170,28 +170,50 @@ Grid::Grid(std::vector<Axis> axes, bool zip) : axes_(std::move(axes)), zip_(zip)
                          lengths);
       }
     size_ = static_cast<long>(n);
-    return;
+  } else {
+    double total = 1;
+    for (const auto& a : axes_) total *= static_cast<double>(a.values.size());
+    if (total > static_cast<double>(kMaxPoints))
+      throw SweepError("the grid has " + engine::format_double(total) + " points, more than " +
+                       std::to_string(kMaxPoints));
+    size_ = static_cast<long>(total);
   }
-  double total = 1;
-  for (const auto& a : axes_) total *= static_cast<double>(a.values.size());
-  if (total > static_cast<double>(kMaxPoints))
-    throw SweepError("the grid has " + engine::format_double(total) + " points, more than " +
-                     std::to_string(kMaxPoints));
-  size_ = static_cast<long>(total);
+  // Values whose run-name text is shared with another value of the same axis (one hashed pass).
+  for (const auto& a : axes_) {
+    std::map<std::string, int> seen;
+    std::vector<std::string> text;
+    for (const auto& v : a.values) text.push_back(default_run_name("x", {{a.path, v}}));
+    for (const auto& t : text) ++seen[t];
+    std::vector<char> c;
+    for (const auto& t : text) c.push_back(seen[t] > 1);
+    collides_.push_back(std::move(c));
+  }
+}
+
+std::vector<std::size_t> Grid::value_indices(long index) const {
+  ENGINE_DEMAND(index >= 0 && index < size_);
+  std::vector<std::size_t> out(axes_.size());
+  long rest = index;
+  for (std::size_t i = axes_.size(); i-- > 0;) {
+    const long n = static_cast<long>(axes_[i].values.size());
+    out[i] = static_cast<std::size_t>(zip_ ? index : rest % n);
+    if (!zip_) rest /= n;
+  }
+  return out;
 }
 
 std::vector<std::pair<std::string, std::string>> Grid::point(long index) const {
-  ENGINE_DEMAND(index >= 0 && index < size_);
+  const auto k = value_indices(index);
   std::vector<std::pair<std::string, std::string>> out(axes_.size());
-  long rest = index;
-  for (std::size_t i = axes_.size(); i-- > 0;) {
-    const auto& a = axes_[i];
-    const long n = static_cast<long>(a.values.size());
-    const long k = zip_ ? index : rest % n;
-    if (!zip_) rest /= n;
-    out[i] = {a.path, a.values[static_cast<std::size_t>(k)]};
-  }
+  for (std::size_t i = 0; i < axes_.size(); ++i) out[i] = {axes_[i].path, axes_[i].values[k[i]]};
   return out;
+}
+
+bool Grid::name_collides(long index) const {
+  const auto k = value_indices(index);
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    if (collides_[i][k[i]]) return true;
+  return false;
 }
 
 std::vector<std::string> Grid::paths() const {
@@ -242,17 +264,7 @@ void check_metrics(const Sweep& sweep, const Model& base) {
 
 std::string point_run_name(const Sweep& sweep, const Grid& grid, long index) {
   const std::string name = default_run_name(sweep.file, grid.point(index));
-  // Names collide only when two values differ in characters replaced by '_' (or in a cut tail):
-  // compare with every value of each axis mapped the same way.
-  bool collides = false;
-  const auto mine = grid.point(index);
-  for (std::size_t i = 0; i < grid.axes().size() && !collides; ++i) {
-    const auto& a = grid.axes()[i];
-    const std::string own = default_run_name("x", {mine[i]});
-    for (const auto& v : a.values)
-      if (v != mine[i].second && default_run_name("x", {{a.path, v}}) == own) collides = true;
-  }
-  return collides ? name + "__" + std::to_string(index) : name;
+  return grid.name_collides(index) ? name + "__" + std::to_string(index) : name;
 }
 
 const char* status_name(PointStatus s) {

@@ -91,11 +91,17 @@ class Grid {
   std::vector<std::pair<std::string, std::string>> point(long index) const;
   /// The varied paths, in axis order (the manifest's parameter columns).
   std::vector<std::string> paths() const;
+  /// True when one of point `index`'s values shares its run-name text with another value of
+  /// its axis (they differ only in characters the name replaces by '_').
+  bool name_collides(long index) const;
 
  private:
+  std::vector<std::size_t> value_indices(long index) const;
+
   std::vector<Axis> axes_;
   bool zip_ = false;
   long size_ = 0;
+  std::vector<std::vector<char>> collides_;  ///< per axis, per value
 };
 
 /// Everything that defines a sweep besides its grid.
