@@ -163,6 +163,7 @@ Options parse(int argc, char** argv) {
     if (o.varies.empty()) throw UsageError("sweep needs at least one --vary PATH=VALUES");
     if (!o.out) throw UsageError("sweep needs --out DIR");
     if (!o.include_paths.empty()) throw UsageError("--include-path is not supported by sweep yet");
+    if (o.figures) throw UsageError("--figures is an option of run; sweep writes no figures");
     if (o.run_name) throw UsageError("--run-name is an option of run and rerun; sweep names each run from its values");
     return o;
   }
