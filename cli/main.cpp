@@ -443,6 +443,7 @@ int main(int argc, char** argv) {
     if (o.command == "draw") return cmd_draw(o, reg);
     if (o.command == "sweep") {
       std::signal(SIGINT, on_sigint);
+      std::signal(SIGTERM, on_sigint);  // a batch scheduler's time limit: stop as on Ctrl-C
       return cli::cmd_sweep(o, g_stop);
     }
     if (o.command == "sweep-merge") return cli::cmd_sweep_merge(o);

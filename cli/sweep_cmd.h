@@ -9,7 +9,7 @@
 //                               sweep.shard-K-of-N.{csv,json}
 //
 // Exit status: 0 every run completed, 3 a run failed or could not run, 2 usage or diagram error
-// before any run, 130 interrupted (the manifest lists the runs that finished).
+// before any run, 130 interrupted by SIGINT or SIGTERM (the manifest lists the runs that finished).
 
 #include <atomic>
 

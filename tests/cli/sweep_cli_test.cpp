@@ -303,7 +303,7 @@ TEST_CASE("sweep: usage and diagram errors before any run are located and exit 2
   CHECK_FALSE(fs::exists(dir / "sweep.csv"));
 }
 
-TEST_CASE("sweep: Ctrl-C stops the runs, writes the manifest of what finished, exits 130") {
+TEST_CASE("sweep: Ctrl-C or SIGTERM stops the runs, writes the manifest of what finished, exits 130") {
   const fs::path dir = fresh_dir("interrupt");
   // Runs of about 10 s each (Van der Pol to t = 1e5): the interrupt comes during the first.
   const std::string cmd = std::string(BLOCKSIM_EXE) + " sweep " +
@@ -320,4 +320,10 @@ TEST_CASE("sweep: Ctrl-C stops the runs, writes the manifest of what finished, e
   CHECK(m.size() < 1 + 3);
   CHECK(read(dir / "sweep.json").find("\"interrupted\": true") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "sweep.csv.part"));
+  // SIGTERM (a batch scheduler's time limit) stops it the same way
+  fs::remove_all(dir);
+  const Out t = sh("(" + cmd + " & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo rc=$?)");
+  INFO(t.text);
+  CHECK(t.text.find("rc=130") != std::string::npos);
+  CHECK(fs::exists(dir / "sweep.csv"));
 }
