@@ -504,12 +504,28 @@ Figure parse_figure(const ExtraElement& e) {
 
 std::string substitute_params(const std::string& text,
                               const std::vector<engine::ParamRecord>& params,
-                              const engine::SourceLoc& loc, const std::string& what) {
-  auto find = [&](const std::string& name) -> const engine::ParamRecord* {
+                              const engine::SourceLoc& loc, const std::string& what,
+                              const engine::ParameterTable* table) {
+  // The value of `name`: a top-level parameter, or (with a table) a dotted path such as
+  // loop.c, the value the subsystem instance used (its <subsystem> attribute or a --set).
+  auto find = [&](const std::string& name) -> const std::string* {
     for (const auto& p : params)
       if (p.name == name)
-        return &p;
+        return &p.value;
+    if (table && name.find('.') != std::string::npos)
+      if (const engine::ParameterEntry* e = table->find(name))
+        return &e->value;
     return nullptr;
+  };
+  auto is_path = [](const std::string& name) {
+    if (name.empty() || name.back() == '.')
+      return false;
+    for (std::size_t k = 0; k < name.size(); ++k) {
+      const bool start = k == 0 || name[k - 1] == '.';
+      if (start ? !is_name_start(name[k]) : !(is_name_char(name[k]) || name[k] == '.'))
+        return false;
+    }
+    return true;
   };
   std::string out;
   for (std::size_t i = 0; i < text.size();) {
@@ -519,10 +535,8 @@ std::string substitute_params(const std::string& text,
       const std::size_t close = text.find('}', open);
       const std::string name =
           close == std::string::npos ? "" : trim(text.substr(open + 1, close - open - 1));
-      const bool is_name = !name.empty() && is_name_start(name[0]) &&
-                           std::all_of(name.begin(), name.end(), is_name_char);
-      if (const engine::ParamRecord* p = is_name ? find(name) : nullptr) {
-        out += p->value;
+      if (const std::string* v = is_path(name) ? find(name) : nullptr) {
+        out += *v;
         i = close + 1;
         continue;
       }
@@ -533,7 +547,9 @@ std::string substitute_params(const std::string& text,
                                                                          : name) +
                           "}\" is not a parameter of the diagram" +
                           (names.empty() ? " (it has none)" : " (parameters: " + join(names) + ")");
-        const auto near = engine::closest_names(name, names, 2, 1);
+        auto near = engine::closest_names(name, names, 2, 1);
+        if (table && near.empty())
+          near = table->suggestions(name);
         if (!near.empty())
           msg += "; " + engine::did_you_mean(near);
         fail(loc, msg, "write {name} for text that is substituted only when it names a parameter");
@@ -547,13 +563,15 @@ std::string substitute_params(const std::string& text,
 namespace {
 
 // A copy of a <figure> element with parameters substituted in its text attributes.
-ExtraElement with_params(const ExtraElement& e, const std::vector<engine::ParamRecord>& params) {
+ExtraElement with_params(const ExtraElement& e, const std::vector<engine::ParamRecord>& params,
+                         const engine::ParameterTable* table) {
   static const std::set<std::string> kText = {"caption", "note", "title", "xlabel", "ylabel"};
   ExtraElement c = e;
   for (auto& [name, value] : c.attributes)
     if (kText.count(name))
-      value = substitute_params(value, params, e.loc, "<" + e.tag + "> attribute " + quote(name));
-  for (auto& child : c.children) child = with_params(child, params);
+      value = substitute_params(value, params, e.loc, "<" + e.tag + "> attribute " + quote(name),
+                                table);
+  for (auto& child : c.children) child = with_params(child, params, table);
   return c;
 }
 
@@ -564,7 +582,7 @@ std::vector<Figure> parse_figures(const engine::Diagram& d) {
   for (const auto& e : d.extras) {
     if (e.tag != "figure")
       continue;
-    Figure f = parse_figure(with_params(e, d.params));
+    Figure f = parse_figure(with_params(e, d.params, d.parameters.get()));
     for (const auto& g : out)
       if (g.id == f.id)
         fail(f.loc,

@@ -71,6 +71,7 @@
 
 #include "engine/diagram.h"
 #include "engine/errors.h"
+#include "engine/parameters.h"
 
 namespace plot {
 
@@ -144,8 +145,9 @@ struct Figure {
 Figure parse_figure(const engine::ExtraElement& e);
 
 /// Every <figure> of the diagram's extras, in file order; duplicate ids are an error. The text
-/// attributes (caption, note, title, xlabel, ylabel) first get the diagram's top-level
-/// parameters substituted (substitute_params), with the values the run used (--set included).
+/// attributes (caption, note, title, xlabel, ylabel) first get the diagram's parameters
+/// substituted (substitute_params: top-level names and dotted paths such as ${loop.c}), with
+/// the values the run used (--set included).
 std::vector<Figure> parse_figures(const engine::Diagram& d);
 
 /// Parameter substitution in figure text, with the values actually used (after --set):
@@ -153,10 +155,14 @@ std::vector<Figure> parse_figures(const engine::Diagram& d);
 ///             parameters, a did-you-mean)
 ///   {name}    the same when `name` is a parameter; otherwise kept literally (so "{C}" in a
 ///             label stays "{C}")
+///   ${sub.p}  with `table` (the diagram's ParameterTable): the value a dotted path had in the
+///             run, e.g. ${loop.c}, the parameter c of subsystem instance loop as its
+///             <subsystem> element or a --set gave it; {sub.p} likewise, literal if unknown
 /// Numbers print as the loader formats them (ParamRecord::value: "0.464", "1").
 std::string substitute_params(const std::string& text,
                               const std::vector<engine::ParamRecord>& params,
-                              const engine::SourceLoc& loc, const std::string& what);
+                              const engine::SourceLoc& loc, const std::string& what,
+                              const engine::ParameterTable* table = nullptr);
 
 /// A name in an expression that is not a column (nor a known function or constant).
 class ColumnError : public std::invalid_argument {

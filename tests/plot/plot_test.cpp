@@ -636,6 +636,35 @@ TEST_CASE("parse_figures: ${a} and {a} in captions, notes, labels and titles tak
   CHECK(contains(e, "kp"));
 }
 
+TEST_CASE("parse_figures: ${loop.c} shows the value a subsystem instance used (exp_7_3 captions)") {
+  // The chapter-7 helix files set c on the <subsystem> element, not as a top-level <param>:
+  // the caption must show that value, and a --set of the dotted path.
+  const std::string body =
+      "<subsystem id='loop'><param name='c' value='0.464'/></subsystem>\n"
+      "<figure id='f' caption='Helix c = ${loop.c}' note='{loop.c} and {loop.d} and {x.y}'>"
+      "<series x='t' y='X'/></figure>\n";
+  auto figs = plot::parse_figures(*load(body));
+  REQUIRE(figs.size() == 1);
+  CHECK(figs[0].caption == "Helix c = 0.464");
+  CHECK(figs[0].note == "0.464 and {loop.d} and {x.y}");  // unknown paths in {} stay literal
+
+  static const engine::Registry registry;
+  engine::LoadOptions options;
+  options.extra_tags = {"figure"};
+  options.overrides = {{"loop.c", "1"}};
+  figs = plot::parse_figures(*engine::load_diagram_text(
+      "<diagram name='figs'>\n" + body + "</diagram>\n", "figs.xml", registry, options));
+  CHECK(figs[0].caption == "Helix c = 1");
+
+  // an unknown dotted ${...} is an error that suggests the path
+  const std::string e = parse_error(
+      "<subsystem id='loop'><param name='c' value='1'/></subsystem>\n"
+      "<figure id='f' caption='${loop.cc}'><series x='t' y='X'/></figure>\n");
+  CHECK(contains(e, "figs.xml:3"));
+  CHECK(contains(e, "\"${loop.cc}\" is not a parameter"));
+  CHECK(contains(e, "did you mean 'loop.c'"));
+}
+
 TEST_CASE("render: the footer names the run and its overrides, the script runs from anywhere") {
   CHECK(plot::footer_text({}) == "");
   CHECK(plot::footer_text({"exp_x", {}}) == "run exp_x \u00b7 parameters as in the file");
