@@ -35,6 +35,7 @@
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
+#include "cli/report.h"
 #include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/datasheet.h"
@@ -60,6 +61,8 @@ constexpr const char* kUsage = R"(usage:
   blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
   blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
+  blocksim report [--out DIR] [--facts FILE]... [--jobs N]
+                                   run every experiment, check SPEC's facts, write DIR/index.html
   blocksim --version | --help
 
 run options:
@@ -436,6 +439,7 @@ int main(int argc, char** argv) {
     if (o.command == "params") return cmd_params(o, reg);
     if (o.command == "rerun") return cmd_rerun(o, reg);
     if (o.command == "draw") return cmd_draw(o, reg);
+    if (o.command == "report") return cli::cmd_report(o);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

@@ -34,7 +34,7 @@ Options parse(int argc, char** argv) {
   o.command = cmd;
   if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
       cmd != "rerun" && cmd != "draw" &&
-      cmd != "plot")
+      cmd != "plot" && cmd != "report")
     throw UsageError("unknown command '" + cmd + "'");
   auto value = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw UsageError(flag + " needs a value");
@@ -112,6 +112,13 @@ Options parse(int argc, char** argv) {
       o.title = value(i, a);
     } else if (cmd == "plot" && !a.empty() && a[0] != '-') {
       o.files.push_back(a);
+    } else if (a == "--facts" && cmd == "report") {
+      o.facts.push_back(value(i, a));
+    } else if (a == "--jobs" && cmd == "report") {
+      const double n = parse_number(a, value(i, a));
+      if (n < 1 || n > 64 || n != static_cast<int>(n))
+        throw UsageError("--jobs expects a whole number in 1..64, got '" + std::string(argv[i]) + "'");
+      o.jobs = static_cast<int>(n);
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -128,6 +135,10 @@ Options parse(int argc, char** argv) {
     if (o.files.empty()) throw UsageError("plot needs one or more RUN.csv files");
     if (o.ys.empty()) throw UsageError("plot needs at least one --y COLUMN");
     if (!o.out) throw UsageError("plot needs -o FILE.png (or .svg)");
+    return o;
+  }
+  if (cmd == "report") {
+    if (!o.file.empty()) throw UsageError("report takes no FILE (use --facts FILE)");
     return o;
   }
   if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");

@@ -41,6 +41,8 @@ struct Options {
   std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
   std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
   std::optional<std::string> title; ///< plot --title TEXT
+  std::vector<std::string> facts;   ///< report --facts FILE (repeatable)
+  std::optional<int> jobs;          ///< report --jobs N: experiments run at a time
   std::vector<std::string> argv;
 };
 
