@@ -41,6 +41,7 @@ add_dependencies(cli_tests blocksim)
 
 add_subdirectory(package)
 add_subdirectory(bad)
+add_subdirectory(report)
 
 option(BLOCKSIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; see scripts/sanitize.sh)" OFF)
 if(BLOCKSIM_FUZZ)
