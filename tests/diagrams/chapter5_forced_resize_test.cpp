@@ -81,10 +81,9 @@ TEST_CASE(
   CHECK(r.col("beta")[0] == doctest::Approx(0.2).epsilon(1e-15));
   CHECK(r.col("dbeta")[0] == doctest::Approx(0.3).epsilon(1e-15));
   CHECK(std::abs(r.col("ddbeta")[0]) <= kRound);
-  CHECK(std::abs(r.col("l")[0] - 0.267903) <= kHalf6);
-  CHECK(std::abs(r.col("dl")[0] - (-0.013728)) <= kHalf6);
-  CHECK(std::abs(r.col("ddl")[0] - (-0.020205)) <= kHalf6);
-  // The typed closed forms give the same numbers (checks S-5..S-8 as typed here).
+  // The run's l, l', l'' at s = 0 against the printed numbers are facts of
+  // diagrams/cobot/facts_ch5.json (Fig. 5.17, ctest report.facts); the typed closed forms give
+  // the same numbers (checks S-5..S-8 as typed here).
   CHECK(std::abs(l_of_s(0) - 0.267903) <= kHalf6);
   CHECK(std::abs(dl_of_s(0) - (-0.013728)) <= kHalf6);
   CHECK(std::abs(ddl_of_s(0) - (-0.020205)) <= kHalf6);
@@ -146,7 +145,6 @@ TEST_CASE(
   const tests::Run& r = forced_run();
   const VectorXd t = r.col("t");
   const double phic_lo[3] = {1.3591, 2.0751, 1.0202}, phic_hi[3] = {1.4036, 2.1089, 1.0883};
-  const double phi0_spec[3] = {1.40070, 2.10889, 1.02024};
   const double change_spec[3] = {6.25510, 6.25302, 6.34189};
   // SPEC's "world change over one turn" is not taken at the last logged row (t = 13.85 s,
   // s = 6.925 m) as SPEC C.1 says: there the change is smaller by phidot * 3 ms ~ 1.3e-3 rad
@@ -169,7 +167,7 @@ TEST_CASE(
     check_printed_max("phi_i^C", sampled_max(phi_c), phic_hi[i - 1], kHalf4);
     // The body-frame angles are no longer constant ("vary more than without resizing").
     CHECK(phi_c.maxCoeff() - phi_c.minCoeff() > 0.03);
-    CHECK(std::abs(phi[0] - phi0_spec[i - 1]) <= kHalf5);
+    // phi_i(0) against SPEC's (1.40070, 2.10889, 1.02024): a fact of facts_ch5.json (Fig. 5.19).
 
     const Extrapolated end = extrapolate(t, phi, phidot, t_spec);
     INFO("world change at t = 13.853 s: " << end.value - phi[0] << " +- " << end.error);

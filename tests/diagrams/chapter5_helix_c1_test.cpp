@@ -161,7 +161,7 @@ TEST_CASE(
     const VectorXd phi_want = VectorXd::Constant(n, phi0) + s / kK;
     CHECK_NEAR(phi_ref, phi_want, tests::kRoundoff);
     CHECK_NEAR(phi, phi_want, kSimTol);
-    CHECK(std::abs(phi[0] - phi0_spec[i - 1]) <= kHalf5);
+    // phi_i(0) against SPEC's printed value: a fact of diagrams/cobot/facts_ch5.json (report.facts).
     // +2 pi per turn: the last row is (s_end - s_last) short of the turn, where the closed
     // form adds (s_end - s_last)/k.
     CHECK(std::abs(phi[n - 1] - phi[0] + (s_end - s[n - 1]) / kK - 2.0 * kPi) <= kRk4Validation);

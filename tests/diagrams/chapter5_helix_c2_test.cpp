@@ -117,7 +117,7 @@ TEST_CASE(
     const VectorXd phi_want = over_s(s, [&](double x) { return phi_c2(i, x); });
     CHECK_NEAR(wcol(r, "phi", i, "_ref"), phi_want, tests::kRoundoff);
     CHECK_NEAR(phi, phi_want, kSimTol);
-    CHECK(std::abs(phi[0] - phi0_spec[i - 1]) <= kHalf5);
+    // phi_i(0) against SPEC's printed value: a fact of diagrams/cobot/facts_ch5.json (report.facts).
 
     // Over the whole turn (t_end, 2.5e-4 s after the last row): world angle +2 pi exactly,
     // body-frame angle -2 pi (theta turns by 4 pi). The end value is extrapolated from the

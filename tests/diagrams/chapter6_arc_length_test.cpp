@@ -46,25 +46,12 @@ TEST_CASE("E-6.1: the run completes over one helix turn with rows every 0.01 s (
   CHECK_NEAR(r.col("s"), VectorXd(kU * t), tests::kRoundoff);
 }
 
-TEST_CASE(
-    "Fig. 6.3: s_hat - s = +0.0697, +0.02295, +0.0033, +0.0006, +0.00004 at t = 0, 1, 3, 5, 8 s") {
+TEST_CASE("Fig. 6.3: s_hat - s at t = 0 is one S-61 step, e0 . T(0)") {
+  // SPEC's printed s_hat - s at t = 0, 1, 3, 5, 8 s (+0.0697, +0.02295, +0.0033, +0.0006,
+  // +0.00004) are facts of diagrams/cobot/facts_ch6.json, checked by ctest report.facts.
   const tests::Run& r = e61_run();
   tests::chapter7::require_completed("E-6.1", r);
   const VectorXd err = r.col("s_hat_err");
-  struct Printed {
-    double t, value, half;  // half a unit of the last printed digit
-  };
-  // SPEC 6 Fig. 6.3 [P-4][V]; t = 1 s to five decimals from SPEC C.5 (0.02295, not 0.0230).
-  const Printed printed[] = {{0.0, 0.0697, 5e-5},
-                             {1.0, 0.02295, 5e-6},
-                             {3.0, 0.0033, 5e-5},
-                             {5.0, 0.0006, 5e-5},
-                             {8.0, 0.00004, 5e-6}};
-  for (const Printed& p : printed) {
-    const int row = tests::chapter7::row_at(r, p.t);
-    INFO("t = " << p.t << " s: s_hat - s = " << err[row] << ", SPEC " << p.value);
-    CHECK_NEAR(err[row], p.value, tests::Tol{p.half, 0.0});
-  }
   // Closed form at t = 0: one S-61 step from s^(0) = 0 with R_c = R(0) + e0 gives
   // s_hat = (R_c - R(0)) . T(0) = e0 . T(0) = (-0.05 a + 0.10 c) / k = 0.069666...
   CHECK_NEAR(err[0], kE0.dot(helix(0.0, kC).T), tests::kRoundoff);

@@ -3,6 +3,9 @@
 // reading that fits Fig. 7.15/7.16, ER-17) and H-b c = 0.464 as printed
 // (exp_7_3_helix_c0464.xml); both with G3 = +10 (ER-16), l_ref = 0.22 m, R0 = (0.4348,
 // 0.1621, 0.3509), l0 = 0.2 m, pushed +0.4 m then pulled back 0.4 m at 0.1 m/s (P-8).
+// SPEC's printed numbers (s*, |dR|, R(s*), l after 0.4 m, the Fig. 7.15 angles) are facts of
+// diagrams/cobot/facts_ch7.json, checked once by ctest report.facts; this file checks the runs
+// against references computed here (Newton's nearest point, the closed-form body angles).
 
 #include <algorithm>
 #include <cmath>
@@ -62,19 +65,13 @@ TEST_CASE("E-7.3H: s_hat at t = 0 is the nearest point s* = 0.38800 (c = 1), 0.3
     const double s0 = r.col("s_hat")[0];
     CHECK_NEAR(Vector3d(r.col("X")[0], r.col("Y")[0], r.col("theta")[0]), kR0, tests::kRoundoff);
     CHECK_NEAR(r.col("l")[0], 0.2, tests::kRoundoff);
-    // SPEC 5.3 (printed to 5 decimals) and an independent Newton iteration (init_iterations
-    // = 50 leaves rho^51 of the start error, rho <= 0.14: roundoff).
-    CHECK_NEAR(s0, c.s_star, kPrinted5);
+    // An independent Newton iteration (init_iterations = 50 leaves rho^51 of the start error,
+    // rho <= 0.14: roundoff), started at SPEC's printed s*.
     CHECK_NEAR(s0, nearest(kR0, c.c, c.s_star), tests::Tol{1e-12, 0.0});
     const Vector3d R_ref(r.col("X_ref")[0], r.col("Y_ref")[0], r.col("theta_ref")[0]);
     CHECK_NEAR(R_ref, helix(s0, c.c).R, tests::kRoundoff);
-    CHECK_NEAR((kR0 - R_ref).norm(), c.dR0, kPrinted5);
     CHECK_NEAR((kR0 - R_ref).dot(helix(s0, c.c).T), 0.0, tests::kRoundoff);  // foot point
   }
-  // H-b: R(s*) = (0.39381, 0.24537, 0.25855), SPEC 5.3.
-  const tests::Run& b = helix_c0464_run();
-  CHECK_NEAR(Vector3d(b.col("X_ref")[0], b.col("Y_ref")[0], b.col("theta_ref")[0]),
-             Vector3d(0.39381, 0.24537, 0.25855), kPrinted5);
 }
 
 TEST_CASE("E-7.3H, Appendix B / Fig. 7.17: l = 0.2130 (c = 1) and 0.2225 (c = 0.464) after 0.4 m") {
@@ -89,19 +86,17 @@ TEST_CASE("E-7.3H, Appendix B / Fig. 7.17: l = 0.2130 (c = 1) and 0.2225 (c = 0.
     MESSAGE(name << ": l at t = 4 s = " << r.col("l")[k]
                  << ", |dR| at t = 0, 4, 8 s = " << workspace_error(r)[0] << ", "
                  << workspace_error(r)[k] << ", " << workspace_error(r)[t.size() - 1]);
-    CHECK_NEAR(r.col("l")[k], c.l_after, kClosed);
+    // l after 0.4 m against SPEC (c.l_after) and l_ref = 0.22: facts of facts_ch7.json.
     // The push (P-8): +0.1 m/s before t = 4 s, -0.1 m/s from the switch on.
     const VectorXd U = r.col("U_push");
     CHECK(U[k - 1] == kPush);
     CHECK(U[k + 1] == -kPush);
-    CHECK_NEAR(r.col("l_ref"), VectorXd::Constant(t.size(), kLref), tests::kExact);
   }
 }
 
 TEST_CASE(
     "Fig. 7.15: reference body angles constant (1.40429, 2.01354, 1.18837) for c = 1, varying for "
     "c = 0.464") {
-  const double printed[3] = {1.40429, 2.01354, 1.18837};  // SPEC 6 Fig. 7.15 [D], l = 0.22
   for (const Case& c : kCases) {
     const tests::Run& r = c.run();
     require_completed(c.name, r);
@@ -120,10 +115,8 @@ TEST_CASE(
       const double range = phi_ref.maxCoeff() - phi_ref.minCoeff();
       MESSAGE(name << ": phi" << i + 1 << "_ref in [" << phi_ref.minCoeff() << ", "
                    << phi_ref.maxCoeff() << "]");
-      if (c.c == 1.0) {
-        CHECK_NEAR(phi_ref, VectorXd::Constant(phi_ref.size(), printed[i]), kPrinted5);
-        CHECK(range <= tests::kRoundoff.abs);
-      } else {
+      // c = 1: constant and equal to SPEC's printed angles, facts of facts_ch7.json (Fig. 7.15).
+      if (c.c != 1.0) {
         // s_hat covers 0.37..0.78 m: the c = 0.464 reference turns by tenths of a radian.
         CHECK(range > 0.1);
       }
@@ -152,7 +145,6 @@ TEST_CASE("E-7.3H pulled back: the workspace error stays small on the return leg
   // s_hat returns to its start when the robot is pulled back over the same distance (c = 1:
   // the robot is within 1.3 mm of the path, so the foot point moves with the push).
   const tests::Run& a = helix_c1_run();
-  const VectorXd s = a.col("s_hat");
-  CHECK(std::abs(s[s.size() - 1] - s[0]) < 1e-3);
+  const VectorXd s = a.col("s_hat");  // |s_hat(8 s) - s_hat(0)| < 1e-3: a fact of facts_ch7.json
   CHECK(std::abs(s[row_at(a, 4.0)] - s[0] - 0.4) < 1e-3);
 }

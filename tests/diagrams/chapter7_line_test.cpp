@@ -3,7 +3,9 @@
 // SPEC A.5 sign test of G3 on the line (the same file pushed 1 m, G3 = +10 and -10).
 // Expected values: SPEC's printed numbers (Appendix B, A.5, section 6) compared with
 // kClosedLoop = 1e-3 (SPEC C.3), or exact facts of the line S-57 (R = [0.464, s, 0],
-// T = [0, 1, 0]: S-61 returns s_hat = Y exactly).
+// T = [0, 1, 0]: S-61 returns s_hat = Y exactly). SPEC's numbers about exp_7_3_line.xml as it is
+// are facts of diagrams/cobot/facts_ch7.json, checked once by ctest report.facts; this file
+// keeps the variants (1 m push, G3 = -10) and what is checked against closed forms.
 
 #include <algorithm>
 #include <cmath>
@@ -43,10 +45,9 @@ TEST_CASE("E-7.3L: initial pose, initial errors (SPEC 5.3 [D]) and the push Y = 
   CHECK_NEAR(r.col("theta")[0], kTheta0, tests::kRoundoff);
   CHECK_NEAR(r.col("l")[0], kL0, tests::kRoundoff);
   CHECK_NEAR(r.col("s_hat")[0], kY0, tests::kRoundoff);
-  CHECK_NEAR(r.col("X_ref")[0] - r.col("X")[0], 0.0104, tests::kRoundoff);
-  CHECK_NEAR(r.col("Y_ref")[0] - r.col("Y")[0], 0.0, tests::kRoundoff);
-  CHECK_NEAR(r.col("theta_ref")[0] - r.col("theta")[0], -0.0339, tests::kRoundoff);
-  CHECK_NEAR(r.col("l_err")[0], kL0 - kLref, tests::kRoundoff);  // l - l_ref = -dl
+  // The initial errors dX = +0.0104, dtheta = -0.0339, dY = 0, dl = -0.026 are facts of
+  // diagrams/cobot/facts_ch7.json (Fig. 7.6, 7.7), checked by ctest report.facts.
+  CHECK_NEAR(r.col("l_err")[0], -(r.col("l_ref")[0] - r.col("l")[0]), tests::kRoundoff);
   // The push (P-8): U_push = 0.1 m/s; on the line T = (0, 1, 0), so the plant's speed
   // U = T . R_dot = U_push gives Ydot = 0.1 exactly: Y = Y0 + 0.1 t, integrated by CVODE
   // (a constant rate: only the error control's tolerance, solver_tol(1e-8, 1e-10)).
@@ -56,67 +57,45 @@ TEST_CASE("E-7.3L: initial pose, initial errors (SPEC 5.3 [D]) and the push Y = 
              tests::solver_tol(1e-8, 1e-10));
 }
 
-TEST_CASE(
-    "E-7.3L, Appendix B expected results after 0.4 m: X = 0.4601, theta = 0.0130, l = 0.2072") {
+TEST_CASE("E-7.3L after 0.4 m: the size has moved from 0.226 toward 0.2 (Fig. 7.11)") {
+  // Appendix B's X = 0.4601, theta = 0.0130, l = 0.2072 at t = 4 s, and the residual size error,
+  // are facts of diagrams/cobot/facts_ch7.json (Fig. 7.8, 7.11), checked by ctest report.facts.
   const tests::Run& r = line_run();
   require_completed("E-7.3L", r);
   const int k = row_at(r, 4.0);
   MESSAGE("E-7.3L at t = 4 s: X = " << r.col("X")[k] << ", theta = " << r.col("theta")[k]
                                     << ", l = " << r.col("l")[k]);
-  CHECK_NEAR(r.col("X")[k], 0.4601, kClosed);
-  CHECK_NEAR(r.col("theta")[k], 0.0130, kClosed);
-  CHECK_NEAR(r.col("l")[k], 0.2072, kClosed);
-  // Fig. 7.11 [T]: the size moves from 0.226 toward 0.2 and still has an error after 0.4 m.
-  CHECK(r.col("l")[k] > kLref + 0.005);
   CHECK(r.col("l")[k] < kL0 - 0.01);
 }
 
-TEST_CASE("Fig. 7.8: Y equals Y_ref at every row, X_ref = 0.464, theta_ref = 0 (S-61 on a line)") {
+TEST_CASE("Fig. 7.8: theta is brought toward the reference (half its start error after 0.4 m)") {
+  // Y = Y_ref = s_hat at every row, X_ref = 0.464, theta_ref = 0, l_ref = 0.2 and X brought to
+  // half its start error are facts of diagrams/cobot/facts_ch7.json (Fig. 7.6-7.8).
   const tests::Run& r = line_run();
   require_completed("E-7.3L", r);
-  const VectorXd Y = r.col("Y");
-  const auto n = Y.size();
-  // The rows are sample hits (0.01 s = 10 periods), where the held R_c is the plant's R.
-  CHECK_NEAR(r.col("Y_ref"), Y, tests::kRoundoff);
-  CHECK_NEAR(r.col("s_hat"), Y, tests::kRoundoff);
-  CHECK_NEAR(r.col("X_ref"), VectorXd::Constant(n, kA), tests::kExact);
-  CHECK_NEAR(r.col("theta_ref"), VectorXd::Zero(n), tests::kExact);
-  CHECK_NEAR(r.col("l_ref"), VectorXd::Constant(n, kLref), tests::kExact);
-  // Fig. 7.8 [T]: X and theta are brought toward the reference.
   const int k = row_at(r, 4.0);
-  CHECK(std::abs(r.col("X")[k] - kA) < 0.5 * std::abs(kX0 - kA));
   CHECK(std::abs(r.col("theta")[k]) < 0.5 * kTheta0);
 }
 
-TEST_CASE(
-    "Fig. 7.9: reference angles pi/2, max world deviation (0.061, 0.038, 0.073) rad, wheel 2 "
-    "smallest") {
+TEST_CASE("Fig. 7.9: body-frame angles are the world angles minus theta (S-67)") {
   const tests::Run& r = line_run();
   require_completed("E-7.3L", r);
   const VectorXd theta = r.col("theta");
-  const auto n = theta.size();
-  // SPEC 6 Fig. 7.9 [P-7][V]; the numbers are deviations of the world angles phi_i from pi/2.
-  const double spec[3] = {0.061, 0.038, 0.073};
+  // SPEC 6 Fig. 7.9 [P-7][V]: the max deviations (0.061, 0.038, 0.073) of the world angles from
+  // pi/2, the pi/2 reference and wheel 2 deviating least are facts of facts_ch7.json.
   double world[3], body[3];
   for (int i = 1; i <= 3; ++i) {
     CAPTURE(i);
-    // Reference: every wheel's nominal angle is pi/2 (E' = 0 on the line) and theta_ref = 0,
-    // so the body-frame reference phi_i^C,ref = pi/2 - 0 is constant (Fig. 7.9 crosses).
-    CHECK_NEAR(r.col(col_i("phi", i, "_ref")), VectorXd::Constant(n, kPi / 2), tests::kRoundoff);
     const VectorXd phi_w = r.col(col_i("phi", i, "_world"));
     const VectorXd phi_c = r.col(col_i("phi", i));
     // Body frame = world - theta (S-67; no wrapping needed: all angles near pi/2).
     CHECK_NEAR(phi_c, VectorXd(phi_w - theta), tests::kRoundoff);
     world[i - 1] = (phi_w.array() - kPi / 2).abs().maxCoeff();
     body[i - 1] = (phi_c.array() - kPi / 2).abs().maxCoeff();
-    CHECK_NEAR(world[i - 1], spec[i - 1], kClosed);
   }
   MESSAGE("Fig. 7.9: max |phi_i - pi/2| world = (" << world[0] << ", " << world[1] << ", "
                                                    << world[2] << "), body frame = (" << body[0]
                                                    << ", " << body[1] << ", " << body[2] << ")");
-  // [T] wheels 1 and 3 deviate more than wheel 2 (its slide is parallel to its motion).
-  CHECK(world[1] < world[0]);
-  CHECK(world[1] < world[2]);
 }
 
 TEST_CASE(
