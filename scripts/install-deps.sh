@@ -16,6 +16,7 @@ PACKAGES=(
   gnuplot-nox
   libmatio-dev python3-scipy
   graphviz
+  chromium
   python3-dev pybind11-dev python3-numpy python3-pytest
 )
 for group in "$@"; do

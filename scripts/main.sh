@@ -5,6 +5,8 @@
 #   results/arm/      every experiment of the KUKA chapter (diagrams/arm/exp_*.xml)
 #   results/figures/<run>/  every figure they declare (PNG + SVG + the gnuplot script), one
 #                     folder per run so that no run overwrites another's figures
+#   results/report/   the conformance report: index.html (every thesis figure, its block
+#                     picture, SPEC's facts checked), fails when a fact fails
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -21,3 +23,5 @@ for exp in diagrams/arm/exp_*.xml; do
   "$BLOCKSIM" run "$exp" --out results/arm --figures results/figures --quiet
 done
 echo "main: $(ls results/cobot/*.csv | wc -l) experiments, $(ls results/figures/*/*.png | wc -l) figures in $(pwd)/results"
+echo "main: conformance report"
+"$BLOCKSIM" report --out results/report
