@@ -31,6 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+/// A report folder's marker: `blocksim report --out DIR` replaces DIR's runs/, figures/ and
+/// diagrams/ only when DIR is new, empty or carries it.
+constexpr const char* kMarker = ".blocksim-report";
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -265,8 +269,21 @@ int cmd_report(const Options& o) {
     for (const char* dir : {"diagrams/cobot", "diagrams/arm"})
       for (const auto& e : experiments_in(dir)) add_exp(e);
 
-  // Start from empty output folders of our own (never the whole DIR the user named).
+  // Start from empty output folders of our own (never the whole DIR the user named), and only
+  // in a folder that is new, empty or an earlier report (its marker file): `--out results`
+  // must not delete results/figures.
+  {
+    std::error_code ec;
+    const bool fresh = !fs::exists(out) || fs::is_empty(out, ec);
+    if (!fresh && !fs::exists(out / kMarker))
+      throw std::runtime_error("report: " + out.string() +
+                               " is not empty and holds no earlier report (no " + kMarker +
+                               "): give --out a new or empty folder");
+  }
   for (const char* sub : {"runs", "figures", "diagrams"}) fs::remove_all(out / sub);
+  fs::create_directories(out);
+  engine::write_file_atomic((out / kMarker).string(),
+                            "written by blocksim report; the folder may be replaced by the next report\n");
   fs::create_directories(out / "runs");
   fs::create_directories(out / "figures");
   fs::create_directories(out / "diagrams");

@@ -176,3 +176,23 @@ TEST_CASE("report: a malformed facts file is an error naming the file and the el
   CHECK(r.out.find("unknown member \"tolerance\"") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("report: --out must be new, empty or an earlier report (it replaces runs/, figures/)") {
+  const fs::path dir = fresh_dir("out_dir");
+  const std::string exp = tests::source_path("diagrams/arm/exp_2_2_cuboid_transform.xml");
+  write(dir / "facts_t.json", facts_file(exp, kRight));
+  fs::create_directories(dir / "results" / "figures");
+  write(dir / "results" / "figures" / "keep.png", "not a report's");
+  const Result r = blocksim("report --facts " + (dir / "facts_t.json").string() + " --out " +
+                            (dir / "results").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("is not empty and holds no earlier report") != std::string::npos);
+  CHECK(fs::exists(dir / "results" / "figures" / "keep.png"));
+  // An earlier report is replaced.
+  const std::string again = "report --facts " + (dir / "facts_t.json").string() + " --out " +
+                            (dir / "report").string();
+  CHECK(blocksim(again).status == 0);
+  CHECK(blocksim(again).status == 0);
+  CHECK(fs::exists(dir / "report" / "index.html"));
+  fs::remove_all(dir);
+}
