@@ -316,7 +316,7 @@ int cmd_report(const Options& o) {
       jobs.push_back(std::move(j));
       pictures[key] = p;
     }
-  const int parallel = std::max(1, o.jobs.value_or(2));
+  const int parallel = std::max(1, o.report_jobs.value_or(2));
   if (!o.quiet)
     std::cout << "report: " << exps.size() << " experiments, " << pictures.size()
               << " diagram pictures, " << parallel << " at a time\n" << std::flush;
