@@ -123,7 +123,7 @@ TEST_CASE("report: a wrong fact and an unknown column fail, on the page and in t
   fs::remove_all(dir);
 }
 
-TEST_CASE("report: a failed experiment fails its facts and is marked; the page is still written") {
+TEST_CASE("report: a failed experiment fails its facts and is marked, the page is still written") {
   const fs::path dir = fresh_dir("failed_run");
   write(dir / "exp_broken.xml",
         "<diagram name='exp_broken' t_end='1' solver='rk4' step='0.01' output_step='0.01'>\n"
