@@ -164,6 +164,12 @@ tr.fail td.result { background: #f8d0d0; color: #8b0000; font-weight: bold; }
 img.diagram { max-width: 100%; max-height: 520px; border: 1px solid #ddd; background: #fff; }
 blockquote { margin: 0.5em 0; padding: 0.3em 0.9em; border-left: 4px solid #9ab; background: #f6f8fa; }
 .why { color: #555; font-size: 0.85em; }
+table.facts { width: 100%; }
+td.tol { min-width: 12em; max-width: 26em; }
+.tolv { font-family: monospace; white-space: nowrap; }
+td.metric { max-width: 24em; }
+td.metric code { overflow-wrap: anywhere; }
+td.result { text-align: center; }
 .missing { color: #8b0000; font-weight: bold; }
 ul.toc { columns: 3; font-size: 0.9em; }
 code { font-size: 0.9em; }
@@ -512,9 +518,10 @@ int cmd_report(const Options& o) {
             << (fig.experiments.size() > 1 ? " <span class=\"meta\">(" + esc(e.stem) + ")</span>" : "")
             << "</td><td class=\"num\">" << (fa.compare == "near" ? "" : esc(fa.compare) + " ")
             << num(fa.spec_value) << "</td><td class=\"num\">"
-            << (r.result.evaluated ? num(r.result.measured) : "—") << "</td><td class=\"num\">"
-            << esc(describe_tolerance(fa)) << "<div class=\"why\">" << esc(fa.why) << "</div></td>"
-            << "<td><code>" << esc(fa.metric) << "</code>"
+            << (r.result.evaluated ? num(r.result.measured) : "—") << "</td><td class=\"tol\">"
+            << "<span class=\"tolv\">" << esc(describe_tolerance(fa)) << "</span><div class=\"why\">"
+            << esc(fa.why) << "</div></td>"
+            << "<td class=\"metric\"><code>" << esc(fa.metric) << "</code>"
             << (r.result.error.empty() ? "" : "<div class=\"missing\">" + esc(r.result.error) + "</div>")
             << "</td><td class=\"result\">" << (r.result.pass ? "pass" : "FAIL") << "</td></tr>\n";
         }
