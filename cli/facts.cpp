@@ -183,8 +183,9 @@ FactsFile load_facts(const std::string& path) {
       fig.diagram = resolve(dir, diagram, rf, "diagram");
     else if (!fig.experiments.empty())
       fig.diagram = fig.experiments.front();
-    else
-      rf.fail("a figure needs \"experiments\" or a \"diagram\"");
+    fig.note = rf.str("note", false);
+    if (fig.diagram.empty() && fig.note.empty())
+      rf.fail("a figure needs \"experiments\", a \"diagram\" or a \"note\" saying why it has neither");
     if (const auto d = rf.num("depth")) {
       if (*d < 0 || *d != std::floor(*d)) rf.fail("\"depth\" must be a whole number >= 0");
       fig.depth = static_cast<int>(*d);

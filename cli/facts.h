@@ -15,6 +15,8 @@
 //                                    // first experiment; depth as `blocksim draw --depth`)
 //         "spec": { "section": "6, Fig 5.9", "text": "SPEC's description, condensed" },
 //         "errata": ["ER-11"], "proposals": ["P-2"],
+//         "note": "...",             // optional remark; a figure with neither experiments nor
+//                                    // diagram (an illustration, the hardware) needs one
 //         "facts": [ {
 //             "statement": "max |r_1,s - r_1,r| (integrated = reference wheel path)",
 //             "tag": "[V]",
@@ -62,6 +64,7 @@ struct FigureEntry {
   std::optional<int> depth;
   std::string spec_section, spec_text;
   std::vector<std::string> errata, proposals;
+  std::string note;  ///< "note": what the project does with a figure it does not simulate
   std::vector<Fact> facts;
 };
 

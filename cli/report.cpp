@@ -308,6 +308,7 @@ int cmd_report(const Options& o) {
   };
   for (const auto& f : files)
     for (const auto& fig : f.figures) {
+      if (fig.diagram.empty()) continue;  // a figure the project does not simulate
       const std::string key = picture_key(fig);
       if (pictures.count(key)) continue;
       const std::string name =
@@ -476,8 +477,10 @@ int cmd_report(const Options& o) {
         }
       }
       const std::string key = fig.diagram + (fig.depth ? "#" + std::to_string(*fig.depth) : "");
-      const Picture& pic = pictures.at(key);
-      if (jobs[pic.job].status == 0 && fs::exists(out / pic.rel)) {
+      const auto pit = pictures.find(key);
+      if (pit == pictures.end()) {
+        // no diagram: the note says why
+      } else if (const Picture& pic = pit->second; jobs[pic.job].status == 0 && fs::exists(out / pic.rel)) {
         h << "<figure><a href=\"" << url(pic.rel) << "\"><img class=\"diagram\" src=\"" << url(pic.rel)
           << "\" alt=\"block diagram of " << esc(fig.diagram) << "\"></a><figcaption class=\"meta\">"
           << "block diagram: <code>" << esc(fig.diagram) << "</code>"
@@ -486,12 +489,13 @@ int cmd_report(const Options& o) {
       } else {
         h << "<p class=\"missing\">block picture of " << esc(fig.diagram) << " not drawn: "
           << esc(tail_lines(read_text_file((out / "diagrams").string() + "/" +
-                                           fs::path(pic.rel).stem().string() + ".log"), 3))
+                                           fs::path(pit->second.rel).stem().string() + ".log"), 3))
           << "</p>\n";
       }
       h << "</div>\n";
       h << "<blockquote><b>SPEC " << esc(fig.spec_section) << ":</b> " << esc(fig.spec_text)
         << "</blockquote>\n";
+      if (!fig.note.empty()) h << "<p class=\"note\"><b>Note:</b> " << esc(fig.note) << "</p>\n";
       if (!fig.errata.empty() || !fig.proposals.empty()) {
         h << "<p><b>Errata and proposals that apply:</b></p>\n<ul>\n";
         auto item = [&](const std::string& id) {
@@ -506,7 +510,8 @@ int cmd_report(const Options& o) {
       }
       if (rs.empty()) {
         h << "<p class=\"meta\">SPEC states no numeric fact for this figure that a run can check"
-          << (fig.experiments.empty() ? " (a block diagram: compare the picture)" : "") << ".</p>\n";
+          << (fig.experiments.empty() && !fig.diagram.empty() ? " (a block diagram: compare the picture)" : "")
+          << ".</p>\n";
       } else {
         h << "<table class=\"facts\">\n<tr><th>SPEC statement</th><th>SPEC value</th>"
              "<th>measured</th><th>tolerance</th><th>metric</th><th>result</th></tr>\n";
