@@ -39,6 +39,7 @@
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
+#include "cli/report.h"
 #include "cli/sweep_cmd.h"
 #include "plot/overlay.h"
 #include "engine/compile.h"
@@ -68,6 +69,8 @@ constexpr const char* kUsage = R"(usage:
   blocksim sweep FILE --vary PATH=V1,V2,...|PATH=A:STEP:B... --out DIR [sweep options]
                                    run every point of a parameter grid; DIR/sweep.csv lists them
   blocksim sweep-merge DIR... [--out DIR]  merge the manifests of sweep --shard runs
+  blocksim report [--out DIR] [--facts FILE]... [--jobs N]
+                                   run every experiment, check SPEC's facts, write DIR/index.html
   blocksim --version | --help
 
 run options:
@@ -447,6 +450,7 @@ int main(int argc, char** argv) {
       return cli::cmd_sweep(o, g_stop);
     }
     if (o.command == "sweep-merge") return cli::cmd_sweep_merge(o);
+    if (o.command == "report") return cli::cmd_report(o);
     if (o.command == "blocks") return cmd_blocks(o, reg);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";

@@ -46,6 +46,8 @@ struct Options {
   bool zip = false;                  ///< sweep --zip
   int jobs = 1;                      ///< sweep --jobs N (0: hardware threads)
   std::optional<std::pair<int, int>> shard;  ///< sweep --shard K/N (1-based K)
+  std::vector<std::string> facts;   ///< report --facts FILE (repeatable)
+  std::optional<int> report_jobs;   ///< report --jobs N: experiments run at a time
   std::vector<std::string> argv;
 };
 
