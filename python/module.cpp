@@ -7,21 +7,29 @@
 
 #include <Python.h>
 
+#include <algorithm>
 #include <atomic>
-#include <cctype>
-#include <filesystem>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "blocks/register_all.h"
 #include "blocksim/blocksim.h"
+#include "blocksim/sweep.h"
+#include "engine/metrics.h"
 #include "engine/output.h"
 #include "engine/registry.h"
 #include "engine/run_record.h"
+#include "engine/text.h"
 #ifdef BLOCKSIM_HAVE_MATIO
 #include "cli/mat_output.h"
 #endif
@@ -32,6 +40,8 @@ namespace {
 
 PyObject* g_diagram_error = nullptr;
 PyObject* g_simulation_error = nullptr;
+PyObject* g_metric_error = nullptr;
+PyObject* g_sweep_error = nullptr;
 
 const engine::Registry& registry() {
   static const engine::Registry reg = [] {
@@ -123,26 +133,104 @@ std::string expression_of(const py::handle& v) {
   }
 }
 
-std::vector<std::pair<std::string, std::string>> sets_of(const py::object& set) {
-  std::vector<std::pair<std::string, std::string>> out;
+using Pairs = std::vector<std::pair<std::string, std::string>>;
+
+Pairs sets_of(const py::object& set) {
+  Pairs out;
   if (set.is_none()) return out;
   for (auto kv : set.cast<py::dict>())
     out.emplace_back(kv.first.cast<std::string>(), expression_of(kv.second));
   return out;
 }
 
-// Default run name as the CLI builds it (cli/main.cpp default_run_name).
-std::string run_name_of(const std::string& file,
-                        const std::vector<std::pair<std::string, std::string>>& sets) {
-  std::string name = std::filesystem::path(file).stem().string();
-  std::string tail;
-  for (const auto& [k, v] : sets) tail += "__" + k + "=" + v;
-  for (char& c : tail)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
-          c == '+' || c == '-'))
-      c = '_';
-  if (tail.size() > 120) tail = tail.substr(0, 100) + "__" + std::to_string(std::hash<std::string>{}(tail));
-  return name + tail;
+// The run settings a Python call may override, each with the `blocksim run` flag that sets it:
+// one table for reading the keyword arguments and for writing the record's argv.
+struct SettingField {
+  const char* key;
+  const char* flag;
+  std::optional<double> engine::SimSettings::*number;
+  std::optional<std::string> engine::SimSettings::*text;
+};
+constexpr SettingField kSettingFields[] = {
+    {"t_end", "--t-end", &engine::SimSettings::t_end, nullptr},
+    {"solver", "--solver", nullptr, &engine::SimSettings::solver},
+    {"rtol", "--rtol", &engine::SimSettings::rtol, nullptr},
+    {"atol", "--atol", &engine::SimSettings::atol, nullptr},
+    {"output_step", "--output-step", &engine::SimSettings::output_step, nullptr},
+    {"max_step", "--max-step", &engine::SimSettings::max_step, nullptr},
+    {"step", "--step", &engine::SimSettings::step, nullptr},
+    {"restart", "--restart", nullptr, &engine::SimSettings::restart},
+    {"linear_solver", "--linear-solver", nullptr, &engine::SimSettings::linear_solver},
+};
+
+// Keyword arguments (None: the file's setting) as SimSettings; an unknown key is a TypeError.
+engine::SimSettings settings_of(const py::dict& kw) {
+  engine::SimSettings s;
+  for (auto kv : kw) {
+    const auto key = kv.first.cast<std::string>();
+    const SettingField* f = nullptr;
+    for (const auto& c : kSettingFields)
+      if (key == c.key) f = &c;
+    if (!f) {
+      std::vector<std::string> known;
+      for (const auto& c : kSettingFields) known.emplace_back(c.key);
+      throw py::type_error("unknown run setting '" + key + "' (known: " + engine::text::list(known) + ")");
+    }
+    if (kv.second.is_none()) continue;
+    if (f->number)
+      s.*(f->number) = kv.second.cast<double>();
+    else
+      s.*(f->text) = kv.second.cast<std::string>();
+  }
+  return s;
+}
+
+// The `blocksim run` command line that repeats a run: file, --set for every override, a flag
+// for every setting given.
+std::vector<std::string> run_argv(const std::string& file, const Pairs& sets,
+                                  const engine::SimSettings& s) {
+  std::vector<std::string> argv{"run", file};
+  for (const auto& [k, v] : sets) {
+    argv.push_back("--set");
+    argv.push_back(k + "=" + v);
+  }
+  for (const auto& f : kSettingFields) {
+    if (f.number && s.*(f.number)) argv.insert(argv.end(), {f.flag, engine::format_double(*(s.*(f.number)))});
+    if (f.text && s.*(f.text)) argv.insert(argv.end(), {f.flag, *(s.*(f.text))});
+  }
+  return argv;
+}
+
+// A finished run of `m` as a Result: the log and the record `blocksim run` would write.
+ResultPtr make_output(const blocksim::Model& m, const std::string& file, engine::RunResult run,
+                      const std::string& run_name, const engine::SimSettings& s,
+                      const std::string& start_time, const engine::MetadataExtras& more = {}) {
+  auto out = std::make_shared<RunOutput>();
+  out->result = std::move(run);
+  out->compiled = m.compiled();
+  out->run_name = run_name;
+  const Pairs& sets = m.overrides();
+  engine::RecordInfo info;
+  info.run_name = run_name;
+  info.start_time = start_time;
+  info.argv = run_argv(file, sets, s);
+  info.overrides = sets;
+  std::string cmdline = "blocksim";
+  for (const auto& a : info.argv) cmdline += " " + a;
+  engine::MetadataExtras extras{{"command", cmdline}};
+  extras.insert(extras.end(), more.begin(), more.end());
+  const auto fields = engine::record_fields(m.diagram(), info);
+  out->json = engine::metadata_json(*out->compiled, out->result, extras, fields);
+  std::string ov;
+  for (const auto& [k, v] : sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
+  const std::string method =
+      engine::resolve_settings(m.diagram().settings, s, file).solver.method;
+  out->record = {{"diagram", out->compiled->file}, {"name", out->compiled->name},
+                 {"run_name", run_name}, {"blocksim_version", engine::blocksim_version()},
+                 {"source_commit", engine::blocksim_source_commit()}, {"start_time", start_time},
+                 {"completed", out->result.completed ? "true" : "false"},
+                 {"solver", method}, {"overrides", ov}, {"json", out->json}};
+  return out;
 }
 
 struct PyModel {
@@ -150,100 +238,173 @@ struct PyModel {
   std::string file;
 };
 
-py::object run_model(const PyModel& pm, std::optional<double> t_end, std::optional<std::string> solver,
-                     std::optional<double> rtol, std::optional<double> atol,
-                     std::optional<double> output_step, std::optional<double> max_step,
-                     std::optional<double> step, const py::object& set, bool raise_on_error) {
-  const auto extra = sets_of(set);
-  blocksim::Model m = pm.model;  // shares the compiled model; set() below swaps in a new one
-  for (const auto& [k, v] : extra) m.set(k, v);
-  engine::SimSettings s;
-  s.t_end = t_end;
-  s.solver = solver;
-  s.rtol = rtol;
-  s.atol = atol;
-  s.output_step = output_step;
-  s.max_step = max_step;
-  s.step = step;
-  const engine::RunSettings rs = engine::resolve_settings(m.diagram().settings, s, pm.file);
+// Runs `work` with the GIL released on a thread of its own while this (the calling) thread
+// polls Python's signal handlers every 50 ms: Ctrl-C sets `stop` (the work stops early) and
+// leaves the KeyboardInterrupt fetched in `*pending` (null when none). Any exception of the
+// work is rethrown here once the GIL is back.
+void run_interruptible(const std::function<void()>& work, std::atomic<bool>& stop,
+                       PyObject* pending[3]) {
+  std::mutex mu;
+  std::condition_variable cv;
+  bool finished = false;
+  std::exception_ptr error;
+  {
+    py::gil_scoped_release release;
+    std::thread runner([&] {
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      finished = true;
+      cv.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mu);
+    while (!finished) {
+      cv.wait_for(lock, std::chrono::milliseconds(50));
+      if (finished || stop.load()) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) {
+          PyErr_Fetch(&pending[0], &pending[1], &pending[2]);
+          stop.store(true);
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    runner.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
 
-  auto out = std::make_shared<RunOutput>();
-  out->compiled = m.compiled();
-  auto all_sets = m.overrides();
-  out->run_name = run_name_of(pm.file, all_sets);
+// Raise the fetched KeyboardInterrupt with `attr` = `value` attached.
+[[noreturn]] void raise_pending(PyObject* pending[3], const char* attr, const py::object& value) {
+  PyErr_NormalizeException(&pending[0], &pending[1], &pending[2]);
+  if (pending[1]) PyObject_SetAttrString(pending[1], attr, value.ptr());
+  PyErr_Restore(pending[0], pending[1], pending[2]);
+  throw py::error_already_set();
+}
+
+py::object run_model(const PyModel& pm, const py::dict& settings, const py::object& set,
+                     bool raise_on_error) {
+  const engine::SimSettings s = settings_of(settings);
+  blocksim::Model m = pm.model;  // shares the compiled model; set() below swaps in a new one
+  for (const auto& [k, v] : sets_of(set)) m.set(k, v);
+  const engine::RunSettings rs = engine::resolve_settings(m.diagram().settings, s, pm.file);
   const std::string start_time = engine::utc_now_iso8601();
 
   std::atomic<bool> stop{false};
-  PyObject *etype = nullptr, *evalue = nullptr, *etb = nullptr;
-  {
-    engine::Simulation sim(out->compiled, rs);
-    sim.set_stop_flag(&stop);
-    // Ctrl-C: Python's C handler only sets a flag; poll it with the GIL taken back briefly.
-    sim.set_progress([&](double, double) {
-      if (stop.load()) return;
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) {
-        PyErr_Fetch(&etype, &evalue, &etb);
-        stop.store(true);
-      }
-    });
-    py::gil_scoped_release release;
-    out->result = sim.run();
-  }
+  PyObject* pending[3] = {nullptr, nullptr, nullptr};
+  engine::RunResult run;
+  run_interruptible(
+      [&] {
+        engine::Simulation sim(m.compiled(), rs);
+        sim.set_stop_flag(&stop);
+        run = sim.run();
+      },
+      stop, pending);
 
-  // The record, as `blocksim run` writes it; argv is the equivalent command line.
-  engine::RecordInfo info;
-  info.run_name = out->run_name;
-  info.start_time = start_time;
-  info.argv = {"run", pm.file};
-  for (const auto& [k, v] : all_sets) {
-    info.argv.push_back("--set");
-    info.argv.push_back(k + "=" + v);
-  }
-  auto flag = [&](const char* name, const std::optional<double>& v) {
-    if (v) {
-      info.argv.push_back(name);
-      info.argv.push_back(engine::format_double(*v));
-    }
-  };
-  flag("--t-end", t_end);
-  if (solver) {
-    info.argv.push_back("--solver");
-    info.argv.push_back(*solver);
-  }
-  flag("--rtol", rtol);
-  flag("--atol", atol);
-  flag("--output-step", output_step);
-  flag("--max-step", max_step);
-  flag("--step", step);
-  info.overrides = all_sets;
-  std::string cmdline = "blocksim";
-  for (const auto& a : info.argv) cmdline += " " + a;
-  const auto fields = engine::record_fields(m.diagram(), info);
-  out->json = engine::metadata_json(*out->compiled, out->result, {{"command", cmdline}}, fields);
-  std::string ov;
-  for (const auto& [k, v] : all_sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
-  out->record = {{"diagram", out->compiled->file}, {"name", out->compiled->name},
-                 {"run_name", out->run_name}, {"blocksim_version", engine::blocksim_version()},
-                 {"source_commit", engine::blocksim_source_commit()}, {"start_time", start_time},
-                 {"completed", out->result.completed ? "true" : "false"},
-                 {"solver", rs.solver.method}, {"overrides", ov}, {"json", out->json}};
-
-  py::object res = py::cast(out);
-  if (etype) {  // interrupted from Python (KeyboardInterrupt): raise it with the partial result
-    PyErr_NormalizeException(&etype, &evalue, &etb);
-    if (evalue) PyObject_SetAttrString(evalue, "result", res.ptr());
-    PyErr_Restore(etype, evalue, etb);
-    throw py::error_already_set();
-  }
-  if (!out->result.completed && raise_on_error) {
+  const std::string name = blocksim::default_run_name(pm.file, m.overrides());
+  py::object res = py::cast(make_output(m, pm.file, std::move(run), name, s, start_time));
+  const auto& r = res.cast<ResultPtr>()->result;
+  if (pending[0]) raise_pending(pending, "result", res);  // Ctrl-C: the partial result
+  if (!r.completed && raise_on_error) {
     py::object exc = py::reinterpret_borrow<py::object>(g_simulation_error)(
-        std::string(out->result.error->what()));
+        std::string(r.error->what()));
     exc.attr("result") = res;
     PyErr_SetObject(g_simulation_error, exc.ptr());
     throw py::error_already_set();
   }
   return res;
+}
+
+// A sweep specification (blocksim/sweep.h) built from Python values.
+struct PySweep {
+  blocksim::Sweep sweep;
+  blocksim::Grid grid;
+};
+
+// grid: [(path, values)], values a "a:step:b" / "v1,v2" string or a sequence of values.
+PySweep make_sweep(const std::string& file, const py::list& axes, bool zip, const py::object& set,
+                   const py::dict& settings, const py::list& metrics) {
+  blocksim::Sweep s;
+  s.file = file;
+  s.zip = zip;
+  s.sets = sets_of(set);
+  s.settings = settings_of(settings);
+  for (auto item : axes) {
+    auto pv = item.cast<py::tuple>();
+    const auto path = pv[0].cast<std::string>();
+    if (py::isinstance<py::str>(pv[1])) {
+      s.axes.push_back(blocksim::parse_axis(path + "=" + pv[1].cast<std::string>()));
+      continue;
+    }
+    blocksim::Axis a;
+    a.path = path;
+    a.spec = path + "=";
+    for (auto v : pv[1]) {
+      a.values.push_back(expression_of(v));
+      a.spec += (a.values.size() > 1 ? "," : "") + a.values.back();
+    }
+    if (a.values.empty()) throw blocksim::SweepError("grid '" + path + "': no values");
+    s.axes.push_back(std::move(a));
+  }
+  for (auto m : metrics) s.metrics.push_back(blocksim::parse_named_metric(m.cast<std::string>()));
+  blocksim::Grid g(s.axes, s.zip);
+  return PySweep{std::move(s), std::move(g)};
+}
+
+// One row of the table: (index, run, values, status, wall_s, metrics, message, interrupted,
+// Result or None).
+py::tuple row_of(const PySweep& ps, blocksim::PointResult& r, bool keep) {
+  py::list values;
+  for (const auto& p : r.params) values.append(p.second);
+  py::object run = py::none();
+  if (keep && r.run && r.model)
+    run = py::cast(make_output(*r.model, ps.sweep.file, std::move(*r.run), r.name,
+                               ps.sweep.settings, engine::utc_now_iso8601(),
+                               {{"sweep_index", std::to_string(r.index)}}));
+  return py::make_tuple(r.index, r.name, values, blocksim::status_name(r.status), r.wall_s,
+                        r.metrics, r.message, r.interrupted, run);
+}
+
+// Run `indices` (all points when None) of the sweep on `jobs` threads sharing `base`; returns the
+// rows sorted by index. Ctrl-C raises KeyboardInterrupt with `.rows` the finished ones.
+py::list sweep_points(const PySweep& ps, const PyModel& base, const py::object& indices, int jobs,
+                      bool keep) {
+  std::vector<long> idx;
+  if (indices.is_none()) {
+    for (long i = 0; i < ps.grid.size(); ++i) idx.push_back(i);
+  } else {
+    idx = indices.cast<std::vector<long>>();
+    for (long i : idx)
+      if (i < 0 || i >= ps.grid.size())
+        throw py::index_error("point " + std::to_string(i) + " is outside the grid of " +
+                              std::to_string(ps.grid.size()) + " points");
+  }
+  std::mutex mu;
+  std::vector<blocksim::PointResult> done;
+  std::atomic<bool> stop{false};
+  PyObject* pending[3] = {nullptr, nullptr, nullptr};
+  run_interruptible(
+      [&] {
+        blocksim::run_points(base.model, ps.sweep, ps.grid, idx, jobs,
+                             [&](blocksim::PointResult&& r) {
+                               if (!keep) r.run.reset();
+                               std::lock_guard<std::mutex> lock(mu);
+                               done.push_back(std::move(r));
+                             },
+                             &stop);
+      },
+      stop, pending);
+  std::sort(done.begin(), done.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  py::list rows;
+  for (auto& r : done) rows.append(row_of(ps, r, keep));
+  if (pending[0]) raise_pending(pending, "rows", rows);
+  return rows;
 }
 
 py::list param_entries(const PyModel& pm) {
@@ -294,6 +455,10 @@ PYBIND11_MODULE(_blocksim, mod) {
   g_simulation_error = PyErr_NewException("blocksim.SimulationError", PyExc_RuntimeError, nullptr);
   mod.attr("DiagramError") = py::handle(g_diagram_error);
   mod.attr("SimulationError") = py::handle(g_simulation_error);
+  g_metric_error = PyErr_NewException("blocksim.MetricError", PyExc_ValueError, nullptr);
+  g_sweep_error = PyErr_NewException("blocksim.SweepError", PyExc_ValueError, nullptr);
+  mod.attr("MetricError") = py::handle(g_metric_error);
+  mod.attr("SweepError") = py::handle(g_sweep_error);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -301,6 +466,10 @@ PYBIND11_MODULE(_blocksim, mod) {
       PyErr_SetString(g_diagram_error, e.what());
     } catch (const engine::SimulationError& e) {
       PyErr_SetString(g_simulation_error, e.what());
+    } catch (const engine::MetricError& e) {
+      PyErr_SetString(g_metric_error, e.what());
+    } catch (const blocksim::SweepError& e) {
+      PyErr_SetString(g_sweep_error, e.what());
     }
   });
   mod.attr("__version__") = engine::blocksim_version();
@@ -360,11 +529,64 @@ PYBIND11_MODULE(_blocksim, mod) {
       .def("param_entries", &param_entries)
       .def("overrides", [](const PyModel& m) { return m.model.overrides(); })
       .def("last_recompiled", [](const PyModel& m) { return m.model.last_recompiled(); })
-      .def("run", &run_model, py::arg("t_end") = py::none(), py::arg("solver") = py::none(),
-           py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
-           py::arg("output_step") = py::none(), py::arg("max_step") = py::none(),
-           py::arg("step") = py::none(), py::arg("set") = py::none(),
+      .def("run", &run_model, py::arg("settings") = py::dict(), py::arg("set") = py::none(),
            py::arg("raise_on_error") = true);
+
+  py::class_<engine::Metric>(mod, "Metric")
+      .def(py::init(&engine::Metric::parse), py::arg("text"))
+      .def_property_readonly("text", &engine::Metric::text)
+      .def_property_readonly("columns", &engine::Metric::columns)
+      .def("evaluate", [](const engine::Metric& m, const RunOutput& r) {
+        return m.evaluate(r.result.log);
+      })
+      .def("__repr__", [](const engine::Metric& m) { return "<blocksim.Metric " + m.text() + ">"; });
+
+  py::class_<PySweep>(mod, "Sweep")
+      .def(py::init(&make_sweep), py::arg("file"), py::arg("axes"), py::arg("zip") = false,
+           py::arg("set") = py::none(), py::arg("settings") = py::dict(),
+           py::arg("metrics") = py::list())
+      .def_property_readonly("size", [](const PySweep& s) { return s.grid.size(); })
+      .def_property_readonly("paths", [](const PySweep& s) { return s.grid.paths(); })
+      .def_property_readonly("metric_names", [](const PySweep& s) {
+        std::vector<std::string> out;
+        for (const auto& m : s.sweep.metrics) out.push_back(m.name);
+        return out;
+      })
+      .def_property_readonly("sets", [](const PySweep& s) { return s.sweep.sets; })
+      .def("point", [](const PySweep& s, long i) {
+        if (i < 0 || i >= s.grid.size()) throw py::index_error("no point " + std::to_string(i));
+        return s.grid.point(i);
+      })
+      .def("prepare", [](const PySweep& s) {
+        return PyModel{blocksim::prepare_base(s.sweep), s.sweep.file};
+      }, "Load and compile the file once, set the fixed values, check the paths and metrics")
+      .def("check", [](const PySweep& s, const PyModel& base) {
+        blocksim::check_metrics(s.sweep, base.model);
+      })
+      .def("run", &sweep_points, py::arg("base"), py::arg("indices") = py::none(),
+           py::arg("jobs") = 1, py::arg("keep_runs") = false)
+      .def("manifest_csv", [](const PySweep& s, const py::list& rows) {
+        // rows as run() returns them, back into PointResults for the CLI's manifest writer
+        std::vector<blocksim::PointResult> prs;
+        for (auto row : rows) {
+          auto t = row.cast<py::tuple>();
+          blocksim::PointResult r;
+          r.index = t[0].cast<long>();
+          r.name = t[1].cast<std::string>();
+          r.params = s.grid.point(r.index);
+          const auto st = t[3].cast<std::string>();
+          r.status = st == "completed" ? blocksim::PointStatus::kCompleted
+                     : st == "failed"  ? blocksim::PointStatus::kFailed
+                                       : blocksim::PointStatus::kError;
+          r.wall_s = t[4].cast<double>();
+          r.metrics = t[5].cast<std::vector<double>>();
+          r.message = t[6].cast<std::string>();
+          prs.push_back(std::move(r));
+        }
+        std::vector<const blocksim::PointResult*> ptrs;
+        for (const auto& r : prs) ptrs.push_back(&r);
+        return blocksim::manifest_csv(s.sweep, ptrs);
+      });
 
   mod.def("blocks", [] {
     py::list out;

@@ -18,6 +18,7 @@ PACKAGES=(
   graphviz
   chromium
   python3-dev pybind11-dev python3-numpy python3-pytest
+  python3-matplotlib python3-distributed
 )
 for group in "$@"; do
   case "$group" in

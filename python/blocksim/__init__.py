@@ -9,10 +9,14 @@
     r.columns, r.stats, r.record        # column names, solver statistics, the JSON record
     r.to_csv("l.csv"); r.to_json("l.json"); r.to_mat("l.mat")
 
+    blocksim.Metric("final(l1-l1_ref)").evaluate(r)      # the metrics of `blocksim sweep`
+    t = blocksim.sweep(m, {"loop.G3": [2, 5, 10]}, metrics={"e": "final(l1-l1_ref)"}, jobs=2)
+
 A failed run raises SimulationError (``raise_on_error=False`` returns the result instead,
 with ``completed == False``); the exception's ``result`` holds the rows computed before the
 failure. Ctrl-C stops a run and raises KeyboardInterrupt, whose ``result`` is the partial run.
-The GIL is released while a run integrates.
+The GIL is released while a run integrates, so runs on several Python threads (of one Model or
+of several) proceed in parallel.
 """
 
 import json as _json
@@ -21,11 +25,11 @@ import re as _re
 import numpy as _np
 
 from . import _blocksim
-from ._blocksim import DiagramError, SimulationError, __version__  # noqa: F401
+from ._blocksim import DiagramError, SimulationError, MetricError, SweepError, __version__  # noqa: F401
 from .builder import Builder  # noqa: F401
 
-__all__ = ["load", "Model", "Result", "Params", "Builder", "DiagramError", "SimulationError",
-           "blocks", "doc", "__version__"]
+__all__ = ["load", "Model", "Result", "Params", "Builder", "Metric", "sweep", "DiagramError",
+           "SimulationError", "MetricError", "SweepError", "blocks", "doc", "__version__"]
 
 _NUMBER = _re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$")
 
@@ -128,9 +132,31 @@ class Result:
     def to_mat(self, path):
         self._r.to_mat(str(path))
 
+    def metric(self, text):
+        """A metric over this run's log (the language of `blocksim sweep --metric`): a float."""
+        return Metric(text).evaluate(self._r)
+
     def __repr__(self):
         state = "completed" if self.completed else f"INCOMPLETE at t = {self.t_reached}"
         return f"<blocksim.Result {self.run_name}: {self.rows} rows, {len(self.columns)} columns, {state}>"
+
+
+class Metric:
+    """A scalar over a run's log, parsed once (engine/metrics.h: final, max, rms, integral, at,
+    cross, settle, ...); MetricError, located, for a bad expression or an unknown column."""
+
+    def __init__(self, text):
+        self._m = _blocksim.Metric(text)
+
+    text = property(lambda self: self._m.text)
+    columns = property(lambda self: list(self._m.columns))
+
+    def evaluate(self, result):
+        """The metric over the kept rows of a Result: a float."""
+        return self._m.evaluate(result._r if isinstance(result, Result) else result)
+
+    def __repr__(self):
+        return f"blocksim.Metric({self.text!r})"
 
 
 def _wrap_partial(exc):
@@ -161,13 +187,18 @@ class Model:
         """The flattened blocks and evaluation order (what `blocksim check` prints)."""
         return self._m.describe()
 
+    def overrides(self):
+        """The values set on this model so far, as (path, expression text) pairs."""
+        return list(self._m.overrides())
+
     def run(self, t_end=None, solver=None, rtol=None, atol=None, output_step=None,
-            max_step=None, step=None, set=None, raise_on_error=True):
+            max_step=None, step=None, set=None, raise_on_error=True, restart=None,
+            linear_solver=None):
         """Run with the file's settings, each overridden where given; ``set`` applies to this run."""
+        settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
+                        max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
         try:
-            raw = self._m.run(t_end=t_end, solver=solver, rtol=rtol, atol=atol,
-                              output_step=output_step, max_step=max_step, step=step, set=set,
-                              raise_on_error=raise_on_error)
+            raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error)
         except (SimulationError, KeyboardInterrupt) as e:
             _wrap_partial(e)
             raise
@@ -180,6 +211,9 @@ class Model:
 def load(path):
     """Load and compile an experiment or diagram file (DiagramError, located, if it is wrong)."""
     return Model(_blocksim.Model.load(str(path)))
+
+
+from ._sweep import sweep  # noqa: E402,F401
 
 
 def blocks():
