@@ -1,0 +1,59 @@
+"""blocksim.sweep(client=...) on a Dask LocalCluster of 2 worker processes (loopback only)."""
+import numpy as np
+import pytest
+
+import blocksim
+
+distributed = pytest.importorskip("distributed")
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                       host="127.0.0.1", dashboard_address=None)
+    c = distributed.Client(cluster)
+    c.wait_for_workers(2, timeout=120)
+    yield c
+    c.close()
+    cluster.close()
+
+
+GRID = {"mu": [0, 0.5, 1, 2], "x1.x0": [1, 2]}
+METRICS = {"xf": "final(x)", "xmax": "max(abs(x))"}
+
+
+def test_dask_table_equals_the_threads_table(vdp, client):
+    local = blocksim.sweep(vdp, GRID, metrics=METRICS, t_end=2, as_frame=False)
+    remote = blocksim.sweep(vdp, GRID, metrics=METRICS, t_end=2, client=client, as_frame=False)
+    for name in local.dtype.names:
+        if name != "wall_s":
+            np.testing.assert_array_equal(local[name], remote[name])
+    info = client.run(blocksim._sweep.worker_info)
+    pids = {pid for pid, _ in info.values()}
+    assert len(pids) == 2 and blocksim._sweep.worker_info()[0] not in pids  # other processes
+    # Each worker compiled the model at most once for 8 tasks.
+    assert all(n <= 1 for _, n in info.values()) and sum(n for _, n in info.values()) >= 1
+    again = blocksim.sweep(vdp, GRID, metrics=METRICS, t_end=2, client=client, as_frame=False)
+    np.testing.assert_array_equal(again["xf"], remote["xf"])
+    assert client.run(blocksim._sweep.worker_info) == info  # the cache served the second sweep
+
+
+FAILING = """<?xml version="1.0"?>
+<diagram name="sqrt_fail" t_end="2" solver="rk4" step="0.01" output_step="0.1">
+  <param name="c" value="3"/>
+  <block id="clock" type="Clock"/>
+  <block id="f" type="Fcn" inputs="1" expr="sqrt(c-u)"/>
+  <block id="x" type="Integrator" x0="0"/>
+  <connect from="clock.out" to="f.in"/>
+  <connect from="f.out" to="x.in"/>
+  <log signal="x.out" name="x"/>
+</diagram>
+"""
+
+
+def test_dask_failed_point_is_a_row(tmp_path, client):
+    f = tmp_path / "sqrt_fail.xml"
+    f.write_text(FAILING)
+    t = blocksim.sweep(f, {"c": [3, 1]}, metrics={"xf": "final(x)"}, client=client, as_frame=False)
+    assert list(t["status"]) == ["completed", "failed"]
+    assert "is NaN" in t["message"][1]
