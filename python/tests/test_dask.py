@@ -38,22 +38,8 @@ def test_dask_table_equals_the_threads_table(vdp, client):
     assert client.run(blocksim._sweep.worker_info) == info  # the cache served the second sweep
 
 
-FAILING = """<?xml version="1.0"?>
-<diagram name="sqrt_fail" t_end="2" solver="rk4" step="0.01" output_step="0.1">
-  <param name="c" value="3"/>
-  <block id="clock" type="Clock"/>
-  <block id="f" type="Fcn" inputs="1" expr="sqrt(c-u)"/>
-  <block id="x" type="Integrator" x0="0"/>
-  <connect from="clock.out" to="f.in"/>
-  <connect from="f.out" to="x.in"/>
-  <log signal="x.out" name="x"/>
-</diagram>
-"""
-
-
-def test_dask_failed_point_is_a_row(tmp_path, client):
-    f = tmp_path / "sqrt_fail.xml"
-    f.write_text(FAILING)
+def test_dask_failed_point_is_a_row(sqrt_fail, client):
+    f = sqrt_fail
     t = blocksim.sweep(f, {"c": [3, 1]}, metrics={"xf": "final(x)"}, client=client, as_frame=False)
     assert list(t["status"]) == ["completed", "failed"]
     assert "is NaN" in t["message"][1]

@@ -64,22 +64,8 @@ def test_model_values_zip_and_range_strings(vdp):
     np.testing.assert_allclose(runs[0]["x"], 2 * np.cos(runs[0].t), atol=1e-5)  # mu = 0 kept
 
 
-FAILING = """<?xml version="1.0"?>
-<diagram name="sqrt_fail" t_end="2" solver="rk4" step="0.01" output_step="0.1">
-  <param name="c" value="3"/>
-  <block id="clock" type="Clock"/>
-  <block id="f" type="Fcn" inputs="1" expr="sqrt(c-u)"/>
-  <block id="x" type="Integrator" x0="0"/>
-  <connect from="clock.out" to="f.in"/>
-  <connect from="f.out" to="x.in"/>
-  <log signal="x.out" name="x"/>
-</diagram>
-"""
-
-
-def test_failed_run_is_a_row_and_the_sweep_goes_on(tmp_path):
-    f = tmp_path / "sqrt_fail.xml"
-    f.write_text(FAILING)
+def test_failed_run_is_a_row_and_the_sweep_goes_on(sqrt_fail):
+    f = sqrt_fail
     t = blocksim.sweep(f, {"c": [3, 1, 4]}, metrics={"xf": "final(x)", "tf": "final(t)"},
                        as_frame=False)
     assert list(t["status"]) == ["completed", "failed", "completed"]
@@ -169,3 +155,12 @@ def test_pandas_frame_when_available(vdp):
     pd = pytest.importorskip("pandas")
     df = blocksim.sweep(vdp, {"mu": [0, 1]}, metrics={"xf": "final(x)"}, t_end=1)
     assert isinstance(df, pd.DataFrame) and list(df["mu"]) == [0, 1]
+
+
+def test_sweep_runs_are_views_of_their_logs(vdp):
+    _, runs = blocksim.sweep(vdp, {"mu": [0, 1]}, t_end=1, runs=True, as_frame=False)
+    r = runs[1]
+    x = r["x"]
+    assert np.shares_memory(x, r.data()) and not x.flags.owndata
+    assert x.base is r._r  # the base chain ends at the run, which owns the log
+    assert not np.shares_memory(x, runs[0]["x"])
