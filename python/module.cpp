@@ -560,33 +560,8 @@ PYBIND11_MODULE(_blocksim, mod) {
       .def("prepare", [](const PySweep& s) {
         return PyModel{blocksim::prepare_base(s.sweep), s.sweep.file};
       }, "Load and compile the file once, set the fixed values, check the paths and metrics")
-      .def("check", [](const PySweep& s, const PyModel& base) {
-        blocksim::check_metrics(s.sweep, base.model);
-      })
       .def("run", &sweep_points, py::arg("base"), py::arg("indices") = py::none(),
-           py::arg("jobs") = 1, py::arg("keep_runs") = false)
-      .def("manifest_csv", [](const PySweep& s, const py::list& rows) {
-        // rows as run() returns them, back into PointResults for the CLI's manifest writer
-        std::vector<blocksim::PointResult> prs;
-        for (auto row : rows) {
-          auto t = row.cast<py::tuple>();
-          blocksim::PointResult r;
-          r.index = t[0].cast<long>();
-          r.name = t[1].cast<std::string>();
-          r.params = s.grid.point(r.index);
-          const auto st = t[3].cast<std::string>();
-          r.status = st == "completed" ? blocksim::PointStatus::kCompleted
-                     : st == "failed"  ? blocksim::PointStatus::kFailed
-                                       : blocksim::PointStatus::kError;
-          r.wall_s = t[4].cast<double>();
-          r.metrics = t[5].cast<std::vector<double>>();
-          r.message = t[6].cast<std::string>();
-          prs.push_back(std::move(r));
-        }
-        std::vector<const blocksim::PointResult*> ptrs;
-        for (const auto& r : prs) ptrs.push_back(&r);
-        return blocksim::manifest_csv(s.sweep, ptrs);
-      });
+           py::arg("jobs") = 1, py::arg("keep_runs") = false);
 
   mod.def("blocks", [] {
     py::list out;
