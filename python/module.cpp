@@ -185,15 +185,28 @@ engine::SimSettings settings_of(const py::dict& kw) {
   return s;
 }
 
+// Overrides as "path=value" texts, and texts joined: the record's --set arguments, its
+// "overrides" field and its command line all come from these.
+std::vector<std::string> assignments(const Pairs& sets) {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : sets) out.push_back(k + "=" + v);
+  return out;
+}
+std::string joined(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (const auto& p : parts) {
+    if (!out.empty()) out += sep;
+    out += p;
+  }
+  return out;
+}
+
 // The `blocksim run` command line that repeats a run: file, --set for every override, a flag
 // for every setting given.
 std::vector<std::string> run_argv(const std::string& file, const Pairs& sets,
                                   const engine::SimSettings& s) {
   std::vector<std::string> argv{"run", file};
-  for (const auto& [k, v] : sets) {
-    argv.push_back("--set");
-    argv.push_back(k + "=" + v);
-  }
+  for (const auto& a : assignments(sets)) argv.insert(argv.end(), {"--set", a});
   for (const auto& f : kSettingFields) {
     if (f.number && s.*(f.number)) argv.insert(argv.end(), {f.flag, engine::format_double(*(s.*(f.number)))});
     if (f.text && s.*(f.text)) argv.insert(argv.end(), {f.flag, *(s.*(f.text))});
@@ -215,14 +228,11 @@ ResultPtr make_output(const blocksim::Model& m, const std::string& file, engine:
   info.start_time = start_time;
   info.argv = run_argv(file, sets, s);
   info.overrides = sets;
-  std::string cmdline = "blocksim";
-  for (const auto& a : info.argv) cmdline += " " + a;
-  engine::MetadataExtras extras{{"command", cmdline}};
+  engine::MetadataExtras extras{{"command", "blocksim " + joined(info.argv, " ")}};
   extras.insert(extras.end(), more.begin(), more.end());
   const auto fields = engine::record_fields(m.diagram(), info);
   out->json = engine::metadata_json(*out->compiled, out->result, extras, fields);
-  std::string ov;
-  for (const auto& [k, v] : sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
+  const std::string ov = joined(assignments(sets), "; ");
   const std::string method =
       engine::resolve_settings(m.diagram().settings, s, file).solver.method;
   out->record = {{"diagram", out->compiled->file}, {"name", out->compiled->name},
