@@ -2,6 +2,7 @@
 // comes from the build (BLOCKSIM_EXE).
 
 #include <doctest/doctest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -44,7 +45,8 @@ std::string read(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("blocksim_cli_test_" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("blocksim_cli_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
 }
@@ -102,7 +104,8 @@ TEST_CASE("run: a solver failure keeps the rows computed, marks the run incomple
 
 TEST_CASE("run: a diagram error exits 1 with file:line and writes nothing") {
   const fs::path dir = fresh_dir("bad");
-  const fs::path bad = fs::temp_directory_path() / "blocksim_cli_bad.xml";
+  const fs::path bad =
+      fs::temp_directory_path() / ("blocksim_cli_bad_" + std::to_string(::getpid()) + ".xml");
   std::ofstream(bad) << "<diagram name=\"b\" t_end=\"1\" solver=\"rk4\" step=\"0.1\" "
                         "output_step=\"0.1\">\n  <block id=\"g\" type=\"Gain\" k=\"2\"/>\n"
                         "</diagram>\n";

@@ -49,7 +49,8 @@ Out blocksim(const std::string& args) { return sh(std::string(BLOCKSIM_EXE) + " 
 std::string riccati() { return tests::source_path("tests/data/sweep/riccati.xml"); }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("blocksim_sweep_test_" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("blocksim_sweep_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
 }

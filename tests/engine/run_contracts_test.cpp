@@ -4,6 +4,7 @@
 // Feedthrough and Simulation::derivatives.
 
 #include <doctest/doctest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -212,7 +213,7 @@ TEST_CASE("a kept log larger than the machine's memory is refused before the run
 }
 
 TEST_CASE("CsvStream writes header and rows, commits atomically, and refuses a too large file") {
-  const fs::path dir = fs::temp_directory_path() / "blocksim_csvstream_test";
+  const fs::path dir = fs::temp_directory_path() / ("blocksim_csvstream_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "r.csv").string();
