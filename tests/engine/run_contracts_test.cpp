@@ -213,7 +213,8 @@ TEST_CASE("a kept log larger than the machine's memory is refused before the run
 }
 
 TEST_CASE("CsvStream writes header and rows, commits atomically, and refuses a too large file") {
-  const fs::path dir = fs::temp_directory_path() / ("blocksim_csvstream_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("blocksim_csvstream_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "r.csv").string();

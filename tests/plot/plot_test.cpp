@@ -75,7 +75,8 @@ engine::Log circle_log() {
 
 // A fresh, empty output directory for one test case (left in place for inspection).
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("blocksim_plot_test_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("blocksim_plot_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
