@@ -8,10 +8,22 @@
 ///   Eigen::VectorXd l1 = r.column("l1");
 ///
 /// Link with `find_package(blocksim REQUIRED)` and `target_link_libraries(app PRIVATE
-/// blocksim::blocksim)`. Every block library is registered. A set() that changes no size or
-/// structure swaps re-initialised blocks into the compiled model (engine/reinit.h); one that
-/// does recompiles. Errors throw engine::DiagramError (load, compile, unknown path) with the
+/// blocksim::blocksim)`. Every block library is registered. A set() of a path the parameter
+/// table has, whose dependents reach no block type, file name, address or run setting and
+/// change no size, evaluates only those dependents again and swaps the blocks made again into
+/// a copy of the compiled model (engine::reparameterize, engine/reinit.h): no file is read.
+/// Otherwise the files are loaded again with every set() so far, and the fresh blocks are
+/// swapped in (engine::reinitialize) or, when a size or the structure changed, the model is
+/// compiled again. Errors throw engine::DiagramError (load, compile, unknown path) with the
 /// file:line and a suggestion.
+///
+/// Threads. A Model is a value: a copy shares with the original only immutable state (the
+/// registry, the loaded Diagram with its blocks and ParameterTable, the CompiledDiagram), and
+/// set() never modifies what it shares — it builds new ones and points the copy at them. So
+/// different copies may be set() and run() on different threads at once (a sweep: copy one
+/// base model per point); their runs equal serial ones bit for bit
+/// (tests/concurrency/model_sweep_test.cpp). One Model object is not to be set() from two
+/// threads at once (like any value); run() is const and may be called concurrently.
 
 #include <Eigen/Core>
 #include <memory>
@@ -78,6 +90,9 @@ class Model {
   /// How the last set() was applied: recompiled, or the report of the re-initialisation.
   bool last_recompiled() const { return recompiled_; }
   const engine::ReinitReport& last_reinit() const { return reinit_; }
+  /// Whether the last set() loaded the files again (else only its dependents were evaluated
+  /// again, engine::reparameterize; last_reinit().block_ids are the blocks made again).
+  bool last_reloaded() const { return reloaded_; }
 
  private:
   Model() = default;
@@ -92,6 +107,7 @@ class Model {
   std::shared_ptr<const engine::Diagram> diagram_;
   std::shared_ptr<const engine::CompiledDiagram> compiled_;
   bool recompiled_ = true;
+  bool reloaded_ = true;
   engine::ReinitReport reinit_;
 };
 

@@ -44,10 +44,23 @@ std::vector<engine::LogRequest> Model::extra_logs() const {
 Model& Model::set(const std::string& path, const std::string& expression) {
   auto sets = sets_;
   sets.emplace_back(path, expression);
-  auto fresh = load_with(sets);  // throws for an unknown path; nothing changed yet
   engine::ReinitReport rep;
-  std::shared_ptr<const engine::CompiledDiagram> cd = engine::reinitialize(*compiled_, fresh, &rep);
+  // Fast path: the dependents of `path` evaluated again, their blocks made again; no file read.
+  if (auto cd = engine::reparameterize(*compiled_, *registry_, path, expression, &rep)) {
+    diagram_ = cd->source;
+    compiled_ = std::move(cd);
+    sets_ = std::move(sets);
+    recompiled_ = false;
+    reloaded_ = false;
+    reinit_ = std::move(rep);
+    return *this;
+  }
+  const bool needs_compile = rep.needs_compile;
+  auto fresh = load_with(sets);  // throws for an unknown path; nothing changed yet
+  std::shared_ptr<const engine::CompiledDiagram> cd;
+  if (!needs_compile) cd = engine::reinitialize(*compiled_, fresh, &rep);
   recompiled_ = cd == nullptr;
+  reloaded_ = true;
   if (!cd) cd = engine::compile(fresh, extra_logs());
   compiled_ = std::move(cd);
   diagram_ = std::move(fresh);

@@ -47,6 +47,24 @@ Diagram& Diagram::add_subsystem(std::string id, std::unique_ptr<Diagram> sub, So
   return *subsystems_.back().diagram;
 }
 
+const Block& Diagram::replace_block(std::unique_ptr<Block> block) {
+  ENGINE_DEMAND(block != nullptr);
+  const auto it = block_index_.find(block->id());
+  ENGINE_DEMAND(it != block_index_.end());
+  const int k = it->second;
+  block_index_.erase(it);  // the key views the old block's id
+  blocks_[k].block = std::move(block);
+  block_index_.emplace(blocks_[k].block->id(), k);
+  return *blocks_[k].block;
+}
+
+void Diagram::replace_subsystem(const std::string& id, std::shared_ptr<Diagram> sub) {
+  ENGINE_DEMAND(sub != nullptr);
+  const auto it = subsystem_index_.find(id);
+  ENGINE_DEMAND(it != subsystem_index_.end());
+  subsystems_[it->second].diagram = std::move(sub);
+}
+
 void Diagram::add_inport(std::string name, SourceLoc loc) {
   if (find_inport(name)) {
     Diagnostic d;

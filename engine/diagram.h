@@ -88,21 +88,30 @@ struct ExtraElement {
 
 class Diagram {
  public:
+  /// Blocks and subsystems are shared (never copied) by the copies share() makes.
   struct Subsystem {
     std::string id;
-    std::unique_ptr<Diagram> diagram;
+    std::shared_ptr<Diagram> diagram;
     SourceLoc loc;
   };
   struct BlockEntry {
-    std::unique_ptr<Block> block;
+    std::shared_ptr<Block> block;
     SourceLoc loc;
   };
 
   explicit Diagram(std::string name = "diagram") : name_(std::move(name)) {}
-  Diagram(const Diagram&) = delete;
   Diagram& operator=(const Diagram&) = delete;
   Diagram(Diagram&&) = default;
   Diagram& operator=(Diagram&&) = default;
+
+  /// A copy of this scope that shares its blocks and subsystems with it, for engine/reinit.h
+  /// to replace some of them in (replace_block, replace_subsystem); what is shared is never
+  /// modified. Linear in this scope's own size, not in its subsystems'.
+  std::unique_ptr<Diagram> share() const { return std::unique_ptr<Diagram>(new Diagram(*this)); }
+  /// Replace the block with the id of `block`, which must exist; returns the new block.
+  const Block& replace_block(std::unique_ptr<Block> block);
+  /// Replace the diagram of subsystem `id`, which must exist.
+  void replace_subsystem(const std::string& id, std::shared_ptr<Diagram> sub);
 
   /// Add a block; returns a reference of the block's own type. Throws DiagramError when the id
   /// is already taken in this scope.
@@ -155,6 +164,7 @@ class Diagram {
   std::shared_ptr<const ParameterTable> parameters;
 
  private:
+  Diagram(const Diagram&) = default;  // share()
   void check_new_id(const std::string& id, const SourceLoc& loc) const;
 
   std::string name_;

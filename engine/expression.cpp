@@ -311,30 +311,24 @@ class Evaluator {
 
 }  // namespace
 
-struct ExpressionScope::Parser {
+struct ExpressionParser::Impl {
   mu::Parser p;
 };
 
-ExpressionScope::ExpressionScope() {
+ExpressionParser::ExpressionParser() : impl_(std::make_unique<Impl>()) {
+  // Functions only: each evaluation defines the constants its expression names
+  // (define_used_constants), so a chain of N parameters costs O(N), not O(N^2).
+  mup::define_functions(impl_->p);
+}
+ExpressionParser::~ExpressionParser() = default;
+
+ExpressionScope::ExpressionScope(ExpressionParser* parser) : parser_(parser) {
   set("pi", std::numbers::pi);
   set("e", std::numbers::e);
 }
 
-ExpressionScope::~ExpressionScope() = default;
-ExpressionScope::ExpressionScope(const ExpressionScope& other)
-    : values_(other.values_), strings_(other.strings_) {}
-ExpressionScope& ExpressionScope::operator=(const ExpressionScope& other) {
-  values_ = other.values_;
-  strings_ = other.strings_;
-  parser_.reset();
-  return *this;
-}
-ExpressionScope::ExpressionScope(ExpressionScope&&) noexcept = default;
-ExpressionScope& ExpressionScope::operator=(ExpressionScope&&) noexcept = default;
-
 void ExpressionScope::set(const std::string& name, Value value) {
   values_[name] = std::move(value);
-  parser_.reset();
 }
 
 const Value* ExpressionScope::find(const std::string& name) const {
@@ -351,18 +345,20 @@ std::vector<std::string> ExpressionScope::names() const {
 Value ExpressionScope::evaluate(const std::string& text) const {
   if (const auto v = plain_number(trim(text)))  // the common case: no parser needed
     return Value::Constant(1, 1, *v);
-  auto parser = [this]() -> mu::Parser& {
-    if (!parser_) {
-      // Functions only: each evaluation defines the constants its expression names
-      // (define_used_constants), so a chain of N parameters costs O(N), not O(N^2).
-      auto cache = std::make_unique<Parser>();
-      mup::define_functions(cache->p);
-      parser_ = std::move(cache);
+  std::unique_ptr<ExpressionParser> own;  // only without the owner's parser
+  ExpressionParser* parser = parser_;
+  auto get = [&]() -> mu::Parser& {
+    if (!parser) {
+      own = std::make_unique<ExpressionParser>();
+      parser = own.get();
     }
-    return parser_->p;
+    mu::Parser& p = parser->impl_->p;
+    p.ClearConst();  // another scope's (or an earlier value's) constants must not leak in
+    p.InitConst();   // muparser's own (_pi, _e)
+    return p;
   };
   try {
-    return Evaluator(values_, strings_, parser).eval(text);
+    return Evaluator(values_, strings_, get).eval(text);
   } catch (const EvalProblem& p) {
     throw ExpressionError("in " + text::quote(trim(text)) + ": " + p.message);
   }

@@ -31,22 +31,37 @@ class ExpressionError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The muparser instance expressions are evaluated with, owned by whoever evaluates: one per
+/// load (engine/xml_loader.cpp) and one per re-evaluation (engine/reinit.cpp), handed to every
+/// scope of that load. It holds no values between evaluations (each one clears its constants
+/// and defines the ones its expression names), so one parser serves every scope of a load;
+/// like any object with state it belongs to one thread at a time.
+class ExpressionParser {
+ public:
+  ExpressionParser();
+  ~ExpressionParser();
+  ExpressionParser(const ExpressionParser&) = delete;
+  ExpressionParser& operator=(const ExpressionParser&) = delete;
+
+ private:
+  friend class ExpressionScope;
+  struct Impl;  // muparser with blocksim's functions (engine/muparser_support.h)
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Named values and the evaluation of expressions over them.
 ///
 /// Plain numbers ("2", "-1.5e-3", and the elements of "[1 2; 3 4]") are read directly
 /// (std::from_chars, the same correctly rounded value muparser reads); anything else goes
-/// through one muparser instance per scope, built on first use and rebuilt after set() (so
-/// evaluate() is not safe to call on one scope from two threads at once; copies do not share
-/// it).
+/// through the ExpressionParser the scope was given (copies share it: the loader's inline
+/// subsystems), or, without one, through a parser built for that one evaluation. A scope holds
+/// no cache: evaluate() changes nothing in it.
 class ExpressionScope {
  public:
-  /// A scope with the constants pi and e.
-  ExpressionScope();
-  ~ExpressionScope();
-  ExpressionScope(const ExpressionScope& other);
-  ExpressionScope& operator=(const ExpressionScope& other);
-  ExpressionScope(ExpressionScope&&) noexcept;
-  ExpressionScope& operator=(ExpressionScope&&) noexcept;
+  /// A scope with the constants pi and e, evaluating with `parser` (not owned; it must outlive
+  /// the scope), or with a parser per evaluation when null.
+  explicit ExpressionScope(ExpressionParser* parser);
+  ExpressionScope() : ExpressionScope(nullptr) {}
 
   void set(const std::string& name, Value value);
   void set(const std::string& name, double value) { set(name, Value::Constant(1, 1, value)); }
@@ -67,11 +82,9 @@ class ExpressionScope {
   std::string substitute(const std::string& text) const;
 
  private:
-  struct Parser;  // muparser with the scalar values defined as constants
-
   std::map<std::string, Value> values_;
   std::map<std::string, std::string> strings_;
-  mutable std::unique_ptr<Parser> parser_;  // cache for evaluate(); reset by set()
+  ExpressionParser* parser_ = nullptr;  // the owner's (see ExpressionParser), or none
 };
 
 /// Format a value for messages and metadata: "2", "[1 2 3]", "[1 2; 3 4]".

@@ -29,15 +29,33 @@ void ParameterTable::add_scope(const std::string& prefix, const std::string& par
   scopes_[prefix] = {parent_prefix, inherits};
 }
 
+namespace {
+std::string own_prefix(const std::string& path) {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? "" : path.substr(0, dot + 1);
+}
+}  // namespace
+
 ParameterEntry& ParameterTable::add(ParameterEntry entry) {
+  if (auto p = pending_uses_.find(entry.path); p != pending_uses_.end()) {
+    entry.uses = std::move(p->second);
+    pending_uses_.erase(p);
+  }
   if (auto it = index_.find(entry.path); it != index_.end()) {
     entry.feeds = std::move(entries_[it->second].feeds);
     entries_[it->second] = std::move(entry);
     return entries_[it->second];
   }
   index_[entry.path] = entries_.size();
+  if (entry.kind == ParameterEntry::Kind::kParam)
+    scope_params_[own_prefix(entry.path)].push_back(entries_.size());
   entries_.push_back(std::move(entry));
   return entries_.back();
+}
+
+int ParameterTable::add_block(BlockSource block) {
+  blocks_.push_back(std::move(block));
+  return static_cast<int>(blocks_.size()) - 1;
 }
 
 const ParameterEntry* ParameterTable::find(const std::string& path) const {
@@ -45,24 +63,30 @@ const ParameterEntry* ParameterTable::find(const std::string& path) const {
   return it == index_.end() ? nullptr : &entries_[it->second];
 }
 
-ParameterEntry* ParameterTable::resolve(const std::string& prefix, const std::string& name) {
+long ParameterTable::index_of(const std::string& path) const {
+  auto it = index_.find(path);
+  return it == index_.end() ? -1 : static_cast<long>(it->second);
+}
+
+long ParameterTable::resolve(const std::string& prefix, const std::string& name,
+                             std::size_t limit) const {
   std::string p = prefix;
   for (int depth = 0; depth < 1000; ++depth) {
-    if (auto it = index_.find(p + name); it != index_.end()) {
-      ParameterEntry& e = entries_[it->second];
-      if (e.kind == ParameterEntry::Kind::kParam)
-        return &e;
+    if (auto it = index_.find(p + name); it != index_.end() && it->second < limit) {
+      if (entries_[it->second].kind == ParameterEntry::Kind::kParam)
+        return static_cast<long>(it->second);
     }
     auto s = scopes_.find(p);
     if (s == scopes_.end() || !s->second.second)
-      return nullptr;
+      return -1;
     p = s->second.first;
   }
-  return nullptr;
+  return -1;
 }
 
-void ParameterTable::note_uses(const std::string& prefix, const std::string& text,
-                               const std::string& user) {
+template <class F>
+void ParameterTable::for_each_use(const std::string& prefix, const std::string& text,
+                                  std::size_t limit, F&& f) const {
   for (std::size_t i = 0; i < text.size();) {
     if (!ident_start(text[i]) ||
         (i > 0 && (std::isdigit(static_cast<unsigned char>(text[i - 1])) || text[i - 1] == '.'))) {
@@ -71,12 +95,85 @@ void ParameterTable::note_uses(const std::string& prefix, const std::string& tex
     }
     std::size_t j = i;
     while (j < text.size() && ident_char(text[j])) ++j;
-    if (ParameterEntry* e = resolve(prefix, text.substr(i, j - i))) {
-      if (e->path != user && std::find(e->feeds.begin(), e->feeds.end(), user) == e->feeds.end())
-        e->feeds.push_back(user);
+    const std::string name = text.substr(i, j - i);
+    long e = resolve(prefix, name, limit);
+    if (e < 0) {  // `v__2`: element 2 of vector param v (engine/muparser_support.h)
+      const auto u = name.rfind("__");
+      if (u != std::string::npos && u > 0 && u + 2 < name.size() &&
+          name.find_first_not_of("0123456789", u + 2) == std::string::npos)
+        e = resolve(prefix, name.substr(0, u), limit);
     }
+    if (e >= 0)
+      f(static_cast<std::size_t>(e));
     i = j;
   }
+}
+
+void ParameterTable::note_uses(const std::string& prefix, const std::string& text,
+                               const std::string& user) {
+  for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
+    ParameterEntry& e = entries_[k];
+    if (e.path == user || std::find(e.feeds.begin(), e.feeds.end(), user) != e.feeds.end())
+      return;
+    e.feeds.push_back(user);
+    pending_uses_[user].push_back(k);
+  });
+}
+
+void ParameterTable::note_structure(const std::string& prefix, const std::string& text,
+                                    bool setting) {
+  for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
+    (setting ? entries_[k].setting : entries_[k].structure) = true;
+  });
+}
+
+void ParameterTable::set_uses(std::size_t i, const std::string& prefix, const std::string& text) {
+  ParameterEntry& user = entries_[i];
+  for (std::size_t k : user.uses) {
+    auto& f = entries_[k].feeds;
+    f.erase(std::remove(f.begin(), f.end(), user.path), f.end());
+  }
+  user.uses.clear();
+  for_each_use(prefix, text, i, [&](std::size_t k) {
+    ParameterEntry& e = entries_[k];
+    if (std::find(e.feeds.begin(), e.feeds.end(), user.path) != e.feeds.end())
+      return;
+    e.feeds.push_back(user.path);
+    user.uses.push_back(k);
+  });
+}
+
+namespace {
+void set_value(ExpressionScope& scope, const ParameterEntry& e) {
+  const std::string name = last_segment(e.path);
+  if (e.type == "string") {
+    scope.set_string(name, e.value);
+  } else {
+    scope.set(name, e.number);
+  }
+}
+}  // namespace
+
+void ParameterTable::add_scope_values(const std::string& prefix, ExpressionScope& scope,
+                                      int depth) const {
+  auto s = scopes_.find(prefix);
+  if (s != scopes_.end() && s->second.second && depth < 1000)
+    add_scope_values(s->second.first, scope, depth + 1);  // the enclosing scope first
+  if (auto p = scope_params_.find(prefix); p != scope_params_.end())
+    for (std::size_t k : p->second) set_value(scope, entries_[k]);
+}
+
+ExpressionScope ParameterTable::block_scope(const std::string& prefix,
+                                            ExpressionParser* parser) const {
+  ExpressionScope scope(parser);
+  add_scope_values(prefix, scope, 0);
+  return scope;
+}
+
+ExpressionScope ParameterTable::uses_scope(std::size_t i, ExpressionParser* parser) const {
+  ExpressionScope scope(parser);
+  for (std::size_t k : entries_[i].uses) set_value(scope, entries_[k]);
+  return scope;
 }
 
 std::vector<std::string> ParameterTable::suggestions(const std::string& path, int max) const {
@@ -93,6 +190,33 @@ std::vector<std::string> ParameterTable::suggestions(const std::string& path, in
       out.push_back(p);
   }
   return out;
+}
+
+void evaluate_attribute(ParameterEntry& e, const std::string& block_type,
+                        const std::string& substituted, const ExpressionScope& scope,
+                        const Registry& registry) {
+  const std::string name = last_segment(e.path);
+  const ParamDoc* doc = nullptr;
+  if (const Registry::Entry* reg = registry.find(block_type))
+    for (const auto& pd : reg->doc.params)
+      if (pd.name == name)
+        doc = &pd;
+  e.expression = substituted;
+  e.type = doc ? doc->type : "";
+  e.unit = doc && doc->unit != "-" ? doc->unit : "";
+  const bool textual = doc && (doc->type == "string" || doc->type == "bool" ||
+                               doc->type == "expr");
+  e.value = substituted;
+  if (!textual) {
+    try {
+      e.value = format_value(scope.evaluate(substituted));
+      if (e.type.empty())
+        e.type = "number";
+    } catch (const ExpressionError&) {
+      if (e.type.empty())
+        e.type = "string";  // text the block reads as such (signs="+-", path="line")
+    }
+  }
 }
 
 PathOverrides::PathOverrides(const std::vector<std::pair<std::string, std::string>>& sets) {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "engine/errors.h"
+#include "engine/expression.h"
 
 namespace engine {
 
@@ -48,6 +49,36 @@ struct ParameterEntry {
   std::string expression;  ///< text in effect (after ${} substitution for attributes)
   std::string value;       ///< evaluated and formatted ("10", "[1 2 3]"), or the text
   std::vector<std::string> feeds;  ///< paths of the params/attributes whose text uses it
+
+  // What engine/reinit.h needs to evaluate the entry again without loading the files.
+  /// How `source` becomes the value (the loader's rules, engine/xml_loader.cpp):
+  ///   kNumber             evaluate(source)               a number <param> or its --set
+  ///   kSubstitutedNumber  evaluate(substitute(source))   a number <param> given by the
+  ///                                                      including <subsystem> element
+  ///   kText               source as it is                a --set of a string <param>
+  ///   kSubstitutedText    substitute(source)             a string <param> (file or element)
+  ///   kAttribute          substitute(source), then evaluated unless the datasheet type is
+  ///                       textual                        a block attribute
+  enum class Eval { kNumber, kSubstitutedNumber, kText, kSubstitutedText, kAttribute };
+  Eval eval = Eval::kNumber;
+  std::string source;  ///< the text in effect before `${}` substitution
+  std::string scope;   ///< prefix of the scope `source` is evaluated in ("" top, "loop.")
+  Value number;        ///< number params: the value (`value` is its formatted text)
+  std::vector<std::size_t> uses;  ///< the params `source` names (indices, all earlier)
+  /// Params: also named by a block type, a subsystem file, a port address or a <log> (a change
+  /// compiles anew), or by a run setting of the top <diagram> (a change loads anew).
+  bool structure = false;
+  bool setting = false;
+  int block = -1;  ///< attributes: index into ParameterTable::blocks()
+};
+
+/// A block as the loader made it, for engine/reinit.h to make it again.
+struct BlockSource {
+  std::string qid;    ///< qualified id ("loop.plant")
+  std::string id;     ///< id in its scope ("plant")
+  std::string type;   ///< after `${}` substitution
+  std::string scope;  ///< prefix of its scope ("loop.")
+  std::vector<std::size_t> attributes;  ///< its attribute entries, in document order
 };
 
 class ParameterTable {
@@ -57,24 +88,63 @@ class ParameterTable {
   void add_scope(const std::string& prefix, const std::string& parent_prefix, bool inherits);
   /// Add an entry (a later entry with the same path replaces the earlier one).
   ParameterEntry& add(ParameterEntry entry);
-  /// Record that the text of `user` (a path) uses the params it names, as seen from `prefix`.
+  /// Record that the text of `user` (a path) uses the params it names, as seen from `prefix`
+  /// (`name[k]` and `name__k` name `name`); the entry added for `user` gets them as its uses.
   void note_uses(const std::string& prefix, const std::string& text, const std::string& user);
+  /// Mark the params `text` names (as seen from `prefix`) as used by the structure, or by a run
+  /// setting (`setting`).
+  void note_structure(const std::string& prefix, const std::string& text, bool setting = false);
+  /// Add a block; its attribute entries are added after it, with ParameterEntry::block set.
+  int add_block(BlockSource block);
 
   const ParameterEntry* find(const std::string& path) const;
+  /// Index of `path` in entries(), -1 when absent.
+  long index_of(const std::string& path) const;
   const std::vector<ParameterEntry>& entries() const { return entries_; }
+  ParameterEntry& entry(std::size_t i) { return entries_[i]; }
+  const std::vector<BlockSource>& blocks() const { return blocks_; }
+  BlockSource& mutable_block(std::size_t i) { return blocks_[i]; }
+  /// Replace the uses of entry `i` by the params `text` names from `prefix` (only entries
+  /// before `i`, as the loader saw them), keeping every `feeds` list in step.
+  void set_uses(std::size_t i, const std::string& prefix, const std::string& text);
+  /// The scope in which the blocks of `prefix` are made: the params of that scope (and, for an
+  /// inline subsystem, of the enclosing ones, inner names first) with their current values,
+  /// evaluating with `parser`. Linear in the number of those params.
+  ExpressionScope block_scope(const std::string& prefix, ExpressionParser* parser) const;
+  /// The scope of the params entry `i` uses: just those, with their current values.
+  ExpressionScope uses_scope(std::size_t i, ExpressionParser* parser) const;
   /// Paths close to `path` (edit distance), then paths ending in the same last segment.
   std::vector<std::string> suggestions(const std::string& path, int max = 3) const;
 
   std::vector<FileRecord> files;  ///< every file read, in load order
 
  private:
-  // The param `name` as seen from `prefix` (inline scopes look outward), or nullptr.
-  ParameterEntry* resolve(const std::string& prefix, const std::string& name);
+  // The param `name` as seen from `prefix` (inline scopes look outward) among the entries
+  // before `limit`, or -1.
+  long resolve(const std::string& prefix, const std::string& name, std::size_t limit) const;
+  // Calls `f(index)` for every param `text` names from `prefix` (before `limit`).
+  template <class F>
+  void for_each_use(const std::string& prefix, const std::string& text, std::size_t limit,
+                    F&& f) const;
+  void add_scope_values(const std::string& prefix, ExpressionScope& scope, int depth) const;
 
   std::vector<ParameterEntry> entries_;
   std::unordered_map<std::string, std::size_t> index_;
   std::unordered_map<std::string, std::pair<std::string, bool>> scopes_;  // parent, inherits
+  std::unordered_map<std::string, std::vector<std::size_t>> scope_params_;  // prefix -> params
+  std::unordered_map<std::string, std::vector<std::size_t>> pending_uses_;  // path -> uses
+  std::vector<BlockSource> blocks_;
 };
+
+class Registry;  // engine/registry.h
+
+/// Fill attribute entry `e` of a block of type `block_type` from its `${}`-substituted text:
+/// `expression`, the datasheet type and unit, and `value` (the evaluated, formatted number
+/// unless the datasheet type is textual or the text does not evaluate). The loader and
+/// engine/reinit.h both use it.
+void evaluate_attribute(ParameterEntry& e, const std::string& block_type,
+                        const std::string& substituted, const ExpressionScope& scope,
+                        const Registry& registry);
 
 /// The `--set` overrides of one load, by path; the loader takes each where it applies and
 /// reports the ones nothing took.

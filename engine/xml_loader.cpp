@@ -292,10 +292,12 @@ struct Overrides {
     std::string name;
     std::string text;
     std::optional<Value> value;
-    std::string error;  // why `text` did not evaluate (fine if the param is a string)
+    std::string error;    // why `text` did not evaluate (fine if the param is a string)
+    std::string written;  // `text` before `${}` substitution
   };
   std::string origin;  // "--set" or "subsystem 'k1' (file.xml)"
   SourceLoc loc;       // where the overrides were written
+  std::string scope;   // prefix of the scope the items were evaluated in
   std::vector<Item> items;
 
   const Item* find(const std::string& name) const {
@@ -425,7 +427,7 @@ class Loader {
       if (auto v = attrs.get(key))
         d->attributes[key] = *v;
 
-    ExpressionScope scope;
+    ExpressionScope scope(&parser_);  // one parser for the whole load
     load_params(src, root, *d, scope, overrides, prefix);
     if (top)
       load_settings(attrs, scope, *d);  // subsystem files' settings are ignored
@@ -438,6 +440,7 @@ class Loader {
       const auto text = attrs.get(key);
       if (!text)
         return;
+      table_->note_structure("", *text, /*setting=*/true);  // a change reloads (engine/reinit.h)
       try {
         out = scope.evaluate_scalar(*text);
       } catch (const ExpressionError& e) {
@@ -507,7 +510,7 @@ class Loader {
       // `--set prefix.name=V` (engine/parameters.h) beats the subsystem element's attribute.
       std::optional<Overrides::Item> cli;
       if (auto text = paths_.take(prefix + p.name))
-        cli = Overrides::Item{p.name, *text, {}, {}};
+        cli = Overrides::Item{p.name, *text, {}, {}, *text};
       const Overrides::Item* o = cli ? &*cli : overrides.find(p.name);
       const std::string origin = cli ? "--set" : overrides.origin;
       const SourceLoc origin_loc = cli ? SourceLoc{top_path_, 0, 0} : overrides.loc;
@@ -521,6 +524,8 @@ class Loader {
       if (o)
         entry.set_at = origin_loc;
       entry.expression = rec.expression;
+      entry.source = o ? o->written : p.value;
+      entry.scope = cli || !o ? prefix : overrides.scope;
       if (!o)
         table_->note_uses(prefix, p.value, entry.path);
       if (p.is_string) {  // text as written (or as overridden), `${...}` substituted
@@ -531,6 +536,7 @@ class Loader {
         }
         scope.set_string(p.name, rec.value);
         entry.value = rec.value;
+        entry.eval = cli ? ParameterEntry::Eval::kText : ParameterEntry::Eval::kSubstitutedText;
         table_->add(std::move(entry));
         d.params.push_back(std::move(rec));
         continue;
@@ -553,6 +559,9 @@ class Loader {
       if (cli)  // a --set value is an expression over the params before it
         table_->note_uses(prefix, o->text, entry.path);
       entry.value = rec.value;
+      entry.eval = o && !cli ? ParameterEntry::Eval::kSubstitutedNumber
+                             : ParameterEntry::Eval::kNumber;
+      entry.number = v;
       table_->add(std::move(entry));
       scope.set(p.name, std::move(v));
       d.params.push_back(std::move(rec));
@@ -574,6 +583,9 @@ class Loader {
       const std::string tag = n.name();
       if (tag == "param")
         continue;  // done by load_params
+      if (tag == "inport" || tag == "outport" || tag == "connect" || tag == "log")
+        for (const pugi::xml_attribute& at : n.attributes())
+          table_->note_structure(prefix, at.value());  // `${}` in an address: a change reloads
       if (tag == "block") {
         load_block(src, n, d, scope, prefix);
       } else if (tag == "subsystem") {
@@ -639,6 +651,7 @@ class Loader {
     if (!id.empty())  // `--set qid.attr=V` replaces or adds an attribute
       apply_attribute_overrides(loc, prefix + id, type, rest);
     const Raw written = rest;
+    table_->note_structure(prefix, type);  // `${}` in a type: a change reloads
     try {  // `${name}` refers to string (or numeric) parameters, in every attribute
       type = scope.substitute(type);
       for (auto& kv : rest) kv.second = scope.substitute(kv.second);
@@ -677,7 +690,7 @@ class Loader {
     } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
       fail(loc, e.what(), "", qid, type);
     }
-    record_attributes(loc, qid, type, written, rest, scope, prefix);
+    record_attributes(loc, id, qid, type, written, rest, scope, prefix);
     d.add_block(std::move(block), loc);
   }
 
@@ -716,43 +729,28 @@ class Loader {
   }
 
   // One ParameterTable entry per attribute of a loaded block (its resolved value).
-  void record_attributes(const SourceLoc& loc, const std::string& qid, const std::string& type,
-                         const Raw& written, const Raw& substituted, const ExpressionScope& scope,
-                         const std::string& prefix) {
-    const Registry::Entry* reg = registry_.find(type);
+  void record_attributes(const SourceLoc& loc, const std::string& id, const std::string& qid,
+                         const std::string& type, const Raw& written, const Raw& substituted,
+                         const ExpressionScope& scope, const std::string& prefix) {
+    const int block = table_->add_block({qid, id, type, prefix, {}});
     for (std::size_t i = 0; i < substituted.size(); ++i) {
       const auto& [name, text] = substituted[i];
       ParameterEntry e;
       e.path = qid + "." + name;
       e.kind = ParameterEntry::Kind::kAttribute;
       e.defined = loc;
-      e.expression = text;
+      e.eval = ParameterEntry::Eval::kAttribute;
+      e.source = written[i].second;
+      e.scope = prefix;
+      e.block = block;
       const bool cli = set_by_cli_.count(e.path) > 0;
       e.origin = cli ? "--set" : "file";
       if (cli)
         e.set_at = SourceLoc{top_path_, 0, 0};
-      const ParamDoc* doc = nullptr;
-      if (reg)
-        for (const auto& pd : reg->doc.params)
-          if (pd.name == name)
-            doc = &pd;
-      e.type = doc ? doc->type : "";
-      e.unit = doc && doc->unit != "-" ? doc->unit : "";
-      const bool textual = doc && (doc->type == "string" || doc->type == "bool" ||
-                                   doc->type == "expr");
-      e.value = text;
-      if (!textual) {
-        try {
-          e.value = format_value(scope.evaluate(text));
-          if (e.type.empty())
-            e.type = "number";
-        } catch (const ExpressionError&) {
-          if (e.type.empty())
-            e.type = "string";  // text the block reads as such (signs="+-", path="line")
-        }
-      }
+      evaluate_attribute(e, type, text, scope, registry_);
       table_->note_uses(prefix, written[i].second, e.path);
       table_->add(std::move(e));
+      table_->mutable_block(block).attributes.push_back(table_->entries().size() - 1);
     }
   }
 
@@ -811,7 +809,7 @@ class Loader {
       } else if (k == "file") {
         file = v;
       } else {
-        overrides.items.push_back({k, v, {}, {}});
+        overrides.items.push_back({k, v, {}, {}, v});
       }
     }
     if (id.empty())
@@ -823,6 +821,7 @@ class Loader {
            "the loader allows " + std::to_string(kMaxNesting) +
                " levels of <subsystem> below the top diagram");
     if (file) {
+      table_->note_structure(prefix, *file);  // `${}` in a file name: a change reloads
       try {
         file = scope.substitute(*file);
       } catch (const ExpressionError& e) {
@@ -834,6 +833,7 @@ class Loader {
              "inline");
     }
     overrides.origin = "subsystem " + quote(id);
+    overrides.scope = prefix;
     const std::string inner_prefix = prefix + id + ".";
     table_->add_scope(inner_prefix, prefix, /*inherits=*/!file);
     for (auto& item : overrides.items) {
@@ -930,6 +930,7 @@ class Loader {
   }
 
   const Registry& registry_;
+  ExpressionParser parser_;  // evaluates every expression of this load (engine/expression.h)
   const LoadOptions& options_;
   ContentHash hash_;
   PathOverrides paths_;                    // --set by dotted path (engine/parameters.h)
