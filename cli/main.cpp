@@ -308,7 +308,26 @@ int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
   if (!argv || !files || !diagram || argv->kind != cli::Json::Kind::kArray)
     throw std::runtime_error(o.file + ": not a blocksim run record with argv, files and diagram "
                              "(written by blocksim run since version 0.1.0 with records)");
-  const std::filesystem::path top_dir = std::filesystem::path(diagram->string).parent_path();
+  // Relative paths in the record are relative to the directory it was run from ("cwd"): the
+  // check and the run below happen there, whatever the current directory (paths given to
+  // rerun itself are taken relative to the current one first).
+  namespace fs = std::filesystem;
+  const cli::Json* cwd = rec.get("cwd");
+  std::optional<std::string> out = o.out;
+  if (out) out = fs::absolute(*out).string();
+  if (cwd && !cwd->string.empty() && fs::path(cwd->string) != fs::current_path()) {
+    std::error_code ec;
+    fs::current_path(cwd->string, ec);
+    if (ec) {
+      engine::Diagnostic d;
+      d.loc = engine::SourceLoc{o.file, 0, 0};
+      d.message = "rerun: cannot change to the directory the run was made in, '" + cwd->string +
+                  "': " + ec.message();
+      d.hint = "the record's relative paths (diagram, --out) are relative to it";
+      throw engine::DiagramError(std::move(d));
+    }
+  }
+  const fs::path top_dir = fs::path(diagram->string).parent_path();
   for (const cli::Json& f : files->array) {
     const cli::Json* p = f.get("path");
     const cli::Json* h = f.get("sha256");
@@ -338,7 +357,7 @@ int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
   for (auto& a : args) cargs.push_back(a.data());
   cli::Options again = cli::parse(static_cast<int>(cargs.size()), cargs.data());
   if (again.command != "run") throw std::runtime_error(o.file + ": the recorded command is not a run");
-  if (o.out) again.out = o.out;
+  if (out) again.out = out;
   if (o.run_name) again.run_name = o.run_name;
   if (o.quiet) again.quiet = true;
   return cmd_run(again, reg);

@@ -36,6 +36,9 @@ std::vector<std::pair<std::string, std::string>> record_fields(const Diagram& to
   f.emplace_back("source_commit", json_string(blocksim_source_commit()));
   f.emplace_back("start_time", json_string(info.start_time));
   f.emplace_back("run_name", json_string(info.run_name));
+  std::error_code ec;  // relative paths in "diagram" and "argv" are relative to it
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  f.emplace_back("cwd", json_string(ec ? "" : cwd.string()));
   std::string argv = "[";
   for (std::size_t i = 0; i < info.argv.size(); ++i)
     argv += (i ? ", " : "") + json_string(info.argv[i]);

@@ -4,6 +4,8 @@
 ///   "blocksim_version"  project version            "source_commit"  git commit at configure time
 ///   "start_time"        UTC, ISO 8601              "run_name"       the files' base name
 ///   "argv"              the command, as an array   "overrides"      the --set values, once
+///   "cwd"               the working directory the relative paths of "diagram" and "argv"
+///                       are relative to (`blocksim rerun` runs from it)
 ///   "files"             every file read: path relative to the top file's directory, SHA-256
 ///   "resolved"          every parameter and block attribute by path, as evaluated
 ///

@@ -22,9 +22,10 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-Result blocksim(const std::string& args) {
+Result blocksim(const std::string& args, const std::string& cwd = "") {
   const fs::path log = fs::temp_directory_path() / ("blocksim_cli_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(BLOCKSIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(BLOCKSIM_EXE) +
+                          " " + args + " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   Result r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -246,6 +247,39 @@ TEST_CASE("rerun: runs a record again, refuses when a diagram file changed unles
         std::string::npos);
   CHECK(changed.out.find("--force") != std::string::npos);
   CHECK(blocksim("rerun " + record.string() + " --force --quiet").status == 0);
+}
+
+TEST_CASE("rerun: a run made with relative paths reruns from any directory (the record's cwd)") {
+  const fs::path dir = fresh_dir("rerun_cwd");
+  fs::create_directories(dir / "d");
+  fs::create_directories(dir / "elsewhere");
+  fs::copy_file(tests::source_path("diagrams/demo/van_der_pol.xml"), dir / "d" / "vdp.xml");
+  // Relative diagram and --out, run from `dir`.
+  REQUIRE(blocksim("run d/vdp.xml --set mu=2 --t-end 1 --out out --quiet", dir.string()).status ==
+          0);
+  const fs::path record = dir / "out" / "vdp__mu=2.json";
+  CHECK(read(record).find("\"cwd\": \"" + fs::canonical(dir).string() + "\"") !=
+        std::string::npos);
+  const std::string first = read(dir / "out" / "vdp__mu=2.csv");
+  fs::remove(dir / "out" / "vdp__mu=2.csv");
+  // From another directory (where d/vdp.xml does not exist), by a relative record path.
+  const Result r = blocksim("rerun ../out/vdp__mu=2.json --quiet", (dir / "elsewhere").string());
+  INFO(r.out);
+  CHECK(r.status == 0);
+  CHECK(read(dir / "out" / "vdp__mu=2.csv") == first);  // written where the run wrote it
+  CHECK_FALSE(fs::exists(dir / "elsewhere" / "out"));
+  // --out given to rerun is relative to the directory rerun is called from.
+  CHECK(blocksim("rerun ../out/vdp__mu=2.json --out again --quiet", (dir / "elsewhere").string())
+            .status == 0);
+  CHECK(read(dir / "elsewhere" / "again" / "vdp__mu=2.csv") == first);
+  // A changed file is still found and named from another directory.
+  {
+    std::ofstream f(dir / "d" / "vdp.xml", std::ios::app);
+    f << "<!-- edited -->\n";
+  }
+  const Result changed = blocksim("rerun " + record.string() + " --quiet", "/");
+  CHECK(changed.status == 1);
+  CHECK(changed.out.find("rerun: d/vdp.xml changed since the run") != std::string::npos);
 }
 
 TEST_CASE("run --figures: one folder per run, caption with the value used, footer; a file "
