@@ -103,7 +103,10 @@ class ParameterTable {
   const std::vector<ParameterEntry>& entries() const { return entries_; }
   ParameterEntry& entry(std::size_t i) { return entries_[i]; }
   const std::vector<BlockSource>& blocks() const { return blocks_; }
-  BlockSource& mutable_block(std::size_t i) { return blocks_[i]; }
+  /// Record entry `path` (added) as the next attribute of block `block`.
+  void attach_attribute(int block, const std::string& path) {
+    blocks_[block].attributes.push_back(index_.at(path));
+  }
   /// Replace the uses of entry `i` by the params `text` names from `prefix` (only entries
   /// before `i`, as the loader saw them), keeping every `feeds` list in step.
   void set_uses(std::size_t i, const std::string& prefix, const std::string& text);

@@ -585,7 +585,7 @@ class Loader {
         continue;  // done by load_params
       if (tag == "inport" || tag == "outport" || tag == "connect" || tag == "log")
         for (const pugi::xml_attribute& at : n.attributes())
-          table_->note_structure(prefix, at.value());  // `${}` in an address: a change reloads
+          note_substitutions(prefix, at.value());  // `${}` in an address: a change compiles
       if (tag == "block") {
         load_block(src, n, d, scope, prefix);
       } else if (tag == "subsystem") {
@@ -623,6 +623,17 @@ class Loader {
     }
   }
 
+  // The params named by the `${name}`s of `text` are used by the structure (engine/reinit.h).
+  void note_substitutions(const std::string& prefix, const std::string& text) {
+    for (std::size_t open = text.find("${"); open != std::string::npos;
+         open = text.find("${", open + 2)) {
+      const std::size_t close = text.find('}', open + 2);
+      if (close == std::string::npos)
+        return;  // substitute() reports it
+      table_->note_structure(prefix, text.substr(open + 2, close - open - 2));
+    }
+  }
+
   [[noreturn]] void unknown_element(const Source& src, const pugi::xml_node& n) const {
     std::vector<std::string> known = kElements;
     known.insert(known.end(), options_.extra_tags.begin(), options_.extra_tags.end());
@@ -651,7 +662,7 @@ class Loader {
     if (!id.empty())  // `--set qid.attr=V` replaces or adds an attribute
       apply_attribute_overrides(loc, prefix + id, type, rest);
     const Raw written = rest;
-    table_->note_structure(prefix, type);  // `${}` in a type: a change reloads
+    note_substitutions(prefix, type);  // `${}` in a type: a change compiles
     try {  // `${name}` refers to string (or numeric) parameters, in every attribute
       type = scope.substitute(type);
       for (auto& kv : rest) kv.second = scope.substitute(kv.second);
@@ -749,8 +760,7 @@ class Loader {
         e.set_at = SourceLoc{top_path_, 0, 0};
       evaluate_attribute(e, type, text, scope, registry_);
       table_->note_uses(prefix, written[i].second, e.path);
-      table_->add(std::move(e));
-      table_->mutable_block(block).attributes.push_back(table_->entries().size() - 1);
+      table_->attach_attribute(block, table_->add(std::move(e)).path);
     }
   }
 
@@ -821,7 +831,7 @@ class Loader {
            "the loader allows " + std::to_string(kMaxNesting) +
                " levels of <subsystem> below the top diagram");
     if (file) {
-      table_->note_structure(prefix, *file);  // `${}` in a file name: a change reloads
+      note_substitutions(prefix, *file);  // `${}` in a file name: a change compiles
       try {
         file = scope.substitute(*file);
       } catch (const ExpressionError& e) {
