@@ -190,3 +190,28 @@ TEST_CASE("expression: is_identifier") {
   CHECK_FALSE(engine::is_identifier("a.b"));
   CHECK_FALSE(engine::is_identifier("a-b"));
 }
+
+TEST_CASE("ExpressionParser: one parser serves many scopes; no scope's names or old values leak "
+          "into another's evaluation") {
+  engine::ExpressionParser parser;  // as the loader owns one per load
+  engine::ExpressionScope a(&parser), b(&parser);
+  a.set("k", 3.0);
+  CHECK(a.evaluate_scalar("k*2") == 6.0);
+  // b has no k: the constant the parser defined for a must be gone.
+  CHECK_THROWS_WITH_AS(b.evaluate_scalar("k*2"), doctest::Contains("unknown name 'k'"),
+                       ExpressionError);
+  b.set("k", 5.0);
+  CHECK(b.evaluate_scalar("k*2") == 10.0);
+  a.set("k", 4.0);  // a new value after an evaluation is the one used
+  CHECK(a.evaluate_scalar("k*2") == 8.0);
+  const engine::ExpressionScope c = a;  // copies evaluate with the same parser
+  CHECK(c.evaluate_scalar("k") == 4.0);
+  // muparser's own constants stay defined after the shared parser cleared its constants, with
+  // the value a fresh parser gives (muparser's _pi is its own literal, 3.141592653589)
+  CHECK(c.evaluate_scalar("_pi") == engine::ExpressionScope().evaluate_scalar("_pi"));
+  CHECK(c.evaluate_scalar("_pi") == doctest::Approx(std::numbers::pi).epsilon(1e-12));
+  // Without a parser, each evaluation makes its own: same values.
+  engine::ExpressionScope d;
+  d.set("k", 4.0);
+  CHECK(d.evaluate_scalar("k*2") == 8.0);
+}
