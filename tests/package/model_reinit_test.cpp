@@ -160,6 +160,10 @@ TEST_CASE("Model::set: a value that does not evaluate throws the loader's locate
   m.set("a", 3);
   CHECK_THROWS_WITH_AS(m.set("b", "a*nope"), doctest::Contains("unknown name 'nope'"),
                        engine::DiagramError);
+  // A --set is evaluated over the params before it: `v` comes after `a`, so a fresh load
+  // refuses `a=v`, and so must the fast path (it resolves names only among earlier params).
+  CHECK_THROWS_WITH_AS(m.set("a", "v"), doctest::Contains("unknown name 'v'"),
+                       engine::DiagramError);
   CHECK(m.overrides() == Sets{{"a", "3"}});
   check_same_as_fresh(m);
 }
