@@ -14,8 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
-                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
+const std::vector<std::string> kOverlayCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
+                                                "#77ac30", "#4dbeee", "#a2142f", "#404040"};
 const std::vector<std::string> kDash = {"dt solid", "dt 2", "dt 3", "dt 4"};
 
 std::vector<std::string> header(const std::string& path) {
@@ -89,7 +89,8 @@ std::string overlay_script(const Overlay& o, const std::string& out) {
       plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + sq(o.csvs[f]) +
               " skip 1 using " + std::to_string(xc) + ":" + std::to_string(yc) +
               " with lines lw 1.5 " + kDash[k % kDash.size()] + " lc rgb '" +
-              kCycle[f % kCycle.size()] + "' title " + dq(label + ": " + o.ys[k]) + " noenhanced";
+              kOverlayCycle[f % kOverlayCycle.size()] + "' title " + dq(label + ": " + o.ys[k]) +
+              " noenhanced";
     }
   }
   s << plot << "\nunset output\n";

@@ -12,7 +12,7 @@ namespace solvers {
 namespace {
 
 // Shortest decimal form that reads back to the same double.
-std::string format_time(double t) {
+std::string format_seconds(double t) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof(buf), t);
   return std::string(buf, res.ptr);
@@ -27,7 +27,7 @@ FixedStepSolver::FixedStepSolver(Method method, const SolverSettings& settings)
     : method_(method), h_(settings.fixed_step), max_num_steps_(settings.max_num_steps) {
   if (!(h_ > 0.0) || !std::isfinite(h_)) {
     throw std::invalid_argument("solver '" + name() + "': fixed_step must be > 0 and finite, got " +
-                                format_time(h_));
+                                format_seconds(h_));
   }
   if (max_num_steps_ <= 0) {
     throw std::invalid_argument("solver '" + name() + "': max_num_steps must be > 0, got " +
@@ -44,9 +44,9 @@ void FixedStepSolver::eval_rhs(double t, const double* x, double* xdot) {
   const int rc = system_->rhs(t, x, xdot);
   if (rc != kCallbackOk) {
     throw SolverError("RHS_FAILURE", rc, t_,
-                      name() + " failed at t = " + format_time(t_) + " s: RHS_FAILURE (" +
+                      name() + " failed at t = " + format_seconds(t_) + " s: RHS_FAILURE (" +
                           std::to_string(rc) + "): rhs returned " + std::to_string(rc) +
-                          " at t = " + format_time(t) + " s");
+                          " at t = " + format_seconds(t) + " s");
   }
 }
 
@@ -55,9 +55,9 @@ void FixedStepSolver::eval_roots(double t, const double* x, double* g) {
   const int rc = system_->roots(t, x, g);
   if (rc != kCallbackOk) {
     throw SolverError("ROOT_FAILURE", rc, t_,
-                      name() + " failed at t = " + format_time(t_) + " s: ROOT_FAILURE (" +
+                      name() + " failed at t = " + format_seconds(t_) + " s: ROOT_FAILURE (" +
                           std::to_string(rc) + "): root function returned " + std::to_string(rc) +
-                          " at t = " + format_time(t) + " s");
+                          " at t = " + format_seconds(t) + " s");
   }
 }
 
@@ -122,12 +122,13 @@ StepResult FixedStepSolver::step(double t_stop) {
   if (system_ == nullptr)
     throw std::logic_error("solver '" + name() + "': step() before initialize()");
   if (!(t_stop > t_)) {
-    throw std::invalid_argument("solver '" + name() + "': step: stop time " + format_time(t_stop) +
-                                " s is not after the current time " + format_time(t_) + " s");
+    throw std::invalid_argument("solver '" + name() + "': step: stop time " +
+                                format_seconds(t_stop) + " s is not after the current time " +
+                                format_seconds(t_) + " s");
   }
   if (stats_.steps >= max_num_steps_) {
     throw SolverError("TOO_MUCH_WORK", 0, t_,
-                      name() + " failed at t = " + format_time(t_) +
+                      name() + " failed at t = " + format_seconds(t_) +
                           " s: TOO_MUCH_WORK: max_num_steps = " + std::to_string(max_num_steps_) +
                           " steps taken");
   }
@@ -213,9 +214,9 @@ void FixedStepSolver::interpolate(double t, std::span<double> x) {
       100.0 * std::numeric_limits<double>::epsilon() * (std::abs(t_) + std::abs(h_last_));
   if (t < t_prev_ - fuzz || t > t_ + fuzz) {
     throw SolverError("BAD_T", 0, t_,
-                      name() + ": interpolate: t = " + format_time(t) +
-                          " s is outside the last step [" + format_time(t_prev_) + ", " +
-                          format_time(t_) + "] s: BAD_T");
+                      name() + ": interpolate: t = " + format_seconds(t) +
+                          " s is outside the last step [" + format_seconds(t_prev_) + ", " +
+                          format_seconds(t_) + "] s: BAD_T");
   }
   if (t == t_ || h_last_ == 0.0) {
     std::copy(x_.begin(), x_.end(), x.begin());

@@ -22,6 +22,8 @@ function(blocksim_test name)
     return()
   endif()
   add_executable(${name} ${sources})
+  # Test files repeat helper names in anonymous namespaces: never merged by CMAKE_UNITY_BUILD.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${name} PRIVATE blocksim_test_support blocksim_blocks blocksim_warnings)
   doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

@@ -14,7 +14,8 @@ using engine::Attributes;
 using Made = std::unique_ptr<engine::Block>;
 
 const engine::ParamDoc kPeriod{"period", "double", "", "s", "sample period T > 0", "0.1"};
-const engine::ParamDoc kOffset{"offset", "double", "0", "s", "first hit, 0 <= offset < period", ""};
+const engine::ParamDoc kHitOffset{"offset", "double", "0", "s", "first hit, 0 <= offset < period",
+                                  ""};
 const engine::ParamDoc kX0{"x0", "vector", "0", "-", "initial state (a scalar is broadcast)", ""};
 
 }  // namespace
@@ -25,7 +26,7 @@ void register_discrete(engine::Registry& r) {
          .summary = "One-sample delay z^-1",
          .ports = {{"in", "in", "inherited (n)", "-", "u[k]"},
                    {"out", "out", "n", "-", "y[k] = u[k-1]"}},
-         .params = {kX0, kPeriod, kOffset},
+         .params = {kX0, kPeriod, kHitOffset},
          .equation = "y[k] = x[k], x[k+1] = u[k], x[0] = x0",
          .reference = "",
          .notes = "Discrete state x; sample time (period, offset), output held between hits. "
@@ -41,7 +42,7 @@ void register_discrete(engine::Registry& r) {
          .category = "discrete",
          .summary = "Sample and hold",
          .ports = {{"in", "in", "inherited", "-", "u"}, {"out", "out", "as in", "-", "u(t_k)"}},
-         .params = {kPeriod, kOffset},
+         .params = {kPeriod, kHitOffset},
          .equation = "y(t) = u(t_k) for t_k <= t < t_k + period",
          .reference = "",
          .notes = "No state (the engine holds discrete outputs between hits). Feeds through at "
@@ -55,7 +56,7 @@ void register_discrete(engine::Registry& r) {
          .category = "discrete",
          .summary = "Forward-Euler discrete integrator",
          .ports = {{"in", "in", "inherited (n)", "-", "u[k]"}, {"out", "out", "n", "-", "y[k]"}},
-         .params = {kX0, kPeriod, kOffset},
+         .params = {kX0, kPeriod, kHitOffset},
          .equation = "y[k] = x[k], x[k+1] = x[k] + T u[k], x[0] = x0",
          .reference = "",
          .notes = "Discrete state x; sample time (period, offset). No feedthrough."},
