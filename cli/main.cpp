@@ -87,7 +87,7 @@ run options:
   --rtol R, --atol A   tolerances (CVODE)
   --max-step H         largest CVODE step [s] (0: unlimited)
   --step H             fixed step [s] (rk4, euler)
-  --restart P          CVODE at discontinuities: always | reuse | auto (default reuse)
+  --restart P          CVODE at discontinuities: always | reuse | auto (default auto)
   --linear-solver L    CVODE's linear solver: auto | dense | klu | band (default auto)
   --output-step H      logging interval [s]
   --log ADDR[=NAME]    log one more signal, e.g. --log f.out=force (repeatable)

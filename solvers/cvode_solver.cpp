@@ -474,6 +474,8 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   saved_valid_ = false;
   reuse_next_ = false;
   cont_pending_ = false;
+  next_h0_ = 0.0;
+  learn_h0_ = false;
   roots_fired_.assign(static_cast<std::size_t>(system.num_roots), 0);
   const sunindextype n = system.num_states;
 
@@ -573,6 +575,10 @@ void CvodeSolver::reinit_at(double t) {
   ++base_.reinits;
   cont_pending_ = false;
   reuse_next_ = restart_ != Restart::kAlways && saved_valid_;
+  if (restart_ != Restart::kAlways) {
+    check(CVodeSetInitStep(mem_.get(), next_h0_), "CVodeSetInitStep");
+    learn_h0_ = true;
+  }
 }
 
 void CvodeSolver::input_changed(double t, std::span<const double> x) {
@@ -664,6 +670,17 @@ StepResult CvodeSolver::step(double t_stop) {
   cont_pending_ = false;
   rethrow_pending();  // a callback's exception explains the failure better than the flag
   check(flag, "CVode");
+  if (learn_h0_) {
+    // The first step after a reinitialization: the step CVODE plans next (still at order 1,
+    // the one it took unless an error test failed) starts the next reinitialization. Not when
+    // the step was cut short by the stop time, whose length says nothing about the dynamics.
+    learn_h0_ = false;
+    if (flag != CV_TSTOP_RETURN) {
+      double h_next = 0.0;
+      check(CVodeGetCurrentStep(mem_.get(), &h_next), "CVodeGetCurrentStep");
+      next_h0_ = std::isfinite(h_next) && h_next > 0.0 ? h_next : 0.0;
+    }
+  }
 
   StepResult result;
   if (flag == CV_TSTOP_RETURN) {

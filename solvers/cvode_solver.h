@@ -41,6 +41,13 @@
 /// checked: when it fails an error test, has a nonlinear convergence failure, returns an error
 /// flag or finds a root, it is discarded and redone after a reinitialization at the point of
 /// the discontinuity (a fall-back, counted in stats().fallbacks).
+/// Initial step after a reinitialization ("reuse" and "auto"): CVODE's own estimate (cvHin,
+/// 2-4 rhs calls) only the first time; afterwards the step CVODE planned after the first step
+/// of the previous reinitialization (an order-1 step that passed its error test, or the one
+/// it shrank to), passed with CVodeSetInitStep. Samples of one diagram see similar dynamics,
+/// so it rarely fails (it then shrinks as usual); a first step cut short by the stop time
+/// teaches nothing. It is never grown: growing it by 1.5 per sample cost accuracy on the
+/// chapter-7 experiments (README, Performance).
 ///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught
@@ -216,6 +223,11 @@ class CvodeSolver final : public Solver {
   // restarts at (cont_t_, cont_y_).
   bool cont_pending_ = false;
   double cont_t_ = 0.0;
+  // First step after a reinitialization (restart = reuse or auto): the step CVODE planned
+  // after the first step of the previous reinitialization (0: CVODE estimates it, as on the
+  // first one); learn_h0_ asks step() to record it after the next successful step.
+  double next_h0_ = 0.0;
+  bool learn_h0_ = false;
 
   // Declaration order = reverse destruction order: CVODE memory goes first, context last.
   ContextPtr ctx_;

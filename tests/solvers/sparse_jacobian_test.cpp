@@ -2,6 +2,7 @@
 // Jacobian against the dense one, klu and band runs against dense runs, and the restart
 // policies (reuse, auto) against the historic full restart.
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -207,4 +208,66 @@ TEST_CASE("restart policies: reuse keeps the Jacobian, auto continues, both stay
   CHECK(stats[2].continued > 100);        // the 1e-6 changes
   CHECK(stats[2].reinits >= 20);          // the large changes every 0.1 s
   CHECK(stats[2].rhs_evals < stats[0].rhs_evals);
+}
+
+TEST_CASE("restart policies: after the first reinitialization, reuse starts at the learned step") {
+  // Held input u changes at every 0.01 s hit; each hit re-initialises. Under "always" CVODE
+  // estimates the first step every time (cvHin, >= 1 extra rhs call); under "reuse" only on
+  // the first re-initialisation, later ones start at the step CVODE planned after the previous
+  // first step. Counted: rhs calls from reinitialize() to the end of the first step after it.
+  RandomSystem r = random_system(8, 2, 0, 5);
+  double u = 0.0;
+  long calls = 0;
+  bind_rhs(r);
+  const auto f = r.sys.rhs;
+  r.sys.rhs = [&](double t, const double* x, double* xdot) {
+    ++calls;
+    f(t, x, xdot);
+    for (int i = 0; i < r.n; ++i) xdot[i] += u;
+    return solvers::kCallbackOk;
+  };
+  const auto x0 = x0_of(8);
+  std::vector<std::vector<long>> first_step_calls;
+  std::vector<std::vector<double>> finals;
+  for (const std::string policy : {"always", "reuse", "reference"}) {
+    CAPTURE(policy);
+    u = 0.0;
+    auto set = settings("dense", policy == "reference" ? "always" : policy);
+    if (policy == "reference") {
+      set.rtol = 1e-12;
+      set.atol = 1e-14;
+    }
+    CvodeSolver s(CvodeSolver::Method::kBdf, set);
+    s.initialize(r.sys, 0.0, x0);
+    std::vector<long> per_hit;
+    for (int k = 1; k <= 50; ++k) {
+      const double t_hit = 0.01 * k;
+      while (s.time() < t_hit) s.step(t_hit);
+      u = std::sin(k);
+      const auto x = s.state();
+      const std::vector<double> xs(x.begin(), x.end());
+      const long before = calls;
+      s.reinitialize(t_hit, xs);
+      s.step(t_hit + 0.01);
+      per_hit.push_back(calls - before);
+    }
+    const auto x = s.state();
+    finals.emplace_back(x.begin(), x.end());
+    first_step_calls.push_back(per_hit);
+  }
+  // A Jacobian evaluation (8 rhs calls) may fall into any window; compare the minimum.
+  const auto min_of = [](const std::vector<long>& v, std::size_t from) {
+    return *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
+  };
+  CHECK(min_of(first_step_calls[1], 1) < min_of(first_step_calls[0], 1));
+  // Accuracy against an rtol-1e-12 run: no worse than the full restart's, up to 25 % (both
+  // control only the local error at rtol 1e-8; 50 restarts at order 1 leave a global error
+  // near 1e-6 in both, and which steps they take differs).
+  double err_always = 0.0, err_reuse = 0.0;
+  for (std::size_t i = 0; i < finals[2].size(); ++i) {
+    err_always = std::max(err_always, std::abs(finals[0][i] - finals[2][i]));
+    err_reuse = std::max(err_reuse, std::abs(finals[1][i] - finals[2][i]));
+  }
+  CHECK(err_reuse <= 1.25 * err_always);
+  CHECK(err_always < 1e-5);
 }
