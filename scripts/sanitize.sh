@@ -29,12 +29,13 @@ stage() { echo "sanitize: $* ($(date +%T))"; }
 
 stage "configure and build $BUILD (clang 16, ASan + UBSan)"
 # -O1 and line tables only: enough for located reports, much cheaper to build than -O2 -g.
+# Unity build of the libraries (test executables are never merged, tests/CMakeLists.txt).
 # No -DNDEBUG, so Eigen's bounds assertions are on too.
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Sanitize \
   -DCMAKE_CXX_COMPILER="$CLANG_BIN/clang++" \
   -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only $SAN -fsanitize=fuzzer-no-link" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$SAN" \
-  -DBLOCKSIM_BUILD_BENCH=OFF -DBLOCKSIM_FUZZ=ON >/dev/null
+  -DCMAKE_UNITY_BUILD=ON -DBLOCKSIM_BUILD_BENCH=OFF -DBLOCKSIM_FUZZ=ON >/dev/null
 cmake --build "$BUILD" -j"$JOBS" --target blocksim bad_corpus_runner engine_tests solver_tests blocksim_fuzz
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
