@@ -8,14 +8,27 @@
 // one step (CVODE's first Jacobian and factorisation); prints rhs calls per Jacobian, the
 // step's wall time, the peak RSS, and last:
 //   dense/coloured rhs calls per Jacobian: X
+//
+// `bench_jacobian --crossover [n,n,...]` measures where linear_solver="auto" should leave
+// dense: for each n (default 10..400 states) and two diagrams, the lag chain above (`chain`,
+// tridiagonal-like: band width 1) and the same chain closed into a ring (`ring`: x_1 also
+// sees x_n, band width n - 1, which "auto" gives to KLU), one whole run per linear solver
+// (t in [0, 10] s, rtol 1e-6, atol 1e-8, a 1 s sine input, outputs every 0.1 s) and one
+// Jacobian alone (CvodeSolver::jacobian() after the first step: the finite differences and
+// the matrix fill, no factorisation). CPU seconds of this thread, median of 5 runs (25
+// Jacobians); prints a table, and last: dense/best CPU per run at the largest n.
 
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -33,13 +46,13 @@ namespace {
 
 constexpr int kStages = 3333;
 
-std::shared_ptr<engine::Diagram> build_diagram() {
+std::shared_ptr<engine::Diagram> build_diagram(int stages = kStages, bool ring = false) {
   auto d = std::make_shared<engine::Diagram>("lag_chain");
   d->add(std::make_unique<blocks::Sine>("src", 1.0, 1.0, 0.0, 0.0));
   std::string prev = "src.out";
-  for (int i = 1; i <= kStages; ++i) {
+  for (int i = 1; i <= stages; ++i) {
     const std::string n = std::to_string(i);
-    d->add(std::make_unique<blocks::Sum>("e" + n, "+-"));
+    d->add(std::make_unique<blocks::Sum>("e" + n, ring && i == 1 ? "+-+" : "+-"));
     d->add(std::make_unique<blocks::Gain>("k" + n, 5.0));
     d->add(std::make_unique<blocks::Integrator>("x" + n, Eigen::VectorXd::Zero(1)));
     d->connect(prev, "e" + n + ".in1");
@@ -48,6 +61,7 @@ std::shared_ptr<engine::Diagram> build_diagram() {
     d->connect("k" + n + ".out", "x" + n + ".in");
     prev = "x" + n + ".out";
   }
+  if (ring) d->connect(prev, "e1.in3");  // x_1' also depends on x_n
   d->settings.t_end = 1.0;
   d->settings.output_step = 0.1;
   d->settings.solver = "cvode-bdf";
@@ -91,9 +105,111 @@ int measure(const std::string& lin) {
   return solver.jacobian_colours();
 }
 
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Cost {
+  double run = 0.0;  // CPU s per whole run
+  double jac = 0.0;  // CPU s per Jacobian
+  long jac_evals = 0, rhs_evals = 0, steps = 0;
+};
+
+Cost cost(int n, bool ring, const std::string& lin) {
+  auto d = build_diagram(n, ring);
+  d->settings.t_end = 10.0;
+  d->settings.output_step = 0.1;
+  const auto cd = engine::compile(d);
+  engine::SimSettings over;
+  over.linear_solver = lin;
+  engine::RunSettings rs = engine::resolve_settings(cd->source->settings, over, "bench");
+  Cost c;
+  std::vector<double> runs;
+  for (int rep = 0; rep < 5; ++rep) {
+    engine::Simulation sim(cd, rs);
+    const double t0 = thread_cpu();
+    const engine::RunResult r = sim.run();
+    runs.push_back(thread_cpu() - t0);
+    if (!r.completed) {
+      std::fprintf(stderr, "run failed: %s\n", r.error->what());
+      std::exit(1);
+    }
+    c.jac_evals = r.stats.solver.jac_evals;
+    c.rhs_evals = r.stats.solver.rhs_evals;
+    c.steps = r.stats.solver.steps;
+  }
+  c.run = median(runs);
+  // One Jacobian alone, on the solver's own system after its first step.
+  engine::Simulation sim(cd, rs);
+  solvers::OdeSystem sys;
+  sys.num_states = cd->tables.num_x;
+  sys.rhs = [&sim, m = sys.num_states](double t, const double* x, double* xdot) {
+    sim.derivatives(t, {x, static_cast<std::size_t>(m)}, {xdot, static_cast<std::size_t>(m)});
+    return 0;
+  };
+  if (lin != "dense") engine::jacobian_pattern(*cd, sys.jac_colptr, sys.jac_rows, 1u << 30);
+  rs.solver.linear_solver = lin;
+  solvers::CvodeSolver solver(solvers::CvodeSolver::Method::kBdf, rs.solver);
+  std::vector<double> x0(static_cast<std::size_t>(sys.num_states), 0.1);
+  solver.initialize(sys, 0.0, x0);
+  solver.step(1.0);
+  const std::vector<double> x(solver.state().begin(), solver.state().end());
+  std::vector<double> jacs;
+  for (int rep = 0; rep < 25; ++rep) {
+    const double t0 = thread_cpu();
+    const auto j = solver.jacobian(solver.time(), x);
+    jacs.push_back(thread_cpu() - t0);
+  }
+  c.jac = median(jacs);
+  return c;
+}
+
+int crossover(const std::vector<int>& sizes) {
+  std::printf("%-5s %5s | %-28s | %-28s | %-28s | %s\n", "shape", "n", "dense: run ms, jac ms",
+              "band: run ms, jac ms", "klu: run ms, jac ms", "fastest run");
+  double last_ratio = 0.0;
+  for (const bool ring : {false, true}) {
+    for (int n : sizes) {
+      std::printf("%-5s %5d", ring ? "ring" : "chain", n);
+      double best = 1e300, dense = 0.0;
+      std::string best_name;
+      for (const std::string lin : {"dense", "band", "klu"}) {
+        const Cost c = cost(n, ring, lin);
+        std::printf(" | %9.3f %8.4f (%3ld J) ", 1e3 * c.run, 1e3 * c.jac, c.jac_evals);
+        if (lin == "dense") dense = c.run;
+        if (c.run < best) {
+          best = c.run;
+          best_name = lin;
+        }
+      }
+      std::printf(" | %s\n", best_name.c_str());
+      std::fflush(stdout);
+      last_ratio = dense / best;
+    }
+  }
+  std::printf("dense/best CPU per run at n = %d (ring): %.2f\n", sizes.back(), last_ratio);
+  return 0;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--crossover") == 0) {
+    std::vector<int> sizes = {10, 20, 30, 40, 60, 80, 120, 160, 240, 320, 400};
+    if (argc > 2) {
+      sizes.clear();
+      std::stringstream in(argv[2]);
+      for (std::string item; std::getline(in, item, ',');) sizes.push_back(std::stoi(item));
+    }
+    return crossover(sizes);
+  }
   std::vector<int> colours;
   for (const std::string lin : {"band", "klu", "dense"}) {
     int fd[2];

@@ -96,8 +96,11 @@ class CvodeSolver final : public Solver {
   /// Discontinuity policy, SolverSettings::restart.
   enum class Restart { kAlways, kReuse, kAuto };
 
-  /// "auto" uses a sparse solver from this many states on (measured crossover, README).
-  static constexpr int kSparseCrossover = 40;
+  /// "auto" uses a sparse solver from this many states on: measured with `bench_jacobian
+  /// --crossover` (README, Performance), whole runs of a lag chain and of a ring, dense
+  /// against band and KLU: from 20 states the better sparse one costs >= 15 % less CPU on
+  /// both, at 10-15 states the three are within 10 % (dense ahead on the ring).
+  static constexpr int kSparseCrossover = 20;
   /// "auto" prefers band while (mu + ml + 1) * n <= kBandFill * pattern entries.
   static constexpr double kBandFill = 4.0;
   /// A kept Jacobian is reused after CVodeReInit while at most this many steps old.
