@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Chapter-7 experiments (diagrams/cobot/exp_7_3_*.xml) before/after the restart policy:
 # CPU seconds (user + sys, /usr/bin/time, median of RUNS runs) with restart="always" (the
-# historic full restart with a new Jacobian at every changed sample hit), the default
-# restart="reuse" and restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run (restart
-# "always") of the same diagram: max over logged columns of max_t |y - y_ref| / max_t |y_ref|.
-# Usage: bench/bench_chapter7.sh [BUILD_DIR] [RUNS]; prints one line per experiment and last
-#   worst always/reuse CPU ratio: X
+# historic full restart with a new Jacobian at every changed sample hit), restart="reuse" and
+# the default restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run
+# (restart "always") of the same diagram: max over logged columns of
+# max_t |y - y_ref| / max_t |y_ref|. OLD_BIN=path/to/blocksim adds a column "old": that
+# binary with its default policy (e.g. a build of an earlier commit).
+# Usage: [OLD_BIN=...] bench/bench_chapter7.sh [BUILD_DIR] [RUNS]; prints one line per
+#   experiment and last: worst always/auto CPU ratio: X
 set -euo pipefail
 build=${1:-build}
 runs=${2:-3}
@@ -13,10 +15,10 @@ bin="$build/blocksim"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
-cpu() {  # median CPU seconds of $runs runs of: blocksim run FILE --out DIR ARGS...
+cpu() {  # median CPU seconds of $runs runs of: $exe run FILE --out DIR ARGS...
   local f=$1 dir=$2; shift 2
   for _ in $(seq "$runs"); do
-    /usr/bin/time -f "%U %S" -o "$out/time" "$bin" run "$f" --out "$dir" --quiet "$@" >/dev/null
+    /usr/bin/time -f "%U %S" -o "$out/time" "${exe:-$bin}" run "$f" --out "$dir" --quiet "$@" >/dev/null
     awk '{print $1 + $2}' "$out/time"
   done | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'
 }
@@ -35,15 +37,21 @@ worst=""
 for f in diagrams/cobot/exp_7_3_*.xml; do
   name=$(basename "$f" .xml)
   "$bin" run "$f" --out "$out/ref" --quiet --restart always --rtol 1e-12 --atol 1e-14 >/dev/null
-  before=$(cpu "$f" "$out/always" --restart always)
-  after=$(cpu "$f" "$out/reuse" --restart reuse)
-  auto=$(cpu "$f" "$out/auto" --restart auto)
-  e_before=$(err "$out/always/$name.csv" "$out/ref/$name.csv")
-  e_after=$(err "$out/reuse/$name.csv" "$out/ref/$name.csv")
-  e_auto=$(err "$out/auto/$name.csv" "$out/ref/$name.csv")
-  ratio=$(awk -v a="$before" -v b="$after" 'BEGIN {printf "%.2f", a / b}')
-  printf '%-28s always %6.2f s err %s | reuse %6.2f s err %s | auto %6.2f s err %s | always/reuse %s\n' \
-    "$name" "$before" "$e_before" "$after" "$e_after" "$auto" "$e_auto" "$ratio"
+  line=$(printf '%-28s' "$name")
+  for p in always reuse auto; do
+    c=$(cpu "$f" "$out/$p" --restart "$p")
+    e=$(err "$out/$p/$name.csv" "$out/ref/$name.csv")
+    line="$line | $p $(printf '%6.3f' "$c") s err $e"
+    [ "$p" = always ] && c_always=$c
+    [ "$p" = auto ] && c_auto=$c
+  done
+  if [ -n "${OLD_BIN:-}" ]; then
+    c=$(exe=$OLD_BIN cpu "$f" "$out/old")
+    e=$(err "$out/old/$name.csv" "$out/ref/$name.csv")
+    line="$line | old $(printf '%6.3f' "$c") s err $e"
+  fi
+  ratio=$(awk -v a="$c_always" -v b="$c_auto" 'BEGIN {printf "%.2f", a / b}')
+  echo "$line | always/auto $ratio"
   worst=$(awk -v w="$worst" -v r="$ratio" 'BEGIN {print (w == "" || r < w) ? r : w}')
 done
-echo "worst always/reuse CPU ratio: $worst"
+echo "worst always/auto CPU ratio: $worst"
