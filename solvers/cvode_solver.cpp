@@ -551,6 +551,10 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
 }
 
 void CvodeSolver::reinitialize(double t, std::span<const double> x) {
+  reinit_from(t, x, false);
+}
+
+void CvodeSolver::reinit_from(double t, std::span<const double> x, bool soft) {
   if (!ready_)
     throw std::logic_error("solver '" + name() + "': reinitialize() before initialize()");
   if (x.size() != static_cast<std::size_t>(system_->num_states)) {
@@ -559,10 +563,10 @@ void CvodeSolver::reinitialize(double t, std::span<const double> x) {
                                 std::to_string(system_->num_states));
   }
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(y_.get()));
-  reinit_at(t);
+  reinit_at(t, soft);
 }
 
-void CvodeSolver::reinit_at(double t) {
+void CvodeSolver::reinit_at(double t, bool soft) {
   // CVodeReInit resets CVODE's counters: keep what they counted so far.
   base_ = stats();
   live_ = false;
@@ -576,15 +580,17 @@ void CvodeSolver::reinit_at(double t) {
   cont_pending_ = false;
   reuse_next_ = restart_ != Restart::kAlways && saved_valid_;
   if (restart_ != Restart::kAlways) {
-    check(CVodeSetInitStep(mem_.get(), next_h0_), "CVodeSetInitStep");
-    learn_h0_ = true;
+    // After a state reset, a memory change or a zero crossing CVODE estimates the step (and
+    // nothing is learnt from it); after a change of held inputs only, the learnt one.
+    check(CVodeSetInitStep(mem_.get(), soft ? next_h0_ : 0.0), "CVodeSetInitStep");
+    learn_h0_ = soft;
   }
 }
 
 void CvodeSolver::input_changed(double t, std::span<const double> x) {
   if (restart_ != Restart::kAuto || !ready_ || !live_ || t != t_ ||
       x.size() != static_cast<std::size_t>(system_->num_states)) {
-    reinitialize(t, x);
+    reinit_from(t, x, true);
     return;
   }
   void* mem = mem_.get();
@@ -598,13 +604,13 @@ void CvodeSolver::input_changed(double t, std::span<const double> x) {
   check(CVodeGetErrWeights(mem, ewt_.get()), "CVodeGetErrWeights");
   if (flag != kCallbackOk) {
     pending_ = nullptr;  // the restarted step meets the same failure and reports it
-    reinitialize(t, x);
+    reinit_from(t, x, true);
     return;
   }
   N_VLinearSum(1.0, cont_f_.get(), -1.0, dky_.get(), cont_f_.get());
   const double d = std::abs(h) * N_VWrmsNorm(cont_f_.get(), ewt_.get());
   if (!(d <= kContinueThreshold)) {
-    reinitialize(t, x);
+    reinit_from(t, x, true);
     return;
   }
   cont_pending_ = true;
@@ -658,7 +664,7 @@ StepResult CvodeSolver::step(double t_stop) {
       std::copy(N_VGetArrayPointer(cont_y_.get()),
                 N_VGetArrayPointer(cont_y_.get()) + system_->num_states,
                 N_VGetArrayPointer(y_.get()));
-      reinit_at(cont_t_);
+      reinit_at(cont_t_, true);
       check(CVodeSetStopTime(mem_.get(), t_stop), "CVodeSetStopTime");
       check(CVodeSetMinStep(mem_.get(), kMinStepUlps * kEpsilon * std::abs(t_)),
             "CVodeSetMinStep");

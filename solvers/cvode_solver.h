@@ -41,10 +41,11 @@
 /// checked: when it fails an error test, has a nonlinear convergence failure, returns an error
 /// flag or finds a root, it is discarded and redone after a reinitialization at the point of
 /// the discontinuity (a fall-back, counted in stats().fallbacks).
-/// Initial step after a reinitialization ("reuse" and "auto"): CVODE's own estimate (cvHin,
-/// 2-4 rhs calls) only the first time; afterwards the step CVODE planned after the first step
-/// of the previous reinitialization (an order-1 step that passed its error test, or the one
-/// it shrank to), passed with CVodeSetInitStep. Samples of one diagram see similar dynamics,
+/// Initial step after an input_changed() reinitialization ("reuse" and "auto"): CVODE's own
+/// estimate (cvHin, 2-4 rhs calls) only the first time; afterwards the step CVODE planned
+/// after the first step of the previous such reinitialization (an order-1 step that passed its
+/// error test, or the one it shrank to), passed with CVodeSetInitStep. reinitialize() (a
+/// state reset, a memory change, a root) always lets CVODE estimate it and teaches nothing. Samples of one diagram see similar dynamics,
 /// so it rarely fails (it then shrinks as usual); a first step cut short by the stop time
 /// teaches nothing. It is never grown: growing it by 1.5 per sample cost accuracy on the
 /// chapter-7 experiments (README, Performance).
@@ -177,8 +178,11 @@ class CvodeSolver final : public Solver {
   int coloured_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac);
   /// Pattern (with diagonal), colouring and band widths from system_; picks lin_.
   void setup_pattern();
-  /// CVodeReInit at (t, y_) with the Jacobian kept per the policy.
-  void reinit_at(double t);
+  /// reinitialize(); `soft`: only held inputs changed (input_changed()).
+  void reinit_from(double t, std::span<const double> x, bool soft);
+  /// CVodeReInit at (t, y_) with the Jacobian kept per the policy; `soft` starts at the learnt
+  /// step (reuse, auto), else CVODE estimates it.
+  void reinit_at(double t, bool soft);
   /// Total steps so far (over reinitializations).
   long total_steps() const;
 

@@ -211,10 +211,11 @@ TEST_CASE("restart policies: reuse keeps the Jacobian, auto continues, both stay
 }
 
 TEST_CASE("restart policies: after the first reinitialization, reuse starts at the learned step") {
-  // Held input u changes at every 0.01 s hit; each hit re-initialises. Under "always" CVODE
-  // estimates the first step every time (cvHin, >= 1 extra rhs call); under "reuse" only on
-  // the first re-initialisation, later ones start at the step CVODE planned after the previous
-  // first step. Counted: rhs calls from reinitialize() to the end of the first step after it.
+  // Held input u changes at every 0.01 s hit; each hit re-initialises (input_changed()). Under
+  // "always" CVODE estimates the first step every time (cvHin, >= 1 extra rhs call); under
+  // "reuse" only on the first re-initialisation, later ones start at the step CVODE planned
+  // after the previous first step. Counted: rhs calls from input_changed() to the end of the
+  // first step after it.
   RandomSystem r = random_system(8, 2, 0, 5);
   double u = 0.0;
   long calls = 0;
@@ -247,7 +248,7 @@ TEST_CASE("restart policies: after the first reinitialization, reuse starts at t
       const auto x = s.state();
       const std::vector<double> xs(x.begin(), x.end());
       const long before = calls;
-      s.reinitialize(t_hit, xs);
+      s.input_changed(t_hit, xs);
       s.step(t_hit + 0.01);
       per_hit.push_back(calls - before);
     }
