@@ -44,11 +44,11 @@
 /// Initial step after an input_changed() reinitialization ("reuse" and "auto"): CVODE's own
 /// estimate (cvHin, 2-4 rhs calls) only the first time; afterwards the step CVODE planned
 /// after the first step of the previous such reinitialization (an order-1 step that passed its
-/// error test, or the one it shrank to), passed with CVodeSetInitStep. reinitialize() (a
-/// state reset, a memory change, a root) always lets CVODE estimate it and teaches nothing. Samples of one diagram see similar dynamics,
-/// so it rarely fails (it then shrinks as usual); a first step cut short by the stop time
-/// teaches nothing. It is never grown: growing it by 1.5 per sample cost accuracy on the
-/// chapter-7 experiments (README, Performance).
+/// error test, or the one it shrank to), passed with CVodeSetInitStep. Samples of one diagram
+/// see similar dynamics, so it rarely fails (it then shrinks as usual). A first step cut short
+/// by the stop time teaches nothing, and reinitialize() (a state reset, a memory change, a
+/// root) lets CVODE estimate the step and teaches nothing either. The step is never grown:
+/// growing it by 1.5 per sample cost accuracy on the chapter-7 experiments (README).
 ///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught

@@ -51,13 +51,14 @@ struct SolverSettings {
   double fixed_step = 0.0;           ///< step of the fixed-step solvers (rk4, euler)
   long max_num_steps = 100000000;    ///< hard limit on internal steps over the whole run
   /// What CVODE does at a discontinuity (see CvodeSolver): "always" re-initialises with a new
-  /// Jacobian (the historic behaviour); "reuse" re-initialises keeping the Jacobian; "auto"
+  /// Jacobian (the historic behaviour); "reuse" re-initialises keeping the Jacobian and, after
+  /// a change of held inputs, the first step learnt at the previous one; "auto"
   /// continues without re-initialising when the change is small against the error control,
   /// else as "reuse", and falls back to a re-initialisation when the step after it fails.
   std::string restart = "always";
   /// Linear solver of CVODE's Newton iteration: "dense", "klu" (sparse LU), "band", or "auto"
-  /// (dense below kSparseCrossover states or without a sparsity pattern, else band when the
-  /// pattern's bandwidth is small, else klu).
+  /// (dense below CvodeSolver::kSparseCrossover = 20 states, measured, or without a sparsity
+  /// pattern, else band when the pattern's bandwidth is small, else klu).
   std::string linear_solver = "dense";
 };
 
