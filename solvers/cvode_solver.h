@@ -41,6 +41,14 @@
 /// checked: when it fails an error test, has a nonlinear convergence failure, returns an error
 /// flag or finds a root, it is discarded and redone after a reinitialization at the point of
 /// the discontinuity (a fall-back, counted in stats().fallbacks).
+/// Initial step after an input_changed() reinitialization ("reuse" and "auto"): CVODE's own
+/// estimate (cvHin, 2-4 rhs calls) only the first time; afterwards the step CVODE planned
+/// after the first step of the previous such reinitialization (an order-1 step that passed its
+/// error test, or the one it shrank to), passed with CVodeSetInitStep. Samples of one diagram
+/// see similar dynamics, so it rarely fails (it then shrinks as usual). A first step cut short
+/// by the stop time teaches nothing, and reinitialize() (a state reset, a memory change, a
+/// root) lets CVODE estimate the step and teaches nothing either. The step is never grown:
+/// growing it by 1.5 per sample cost accuracy on the chapter-7 experiments (README).
 ///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught
@@ -89,8 +97,11 @@ class CvodeSolver final : public Solver {
   /// Discontinuity policy, SolverSettings::restart.
   enum class Restart { kAlways, kReuse, kAuto };
 
-  /// "auto" uses a sparse solver from this many states on (measured crossover, README).
-  static constexpr int kSparseCrossover = 40;
+  /// "auto" uses a sparse solver from this many states on: measured with `bench_jacobian
+  /// --crossover` (README, Performance), whole runs of a lag chain and of a ring, dense
+  /// against band and KLU: from 20 states the better sparse one costs >= 15 % less CPU on
+  /// both, at 10-15 states the three are within 10 % (dense ahead on the ring).
+  static constexpr int kSparseCrossover = 20;
   /// "auto" prefers band while (mu + ml + 1) * n <= kBandFill * pattern entries.
   static constexpr double kBandFill = 4.0;
   /// A kept Jacobian is reused after CVodeReInit while at most this many steps old.
@@ -167,8 +178,11 @@ class CvodeSolver final : public Solver {
   int coloured_jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jac);
   /// Pattern (with diagonal), colouring and band widths from system_; picks lin_.
   void setup_pattern();
-  /// CVodeReInit at (t, y_) with the Jacobian kept per the policy.
-  void reinit_at(double t);
+  /// reinitialize(); `soft`: only held inputs changed (input_changed()).
+  void reinit_from(double t, std::span<const double> x, bool soft);
+  /// CVodeReInit at (t, y_) with the Jacobian kept per the policy; `soft` starts at the learnt
+  /// step (reuse, auto), else CVODE estimates it.
+  void reinit_at(double t, bool soft);
   /// Total steps so far (over reinitializations).
   long total_steps() const;
 
@@ -216,6 +230,11 @@ class CvodeSolver final : public Solver {
   // restarts at (cont_t_, cont_y_).
   bool cont_pending_ = false;
   double cont_t_ = 0.0;
+  // First step after a reinitialization (restart = reuse or auto): the step CVODE planned
+  // after the first step of the previous reinitialization (0: CVODE estimates it, as on the
+  // first one); learn_h0_ asks step() to record it after the next successful step.
+  double next_h0_ = 0.0;
+  bool learn_h0_ = false;
 
   // Declaration order = reverse destruction order: CVODE memory goes first, context last.
   ContextPtr ctx_;
