@@ -237,6 +237,9 @@ class Block {
   /// that returns a kernel must compute that output with run_kernel() on the same
   /// descriptor in its calc function too (Eval::kernel_args), so both paths are one code.
   virtual Kernel kernel(OutputPort) const { return {}; }
+  /// The same for calc_derivatives (y is ẋ): kNone (the default) calls calc_derivatives;
+  /// a block that returns a kernel computes its derivatives with run_kernel() on it too.
+  virtual Kernel derivative_kernel() const { return {}; }
 
  protected:
   /// An input: name, shape, unit and a one-line description (the datasheet's port table,

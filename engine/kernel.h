@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 
 #include "engine/shape.h"
 
@@ -55,6 +56,75 @@ struct KernelArgs {
   int ny = 0;
 };
 
+/// The arithmetic of the kernels, one function per loop: run_kernel() (the generic path) and
+/// the execution plan's specialised steps (engine/plan.h) both call these, so each primitive's
+/// behaviour is written once. `su` is an input's stride: 1 element-wise, 0 a scalar broadcast.
+namespace kernels {
+
+/// y[j] = g u[j]
+inline void scale(double* y, int n, double g, const double* u) {
+  for (int j = 0; j < n; ++j) y[j] = g * u[j];
+}
+/// y[j] = k[j] u[j su]
+inline void mul_ew(double* y, int n, const double* k, const double* u, int su) {
+  for (int j = 0; j < n; ++j) y[j] = k[j] * u[j * su];
+}
+inline void copy(double* y, int n, const double* u) {
+  for (int j = 0; j < n; ++j) y[j] = u[j];
+}
+/// y[j] = u[idx[j] - 1] (1-based indices)
+inline void select(double* y, int n, const double* u, const int* idx) {
+  for (int j = 0; j < n; ++j) y[j] = u[idx[j] - 1];
+}
+/// y[j] = lo, hi or u[j] by the region r[j] (< 0, > 0, 0); sl, sh: strides of lo and hi
+inline void saturate(double* y, int n, const double* u, const double* r, const double* lo, int sl,
+                     const double* hi, int sh) {
+  for (int j = 0; j < n; ++j) y[j] = r[j] < 0 ? lo[j * sl] : r[j] > 0 ? hi[j * sh] : u[j];
+}
+/// y[j] = (..((0 + s_0 u_0[j su_0]) + s_1 u_1[j su_1]) ..) over m inputs, accumulated in a
+/// register; in(i) gives input i's pointer and stride, sign(i) its sign (the output is never
+/// one of its own inputs: that would be an algebraic loop).
+template <class In, class Sign>
+inline void weighted_sum(double* y, int n, int m, In&& in, Sign&& sign) {
+  for (int j = 0; j < n; ++j) {
+    double acc = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const auto [u, su] = in(i);
+      acc += sign(i) * u[j * su];
+    }
+    y[j] = acc;
+  }
+}
+/// y[j] = (..((1 op_0 u_0[j su_0]) op_1 u_1[j su_1]) ..), op_i = / when divide(i), else *.
+template <class In, class Divide>
+inline void weighted_product(double* y, int n, int m, In&& in, Divide&& divide) {
+  for (int j = 0; j < n; ++j) {
+    double acc = 1.0;
+    for (int i = 0; i < m; ++i) {
+      const auto [u, su] = in(i);
+      const double v = u[j * su];
+      acc = divide(i) ? acc / v : acc * v;
+    }
+    y[j] = acc;
+  }
+}
+/// Σ u[k] (Eigen's reduction order)
+inline double sum_all(const double* u, int n) {
+  return Eigen::Map<const Eigen::VectorXd>(u, n).sum();
+}
+/// Π u[k] (Eigen's reduction order)
+inline double prod_all(const double* u, int n) {
+  return Eigen::Map<const Eigen::VectorXd>(u, n).prod();
+}
+/// y = K u, K column-major with `rows` rows
+inline void matvec(double* y, int n, const double* K, int rows, int nk, const double* u, int nu) {
+  Eigen::Map<Eigen::VectorXd>(y, n).noalias() =
+      Eigen::Map<const Eigen::MatrixXd>(K, rows, nk / rows) *
+      Eigen::Map<const Eigen::VectorXd>(u, nu);
+}
+
+}  // namespace kernels
+
 inline void run_kernel(const Kernel& k, const KernelArgs& a) {
   double* y = a.y;
   const int ny = a.ny;
@@ -65,94 +135,58 @@ inline void run_kernel(const Kernel& k, const KernelArgs& a) {
   switch (k.op) {
     case KernelOp::kNone:
       break;
-    case KernelOp::kGain: {
-      const double* u = in(0);
-      const int nu = size(0);
-      if (k.i0 == 0) {
-        const double g = k.p0[0];
-        for (int i = 0; i < ny; ++i) y[i] = g * u[i];  // y = k u
-      } else if (k.i0 == 1) {
-        if (nu == 1)
-          for (int i = 0; i < ny; ++i) y[i] = k.p0[i] * u[0];  // y = k u[0]
-        else
-          for (int i = 0; i < ny; ++i) y[i] = k.p0[i] * u[i];  // y = k .* u
-      } else {
-        Eigen::Map<Eigen::VectorXd>(y, ny).noalias() =
-            Eigen::Map<const Eigen::MatrixXd>(k.p0, k.i1, k.n0 / k.i1) *
-            Eigen::Map<const Eigen::VectorXd>(u, nu);  // y = K u
-      }
+    case KernelOp::kGain:
+      if (k.i0 == 0)
+        kernels::scale(y, ny, k.p0[0], in(0));  // y = k u
+      else if (k.i0 == 1)
+        kernels::mul_ew(y, ny, k.p0, in(0), size(0) == 1 ? 0 : 1);  // y = k .* u (or k u[0])
+      else
+        kernels::matvec(y, ny, k.p0, k.i1, k.n0, in(0), size(0));  // y = K u
       break;
-    }
-    case KernelOp::kSum: {
+    case KernelOp::kSum:
       if (a.nin == 1) {
-        y[0] = k.p0[0] * Eigen::Map<const Eigen::VectorXd>(in(0), size(0)).sum();
+        y[0] = k.p0[0] * kernels::sum_all(in(0), size(0));
         break;
       }
-      for (int j = 0; j < ny; ++j) y[j] = 0.0;
-      for (int i = 0; i < a.nin; ++i) {
-        const double* u = in(i);
-        const double s = k.p0[i];
-        if (size(i) == 1) {
-          const double v = s * u[0];
-          for (int j = 0; j < ny; ++j) y[j] += v;
-        } else {
-          for (int j = 0; j < ny; ++j) y[j] += s * u[j];
-        }
-      }
+      kernels::weighted_sum(
+          y, ny, a.nin, [&](int i) { return std::pair(in(i), size(i) == 1 ? 0 : 1); },
+          [&](int i) { return k.p0[i]; });
       break;
-    }
-    case KernelOp::kProduct: {
+    case KernelOp::kProduct:
       if (a.nin == 1) {
-        const double p = Eigen::Map<const Eigen::VectorXd>(in(0), size(0)).prod();
+        const double p = kernels::prod_all(in(0), size(0));
         y[0] = k.idx[0] ? 1.0 / p : p;
         break;
       }
-      for (int j = 0; j < ny; ++j) y[j] = 1.0;
-      for (int i = 0; i < a.nin; ++i) {
-        const double* u = in(i);
-        const bool scalar = size(i) == 1;
-        for (int j = 0; j < ny; ++j) {
-          const double v = scalar ? u[0] : u[j];
-          y[j] = k.idx[i] ? y[j] / v : y[j] * v;
-        }
-      }
+      kernels::weighted_product(
+          y, ny, a.nin, [&](int i) { return std::pair(in(i), size(i) == 1 ? 0 : 1); },
+          [&](int i) { return k.idx[i] != 0; });
       break;
-    }
-    case KernelOp::kCopyInput: {
-      const double* u = in(0) + k.i0;
-      for (int j = 0; j < ny; ++j) y[j] = u[j];
+    case KernelOp::kCopyInput:
+      kernels::copy(y, ny, in(0) + k.i0);
       break;
-    }
     case KernelOp::kMux: {
       int at = 0;
       for (int i = 0; i < a.nin; ++i) {
-        const double* u = in(i);
-        for (int j = 0; j < size(i); ++j) y[at + j] = u[j];
+        kernels::copy(y + at, size(i), in(i));
         at += size(i);
       }
       break;
     }
-    case KernelOp::kSelector: {
-      const double* u = in(0);
-      for (int j = 0; j < ny; ++j) y[j] = u[k.idx[j] - 1];
+    case KernelOp::kSelector:
+      kernels::select(y, ny, in(0), k.idx);
       break;
-    }
-    case KernelOp::kSaturation: {
-      const double* u = in(0);
-      for (int j = 0; j < ny; ++j) {
-        const double r = a.mem[j];
-        y[j] = r < 0 ? k.p0[k.n0 == 1 ? 0 : j] : r > 0 ? k.p1[k.n1 == 1 ? 0 : j] : u[j];
-      }
+    case KernelOp::kSaturation:
+      kernels::saturate(y, ny, in(0), a.mem, k.p0, k.n0 == 1 ? 0 : 1, k.p1, k.n1 == 1 ? 0 : 1);
       break;
-    }
     case KernelOp::kConstant:
-      for (int j = 0; j < ny; ++j) y[j] = k.p0[j];
+      kernels::copy(y, ny, k.p0);
       break;
     case KernelOp::kState:
-      for (int j = 0; j < ny; ++j) y[j] = a.x[j];
+      kernels::copy(y, ny, a.x);
       break;
     case KernelOp::kDiscrete:
-      for (int j = 0; j < ny; ++j) y[j] = a.xd[j];
+      kernels::copy(y, ny, a.xd);
       break;
   }
 }

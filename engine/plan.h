@@ -1,10 +1,21 @@
 #pragma once
 /// ExecPlan: the minor-step evaluation order of a CompiledDiagram as one contiguous array of
-/// steps over the workspace's flat buffers. A step whose block returns a kernel
-/// (Block::kernel(), engine/kernel.h) runs through one switch, with its offsets resolved at
-/// compile time; the others call the output's calc function. Built once by compile();
-/// immutable (indices and pointers to block parameters only), shared like the model.
+/// small steps over the workspace's flat buffers (signals; continuous state x; discrete state
+/// xd; memory). Each step is an opcode and operand offsets into those buffers, resolved at
+/// compile time; its constants (gains, signs, limits) are copied into the plan's own array, so
+/// a step reads nothing but the plan and the buffers: no block, no descriptor, nothing built
+/// per step. run_plan_steps() is one switch over the opcodes.
+///
+/// The common primitives (Block::kernel(), engine/kernel.h) become specialised steps when
+/// their shapes allow (a scalar gain, a two-input sum, ...), a general kernel step otherwise;
+/// every step computes with the same kernels:: functions as the block's own calc function, so
+/// the plan equals the generic path to the last bit (tests/engine/plan_test.cpp). Outputs
+/// without a kernel call their calc function (kGeneric). Built once by compile(); immutable,
+/// shared like the model.
 
+#include <cstdint>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "engine/kernel.h"
@@ -13,23 +24,176 @@ namespace engine {
 
 class CompiledDiagram;
 
+enum class PlanOp : std::uint8_t {
+  kGeneric,     ///< a: index into CompiledDiagram::order (the output's calc function)
+  kKernel,      ///< a: index into ExecPlan::kernels (run_kernel, any shape)
+  kGain,        ///< y[j] = k0 u[a + j]
+  kGainEw,      ///< y[j] = consts[b + j] u[a + j su0]
+  kSum2,        ///< y[j] = (0 + k0 u[a + j su0]) + k1 u[b + j su1]  (kernels::weighted_sum)
+  kSumN,        ///< c inputs: offsets operands[a ..), strides operands[a + c ..);
+                ///< signs consts[b ..)
+  kProd2,       ///< y[j] = (1 op0 u[a + j su0]) op1 u[b + j su1]; op: * or / (flags)
+  kProdN,       ///< c inputs: offsets, strides, divide flags in operands[a ..) (3 c ints)
+  kCopy,        ///< y[j] = u[a + j]
+  kMux,         ///< c inputs: (offset, size) pairs in operands[a ..)
+  kSelector,    ///< y[j] = u[a + operands[b + j] - 1]
+  kSaturation,  ///< y[j] by region mem[c + j]: consts[b + j] (lo), consts[b + n + j] (hi), u[a + j]
+  kConstant,    ///< y[j] = consts[b + j]
+  kState,       ///< y[j] = x[a + j]
+  kDiscrete,    ///< y[j] = xd[a + j]
+};
+
+/// Flags of a step: input i's stride is 0 (a scalar broadcast) when bit i is set; for kProd2,
+/// input i divides when bit 4 + i is set.
 struct PlanStep {
-  Kernel kernel;        ///< op kNone: generic (the output's calc function)
-  int entry = 0;        ///< index into CompiledDiagram::order
-  int y = 0, ny = 0;    ///< output offset in signals, size
-  int in_begin = 0;     ///< first of the block's inputs in ExecPlan::in_offset / in_size
-  int nin = 0;
-  int x = 0, xd = 0, mem = 0;  ///< the block's first continuous state, discrete state, memory
+  PlanOp op = PlanOp::kGeneric;
+  std::uint8_t flags = 0;
+  int n = 0;        ///< output elements
+  int y = 0;        ///< output offset in signals
+  int a = 0, b = 0, c = 0;
+  double k0 = 0.0, k1 = 0.0;
+};
+
+/// A step run through run_kernel(): its descriptor and where its block's data lies.
+struct PlanKernel {
+  Kernel kernel;
+  int in_begin = 0, nin = 0;  ///< the block's inputs in ExecPlan::in_offset / in_size
+  int x = 0, xd = 0, mem = 0;
 };
 
 struct ExecPlan {
-  std::vector<PlanStep> minor;  ///< CompiledDiagram::minor_order, as steps
-  std::vector<int> in_offset;   ///< per (block, input) used by a step: offset in signals
+  std::vector<PlanStep> minor;  ///< CompiledDiagram::minor_order, as steps (y: in signals)
+  /// CompiledDiagram::state_blocks' derivatives, as steps (y: offset in ẋ; kGeneric's a: the
+  /// block, for its calc_derivatives)
+  std::vector<PlanStep> derivatives;
+  std::vector<int> operands;    ///< offsets, strides, indices of the steps with many inputs
+  std::vector<double> consts;   ///< the steps' parameter values (copies)
+  std::vector<PlanKernel> kernels;
+  std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
-  int fast_steps = 0;           ///< steps that run a kernel
+  int fast_steps = 0;           ///< steps that run a kernel (all but kGeneric)
 };
 
 /// The plan of a compiled diagram (called by compile()).
 ExecPlan build_plan(const CompiledDiagram& cd);
+
+/// The buffers a plan runs on (a workspace's, and the solver's state vector).
+struct PlanBuffers {
+  double* signals = nullptr;
+  const double* x = nullptr;
+  const double* xd = nullptr;
+  const double* mem = nullptr;
+};
+
+namespace plan_detail {
+/// f(n) with n a compile-time 1 when n == 1: the scalar case without a loop.
+template <class F>
+inline void with_n(int n, F&& f) {
+  if (n == 1)
+    f(std::integral_constant<int, 1>{});
+  else
+    f(n);
+}
+}  // namespace plan_detail
+
+/// Runs `steps` (p.minor or p.derivatives) in order, each writing out + y;
+/// `generic(a)` computes a kGeneric step.
+template <class Generic>
+inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps, double* out,
+                           const PlanBuffers& b, Generic&& generic) {
+  using plan_detail::with_n;
+  const double* const s = b.signals;
+  const int* const ops = p.operands.data();
+  const double* const cs = p.consts.data();
+  for (const PlanStep& st : steps) {
+    double* const y = out + st.y;
+    const int su0 = (st.flags & 1) ? 0 : 1, su1 = (st.flags & 2) ? 0 : 1;
+    switch (st.op) {
+      case PlanOp::kGeneric:
+        generic(st.a);
+        break;
+      case PlanOp::kKernel: {
+        const PlanKernel& k = p.kernels[st.a];
+        KernelArgs a;
+        a.signals = s;
+        a.in_offset = p.in_offset.data() + k.in_begin;
+        a.in_size = p.in_size.data() + k.in_begin;
+        a.nin = k.nin;
+        a.x = b.x + k.x;
+        a.xd = b.xd + k.xd;
+        a.mem = b.mem + k.mem;
+        a.y = y;
+        a.ny = st.n;
+        run_kernel(k.kernel, a);
+        break;
+      }
+      case PlanOp::kGain:
+        with_n(st.n, [&](auto n) { kernels::scale(y, n, st.k0, s + st.a); });
+        break;
+      case PlanOp::kGainEw:
+        kernels::mul_ew(y, st.n, cs + st.b, s + st.a, su0);
+        break;
+      case PlanOp::kSum2:
+        with_n(st.n, [&](auto n) {
+          kernels::weighted_sum(
+              y, n, 2,
+              [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1 : su0); },
+              [&](int i) { return i ? st.k1 : st.k0; });
+        });
+        break;
+      case PlanOp::kSumN: {
+        const int* in = ops + st.a;
+        const int m = st.c;
+        kernels::weighted_sum(
+            y, st.n, m, [&](int i) { return std::pair(s + in[i], in[m + i]); },
+            [&](int i) { return cs[st.b + i]; });
+        break;
+      }
+      case PlanOp::kProd2:
+        with_n(st.n, [&](auto n) {
+          kernels::weighted_product(
+              y, n, 2,
+              [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1 : su0); },
+              [&](int i) { return (st.flags & (i ? 32 : 16)) != 0; });
+        });
+        break;
+      case PlanOp::kProdN: {
+        const int* in = ops + st.a;
+        const int m = st.c;
+        kernels::weighted_product(
+            y, st.n, m, [&](int i) { return std::pair(s + in[i], in[m + i]); },
+            [&](int i) { return in[2 * m + i] != 0; });
+        break;
+      }
+      case PlanOp::kCopy:
+        with_n(st.n, [&](auto n) { kernels::copy(y, n, s + st.a); });
+        break;
+      case PlanOp::kMux: {
+        const int* in = ops + st.a;
+        int at = 0;
+        for (int i = 0; i < st.c; ++i) {
+          kernels::copy(y + at, in[2 * i + 1], s + in[2 * i]);
+          at += in[2 * i + 1];
+        }
+        break;
+      }
+      case PlanOp::kSelector:
+        kernels::select(y, st.n, s + st.a, ops + st.b);
+        break;
+      case PlanOp::kSaturation:
+        kernels::saturate(y, st.n, s + st.a, b.mem + st.c, cs + st.b, 1, cs + st.b + st.n, 1);
+        break;
+      case PlanOp::kConstant:
+        kernels::copy(y, st.n, cs + st.b);
+        break;
+      case PlanOp::kState:
+        with_n(st.n, [&](auto n) { kernels::copy(y, n, b.x + st.a); });
+        break;
+      case PlanOp::kDiscrete:
+        kernels::copy(y, st.n, b.xd + st.a);
+        break;
+    }
+  }
+}
 
 }  // namespace engine

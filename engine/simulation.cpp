@@ -436,24 +436,9 @@ struct Simulation::Impl {
 
   /// The continuous outputs through the execution plan: kernels inline, the rest generic.
   void run_plan() {
-    const ExecPlan& plan = cd.plan;
-    KernelArgs a;
-    a.signals = rs.signals;
-    for (const PlanStep& s : plan.minor) {
-      if (s.kernel.op == KernelOp::kNone) {
-        calc_output(cd.order[s.entry]);
-        continue;
-      }
-      a.in_offset = plan.in_offset.data() + s.in_begin;
-      a.in_size = plan.in_size.data() + s.in_begin;
-      a.nin = s.nin;
-      a.x = rs.x + s.x;
-      a.xd = rs.xd + s.xd;
-      a.mem = rs.mem + s.mem;
-      a.y = rs.signals + s.y;
-      a.ny = s.ny;
-      run_kernel(s.kernel, a);
-    }
+    run_plan_steps(cd.plan, cd.plan.minor, rs.signals,
+                   PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+                   [this](int entry) { calc_output(cd.order[entry]); });
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
@@ -489,11 +474,17 @@ struct Simulation::Impl {
     rs.x = xs;
     rs.major = false;
     compute_outputs(false, true);
-    for (int b : cd.state_blocks) {
+    const auto derivatives = [&](int b) {
       const BlockLayout& L = tab.blocks[b];
       current_block = b;
       Eval ev(tab, rs, b);
       L.block->calc_derivatives(ev, VectorRef(xdot + L.x_begin, L.x_size));
+    };
+    if (settings.generic_calc) {
+      for (int b : cd.state_blocks) derivatives(b);
+    } else {
+      run_plan_steps(cd.plan, cd.plan.derivatives, xdot,
+                     PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem}, derivatives);
     }
     current_block = -1;
     for (int i = 0; i < tab.num_x; ++i) {

@@ -85,10 +85,19 @@ void Integrator::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = x
 }
 
-void Integrator::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
-  xdot = ev.input(in_);  // ẋ = u
+engine::Kernel Integrator::derivative_kernel() const {
+  engine::Kernel k;
   if (!limited_)
+    k.op = engine::KernelOp::kCopyInput;  // ẋ = u; in_ is the block's first input
+  return k;
+}
+
+void Integrator::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
+  if (!limited_) {
+    engine::run_kernel(derivative_kernel(), ev.kernel_args(xdot));  // ẋ = u
     return;
+  }
+  xdot = ev.input(in_);  // ẋ = u
   const auto mode = ev.memory(limit_);
   for (Eigen::Index i = 0; i < xdot.size(); ++i)
     if (mode[i] != 0.0)

@@ -53,6 +53,7 @@ class Integrator final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
+  engine::Kernel derivative_kernel() const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
 

@@ -145,23 +145,169 @@ std::string random_diagram(unsigned seed, int states, int blocks) {
   return xml.str();
 }
 
+
+// A random diagram of scalar primitives and mixed widths, for the plan's specialised steps
+// (scalar gain, two- and three-input sums and products with scalar broadcast, Mux of scalars,
+// Demux with given widths, Selector, scalar saturation, unlimited and limited integrators).
+std::string random_scalar_diagram(unsigned seed, int states, int blocks) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coef(-1.0, 1.0);
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  auto num = [&] {
+    std::ostringstream os;
+    os.precision(17);
+    os << coef(rng);
+    return os.str();
+  };
+  std::ostringstream xml;
+  xml << "<diagram name=\"scalar_" << seed << "\" t_end=\"0.5\" solver=\"cvode-bdf\" "
+      << "rtol=\"1e-6\" atol=\"1e-8\" output_step=\"0.05\">\n";
+  std::vector<std::string> s1, s2;  // scalar and 2-element signals
+  for (int i = 0; i < states; ++i) {
+    xml << "<block id=\"x" << i << "\" type=\"Integrator\" x0=\"" << num() << "\""
+        << (i % 3 == 2 ? " lower=\"-2\" upper=\"2\"" : "") << "/>\n";
+    s1.push_back("x" + std::to_string(i) + ".out");
+  }
+  xml << "<block id=\"clk\" type=\"Clock\"/>\n<block id=\"c\" type=\"Constant\" value=\"1.25\"/>\n"
+      << "<block id=\"c2\" type=\"Constant\" value=\"[2 -1.5]\"/>\n";
+  s1.push_back("clk.out");
+  s2.push_back("c2.out");
+  std::vector<std::string> conns;
+  auto connect = [&](const std::string& from, const std::string& to) {
+    conns.push_back("<connect from=\"" + from + "\" to=\"" + to + "\"/>");
+  };
+  auto any1 = [&] { return s1[pick(static_cast<int>(s1.size()))]; };
+  auto any2 = [&] { return s2[pick(static_cast<int>(s2.size()))]; };
+  for (int b = 0; b < blocks; ++b) {
+    const std::string id = "b" + std::to_string(b);
+    switch (pick(8)) {
+      case 0:
+        xml << "<block id=\"" << id << "\" type=\"Gain\" k=\"" << num() << "\"/>\n";
+        connect(any1(), id + ".in");
+        s1.push_back(id + ".out");
+        break;
+      case 1: {
+        const int n = 2 + pick(2);
+        std::string signs;
+        for (int k = 0; k < n; ++k) signs += rng() % 2 ? '+' : '-';
+        xml << "<block id=\"" << id << "\" type=\"Sum\" signs=\"" << signs << "\"/>\n";
+        const bool wide = rng() % 3 == 0;  // a 2-vector sum with scalar inputs broadcast
+        for (int k = 0; k < n; ++k)
+          connect(wide && k == 0 ? any2() : any1(), id + ".in" + std::to_string(k + 1));
+        (wide ? s2 : s1).push_back(id + ".out");
+        break;
+      }
+      case 2: {
+        const int n = 2 + pick(2);
+        std::string ops;
+        for (int k = 0; k < n; ++k) ops += k > 0 && rng() % 2 ? '/' : '*';
+        xml << "<block id=\"" << id << "\" type=\"Product\" ops=\"" << ops << "\"/>\n";
+        const bool wide = rng() % 3 == 0;
+        for (int k = 0; k < n; ++k)  // divides only by constants away from zero
+          connect(ops[k] == '/' ? (wide && rng() % 2 ? "c2.out" : "c.out")
+                                : (wide && k == 0 ? any2() : any1()),
+                  id + ".in" + std::to_string(k + 1));
+        (wide ? s2 : s1).push_back(id + ".out");
+        break;
+      }
+      case 3:
+        xml << "<block id=\"" << id << "\" type=\"Mux\" inputs=\"3\"/>\n";
+        xml << "<block id=\"" << id << "d\" type=\"Demux\" widths=\"[2 1]\"/>\n";
+        xml << "<block id=\"" << id << "s\" type=\"Selector\" indices=\"[3 1]\"/>\n";
+        for (int k = 1; k <= 3; ++k) connect(any1(), id + ".in" + std::to_string(k));
+        connect(id + ".out", id + "d.in");
+        connect(id + ".out", id + "s.in");
+        s2.push_back(id + "d.out1");
+        s1.push_back(id + "d.out2");
+        s2.push_back(id + "s.out");
+        break;
+      case 4:
+        xml << "<block id=\"" << id << "\" type=\"Saturation\" lower=\"-0.5\" upper=\"0.5\"/>\n";
+        connect(any1(), id + ".in");
+        s1.push_back(id + ".out");
+        break;
+      case 5:
+        xml << "<block id=\"" << id << "\" type=\"Gain\" k=\"[" << num() << " " << num()
+            << "]\"/>\n";
+        connect(rng() % 2 ? any1() : any2(), id + ".in");
+        s2.push_back(id + ".out");
+        break;
+      case 6:
+        xml << "<block id=\"" << id << "\" type=\"Sum\" signs=\"-\"/>\n";  // a reduction
+        connect(any2(), id + ".in");
+        s1.push_back(id + ".out");
+        break;
+      default:
+        xml << "<block id=\"" << id << "\" type=\"Demux\" widths=\"[1 1]\"/>\n";
+        connect(any2(), id + ".in");
+        s1.push_back(id + ".out1");
+        s1.push_back(id + ".out2");
+        break;
+    }
+  }
+  for (int i = 0; i < states; ++i) {
+    const std::string id = "sat" + std::to_string(i);
+    xml << "<block id=\"" << id << "\" type=\"Saturation\" lower=\"-1\" upper=\"1\"/>\n";
+    connect(any1(), id + ".in");
+    connect(id + ".out", "x" + std::to_string(i) + ".in");
+  }
+  for (const auto& c : conns) xml << c << "\n";
+  int k = 0;
+  for (const auto& a : s1) xml << "<log signal=\"" << a << "\" name=\"s" << k++ << "\"/>\n";
+  for (const auto& a : s2) xml << "<log signal=\"" << a << "\" name=\"s" << k++ << "\"/>\n";
+  xml << "</diagram>\n";
+  return xml.str();
+}
+
+// Runs `xml` through the plan and through the generic calc functions: equal to the last bit.
+void check_plan_equals_generic(const std::string& xml) {
+  const tests::Run fast = tests::run_text(xml);
+  REQUIRE(fast.result.completed);
+  REQUIRE(fast.compiled->plan.fast_steps > 0);  // the plan did run kernels
+  engine::RunSettings generic = fast.result.settings;
+  generic.generic_calc = true;
+  engine::Simulation sim(fast.compiled, generic);
+  const engine::RunResult slow = sim.run();
+  REQUIRE(slow.completed);
+  REQUIRE(slow.log.data.size() == fast.result.log.data.size());
+  CHECK(std::memcmp(slow.log.data.data(), fast.result.log.data.data(),
+                    slow.log.data.size() * sizeof(double)) == 0);
+  CHECK(slow.stats.rhs_calls == fast.result.stats.rhs_calls);
+}
+
 }  // namespace
 
 TEST_CASE("ExecPlan kernels equal the generic calc functions to the last bit, random diagrams") {
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const std::string xml = random_diagram(seed, 4, 40);
     INFO("seed " << seed << "\n" << xml);
-    const tests::Run fast = tests::run_text(xml);
-    REQUIRE(fast.result.completed);
-    REQUIRE(fast.compiled->plan.fast_steps > 0);  // the plan did run kernels
-    engine::RunSettings generic = fast.result.settings;
-    generic.generic_calc = true;
-    engine::Simulation sim(fast.compiled, generic);
-    const engine::RunResult slow = sim.run();
-    REQUIRE(slow.completed);
-    REQUIRE(slow.log.data.size() == fast.result.log.data.size());
-    CHECK(std::memcmp(slow.log.data.data(), fast.result.log.data.data(),
-                      slow.log.data.size() * sizeof(double)) == 0);
-    CHECK(slow.stats.rhs_calls == fast.result.stats.rhs_calls);
+    check_plan_equals_generic(xml);
   }
+}
+
+TEST_CASE("ExecPlan specialised steps equal the generic calc functions, scalar and mixed widths") {
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const std::string xml = random_scalar_diagram(seed, 5, 60);
+    INFO("seed " << seed << "\n" << xml);
+    check_plan_equals_generic(xml);
+  }
+}
+
+TEST_CASE("ExecPlan: the common primitives become specialised steps, not calc calls") {
+  const tests::Run r = tests::run_text(random_scalar_diagram(3, 5, 60));
+  REQUIRE(r.result.completed);
+  const engine::ExecPlan& p = r.compiled->plan;
+  int generic = 0, kernel = 0;
+  for (const engine::PlanStep& s : p.minor) {
+    generic += s.op == engine::PlanOp::kGeneric;
+    kernel += s.op == engine::PlanOp::kKernel;
+  }
+  // Only the Clock is generic; the one-input Sums (reductions) run the general kernel.
+  CHECK(generic == 1);
+  CHECK(kernel == static_cast<int>(p.kernels.size()));
+  int generic_derivatives = 0;
+  for (const engine::PlanStep& s : p.derivatives)
+    generic_derivatives += s.op == engine::PlanOp::kGeneric;
+  CHECK(generic_derivatives == 1);  // x2, the limited integrator (of x0..x4)
+  CHECK(p.derivatives.size() == 5);
 }
