@@ -85,8 +85,8 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
 
 // Steps (port to port, level to level) one address may take to reach its block output. The
 // loader nests at most 256 levels, and a path goes up and down each at most once, so a real
-// diagram stays far below; the limit only keeps the recursion's stack bounded (cycles are
-// caught by Scope::resolving).
+// diagram stays far below; the limit bounds the work of one resolution (cycles are caught by
+// Scope::resolving). resolve_source is a loop: its stack does not grow with the nesting.
 constexpr int kMaxResolveSteps = 4096;
 
 class Compiler {
@@ -100,7 +100,6 @@ class Compiler {
   void flatten(Scope& scope);
   Src resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
                      int depth = 0);
-  Src resolve_inport(Scope& scope, const std::string& name, const SourceLoc& loc, int depth);
   void connect_all(Scope& scope);
   void error(const SourceLoc& loc, std::string message, std::string hint = "",
              int block = -1, std::string port = "");
@@ -187,104 +186,145 @@ void Compiler::flatten(Scope& scope) {
   }
 }
 
-Src Compiler::resolve_inport(Scope& scope, const std::string& name, const SourceLoc& loc,
-                             int depth) {
-  if (auto it = scope.resolved.find(name); it != scope.resolved.end()) return it->second;
-  if (!scope.diagram->find_inport(name)) return {};
-  auto b = scope.bindings.find(name);
-  if (b == scope.bindings.end()) {
-    error(scope.parent ? scope.loc : loc,
-          "inport '" + name + "' of " + scope.label() + " is not connected",
-          "connect a signal to '" + scope.prefix + name + "' in the enclosing diagram");
-    scope.resolved[name] = {};
-    return {};
-  }
-  if (scope.resolving.count(name)) {
-    error(b->second->loc, "inport '" + scope.prefix + name +
-                              "' is driven, through its subsystem, by itself",
-          "a subsystem output that passes an input straight through cannot drive that input");
-    return {};
-  }
-  scope.resolving.insert(name);
-  const Src s = resolve_source(*scope.parent, b->second->from, b->second->loc, depth + 1);
-  scope.resolving.erase(name);
-  scope.resolved[name] = s;
-  return s;
-}
-
-Src Compiler::resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
-                             int depth) {
-  if (depth > kMaxResolveSteps) {
-    if (!resolve_limit_reported_)  // one cause, one message
-      error(loc, "address " + text::quote(address) + " does not resolve within " +
-                     std::to_string(kMaxResolveSteps) + " steps through subsystem ports",
-            "shorten the chain of subsystems the signal passes through");
-    resolve_limit_reported_ = true;
-    return {};
-  }
-  const std::vector<std::string> parts = split(address, '.');
-  for (const auto& p : parts) {
-    if (p.empty()) {
-      error(loc, "malformed address '" + address + "'", "write 'block.port'");
-      return {};
-    }
-  }
-  if (parts.size() == 1) {
-    if (scope.diagram->find_inport(address)) return resolve_inport(scope, address, loc, depth);
-    std::vector<std::string> names;
-    for (const auto& in : scope.diagram->inports()) names.push_back(in.name);
-    std::string hint = "a source is 'block.port'";
-    if (!names.empty()) hint += ", or one of the inports: " + join(names);
-    error(loc, "'" + address + "' is neither 'block.port' nor an inport of " + scope.label(),
-          hint);
-    return {};
-  }
-  const std::string& head = parts[0];
-  if (const int b = scope.block(head); b >= 0) {
-    const Block& blk = *flat_[b].block;
-    if (parts.size() > 2) {
-      error(loc, "'" + address + "': '" + head + "' is a block, not a subsystem");
-      return {};
-    }
-    const int k = blk.output_index(parts[1]);
-    if (k < 0) {
-      std::vector<std::string> outs;
-      for (const auto& o : blk.outputs()) outs.push_back(o.name);
-      std::string hint;
-      if (std::string c = closest(parts[1], outs); !c.empty()) hint = "did you mean '" + c + "'?";
-      std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(b);
-      msg += outs.empty() ? " (it has no outputs)" : " (outputs: " + join(outs) + ")";
-      if (blk.input_index(parts[1]) >= 0) msg += "; '" + parts[1] + "' is an input";
-      error(loc, msg, hint);
-      return {};
-    }
-    return {b, k};
-  }
-  if (auto it = scope.children.find(head); it != scope.children.end()) {
-    Scope& child = *it->second;
-    if (parts.size() == 2) {
-      if (const Outport* op = child.diagram->find_outport(parts[1])) {
-        return resolve_source(child, op->from, op->loc, depth + 1);
+// One loop instead of recursion (a signal may pass through hundreds of nested subsystem
+// ports): each turn resolves `address` in `scope` or, when it names an inport, the inport
+// `name`; following an outport or a child's address is a tail step, and an inport being
+// resolved waits in `pending` for the source its binding resolves to.
+Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
+                             const SourceLoc& loc_in, int depth) {
+  struct Pending {
+    Scope* scope;
+    std::string name;
+  };
+  std::vector<Pending> pending;  // inports in resolution, outermost first
+  Scope* scope = &scope_in;
+  std::string address = address_in;
+  const SourceLoc* loc = &loc_in;
+  bool inport = false;  // this turn resolves the inport `address` of `scope`
+  Src result;
+  for (;;) {
+    if (inport) {
+      const std::string& name = address;
+      if (auto it = scope->resolved.find(name); it != scope->resolved.end()) {
+        result = it->second;
+        break;
       }
-      if (child.diagram->find_inport(parts[1]))
-        return resolve_inport(child, parts[1], loc, depth + 1);
-      std::vector<std::string> outs;
-      for (const auto& o : child.diagram->outports()) outs.push_back(o.name);
-      error(loc, "subsystem '" + child.prefix.substr(0, child.prefix.size() - 1) +
-                     "' has no outport '" + parts[1] + "'" +
-                     (outs.empty() ? "" : " (outports: " + join(outs) + ")"));
-      return {};
+      if (!scope->diagram->find_inport(name)) break;
+      auto b = scope->bindings.find(name);
+      if (b == scope->bindings.end()) {
+        error(scope->parent ? scope->loc : *loc,
+              "inport '" + name + "' of " + scope->label() + " is not connected",
+              "connect a signal to '" + scope->prefix + name + "' in the enclosing diagram");
+        scope->resolved[name] = {};
+        break;
+      }
+      if (scope->resolving.count(name)) {
+        error(b->second->loc, "inport '" + scope->prefix + name +
+                                  "' is driven, through its subsystem, by itself",
+              "a subsystem output that passes an input straight through cannot drive that input");
+        break;
+      }
+      scope->resolving.insert(name);
+      pending.push_back({scope, name});
+      loc = &b->second->loc;
+      address = b->second->from;
+      scope = scope->parent;
+      ++depth;
+      inport = false;
+      continue;
     }
-    std::string rest = address.substr(head.size() + 1);
-    return resolve_source(child, rest, loc, depth + 1);
+    if (depth > kMaxResolveSteps) {
+      if (!resolve_limit_reported_)  // one cause, one message
+        error(*loc, "address " + text::quote(address) + " does not resolve within " +
+                        std::to_string(kMaxResolveSteps) + " steps through subsystem ports",
+              "shorten the chain of subsystems the signal passes through");
+      resolve_limit_reported_ = true;
+      break;
+    }
+    const std::vector<std::string> parts = split(address, '.');
+    if (std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+      error(*loc, "malformed address '" + address + "'", "write 'block.port'");
+      break;
+    }
+    if (parts.size() == 1) {
+      if (scope->diagram->find_inport(address)) {
+        inport = true;
+        continue;
+      }
+      std::vector<std::string> names;
+      for (const auto& in : scope->diagram->inports()) names.push_back(in.name);
+      std::string hint = "a source is 'block.port'";
+      if (!names.empty()) hint += ", or one of the inports: " + join(names);
+      error(*loc, "'" + address + "' is neither 'block.port' nor an inport of " + scope->label(),
+            hint);
+      break;
+    }
+    const std::string& head = parts[0];
+    if (const int b = scope->block(head); b >= 0) {
+      const Block& blk = *flat_[b].block;
+      if (parts.size() > 2) {
+        error(*loc, "'" + address + "': '" + head + "' is a block, not a subsystem");
+        break;
+      }
+      const int k = blk.output_index(parts[1]);
+      if (k < 0) {
+        std::vector<std::string> outs;
+        for (const auto& o : blk.outputs()) outs.push_back(o.name);
+        std::string hint;
+        if (std::string c = closest(parts[1], outs); !c.empty())
+          hint = "did you mean '" + c + "'?";
+        std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(b);
+        msg += outs.empty() ? " (it has no outputs)" : " (outputs: " + join(outs) + ")";
+        if (blk.input_index(parts[1]) >= 0) msg += "; '" + parts[1] + "' is an input";
+        error(*loc, msg, hint);
+        break;
+      }
+      result = {b, k};
+      break;
+    }
+    if (auto it = scope->children.find(head); it != scope->children.end()) {
+      Scope& child = *it->second;
+      if (parts.size() == 2) {
+        if (const Outport* op = child.diagram->find_outport(parts[1])) {
+          scope = &child;
+          address = op->from;
+          loc = &op->loc;
+          ++depth;
+          continue;
+        }
+        if (child.diagram->find_inport(parts[1])) {
+          scope = &child;
+          address = parts[1];
+          ++depth;
+          inport = true;
+          continue;
+        }
+        std::vector<std::string> outs;
+        for (const auto& o : child.diagram->outports()) outs.push_back(o.name);
+        error(*loc, "subsystem '" + child.prefix.substr(0, child.prefix.size() - 1) +
+                        "' has no outport '" + parts[1] + "'" +
+                        (outs.empty() ? "" : " (outports: " + join(outs) + ")"));
+        break;
+      }
+      address = address.substr(head.size() + 1);
+      scope = &child;
+      ++depth;
+      continue;
+    }
+    const std::vector<std::string> names = scope->local_names();
+    std::string hint;
+    if (std::string c = closest(head, names); !c.empty()) hint = "did you mean '" + c + "'?";
+    error(*loc, "unknown block or subsystem '" + head + "' in " + scope->label() +
+                    " (address '" + address + "')",
+          hint);
+    break;
   }
-  const std::vector<std::string> names = scope.local_names();
-  std::string hint;
-  if (std::string c = closest(head, names); !c.empty()) hint = "did you mean '" + c + "'?";
-  error(loc, "unknown block or subsystem '" + head + "' in " + scope.label() + " (address '" +
-                 address + "')",
-        hint);
-  return {};
+  // Every inport on the way resolves to the same source (or to none, after an error).
+  for (auto p = pending.rbegin(); p != pending.rend(); ++p) {
+    p->scope->resolving.erase(p->name);
+    p->scope->resolved[p->name] = result;
+  }
+  return result;
 }
 
 void Compiler::connect_all(Scope& scope) {
