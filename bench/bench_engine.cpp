@@ -6,27 +6,25 @@
 // as blocks: Sine + N x (Sum "+-", Gain k, Integrator) = 1 + 3 N = 1000 blocks.
 // Both runs use solvers::CvodeSolver (BDF, Newton, dense, rtol 1e-6, atol 1e-8) to t = 10 s.
 //
-// Prints: wall times of both runs, their difference in the final state, the cost of one
-// right-hand-side evaluation (engine: ns per block evaluation, through the execution plan and
-// through the generic calc functions), heap allocations per solver step (malloc calls,
-// counted by interposing malloc), and last:
-//   engine/handwritten wall ratio: X
+// Prints: CPU times of both runs (CPU time of the process, CLOCK_PROCESS_CPUTIME_ID: on a
+// shared machine wall time counts other processes' time slices too), their difference in the
+// final state, the cost of one right-hand-side evaluation (engine: ns per block evaluation,
+// through the execution plan and through the generic calc functions), heap allocations per
+// solver step (malloc calls, counted by interposing malloc), and last:
+//   engine/handwritten CPU ratio (whole run): X
 
 #include <dlfcn.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <vector>
 
-#include "blocks/continuous/integrator.h"
-#include "blocks/math/gain.h"
-#include "blocks/math/sum.h"
-#include "blocks/sources/sine.h"
+#include "bench/lag_chain.h"
 #include "engine/compile.h"
 #include "engine/diagram.h"
 #include "engine/simulation.h"
@@ -58,26 +56,17 @@ constexpr int kStages = 333;
 constexpr double kGain = 5.0;
 constexpr double kRtol = 1e-6, kAtol = 1e-8;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// CPU seconds of the process.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+double seconds_since(double t0) { return cpu_now() - t0; }
 
 std::shared_ptr<engine::Diagram> build_diagram(double t_end) {
-  auto d = std::make_shared<engine::Diagram>("lag_chain");
-  d->add(std::make_unique<blocks::Sine>("src", 1.0, 1.0, 0.0, 0.0));
-  std::string prev = "src.out";
-  for (int i = 1; i <= kStages; ++i) {
-    const std::string n = std::to_string(i);
-    d->add(std::make_unique<blocks::Sum>("e" + n, "+-"));
-    d->add(std::make_unique<blocks::Gain>("k" + n, kGain));
-    d->add(std::make_unique<blocks::Integrator>("x" + n, Eigen::VectorXd::Zero(1)));
-    d->connect(prev, "e" + n + ".in1");
-    d->connect("x" + n + ".out", "e" + n + ".in2");
-    d->connect("e" + n + ".out", "k" + n + ".in");
-    d->connect("k" + n + ".out", "x" + n + ".in");
-    prev = "x" + n + ".out";
-  }
-  d->log(prev, "x_last");
+  auto d = bench::lag_chain(kStages, kGain);
+  d->log(bench::lag_chain_last(kStages), "x_last");
   d->settings.t_end = t_end;
   d->settings.output_step = 0.1;
   d->settings.solver = "cvode-bdf";
@@ -94,7 +83,7 @@ int handwritten_rhs(double t, const double* x, double* xdot) {
 }
 
 struct EngineRun {
-  double wall = 0;
+  double cpu = 0;  // CPU seconds
   long steps = 0, mallocs = 0, rhs = 0;
   Eigen::VectorXd x;
 };
@@ -103,10 +92,10 @@ EngineRun run_engine(double t_end) {
   const auto cd = engine::compile(build_diagram(t_end));
   engine::Simulation sim(cd, engine::resolve_settings(cd->source->settings, {}, "bench"));
   const long m0 = g_mallocs.load();
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = cpu_now();
   const engine::RunResult r = sim.run();
   EngineRun e;
-  e.wall = seconds_since(t0);
+  e.cpu = seconds_since(t0);
   e.mallocs = g_mallocs.load() - m0;
   if (!r.completed) {
     std::fprintf(stderr, "engine run failed: %s\n", r.error->what());
@@ -128,7 +117,7 @@ EngineRun run_handwritten(double t_end) {
   sys.rhs = handwritten_rhs;
   std::vector<double> x0(kStages, 0.0), xi(kStages);
   const long m0 = g_mallocs.load();
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = cpu_now();
   auto solver = solvers::make_solver(s);
   solver->initialize(sys, 0.0, x0);
   // Same output schedule as the engine: dense output every 0.1 s.
@@ -138,7 +127,7 @@ EngineRun run_handwritten(double t_end) {
     while (k * 0.1 <= r.t && k * 0.1 <= t_end) solver->interpolate(0.1 * k++, xi);
   }
   EngineRun e;
-  e.wall = seconds_since(t0);
+  e.cpu = seconds_since(t0);
   e.mallocs = g_mallocs.load() - m0;
   e.steps = solver->stats().steps;
   e.rhs = solver->stats().rhs_evals;
@@ -155,11 +144,11 @@ int main() {
   run_engine(1.0);
   run_handwritten(1.0);
   EngineRun eng, hand;
-  eng.wall = hand.wall = 1e300;
+  eng.cpu = hand.cpu = 1e300;
   for (int rep = 0; rep < 5; ++rep) {
     EngineRun a = run_engine(t_end), b = run_handwritten(t_end);
-    if (a.wall < eng.wall) eng = a;
-    if (b.wall < hand.wall) hand = b;
+    if (a.cpu < eng.cpu) eng = a;
+    if (b.cpu < hand.cpu) hand = b;
   }
   // Allocations per step: difference of two run lengths removes the set-up allocations.
   const EngineRun eng_short = run_engine(t_end / 2), hand_short = run_handwritten(t_end / 2);
@@ -179,11 +168,11 @@ int main() {
   for (int i = 0; i < kStages; ++i) max_diff_rhs = std::max(max_diff_rhs, std::abs(xdot[i] - xdot_h[i]));
   const int calls = 20000;
   const long m0 = g_mallocs.load();
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = cpu_now();
   for (int c = 0; c < calls; ++c) sim.derivatives(0.3 + 1e-9 * c, x, xdot);
   const double eng_rhs = seconds_since(t0) / calls;
   const long rhs_mallocs = g_mallocs.load() - m0;
-  t0 = std::chrono::steady_clock::now();
+  t0 = cpu_now();
   volatile double sink = 0;
   for (int c = 0; c < calls; ++c) {
     handwritten_rhs(0.3 + 1e-9 * c, x.data(), xdot_h.data());
@@ -196,14 +185,14 @@ int main() {
   generic_settings.generic_calc = true;
   engine::Simulation generic(cd, generic_settings);
   generic.derivatives(0.3, x, xdot);
-  t0 = std::chrono::steady_clock::now();
+  t0 = cpu_now();
   for (int c = 0; c < calls; ++c) generic.derivatives(0.3 + 1e-9 * c, x, xdot);
   const double generic_rhs = seconds_since(t0) / calls;
 
   std::printf("system: chain of %d first-order lags, %d blocks, %d states; cvode-bdf rtol %g atol %g, t_end %g s\n",
               kStages, nblocks, cd->tables.num_x, kRtol, kAtol, t_end);
-  std::printf("engine run:      %.4f s  (%ld steps, %ld rhs evaluations)\n", eng.wall, eng.steps, eng.rhs);
-  std::printf("handwritten run: %.4f s  (%ld steps, %ld rhs evaluations)\n", hand.wall, hand.steps, hand.rhs);
+  std::printf("engine run:      %.4f s CPU  (%ld steps, %ld rhs evaluations)\n", eng.cpu, eng.steps, eng.rhs);
+  std::printf("handwritten run: %.4f s CPU  (%ld steps, %ld rhs evaluations)\n", hand.cpu, hand.steps, hand.rhs);
   std::printf("final state: max |x_engine - x_handwritten| = %.3g; rhs at a test point: %.3g\n",
               (eng.x - hand.x).cwiseAbs().maxCoeff(), max_diff_rhs);
   std::printf("one rhs evaluation: engine %.0f ns (%.1f ns per block evaluation), handwritten %.0f ns, ratio %.1f\n",
@@ -212,6 +201,6 @@ int main() {
               generic_rhs * 1e9, generic_rhs * 1e9 / nblocks);
   std::printf("heap allocations: %.3f per step (engine), %.3f per step (handwritten), %ld in %d rhs evaluations\n",
               eng_per_step, hand_per_step, rhs_mallocs, calls);
-  std::printf("engine/handwritten wall ratio: %.2f\n", eng.wall / hand.wall);
+  std::printf("engine/handwritten CPU ratio (whole run): %.2f\n", eng.cpu / hand.cpu);
   return 0;
 }

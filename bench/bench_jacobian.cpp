@@ -19,10 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/continuous/integrator.h"
-#include "blocks/math/gain.h"
-#include "blocks/math/sum.h"
-#include "blocks/sources/sine.h"
+#include "bench/lag_chain.h"
 #include "engine/compile.h"
 #include "engine/diagram.h"
 #include "engine/jacobian_pattern.h"
@@ -34,20 +31,7 @@ namespace {
 constexpr int kStages = 3333;
 
 std::shared_ptr<engine::Diagram> build_diagram() {
-  auto d = std::make_shared<engine::Diagram>("lag_chain");
-  d->add(std::make_unique<blocks::Sine>("src", 1.0, 1.0, 0.0, 0.0));
-  std::string prev = "src.out";
-  for (int i = 1; i <= kStages; ++i) {
-    const std::string n = std::to_string(i);
-    d->add(std::make_unique<blocks::Sum>("e" + n, "+-"));
-    d->add(std::make_unique<blocks::Gain>("k" + n, 5.0));
-    d->add(std::make_unique<blocks::Integrator>("x" + n, Eigen::VectorXd::Zero(1)));
-    d->connect(prev, "e" + n + ".in1");
-    d->connect("x" + n + ".out", "e" + n + ".in2");
-    d->connect("e" + n + ".out", "k" + n + ".in");
-    d->connect("k" + n + ".out", "x" + n + ".in");
-    prev = "x" + n + ".out";
-  }
+  auto d = bench::lag_chain(kStages, 5.0);
   d->settings.t_end = 1.0;
   d->settings.output_step = 0.1;
   d->settings.solver = "cvode-bdf";
