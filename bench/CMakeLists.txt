@@ -9,3 +9,6 @@ target_compile_definitions(bench_params PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_S
 find_package(Threads REQUIRED)
 target_link_libraries(bench_threads PRIVATE Threads::Threads)
 target_compile_definitions(bench_threads PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(bench_vdp PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             BLOCKSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(bench_vdp blocksim)

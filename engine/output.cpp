@@ -52,19 +52,31 @@ void append_header(std::string& s, const std::vector<std::string>& columns) {
 }
 
 /// One CSV row; never allocates when `s` has kCsvBytesPerValue * row.size() spare capacity.
+/// The row is formatted into a stack buffer (std::to_chars, shortest round-trip form) and
+/// appended in one piece per 32 values.
 void append_row(std::string& s, std::span<const double> row) {
-  char buf[32];
+  constexpr std::size_t kValue = static_cast<std::size_t>(kCsvBytesPerValue);
+  constexpr std::size_t kChunk = 32 * kValue + 1;
+  char buf[kChunk];
+  char* p = buf;
   for (std::size_t c = 0; c < row.size(); ++c) {
-    if (c) s += ',';
+    if (static_cast<std::size_t>(buf + kChunk - p) < kValue + 1) {
+      s.append(buf, p);
+      p = buf;
+    }
+    if (c) *p++ = ',';
     const double v = row[c];
     if (std::isfinite(v)) {
-      const auto res = std::to_chars(buf, buf + sizeof buf, v);
-      s.append(buf, res.ptr);
+      p = std::to_chars(p, buf + kChunk, v).ptr;
     } else {
-      s += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+      const char* w = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+      const std::size_t len = std::strlen(w);
+      std::memcpy(p, w, len);
+      p += len;
     }
   }
-  s += '\n';
+  *p++ = '\n';
+  s.append(buf, p);
 }
 
 }  // namespace
