@@ -32,10 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/continuous/integrator.h"
-#include "blocks/math/gain.h"
-#include "blocks/math/sum.h"
-#include "blocks/sources/sine.h"
+#include "bench/lag_chain.h"
 #include "engine/compile.h"
 #include "engine/diagram.h"
 #include "engine/jacobian_pattern.h"
@@ -47,21 +44,7 @@ namespace {
 constexpr int kStages = 3333;
 
 std::shared_ptr<engine::Diagram> build_diagram(int stages = kStages, bool ring = false) {
-  auto d = std::make_shared<engine::Diagram>("lag_chain");
-  d->add(std::make_unique<blocks::Sine>("src", 1.0, 1.0, 0.0, 0.0));
-  std::string prev = "src.out";
-  for (int i = 1; i <= stages; ++i) {
-    const std::string n = std::to_string(i);
-    d->add(std::make_unique<blocks::Sum>("e" + n, ring && i == 1 ? "+-+" : "+-"));
-    d->add(std::make_unique<blocks::Gain>("k" + n, 5.0));
-    d->add(std::make_unique<blocks::Integrator>("x" + n, Eigen::VectorXd::Zero(1)));
-    d->connect(prev, "e" + n + ".in1");
-    d->connect("x" + n + ".out", "e" + n + ".in2");
-    d->connect("e" + n + ".out", "k" + n + ".in");
-    d->connect("k" + n + ".out", "x" + n + ".in");
-    prev = "x" + n + ".out";
-  }
-  if (ring) d->connect(prev, "e1.in3");  // x_1' also depends on x_n
+  auto d = bench::lag_chain(stages, 5.0, ring);
   d->settings.t_end = 1.0;
   d->settings.output_step = 0.1;
   d->settings.solver = "cvode-bdf";
