@@ -111,13 +111,17 @@ void ParameterTable::for_each_use(const std::string& prefix, const std::string& 
 
 void ParameterTable::note_uses(const std::string& prefix, const std::string& text,
                                const std::string& user) {
+  // A repeated name in one text is found in the user's own (short) list of uses, never by a
+  // search of the parameter's feeds: a parameter used by every block of a 100k-block diagram
+  // has 100k feeds, and searching them per use made loading quadratic.
+  std::vector<std::size_t>& uses = pending_uses_[user];
   for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
     ParameterEntry& e = entries_[k];
-    if (e.path == user || std::find(e.feeds.begin(), e.feeds.end(), user) != e.feeds.end())
-      return;
+    if (e.path == user || std::find(uses.begin(), uses.end(), k) != uses.end()) return;
     e.feeds.push_back(user);
-    pending_uses_[user].push_back(k);
+    uses.push_back(k);
   });
+  if (uses.empty()) pending_uses_.erase(user);
 }
 
 void ParameterTable::note_structure(const std::string& prefix, const std::string& text,
