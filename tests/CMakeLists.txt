@@ -7,6 +7,7 @@ add_library(blocksim_test_support STATIC
   support/block_harness.cpp
   support/run_diagram.cpp
   support/make_block.cpp
+  support/shell.cpp
 )
 target_include_directories(blocksim_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_test_support PUBLIC blocksim_blocks blocksim_engine doctest::doctest)

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tests/support/run_diagram.h"
+#include "tests/support/shell.h"
 
 namespace fs = std::filesystem;
 
@@ -24,26 +25,12 @@ struct Result {
 };
 
 Result blocksim(const std::string& args, const std::string& cwd = "") {
-  const fs::path log = fs::temp_directory_path() / ("blocksim_cli_" + std::to_string(::getpid()));
-  const std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(BLOCKSIM_EXE) +
-                          " " + args + " > " + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream f(log);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.out = ss.str();
-  fs::remove(log);
-  return r;
+  const tests::ShellResult r = tests::run_shell((cwd.empty() ? "" : "cd '" + cwd + "' && ") +
+                                                std::string(BLOCKSIM_EXE) + " " + args);
+  return {r.status, r.out};
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return tests::read_file(p); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() /

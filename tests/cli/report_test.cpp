@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tests/support/run_diagram.h"
+#include "tests/support/shell.h"
 
 namespace fs = std::filesystem;
 
@@ -25,25 +26,11 @@ struct Result {
 };
 
 Result blocksim(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("blocksim_report_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(BLOCKSIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream f(log);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.out = ss.str();
-  fs::remove(log);
-  return r;
+  const tests::ShellResult r = tests::run_shell(std::string(BLOCKSIM_EXE) + " " + args);
+  return {r.status, r.out};
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return tests::read_file(p); }
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tests/support/run_diagram.h"
+#include "tests/support/shell.h"
 #include "tests/support/tolerances.h"
 
 namespace fs = std::filesystem;
@@ -30,18 +31,8 @@ struct Out {
 };
 
 Out sh(const std::string& command) {
-  const fs::path log =
-      fs::temp_directory_path() / ("blocksim_sweep_cli_" + std::to_string(::getpid()));
-  const std::string cmd = command + " > " + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  Out r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream f(log);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.text = ss.str();
-  fs::remove(log);
-  return r;
+  const tests::ShellResult r = tests::run_shell(command);
+  return {r.status, r.out};
 }
 
 Out blocksim(const std::string& args) { return sh(std::string(BLOCKSIM_EXE) + " " + args); }
@@ -55,12 +46,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return tests::read_file(p); }
 
 // A CSV as rows of fields (RFC 4180 quoting; the manifests here have one line per row).
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
