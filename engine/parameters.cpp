@@ -29,12 +29,10 @@ void ParameterTable::add_scope(const std::string& prefix, const std::string& par
   scopes_[prefix] = {parent_prefix, inherits};
 }
 
-namespace {
 std::string own_prefix(const std::string& path) {
   const auto dot = path.rfind('.');
   return dot == std::string::npos ? "" : path.substr(0, dot + 1);
 }
-}  // namespace
 
 ParameterEntry& ParameterTable::add(ParameterEntry entry) {
   if (auto p = pending_uses_.find(entry.path); p != pending_uses_.end()) {

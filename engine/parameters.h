@@ -31,6 +31,10 @@
 
 namespace engine {
 
+/// The scope a dotted path stands in, with its trailing dot: "loop.plant.q0" -> "loop.plant.",
+/// "mu" -> "" (the top level). Parameters of one scope share this prefix.
+std::string own_prefix(const std::string& path);
+
 /// A file read while loading: its path as opened and its SHA-256.
 struct FileRecord {
   std::string path;

@@ -83,11 +83,6 @@ std::string shape_difference(const EvalTables& old, const BlockLayout& L, const 
   return "";
 }
 
-std::string own_prefix(const std::string& path) {
-  const auto dot = path.rfind('.');
-  return dot == std::string::npos ? "" : path.substr(0, dot + 1);
-}
-
 // Swap `nb` in for compiled block `b` of `cd` (a copy of the compiled model): its interface,
 // port shapes and slot sizes must be those compiled; its initial values replace the block's
 // segments of x0, xd0 and mem0. "" on success, else why not (cd unchanged).
