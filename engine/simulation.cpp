@@ -487,7 +487,9 @@ struct Simulation::Impl {
                      PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem}, derivatives);
     }
     current_block = -1;
-    for (int i = 0; i < tab.num_x; ++i) {
+    bool finite = true;  // no early exit: the check runs as one vector loop
+    for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
+    for (int i = 0; !finite && i < tab.num_x; ++i) {
       if (!std::isfinite(xdot[i])) {
         nonfinite_t = t;
         nonfinite_what = "derivative of state '" + cd.state_names[i] + "' is " +
