@@ -1,5 +1,8 @@
 #include "engine/plan.h"
 
+#include <algorithm>
+#include <cstring>
+
 #include "engine/compile.h"
 
 namespace engine {
@@ -145,26 +148,183 @@ void add_step(ExecPlan& plan, std::vector<PlanStep>& steps, const EvalTables& ta
   steps.push_back(s);
 }
 
+// The group of a step that can join a batch (0: it cannot): its opcode and the flags that
+// matter for one element (a scalar step's broadcast bits do not; a product's divide bits do).
+int batch_key(const PlanStep& s) {
+  if (s.n != 1) return 0;
+  switch (s.op) {
+    case PlanOp::kState:
+    case PlanOp::kDiscrete:
+    case PlanOp::kCopy:
+    case PlanOp::kGain:
+    case PlanOp::kSum2:
+    case PlanOp::kConstant:
+      return 1 + static_cast<int>(s.op) * 64;
+    case PlanOp::kProd2:
+      return 1 + static_cast<int>(s.op) * 64 + (s.flags & 48);
+    default:
+      return 0;
+  }
+}
+constexpr int kNumKeys = 1 + 64 * (static_cast<int>(PlanOp::kBatch) + 1);
+
+// Stable counting sort of the indices `idx` by key(i) in [0, nkeys).
+template <class Key>
+void counting_sort(std::vector<int>& idx, int nkeys, Key&& key) {
+  std::vector<int> start(static_cast<std::size_t>(nkeys) + 1, 0);
+  for (const int i : idx) ++start[static_cast<std::size_t>(key(i)) + 1];
+  for (int k = 0; k < nkeys; ++k) start[k + 1] += start[k];
+  std::vector<int> out(idx.size());
+  for (const int i : idx) out[start[key(i)]++] = i;
+  idx.swap(out);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// One batch step for the steps g (all of one batch_key, independent of each other).
+PlanStep make_batch(ExecPlan& plan, const std::vector<PlanStep>& steps, const int* g, int m) {
+  const PlanStep& first = steps[g[0]];
+  PlanBatch B;
+  B.op = first.op;
+  B.flags = static_cast<std::uint8_t>(first.op == PlanOp::kProd2 ? first.flags & 48 : 0);
+  B.count = m;
+  const bool two = first.op == PlanOp::kSum2 || first.op == PlanOp::kProd2;
+  const bool uses_a = first.op != PlanOp::kConstant;
+  const auto progression = [&](auto field) {
+    const int d = field(steps[g[1]]) - field(steps[g[0]]);
+    for (int j = 2; j < m; ++j)
+      if (field(steps[g[j]]) != field(steps[g[0]]) + j * d) return false;
+    return true;
+  };
+  const auto fy = [](const PlanStep& s) { return s.y; };
+  const auto fa = [](const PlanStep& s) { return s.a; };
+  const auto fb = [](const PlanStep& s) { return s.b; };
+  B.strided = progression(fy) && (!uses_a || progression(fa)) && (!two || progression(fb));
+  if (B.strided) {
+    B.y = first.y;
+    B.ys = steps[g[1]].y - first.y;
+    B.a = first.a;
+    B.as = steps[g[1]].a - first.a;
+    B.b = first.b;
+    B.bs = steps[g[1]].b - first.b;
+  } else {
+    B.y = static_cast<int>(plan.operands.size());
+    for (int j = 0; j < m; ++j) plan.operands.push_back(steps[g[j]].y);
+    for (int j = 0; j < m; ++j) plan.operands.push_back(steps[g[j]].a);
+    for (int j = 0; j < m; ++j) plan.operands.push_back(steps[g[j]].b);
+  }
+  // The constants of element j: k0, k1 (kGain, kSum2) or the value (kConstant), compared as
+  // bits (a -0.0 gain is not a 0.0 gain).
+  std::vector<double> k0(static_cast<std::size_t>(m)), k1(static_cast<std::size_t>(m), 0.0);
+  for (int j = 0; j < m; ++j) {
+    const PlanStep& s = steps[g[j]];
+    k0[j] = first.op == PlanOp::kConstant ? plan.consts[s.b] : s.k0;
+    if (first.op == PlanOp::kSum2) k1[j] = s.k1;
+  }
+  B.uniform = std::all_of(k0.begin(), k0.end(), [&](double v) { return same_bits(v, k0[0]); }) &&
+              std::all_of(k1.begin(), k1.end(), [&](double v) { return same_bits(v, k1[0]); });
+  B.k = static_cast<int>(plan.consts.size());
+  if (B.uniform) {
+    plan.consts.push_back(k0[0]);
+    plan.consts.push_back(k1[0]);
+  } else {
+    plan.consts.insert(plan.consts.end(), k0.begin(), k0.end());
+    plan.consts.insert(plan.consts.end(), k1.begin(), k1.end());
+  }
+  PlanStep s;
+  s.op = PlanOp::kBatch;
+  s.n = m;
+  s.a = static_cast<int>(plan.batches.size());
+  plan.batches.push_back(B);
+  plan.batched_steps += m;
+  return s;
+}
+
+// Puts `steps` in the order of `level` (then batch key; stable, so equal keys keep their
+// order) and replaces each run of two or more steps of one level and one batch key by a batch.
+void group_and_batch(ExecPlan& plan, std::vector<PlanStep>& steps, const std::vector<int>& level,
+                     int num_levels) {
+  std::vector<int> order(steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) order[i] = static_cast<int>(i);
+  counting_sort(order, kNumKeys, [&](int i) { return batch_key(steps[i]); });
+  counting_sort(order, num_levels, [&](int i) { return level[i]; });
+  std::vector<PlanStep> out;
+  out.reserve(steps.size());
+  for (std::size_t i = 0; i < order.size();) {
+    const int key = batch_key(steps[order[i]]);
+    std::size_t e = i + 1;
+    if (key != 0)
+      while (e < order.size() && level[order[e]] == level[order[i]] &&
+             batch_key(steps[order[e]]) == key)
+        ++e;
+    if (e - i >= 2)
+      out.push_back(make_batch(plan, steps, order.data() + i, static_cast<int>(e - i)));
+    else
+      out.push_back(steps[order[i]]);
+    i = e;
+  }
+  steps.swap(out);
+}
+
+// Dependency levels of the minor steps (in their valid order; block_of[i]: step i's block):
+// a step's level exceeds the level of every earlier step that writes one of its block's
+// inputs (read after write) and of every earlier step that reads its output (write after
+// read: an earlier reader of a later output, a non-direct-feedthrough input, must keep seeing
+// the previous value); a generic step's level is at least the previous generic step's. Inputs
+// are whole driving outputs, so the bookkeeping is per output offset.
+std::vector<int> minor_levels(const EvalTables& tab, const std::vector<PlanStep>& steps,
+                              const std::vector<int>& block_of, int& num_levels) {
+  std::vector<int> writer(static_cast<std::size_t>(tab.num_signals) + 1, -1);
+  std::vector<int> reader(writer.size(), -1);
+  std::vector<int> level(steps.size(), 0);
+  int generic_level = 0;
+  num_levels = 1;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PlanStep& s = steps[i];
+    const BlockLayout& L = tab.blocks[block_of[i]];
+    const int nin = static_cast<int>(L.block->inputs().size());
+    int lv = 0;
+    for (int j = 0; j < nin; ++j) lv = std::max(lv, writer[tab.input_offset[L.input_begin + j]] + 1);
+    lv = std::max(lv, reader[s.y] + 1);
+    if (s.op == PlanOp::kGeneric) lv = generic_level = std::max(lv, generic_level);
+    level[i] = lv;
+    writer[s.y] = lv;
+    for (int j = 0; j < nin; ++j) {
+      int& r = reader[tab.input_offset[L.input_begin + j]];
+      r = std::max(r, lv);
+    }
+    num_levels = std::max(num_levels, lv + 1);
+  }
+  return level;
+}
+
 }  // namespace
 
 ExecPlan build_plan(const CompiledDiagram& cd) {
   const EvalTables& tab = cd.tables;
   ExecPlan plan;
   plan.minor.reserve(cd.minor_order.size());
-  std::vector<int> off, size;
+  std::vector<int> off, size, block_of;
+  block_of.reserve(cd.minor_order.size());
   for (const int i : cd.minor_order) {
     const ExecEntry& e = cd.order[i];
     const BlockLayout& L = tab.blocks[e.block];
     const int k = L.output_begin + e.output;
     add_step(plan, plan.minor, tab, L, L.block->kernel(OutputPort{e.output}),
              tab.output_offset[k], tab.output_shape[k].size(), i, off, size);
+    block_of.push_back(e.block);
   }
+  int num_levels = 1;
+  const std::vector<int> level = minor_levels(tab, plan.minor, block_of, num_levels);
+  group_and_batch(plan, plan.minor, level, num_levels);
   plan.derivatives.reserve(cd.state_blocks.size());
   for (const int b : cd.state_blocks) {
     const BlockLayout& L = tab.blocks[b];
     add_step(plan, plan.derivatives, tab, L, L.block->derivative_kernel(), L.x_begin, L.x_size,
              b, off, size);
   }
+  // Derivative steps read only signals and write only their own ẋ: one level.
+  group_and_batch(plan, plan.derivatives, std::vector<int>(plan.derivatives.size(), 0), 1);
   return plan;
 }
 

@@ -41,6 +41,7 @@ enum class PlanOp : std::uint8_t {
   kConstant,    ///< y[j] = consts[b + j]
   kState,       ///< y[j] = x[a + j]
   kDiscrete,    ///< y[j] = xd[a + j]
+  kBatch,       ///< a: index into ExecPlan::batches (many scalar steps of one opcode)
 };
 
 /// Flags of a step: input i's stride is 0 (a scalar broadcast) when bit i is set; for kProd2,
@@ -52,6 +53,25 @@ struct PlanStep {
   int y = 0;        ///< output offset in signals
   int a = 0, b = 0, c = 0;
   double k0 = 0.0, k1 = 0.0;
+};
+
+/// Many scalar steps (n = 1) of one opcode, independent of each other, run as one loop: element
+/// j writes out[Y(j)] from its operands A(j) (and B(j)) with the constants consts[k + j] (and,
+/// for kSum2, consts[k + count + j]). The operands are progressions (strided: Y(j) = y + j ys,
+/// likewise a, b) or index arrays (gathered: Y(j) = operands[y + j], A(j) = operands[y + count
+/// + j], B(j) = operands[y + 2 count + j]). When every element has the same constants, they
+/// are stored once (uniform: consts[k] and consts[k + 1]). Element j computes what its own step would
+/// (same kernels:: call), so a batch changes no bit. op: kState, kDiscrete, kCopy, kGain, kSum2,
+/// kProd2 (flags: its divide bits) or kConstant (its value is consts[k + j]).
+struct PlanBatch {
+  PlanOp op = PlanOp::kCopy;
+  std::uint8_t flags = 0;
+  bool strided = false;
+  bool uniform = false;
+  int count = 0;
+  int y = 0, a = 0, b = 0;
+  int ys = 0, as = 0, bs = 0;
+  int k = 0;
 };
 
 /// A step run through run_kernel(): its descriptor and where its block's data lies.
@@ -69,12 +89,18 @@ struct ExecPlan {
   std::vector<int> operands;    ///< offsets, strides, indices of the steps with many inputs
   std::vector<double> consts;   ///< the steps' parameter values (copies)
   std::vector<PlanKernel> kernels;
+  std::vector<PlanBatch> batches;
   std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
-  int fast_steps = 0;           ///< steps that run a kernel (all but kGeneric)
+  int fast_steps = 0;           ///< outputs that run a kernel (all but kGeneric)
+  int batched_steps = 0;        ///< of which run inside a kBatch step
 };
 
-/// The plan of a compiled diagram (called by compile()).
+/// The plan of a compiled diagram (called by compile()). The minor steps are scheduled by
+/// dependency level (a step comes after every earlier step that writes what it reads, and
+/// after every earlier step that reads what it writes; generic steps keep their relative
+/// order), so independent steps of one opcode stand together and become one kBatch step;
+/// the derivative steps, which only read signals, are grouped the same way.
 ExecPlan build_plan(const CompiledDiagram& cd);
 
 /// The buffers a plan runs on (a workspace's, and the solver's state vector).
@@ -95,6 +121,61 @@ inline void with_n(int n, F&& f) {
     f(n);
 }
 }  // namespace plan_detail
+
+/// Runs one batch (see PlanBatch), writing out + Y(j).
+template <bool Strided, bool Uniform>
+inline void run_batch(const ExecPlan& p, const PlanBatch& B, double* out, const PlanBuffers& b) {
+  const int* const ops = p.operands.data();
+  const double* const cs = p.consts.data() + B.k;
+  const double* const s = b.signals;
+  const int m = B.count;
+  const auto Y = [&](int j) {
+    if constexpr (Strided) return B.y + j * B.ys; else return ops[B.y + j];
+  };
+  const auto A = [&](int j) {
+    if constexpr (Strided) return B.a + j * B.as; else return ops[B.y + m + j];
+  };
+  const auto Bo = [&](int j) {
+    if constexpr (Strided) return B.b + j * B.bs; else return ops[B.y + 2 * m + j];
+  };
+  const auto K0 = [&](int j) {
+    if constexpr (Uniform) return cs[0]; else return cs[j];
+  };
+  const auto K1 = [&](int j) {
+    if constexpr (Uniform) return cs[1]; else return cs[m + j];
+  };
+  switch (B.op) {
+    case PlanOp::kState:
+      for (int j = 0; j < m; ++j) kernels::copy(out + Y(j), 1, b.x + A(j));
+      break;
+    case PlanOp::kDiscrete:
+      for (int j = 0; j < m; ++j) kernels::copy(out + Y(j), 1, b.xd + A(j));
+      break;
+    case PlanOp::kCopy:
+      for (int j = 0; j < m; ++j) kernels::copy(out + Y(j), 1, s + A(j));
+      break;
+    case PlanOp::kConstant:
+      for (int j = 0; j < m; ++j) kernels::copy(out + Y(j), 1, Uniform ? cs : cs + j);
+      break;
+    case PlanOp::kGain:
+      for (int j = 0; j < m; ++j) kernels::scale(out + Y(j), 1, K0(j), s + A(j));
+      break;
+    case PlanOp::kSum2:
+      for (int j = 0; j < m; ++j)
+        kernels::weighted_sum(
+            out + Y(j), 1, 2, [&](int i) { return std::pair(s + (i ? Bo(j) : A(j)), 0); },
+            [&](int i) { return i ? K1(j) : K0(j); });
+      break;
+    case PlanOp::kProd2:
+      for (int j = 0; j < m; ++j)
+        kernels::weighted_product(
+            out + Y(j), 1, 2, [&](int i) { return std::pair(s + (i ? Bo(j) : A(j)), 0); },
+            [&](int i) { return (B.flags & (i ? 32 : 16)) != 0; });
+      break;
+    default:
+      break;  // not a batch opcode (build_plan never makes one)
+  }
+}
 
 /// Runs `steps` (p.minor or p.derivatives) in order, each writing out + y;
 /// `generic(a)` computes a kGeneric step.
@@ -192,6 +273,16 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
       case PlanOp::kDiscrete:
         kernels::copy(y, st.n, b.xd + st.a);
         break;
+      case PlanOp::kBatch: {
+        const PlanBatch& batch = p.batches[st.a];
+        if (batch.strided)
+          batch.uniform ? run_batch<true, true>(p, batch, out, b)
+                        : run_batch<true, false>(p, batch, out, b);
+        else
+          batch.uniform ? run_batch<false, true>(p, batch, out, b)
+                        : run_batch<false, false>(p, batch, out, b);
+        break;
+      }
     }
   }
 }

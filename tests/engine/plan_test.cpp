@@ -305,9 +305,74 @@ TEST_CASE("ExecPlan: the common primitives become specialised steps, not calc ca
   // Only the Clock is generic; the one-input Sums (reductions) run the general kernel.
   CHECK(generic == 1);
   CHECK(kernel == static_cast<int>(p.kernels.size()));
-  int generic_derivatives = 0;
-  for (const engine::PlanStep& s : p.derivatives)
+  int generic_derivatives = 0, derivatives = 0;  // derivatives: outputs, batched or not
+  for (const engine::PlanStep& s : p.derivatives) {
     generic_derivatives += s.op == engine::PlanOp::kGeneric;
+    derivatives += s.op == engine::PlanOp::kBatch ? p.batches[s.a].count : 1;
+  }
   CHECK(generic_derivatives == 1);  // x2, the limited integrator (of x0..x4)
-  CHECK(p.derivatives.size() == 5);
+  CHECK(derivatives == 5);
+}
+
+namespace {
+
+// `branches` parallel first-order lags x_i' = (k_i (u_i - x_i)) / c, u_0 = clock, u_i = x_{i-1}:
+// per branch one Integrator, a Sum "+-", a Gain and a Product "*/" by a constant, so the plan
+// has runs of independent scalar steps of one opcode (batches). uniform: every k_i equal.
+std::string lag_branches(int branches, bool uniform) {
+  std::ostringstream xml;
+  xml.precision(17);
+  xml << "<diagram name=\"lags\" t_end=\"1\" solver=\"cvode-bdf\" rtol=\"1e-6\" atol=\"1e-8\" "
+         "output_step=\"0.1\">\n<block id=\"clk\" type=\"Clock\"/>\n"
+         "<block id=\"c\" type=\"Constant\" value=\"0.5\"/>\n";
+  for (int i = 0; i < branches; ++i) {
+    const std::string n = std::to_string(i);
+    xml << "<block id=\"x" << n << "\" type=\"Integrator\" x0=\"" << 0.1 * i << "\"/>\n"
+        << "<block id=\"e" << n << "\" type=\"Sum\" signs=\"+-\"/>\n"
+        << "<block id=\"k" << n << "\" type=\"Gain\" k=\"" << (uniform ? 2.0 : 1.0 + 0.37 * i)
+        << "\"/>\n<block id=\"p" << n << "\" type=\"Product\" ops=\"*/\"/>\n"
+        << "<connect from=\"" << (i == 0 ? std::string("clk") : "x" + std::to_string(i - 1))
+        << ".out\" to=\"e" << n << ".in1\"/>\n<connect from=\"x" << n << ".out\" to=\"e" << n
+        << ".in2\"/>\n<connect from=\"e" << n << ".out\" to=\"k" << n << ".in\"/>\n"
+        << "<connect from=\"k" << n << ".out\" to=\"p" << n << ".in1\"/>\n"
+        << "<connect from=\"c.out\" to=\"p" << n << ".in2\"/>\n"
+        << "<connect from=\"p" << n << ".out\" to=\"x" << n << ".in\"/>\n"
+        << "<log signal=\"x" << n << ".out\" name=\"x" << n << "\"/>\n"
+        << "<log signal=\"p" << n << ".out\" name=\"p" << n << "\"/>\n";
+  }
+  xml << "</diagram>\n";
+  return xml.str();
+}
+
+}  // namespace
+
+TEST_CASE("ExecPlan batches: independent scalar steps of one opcode run as one loop, bit for bit") {
+  int strided = 0, gathered = 0, uniform = 0;
+  const auto count_kinds = [&](const engine::ExecPlan& p) {
+    for (const engine::PlanBatch& b : p.batches) {
+      (b.strided ? strided : gathered) += 1;
+      uniform += b.uniform;
+    }
+  };
+  for (const bool same_k : {true, false}) {
+    const std::string xml = lag_branches(40, same_k);
+    INFO("uniform gains: " << same_k);
+    check_plan_equals_generic(xml);
+    const tests::Run r = tests::run_text(xml);
+    REQUIRE(r.result.completed);
+    const engine::ExecPlan& p = r.compiled->plan;
+    // Every output but the clock's is a scalar primitive: the minor steps are the clock
+    // (generic) and four batches, the Integrator outputs (level 0, with the clock), the Sums
+    // (level 1), Gains (2) and Products (3); the derivatives are one batch of copies.
+    CHECK(p.batched_steps == 40 * 5);
+    CHECK(p.derivatives.size() == 1);
+    CHECK(p.minor.size() == 1 + 4);
+    count_kinds(p);
+  }
+  // The random scalar diagrams scatter their outputs: their batches gather by index.
+  for (unsigned seed = 1; seed <= 12; ++seed)
+    count_kinds(tests::run_text(random_scalar_diagram(seed, 5, 60)).compiled->plan);
+  CHECK(strided > 0);
+  CHECK(gathered > 0);
+  CHECK(uniform > 0);
 }
