@@ -76,7 +76,7 @@ std::shared_ptr<engine::Diagram> build_diagram(double t_end) {
   return d;
 }
 
-int handwritten_rhs(double t, const double* x, double* xdot) {
+__attribute__((noinline)) int handwritten_rhs(double t, const double* x, double* xdot) {
   xdot[0] = kGain * (std::sin(t) - x[0]);
   for (int i = 1; i < kStages; ++i) xdot[i] = kGain * (x[i - 1] - x[i]);
   return 0;
@@ -166,26 +166,31 @@ int main() {
   handwritten_rhs(0.3, x.data(), xdot_h.data());
   double max_diff_rhs = 0;
   for (int i = 0; i < kStages; ++i) max_diff_rhs = std::max(max_diff_rhs, std::abs(xdot[i] - xdot_h[i]));
+  // Best of 7 interleaved rounds of each: a round is short, so a busy machine slows a few.
   const int calls = 20000;
-  const long m0 = g_mallocs.load();
-  auto t0 = cpu_now();
-  for (int c = 0; c < calls; ++c) sim.derivatives(0.3 + 1e-9 * c, x, xdot);
-  const double eng_rhs = seconds_since(t0) / calls;
-  const long rhs_mallocs = g_mallocs.load() - m0;
-  t0 = cpu_now();
+  double eng_rhs = 1e300, hand_rhs = 1e300;
+  long rhs_mallocs = 0;
   volatile double sink = 0;
-  for (int c = 0; c < calls; ++c) {
-    handwritten_rhs(0.3 + 1e-9 * c, x.data(), xdot_h.data());
-    sink = sink + xdot_h[c % kStages];
+  for (int round = 0; round < 7; ++round) {
+    const long m0 = g_mallocs.load();
+    auto t0 = cpu_now();
+    for (int c = 0; c < calls; ++c) sim.derivatives(0.3 + 1e-9 * c, x, xdot);
+    eng_rhs = std::min(eng_rhs, seconds_since(t0) / calls);
+    rhs_mallocs += g_mallocs.load() - m0;
+    t0 = cpu_now();
+    for (int c = 0; c < calls; ++c) {
+      handwritten_rhs(0.3 + 1e-9 * c, x.data(), xdot_h.data());
+      sink = sink + xdot_h[c % kStages];
+    }
+    hand_rhs = std::min(hand_rhs, seconds_since(t0) / calls);
   }
-  const double hand_rhs = seconds_since(t0) / calls;
   const int nblocks = cd->num_blocks();
   // The same RHS with every output through its generic calc function (no plan kernels).
   engine::RunSettings generic_settings = engine::resolve_settings(cd->source->settings, {}, "bench");
   generic_settings.generic_calc = true;
   engine::Simulation generic(cd, generic_settings);
   generic.derivatives(0.3, x, xdot);
-  t0 = cpu_now();
+  const double t0 = cpu_now();
   for (int c = 0; c < calls; ++c) generic.derivatives(0.3 + 1e-9 * c, x, xdot);
   const double generic_rhs = seconds_since(t0) / calls;
 
@@ -200,7 +205,11 @@ int main() {
   std::printf("one rhs evaluation through the generic calc functions (no plan): %.0f ns (%.1f ns per block)\n",
               generic_rhs * 1e9, generic_rhs * 1e9 / nblocks);
   std::printf("heap allocations: %.3f per step (engine), %.3f per step (handwritten), %ld in %d rhs evaluations\n",
-              eng_per_step, hand_per_step, rhs_mallocs, calls);
+              eng_per_step, hand_per_step, rhs_mallocs, 7 * calls);
+  std::printf("plan: %zu minor and %zu derivative steps for %d outputs (%d in batches)\n",
+              cd->plan.minor.size(), cd->plan.derivatives.size(),
+              static_cast<int>(cd->minor_order.size() + cd->state_blocks.size()),
+              cd->plan.batched_steps);
   std::printf("engine/handwritten CPU ratio (whole run): %.2f\n", eng.cpu / hand.cpu);
   return 0;
 }
