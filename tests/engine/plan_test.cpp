@@ -20,21 +20,36 @@ struct Sig {
   int size;
 };
 
-// A random diagram: `states` 3-element integrators, a clock and a constant, then `blocks`
-// primitives each reading earlier signals (so the only cycles run through integrators).
-std::string random_diagram(unsigned seed, int states, int blocks) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coef(-1.0, 1.0);
-  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
-  auto num = [&] {
+// The random numbers both generators draw: picks and coefficients in [-1, 1] printed to 17
+// digits (so the XML holds the exact double).
+struct RandomSource {
+  std::mt19937 rng;
+  std::uniform_real_distribution<double> coef{-1.0, 1.0};
+  explicit RandomSource(unsigned seed) : rng(seed) {}
+  int pick(int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); }
+  std::string num() {
     std::ostringstream os;
     os.precision(17);
     os << coef(rng);
     return os.str();
-  };
+  }
+};
+
+// The <diagram> line of a generated diagram: BDF at rtol 1e-6 to t = 0.5 s.
+std::string diagram_header(const std::string& name) {
+  return "<diagram name=\"" + name + "\" t_end=\"0.5\" solver=\"cvode-bdf\" rtol=\"1e-6\" " +
+         "atol=\"1e-8\" output_step=\"0.05\">\n";
+}
+
+// A random diagram: `states` 3-element integrators, a clock and a constant, then `blocks`
+// primitives each reading earlier signals (so the only cycles run through integrators).
+std::string random_diagram(unsigned seed, int states, int blocks) {
+  RandomSource src(seed);
+  auto& rng = src.rng;
+  auto pick = [&](int n) { return src.pick(n); };
+  auto num = [&] { return src.num(); };
   std::ostringstream xml;
-  xml << "<diagram name=\"random_" << seed << "\" t_end=\"0.5\" solver=\"cvode-bdf\" "
-      << "rtol=\"1e-6\" atol=\"1e-8\" output_step=\"0.05\">\n";
+  xml << diagram_header("random_" + std::to_string(seed));
   std::vector<Sig> pool, vec3;
   auto add = [&](const std::string& addr, int size) {
     pool.push_back({addr, size});
@@ -150,18 +165,12 @@ std::string random_diagram(unsigned seed, int states, int blocks) {
 // (scalar gain, two- and three-input sums and products with scalar broadcast, Mux of scalars,
 // Demux with given widths, Selector, scalar saturation, unlimited and limited integrators).
 std::string random_scalar_diagram(unsigned seed, int states, int blocks) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coef(-1.0, 1.0);
-  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
-  auto num = [&] {
-    std::ostringstream os;
-    os.precision(17);
-    os << coef(rng);
-    return os.str();
-  };
+  RandomSource src(seed);
+  auto& rng = src.rng;
+  auto pick = [&](int n) { return src.pick(n); };
+  auto num = [&] { return src.num(); };
   std::ostringstream xml;
-  xml << "<diagram name=\"scalar_" << seed << "\" t_end=\"0.5\" solver=\"cvode-bdf\" "
-      << "rtol=\"1e-6\" atol=\"1e-8\" output_step=\"0.05\">\n";
+  xml << diagram_header("scalar_" + std::to_string(seed));
   std::vector<std::string> s1, s2;  // scalar and 2-element signals
   for (int i = 0; i < states; ++i) {
     xml << "<block id=\"x" << i << "\" type=\"Integrator\" x0=\"" << num() << "\""
