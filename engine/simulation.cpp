@@ -442,9 +442,15 @@ struct Simulation::Impl {
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
-  /// rates that hit now. Constant outputs are computed once, by compute_constants().
+  /// rates that hit now. Constant outputs are computed once, by compute_constants(). A major
+  /// step at which no rate hits computes exactly the minor outputs (cd.order's entries of rate
+  /// -1 are minor_order), so it runs the plan too, with rs.major set for the generic steps.
   void compute_outputs(bool major, bool only_minor) {
     ++rs.pass;  // t, x or memory may have changed: every cache is stale
+    if (!only_minor && major) {
+      only_minor = true;
+      for (std::size_t r = 0; r < cd.rates.size(); ++r) only_minor = only_minor && !rate_hit[r];
+    }
     if (only_minor) {
       if (settings.generic_calc) {
         for (const int i : cd.minor_order) calc_output(cd.order[i]);
