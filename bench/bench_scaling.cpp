@@ -15,6 +15,8 @@
 //
 //   bench_scaling [--sizes 1000,10000,100000] [--diagrams chain,wide,subsys] [--reps 3]
 //                 [--rhs-calls K]   (default: 2e7 / N, at least 5; 0 skips the RHS column)
+//                 [--in-process 1]  (no child processes, for profilers such as heaptrack; the
+//                                    RSS column is then the peak so far of the one process)
 //
 // Last line: the largest growth ratio of load + compile between consecutive sizes
 // (linear-time: about 10 for a tenfold size).
@@ -204,6 +206,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> kinds{"chain", "wide", "subsys"};
   int reps = 3;
   int rhs_calls = -1;
+  bool in_process = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string opt = argv[i], val = argv[i + 1];
     if (opt == "--sizes") {
@@ -213,11 +216,13 @@ int main(int argc, char** argv) {
       kinds = split(val);
     } else if (opt == "--rhs-calls") {
       rhs_calls = std::max(0, std::atoi(val.c_str()));
+    } else if (opt == "--in-process") {
+      in_process = std::atoi(val.c_str()) != 0;
     } else if (opt == "--reps") {
       reps = std::max(1, std::atoi(val.c_str()));
     } else {
       std::fprintf(stderr, "usage: %s [--sizes 1000,10000,100000] [--diagrams chain,wide,subsys] "
-                           "[--reps 3] [--rhs-calls K]\n", argv[0]);
+                           "[--reps 3] [--rhs-calls K] [--in-process 1]\n", argv[0]);
       return 2;
     }
   }
@@ -233,7 +238,8 @@ int main(int argc, char** argv) {
     int prev_n = 0;
     std::vector<std::string> ratios;
     for (int n : sizes) {
-      const Result r = measure_in_child(kind, n, reps, rhs_calls);
+      const Result r = in_process ? measure(kind, n, reps, rhs_calls)
+                                  : measure_in_child(kind, n, reps, rhs_calls);
       if (r.error[0]) {
         std::printf("%-7s %7d  error: %s\n", kind.c_str(), n, r.error);
         prev_total = 0;

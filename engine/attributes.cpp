@@ -47,11 +47,29 @@ std::string Attributes::raw(const std::string& name) {
   return *v;
 }
 
+const Value& Attributes::evaluate(const std::string& name, const std::string& text) {
+  Value v = scope_.evaluate(text);
+  for (auto& [k, known] : evaluated_)
+    if (k == name) {
+      known = std::move(v);
+      return known;
+    }
+  evaluated_.emplace_back(name, std::move(v));
+  return evaluated_.back().second;
+}
+
+const Value* Attributes::evaluated(const std::string& name) const {
+  for (const auto& [k, v] : evaluated_)
+    if (k == name)
+      return &v;
+  return nullptr;
+}
+
 template <>
 double Attributes::require<double>(const std::string& name) {
   const std::string text = raw(name);
   try {
-    return scope_.evaluate_scalar(text);
+    return ExpressionScope::scalar(text, evaluate(name, text));
   } catch (const ExpressionError& e) {
     fail(name, e.what());
   }
@@ -95,7 +113,7 @@ template <>
 Eigen::MatrixXd Attributes::require<Eigen::MatrixXd>(const std::string& name) {
   const std::string text = raw(name);
   try {
-    return scope_.evaluate(text);
+    return evaluate(name, text);
   } catch (const ExpressionError& e) {
     fail(name, e.what());
   }

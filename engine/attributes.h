@@ -53,6 +53,13 @@ class Attributes {
   /// Attributes present that no get/require asked for (yet), in document order.
   std::vector<std::string> unread() const;
 
+  /// Every attribute as given (name, text), in document order.
+  const Raw& all() const { return raw_; }
+  /// The value scope().evaluate() gave for attribute `name` when a numeric get/require read it,
+  /// or null (not read as a number, or it did not evaluate). The loader records it in the
+  /// ParameterTable instead of evaluating the text a second time.
+  const Value* evaluated(const std::string& name) const;
+
  private:
   const std::string* find(const std::string& name) const;
   // Record `name` as asked for (keeps the order of first request for "known: ..." lists).
@@ -60,11 +67,15 @@ class Attributes {
   // Throws ParameterError(name, "attribute 'name': message").
   [[noreturn]] void fail(const std::string& name, const std::string& message) const;
 
+  // scope_.evaluate(text) for attribute `name`, remembered for evaluated().
+  const Value& evaluate(const std::string& name, const std::string& text);
+
   std::string id_, type_;
   Raw raw_;
   const ExpressionScope& scope_;
   std::set<std::string> known_;
   std::vector<std::string> known_order_;
+  std::vector<std::pair<std::string, Value>> evaluated_;
 };
 
 template <>

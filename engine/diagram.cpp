@@ -1,5 +1,7 @@
 #include "engine/diagram.h"
 
+#include <algorithm>
+
 namespace engine {
 
 std::string ExtraElement::get(const std::string& key, const std::string& fallback) const {
@@ -35,7 +37,7 @@ void Diagram::check_new_id(const std::string& id, const SourceLoc& loc) const {
 void Diagram::add_block(std::unique_ptr<Block> block, SourceLoc loc) {
   ENGINE_DEMAND(block != nullptr);
   check_new_id(block->id(), loc);
-  block_index_.emplace(block->id(), static_cast<int>(blocks_.size()));
+  block_index_.insert(block->id(), blocks_.size());
   blocks_.push_back({std::move(block), std::move(loc)});
 }
 
@@ -49,12 +51,9 @@ Diagram& Diagram::add_subsystem(std::string id, std::unique_ptr<Diagram> sub, So
 
 const Block& Diagram::replace_block(std::unique_ptr<Block> block) {
   ENGINE_DEMAND(block != nullptr);
-  const auto it = block_index_.find(block->id());
-  ENGINE_DEMAND(it != block_index_.end());
-  const int k = it->second;
-  block_index_.erase(it);  // the key views the old block's id
-  blocks_[k].block = std::move(block);
-  block_index_.emplace(blocks_[k].block->id(), k);
+  const int k = find_block_index(block->id());
+  ENGINE_DEMAND(k >= 0);
+  blocks_[k].block = std::move(block);  // same id, same position: the index stays valid
   return *blocks_[k].block;
 }
 
@@ -102,13 +101,28 @@ void Diagram::log_state(std::string block, std::string name, SourceLoc loc) {
 }
 
 const Block* Diagram::find_block(const std::string& id) const {
-  const auto it = block_index_.find(id);
-  return it == block_index_.end() ? nullptr : blocks_[it->second].block.get();
+  const int i = find_block_index(id);
+  return i < 0 ? nullptr : blocks_[i].block.get();
 }
 
 int Diagram::find_block_index(const std::string& id) const {
-  const auto it = block_index_.find(id);
-  return it == block_index_.end() ? -1 : it->second;
+  return static_cast<int>(block_index_.find(
+      id, [this](std::size_t i) -> const std::string& { return blocks_[i].block->id(); }));
+}
+
+namespace {
+// Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
+template <class V>
+void reserve_more(V& v, std::size_t more) {
+  if (v.size() + more > v.capacity())
+    v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+}
+}  // namespace
+
+void Diagram::reserve(std::size_t blocks, std::size_t connections) {
+  reserve_more(blocks_, blocks);
+  block_index_.reserve(blocks_.capacity());
+  reserve_more(connections_, connections);
 }
 
 const Diagram* Diagram::find_subsystem(const std::string& id) const {

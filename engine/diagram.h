@@ -19,6 +19,7 @@
 
 #include "engine/block.h"
 #include "engine/errors.h"
+#include "engine/hash_index.h"
 
 namespace engine {
 
@@ -130,6 +131,9 @@ class Diagram {
   void log(std::string signal, std::string name = "", SourceLoc loc = SourceLoc::here());
   /// Log the internal states of block `block` (qualified id), see LogRequest::state.
   void log_state(std::string block, std::string name = "", SourceLoc loc = SourceLoc::here());
+  /// Room for `blocks` more blocks and `connections` more connections (the loader counts them
+  /// first, so a 100k-block scope is not copied while it grows).
+  void reserve(std::size_t blocks, std::size_t connections);
 
   const std::string& name() const { return name_; }
   void set_name(std::string n) { name_ = std::move(n); }
@@ -176,9 +180,10 @@ class Diagram {
   std::vector<Outport> outports_;
   std::vector<Connection> connections_;
   std::vector<LogRequest> logs_;
-  // Index into blocks_ / subsystems_ / inports_ / outports_ by id or name. Block ids are viewed
-  // in place (a Block never moves and its id never changes).
-  std::unordered_map<std::string_view, int> block_index_;
+  // Index into blocks_ / subsystems_ / inports_ / outports_ by id or name. The block index
+  // keeps no keys: it reads them from blocks_ (a block's id never changes; replace_block keeps
+  // the id and the position).
+  HashIndex block_index_;
   std::unordered_map<std::string, int> subsystem_index_, inport_index_, outport_index_;
 };
 

@@ -405,7 +405,10 @@ std::string ExpressionScope::substitute(const std::string& text) const {
 }
 
 double ExpressionScope::evaluate_scalar(const std::string& text) const {
-  const Value v = evaluate(text);
+  return scalar(text, evaluate(text));
+}
+
+double ExpressionScope::scalar(const std::string& text, const Value& v) {
   if (v.rows() != 1 || v.cols() != 1)
     throw ExpressionError("in " + text::quote(trim(text)) + ": expected a scalar, got " +
                           shape_str(v));

@@ -72,6 +72,9 @@ class ExpressionScope {
   Value evaluate(const std::string& text) const;
   /// Evaluate and demand a scalar. Throws ExpressionError.
   double evaluate_scalar(const std::string& text) const;
+  /// The scalar `v` (what `text` evaluated to); throws ExpressionError as evaluate_scalar does
+  /// when it is not 1x1.
+  static double scalar(const std::string& text, const Value& v);
 
   /// String parameters (`<param type="string">`): used as text, never evaluated.
   void set_string(const std::string& name, std::string text);

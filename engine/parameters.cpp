@@ -35,20 +35,41 @@ std::string own_prefix(const std::string& path) {
 }
 
 ParameterEntry& ParameterTable::add(ParameterEntry entry) {
-  if (auto p = pending_uses_.find(entry.path); p != pending_uses_.end()) {
-    entry.uses = std::move(p->second);
-    pending_uses_.erase(p);
+  return entries_[add_index(std::move(entry))];
+}
+
+std::size_t ParameterTable::add_index(ParameterEntry entry) {
+  if (!pending_uses_.empty())
+    if (auto p = pending_uses_.find(entry.path); p != pending_uses_.end()) {
+      entry.uses = std::move(p->second);
+      pending_uses_.erase(p);
+    }
+  if (const long i = index_of(entry.path); i >= 0) {
+    entry.feeds = std::move(entries_[i].feeds);
+    entries_[i] = std::move(entry);
+    return static_cast<std::size_t>(i);
   }
-  if (auto it = index_.find(entry.path); it != index_.end()) {
-    entry.feeds = std::move(entries_[it->second].feeds);
-    entries_[it->second] = std::move(entry);
-    return entries_[it->second];
-  }
-  index_[entry.path] = entries_.size();
+  const std::size_t i = entries_.size();
+  index_.insert(entry.path, i);
   if (entry.kind == ParameterEntry::Kind::kParam)
-    scope_params_[own_prefix(entry.path)].push_back(entries_.size());
+    scope_params_[own_prefix(entry.path)].push_back(i);
   entries_.push_back(std::move(entry));
-  return entries_.back();
+  return i;
+}
+
+namespace {
+// Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
+template <class V>
+void reserve_more(V& v, std::size_t more) {
+  if (v.size() + more > v.capacity())
+    v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+}
+}  // namespace
+
+void ParameterTable::reserve(std::size_t entries, std::size_t blocks) {
+  reserve_more(entries_, entries);
+  index_.reserve(entries_.capacity());
+  reserve_more(blocks_, blocks);
 }
 
 int ParameterTable::add_block(BlockSource block) {
@@ -57,22 +78,24 @@ int ParameterTable::add_block(BlockSource block) {
 }
 
 const ParameterEntry* ParameterTable::find(const std::string& path) const {
-  auto it = index_.find(path);
-  return it == index_.end() ? nullptr : &entries_[it->second];
+  const long i = index_of(path);
+  return i < 0 ? nullptr : &entries_[i];
 }
 
 long ParameterTable::index_of(const std::string& path) const {
-  auto it = index_.find(path);
-  return it == index_.end() ? -1 : static_cast<long>(it->second);
+  return index_.find(path,
+                     [this](std::size_t i) -> const std::string& { return entries_[i].path; });
 }
 
 long ParameterTable::resolve(const std::string& prefix, const std::string& name,
                              std::size_t limit) const {
   std::string p = prefix;
+  std::string path;
   for (int depth = 0; depth < 1000; ++depth) {
-    if (auto it = index_.find(p + name); it != index_.end() && it->second < limit) {
-      if (entries_[it->second].kind == ParameterEntry::Kind::kParam)
-        return static_cast<long>(it->second);
+    path.assign(p).append(name);
+    if (const long i = index_of(path); i >= 0 && static_cast<std::size_t>(i) < limit) {
+      if (entries_[i].kind == ParameterEntry::Kind::kParam)
+        return i;
     }
     auto s = scopes_.find(p);
     if (s == scopes_.end() || !s->second.second)
@@ -112,14 +135,18 @@ void ParameterTable::note_uses(const std::string& prefix, const std::string& tex
   // A repeated name in one text is found in the user's own (short) list of uses, never by a
   // search of the parameter's feeds: a parameter used by every block of a 100k-block diagram
   // has 100k feeds, and searching them per use made loading quadratic.
-  std::vector<std::size_t>& uses = pending_uses_[user];
+  // Most users name no parameter (plain numbers): nothing is stored for them.
+  std::vector<std::size_t> fresh;
+  auto p = pending_uses_.empty() ? pending_uses_.end() : pending_uses_.find(user);
+  std::vector<std::size_t>& uses = p != pending_uses_.end() ? p->second : fresh;
   for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
     ParameterEntry& e = entries_[k];
     if (e.path == user || std::find(uses.begin(), uses.end(), k) != uses.end()) return;
     e.feeds.push_back(user);
     uses.push_back(k);
   });
-  if (uses.empty()) pending_uses_.erase(user);
+  if (&uses == &fresh && !fresh.empty())
+    pending_uses_.emplace(user, std::move(fresh));
 }
 
 void ParameterTable::note_structure(const std::string& prefix, const std::string& text,
@@ -203,6 +230,11 @@ void evaluate_attribute(ParameterEntry& e, const std::string& block_type,
     for (const auto& pd : reg->doc.params)
       if (pd.name == name)
         doc = &pd;
+  evaluate_attribute(e, doc, substituted, scope, nullptr);
+}
+
+void evaluate_attribute(ParameterEntry& e, const ParamDoc* doc, const std::string& substituted,
+                        const ExpressionScope& scope, const Value* known) {
   e.expression = substituted;
   e.type = doc ? doc->type : "";
   e.unit = doc && doc->unit != "-" ? doc->unit : "";
@@ -211,7 +243,7 @@ void evaluate_attribute(ParameterEntry& e, const std::string& block_type,
   e.value = substituted;
   if (!textual) {
     try {
-      e.value = format_value(scope.evaluate(substituted));
+      e.value = format_value(known ? *known : scope.evaluate(substituted));
       if (e.type.empty())
         e.type = "number";
     } catch (const ExpressionError&) {

@@ -21,6 +21,7 @@
 
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -28,6 +29,7 @@
 
 #include "engine/errors.h"
 #include "engine/expression.h"
+#include "engine/hash_index.h"
 
 namespace engine {
 
@@ -92,6 +94,11 @@ class ParameterTable {
   void add_scope(const std::string& prefix, const std::string& parent_prefix, bool inherits);
   /// Add an entry (a later entry with the same path replaces the earlier one).
   ParameterEntry& add(ParameterEntry entry);
+  /// The same, returning the entry's index in entries().
+  std::size_t add_index(ParameterEntry entry);
+  /// Room for `entries` more entries and `blocks` more blocks (the loader counts them first,
+  /// so 100k entries are not copied while the table grows).
+  void reserve(std::size_t entries, std::size_t blocks);
   /// Record that the text of `user` (a path) uses the params it names, as seen from `prefix`
   /// (`name[k]` and `name__k` name `name`); the entry added for `user` gets them as its uses.
   void note_uses(const std::string& prefix, const std::string& text, const std::string& user);
@@ -109,7 +116,14 @@ class ParameterTable {
   const std::vector<BlockSource>& blocks() const { return blocks_; }
   /// Record entry `path` (added) as the next attribute of block `block`.
   void attach_attribute(int block, const std::string& path) {
-    blocks_[block].attributes.push_back(index_.at(path));
+    const long i = index_of(path);
+    if (i < 0)
+      throw std::out_of_range("no parameter entry '" + path + "'");
+    attach_attribute(block, static_cast<std::size_t>(i));
+  }
+  /// The same for the entry at `index`.
+  void attach_attribute(int block, std::size_t index) {
+    blocks_[block].attributes.push_back(index);
   }
   /// Replace the uses of entry `i` by the params `text` names from `prefix` (only entries
   /// before `i`, as the loader saw them), keeping every `feeds` list in step.
@@ -136,14 +150,15 @@ class ParameterTable {
   void add_scope_values(const std::string& prefix, ExpressionScope& scope, int depth) const;
 
   std::vector<ParameterEntry> entries_;
-  std::unordered_map<std::string, std::size_t> index_;
+  HashIndex index_;  // entries_ by path
   std::unordered_map<std::string, std::pair<std::string, bool>> scopes_;  // parent, inherits
   std::unordered_map<std::string, std::vector<std::size_t>> scope_params_;  // prefix -> params
   std::unordered_map<std::string, std::vector<std::size_t>> pending_uses_;  // path -> uses
   std::vector<BlockSource> blocks_;
 };
 
-class Registry;  // engine/registry.h
+class Registry;   // engine/registry.h
+struct ParamDoc;  // engine/registry.h
 
 /// Fill attribute entry `e` of a block of type `block_type` from its `${}`-substituted text:
 /// `expression`, the datasheet type and unit, and `value` (the evaluated, formatted number
@@ -152,6 +167,11 @@ class Registry;  // engine/registry.h
 void evaluate_attribute(ParameterEntry& e, const std::string& block_type,
                         const std::string& substituted, const ExpressionScope& scope,
                         const Registry& registry);
+/// The same with the attribute's datasheet entry `doc` (null when the type documents none)
+/// and, when not null, `known`: the value scope.evaluate(substituted) gives (the loader has it
+/// from the block's factory, engine/attributes.h).
+void evaluate_attribute(ParameterEntry& e, const ParamDoc* doc, const std::string& substituted,
+                        const ExpressionScope& scope, const Value* known);
 
 /// The `--set` overrides of one load, by path; the loader takes each where it applies and
 /// reports the ones nothing took.
@@ -160,6 +180,8 @@ class PathOverrides {
   explicit PathOverrides(const std::vector<std::pair<std::string, std::string>>& sets);
 
   bool has(const std::string& path) const { return items_.count(path) > 0; }
+  /// No overrides at all (the common case: the loader skips its per-block look-ups).
+  bool empty() const { return items_.empty(); }
   /// The value for `path` (the last --set of it wins), marking it used.
   std::optional<std::string> take(const std::string& path);
   /// Every (name, value) whose path is `prefix` + name with no further dot, marking them used;

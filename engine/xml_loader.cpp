@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -407,7 +408,34 @@ class Loader {
     }
     if (roots == 0)
       fail(SourceLoc{path, 0, 0}, "no <diagram> element");
+    reserve_table(src.doc.document_element());
     return src;
+  }
+
+  // Room in the ParameterTable for what `root` adds: an entry per <param> and per block
+  // attribute, a record per <block> (counted first, so 100k entries are not copied as the
+  // table grows). Linear in the elements of the file.
+  void reserve_table(const pugi::xml_node& root) {
+    std::size_t entries = 0, blocks = 0;
+    for (pugi::xml_node n = root.first_child(); n && n != root;) {
+      if (n.type() == pugi::node_element) {
+        const char* name = n.name();
+        if (std::strcmp(name, "block") == 0) {
+          ++blocks;
+          for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute()) ++entries;
+        } else if (std::strcmp(name, "param") == 0) {
+          ++entries;
+        }
+      }
+      if (n.first_child()) {
+        n = n.first_child();
+        continue;
+      }
+      while (n != root && !n.next_sibling()) n = n.parent();
+      if (n != root)
+        n = n.next_sibling();
+    }
+    table_->reserve(entries, blocks);
   }
 
   // A <diagram> root: of the top file (`top`) or of a subsystem file.
@@ -474,7 +502,9 @@ class Loader {
     std::vector<Param> params;
     std::unordered_map<std::string, int> first_line;  // name -> line, for duplicates
     for (const pugi::xml_node& n : body.children("param")) {
-      const NodeAttrs a(src, n, {"name", "value", "type", "unit", "description"});
+      static const std::vector<std::string> kParamAttrs = {"name", "value", "type", "unit",
+                                                           "description"};
+      const NodeAttrs a(src, n, kParamAttrs);
       expect_empty(src, n);
       Param p{a.require("name"), a.require("value"), a.loc(), false, ""};
       const std::string type = a.get("type").value_or("number");
@@ -571,6 +601,15 @@ class Loader {
   // Every non-<param> child of `body` in document order.
   void load_elements(const Source& src, const pugi::xml_node& body, Diagram& d,
                      const ExpressionScope& scope, const std::string& prefix) {
+    std::size_t blocks = 0, connections = 0;
+    for (const pugi::xml_node& n : body.children()) {
+      if (n.type() != pugi::node_element)
+        continue;
+      const char* name = n.name();
+      blocks += std::strcmp(name, "block") == 0;
+      connections += std::strcmp(name, "connect") == 0;
+    }
+    d.reserve(blocks, connections);
     for (const pugi::xml_node& n : body.children()) {
       if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
         if (!blank(n.value()))
@@ -591,19 +630,23 @@ class Loader {
       } else if (tag == "subsystem") {
         load_subsystem(src, n, d, scope, prefix);
       } else if (tag == "inport") {
-        const NodeAttrs a(src, n, {"name"});
+        static const std::vector<std::string> kInportAttrs = {"name"};
+        const NodeAttrs a(src, n, kInportAttrs);
         expect_empty(src, n);
         d.add_inport(a.require("name", scope), a.loc());
       } else if (tag == "outport") {
-        const NodeAttrs a(src, n, {"name", "from"});
+        static const std::vector<std::string> kOutportAttrs = {"name", "from"};
+        const NodeAttrs a(src, n, kOutportAttrs);
         expect_empty(src, n);
         d.add_outport(a.require("name", scope), a.require("from", scope), a.loc());
       } else if (tag == "connect") {
-        const NodeAttrs a(src, n, {"from", "to"});
+        static const std::vector<std::string> kConnectAttrs = {"from", "to"};
+        const NodeAttrs a(src, n, kConnectAttrs);
         expect_empty(src, n);
         d.connect(a.require("from", scope), a.require("to", scope), a.loc());
       } else if (tag == "log") {
-        const NodeAttrs a(src, n, {"signal", "name", "state"});
+        static const std::vector<std::string> kLogAttrs = {"signal", "name", "state"};
+        const NodeAttrs a(src, n, kLogAttrs);
         expect_empty(src, n);
         if (a.get("state") && a.get("signal"))
           fail(a.loc(), "<log> takes signal= or state=, not both");
@@ -659,13 +702,21 @@ class Loader {
         rest.emplace_back(std::move(k), std::move(v));
       }
     }
-    if (!id.empty())  // `--set qid.attr=V` replaces or adds an attribute
+    if (!id.empty() && !paths_.empty())  // `--set qid.attr=V` replaces or adds an attribute
       apply_attribute_overrides(loc, prefix + id, type, rest);
-    const Raw written = rest;
+    // The texts as written, kept apart only when some `${}` changes them.
+    const bool substitutes = std::any_of(rest.begin(), rest.end(), [](const auto& kv) {
+      return kv.second.find("${") != std::string::npos;
+    });
+    Raw written;
+    if (substitutes)
+      written = rest;
     note_substitutions(prefix, type);  // `${}` in a type: a change compiles
     try {  // `${name}` refers to string (or numeric) parameters, in every attribute
-      type = scope.substitute(type);
-      for (auto& kv : rest) kv.second = scope.substitute(kv.second);
+      if (type.find("${") != std::string::npos)
+        type = scope.substitute(type);
+      if (substitutes)
+        for (auto& kv : rest) kv.second = scope.substitute(kv.second);
     } catch (const ExpressionError& e) {
       fail(loc, e.what(), "", prefix + id, type);
     }
@@ -674,7 +725,8 @@ class Loader {
     const std::string qid = prefix + id;
     if (type.empty())
       fail(loc, "<block> is missing required attribute 'type'", "", qid);
-    if (!registry_.find(type)) {
+    const Registry::Entry* entry = registry_.find(type);
+    if (!entry) {
       const auto close = registry_.suggestions(type);
       fail(loc,
            "unknown block type " + quote(type) +
@@ -682,7 +734,7 @@ class Loader {
            "`blocksim blocks` lists the registered types", qid);
     }
 
-    Attributes attrs(id, type, rest, scope);  // rest is recorded below
+    Attributes attrs(id, type, std::move(rest), scope);  // its texts are recorded below
     std::unique_ptr<Block> block;
     try {
       block = registry_.create(type, id, attrs);
@@ -701,7 +753,8 @@ class Loader {
     } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
       fail(loc, e.what(), "", qid, type);
     }
-    record_attributes(loc, id, qid, type, written, rest, scope, prefix);
+    record_attributes(loc, id, qid, type, *entry, substitutes ? written : attrs.all(), attrs,
+                      scope, prefix);
     d.add_block(std::move(block), loc);
   }
 
@@ -739,28 +792,36 @@ class Loader {
     }
   }
 
-  // One ParameterTable entry per attribute of a loaded block (its resolved value).
+  // One ParameterTable entry per attribute of a loaded block (its resolved value; a value the
+  // factory evaluated is taken from `attrs`, not evaluated again).
   void record_attributes(const SourceLoc& loc, const std::string& id, const std::string& qid,
-                         const std::string& type, const Raw& written, const Raw& substituted,
+                         const std::string& type, const Registry::Entry& reg,
+                         const Raw& written, const Attributes& attrs,
                          const ExpressionScope& scope, const std::string& prefix) {
+    const Raw& substituted = attrs.all();
     const int block = table_->add_block({qid, id, type, prefix, {}});
     for (std::size_t i = 0; i < substituted.size(); ++i) {
       const auto& [name, text] = substituted[i];
       ParameterEntry e;
-      e.path = qid + "." + name;
+      e.path.reserve(qid.size() + 1 + name.size());
+      e.path.append(qid).append(1, '.').append(name);
       e.kind = ParameterEntry::Kind::kAttribute;
       e.defined = loc;
       e.eval = ParameterEntry::Eval::kAttribute;
       e.source = written[i].second;
       e.scope = prefix;
       e.block = block;
-      const bool cli = set_by_cli_.count(e.path) > 0;
+      const bool cli = !set_by_cli_.empty() && set_by_cli_.count(e.path) > 0;
       e.origin = cli ? "--set" : "file";
       if (cli)
         e.set_at = SourceLoc{top_path_, 0, 0};
-      evaluate_attribute(e, type, text, scope, registry_);
+      const ParamDoc* doc = nullptr;  // the last one of that name, as evaluate_attribute finds
+      for (const auto& pd : reg.doc.params)
+        if (pd.name == name)
+          doc = &pd;
+      evaluate_attribute(e, doc, text, scope, attrs.evaluated(name));
       table_->note_uses(prefix, written[i].second, e.path);
-      table_->attach_attribute(block, table_->add(std::move(e)).path);
+      table_->attach_attribute(block, table_->add_index(std::move(e)));
     }
   }
 
