@@ -22,6 +22,7 @@ add_library(blocksim_engine
   run_record.cpp
   reinit.cpp
   metrics.cpp
+  huge_pages.cpp
 )
 target_include_directories(blocksim_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/huge_pages.h"
+
 namespace engine {
 
 std::string ExtraElement::get(const std::string& key, const std::string& fallback) const {
@@ -114,8 +116,10 @@ namespace {
 // Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
 template <class V>
 void reserve_more(V& v, std::size_t more) {
-  if (v.size() + more > v.capacity())
-    v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+  if (v.size() + more <= v.capacity())
+    return;
+  v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+  advise_huge_pages(v);  // engine/huge_pages.h
 }
 }  // namespace
 

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/huge_pages.h"
+
 namespace engine {
 
 class HashIndex {
@@ -64,7 +66,10 @@ class HashIndex {
     slots_[i] = (static_cast<std::uint64_t>(h) << 32) | static_cast<std::uint64_t>(pos + 1);
   }
   void rehash(std::size_t cap) {
-    std::vector<std::uint64_t> old(cap, 0);
+    std::vector<std::uint64_t> old;
+    old.reserve(cap);
+    advise_huge_pages(old);  // a 100k-key table is 2 MB, touched at once
+    old.resize(cap, 0);
     old.swap(slots_);
     for (std::uint64_t s : old)
       if (s != 0)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "engine/huge_pages.h"
 #include "engine/registry.h"
 
 namespace engine {
@@ -61,8 +62,10 @@ namespace {
 // Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
 template <class V>
 void reserve_more(V& v, std::size_t more) {
-  if (v.size() + more > v.capacity())
-    v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+  if (v.size() + more <= v.capacity())
+    return;
+  v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+  advise_huge_pages(v);  // engine/huge_pages.h: filled once, 432 bytes an entry
 }
 }  // namespace
 

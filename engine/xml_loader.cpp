@@ -422,7 +422,8 @@ class Loader {
         const char* name = n.name();
         if (std::strcmp(name, "block") == 0) {
           ++blocks;
-          for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute()) ++entries;
+          for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute())
+            entries += std::strcmp(a.name(), "id") != 0 && std::strcmp(a.name(), "type") != 0;
         } else if (std::strcmp(name, "param") == 0) {
           ++entries;
         }
