@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/strong_components.hpp>
-#include <boost/graph/topological_sort.hpp>
 #include <map>
 #include <set>
 #include <sstream>
@@ -60,16 +59,11 @@ struct Scope {
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> parts;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  parts.push_back(cur);
+  parts.reserve(static_cast<std::size_t>(std::count(s.begin(), s.end(), sep)) + 1);
+  std::size_t b = 0;
+  for (std::size_t e = s.find(sep); e != std::string::npos; b = e + 1, e = s.find(sep, b))
+    parts.emplace_back(s, b, e - b);
+  parts.emplace_back(s, b);
   return parts;
 }
 
@@ -686,19 +680,15 @@ void Compiler::order() {
     }
   }
   // Stable counting sort by source: compressed rows, out-arcs of each vertex in declared order.
-  std::vector<std::pair<int, int>> sorted(arcs.size());
+  std::vector<int> start(nv + 1, 0), target(arcs.size());
+  for (const auto& a : arcs) ++start[a.first + 1];
+  for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
   {
-    std::vector<int> start(nv + 1, 0);
-    for (const auto& a : arcs) ++start[a.first + 1];
-    for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
-    for (const auto& a : arcs) sorted[start[a.first]++] = a;
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (const auto& a : arcs) target[next[a.first]++] = a.second;
   }
   arcs.clear();
   arcs.shrink_to_fit();
-  const PortGraph g(boost::edges_are_sorted, sorted.begin(), sorted.end(),
-                    static_cast<std::size_t>(nv));
-  sorted.clear();
-  sorted.shrink_to_fit();
 
   std::vector<int> vertex_block(nv);  // owner block of every vertex
   for (int b = 0; b < nb; ++b)
@@ -708,16 +698,51 @@ void Compiler::order() {
     return std::pair<int, int>{b, v - base[b]};
   };
 
-  std::vector<PortGraph::vertex_descriptor> rev;
+  // The depth-first search of boost::topological_sort (roots and out-arcs in index order,
+  // vertices in the order they finish), on the compressed rows with an 8-byte frame per level:
+  // a 100k-block chain is one path 200k ports deep, and boost's frames grew to 25 MB.
+  std::vector<int> rev;
   rev.reserve(static_cast<std::size_t>(nv));
-  try {
-    boost::topological_sort(g, std::back_inserter(rev));
-  } catch (const boost::not_a_dag&) {  // a cycle: report every algebraic loop
+  bool cycle = false;
+  {
+    std::vector<char> color(nv, 0);  // white, gray (on the path), black (finished)
+    std::vector<std::pair<int, int>> path;  // vertex, its next out-arc
+    for (int root = 0; root < nv && !cycle; ++root) {
+      if (color[root] != 0)
+        continue;
+      color[root] = 1;
+      path.emplace_back(root, start[root]);
+      while (!path.empty()) {
+        auto& [u, arc] = path.back();
+        if (arc == start[u + 1]) {
+          color[u] = 2;
+          rev.push_back(u);
+          path.pop_back();
+          continue;
+        }
+        const int v = target[arc++];
+        if (color[v] == 0) {
+          color[v] = 1;
+          path.emplace_back(v, start[v]);  // `u` and `arc` are not used after this
+        } else if (color[v] == 1) {
+          cycle = true;  // a back arc
+          break;
+        }
+      }
+    }
+  }
+  if (cycle) {  // report every algebraic loop, on the boost graph of the same arcs
+    std::vector<std::pair<int, int>> sorted;
+    sorted.reserve(target.size());
+    for (int v = 0; v < nv; ++v)
+      for (int a = start[v]; a < start[v + 1]; ++a) sorted.emplace_back(v, target[a]);
+    const PortGraph g(boost::edges_are_sorted, sorted.begin(), sorted.end(),
+                      static_cast<std::size_t>(nv));
     report_loops(g, nv, edge_of_input, out_v, owner);
     return;
   }
   for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
-    auto [b, k] = owner(static_cast<int>(*it));
+    auto [b, k] = owner(*it);
     const int nin = static_cast<int>(flat_[b].block->inputs().size());
     if (k < nin) continue;
     const int rate = out_->tables.blocks[b].rate;

@@ -4,7 +4,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <numbers>
 #include <optional>
@@ -48,11 +50,13 @@ std::string known_names(const std::map<std::string, Value>& values) {
   return text::list(names);
 }
 
-// Defines, as muparser constants, the scalar values whose names occur in `text` (an identifier
-// scan): the work per expression grows with its length, not with the number of parameters, so
-// N chained parameters evaluate in O(N log N), not O(N^2).
-void define_used_constants(mu::Parser& p, const std::string& text,
-                           const std::map<std::string, Value>& values) {
+// The values the names occurring in `text` stand for (an identifier scan), in order of
+// occurrence, null for a name with no value: what define_used_constants defines, and with the
+// text what a muparser evaluation depends on. The work grows with the expression's length,
+// not with the number of parameters, so N chained parameters evaluate in O(N log N).
+void used_values(const std::string& text, const std::map<std::string, Value>& values,
+                 std::vector<const std::pair<const std::string, Value>*>& out) {
+  out.clear();
   const auto start = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
   const auto part = [&](char c) { return start(c) || std::isdigit(static_cast<unsigned char>(c)); };
   std::size_t i = 0;
@@ -69,9 +73,17 @@ void define_used_constants(mu::Parser& p, const std::string& text,
     const std::size_t b = i;
     while (i < text.size() && part(text[i])) ++i;
     const auto it = values.find(text.substr(b, i - b));
-    if (it != values.end() && it->second.size() == 1)
-      p.DefineConst(it->first, it->second(0, 0));
+    out.push_back(it != values.end() ? &*it : nullptr);
   }
+}
+
+// Defines, as muparser constants, the scalar values among `used` (only the names the
+// expression names: linear).
+void define_used_constants(mu::Parser& p,
+                           const std::vector<const std::pair<const std::string, Value>*>& used) {
+  for (const auto* kv : used)
+    if (kv && kv->second.size() == 1)
+      p.DefineConst(kv->first, kv->second(0, 0));
 }
 
 std::string strip_period(std::string s) {
@@ -180,13 +192,54 @@ std::optional<double> plain_number(std::string_view text) {
   return negative ? -v : v;
 }
 
+}  // namespace
+
+// Results of the last muparser evaluations of one ExpressionParser, by expression text and the
+// values of the names it uses: a diagram that writes the same expression many times (50,000
+// Gains with k="-a") parses it once. A muparser evaluation depends on nothing else (its
+// functions are fixed, and each evaluation defines just the constants its text names), so a
+// hit returns what evaluating would. Only successful evaluations are kept; a miss evaluates as
+// if there were no memo. Direct-mapped, 64 slots: bounded memory whatever the diagram.
+struct ParserResultMemo {
+  struct Slot {
+    std::string text;
+    std::vector<std::uint64_t> key;  // per name occurrence: 0 (not a scalar) or 1, bits
+    double value = 0.0;
+    bool full = false;
+  };
+  static constexpr std::size_t kSlots = 64;
+  Slot slots[kSlots];
+
+  static void make_key(const std::vector<const std::pair<const std::string, Value>*>& used,
+                       std::vector<std::uint64_t>& key) {
+    key.clear();
+    for (const auto* kv : used) {
+      if (kv && kv->second.size() == 1) {
+        std::uint64_t bits = 0;
+        const double v = kv->second(0, 0);
+        std::memcpy(&bits, &v, sizeof bits);
+        key.push_back(1);
+        key.push_back(bits);
+      } else {
+        key.push_back(0);
+      }
+    }
+  }
+  Slot& slot(const std::string& text) {
+    return slots[std::hash<std::string>{}(text) % kSlots];
+  }
+};
+
+namespace {
+
 class Evaluator {
  public:
   // `parser` gives the scope's parser (built on first use; it may throw muparser's errors).
+  // `memo`: the parser's, or null (a parser for this evaluation only).
   Evaluator(const std::map<std::string, Value>& values,
             const std::map<std::string, std::string>& strings,
-            std::function<mu::Parser&()> parser)
-      : values_(values), strings_(strings), parser_(std::move(parser)) {}
+            std::function<mu::Parser&()> parser, ParserResultMemo* memo)
+      : values_(values), strings_(strings), parser_(std::move(parser)), memo_(memo) {}
 
   Value eval(const std::string& raw) const {
     const std::string text = trim(raw);
@@ -267,8 +320,18 @@ class Evaluator {
 
   double scalar(const std::string& text) const {
     try {
+      std::vector<const std::pair<const std::string, Value>*> used;
+      used_values(text, values_, used);
+      std::vector<std::uint64_t> key;
+      ParserResultMemo::Slot* slot = nullptr;
+      if (memo_) {
+        ParserResultMemo::make_key(used, key);
+        slot = &memo_->slot(text);
+        if (slot->full && slot->text == text && slot->key == key)
+          return slot->value;
+      }
       mu::Parser& p = parser_();
-      define_used_constants(p, text, values_);  // only the names this expression uses: linear
+      define_used_constants(p, used);  // only the names this expression uses: linear
       p.SetExpr(text);
       const double v = p.Eval();
       if (p.GetNumResults() != 1)
@@ -276,6 +339,12 @@ class Evaluator {
                           " separated by ','"};
       if (std::isnan(v))
         throw EvalProblem{"result is NaN"};
+      if (slot) {
+        slot->text = text;
+        slot->key = std::move(key);
+        slot->value = v;
+        slot->full = true;
+      }
       return v;
     } catch (const mu::Parser::exception_type& e) {
       throw EvalProblem{describe(e, text)};
@@ -307,12 +376,14 @@ class Evaluator {
   const std::map<std::string, Value>& values_;
   const std::map<std::string, std::string>& strings_;
   std::function<mu::Parser&()> parser_;
+  ParserResultMemo* memo_;
 };
 
 }  // namespace
 
 struct ExpressionParser::Impl {
   mu::Parser p;
+  ParserResultMemo memo;  // results by text and used values (see ParserResultMemo)
 };
 
 ExpressionParser::ExpressionParser() : impl_(std::make_unique<Impl>()) {
@@ -358,7 +429,7 @@ Value ExpressionScope::evaluate(const std::string& text) const {
     return p;
   };
   try {
-    return Evaluator(values_, strings_, get).eval(text);
+    return Evaluator(values_, strings_, get, parser_ ? &parser_->impl_->memo : nullptr).eval(text);
   } catch (const EvalProblem& p) {
     throw ExpressionError("in " + text::quote(trim(text)) + ": " + p.message);
   }

@@ -35,7 +35,9 @@ class ExpressionError : public std::invalid_argument {
 /// load (engine/xml_loader.cpp) and one per re-evaluation (engine/reinit.cpp), handed to every
 /// scope of that load. It holds no values between evaluations (each one clears its constants
 /// and defines the ones its expression names), so one parser serves every scope of a load;
-/// like any object with state it belongs to one thread at a time.
+/// it remembers the results of recent evaluations by expression text and the values of the
+/// names the text uses (what a result depends on), so a text repeated across a diagram is
+/// parsed once. Like any object with state it belongs to one thread at a time.
 class ExpressionParser {
  public:
   ExpressionParser();

@@ -42,7 +42,12 @@ ParameterEntry& ParameterTable::add(ParameterEntry entry) {
 std::size_t ParameterTable::add_index(ParameterEntry entry) {
   if (!pending_uses_.empty())
     if (auto p = pending_uses_.find(entry.path); p != pending_uses_.end()) {
-      entry.uses = std::move(p->second);
+      // Uses noted by path come first, then those noted on the entry itself (once each).
+      std::vector<std::size_t> uses = std::move(p->second);
+      for (std::size_t k : entry.uses)
+        if (std::find(uses.begin(), uses.end(), k) == uses.end())
+          uses.push_back(k);
+      entry.uses = std::move(uses);
       pending_uses_.erase(p);
     }
   if (const long i = index_of(entry.path); i >= 0) {
@@ -150,6 +155,21 @@ void ParameterTable::note_uses(const std::string& prefix, const std::string& tex
   });
   if (&uses == &fresh && !fresh.empty())
     pending_uses_.emplace(user, std::move(fresh));
+}
+
+void ParameterTable::note_uses(const std::string& prefix, const std::string& text,
+                               ParameterEntry& user) {
+  if (!pending_uses_.empty() && pending_uses_.count(user.path)) {
+    note_uses(prefix, text, user.path);  // uses noted by path already: add to those
+    return;
+  }
+  std::vector<std::size_t>& uses = user.uses;
+  for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
+    ParameterEntry& e = entries_[k];
+    if (e.path == user.path || std::find(uses.begin(), uses.end(), k) != uses.end()) return;
+    e.feeds.push_back(user.path);
+    uses.push_back(k);
+  });
 }
 
 void ParameterTable::note_structure(const std::string& prefix, const std::string& text,

@@ -102,6 +102,8 @@ class ParameterTable {
   /// Record that the text of `user` (a path) uses the params it names, as seen from `prefix`
   /// (`name[k]` and `name__k` name `name`); the entry added for `user` gets them as its uses.
   void note_uses(const std::string& prefix, const std::string& text, const std::string& user);
+  /// The same for `user`, an entry about to be add()ed: its uses go straight into user.uses.
+  void note_uses(const std::string& prefix, const std::string& text, ParameterEntry& user);
   /// Mark the params `text` names (as seen from `prefix`) as used by the structure, or by a run
   /// setting (`setting`).
   void note_structure(const std::string& prefix, const std::string& text, bool setting = false);

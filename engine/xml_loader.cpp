@@ -159,6 +159,9 @@ struct Source {
 // Attributes of a node in document order; a repeated name is an error.
 Raw raw_attributes(const Source& src, const pugi::xml_node& node) {
   Raw raw;
+  std::size_t n = 0;
+  for (pugi::xml_attribute a = node.first_attribute(); a; a = a.next_attribute()) ++n;
+  raw.reserve(n);
   for (const pugi::xml_attribute& a : node.attributes()) {
     for (const auto& kv : raw)
       if (kv.first == a.name())
@@ -821,7 +824,7 @@ class Loader {
         if (pd.name == name)
           doc = &pd;
       evaluate_attribute(e, doc, text, scope, attrs.evaluated(name));
-      table_->note_uses(prefix, written[i].second, e.path);
+      table_->note_uses(prefix, written[i].second, e);
       table_->attach_attribute(block, table_->add_index(std::move(e)));
     }
   }
