@@ -1,5 +1,6 @@
 #include "engine/attributes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -31,8 +32,12 @@ bool Attributes::has(const std::string& name) const {
 }
 
 void Attributes::mark_known(const std::string& name) {
-  if (known_.insert(name).second)
+  if (!is_known(name))
     known_order_.push_back(name);
+}
+
+bool Attributes::is_known(const std::string& name) const {
+  return std::find(known_order_.begin(), known_order_.end(), name) != known_order_.end();
 }
 
 void Attributes::fail(const std::string& name, const std::string& message) const {
@@ -132,14 +137,14 @@ Eigen::VectorXd Attributes::require<Eigen::VectorXd>(const std::string& name) {
 std::vector<std::string> Attributes::unread() const {
   std::vector<std::string> out;
   for (const auto& kv : raw_)
-    if (!known_.count(kv.first))
+    if (!is_known(kv.first))
       out.push_back(kv.first);
   return out;
 }
 
 void Attributes::finish() const {
   for (const auto& [name, value] : raw_) {
-    if (known_.count(name))
+    if (is_known(name))
       continue;
     std::string msg = "unknown attribute " + quote(name);
     if (known_order_.empty()) {

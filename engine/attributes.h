@@ -73,7 +73,10 @@ class Attributes {
   std::string id_, type_;
   Raw raw_;
   const ExpressionScope& scope_;
-  std::set<std::string> known_;
+  bool is_known(const std::string& name) const;
+
+  // Names asked for, in the order of first request (a block type asks for a few: a vector, not
+  // a set, is what costs least per block).
   std::vector<std::string> known_order_;
   std::vector<std::pair<std::string, Value>> evaluated_;
 };

@@ -696,14 +696,20 @@ class Loader {
     expect_empty(src, n);
     const SourceLoc loc = src.at(n);
     std::string id, type;
-    Raw rest;
-    for (auto& [k, v] : raw_attributes(src, n)) {
-      if (k == "id") {
-        id = v;
-      } else if (k == "type") {
-        type = v;
+    Raw rest;  // the attributes but id and type, as raw_attributes() reads them
+    std::size_t count = 0;
+    for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute()) ++count;
+    rest.reserve(count);
+    for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute()) {
+      for (pugi::xml_attribute b = n.first_attribute(); b != a; b = b.next_attribute())
+        if (std::strcmp(a.name(), b.name()) == 0)
+          fail(src.at(n), "duplicate attribute " + quote(a.name()) + " of " + tag_of(n));
+      if (std::strcmp(a.name(), "id") == 0) {
+        id = a.value();
+      } else if (std::strcmp(a.name(), "type") == 0) {
+        type = a.value();
       } else {
-        rest.emplace_back(std::move(k), std::move(v));
+        rest.emplace_back(a.name(), a.value());
       }
     }
     if (!id.empty() && !paths_.empty())  // `--set qid.attr=V` replaces or adds an attribute
