@@ -32,12 +32,18 @@ struct Scope {
   SourceLoc loc;                 ///< where the parent declared it
   int first_block = 0;  ///< flat index of the diagram's first block (its blocks are consecutive)
   std::map<std::string, std::unique_ptr<Scope>> children;
+  std::vector<Scope*> child_at;  ///< the same, by position in diagram->subsystems()
   /// Inport bindings, set by the parent's connections: name -> (connection in parent).
   std::map<std::string, const Connection*> bindings;
   std::map<std::string, Src> resolved;                    ///< memo of resolved inports
   std::set<std::string> resolving;                        ///< cycle guard
 
   std::string qualified(const std::string& local) const { return prefix + local; }
+  /// The child scope of subsystem `id` (a hashed look-up), null if there is none.
+  Scope* child(const std::string& id) const {
+    const int i = diagram->find_subsystem_index(id);
+    return i < 0 ? nullptr : child_at[i];
+  }
   /// Flat index of the block with local id `local`, -1 if there is none.
   int block(const std::string& local) const {
     const int i = diagram->find_block_index(local);
@@ -175,6 +181,7 @@ void Compiler::flatten(Scope& scope) {
     child->id = sub.id;
     child->loc = sub.loc;
     Scope& ref = *child;
+    scope.child_at.push_back(&ref);
     scope.children[sub.id] = std::move(child);
     flatten(ref);
   }
@@ -276,8 +283,8 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
       result = {b, k};
       break;
     }
-    if (auto it = scope->children.find(head); it != scope->children.end()) {
-      Scope& child = *it->second;
+    if (Scope* found = scope->child(head)) {
+      Scope& child = *found;
       if (parts.size() == 2) {
         if (const Outport* op = child.diagram->find_outport(parts[1])) {
           scope = &child;
@@ -325,8 +332,8 @@ void Compiler::connect_all(Scope& scope) {
   // Subsystem inport bindings first (destinations "sub.in").
   for (const Connection& c : scope.diagram->connections()) {
     const std::vector<std::string> to = split(c.to, '.');
-    if (to.size() == 2 && scope.children.count(to[0])) {
-      Scope& child = *scope.children[to[0]];
+    if (to.size() == 2 && scope.child(to[0])) {
+      Scope& child = *scope.child(to[0]);
       if (!child.diagram->find_inport(to[1])) {
         std::vector<std::string> ins;
         for (const auto& i : child.diagram->inports()) ins.push_back(i.name);
@@ -347,11 +354,11 @@ void Compiler::connect_all(Scope& scope) {
   // Block inputs of this scope.
   for (const Connection& c : scope.diagram->connections()) {
     const std::vector<std::string> to = split(c.to, '.');
-    if (to.size() == 2 && scope.children.count(to[0])) continue;  // handled above
+    if (to.size() == 2 && scope.child(to[0])) continue;  // handled above
     auto text = [&c] { return "connect '" + c.from + "' -> '" + c.to + "'"; };  // for messages
     if (to.size() != 2 || to[0].empty() || to[1].empty()) {
       std::string hint = "a destination is 'block.port' or 'subsystem.inport'";
-      if (to.size() > 2 && scope.children.count(to[0]))
+      if (to.size() > 2 && scope.child(to[0]))
         hint = "connections drive ports of their own level; declare an <inport> in subsystem '" +
                to[0] + "' and connect to '" + to[0] + ".<inport>'";
       error(c.loc, text() + ": malformed destination '" + c.to + "'", hint);

@@ -40,6 +40,7 @@ void Diagram::add_block(std::unique_ptr<Block> block, SourceLoc loc) {
   ENGINE_DEMAND(block != nullptr);
   check_new_id(block->id(), loc);
   block_index_.insert(block->id(), blocks_.size());
+  block_ids_.push_back(block->id());
   blocks_.push_back({std::move(block), std::move(loc)});
 }
 
@@ -108,8 +109,8 @@ const Block* Diagram::find_block(const std::string& id) const {
 }
 
 int Diagram::find_block_index(const std::string& id) const {
-  return static_cast<int>(block_index_.find(
-      id, [this](std::size_t i) -> const std::string& { return blocks_[i].block->id(); }));
+  return static_cast<int>(
+      block_index_.find(id, [this](std::size_t i) -> const std::string& { return block_ids_[i]; }));
 }
 
 namespace {
@@ -125,8 +126,14 @@ void reserve_more(V& v, std::size_t more) {
 
 void Diagram::reserve(std::size_t blocks, std::size_t connections) {
   reserve_more(blocks_, blocks);
+  reserve_more(block_ids_, blocks);
   block_index_.reserve(blocks_.capacity());
   reserve_more(connections_, connections);
+}
+
+int Diagram::find_subsystem_index(const std::string& id) const {
+  const auto it = subsystem_index_.find(id);
+  return it == subsystem_index_.end() ? -1 : it->second;
 }
 
 const Diagram* Diagram::find_subsystem(const std::string& id) const {

@@ -155,6 +155,8 @@ class Diagram {
   /// Position of block `id` in blocks(), -1 when absent.
   int find_block_index(const std::string& id) const;
   const Diagram* find_subsystem(const std::string& id) const;
+  /// Position of subsystem `id` in subsystems(), -1 when absent.
+  int find_subsystem_index(const std::string& id) const;
   const Inport* find_inport(const std::string& name) const;
   const Outport* find_outport(const std::string& name) const;
 
@@ -181,8 +183,9 @@ class Diagram {
   std::vector<Connection> connections_;
   std::vector<LogRequest> logs_;
   // Index into blocks_ / subsystems_ / inports_ / outports_ by id or name. The block index
-  // keeps no keys: it reads them from blocks_ (a block's id never changes; replace_block keeps
-  // the id and the position).
+  // reads its keys from block_ids_ (one contiguous array, so a look-up that hits touches two
+  // cache lines, not the scattered Block objects; replace_block keeps id and position).
+  std::vector<std::string> block_ids_;
   HashIndex block_index_;
   std::unordered_map<std::string, int> subsystem_index_, inport_index_, outport_index_;
 };
