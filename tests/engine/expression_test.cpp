@@ -3,6 +3,7 @@
 #include "engine/expression.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -214,4 +215,33 @@ TEST_CASE("ExpressionParser: one parser serves many scopes; no scope's names or 
   engine::ExpressionScope d;
   d.set("k", 4.0);
   CHECK(d.evaluate_scalar("k*2") == 8.0);
+}
+
+TEST_CASE("ExpressionParser: a text evaluated again gives the value its names have now (the "
+          "parser remembers results by text and by the values of the names the text uses)") {
+  engine::ExpressionParser parser;
+  engine::ExpressionScope s(&parser);
+  // 200 values of `a` through the same two texts, and 70 texts besides: the 64 remembered
+  // results are replaced many times over; each result must be that of the current `a`.
+  for (int i = 0; i < 200; ++i) {
+    s.set("a", static_cast<double>(i));
+    CHECK(s.evaluate_scalar("-a") == -i);
+    CHECK(s.evaluate_scalar("a+" + std::to_string(i % 70)) == i + i % 70);
+  }
+  Value v(2, 1);
+  v << 1.0, 2.0;
+  s.set("a", v);  // a vector is no muparser constant: the text fails, as without the memory
+  CHECK_THROWS_WITH_AS(s.evaluate_scalar("-a"), doctest::Contains("only scalar names"),
+                       ExpressionError);
+  s.set("a", 1.5);
+  CHECK(s.evaluate_scalar("-a") == -1.5);
+  // 0 and -0 are equal but different values here: the remembered result is by the bits.
+  s.set("z", 0.0);
+  CHECK(s.evaluate_scalar("1/z") == std::numeric_limits<double>::infinity());
+  s.set("z", -0.0);
+  CHECK(s.evaluate_scalar("1/z") == -std::numeric_limits<double>::infinity());
+  // Another scope on the same parser without `z`: unknown, not the remembered -inf.
+  engine::ExpressionScope t(&parser);
+  CHECK_THROWS_WITH_AS(t.evaluate_scalar("1/z"), doctest::Contains("unknown name 'z'"),
+                       ExpressionError);
 }
