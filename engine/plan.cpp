@@ -313,6 +313,10 @@ ExecPlan build_plan(const CompiledDiagram& cd) {
     add_step(plan, plan.minor, tab, L, L.block->kernel(OutputPort{e.output}),
              tab.output_offset[k], tab.output_shape[k].size(), i, off, size);
     block_of.push_back(e.block);
+    if (plan.minor.back().op == PlanOp::kGeneric) {
+      plan.minor.back().c = static_cast<int>(plan.generics.size());
+      plan.generics.push_back({L.block, &L.block->outputs()[e.output].calc, e.block});
+    }
   }
   int num_levels = 1;
   const std::vector<int> level = minor_levels(tab, plan.minor, block_of, num_levels);

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/block.h"
 #include "engine/kernel.h"
 
 namespace engine {
@@ -25,7 +26,8 @@ namespace engine {
 class CompiledDiagram;
 
 enum class PlanOp : std::uint8_t {
-  kGeneric,     ///< a: index into CompiledDiagram::order (the output's calc function)
+  kGeneric,     ///< a: index into CompiledDiagram::order (the output's calc function);
+                ///< c: its PlanGeneric (minor steps)
   kKernel,      ///< a: index into ExecPlan::kernels (run_kernel, any shape)
   kGain,        ///< y[j] = k0 u[a + j]
   kGainEw,      ///< y[j] = consts[b + j] u[a + j su0]
@@ -74,6 +76,14 @@ struct PlanBatch {
   int k = 0;
 };
 
+/// A kGeneric minor step's block and calc function, resolved once (a step calls them without
+/// reading the order, the block's layout or its output declarations).
+struct PlanGeneric {
+  const Block* block = nullptr;
+  const Block::CalcFn* calc = nullptr;
+  int block_index = 0;
+};
+
 /// A step run through run_kernel(): its descriptor and where its block's data lies.
 struct PlanKernel {
   Kernel kernel;
@@ -90,6 +100,7 @@ struct ExecPlan {
   std::vector<double> consts;   ///< the steps' parameter values (copies)
   std::vector<PlanKernel> kernels;
   std::vector<PlanBatch> batches;
+  std::vector<PlanGeneric> generics;  ///< of the kGeneric minor steps
   std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
   int fast_steps = 0;           ///< outputs that run a kernel (all but kGeneric)
@@ -178,7 +189,7 @@ inline void run_batch(const ExecPlan& p, const PlanBatch& B, double* out, const 
 }
 
 /// Runs `steps` (p.minor or p.derivatives) in order, each writing out + y;
-/// `generic(a)` computes a kGeneric step.
+/// `generic(step)` computes a kGeneric step.
 template <class Generic>
 inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps, double* out,
                            const PlanBuffers& b, Generic&& generic) {
@@ -191,7 +202,7 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
     const int su0 = (st.flags & 1) ? 0 : 1, su1 = (st.flags & 2) ? 0 : 1;
     switch (st.op) {
       case PlanOp::kGeneric:
-        generic(st.a);
+        generic(st);
         break;
       case PlanOp::kKernel: {
         const PlanKernel& k = p.kernels[st.a];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -302,6 +303,11 @@ struct Simulation::Impl {
   std::unique_ptr<bool[]>& rate_hit;
   RunState& rs;
   std::vector<double> g, xi, held;
+  /// The signals hold the minor outputs at (roots_t, roots_x): set by roots(), cleared by every
+  /// other evaluation. A major step at that very point without a hit or event reuses them.
+  bool roots_valid = false;
+  double roots_t = 0.0;
+  std::vector<double> roots_x;
 
   // Tick bookkeeping.
   Tick tick;
@@ -394,6 +400,8 @@ struct Simulation::Impl {
     g.assign(tab.num_g, 0.0);
     xi.assign(tab.num_x, 0.0);
     held.assign(tab.num_signals, 0.0);
+    roots_x.assign(tab.num_x, 0.0);
+    roots_valid = false;
 
     log = Log{};
     log.columns = columns();
@@ -437,8 +445,12 @@ struct Simulation::Impl {
   /// The continuous outputs through the execution plan: kernels inline, the rest generic.
   void run_plan() {
     run_plan_steps(cd.plan, cd.plan.minor, rs.signals,
-                   PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
-                   [this](int entry) { calc_output(cd.order[entry]); });
+                   PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem}, [this](const PlanStep& st) {
+                     const PlanGeneric& g = cd.plan.generics[st.c];
+                     current_block = g.block_index;
+                     (*g.calc)(*g.block, Eval(tab, rs, g.block_index),
+                               VectorRef(rs.signals + st.y, st.n));
+                   });
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
@@ -447,6 +459,7 @@ struct Simulation::Impl {
   /// -1 are minor_order), so it runs the plan too, with rs.major set for the generic steps.
   void compute_outputs(bool major, bool only_minor) {
     ++rs.pass;  // t, x or memory may have changed: every cache is stale
+    roots_valid = false;
     if (!only_minor && major) {
       only_minor = true;
       for (std::size_t r = 0; r < cd.rates.size(); ++r) only_minor = only_minor && !rate_hit[r];
@@ -490,7 +503,8 @@ struct Simulation::Impl {
       for (int b : cd.state_blocks) derivatives(b);
     } else {
       run_plan_steps(cd.plan, cd.plan.derivatives, xdot,
-                     PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem}, derivatives);
+                     PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+                     [&](const PlanStep& st) { derivatives(st.a); });
     }
     current_block = -1;
     bool finite = true;  // no early exit: the check runs as one vector loop
@@ -512,6 +526,9 @@ struct Simulation::Impl {
     rs.x = xs;
     rs.major = false;
     compute_outputs(false, true);
+    roots_valid = true;
+    roots_t = t;
+    std::copy(xs, xs + tab.num_x, roots_x.begin());
     for (int b : cd.zc_blocks) {
       const BlockLayout& L = tab.blocks[b];
       current_block = b;
@@ -569,7 +586,18 @@ struct Simulation::Impl {
           held[h++] = rs.signals[tab.output_offset[k] + j];
       }
     }
-    compute_outputs(true, false);
+    // CVODE evaluated the zero-crossing functions at the end of the step it has just taken:
+    // when nothing hit or fired, the signals already hold this point's outputs (same t, same
+    // state bit for bit, memory unchanged since; no output reads whether the step is major).
+    const bool reuse = settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
+                       std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
+                       std::equal(roots_x.begin(), roots_x.end(), x.begin(), [](double a, double b) {
+                         return std::memcmp(&a, &b, sizeof a) == 0;
+                       });
+    if (reuse)
+      ++stats.major_outputs_reused;
+    else
+      compute_outputs(true, false);
     bool restart = false;
     for (int iter = 0;; ++iter) {
       bool changed = false;

@@ -37,6 +37,10 @@ struct RunSettings {
   /// Run every output through its block's calc function instead of the execution plan's
   /// kernels (the same code: for tests and benchmarks of the plan).
   bool generic_calc = false;
+  /// A major step without a hit or event at the point where the zero-crossing functions were
+  /// just evaluated reuses those outputs instead of computing them again (false: always
+  /// compute; for tests of the reuse).
+  bool reuse_root_outputs = true;
   /// Where the settings were written (the <diagram> element), for time-grid and size errors;
   /// just the file when unknown.
   SourceLoc loc;
@@ -126,6 +130,7 @@ class Log {
 struct RunStats {
   solvers::SolverStats solver;
   long major_steps = 0;
+  long major_outputs_reused = 0;  ///< major steps that reused the root evaluation's outputs
   long zero_crossing_events = 0;
   long discrete_hits = 0;
   long rhs_calls = 0;     ///< engine right-hand-side evaluations (all solvers)

@@ -385,3 +385,40 @@ TEST_CASE("ExecPlan batches: independent scalar steps of one opcode run as one l
   CHECK(gathered > 0);
   CHECK(uniform > 0);
 }
+
+TEST_CASE("a major step reuses the zero-crossing evaluation's outputs at its point, bit for bit") {
+  // Zero crossings (a saturation and a limited integrator) make CVODE evaluate the outputs at
+  // every step's end; a 20 Hz unit delay makes sample hits, at which the step must compute.
+  const std::string xml = R"(<diagram name="reuse" t_end="2" solver="cvode-bdf" rtol="1e-8"
+      atol="1e-10" output_step="0.01">
+    <block id="src" type="Sine" amplitude="2" frequency="7"/>
+    <block id="sat" type="Saturation" lower="-1" upper="1"/>
+    <block id="s" type="Sum" signs="+-"/>
+    <block id="x" type="Integrator" x0="0" lower="-0.2" upper="0.3"/>
+    <block id="d" type="UnitDelay" period="0.05" x0="0"/>
+    <connect from="src.out" to="sat.in"/>
+    <connect from="sat.out" to="s.in1"/>
+    <connect from="d.out" to="s.in2"/>
+    <connect from="s.out" to="x.in"/>
+    <connect from="x.out" to="d.in"/>
+    <log signal="x.out" name="x"/>
+    <log signal="sat.out" name="sat"/>
+    <log signal="s.out" name="s"/>
+  </diagram>)";
+  const tests::Run reuse = tests::run_text(xml);
+  REQUIRE(reuse.result.completed);
+  engine::RunSettings always = reuse.result.settings;
+  always.reuse_root_outputs = false;
+  engine::Simulation sim(reuse.compiled, always);
+  const engine::RunResult computed = sim.run();
+  REQUIRE(computed.completed);
+  CHECK(reuse.result.stats.major_outputs_reused > 0);
+  CHECK(reuse.result.stats.major_outputs_reused < reuse.result.stats.major_steps);  // hits
+  CHECK(computed.stats.major_outputs_reused == 0);
+  CHECK(computed.stats.major_steps == reuse.result.stats.major_steps);
+  CHECK(computed.stats.zero_crossing_events == reuse.result.stats.zero_crossing_events);
+  CHECK(computed.stats.zero_crossing_events > 0);
+  REQUIRE(computed.log.data.size() == reuse.result.log.data.size());
+  CHECK(std::memcmp(computed.log.data.data(), reuse.result.log.data.data(),
+                    computed.log.data.size() * sizeof(double)) == 0);
+}
