@@ -204,8 +204,10 @@ int main() {
               eng_rhs * 1e9, eng_rhs * 1e9 / nblocks, hand_rhs * 1e9, eng_rhs / hand_rhs);
   std::printf("one rhs evaluation through the generic calc functions (no plan): %.0f ns (%.1f ns per block)\n",
               generic_rhs * 1e9, generic_rhs * 1e9 / nblocks);
-  std::printf("heap allocations: %.3f per step (engine), %.3f per step (handwritten), %ld in %d rhs evaluations\n",
-              eng_per_step, hand_per_step, rhs_mallocs, 7 * calls);
+  std::printf(
+      "heap allocations: %.3f per step (engine), %.3f per step (handwritten), %ld in %d rhs "
+      "evaluations\n",
+      eng_per_step, hand_per_step, rhs_mallocs, 7 * calls);
   std::printf("plan: %zu minor and %zu derivative steps for %d outputs (%d in batches)\n",
               cd->plan.minor.size(), cd->plan.derivatives.size(),
               static_cast<int>(cd->minor_order.size() + cd->state_blocks.size()),

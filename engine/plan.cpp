@@ -151,7 +151,8 @@ void add_step(ExecPlan& plan, std::vector<PlanStep>& steps, const EvalTables& ta
 // The group of a step that can join a batch (0: it cannot): its opcode and the flags that
 // matter for one element (a scalar step's broadcast bits do not; a product's divide bits do).
 int batch_key(const PlanStep& s) {
-  if (s.n != 1) return 0;
+  if (s.n != 1)
+    return 0;
   switch (s.op) {
     case PlanOp::kState:
     case PlanOp::kDiscrete:
@@ -179,7 +180,9 @@ void counting_sort(std::vector<int>& idx, int nkeys, Key&& key) {
   idx.swap(out);
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // One batch step for the steps g (all of one batch_key, independent of each other).
 PlanStep make_batch(ExecPlan& plan, const std::vector<PlanStep>& steps, const int* g, int m) {
@@ -193,7 +196,8 @@ PlanStep make_batch(ExecPlan& plan, const std::vector<PlanStep>& steps, const in
   const auto progression = [&](auto field) {
     const int d = field(steps[g[1]]) - field(steps[g[0]]);
     for (int j = 2; j < m; ++j)
-      if (field(steps[g[j]]) != field(steps[g[0]]) + j * d) return false;
+      if (field(steps[g[j]]) != field(steps[g[0]]) + j * d)
+        return false;
     return true;
   };
   const auto fy = [](const PlanStep& s) { return s.y; };
@@ -219,7 +223,8 @@ PlanStep make_batch(ExecPlan& plan, const std::vector<PlanStep>& steps, const in
   for (int j = 0; j < m; ++j) {
     const PlanStep& s = steps[g[j]];
     k0[j] = first.op == PlanOp::kConstant ? plan.consts[s.b] : s.k0;
-    if (first.op == PlanOp::kSum2) k1[j] = s.k1;
+    if (first.op == PlanOp::kSum2)
+      k1[j] = s.k1;
   }
   B.uniform = std::all_of(k0.begin(), k0.end(), [&](double v) { return same_bits(v, k0[0]); }) &&
               std::all_of(k1.begin(), k1.end(), [&](double v) { return same_bits(v, k1[0]); });
@@ -284,9 +289,11 @@ std::vector<int> minor_levels(const EvalTables& tab, const std::vector<PlanStep>
     const BlockLayout& L = tab.blocks[block_of[i]];
     const int nin = static_cast<int>(L.block->inputs().size());
     int lv = 0;
-    for (int j = 0; j < nin; ++j) lv = std::max(lv, writer[tab.input_offset[L.input_begin + j]] + 1);
+    for (int j = 0; j < nin; ++j)
+      lv = std::max(lv, writer[tab.input_offset[L.input_begin + j]] + 1);
     lv = std::max(lv, reader[s.y] + 1);
-    if (s.op == PlanOp::kGeneric) lv = generic_level = std::max(lv, generic_level);
+    if (s.op == PlanOp::kGeneric)
+      lv = generic_level = std::max(lv, generic_level);
     level[i] = lv;
     writer[s.y] = lv;
     for (int j = 0; j < nin; ++j) {

@@ -62,9 +62,9 @@ struct PlanStep {
 /// for kSum2, consts[k + count + j]). The operands are progressions (strided: Y(j) = y + j ys,
 /// likewise a, b) or index arrays (gathered: Y(j) = operands[y + j], A(j) = operands[y + count
 /// + j], B(j) = operands[y + 2 count + j]). When every element has the same constants, they
-/// are stored once (uniform: consts[k] and consts[k + 1]). Element j computes what its own step would
-/// (same kernels:: call), so a batch changes no bit. op: kState, kDiscrete, kCopy, kGain, kSum2,
-/// kProd2 (flags: its divide bits) or kConstant (its value is consts[k + j]).
+/// are stored once (uniform: consts[k] and consts[k + 1]). Element j computes what its own step
+/// would (same kernels:: call), so a batch changes no bit. op: kState, kDiscrete, kCopy, kGain,
+/// kSum2, kProd2 (flags: its divide bits) or kConstant (its value is consts[k + j]).
 struct PlanBatch {
   PlanOp op = PlanOp::kCopy;
   std::uint8_t flags = 0;
@@ -103,8 +103,8 @@ struct ExecPlan {
   std::vector<PlanGeneric> generics;  ///< of the kGeneric minor steps
   std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
-  int fast_steps = 0;           ///< outputs that run a kernel (all but kGeneric)
-  int batched_steps = 0;        ///< of which run inside a kBatch step
+  int fast_steps = 0;     ///< outputs that run a kernel (all but kGeneric)
+  int batched_steps = 0;  ///< of which run inside a kBatch step
 };
 
 /// The plan of a compiled diagram (called by compile()). The minor steps are scheduled by
@@ -141,19 +141,34 @@ inline void run_batch(const ExecPlan& p, const PlanBatch& B, double* out, const 
   const double* const s = b.signals;
   const int m = B.count;
   const auto Y = [&](int j) {
-    if constexpr (Strided) return B.y + j * B.ys; else return ops[B.y + j];
+    if constexpr (Strided)
+      return B.y + j * B.ys;
+    else
+      return ops[B.y + j];
   };
   const auto A = [&](int j) {
-    if constexpr (Strided) return B.a + j * B.as; else return ops[B.y + m + j];
+    if constexpr (Strided)
+      return B.a + j * B.as;
+    else
+      return ops[B.y + m + j];
   };
   const auto Bo = [&](int j) {
-    if constexpr (Strided) return B.b + j * B.bs; else return ops[B.y + 2 * m + j];
+    if constexpr (Strided)
+      return B.b + j * B.bs;
+    else
+      return ops[B.y + 2 * m + j];
   };
   const auto K0 = [&](int j) {
-    if constexpr (Uniform) return cs[0]; else return cs[j];
+    if constexpr (Uniform)
+      return cs[0];
+    else
+      return cs[j];
   };
   const auto K1 = [&](int j) {
-    if constexpr (Uniform) return cs[1]; else return cs[m + j];
+    if constexpr (Uniform)
+      return cs[1];
+    else
+      return cs[m + j];
   };
   switch (B.op) {
     case PlanOp::kState:

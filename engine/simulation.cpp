@@ -7,15 +7,14 @@
 #include <numeric>
 #include <sstream>
 
-#include <unistd.h>
-
 #include "engine/eval.h"
-#include "engine/workspace.h"
 #include "engine/jacobian_pattern.h"
-#include "solvers/cvode_solver.h"
 #include "engine/output.h"
 #include "engine/text.h"
+#include "engine/workspace.h"
+#include "solvers/cvode_solver.h"
 #include "solvers/null_solver.h"
+#include <unistd.h>
 
 namespace engine {
 
@@ -444,8 +443,8 @@ struct Simulation::Impl {
 
   /// The continuous outputs through the execution plan: kernels inline, the rest generic.
   void run_plan() {
-    run_plan_steps(cd.plan, cd.plan.minor, rs.signals,
-                   PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem}, [this](const PlanStep& st) {
+    run_plan_steps(cd.plan, cd.plan.minor, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+                   [this](const PlanStep& st) {
                      const PlanGeneric& g = cd.plan.generics[st.c];
                      current_block = g.block_index;
                      (*g.calc)(*g.block, Eval(tab, rs, g.block_index),
@@ -589,11 +588,11 @@ struct Simulation::Impl {
     // CVODE evaluated the zero-crossing functions at the end of the step it has just taken:
     // when nothing hit or fired, the signals already hold this point's outputs (same t, same
     // state bit for bit, memory unchanged since; no output reads whether the step is major).
-    const bool reuse = settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
-                       std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
-                       std::equal(roots_x.begin(), roots_x.end(), x.begin(), [](double a, double b) {
-                         return std::memcmp(&a, &b, sizeof a) == 0;
-                       });
+    const bool reuse =
+        settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
+        std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
+        std::equal(roots_x.begin(), roots_x.end(), x.begin(),
+                   [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; });
     if (reuse)
       ++stats.major_outputs_reused;
     else

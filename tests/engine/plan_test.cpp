@@ -160,7 +160,6 @@ std::string random_diagram(unsigned seed, int states, int blocks) {
   return xml.str();
 }
 
-
 // A random diagram of scalar primitives and mixed widths, for the plan's specialised steps
 // (scalar gain, two- and three-input sums and products with scalar broadcast, Mux of scalars,
 // Demux with given widths, Selector, scalar saturation, unlimited and limited integrators).
