@@ -168,9 +168,9 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   const std::string run_name = o.run_name.value_or(default_run_name(o.file, o.sets));
   const std::string base = (std::filesystem::path(dir) / run_name).string();
   const std::string start_time = engine::utc_now_iso8601();
-  if (o.format != "csv" && !cli::mat_supported())
-    throw std::runtime_error("--format " + o.format +
-                             ": this blocksim was built without matio (Debian: libmatio-dev)");
+  if (o.format != "csv")  // refused before the run: the plugin is loaded here
+    if (const std::string why = cli::mat_unavailable(); !why.empty())
+      throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(l.compiled, settings);
   // CSV rows stream to DIR/<name>.csv.part as they are produced (the size is checked against

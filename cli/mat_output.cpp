@@ -5,7 +5,12 @@
 #include <stdexcept>
 
 #ifdef BLOCKSIM_HAVE_MATIO
-#include <matio.h>
+#include <dlfcn.h>
+#include <link.h>
+
+#include <filesystem>
+
+#include "cli/mat/mat_plugin.h"
 #endif
 
 namespace cli {
@@ -23,12 +28,72 @@ std::string variable_name(const std::string& name) {
 
 #ifdef BLOCKSIM_HAVE_MATIO
 
+namespace {
+
+/// The loaded plugin, or why it could not be loaded.
+struct MatPlugin {
+  const blocksim_mat_api* api = nullptr;
+  std::string error;
+};
+
+/// The directory of the file this code is in: the blocksim executable, or the Python module.
+std::filesystem::path mat_host_dir() {
+  Dl_info info{};
+  link_map* map = nullptr;
+  if (dladdr1(reinterpret_cast<void*>(&mat_host_dir), &info, reinterpret_cast<void**>(&map),
+              RTLD_DL_LINKMAP) != 0 && map && map->l_name && map->l_name[0] != '\0')
+    return std::filesystem::path(map->l_name).parent_path();
+  std::error_code ec;  // the main program: its link map has no name
+  return std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+}
+
+/// BLOCKSIM_MAT_PLUGIN_NAME next to the host (the build tree; the Python package, which
+/// installs a copy), then in BLOCKSIM_MAT_PLUGIN_RELDIR from it (the install tree: bin/ ->
+/// lib/blocksim/). Loaded once per process and never unloaded; it holds no state of a run.
+MatPlugin load_mat_plugin() {
+  const std::filesystem::path dir = mat_host_dir();
+  MatPlugin p;
+  p.error = "the .mat writer plugin could not be loaded (tried";
+  for (const std::filesystem::path& file :
+       {dir / BLOCKSIM_MAT_PLUGIN_NAME, dir / BLOCKSIM_MAT_PLUGIN_RELDIR / BLOCKSIM_MAT_PLUGIN_NAME}) {
+    void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+    const char* why = h ? nullptr : dlerror();
+    if (h) {
+      auto* entry = reinterpret_cast<const blocksim_mat_api* (*)()>(dlsym(h, BLOCKSIM_MAT_PLUGIN_ENTRY));
+      const blocksim_mat_api* api = entry ? entry() : nullptr;
+      if (api && api->version == BLOCKSIM_MAT_PLUGIN_VERSION) {
+        p.api = api;
+        p.error.clear();
+        return p;
+      }
+      why = entry ? "plugin interface version differs from this blocksim's" : dlerror();
+      dlclose(h);
+    }
+    const std::string reason = why ? why : "unknown error";  // dlopen's names the file
+    p.error += " " + (reason.rfind(file.string(), 0) == 0 ? reason : file.string() + ": " + reason) + ";";
+  }
+  p.error.back() = ')';
+  p.error += "; it is built and installed with blocksim when matio is found (Debian: libmatio-dev)";
+  return p;
+}
+
+const MatPlugin& mat_plugin() {
+  static const MatPlugin p = load_mat_plugin();  // thread-safe initialisation (sweep threads)
+  return p;
+}
+
+}  // namespace
+
 bool mat_supported() { return true; }
+
+std::string mat_unavailable() { return mat_plugin().error; }
 
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,
                const std::vector<std::pair<std::string, std::string>>& record) {
+  const blocksim_mat_api* mat_api = mat_plugin().api;
+  if (!mat_api) throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
   const std::string part = path + ".part";
-  mat_t* mat = Mat_CreateVer(part.c_str(), nullptr, MAT_FT_MAT5);
+  void* mat = mat_api->create(part.c_str());
   if (!mat) throw std::runtime_error("cannot write '" + part + "'");
   bool ok = true;
   auto write_matrix = [&](const std::string& name, int first_col, int ncols) {
@@ -36,10 +101,8 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
     std::vector<double> data(static_cast<std::size_t>(rows) * ncols);  // column-major
     for (int c = 0; c < ncols; ++c)
       for (int r = 0; r < rows; ++r) data[static_cast<std::size_t>(c) * rows + r] = log.at(r, first_col + c);
-    size_t dims[2] = {static_cast<size_t>(rows), static_cast<size_t>(ncols)};
-    matvar_t* v = Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data.data(), 0);
-    ok = ok && v && Mat_VarWrite(mat, v, MAT_COMPRESSION_ZLIB) == 0;
-    if (v) Mat_VarFree(v);
+    ok = ok && mat_api->write_matrix(mat, name.c_str(), static_cast<std::size_t>(rows),
+                                     static_cast<std::size_t>(ncols), data.data()) == 0;
   };
   if (log.cols() > 0) write_matrix("t", 0, 1);
   int col = 1;
@@ -49,22 +112,18 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
     write_matrix(variable_name(ls.name), col, n);
     col += n;
   }
-  std::vector<const char*> fields;
   std::vector<std::string> names;
+  std::vector<const char*> fields, texts;
+  std::vector<std::size_t> lengths;
   for (const auto& [k, v] : record) names.push_back(variable_name(k));
-  for (const auto& n : names) fields.push_back(n.c_str());
-  size_t one[2] = {1, 1};
-  matvar_t* st = Mat_VarCreateStruct("run", 2, one, fields.data(), static_cast<unsigned>(fields.size()));
   for (std::size_t i = 0; i < record.size(); ++i) {
-    const std::string& text = record[i].second;
-    size_t dims[2] = {1, text.size()};
-    matvar_t* f = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
-                                const_cast<char*>(text.data()), 0);
-    Mat_VarSetStructFieldByName(st, names[i].c_str(), 0, f);
+    fields.push_back(names[i].c_str());
+    texts.push_back(record[i].second.data());
+    lengths.push_back(record[i].second.size());
   }
-  ok = ok && st && Mat_VarWrite(mat, st, MAT_COMPRESSION_NONE) == 0;
-  if (st) Mat_VarFree(st);
-  Mat_Close(mat);
+  ok = ok && mat_api->write_text_struct(mat, "run", record.size(), fields.data(), texts.data(),
+                                        lengths.data()) == 0;
+  mat_api->close(mat);
   if (!ok || std::rename(part.c_str(), path.c_str()) != 0) {
     std::remove(part.c_str());
     throw std::runtime_error("cannot write '" + path + "' (matio)");
@@ -74,6 +133,8 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
 #else
 
 bool mat_supported() { return false; }
+
+std::string mat_unavailable() { return "this blocksim was built without matio (Debian: libmatio-dev)"; }
 
 void write_mat(const std::string& path, const engine::CompiledDiagram&, const engine::Log&,
                const std::vector<std::pair<std::string, std::string>>&) {

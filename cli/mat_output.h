@@ -8,6 +8,8 @@
 //                letter, digit or '_' replaced by '_' ("pid.integral" -> pid_integral)
 //   run          struct of the run record: the JSON record's scalar fields as text, plus
 //                `json`, the whole record
+// matio is linked only into the plugin blocksim_mat.so (cli/mat/mat_plugin.h), loaded on first
+// use from next to the executable (build tree), or ../lib/blocksim/ from it (install tree).
 
 #include <string>
 #include <utility>
@@ -18,8 +20,11 @@
 
 namespace cli {
 
-/// True when this build has matio.
+/// True when this build has matio (the plugin was built).
 bool mat_supported();
+
+/// "" when .mat files can be written, else why not (the plugin files tried and dlerror()).
+std::string mat_unavailable();
 
 /// Write `path` atomically; `record` = (field, text) pairs of the run struct.
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,

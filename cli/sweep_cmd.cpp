@@ -121,9 +121,9 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
     for (const auto& v : o.varies) sweep.axes.push_back(blocksim::parse_axis(v));
     for (const auto& m : o.metrics) sweep.metrics.push_back(blocksim::parse_named_metric(m));
     grid.emplace(sweep.axes, sweep.zip);
-    if (o.format != "csv" && !mat_supported())
-      throw blocksim::SweepError("--format " + o.format +
-                                 ": this blocksim was built without matio (Debian: libmatio-dev)");
+    if (o.format != "csv")  // refused before any point runs: the plugin is loaded here
+      if (const std::string why = mat_unavailable(); !why.empty())
+        throw blocksim::SweepError("--format " + o.format + ": " + why);
     blocksim::Options mo;
     mo.logs = o.logs;
     mo.log_states = o.log_states;

@@ -8,10 +8,14 @@ set_target_properties(blocksim_solvers blocksim_engine blocksim_blocks blocksim_
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine blocksim_warnings)
 set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
-if(MATIO_FOUND)
+if(TARGET blocksim_mat)
+  # to_mat loads the .mat plugin (cli/CMakeLists.txt) from the module's own directory: a copy
+  # of it goes next to _blocksim, in the build tree and when installed.
   target_sources(_blocksim PRIVATE ${PROJECT_SOURCE_DIR}/cli/mat_output.cpp)
-  target_link_libraries(_blocksim PRIVATE PkgConfig::MATIO)
-  target_compile_definitions(_blocksim PRIVATE BLOCKSIM_HAVE_MATIO)
+  target_link_libraries(_blocksim PRIVATE blocksim_mat_host)
+  add_dependencies(_blocksim blocksim_mat)
+  add_custom_command(TARGET _blocksim POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different
+    $<TARGET_FILE:blocksim_mat> ${CMAKE_CURRENT_BINARY_DIR}/blocksim/)
 endif()
 
 file(GLOB BLOCKSIM_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocksim/*.py)
@@ -36,5 +40,8 @@ else:
       "Where cmake --install puts the blocksim package, relative to the install prefix")
 endif()
 install(TARGETS _blocksim LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+if(TARGET blocksim_mat)
+  install(TARGETS blocksim_mat LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+endif()
 install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
 # The pytest suite is registered from tests/python (after enable_testing).

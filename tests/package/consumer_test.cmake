@@ -14,6 +14,14 @@ foreach(f include/blocksim/blocksim/blocksim.h include/blocksim/engine/diagram.h
     message(FATAL_ERROR "the install tree lacks ${f}")
   endif()
 endforeach()
+# The .mat writer plugin (cli/mat/mat_plugin.h) is found from the installed command.
+if(EXISTS ${BUILD_DIR}/blocksim_mat.so)
+  run("blocksim --format mat from the install tree" ${WORK_DIR}/prefix/bin/blocksim run
+      ${SOURCE_DIR}/diagrams/demo/van_der_pol.xml --t-end 1 --format mat --quiet --out ${WORK_DIR}/mat)
+  if(NOT EXISTS ${WORK_DIR}/mat/van_der_pol.mat)
+    message(FATAL_ERROR "the installed blocksim wrote no ${WORK_DIR}/mat/van_der_pol.mat")
+  endif()
+endif()
 run("configure the consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer
     -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 run("build the consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)

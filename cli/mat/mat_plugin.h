@@ -1,0 +1,29 @@
+#pragma once
+// The interface between blocksim and its .mat writer, blocksim_mat.so (cli/mat/blocksim_mat.cpp):
+// a plugin so that only `--format mat|both` (and Python's Result.to_mat) load matio and what it
+// drags in (HDF5, curl, TLS, Kerberos, LDAP: ~40 shared objects whose loading and relocation
+// cost every other run of the command ~20 ms of CPU). cli/mat_output.cpp finds and dlopens it.
+// Plain C so that the two sides share no C++ type; the version is checked on load.
+
+#include <stddef.h>
+
+#define BLOCKSIM_MAT_PLUGIN_VERSION 1
+#define BLOCKSIM_MAT_PLUGIN_ENTRY "blocksim_mat_plugin"
+
+extern "C" {
+
+struct blocksim_mat_api {
+  int version;  // BLOCKSIM_MAT_PLUGIN_VERSION
+  /// A new MATLAB v5 file at `path`; nullptr when it cannot be created.
+  void* (*create)(const char* path);
+  /// One rows x cols double matrix (zlib-compressed), data column-major; 0 on success.
+  int (*write_matrix)(void* file, const char* name, size_t rows, size_t cols, const double* data);
+  /// A 1x1 struct of n char fields (uncompressed): fields[i] = texts[i] (lengths[i] bytes).
+  int (*write_text_struct)(void* file, const char* name, size_t n, const char* const* fields,
+                           const char* const* texts, const size_t* lengths);
+  void (*close)(void* file);
+};
+
+/// The plugin's one exported symbol.
+const blocksim_mat_api* blocksim_mat_plugin();
+}

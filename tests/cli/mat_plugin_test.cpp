@@ -1,0 +1,77 @@
+// The .mat writer is a plugin (cli/mat/mat_plugin.h): the blocksim executable must not link
+// matio (its dependencies cost every run ~20 ms of start-up), --format mat must work from the
+// build tree, and a blocksim without its plugin must refuse a .mat run before it starts.
+
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "tests/support/shell.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path mat_test_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("blocksim_mat_plugin_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+const std::string kVdp = std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/demo/van_der_pol.xml";
+
+}  // namespace
+
+TEST_CASE("mat plugin: the blocksim executable does not need matio or HDF5") {
+  const tests::ShellResult r = tests::run_shell("readelf -d '" + std::string(BLOCKSIM_EXE) + "'");
+  REQUIRE(r.status == 0);
+  INFO(r.out);
+  REQUIRE(r.out.find("(NEEDED)") != std::string::npos);  // the listing is the dynamic section
+  CHECK(r.out.find("libmatio") == std::string::npos);
+  CHECK(r.out.find("libhdf5") == std::string::npos);
+}
+
+#ifdef BLOCKSIM_MAT_PLUGIN
+TEST_CASE("mat plugin: --format mat from the build tree loads it and writes a MATLAB v5 file") {
+  REQUIRE(fs::exists(BLOCKSIM_MAT_PLUGIN));
+  const fs::path d = mat_test_dir("build_tree");
+  const tests::ShellResult r = tests::run_shell(std::string(BLOCKSIM_EXE) + " run '" + kVdp +
+                                                "' --t-end 1 --format mat --quiet --out '" +
+                                                d.string() + "'");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const std::string mat = tests::read_file(d / "van_der_pol.mat");
+  CHECK(mat.rfind("MATLAB 5.0 MAT-file", 0) == 0);
+  CHECK(mat.size() > 128);  // header + variables
+  CHECK_FALSE(fs::exists(d / "van_der_pol.csv"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("mat plugin: without it --format mat is refused before the run, csv still runs") {
+  // A copy of the executable in a directory without blocksim_mat.so (nor ../lib/blocksim/).
+  const fs::path d = mat_test_dir("missing");
+  fs::create_directories(d / "bin");
+  fs::copy_file(BLOCKSIM_EXE, d / "bin" / "blocksim");
+  const std::string exe = (d / "bin" / "blocksim").string();
+  const tests::ShellResult r = tests::run_shell(exe + " run '" + kVdp +
+                                                "' --t-end 1 --format both --quiet --out '" +
+                                                (d / "out").string() + "'");
+  INFO(r.out);
+  CHECK(r.status == 1);
+  CHECK(r.out.find("--format both") != std::string::npos);
+  CHECK(r.out.find((d / "bin" / "blocksim_mat.so").string()) != std::string::npos);  // looked for
+  CHECK(r.out.find("No such file") != std::string::npos);                           // dlerror()
+  CHECK_FALSE(fs::exists(d / "out" / "van_der_pol.csv"));  // refused before anything ran
+  CHECK_FALSE(fs::exists(d / "out" / "van_der_pol.json"));
+  const tests::ShellResult csv = tests::run_shell(exe + " run '" + kVdp +
+                                                  "' --t-end 1 --quiet --out '" +
+                                                  (d / "out").string() + "'");
+  INFO(csv.out);
+  CHECK(csv.status == 0);
+  CHECK(fs::exists(d / "out" / "van_der_pol.csv"));
+  fs::remove_all(d);
+}
+#endif
