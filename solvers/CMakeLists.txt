@@ -11,5 +11,11 @@ target_link_libraries(blocksim_solvers
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
          SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared
-         SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
-  PRIVATE blocksim_warnings)
+  PRIVATE blocksim_warnings ${CMAKE_DL_LIBS})
+# KLU (linear_solver="klu") is dlopened by its soname on first use (cvode_solver.cpp): only its
+# headers here, so that a dense or band run does not load SUNDIALS's KLU and SuiteSparse.
+target_include_directories(blocksim_solvers PRIVATE
+  $<TARGET_PROPERTY:SUNDIALS::sunlinsolklu_shared,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:SUNDIALS::sunmatrixsparse_shared,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(blocksim_solvers PRIVATE
+  BLOCKSIM_SUNLINSOLKLU_SONAME="$<TARGET_SONAME_FILE_NAME:SUNDIALS::sunlinsolklu_shared>")

@@ -20,8 +20,42 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <dlfcn.h>
+
 namespace solvers {
 namespace {
+
+// SUNDIALS's KLU solver and sparse matrix are loaded on the first linear_solver="klu" run, not
+// linked: they and SuiteSparse are 7 shared objects (~1 ms of every process's start-up) that a
+// dense or band run never uses. Loaded once per process, never unloaded; no run state.
+struct KluLibrary {
+  SUNMatrix (*sparse_matrix)(sunindextype, sunindextype, sunindextype, int, SUNContext) = nullptr;
+  SUNLinearSolver (*klu)(N_Vector, SUNMatrix, SUNContext) = nullptr;
+  std::string error;
+};
+
+KluLibrary load_klu_library() {
+  KluLibrary k;
+  // SUNLinSol_KLU's library needs the sparse matrix's: one handle finds both functions.
+  void* h = dlopen(BLOCKSIM_SUNLINSOLKLU_SONAME, RTLD_NOW | RTLD_LOCAL);
+  if (h) {
+    k.sparse_matrix = reinterpret_cast<decltype(k.sparse_matrix)>(dlsym(h, "SUNSparseMatrix"));
+    k.klu = reinterpret_cast<decltype(k.klu)>(dlsym(h, "SUNLinSol_KLU"));
+  }
+  if (!k.sparse_matrix || !k.klu) {
+    const char* why = dlerror();
+    k.error = std::string("linear_solver klu: cannot load SUNDIALS's KLU solver (") +
+              (why ? why : BLOCKSIM_SUNLINSOLKLU_SONAME) + "; Debian: libsundials-dev, libsuitesparse-dev)";
+    k.sparse_matrix = nullptr;
+    k.klu = nullptr;
+  }
+  return k;
+}
+
+const KluLibrary& klu_library() {
+  static const KluLibrary k = load_klu_library();  // thread-safe initialisation
+  return k;
+}
 
 // Shortest decimal form that reads back to the same double ("3.2175", not "3.217500").
 std::string format_time(double t) {
@@ -521,14 +555,17 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
       ls_.reset(SUNLinSol_Band(y_.get(), jac_.get(), ctx_.get()));
       check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_Band");
       break;
-    case LinearSolver::kKlu:
-      jac_.reset(SUNSparseMatrix(n, n, static_cast<sunindextype>(pat_rows_.size()), CSC_MAT,
-                                 ctx_.get()));
+    case LinearSolver::kKlu: {
+      const KluLibrary& klu = klu_library();
+      if (!klu.klu) throw std::runtime_error(klu.error);
+      jac_.reset(klu.sparse_matrix(n, n, static_cast<sunindextype>(pat_rows_.size()), CSC_MAT,
+                                   ctx_.get()));
       check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNSparseMatrix");
-      ls_.reset(SUNLinSol_KLU(y_.get(), jac_.get(), ctx_.get()));
+      ls_.reset(klu.klu(y_.get(), jac_.get(), ctx_.get()));
       check(ls_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNLinSol_KLU");
       ls_->ops->initialize = klu_keep_initialize;
       break;
+    }
   }
   if (restart_ != Restart::kAlways) {
     saved_jac_.reset(SUNMatClone(jac_.get()));

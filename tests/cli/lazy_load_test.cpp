@@ -1,6 +1,8 @@
-// The .mat writer is a plugin (cli/mat/mat_plugin.h): the blocksim executable must not link
-// matio (its dependencies cost every run ~20 ms of start-up), --format mat must work from the
-// build tree, and a blocksim without its plugin must refuse a .mat run before it starts.
+// Libraries loaded only when a run needs them. The .mat writer is a plugin
+// (cli/mat/mat_plugin.h): the blocksim executable must not link matio (its dependencies cost
+// every run ~20 ms of start-up), --format mat must work from the build tree, and a blocksim
+// without its plugin must refuse a .mat run before it starts. SUNDIALS's KLU solver and
+// SuiteSparse are dlopened by the first linear_solver="klu" run (solvers/cvode_solver.cpp).
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -32,6 +34,26 @@ TEST_CASE("mat plugin: the blocksim executable does not need matio or HDF5") {
   REQUIRE(r.out.find("(NEEDED)") != std::string::npos);  // the listing is the dynamic section
   CHECK(r.out.find("libmatio") == std::string::npos);
   CHECK(r.out.find("libhdf5") == std::string::npos);
+}
+
+TEST_CASE("lazy KLU: blocksim does not need KLU at start-up, a --linear-solver klu run loads it") {
+  const tests::ShellResult needed = tests::run_shell("readelf -d '" + std::string(BLOCKSIM_EXE) + "'");
+  REQUIRE(needed.status == 0);
+  REQUIRE(needed.out.find("(NEEDED)") != std::string::npos);
+  CHECK(needed.out.find("klu") == std::string::npos);
+  CHECK(needed.out.find("sunmatrixsparse") == std::string::npos);
+  // LD_DEBUG=files: the loader names every object it maps, with the one that asked for it.
+  const fs::path d = mat_test_dir("klu");
+  const std::string run = std::string(BLOCKSIM_EXE) + " run '" + kVdp +
+                          "' --t-end 1 --quiet --out '" + d.string() + "' --linear-solver ";
+  const tests::ShellResult klu = tests::run_shell("LD_DEBUG=files " + run + "klu");
+  CHECK(klu.status == 0);
+  CHECK(klu.out.find("file=libsundials_sunlinsolklu") != std::string::npos);
+  CHECK(klu.out.find("file=libklu") != std::string::npos);
+  const tests::ShellResult dense = tests::run_shell("LD_DEBUG=files " + run + "dense");
+  CHECK(dense.status == 0);
+  CHECK(dense.out.find("file=libklu") == std::string::npos);
+  fs::remove_all(d);
 }
 
 #ifdef BLOCKSIM_MAT_PLUGIN
