@@ -57,7 +57,8 @@ MatPlugin load_mat_plugin() {
   for (const std::filesystem::path& file :
        {dir / BLOCKSIM_MAT_PLUGIN_NAME, dir / BLOCKSIM_MAT_PLUGIN_RELDIR / BLOCKSIM_MAT_PLUGIN_NAME}) {
     void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
-    const char* why = h ? nullptr : dlerror();
+    const char* err = h ? nullptr : dlerror();
+    std::string reason = err ? err : "unknown error";  // dlopen's message names the file
     if (h) {
       auto* entry = reinterpret_cast<const blocksim_mat_api* (*)()>(dlsym(h, BLOCKSIM_MAT_PLUGIN_ENTRY));
       const blocksim_mat_api* api = entry ? entry() : nullptr;
@@ -66,10 +67,10 @@ MatPlugin load_mat_plugin() {
         p.error.clear();
         return p;
       }
-      why = entry ? "plugin interface version differs from this blocksim's" : dlerror();
-      dlclose(h);
+      err = entry ? nullptr : dlerror();
+      reason = err ? err : "plugin interface version differs from this blocksim's";
+      dlclose(h);  // after dlerror's text is copied
     }
-    const std::string reason = why ? why : "unknown error";  // dlopen's names the file
     p.error += " " + (reason.rfind(file.string(), 0) == 0 ? reason : file.string() + ": " + reason) + ";";
   }
   p.error.back() = ')';
