@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/block.h"
 #include "engine/kernel.h"
 
 namespace engine {
@@ -25,7 +26,8 @@ namespace engine {
 class CompiledDiagram;
 
 enum class PlanOp : std::uint8_t {
-  kGeneric,     ///< a: index into CompiledDiagram::order (the output's calc function)
+  kGeneric,     ///< a: index into CompiledDiagram::order (the output's calc function);
+                ///< c: its PlanGeneric (minor steps)
   kKernel,      ///< a: index into ExecPlan::kernels (run_kernel, any shape)
   kGain,        ///< y[j] = k0 u[a + j]
   kGainEw,      ///< y[j] = consts[b + j] u[a + j su0]
@@ -60,9 +62,9 @@ struct PlanStep {
 /// for kSum2, consts[k + count + j]). The operands are progressions (strided: Y(j) = y + j ys,
 /// likewise a, b) or index arrays (gathered: Y(j) = operands[y + j], A(j) = operands[y + count
 /// + j], B(j) = operands[y + 2 count + j]). When every element has the same constants, they
-/// are stored once (uniform: consts[k] and consts[k + 1]). Element j computes what its own step would
-/// (same kernels:: call), so a batch changes no bit. op: kState, kDiscrete, kCopy, kGain, kSum2,
-/// kProd2 (flags: its divide bits) or kConstant (its value is consts[k + j]).
+/// are stored once (uniform: consts[k] and consts[k + 1]). Element j computes what its own step
+/// would (same kernels:: call), so a batch changes no bit. op: kState, kDiscrete, kCopy, kGain,
+/// kSum2, kProd2 (flags: its divide bits) or kConstant (its value is consts[k + j]).
 struct PlanBatch {
   PlanOp op = PlanOp::kCopy;
   std::uint8_t flags = 0;
@@ -72,6 +74,14 @@ struct PlanBatch {
   int y = 0, a = 0, b = 0;
   int ys = 0, as = 0, bs = 0;
   int k = 0;
+};
+
+/// A kGeneric minor step's block and calc function, resolved once (a step calls them without
+/// reading the order, the block's layout or its output declarations).
+struct PlanGeneric {
+  const Block* block = nullptr;
+  const Block::CalcFn* calc = nullptr;
+  int block_index = 0;
 };
 
 /// A step run through run_kernel(): its descriptor and where its block's data lies.
@@ -90,10 +100,11 @@ struct ExecPlan {
   std::vector<double> consts;   ///< the steps' parameter values (copies)
   std::vector<PlanKernel> kernels;
   std::vector<PlanBatch> batches;
+  std::vector<PlanGeneric> generics;  ///< of the kGeneric minor steps
   std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
-  int fast_steps = 0;           ///< outputs that run a kernel (all but kGeneric)
-  int batched_steps = 0;        ///< of which run inside a kBatch step
+  int fast_steps = 0;     ///< outputs that run a kernel (all but kGeneric)
+  int batched_steps = 0;  ///< of which run inside a kBatch step
 };
 
 /// The plan of a compiled diagram (called by compile()). The minor steps are scheduled by
@@ -130,19 +141,34 @@ inline void run_batch(const ExecPlan& p, const PlanBatch& B, double* out, const 
   const double* const s = b.signals;
   const int m = B.count;
   const auto Y = [&](int j) {
-    if constexpr (Strided) return B.y + j * B.ys; else return ops[B.y + j];
+    if constexpr (Strided)
+      return B.y + j * B.ys;
+    else
+      return ops[B.y + j];
   };
   const auto A = [&](int j) {
-    if constexpr (Strided) return B.a + j * B.as; else return ops[B.y + m + j];
+    if constexpr (Strided)
+      return B.a + j * B.as;
+    else
+      return ops[B.y + m + j];
   };
   const auto Bo = [&](int j) {
-    if constexpr (Strided) return B.b + j * B.bs; else return ops[B.y + 2 * m + j];
+    if constexpr (Strided)
+      return B.b + j * B.bs;
+    else
+      return ops[B.y + 2 * m + j];
   };
   const auto K0 = [&](int j) {
-    if constexpr (Uniform) return cs[0]; else return cs[j];
+    if constexpr (Uniform)
+      return cs[0];
+    else
+      return cs[j];
   };
   const auto K1 = [&](int j) {
-    if constexpr (Uniform) return cs[1]; else return cs[m + j];
+    if constexpr (Uniform)
+      return cs[1];
+    else
+      return cs[m + j];
   };
   switch (B.op) {
     case PlanOp::kState:
@@ -178,7 +204,7 @@ inline void run_batch(const ExecPlan& p, const PlanBatch& B, double* out, const 
 }
 
 /// Runs `steps` (p.minor or p.derivatives) in order, each writing out + y;
-/// `generic(a)` computes a kGeneric step.
+/// `generic(step)` computes a kGeneric step.
 template <class Generic>
 inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps, double* out,
                            const PlanBuffers& b, Generic&& generic) {
@@ -191,7 +217,7 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
     const int su0 = (st.flags & 1) ? 0 : 1, su1 = (st.flags & 2) ? 0 : 1;
     switch (st.op) {
       case PlanOp::kGeneric:
-        generic(st.a);
+        generic(st);
         break;
       case PlanOp::kKernel: {
         const PlanKernel& k = p.kernels[st.a];
