@@ -113,17 +113,6 @@ int Diagram::find_block_index(const std::string& id) const {
       block_index_.find(id, [this](std::size_t i) -> const std::string& { return block_ids_[i]; }));
 }
 
-namespace {
-// Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
-template <class V>
-void reserve_more(V& v, std::size_t more) {
-  if (v.size() + more <= v.capacity())
-    return;
-  v.reserve(std::max(v.size() + more, 2 * v.capacity()));
-  advise_huge_pages(v);  // engine/huge_pages.h
-}
-}  // namespace
-
 void Diagram::reserve(std::size_t blocks, std::size_t connections) {
   reserve_more(blocks_, blocks);
   reserve_more(block_ids_, blocks);

@@ -10,6 +10,7 @@
 /// interior of the range is advised, so nothing outside the array changes; a failure (no THP,
 /// another OS) is ignored: the hint changes speed, never behaviour.
 
+#include <algorithm>
 #include <cstddef>
 
 namespace engine {
@@ -21,6 +22,16 @@ void advise_huge_pages(const void* p, std::size_t bytes);
 template <class V>
 void advise_huge_pages(const V& v) {
   advise_huge_pages(v.data(), v.capacity() * sizeof(typename V::value_type));
+}
+
+/// Room in vector `v` for `more` elements, growing at least geometrically (so repeated calls
+/// stay linear), the new capacity advised as above: for the tables a load fills once.
+template <class V>
+void reserve_more(V& v, std::size_t more) {
+  if (v.size() + more <= v.capacity())
+    return;
+  v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+  advise_huge_pages(v);
 }
 
 }  // namespace engine

@@ -63,17 +63,6 @@ std::size_t ParameterTable::add_index(ParameterEntry entry) {
   return i;
 }
 
-namespace {
-// Room for `more` elements; growing at least geometrically, so repeated calls stay linear.
-template <class V>
-void reserve_more(V& v, std::size_t more) {
-  if (v.size() + more <= v.capacity())
-    return;
-  v.reserve(std::max(v.size() + more, 2 * v.capacity()));
-  advise_huge_pages(v);  // engine/huge_pages.h: filled once, 432 bytes an entry
-}
-}  // namespace
-
 void ParameterTable::reserve(std::size_t entries, std::size_t blocks) {
   reserve_more(entries_, entries);
   index_.reserve(entries_.capacity());
