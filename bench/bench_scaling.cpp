@@ -221,8 +221,10 @@ int main(int argc, char** argv) {
     } else if (opt == "--reps") {
       reps = std::max(1, std::atoi(val.c_str()));
     } else {
-      std::fprintf(stderr, "usage: %s [--sizes 1000,10000,100000] [--diagrams chain,wide,subsys] "
-                           "[--reps 3] [--rhs-calls K] [--in-process 1]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--sizes 1000,10000,100000] [--diagrams chain,wide,subsys] "
+                   "[--reps 3] [--rhs-calls K] [--in-process 1]\n",
+                   argv[0]);
       return 2;
     }
   }

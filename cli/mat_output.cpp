@@ -5,12 +5,11 @@
 #include <stdexcept>
 
 #ifdef BLOCKSIM_HAVE_MATIO
-#include <dlfcn.h>
-#include <link.h>
-
 #include <filesystem>
 
 #include "cli/mat/mat_plugin.h"
+#include <dlfcn.h>
+#include <link.h>
 #endif
 
 namespace cli {
@@ -41,7 +40,8 @@ std::filesystem::path mat_host_dir() {
   Dl_info info{};
   link_map* map = nullptr;
   if (dladdr1(reinterpret_cast<void*>(&mat_host_dir), &info, reinterpret_cast<void**>(&map),
-              RTLD_DL_LINKMAP) != 0 && map && map->l_name && map->l_name[0] != '\0')
+              RTLD_DL_LINKMAP) != 0 &&
+      map && map->l_name && map->l_name[0] != '\0')
     return std::filesystem::path(map->l_name).parent_path();
   std::error_code ec;  // the main program: its link map has no name
   return std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
@@ -55,12 +55,14 @@ MatPlugin load_mat_plugin() {
   MatPlugin p;
   p.error = "the .mat writer plugin could not be loaded (tried";
   for (const std::filesystem::path& file :
-       {dir / BLOCKSIM_MAT_PLUGIN_NAME, dir / BLOCKSIM_MAT_PLUGIN_RELDIR / BLOCKSIM_MAT_PLUGIN_NAME}) {
+       {dir / BLOCKSIM_MAT_PLUGIN_NAME,
+        dir / BLOCKSIM_MAT_PLUGIN_RELDIR / BLOCKSIM_MAT_PLUGIN_NAME}) {
     void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
     const char* err = h ? nullptr : dlerror();
     std::string reason = err ? err : "unknown error";  // dlopen's message names the file
     if (h) {
-      auto* entry = reinterpret_cast<const blocksim_mat_api* (*)()>(dlsym(h, BLOCKSIM_MAT_PLUGIN_ENTRY));
+      auto* entry =
+          reinterpret_cast<const blocksim_mat_api* (*)()>(dlsym(h, BLOCKSIM_MAT_PLUGIN_ENTRY));
       const blocksim_mat_api* api = entry ? entry() : nullptr;
       if (api && api->version == BLOCKSIM_MAT_PLUGIN_VERSION) {
         p.api = api;
@@ -71,7 +73,8 @@ MatPlugin load_mat_plugin() {
       reason = err ? err : "plugin interface version differs from this blocksim's";
       dlclose(h);  // after dlerror's text is copied
     }
-    p.error += " " + (reason.rfind(file.string(), 0) == 0 ? reason : file.string() + ": " + reason) + ";";
+    p.error +=
+        " " + (reason.rfind(file.string(), 0) == 0 ? reason : file.string() + ": " + reason) + ";";
   }
   p.error.back() = ')';
   p.error += "; it is built and installed with blocksim when matio is found (Debian: libmatio-dev)";
@@ -87,12 +90,15 @@ const MatPlugin& mat_plugin() {
 
 bool mat_supported() { return true; }
 
-std::string mat_unavailable() { return mat_plugin().error; }
+std::string mat_unavailable() {
+  return mat_plugin().error;
+}
 
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,
                const std::vector<std::pair<std::string, std::string>>& record) {
   const blocksim_mat_api* mat_api = mat_plugin().api;
-  if (!mat_api) throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
+  if (!mat_api)
+    throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
   const std::string part = path + ".part";
   void* mat = mat_api->create(part.c_str());
   if (!mat) throw std::runtime_error("cannot write '" + part + "'");
@@ -135,7 +141,9 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
 
 bool mat_supported() { return false; }
 
-std::string mat_unavailable() { return "this blocksim was built without matio (Debian: libmatio-dev)"; }
+std::string mat_unavailable() {
+  return "this blocksim was built without matio (Debian: libmatio-dev)";
+}
 
 void write_mat(const std::string& path, const engine::CompiledDiagram&, const engine::Log&,
                const std::vector<std::pair<std::string, std::string>>&) {

@@ -1,11 +1,12 @@
 #include "engine/compile.h"
 
 #include <algorithm>
-#include <boost/graph/compressed_sparse_row_graph.hpp>
-#include <boost/graph/strong_components.hpp>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/strong_components.hpp>
 
 #include "engine/layout.h"
 #include "engine/registry.h"
@@ -354,7 +355,8 @@ void Compiler::connect_all(Scope& scope) {
   // Block inputs of this scope.
   for (const Connection& c : scope.diagram->connections()) {
     const std::vector<std::string> to = split(c.to, '.');
-    if (to.size() == 2 && scope.child(to[0])) continue;  // handled above
+    if (to.size() == 2 && scope.child(to[0]))
+      continue;                                                                 // handled above
     auto text = [&c] { return "connect '" + c.from + "' -> '" + c.to + "'"; };  // for messages
     if (to.size() != 2 || to[0].empty() || to[1].empty()) {
       std::string hint = "a destination is 'block.port' or 'subsystem.inport'";
@@ -712,7 +714,7 @@ void Compiler::order() {
   rev.reserve(static_cast<std::size_t>(nv));
   bool cycle = false;
   {
-    std::vector<char> color(nv, 0);  // white, gray (on the path), black (finished)
+    std::vector<char> color(nv, 0);         // white, gray (on the path), black (finished)
     std::vector<std::pair<int, int>> path;  // vertex, its next out-arc
     for (int root = 0; root < nv && !cycle; ++root) {
       if (color[root] != 0)

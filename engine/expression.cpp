@@ -225,9 +225,7 @@ struct ParserResultMemo {
       }
     }
   }
-  Slot& slot(const std::string& text) {
-    return slots[std::hash<std::string>{}(text) % kSlots];
-  }
+  Slot& slot(const std::string& text) { return slots[std::hash<std::string>{}(text) % kSlots]; }
 };
 
 namespace {
@@ -237,8 +235,8 @@ class Evaluator {
   // `parser` gives the scope's parser (built on first use; it may throw muparser's errors).
   // `memo`: the parser's, or null (a parser for this evaluation only).
   Evaluator(const std::map<std::string, Value>& values,
-            const std::map<std::string, std::string>& strings,
-            std::function<mu::Parser&()> parser, ParserResultMemo* memo)
+            const std::map<std::string, std::string>& strings, std::function<mu::Parser&()> parser,
+            ParserResultMemo* memo)
       : values_(values), strings_(strings), parser_(std::move(parser)), memo_(memo) {}
 
   Value eval(const std::string& raw) const {

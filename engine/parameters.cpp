@@ -155,7 +155,8 @@ void ParameterTable::note_uses(const std::string& prefix, const std::string& tex
   std::vector<std::size_t>& uses = user.uses;
   for_each_use(prefix, text, entries_.size(), [&](std::size_t k) {
     ParameterEntry& e = entries_[k];
-    if (e.path == user.path || std::find(uses.begin(), uses.end(), k) != uses.end()) return;
+    if (e.path == user.path || std::find(uses.begin(), uses.end(), k) != uses.end())
+      return;
     e.feeds.push_back(user.path);
     uses.push_back(k);
   });

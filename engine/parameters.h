@@ -152,7 +152,7 @@ class ParameterTable {
   void add_scope_values(const std::string& prefix, ExpressionScope& scope, int depth) const;
 
   std::vector<ParameterEntry> entries_;
-  HashIndex index_;  // entries_ by path
+  HashIndex index_;                                                       // entries_ by path
   std::unordered_map<std::string, std::pair<std::string, bool>> scopes_;  // parent, inherits
   std::unordered_map<std::string, std::vector<std::size_t>> scope_params_;  // prefix -> params
   std::unordered_map<std::string, std::vector<std::size_t>> pending_uses_;  // path -> uses

@@ -763,8 +763,8 @@ class Loader {
     } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
       fail(loc, e.what(), "", qid, type);
     }
-    record_attributes(loc, id, qid, type, *entry, substitutes ? written : attrs.all(), attrs,
-                      scope, prefix);
+    record_attributes(loc, id, qid, type, *entry, substitutes ? written : attrs.all(), attrs, scope,
+                      prefix);
     d.add_block(std::move(block), loc);
   }
 
@@ -805,9 +805,9 @@ class Loader {
   // One ParameterTable entry per attribute of a loaded block (its resolved value; a value the
   // factory evaluated is taken from `attrs`, not evaluated again).
   void record_attributes(const SourceLoc& loc, const std::string& id, const std::string& qid,
-                         const std::string& type, const Registry::Entry& reg,
-                         const Raw& written, const Attributes& attrs,
-                         const ExpressionScope& scope, const std::string& prefix) {
+                         const std::string& type, const Registry::Entry& reg, const Raw& written,
+                         const Attributes& attrs, const ExpressionScope& scope,
+                         const std::string& prefix) {
     const Raw& substituted = attrs.all();
     const int block = table_->add_block({qid, id, type, prefix, {}});
     for (std::size_t i = 0; i < substituted.size(); ++i) {

@@ -45,7 +45,8 @@ KluLibrary load_klu_library() {
   if (!k.sparse_matrix || !k.klu) {
     const char* why = dlerror();
     k.error = std::string("linear_solver klu: cannot load SUNDIALS's KLU solver (") +
-              (why ? why : BLOCKSIM_SUNLINSOLKLU_SONAME) + "; Debian: libsundials-dev, libsuitesparse-dev)";
+              (why ? why : BLOCKSIM_SUNLINSOLKLU_SONAME) +
+              "; Debian: libsundials-dev, libsuitesparse-dev)";
     k.sparse_matrix = nullptr;
     k.klu = nullptr;
   }
@@ -557,7 +558,8 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
       break;
     case LinearSolver::kKlu: {
       const KluLibrary& klu = klu_library();
-      if (!klu.klu) throw std::runtime_error(klu.error);
+      if (!klu.klu)
+        throw std::runtime_error(klu.error);
       jac_.reset(klu.sparse_matrix(n, n, static_cast<sunindextype>(pat_rows_.size()), CSC_MAT,
                                    ctx_.get()));
       check(jac_ ? CV_SUCCESS : CV_MEM_FAIL, "SUNSparseMatrix");

@@ -4,13 +4,13 @@
 // without its plugin must refuse a .mat run before it starts. SUNDIALS's KLU solver and
 // SuiteSparse are dlopened by the first linear_solver="klu" run (solvers/cvode_solver.cpp).
 
-#include <doctest/doctest.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <string>
 
+#include <doctest/doctest.h>
+
 #include "tests/support/shell.h"
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -37,7 +37,8 @@ TEST_CASE("mat plugin: the blocksim executable does not need matio or HDF5") {
 }
 
 TEST_CASE("lazy KLU: blocksim does not need KLU at start-up, a --linear-solver klu run loads it") {
-  const tests::ShellResult needed = tests::run_shell("readelf -d '" + std::string(BLOCKSIM_EXE) + "'");
+  const tests::ShellResult needed =
+      tests::run_shell("readelf -d '" + std::string(BLOCKSIM_EXE) + "'");
   REQUIRE(needed.status == 0);
   REQUIRE(needed.out.find("(NEEDED)") != std::string::npos);
   CHECK(needed.out.find("klu") == std::string::npos);
@@ -60,9 +61,9 @@ TEST_CASE("lazy KLU: blocksim does not need KLU at start-up, a --linear-solver k
 TEST_CASE("mat plugin: --format mat from the build tree loads it and writes a MATLAB v5 file") {
   REQUIRE(fs::exists(BLOCKSIM_MAT_PLUGIN));
   const fs::path d = mat_test_dir("build_tree");
-  const tests::ShellResult r = tests::run_shell(std::string(BLOCKSIM_EXE) + " run '" + kVdp +
-                                                "' --t-end 1 --format mat --quiet --out '" +
-                                                d.string() + "'");
+  const tests::ShellResult r =
+      tests::run_shell(std::string(BLOCKSIM_EXE) + " run '" + kVdp +
+                       "' --t-end 1 --format mat --quiet --out '" + d.string() + "'");
   INFO(r.out);
   REQUIRE(r.status == 0);
   const std::string mat = tests::read_file(d / "van_der_pol.mat");
@@ -78,19 +79,18 @@ TEST_CASE("mat plugin: without it --format mat is refused before the run, csv st
   fs::create_directories(d / "bin");
   fs::copy_file(BLOCKSIM_EXE, d / "bin" / "blocksim");
   const std::string exe = (d / "bin" / "blocksim").string();
-  const tests::ShellResult r = tests::run_shell(exe + " run '" + kVdp +
-                                                "' --t-end 1 --format both --quiet --out '" +
-                                                (d / "out").string() + "'");
+  const tests::ShellResult r =
+      tests::run_shell(exe + " run '" + kVdp + "' --t-end 1 --format both --quiet --out '" +
+                       (d / "out").string() + "'");
   INFO(r.out);
   CHECK(r.status == 1);
   CHECK(r.out.find("--format both") != std::string::npos);
   CHECK(r.out.find((d / "bin" / "blocksim_mat.so").string()) != std::string::npos);  // looked for
-  CHECK(r.out.find("No such file") != std::string::npos);                           // dlerror()
+  CHECK(r.out.find("No such file") != std::string::npos);                            // dlerror()
   CHECK_FALSE(fs::exists(d / "out" / "van_der_pol.csv"));  // refused before anything ran
   CHECK_FALSE(fs::exists(d / "out" / "van_der_pol.json"));
-  const tests::ShellResult csv = tests::run_shell(exe + " run '" + kVdp +
-                                                  "' --t-end 1 --quiet --out '" +
-                                                  (d / "out").string() + "'");
+  const tests::ShellResult csv = tests::run_shell(
+      exe + " run '" + kVdp + "' --t-end 1 --quiet --out '" + (d / "out").string() + "'");
   INFO(csv.out);
   CHECK(csv.status == 0);
   CHECK(fs::exists(d / "out" / "van_der_pol.csv"));

@@ -217,8 +217,9 @@ TEST_CASE("ExpressionParser: one parser serves many scopes; no scope's names or 
   CHECK(d.evaluate_scalar("k*2") == 8.0);
 }
 
-TEST_CASE("ExpressionParser: a text evaluated again gives the value its names have now (the "
-          "parser remembers results by text and by the values of the names the text uses)") {
+TEST_CASE(
+    "ExpressionParser: a text evaluated again gives the value its names have now (the "
+    "parser remembers results by text and by the values of the names the text uses)") {
   engine::ExpressionParser parser;
   engine::ExpressionScope s(&parser);
   // 200 values of `a` through the same two texts, and 70 texts besides: the 64 remembered
