@@ -307,27 +307,87 @@ std::vector<int> minor_levels(const EvalTables& tab, const std::vector<PlanStep>
 
 }  // namespace
 
-ExecPlan build_plan(const CompiledDiagram& cd) {
+namespace {
+
+// Which of cd.minor_order (by position) an output row needs: the steps that write a logged
+// signal of the signal buffer, and, through each step's declared feedthrough, the steps that
+// write what those read (the same dependencies compile() orders by).
+std::vector<char> row_cone(const CompiledDiagram& cd) {
   const EvalTables& tab = cd.tables;
-  ExecPlan plan;
-  plan.minor.reserve(cd.minor_order.size());
-  std::vector<int> off, size, block_of;
+  const std::size_t n = cd.minor_order.size();
+  std::vector<int> writer(static_cast<std::size_t>(tab.num_signals), -1);
+  for (std::size_t m = 0; m < n; ++m) {
+    const ExecEntry& e = cd.order[cd.minor_order[m]];
+    const int k = tab.blocks[e.block].output_begin + e.output;
+    for (int j = 0; j < tab.output_shape[k].size(); ++j)
+      writer[tab.output_offset[k] + j] = static_cast<int>(m);
+  }
+  std::vector<char> need(n, 0);
+  std::vector<int> work;
+  const auto reach = [&](int offset, int size) {
+    for (int j = 0; j < size; ++j)
+      if (const int m = writer[offset + j]; m >= 0 && !need[m]) {
+        need[m] = 1;
+        work.push_back(m);
+      }
+  };
+  for (const LoggedSignal& ls : cd.logs)
+    if (ls.buffer == LoggedSignal::Buffer::kSignals)
+      reach(ls.offset, ls.shape.size());
+  while (!work.empty()) {
+    const ExecEntry& e = cd.order[cd.minor_order[work.back()]];
+    work.pop_back();
+    const BlockLayout& L = tab.blocks[e.block];
+    const Feedthrough& ft = L.block->outputs()[e.output].feedthrough;
+    const int nin = static_cast<int>(L.block->inputs().size());
+    for (int j = 0; j < nin; ++j)
+      if (ft.is_all() || ft.contains(InputPort{j}))
+        reach(tab.input_offset[L.input_begin + j], tab.input_shape[L.input_begin + j].size());
+  }
+  return need;
+}
+
+// The steps of the entries cd.minor_order[m] for which `take(m)`, scheduled and batched.
+template <class Take>
+void add_minor_steps(ExecPlan& plan, std::vector<PlanStep>& steps, const CompiledDiagram& cd,
+                     Take&& take, std::vector<int>& off, std::vector<int>& size) {
+  const EvalTables& tab = cd.tables;
+  std::vector<int> block_of;
   block_of.reserve(cd.minor_order.size());
-  for (const int i : cd.minor_order) {
+  for (std::size_t m = 0; m < cd.minor_order.size(); ++m) {
+    if (!take(m))
+      continue;
+    const int i = cd.minor_order[m];
     const ExecEntry& e = cd.order[i];
     const BlockLayout& L = tab.blocks[e.block];
     const int k = L.output_begin + e.output;
-    add_step(plan, plan.minor, tab, L, L.block->kernel(OutputPort{e.output}),
-             tab.output_offset[k], tab.output_shape[k].size(), i, off, size);
+    add_step(plan, steps, tab, L, L.block->kernel(OutputPort{e.output}), tab.output_offset[k],
+             tab.output_shape[k].size(), i, off, size);
     block_of.push_back(e.block);
-    if (plan.minor.back().op == PlanOp::kGeneric) {
-      plan.minor.back().c = static_cast<int>(plan.generics.size());
+    if (steps.back().op == PlanOp::kGeneric) {
+      steps.back().c = static_cast<int>(plan.generics.size());
       plan.generics.push_back({L.block, &L.block->outputs()[e.output].calc, e.block});
     }
   }
   int num_levels = 1;
-  const std::vector<int> level = minor_levels(tab, plan.minor, block_of, num_levels);
-  group_and_batch(plan, plan.minor, level, num_levels);
+  const std::vector<int> level = minor_levels(tab, steps, block_of, num_levels);
+  group_and_batch(plan, steps, level, num_levels);
+}
+
+}  // namespace
+
+ExecPlan build_plan(const CompiledDiagram& cd) {
+  const EvalTables& tab = cd.tables;
+  ExecPlan plan;
+  plan.minor.reserve(cd.minor_order.size());
+  std::vector<int> off, size;
+  add_minor_steps(
+      plan, plan.minor, cd, [](std::size_t) { return true; }, off, size);
+  const std::vector<char> need = row_cone(cd);
+  plan.rows_subset = std::count(need.begin(), need.end(), 1) < static_cast<long>(need.size());
+  if (plan.rows_subset)
+    add_minor_steps(
+        plan, plan.rows, cd, [&](std::size_t m) { return need[m] != 0; }, off, size);
   plan.derivatives.reserve(cd.state_blocks.size());
   for (const int b : cd.state_blocks) {
     const BlockLayout& L = tab.blocks[b];

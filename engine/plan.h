@@ -93,6 +93,12 @@ struct PlanKernel {
 
 struct ExecPlan {
   std::vector<PlanStep> minor;  ///< CompiledDiagram::minor_order, as steps (y: in signals)
+  /// What an output row between major steps evaluates: the minor steps that the logged
+  /// signals of the signal buffer need (their feedthrough cone), when that is fewer than all
+  /// (rows_subset; otherwise `minor` serves). A diagram that logs only integrator outputs
+  /// evaluates nothing else at its output rows.
+  std::vector<PlanStep> rows;
+  bool rows_subset = false;
   /// CompiledDiagram::state_blocks' derivatives, as steps (y: offset in ẋ; kGeneric's a: the
   /// block, for its calc_derivatives)
   std::vector<PlanStep> derivatives;

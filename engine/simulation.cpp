@@ -442,14 +442,29 @@ struct Simulation::Impl {
   }
 
   /// The continuous outputs through the execution plan: kernels inline, the rest generic.
-  void run_plan() {
-    run_plan_steps(cd.plan, cd.plan.minor, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+  void run_plan(const std::vector<PlanStep>& steps) {
+    run_plan_steps(cd.plan, steps, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
                    [this](const PlanStep& st) {
                      const PlanGeneric& g = cd.plan.generics[st.c];
                      current_block = g.block_index;
                      (*g.calc)(*g.block, Eval(tab, rs, g.block_index),
                                VectorRef(rs.signals + st.y, st.n));
                    });
+  }
+
+  /// The outputs an output row between major steps logs (ExecPlan::rows: the feedthrough
+  /// cone of the logged signals). The other signals keep values of another point; nothing
+  /// reads them before the next evaluation recomputes them.
+  void compute_row_outputs() {
+    if (settings.generic_calc || !cd.plan.rows_subset) {
+      compute_outputs(false, true);
+      return;
+    }
+    ++rs.pass;
+    roots_valid = false;
+    ++stats.row_subset_evaluations;
+    run_plan(cd.plan.rows);
+    current_block = -1;
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
@@ -467,7 +482,7 @@ struct Simulation::Impl {
       if (settings.generic_calc) {
         for (const int i : cd.minor_order) calc_output(cd.order[i]);
       } else {
-        run_plan();
+        run_plan(cd.plan.minor);
       }
     } else {
       for (const ExecEntry& e : cd.order) {
@@ -813,7 +828,7 @@ RunResult Simulation::run() {
         m.solver->interpolate(to, m.xi);
         m.rs.t = to;
         m.rs.x = m.xi.data();
-        m.compute_outputs(false, true);
+        m.compute_row_outputs();
         m.write_row(to);
         ++m.out_k;
       }

@@ -131,6 +131,8 @@ struct RunStats {
   solvers::SolverStats solver;
   long major_steps = 0;
   long major_outputs_reused = 0;  ///< major steps that reused the root evaluation's outputs
+  /// output rows between major steps that evaluated only what the logs need (ExecPlan::rows)
+  long row_subset_evaluations = 0;
   long zero_crossing_events = 0;
   long discrete_hits = 0;
   long rhs_calls = 0;     ///< engine right-hand-side evaluations (all solvers)

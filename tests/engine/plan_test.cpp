@@ -312,7 +312,10 @@ TEST_CASE("ExecPlan: the common primitives become specialised steps, not calc ca
   }
   // Only the Clock is generic; the one-input Sums (reductions) run the general kernel.
   CHECK(generic == 1);
-  CHECK(kernel == static_cast<int>(p.kernels.size()));
+  int row_kernel = 0;  // the output rows' steps (when fewer than all) have their own
+  for (const engine::PlanStep& s : p.rows) row_kernel += s.op == engine::PlanOp::kKernel;
+  CHECK(kernel > 0);
+  CHECK(kernel + row_kernel == static_cast<int>(p.kernels.size()));
   int generic_derivatives = 0, derivatives = 0;  // derivatives: outputs, batched or not
   for (const engine::PlanStep& s : p.derivatives) {
     generic_derivatives += s.op == engine::PlanOp::kGeneric;
@@ -420,4 +423,51 @@ TEST_CASE("a major step reuses the zero-crossing evaluation's outputs at its poi
   REQUIRE(computed.log.data.size() == reuse.result.log.data.size());
   CHECK(std::memcmp(computed.log.data.data(), reuse.result.log.data.data(),
                     computed.log.data.size() * sizeof(double)) == 0);
+}
+
+TEST_CASE("an output row between major steps evaluates only what its logs need, to the same bits") {
+  // x'' = mu (1 - x^2) x' - x plus an unlogged branch (a Gain of a Sine, a Fcn of it) and a
+  // logged chain through feedthrough (Sine -> Gain -> Sum with x): output_step 0.01 is much
+  // finer than CVODE's steps, so most rows are interpolated between major steps.
+  const auto xml = [](const std::string& logs) {
+    return R"(<diagram name="rows" t_end="5" solver="cvode-bdf" rtol="1e-6" atol="1e-9"
+        output_step="0.01">
+      <block id="x1" type="Integrator" x0="2"/>
+      <block id="x2" type="Integrator" x0="0"/>
+      <block id="f" type="Fcn" inputs="2" expr="(1-u1^2)*u2-u1"/>
+      <block id="src" type="Sine" amplitude="1" frequency="3"/>
+      <block id="g" type="Gain" k="2"/>
+      <block id="s" type="Sum" signs="++"/>
+      <block id="h" type="Fcn" inputs="1" expr="u1^3"/>
+      <connect from="x2.out" to="x1.in"/>
+      <connect from="x1.out" to="f.in1"/>
+      <connect from="x2.out" to="f.in2"/>
+      <connect from="f.out" to="x2.in"/>
+      <connect from="src.out" to="g.in"/>
+      <connect from="g.out" to="s.in1"/>
+      <connect from="x1.out" to="s.in2"/>
+      <connect from="src.out" to="h.in"/>)" +
+           logs + "</diagram>";
+  };
+  const std::string some = R"(<log signal="x1.out" name="x"/><log signal="s.out" name="s"/>)";
+  const tests::Run subset = tests::run_text(xml(some));
+  const tests::Run all = tests::run_text(xml(some + R"(<log signal="x2.out" name="v"/>
+      <log signal="f.out" name="f"/><log signal="src.out" name="src"/>
+      <log signal="g.out" name="g"/><log signal="h.out" name="h"/>)"));
+  REQUIRE(subset.result.completed);
+  REQUIRE(all.result.completed);
+  CHECK(subset.compiled->plan.rows_subset);
+  CHECK(subset.compiled->plan.rows.size() < subset.compiled->plan.minor.size());
+  CHECK_FALSE(all.compiled->plan.rows_subset);  // every output is logged
+  CHECK(subset.result.stats.row_subset_evaluations > subset.result.stats.major_steps);
+  CHECK(all.result.stats.row_subset_evaluations == 0);
+  // Logging more changes nothing the solver sees: the same steps, and the logged columns of
+  // the subset run equal the full run's bit for bit (s needs g and src through feedthrough; a
+  // cone without them would log a stale value).
+  CHECK(subset.result.stats.major_steps == all.result.stats.major_steps);
+  for (const char* name : {"x", "s"}) {
+    const Eigen::VectorXd a = subset.col(name), b = all.col(name);
+    REQUIRE(a.size() == b.size());
+    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  }
 }
