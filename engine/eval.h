@@ -151,6 +151,7 @@ class Eval {
     a.mem = rs_->mem + lay_->mem_begin;
     a.y = y.data();
     a.ny = static_cast<int>(y.size());
+    a.t = rs_->t;
     return a;
   }
   /// This block's scratch, or null when it made none.

@@ -9,10 +9,12 @@
 /// A descriptor only points at the block's own immutable parameters; everything it reads or
 /// writes at run time comes in KernelArgs (the workspace's buffers).
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <utility>
 
+#include <Eigen/Core>
+
+#include "engine/expr_tape.h"
 #include "engine/shape.h"
 
 namespace engine {
@@ -29,6 +31,8 @@ enum class KernelOp : std::uint8_t {
   kConstant,    ///< y = p0
   kState,       ///< y = own continuous state (Integrator)
   kDiscrete,    ///< y = own discrete state (UnitDelay)
+  kExpr,        ///< y = the results of *expr (Fcn); variable v: input idx[2v] element
+                ///< idx[2v + 1], or t when idx[2v] < 0
 };
 
 /// What a block's output computes, as data (Block::kernel()).
@@ -40,6 +44,7 @@ struct Kernel {
   int n1 = 0;
   const int* idx = nullptr;
   int i0 = 0, i1 = 0;
+  const ExprTape* expr = nullptr;
 };
 
 /// The buffers one kernel call reads and writes.
@@ -54,6 +59,7 @@ struct KernelArgs {
   const double* mem = nullptr;  ///< the block's memory
   double* y = nullptr;
   int ny = 0;
+  double t = 0.0;  ///< time (kExpr)
 };
 
 /// The arithmetic of the kernels, one function per loop: run_kernel() (the generic path) and
@@ -187,6 +193,12 @@ inline void run_kernel(const Kernel& k, const KernelArgs& a) {
       break;
     case KernelOp::kDiscrete:
       kernels::copy(y, ny, a.xd);
+      break;
+    case KernelOp::kExpr:
+      evaluate(
+          *k.expr,
+          [&](int v) { return k.idx[2 * v] < 0 ? a.t : in(k.idx[2 * v])[k.idx[2 * v + 1]]; }, y,
+          ny);
       break;
   }
 }

@@ -4,8 +4,10 @@
 /// functions, how parameters are bound as constants, and how `name[k]` indexing is written.
 
 #include <functional>
+#include <optional>
 #include <string>
 
+#include "engine/expr_tape.h"
 #include "engine/expression.h"
 #include <muParser.h>
 
@@ -26,5 +28,12 @@ std::string rewrite_indexing(const std::string& text);
 
 /// The inverse, for messages: "u1__2" -> "u1[2]".
 std::string restore_indexing(const std::string& message);
+
+/// The tape of p's compiled bytecode (p must have been evaluated once, which compiles it), with
+/// `results` results (Eval's count). Its variables are numbered by address: the variable at
+/// vars + i is variable i, for i < num_vars. Nothing when the bytecode has a token a tape does
+/// not run (see ExprTape) or reads a variable outside that array.
+std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int num_vars,
+                                int results);
 
 }  // namespace engine::mup

@@ -92,6 +92,14 @@ bool specialise(const Kernel& k, const int* in_off, const int* in_size, int nin,
       s.b = static_cast<int>(plan.consts.size());
       plan.consts.insert(plan.consts.end(), k.p0, k.p0 + s.n);
       return true;
+    case KernelOp::kExpr:
+      s.op = PlanOp::kExpr;
+      s.c = static_cast<int>(plan.exprs.size());
+      plan.exprs.push_back(*k.expr);
+      s.a = static_cast<int>(plan.operands.size());
+      for (int v = 0; v < k.expr->vars; ++v)
+        plan.operands.push_back(k.idx[2 * v] < 0 ? -1 : in_off[k.idx[2 * v]] + k.idx[2 * v + 1]);
+      return true;
     case KernelOp::kState:
     case KernelOp::kDiscrete:
     case KernelOp::kNone:

@@ -44,6 +44,8 @@ enum class PlanOp : std::uint8_t {
   kState,       ///< y[j] = x[a + j]
   kDiscrete,    ///< y[j] = xd[a + j]
   kBatch,       ///< a: index into ExecPlan::batches (many scalar steps of one opcode)
+  kExpr,        ///< y = ExecPlan::exprs[c] (a Fcn's tape); variable v at signal operands[a + v],
+                ///< or t when that is -1
 };
 
 /// Flags of a step: input i's stride is 0 (a scalar broadcast) when bit i is set; for kProd2,
@@ -107,6 +109,7 @@ struct ExecPlan {
   std::vector<PlanKernel> kernels;
   std::vector<PlanBatch> batches;
   std::vector<PlanGeneric> generics;  ///< of the kGeneric minor steps
+  std::vector<ExprTape> exprs;        ///< of the kExpr steps (copies of the blocks' tapes)
   std::vector<int> in_offset;   ///< per (block, input) of a kKernel step: offset in signals
   std::vector<int> in_size;
   int fast_steps = 0;     ///< outputs that run a kernel (all but kGeneric)
@@ -126,6 +129,7 @@ struct PlanBuffers {
   const double* x = nullptr;
   const double* xd = nullptr;
   const double* mem = nullptr;
+  double t = 0.0;  ///< the time of the evaluation (kExpr steps read it)
 };
 
 namespace plan_detail {
@@ -220,7 +224,9 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
   const double* const cs = p.consts.data();
   for (const PlanStep& st : steps) {
     double* const y = out + st.y;
-    const int su0 = (st.flags & 1) ? 0 : 1, su1 = (st.flags & 2) ? 0 : 1;
+    // input strides (flags bits 0, 1), read only by the steps that have them
+    const auto su0 = [&st] { return (st.flags & 1) ? 0 : 1; };
+    const auto su1 = [&st] { return (st.flags & 2) ? 0 : 1; };
     switch (st.op) {
       case PlanOp::kGeneric:
         generic(st);
@@ -244,13 +250,12 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
         with_n(st.n, [&](auto n) { kernels::scale(y, n, st.k0, s + st.a); });
         break;
       case PlanOp::kGainEw:
-        kernels::mul_ew(y, st.n, cs + st.b, s + st.a, su0);
+        kernels::mul_ew(y, st.n, cs + st.b, s + st.a, su0());
         break;
       case PlanOp::kSum2:
         with_n(st.n, [&](auto n) {
           kernels::weighted_sum(
-              y, n, 2,
-              [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1 : su0); },
+              y, n, 2, [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1() : su0()); },
               [&](int i) { return i ? st.k1 : st.k0; });
         });
         break;
@@ -265,8 +270,7 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
       case PlanOp::kProd2:
         with_n(st.n, [&](auto n) {
           kernels::weighted_product(
-              y, n, 2,
-              [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1 : su0); },
+              y, n, 2, [&](int i) { return std::pair(s + (i ? st.b : st.a), i ? su1() : su0()); },
               [&](int i) { return (st.flags & (i ? 32 : 16)) != 0; });
         });
         break;
@@ -305,6 +309,13 @@ inline void run_plan_steps(const ExecPlan& p, const std::vector<PlanStep>& steps
       case PlanOp::kDiscrete:
         kernels::copy(y, st.n, b.xd + st.a);
         break;
+      case PlanOp::kExpr: {
+        const int* const vo = ops + st.a;
+        const double t = b.t;
+        evaluate(
+            p.exprs[st.c], [vo, s, t](int v) { return vo[v] < 0 ? t : s[vo[v]]; }, y, st.n);
+        break;
+      }
       case PlanOp::kBatch: {
         const PlanBatch& batch = p.batches[st.a];
         if (batch.strided)

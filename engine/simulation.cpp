@@ -443,7 +443,7 @@ struct Simulation::Impl {
 
   /// The continuous outputs through the execution plan: kernels inline, the rest generic.
   void run_plan(const std::vector<PlanStep>& steps) {
-    run_plan_steps(cd.plan, steps, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+    run_plan_steps(cd.plan, steps, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                    [this](const PlanStep& st) {
                      const PlanGeneric& g = cd.plan.generics[st.c];
                      current_block = g.block_index;
@@ -517,7 +517,7 @@ struct Simulation::Impl {
       for (int b : cd.state_blocks) derivatives(b);
     } else {
       run_plan_steps(cd.plan, cd.plan.derivatives, xdot,
-                     PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem},
+                     PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                      [&](const PlanStep& st) { derivatives(st.a); });
     }
     current_block = -1;

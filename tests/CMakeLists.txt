@@ -31,6 +31,7 @@ endfunction()
 
 blocksim_test(solver_tests ${CMAKE_CURRENT_SOURCE_DIR}/solvers/*.cpp)
 blocksim_test(engine_tests ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+target_link_libraries(engine_tests PRIVATE muparser::muparser)  # expr_tape_test: muparser itself
 blocksim_test(concurrency_tests ${CMAKE_CURRENT_SOURCE_DIR}/concurrency/*.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(concurrency_tests PRIVATE Threads::Threads blocksim::blocksim)

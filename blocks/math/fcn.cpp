@@ -1,7 +1,9 @@
 #include "blocks/math/fcn.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <regex>
+#include <string_view>
 
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
@@ -22,16 +24,42 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
   const std::string text = engine::mup::rewrite_indexing(expr);
 
-  // Which elements of each input the expression uses: uI, uI__k (and u, u__k when N = 1).
+  // Which elements of each input the expression uses: the words uI and uI__k (and u, u__k
+  // when N = 1), i.e. the whole-word matches of u(\d+)(__(\d+))? (of u(1?)(__(\d+))? when
+  // N = 1).
   vars_of_.resize(n);
-  const std::regex use(n == 1 ? R"(\bu(1?)(__(\d+))?\b)" : R"(\bu(\d+)(__(\d+))?\b)");
-  for (std::sregex_iterator it(text.begin(), text.end(), use), end; it != end; ++it) {
-    const int i = (*it)[1].length() == 0 ? 1 : std::stoi((*it)[1].str().substr(0, 6));
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto digits = [](std::string_view s) {
+    return !s.empty() &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  for (std::size_t b = 0; b < text.size();) {
+    if (!word(text[b])) {
+      ++b;
+      continue;
+    }
+    std::size_t e = b;
+    while (e < text.size() && word(text[e])) ++e;
+    const std::string_view w(text.data() + b, e - b);
+    b = e;
+    if (w[0] != 'u')
+      continue;
+    const std::size_t sep = w.find("__");
+    const std::string_view stem =
+        w.substr(1, sep == std::string_view::npos ? w.size() - 1 : sep - 1);
+    const std::string_view element =
+        sep == std::string_view::npos ? std::string_view() : w.substr(sep + 2);
+    if (n == 1 ? !(stem.empty() || stem == "1") : !digits(stem))
+      continue;
+    if (sep != std::string_view::npos && !digits(element))
+      continue;
+    const int i = stem.empty() ? 1 : std::stoi(std::string(stem.substr(0, 6)));
     if (i < 1 || i > n)
       continue;  // unknown name: muparser reports it below
-    if ((*it)[3].matched)
-      vars_of_[i - 1].count = std::max(
-          vars_of_[i - 1].count, checks::index1("expr", std::stod((*it)[3].str().substr(0, 10))));
+    if (sep != std::string_view::npos)
+      vars_of_[i - 1].count =
+          std::max(vars_of_[i - 1].count,
+                   checks::index1("expr", std::stod(std::string(element.substr(0, 10)))));
     else
       vars_of_[i - 1].plain = true;
   }
@@ -69,6 +97,16 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     p.SetExpr(text);
     int m = 0;
     p.Eval(m);  // checks the expression and counts its results
+    tape_ = engine::mup::tape_of(p, probe.data(), num_vars_, m);
+    if (tape_) {
+      tape_vars_.assign(2 * static_cast<std::size_t>(num_vars_), 0);
+      tape_vars_[2 * total] = -1;  // t
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < vars_of_[i].count; ++k) {
+          tape_vars_[2 * (vars_of_[i].offset + k)] = i;
+          tape_vars_[2 * (vars_of_[i].offset + k) + 1] = k;
+        }
+    }
     out_ =
         declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all());
   } catch (const mu::Parser::exception_type& e) {
@@ -81,7 +119,19 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
 
 Fcn::~Fcn() = default;
 
+engine::Kernel Fcn::kernel(engine::OutputPort) const {
+  engine::Kernel k;
+  if (tape_) {
+    k.op = engine::KernelOp::kExpr;
+    k.expr = &*tape_;
+    k.idx = tape_vars_.data();
+  }
+  return k;
+}
+
 std::unique_ptr<engine::BlockScratch> Fcn::make_scratch() const {
+  if (tape_)
+    return nullptr;
   auto s = std::make_unique<Scratch>();
   s->vars.assign(num_vars_, 0.0);
   s->parser = *prototype_;  // functions, constants and the expression; variables rebound:
@@ -109,6 +159,10 @@ void Fcn::infer_sizes(engine::SizeContext& ctx) const {
 }
 
 void Fcn::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  if (tape_) {
+    engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = f(u, t), muparser's bytecode
+    return;
+  }
   Scratch& s = ev.scratch<Scratch>();
   for (std::size_t i = 0; i < in_.size(); ++i) {
     const auto u = ev.input(in_[i]);

@@ -13,13 +13,18 @@
 /// muparser's functions plus floor, ceil, fmod, pow, hypot. A non-scalar input must be used
 /// through its elements. The expression is compiled once per workspace (a parser evaluates on
 /// an internal stack, so each simulation has its own, bound to its own variables: the block's
-/// scratch); evaluation does not allocate. Stateless; out feeds through from every input.
+/// scratch) — unless muparser's bytecode of it is a tape (engine/expr_tape.h: anything but
+/// assignments and string functions), which the execution plan runs inline on the signals, equal
+/// to muparser to the last bit, with no parser per workspace. Evaluation does not allocate.
+/// Stateless; out feeds through from every input.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/block.h"
+#include "engine/expr_tape.h"
 #include "engine/expression.h"
 
 namespace mu {
@@ -36,8 +41,14 @@ class Fcn final : public engine::Block {
   ~Fcn() override;
 
   void infer_sizes(engine::SizeContext& ctx) const override;
-  /// The parser and its variables for one workspace (a copy of the checked prototype).
+  /// The parser and its variables for one workspace (a copy of the checked prototype); none
+  /// when the expression runs as a tape.
   std::unique_ptr<engine::BlockScratch> make_scratch() const override;
+  /// KernelOp::kExpr when muparser's bytecode of the expression is a tape (almost always:
+  /// see engine/expr_tape.h), so the plan evaluates it inline; kNone otherwise.
+  engine::Kernel kernel(engine::OutputPort) const override;
+  /// Whether the expression runs as a tape (no parser per workspace).
+  bool uses_tape() const { return tape_.has_value(); }
   /// The expression as given.
   const std::string& expr() const { return expr_; }
 
@@ -55,6 +66,8 @@ class Fcn final : public engine::Block {
   int num_vars_ = 0;                                    // input elements, then t
   std::vector<std::pair<std::string, int>> var_names_;  // parser name -> index into the vars
   std::unique_ptr<mu::Parser> prototype_;  // checked at construction; never evaluated again
+  std::optional<engine::ExprTape> tape_;   // the prototype's bytecode, when it is a tape
+  std::vector<int> tape_vars_;             // per tape variable: input, element (input -1: t)
   std::vector<engine::InputPort> in_;
   engine::OutputPort out_;
 };
