@@ -226,6 +226,10 @@ class Block {
   /// pointless (it is not called); a block with only zero crossings must declare a mode for
   /// what it remembers. Discrete-state blocks are called before their update_discrete.
   virtual bool update_major(const Eval& ev, MajorStep& m) const;
+  /// False when update_major can never do anything for this instance (its parameters rule
+  /// out every reset, limit and memory it would look at): compile() then leaves it out of
+  /// the major-step calls. Default true.
+  virtual bool updates_at_major_steps() const { return true; }
   /// Non-fatal findings about the block's own parameters, printed by `blocksim check`
   /// (e.g. a user path whose tangent disagrees with finite differences of its position).
   virtual std::vector<std::string> check_warnings() const { return {}; }

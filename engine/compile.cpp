@@ -600,7 +600,9 @@ void Compiler::layout() {
     if (L.g_size > 0) out_->zc_blocks.push_back(b);
     // update_major can write only memory, continuous and discrete states (MajorStep), so
     // every block that has one of them is called; see Block::update_major.
-    if (L.mem_size > 0 || L.x_size > 0 || L.xd_size > 0) out_->major_blocks.push_back(b);
+    if ((L.mem_size > 0 || L.x_size > 0 || L.xd_size > 0) &&
+        flat_[b].block->updates_at_major_steps())
+      out_->major_blocks.push_back(b);
   }
   std::vector<double>& x0 = init.x;
   std::vector<double>& xd0 = init.xd;
@@ -835,6 +837,13 @@ void Compiler::resolve_logs(const std::vector<LogRequest>& extra_logs) {
     ls.offset = out_->tables.output_offset[L.output_begin + s.output];
     ls.shape = out_->tables.output_shape[L.output_begin + s.output];
     if (!ls.shape.known()) continue;  // already reported
+    // An output that is a copy of its block's continuous state (KernelOp::kState: an
+    // Integrator) is logged from the state: the same bits at every row, and an output row
+    // between major steps then evaluates nothing for it (ExecPlan::rows).
+    if (L.block->kernel(OutputPort{s.output}).op == KernelOp::kState) {
+      ls.buffer = LoggedSignal::Buffer::kStates;
+      ls.offset = L.x_begin;
+    }
     if (ls.shape.size() == 1) {
       ls.columns.push_back(ls.name);
     } else if (ls.shape.cols == 1) {

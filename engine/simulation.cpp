@@ -319,6 +319,8 @@ struct Simulation::Impl {
   Log log;
   std::size_t log_width = 0;
   std::vector<double> row;  ///< the row being written (allocated once)
+  /// Where each logged column after t comes from: buffer (0 signals, 1 x, 2 xd) and offset.
+  std::vector<std::pair<int, int>> log_src;
   RowSink* sink = nullptr;
   bool keep_log = true;
   bool logging = false;  ///< prepared for a run (not for derivatives() alone)
@@ -406,6 +408,13 @@ struct Simulation::Impl {
     log.columns = columns();
     log_width = log.columns.size();
     row.assign(log_width, 0.0);
+    log_src.clear();
+    for (const LoggedSignal& ls : cd.logs)
+      for (int j = 0; j < ls.shape.size(); ++j)
+        log_src.emplace_back(ls.buffer == LoggedSignal::Buffer::kSignals  ? 0
+                             : ls.buffer == LoggedSignal::Buffer::kStates ? 1
+                                                                          : 2,
+                             ls.offset + j);
     logging = for_run;
     if (for_run && keep_log) {
       check_log_memory(out_k_max + 1, log_width);
@@ -463,7 +472,8 @@ struct Simulation::Impl {
     ++rs.pass;
     roots_valid = false;
     ++stats.row_subset_evaluations;
-    run_plan(cd.plan.rows);
+    if (!cd.plan.rows.empty())
+      run_plan(cd.plan.rows);
     current_block = -1;
   }
 
@@ -563,14 +573,10 @@ struct Simulation::Impl {
 
   void write_row(double t) {
     if (!logging) return;  // a standalone derivative evaluation logs nothing
-    std::size_t c = 0;
-    row[c++] = t;
-    for (const LoggedSignal& ls : cd.logs) {
-      const double* from = ls.buffer == LoggedSignal::Buffer::kSignals ? rs.signals
-                           : ls.buffer == LoggedSignal::Buffer::kStates ? rs.x
-                                                                         : rs.xd;
-      for (int j = 0; j < ls.shape.size(); ++j) row[c++] = from[ls.offset + j];
-    }
+    const double* const from[3] = {rs.signals, rs.x, rs.xd};
+    double* r = row.data();
+    *r++ = t;
+    for (const auto& [buffer, offset] : log_src) *r++ = from[buffer][offset];
     if (keep_log) {
       ENGINE_DEMAND(log.data.size() + log_width <= log.data.capacity());
       log.data.insert(log.data.end(), row.begin(), row.end());
@@ -603,15 +609,27 @@ struct Simulation::Impl {
     // CVODE evaluated the zero-crossing functions at the end of the step it has just taken:
     // when nothing hit or fired, the signals already hold this point's outputs (same t, same
     // state bit for bit, memory unchanged since; no output reads whether the step is major).
-    const bool reuse =
-        settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
-        std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
-        std::equal(roots_x.begin(), roots_x.end(), x.begin(),
-                   [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; });
-    if (reuse)
+    const auto reuse = [&] {
+      return settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
+             std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
+             std::equal(roots_x.begin(), roots_x.end(), x.begin(),
+                        [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; });
+    };
+    // The outputs at this point are read by major-step blocks, the held outputs of a hit, an
+    // event's blocks, an output row at this time and the final values (the last step); a
+    // major step with none of them (a continuous diagram between output times) leaves them
+    // to the next evaluation, which computes every output it reads.
+    const bool row_now = out_k <= out_k_max && out_time(out_k) == rs.t;
+    const bool needed = any_hit || row_now || !cd.major_blocks.empty() || rs.t >= settings.t_end ||
+                        std::any_of(g_fired.begin(), g_fired.end(), [](int f) { return f != 0; });
+    if (!needed) {
+      ++stats.major_outputs_skipped;
+      roots_valid = false;
+    } else if (reuse()) {
       ++stats.major_outputs_reused;
-    else
+    } else {
       compute_outputs(true, false);
+    }
     bool restart = false;
     for (int iter = 0;; ++iter) {
       bool changed = false;
@@ -823,8 +841,10 @@ RunResult Simulation::run() {
       }
       m.nonfinite_block = -1;  // the step succeeded: earlier retries are forgiven
       // Dense output for output times strictly inside the step.
-      while (m.out_k <= m.out_k_max && m.out_time(m.out_k) < sr.t) {
+      while (m.out_k <= m.out_k_max) {
         const double to = m.out_time(m.out_k);
+        if (!(to < sr.t))
+          break;
         m.solver->interpolate(to, m.xi);
         m.rs.t = to;
         m.rs.x = m.xi.data();

@@ -131,6 +131,9 @@ struct RunStats {
   solvers::SolverStats solver;
   long major_steps = 0;
   long major_outputs_reused = 0;  ///< major steps that reused the root evaluation's outputs
+  /// major steps that evaluated no outputs: nothing read them (no major-step block, hit,
+  /// event, output row at that time, and not the last step)
+  long major_outputs_skipped = 0;
   /// output rows between major steps that evaluated only what the logs need (ExecPlan::rows)
   long row_subset_evaluations = 0;
   long zero_crossing_events = 0;

@@ -523,6 +523,8 @@ void CvodeSolver::initialize(const OdeSystem& system, double t0, std::span<const
   std::copy(x0.begin(), x0.end(), N_VGetArrayPointer(y_.get()));
   dky_.reset(N_VClone(y_.get()));
   check(dky_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
+  y_data_ = N_VGetArrayPointer(y_.get());
+  dky_data_ = N_VGetArrayPointer(dky_.get());
   ele_.reset(N_VClone(y_.get()));
   check(ele_ ? CV_SUCCESS : CV_MEM_FAIL, "N_VClone");
   ewt_.reset(N_VClone(y_.get()));
@@ -754,9 +756,13 @@ void CvodeSolver::interpolate(double t, std::span<double> x) {
     throw std::invalid_argument("solver '" + name() + "': interpolate: x has size " +
                                 std::to_string(x.size()) + ", expected " + std::to_string(n));
   }
-  const double* src = N_VGetArrayPointer(y_.get());
+  const double* src = y_data_;
   if (t != t_) {
     const int flag = CVodeGetDky(mem_.get(), t, 0, dky_.get());
+    if (flag == CV_SUCCESS) {  // the path of every output row: no more calls
+      for (std::size_t i = 0; i < n; ++i) x[i] = dky_data_[i];
+      return;
+    }
     if (flag == CV_BAD_T) {
       double h_last = 0.0;
       CVodeGetLastStep(mem_.get(), &h_last);
@@ -766,7 +772,7 @@ void CvodeSolver::interpolate(double t, std::span<double> x) {
                             format_time(t_) + "] s: CV_BAD_T (" + std::to_string(flag) + ")");
     }
     check(flag, "CVodeGetDky");
-    src = N_VGetArrayPointer(dky_.get());
+    src = dky_data_;
   }
   std::copy(src, src + n, x.begin());
 }

@@ -240,6 +240,8 @@ class CvodeSolver final : public Solver {
   ContextPtr ctx_;
   VectorPtr y_;    // state at t_
   VectorPtr dky_;  // interpolation target
+  double* y_data_ = nullptr;    // N_VGetArrayPointer(y_), set with it (serial: stable)
+  double* dky_data_ = nullptr;  // N_VGetArrayPointer(dky_)
   VectorPtr ele_;  // estimated local errors
   VectorPtr ewt_;  // error weights
   // Work vectors of jac_trampoline: perturbed state, rhs at it, CVODE's current error weights.

@@ -56,6 +56,10 @@ class Integrator final : public engine::Block {
   engine::Kernel derivative_kernel() const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Only with an x0 input, a reset or limits (otherwise update_major has nothing to do).
+  bool updates_at_major_steps() const override {
+    return opt_.x0_port || opt_.reset.has_value() || limited_;
+  }
 
   engine::Kernel kernel(engine::OutputPort) const override;
  private:
