@@ -533,16 +533,21 @@ struct Simulation::Impl {
     current_block = -1;
     bool finite = true;  // no early exit: the check runs as one vector loop
     for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
-    for (int i = 0; !finite && i < tab.num_x; ++i) {
+    return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
+  }
+
+  /// A non-finite derivative: remember which (for the error message), ask for a retry.
+  [[gnu::noinline, gnu::cold]] int report_nonfinite(double t, const double* xdot) {
+    for (int i = 0; i < tab.num_x; ++i) {
       if (!std::isfinite(xdot[i])) {
         nonfinite_t = t;
         nonfinite_what = "derivative of state '" + cd.state_names[i] + "' is " +
                          (std::isnan(xdot[i]) ? "NaN" : "infinite");
         nonfinite_block = block_of_state(i);
-        return solvers::kCallbackRecoverable;
+        break;
       }
     }
-    return solvers::kCallbackOk;
+    return solvers::kCallbackRecoverable;
   }
 
   int roots(double t, const double* xs, double* gout) {

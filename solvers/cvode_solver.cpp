@@ -749,6 +749,18 @@ std::span<const double> CvodeSolver::state() const {
 }
 
 void CvodeSolver::interpolate(double t, std::span<double> x) {
+  // The path of every output row, kept small; anything else goes to interpolate_rest.
+  if (ready_ && t != t_ && x.size() == static_cast<std::size_t>(system_->num_states)) {
+    const int flag = CVodeGetDky(mem_.get(), t, 0, dky_.get());
+    if (flag == CV_SUCCESS) {
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = dky_data_[i];
+      return;
+    }
+  }
+  interpolate_rest(t, x);
+}
+
+void CvodeSolver::interpolate_rest(double t, std::span<double> x) {
   if (!ready_)
     throw std::logic_error("solver '" + name() + "': interpolate() before initialize()");
   const auto n = static_cast<std::size_t>(system_->num_states);
@@ -759,10 +771,6 @@ void CvodeSolver::interpolate(double t, std::span<double> x) {
   const double* src = y_data_;
   if (t != t_) {
     const int flag = CVodeGetDky(mem_.get(), t, 0, dky_.get());
-    if (flag == CV_SUCCESS) {  // the path of every output row: no more calls
-      for (std::size_t i = 0; i < n; ++i) x[i] = dky_data_[i];
-      return;
-    }
     if (flag == CV_BAD_T) {
       double h_last = 0.0;
       CVodeGetLastStep(mem_.get(), &h_last);

@@ -240,6 +240,8 @@ class CvodeSolver final : public Solver {
   ContextPtr ctx_;
   VectorPtr y_;    // state at t_
   VectorPtr dky_;  // interpolation target
+  /// interpolate() at t == t_, and its errors (out of line: the row path stays small).
+  [[gnu::noinline, gnu::cold]] void interpolate_rest(double t, std::span<double> x);
   double* y_data_ = nullptr;    // N_VGetArrayPointer(y_), set with it (serial: stable)
   double* dky_data_ = nullptr;  // N_VGetArrayPointer(dky_)
   VectorPtr ele_;  // estimated local errors
