@@ -4,6 +4,11 @@
 #include <cstdint>
 #include <cstdio>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define BLOCKSIM_SHA_NI 1
+#endif
+
 namespace engine {
 
 namespace {
@@ -60,15 +65,66 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* p) {
   h[7] += k;
 }
 
-}  // namespace
+void compress_portable(std::array<std::uint32_t, 8>& h, const unsigned char* p,
+                       std::size_t blocks) {
+  for (std::size_t b = 0; b < blocks; ++b) compress(h, p + 64 * b);
+}
 
-std::string sha256_hex(std::string_view data) {
+#if BLOCKSIM_SHA_NI
+// The same `blocks` 64-byte blocks with the SHA extensions (SHA-NI: sha256rnds2, sha256msg1,
+// sha256msg2): four rounds per pair of rnds2, the message schedule four words at a time. The
+// state lives as ABEF / CDGH in two registers, as the instructions want it.
+__attribute__((target("sha,sse4.1"))) void compress_sha_ni(std::array<std::uint32_t, 8>& h,
+                                                           const unsigned char* p,
+                                                           std::size_t blocks) {
+  const __m128i kSwap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[0]));     // DCBA
+  __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[4]));  // HGFE
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);                                         // CDAB
+  state1 = _mm_shuffle_epi32(state1, 0x1B);                                   // EFGH
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);                           // ABEF
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);                                // CDGH
+  for (std::size_t b = 0; b < blocks; ++b, p += 64) {
+    const __m128i abef = state0, cdgh = state1;
+    __m128i w[4];  // the last four groups of four schedule words, group g in w[g % 4]
+    for (int g = 0; g < 16; ++g) {
+      __m128i m;
+      if (g < 4) {
+        m = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * g)),
+                             kSwap);  // big-endian words
+      } else {
+        // W[t] = s1(W[t-2]) + W[t-7] + s0(W[t-15]) + W[t-16], four t at a time.
+        m = _mm_sha256msg1_epu32(w[g & 3], w[(g + 1) & 3]);
+        m = _mm_add_epi32(m, _mm_alignr_epi8(w[(g + 3) & 3], w[(g + 2) & 3], 4));
+        m = _mm_sha256msg2_epu32(m, w[(g + 3) & 3]);
+      }
+      w[g & 3] = m;
+      __m128i wk = _mm_add_epi32(m, _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kK[4 * g])));
+      state1 = _mm_sha256rnds2_epu32(state1, state0, wk);
+      wk = _mm_shuffle_epi32(wk, 0x0E);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, wk);
+    }
+    state0 = _mm_add_epi32(state0, abef);
+    state1 = _mm_add_epi32(state1, cdgh);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);        // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);     // DCHG
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);  // DCBA
+  state1 = _mm_alignr_epi8(state1, tmp, 8);     // HGFE
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[4]), state1);
+}
+#endif
+
+using CompressFn = void (*)(std::array<std::uint32_t, 8>&, const unsigned char*, std::size_t);
+
+std::string digest(std::string_view data, CompressFn compress_blocks) {
   std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   const auto* p = reinterpret_cast<const unsigned char*>(data.data());
   const std::size_t n = data.size();
-  std::size_t i = 0;
-  for (; i + 64 <= n; i += 64) compress(h, p + i);
+  const std::size_t i = n / 64 * 64;
+  compress_blocks(h, p, n / 64);
   // Padding: 0x80, zeros, then the message length in bits, big-endian (5.1.1).
   unsigned char tail[128] = {};
   const std::size_t rest = n - i;
@@ -78,10 +134,36 @@ std::string sha256_hex(std::string_view data) {
   const std::uint64_t bits = static_cast<std::uint64_t>(n) * 8;
   for (int j = 0; j < 8; ++j)
     tail[blocks * 64 - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
-  for (std::size_t b = 0; b < blocks; ++b) compress(h, tail + 64 * b);
+  compress_blocks(h, tail, blocks);
   char out[65];
   for (int j = 0; j < 8; ++j) std::snprintf(out + 8 * j, 9, "%08x", h[j]);
   return std::string(out, 64);
+}
+
+}  // namespace
+
+bool sha256_has_sha_ni() {
+#if BLOCKSIM_SHA_NI
+  return __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+#else
+  return false;
+#endif
+}
+
+std::string sha256_hex_portable(std::string_view data) {
+  return digest(data, compress_portable);
+}
+
+std::string sha256_hex_sha_ni(std::string_view data) {
+#if BLOCKSIM_SHA_NI
+  if (sha256_has_sha_ni())
+    return digest(data, compress_sha_ni);
+#endif
+  return digest(data, compress_portable);
+}
+
+std::string sha256_hex(std::string_view data) {
+  return sha256_hex_sha_ni(data);
 }
 
 }  // namespace engine

@@ -1,14 +1,17 @@
 // Parameters by dotted path (engine/parameters.h), the re-initialisation fast path
 // (engine/reinit.h), SHA-256 (engine/sha256.h) and state logging.
 
+#include "engine/parameters.h"
+
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <doctest/doctest.h>
 
 #include "engine/compile.h"
 #include "engine/errors.h"
-#include "engine/parameters.h"
 #include "engine/reinit.h"
 #include "engine/sha256.h"
 #include "engine/simulation.h"
@@ -78,6 +81,33 @@ TEST_CASE("SHA-256: the FIPS 180-2 test vectors") {
         "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
   CHECK(engine::sha256_hex(std::string(56, 'a')) ==
         "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
+}
+
+TEST_CASE("SHA-256: the SHA-NI code gives the portable code's digest") {
+  // The known answers through both paths, then pseudo-random texts of every length near the
+  // block and padding boundaries and a long one (a wrong schedule word or state order in either
+  // path changes every digest).
+  for (const std::string& s : {std::string(), std::string("abc"), std::string(1000000, 'a')})
+    CHECK(engine::sha256_hex_sha_ni(s) == engine::sha256_hex_portable(s));
+  CHECK(engine::sha256_hex_sha_ni("abc") ==
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  std::uint64_t x = 0x9e3779b97f4a7c15ull;
+  auto next = [&x] {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    return static_cast<char>(x >> 24);
+  };
+  std::string text;
+  for (int i = 0; i < 3 * 1000 * 1000 + 17; ++i) text += next();
+  CHECK(engine::sha256_hex_sha_ni(text) == engine::sha256_hex_portable(text));
+  CHECK(engine::sha256_hex(text) == engine::sha256_hex_portable(text));
+  for (std::size_t n = 0; n <= 200; ++n) {
+    const std::string_view s(text.data() + n, n);
+    CHECK(engine::sha256_hex_sha_ni(s) == engine::sha256_hex_portable(s));
+  }
+  const std::string used = engine::sha256_has_sha_ni() ? "SHA-NI: used" : "SHA-NI: not on this CPU";
+  MESSAGE(used);
 }
 
 TEST_CASE("parameters: every param and block attribute has a dotted path, a value and a site") {
