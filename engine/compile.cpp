@@ -8,7 +8,9 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/strong_components.hpp>
 
+#include "engine/huge_pages.h"
 #include "engine/layout.h"
+#include "engine/parameters.h"
 #include "engine/registry.h"
 #include "engine/text.h"
 
@@ -959,6 +961,11 @@ std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> di
 std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> diagram,
                                                const std::vector<LogRequest>& extra_logs) {
   ENGINE_DEMAND(diagram != nullptr);
+  // About 150-350 heap bytes per block (bench/bench_scaling): a large compile fills THP-advised
+  // memory (engine/huge_pages.h).
+  const std::size_t blocks = diagram->parameters != nullptr ? diagram->parameters->blocks().size()
+                                                            : diagram->blocks().size();
+  const HugeHeap heap(400 * blocks);
   Compiler c(std::move(diagram));
   return c.run(extra_logs);
 }

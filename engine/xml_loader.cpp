@@ -14,6 +14,7 @@
 
 #include "engine/attributes.h"
 #include "engine/expression.h"
+#include "engine/huge_pages.h"
 #include "engine/parameters.h"
 #include "engine/sha256.h"
 #include "engine/text.h"
@@ -1027,13 +1028,27 @@ class Loader {
 
 }  // namespace
 
+namespace {
+
+// What loading `text` allocates on the heap, roughly: 9-14 bytes per byte of XML (measured on
+// bench/bench_scaling's diagrams), so that a large load fills THP-advised memory
+// (engine/huge_pages.h).
+std::size_t load_heap_estimate(const std::string& text) {
+  return 24 * text.size();
+}
+
+}  // namespace
+
 std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
                                       const LoadOptions& options) {
-  return Loader(registry, options).load_top(read_diagram_file(path, SourceLoc{}), path);
+  std::string text = read_diagram_file(path, SourceLoc{});
+  const HugeHeap heap(load_heap_estimate(text));
+  return Loader(registry, options).load_top(std::move(text), path);
 }
 
 std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,
                                            const Registry& registry, const LoadOptions& options) {
+  const HugeHeap heap(load_heap_estimate(text));
   return Loader(registry, options).load_top(text, path);
 }
 
