@@ -22,10 +22,15 @@
 ///   2. malloc ceil(bytes / 30 MiB) such pieces (the heap grows by brk; only their headers are
 ///      written), madvise the range MADV_HUGEPAGE (2 MiB-aligned interior);
 ///   3. shrink the last piece to a 4 KiB fence with realloc (in place; the rest joins the top of
-///      the heap) and free the others: one free chunk below the fence that malloc then carves
-///      the load's objects from, so they land in huge pages;
-///   4. at the end of the scope free the fence: the unused rest joins the top of the heap and
-///      glibc trims it (returns it to the kernel) as it would any free memory there.
+///      the heap), the first to its head below its first 2 MiB boundary (not advised), and free
+///      the others: one free chunk between head and fence that malloc then carves the load's
+///      objects from, so they land in huge pages;
+///   4. at the end of the scope free the fence and the head: the unused rest joins the top of
+///      the heap and glibc trims it (returns it to the kernel) as it would any free memory there.
+/// Measured on the 2-core VM (bench/bench_scaling, 100k blocks): page faults of a chain load
+/// 45k -> 8.7k, load CPU time 5-20 % less. The memory itself is still touched once (zeroing
+/// fresh pages stays the largest kernel cost), so fewer bytes per block remain the other lever.
+/// The thresholds glibc is left with are those it sets itself after freeing a 30 MiB block.
 /// Only mallopt-free calls (malloc, realloc, free, madvise) are made, so no allocator setting
 /// is changed for good (a mallopt of M_TOP_PAD, M_TRIM_THRESHOLD or M_MMAP_THRESHOLD would
 /// switch glibc's dynamic thresholds off for the rest of the process, and they cannot be
