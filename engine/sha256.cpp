@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
 #include <immintrin.h>
 #define BLOCKSIM_SHA_NI 1
 #endif
@@ -144,7 +145,14 @@ std::string digest(std::string_view data, CompressFn compress_blocks) {
 
 bool sha256_has_sha_ni() {
 #if BLOCKSIM_SHA_NI
-  return __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+  // CPUID directly (clang's __builtin_cpu_supports does not know "sha"): leaf 1 ECX bit 19
+  // is SSE4.1, leaf 7 sub-leaf 0 EBX bit 29 is the SHA extensions.
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 19)))
+    return false;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d))
+    return false;
+  return (b & (1u << 29)) != 0;
 #else
   return false;
 #endif
