@@ -3,7 +3,8 @@
 // logic, "?:", powers muparser fuses and powers it does not, one- to five-argument and
 // variable-argument functions, comma-separated results) are evaluated by muparser itself and
 // by the tape, at random points including zeros, negatives and huge values; every result is
-// compared bit for bit (memcmp: NaN payloads and signed zeros count). Then the Fcn block:
+// compared bit for bit (memcmp: signed zeros count; any two NaNs are equal, see same_value).
+// Then the Fcn block:
 // the tape is what it runs, its logged output equals muparser's evaluation of the logged
 // inputs, and an expression that is not a tape still runs (on the parser).
 
@@ -85,6 +86,13 @@ bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
+// Equal bits, except that any two NaNs are equal: which NaN a + b returns when both are NaN
+// (its sign and payload) is not fixed by C++, since a compiler may commute the operands (clang
+// does, GCC and Debian's muparser build do not), and the CSV writes every NaN as "nan".
+bool same_value(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || same_bits(a, b);
+}
+
 }  // namespace
 
 TEST_CASE("ExprTape equals muparser to the last bit on random expressions and points") {
@@ -127,7 +135,7 @@ TEST_CASE("ExprTape equals muparser to the last bit on random expressions and po
       for (int r = 0; r < m; ++r) {
         ++results;
         INFO("expr: " << text << "  u = " << vars[0] << ", " << vars[1] << ", " << vars[2]);
-        CHECK(same_bits(got[r], want[r]));
+        CHECK(same_value(got[r], want[r]));
       }
     }
   }
