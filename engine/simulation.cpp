@@ -669,7 +669,7 @@ struct Simulation::Impl {
       }
     }
     // Log at this time if it is an output time (after the hit outputs).
-    if (out_k <= out_k_max && out_time(out_k) == rs.t) {
+    if (row_now) {  // out_k and rs.t are unchanged since
       write_row(rs.t);
       ++out_k;
     }
