@@ -11,13 +11,13 @@ bool Feedthrough::contains(InputPort p) const {
   return all_ || std::find(ports_.begin(), ports_.end(), p) != ports_.end();
 }
 
-int Block::input_index(const std::string& name) const {
+int Block::input_index(std::string_view name) const {
   for (std::size_t i = 0; i < inputs_.size(); ++i)
     if (inputs_[i].name == name) return static_cast<int>(i);
   return -1;
 }
 
-int Block::output_index(const std::string& name) const {
+int Block::output_index(std::string_view name) const {
   for (std::size_t i = 0; i < outputs_.size(); ++i)
     if (outputs_[i].name == name) return static_cast<int>(i);
   return -1;

@@ -28,14 +28,16 @@
 /// Sizes may be inherited: a port declared `Shape::inherited()` gets its shape at compile time
 /// from its connection, and `infer_sizes()` derives the remaining ones.
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/kernel.h"
 #include "engine/sample_time.h"
@@ -199,8 +201,8 @@ class Block {
   const std::vector<CacheDecl>& caches() const { return caches_; }
 
   /// Port lookup by name; -1 when absent.
-  int input_index(const std::string& name) const;
-  int output_index(const std::string& name) const;
+  int input_index(std::string_view name) const;
+  int output_index(std::string_view name) const;
 
   // ---- behaviour, overridden as needed; all default to "nothing to do" -------------------
 

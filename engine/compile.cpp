@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <boost/graph/compressed_sparse_row_graph.hpp>
@@ -37,18 +38,18 @@ struct Scope {
   std::map<std::string, std::unique_ptr<Scope>> children;
   std::vector<Scope*> child_at;  ///< the same, by position in diagram->subsystems()
   /// Inport bindings, set by the parent's connections: name -> (connection in parent).
-  std::map<std::string, const Connection*> bindings;
-  std::map<std::string, Src> resolved;                    ///< memo of resolved inports
-  std::set<std::string> resolving;                        ///< cycle guard
+  std::map<std::string, const Connection*, std::less<>> bindings;
+  std::map<std::string, Src, std::less<>> resolved;  ///< memo of resolved inports
+  std::set<std::string, std::less<>> resolving;      ///< cycle guard
 
   std::string qualified(const std::string& local) const { return prefix + local; }
   /// The child scope of subsystem `id` (a hashed look-up), null if there is none.
-  Scope* child(const std::string& id) const {
+  Scope* child(std::string_view id) const {
     const int i = diagram->find_subsystem_index(id);
     return i < 0 ? nullptr : child_at[i];
   }
   /// Flat index of the block with local id `local`, -1 if there is none.
-  int block(const std::string& local) const {
+  int block(std::string_view local) const {
     const int i = diagram->find_block_index(local);
     return i < 0 ? -1 : first_block + i;
   }
@@ -66,14 +67,30 @@ struct Scope {
   }
 };
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  parts.reserve(static_cast<std::size_t>(std::count(s.begin(), s.end(), sep)) + 1);
+/// An address split at its dots, without copying: the first two parts ("" when there are
+/// fewer), how many parts there are and whether any is empty ("a..b", ".a", "a.").
+struct Parts {
+  std::string_view first, second;
+  std::size_t count = 0;
+  bool any_empty = false;
+};
+
+Parts split_address(std::string_view s) {
+  Parts p;
   std::size_t b = 0;
-  for (std::size_t e = s.find(sep); e != std::string::npos; b = e + 1, e = s.find(sep, b))
-    parts.emplace_back(s, b, e - b);
-  parts.emplace_back(s, b);
-  return parts;
+  for (;;) {
+    const std::size_t e = s.find('.', b);
+    const std::string_view part = s.substr(b, e == std::string_view::npos ? e : e - b);
+    if (p.count == 0)
+      p.first = part;
+    if (p.count == 1)
+      p.second = part;
+    ++p.count;
+    p.any_empty = p.any_empty || part.empty();
+    if (e == std::string_view::npos)
+      return p;
+    b = e + 1;
+  }
 }
 
 using text::join;
@@ -101,8 +118,7 @@ class Compiler {
  private:
   // ---- flattening and resolution -------------------------------------------------------
   void flatten(Scope& scope);
-  Src resolve_source(Scope& scope, const std::string& address, const SourceLoc& loc,
-                     int depth = 0);
+  Src resolve_source(Scope& scope, std::string_view address, const SourceLoc& loc, int depth = 0);
   void connect_all(Scope& scope);
   void error(const SourceLoc& loc, std::string message, std::string hint = "",
              int block = -1, std::string port = "");
@@ -147,11 +163,23 @@ class Compiler {
   std::unique_ptr<Scope> root_;
   std::vector<Flat> flat_;
   std::vector<FlatEdge> edges_;
-  /// Per block, per input: index into edges_, -1 (not connected) or kUnresolved (connected, but
-  /// its source did not resolve and was reported).
-  std::vector<std::vector<int>> driver_;
+  // Per-port tables, flat (one array each, no allocation per block): the ports of block b are
+  // [in_base_[b], in_base_[b + 1]) and [out_base_[b], out_base_[b + 1]).
+  std::vector<int> in_base_, out_base_;
+  /// Per input: index into edges_, -1 (not connected) or kUnresolved (connected, but its source
+  /// did not resolve and was reported).
+  std::vector<int> driver_;
   static constexpr int kUnresolved = -2;
-  std::vector<std::vector<Shape>> in_shape_, out_shape_;
+  std::vector<Shape> in_shape_, out_shape_;
+  int& driver(int b, int k) { return driver_[in_base_[b] + k]; }
+  Shape& in_shape(int b, int k) { return in_shape_[in_base_[b] + k]; }
+  Shape& out_shape(int b, int k) { return out_shape_[out_base_[b] + k]; }
+  std::span<Shape> ins(int b) {
+    return {in_shape_.data() + in_base_[b], in_shape_.data() + in_base_[b + 1]};
+  }
+  std::span<Shape> outs(int b) {
+    return {out_shape_.data() + out_base_[b], out_shape_.data() + out_base_[b + 1]};
+  }
   std::vector<Diagnostic> problems_;
   bool resolve_limit_reported_ = false;
   std::shared_ptr<CompiledDiagram> out_ = std::make_shared<CompiledDiagram>();
@@ -194,21 +222,22 @@ void Compiler::flatten(Scope& scope) {
 // ports): each turn resolves `address` in `scope` or, when it names an inport, the inport
 // `name`; following an outport or a child's address is a tail step, and an inport being
 // resolved waits in `pending` for the source its binding resolves to.
-Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
-                             const SourceLoc& loc_in, int depth) {
+Src Compiler::resolve_source(Scope& scope_in, std::string_view address_in, const SourceLoc& loc_in,
+                             int depth) {
   struct Pending {
     Scope* scope;
     std::string name;
   };
   std::vector<Pending> pending;  // inports in resolution, outermost first
   Scope* scope = &scope_in;
-  std::string address = address_in;
+  // A view into text the diagrams own (a connection's or outport's `from`), never a copy.
+  std::string_view address = address_in;
   const SourceLoc* loc = &loc_in;
   bool inport = false;  // this turn resolves the inport `address` of `scope`
   Src result;
   for (;;) {
     if (inport) {
-      const std::string& name = address;
+      const std::string_view name = address;
       if (auto it = scope->resolved.find(name); it != scope->resolved.end()) {
         result = it->second;
         break;
@@ -216,20 +245,22 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
       if (!scope->diagram->find_inport(name)) break;
       auto b = scope->bindings.find(name);
       if (b == scope->bindings.end()) {
+        const std::string n(name);
         error(scope->parent ? scope->loc : *loc,
-              "inport '" + name + "' of " + scope->label() + " is not connected",
-              "connect a signal to '" + scope->prefix + name + "' in the enclosing diagram");
-        scope->resolved[name] = {};
+              "inport '" + n + "' of " + scope->label() + " is not connected",
+              "connect a signal to '" + scope->prefix + n + "' in the enclosing diagram");
+        scope->resolved[n] = {};
         break;
       }
       if (scope->resolving.count(name)) {
-        error(b->second->loc, "inport '" + scope->prefix + name +
-                                  "' is driven, through its subsystem, by itself",
+        error(b->second->loc,
+              "inport '" + scope->prefix + std::string(name) +
+                  "' is driven, through its subsystem, by itself",
               "a subsystem output that passes an input straight through cannot drive that input");
         break;
       }
-      scope->resolving.insert(name);
-      pending.push_back({scope, name});
+      scope->resolving.emplace(name);
+      pending.push_back({scope, std::string(name)});
       loc = &b->second->loc;
       address = b->second->from;
       scope = scope->parent;
@@ -245,12 +276,12 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
       resolve_limit_reported_ = true;
       break;
     }
-    const std::vector<std::string> parts = split(address, '.');
-    if (std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
-      error(*loc, "malformed address '" + address + "'", "write 'block.port'");
+    const Parts parts = split_address(address);
+    if (parts.any_empty) {
+      error(*loc, "malformed address '" + std::string(address) + "'", "write 'block.port'");
       break;
     }
-    if (parts.size() == 1) {
+    if (parts.count == 1) {
       if (scope->diagram->find_inport(address)) {
         inport = true;
         continue;
@@ -259,27 +290,32 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
       for (const auto& in : scope->diagram->inports()) names.push_back(in.name);
       std::string hint = "a source is 'block.port'";
       if (!names.empty()) hint += ", or one of the inports: " + join(names);
-      error(*loc, "'" + address + "' is neither 'block.port' nor an inport of " + scope->label(),
+      error(*loc,
+            "'" + std::string(address) + "' is neither 'block.port' nor an inport of " +
+                scope->label(),
             hint);
       break;
     }
-    const std::string& head = parts[0];
+    const std::string_view head = parts.first;
     if (const int b = scope->block(head); b >= 0) {
       const Block& blk = *flat_[b].block;
-      if (parts.size() > 2) {
-        error(*loc, "'" + address + "': '" + head + "' is a block, not a subsystem");
+      if (parts.count > 2) {
+        error(*loc, "'" + std::string(address) + "': '" + std::string(head) +
+                        "' is a block, not a subsystem");
         break;
       }
-      const int k = blk.output_index(parts[1]);
+      const int k = blk.output_index(parts.second);
       if (k < 0) {
+        const std::string port(parts.second);
         std::vector<std::string> outs;
         for (const auto& o : blk.outputs()) outs.push_back(o.name);
         std::string hint;
-        if (std::string c = closest(parts[1], outs); !c.empty())
+        if (std::string c = closest(port, outs); !c.empty())
           hint = "did you mean '" + c + "'?";
-        std::string msg = "unknown output port '" + parts[1] + "' of " + describe_block(b);
+        std::string msg = "unknown output port '" + port + "' of " + describe_block(b);
         msg += outs.empty() ? " (it has no outputs)" : " (outputs: " + join(outs) + ")";
-        if (blk.input_index(parts[1]) >= 0) msg += "; '" + parts[1] + "' is an input";
+        if (blk.input_index(port) >= 0)
+          msg += "; '" + port + "' is an input";
         error(*loc, msg, hint);
         break;
       }
@@ -288,17 +324,17 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
     }
     if (Scope* found = scope->child(head)) {
       Scope& child = *found;
-      if (parts.size() == 2) {
-        if (const Outport* op = child.diagram->find_outport(parts[1])) {
+      if (parts.count == 2) {
+        if (const Outport* op = child.diagram->find_outport(parts.second)) {
           scope = &child;
           address = op->from;
           loc = &op->loc;
           ++depth;
           continue;
         }
-        if (child.diagram->find_inport(parts[1])) {
+        if (child.diagram->find_inport(parts.second)) {
           scope = &child;
-          address = parts[1];
+          address = parts.second;
           ++depth;
           inport = true;
           continue;
@@ -306,7 +342,7 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
         std::vector<std::string> outs;
         for (const auto& o : child.diagram->outports()) outs.push_back(o.name);
         error(*loc, "subsystem '" + child.prefix.substr(0, child.prefix.size() - 1) +
-                        "' has no outport '" + parts[1] + "'" +
+                        "' has no outport '" + std::string(parts.second) + "'" +
                         (outs.empty() ? "" : " (outports: " + join(outs) + ")"));
         break;
       }
@@ -317,9 +353,11 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
     }
     const std::vector<std::string> names = scope->local_names();
     std::string hint;
-    if (std::string c = closest(head, names); !c.empty()) hint = "did you mean '" + c + "'?";
-    error(*loc, "unknown block or subsystem '" + head + "' in " + scope->label() +
-                    " (address '" + address + "')",
+    if (std::string c = closest(std::string(head), names); !c.empty())
+      hint = "did you mean '" + c + "'?";
+    error(*loc,
+          "unknown block or subsystem '" + std::string(head) + "' in " + scope->label() +
+              " (address '" + std::string(address) + "')",
           hint);
     break;
   }
@@ -334,76 +372,86 @@ Src Compiler::resolve_source(Scope& scope_in, const std::string& address_in,
 void Compiler::connect_all(Scope& scope) {
   // Subsystem inport bindings first (destinations "sub.in").
   for (const Connection& c : scope.diagram->connections()) {
-    const std::vector<std::string> to = split(c.to, '.');
-    if (to.size() == 2 && scope.child(to[0])) {
-      Scope& child = *scope.child(to[0]);
-      if (!child.diagram->find_inport(to[1])) {
+    const Parts to = split_address(c.to);
+    if (to.count != 2)
+      continue;
+    if (Scope* found = scope.child(to.first)) {
+      Scope& child = *found;
+      if (!child.diagram->find_inport(to.second)) {
         std::vector<std::string> ins;
         for (const auto& i : child.diagram->inports()) ins.push_back(i.name);
-        error(c.loc, "subsystem '" + to[0] + "' has no inport '" + to[1] + "'" +
+        error(c.loc, "subsystem '" + std::string(to.first) + "' has no inport '" +
+                         std::string(to.second) + "'" +
                          (ins.empty() ? "" : " (inports: " + join(ins) + ")"));
         continue;
       }
-      if (auto prev = child.bindings.find(to[1]); prev != child.bindings.end()) {
+      if (auto prev = child.bindings.find(to.second); prev != child.bindings.end()) {
         error(c.loc, "inport '" + c.to + "' is driven twice: by '" + prev->second->from +
                          "' (" + prev->second->loc.str() + ") and by '" + c.from + "'",
               "an input has exactly one source; remove one of the connections");
         continue;
       }
-      child.bindings[to[1]] = &c;
+      child.bindings.emplace(to.second, &c);
     }
   }
   for (auto& [_, child] : scope.children) connect_all(*child);
   // Block inputs of this scope.
   for (const Connection& c : scope.diagram->connections()) {
-    const std::vector<std::string> to = split(c.to, '.');
-    if (to.size() == 2 && scope.child(to[0]))
+    const Parts to = split_address(c.to);
+    if (to.count == 2 && scope.child(to.first))
       continue;                                                                 // handled above
     auto text = [&c] { return "connect '" + c.from + "' -> '" + c.to + "'"; };  // for messages
-    if (to.size() != 2 || to[0].empty() || to[1].empty()) {
+    if (to.count != 2 || to.first.empty() || to.second.empty()) {
       std::string hint = "a destination is 'block.port' or 'subsystem.inport'";
-      if (to.size() > 2 && scope.child(to[0]))
+      if (to.count > 2 && scope.child(to.first))
         hint = "connections drive ports of their own level; declare an <inport> in subsystem '" +
-               to[0] + "' and connect to '" + to[0] + ".<inport>'";
+               std::string(to.first) + "' and connect to '" + std::string(to.first) + ".<inport>'";
       error(c.loc, text() + ": malformed destination '" + c.to + "'", hint);
       continue;
     }
-    const int b = scope.block(to[0]);
+    const int b = scope.block(to.first);
     if (b < 0) {
+      const std::string name(to.first);
       const std::vector<std::string> names = scope.local_names();
       std::string hint;
-      if (std::string cl = closest(to[0], names); !cl.empty()) hint = "did you mean '" + cl + "'?";
-      error(c.loc, text() + ": unknown block '" + to[0] + "' in " + scope.label(), hint);
+      if (std::string cl = closest(name, names); !cl.empty())
+        hint = "did you mean '" + cl + "'?";
+      error(c.loc, text() + ": unknown block '" + name + "' in " + scope.label(), hint);
       continue;
     }
     const Block& blk = *flat_[b].block;
-    const int k = blk.input_index(to[1]);
+    const int k = blk.input_index(to.second);
     if (k < 0) {
+      const std::string port(to.second);
       std::vector<std::string> ins;
       for (const auto& i : blk.inputs()) ins.push_back(i.name);
-      std::string msg = text() + ": unknown input port '" + to[1] + "' of " + describe_block(b);
+      std::string msg = text() + ": unknown input port '" + port + "' of " + describe_block(b);
       msg += ins.empty() ? " (it has no inputs)" : " (inputs: " + join(ins) + ")";
-      if (blk.output_index(to[1]) >= 0) msg += "; '" + to[1] + "' is an output";
+      if (blk.output_index(port) >= 0)
+        msg += "; '" + port + "' is an output";
       std::string hint;
-      if (std::string cl = closest(to[1], ins); !cl.empty()) hint = "did you mean '" + cl + "'?";
-      error(c.loc, msg, hint, -1, to[1]);
+      if (std::string cl = closest(port, ins); !cl.empty())
+        hint = "did you mean '" + cl + "'?";
+      error(c.loc, msg, hint, -1, port);
       continue;
     }
     const Src src = resolve_source(scope, c.from, c.loc);
     if (!src.ok()) {
-      driver_[b][k] = kUnresolved;  // reported already: not "not connected" as well
+      driver(b, k) = kUnresolved;  // reported already: not "not connected" as well
       continue;
     }
-    if (driver_[b][k] >= 0) {
-      const FlatEdge& prev = edges_[driver_[b][k]];
-      error(c.loc, "input '" + to[1] + "' of " + describe_block(b) + " is driven twice: by '" +
-                       port_name(prev.src.block, prev.src.output, true) + "' (" +
-                       prev.loc().str() + ") and by '" +
-                       port_name(src.block, src.output, true) + "'",
-            "an input has exactly one source; remove one of the connections", -1, to[1]);
+    if (driver(b, k) >= 0) {
+      const FlatEdge& prev = edges_[driver(b, k)];
+      error(c.loc,
+            "input '" + std::string(to.second) + "' of " + describe_block(b) +
+                " is driven twice: by '" + port_name(prev.src.block, prev.src.output, true) +
+                "' (" + prev.loc().str() + ") and by '" + port_name(src.block, src.output, true) +
+                "'",
+            "an input has exactly one source; remove one of the connections", -1,
+            std::string(to.second));
       continue;
     }
-    driver_[b][k] = static_cast<int>(edges_.size());
+    driver(b, k) = static_cast<int>(edges_.size());
     edges_.push_back({src, b, k, &c});
   }
   // Outports must resolve even when nobody uses them (a typo there is still a typo).
@@ -416,7 +464,7 @@ void Compiler::check_unconnected() {
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
     const Block& blk = *flat_[b].block;
     for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
-      if (driver_[b][k] == -1) {
+      if (driver(b, k) == -1) {
         error(*flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
               "every input needs a source; connect '" + port_name(b, k, false) + "'", b,
               blk.inputs()[k].name);
@@ -439,14 +487,15 @@ void Compiler::check_unconnected() {
 // to known), so the whole inference is linear in ports + connections, whatever the depth.
 void Compiler::infer_shapes() {
   const int nb = static_cast<int>(flat_.size());
-  in_shape_.resize(nb);
-  out_shape_.resize(nb);
-  std::vector<int> out_base(nb + 1, 0);  // flat index of (block, output): out_base[b] + k
+  in_shape_.clear();
+  out_shape_.clear();
+  in_shape_.reserve(driver_.size());
+  out_shape_.reserve(out_base_[nb]);
   for (int b = 0; b < nb; ++b) {
-    for (const auto& i : flat_[b].block->inputs()) in_shape_[b].push_back(i.shape);
-    for (const auto& o : flat_[b].block->outputs()) out_shape_[b].push_back(o.shape);
-    out_base[b + 1] = out_base[b] + static_cast<int>(out_shape_[b].size());
+    for (const auto& i : flat_[b].block->inputs()) in_shape_.push_back(i.shape);
+    for (const auto& o : flat_[b].block->outputs()) out_shape_.push_back(o.shape);
   }
+  const std::vector<int>& out_base = out_base_;  // flat index of (block, output): out_base[b] + k
   // Connections leaving each output (compressed rows, in connection order).
   std::vector<int> fanout_begin(out_base[nb] + 1, 0), fanout(edges_.size());
   for (const FlatEdge& e : edges_) ++fanout_begin[out_base[e.src.block] + e.src.output + 1];
@@ -474,8 +523,8 @@ void Compiler::infer_shapes() {
     blocks_now.swap(next_blocks);  // queued for this round already
     for (int e : pending_edges) {
       const FlatEdge& fe = edges_[e];
-      const Shape s = out_shape_[fe.src.block][fe.src.output];
-      Shape& d = in_shape_[fe.dst_block][fe.dst_input];
+      const Shape s = out_shape(fe.src.block, fe.src.output);
+      Shape& d = in_shape(fe.dst_block, fe.dst_input);
       if (s.known() && !d.known()) {
         d = s;
         changed = true;
@@ -484,10 +533,10 @@ void Compiler::infer_shapes() {
     }
     pending_edges.clear();
     for (int b : blocks_now) {
-      std::vector<Shape>& outs = out_shape_[b];
+      const std::span<Shape> outs = this->outs(b);
       was_known.resize(outs.size());
       for (std::size_t k = 0; k < outs.size(); ++k) was_known[k] = outs[k].known();
-      SizeContext ctx(*flat_[b].block, in_shape_[b], outs, final_pass);
+      SizeContext ctx(*flat_[b].block, ins(b), outs, final_pass);
       flat_[b].block->infer_sizes(ctx);
       if (!ctx.changed()) continue;
       changed = true;
@@ -517,14 +566,14 @@ void Compiler::infer_shapes() {
   while (run_round(true) && ++n < limit) {
   }
   for (int b = 0; b < nb; ++b) {  // one last round reports the blocks' own size errors
-    SizeContext ctx(*flat_[b].block, in_shape_[b], out_shape_[b], true);
+    SizeContext ctx(*flat_[b].block, ins(b), outs(b), true);
     flat_[b].block->infer_sizes(ctx);
     for (const auto& m : ctx.errors()) error(*flat_[b].loc, m, "", b);
   }
 
   for (const FlatEdge& e : edges_) {
-    const Shape s = out_shape_[e.src.block][e.src.output];
-    const Shape d = in_shape_[e.dst_block][e.dst_input];
+    const Shape s = out_shape(e.src.block, e.src.output);
+    const Shape d = in_shape(e.dst_block, e.dst_input);
     if (s.known() && d.known() && !(s == d)) {
       const std::string in_name = flat_[e.dst_block].block->inputs()[e.dst_input].name;
       error(e.loc(),
@@ -537,12 +586,12 @@ void Compiler::infer_shapes() {
   for (int b = 0; b < nb; ++b) {
     const Block& blk = *flat_[b].block;
     for (int k = 0; k < static_cast<int>(blk.outputs().size()); ++k) {
-      if (!out_shape_[b][k].known())
+      if (!out_shape(b, k).known())
         error(*flat_[b].loc, "cannot infer the size of output '" + blk.outputs()[k].name + "'",
               "connect its inputs, or give the size through the block's parameters", b);
     }
     for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
-      if (!in_shape_[b][k].known() && driver_[b][k] >= 0)
+      if (!in_shape(b, k).known() && driver(b, k) >= 0)
         error(*flat_[b].loc, "cannot infer the size of input '" + blk.inputs()[k].name + "'", "",
               b);
     }
@@ -553,11 +602,7 @@ void Compiler::layout() {
   EvalTables& t = out_->tables;
   const int nb = static_cast<int>(flat_.size());
   t.blocks.resize(nb);
-  std::size_t num_in = 0, num_out = 0;
-  for (int b = 0; b < nb; ++b) {
-    num_in += in_shape_[b].size();
-    num_out += out_shape_[b].size();
-  }
+  const std::size_t num_in = in_shape_.size(), num_out = out_shape_.size();
   t.input_offset.reserve(num_in);
   t.input_shape.reserve(num_in);
   t.output_offset.reserve(num_out);
@@ -570,7 +615,7 @@ void Compiler::layout() {
     L.id = flat_[b].qid;
     L.loc = *flat_[b].loc;
     L.output_begin = static_cast<int>(t.output_offset.size());
-    for (const Shape& s : out_shape_[b]) {
+    for (const Shape& s : outs(b)) {
       t.output_offset.push_back(t.num_signals);
       t.output_shape.push_back(s);
       t.num_signals += std::max(0, s.size());
@@ -579,15 +624,15 @@ void Compiler::layout() {
   for (int b = 0; b < nb; ++b) {
     BlockLayout& L = t.blocks[b];
     L.input_begin = static_cast<int>(t.input_offset.size());
-    for (int k = 0; k < static_cast<int>(in_shape_[b].size()); ++k) {
-      const int e = driver_[b][k];
+    for (int k = 0; k < in_base_[b + 1] - in_base_[b]; ++k) {
+      const int e = driver(b, k);
       int offset = 0;
       if (e >= 0) {
         const BlockLayout& S = t.blocks[edges_[e].src.block];
         offset = t.output_offset[S.output_begin + edges_[e].src.output];
       }
       t.input_offset.push_back(offset);
-      t.input_shape.push_back(in_shape_[b][k]);
+      t.input_shape.push_back(in_shape(b, k));
     }
   }
   // States, memory and zero crossings.
@@ -595,8 +640,7 @@ void Compiler::layout() {
   for (int b = 0; b < nb; ++b) {
     BlockLayout& L = t.blocks[b];
     std::vector<std::string> errors;
-    detail::place_slots(t, L, *flat_[b].block, in_shape_[b], out_shape_[b], flat_[b].qid, init,
-                        errors);
+    detail::place_slots(t, L, *flat_[b].block, ins(b), outs(b), flat_[b].qid, init, errors);
     for (const auto& m : errors) error(*flat_[b].loc, m, "", b);
     if (L.x_size > 0) out_->state_blocks.push_back(b);
     if (L.g_size > 0) out_->zc_blocks.push_back(b);
@@ -654,15 +698,11 @@ void Compiler::collect_rates() {
 
 void Compiler::order() {
   const int nb = static_cast<int>(flat_.size());
-  std::vector<int> base(nb + 1, 0);
-  for (int b = 0; b < nb; ++b)
-    base[b + 1] = base[b] + static_cast<int>(flat_[b].block->inputs().size() +
-                                              flat_[b].block->outputs().size());
-  const int nv = base[nb];
-  auto in_v = [&](int b, int k) { return base[b] + k; };
-  auto out_v = [&](int b, int k) {
-    return base[b] + static_cast<int>(flat_[b].block->inputs().size()) + k;
-  };
+  // Vertices: per block its inputs, then its outputs.
+  auto base = [&](int b) { return in_base_[b] + out_base_[b]; };
+  const int nv = base(nb);
+  auto in_v = [&](int b, int k) { return base(b) + k; };
+  auto out_v = [&](int b, int k) { return base(b) + (in_base_[b + 1] - in_base_[b]) + k; };
   // Arcs in the order they are declared: connections (output -> input), then per block and
   // output the feedthrough arcs (input -> output), each once. The graph keeps, per vertex, its
   // out-arcs in this order, which fixes the order the searches below visit them in.
@@ -705,10 +745,10 @@ void Compiler::order() {
 
   std::vector<int> vertex_block(nv);  // owner block of every vertex
   for (int b = 0; b < nb; ++b)
-    std::fill(vertex_block.begin() + base[b], vertex_block.begin() + base[b + 1], b);
+    std::fill(vertex_block.begin() + base(b), vertex_block.begin() + base(b + 1), b);
   auto owner = [&](int v) {
     const int b = vertex_block[v];
-    return std::pair<int, int>{b, v - base[b]};
+    return std::pair<int, int>{b, v - base(b)};
   };
 
   // The depth-first search of boost::topological_sort (roots and out-arcs in index order,
@@ -756,7 +796,7 @@ void Compiler::order() {
   }
   for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
     auto [b, k] = owner(*it);
-    const int nin = static_cast<int>(flat_[b].block->inputs().size());
+    const int nin = in_base_[b + 1] - in_base_[b];
     if (k < nin) continue;
     const int rate = out_->tables.blocks[b].rate;
     if (rate == -1) out_->minor_order.push_back(static_cast<int>(out_->order.size()));
@@ -919,9 +959,14 @@ std::shared_ptr<const CompiledDiagram> Compiler::run(const std::vector<LogReques
   root_ = std::make_unique<Scope>();
   root_->diagram = diagram_.get();
   flatten(*root_);
-  driver_.resize(flat_.size());
-  for (std::size_t b = 0; b < flat_.size(); ++b)
-    driver_[b].assign(flat_[b].block->inputs().size(), -1);
+  const std::size_t nb = flat_.size();
+  in_base_.assign(nb + 1, 0);
+  out_base_.assign(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    in_base_[b + 1] = in_base_[b] + static_cast<int>(flat_[b].block->inputs().size());
+    out_base_[b + 1] = out_base_[b] + static_cast<int>(flat_[b].block->outputs().size());
+  }
+  driver_.assign(static_cast<std::size_t>(in_base_[nb]), -1);
   connect_all(*root_);
   check_unconnected();
   // Shapes need every connection; go on only if resolution succeeded.

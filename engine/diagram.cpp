@@ -108,7 +108,7 @@ const Block* Diagram::find_block(const std::string& id) const {
   return i < 0 ? nullptr : blocks_[i].block.get();
 }
 
-int Diagram::find_block_index(const std::string& id) const {
+int Diagram::find_block_index(std::string_view id) const {
   return static_cast<int>(
       block_index_.find(id, [this](std::size_t i) -> const std::string& { return block_ids_[i]; }));
 }
@@ -120,7 +120,7 @@ void Diagram::reserve(std::size_t blocks, std::size_t connections) {
   reserve_more(connections_, connections);
 }
 
-int Diagram::find_subsystem_index(const std::string& id) const {
+int Diagram::find_subsystem_index(std::string_view id) const {
   const auto it = subsystem_index_.find(id);
   return it == subsystem_index_.end() ? -1 : it->second;
 }
@@ -130,12 +130,12 @@ const Diagram* Diagram::find_subsystem(const std::string& id) const {
   return it == subsystem_index_.end() ? nullptr : subsystems_[it->second].diagram.get();
 }
 
-const Inport* Diagram::find_inport(const std::string& name) const {
+const Inport* Diagram::find_inport(std::string_view name) const {
   const auto it = inport_index_.find(name);
   return it == inport_index_.end() ? nullptr : &inports_[it->second];
 }
 
-const Outport* Diagram::find_outport(const std::string& name) const {
+const Outport* Diagram::find_outport(std::string_view name) const {
   const auto it = outport_index_.find(name);
   return it == outport_index_.end() ? nullptr : &outports_[it->second];
 }

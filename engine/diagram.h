@@ -153,12 +153,12 @@ class Diagram {
   /// Lookups by id or name (hashed: constant time); nullptr when absent.
   const Block* find_block(const std::string& id) const;
   /// Position of block `id` in blocks(), -1 when absent.
-  int find_block_index(const std::string& id) const;
+  int find_block_index(std::string_view id) const;
   const Diagram* find_subsystem(const std::string& id) const;
   /// Position of subsystem `id` in subsystems(), -1 when absent.
-  int find_subsystem_index(const std::string& id) const;
-  const Inport* find_inport(const std::string& name) const;
-  const Outport* find_outport(const std::string& name) const;
+  int find_subsystem_index(std::string_view id) const;
+  const Inport* find_inport(std::string_view name) const;
+  const Outport* find_outport(std::string_view name) const;
 
   SimSettings settings;
   std::map<std::string, std::string> attributes;  ///< other root attributes (figure, title, ...)
@@ -187,7 +187,13 @@ class Diagram {
   // cache lines, not the scattered Block objects; replace_block keeps id and position).
   std::vector<std::string> block_ids_;
   HashIndex block_index_;
-  std::unordered_map<std::string, int> subsystem_index_, inport_index_, outport_index_;
+  /// Hashes std::string and std::string_view alike (look-ups by a view need no copy).
+  struct NameHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
+  std::unordered_map<std::string, int, NameHash, std::equal_to<>> subsystem_index_, inport_index_,
+      outport_index_;
 };
 
 }  // namespace engine

@@ -200,8 +200,7 @@ class MajorStep {
 /// Compile-time shape inference for one block.
 class SizeContext {
  public:
-  SizeContext(const Block& block, std::vector<Shape>& in, std::vector<Shape>& out,
-              bool final_pass)
+  SizeContext(const Block& block, std::span<Shape> in, std::span<Shape> out, bool final_pass)
       : block_(block), in_(in), out_(out), final_(final_pass) {}
   int num_inputs() const { return static_cast<int>(in_.size()); }
   int num_outputs() const { return static_cast<int>(out_.size()); }
@@ -220,8 +219,8 @@ class SizeContext {
 
  private:
   const Block& block_;
-  std::vector<Shape>& in_;
-  std::vector<Shape>& out_;
+  std::span<Shape> in_;  ///< the block's input shapes (the caller's storage)
+  std::span<Shape> out_;
   bool final_;
   bool changed_ = false;
   std::vector<std::string> errors_;

@@ -4,8 +4,8 @@
 
 namespace engine::detail {
 
-void place_slots(EvalTables& t, BlockLayout& L, const Block& blk, const std::vector<Shape>& in,
-                 const std::vector<Shape>& out, const std::string& qid, InitialValues& init,
+void place_slots(EvalTables& t, BlockLayout& L, const Block& blk, std::span<const Shape> in,
+                 std::span<const Shape> out, const std::string& qid, InitialValues& init,
                  std::vector<std::string>& errors) {
   auto rule_size = [&](const SizeRule& r) {
     switch (r.kind) {

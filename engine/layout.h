@@ -19,8 +19,8 @@ struct InitialValues {
 /// Append the state, discrete-state, memory and zero-crossing slots of `block` (ports already
 /// shaped as `in`/`out`) to `t`, filling the slot fields of `L`. Problems (e.g. an x0 of the
 /// wrong length) are appended to `errors`.
-void place_slots(EvalTables& t, BlockLayout& L, const Block& block, const std::vector<Shape>& in,
-                 const std::vector<Shape>& out, const std::string& qualified_id,
-                 InitialValues& init, std::vector<std::string>& errors);
+void place_slots(EvalTables& t, BlockLayout& L, const Block& block, std::span<const Shape> in,
+                 std::span<const Shape> out, const std::string& qualified_id, InitialValues& init,
+                 std::vector<std::string>& errors);
 
 }  // namespace engine::detail
