@@ -12,6 +12,7 @@
 #include "engine/huge_pages.h"
 #include "engine/layout.h"
 #include "engine/parameters.h"
+#include "engine/prefetch.h"
 #include "engine/registry.h"
 #include "engine/text.h"
 
@@ -79,15 +80,16 @@ Parts split_address(std::string_view s) {
   Parts p;
   std::size_t b = 0;
   for (;;) {
-    const std::size_t e = s.find('.', b);
-    const std::string_view part = s.substr(b, e == std::string_view::npos ? e : e - b);
+    std::size_t e = b;
+    while (e < s.size() && s[e] != '.') ++e;  // ids are short: a plain scan, no call
+    const std::string_view part = s.substr(b, e - b);
     if (p.count == 0)
       p.first = part;
     if (p.count == 1)
       p.second = part;
     ++p.count;
     p.any_empty = p.any_empty || part.empty();
-    if (e == std::string_view::npos)
+    if (e == s.size())
       return p;
     b = e + 1;
   }
@@ -462,9 +464,9 @@ void Compiler::connect_all(Scope& scope) {
 
 void Compiler::check_unconnected() {
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
-    const Block& blk = *flat_[b].block;
-    for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
+    for (int k = 0; k < in_base_[b + 1] - in_base_[b]; ++k) {
       if (driver(b, k) == -1) {
+        const Block& blk = *flat_[b].block;
         error(*flat_[b].loc, "input '" + blk.inputs()[k].name + "' is not connected",
               "every input needs a source; connect '" + port_name(b, k, false) + "'", b,
               blk.inputs()[k].name);
@@ -491,7 +493,9 @@ void Compiler::infer_shapes() {
   out_shape_.clear();
   in_shape_.reserve(driver_.size());
   out_shape_.reserve(out_base_[nb]);
+  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
+    detail::prefetch_blocks(block_at, b, nb);
     for (const auto& i : flat_[b].block->inputs()) in_shape_.push_back(i.shape);
     for (const auto& o : flat_[b].block->outputs()) out_shape_.push_back(o.shape);
   }
@@ -532,7 +536,10 @@ void Compiler::infer_shapes() {
       }
     }
     pending_edges.clear();
-    for (int b : blocks_now) {
+    const auto now_at = [&](std::size_t i) { return flat_[blocks_now[i]].block; };
+    for (std::size_t i = 0; i < blocks_now.size(); ++i) {
+      detail::prefetch_blocks(now_at, i, blocks_now.size());
+      const int b = blocks_now[i];
       const std::span<Shape> outs = this->outs(b);
       was_known.resize(outs.size());
       for (std::size_t k = 0; k < outs.size(); ++k) was_known[k] = outs[k].known();
@@ -566,6 +573,7 @@ void Compiler::infer_shapes() {
   while (run_round(true) && ++n < limit) {
   }
   for (int b = 0; b < nb; ++b) {  // one last round reports the blocks' own size errors
+    detail::prefetch_blocks(block_at, b, nb);
     SizeContext ctx(*flat_[b].block, ins(b), outs(b), true);
     flat_[b].block->infer_sizes(ctx);
     for (const auto& m : ctx.errors()) error(*flat_[b].loc, m, "", b);
@@ -583,14 +591,14 @@ void Compiler::infer_shapes() {
             "", -1, in_name);
     }
   }
-  for (int b = 0; b < nb; ++b) {
+  for (int b = 0; b < nb; ++b) {  // from the flat tables; the Block only for a message
     const Block& blk = *flat_[b].block;
-    for (int k = 0; k < static_cast<int>(blk.outputs().size()); ++k) {
+    for (int k = 0; k < out_base_[b + 1] - out_base_[b]; ++k) {
       if (!out_shape(b, k).known())
         error(*flat_[b].loc, "cannot infer the size of output '" + blk.outputs()[k].name + "'",
               "connect its inputs, or give the size through the block's parameters", b);
     }
-    for (int k = 0; k < static_cast<int>(blk.inputs().size()); ++k) {
+    for (int k = 0; k < in_base_[b + 1] - in_base_[b]; ++k) {
       if (!in_shape(b, k).known() && driver(b, k) >= 0)
         error(*flat_[b].loc, "cannot infer the size of input '" + blk.inputs()[k].name + "'", "",
               b);
@@ -638,6 +646,8 @@ void Compiler::layout() {
   // States, memory and zero crossings.
   detail::InitialValues init;
   for (int b = 0; b < nb; ++b) {
+    if (b + detail::kPrefetchAhead < flat_.size())
+      detail::prefetch_object(flat_[b + detail::kPrefetchAhead].block);
     BlockLayout& L = t.blocks[b];
     std::vector<std::string> errors;
     detail::place_slots(t, L, *flat_[b].block, ins(b), outs(b), flat_[b].qid, init, errors);
@@ -667,6 +677,8 @@ void Compiler::layout() {
 void Compiler::collect_rates() {
   std::map<std::pair<double, double>, int> rate_index;
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
+    if (b + detail::kPrefetchAhead < flat_.size())
+      detail::prefetch_object(flat_[b + detail::kPrefetchAhead].block);
     const SampleTime& st = flat_[b].block->sample_time();
     BlockLayout& L = out_->tables.blocks[b];
     if (st.kind == SampleTime::Kind::kConstant) {
@@ -715,9 +727,11 @@ void Compiler::order() {
     edge_of_input[in_v(fe.dst_block, fe.dst_input)] = e;
   }
   std::vector<int> ports;
+  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
+    detail::prefetch_blocks(block_at, b, nb);
     const Block& blk = *flat_[b].block;
-    const int nin = static_cast<int>(blk.inputs().size());
+    const int nin = in_base_[b + 1] - in_base_[b];
     for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o) {
       const Feedthrough& ft = blk.outputs()[o].feedthrough;
       ports.clear();

@@ -121,6 +121,8 @@ void Diagram::reserve(std::size_t blocks, std::size_t connections) {
 }
 
 int Diagram::find_subsystem_index(std::string_view id) const {
+  if (subsystem_index_.empty())  // the common case: no hashing for a map with nothing in it
+    return -1;
   const auto it = subsystem_index_.find(id);
   return it == subsystem_index_.end() ? -1 : it->second;
 }
@@ -131,11 +133,15 @@ const Diagram* Diagram::find_subsystem(const std::string& id) const {
 }
 
 const Inport* Diagram::find_inport(std::string_view name) const {
+  if (inport_index_.empty())
+    return nullptr;
   const auto it = inport_index_.find(name);
   return it == inport_index_.end() ? nullptr : &inports_[it->second];
 }
 
 const Outport* Diagram::find_outport(std::string_view name) const {
+  if (outport_index_.empty())
+    return nullptr;
   const auto it = outport_index_.find(name);
   return it == outport_index_.end() ? nullptr : &outports_[it->second];
 }
