@@ -11,7 +11,14 @@
 // Each (diagram, N) runs in its own child process, so the peak resident set size
 // (getrusage ru_maxrss) is that of one diagram; times are the best of --reps runs, in CPU
 // seconds of the process (the machine may be shared; wall seconds of load + compile too).
-// Columns: load, compile (s); one RHS (Simulation::derivatives, µs) and ns per block; RSS (MB).
+// Columns: load, compile (s); one RHS (Simulation::derivatives, µs) and ns per block; RSS (MB);
+// `first`: load + compile of the first run in the process (CPU s), after a warm-up run of the
+// same diagram at 100 blocks (so code, registry and parser set-up are warm, memory is not).
+//
+// Two growth ratios, because they answer different questions. Best of reps: later runs reuse
+// heap memory the process has already mapped and touched, which a 10k diagram (~25 MB) gets
+// back warm and a 100k one (~250 MB, beyond the last-level cache, heap trimmed) does not.
+// First run: both sizes start from fresh memory, as `blocksim run` on a file does.
 //
 //   bench_scaling [--sizes 1000,10000,100000] [--diagrams chain,wide,subsys] [--reps 3]
 //                 [--rhs-calls K]   (default: 2e7 / N, at least 5; 0 skips the RHS column)
@@ -105,6 +112,7 @@ std::string subsys(int n) {
 struct Result {
   double load = 1e300, compile = 1e300, rhs = 1e300;  // CPU s
   double wall = 1e300;                                // wall s of load + compile
+  double first = 0;                                   // CPU s of the first load + compile
   int blocks = 0, states = 0;
   long rss_kb = 0;
   char error[256] = "";
@@ -127,6 +135,12 @@ Result measure(const std::string& kind, int n, int reps, int rhs_calls) {
     engine::Registry registry;
     blocks::register_all(registry);
     std::shared_ptr<const engine::CompiledDiagram> cd;
+    {  // warm-up: the same code paths at 100 blocks
+      const std::string small = kind == "chain"  ? chain(100)
+                                : kind == "wide" ? wide(100)
+                                                 : subsys(100);
+      cd = engine::compile(engine::load_diagram_text(small, kind + ".xml", registry));
+    }
     for (int rep = 0; rep < reps; ++rep) {
       cd.reset();
       const auto w0 = std::chrono::steady_clock::now();
@@ -139,6 +153,8 @@ Result measure(const std::string& kind, int n, int reps, int rhs_calls) {
       r.wall = std::min(r.wall, seconds_since(w0));
       r.load = std::min(r.load, c1 - c0);
       r.compile = std::min(r.compile, c2 - c1);
+      if (rep == 0)
+        r.first = c2 - c0;
     }
     r.blocks = cd->num_blocks();
     r.states = cd->tables.num_x;
@@ -231,12 +247,12 @@ int main(int argc, char** argv) {
   long cpus = sysconf(_SC_NPROCESSORS_ONLN);
   std::printf("bench_scaling: %ld CPUs online, best of %d; CPU s (wall s for load+compile), "
               "one RHS in us, peak RSS in MB\n", cpus, reps);
-  std::printf("%-7s %7s %7s %9s %9s %9s %9s %9s %9s %8s\n", "diagram", "blocks", "states",
-              "load", "compile", "load+comp", "wall", "rhs_us", "ns/block", "rss_MB");
-  double worst_ratio = 0;
-  std::string worst;
+  std::printf("%-7s %7s %7s %9s %9s %9s %9s %9s %9s %9s %8s\n", "diagram", "blocks", "states",
+              "load", "compile", "load+comp", "wall", "first", "rhs_us", "ns/block", "rss_MB");
+  double worst_ratio = 0, worst_first = 0;
+  std::string worst, worst_first_at;
   for (const auto& kind : kinds) {
-    double prev_total = 0;
+    double prev_total = 0, prev_first = 0;
     int prev_n = 0;
     std::vector<std::string> ratios;
     for (int n : sizes) {
@@ -253,23 +269,31 @@ int main(int argc, char** argv) {
         std::snprintf(rhs[0], sizeof rhs[0], "%.1f", r.rhs * 1e6);
         std::snprintf(rhs[1], sizeof rhs[1], "%.1f", r.rhs * 1e9 / r.blocks);
       }
-      std::printf("%-7s %7d %7d %9.4f %9.4f %9.4f %9.4f %9s %9s %8.1f\n", kind.c_str(), r.blocks,
-                  r.states, r.load, r.compile, total, r.wall, rhs[0], rhs[1], r.rss_kb / 1024.0);
+      std::printf("%-7s %7d %7d %9.4f %9.4f %9.4f %9.4f %9.4f %9s %9s %8.1f\n", kind.c_str(),
+                  r.blocks, r.states, r.load, r.compile, total, r.wall, r.first, rhs[0], rhs[1],
+                  r.rss_kb / 1024.0);
       if (prev_total > 0) {
-        const double ratio = total / prev_total;
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "t(%d)/t(%d) = %.1f", n, prev_n, ratio);
+        const double ratio = total / prev_total, first = r.first / prev_first;
+        char buf[256], at[96];
+        std::snprintf(at, sizeof at, "t(%d)/t(%d)", n, prev_n);
+        std::snprintf(buf, sizeof buf, "%s = %.1f (first run: %.1f)", at, ratio, first);
         ratios.push_back(buf);
         if (ratio > worst_ratio) {
           worst_ratio = ratio;
-          worst = kind + " " + buf;
+          worst = kind + " " + at;
+        }
+        if (first > worst_first) {
+          worst_first = first;
+          worst_first_at = kind + " " + at;
         }
       }
       prev_total = total;
+      prev_first = r.first;
       prev_n = n;
     }
     for (const auto& s : ratios) std::printf("  %s load+compile growth: %s\n", kind.c_str(), s.c_str());
   }
-  std::printf("largest load+compile growth ratio: %.1f (%s)\n", worst_ratio, worst.c_str());
+  std::printf("largest load+compile growth ratio: %.1f (%s); first run: %.1f (%s)\n", worst_ratio,
+              worst.c_str(), worst_first, worst_first_at.c_str());
   return 0;
 }
