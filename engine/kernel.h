@@ -24,7 +24,8 @@ enum class KernelOp : std::uint8_t {
   kGain,        ///< i0: 0 scalar, 1 element-wise, 2 matrix; p0: k (column-major, i1 rows)
   kSum,         ///< p0: sign per input
   kProduct,     ///< idx: 1 = divide, per input
-  kCopyInput,   ///< y = u0[i0 .. i0 + ny) (Demux part, ZeroOrderHold, Mux of one input)
+  kCopyInput,   ///< y = u0[i0 + i1 ny .. + ny) (Demux part: i1 is the part of an equal split;
+                ///< ZeroOrderHold, Mux of one input)
   kMux,         ///< y = [u0; u1; ...]
   kSelector,    ///< y[j] = u0[idx[j] - 1]
   kSaturation,  ///< y = region < 0 ? lo : region > 0 ? hi : u; p0/n0 lo, p1/n1 hi
@@ -169,7 +170,7 @@ inline void run_kernel(const Kernel& k, const KernelArgs& a) {
           [&](int i) { return k.idx[i] != 0; });
       break;
     case KernelOp::kCopyInput:
-      kernels::copy(y, ny, in(0) + k.i0);
+      kernels::copy(y, ny, in(0) + k.i0 + k.i1 * ny);
       break;
     case KernelOp::kMux: {
       int at = 0;

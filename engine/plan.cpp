@@ -64,7 +64,7 @@ bool specialise(const Kernel& k, const int* in_off, const int* in_size, int nin,
       return true;
     case KernelOp::kCopyInput:
       s.op = PlanOp::kCopy;
-      s.a = in_off[0] + k.i0;
+      s.a = in_off[0] + k.i0 + k.i1 * s.n;
       return true;
     case KernelOp::kMux:
       s.op = PlanOp::kMux;

@@ -114,18 +114,15 @@ void Demux::infer_sizes(engine::SizeContext& ctx) const {
 
 engine::Kernel Demux::kernel(engine::OutputPort p) const {
   engine::Kernel k;
+  k.op = engine::KernelOp::kCopyInput;
   if (widths_.empty())
-    return k;  // equal parts: the offset needs the compiled width, so the generic calc
-  k.op = engine::KernelOp::kCopyInput;  // y = u[offset_k ..]
-  k.i0 = offset_[p.index];
+    k.i1 = p.index;  // equal parts: y = u[k ny ..], ny the compiled width of every part
+  else
+    k.i0 = offset_[p.index];  // y = u[offset_k ..]
   return k;
 }
 
 void Demux::calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const {
-  if (widths_.empty()) {
-    y = ev.input(in_).segment(k * y.size(), y.size());  // equal parts
-    return;
-  }
   engine::run_kernel(kernel(engine::OutputPort{k}), ev.kernel_args(y));
 }
 

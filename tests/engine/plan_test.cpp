@@ -325,6 +325,22 @@ TEST_CASE("ExecPlan: the common primitives become specialised steps, not calc ca
   CHECK(derivatives == 5);
 }
 
+TEST_CASE("ExecPlan: a Demux into equal parts is a copy step, not a calc call") {
+  // random_diagram's Demux splits a 6-vector into two 3-vectors ("outputs", no widths): the
+  // part's offset is its index times the compiled width (KernelOp::kCopyInput, i1).
+  const tests::Run r = tests::run_text(random_diagram(3, 4, 40));
+  REQUIRE(r.result.completed);
+  const engine::ExecPlan& p = r.compiled->plan;
+  int demux = 0;
+  for (const engine::BlockLayout& L : r.compiled->tables.blocks)
+    demux += L.block->type() == "Demux";
+  REQUIRE(demux > 0);
+  for (const engine::PlanGeneric& g : p.generics) {
+    INFO("generic step of " << g.block->type());
+    CHECK(g.block->type() != "Demux");
+  }
+}
+
 namespace {
 
 // `branches` parallel first-order lags x_i' = (k_i (u_i - x_i)) / c, u_0 = clock, u_i = x_{i-1}:
