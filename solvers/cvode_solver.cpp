@@ -169,10 +169,13 @@ void CvodeSolver::check(int flag, const char* call, FlagKind kind) const {
   throw SolverError(std::move(flag_name), flag, t, message);
 }
 
+// The vectors CVODE hands to the callbacks are y_ and its clones, all serial: their data is read
+// from the content directly (NV_DATA_S) instead of through the N_Vector's operation table, two
+// calls fewer on every right-hand side.
 int CvodeSolver::rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* self = static_cast<CvodeSolver*>(user_data);
   try {
-    return self->system_->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return self->system_->rhs(t, NV_DATA_S(y), NV_DATA_S(ydot));
   } catch (...) {
     if (!self->pending_)
       self->pending_ = std::current_exception();
@@ -183,7 +186,7 @@ int CvodeSolver::rhs_trampoline(double t, N_Vector y, N_Vector ydot, void* user_
 int CvodeSolver::root_trampoline(double t, N_Vector y, double* gout, void* user_data) {
   auto* self = static_cast<CvodeSolver*>(user_data);
   try {
-    return self->system_->roots(t, N_VGetArrayPointer(y), gout);
+    return self->system_->roots(t, NV_DATA_S(y), gout);
   } catch (...) {
     if (!self->pending_)
       self->pending_ = std::current_exception();
@@ -745,7 +748,7 @@ StepResult CvodeSolver::step(double t_stop) {
 std::span<const double> CvodeSolver::state() const {
   if (!y_)
     return {};
-  return {N_VGetArrayPointer(y_.get()), static_cast<std::size_t>(system_->num_states)};
+  return {y_data_, static_cast<std::size_t>(system_->num_states)};
 }
 
 void CvodeSolver::interpolate(double t, std::span<double> x) {
