@@ -128,19 +128,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+std::string generate(const std::string& kind, int n) {
+  return kind == "chain" ? chain(n) : kind == "wide" ? wide(n) : subsys(n);
+}
+
 Result measure(const std::string& kind, int n, int reps, int rhs_calls) {
   Result r;
   try {
-    const std::string text = kind == "chain" ? chain(n) : kind == "wide" ? wide(n) : subsys(n);
+    const std::string text = generate(kind, n);
     engine::Registry registry;
     blocks::register_all(registry);
     std::shared_ptr<const engine::CompiledDiagram> cd;
-    {  // warm-up: the same code paths at 100 blocks
-      const std::string small = kind == "chain"  ? chain(100)
-                                : kind == "wide" ? wide(100)
-                                                 : subsys(100);
-      cd = engine::compile(engine::load_diagram_text(small, kind + ".xml", registry));
-    }
+    // warm-up: the same code paths at 100 blocks
+    cd = engine::compile(engine::load_diagram_text(generate(kind, 100), kind + ".xml", registry));
     for (int rep = 0; rep < reps; ++rep) {
       cd.reset();
       const auto w0 = std::chrono::steady_clock::now();

@@ -499,15 +499,14 @@ void Compiler::infer_shapes() {
     for (const auto& i : flat_[b].block->inputs()) in_shape_.push_back(i.shape);
     for (const auto& o : flat_[b].block->outputs()) out_shape_.push_back(o.shape);
   }
-  const std::vector<int>& out_base = out_base_;  // flat index of (block, output): out_base[b] + k
   // Connections leaving each output (compressed rows, in connection order).
-  std::vector<int> fanout_begin(out_base[nb] + 1, 0), fanout(edges_.size());
-  for (const FlatEdge& e : edges_) ++fanout_begin[out_base[e.src.block] + e.src.output + 1];
-  for (int k = 0; k < out_base[nb]; ++k) fanout_begin[k + 1] += fanout_begin[k];
+  std::vector<int> fanout_begin(out_base_[nb] + 1, 0), fanout(edges_.size());
+  for (const FlatEdge& e : edges_) ++fanout_begin[out_base_[e.src.block] + e.src.output + 1];
+  for (int k = 0; k < out_base_[nb]; ++k) fanout_begin[k + 1] += fanout_begin[k];
   {
     std::vector<int> fill(fanout_begin.begin(), fanout_begin.end() - 1);
     for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
-      fanout[fill[out_base[edges_[e].src.block] + edges_[e].src.output]++] = e;
+      fanout[fill[out_base_[edges_[e].src.block] + edges_[e].src.output]++] = e;
   }
 
   std::vector<int> pending_edges;  // connections to propagate in the next round
@@ -550,7 +549,7 @@ void Compiler::infer_shapes() {
       queue(b, round + 1, next_blocks);
       for (std::size_t k = 0; k < outs.size(); ++k) {
         if (was_known[k] || !outs[k].known()) continue;
-        const int o = out_base[b] + static_cast<int>(k);
+        const int o = out_base_[b] + static_cast<int>(k);
         pending_edges.insert(pending_edges.end(), fanout.begin() + fanout_begin[o],
                              fanout.begin() + fanout_begin[o + 1]);
       }
@@ -645,9 +644,9 @@ void Compiler::layout() {
   }
   // States, memory and zero crossings.
   detail::InitialValues init;
+  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
-    if (b + detail::kPrefetchAhead < flat_.size())
-      detail::prefetch_object(flat_[b + detail::kPrefetchAhead].block);
+    detail::prefetch_objects(block_at, b, nb);
     BlockLayout& L = t.blocks[b];
     std::vector<std::string> errors;
     detail::place_slots(t, L, *flat_[b].block, ins(b), outs(b), flat_[b].qid, init, errors);
@@ -676,9 +675,9 @@ void Compiler::layout() {
 
 void Compiler::collect_rates() {
   std::map<std::pair<double, double>, int> rate_index;
+  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
-    if (b + detail::kPrefetchAhead < flat_.size())
-      detail::prefetch_object(flat_[b + detail::kPrefetchAhead].block);
+    detail::prefetch_objects(block_at, b, flat_.size());
     const SampleTime& st = flat_[b].block->sample_time();
     BlockLayout& L = out_->tables.blocks[b];
     if (st.kind == SampleTime::Kind::kConstant) {

@@ -128,8 +128,8 @@ int Diagram::find_subsystem_index(std::string_view id) const {
 }
 
 const Diagram* Diagram::find_subsystem(const std::string& id) const {
-  const auto it = subsystem_index_.find(id);
-  return it == subsystem_index_.end() ? nullptr : subsystems_[it->second].diagram.get();
+  const int i = find_subsystem_index(id);
+  return i < 0 ? nullptr : subsystems_[i].diagram.get();
 }
 
 const Inport* Diagram::find_inport(std::string_view name) const {

@@ -293,9 +293,9 @@ std::vector<int> minor_levels(const EvalTables& tab, const std::vector<PlanStep>
   std::vector<int> level(steps.size(), 0);
   int generic_level = 0;
   num_levels = 1;
+  const auto block_at = [&](std::size_t i) { return tab.blocks[block_of[i]].block; };
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    if (i + detail::kPrefetchAhead < steps.size())
-      detail::prefetch_object(tab.blocks[block_of[i + detail::kPrefetchAhead]].block);
+    detail::prefetch_objects(block_at, i, steps.size());
     const PlanStep& s = steps[i];
     const BlockLayout& L = tab.blocks[block_of[i]];
     const int nin = static_cast<int>(L.block->inputs().size());
@@ -404,9 +404,9 @@ ExecPlan build_plan(const CompiledDiagram& cd) {
     add_minor_steps(
         plan, plan.rows, cd, [&](std::size_t m) { return need[m] != 0; }, off, size);
   plan.derivatives.reserve(cd.state_blocks.size());
+  const auto state_block_at = [&](std::size_t i) { return tab.blocks[cd.state_blocks[i]].block; };
   for (std::size_t i = 0; i < cd.state_blocks.size(); ++i) {
-    if (i + detail::kPrefetchAhead < cd.state_blocks.size())
-      detail::prefetch_object(tab.blocks[cd.state_blocks[i + detail::kPrefetchAhead]].block);
+    detail::prefetch_objects(state_block_at, i, cd.state_blocks.size());
     const int b = cd.state_blocks[i];
     const BlockLayout& L = tab.blocks[b];
     add_step(plan, plan.derivatives, tab, L, L.block->derivative_kernel(), L.x_begin, L.x_size,

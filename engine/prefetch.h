@@ -17,8 +17,6 @@ namespace engine::detail {
 inline constexpr std::size_t kPrefetchAhead = 8;
 
 inline void prefetch_object(const Block* b) {
-  if (b == nullptr)
-    return;
   const char* p = reinterpret_cast<const char*>(b);
   __builtin_prefetch(p);
   __builtin_prefetch(p + 64);
@@ -27,21 +25,26 @@ inline void prefetch_object(const Block* b) {
 }
 
 inline void prefetch_ports(const Block* b) {
-  if (b == nullptr)
-    return;
   __builtin_prefetch(b->inputs().data());
   __builtin_prefetch(b->outputs().data());
 }
 
 /// Before visiting item i of n whose block is block_at(j) for any j: request the object of
-/// item i + 2 * kPrefetchAhead and the ports of item i + kPrefetchAhead. Null blocks are
-/// skipped.
+/// item i + 2 * kPrefetchAhead and the ports of item i + kPrefetchAhead.
 template <class BlockAt>
 inline void prefetch_blocks(BlockAt&& block_at, std::size_t i, std::size_t n) {
   if (i + 2 * kPrefetchAhead < n)
     prefetch_object(block_at(i + 2 * kPrefetchAhead));
   if (i + kPrefetchAhead < n)
     prefetch_ports(block_at(i + kPrefetchAhead));
+}
+
+/// The same for a pass that reads the objects but not their ports: request the object of item
+/// i + kPrefetchAhead.
+template <class BlockAt>
+inline void prefetch_objects(BlockAt&& block_at, std::size_t i, std::size_t n) {
+  if (i + kPrefetchAhead < n)
+    prefetch_object(block_at(i + kPrefetchAhead));
 }
 
 }  // namespace engine::detail
