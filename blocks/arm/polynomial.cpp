@@ -23,14 +23,19 @@ Coefficients quintic_coefficients(const Boundary& b, double tf) {
 
 PolySample evaluate(const Coefficients& a, double tf, double tau) {
   PolySample s;
-  if (tau <= 0.0) {
+  // Outside [0, tf] the motion has not started or is over: hold the end position at rest.
+  // The end points themselves belong to the polynomial (K-13/K-14's boundary values).
+  if (tau < 0.0) {
     s.q = a[0];
     return s;
   }
-  const double t = tau >= tf ? tf : tau;
+  if (tau > tf) {
+    s.q = a[0] + tf * (a[1] + tf * (a[2] + tf * (a[3] + tf * (a[4] + tf * a[5]))));
+    return s;
+  }
+  const double t = tau;
   // Horner for theta, thetadot = a1 + 2 a2 t + ..., thetaddot = 2 a2 + 6 a3 t + ... (K-13/K-14)
   s.q = a[0] + t * (a[1] + t * (a[2] + t * (a[3] + t * (a[4] + t * a[5]))));
-  if (tau >= tf) return s;
   s.qd = a[1] + t * (2.0 * a[2] + t * (3.0 * a[3] + t * (4.0 * a[4] + t * 5.0 * a[5])));
   s.qdd = 2.0 * a[2] + t * (6.0 * a[3] + t * (12.0 * a[4] + t * 20.0 * a[5]));
   return s;

@@ -33,8 +33,9 @@ struct PolySample {
   double q = 0.0, qd = 0.0, qdd = 0.0;
 };
 
-/// Position, velocity and acceleration of the polynomial at tau in [0, tf]; before 0 it holds
-/// q(0), after tf it holds q(tf), both with zero velocity and acceleration.
+/// Position, velocity and acceleration of the polynomial at tau in [0, tf], end points included
+/// (there they are the boundary values q0, v0, acc0 and qf, vf, accf); before 0 it holds q(0),
+/// after tf it holds q(tf), both with zero velocity and acceleration.
 PolySample evaluate(const Coefficients& a, double tf, double tau);
 
 }  // namespace blocks::arm

@@ -83,7 +83,7 @@ const ParamDoc kDh{"dh", "matrix", "", "m, angle",
                    "(a, d in m; alpha, theta_off and revolute limits in `angles`; direction +1/-1: "
                    "theta = direction q + theta_off; prismatic: d = direction q + d). 5 columns: "
                    "no limits",
-                   "[0.41 -1.5707963 0.865 0 -1 -3.2 3.2; 1 0 0 0 1 -2.2 0.05]"};
+                   "[0.41 -pi/2 0.865 0 -1 -3.2 3.2; 1 0 0 0 1 -2.2 0.05]"};
 const ParamDoc kJoints{"joints", "string", "all R", "-",
                        "joint types, one letter per row: R revolute, P prismatic", ""};
 const ParamDoc kAngles{"angles", "string", "rad", "-",

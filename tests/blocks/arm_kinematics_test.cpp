@@ -15,6 +15,7 @@
 #include "blocks/arm/kinematics.h"
 #include "tests/support/block_harness.h"
 #include "tests/support/make_block.h"
+#include "tests/support/run_diagram.h"
 #include "tests/support/tolerances.h"
 
 namespace {
@@ -283,4 +284,23 @@ TEST_CASE("MakeTransform, SplitTransform, ComposeTransform, InvertTransform bloc
   tests::BlockHarness hi(*inv);
   hi.set("in", Eigen::MatrixXd(A));
   CHECK_NEAR(hi.eval("out").reshaped(4, 4), Eigen::MatrixXd(A.inverse()), tests::kRoundoff);
+}
+
+TEST_CASE("DhChain: the datasheet example's alpha = -pi/2 is exact, not a truncated literal") {
+  // The example's first row has alpha = -pi/2: the flange rotation at q = 0 is Rx(-pi/2), whose
+  // element (1,1) is cos(alpha) = 6.1e-17 for the double nearest -pi/2; a literal truncated to
+  // 8 digits (-1.5707963) gives 2.7e-8 there (3e-8 m of error per metre of lever). 1e-15
+  // separates the two by seven orders of magnitude.
+  const auto* e = tests::registry().find("DhChain");
+  REQUIRE(e != nullptr);
+  std::string example;
+  for (const auto& p : e->doc.params)
+    if (p.name == "dh") example = p.example;
+  const auto blk = tests::make_block("DhChain", {{"dh", example}});
+  tests::BlockHarness h(*blk);
+  h.set("q", {0.0, 0.0});
+  const Eigen::VectorXd T = h.eval("T");  // 4x4, column-major
+  REQUIRE(T.size() == 16);
+  CHECK(std::abs(T[1 + 4 * 1]) < 1e-15);        // (1,1) = cos(alpha)
+  CHECK(std::abs(T[2 + 4 * 1] + 1.0) < 1e-15);  // (2,1) = sin(alpha) = -1
 }

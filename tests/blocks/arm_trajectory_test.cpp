@@ -48,9 +48,9 @@ TEST_CASE("K-13, K-14: boundary conditions hold exactly (to rounding) at 0 and t
     const Boundary b{u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
     const double tf = tfd(rng);
     const auto qa = blocks::arm::quintic_coefficients(b, tf);
-    // At tau = tf exactly the generator holds the end; evaluate the polynomial just inside.
-    const auto s0 = blocks::arm::evaluate(qa, tf, 1e-300);
-    const auto sf = blocks::arm::evaluate(qa, tf, tf * (1 - 1e-15));
+    // The end points themselves: tau = 0 and tau = tf exactly give K-14's boundary values.
+    const auto s0 = blocks::arm::evaluate(qa, tf, 0.0);
+    const auto sf = blocks::arm::evaluate(qa, tf, tf);
     CHECK(std::abs(s0.q - b.q0) < 1e-12);
     CHECK(std::abs(s0.qd - b.v0) < 1e-12);
     CHECK(std::abs(s0.qdd - b.acc0) < 1e-12);
@@ -64,9 +64,20 @@ TEST_CASE("K-13, K-14: boundary conditions hold exactly (to rounding) at 0 and t
     CHECK(ca[1] == 0.0);
     CHECK(std::abs(ca[2] - 3 * dq / (tf * tf)) < 1e-14 * (1 + std::abs(ca[2])));
     CHECK(std::abs(ca[3] + 2 * dq / (tf * tf * tf)) < 1e-14 * (1 + std::abs(ca[3])));
-    const auto cf = blocks::arm::evaluate(ca, tf, tf * (1 - 1e-15));
+    const auto cf = blocks::arm::evaluate(ca, tf, tf);
     CHECK(std::abs(cf.q - b.qf) < 1e-12);
     CHECK(std::abs(cf.qd) < 1e-12);
+    // With end velocities the cubic's end points carry them: v0 at 0, vf at tf exactly.
+    const Boundary cv{b.q0, b.qf, b.v0, b.vf};
+    const auto cva = blocks::arm::cubic_coefficients(cv, tf);
+    CHECK(std::abs(blocks::arm::evaluate(cva, tf, 0.0).qd - b.v0) < 1e-12);
+    CHECK(std::abs(blocks::arm::evaluate(cva, tf, tf).qd - b.vf) < 1e-10);
+    CHECK(std::abs(blocks::arm::evaluate(cva, tf, tf).q - b.qf) < 1e-11);
+    // Before 0: q0 held at rest.
+    const auto before = blocks::arm::evaluate(qa, tf, -1e-12);
+    CHECK(before.q == qa[0]);
+    CHECK(before.qd == 0.0);
+    CHECK(before.qdd == 0.0);
     // After tf: the end value held, zero rate.
     const auto after = blocks::arm::evaluate(ca, tf, tf + 1.0);
     CHECK(std::abs(after.q - b.qf) < 1e-12);
@@ -111,4 +122,28 @@ TEST_CASE("QuinticTrajectory block: boundary values from inputs (ports), checks"
   CHECK_THROWS_WITH_AS(
       tests::make_block("QuinticTrajectory", {{"q0", "[0 1]"}, {"qf", "[1 2 3]"}, {"tf", "1"}}),
       doctest::Contains("expected 2 values"), engine::ParameterError);
+}
+
+TEST_CASE("QuinticTrajectory, CubicTrajectory blocks: the boundary rates at exactly t0 and t0 + tf") {
+  // K-14 with nonzero end velocities and accelerations: at t = t0 and t = t0 + tf themselves
+  // the block outputs v0, acc0 and vf, accf (the polynomial's end points); it holds q with
+  // zero rates only outside [t0, t0 + tf]. Tolerances: the rates are sums of a0..a5 terms of
+  // size up to ~30 |dq| / tf^2, evaluated in double: 1e-12 absolute covers their rounding.
+  const auto q = tests::make_block(
+      "QuinticTrajectory", {{"q0", "0.2"}, {"qf", "1.4"}, {"tf", "1.5"}, {"t0", "0.25"},
+                            {"v0", "0.3"}, {"vf", "-0.7"}, {"a0", "0.9"}, {"af", "-1.1"}});
+  tests::BlockHarness h(*q);
+  CHECK_NEAR(h.set_time(0.25).eval_scalar("q"), 0.2, tests::Tol{1e-12, 0});
+  CHECK_NEAR(h.set_time(0.25).eval_scalar("qd"), 0.3, tests::Tol{1e-12, 0});
+  CHECK_NEAR(h.set_time(0.25).eval_scalar("qdd"), 0.9, tests::Tol{1e-12, 0});
+  CHECK_NEAR(h.set_time(1.75).eval_scalar("q"), 1.4, tests::Tol{1e-12, 0});
+  CHECK_NEAR(h.set_time(1.75).eval_scalar("qd"), -0.7, tests::Tol{1e-12, 0});
+  CHECK_NEAR(h.set_time(1.75).eval_scalar("qdd"), -1.1, tests::Tol{1e-11, 0});
+  CHECK(h.set_time(1.75 + 1e-9).eval_scalar("qd") == 0.0);  // just outside: held at rest
+  CHECK(h.set_time(0.25 - 1e-9).eval_scalar("qdd") == 0.0);
+  const auto c = tests::make_block("CubicTrajectory", {{"q0", "1"}, {"qf", "3"}, {"tf", "2"}});
+  tests::BlockHarness hc(*c);
+  // K-13 (v0 = vf = 0): qdd(0) = 2 a2 = 6 dq / tf^2 = 3, qdd(tf) = 2 a2 + 6 a3 tf = -3.
+  CHECK_NEAR(hc.set_time(0.0).eval_scalar("qdd"), 3.0, tests::Tol{1e-12, 0});
+  CHECK_NEAR(hc.set_time(2.0).eval_scalar("qdd"), -3.0, tests::Tol{1e-12, 0});
 }
