@@ -48,6 +48,9 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> logs;
   /// Blocks whose internal states are logged (qualified ids), as `--log-state ID`.
   std::vector<std::string> log_states;
+  /// Directories `<subsystem file=...>` may read besides the file's own directory tree, as
+  /// `--include-path DIR` (engine::LoadOptions::include_paths).
+  std::vector<std::string> include_paths;
 };
 
 /// One run's logged columns and statistics.
@@ -82,6 +85,15 @@ class Model {
 
   /// Run with the file's settings, each overridden by `settings` where given.
   Result run(const engine::SimSettings& settings = {}) const;
+
+  /// A copy that also logs `logs` (address, column name) and the states of `log_states`
+  /// (compiled again; the loaded diagram and the values set are shared). Throws
+  /// engine::DiagramError for an address or block that does not exist.
+  Model with_logs(const std::vector<std::pair<std::string, std::string>>& logs,
+                  const std::vector<std::string>& log_states) const;
+
+  const std::string& file() const { return file_; }
+  const Options& options() const { return options_; }
 
   const engine::Diagram& diagram() const { return *diagram_; }
   std::shared_ptr<const engine::CompiledDiagram> compiled() const { return compiled_; }

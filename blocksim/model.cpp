@@ -26,6 +26,7 @@ std::shared_ptr<engine::Diagram> Model::load_with(
   engine::LoadOptions lo;
   lo.overrides = sets;
   if (options_.figures) lo.extra_tags = {"figure"};
+  lo.include_paths = options_.include_paths;
   return std::shared_ptr<engine::Diagram>(engine::load_diagram(file_, *registry_, lo));
 }
 
@@ -67,6 +68,15 @@ Model& Model::set(const std::string& path, const std::string& expression) {
   sets_ = std::move(sets);
   reinit_ = std::move(rep);
   return *this;
+}
+
+Model Model::with_logs(const std::vector<std::pair<std::string, std::string>>& logs,
+                       const std::vector<std::string>& log_states) const {
+  Model m = *this;
+  m.options_.logs.insert(m.options_.logs.end(), logs.begin(), logs.end());
+  m.options_.log_states.insert(m.options_.log_states.end(), log_states.begin(), log_states.end());
+  if (!logs.empty() || !log_states.empty()) m.compiled_ = engine::compile(diagram_, m.extra_logs());
+  return m;
 }
 
 Model& Model::set(const std::string& path, double value) {
