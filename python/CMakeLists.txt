@@ -6,7 +6,8 @@ pybind11_add_module(_blocksim module.cpp)
 # The extension is a shared object, so the static libraries it links are position-independent.
 set_target_properties(blocksim_solvers blocksim_engine blocksim_blocks blocksim_api
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine blocksim_warnings)
+target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine pugixml::pugixml
+  blocksim_warnings)
 set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
 if(TARGET blocksim_mat)
   # to_mat loads the .mat plugin (cli/CMakeLists.txt) from the module's own directory: a copy

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <Python.h>
+#include <pugixml.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -16,6 +17,8 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -26,10 +29,13 @@
 #include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
 #include "engine/metrics.h"
+#include "engine/expression.h"
 #include "engine/output.h"
+#include "engine/parameters.h"
 #include "engine/registry.h"
 #include "engine/run_record.h"
 #include "engine/text.h"
+#include "engine/xml_loader.h"
 #ifdef BLOCKSIM_HAVE_MATIO
 #include "cli/mat_output.h"
 #endif
@@ -116,30 +122,93 @@ py::dict stats_dict(const engine::RunResult& r) {
   return d;
 }
 
-// A value for set(): a number, a string (an expression) or a sequence of numbers (a vector).
-std::string expression_of(const py::handle& v) {
+// --- Python values as engine texts, each wrong type a TypeError naming the argument ---------
+
+std::string type_name(const py::handle& v) {
+  return py::str(py::type::of(v).attr("__name__")).cast<std::string>();
+}
+
+[[noreturn]] void type_error(const std::string& where, const std::string& expected,
+                             const py::handle& got) {
+  throw py::type_error(where + ": expected " + expected + ", got " + type_name(got));
+}
+
+// A real number: int, float, bool or a numpy scalar (anything numbers.Real takes).
+bool is_real(const py::handle& v) {
+  if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v)) return false;
+  if (PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr())) return true;
+  static const py::object real = py::module_::import("numbers").attr("Real");
+  return py::isinstance(v, real);
+}
+
+double real_of(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? 1.0 : 0.0;
+  return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+}
+
+std::string text_of(const py::handle& v, const std::string& where) {
+  if (!py::isinstance<py::str>(v)) type_error(where, "a string", v);
+  return v.cast<std::string>();
+}
+
+// The elements of a list, tuple or 1-D/2-D numpy array; nullopt for anything else.
+std::optional<std::vector<py::object>> items_of(const py::handle& v) {
+  py::object seq = py::reinterpret_borrow<py::object>(v);
+  if (py::hasattr(seq, "tolist") && py::hasattr(seq, "ndim")) seq = seq.attr("tolist")();
+  if (!py::isinstance<py::list>(seq) && !py::isinstance<py::tuple>(seq)) return std::nullopt;
+  std::vector<py::object> out;
+  for (auto x : seq) out.push_back(py::reinterpret_borrow<py::object>(x));
+  return out;
+}
+
+// A value for set(): a number, a string (an expression), a sequence of numbers (a vector,
+// "[a b c]") or a sequence of equally long rows of numbers (a matrix, "[a b; c d]").
+std::string expression_of(const py::handle& v, const std::string& where) {
+  static const char* kExpected =
+      "a number, a string expression, a sequence of numbers or a sequence of rows of numbers";
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "1" : "0";
-  if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v))
-    return engine::format_double(v.cast<double>());
-  try {
-    const auto xs = v.cast<std::vector<double>>();
-    std::string t = "[";
-    for (std::size_t i = 0; i < xs.size(); ++i) t += (i ? " " : "") + engine::format_double(xs[i]);
-    return t + "]";
-  } catch (const py::cast_error&) {
-    throw py::type_error("a parameter value is a number, a string expression or a sequence of "
-                         "numbers, got " + std::string(py::str(py::type::of(v))));
+  if (is_real(v)) return engine::format_double(real_of(v));
+  const auto items = items_of(v);
+  if (!items) type_error(where, kExpected, v);
+  std::string t = "[";
+  std::optional<std::size_t> width;
+  for (std::size_t i = 0; i < items->size(); ++i) {
+    const py::object& x = (*items)[i];
+    if (is_real(x)) {
+      if (width && *width) type_error(where, "rows of numbers, not numbers and rows", v);
+      width = 0;
+      t += (i ? " " : "") + engine::format_double(real_of(x));
+      continue;
+    }
+    const auto row = items_of(x);
+    if (!row || row->empty()) type_error(where, kExpected, x);
+    if (width && *width != row->size())
+      throw py::type_error(where + ": expected rows of the same length, got rows of " +
+                           std::to_string(*width) + " and " + std::to_string(row->size()));
+    width = row->size();
+    t += i ? "; " : "";
+    for (std::size_t j = 0; j < row->size(); ++j) {
+      if (!is_real((*row)[j])) type_error(where, "a number in each row", (*row)[j]);
+      t += (j ? " " : "") + engine::format_double(real_of((*row)[j]));
+    }
   }
+  return t + "]";
 }
 
 using Pairs = std::vector<std::pair<std::string, std::string>>;
 
-Pairs sets_of(const py::object& set) {
+// {path: value} (None: none) as (path, expression text) pairs.
+Pairs sets_of(const py::object& set, const std::string& where) {
   Pairs out;
   if (set.is_none()) return out;
-  for (auto kv : set.cast<py::dict>())
-    out.emplace_back(kv.first.cast<std::string>(), expression_of(kv.second));
+  if (!py::hasattr(set, "items") || py::isinstance<py::str>(set))
+    type_error(where + "(set=...)", "a dict {path: value}", set);
+  for (auto kv : set.attr("items")()) {
+    const auto pair = kv.cast<py::tuple>();
+    const std::string key = text_of(pair[0], where + "(set={...}): a path");
+    out.emplace_back(key, expression_of(pair[1], where + "(set={'" + key + "': ...})"));
+  }
   return out;
 }
 
@@ -163,26 +232,76 @@ constexpr SettingField kSettingFields[] = {
     {"linear_solver", "--linear-solver", nullptr, &engine::SimSettings::linear_solver},
 };
 
-// Keyword arguments (None: the file's setting) as SimSettings; an unknown key is a TypeError.
-engine::SimSettings settings_of(const py::dict& kw) {
+// Keyword arguments (None: the file's setting) as SimSettings; an unknown key or a wrong type
+// is a TypeError naming `where`(key=...).
+engine::SimSettings settings_of(const py::dict& kw, const std::string& where) {
   engine::SimSettings s;
   for (auto kv : kw) {
-    const auto key = kv.first.cast<std::string>();
+    const auto key = text_of(kv.first, where + ": a setting name");
     const SettingField* f = nullptr;
     for (const auto& c : kSettingFields)
       if (key == c.key) f = &c;
     if (!f) {
       std::vector<std::string> known;
       for (const auto& c : kSettingFields) known.emplace_back(c.key);
-      throw py::type_error("unknown run setting '" + key + "' (known: " + engine::text::list(known) + ")");
+      throw py::type_error(where + ": unknown run setting '" + key + "' (known: " +
+                           engine::text::list(known) + ")");
     }
     if (kv.second.is_none()) continue;
-    if (f->number)
-      s.*(f->number) = kv.second.cast<double>();
-    else
-      s.*(f->text) = kv.second.cast<std::string>();
+    const std::string arg = where + "(" + key + "=...)";
+    if (f->number) {
+      if (py::isinstance<py::bool_>(kv.second) || !is_real(kv.second))
+        type_error(arg, "a number", kv.second);
+      s.*(f->number) = real_of(kv.second);
+    } else {
+      s.*(f->text) = text_of(kv.second, arg);
+    }
   }
   return s;
+}
+
+// Messages of the library name things as the command line does (`--set`, `--t-end`, `--vary`,
+// ...); raised from Python they name the keyword arguments instead.
+std::string python_terms(std::string msg) {
+  // A flag is replaced where it starts a word: "--set" but not "my--set.xml".
+  static const std::pair<const char*, const char*> kTerms[] = {
+      {"--set: unknown parameter", "unknown parameter"},
+      {"with --include-path DIR \\(repeatable\\) or BLOCKSIM_PATH=DIR1:DIR2 "
+       "\\(LoadOptions::include_paths from C\\+\\+\\)",
+       "with blocksim.load(..., include_path=[DIR, ...]) or BLOCKSIM_PATH=DIR1:DIR2"},
+      {"the --include-path and BLOCKSIM_PATH", "the include_path and BLOCKSIM_PATH"},
+      {"a sweep needs at least one --vary PATH=VALUES", "a sweep needs at least one path in its grid"},
+      {"--vary ", "grid "},
+      {"--metric ", "metric "},
+      {"--zip pairs", "zip=True pairs"},
+      {"another --out", "another file"},
+      {"--t-end", "t_end="},
+      {"--output-step", "output_step="},
+      {"--max-step", "max_step="},
+      {"--linear-solver", "linear_solver="},
+      {"--solver", "solver="},
+      {"--rtol", "rtol="},
+      {"--atol", "atol="},
+      {"--step", "step="},
+      {"--restart", "restart="},
+      {"--log-state", "log_state="},
+      {"--log", "log="},
+      {"--set", "set="},
+  };
+  static const std::vector<std::regex> kPatterns = [] {
+    std::vector<std::regex> out;
+    for (const auto& t : kTerms) out.emplace_back(std::string("(^|[^A-Za-z0-9_-])") + t.first);
+    return out;
+  }();
+  for (std::size_t i = 0; i < kPatterns.size(); ++i)
+    msg = std::regex_replace(msg, kPatterns[i], std::string("$1") + kTerms[i].second);
+  static const std::regex params_hint("`blocksim params [^`\n]*` lists");
+  msg = std::regex_replace(msg, params_hint, "Model.params lists");
+  // The extra logs of a run (blocksim::Options::logs, log_states) are located at "log".
+  static const std::regex log_state("^log-state: (log state: )?");
+  static const std::regex log("^log: ");
+  msg = std::regex_replace(msg, log_state, "Model.run(log_state=...): ");
+  return std::regex_replace(msg, log, "Model.run(log=...): ");
 }
 
 // Overrides as "path=value" texts, and texts joined: the record's --set arguments, its
@@ -204,9 +323,13 @@ std::string joined(const std::vector<std::string>& parts, const std::string& sep
 // The `blocksim run` command line that repeats a run: file, --set for every override, a flag
 // for every setting given.
 std::vector<std::string> run_argv(const std::string& file, const Pairs& sets,
-                                  const engine::SimSettings& s) {
+                                  const engine::SimSettings& s, const blocksim::Options& o) {
   std::vector<std::string> argv{"run", file};
   for (const auto& a : assignments(sets)) argv.insert(argv.end(), {"--set", a});
+  for (const auto& d : o.include_paths) argv.insert(argv.end(), {"--include-path", d});
+  for (const auto& [addr, name] : o.logs)
+    argv.insert(argv.end(), {"--log", name == addr ? addr : addr + "=" + name});
+  for (const auto& id : o.log_states) argv.insert(argv.end(), {"--log-state", id});
   for (const auto& f : kSettingFields) {
     if (f.number && s.*(f.number)) argv.insert(argv.end(), {f.flag, engine::format_double(*(s.*(f.number)))});
     if (f.text && s.*(f.text)) argv.insert(argv.end(), {f.flag, *(s.*(f.text))});
@@ -226,7 +349,7 @@ ResultPtr make_output(const blocksim::Model& m, const std::string& file, engine:
   engine::RecordInfo info;
   info.run_name = run_name;
   info.start_time = start_time;
-  info.argv = run_argv(file, sets, s);
+  info.argv = run_argv(file, sets, s, m.options());
   info.overrides = sets;
   engine::MetadataExtras extras{{"command", "blocksim " + joined(info.argv, " ")}};
   extras.insert(extras.end(), more.begin(), more.end());
@@ -299,10 +422,12 @@ void run_interruptible(const std::function<void()>& work, std::atomic<bool>& sto
 }
 
 py::object run_model(const PyModel& pm, const py::dict& settings, const py::object& set,
-                     bool raise_on_error) {
-  const engine::SimSettings s = settings_of(settings);
+                     bool raise_on_error, const Pairs& logs,
+                     const std::vector<std::string>& log_states) {
+  const engine::SimSettings s = settings_of(settings, "Model.run");
   blocksim::Model m = pm.model;  // shares the compiled model; set() below swaps in a new one
-  for (const auto& [k, v] : sets_of(set)) m.set(k, v);
+  for (const auto& [k, v] : sets_of(set, "Model.run")) m.set(k, v);
+  if (!logs.empty() || !log_states.empty()) m = m.with_logs(logs, log_states);
   const engine::RunSettings rs = engine::resolve_settings(m.diagram().settings, s, pm.file);
   const std::string start_time = engine::utc_now_iso8601();
 
@@ -323,7 +448,7 @@ py::object run_model(const PyModel& pm, const py::dict& settings, const py::obje
   if (pending[0]) raise_pending(pending, "result", res);  // Ctrl-C: the partial result
   if (!r.completed && raise_on_error) {
     py::object exc = py::reinterpret_borrow<py::object>(g_simulation_error)(
-        std::string(r.error->what()));
+        python_terms(r.error->what()));
     exc.attr("result") = res;
     PyErr_SetObject(g_simulation_error, exc.ptr());
     throw py::error_already_set();
@@ -343,8 +468,8 @@ PySweep make_sweep(const std::string& file, const py::list& axes, bool zip, cons
   blocksim::Sweep s;
   s.file = file;
   s.zip = zip;
-  s.sets = sets_of(set);
-  s.settings = settings_of(settings);
+  s.sets = sets_of(set, "sweep");
+  s.settings = settings_of(settings, "sweep");
   for (auto item : axes) {
     auto pv = item.cast<py::tuple>();
     const auto path = pv[0].cast<std::string>();
@@ -355,8 +480,10 @@ PySweep make_sweep(const std::string& file, const py::list& axes, bool zip, cons
     blocksim::Axis a;
     a.path = path;
     a.spec = path + "=";
-    for (auto v : pv[1]) {
-      a.values.push_back(expression_of(v));
+    const auto values = items_of(pv[1]);
+    if (!values) type_error("sweep(grid={'" + path + "': ...})", "a sequence of values or a string", pv[1]);
+    for (const auto& v : *values) {
+      a.values.push_back(expression_of(v, "sweep(grid={'" + path + "': [...]})"));
       a.spec += (a.values.size() > 1 ? "," : "") + a.values.back();
     }
     if (a.values.empty()) throw blocksim::SweepError("grid '" + path + "': no values");
@@ -447,6 +574,61 @@ py::dict doc_dict(const engine::BlockDoc& d) {
   return out;
 }
 
+// The message Model.set gives for a path the model does not have (the same suggestions).
+std::string unknown_parameter(const PyModel& pm, const std::string& path) {
+  try {
+    engine::PathOverrides({{path, ""}}).check_all_used(pm.model.parameters(), pm.file);
+  } catch (const engine::DiagramError& e) {
+    if (!e.diagnostics().empty()) return python_terms(e.diagnostics().front().message);
+    return python_terms(e.what());
+  }
+  return "unknown parameter '" + path + "'";
+}
+
+// --- The XML of a Builder, written with pugixml (which escapes every value) ---------------
+//
+// A node is (tag, [(attribute, value text)], [child nodes]); tags are the elements the loader
+// reads, attribute names identifiers, values any text without control characters.
+constexpr const char* kBuilderTags[] = {"diagram", "subsystem", "param", "block", "connect",
+                                        "log", "inport", "outport"};
+
+void write_node(pugi::xml_node parent, const py::handle& node, int depth) {
+  if (depth > engine::kMaxNesting + 1)
+    throw py::value_error("subsystems nested deeper than " + std::to_string(engine::kMaxNesting));
+  const auto t = node.cast<py::tuple>();
+  const std::string tag = t[0].cast<std::string>();
+  if (std::none_of(std::begin(kBuilderTags), std::end(kBuilderTags),
+                   [&](const char* k) { return tag == k; }))
+    throw py::value_error("unknown element <" + tag + ">");
+  pugi::xml_node e = parent.append_child(tag.c_str());
+  for (auto a : t[1].cast<py::list>()) {
+    const auto kv = a.cast<py::tuple>();
+    const std::string name = kv[0].cast<std::string>();
+    const std::string value = kv[1].cast<std::string>();
+    if (!engine::is_identifier(name))
+      throw py::value_error("attribute name '" + engine::text::clip(name) + "' of <" + tag +
+                            "> is not an identifier (letters, digits and '_', not starting with a digit)");
+    for (unsigned char c : value)
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r')
+        throw py::value_error("attribute " + name + " of <" + tag +
+                              "> contains a control character (code " + std::to_string(c) + ")");
+    if (e.attribute(name.c_str()))
+      throw py::value_error("attribute " + name + " of <" + tag + "> is given twice");
+    e.append_attribute(name.c_str()).set_value(value.c_str());
+  }
+  for (auto c : t[2].cast<py::list>()) write_node(e, c, depth + 1);
+}
+
+std::string write_diagram(const py::tuple& root) {
+  pugi::xml_document doc;
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version").set_value("1.0");
+  write_node(doc, root, 0);
+  std::ostringstream out;
+  doc.save(out, "  ", pugi::format_indent, pugi::encoding_utf8);
+  return out.str();
+}
+
 const engine::Registry::Entry& find_block(const std::string& type) {
   const auto* e = registry().find(type);
   if (!e) {
@@ -473,13 +655,13 @@ PYBIND11_MODULE(_blocksim, mod) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const engine::DiagramError& e) {
-      PyErr_SetString(g_diagram_error, e.what());
+      PyErr_SetString(g_diagram_error, python_terms(e.what()).c_str());
     } catch (const engine::SimulationError& e) {
-      PyErr_SetString(g_simulation_error, e.what());
+      PyErr_SetString(g_simulation_error, python_terms(e.what()).c_str());
     } catch (const engine::MetricError& e) {
-      PyErr_SetString(g_metric_error, e.what());
+      PyErr_SetString(g_metric_error, python_terms(e.what()).c_str());
     } catch (const blocksim::SweepError& e) {
-      PyErr_SetString(g_sweep_error, e.what());
+      PyErr_SetString(g_sweep_error, python_terms(e.what()).c_str());
     }
   });
   mod.attr("__version__") = engine::blocksim_version();
@@ -496,7 +678,7 @@ PYBIND11_MODULE(_blocksim, mod) {
       .def_property_readonly("t_reached", [](const RunOutput& r) { return r.result.t_reached; })
       .def_property_readonly("error", [](const RunOutput& r) -> py::object {
         if (!r.result.error) return py::none();
-        return py::str(r.result.error->what());
+        return py::str(python_terms(r.result.error->what()));
       })
       .def_property_readonly("columns", [](const RunOutput& r) { return r.result.log.columns; })
       .def_property_readonly("rows", [](const RunOutput& r) { return r.result.log.rows(); })
@@ -527,20 +709,27 @@ PYBIND11_MODULE(_blocksim, mod) {
       });
 
   py::class_<PyModel>(mod, "Model")
-      .def_static("load", [](const std::string& path) {
-        return PyModel{blocksim::Model::load(path), path};
-      })
+      .def_static("load", [](const std::string& path, const std::vector<std::string>& include_paths) {
+        blocksim::Options o;
+        o.include_paths = include_paths;
+        return PyModel{blocksim::Model::load(path, o), path};
+      }, py::arg("path"), py::arg("include_paths") = std::vector<std::string>{})
       .def_property_readonly("file", [](const PyModel& m) { return m.file; })
+      .def_property_readonly("include_paths", [](const PyModel& m) {
+        return m.model.options().include_paths;
+      })
+      .def("unknown_parameter", &unknown_parameter)
       .def_property_readonly("name", [](const PyModel& m) { return m.model.compiled()->name; })
       .def("describe", [](const PyModel& m) { return m.model.compiled()->describe(); })
-      .def("set", [](PyModel& m, const std::string& path, const py::handle& v) {
-        m.model.set(path, expression_of(v));
+      .def("set", [](PyModel& m, const py::handle& path, const py::handle& v) {
+        m.model.set(text_of(path, "Model.set(path=...)"), expression_of(v, "Model.set(value=...)"));
       })
       .def("param_entries", &param_entries)
       .def("overrides", [](const PyModel& m) { return m.model.overrides(); })
       .def("last_recompiled", [](const PyModel& m) { return m.model.last_recompiled(); })
       .def("run", &run_model, py::arg("settings") = py::dict(), py::arg("set") = py::none(),
-           py::arg("raise_on_error") = true);
+           py::arg("raise_on_error") = true, py::arg("logs") = Pairs{},
+           py::arg("log_states") = std::vector<std::string>{});
 
   py::class_<engine::Metric>(mod, "Metric")
       .def(py::init(&engine::Metric::parse), py::arg("text"))
@@ -567,9 +756,12 @@ PYBIND11_MODULE(_blocksim, mod) {
         if (i < 0 || i >= s.grid.size()) throw py::index_error("no point " + std::to_string(i));
         return s.grid.point(i);
       })
-      .def("prepare", [](const PySweep& s) {
-        return PyModel{blocksim::prepare_base(s.sweep), s.sweep.file};
-      }, "Load and compile the file once, set the fixed values, check the paths and metrics")
+      .def("prepare", [](const PySweep& s, const std::vector<std::string>& include_paths) {
+        blocksim::Options o;
+        o.include_paths = include_paths;
+        return PyModel{blocksim::prepare_base(s.sweep, o), s.sweep.file};
+      }, py::arg("include_paths") = std::vector<std::string>{},
+      "Load and compile the file once, set the fixed values, check the paths and metrics")
       .def("run", &sweep_points, py::arg("base"), py::arg("indices") = py::none(),
            py::arg("jobs") = 1, py::arg("keep_runs") = false);
 
@@ -579,4 +771,7 @@ PYBIND11_MODULE(_blocksim, mod) {
     return out;
   });
   mod.def("doc", [](const std::string& type) { return doc_dict(find_block(type).doc); });
+  mod.def("_write_diagram", &write_diagram, py::arg("root"),
+          "The XML text of (tag, [(attribute, value)], [children]) nodes, escaped by pugixml");
+  mod.def("is_identifier", [](const std::string& s) { return engine::is_identifier(s); });
 }

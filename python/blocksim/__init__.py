@@ -20,6 +20,7 @@ of several) proceed in parallel.
 """
 
 import json as _json
+import os as _os
 import re as _re
 
 import numpy as _np
@@ -32,6 +33,82 @@ __all__ = ["load", "Model", "Result", "Params", "Builder", "Metric", "sweep", "D
            "SimulationError", "MetricError", "SweepError", "blocks", "doc", "__version__"]
 
 _NUMBER = _re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$")
+
+
+def _type_error(where, expected, got):
+    return TypeError(f"{where}: expected {expected}, got {type(got).__name__}")
+
+
+def _str(where, v):
+    if not isinstance(v, str):
+        raise _type_error(where, "a string", v)
+    return v
+
+
+def _path(where, v):
+    """A file or directory argument: str or os.PathLike, as str."""
+    if isinstance(v, (str, _os.PathLike)):
+        p = _os.fspath(v)
+        if isinstance(p, str):
+            return p
+    raise _type_error(where, "a path (str or os.PathLike)", v)
+
+
+def _paths(where, v):
+    """None, one path or a sequence of paths, as a list of str."""
+    if v is None:
+        return []
+    if isinstance(v, (str, _os.PathLike)):
+        return [_path(where, v)]
+    try:
+        items = list(v)
+    except TypeError:
+        raise _type_error(where, "a path or a list of paths", v) from None
+    return [_path(where, p) for p in items]
+
+
+def _logs(v):
+    """Model.run(log=...): "ADDR", "ADDR=NAME", {ADDR: NAME} or a list of those and
+    (ADDR, NAME) pairs, as [(address, column name)]."""
+    where = "Model.run(log=...)"
+    if v is None:
+        return []
+    if isinstance(v, str):
+        v = [v]
+    elif hasattr(v, "items"):
+        v = list(v.items())
+    try:
+        items = list(v)
+    except TypeError:
+        raise _type_error(where, "an address, a dict {address: name} or a list of addresses", v) from None
+    out = []
+    for item in items:
+        if isinstance(item, str):
+            addr, eq, name = item.partition("=")
+            out.append((addr, name if eq else addr))
+        elif isinstance(item, tuple) and len(item) == 2:
+            out.append((_str(where, item[0]), _str(where, item[1])))
+        else:
+            raise _type_error(where, "an address string or an (address, name) pair", item)
+    for addr, name in out:
+        if not addr:
+            raise ValueError(f"{where}: an empty address")
+        if any(c in name for c in ',"\r\n'):
+            raise ValueError(f"{where}: column name {name!r} may not contain ',', '\"', CR or LF")
+    return out
+
+
+def _names(where, v, what="a block id"):
+    """None, one string or a sequence of strings, as a list."""
+    if v is None:
+        return []
+    if isinstance(v, str):
+        return [v]
+    try:
+        items = list(v)
+    except TypeError:
+        raise _type_error(where, f"{what} or a list of them", v) from None
+    return [_str(where, x) for x in items]
 
 
 def _value(text):
@@ -56,12 +133,11 @@ class Params:
         return self._model._m.param_entries()
 
     def _entry(self, path):
+        _str("Model.params[...]", path)
         for e in self._entries():
             if e["path"] == path:
                 return e
-        import difflib
-        near = difflib.get_close_matches(path, list(self), n=3)
-        raise KeyError(f"no parameter '{path}'" + (f" (did you mean {', '.join(near)}?)" if near else ""))
+        raise KeyError(self._model._m.unknown_parameter(path))
 
     def __getitem__(self, path):
         return _value(self._entry(path)["value"])
@@ -70,7 +146,7 @@ class Params:
         self._model.set(path, value)
 
     def __contains__(self, path):
-        return any(e["path"] == path for e in self._entries())
+        return isinstance(path, str) and any(e["path"] == path for e in self._entries())
 
     def __iter__(self):
         return iter([e["path"] for e in self._entries()])
@@ -99,10 +175,10 @@ class Result:
         self._r = raw
 
     def __getitem__(self, name):
-        return self._r[name]
+        return self._r[_str("Result[...]", name)]
 
     def __contains__(self, name):
-        return name in self._r
+        return isinstance(name, str) and name in self._r
 
     t = property(lambda self: self._r.t)
     columns = property(lambda self: list(self._r.columns))
@@ -124,17 +200,17 @@ class Result:
         return self._r.data()
 
     def to_csv(self, path):
-        self._r.to_csv(str(path))
+        self._r.to_csv(_path("Result.to_csv(path=...)", path))
 
     def to_json(self, path):
-        self._r.to_json(str(path))
+        self._r.to_json(_path("Result.to_json(path=...)", path))
 
     def to_mat(self, path):
-        self._r.to_mat(str(path))
+        self._r.to_mat(_path("Result.to_mat(path=...)", path))
 
     def metric(self, text):
-        """A metric over this run's log (the language of `blocksim sweep --metric`): a float."""
-        return Metric(text).evaluate(self._r)
+        """A metric over this run's log (the language of sweep's metrics): a float."""
+        return Metric(_str("Result.metric(text=...)", text)).evaluate(self)
 
     def __repr__(self):
         state = "completed" if self.completed else f"INCOMPLETE at t = {self.t_reached}"
@@ -146,14 +222,16 @@ class Metric:
     cross, settle, ...); MetricError, located, for a bad expression or an unknown column."""
 
     def __init__(self, text):
-        self._m = _blocksim.Metric(text)
+        self._m = _blocksim.Metric(_str("Metric(text=...)", text))
 
     text = property(lambda self: self._m.text)
     columns = property(lambda self: list(self._m.columns))
 
     def evaluate(self, result):
         """The metric over the kept rows of a Result: a float."""
-        return self._m.evaluate(result._r if isinstance(result, Result) else result)
+        if not isinstance(result, Result):
+            raise _type_error("Metric.evaluate(result=...)", "a blocksim.Result", result)
+        return self._m.evaluate(result._r)
 
     def __repr__(self):
         return f"blocksim.Metric({self.text!r})"
@@ -173,6 +251,7 @@ class Model:
 
     file = property(lambda self: self._m.file)
     name = property(lambda self: self._m.name)
+    include_path = property(lambda self: list(self._m.include_paths))
 
     @property
     def params(self):
@@ -193,12 +272,23 @@ class Model:
 
     def run(self, t_end=None, solver=None, rtol=None, atol=None, output_step=None,
             max_step=None, step=None, set=None, raise_on_error=True, restart=None,
-            linear_solver=None):
-        """Run with the file's settings, each overridden where given; ``set`` applies to this run."""
+            linear_solver=None, log=None, log_state=None):
+        """Run with the file's settings, each overridden where given; ``set`` applies to this run.
+
+        log        more signals to log: "f.out", "f.out=force", {"f.out": "force"} or a list of
+                   addresses and (address, name) pairs (as `blocksim run --log ADDR[=NAME]`)
+        log_state  blocks whose internal states are logged: an id or a list of ids (as
+                   `--log-state ID`), columns "<id>.<state>"
+        """
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                         max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
+        if not isinstance(raise_on_error, bool):
+            raise _type_error("Model.run(raise_on_error=...)", "True or False", raise_on_error)
+        logs = _logs(log)
+        states = _names("Model.run(log_state=...)", log_state)
         try:
-            raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error)
+            raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error,
+                              logs=logs, log_states=states)
         except (SimulationError, KeyboardInterrupt) as e:
             _wrap_partial(e)
             raise
@@ -208,9 +298,14 @@ class Model:
         return f"<blocksim.Model {self.name} from {self.file}>"
 
 
-def load(path):
-    """Load and compile an experiment or diagram file (DiagramError, located, if it is wrong)."""
-    return Model(_blocksim.Model.load(str(path)))
+def load(path, include_path=None):
+    """Load and compile an experiment or diagram file (DiagramError, located, if it is wrong).
+
+    include_path  a directory or a list of directories <subsystem file=...> may read besides
+                  the file's own directory tree (as `--include-path DIR`)
+    """
+    return Model(_blocksim.Model.load(_path("load(path=...)", path),
+                                      _paths("load(include_path=...)", include_path)))
 
 
 from ._sweep import sweep  # noqa: E402,F401
@@ -223,4 +318,4 @@ def blocks():
 
 def doc(type_name):
     """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text')."""
-    return _blocksim.doc(type_name)
+    return _blocksim.doc(_str("doc(type_name=...)", type_name))

@@ -19,13 +19,28 @@ _RESERVED = ("index", "run", "status", "wall_s", "message")
 def _axes(grid):
     """{"path": values} or [(path, values)] -> [(path, values)]; values a sequence or a
     "a:step:b" / "v1,v2" string (the `--vary` forms)."""
+    where = "sweep(grid=...)"
+    if isinstance(grid, str) or not (hasattr(grid, "items") or hasattr(grid, "__iter__")):
+        raise TypeError(f"{where}: expected a dict {{path: values}}, got {type(grid).__name__}")
     items = list(grid.items()) if hasattr(grid, "items") else list(grid)
     out = []
     for item in items:
+        if not isinstance(item, (tuple, list)) or len(item) != 2:
+            raise TypeError(f"{where}: expected (path, values) pairs, got {type(item).__name__}")
         path, values = item
-        if not isinstance(values, str):
-            values = list(_np.asarray(values).tolist()) if isinstance(values, _np.ndarray) else list(values)
-        out.append((str(path), values))
+        if not isinstance(path, str):
+            raise TypeError(f"{where}: a path is a string, got {type(path).__name__}")
+        if isinstance(values, _np.ndarray):
+            values = values.tolist() if values.ndim else [values.item()]
+        elif isinstance(values, (int, float, _np.number)):
+            values = [values]  # one value: an axis of one point
+        elif not isinstance(values, str):
+            try:
+                values = list(values)
+            except TypeError:
+                raise TypeError(f"sweep(grid={{'{path}': ...}}): expected a value, a sequence of "
+                                f"values or a string, got {type(values).__name__}") from None
+        out.append((path, values))
     return out
 
 
@@ -36,8 +51,16 @@ def _metrics(metrics):
     if isinstance(metrics, str):
         metrics = [metrics]
     if hasattr(metrics, "items"):
-        return [f"{k}={v}" for k, v in metrics.items()]
-    return [str(m) for m in metrics]
+        metrics = [f"{k}={v}" for k, v in metrics.items()]
+    try:
+        items = list(metrics)
+    except TypeError:
+        raise TypeError(f"sweep(metrics=...): expected a dict {{name: expression}} or a list of "
+                        f"'name=expression' strings, got {type(metrics).__name__}") from None
+    for m in items:
+        if not isinstance(m, str):
+            raise TypeError(f"sweep(metrics=...): expected 'name=expression' strings, got {type(m).__name__}")
+    return items
 
 
 def _number_column(texts):
@@ -102,13 +125,13 @@ def _file_key(path):
 def _worker_sweep(spec):
     """The Sweep and its base model for `spec` in this worker process, built on first use."""
     global _worker_compiles
-    file, axes, zip_, sets, settings, metrics = spec
+    file, axes, zip_, sets, settings, metrics, include_paths = spec
     key = (_file_key(file), repr(spec))
     with _WORKER_LOCK:  # a worker with several threads compiles once too
         hit = _WORKER_CACHE.get(key)
         if hit is None:
             sw = _blocksim.Sweep(file, axes, zip_, dict(sets), dict(settings), metrics)
-            hit = (sw, sw.prepare())
+            hit = (sw, sw.prepare(list(include_paths)))
             _worker_compiles += 1
             _WORKER_CACHE[key] = hit
             while len(_WORKER_CACHE) > _WORKER_CACHE_SIZE:
@@ -165,26 +188,32 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
     raise DiagramError or SweepError. Ctrl-C stops the sweep and raises KeyboardInterrupt whose
     ``table`` holds the points finished so far.
     """
-    from . import Model, Result
+    from . import Model, Result, _path
     if isinstance(model_or_file, Model):
         file = model_or_file.file
         fixed = [tuple(kv) for kv in model_or_file.overrides()]
+        include_paths = model_or_file.include_path
     else:
-        file, fixed = os.fspath(model_or_file), []
-    if set:
+        file, fixed = _path("sweep(model_or_file=...)", model_or_file), []
+        include_paths = []
+    if set is not None:
+        if not hasattr(set, "items"):
+            raise TypeError(f"sweep(set=...): expected a dict {{path: value}}, got {type(set).__name__}")
         fixed += list(set.items())
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, _np.integer)):
+        raise TypeError(f"sweep(jobs=...): expected an integer, got {type(jobs).__name__}")
     settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                     max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
     settings = {k: v for k, v in settings.items() if v is not None}
     axes, mets = _axes(grid), _metrics(metrics)
     sw = _blocksim.Sweep(file, axes, bool(zip), dict(fixed), settings, mets)
-    base = sw.prepare()  # errors before any run; the threads share this compiled model
+    base = sw.prepare(include_paths)  # errors before any run; the threads share this compiled model
     if client is not None:
         if runs:
             raise ValueError("runs=True keeps each run's log in memory here; with client= the "
                              "runs live in the workers (ask for metrics instead)")
         spec = (os.path.abspath(file), axes, bool(zip), tuple(fixed), tuple(sorted(settings.items())),
-                mets)
+                mets, tuple(os.path.abspath(d) for d in include_paths))
         rows = _run_dask(client, spec, sw.size)
         return _table(sw, list(rows), as_frame)
     try:
