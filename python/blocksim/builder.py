@@ -10,33 +10,133 @@
     inner.param("k", 1).inport("u").add("g", "Gain", k="k").connect("u", "g.in").outport("y", "g.out")
     b.save("vdp.xml"); m = b.load()          # m is a blocksim.Model of the saved file
 
-Attribute values: numbers are written in their shortest round-trip form, sequences of numbers
-as "[a b c]", strings as they are (expressions over the params). Every call returns the
-builder, except subsystem(), which returns the inline subsystem's builder.
+Names (the diagram's name, block and subsystem ids, param, port and attribute names) are
+identifiers: letters, digits and '_', not starting with a digit. Attribute values: numbers are
+written in their shortest round-trip form, sequences of numbers as "[a b c]" (rows of numbers
+as "[a b; c d]"), strings as they are (expressions over the params); the XML is written by the
+engine's XML library, which escapes every value. Every call returns the builder, except
+subsystem(), which returns the inline subsystem's builder.
+
+load() without a path writes the file into one temporary folder of this process; the file is
+removed when the Model is no longer referenced, the folder when the process exits.
 """
 
+import atexit
 import os
+import shutil
 import tempfile
-from xml.sax.saxutils import quoteattr
+import threading
+import weakref
+
+from . import _blocksim
 
 _SETTINGS = ("t_end", "solver", "rtol", "atol", "output_step", "max_step", "step")
 
 
-def _text(v):
+def _identifier(what, name):
+    if not isinstance(name, str):
+        raise TypeError(f"{what}: expected an identifier (a string), got {type(name).__name__}")
+    if not _blocksim.is_identifier(name):
+        shown = name if len(name) <= 60 else name[:60] + "..."
+        raise ValueError(f"{what} {shown!r} is not an identifier (letters, digits and '_', not "
+                         f"starting with a digit)")
+    return name
+
+
+def _number(v):
     if isinstance(v, bool):
         return "1" if v else "0"
-    if isinstance(v, (int, float)):
-        return repr(float(v)) if isinstance(v, float) else str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, int):
+        return str(v)
+    try:
+        import numbers
+        if isinstance(v, numbers.Integral):
+            return str(int(v))
+        if isinstance(v, numbers.Real):
+            return repr(float(v))
+    except TypeError:
+        pass
+    return None
+
+
+def _text(what, v):
+    """An attribute value as its text: a number, a string, numbers or rows of numbers."""
+    n = _number(v)
+    if n is not None:
+        return n
     if isinstance(v, str):
         return v
+    if hasattr(v, "tolist") and hasattr(v, "ndim"):  # numpy
+        v = v.tolist()
+        if not isinstance(v, list):
+            return _text(what, v)
+    expected = "a number, a string, a sequence of numbers or a sequence of rows of numbers"
     try:
-        return "[" + " ".join(_text(x) for x in v) + "]"
+        items = list(v)
     except TypeError:
-        raise TypeError(f"an attribute value is a number, a string or a sequence of numbers, got {type(v).__name__}")
+        raise TypeError(f"{what}: expected {expected}, got {type(v).__name__}") from None
+    nums = [_number(x) for x in items]
+    if all(x is not None for x in nums):
+        return "[" + " ".join(nums) + "]"
+    rows = []
+    for x in items:
+        try:
+            row = [_number(y) for y in x] if not isinstance(x, str) else [None]
+        except TypeError:
+            row = [None]
+        if not row or any(y is None for y in row):
+            raise TypeError(f"{what}: expected {expected}, got an element {x!r}")
+        rows.append(" ".join(row))
+    return "[" + "; ".join(rows) + "]"
 
 
-def _attrs(pairs):
-    return "".join(f" {k}={quoteattr(_text(v))}" for k, v in pairs if v is not None)
+def _attrs(tag, pairs):
+    """[(name, value)] with None values left out, names checked, values as text."""
+    out = []
+    for k, v in pairs:
+        if v is None:
+            continue
+        _identifier(f"attribute name of <{tag}>", k)
+        out.append((k, _text(f"<{tag} {k}=...>", v)))
+    return out
+
+
+# --- The temporary folder of load() without a path: one per process ------------------------
+
+_TMP_LOCK = threading.Lock()
+_tmp = {"pid": None, "dir": None}
+
+
+def _remove_tmp():
+    # Only the process that made the folder removes it (a forked child inherits the record).
+    with _TMP_LOCK:
+        d, pid = _tmp["dir"], _tmp["pid"]
+        if d is not None and pid == os.getpid():
+            shutil.rmtree(d, ignore_errors=True)
+            _tmp["dir"] = None
+
+
+def _tmp_root():
+    with _TMP_LOCK:
+        if _tmp["dir"] is None or _tmp["pid"] != os.getpid() or not os.path.isdir(_tmp["dir"]):
+            _tmp["dir"] = tempfile.mkdtemp(prefix="blocksim-builder-")
+            _tmp["pid"] = os.getpid()
+            try:  # multiprocessing children (Dask's worker processes) end without atexit
+                import multiprocessing.util
+                multiprocessing.util.Finalize(None, _remove_tmp, exitpriority=0)
+            except ImportError:
+                pass
+        return _tmp["dir"]
+
+
+atexit.register(_remove_tmp)
+
+
+def _remove_file_folder(sub, pid):
+    if os.getpid() == pid:  # not from a forked child that inherited the Model
+        shutil.rmtree(sub, ignore_errors=True)
 
 
 class Builder:
@@ -44,76 +144,96 @@ class Builder:
         unknown = set(settings) - set(_SETTINGS)
         if unknown:
             raise TypeError(f"unknown run setting(s) {sorted(unknown)}; known: {', '.join(_SETTINGS)}")
+        if name is not None:
+            _identifier("Builder(name=...): the diagram name", name)
+        if title is not None and not isinstance(title, str):
+            raise TypeError(f"Builder(title=...): expected a string, got {type(title).__name__}")
+        self._name = name
         self._head = [("name", name), ("title", title)] + [(k, settings.get(k)) for k in _SETTINGS]
-        self._items = []   # (kind, payload) in the order written
+        self._items = []   # (tag, [(attribute, text)]) or ("subsystem", child Builder), in order
         self._ids = set()
         self._tag = "diagram"
+        self._head_attrs = _attrs("diagram", self._head)
 
-    def _element(self, kind, payload):
-        self._items.append((kind, payload))
+    def _element(self, tag, pairs):
+        self._items.append((tag, _attrs(tag, pairs)))
         return self
 
     def _new_id(self, id_):
-        if not id_ or "." in id_:
-            raise ValueError(f"a block or subsystem id is a non-empty name without '.', got {id_!r}")
+        _identifier("a block or subsystem id", id_)
         if id_ in self._ids:
             raise ValueError(f"id {id_!r} is already used in this diagram")
         self._ids.add(id_)
 
     def param(self, name, value, unit=None):
         """<param name=... value=...>: an expression over the params before it."""
-        return self._element("raw", f"<param{_attrs([('name', name), ('value', value), ('unit', unit)])}/>")
+        _identifier("a param name", name)
+        return self._element("param", [("name", name), ("value", value), ("unit", unit)])
 
     def add(self, id, type, **attrs):
         """<block id=... type=... attrs...>."""
         self._new_id(id)
-        return self._element("raw", f"<block{_attrs([('id', id), ('type', type)] + list(attrs.items()))}/>")
+        if not isinstance(type, str):
+            raise TypeError(f"Builder.add(type=...): expected a block type name, got {type.__class__.__name__}")
+        return self._element("block", [("id", id), ("type", type)] + list(attrs.items()))
 
     def connect(self, src, dst):
         """<connect from="blk.port" to="blk.port">."""
-        return self._element("raw", f"<connect{_attrs([('from', src), ('to', dst)])}/>")
+        for what, a in (("src", src), ("dst", dst)):
+            if not isinstance(a, str):
+                raise TypeError(f"Builder.connect({what}=...): expected an address 'block.port', got {a.__class__.__name__}")
+        return self._element("connect", [("from", src), ("to", dst)])
 
     def log(self, signal, name=None):
         """<log signal="blk.port" name=...>: a logged column."""
-        return self._element("raw", f"<log{_attrs([('signal', signal), ('name', name)])}/>")
+        if not isinstance(signal, str):
+            raise TypeError(f"Builder.log(signal=...): expected an address 'block.port', got {signal.__class__.__name__}")
+        if name is not None and not isinstance(name, str):
+            raise TypeError(f"Builder.log(name=...): expected a column name, got {name.__class__.__name__}")
+        return self._element("log", [("signal", signal), ("name", name)])
 
     def inport(self, name):
-        return self._element("raw", f"<inport{_attrs([('name', name)])}/>")
+        _identifier("an inport name", name)
+        return self._element("inport", [("name", name)])
 
     def outport(self, name, src):
-        return self._element("raw", f"<outport{_attrs([('name', name), ('from', src)])}/>")
+        _identifier("an outport name", name)
+        if not isinstance(src, str):
+            raise TypeError(f"Builder.outport(src=...): expected an address 'block.port', got {src.__class__.__name__}")
+        return self._element("outport", [("name", name), ("from", src)])
 
     def subsystem(self, id, file=None, **attrs):
         """A subsystem instance: from `file` (returns this builder) or inline (returns its builder)."""
         self._new_id(id)
         if file is not None:
-            return self._element("raw", f"<subsystem{_attrs([('id', id), ('file', os.fspath(file))] + list(attrs.items()))}/>")
+            if not isinstance(file, (str, os.PathLike)):
+                raise TypeError(f"Builder.subsystem(file=...): expected a path, got {file.__class__.__name__}")
+            return self._element("subsystem", [("id", id), ("file", os.fspath(file))] + list(attrs.items()))
         child = Builder()
-        child._head = [("id", id)] + list(attrs.items())
+        child._head_attrs = _attrs("subsystem", [("id", id)] + list(attrs.items()))
         child._tag = "subsystem"
-        self._items.append(("child", child))
+        self._items.append(("subsystem", child))
         return child
 
-    def _lines(self, indent):
-        pad = "  " * indent
-        out = [f"{pad}<{self._tag}{_attrs(self._head)}>"]
-        for kind, p in self._items:
-            out.extend(p._lines(indent + 1) if kind == "child" else [f"{pad}  {p}"])
-        out.append(f"{pad}</{self._tag}>")
-        return out
+    def _node(self):
+        children = [p._node() if isinstance(p, Builder) else (tag, p, []) for tag, p in self._items]
+        return (self._tag, self._head_attrs, children)
 
     def xml(self):
         """The diagram as XML text."""
-        return '<?xml version="1.0"?>\n' + "\n".join(self._lines(0)) + "\n"
+        return _blocksim._write_diagram(self._node())
 
     def save(self, path):
         """Write the XML to `path` (atomically: a temporary file renamed)."""
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"Builder.save(path=...): expected a path, got {type(path).__name__}")
         path = os.fspath(path)
+        text = self.xml()
         d = os.path.dirname(os.path.abspath(path))
         fd, tmp = tempfile.mkstemp(dir=d, prefix=".builder-", suffix=".part")
         try:
-            with os.fdopen(fd, "w") as f:
-                f.write(self.xml())
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(text)
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
@@ -121,11 +241,18 @@ class Builder:
             raise
         return path
 
-    def load(self, path=None):
-        """Save (to `path`, or a temporary file) and load it as a blocksim.Model."""
+    def load(self, path=None, include_path=None):
+        """Save (to `path`, or a file in this process's temporary folder) and load it as a
+        blocksim.Model. The temporary file lives as long as the Model (a set() may read it again)."""
         from . import load
         if path is not None:
-            return load(self.save(path))
-        d = tempfile.mkdtemp(prefix="blocksim-builder-")
-        p = os.path.join(d, (dict(self._head).get("name") or "diagram") + ".xml")
-        return load(self.save(p))
+            return load(self.save(path), include_path=include_path)
+        sub = tempfile.mkdtemp(dir=_tmp_root())
+        try:
+            m = load(self.save(os.path.join(sub, (self._name or "diagram") + ".xml")),
+                     include_path=include_path)
+        except BaseException:
+            shutil.rmtree(sub, ignore_errors=True)
+            raise
+        weakref.finalize(m, _remove_file_folder, sub, os.getpid())
+        return m

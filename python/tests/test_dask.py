@@ -43,3 +43,37 @@ def test_dask_failed_point_is_a_row(sqrt_fail, client):
     t = blocksim.sweep(f, {"c": [3, 1]}, metrics={"xf": "final(x)"}, client=client, as_frame=False)
     assert list(t["status"]) == ["completed", "failed"]
     assert "is NaN" in t["message"][1]
+
+
+def _builder_load_folder():
+    m = blocksim.Builder("w", t_end=1, solver="rk4", step=0.1, output_step=0.5).add(
+        "c", "Constant", value=1).load()
+    import pathlib
+    return [str(p) for p in pathlib.Path(m.file).parents if p.name.startswith("blocksim-builder-")][0]
+
+
+def test_builder_models_on_workers_leave_no_folder():
+    import os
+    cluster = distributed.LocalCluster(n_workers=1, processes=True, threads_per_worker=1,
+                                       host="127.0.0.1", dashboard_address=None)
+    c = distributed.Client(cluster)
+    try:
+        c.wait_for_workers(1, timeout=120)
+        folders = list(c.run(_builder_load_folder).values())
+        assert len(folders) == 1 and os.path.isdir(folders[0])
+    finally:
+        c.close()
+        cluster.close()
+    assert not os.path.exists(folders[0])
+
+
+def test_dask_sweep_of_a_built_model_with_an_include_path(tmp_path, client):
+    (tmp_path / "lib").mkdir()
+    sub = blocksim.Builder("amp").param("k", 1).inport("u").add("g", "Gain", k="k")
+    sub.connect("u", "g.in").outport("y", "g.out").save(tmp_path / "lib" / "amp.xml")
+    b = blocksim.Builder("top", t_end=1, solver="rk4", step=0.1, output_step=0.5)
+    b.add("c", "Constant", value=2).subsystem("a", file="amp.xml", k=3)
+    b.connect("c.out", "a.u").log("a.y", "y")
+    m = b.load(include_path=tmp_path / "lib")  # in this process's temporary folder
+    t = blocksim.sweep(m, {"a.k": [1, 4]}, metrics={"yf": "final(y)"}, client=client, as_frame=False)
+    assert list(t["status"]) == ["completed", "completed"] and list(t["yf"]) == [2.0, 8.0]
