@@ -202,6 +202,11 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
         fixed += list(set.items())
     if isinstance(jobs, bool) or not isinstance(jobs, (int, _np.integer)):
         raise TypeError(f"sweep(jobs=...): expected an integer, got {type(jobs).__name__}")
+    for arg, v in (("zip", zip), ("runs", runs)):
+        if not isinstance(v, (bool, _np.bool_)):
+            raise TypeError(f"sweep({arg}=...): expected True or False, got {type(v).__name__}")
+    if as_frame is not None and not isinstance(as_frame, (bool, _np.bool_)):
+        raise TypeError(f"sweep(as_frame=...): expected None, True or False, got {type(as_frame).__name__}")
     settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                     max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
     settings = {k: v for k, v in settings.items() if v is not None}

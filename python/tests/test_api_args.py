@@ -142,6 +142,12 @@ def wrong_calls(vdp):
         (lambda: blocksim.sweep(vdp, {"mu": [1]}, t_end="1"), r"sweep\(t_end=\.\.\.\)"),
         (lambda: blocksim.sweep(vdp, {"mu": [1]}, set=[1]), r"sweep\(set=\.\.\.\)"),
         (lambda: blocksim.doc(3), r"doc\(type_name=\.\.\.\)"),
+        (lambda: blocksim.sweep(vdp, {"mu": [1]}, zip="no"), r"sweep\(zip=\.\.\.\)"),
+        (lambda: blocksim.sweep(vdp, {"mu": [1]}, runs=1), r"sweep\(runs=\.\.\.\)"),
+        (lambda: blocksim.sweep(vdp, {"mu": [1]}, as_frame="yes"), r"sweep\(as_frame=\.\.\.\)"),
+        (lambda: blocksim.Builder("b", title=3), r"Builder\(title=\.\.\.\)"),
+        (lambda: blocksim.Builder("b").add("g", "Gain", k=object()), r"<block k=\.\.\.>"),
+        (lambda: blocksim.Builder("b").save(None), r"Builder\.save\(path=\.\.\.\)"),
     ]
 
 
