@@ -32,5 +32,24 @@ TEST_CASE("Model: an unknown path throws with a suggestion and leaves the model 
   CHECK_THROWS_WITH_AS(m.set("rs.s0", 0.2), doctest::Contains("did you mean"),
                        engine::DiagramError);
   CHECK(m.overrides().empty());
-  CHECK_THROWS_AS(blocksim::Model::load(kLine, {false, {}, {}}), engine::DiagramError);  // figures off
+  blocksim::Options no_figures;
+  no_figures.figures = false;
+  CHECK_THROWS_AS(blocksim::Model::load(kLine, no_figures), engine::DiagramError);
+}
+
+TEST_CASE("Model: include paths reach every load, with_logs logs more in a copy") {
+  const std::string demo = std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/demo/van_der_pol.xml";
+  auto m = blocksim::Model::load(demo);
+  const auto logged = m.with_logs({{"f.out", "force"}}, {"x1"});
+  CHECK(m.run({}).columns() == std::vector<std::string>{"t", "x", "v"});  // the original as it was
+  const blocksim::Result r = logged.run({});
+  REQUIRE(r.completed());
+  REQUIRE(r.columns().size() == 5);
+  CHECK(r.columns()[3] == "force");
+  // The integrator's one state is its output x.
+  CHECK(r.column(r.columns()[4]) == r.column("x"));
+  CHECK_THROWS_AS(m.with_logs({{"nope.out", "n"}}, {}), engine::DiagramError);
+  blocksim::Options o;
+  o.include_paths = {std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/demo"};
+  CHECK(blocksim::Model::load(demo, o).options().include_paths == o.include_paths);
 }
