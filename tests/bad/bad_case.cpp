@@ -215,14 +215,18 @@ Case parse_case(const std::string& text, const std::string& file) {
       if (have_exit) fail_at(file, line, "exit: given twice");
       c.exit = static_cast<int>(to_int(value, file, line, "exit"));
       have_exit = true;
-    } else if (key == "match" || key == "nomatch") {
+    } else if (key == "match" || key == "nomatch" || key == "stdout" || key == "nostdout") {
       if (value.empty()) fail_at(file, line, key + ": empty regex");
       try {
         std::regex re(value, kSyntax);
       } catch (const std::regex_error& e) {
         fail_at(file, line, key + ": invalid regex '" + value + "': " + e.what());
       }
-      (key == "match" ? c.match : c.nomatch).push_back(value);
+      (key == "match"    ? c.match
+       : key == "nomatch" ? c.nomatch
+       : key == "stdout"  ? c.out_match
+                          : c.out_nomatch)
+          .push_back(value);
     } else if (key == "gen") {
       if (!c.gen_name.empty()) fail_at(file, line, "gen: given twice");
       const auto parts = split_args(value);
@@ -259,7 +263,7 @@ Case parse_case(const std::string& text, const std::string& file) {
       c.nofiles.push_back(value);
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, stdout, nostdout, gen, env, timeout, interrupt, files, nofiles)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
@@ -345,6 +349,12 @@ std::vector<std::string> check(const Case& c, const Outcome& o, const std::strin
   for (const auto& m : c.nomatch)
     if (std::regex_search(err, std::regex(m, kSyntax)))
       problems.push_back("nomatch: /" + m + "/ found in stderr");
+  for (const auto& m : c.out_match)
+    if (!std::regex_search(o.stdout_text, std::regex(m, kSyntax)))
+      problems.push_back("stdout: /" + m + "/ not found in stdout");
+  for (const auto& m : c.out_nomatch)
+    if (std::regex_search(o.stdout_text, std::regex(m, kSyntax)))
+      problems.push_back("nostdout: /" + m + "/ found in stdout");
   const int lines = count_lines(err);
   if (lines > kMaxStderrLines)
     problems.push_back("stderr has " + std::to_string(lines) + " lines (at most " +

@@ -20,6 +20,7 @@ struct Case {
   std::string args;   ///< raw `args:` value (split on spaces after substitution)
   int exit = -1;      ///< expected exit status (required)
   std::vector<std::string> match, nomatch;  ///< ECMAScript regexes searched in stderr
+  std::vector<std::string> out_match, out_nomatch;  ///< `stdout:`, `nostdout:`: in stdout
   std::string gen_name;                     ///< generator, empty if none
   std::vector<long long> gen_args;
   std::vector<std::string> env;             ///< NAME=VALUE (raw)

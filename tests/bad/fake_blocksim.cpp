@@ -3,6 +3,7 @@
 //
 //   --say TEXT        write TEXT and a newline to stderr, each '_' as a space (case args
 //                     are split on spaces)
+//   --print TEXT      write TEXT and a newline to stdout, each '_' as a space
 //   --lines N         write N numbered lines to stderr
 //   --bytes N         write N bytes ('x', no newline) to stderr
 //   --touch PATH      create an empty file PATH
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : "";
     if (a == "--say") { std::string t = v; for (char& ch : t) if (ch == '_') ch = ' '; std::fprintf(stderr, "%s\n", t.c_str()); ++i; }
+    else if (a == "--print") { std::string t = v; for (char& ch : t) if (ch == '_') ch = ' '; std::printf("%s\n", t.c_str()); ++i; }
     else if (a == "--lines") { for (int k = 0; k < std::atoi(v); ++k) std::fprintf(stderr, "line %d\n", k + 1); ++i; }
     else if (a == "--bytes") { for (long k = 0; k < std::atol(v); ++k) std::fputc('x', stderr); ++i; }
     else if (a == "--touch") { std::ofstream{v}; ++i; }
