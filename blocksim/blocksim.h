@@ -48,6 +48,9 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> logs;
   /// Blocks whose internal states are logged (qualified ids), as `--log-state ID`.
   std::vector<std::string> log_states;
+  /// Directories a `<subsystem file=...>` may also be read from, as `--include-path DIR`
+  /// (engine::LoadOptions::include_paths).
+  std::vector<std::string> include_paths;
 };
 
 /// One run's logged columns and statistics.

@@ -26,6 +26,7 @@ std::shared_ptr<engine::Diagram> Model::load_with(
   engine::LoadOptions lo;
   lo.overrides = sets;
   if (options_.figures) lo.extra_tags = {"figure"};
+  lo.include_paths = options_.include_paths;
   return std::shared_ptr<engine::Diagram>(engine::load_diagram(file_, *registry_, lo));
 }
 

@@ -1,16 +1,5 @@
-// blocksim: command-line front end.
-//
-//   blocksim run FILE [--out DIR] [--set name=value]... [--t-end T] [--solver S] [--rtol R]
-//                [--atol A] [--max-step H] [--step H] [--output-step H] [--log ADDR[=NAME]]...
-//                [--quiet]
-//   blocksim check FILE [--set name=value]... [--include-path DIR]...
-//   blocksim blocks [TYPE]
-//   blocksim graph FILE [--set name=value]... [-o FILE.dot]
-//   blocksim plot RUN.csv... --x COL --y COL [--y COL]... [--label TEXT]... -o FILE.png
-//   blocksim draw FILE [--set name=value]... [-o FILE.svg] [--depth N]
-//   blocksim sweep FILE --vary PATH=VALUES... --out DIR [--zip] [--jobs N] [--metric N=E]...
-//                [--shard K/N] [run options]         (cli/sweep_cmd.h)
-//   blocksim sweep-merge DIR... [--out DIR]
+// blocksim: command-line front end. The commands and their options are the tables of
+// cli/options.cpp (`blocksim --help`, `blocksim COMMAND --help`).
 //
 // Exit status: 0 success, 1 diagram error (load/compile/settings), 2 usage error,
 // 3 simulation failed (partial results written and marked incomplete), 130 interrupted.
@@ -56,55 +45,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 void on_sigint(int) { g_stop.store(true); }
-
-constexpr const char* kUsage = R"(usage:
-  blocksim run FILE [options]      simulate; write DIR/<name>.csv and DIR/<name>.json
-  blocksim check FILE [--set ...]  validate; print the flattened blocks and execution order
-  blocksim blocks [TYPE | --list]  block library reference (ports, parameters, equations)
-  blocksim graph FILE [-o OUT]     Graphviz DOT of the flattened diagram
-  blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
-  blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
-                                   run a recorded run again; refuses if a diagram file changed
-  blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
-  blocksim sweep FILE --vary PATH=V1,V2,...|PATH=A:STEP:B... --out DIR [sweep options]
-                                   run every point of a parameter grid; DIR/sweep.csv lists them
-  blocksim sweep-merge DIR... [--out DIR]  merge the manifests of sweep --shard runs
-  blocksim report [--out DIR] [--facts FILE]... [--jobs N]
-                                   run every experiment, check SPEC's facts, write DIR/index.html
-  blocksim --version | --help
-
-run options:
-  --out DIR            output directory (default: results)
-  --set PATH=VALUE     set a parameter or block attribute by its dotted path: a top-level
-                       <param> (mu), a subsystem's <param> (loop.G3), a block attribute
-                       (loop.plant.q0); repeatable; VALUE is an expression
-  --run-name NAME      base name of the result files (default: the file stem, followed by
-                       the --set values when any are given)
-  --format F           csv | mat | both (default csv); .mat is MATLAB v5
-  --log-state ID       log the internal states of block ID, e.g. loop.ctrl.est (repeatable)
-  --t-end T            end time [s]
-  --solver S           cvode-bdf | cvode-adams | rk4 | euler
-  --rtol R, --atol A   tolerances (CVODE)
-  --max-step H         largest CVODE step [s] (0: unlimited)
-  --step H             fixed step [s] (rk4, euler)
-  --restart P          CVODE at discontinuities: always | reuse | auto (default auto)
-  --linear-solver L    CVODE's linear solver: auto | dense | klu | band (default auto)
-  --output-step H      logging interval [s]
-  --log ADDR[=NAME]    log one more signal, e.g. --log f.out=force (repeatable)
-  --include-path DIR   let <subsystem file=...> read DIR too (repeatable; run, check, graph;
-                       also BLOCKSIM_PATH=DIR1:DIR2); by default only the diagram's own tree
-  --quiet              no progress bar
-
-sweep options (and the run options above but --run-name and --include-path):
-  --vary PATH=VALUES   values as a list V1,V2,... (each an expression) or a range A:STEP:B
-                       (B included); repeatable: every combination is run
-  --zip                pair the --vary lists value by value instead (same lengths)
-  --metric NAME=EXPR   a manifest column computed from each run's log, e.g.
-                       e_end=final(l1-l1_ref), peak=max(abs(phidot1)), x4=at(4.0, X)
-  --jobs N             runs at once on N threads (default 1; 0: one per hardware thread)
-  --shard K/N          run only the points with index % N == K-1; writes
-                       DIR/sweep.shard-K-of-N.csv for sweep-merge
-)";
 
 struct Loaded {
   std::shared_ptr<engine::Diagram> diagram;
@@ -271,6 +211,7 @@ int cmd_params(const cli::Options& o, const engine::Registry& reg) {
   engine::LoadOptions lo;
   lo.overrides = o.sets;
   lo.extra_tags = cli::extra_tags();
+  lo.include_paths = o.include_paths;
   const auto d = engine::load_diagram(o.file, reg, lo);
   std::vector<std::vector<std::string>> rows{{"path", "value", "unit", "type", "defined", "feeds"}};
   for (const auto& e : d->parameters->entries()) {
@@ -360,6 +301,9 @@ int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
   if (out) again.out = out;
   if (o.run_name) again.run_name = o.run_name;
   if (o.quiet) again.quiet = true;
+  // Directories given to rerun are searched after the recorded ones.
+  again.include_paths.insert(again.include_paths.end(), o.include_paths.begin(),
+                             o.include_paths.end());
   return cmd_run(again, reg);
 }
 
@@ -428,25 +372,16 @@ int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
 
 }  // namespace
 
-// A usage error shows the commands only (the options are `blocksim --help`): a message stays
-// well under the 30 lines any error may take.
-std::string short_usage() {
-  const std::string all = kUsage;
-  const auto cut = all.find("\nrun options:");
-  return (cut == std::string::npos ? all : all.substr(0, cut + 1)) +
-         "run 'blocksim --help' for every option\n";
-}
-
 int main(int argc, char** argv) {
   cli::Options o;
   try {
     o = cli::parse(argc, argv);
   } catch (const cli::UsageError& e) {
-    std::cerr << "blocksim: " << e.what() << "\n\n" << short_usage();
+    std::cerr << "blocksim: " << e.what() << "\n\n" << cli::short_usage(e.command);
     return 2;
   }
   if (o.command == "help") {
-    std::cout << kUsage;
+    std::cout << (o.help_command.empty() ? cli::help_text() : cli::command_help(o.help_command));
     return 0;
   }
   if (o.command == "version") {
@@ -478,6 +413,6 @@ int main(int argc, char** argv) {
     std::cerr << "blocksim: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "blocksim: unknown command '" << o.command << "'\n\n" << short_usage();
+  std::cerr << "blocksim: unknown command '" << o.command << "'\n\n" << cli::short_usage("");
   return 2;
 }

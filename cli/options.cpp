@@ -1,14 +1,19 @@
 #include "cli/options.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/registry.h"
+
 namespace cli {
 namespace {
 
-double parse_number(const std::string& flag, const std::string& text) {
+using Str = std::string;
+
+double parse_number(const Str& flag, const Str& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
@@ -17,171 +22,583 @@ double parse_number(const std::string& flag, const std::string& text) {
   return v;
 }
 
+// "500M", "2G", "1024", "1.5k": bytes (K, M, G: powers of 1024); >= 0.
+double parse_size(const Str& flag, const Str& text) {
+  const auto bad = [&] {
+    return UsageError(flag + " expects a size such as 500M or 2G, got '" + text + "'");
+  };
+  Str digits = text;
+  double scale = 1;
+  if (!digits.empty()) {
+    switch (digits.back()) {
+      case 'K': case 'k': scale = 1024.0; break;
+      case 'M': case 'm': scale = 1024.0 * 1024.0; break;
+      case 'G': case 'g': scale = 1024.0 * 1024.0 * 1024.0; break;
+      default: break;
+    }
+    if (scale != 1) digits.pop_back();
+  }
+  if (digits.empty() || !(std::isdigit(static_cast<unsigned char>(digits[0])) || digits[0] == '.'))
+    throw bad();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(digits.c_str(), &end);
+  if (*end != '\0' || errno != 0 || !std::isfinite(v) || v < 0) throw bad();
+  return v * scale;
+}
+
+std::pair<Str, Str> split_eq(const Str& kv) {
+  const auto eq = kv.find('=');
+  return {kv.substr(0, eq), eq == Str::npos ? Str() : kv.substr(eq + 1)};
+}
+
+// Command groups of the option table.
+const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep"};  // --set too
+const std::vector<Str> kSimulating{"run", "check", "sweep"};  // run settings, --log
+const char* const kAllCommands = "*";
+
+std::vector<CommandSpec> make_commands() {
+  return {
+      {"run", "FILE", Operands::kOne, "a diagram FILE",
+       "simulate; write DIR/<name>.csv and DIR/<name>.json"},
+      {"check", "FILE", Operands::kOne, "a diagram FILE",
+       "validate; print the flattened blocks and execution order"},
+      {"blocks", "[TYPE]", Operands::kOptional, "",
+       "block library reference (ports, parameters, equations)"},
+      {"graph", "FILE", Operands::kOne, "a diagram FILE", "Graphviz DOT of the flattened diagram"},
+      {"params", "FILE", Operands::kOne, "a diagram FILE",
+       "settable parameters: path, value, unit, type, feeds"},
+      {"rerun", "RUN.json", Operands::kOne, "a run record RUN.json (written by blocksim run)",
+       "run a recorded run again; refused if a file changed"},
+      {"draw", "FILE", Operands::kOne, "a diagram FILE",
+       "SVG picture of the diagram, subsystems nested (Graphviz)"},
+      {"plot", "RUN.csv...", Operands::kMany, "one or more RUN.csv files",
+       "overlay columns of run CSVs in one figure (.png or .svg)"},
+      {"sweep", "FILE", Operands::kOne, "a diagram FILE",
+       "run a parameter grid; DIR/sweep.csv lists every run"},
+      {"sweep-merge", "DIR...", Operands::kMany, "one or more sweep DIRs",
+       "merge the manifests of sweep --shard runs"},
+      {"report", "", Operands::kNone, "FILE (use --facts FILE)",
+       "run the experiments, check their facts: DIR/index.html"},
+  };
+}
+
+// Each row names only the fields it sets (designated initializers); the others keep their
+// defaults, which GCC's -Wmissing-field-initializers would report row by row.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+std::vector<OptionSpec> make_options() {
+  std::vector<OptionSpec> t{
+      // ---- what to load -------------------------------------------------------------------
+      {.name = "--set", .metavar = "PATH=VALUE", .commands = kLoading,
+       .help = "set a parameter or block attribute by its dotted path: a top-level <param> "
+               "(mu), a subsystem's <param> (loop.G3), a block attribute (loop.plant.q0); "
+               "VALUE is an expression",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& kv) {
+         const auto eq = kv.find('=');
+         if (eq == Str::npos || eq == 0)
+           throw UsageError("--set expects NAME=VALUE, got '" + kv + "'");
+         o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+       }},
+      {.name = "--include-path", .metavar = "DIR", .commands = kLoading,
+       .help = "let <subsystem file=...> read DIR too (also BLOCKSIM_PATH=DIR1:DIR2); by "
+               "default only the diagram's own tree",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& flag, const Str& dir) {
+         if (dir.empty()) throw UsageError(flag + " needs a directory");
+         o.include_paths.push_back(dir);
+       }},
+      {.name = "--include-path", .metavar = "DIR", .commands = {"rerun"},
+       .help = "search DIR too, after the recorded --include-path directories (e.g. when the "
+               "run found a subsystem through BLOCKSIM_PATH)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& flag, const Str& dir) {
+         if (dir.empty()) throw UsageError(flag + " needs a directory");
+         o.include_paths.push_back(dir);
+       }},
+      {.name = "--include-path", .metavar = "DIR", .commands = {"report"},
+       .help = "passed on to every run and draw of the report",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& flag, const Str& dir) {
+         if (dir.empty()) throw UsageError(flag + " needs a directory");
+         o.include_paths.push_back(dir);
+       }},
+      // ---- where results go ---------------------------------------------------------------
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"run"},
+       .help = "output directory (default: results)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"rerun"},
+       .help = "output directory instead of the recorded one (relative to the current "
+               "directory)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"graph"},
+       .help = "write the DOT to FILE (default: standard output)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"draw"},
+       .help = "the SVG file (default: the diagram's stem .svg)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"plot"},
+       .help = "the figure: FILE.png or FILE.svg",
+       .required = "-o FILE.png (or .svg)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"sweep"},
+       .help = "output directory: every run's files and DIR/sweep.csv",
+       .required = "--out DIR",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"sweep-merge"},
+       .help = "where the merged sweep.csv goes (default: the first DIR)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"report"},
+       .help = "output directory (default: results/report); a new or empty folder, or an "
+               "earlier report",
+       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+      {.name = "--figures", .metavar = "DIR", .commands = {"run"},
+       .help = "draw the diagram's <figure>s into DIR/<run name>/ (PNG and SVG)",
+       .refusals = {{"sweep", "sweep writes no figures"}},
+       .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "rerun"},
+       .help = "base name of the result files (default: the file stem, followed by the --set "
+               "values when any are given)",
+       .refusals = {{"sweep", "sweep names each run from its values"}},
+       .apply = [](Options& o, const Str&, const Str& n) {
+         if (n.empty() || n == "." || n == ".." || n.find('/') != Str::npos)
+           throw UsageError("--run-name expects a file name without '/', got '" + n + "'");
+         o.run_name = n;
+       }},
+      {.name = "--format", .metavar = "F", .commands = {"run", "sweep"},
+       .help = "csv | mat | both (default csv); .mat is MATLAB v5",
+       .apply = [](Options& o, const Str&, const Str& v) {
+         if (v != "csv" && v != "mat" && v != "both")
+           throw UsageError("--format expects csv, mat or both, got '" + v + "'");
+         o.format = v;
+       }},
+      {.name = "--max-output", .metavar = "SIZE", .commands = {"run", "rerun", "sweep"},
+       .help = "cap on a run's estimated output size in bytes, with an optional K, M or G "
+               "suffix (powers of 1024), e.g. 500M; 0: no cap",
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         o.max_output_bytes = parse_size(flag, v);
+       }},
+      // ---- what is logged -----------------------------------------------------------------
+      {.name = "--log", .metavar = "ADDR[=NAME]", .commands = kSimulating,
+       .help = "log one more signal, e.g. --log f.out=force",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& kv) {
+         const auto [addr, name] = split_eq(kv);
+         o.logs.emplace_back(addr, kv.find('=') == Str::npos ? kv : name);
+         if (o.logs.back().second.find_first_of(",\"\r\n") != Str::npos)
+           throw UsageError("--log " + kv.substr(0, 200) +
+                            ": a CSV column name may not contain ',', '\"', CR or LF");
+       }},
+      {.name = "--log-state", .metavar = "ID", .commands = kSimulating,
+       .help = "log the internal states of block ID, e.g. loop.ctrl.est",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& v) { o.log_states.push_back(v); }},
+      // ---- run settings (override the diagram's) --------------------------------------------
+      {.name = "--t-end", .metavar = "T", .commands = kSimulating, .help = "end time [s]",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.t_end = parse_number(f, v); }},
+      {.name = "--solver", .metavar = "S", .commands = kSimulating,
+       .help = "cvode-bdf | cvode-adams | rk4 | euler",
+       .apply = [](Options& o, const Str&, const Str& v) { o.settings.solver = v; }},
+      {.name = "--rtol", .metavar = "R", .commands = kSimulating,
+       .help = "relative tolerance (CVODE)",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.rtol = parse_number(f, v); }},
+      {.name = "--atol", .metavar = "A", .commands = kSimulating,
+       .help = "absolute tolerance (CVODE)",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.atol = parse_number(f, v); }},
+      {.name = "--max-step", .metavar = "H", .commands = kSimulating,
+       .help = "largest CVODE step [s] (0: unlimited)",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.max_step = parse_number(f, v); }},
+      {.name = "--step", .metavar = "H", .commands = kSimulating,
+       .help = "fixed step [s] (rk4, euler)",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.step = parse_number(f, v); }},
+      {.name = "--restart", .metavar = "P", .commands = kSimulating,
+       .help = "CVODE at discontinuities: always | reuse | auto (default auto)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.settings.restart = v; }},
+      {.name = "--linear-solver", .metavar = "L", .commands = kSimulating,
+       .help = "CVODE's linear solver: auto | dense | klu | band (default auto)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.settings.linear_solver = v; }},
+      {.name = "--output-step", .metavar = "H", .commands = kSimulating,
+       .help = "logging interval [s]",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.settings.output_step = parse_number(f, v); }},
+      // ---- sweep ----------------------------------------------------------------------------
+      {.name = "--vary", .metavar = "PATH=VALUES", .commands = {"sweep"},
+       .help = "values as a list V1,V2,... (each an expression) or a range A:STEP:B (B "
+               "included); repeated: every combination is run",
+       .repeatable = true,
+       .required = "at least one --vary PATH=VALUES",
+       .apply = [](Options& o, const Str&, const Str& v) { o.varies.push_back(v); }},
+      {.name = "--zip", .commands = {"sweep"},
+       .help = "pair the --vary lists value by value instead (same lengths)",
+       .apply = [](Options& o, const Str&, const Str&) { o.zip = true; }},
+      {.name = "--metric", .metavar = "NAME=EXPR", .commands = {"sweep"},
+       .help = "a manifest column computed from each run's log, e.g. e_end=final(l1-l1_ref), "
+               "peak=max(abs(phidot1)), x4=at(4.0, X)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& v) { o.metrics.push_back(v); }},
+      {.name = "--jobs", .metavar = "N", .commands = {"sweep"},
+       .help = "runs at once on N threads (default 1; 0: one per hardware thread)",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         const double j = parse_number(f, v);
+         if (j < 0 || j != static_cast<int>(j) || j > 4096)
+           throw UsageError("--jobs expects a whole number 0..4096 (0: one per hardware "
+                            "thread), got '" + v + "'");
+         o.jobs = static_cast<int>(j);
+       }},
+      {.name = "--shard", .metavar = "K/N", .commands = {"sweep"},
+       .help = "run only the points with index % N == K-1; writes DIR/sweep.shard-K-of-N.csv "
+               "for sweep-merge",
+       .apply = [](Options& o, const Str&, const Str& kn) {
+         int k = 0, n = 0;
+         char extra = 0;
+         if (kn.find('/') == Str::npos ||
+             std::sscanf(kn.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 1 || k > n)
+           throw UsageError("--shard expects K/N with 1 <= K <= N (e.g. 3/8), got '" + kn + "'");
+         o.shard = std::make_pair(k, n);
+       }},
+      // ---- rerun, draw, blocks --------------------------------------------------------------
+      {.name = "--force", .commands = {"rerun"},
+       .help = "run even if a recorded file changed",
+       .apply = [](Options& o, const Str&, const Str&) { o.force = true; }},
+      {.name = "--depth", .metavar = "N", .commands = {"draw"},
+       .help = "subsystems nested deeper than N are drawn as one box",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         const double d = parse_number(f, v);
+         if (d < 0 || d != static_cast<int>(d))
+           throw UsageError("--depth expects a whole number >= 0, got '" + v + "'");
+         o.depth = static_cast<int>(d);
+       }},
+      {.name = "--list", .commands = {"blocks"},
+       .help = "one line per type: category, type, summary",
+       .apply = [](Options& o, const Str&, const Str&) { o.list = true; }},
+      // ---- plot -----------------------------------------------------------------------------
+      {.name = "--x", .metavar = "COLUMN", .commands = {"plot"},
+       .help = "the x axis column (default t)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.x = v; }},
+      {.name = "--y", .metavar = "COLUMN", .commands = {"plot"},
+       .help = "a column to draw, from every CSV",
+       .repeatable = true,
+       .required = "at least one --y COLUMN",
+       .apply = [](Options& o, const Str&, const Str& v) { o.ys.push_back(v); }},
+      {.name = "--label", .metavar = "TEXT", .commands = {"plot"},
+       .help = "the legend label of each CSV, in order",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& v) { o.labels.push_back(v); }},
+      {.name = "--title", .metavar = "TEXT", .commands = {"plot"},
+       .help = "the figure's title",
+       .apply = [](Options& o, const Str&, const Str& v) { o.title = v; }},
+      {.name = "--xlabel", .metavar = "TEXT", .commands = {"plot"},
+       .help = "the x axis label",
+       .apply = [](Options& o, const Str&, const Str& v) { o.xlabel = v; }},
+      {.name = "--ylabel", .metavar = "TEXT", .commands = {"plot"},
+       .help = "the y axis label",
+       .apply = [](Options& o, const Str&, const Str& v) { o.ylabel = v; }},
+      // ---- report ---------------------------------------------------------------------------
+      {.name = "--facts", .metavar = "FILE", .commands = {"report"},
+       .help = "a facts file to check (default: diagrams/cobot/facts_*.json and "
+               "diagrams/arm/facts_*.json, with every exp_*.xml beside them)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str&, const Str& v) { o.facts.push_back(v); }},
+      {.name = "--jobs", .metavar = "N", .commands = {"report"},
+       .help = "experiments run at a time (1..64, default 2)",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         const double n = parse_number(f, v);
+         if (n < 1 || n > 64 || n != static_cast<int>(n))
+           throw UsageError("--jobs expects a whole number in 1..64, got '" + v + "'");
+         o.report_jobs = static_cast<int>(n);
+       }},
+      // ---- every command --------------------------------------------------------------------
+      {.name = "--quiet", .alias = "-q",
+       .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report"},
+       .help = "no progress bar or 'wrote' lines",
+       .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
+      {.name = "--help", .alias = "-h", .commands = {kAllCommands},
+       .help = "this command's options",
+       .apply = [](Options& o, const Str&, const Str&) { o.help_command = o.command; }},
+  };
+  for (auto& row : t)
+    if (row.commands == std::vector<Str>{kAllCommands}) {
+      row.commands.clear();
+      for (const auto& c : command_table()) row.commands.push_back(c.name);
+    }
+  return t;
+}
+#pragma GCC diagnostic pop
+
+bool takes(const OptionSpec& row, const Str& command) {
+  return std::find(row.commands.begin(), row.commands.end(), command) != row.commands.end();
+}
+
+bool named(const OptionSpec& row, const Str& spelling) {
+  return row.name == spelling || (!row.alias.empty() && row.alias == spelling);
+}
+
+const OptionSpec* find_option(const Str& spelling, const Str& command) {
+  for (const auto& row : option_table())
+    if (named(row, spelling) && takes(row, command)) return &row;
+  return nullptr;
+}
+
+// "a", "a and b", "a, b and c".
+Str and_list(const std::vector<Str>& items) {
+  Str s;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
+  return s;
+}
+
+// `spelling` names an option, but not one of `command`: where it belongs.
+Str elsewhere_message(const Str& spelling, const Str& command) {
+  std::vector<Str> cmds;
+  Str reason;
+  for (const auto& c : command_table())
+    for (const auto& row : option_table())
+      if (named(row, spelling) && takes(row, c.name)) {
+        if (std::find(cmds.begin(), cmds.end(), c.name) == cmds.end()) cmds.push_back(c.name);
+      }
+  for (const auto& row : option_table())
+    if (named(row, spelling))
+      for (const auto& [cmd, why] : row.refusals)
+        if (cmd == command) reason = why;
+  if (cmds.empty()) return "";
+  return spelling + " is an option of " + and_list(cmds) + (reason.empty() ? "" : "; " + reason);
+}
+
+Str unknown_option_message(const Str& a, const Str& command) {
+  const auto eq = a.find('=');
+  if (eq != Str::npos && find_option(a.substr(0, eq), command))
+    return "unknown option '" + a + "': give the value after a space (" + a.substr(0, eq) + " " +
+           a.substr(eq + 1) + ")";
+  std::vector<Str> names;
+  for (const auto& row : option_table())
+    if (takes(row, command) && std::find(names.begin(), names.end(), row.name) == names.end())
+      names.push_back(row.name);
+  const auto close = engine::closest_names(a, names, 2, 1);
+  return "unknown option '" + a + "'" +
+         (close.empty() ? "" : " (" + engine::did_you_mean(close) + ")");
+}
+
+// Does `blocksim COMMAND ...` ask for help: --help or -h where an option may stand (not as the
+// value of an option)?
+bool asks_help(const Str& command, int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    const Str a = argv[i];
+    if (a == "--help" || a == "-h") return true;
+    const OptionSpec* row = find_option(a, command);
+    if (row && !row->metavar.empty()) ++i;  // its value
+  }
+  return false;
+}
+
+// ---- help text --------------------------------------------------------------------------------
+
+constexpr std::size_t kWidth = 79;
+constexpr std::size_t kHelpColumn = 24;     // an option's description
+constexpr std::size_t kCommandColumn = 22;  // a command's summary
+
+// `text` wrapped to kWidth, the first line after `lead`, the others indented to `column`.
+Str wrap(const Str& lead, const Str& text, std::size_t column = kHelpColumn) {
+  Str out = lead;
+  std::size_t col = lead.size();
+  if (col >= column) {
+    out += "\n";
+    col = 0;
+  }
+  out += Str(column - col, ' ');
+  col = column;
+  bool first = true;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto sp = text.find(' ', i);
+    const Str word = text.substr(i, sp == Str::npos ? Str::npos : sp - i);
+    i = sp == Str::npos ? text.size() : sp + 1;
+    if (word.empty()) continue;
+    if (!first && col + 1 + word.size() > kWidth) {
+      out += "\n" + Str(column, ' ');
+      col = column;
+    } else if (!first) {
+      out += " ";
+      ++col;
+    }
+    out += word;
+    col += word.size();
+    first = false;
+  }
+  return out + "\n";
+}
+
+Str option_lead(const OptionSpec& row) {
+  Str s = "  " + (row.alias.empty() ? Str() : row.alias + ", ") + row.name;
+  if (!row.metavar.empty()) s += " " + row.metavar;
+  return s;
+}
+
+Str option_help(const OptionSpec& row) {
+  if (row.repeatable && !row.required.empty()) return row.help + " (repeatable; required)";
+  if (row.repeatable) return row.help + " (repeatable)";
+  if (!row.required.empty()) return row.help + " (required)";
+  return row.help;
+}
+
+// The options `command` requires, the repeatable ones (what it works on) first: the order of
+// the synopsis and of the checks.
+std::vector<const OptionSpec*> required_rows(const Str& command) {
+  std::vector<const OptionSpec*> out;
+  for (const auto& row : option_table())
+    if (!row.required.empty() && takes(row, command)) out.push_back(&row);
+  std::stable_sort(out.begin(), out.end(), [](const OptionSpec* a, const OptionSpec* b) {
+    return a->repeatable && !b->repeatable;
+  });
+  return out;
+}
+
+Str synopsis(const CommandSpec& c) {
+  Str s = "blocksim " + c.name;
+  if (!c.operands.empty()) s += " " + c.operands;
+  for (const OptionSpec* row : required_rows(c.name))
+    s += " " + row->name + (row->metavar.empty() ? "" : " " + row->metavar) +
+         (row->repeatable ? "..." : "");
+  bool optional = false;
+  for (const auto& row : option_table())
+    optional = optional || (takes(row, c.name) && row.required.empty() && row.name != "--help");
+  return s + (optional ? " [options]" : "");
+}
+
+Str command_list() {
+  Str s = "commands:\n";
+  for (const auto& c : command_table())
+    s += wrap("  " + c.name + (c.operands.empty() ? "" : " " + c.operands), c.summary,
+              kCommandColumn);
+  return s;
+}
+
 }  // namespace
+
+const std::vector<CommandSpec>& command_table() {
+  static const std::vector<CommandSpec> table = make_commands();
+  return table;
+}
+
+const std::vector<OptionSpec>& option_table() {
+  static const std::vector<OptionSpec> table = make_options();
+  return table;
+}
+
+const CommandSpec* find_command(const std::string& name) {
+  for (const auto& c : command_table())
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+std::string help_text() {
+  Str s = "usage: blocksim COMMAND ARGUMENTS [options]\n"
+          "       blocksim COMMAND --help    that command's options\n"
+          "       blocksim --version | --help\n\n";
+  s += command_list();
+  s += "\noptions (the commands that take each in brackets):\n";
+  for (const auto& row : option_table()) {
+    Str cmds;
+    for (const auto& c : row.commands) cmds += (cmds.empty() ? "" : ", ") + c;
+    if (row.commands.size() == command_table().size()) cmds = "every command";
+    s += wrap(option_lead(row), option_help(row) + " [" + cmds + "]");
+  }
+  s += "\nexit status: 0 success, 1 diagram error (load, compile, settings),\n"
+       "2 usage error, 3 simulation failed (partial results written and marked\n"
+       "incomplete), 130 interrupted\n";
+  return s;
+}
+
+std::string command_help(const std::string& command) {
+  const CommandSpec* c = find_command(command);
+  if (!c) return help_text();
+  Str s = "usage: " + synopsis(*c) + "\n" + c->summary + "\n\noptions:\n";
+  for (const auto& row : option_table())
+    if (takes(row, command)) s += wrap(option_lead(row), option_help(row));
+  return s;
+}
+
+std::string short_usage(const std::string& command) {
+  if (const CommandSpec* c = find_command(command))
+    return "usage: " + synopsis(*c) + "\nrun 'blocksim " + command + " --help' for its options\n";
+  return "usage: blocksim COMMAND ARGUMENTS [options]\n\n" + command_list() +
+         "run 'blocksim --help' for every option\n";
+}
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 0; i < argc; ++i) o.argv.emplace_back(argv[i]);
   if (argc < 2) throw UsageError("no command given");
-  const std::string cmd = argv[1];
+  const Str cmd = argv[1];
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     o.command = "help";
+    if (cmd == "help" && argc > 2) {
+      o.help_command = argv[2];
+      if (!find_command(o.help_command))
+        throw UsageError("help: unknown command '" + o.help_command + "'");
+    }
     return o;
   }
   if (cmd == "--version") {
     o.command = "version";
     return o;
   }
+  const CommandSpec* spec = find_command(cmd);
+  if (!spec) {
+    std::vector<Str> names;
+    for (const auto& c : command_table()) names.push_back(c.name);
+    const auto close = engine::closest_names(cmd, names, 2, 1);
+    throw UsageError("unknown command '" + cmd + "'" +
+                     (close.empty() ? "" : " (" + engine::did_you_mean(close) + ")"));
+  }
   o.command = cmd;
-  if (cmd != "run" && cmd != "check" && cmd != "blocks" && cmd != "graph" && cmd != "params" &&
-      cmd != "rerun" && cmd != "draw" && cmd != "sweep" && cmd != "sweep-merge" &&
-      cmd != "plot" && cmd != "report")
-    throw UsageError("unknown command '" + cmd + "'");
-  auto value = [&](int& i, const std::string& flag) -> std::string {
-    if (i + 1 >= argc) throw UsageError(flag + " needs a value");
-    return argv[++i];
-  };
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" || a == "-o") {
-      o.out = value(i, a);
-    } else if (a == "--figures") {
-      o.figures = value(i, a);
-    } else if (a == "--set") {
-      const std::string kv = value(i, a);
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("--set expects NAME=VALUE, got '" + kv + "'");
-      o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (a == "--log") {
-      const std::string kv = value(i, a);
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos)
-        o.logs.emplace_back(kv, kv);
-      else
-        o.logs.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      if (o.logs.back().second.find_first_of(",\"\r\n") != std::string::npos)
-        throw UsageError("--log " + kv.substr(0, 200) +
-                         ": a CSV column name may not contain ',', '\"', CR or LF");
-    } else if (a == "--include-path") {
-      const std::string dir = value(i, a);
-      if (dir.empty()) throw UsageError(a + " needs a directory");
-      o.include_paths.push_back(dir);
-    } else if (a == "--t-end") {
-      o.settings.t_end = parse_number(a, value(i, a));
-    } else if (a == "--solver") {
-      o.settings.solver = value(i, a);
-    } else if (a == "--rtol") {
-      o.settings.rtol = parse_number(a, value(i, a));
-    } else if (a == "--atol") {
-      o.settings.atol = parse_number(a, value(i, a));
-    } else if (a == "--max-step") {
-      o.settings.max_step = parse_number(a, value(i, a));
-    } else if (a == "--restart") {
-      o.settings.restart = value(i, a);
-    } else if (a == "--linear-solver") {
-      o.settings.linear_solver = value(i, a);
-    } else if (a == "--step") {
-      o.settings.step = parse_number(a, value(i, a));
-    } else if (a == "--output-step") {
-      o.settings.output_step = parse_number(a, value(i, a));
-    } else if (a == "--run-name") {
-      o.run_name = value(i, a);
-      const std::string& n = *o.run_name;
-      if (n.empty() || n == "." || n == ".." || n.find('/') != std::string::npos)
-        throw UsageError("--run-name expects a file name without '/', got '" + n + "'");
-    } else if (a == "--format") {
-      o.format = value(i, a);
-      if (o.format != "csv" && o.format != "mat" && o.format != "both")
-        throw UsageError("--format expects csv, mat or both, got '" + o.format + "'");
-    } else if (a == "--log-state") {
-      o.log_states.push_back(value(i, a));
-    } else if (a == "--force" && cmd == "rerun") {
-      o.force = true;
-    } else if (a == "--depth" && cmd == "draw") {
-      const double d = parse_number(a, value(i, a));
-      if (d < 0 || d != static_cast<int>(d))
-        throw UsageError("--depth expects a whole number >= 0, got '" + std::string(argv[i]) + "'");
-      o.depth = static_cast<int>(d);
-    } else if (a == "--x" && cmd == "plot") {
-      o.x = value(i, a);
-    } else if (a == "--y" && cmd == "plot") {
-      o.ys.push_back(value(i, a));
-    } else if (a == "--label" && cmd == "plot") {
-      o.labels.push_back(value(i, a));
-    } else if (a == "--title" && cmd == "plot") {
-      o.title = value(i, a);
-    } else if (cmd == "plot" && !a.empty() && a[0] != '-') {
-      o.files.push_back(a);
-    } else if (a == "--vary" && cmd == "sweep") {
-      o.varies.push_back(value(i, a));
-    } else if (a == "--metric" && cmd == "sweep") {
-      o.metrics.push_back(value(i, a));
-    } else if (a == "--zip" && cmd == "sweep") {
-      o.zip = true;
-    } else if (a == "--jobs" && cmd == "sweep") {
-      const double j = parse_number(a, value(i, a));
-      if (j < 0 || j != static_cast<int>(j) || j > 4096)
-        throw UsageError("--jobs expects a whole number 0..4096 (0: one per hardware thread), "
-                         "got '" + std::string(argv[i]) + "'");
-      o.jobs = static_cast<int>(j);
-    } else if (a == "--shard" && cmd == "sweep") {
-      const std::string kn = value(i, a);
-      const auto slash = kn.find('/');
-      int k = 0, n = 0;
-      char extra = 0;
-      if (slash == std::string::npos ||
-          std::sscanf(kn.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 1 || k > n)
-        throw UsageError("--shard expects K/N with 1 <= K <= N (e.g. 3/8), got '" + kn + "'");
-      o.shard = std::make_pair(k, n);
-    } else if (cmd == "sweep-merge" && !a.empty() && a[0] != '-') {
-      o.files.push_back(a);
-    } else if (a == "--facts" && cmd == "report") {
-      o.facts.push_back(value(i, a));
-    } else if (a == "--jobs" && cmd == "report") {
-      const double n = parse_number(a, value(i, a));
-      if (n < 1 || n > 64 || n != static_cast<int>(n))
-        throw UsageError("--jobs expects a whole number in 1..64, got '" + std::string(argv[i]) + "'");
-      o.report_jobs = static_cast<int>(n);
-    } else if (a == "--list" && cmd == "blocks") {
-      o.list = true;
-    } else if (a == "--quiet" || a == "-q") {
-      o.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown option '" + a + "'");
-    } else if (o.file.empty()) {
-      o.file = a;
-    } else {
-      throw UsageError("unexpected argument '" + a + "'");
+  try {
+    if (asks_help(cmd, argc, argv)) {
+      o.command = "help";
+      o.help_command = cmd;
+      return o;
     }
+    std::vector<const OptionSpec*> given;
+    for (int i = 2; i < argc; ++i) {
+      const Str a = argv[i];
+      if (!a.empty() && a[0] == '-') {
+        const OptionSpec* row = find_option(a, cmd);
+        if (!row) {
+          const Str there = elsewhere_message(a, cmd);
+          throw UsageError(there.empty() ? unknown_option_message(a, cmd) : there);
+        }
+        Str value;
+        if (!row->metavar.empty()) {
+          if (i + 1 >= argc) throw UsageError(a + " needs a value");
+          value = argv[++i];
+        }
+        row->apply(o, a, value);
+        given.push_back(row);
+        continue;
+      }
+      switch (spec->kind) {
+        case Operands::kMany:
+          o.files.push_back(a);
+          break;
+        case Operands::kNone:
+          throw UsageError(cmd + " takes no " + spec->operand_message);
+        case Operands::kOne:
+        case Operands::kOptional:
+          if (!o.file.empty()) throw UsageError("unexpected argument '" + a + "'");
+          o.file = a;
+          break;
+      }
+    }
+    if (spec->kind == Operands::kOne && o.file.empty())
+      throw UsageError(cmd + " needs " + spec->operand_message);
+    if (spec->kind == Operands::kMany && o.files.empty())
+      throw UsageError(cmd + " needs " + spec->operand_message);
+    for (const OptionSpec* row : required_rows(cmd))
+      if (std::find(given.begin(), given.end(), row) == given.end())
+        throw UsageError(cmd + " needs " + row->required);
+  } catch (UsageError& e) {
+    e.command = cmd;
+    throw;
   }
-  if (cmd == "plot") {
-    if (o.files.empty()) throw UsageError("plot needs one or more RUN.csv files");
-    if (o.ys.empty()) throw UsageError("plot needs at least one --y COLUMN");
-    if (!o.out) throw UsageError("plot needs -o FILE.png (or .svg)");
-    return o;
-  }
-  if (cmd == "sweep-merge") {
-    if (o.files.empty()) throw UsageError("sweep-merge needs one or more sweep DIRs");
-    return o;
-  }
-  if (cmd == "report") {
-    if (!o.file.empty()) throw UsageError("report takes no FILE (use --facts FILE)");
-    return o;
-  }
-  if (o.file.empty() && cmd != "blocks") throw UsageError(cmd + " needs a diagram FILE");
-  if (cmd == "sweep") {
-    if (o.varies.empty()) throw UsageError("sweep needs at least one --vary PATH=VALUES");
-    if (!o.out) throw UsageError("sweep needs --out DIR");
-    if (!o.include_paths.empty()) throw UsageError("--include-path is not supported by sweep yet");
-    if (o.figures) throw UsageError("--figures is an option of run; sweep writes no figures");
-    if (o.run_name) throw UsageError("--run-name is an option of run and rerun; sweep names each run from its values");
-    return o;
-  }
-  if (cmd == "blocks" && !o.include_paths.empty())
-    throw UsageError("--include-path is an option of run, check, graph and draw");
-  if (cmd != "run" && cmd != "graph" && cmd != "rerun" && cmd != "draw" && o.out)
-    throw UsageError("--out is an option of run, rerun, graph and draw");
   return o;
 }
 

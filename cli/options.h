@@ -18,10 +18,14 @@ namespace cli {
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// The command whose arguments were wrong ("" before a command is known): the usage that
+  /// follows the message is that command's.
+  std::string command;
 };
 
 struct Options {
-  std::string command;  ///< run | check | blocks | graph | draw | help | version
+  std::string command;  ///< a command of command_table(), or help | version
+  std::string help_command;  ///< command "help": the command asked about ("" for all)
   std::string file;     ///< diagram file (or block type for `blocks`)
   std::optional<std::string> out;
   std::optional<std::string> figures;  ///< --figures DIR
@@ -41,6 +45,11 @@ struct Options {
   std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
   std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
   std::optional<std::string> title; ///< plot --title TEXT
+  std::optional<std::string> xlabel;  ///< plot --xlabel TEXT
+  std::optional<std::string> ylabel;  ///< plot --ylabel TEXT
+  /// --max-output SIZE (run, rerun, sweep): cap on a run's estimated output size in bytes
+  /// (0: no cap).
+  std::optional<double> max_output_bytes;
   std::vector<std::string> varies;   ///< sweep --vary PATH=VALUES (repeatable)
   std::vector<std::string> metrics;  ///< sweep --metric NAME=EXPR (repeatable)
   bool zip = false;                  ///< sweep --zip
@@ -51,8 +60,66 @@ struct Options {
   std::vector<std::string> argv;
 };
 
-/// Parse argv; throws UsageError with a precise message.
+/// Parse argv; throws UsageError with a precise message. `blocksim COMMAND --help` (or -h,
+/// or `blocksim help COMMAND`) gives command "help" with help_command set.
 Options parse(int argc, char** argv);
+
+// ---- the command and option tables ----------------------------------------------------------
+// The one description of the command line: the parser, `blocksim --help`, `blocksim COMMAND
+// --help`, the "is an option of" errors and the suggestions for a misspelt option all come
+// from these two tables (and so can a manual page or documentation generator).
+
+/// What a command takes besides its options.
+enum class Operands {
+  kNone,      ///< nothing (report)
+  kOptional,  ///< at most one (blocks [TYPE])
+  kOne,       ///< exactly one (run FILE)
+  kMany,      ///< one or more (plot RUN.csv...)
+};
+
+struct CommandSpec {
+  std::string name;      ///< "run"
+  std::string operands;  ///< as in the synopsis: "FILE", "[TYPE]", "RUN.csv...", ""
+  Operands kind = Operands::kOne;
+  /// kOne/kMany: what is missing ("run needs <this>"); kNone: what is refused ("report takes
+  /// no <this>").
+  std::string operand_message;
+  std::string summary;  ///< one line
+};
+
+struct OptionSpec {
+  std::string name;     ///< "--out"
+  std::string alias;    ///< "-o", or ""
+  std::string metavar;  ///< "DIR"; "" for a flag that takes no value
+  /// The commands that take the option with this meaning. The same name may have several rows
+  /// (--out is a DIR for run, a FILE for graph), never two for one command.
+  std::vector<std::string> commands;
+  std::string help;  ///< one or more sentences (wrapped when printed)
+  bool repeatable = false;
+  /// Non-empty: the option is required by its commands; the object of the message when it is
+  /// missing ("sweep needs <this>", e.g. "--out DIR").
+  std::string required;
+  /// (command, reason) appended to the "is an option of" error for that command.
+  std::vector<std::pair<std::string, std::string>> refusals;
+  /// Store the value (or the flag) in the options; `flag` is the spelling given (for
+  /// messages). Throws UsageError for a value it does not accept.
+  void (*apply)(Options& o, const std::string& flag, const std::string& value) = nullptr;
+};
+
+/// Every command, in the order of `blocksim --help`.
+const std::vector<CommandSpec>& command_table();
+/// Every option row, in the order of the help texts.
+const std::vector<OptionSpec>& option_table();
+/// The command of that name, or nullptr.
+const CommandSpec* find_command(const std::string& name);
+
+/// `blocksim --help`: every command and every option (with the commands that take it).
+std::string help_text();
+/// `blocksim COMMAND --help`: the command's synopsis, summary and options.
+std::string command_help(const std::string& command);
+/// After a usage error: the synopsis of `command` and where its options are listed, or the
+/// list of commands when `command` is "" or unknown.
+std::string short_usage(const std::string& command);
 
 /// Element tags the loader keeps for the CLI's own use (e.g. "figure").
 std::set<std::string> extra_tags();

@@ -323,6 +323,11 @@ int cmd_report(const Options& o) {
       jobs.push_back(std::move(j));
       pictures[key] = p;
     }
+  for (Job& j : jobs)  // every run and draw searches the report's --include-path directories
+    for (const auto& dir : o.include_paths) {
+      j.argv.push_back("--include-path");
+      j.argv.push_back(dir);
+    }
   const int parallel = std::max(1, o.report_jobs.value_or(2));
   if (!o.quiet)
     std::cout << "report: " << exps.size() << " experiments, " << pictures.size()

@@ -127,6 +127,7 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
     blocksim::Options mo;
     mo.logs = o.logs;
     mo.log_states = o.log_states;
+    mo.include_paths = o.include_paths;
     base.emplace(blocksim::prepare_base(sweep, mo));
     (void)engine::resolve_settings(base->diagram().settings, sweep.settings, sweep.file);
   } catch (const blocksim::SweepError& e) {

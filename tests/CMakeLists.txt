@@ -42,6 +42,8 @@ target_link_libraries(plot_tests PRIVATE blocksim_plot)
 blocksim_test(cli_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 target_compile_definitions(cli_tests PRIVATE BLOCKSIM_EXE="$<TARGET_FILE:blocksim>")
 add_dependencies(cli_tests blocksim)
+# tests/cli/options_table_test.cpp reads the option table itself (and parses with it).
+target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.cpp)
 if(TARGET blocksim_mat)  # tests/cli/lazy_load_test.cpp
   target_compile_definitions(cli_tests PRIVATE BLOCKSIM_MAT_PLUGIN="$<TARGET_FILE:blocksim_mat>")
 endif()
