@@ -312,6 +312,7 @@ std::vector<OptionSpec> make_options() {
        .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report"},
        .help = "no progress bar or 'wrote' lines",
        .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
+      // Found before the other arguments are parsed (asks_help), wherever it stands.
       {.name = "--help", .alias = "-h", .commands = {kAllCommands},
        .help = "this command's options",
        .apply = [](Options& o, const Str&, const Str&) { o.help_command = o.command; }},
@@ -349,13 +350,10 @@ Str and_list(const std::vector<Str>& items) {
 
 // `spelling` names an option, but not one of `command`: where it belongs.
 Str elsewhere_message(const Str& spelling, const Str& command) {
-  std::vector<Str> cmds;
-  Str reason;
+  std::vector<Str> cmds;  // in the order of the command table
   for (const auto& c : command_table())
-    for (const auto& row : option_table())
-      if (named(row, spelling) && takes(row, c.name)) {
-        if (std::find(cmds.begin(), cmds.end(), c.name) == cmds.end()) cmds.push_back(c.name);
-      }
+    if (find_option(spelling, c.name)) cmds.push_back(c.name);
+  Str reason;
   for (const auto& row : option_table())
     if (named(row, spelling))
       for (const auto& [cmd, why] : row.refusals)

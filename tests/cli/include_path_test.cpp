@@ -34,7 +34,7 @@ const std::string kLib = tests::source_path("tests/bad/cli/include_path/lib");
 
 }  // namespace
 
-TEST_CASE("--include-path: run, check, graph, params, draw and sweep find the subsystem") {
+TEST_CASE("include-path: run, check, graph, params, draw and sweep find the subsystem") {
   const fs::path dir = fresh_dir("commands");
   const std::string out = dir.string();
   const std::vector<std::string> commands{
@@ -63,7 +63,7 @@ TEST_CASE("--include-path: run, check, graph, params, draw and sweep find the su
                  "/again --quiet").status == 0);
 }
 
-TEST_CASE("--include-path: rerun adds it to the recorded ones (a run that used BLOCKSIM_PATH)") {
+TEST_CASE("include-path: rerun adds it to the recorded ones (a run that used BLOCKSIM_PATH)") {
   const fs::path dir = fresh_dir("rerun");
   REQUIRE(blocksim("run " + kTop + " --out " + dir.string() + " --quiet",
                    "BLOCKSIM_PATH='" + kLib + "'").status == 0);
@@ -78,7 +78,7 @@ TEST_CASE("--include-path: rerun adds it to the recorded ones (a run that used B
   CHECK(fs::exists(dir / "b" / "top.csv"));
 }
 
-TEST_CASE("--include-path: report passes it to its runs and pictures") {
+TEST_CASE("include-path: report passes it to its runs and pictures") {
   const fs::path dir = fresh_dir("report");
   std::ofstream(dir / "facts_t.json")
       << "{\"chapter\": \"T\", \"title\": \"t\", \"figures\": [{\"id\": \"fig_t\", \"number\": "
