@@ -47,6 +47,19 @@ double parse_size(const Str& flag, const Str& text) {
   return v * scale;
 }
 
+void set_run_name(Options& o, const Str&, const Str& n) {
+  if (n.empty() || n == "." || n == ".." || n.find('/') != Str::npos)
+    throw UsageError("--run-name expects a file name without '/', got '" + n + "'");
+  o.run_name = n;
+}
+
+void add_include_path(Options& o, const Str& flag, const Str& dir) {
+  if (dir.empty()) throw UsageError(flag + " needs a directory");
+  o.include_paths.push_back(dir);
+}
+
+void set_out(Options& o, const Str&, const Str& v) { o.out = v; }
+
 std::pair<Str, Str> split_eq(const Str& kv) {
   const auto eq = kv.find('=');
   return {kv.substr(0, eq), eq == Str::npos ? Str() : kv.substr(eq + 1)};
@@ -105,67 +118,57 @@ std::vector<OptionSpec> make_options() {
        .help = "let <subsystem file=...> read DIR too (also BLOCKSIM_PATH=DIR1:DIR2); by "
                "default only the diagram's own tree",
        .repeatable = true,
-       .apply = [](Options& o, const Str& flag, const Str& dir) {
-         if (dir.empty()) throw UsageError(flag + " needs a directory");
-         o.include_paths.push_back(dir);
-       }},
+       .apply = add_include_path},
       {.name = "--include-path", .metavar = "DIR", .commands = {"rerun"},
        .help = "search DIR too, after the recorded --include-path directories (e.g. when the "
                "run found a subsystem through BLOCKSIM_PATH)",
        .repeatable = true,
-       .apply = [](Options& o, const Str& flag, const Str& dir) {
-         if (dir.empty()) throw UsageError(flag + " needs a directory");
-         o.include_paths.push_back(dir);
-       }},
+       .apply = add_include_path},
       {.name = "--include-path", .metavar = "DIR", .commands = {"report"},
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
-       .apply = [](Options& o, const Str& flag, const Str& dir) {
-         if (dir.empty()) throw UsageError(flag + " needs a directory");
-         o.include_paths.push_back(dir);
-       }},
+       .apply = add_include_path},
       // ---- where results go ---------------------------------------------------------------
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"run"},
        .help = "output directory (default: results)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"rerun"},
        .help = "output directory instead of the recorded one (relative to the current "
                "directory)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"graph"},
        .help = "write the DOT to FILE (default: standard output)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"draw"},
        .help = "the SVG file (default: the diagram's stem .svg)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"plot"},
        .help = "the figure: FILE.png or FILE.svg",
        .required = "-o FILE.png (or .svg)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"sweep"},
        .help = "output directory: every run's files and DIR/sweep.csv",
        .required = "--out DIR",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"sweep-merge"},
        .help = "where the merged sweep.csv goes (default: the first DIR)",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"report"},
        .help = "output directory (default: results/report); a new or empty folder, or an "
                "earlier report",
-       .apply = [](Options& o, const Str&, const Str& v) { o.out = v; }},
+       .apply = set_out},
       {.name = "--figures", .metavar = "DIR", .commands = {"run"},
        .help = "draw the diagram's <figure>s into DIR/<run name>/ (PNG and SVG)",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
-      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "rerun"},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"run"},
        .help = "base name of the result files (default: the file stem, followed by the --set "
                "values when any are given)",
        .refusals = {{"sweep", "sweep names each run from its values"}},
-       .apply = [](Options& o, const Str&, const Str& n) {
-         if (n.empty() || n == "." || n == ".." || n.find('/') != Str::npos)
-           throw UsageError("--run-name expects a file name without '/', got '" + n + "'");
-         o.run_name = n;
-       }},
+       .apply = set_run_name},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"rerun"},
+       .help = "base name of the result files (default: the recorded one)",
+       .apply = set_run_name},
       {.name = "--format", .metavar = "F", .commands = {"run", "sweep"},
        .help = "csv | mat | both (default csv); .mat is MATLAB v5",
        .apply = [](Options& o, const Str&, const Str& v) {
