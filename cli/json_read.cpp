@@ -52,16 +52,39 @@ class Parser {
           case 'b': s += '\b'; break;
           case 'f': s += '\f'; break;
           case 'u': {
-            if (i_ + 4 > t_.size()) fail("bad \\u escape");
-            const unsigned cp = static_cast<unsigned>(std::strtoul(t_.substr(i_, 4).c_str(), nullptr, 16));
-            i_ += 4;
-            if (cp < 0x80) {
+            const auto hex4 = [&] {
+              if (i_ + 4 > t_.size()) fail("bad \\u escape");
+              const std::string h = t_.substr(i_, 4);
+              if (h.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+                fail("bad \\u escape");
+              i_ += 4;
+              return static_cast<unsigned>(std::strtoul(h.c_str(), nullptr, 16));
+            };
+            unsigned cp = hex4();
+            if (cp >= 0xD800 && cp <= 0xDBFF && t_.compare(i_, 2, "\\u") == 0) {
+              const std::size_t back = i_;
+              i_ += 2;
+              const unsigned lo = hex4();
+              if (lo >= 0xDC00 && lo <= 0xDFFF)
+                cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+              else
+                i_ = back;  // a lone high surrogate, then another escape
+            }
+            if (cp >= 0xDC80 && cp <= 0xDCFF) {
+              // A byte that was not UTF-8, as engine::json_string writes it ("surrogateescape").
+              s += static_cast<char>(cp - 0xDC00);
+            } else if (cp < 0x80) {
               s += static_cast<char>(cp);
             } else if (cp < 0x800) {
               s += static_cast<char>(0xC0 | (cp >> 6));
               s += static_cast<char>(0x80 | (cp & 0x3F));
-            } else {
+            } else if (cp < 0x10000) {
               s += static_cast<char>(0xE0 | (cp >> 12));
+              s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+              s += static_cast<char>(0x80 | (cp & 0x3F));
+            } else {
+              s += static_cast<char>(0xF0 | (cp >> 18));
+              s += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
               s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
               s += static_cast<char>(0x80 | (cp & 0x3F));
             }

@@ -34,12 +34,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli/json_read.h"
 #include "cli/mat_output.h"
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
 #include "cli/report.h"
+#include "cli/rerun.h"
 #include "cli/sweep_cmd.h"
 #include "plot/overlay.h"
 #include "engine/compile.h"
@@ -47,7 +47,6 @@
 #include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/run_record.h"
-#include "engine/sha256.h"
 #include "engine/simulation.h"
 #include "engine/xml_loader.h"
 
@@ -63,7 +62,7 @@ constexpr const char* kUsage = R"(usage:
   blocksim blocks [TYPE | --list]  block library reference (ports, parameters, equations)
   blocksim graph FILE [-o OUT]     Graphviz DOT of the flattened diagram
   blocksim params FILE [--set ...] every settable parameter: path, value, unit, type, where, feeds
-  blocksim rerun RUN.json [--force] [--out DIR] [--run-name NAME]
+  blocksim rerun RUN.json [--force] [--out DIR] [--figures DIR] [--run-name NAME]
                                    run a recorded run again; refuses if a diagram file changed
   blocksim draw FILE [-o F.svg] [--depth N] | plot RUN.csv... --y COL -o F.png (README)
   blocksim sweep FILE --vary PATH=V1,V2,...|PATH=A:STEP:B... --out DIR [sweep options]
@@ -140,14 +139,6 @@ std::string stem(const std::string& path) { return std::filesystem::path(path).s
 
 // Default base name of a run's files (blocksim/sweep.h, shared with `blocksim sweep`).
 using blocksim::default_run_name;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void progress_bar(double t, double t_end) {
   const int width = 40;
@@ -296,73 +287,6 @@ int cmd_params(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
-int cmd_run(const cli::Options& o, const engine::Registry& reg);
-
-// `blocksim rerun RUN.json`: the recorded command again, after checking every recorded file
-// still has its SHA-256.
-int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
-  const cli::Json rec = cli::parse_json(read_text(o.file));
-  const cli::Json* argv = rec.get("argv");
-  const cli::Json* files = rec.get("files");
-  const cli::Json* diagram = rec.get("diagram");
-  if (!argv || !files || !diagram || argv->kind != cli::Json::Kind::kArray)
-    throw std::runtime_error(o.file + ": not a blocksim run record with argv, files and diagram "
-                             "(written by blocksim run since version 0.1.0 with records)");
-  // Relative paths in the record are relative to the directory it was run from ("cwd"): the
-  // check and the run below happen there, whatever the current directory (paths given to
-  // rerun itself are taken relative to the current one first).
-  namespace fs = std::filesystem;
-  const cli::Json* cwd = rec.get("cwd");
-  std::optional<std::string> out = o.out;
-  if (out) out = fs::absolute(*out).string();
-  if (cwd && !cwd->string.empty() && fs::path(cwd->string) != fs::current_path()) {
-    std::error_code ec;
-    fs::current_path(cwd->string, ec);
-    if (ec) {
-      engine::Diagnostic d;
-      d.loc = engine::SourceLoc{o.file, 0, 0};
-      d.message = "rerun: cannot change to the directory the run was made in, '" + cwd->string +
-                  "': " + ec.message();
-      d.hint = "the record's relative paths (diagram, --out) are relative to it";
-      throw engine::DiagramError(std::move(d));
-    }
-  }
-  const fs::path top_dir = fs::path(diagram->string).parent_path();
-  for (const cli::Json& f : files->array) {
-    const cli::Json* p = f.get("path");
-    const cli::Json* h = f.get("sha256");
-    if (!p || !h) continue;
-    const std::string path = (top_dir / p->string).lexically_normal().string();
-    std::string now;
-    try {
-      now = engine::sha256_hex(read_text(path));
-    } catch (const std::exception&) {
-      now = "(missing)";
-    }
-    if (now == h->string) continue;
-    const std::string msg = "rerun: " + path + " changed since the run (sha256 recorded " +
-                            h->string.substr(0, 12) + "..., now " + now.substr(0, 12) + "...)";
-    if (!o.force) {
-      engine::Diagnostic d;
-      d.loc = engine::SourceLoc{o.file, 0, 0};
-      d.message = msg;
-      d.hint = "pass --force to run it anyway";
-      throw engine::DiagramError(std::move(d));
-    }
-    std::cerr << "blocksim: " << msg << " (--force: running anyway)\n";
-  }
-  std::vector<std::string> args{"blocksim"};
-  for (const cli::Json& a : argv->array) args.push_back(a.string);
-  std::vector<char*> cargs;
-  for (auto& a : args) cargs.push_back(a.data());
-  cli::Options again = cli::parse(static_cast<int>(cargs.size()), cargs.data());
-  if (again.command != "run") throw std::runtime_error(o.file + ": the recorded command is not a run");
-  if (out) again.out = out;
-  if (o.run_name) again.run_name = o.run_name;
-  if (o.quiet) again.quiet = true;
-  return cmd_run(again, reg);
-}
-
 int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
   Loaded l = load_and_compile(o, reg);
   const std::string dot = l.compiled->to_dot();
@@ -461,7 +385,7 @@ int main(int argc, char** argv) {
     if (o.command == "check") return cmd_check(o, reg);
     if (o.command == "graph") return cmd_graph(o, reg);
     if (o.command == "params") return cmd_params(o, reg);
-    if (o.command == "rerun") return cmd_rerun(o, reg);
+    if (o.command == "rerun") return cli::cmd_rerun(o, reg, cmd_run);
     if (o.command == "draw") return cmd_draw(o, reg);
     if (o.command == "sweep") {
       std::signal(SIGINT, on_sigint);

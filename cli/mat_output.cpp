@@ -1,8 +1,13 @@
 #include "cli/mat_output.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+
+#include "engine/output.h"
 
 #ifdef BLOCKSIM_HAVE_MATIO
 #include <filesystem>
@@ -16,14 +21,55 @@ namespace cli {
 
 namespace {
 
+/// MATLAB's keywords (iskeyword): not usable as variable or field names.
+bool matlab_keyword(const std::string& v) {
+  static const char* const kKeywords[] = {
+      "break",    "case",      "catch",  "classdef", "continue", "else",     "elseif",
+      "end",      "for",       "function", "global", "if",       "otherwise", "parfor",
+      "persistent", "return",  "spmd",   "switch",   "try",      "while"};
+  for (const char* k : kKeywords)
+    if (v == k) return true;
+  return false;
+}
+
+constexpr std::size_t kMaxName = 63;  // MATLAB's namelengthmax
+
+/// `name` as a MATLAB identifier: a letter, then letters, digits and '_' (every other byte
+/// '_'), not a keyword, at most 63 characters.
 std::string variable_name(const std::string& name) {
   std::string v;
-  for (char c : name) v += (std::isalnum(static_cast<unsigned char>(c)) || c == '_') ? c : '_';
+  for (const char ch : name) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    v += (c < 0x80 && (std::isalnum(c) || c == '_')) ? ch : '_';
+  }
   if (v.empty() || !std::isalpha(static_cast<unsigned char>(v[0]))) v = "s_" + v;
-  return v.substr(0, 63);  // MATLAB's limit on variable names
+  if (matlab_keyword(v)) v += '_';
+  if (v.size() > kMaxName) v.resize(kMaxName);
+  return v;
+}
+
+/// variable_name(`name`), made different from every name in `taken` by a suffix _2, _3, ...
+/// (the name cut to keep 63 characters); added to `taken`.
+std::string unique_variable_name(const std::string& name, std::vector<std::string>& taken) {
+  const std::string base = variable_name(name);
+  std::string v = base;
+  for (int k = 2; std::find(taken.begin(), taken.end(), v) != taken.end(); ++k) {
+    const std::string suffix = "_" + std::to_string(k);
+    v = base.substr(0, kMaxName - suffix.size()) + suffix;
+  }
+  taken.push_back(v);
+  return v;
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> mat_variables(
+    const std::vector<std::string>& signals) {
+  std::vector<std::string> taken{"t", "run"};
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& s : signals) out.emplace_back(unique_variable_name(s, taken), s);
+  return out;
+}
 
 #ifdef BLOCKSIM_HAVE_MATIO
 
@@ -100,40 +146,61 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
   if (!mat_api)
     throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
   const std::string part = path + ".part";
-  void* mat = mat_api->create(part.c_str());
-  if (!mat) throw std::runtime_error("cannot write '" + part + "'");
-  bool ok = true;
+  char why[512] = "";
+  void* mat = mat_api->create(part.c_str(), why, sizeof why);
+  if (!mat) throw std::runtime_error("cannot write '" + part + "': " + why);
+  std::string failed;  // the first failure: what and why
+  auto check = [&](int rc, const std::string& what) {
+    if (rc != 0 && failed.empty()) failed = what + ": " + why;
+  };
   auto write_matrix = [&](const std::string& name, int first_col, int ncols) {
+    if (!failed.empty()) return;
     const int rows = log.rows();
     std::vector<double> data(static_cast<std::size_t>(rows) * ncols);  // column-major
     for (int c = 0; c < ncols; ++c)
       for (int r = 0; r < rows; ++r) data[static_cast<std::size_t>(c) * rows + r] = log.at(r, first_col + c);
-    ok = ok && mat_api->write_matrix(mat, name.c_str(), static_cast<std::size_t>(rows),
-                                     static_cast<std::size_t>(ncols), data.data()) == 0;
+    check(mat_api->write_matrix(mat, name.c_str(), static_cast<std::size_t>(rows),
+                                static_cast<std::size_t>(ncols), data.data(), why, sizeof why),
+          "variable " + name);
   };
   if (log.cols() > 0) write_matrix("t", 0, 1);
+  std::vector<std::string> signals;
+  for (const engine::LoggedSignal& ls : cd.logs) signals.push_back(ls.name);
+  const auto vars = mat_variables(signals);
+  std::string mapping = "{\"t\": \"t\"";
   int col = 1;
-  for (const engine::LoggedSignal& ls : cd.logs) {
-    const int n = static_cast<int>(ls.columns.size());
+  for (std::size_t i = 0; i < cd.logs.size(); ++i) {
+    const int n = static_cast<int>(cd.logs[i].columns.size());
     if (col + n > log.cols()) break;
-    write_matrix(variable_name(ls.name), col, n);
+    write_matrix(vars[i].first, col, n);
+    mapping += ", " + engine::json_string(vars[i].first) + ": " + engine::json_string(vars[i].second);
     col += n;
   }
-  std::vector<std::string> names;
+  mapping += "}";
+  std::vector<std::pair<std::string, std::string>> fields_text = record;
+  fields_text.emplace_back("variables", mapping);
+  std::vector<std::string> names, taken{"variables"};
+  for (std::size_t i = 0; i + 1 < fields_text.size(); ++i)
+    names.push_back(unique_variable_name(fields_text[i].first, taken));
+  names.push_back("variables");
   std::vector<const char*> fields, texts;
   std::vector<std::size_t> lengths;
-  for (const auto& [k, v] : record) names.push_back(variable_name(k));
-  for (std::size_t i = 0; i < record.size(); ++i) {
+  for (std::size_t i = 0; i < fields_text.size(); ++i) {
     fields.push_back(names[i].c_str());
-    texts.push_back(record[i].second.data());
-    lengths.push_back(record[i].second.size());
+    texts.push_back(fields_text[i].second.data());
+    lengths.push_back(fields_text[i].second.size());
   }
-  ok = ok && mat_api->write_text_struct(mat, "run", record.size(), fields.data(), texts.data(),
-                                        lengths.data()) == 0;
-  mat_api->close(mat);
-  if (!ok || std::rename(part.c_str(), path.c_str()) != 0) {
+  if (failed.empty())
+    check(mat_api->write_text_struct(mat, "run", fields.size(), fields.data(), texts.data(),
+                                     lengths.data(), why, sizeof why),
+          "variable run");
+  const int closed = mat_api->close(mat, why, sizeof why);
+  check(closed, "closing the file");
+  if (failed.empty() && std::rename(part.c_str(), path.c_str()) != 0)
+    failed = std::string("cannot rename it: ") + std::strerror(errno);
+  if (!failed.empty()) {
     std::remove(part.c_str());
-    throw std::runtime_error("cannot write '" + path + "' (matio)");
+    throw std::runtime_error("cannot write '" + path + "' (matio): " + failed);
   }
 }
 

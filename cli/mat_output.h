@@ -4,10 +4,10 @@
 // limit is far above any run here. Contents:
 //   t            column of output times
 //   <signal>     one variable per logged signal: rows x elements (vector signals one column
-//                per element); names are the log names with every character that is not a
-//                letter, digit or '_' replaced by '_' ("pid.integral" -> pid_integral)
+//                per element); named by mat_variables() below ("pid.integral" -> pid_integral)
 //   run          struct of the run record: the JSON record's scalar fields as text, plus
-//                `json`, the whole record
+//                `json`, the whole record, and `variables`, a JSON object from each variable
+//                name to the signal it holds ({"t": "t", "pid_integral": "pid.integral"})
 // matio is linked only into the plugin blocksim_mat.so (cli/mat/mat_plugin.h), loaded on first
 // use from next to the executable (build tree), or ../lib/blocksim/ from it (install tree).
 
@@ -26,7 +26,15 @@ bool mat_supported();
 /// "" when .mat files can be written, else why not (the plugin files tried and dlerror()).
 std::string mat_unavailable();
 
-/// Write `path` atomically; `record` = (field, text) pairs of the run struct.
+/// The MATLAB variable name of each logged signal, in order, as (variable, signal): every byte
+/// that is not an ASCII letter, digit or '_' becomes '_', a name not starting with a letter
+/// gets "s_" in front, a keyword ("end") a '_' after it, at most 63 characters; a name already
+/// taken (`t`, `run`, an earlier signal's: "a.b" and "a_b") gets _2, _3, ...
+std::vector<std::pair<std::string, std::string>> mat_variables(
+    const std::vector<std::string>& signals);
+
+/// Write `path` atomically; `record` = (field, text) pairs of the run struct. A failure throws
+/// std::runtime_error naming the file, the variable and why (the system's or matio's words).
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,
                const std::vector<std::pair<std::string, std::string>>& record);
 

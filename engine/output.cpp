@@ -174,9 +174,56 @@ void CsvStream::commit() {
   }
 }
 
+namespace {
+
+/// Length of the well-formed UTF-8 sequence at s[i] (RFC 3629: no overlong forms, no
+/// surrogates, nothing above U+10FFFF), 0 when the byte there does not start one.
+std::size_t utf8_sequence(const std::string& s, std::size_t i) {
+  const auto at = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = at(i);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) n = 2;
+  else if (c == 0xE0) n = 3, lo = 0xA0;
+  else if (c >= 0xE1 && c <= 0xEC) n = 3;
+  else if (c == 0xED) n = 3, hi = 0x9F;
+  else if (c >= 0xEE && c <= 0xEF) n = 3;
+  else if (c == 0xF0) n = 4, lo = 0x90;
+  else if (c >= 0xF1 && c <= 0xF3) n = 4;
+  else if (c == 0xF4) n = 4, hi = 0x8F;
+  else return 0;
+  if (i + n > s.size()) return 0;
+  if (at(i + 1) < lo || at(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (at(i + k) < 0x80 || at(i + k) > 0xBF) return 0;
+  return n;
+}
+
+}  // namespace
+
 std::string json_string(const std::string& s) {
   std::string o = "\"";
-  for (unsigned char c : s) {
+  o.reserve(s.size() + 2);
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = utf8_sequence(s, i);
+    if (n == 0) {
+      // Not UTF-8 (a Latin-1 file name, a cut sequence): the byte as a lone low surrogate,
+      // U+DC80..U+DCFF, as Python's "surrogateescape" does. The text stays valid UTF-8 JSON
+      // and keeps every byte: `blocksim rerun` (cli/json_read.cpp) and Python's
+      // os.fsencode() turn it back into the same byte.
+      char b[8];
+      std::snprintf(b, sizeof b, "\\udc%02x", static_cast<unsigned>(c));
+      o += b;
+      ++i;
+      continue;
+    }
+    if (n > 1) {
+      o.append(s, i, n);
+      i += n;
+      continue;
+    }
     switch (c) {
       case '"': o += "\\\""; break;
       case '\\': o += "\\\\"; break;
@@ -192,6 +239,7 @@ std::string json_string(const std::string& s) {
           o += static_cast<char>(c);
         }
     }
+    ++i;
   }
   return o + "\"";
 }

@@ -70,7 +70,10 @@ std::string metadata_json(const CompiledDiagram& cd, const RunResult& result,
 /// Shortest round-trip decimal form of a double ("0.1", "1e-10", "nan", "inf").
 std::string format_double(double v);
 
-/// JSON string literal with escapes.
+/// JSON string literal with escapes, valid UTF-8 whatever bytes `s` holds: well-formed UTF-8
+/// is kept as it is, every other byte 0xXX is written as the lone surrogate \udcXX
+/// (U+DC80..U+DCFF, Python's "surrogateescape"), which cli/json_read.cpp and Python's
+/// os.fsencode() turn back into the byte.
 std::string json_string(const std::string& s);
 
 }  // namespace engine

@@ -140,6 +140,9 @@ class ParameterTable {
   std::vector<std::string> suggestions(const std::string& path, int max = 3) const;
 
   std::vector<FileRecord> files;  ///< every file read, in load order
+  /// The include directories the load searched (LoadOptions::include_paths, then
+  /// BLOCKSIM_PATH's existing entries), canonical, in search order.
+  std::vector<std::string> include_dirs;
 
  private:
   // The param `name` as seen from `prefix` (inline scopes look outward) among the entries

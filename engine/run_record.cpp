@@ -65,6 +65,11 @@ std::vector<std::pair<std::string, std::string>> record_fields(const Diagram& to
       resolved += "\n  ";
   }
   f.emplace_back("files", files + "]");
+  std::string dirs = "[";
+  if (top.parameters)
+    for (std::size_t i = 0; i < top.parameters->include_dirs.size(); ++i)
+      dirs += (i ? ", " : "") + json_string(top.parameters->include_dirs[i]);
+  f.emplace_back("include_paths", dirs + "]");
   f.emplace_back("resolved", resolved + "}");
   return f;
 }

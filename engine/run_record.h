@@ -7,9 +7,13 @@
 ///   "cwd"               the working directory the relative paths of "diagram" and "argv"
 ///                       are relative to (`blocksim rerun` runs from it)
 ///   "files"             every file read: path relative to the top file's directory, SHA-256
+///   "include_paths"     the include directories the load searched, absolute, in order: the
+///                       --include-path values, then BLOCKSIM_PATH's (`blocksim rerun` passes
+///                       them back, so a rerun needs neither)
 ///   "resolved"          every parameter and block attribute by path, as evaluated
 ///
-/// Each field comes pre-rendered as JSON for metadata_json (engine/output.h).
+/// Each field comes pre-rendered as JSON for metadata_json (engine/output.h); strings are valid
+/// UTF-8 whatever bytes a path or name holds (engine::json_string).
 
 #include <string>
 #include <utility>

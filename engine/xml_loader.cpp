@@ -324,6 +324,7 @@ class Loader {
 
   std::unique_ptr<Diagram> load_top(std::string text, const std::string& path) {
     set_roots(path);
+    table_->include_dirs = search_;  // the run record lists them (engine/run_record.h)
     Overrides set;
     set.origin = "--set";
     set.loc = SourceLoc{path, 0, 0};

@@ -1,4 +1,8 @@
 // blocksim_mat.so: the .mat writer plugin (cli/mat/mat_plugin.h), the only code that links matio.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "cli/mat/mat_plugin.h"
@@ -6,40 +10,80 @@
 
 namespace {
 
-void* create(const char* path) {
-  return Mat_CreateVer(path, nullptr, MAT_FT_MAT5);
+// matio reports what went wrong through its log function (by default printed to stderr); the
+// plugin keeps the last message of this thread, to return it as the reason of a failed call.
+thread_local std::string t_matio_message;
+
+void on_matio_log(int, char* message) {
+  if (message) t_matio_message = message;
 }
 
-int write_matrix(void* file, const char* name, size_t rows, size_t cols, const double* data) {
+/// Start of every call: matio's log goes to on_matio_log (set once, thread-safe), no message
+/// and no errno left from before.
+void begin_call() {
+  static const bool logging = (Mat_LogInitFunc("blocksim", on_matio_log), true);
+  (void)logging;
+  t_matio_message.clear();
+  errno = 0;
+}
+
+/// Why the call failed: matio's message, else the system's error, else `fallback`.
+int fail(char* why, size_t why_size, const char* fallback) {
+  const int err = errno;
+  std::string text = !t_matio_message.empty() ? t_matio_message
+                     : err != 0                ? std::string(std::strerror(err))
+                                               : std::string(fallback);
+  if (!t_matio_message.empty() && err != 0) text += std::string(" (") + std::strerror(err) + ")";
+  if (why && why_size > 0) std::snprintf(why, why_size, "%s", text.c_str());
+  return 1;
+}
+
+void* create(const char* path, char* why, size_t why_size) {
+  begin_call();
+  mat_t* m = Mat_CreateVer(path, nullptr, MAT_FT_MAT5);
+  if (!m) fail(why, why_size, "matio could not create the file");
+  return m;
+}
+
+int write_matrix(void* file, const char* name, size_t rows, size_t cols, const double* data,
+                 char* why, size_t why_size) {
+  begin_call();
   size_t dims[2] = {rows, cols};
   matvar_t* v =
       Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data), 0);
-  const bool ok = v && Mat_VarWrite(static_cast<mat_t*>(file), v, MAT_COMPRESSION_ZLIB) == 0;
-  if (v)
-    Mat_VarFree(v);
-  return ok ? 0 : 1;
+  if (!v) return fail(why, why_size, "matio could not create the variable");
+  const bool ok = Mat_VarWrite(static_cast<mat_t*>(file), v, MAT_COMPRESSION_ZLIB) == 0;
+  Mat_VarFree(v);
+  return ok ? 0 : fail(why, why_size, "matio could not write the variable");
 }
 
 int write_text_struct(void* file, const char* name, size_t n, const char* const* fields,
-                      const char* const* texts, const size_t* lengths) {
+                      const char* const* texts, const size_t* lengths, char* why,
+                      size_t why_size) {
+  begin_call();
   std::vector<const char*> names(fields, fields + n);
   size_t one[2] = {1, 1};
   matvar_t* st = Mat_VarCreateStruct(name, 2, one, names.data(), static_cast<unsigned>(n));
-  if (!st)
-    return 1;
+  if (!st) return fail(why, why_size, "matio could not create the struct");
   for (size_t i = 0; i < n; ++i) {
     size_t dims[2] = {1, lengths[i]};
     matvar_t* f =
         Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(texts[i]), 0);
-    Mat_VarSetStructFieldByName(st, fields[i], 0, f);
+    if (!f) {
+      Mat_VarFree(st);
+      return fail(why, why_size, "matio could not create a field of the struct");
+    }
+    Mat_VarSetStructFieldByName(st, fields[i], 0, f);  // returns the previous field: none
   }
   const bool ok = Mat_VarWrite(static_cast<mat_t*>(file), st, MAT_COMPRESSION_NONE) == 0;
   Mat_VarFree(st);
-  return ok ? 0 : 1;
+  return ok ? 0 : fail(why, why_size, "matio could not write the struct");
 }
 
-void close(void* file) {
-  Mat_Close(static_cast<mat_t*>(file));
+int close(void* file, char* why, size_t why_size) {
+  begin_call();
+  return Mat_Close(static_cast<mat_t*>(file)) == 0 ? 0
+                                                   : fail(why, why_size, "matio could not close the file");
 }
 
 const blocksim_mat_api kApi = {BLOCKSIM_MAT_PLUGIN_VERSION, create, write_matrix, write_text_struct,

@@ -7,21 +7,26 @@
 
 #include <stddef.h>
 
-#define BLOCKSIM_MAT_PLUGIN_VERSION 1
+#define BLOCKSIM_MAT_PLUGIN_VERSION 2
 #define BLOCKSIM_MAT_PLUGIN_ENTRY "blocksim_mat_plugin"
 
 extern "C" {
 
+/// Every call that can fail takes `why`, `why_size`: on failure it writes there (NUL-terminated,
+/// cut to fit) why: the system's error (strerror) or matio's own message.
 struct blocksim_mat_api {
   int version;  // BLOCKSIM_MAT_PLUGIN_VERSION
   /// A new MATLAB v5 file at `path`; nullptr when it cannot be created.
-  void* (*create)(const char* path);
+  void* (*create)(const char* path, char* why, size_t why_size);
   /// One rows x cols double matrix (zlib-compressed), data column-major; 0 on success.
-  int (*write_matrix)(void* file, const char* name, size_t rows, size_t cols, const double* data);
+  int (*write_matrix)(void* file, const char* name, size_t rows, size_t cols, const double* data,
+                      char* why, size_t why_size);
   /// A 1x1 struct of n char fields (uncompressed): fields[i] = texts[i] (lengths[i] bytes).
   int (*write_text_struct)(void* file, const char* name, size_t n, const char* const* fields,
-                           const char* const* texts, const size_t* lengths);
-  void (*close)(void* file);
+                           const char* const* texts, const size_t* lengths, char* why,
+                           size_t why_size);
+  /// Finish and close the file; 0 on success.
+  int (*close)(void* file, char* why, size_t why_size);
 };
 
 /// The plugin's one exported symbol.

@@ -1,0 +1,195 @@
+#include "cli/rerun.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/json_read.h"
+#include "engine/errors.h"
+#include "engine/sha256.h"
+
+namespace cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+[[noreturn]] void refuse(const std::string& record, const std::string& message,
+                         const std::string& hint) {
+  engine::Diagnostic d;
+  d.loc = engine::SourceLoc{record, 0, 0};
+  d.message = "rerun: " + message;
+  d.hint = hint;
+  throw engine::DiagramError(std::move(d));
+}
+
+/// The options of `blocksim run` that take a value (the next argument).
+bool takes_value(const std::string& a) {
+  static const char* const kFlags[] = {
+      "--out",  "-o",          "--figures",       "--set",    "--log",         "--include-path",
+      "--t-end", "--solver",   "--rtol",          "--atol",   "--max-step",    "--restart",
+      "--linear-solver", "--step", "--output-step", "--run-name", "--format", "--log-state"};
+  for (const char* f : kFlags)
+    if (a == f) return true;
+  return false;
+}
+
+/// `args` (the recorded command, "run" first) without every `flag VALUE` pair of the flags in
+/// `drop`.
+std::vector<std::string> without(const std::vector<std::string>& args,
+                                 const std::vector<std::string>& drop) {
+  std::vector<std::string> kept;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    bool dropped = false;
+    for (const auto& d : drop) dropped = dropped || args[i] == d;
+    if (dropped && i + 1 < args.size()) {
+      ++i;
+      continue;
+    }
+    kept.push_back(args[i]);
+    if (i > 0 && takes_value(args[i]) && i + 1 < args.size()) kept.push_back(args[++i]);
+  }
+  return kept;
+}
+
+/// The value the recorded command gives `flag` (the last one), if any.
+std::optional<std::string> value_of(const std::vector<std::string>& args,
+                                    const std::vector<std::string>& flags) {
+  std::optional<std::string> v;
+  for (std::size_t i = 1; i + 1 < args.size(); ++i) {
+    bool hit = false;
+    for (const auto& f : flags) hit = hit || args[i] == f;
+    if (hit) v = args[i + 1];
+    if (takes_value(args[i])) ++i;
+  }
+  return v;
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ea, eb;
+  const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  if (!ea && !eb) return ca == cb;
+  return a.lexically_normal() == b.lexically_normal();
+}
+
+}  // namespace
+
+int cmd_rerun(const Options& o, const engine::Registry& reg,
+              int (*run)(const Options&, const engine::Registry&)) {
+  const Json rec = parse_json(read_text(o.file));
+  const Json* argv = rec.get("argv");
+  const Json* files = rec.get("files");
+  const Json* diagram = rec.get("diagram");
+  if (!argv || !files || !diagram || argv->kind != Json::Kind::kArray ||
+      files->kind != Json::Kind::kArray || diagram->kind != Json::Kind::kString)
+    throw std::runtime_error(o.file + ": not a blocksim run record with argv, files and diagram "
+                             "(written by blocksim run since version 0.1.0 with records)");
+  std::vector<std::string> args;
+  for (const Json& a : argv->array) {
+    if (a.kind != Json::Kind::kString)
+      refuse(o.file, "the record's \"argv\" holds a value that is not a string",
+             "argv is the recorded command, one string per argument");
+    args.push_back(a.string);
+  }
+  if (args.empty() || args[0] != "run")
+    throw std::runtime_error(o.file + ": the recorded command is not a run");
+
+  // Paths given to rerun itself are relative to the current directory; the record's relative
+  // paths (diagram, argv) to the directory it was run from ("cwd"): the check and the run below
+  // happen there, whatever the current directory.
+  std::optional<std::string> out = o.out, figures = o.figures;
+  if (out) out = fs::absolute(*out).lexically_normal().string();
+  if (figures) figures = fs::absolute(*figures).lexically_normal().string();
+  const Json* cwd = rec.get("cwd");
+  if (cwd && !cwd->string.empty() && fs::path(cwd->string) != fs::current_path()) {
+    std::error_code ec;
+    fs::current_path(cwd->string, ec);
+    if (ec)
+      refuse(o.file,
+             "cannot change to the directory the run was made in, '" + cwd->string +
+                 "': " + ec.message(),
+             "the record's relative paths (diagram, --out) are relative to it");
+  }
+
+  // Every recorded file still has its hash, and the diagram is one of them.
+  const fs::path top_dir = fs::path(diagram->string).parent_path();
+  bool diagram_listed = false;
+  for (const Json& f : files->array) {
+    const Json* p = f.get("path");
+    const Json* h = f.get("sha256");
+    if (!p || !h) continue;
+    const std::string path = (top_dir / p->string).lexically_normal().string();
+    diagram_listed = diagram_listed || same_file(path, diagram->string);
+    std::string now;
+    try {
+      now = engine::sha256_hex(read_text(path));
+    } catch (const std::exception&) {
+      now = "(missing)";
+    }
+    if (now == h->string) continue;
+    const std::string msg = path + " changed since the run (sha256 recorded " +
+                            h->string.substr(0, 12) + "..., now " + now.substr(0, 12) + "...)";
+    if (!o.force) refuse(o.file, msg, "pass --force to run it anyway");
+    std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+  }
+  if (!diagram_listed)
+    refuse(o.file,
+           "the record's \"files\" do not list its \"diagram\" '" + diagram->string +
+               "': its sha256 cannot be checked",
+           "\"files\" lists every file the run read, the diagram first");
+
+  // The command again, its output folders and run name replaced by those given to rerun.
+  std::vector<std::string> drop;
+  if (out) drop.insert(drop.end(), {"--out", "-o"});
+  const std::optional<std::string> recorded_figures = value_of(args, {"--figures"});
+  if (!figures && out && recorded_figures)
+    figures = (fs::path(*out) / "figures").string();  // not the recorded folder
+  if (figures) drop.push_back("--figures");
+  if (o.run_name) drop.push_back("--run-name");
+  const Json* include = rec.get("include_paths");
+  const bool recorded_includes = include && include->kind == Json::Kind::kArray;
+  if (recorded_includes) drop.push_back("--include-path");
+  args = without(args, drop);
+  if (out) args.insert(args.end(), {"--out", *out});
+  if (figures) args.insert(args.end(), {"--figures", *figures});
+  if (o.run_name) args.insert(args.end(), {"--run-name", *o.run_name});
+  if (recorded_includes) {
+    for (const Json& d : include->array)
+      if (d.kind == Json::Kind::kString) args.insert(args.end(), {"--include-path", d.string});
+    // The recorded directories are the whole search (they include BLOCKSIM_PATH's at the
+    // time): this environment's BLOCKSIM_PATH must not add others.
+    ::unsetenv("BLOCKSIM_PATH");
+  }
+  args.insert(args.begin(), "blocksim");
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  Options again;
+  try {
+    again = parse(static_cast<int>(cargs.size()), cargs.data());
+  } catch (const UsageError& e) {
+    refuse(o.file, std::string("the recorded command is not a valid run: ") + e.what(),
+           "the record's \"argv\" is the command blocksim run was given");
+  }
+  if (again.command != "run") throw std::runtime_error(o.file + ": the recorded command is not a run");
+  if (!same_file(again.file, diagram->string))
+    refuse(o.file,
+           "the record's \"argv\" runs '" + again.file + "' but its \"diagram\" is '" +
+               diagram->string + "', the file whose sha256 is checked",
+           "the record was edited or is damaged; run the diagram with blocksim run instead");
+  if (o.quiet) again.quiet = true;
+  return run(again, reg);
+}
+
+}  // namespace cli
