@@ -2,7 +2,9 @@
 
 #include <glob.h>
 
+#include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -189,7 +191,156 @@ std::string signal_name(int sig) {
   return "signal " + std::to_string(sig) + (d ? std::string(" (") + d + ")" : "");
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// RFC 8259 grammar over well-formed UTF-8 (RFC 3629), recursive descent; a problem throws
+/// its offset and what was expected.
+class JsonCheck {
+ public:
+  explicit JsonCheck(const std::string& t) : t_(t) {}
+  void document() {
+    ws();
+    value(0);
+    ws();
+    if (i_ != t_.size()) fail("text after the value");
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("offset " + std::to_string(i_) + ": " + what);
+  }
+  unsigned char at(std::size_t k) const { return k < t_.size() ? static_cast<unsigned char>(t_[k]) : 0; }
+  void ws() {
+    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\t' || t_[i_] == '\n' || t_[i_] == '\r')) ++i_;
+  }
+  void literal(const char* w) {
+    const std::string s = w;
+    if (t_.compare(i_, s.size(), s) != 0) fail("expected a value");
+    i_ += s.size();
+  }
+  void value(int depth) {
+    if (depth > 512) fail("nested too deep");
+    ws();
+    const unsigned char c = at(i_);
+    if (c == '{') {
+      ++i_;
+      ws();
+      if (at(i_) == '}') { ++i_; return; }
+      for (;;) {
+        ws();
+        if (at(i_) != '"') fail("expected a member name");
+        string();
+        ws();
+        if (at(i_) != ':') fail("expected ':'");
+        ++i_;
+        value(depth + 1);
+        ws();
+        if (at(i_) == ',') { ++i_; continue; }
+        if (at(i_) == '}') { ++i_; return; }
+        fail("expected ',' or '}'");
+      }
+    } else if (c == '[') {
+      ++i_;
+      ws();
+      if (at(i_) == ']') { ++i_; return; }
+      for (;;) {
+        value(depth + 1);
+        ws();
+        if (at(i_) == ',') { ++i_; continue; }
+        if (at(i_) == ']') { ++i_; return; }
+        fail("expected ',' or ']'");
+      }
+    } else if (c == '"') {
+      string();
+    } else if (c == 't') {
+      literal("true");
+    } else if (c == 'f') {
+      literal("false");
+    } else if (c == 'n') {
+      literal("null");
+    } else {
+      number();
+    }
+  }
+  void number() {
+    const std::size_t start = i_;
+    if (at(i_) == '-') ++i_;
+    if (at(i_) == '0') ++i_;
+    else if (at(i_) >= '1' && at(i_) <= '9') while (std::isdigit(at(i_))) ++i_;
+    else { i_ = start; fail("expected a value"); }
+    if (at(i_) == '.') {
+      ++i_;
+      if (!std::isdigit(at(i_))) fail("expected a digit after '.'");
+      while (std::isdigit(at(i_))) ++i_;
+    }
+    if (at(i_) == 'e' || at(i_) == 'E') {
+      ++i_;
+      if (at(i_) == '+' || at(i_) == '-') ++i_;
+      if (!std::isdigit(at(i_))) fail("expected an exponent");
+      while (std::isdigit(at(i_))) ++i_;
+    }
+  }
+  void string() {
+    ++i_;  // the opening quote
+    for (;;) {
+      if (i_ >= t_.size()) fail("unterminated string");
+      const unsigned char c = at(i_);
+      if (c == '"') { ++i_; return; }
+      if (c < 0x20) fail("raw control character in a string");
+      if (c == '\\') {
+        const unsigned char e = at(i_ + 1);
+        if (e == 'u') {
+          for (std::size_t k = 2; k < 6; ++k)
+            if (!std::isxdigit(at(i_ + k))) fail("bad \\u escape");
+          i_ += 6;
+        } else if (std::strchr("\"\\/bfnrt", e) && e != 0) {
+          i_ += 2;
+        } else {
+          fail("bad escape");
+        }
+        continue;
+      }
+      if (c < 0x80) { ++i_; continue; }
+      std::size_t n = 0;
+      unsigned char lo = 0x80, hi = 0xBF;
+      if (c >= 0xC2 && c <= 0xDF) n = 2;
+      else if (c == 0xE0) n = 3, lo = 0xA0;
+      else if ((c >= 0xE1 && c <= 0xEC) || c == 0xEE || c == 0xEF) n = 3;
+      else if (c == 0xED) n = 3, hi = 0x9F;
+      else if (c == 0xF0) n = 4, lo = 0x90;
+      else if (c >= 0xF1 && c <= 0xF3) n = 4;
+      else if (c == 0xF4) n = 4, hi = 0x8F;
+      else fail("byte 0x" + hex(c) + " is not UTF-8");
+      if (at(i_ + 1) < lo || at(i_ + 1) > hi) fail("byte 0x" + hex(c) + " starts no UTF-8 sequence");
+      for (std::size_t k = 2; k < n; ++k)
+        if (at(i_ + k) < 0x80 || at(i_ + k) > 0xBF) fail("cut UTF-8 sequence");
+      i_ += n;
+    }
+  }
+  static std::string hex(unsigned char c) {
+    char b[4];
+    std::snprintf(b, sizeof b, "%02x", c);
+    return b;
+  }
+  const std::string& t_;
+  std::size_t i_ = 0;
+};
+
 }  // namespace
+
+std::string json_problem(const std::string& text) {
+  try {
+    JsonCheck(text).document();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
 
 Case parse_case(const std::string& text, const std::string& file) {
   Case c;
@@ -257,9 +408,30 @@ Case parse_case(const std::string& text, const std::string& file) {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
+    } else if (key == "before") {
+      if (value.empty()) fail_at(file, line, "before: needs blocksim arguments");
+      c.before.push_back(value);
+    } else if (key == "before_env") {
+      if (value.find('=') == std::string::npos || value[0] == '=')
+        fail_at(file, line, "before_env: expected NAME=VALUE, got '" + value + "'");
+      c.before_env.push_back(value);
+    } else if (key == "filematch" || key == "nofilematch") {
+      const auto sp = value.find_first_of(" \t");
+      const std::string path = value.substr(0, sp);
+      const std::string re = sp == std::string::npos ? "" : trim(value.substr(sp));
+      if (path.empty() || re.empty()) fail_at(file, line, key + ": expected PATH REGEX");
+      try {
+        std::regex r(re, kSyntax);
+      } catch (const std::regex_error& e) {
+        fail_at(file, line, key + ": invalid regex '" + re + "': " + e.what());
+      }
+      (key == "filematch" ? c.filematch : c.nofilematch).emplace_back(path, re);
+    } else if (key == "json") {
+      c.json.push_back(value);
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, "
+              "files, nofiles, before, before_env, filematch, nofilematch, json)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
@@ -363,6 +535,35 @@ std::vector<std::string> check(const Case& c, const Outcome& o, const std::strin
                                              : (std::filesystem::exists(p) ? std::vector<std::string>{p}
                                                                            : std::vector<std::string>{}))
       problems.push_back("nofiles: " + hit + " exists");
+  }
+  const auto matching = [&](const std::string& raw) {
+    const std::string p = substitute(raw, out, gen, c.dir);
+    std::vector<std::string> hits =
+        has_glob_chars(p) ? glob_paths(p)
+                          : (std::filesystem::exists(p) ? std::vector<std::string>{p}
+                                                        : std::vector<std::string>{});
+    return std::make_pair(p, hits);
+  };
+  for (const auto& [raw, re] : c.filematch) {
+    const auto [p, hits] = matching(raw);
+    if (hits.empty()) problems.push_back("filematch: " + p + " does not exist");
+    for (const auto& h : hits)
+      if (!std::regex_search(read_text(h), std::regex(re, kSyntax)))
+        problems.push_back("filematch: /" + re + "/ not found in " + h);
+  }
+  for (const auto& [raw, re] : c.nofilematch) {
+    const auto [p, hits] = matching(raw);
+    if (hits.empty()) problems.push_back("nofilematch: " + p + " does not exist");
+    for (const auto& h : hits)
+      if (std::regex_search(read_text(h), std::regex(re, kSyntax)))
+        problems.push_back("nofilematch: /" + re + "/ found in " + h);
+  }
+  for (const auto& raw : c.json) {
+    const auto [p, hits] = matching(raw);
+    if (hits.empty()) problems.push_back("json: " + p + " does not exist");
+    for (const auto& h : hits)
+      if (const std::string why = json_problem(read_text(h)); !why.empty())
+        problems.push_back("json: " + h + " is not UTF-8 JSON: " + why);
   }
   std::error_code ec;
   if (std::filesystem::is_directory(out, ec)) {

@@ -26,6 +26,11 @@ struct Case {
   double timeout = kDefaultTimeout;         ///< s
   double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
+  std::vector<std::string> before;          ///< raw `before:` args, run first, in order
+  std::vector<std::string> before_env;      ///< NAME=VALUE (raw) for the before steps only
+  /// `filematch:` / `nofilematch:` (path or glob, regex): the file's text must / must not match.
+  std::vector<std::pair<std::string, std::string>> filematch, nofilematch;
+  std::vector<std::string> json;            ///< raw paths / globs of files that must be JSON
 };
 
 /// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
@@ -58,6 +63,10 @@ struct Outcome {
 /// {out} directory, `gen` the expanded {gen} path.
 std::vector<std::string> check(const Case& c, const Outcome& o, const std::string& out,
                                const std::string& gen);
+
+/// "" when `text` is one JSON value (RFC 8259 grammar) in well-formed UTF-8, else what is
+/// wrong and at which byte offset.
+std::string json_problem(const std::string& text);
 
 /// Lines of `s` as a reader counts them (a last line without '\n' counts).
 int count_lines(const std::string& s);

@@ -6,6 +6,7 @@
 //   --lines N         write N numbered lines to stderr
 //   --bytes N         write N bytes ('x', no newline) to stderr
 //   --touch PATH      create an empty file PATH
+//   --write PATH TEXT write TEXT to PATH, each '_' as a space and each %XX as the byte 0xXX
 //   --sleep S         sleep S seconds (in a child process too, to test the group kill)
 //   --abort           die by SIGABRT
 //   --exit N          exit with status N (default 0), after everything else
@@ -27,6 +28,16 @@ int main(int argc, char** argv) {
     else if (a == "--lines") { for (int k = 0; k < std::atoi(v); ++k) std::fprintf(stderr, "line %d\n", k + 1); ++i; }
     else if (a == "--bytes") { for (long k = 0; k < std::atol(v); ++k) std::fputc('x', stderr); ++i; }
     else if (a == "--touch") { std::ofstream{v}; ++i; }
+    else if (a == "--write" && i + 2 < argc) {
+      std::string t;
+      for (const char* p = argv[i + 2]; *p; ++p) {
+        if (*p == '_') t += ' ';
+        else if (*p == '%' && p[1] && p[2]) { t += static_cast<char>(std::strtol(std::string(p + 1, 2).c_str(), nullptr, 16)); p += 2; }
+        else t += *p;
+      }
+      std::ofstream(v, std::ios::binary) << t;
+      i += 2;
+    }
     else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
     else if (a == "--abort") { std::fflush(stderr); std::abort(); }
     else if (a == "--exit") { code = std::atoi(v); ++i; }

@@ -9,6 +9,9 @@
 // Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
 // file or the command line is broken.
 //
+// `before:` steps run blocksim (the same PATH) first, in the same directory, with `env:` and
+// `before_env:`; their output goes to DIR/beforeK_{stdout,stderr}.txt.
+//
 // --meta inverts the verdict, for the runner's own tests (tests/bad/meta/): the case must fail,
 // and every "# meta-expect: TEXT" comment's TEXT must occur in the failure report.
 
@@ -185,7 +188,7 @@ int main(int argc, char** argv) {
   const fs::path wdir = fs::absolute(work);
   const std::string out = (wdir / "out").string();
   std::string gen;
-  std::vector<std::string> args;
+  std::vector<std::string> args, before_problems;
   Outcome o;
   try {
     fs::remove_all(wdir);
@@ -199,6 +202,31 @@ int main(int argc, char** argv) {
       args.push_back(a);
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
+    // The `before:` steps: blocksim with their arguments, in order, each of which must succeed
+    // (a failure is reported as a problem of the case, with the step's stderr).
+    std::vector<std::string> before_env;  // env:, each name given in before_env: replaced
+    for (const auto& e : c.before_env) before_env.push_back(badcorpus::substitute(e, out, gen, c.dir));
+    for (const auto& e : env) {
+      bool replaced = false;
+      for (const auto& b : before_env) replaced = replaced || b.substr(0, b.find('=')) == e.substr(0, e.find('='));
+      if (!replaced) before_env.push_back(e);
+    }
+    for (std::size_t k = 0; k < c.before.size(); ++k) {
+      std::vector<std::string> bargs{args[0]};
+      for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.before[k], out, gen, c.dir)))
+        bargs.push_back(a);
+      const std::string tag = "before" + std::to_string(k + 1);
+      const Outcome b = run_process(bargs, child_env(before_env), c.dir, c.timeout, 0.0,
+                                    (wdir / (tag + "_stdout.txt")).string(),
+                                    (wdir / (tag + "_stderr.txt")).string());
+      if (b.timed_out || b.signal != 0 || b.exit_status != 0)
+        before_problems.push_back(
+            "before: step " + std::to_string(k + 1) + " (" + c.before[k] + ") " +
+            (b.timed_out ? std::string("timed out")
+             : b.signal  ? "killed by signal " + std::to_string(b.signal)
+                         : "exited " + std::to_string(b.exit_status)) +
+            "; its stderr: " + b.stderr_text.substr(0, 600));
+    }
     o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
                     (wdir / "stderr.txt").string());
   } catch (const std::exception& e) {
@@ -206,7 +234,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const auto problems = badcorpus::check(c, o, out, gen);
+  auto problems = badcorpus::check(c, o, out, gen);
+  problems.insert(problems.begin(), before_problems.begin(), before_problems.end());
 
   std::ostringstream report;
   std::string cmd;
