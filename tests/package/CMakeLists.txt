@@ -18,6 +18,10 @@ if(TARGET PkgConfig::MATIO AND BLOCKSIM_SCIPY_PYTHON AND blocksim_scipy_rc EQUAL
   add_test(NAME mat_file_reads_back_with_scipy_loadmat
     COMMAND ${BLOCKSIM_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mat_roundtrip.py
             $<TARGET_FILE:blocksim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mat)
+  # Signal names that are no MATLAB identifiers: valid, unique names, the mapping in run.
+  add_test(NAME mat_variable_names_are_unique_matlab_identifiers
+    COMMAND ${BLOCKSIM_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mat_names.py
+            $<TARGET_FILE:blocksim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mat_names)
 else()
   message(STATUS "matio or python3-scipy missing: the .mat round-trip test is not registered")
 endif()
