@@ -11,7 +11,9 @@
 
 #include "cli/json_read.h"
 #include "engine/errors.h"
+#include "engine/parameters.h"
 #include "engine/sha256.h"
+#include "engine/xml_loader.h"
 
 namespace cli {
 namespace {
@@ -188,6 +190,32 @@ int cmd_rerun(const Options& o, const engine::Registry& reg,
            "the record's \"argv\" runs '" + again.file + "' but its \"diagram\" is '" +
                diagram->string + "', the file whose sha256 is checked",
            "the record was edited or is damaged; run the diagram with blocksim run instead");
+  // The files this load reads are the recorded ones: an include the search now finds elsewhere
+  // (a new file beside the including one, another include directory) is not the file checked.
+  {
+    engine::LoadOptions lo;
+    lo.overrides = again.sets;
+    lo.extra_tags = extra_tags();
+    lo.include_paths = again.include_paths;
+    const auto d = engine::load_diagram(again.file, reg, lo);
+    if (d->parameters) {
+      std::vector<fs::path> recorded;
+      for (const Json& f : files->array)
+        if (const Json* p = f.get("path")) recorded.push_back(top_dir / p->string);
+      for (const auto& f : d->parameters->files) {
+        bool found = false;
+        for (const auto& r : recorded) found = found || same_file(r, f.path);
+        if (found) continue;
+        const std::string msg = "the run would read " + f.path +
+                                ", which the record does not list (it read other files)";
+        if (!o.force)
+          refuse(o.file, msg,
+                 "an include is now found elsewhere than when the run was made; pass --force "
+                 "to run it anyway");
+        std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+      }
+    }
+  }
   if (o.quiet) again.quiet = true;
   return run(again, reg);
 }
