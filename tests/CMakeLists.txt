@@ -42,6 +42,7 @@ target_link_libraries(plot_tests PRIVATE blocksim_plot)
 blocksim_test(cli_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 target_compile_definitions(cli_tests PRIVATE BLOCKSIM_EXE="$<TARGET_FILE:blocksim>")
 add_dependencies(cli_tests blocksim)
+target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/json_read.cpp)  # record_json_test.cpp
 if(TARGET blocksim_mat)  # tests/cli/lazy_load_test.cpp
   target_compile_definitions(cli_tests PRIVATE BLOCKSIM_MAT_PLUGIN="$<TARGET_FILE:blocksim_mat>")
 endif()
