@@ -90,6 +90,17 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 int cmd_rerun(const Options& o, const engine::Registry& reg,
               int (*run)(const Options&, const engine::Registry&)) {
+  // Options of run that rerun does not pass on are refused, not ignored: the run is the
+  // recorded one (a changed --set would be another run, not this one again).
+  for (std::size_t i = 2; i < o.argv.size(); ++i) {
+    const std::string& a = o.argv[i];
+    if (a == "--out" || a == "-o" || a == "--figures" || a == "--run-name") {
+      ++i;
+    } else if (!a.empty() && a[0] == '-' && a != "--force" && a != "--quiet" && a != "-q") {
+      throw UsageError("rerun takes --force, --out, --figures, --run-name and --quiet, not '" +
+                       a + "' (the run is the recorded one; change it with blocksim run)");
+    }
+  }
   const Json rec = parse_json(read_text(o.file));
   const Json* argv = rec.get("argv");
   const Json* files = rec.get("files");

@@ -9,6 +9,7 @@
 // found). --out, --figures and --run-name replace the recorded values in the argv of the run,
 // so the new record says where it wrote; with --out and no --figures, a run that drew figures
 // draws them into <--out DIR>/figures: a rerun with --out writes nothing at the recorded paths.
+// Any other option of run (--set, --t-end, ...) is a usage error: it is not the recorded run.
 
 #include "cli/options.h"
 #include "engine/registry.h"
