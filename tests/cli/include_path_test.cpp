@@ -63,14 +63,16 @@ TEST_CASE("include-path: run, check, graph, params, draw and sweep find the subs
                  "/again --quiet").status == 0);
 }
 
-TEST_CASE("include-path: rerun adds it to the recorded ones (a run that used BLOCKSIM_PATH)") {
+TEST_CASE("include-path: rerun of a run that used BLOCKSIM_PATH (recorded), and rerun's own") {
   const fs::path dir = fresh_dir("rerun");
   REQUIRE(blocksim("run " + kTop + " --out " + dir.string() + " --quiet",
                    "BLOCKSIM_PATH='" + kLib + "'").status == 0);
   const std::string rec = (dir / "top.json").string();
+  // The record lists BLOCKSIM_PATH's directory: rerun finds the subsystem without it.
   const auto without = blocksim("rerun " + rec + " --out " + (dir / "a").string() + " --quiet");
-  CHECK(without.status == 1);
-  CHECK(without.out.find("scaled.xml") != std::string::npos);
+  CAPTURE(without.out);
+  CHECK(without.status == 0);
+  CHECK(fs::exists(dir / "a" / "top.csv"));
   const auto with = blocksim("rerun " + rec + " --out " + (dir / "b").string() +
                              " --quiet --include-path " + kLib);
   CAPTURE(with.out);
