@@ -33,6 +33,7 @@
 
 #include "engine/compile.h"
 #include "engine/diagram.h"
+#include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/registry.h"
 #include "engine/reinit.h"
@@ -48,6 +49,9 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> logs;
   /// Blocks whose internal states are logged (qualified ids), as `--log-state ID`.
   std::vector<std::string> log_states;
+  /// A run whose log, written as CSV, may exceed this many bytes is refused before it starts
+  /// (engine::check_output_cap; 0: no cap), as `blocksim run --max-output`.
+  double max_output_bytes = engine::kDefaultMaxOutputBytes;
 };
 
 /// One run's logged columns and statistics.

@@ -81,7 +81,9 @@ Model& Model::set(const std::string& path, const Eigen::VectorXd& value) {
 }
 
 Result Model::run(const engine::SimSettings& settings) const {
-  engine::Simulation sim(compiled_, engine::resolve_settings(diagram_->settings, settings, file_));
+  const engine::RunSettings rs = engine::resolve_settings(diagram_->settings, settings, file_);
+  engine::Simulation sim(compiled_, rs);
+  engine::check_output_cap(sim.columns(), sim.time_grid().rows(), options_.max_output_bytes, rs.loc);
   return Result(sim.run());
 }
 

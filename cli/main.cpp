@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cctype>
 #include <csignal>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -93,6 +94,8 @@ run options:
   --log ADDR[=NAME]    log one more signal, e.g. --log f.out=force (repeatable)
   --include-path DIR   let <subsystem file=...> read DIR too (repeatable; run, check, graph;
                        also BLOCKSIM_PATH=DIR1:DIR2); by default only the diagram's own tree
+  --max-output SIZE    refuse a run whose CSV may exceed SIZE bytes (K, M, G, T suffixes;
+                       default 2G; 0: no cap)
   --quiet              no progress bar
 
 sweep options (and the run options above but --run-name and --include-path):
@@ -173,10 +176,15 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
       throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(l.compiled, settings);
-  // CSV rows stream to DIR/<name>.csv.part as they are produced (the size is checked against
-  // the free disk space before the run); the figures read the CSV, so with --format csv no row
-  // is kept in memory. A .mat is written at the end from the in-memory log, so --format mat
-  // or both keep it (refused before the run when it cannot fit in memory).
+  // Refused before the run: an output above the cap (--max-output), then a CSV above the free
+  // disk space (CsvStream).
+  engine::check_output_cap(sim.columns(), sim.time_grid().rows(),
+                           o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes),
+                           settings.loc);
+  // CSV rows stream to a temporary DIR/<name>.csv.<pid>-<n>.part as they are produced; the
+  // figures read the CSV, so with --format csv no row is kept in memory. A .mat is written at
+  // the end from the in-memory log, so --format mat or both keep it (refused before the run
+  // when it cannot fit in memory).
   std::optional<engine::CsvStream> csv;
   if (o.format != "mat") {
     csv.emplace(base + ".csv", sim.columns(), sim.time_grid().rows(), settings.loc);
@@ -186,6 +194,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   const bool tty = isatty(fileno(stderr)) && !o.quiet;
   if (tty) sim.set_progress(progress_bar);
   std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);  // a batch scheduler's time limit or `kill`: stop as on Ctrl-C
   sim.set_stop_flag(&g_stop);
   engine::RunResult r = sim.run();
   if (tty) std::fprintf(stderr, "\n");
@@ -199,10 +208,14 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   info.start_time = start_time;
   info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
   info.overrides = o.sets;
-  const auto fields = engine::record_fields(*l.diagram, info);
+  auto fields = engine::record_fields(*l.diagram, info);
+  // The JSON names the CSV it belongs to by its SHA-256 (engine/output.h).
+  if (csv) {
+    csv->finish();
+    fields.emplace_back("csv_sha256", engine::json_string(engine::file_sha256(csv->part())));
+  }
   const std::string json = engine::metadata_json(*l.compiled, r, extras, fields);
-  // Results first, metadata last: the metadata records what was written.
-  if (csv) csv->commit();
+  std::exception_ptr mat_error;
   if (o.format != "csv") {
     std::vector<std::pair<std::string, std::string>> rec{
         {"diagram", l.compiled->file}, {"name", l.compiled->name}, {"run_name", run_name},
@@ -213,9 +226,20 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     for (const auto& [k, v] : o.sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
     rec.emplace_back("overrides", ov);
     rec.emplace_back("json", json);
-    cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+    try {
+      cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+    } catch (const std::exception&) {  // the CSV and JSON are still written: nothing is lost
+      mat_error = std::current_exception();
+    }
   }
-  engine::write_file_atomic(base + ".json", json);
+  // Both files written under temporary names, then renamed together under the directory's
+  // lock, results first, metadata last: a reader never sees this CSV with another run's JSON.
+  std::vector<std::pair<std::string, std::string>> commit;
+  if (csv) commit.emplace_back(csv->part(), base + ".csv");
+  commit.emplace_back(engine::write_part(base + ".json", json), base + ".json");
+  engine::commit_parts(commit);
+  if (csv) csv->committed();
+  if (mat_error) std::rethrow_exception(mat_error);
   cli::after_run(o, *l.diagram, *l.compiled, r, base);
 
   if (!r.completed) {
@@ -360,6 +384,7 @@ int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
   if (out) again.out = out;
   if (o.run_name) again.run_name = o.run_name;
   if (o.quiet) again.quiet = true;
+  if (o.max_output_bytes) again.max_output_bytes = o.max_output_bytes;
   return cmd_run(again, reg);
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "cli/mat/mat_plugin.h"
+#include "engine/output.h"
 #include <dlfcn.h>
 #include <link.h>
 #endif
@@ -99,7 +100,7 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
   const blocksim_mat_api* mat_api = mat_plugin().api;
   if (!mat_api)
     throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
-  const std::string part = path + ".part";
+  const std::string part = engine::part_path(path);  // unique per process: no shared .part
   void* mat = mat_api->create(part.c_str());
   if (!mat) throw std::runtime_error("cannot write '" + part + "'");
   bool ok = true;

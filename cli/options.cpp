@@ -3,7 +3,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
+#include <cstring>
 
 namespace cli {
 namespace {
@@ -15,6 +17,26 @@ double parse_number(const std::string& flag, const std::string& text) {
   if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
     throw UsageError(flag + " expects a number, got '" + text + "'");
   return v;
+}
+
+// SIZE: bytes, with an optional K, M, G or T suffix (powers of 1024); 0 means no cap.
+double parse_size(const std::string& flag, const std::string& text) {
+  std::string digits = text;
+  double unit = 1;
+  if (!digits.empty()) {
+    const char* units = "KMGT";
+    if (const char* u = std::strchr(units, std::toupper(static_cast<unsigned char>(digits.back())));
+        u && *u) {
+      unit = std::pow(1024.0, static_cast<double>(u - units + 1));
+      digits.pop_back();
+    }
+  }
+  char* end = nullptr;
+  const double v = std::strtod(digits.c_str(), &end);
+  if (digits.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+    throw UsageError(flag + " expects a size in bytes with an optional K, M, G or T suffix "
+                     "(0: no cap), got '" + text + "'");
+  return v * unit;
 }
 
 }  // namespace
@@ -143,6 +165,8 @@ Options parse(int argc, char** argv) {
       if (n < 1 || n > 64 || n != static_cast<int>(n))
         throw UsageError("--jobs expects a whole number in 1..64, got '" + std::string(argv[i]) + "'");
       o.report_jobs = static_cast<int>(n);
+    } else if (a == "--max-output" && (cmd == "run" || cmd == "rerun" || cmd == "sweep")) {
+      o.max_output_bytes = parse_size(a, value(i, a));
     } else if (a == "--list" && cmd == "blocks") {
       o.list = true;
     } else if (a == "--quiet" || a == "-q") {

@@ -48,6 +48,7 @@ struct Options {
   std::optional<std::pair<int, int>> shard;  ///< sweep --shard K/N (1-based K)
   std::vector<std::string> facts;   ///< report --facts FILE (repeatable)
   std::optional<int> report_jobs;   ///< report --jobs N: experiments run at a time
+  std::optional<double> max_output_bytes;  ///< --max-output SIZE (run, rerun, sweep; 0: no cap)
   std::vector<std::string> argv;
 };
 

@@ -1,8 +1,14 @@
 #include "engine/output.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,10 +18,18 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/sha256.h"
+
 namespace engine {
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string part = path + ".part";
+std::string part_path(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + "." + std::to_string(static_cast<long>(::getpid())) + "-" +
+         std::to_string(counter.fetch_add(1)) + ".part";
+}
+
+std::string write_part(const std::string& path, const std::string& text) {
+  const std::string part = part_path(path);
   {
     std::ofstream f(part, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error("cannot write '" + part + "': " + std::strerror(errno));
@@ -26,11 +40,108 @@ void write_file_atomic(const std::string& path, const std::string& text) {
       throw std::runtime_error("cannot write '" + part + "': " + std::strerror(errno));
     }
   }
+  return part;
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string part = write_part(path, text);
   if (std::rename(part.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(part.c_str());
     throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + why);
   }
+}
+
+namespace {
+
+std::string dir_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);
+}
+
+// An exclusive flock on a directory, released when destroyed. Best effort: where the file
+// system has no flock (some network file systems), the commit goes on without it.
+class DirLock {
+ public:
+  explicit DirLock(const std::string& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) return;
+    int rc;
+    do rc = ::flock(fd_, LOCK_EX);
+    while (rc != 0 && errno == EINTR);
+  }
+  ~DirLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+  }
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+}  // namespace
+
+void commit_parts(const std::vector<std::pair<std::string, std::string>>& renames) {
+  if (renames.empty()) return;
+  const DirLock lock(dir_of(renames.front().second));
+  for (std::size_t i = 0; i < renames.size(); ++i) {
+    const auto& [part, path] = renames[i];
+    if (std::rename(part.c_str(), path.c_str()) == 0) continue;
+    const std::string why = std::strerror(errno);
+    for (std::size_t j = i; j < renames.size(); ++j) std::remove(renames[j].first.c_str());
+    struct stat st {};
+    if (i > 0 && ::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) std::remove(path.c_str());
+    throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + why);
+  }
+}
+
+std::string file_sha256(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd);
+    throw std::runtime_error("cannot read '" + path + "': " + why);
+  }
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return sha256_hex("");
+  }
+  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  const int map_errno = errno;
+  ::close(fd);
+  if (p == MAP_FAILED)
+    throw std::runtime_error("cannot read '" + path + "': " + std::strerror(map_errno));
+  ::madvise(p, size, MADV_SEQUENTIAL);
+  std::string h = sha256_hex(std::string_view(static_cast<const char*>(p), size));
+  ::munmap(p, size);
+  return h;
+}
+
+double csv_bytes_bound(const std::vector<std::string>& columns, long long rows) {
+  std::size_t header = 1;
+  for (const auto& c : columns) header += c.size() + 1;
+  return static_cast<double>(header) + static_cast<double>(rows) *
+                                           static_cast<double>(columns.size()) *
+                                           static_cast<double>(kCsvBytesPerValue);
+}
+
+void check_output_cap(const std::vector<std::string>& columns, long long rows, double max_bytes,
+                      const SourceLoc& where) {
+  const double need = csv_bytes_bound(columns, rows);
+  if (!(max_bytes > 0) || need <= max_bytes) return;
+  Diagnostic dg;
+  dg.loc = where;
+  dg.message = "the CSV of this run may take up to " + format_double(need) + " bytes (" +
+               std::to_string(rows) + " rows x " + std::to_string(columns.size()) + " columns x " +
+               std::to_string(kCsvBytesPerValue) + " bytes), more than the output cap of " +
+               format_double(max_bytes) + " bytes";
+  dg.hint = "raise the cap with --max-output SIZE (blocksim run, rerun, sweep; K, M, G, T "
+            "suffixes; 0: no cap) or max_output= (Python), or raise output_step, shorten t_end "
+            "or log fewer signals";
+  throw DiagramError(dg);
 }
 
 std::string format_double(double v) {
@@ -99,16 +210,11 @@ std::string csv_text(const Log& log) {
 
 CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns, long long rows,
                      const SourceLoc& where)
-    : path_(std::move(path)), part_(path_ + ".part") {
-  const std::string dir = [&] {
-    const auto slash = path_.find_last_of('/');
-    return slash == std::string::npos ? std::string(".") : path_.substr(0, slash + 1);
-  }();
+    : path_(std::move(path)), part_(part_path(path_)) {
+  const std::string dir = dir_of(path_);
   std::size_t header = 1;
   for (const auto& c : columns) header += c.size() + 1;
-  const double need = static_cast<double>(header) + static_cast<double>(rows) *
-                                                        static_cast<double>(columns.size()) *
-                                                        static_cast<double>(kCsvBytesPerValue);
+  const double need = csv_bytes_bound(columns, rows);
   struct statvfs fs {};
   if (statvfs(dir.c_str(), &fs) == 0) {
     const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
@@ -133,10 +239,8 @@ CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns, 
 }
 
 CsvStream::~CsvStream() {
-  if (f_) {
-    std::fclose(f_);
-    std::remove(part_.c_str());
-  }
+  if (f_) std::fclose(f_);
+  if (!done_) std::remove(part_.c_str());
 }
 
 void CsvStream::flush() {
@@ -153,6 +257,16 @@ void CsvStream::write_row(std::span<const double> row) {
 }
 
 void CsvStream::commit() {
+  finish();
+  if (std::rename(part_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(part_.c_str());
+    throw std::runtime_error("cannot rename '" + part_ + "' to '" + path_ + "': " + why);
+  }
+  done_ = true;
+}
+
+void CsvStream::finish() {
   ENGINE_DEMAND(f_ != nullptr);
   try {
     flush();
@@ -166,11 +280,6 @@ void CsvStream::commit() {
   if (!ok || !closed) {
     std::remove(part_.c_str());
     throw std::runtime_error("cannot write '" + part_ + "': " + std::strerror(close_errno));
-  }
-  if (std::rename(part_.c_str(), path_.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(part_.c_str());
-    throw std::runtime_error("cannot rename '" + part_ + "' to '" + path_ + "': " + why);
   }
 }
 

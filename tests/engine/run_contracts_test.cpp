@@ -218,15 +218,20 @@ TEST_CASE("CsvStream writes header and rows, commits atomically, and refuses a t
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "r.csv").string();
+  std::string part;
   {
     engine::CsvStream s(path, {"t", "x"}, 2, {"test.xml", 1, 0});
     s.write_row(std::vector<double>{0.0, 0.1});
     s.write_row(std::vector<double>{0.5, -0.0});
-    CHECK(fs::exists(path + ".part"));
+    CHECK(s.part().rfind(path + ".", 0) == 0);  // <path>.<pid>-<n>.part
+    CHECK(s.part().size() > 5);
+    CHECK(s.part().compare(s.part().size() - 5, 5, ".part") == 0);
+    CHECK(fs::exists(s.part()));
     CHECK_FALSE(fs::exists(path));
+    part = s.part();
     s.commit();
   }
-  CHECK_FALSE(fs::exists(path + ".part"));
+  CHECK_FALSE(fs::exists(part));
   std::ifstream f(path);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -234,8 +239,9 @@ TEST_CASE("CsvStream writes header and rows, commits atomically, and refuses a t
   {  // destroyed without commit (an exception before the run ended): no file left
     engine::CsvStream s((dir / "q.csv").string(), {"t"}, 1, {"test.xml", 1, 0});
     s.write_row(std::vector<double>{1.0});
+    part = s.part();
   }
-  CHECK_FALSE(fs::exists(dir / "q.csv.part"));
+  CHECK_FALSE(fs::exists(part));
   CHECK_FALSE(fs::exists(dir / "q.csv"));
   // 1e18 rows do not fit on any disk: both sizes are named.
   const std::string msg = what_of([&] {
@@ -245,7 +251,8 @@ TEST_CASE("CsvStream writes header and rows, commits atomically, and refuses a t
   CHECK(msg.find("test.xml:4: the CSV of this run may take up to 5e+19 bytes") !=
         std::string::npos);
   CHECK(msg.find("bytes free in") != std::string::npos);
-  CHECK_FALSE(fs::exists(dir / "big.csv.part"));
+  for (const auto& e : fs::directory_iterator(dir))  // no temporary file of any name is left
+    CHECK(e.path().extension() != ".part");
   fs::remove_all(dir);
 }
 
