@@ -63,16 +63,34 @@ bool is_identifier(std::string_view s) {
 
 }  // namespace
 
+namespace {
+
+// The text a value or path takes in a run name: every character other than [A-Za-z0-9._=+-]
+// replaced by '_'.
+std::string name_text(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
+          c == '+' || c == '-'))
+      c = '_';
+  return s;
+}
+
+// Whether `t` ends in "__" and one or more digits (the form of the "__<index>" suffix).
+bool ends_like_index_suffix(const std::string& t) {
+  std::size_t d = 0;
+  while (d < t.size() && std::isdigit(static_cast<unsigned char>(t[t.size() - 1 - d]))) ++d;
+  return d > 0 && t.size() >= d + 2 && t.compare(t.size() - d - 2, 2, "__") == 0;
+}
+
+}  // namespace
+
 std::string default_run_name(const std::string& file,
                              const std::vector<std::pair<std::string, std::string>>& sets) {
   std::string name = std::filesystem::path(file).stem().string();
   if (sets.empty()) return name;
   std::string tail;
   for (const auto& [k, v] : sets) tail += "__" + k + "=" + v;
-  for (char& c : tail)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
-          c == '+' || c == '-'))
-      c = '_';
+  tail = name_text(std::move(tail));
   if (tail.size() > 120) tail = tail.substr(0, 100) + "__" + engine::sha256_hex(tail).substr(0, 12);
   return name + tail;
 }
@@ -178,14 +196,26 @@ Grid::Grid(std::vector<Axis> axes, bool zip) : axes_(std::move(axes)), zip_(zip)
                        std::to_string(kMaxPoints));
     size_ = static_cast<long>(total);
   }
-  // Values whose run-name text is shared with another value of the same axis (one hashed pass).
-  for (const auto& a : axes_) {
+  // Values whose name could be another point's (see point_run_name in sweep.h): a run-name text
+  // shared with another value of the same axis; on an axis before the last, a text holding the
+  // separator of a later axis ("__<path>="); on the last axis, a text ending like the "__<index>"
+  // suffix. One hashed pass per axis.
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    const auto& a = axes_[i];
+    std::vector<std::string> later;
+    for (std::size_t j = i + 1; j < axes_.size(); ++j)
+      later.push_back("__" + name_text(axes_[j].path) + "=");
     std::map<std::string, int> seen;
     std::vector<std::string> text;
-    for (const auto& v : a.values) text.push_back(default_run_name("x", {{a.path, v}}));
+    for (const auto& v : a.values) text.push_back(name_text(v));
     for (const auto& t : text) ++seen[t];
     std::vector<char> c;
-    for (const auto& t : text) c.push_back(seen[t] > 1);
+    for (const auto& t : text) {
+      bool ambiguous = seen[t] > 1;
+      if (i + 1 == axes_.size()) ambiguous = ambiguous || ends_like_index_suffix(t);
+      for (const auto& sep : later) ambiguous = ambiguous || t.find(sep) != std::string::npos;
+      c.push_back(ambiguous);
+    }
     collides_.push_back(std::move(c));
   }
 }
@@ -290,8 +320,10 @@ PointResult run_point(const Model& base, const Sweep& sweep, const Grid& grid, l
   try {
     Model m = base;
     for (const auto& [path, value] : r.params) m.set(path, value);
-    engine::Simulation sim(m.compiled(),
-                           engine::resolve_settings(m.diagram().settings, sweep.settings, sweep.file));
+    const engine::RunSettings rs =
+        engine::resolve_settings(m.diagram().settings, sweep.settings, sweep.file);
+    engine::Simulation sim(m.compiled(), rs);
+    engine::check_output_cap(sim.columns(), sim.time_grid().rows(), sweep.max_output_bytes, rs.loc);
     sim.set_stop_flag(stop);
     engine::RunResult run = sim.run();
     r.interrupted = run.interrupted;
@@ -369,11 +401,23 @@ void write_point_files(const std::string& dir, const Sweep& sweep, const PointRe
   std::string cmdline = "blocksim";
   for (const auto& a : argv) cmdline += " " + a;
   engine::MetadataExtras extras{{"command", cmdline}, {"sweep_index", std::to_string(r.index)}};
-  const auto fields = engine::record_fields(r.model->diagram(), info);
-  const std::string json = engine::metadata_json(*r.model->compiled(), *r.run, extras, fields);
-  // Results first, metadata last: the metadata records what was written.
-  if (write_csv) engine::write_file_atomic(base + ".csv", engine::csv_text(r.run->log));
-  engine::write_file_atomic(base + ".json", json);
+  auto fields = engine::record_fields(r.model->diagram(), info);
+  // Both files under temporary names, then renamed together (results first, metadata last)
+  // under the directory's lock, as `blocksim run` does: the JSON names its CSV by SHA-256.
+  std::vector<std::pair<std::string, std::string>> commit;
+  try {
+    if (write_csv) {
+      const std::string csv = engine::csv_text(r.run->log);
+      fields.emplace_back("csv_sha256", engine::json_string(engine::sha256_hex(csv)));
+      commit.emplace_back(engine::write_part(base + ".csv", csv), base + ".csv");
+    }
+    const std::string json = engine::metadata_json(*r.model->compiled(), *r.run, extras, fields);
+    commit.emplace_back(engine::write_part(base + ".json", json), base + ".json");
+  } catch (...) {
+    for (const auto& [part, path] : commit) std::remove(part.c_str());
+    throw;
+  }
+  engine::commit_parts(commit);
   (void)sweep;
 }
 

@@ -91,8 +91,10 @@ class Grid {
   std::vector<std::pair<std::string, std::string>> point(long index) const;
   /// The varied paths, in axis order (the manifest's parameter columns).
   std::vector<std::string> paths() const;
-  /// True when one of point `index`'s values shares its run-name text with another value of
-  /// its axis (they differ only in characters the name replaces by '_').
+  /// True when point `index`'s run name without a suffix could be another point's: one of its
+  /// values shares its run-name text with another value of its axis (they differ only in
+  /// characters the name replaces by '_'), or, on an axis before the last, its text holds the
+  /// separator "__<path>=" of a later axis, or, on the last axis, ends in "__" and digits.
   bool name_collides(long index) const;
 
  private:
@@ -112,6 +114,9 @@ struct Sweep {
   std::vector<std::pair<std::string, std::string>> sets;    ///< fixed overrides (--set)
   engine::SimSettings settings;                             ///< run overrides (--t-end, ...)
   std::vector<NamedMetric> metrics;
+  /// A point whose log, written as CSV, may exceed this many bytes is an error row, refused
+  /// before it runs (engine::check_output_cap; 0: no cap): `--max-output`.
+  double max_output_bytes = engine::kDefaultMaxOutputBytes;
 };
 
 /// The base model of a sweep: load and compile `sweep.file` once, set the fixed overrides, and
@@ -122,8 +127,10 @@ Model prepare_base(const Sweep& sweep, Options options = {});
 
 /// Run name of point `index`: default_run_name(file, the point's (path, value) pairs). Fixed
 /// --set values are not part of the name (they are the same for every run; the JSON records
-/// them). Where two points would get the same name (values that differ only in characters
-/// replaced by '_'), each of them gets "__<index>" appended.
+/// them; `blocksim sweep` refuses an --out that holds another sweep's manifest). Where the name
+/// could be another point's (Grid::name_collides: values that differ only in characters
+/// replaced by '_', or that hold the "__<path>=" separator), "__<index>" is appended. The names
+/// of the points of one grid are all different.
 std::string point_run_name(const Sweep& sweep, const Grid& grid, long index);
 
 /// Check the metrics against the columns the base model logs (unknown column with a
@@ -133,7 +140,8 @@ void check_metrics(const Sweep& sweep, const Model& base);
 enum class PointStatus {
   kCompleted,  ///< ran to t_end
   kFailed,     ///< the simulation failed (solver, non-finite signal): partial log, located message
-  kError,      ///< the point could not run: a value rejected by set() or the run settings
+  kError,      ///< the point could not run (a value rejected by set(), the run settings, the
+               ///< output cap) or its files could not be written
 };
 /// "completed", "failed", "error".
 const char* status_name(PointStatus s);
@@ -176,7 +184,9 @@ void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
 
 /// Write a run's DIR/<name>.csv (unless `write_csv` is false) and DIR/<name>.json (the same
 /// record `blocksim run` writes, with `argv` the command without the program name and the
-/// model's overrides, fixed and varied), each atomically. Needs r.run and r.model.
+/// model's overrides, fixed and varied, and the CSV's SHA-256), committed together as
+/// `blocksim run` commits them (engine::commit_parts). Needs r.run and r.model. Throws
+/// std::runtime_error when a file cannot be written, leaving no file of this run behind.
 void write_point_files(const std::string& dir, const Sweep& sweep, const PointResult& r,
                        const std::vector<std::string>& argv, const std::string& start_time,
                        bool write_csv = true);

@@ -101,6 +101,31 @@ std::vector<std::string> run_argv(const Options& o, const blocksim::PointResult&
   return out;
 }
 
+// A manifest in `dir` (sweep.json or sweep.shard-K-of-N.json) of a sweep whose fingerprint is
+// not `fp`: its path and fingerprint ("" when there is none). An unreadable record counts as
+// another sweep's.
+std::string other_sweep_in(const std::string& dir, const std::string& fp) {
+  static const std::regex manifest_name(R"(sweep(\.shard-[0-9]+-of-[0-9]+)?\.json)");
+  std::error_code ec;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (std::regex_match(e.path().filename().string(), manifest_name)) found.push_back(e.path());
+  std::sort(found.begin(), found.end());
+  for (const auto& p : found) {
+    std::string theirs;
+    try {
+      const Json rec = parse_json(read_file(p.string()));
+      if (const Json* f = rec.get("fingerprint")) theirs = f->string;
+    } catch (const std::exception&) {
+      theirs.clear();
+    }
+    if (theirs != fp)
+      return p.string() + " has fingerprint " +
+             (theirs.empty() ? std::string("(unreadable)") : theirs.substr(0, 12) + "...");
+  }
+  return "";
+}
+
 struct Row {
   long index;
   std::string text;  // one manifest line
@@ -115,6 +140,7 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
   sweep.zip = o.zip;
   sweep.sets = o.sets;
   sweep.settings = o.settings;
+  sweep.max_output_bytes = o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes);
   std::optional<blocksim::Grid> grid;
   std::optional<blocksim::Model> base;
   try {
@@ -144,6 +170,16 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
   const std::string dir = *o.out;
   fs::create_directories(dir);
   const std::string fp = blocksim::fingerprint(sweep, *base);
+  // The run names leave out the fixed --set values: a folder that holds another sweep's runs
+  // (a manifest with another fingerprint) is refused before any run would overwrite them.
+  if (const std::string other = other_sweep_in(dir, fp); !other.empty()) {
+    std::cerr << "blocksim: --out " << dir << " holds the runs of another sweep (" << other
+              << ", this sweep's " << fp.substr(0, 12)
+              << "...: the diagram files, --vary, --zip, --set, run settings or --metric "
+                 "differ), which this sweep would overwrite\n"
+              << "  hint: use another --out, or remove that manifest to reuse the folder\n";
+    return 2;
+  }
   const std::string file_sha = engine::sha256_hex(read_file(sweep.file));
   const std::string start_time = engine::utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
@@ -156,15 +192,23 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
       [&](blocksim::PointResult&& r) {
         if (r.interrupted) return;  // not a finished run: not listed, no files
         if (r.run) {
-          write_point_files(dir, sweep, r, run_argv(o, r), start_time, o.format != "mat");
-          if (o.format != "csv") {
-            const std::string json = read_file((fs::path(dir) / (r.name + ".json")).string());
-            std::vector<std::pair<std::string, std::string>> rec{
-                {"diagram", r.model->compiled()->file}, {"name", r.model->compiled()->name},
-                {"run_name", r.name}, {"start_time", start_time},
-                {"completed", r.run->completed ? "true" : "false"}, {"json", json}};
-            write_mat((fs::path(dir) / (r.name + ".mat")).string(), *r.model->compiled(),
-                      r.run->log, rec);
+          // A point whose files cannot be written is an error row: the sweep goes on and the
+          // manifest lists every point that finished (exit 3).
+          try {
+            write_point_files(dir, sweep, r, run_argv(o, r), start_time, o.format != "mat");
+            if (o.format != "csv") {
+              const std::string json = read_file((fs::path(dir) / (r.name + ".json")).string());
+              std::vector<std::pair<std::string, std::string>> rec{
+                  {"diagram", r.model->compiled()->file}, {"name", r.model->compiled()->name},
+                  {"run_name", r.name}, {"start_time", start_time},
+                  {"completed", r.run->completed ? "true" : "false"}, {"json", json}};
+              write_mat((fs::path(dir) / (r.name + ".mat")).string(), *r.model->compiled(),
+                        r.run->log, rec);
+            }
+          } catch (const std::exception& e) {
+            r.status = blocksim::PointStatus::kError;
+            r.message = std::string("its files could not be written: ") + e.what() +
+                        (r.message.empty() ? "" : "; " + r.message);
           }
         }
         Row row{r.index, blocksim::manifest_row(sweep, r), r.status};

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -107,6 +109,74 @@ TEST_CASE("sweep: run names follow blocksim run's rule, made unique where values
   CHECK(blocksim::point_run_name(s, g, 0) == "riccati__v=_1_2___0");
   CHECK(blocksim::point_run_name(s, g, 1) == "riccati__v=_1_2___1");
   CHECK(blocksim::point_run_name(s, g, 2) == "riccati__v=3");
+}
+
+TEST_CASE("sweep: no two points of a grid get the same run name, whatever their values hold") {
+  // The separators: a value holding "__<later path>=" shifts the boundary between two values,
+  // a last value ending in "__<digits>" looks like another point's "__<index>" suffix.
+  {
+    blocksim::Sweep s;
+    s.file = "riccati.xml";
+    s.axes = {blocksim::Axis{"a", {"1", "1__b=2"}, "a=1,1__b=2"},
+              blocksim::Axis{"b", {"2__b=3", "3"}, "b=2__b=3,3"}};
+    const blocksim::Grid g(s.axes, false);
+    std::set<std::string> names;
+    for (long i = 0; i < g.size(); ++i) names.insert(blocksim::point_run_name(s, g, i));
+    CHECK(names.size() == 4);
+    // values that hold no separator keep the plain name
+    CHECK(blocksim::point_run_name(s, g, 3) == "riccati__a=1__b=2__b=3__3");
+    CHECK(blocksim::point_run_name(s, g, 1) == "riccati__a=1__b=3");
+  }
+  // Many random grids over the characters that make names ambiguous ('_' and '=', characters
+  // replaced by '_', digits, the path names), 2 or 3 axes, with and without zip, values long
+  // enough at times to be cut and hashed: every grid's names are all different.
+  const std::vector<std::string> pieces{"_", "=", "1", "2", " ", "*", "__b=", "__c=",
+                                        "__0", "__1", "__2", "__3", std::string(40, 'y')};
+  std::mt19937 rng(20240601);
+  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  long grids = 0, collisions = 0;
+  for (int round = 0; round < 20000; ++round) {
+    const std::size_t naxes = 2 + pick(2);
+    const bool zip = pick(4) == 0;
+    const std::size_t nvalues = 2 + pick(5);
+    std::vector<blocksim::Axis> axes;
+    for (std::size_t k = 0; k < naxes; ++k) {
+      blocksim::Axis a;
+      a.path = std::string(1, static_cast<char>('a' + k));
+      std::set<std::string> distinct;
+      while (distinct.size() < nvalues) {
+        std::string v;
+        const std::size_t len = 1 + pick(3);
+        for (std::size_t j = 0; j < len; ++j) v += pieces[pick(pieces.size())];
+        distinct.insert(v);
+      }
+      a.values.assign(distinct.begin(), distinct.end());
+      a.spec = a.path + "=...";
+      axes.push_back(std::move(a));
+    }
+    blocksim::Sweep s;
+    s.file = "d/riccati.xml";
+    s.axes = axes;
+    const blocksim::Grid g(axes, zip);
+    std::map<std::string, long> seen;
+    for (long i = 0; i < g.size(); ++i) {
+      const std::string n = blocksim::point_run_name(s, g, i);
+      const auto [it, fresh] = seen.emplace(n, i);
+      if (!fresh) {
+        std::string what;
+        for (const auto& [p, v] : g.point(it->second)) what += " " + p + "='" + v + "'";
+        what += " and";
+        for (const auto& [p, v] : g.point(i)) what += " " + p + "='" + v + "'";
+        ++collisions;
+        if (collisions <= 3) FAIL_CHECK("points " << it->second << " and " << i << " are both named " << n << ":"
+                             << what);
+        break;
+      }
+    }
+    ++grids;
+  }
+  CHECK(grids == 20000);
+  CHECK(collisions == 0);
 }
 
 TEST_CASE("sweep: run_point sets the values on a copy of the base and evaluates the metrics") {
