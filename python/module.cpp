@@ -299,7 +299,7 @@ void run_interruptible(const std::function<void()>& work, std::atomic<bool>& sto
 }
 
 py::object run_model(const PyModel& pm, const py::dict& settings, const py::object& set,
-                     bool raise_on_error) {
+                     bool raise_on_error, double max_output) {
   const engine::SimSettings s = settings_of(settings);
   blocksim::Model m = pm.model;  // shares the compiled model; set() below swaps in a new one
   for (const auto& [k, v] : sets_of(set)) m.set(k, v);
@@ -312,6 +312,7 @@ py::object run_model(const PyModel& pm, const py::dict& settings, const py::obje
   run_interruptible(
       [&] {
         engine::Simulation sim(m.compiled(), rs);
+        engine::check_output_cap(sim.columns(), sim.time_grid().rows(), max_output, rs.loc);
         sim.set_stop_flag(&stop);
         run = sim.run();
       },
@@ -339,8 +340,9 @@ struct PySweep {
 
 // grid: [(path, values)], values a "a:step:b" / "v1,v2" string or a sequence of values.
 PySweep make_sweep(const std::string& file, const py::list& axes, bool zip, const py::object& set,
-                   const py::dict& settings, const py::list& metrics) {
+                   const py::dict& settings, const py::list& metrics, double max_output) {
   blocksim::Sweep s;
+  s.max_output_bytes = max_output;
   s.file = file;
   s.zip = zip;
   s.sets = sets_of(set);
@@ -540,7 +542,8 @@ PYBIND11_MODULE(_blocksim, mod) {
       .def("overrides", [](const PyModel& m) { return m.model.overrides(); })
       .def("last_recompiled", [](const PyModel& m) { return m.model.last_recompiled(); })
       .def("run", &run_model, py::arg("settings") = py::dict(), py::arg("set") = py::none(),
-           py::arg("raise_on_error") = true);
+           py::arg("raise_on_error") = true,
+           py::arg("max_output") = engine::kDefaultMaxOutputBytes);
 
   py::class_<engine::Metric>(mod, "Metric")
       .def(py::init(&engine::Metric::parse), py::arg("text"))
@@ -554,7 +557,8 @@ PYBIND11_MODULE(_blocksim, mod) {
   py::class_<PySweep>(mod, "Sweep")
       .def(py::init(&make_sweep), py::arg("file"), py::arg("axes"), py::arg("zip") = false,
            py::arg("set") = py::none(), py::arg("settings") = py::dict(),
-           py::arg("metrics") = py::list())
+           py::arg("metrics") = py::list(),
+           py::arg("max_output") = engine::kDefaultMaxOutputBytes)
       .def_property_readonly("size", [](const PySweep& s) { return s.grid.size(); })
       .def_property_readonly("paths", [](const PySweep& s) { return s.grid.paths(); })
       .def_property_readonly("metric_names", [](const PySweep& s) {

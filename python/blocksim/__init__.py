@@ -193,12 +193,16 @@ class Model:
 
     def run(self, t_end=None, solver=None, rtol=None, atol=None, output_step=None,
             max_step=None, step=None, set=None, raise_on_error=True, restart=None,
-            linear_solver=None):
-        """Run with the file's settings, each overridden where given; ``set`` applies to this run."""
+            linear_solver=None, max_output=None):
+        """Run with the file's settings, each overridden where given; ``set`` applies to this run.
+
+        A run whose log, written as CSV, may exceed ``max_output`` bytes (default 2 GiB; 0: no
+        cap) is refused before it starts with a DiagramError, as `blocksim run --max-output`."""
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                         max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
+        cap = {} if max_output is None else {"max_output": float(max_output)}
         try:
-            raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error)
+            raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error, **cap)
         except (SimulationError, KeyboardInterrupt) as e:
             _wrap_partial(e)
             raise

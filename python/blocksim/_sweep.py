@@ -102,12 +102,12 @@ def _file_key(path):
 def _worker_sweep(spec):
     """The Sweep and its base model for `spec` in this worker process, built on first use."""
     global _worker_compiles
-    file, axes, zip_, sets, settings, metrics = spec
+    file, axes, zip_, sets, settings, metrics, cap = spec
     key = (_file_key(file), repr(spec))
     with _WORKER_LOCK:  # a worker with several threads compiles once too
         hit = _WORKER_CACHE.get(key)
         if hit is None:
-            sw = _blocksim.Sweep(file, axes, zip_, dict(sets), dict(settings), metrics)
+            sw = _blocksim.Sweep(file, axes, zip_, dict(sets), dict(settings), metrics, **dict(cap))
             hit = (sw, sw.prepare())
             _worker_compiles += 1
             _WORKER_CACHE[key] = hit
@@ -141,7 +141,8 @@ def _run_dask(client, spec, n):
 
 def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set=None,
           t_end=None, solver=None, rtol=None, atol=None, output_step=None, max_step=None,
-          step=None, restart=None, linear_solver=None, runs=False, as_frame=None):
+          step=None, restart=None, linear_solver=None, runs=False, as_frame=None,
+          max_output=None):
     """Run a parameter sweep and return its table.
 
     model_or_file  a blocksim.Model (its file and the values set on it) or a diagram file
@@ -156,6 +157,8 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
     runs           also return the runs: (table, [Result or None per row]) (threads only)
     as_frame       None: a pandas DataFrame when pandas is importable, else a numpy structured
                    array; True / False to insist
+    max_output     a point whose log, written as CSV, may exceed this many bytes is an error
+                   row, refused before it runs (default 2 GiB; 0: no cap), as `--max-output`
 
     The table has one row per point in grid order (the last axis varies fastest): index, run
     (the run name `blocksim sweep` gives it), one column per varied path, status (completed,
@@ -177,14 +180,15 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
                     max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
     settings = {k: v for k, v in settings.items() if v is not None}
     axes, mets = _axes(grid), _metrics(metrics)
-    sw = _blocksim.Sweep(file, axes, bool(zip), dict(fixed), settings, mets)
+    cap = {} if max_output is None else {"max_output": float(max_output)}
+    sw = _blocksim.Sweep(file, axes, bool(zip), dict(fixed), settings, mets, **cap)
     base = sw.prepare()  # errors before any run; the threads share this compiled model
     if client is not None:
         if runs:
             raise ValueError("runs=True keeps each run's log in memory here; with client= the "
                              "runs live in the workers (ask for metrics instead)")
         spec = (os.path.abspath(file), axes, bool(zip), tuple(fixed), tuple(sorted(settings.items())),
-                mets)
+                mets, tuple(cap.items()))
         rows = _run_dask(client, spec, sw.size)
         return _table(sw, list(rows), as_frame)
     try:
