@@ -253,16 +253,35 @@ Case parse_case(const std::string& text, const std::string& file) {
       }
       if (used == 0 || used != value.size() || !(c.interrupt > 0))
         fail_at(file, line, "interrupt: expected seconds > 0, got '" + value + "'");
+    } else if (key == "signal") {
+      // The signal `interrupt:` sends (e.g. TERM, as a batch scheduler or `kill` does).
+      static const std::pair<const char*, int> kSignals[] = {
+          {"INT", SIGINT}, {"TERM", SIGTERM}, {"HUP", SIGHUP}, {"QUIT", SIGQUIT}};
+      bool known = false;
+      for (const auto& [n, v] : kSignals)
+        if (value == n) {
+          c.signal = v;
+          known = true;
+        }
+      if (!known) fail_at(file, line, "signal: expected INT, TERM, HUP or QUIT, got '" + value + "'");
+    } else if (key == "before") {
+      if (value.empty()) fail_at(file, line, "before: needs blocksim arguments");
+      c.before.push_back(value);
+    } else if (key == "mkdir") {
+      if (value.empty()) fail_at(file, line, "mkdir: needs a path");
+      c.mkdirs.push_back(value);
     } else if (key == "files") {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, "
+              "signal, before, mkdir, files, nofiles)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
+  if (c.signal != SIGINT && c.interrupt <= 0) fail_at(file, line, "signal: needs interrupt: (when to send it)");
   if (!have_exit) fail_at(file, line, "missing required key 'exit:'");
   if (!have_args) fail_at(file, line, "missing required key 'args:'");
   if (c.args.find("{gen}") != std::string::npos && c.gen_name.empty())

@@ -3,6 +3,7 @@
 /// (format: tests/bad/README.md). Parsing, generators and the checks of a finished run live
 /// here; run_bad.cpp spawns the process.
 
+#include <csignal>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,7 +25,10 @@ struct Case {
   std::vector<long long> gen_args;
   std::vector<std::string> env;             ///< NAME=VALUE (raw)
   double timeout = kDefaultTimeout;         ///< s
-  double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
+  double interrupt = 0.0;                   ///< s after start to send `signal` (0: never)
+  int signal = SIGINT;                      ///< what `interrupt:` sends (`signal:`)
+  std::vector<std::string> before;          ///< raw `before:` blocksim args, run first, in order
+  std::vector<std::string> mkdirs;          ///< raw `mkdir:` paths, created before any run
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
 };
 

@@ -4,8 +4,10 @@
 //
 // Runs PATH directly (fork + execve, no shell) in the case's directory, in its own process
 // group, with the case's timeout (the whole group is killed on timeout) and, if the case says
-// `interrupt: S`, a SIGINT to the group S seconds after the start, stdout and stderr
-// captured to files in DIR. {out} is DIR/out, emptied first; {gen} is DIR/<generator>_<N>.xml.
+// `interrupt: S`, a SIGINT (or the `signal:` given) to the group S seconds after the start,
+// stdout and stderr captured to files in DIR; `mkdir:` directories are made and `before:`
+// blocksim commands run (each must exit 0) first. {out} is DIR/out, emptied first; {gen} is
+// DIR/<generator>_<N>.xml.
 // Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
 // file or the command line is broken.
 //
@@ -81,7 +83,7 @@ std::vector<std::string> child_env(const std::vector<std::string>& extra) {
 
 /// Run argv[0] with argv in `cwd`, stdout/stderr to files, killed (as a group) after `timeout`.
 Outcome run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                    const std::string& cwd, double timeout, double interrupt,
+                    const std::string& cwd, double timeout, double interrupt, int sig,
                     const std::string& out_file,
                     const std::string& err_file) {
   std::vector<char*> cargv, cenv;
@@ -130,7 +132,7 @@ Outcome run_process(const std::vector<std::string>& argv, const std::vector<std:
     if (r == pid) break;
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     if (!interrupted && std::chrono::steady_clock::now() >= interrupt_at) {
-      ::kill(-pid, SIGINT);  // as Ctrl-C in a terminal: to the whole foreground group
+      ::kill(-pid, sig);  // SIGINT as Ctrl-C in a terminal: to the whole foreground group
       interrupted = true;
     }
     if (std::chrono::steady_clock::now() >= deadline) {
@@ -186,6 +188,7 @@ int main(int argc, char** argv) {
   const std::string out = (wdir / "out").string();
   std::string gen;
   std::vector<std::string> args;
+  std::vector<std::string> before_problems;
   Outcome o;
   try {
     fs::remove_all(wdir);
@@ -199,14 +202,33 @@ int main(int argc, char** argv) {
       args.push_back(a);
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
-    o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
-                    (wdir / "stderr.txt").string());
+    for (const auto& d : c.mkdirs) fs::create_directories(badcorpus::substitute(d, out, gen, c.dir));
+    // `before:` steps: each must exit 0, else the case fails before its command runs.
+    for (std::size_t k = 0; k < c.before.size() && before_problems.empty(); ++k) {
+      std::vector<std::string> bargs{args.front()};
+      for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.before[k], out, gen, c.dir)))
+        bargs.push_back(a);
+      const std::string tag = "before" + std::to_string(k + 1);
+      const Outcome b = run_process(bargs, child_env(env), c.dir, c.timeout, 0.0, SIGINT,
+                                    (wdir / (tag + "_stdout.txt")).string(),
+                                    (wdir / (tag + "_stderr.txt")).string());
+      if (b.timed_out || b.signal || b.exit_status != 0)
+        before_problems.push_back(
+            "before: step " + std::to_string(k + 1) + " (" + c.before[k] + ") " +
+            (b.timed_out ? std::string("timed out")
+                         : b.signal ? "was killed by signal " + std::to_string(b.signal)
+                                    : "exited " + std::to_string(b.exit_status)) +
+            ", not 0: " + b.stderr_text.substr(0, 400));
+    }
+    if (before_problems.empty())
+      o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
+                      (wdir / "stdout.txt").string(), (wdir / "stderr.txt").string());
   } catch (const std::exception& e) {
     std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
     return 2;
   }
 
-  const auto problems = badcorpus::check(c, o, out, gen);
+  const auto problems = before_problems.empty() ? badcorpus::check(c, o, out, gen) : before_problems;
 
   std::ostringstream report;
   std::string cmd;
