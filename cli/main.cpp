@@ -181,6 +181,10 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   engine::check_output_cap(sim.columns(), sim.time_grid().rows(),
                            o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes),
                            settings.loc);
+  // From here on a temporary file exists: Ctrl-C and SIGTERM (a batch scheduler's time limit,
+  // `kill`) stop the run, which then writes what it has, instead of ending the process.
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
   // CSV rows stream to a temporary DIR/<name>.csv.<pid>-<n>.part as they are produced; the
   // figures read the CSV, so with --format csv no row is kept in memory. A .mat is written at
   // the end from the in-memory log, so --format mat or both keep it (refused before the run
@@ -193,8 +197,6 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   sim.set_keep_log(o.format != "csv");
   const bool tty = isatty(fileno(stderr)) && !o.quiet;
   if (tty) sim.set_progress(progress_bar);
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);  // a batch scheduler's time limit or `kill`: stop as on Ctrl-C
   sim.set_stop_flag(&g_stop);
   engine::RunResult r = sim.run();
   if (tty) std::fprintf(stderr, "\n");
