@@ -267,6 +267,9 @@ Case parse_case(const std::string& text, const std::string& file) {
     } else if (key == "before") {
       if (value.empty()) fail_at(file, line, "before: needs blocksim arguments");
       c.before.push_back(value);
+    } else if (key == "concurrent") {
+      c.concurrent = static_cast<int>(to_int(value, file, line, "concurrent"));
+      if (c.concurrent < 2 || c.concurrent > 16) fail_at(file, line, "concurrent: expected 2..16 copies");
     } else if (key == "mkdir") {
       if (value.empty()) fail_at(file, line, "mkdir: needs a path");
       c.mkdirs.push_back(value);
@@ -277,7 +280,7 @@ Case parse_case(const std::string& text, const std::string& file) {
     } else {
       fail_at(file, line,
               "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, "
-              "signal, before, mkdir, files, nofiles)");
+              "signal, before, mkdir, concurrent, files, nofiles)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");

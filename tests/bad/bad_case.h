@@ -29,6 +29,7 @@ struct Case {
   int signal = SIGINT;                      ///< what `interrupt:` sends (`signal:`)
   std::vector<std::string> before;          ///< raw `before:` blocksim args, run first, in order
   std::vector<std::string> mkdirs;          ///< raw `mkdir:` paths, created before any run
+  int concurrent = 1;                       ///< `concurrent: N`: N copies of args run at once
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
 };
 

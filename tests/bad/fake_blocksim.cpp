@@ -8,8 +8,11 @@
 //   --touch PATH      create an empty file PATH
 //   --sleep S         sleep S seconds (in a child process too, to test the group kill)
 //   --abort           die by SIGABRT
+//   --claim PATH      create PATH, or exit 3 at once if it exists (of two copies run at once,
+//                     the second to get there fails)
 //   --exit N          exit with status N (default 0), after everything else
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -28,6 +31,7 @@ int main(int argc, char** argv) {
     else if (a == "--bytes") { for (long k = 0; k < std::atol(v); ++k) std::fputc('x', stderr); ++i; }
     else if (a == "--touch") { std::ofstream{v}; ++i; }
     else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
+    else if (a == "--claim") { const int fd = open(v, O_WRONLY | O_CREAT | O_EXCL, 0644); if (fd < 0) return 3; close(fd); ++i; }
     else if (a == "--abort") { std::fflush(stderr); std::abort(); }
     else if (a == "--exit") { code = std::atoi(v); ++i; }
     else { std::fprintf(stderr, "bad_corpus_fake: unknown argument '%s'\n", a.c_str()); return 99; }

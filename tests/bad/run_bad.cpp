@@ -6,7 +6,8 @@
 // group, with the case's timeout (the whole group is killed on timeout) and, if the case says
 // `interrupt: S`, a SIGINT (or the `signal:` given) to the group S seconds after the start,
 // stdout and stderr captured to files in DIR; `mkdir:` directories are made and `before:`
-// blocksim commands run (each must exit 0) first. {out} is DIR/out, emptied first; {gen} is
+// blocksim commands run (each must exit 0) first; with `concurrent: N`, N copies of the
+// command run at once. {out} is DIR/out, emptied first; {gen} is
 // DIR/<generator>_<N>.xml.
 // Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
 // file or the command line is broken.
@@ -20,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -190,6 +192,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   std::vector<std::string> before_problems;
   Outcome o;
+  std::vector<Outcome> copies;
   try {
     fs::remove_all(wdir);
     fs::create_directories(out);
@@ -220,15 +223,46 @@ int main(int argc, char** argv) {
                                     : "exited " + std::to_string(b.exit_status)) +
             ", not 0: " + b.stderr_text.substr(0, 400));
     }
-    if (before_problems.empty())
-      o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
-                      (wdir / "stdout.txt").string(), (wdir / "stderr.txt").string());
+    // `concurrent: N`: N - 1 more copies of the command at the same time, each on a thread of
+    // this runner; each must end as `exit:` says.
+    if (before_problems.empty()) copies.resize(static_cast<std::size_t>(c.concurrent - 1));
+    std::vector<std::thread> threads;
+    std::vector<std::string> copy_errors(copies.size());
+    for (std::size_t k = 0; k < copies.size(); ++k)
+      threads.emplace_back([&, k] {
+        const std::string tag = "copy" + std::to_string(k + 2);
+        try {
+          copies[k] = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
+                                  (wdir / (tag + "_stdout.txt")).string(),
+                                  (wdir / (tag + "_stderr.txt")).string());
+        } catch (const std::exception& e) {
+          copy_errors[k] = e.what();
+        }
+      });
+    std::string main_error;
+    try {
+      if (before_problems.empty())
+        o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
+                        (wdir / "stdout.txt").string(), (wdir / "stderr.txt").string());
+    } catch (const std::exception& e) {
+      main_error = e.what();
+    }
+    for (auto& t : threads) t.join();
+    if (!main_error.empty()) throw std::runtime_error(main_error);
+    for (std::size_t k = 0; k < copies.size(); ++k)
+      if (!copy_errors[k].empty()) throw std::runtime_error(copy_errors[k]);
   } catch (const std::exception& e) {
     std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
     return 2;
   }
 
-  const auto problems = before_problems.empty() ? badcorpus::check(c, o, out, gen) : before_problems;
+  // A failed `before:` step is the case's failure: its command did not run.
+  auto problems = before_problems.empty() ? badcorpus::check(c, o, out, gen) : before_problems;
+  // Each concurrent copy is held to the same checks (the file checks are shared: not repeated).
+  for (std::size_t k = 0; k < copies.size(); ++k)
+    for (const auto& p : badcorpus::check(c, copies[k], out, gen))
+      if (std::find(problems.begin(), problems.end(), p) == problems.end())
+        problems.push_back("concurrent: copy " + std::to_string(k + 2) + ": " + p);
 
   std::ostringstream report;
   std::string cmd;
