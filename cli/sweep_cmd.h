@@ -8,8 +8,10 @@
 //                               points) for sweep-merge; with --shard K/N both are named
 //                               sweep.shard-K-of-N.{csv,json}
 //
-// Exit status: 0 every run completed, 3 a run failed or could not run, 2 usage or diagram error
-// before any run, 130 interrupted by SIGINT or SIGTERM (the manifest lists the runs that finished).
+// Exit status: 0 every run completed, 3 a run failed, could not run or its files could not be
+// written (the manifest lists every point that finished), 2 usage or diagram error before any
+// run (also: --out holds another sweep's manifest, whose runs this one would overwrite), 130
+// interrupted by SIGINT or SIGTERM (the manifest lists the runs that finished).
 
 #include <atomic>
 
