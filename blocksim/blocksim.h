@@ -33,6 +33,7 @@
 
 #include "engine/compile.h"
 #include "engine/diagram.h"
+#include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/registry.h"
 #include "engine/reinit.h"
@@ -51,6 +52,9 @@ struct Options {
   /// Directories `<subsystem file=...>` may read besides the file's own directory tree, as
   /// `--include-path DIR` (engine::LoadOptions::include_paths).
   std::vector<std::string> include_paths;
+  /// A run whose log, written as CSV, may exceed this many bytes is refused before it starts
+  /// (engine::check_output_cap; 0: no cap), as `blocksim run --max-output`.
+  double max_output_bytes = engine::kDefaultMaxOutputBytes;
 };
 
 /// One run's logged columns and statistics.

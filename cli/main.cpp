@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cctype>
 #include <csignal>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -104,10 +105,19 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
       throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(l.compiled, settings);
-  // CSV rows stream to DIR/<name>.csv.part as they are produced (the size is checked against
-  // the free disk space before the run); the figures read the CSV, so with --format csv no row
-  // is kept in memory. A .mat is written at the end from the in-memory log, so --format mat
-  // or both keep it (refused before the run when it cannot fit in memory).
+  // Refused before the run: an output above the cap (--max-output), then a CSV above the free
+  // disk space (CsvStream).
+  engine::check_output_cap(sim.columns(), sim.time_grid().rows(),
+                           o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes),
+                           settings.loc);
+  // From here on a temporary file exists: Ctrl-C and SIGTERM (a batch scheduler's time limit,
+  // `kill`) stop the run, which then writes what it has, instead of ending the process.
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  // CSV rows stream to a temporary DIR/<name>.csv.<pid>-<n>.part as they are produced; the
+  // figures read the CSV, so with --format csv no row is kept in memory. A .mat is written at
+  // the end from the in-memory log, so --format mat or both keep it (refused before the run
+  // when it cannot fit in memory).
   std::optional<engine::CsvStream> csv;
   if (o.format != "mat") {
     csv.emplace(base + ".csv", sim.columns(), sim.time_grid().rows(), settings.loc);
@@ -116,7 +126,6 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   sim.set_keep_log(o.format != "csv");
   const bool tty = isatty(fileno(stderr)) && !o.quiet;
   if (tty) sim.set_progress(progress_bar);
-  std::signal(SIGINT, on_sigint);
   sim.set_stop_flag(&g_stop);
   engine::RunResult r = sim.run();
   if (tty) std::fprintf(stderr, "\n");
@@ -130,10 +139,14 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   info.start_time = start_time;
   info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
   info.overrides = o.sets;
-  const auto fields = engine::record_fields(*l.diagram, info);
+  auto fields = engine::record_fields(*l.diagram, info);
+  // The JSON names the CSV it belongs to by its SHA-256 (engine/output.h).
+  if (csv) {
+    csv->finish();
+    fields.emplace_back("csv_sha256", engine::json_string(engine::file_sha256(csv->part())));
+  }
   const std::string json = engine::metadata_json(*l.compiled, r, extras, fields);
-  // Results first, metadata last: the metadata records what was written.
-  if (csv) csv->commit();
+  std::exception_ptr mat_error;
   if (o.format != "csv") {
     std::vector<std::pair<std::string, std::string>> rec{
         {"diagram", l.compiled->file}, {"name", l.compiled->name}, {"run_name", run_name},
@@ -144,9 +157,20 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     for (const auto& [k, v] : o.sets) ov += (ov.empty() ? "" : "; ") + k + "=" + v;
     rec.emplace_back("overrides", ov);
     rec.emplace_back("json", json);
-    cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+    try {
+      cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+    } catch (const std::exception&) {  // the CSV and JSON are still written: nothing is lost
+      mat_error = std::current_exception();
+    }
   }
-  engine::write_file_atomic(base + ".json", json);
+  // Both files written under temporary names, then renamed together under the directory's
+  // lock, results first, metadata last: a reader never sees this CSV with another run's JSON.
+  std::vector<std::pair<std::string, std::string>> commit;
+  if (csv) commit.emplace_back(csv->part(), base + ".csv");
+  commit.emplace_back(engine::write_part(base + ".json", json), base + ".json");
+  engine::commit_parts(commit);
+  if (csv) csv->committed();
+  if (mat_error) std::rethrow_exception(mat_error);
   cli::after_run(o, *l.diagram, *l.compiled, r, base);
 
   if (!r.completed) {

@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
+#include <cstring>
 
 #include "engine/registry.h"
 
@@ -22,7 +24,7 @@ double parse_number(const Str& flag, const Str& text) {
   return v;
 }
 
-// "500M", "2G", "1024", "1.5k": bytes (K, M, G: powers of 1024); >= 0.
+// "500M", "2G", "1024", "1.5k": bytes (K, M, G, T: powers of 1024); >= 0.
 double parse_size(const Str& flag, const Str& text) {
   const auto bad = [&] {
     return UsageError(flag + " expects a size such as 500M or 2G, got '" + text + "'");
@@ -34,6 +36,7 @@ double parse_size(const Str& flag, const Str& text) {
       case 'K': case 'k': scale = 1024.0; break;
       case 'M': case 'm': scale = 1024.0 * 1024.0; break;
       case 'G': case 'g': scale = 1024.0 * 1024.0 * 1024.0; break;
+      case 'T': case 't': scale = 1024.0 * 1024.0 * 1024.0 * 1024.0; break;
       default: break;
     }
     if (scale != 1) digits.pop_back();

@@ -39,6 +39,15 @@ def _type_error(where, expected, got):
     return TypeError(f"{where}: expected {expected}, got {type(got).__name__}")
 
 
+def _size(where, v):
+    """A byte count (int or float, >= 0), as float."""
+    if isinstance(v, bool) or not isinstance(v, (int, float, _np.integer, _np.floating)):
+        raise _type_error(where, "a number of bytes", v)
+    if not v >= 0:
+        raise ValueError(f"{where}: expected a number of bytes >= 0 (0: no cap), got {v!r}")
+    return float(v)
+
+
 def _str(where, v):
     if not isinstance(v, str):
         raise _type_error(where, "a string", v)
@@ -272,13 +281,15 @@ class Model:
 
     def run(self, t_end=None, solver=None, rtol=None, atol=None, output_step=None,
             max_step=None, step=None, set=None, raise_on_error=True, restart=None,
-            linear_solver=None, log=None, log_state=None):
+            linear_solver=None, log=None, log_state=None, max_output=None):
         """Run with the file's settings, each overridden where given; ``set`` applies to this run.
 
         log        more signals to log: "f.out", "f.out=force", {"f.out": "force"} or a list of
                    addresses and (address, name) pairs (as `blocksim run --log ADDR[=NAME]`)
         log_state  blocks whose internal states are logged: an id or a list of ids (as
                    `--log-state ID`), columns "<id>.<state>"
+        max_output a run whose log, written as CSV, may exceed this many bytes (default 2 GiB;
+                   0: no cap) is refused before it starts with a DiagramError
         """
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                         max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
@@ -286,9 +297,10 @@ class Model:
             raise _type_error("Model.run(raise_on_error=...)", "True or False", raise_on_error)
         logs = _logs(log)
         states = _names("Model.run(log_state=...)", log_state)
+        cap = {} if max_output is None else {"max_output": _size("Model.run(max_output=...)", max_output)}
         try:
             raw = self._m.run(settings=settings, set=set, raise_on_error=raise_on_error,
-                              logs=logs, log_states=states)
+                              logs=logs, log_states=states, **cap)
         except (SimulationError, KeyboardInterrupt) as e:
             _wrap_partial(e)
             raise

@@ -408,13 +408,30 @@ Case parse_case(const std::string& text, const std::string& file) {
       }
       if (used == 0 || used != value.size() || !(c.interrupt > 0))
         fail_at(file, line, "interrupt: expected seconds > 0, got '" + value + "'");
+    } else if (key == "signal") {
+      // The signal `interrupt:` sends (e.g. TERM, as a batch scheduler or `kill` does).
+      static const std::pair<const char*, int> kSignals[] = {
+          {"INT", SIGINT}, {"TERM", SIGTERM}, {"HUP", SIGHUP}, {"QUIT", SIGQUIT}};
+      bool known = false;
+      for (const auto& [n, v] : kSignals)
+        if (value == n) {
+          c.signal = v;
+          known = true;
+        }
+      if (!known) fail_at(file, line, "signal: expected INT, TERM, HUP or QUIT, got '" + value + "'");
+    } else if (key == "before") {
+      if (value.empty()) fail_at(file, line, "before: needs blocksim arguments");
+      c.before.push_back(value);
+    } else if (key == "concurrent") {
+      c.concurrent = static_cast<int>(to_int(value, file, line, "concurrent"));
+      if (c.concurrent < 2 || c.concurrent > 16) fail_at(file, line, "concurrent: expected 2..16 copies");
+    } else if (key == "mkdir") {
+      if (value.empty()) fail_at(file, line, "mkdir: needs a path");
+      c.mkdirs.push_back(value);
     } else if (key == "files") {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
-    } else if (key == "before") {
-      if (value.empty()) fail_at(file, line, "before: needs blocksim arguments");
-      c.before.push_back(value);
     } else if (key == "before_env") {
       if (value.find('=') == std::string::npos || value[0] == '=')
         fail_at(file, line, "before_env: expected NAME=VALUE, got '" + value + "'");
@@ -435,10 +452,12 @@ Case parse_case(const std::string& text, const std::string& file) {
     } else {
       fail_at(file, line,
               "unknown key '" + key + "' (known: args, exit, match, nomatch, stdout, nostdout, gen, env, "
-              "timeout, interrupt, files, nofiles, before, before_env, filematch, nofilematch, json)");
+              "timeout, interrupt, signal, before, before_env, mkdir, concurrent, files, nofiles, "
+              "filematch, nofilematch, json)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
+  if (c.signal != SIGINT && c.interrupt <= 0) fail_at(file, line, "signal: needs interrupt: (when to send it)");
   if (!have_exit) fail_at(file, line, "missing required key 'exit:'");
   if (!have_args) fail_at(file, line, "missing required key 'args:'");
   if (c.args.find("{gen}") != std::string::npos && c.gen_name.empty())

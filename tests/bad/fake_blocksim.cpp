@@ -10,8 +10,11 @@
 //   --write PATH TEXT write TEXT to PATH, each '_' as a space and each %XX as the byte 0xXX
 //   --sleep S         sleep S seconds (in a child process too, to test the group kill)
 //   --abort           die by SIGABRT
+//   --claim PATH      create PATH, or exit 3 at once if it exists (of two copies run at once,
+//                     the second to get there fails)
 //   --exit N          exit with status N (default 0), after everything else
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
       i += 2;
     }
     else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
+    else if (a == "--claim") { const int fd = open(v, O_WRONLY | O_CREAT | O_EXCL, 0644); if (fd < 0) return 3; close(fd); ++i; }
     else if (a == "--abort") { std::fflush(stderr); std::abort(); }
     else if (a == "--exit") { code = std::atoi(v); ++i; }
     else { std::fprintf(stderr, "bad_corpus_fake: unknown argument '%s'\n", a.c_str()); return 99; }

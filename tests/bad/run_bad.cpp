@@ -4,8 +4,11 @@
 //
 // Runs PATH directly (fork + execve, no shell) in the case's directory, in its own process
 // group, with the case's timeout (the whole group is killed on timeout) and, if the case says
-// `interrupt: S`, a SIGINT to the group S seconds after the start, stdout and stderr
-// captured to files in DIR. {out} is DIR/out, emptied first; {gen} is DIR/<generator>_<N>.xml.
+// `interrupt: S`, a SIGINT (or the `signal:` given) to the group S seconds after the start,
+// stdout and stderr captured to files in DIR; `mkdir:` directories are made and `before:`
+// blocksim commands run (each must exit 0) first; with `concurrent: N`, N copies of the
+// command run at once. {out} is DIR/out, emptied first; {gen} is
+// DIR/<generator>_<N>.xml.
 // Exit status 0 when the case holds, 1 when it does not (the report says why), 2 when the case
 // file or the command line is broken.
 //
@@ -21,6 +24,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -84,7 +88,7 @@ std::vector<std::string> child_env(const std::vector<std::string>& extra) {
 
 /// Run argv[0] with argv in `cwd`, stdout/stderr to files, killed (as a group) after `timeout`.
 Outcome run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                    const std::string& cwd, double timeout, double interrupt,
+                    const std::string& cwd, double timeout, double interrupt, int sig,
                     const std::string& out_file,
                     const std::string& err_file) {
   std::vector<char*> cargv, cenv;
@@ -133,7 +137,7 @@ Outcome run_process(const std::vector<std::string>& argv, const std::vector<std:
     if (r == pid) break;
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     if (!interrupted && std::chrono::steady_clock::now() >= interrupt_at) {
-      ::kill(-pid, SIGINT);  // as Ctrl-C in a terminal: to the whole foreground group
+      ::kill(-pid, sig);  // SIGINT as Ctrl-C in a terminal: to the whole foreground group
       interrupted = true;
     }
     if (std::chrono::steady_clock::now() >= deadline) {
@@ -188,8 +192,10 @@ int main(int argc, char** argv) {
   const fs::path wdir = fs::absolute(work);
   const std::string out = (wdir / "out").string();
   std::string gen;
-  std::vector<std::string> args, before_problems;
+  std::vector<std::string> args;
+  std::vector<std::string> before_problems;
   Outcome o;
+  std::vector<Outcome> copies;
   try {
     fs::remove_all(wdir);
     fs::create_directories(out);
@@ -202,40 +208,72 @@ int main(int argc, char** argv) {
       args.push_back(a);
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
-    // The `before:` steps: blocksim with their arguments, in order, each of which must succeed
-    // (a failure is reported as a problem of the case, with the step's stderr).
-    std::vector<std::string> before_env;  // env:, each name given in before_env: replaced
+    for (const auto& d : c.mkdirs) fs::create_directories(badcorpus::substitute(d, out, gen, c.dir));
+    // The environment of the `before:` steps: env:, each name given in before_env: replaced.
+    std::vector<std::string> before_env;
     for (const auto& e : c.before_env) before_env.push_back(badcorpus::substitute(e, out, gen, c.dir));
     for (const auto& e : env) {
       bool replaced = false;
       for (const auto& b : before_env) replaced = replaced || b.substr(0, b.find('=')) == e.substr(0, e.find('='));
       if (!replaced) before_env.push_back(e);
     }
-    for (std::size_t k = 0; k < c.before.size(); ++k) {
-      std::vector<std::string> bargs{args[0]};
+    // `before:` steps: each must exit 0, else the case fails before its command runs.
+    for (std::size_t k = 0; k < c.before.size() && before_problems.empty(); ++k) {
+      std::vector<std::string> bargs{args.front()};
       for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.before[k], out, gen, c.dir)))
         bargs.push_back(a);
       const std::string tag = "before" + std::to_string(k + 1);
-      const Outcome b = run_process(bargs, child_env(before_env), c.dir, c.timeout, 0.0,
+      const Outcome b = run_process(bargs, child_env(before_env), c.dir, c.timeout, 0.0, SIGINT,
                                     (wdir / (tag + "_stdout.txt")).string(),
                                     (wdir / (tag + "_stderr.txt")).string());
-      if (b.timed_out || b.signal != 0 || b.exit_status != 0)
+      if (b.timed_out || b.signal || b.exit_status != 0)
         before_problems.push_back(
             "before: step " + std::to_string(k + 1) + " (" + c.before[k] + ") " +
             (b.timed_out ? std::string("timed out")
-             : b.signal  ? "killed by signal " + std::to_string(b.signal)
-                         : "exited " + std::to_string(b.exit_status)) +
-            "; its stderr: " + b.stderr_text.substr(0, 600));
+                         : b.signal ? "was killed by signal " + std::to_string(b.signal)
+                                    : "exited " + std::to_string(b.exit_status)) +
+            ", not 0: " + b.stderr_text.substr(0, 400));
     }
-    o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
-                    (wdir / "stderr.txt").string());
+    // `concurrent: N`: N - 1 more copies of the command at the same time, each on a thread of
+    // this runner; each must end as `exit:` says.
+    if (before_problems.empty()) copies.resize(static_cast<std::size_t>(c.concurrent - 1));
+    std::vector<std::thread> threads;
+    std::vector<std::string> copy_errors(copies.size());
+    for (std::size_t k = 0; k < copies.size(); ++k)
+      threads.emplace_back([&, k] {
+        const std::string tag = "copy" + std::to_string(k + 2);
+        try {
+          copies[k] = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
+                                  (wdir / (tag + "_stdout.txt")).string(),
+                                  (wdir / (tag + "_stderr.txt")).string());
+        } catch (const std::exception& e) {
+          copy_errors[k] = e.what();
+        }
+      });
+    std::string main_error;
+    try {
+      if (before_problems.empty())
+        o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, c.signal,
+                        (wdir / "stdout.txt").string(), (wdir / "stderr.txt").string());
+    } catch (const std::exception& e) {
+      main_error = e.what();
+    }
+    for (auto& t : threads) t.join();
+    if (!main_error.empty()) throw std::runtime_error(main_error);
+    for (std::size_t k = 0; k < copies.size(); ++k)
+      if (!copy_errors[k].empty()) throw std::runtime_error(copy_errors[k]);
   } catch (const std::exception& e) {
     std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
     return 2;
   }
 
-  auto problems = badcorpus::check(c, o, out, gen);
-  problems.insert(problems.begin(), before_problems.begin(), before_problems.end());
+  // A failed `before:` step is the case's failure: its command did not run.
+  auto problems = before_problems.empty() ? badcorpus::check(c, o, out, gen) : before_problems;
+  // Each concurrent copy is held to the same checks (the file checks are shared: not repeated).
+  for (std::size_t k = 0; k < copies.size(); ++k)
+    for (const auto& p : badcorpus::check(c, copies[k], out, gen))
+      if (std::find(problems.begin(), problems.end(), p) == problems.end())
+        problems.push_back("concurrent: copy " + std::to_string(k + 2) + ": " + p);
 
   std::ostringstream report;
   std::string cmd;
