@@ -167,8 +167,17 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   // lock, results first, metadata last: a reader never sees this CSV with another run's JSON.
   std::vector<std::pair<std::string, std::string>> commit;
   if (csv) commit.emplace_back(csv->part(), base + ".csv");
-  commit.emplace_back(engine::write_part(base + ".json", json), base + ".json");
-  engine::commit_parts(commit);
+  try {
+    commit.emplace_back(engine::write_part(base + ".json", json), base + ".json");
+    engine::commit_parts(commit);
+  } catch (const std::exception& e) {
+    if (!mat_error) throw;
+    try {  // both failed (an unwritable folder): say why for each
+      std::rethrow_exception(mat_error);
+    } catch (const std::exception& m) {
+      throw std::runtime_error(std::string(e.what()) + "\nblocksim: " + m.what());
+    }
+  }
   if (csv) csv->committed();
   if (mat_error) std::rethrow_exception(mat_error);
   cli::after_run(o, *l.diagram, *l.compiled, r, base);

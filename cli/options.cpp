@@ -160,8 +160,9 @@ std::vector<OptionSpec> make_options() {
        .help = "output directory (default: results/report); a new or empty folder, or an "
                "earlier report",
        .apply = set_out},
-      {.name = "--figures", .metavar = "DIR", .commands = {"run"},
-       .help = "draw the diagram's <figure>s into DIR/<run name>/ (PNG and SVG)",
+      {.name = "--figures", .metavar = "DIR", .commands = {"run", "rerun"},
+       .help = "draw the diagram's <figure>s into DIR/<run name>/ (PNG and SVG); on rerun, "
+               "instead of the recorded folder",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
       {.name = "--run-name", .metavar = "NAME", .commands = {"run"},

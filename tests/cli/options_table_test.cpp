@@ -141,7 +141,7 @@ TEST_CASE("blocksim COMMAND --help lists exactly that command's options, exit 0"
   CHECK(run.out.find("--figures DIR") != std::string::npos);
 }
 
-TEST_CASE("every command's options parse; given to another command they are refused") {
+TEST_CASE("every command's options parse, and given to another command they are refused") {
   for (const auto& c : cli::command_table()) {
     for (const auto& row : cli::option_table()) {
       if (row.name == "--help") continue;
@@ -211,7 +211,7 @@ TEST_CASE("options: a misspelt option gets the closest one of its command") {
   CHECK(usage_error({"blocksim", "run", "f.xml", "--t-end=5"}) ==
         "unknown option '--t-end=5': give the value after a space (--t-end 5)");
   CHECK(usage_error({"blocksim", "sweep", "f.xml", "--vary", "a=1", "--out", "d", "--figures",
-                     "x"}) == "--figures is an option of run; sweep writes no figures");
+                     "x"}) == "--figures is an option of run and rerun; sweep writes no figures");
   CHECK(usage_error({"blocksim", "blocks", "--include-path", "x"}) ==
         "--include-path is an option of run, check, graph, params, rerun, draw, sweep and report");
   const auto r = blocksim("run --t_end 5");
