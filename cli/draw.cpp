@@ -16,6 +16,7 @@
 
 #include "cli/free_inputs.h"
 #include "engine/output.h"
+#include "engine/quoting.h"
 
 extern char** environ;
 
@@ -24,23 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Text inside a record label: escape the record syntax characters.
+using engine::dot_quoted;
+// A field of a record label, escaped for the record syntax and the DOT string around it.
 std::string rec(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (std::string("{}|<>\"\\ ").find(c) != std::string::npos && c != ' ') out += '\\';
-    out += c;
-  }
-  return out;
+  return engine::dot_record_field(s);
 }
-// Text of a quoted attribute.
-std::string q(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+// A record label built from rec() fields and the record syntax, as a DOT string.
+std::string record(const std::string& label) {
+  return "\"" + label + "\"";
 }
 // A DOT node id / port id from any text.
 std::string ident(const std::string& s) {
@@ -63,10 +55,10 @@ class Drawer {
 
   std::string run(const engine::Diagram& d) {
     Scope top{&d, "", nullptr, "", 0};
-    out_ << "digraph " << q(d.name()) << " {\n"
+    out_ << "digraph " << dot_quoted(d.name()) << " {\n"
          << "  rankdir=LR; compound=true; newrank=true;\n"
          << "  graph [fontname=\"Helvetica\", fontsize=11, labelloc=t, label="
-         << q(d.name() + (d.file().empty() ? "" : "  (" + fs::path(d.file()).filename().string() + ")"))
+         << dot_quoted(d.name() + (d.file().empty() ? "" : "  (" + fs::path(d.file()).filename().string() + ")"))
          << "];\n"
          << "  node [shape=record, fontname=\"Helvetica\", fontsize=10, style=filled, "
             "fillcolor=\"#f4f6fb\"];\n"
@@ -93,7 +85,7 @@ class Drawer {
       const std::string id = ident(s.prefix + blk.id());
       if (blk.type() == kFreeInputType) {
         out_ << pad << id << " [shape=cds, fillcolor=\"#fff4d6\", label="
-             << q("free input " + blk.id().substr(5)) << "];\n";
+             << dot_quoted("free input " + blk.id().substr(5)) << "];\n";
         continue;
       }
       std::string ins, outs;
@@ -104,7 +96,7 @@ class Drawer {
       label += rec(blk.id()) + "\\n" + rec(blk.type());
       if (!outs.empty()) label += "|{" + outs + "}";
       label += "}";
-      out_ << pad << id << " [label=" << q(label) << "];\n";
+      out_ << pad << id << " [label=" << record(label) << "];\n";
     }
     for (const auto& sub : s.d->subsystems()) {
       Scope c{sub.diagram.get(), s.prefix + sub.id + ".", &s, sub.id, s.level + 1};
@@ -117,19 +109,19 @@ class Drawer {
         if (!ins.empty()) label += "{" + ins + "}|";
         label += rec(sub.id) + "\\nsubsystem " + rec(sd.name());
         if (!outs.empty()) label += "|{" + outs + "}";
-        out_ << pad << sub_node(s, sub.id) << " [fillcolor=\"#e4ecf7\", label=" << q(label + "}")
+        out_ << pad << sub_node(s, sub.id) << " [fillcolor=\"#e4ecf7\", label=" << record(label + "}")
              << "];\n";
         continue;
       }
       out_ << pad << "subgraph cluster_" << ident(c.prefix) << " {\n"
-           << pad << "  label=" << q(sub.id + " : " + sd.name()) << "; style=rounded; "
+           << pad << "  label=" << dot_quoted(sub.id + " : " + sd.name()) << "; style=rounded; "
            << "color=\"#7090c0\"; bgcolor=\"#fbfcff\";\n";
       for (const auto& i : sd.inports())
         out_ << pad << "  " << port_node(c, "in", i.name) << " [shape=rarrow, fillcolor=\"#dfeedd\", label="
-             << q(i.name) << "];\n";
+             << dot_quoted(i.name) << "];\n";
       for (const auto& o : sd.outports())
         out_ << pad << "  " << port_node(c, "out", o.name) << " [shape=rarrow, fillcolor=\"#f7e3dc\", label="
-             << q(o.name) << "];\n";
+             << dot_quoted(o.name) << "];\n";
       nodes(c, pad + "  ");
       out_ << pad << "}\n";
     }
@@ -196,7 +188,7 @@ class Drawer {
   }
 
   void edge(const std::string& from, const std::string& to, const std::string& label) {
-    out_ << "  " << from << " -> " << to << " [label=" << q(label) << "];\n";
+    out_ << "  " << from << " -> " << to << " [label=" << dot_quoted(label) << "];\n";
   }
 
   void edges(const Scope& s) {

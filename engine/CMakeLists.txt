@@ -6,6 +6,7 @@ add_library(blocksim_engine
   attributes.cpp
   registry.cpp
   text.cpp
+  quoting.cpp
   xml_loader.cpp
   compile.cpp
   compile_report.cpp

@@ -17,6 +17,7 @@
 #include "engine/diagram.h"
 #include "engine/eval.h"
 #include "engine/plan.h"
+#include "engine/quoting.h"  // dot_escape(), used by to_dot()
 
 namespace engine {
 
@@ -86,9 +87,6 @@ class CompiledDiagram {
   /// Graphviz DOT of the flattened diagram (`blocksim graph`).
   std::string to_dot() const;
 };
-
-/// `text` escaped for a DOT double-quoted string (used by to_dot()).
-std::string dot_escape(const std::string& text);
 
 /// Compile a diagram. Throws DiagramError with every problem found.
 std::shared_ptr<const CompiledDiagram> compile(std::shared_ptr<const Diagram> diagram);

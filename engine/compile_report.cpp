@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/compile.h"
+#include "engine/quoting.h"
 
 namespace engine {
 
@@ -49,28 +50,6 @@ std::string CompiledDiagram::describe() const {
       o << "  " << l.name << " <- " << l.address << " : " << l.shape.str() << "\n";
   }
   return o.str();
-}
-
-/// Text for a DOT double-quoted string: '"' and '\\' escaped, line breaks as DOT's "\n",
-/// other control characters dropped (DOT has no escape for them).
-std::string dot_escape(const std::string& text) {
-  std::string o;
-  o.reserve(text.size());
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else if (c == '\r') {
-      continue;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      o += ' ';
-    } else {
-      o += c;
-    }
-  }
-  return o;
 }
 
 std::string CompiledDiagram::to_dot() const {

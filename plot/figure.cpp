@@ -8,6 +8,7 @@
 #include <set>
 
 #include "engine/registry.h"
+#include "engine/text.h"
 
 namespace plot {
 
@@ -62,23 +63,10 @@ const std::set<std::string> kFunctions = {
     "sgn",   "sin",   "sinh",  "sqrt",   "tan",     "tanh",   "real",  "imag",  "arg"};
 const std::set<std::string> kConstants = {"pi", "NaN"};
 
-std::string quote(const std::string& s) {
-  return "'" + s + "'";
-}
-
-std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+// Message helpers shared with the engine's messages (user text clipped when echoed).
+using engine::text::join;
+using engine::text::quote;
+using engine::text::trim;
 
 std::vector<std::string> split_ws(const std::string& s) {
   std::vector<std::string> out;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "engine/output.h"
+#include "engine/quoting.h"
 
 extern char** environ;
 
@@ -43,47 +44,6 @@ std::string num(double v) {
   return engine::format_double(v);
 }
 
-// Control characters (a newline from "&#10;") would end a gnuplot command or comment.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
-  return out;
-}
-
-// gnuplot single-quoted string: no escapes, '' is a quote. For paths.
-std::string single_quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : printable(s)) out += (c == '\'') ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-// gnuplot double-quoted string shown literally (used with `noenhanced`).
-std::string literal(const std::string& s) {
-  std::string out = "\"";
-  for (char c : printable(s)) {
-    if (c == '\\' || c == '"')
-      out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-// Body of a double-quoted string for enhanced text, every markup character escaped.
-std::string enhanced_body(const std::string& s) {
-  std::string out;
-  for (char c : printable(s)) {
-    if (c == '\\')
-      out += "\\\\\\\\";
-    else if (c == '"')
-      out += "\\\"";
-    else if (std::string("^_@&~{}").find(c) != std::string::npos)
-      out += std::string("\\\\") + c;
-    else
-      out += c;
-  }
-  return out;
-}
-
 std::string range(const Range& r) {
   return "[" + (r.lo ? num(*r.lo) : std::string("*")) + ":" +
          (r.hi ? num(*r.hi) : std::string("*")) + "]";
@@ -105,7 +65,7 @@ std::string dash(Style s) {
 }
 
 std::string title(const std::string& t) {
-  return t.empty() ? std::string("notitle") : "title " + literal(t) + " noenhanced";
+  return t.empty() ? std::string("notitle") : "title " + engine::gnuplot_text(t) + " noenhanced";
 }
 
 class ClauseWriter {
@@ -132,7 +92,7 @@ class ClauseWriter {
   }
   std::string color(const Pen& pen) {
     const std::string c = pen.color.empty() ? kCycle[next_color_++ % kCycle.size()] : pen.color;
-    return "lc rgb " + single_quoted(c);
+    return "lc rgb " + engine::gnuplot_text(c);
   }
   static std::string source(const Pen& pen) { return "csv skip 1" + every(pen.every); }
 
@@ -184,14 +144,14 @@ class ClauseWriter {
 // drawn in the top-right corner), so that it never meets a legend, a label or the data.
 std::string multiplot_title(const Figure& f, bool run_strip) {
   const std::string t = f.title();
-  std::string body = enhanced_body(t);
+  std::string body = engine::gnuplot_enhanced_body(t);
   if (!f.note.empty())
-    body += (t.empty() ? "" : "\\n") + ("{/*0.8 " + enhanced_body(f.note) + "}");
+    body += (t.empty() ? "" : "\n") + ("{/*0.8 " + engine::gnuplot_enhanced_body(f.note) + "}");
   if (run_strip)
-    body = "{/*0.7 \\\\ }\\n" + body;
+    body = "{/*0.7 \\ }\n" + body;
   if (body.empty())
     return "";
-  return " title \"" + body + "\" enhanced font ',13'";
+  return " title " + engine::gnuplot_lines(body) + " enhanced font ',13'";
 }
 
 std::string read_first_line(const std::string& path) {
@@ -220,25 +180,26 @@ void remove_quietly(const std::string& path) {
 std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& columns,
                            const ScriptPaths& paths) {
   check_columns(fig, columns);
+  const std::string id = engine::gnuplot_comment(fig.id);
   std::ostringstream s;
-  s << "# " << printable(fig.title().empty() ? fig.id : fig.title()) << "\n"
-    << "# Figure '" << fig.id << "'"
-    << (paths.origin.empty() ? "" : " declared at " + printable(paths.origin))
+  s << "# " << engine::gnuplot_comment(fig.title().empty() ? fig.id : fig.title()) << "\n"
+    << "# Figure '" << id << "'"
+    << (paths.origin.empty() ? "" : " declared at " + engine::gnuplot_comment(paths.origin))
     << ", written by blocksim. Edit and re-run:\n"
-    << "#   gnuplot " << fig.id << ".gp                        (rewrites the PNG and SVG)\n"
-    << "#   gnuplot -e \"csv='other.csv'\" " << fig.id << ".gp   (same figure, another run)\n"
+    << "#   gnuplot " << id << ".gp                        (rewrites the PNG and SVG)\n"
+    << "#   gnuplot -e \"csv='other.csv'\" " << id << ".gp   (same figure, another run)\n"
     << "# Data columns are addressed by number: ";
   for (std::size_t i = 0; i < columns.size(); ++i)
-    s << (i ? ", " : "") << i + 1 << " " << printable(columns[i]);
+    s << (i ? ", " : "") << i + 1 << " " << engine::gnuplot_comment(columns[i]);
   s << "\n\n"
     << "# Relative paths are relative to this script's folder (found from ARG0).\n"
     << "script_dir = ''\n"
     << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
        "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
     << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
-    << "if (!exists(\"csv\")) csv = here(" << single_quoted(paths.csv) << ")\n"
-    << "if (!exists(\"png_out\")) png_out = here(" << single_quoted(paths.png) << ")\n"
-    << "if (!exists(\"svg_out\")) svg_out = here(" << single_quoted(paths.svg) << ")\n\n"
+    << "if (!exists(\"csv\")) csv = here(" << engine::gnuplot_path(paths.csv, "data file") << ")\n"
+    << "if (!exists(\"png_out\")) png_out = here(" << engine::gnuplot_path(paths.png, "image") << ")\n"
+    << "if (!exists(\"svg_out\")) svg_out = here(" << engine::gnuplot_path(paths.svg, "image") << ")\n\n"
     << "set encoding utf8\n"
     << "set datafile separator ','\n"
     << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\n"
@@ -251,9 +212,9 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
   std::vector<std::string> settings, plots;
   for (const Panel& p : fig.panels) {
     std::ostringstream c;
-    c << (p.xlabel.empty() ? "unset xlabel" : "set xlabel " + literal(p.xlabel) + " noenhanced")
+    c << (p.xlabel.empty() ? "unset xlabel" : "set xlabel " + engine::gnuplot_text(p.xlabel) + " noenhanced")
       << "\n"
-      << (p.ylabel.empty() ? "unset ylabel" : "set ylabel " + literal(p.ylabel) + " noenhanced")
+      << (p.ylabel.empty() ? "unset ylabel" : "set ylabel " + engine::gnuplot_text(p.ylabel) + " noenhanced")
       << "\n"
       << "set xrange " << range(p.x_range) << "\n"
       << "set yrange " << range(p.y_range) << "\n"
@@ -329,7 +290,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
     << multiplot_title(fig, !paths.footer.empty()) << "\n";
   for (std::size_t i = 0; i < fig.panels.size(); ++i) {
     const Panel& p = fig.panels[i];
-    s << "\n  # panel " << i + 1 << (p.loc.known() ? " (" + printable(p.loc.str()) + ")" : "")
+    s << "\n  # panel " << i + 1 << (p.loc.known() ? " (" + engine::gnuplot_comment(p.loc.str()) + ")" : "")
       << "\n"
       << indented(settings[i], "  ");
     if (p.aspect_equal) {
@@ -339,7 +300,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
       s << "  set xtics autofreq\n  set ytics autofreq\n";
     }
     if (i == 0 && !paths.footer.empty())
-      s << "  set label 1001 " << literal(paths.footer)
+      s << "  set label 1001 " << engine::gnuplot_text(paths.footer)
         << " at screen 0.995, screen 0.99 right front font ',8' tc rgb '#707070' noenhanced\n";
     s << indented(plots[i], "  ");
     if (i == 0 && !paths.footer.empty())
@@ -437,7 +398,6 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
                              "' does not match the run's columns (expected \"" +
                              header.substr(0, 200) + "\", found \"" + found.substr(0, 200) + "\")");
 
-  fs::create_directories(dir);
   const fs::path base = fs::absolute(dir).lexically_normal() / fig.id;
   Rendered r;
   r.script = base.string() + ".gp";
@@ -446,11 +406,18 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
   const fs::path here = fs::absolute(dir).lexically_normal();
   const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg",
                           fig.loc.str(), footer_text(run)};
-  engine::write_file_atomic(r.script, gnuplot_script(fig, log.columns, paths));
-
   const std::string png_part = r.png + ".part", svg_part = r.svg + ".part";
-  const std::string commands =
-      "png_out=" + single_quoted(png_part) + "; svg_out=" + single_quoted(svg_part);
+  std::string script, commands;
+  try {  // a path gnuplot could not take (a control character in it) is refused here
+    script = gnuplot_script(fig, log.columns, paths);
+    commands = "png_out=" + engine::gnuplot_path(png_part, "image") +
+               "; svg_out=" + engine::gnuplot_path(svg_part, "image");
+  } catch (const engine::QuotingError& e) {
+    throw std::runtime_error(what + ": " + e.what());
+  }
+  fs::create_directories(dir);
+  engine::write_file_atomic(r.script, script);
+
   try {
     r.warnings = run_gnuplot(r.script, commands);
     for (const auto& part : {png_part, svg_part}) {

@@ -53,8 +53,10 @@ struct RunInfo {
 /// "" for an unnamed run.
 std::string footer_text(const RunInfo& run);
 
-/// The gnuplot script of `fig`. Throws engine::DiagramError (via check_columns) when an
-/// expression names a column that is not in `columns`.
+/// The gnuplot script of `fig`; every text in it goes through engine/quoting.h (shown
+/// literally, never expanded by gnuplot). Throws engine::DiagramError (via check_columns) when
+/// an expression names a column that is not in `columns`, engine::QuotingError when a path
+/// holds a control character.
 std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& columns,
                            const ScriptPaths& paths);
 
@@ -66,7 +68,8 @@ std::string run_gnuplot(const std::string& script, const std::string& commands =
 /// Write DIR/<id>.gp, DIR/<id>.png and DIR/<id>.svg (DIR is created if needed), reading the
 /// data from `csv_path`, which must hold csv_text(log) (its header is checked against
 /// log.columns). Throws engine::DiagramError for an unknown column, std::runtime_error when the
-/// log has no rows, the CSV does not match, or gnuplot fails.
+/// log has no rows, the CSV does not match, a path holds a control character (nothing is
+/// written then), or gnuplot fails.
 /// The script refers to the CSV and the images by paths relative to DIR; the image carries
 /// footer_text(run).
 Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,

@@ -449,8 +449,8 @@ TEST_CASE("render: PNG and SVG of the requested size, and a script that reads co
   CHECK(contains(gp, "set xrange [-1.5:1.5]"));
   CHECK(contains(gp, "set yrange [*:2]"));
   CHECK(contains(gp, "set key outside right top"));
-  CHECK(contains(gp, "Fig. 5.9 \u2014 Straight line: paths\\n{/*0.8 profile: SPEC proposal P-1}"));
-  CHECK(contains(gp, "lc rgb 'dark-blue' title \"wheel 1\" noenhanced"));
+  CHECK(contains(gp, "'Fig. 5.9 \u2014 Straight line: paths'.\"\\n\".'{/*0.8 profile: SPEC proposal P-1}'"));
+  CHECK(contains(gp, "lc rgb 'dark-blue' title 'wheel 1' noenhanced"));
 
   // The kept script re-runs on its own and rewrites the images in place.
   fs::remove(r.png);
@@ -466,14 +466,15 @@ TEST_CASE("gnuplot_script: labels, legend and title text are shown literally") {
   const std::string gp =
       plot::gnuplot_script(figs[0], {"t", "X"}, {"/data/run.csv", "/out/f.png", "/out/f.svg", ""});
   CAPTURE(gp);
-  // the enhanced-text title escapes every markup character (\\_ in a gnuplot string is \_)
+  // the enhanced-text title escapes every markup character with one backslash (a single-quoted
+  // gnuplot string keeps backslashes as they are); its lines are joined by "\n"
   CHECK(contains(gp,
-                 "title \"Fig. 5.14 \u2014 phi\\\\_i \\\\{C\\\\} \\\\^2 \\\\@\\\\&\\\\~ "
-                 "\\\\\\\\ \\\"q\\\"\\n{/*0.8 P-1\\\\_a}\" enhanced"));
-  // everything else is noenhanced, with only \\ and \" escaped
-  CHECK(contains(gp, "set xlabel \"s_i [m]\" noenhanced"));
-  CHECK(contains(gp, "set ylabel \"φ_i^C [rad]\" noenhanced"));
-  CHECK(contains(gp, "title \"x_1 \\\"ref\\\"\" noenhanced"));
+                 "title 'Fig. 5.14 \u2014 phi\\_i \\{C\\} \\^2 \\@\\&\\~ "
+                 "\\\\ \"q\"'.\"\\n\".'{/*0.8 P-1\\_a}' enhanced"));
+  // everything else is noenhanced and single-quoted: nothing in it is expanded
+  CHECK(contains(gp, "set xlabel 's_i [m]' noenhanced"));
+  CHECK(contains(gp, "set ylabel 'φ_i^C [rad]' noenhanced"));
+  CHECK(contains(gp, "title 'x_1 \"ref\"' noenhanced"));
   CHECK(contains(gp, "if (!exists(\"csv\")) csv = here('/data/run.csv')"));
   CHECK(contains(gp, "set key above"));  // default placement
   CHECK(!contains(gp, "set table"));     // no pre-pass without aspect="equal"
@@ -518,7 +519,7 @@ TEST_CASE("render_all: every figure of the diagram, multi-panel included") {
   CHECK(png_size(read(rendered[1].png)) == std::pair<std::uint32_t, std::uint32_t>{800, 900});
   const std::string gp = read(rendered[1].script);
   CHECK(contains(gp, "set multiplot layout 3,1 rowsfirst"));
-  CHECK(contains(gp, "set ylabel \"θ [rad]\" noenhanced"));
+  CHECK(contains(gp, "set ylabel 'θ [rad]' noenhanced"));
   CHECK(contains(gp, "unset key"));  // panel 2: legend="off"
 }
 
@@ -680,7 +681,7 @@ TEST_CASE("render: the footer names the run and its overrides, the script runs f
   const plot::Rendered r = plot::render(figs[0], log, csv, (dir / "figures" / "run").string(),
                                         {"run", {{"a", "0.3"}}});
   const std::string gp = read(r.script);
-  CHECK(contains(gp, "set label 1001 \"run run \u00b7 --set a=0.3\" at screen"));
+  CHECK(contains(gp, "set label 1001 'run run \u00b7 --set a=0.3' at screen"));
   CHECK(contains(gp, "csv = here('../../run.csv')"));
 
   // Move the whole tree: the script still finds its CSV and rewrites its own images.
@@ -703,9 +704,9 @@ TEST_CASE("overlay_script: one line per (run, column), the columns by number, co
   const std::string gp = plot::overlay_script(o, "/out.png");
   CAPTURE(gp);
   // a.csv: l1 is column 2, l1_ref 3; b.csv: l1 is column 4, l1_ref 3
-  CHECK(contains(gp, "a.csv' skip 1 using 1:2 with lines lw 1.5 dt solid lc rgb '#0072bd' title \"a: l1\""));
-  CHECK(contains(gp, "a.csv' skip 1 using 1:3 with lines lw 1.5 dt 2 lc rgb '#0072bd' title \"a: l1_ref\""));
-  CHECK(contains(gp, "b.csv' skip 1 using 1:4 with lines lw 1.5 dt solid lc rgb '#d95319' title \"b: l1\""));
+  CHECK(contains(gp, "a.csv' skip 1 using 1:2 with lines lw 1.5 dt solid lc rgb '#0072bd' title 'a: l1'"));
+  CHECK(contains(gp, "a.csv' skip 1 using 1:3 with lines lw 1.5 dt 2 lc rgb '#0072bd' title 'a: l1_ref'"));
+  CHECK(contains(gp, "b.csv' skip 1 using 1:4 with lines lw 1.5 dt solid lc rgb '#d95319' title 'b: l1'"));
   CHECK(contains(gp, "b.csv' skip 1 using 1:3 with lines lw 1.5 dt 2 lc rgb '#d95319'"));
   CHECK(contains(gp, "set terminal pngcairo size 900,600"));
   o.ys = {"l2"};
