@@ -2,6 +2,7 @@
 
 #include <glob.h>
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -257,9 +258,15 @@ Case parse_case(const std::string& text, const std::string& file) {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
+    } else if (key == "arg") {
+      try {
+        c.extra_args.push_back(decode_arg(value));
+      } catch (const std::runtime_error& e) {
+        fail_at(file, line, std::string("arg: ") + e.what());
+      }
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
+              "unknown key '" + key + "' (known: args, arg, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");
@@ -296,6 +303,30 @@ std::vector<std::string> split_args(const std::string& s) {
   std::string w;
   while (in >> w) v.push_back(w);
   return v;
+}
+
+std::string decode_arg(const std::string& value) {
+  std::string out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (value[i] != '\\') {
+      out += value[i];
+      continue;
+    }
+    const char e = i + 1 < value.size() ? value[i + 1] : '\0';
+    if (e == 'n' || e == 't' || e == '\\') {
+      out += e == 'n' ? '\n' : e == 't' ? '\t' : '\\';
+      ++i;
+    } else if (e == 'x' && i + 3 < value.size() &&
+               std::isxdigit(static_cast<unsigned char>(value[i + 2])) &&
+               std::isxdigit(static_cast<unsigned char>(value[i + 3]))) {
+      out += static_cast<char>(std::stoi(value.substr(i + 2, 2), nullptr, 16));
+      i += 3;
+    } else {
+      throw std::runtime_error("unknown escape at byte " + std::to_string(i + 1) +
+                               " (known: \\n, \\t, \\\\, \\xHH)");
+    }
+  }
+  return out;
 }
 
 void generate(const std::string& name, const std::vector<long long>& args, const std::string& path) {

@@ -26,6 +26,7 @@ struct Case {
   double timeout = kDefaultTimeout;         ///< s
   double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
+  std::vector<std::string> extra_args;      ///< `arg:` values, escapes decoded (raw otherwise)
 };
 
 /// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
@@ -36,8 +37,12 @@ Case parse_case(const std::string& text, const std::string& file);
 std::string substitute(const std::string& s, const std::string& out, const std::string& gen,
                        const std::string& dir);
 
-/// Split on runs of spaces/tabs (no quoting: a case that needs a space uses a generator).
+/// Split on runs of spaces/tabs (no quoting: a case that needs a space uses `arg:`).
 std::vector<std::string> split_args(const std::string& s);
+
+/// The argument of an `arg:` line: `value` whole, with \n, \t, \\ and \xHH decoded. Throws
+/// std::runtime_error for another escape or a '\' at the end.
+std::string decode_arg(const std::string& value);
 
 /// Write the generator's input to `path` (and, for nest_files, its siblings). Throws
 /// std::runtime_error for an unknown generator or wrong argument count.

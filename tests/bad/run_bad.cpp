@@ -197,6 +197,7 @@ int main(int argc, char** argv) {
     args.push_back(fs::absolute(blocksim).string());
     for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.args, out, gen, c.dir)))
       args.push_back(a);
+    for (const auto& a : c.extra_args) args.push_back(badcorpus::substitute(a, out, gen, c.dir));
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
     o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
