@@ -393,6 +393,8 @@ int cmd_plot(const cli::Options& o) {
   ov.x = o.x.value_or("t");
   ov.ys = o.ys;
   ov.title = o.title.value_or("");
+  ov.xlabel = o.xlabel;
+  ov.ylabel = o.ylabel;
   plot::render_overlay(ov, *o.out);
   if (!o.quiet) std::cout << "wrote " << *o.out << "\n";
   return 0;

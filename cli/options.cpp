@@ -111,6 +111,8 @@ Options parse(int argc, char** argv) {
       o.labels.push_back(value(i, a));
     } else if (a == "--title" && cmd == "plot") {
       o.title = value(i, a);
+    } else if ((a == "--xlabel" || a == "--ylabel") && cmd == "plot") {
+      (a == "--xlabel" ? o.xlabel : o.ylabel) = value(i, a);
     } else if (cmd == "plot" && !a.empty() && a[0] != '-') {
       o.files.push_back(a);
     } else if (a == "--vary" && cmd == "sweep") {

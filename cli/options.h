@@ -41,6 +41,7 @@ struct Options {
   std::vector<std::string> ys;      ///< plot --y COLUMN (repeatable)
   std::vector<std::string> labels;  ///< plot --label TEXT (one per CSV)
   std::optional<std::string> title; ///< plot --title TEXT
+  std::optional<std::string> xlabel, ylabel;  ///< plot --xlabel TEXT, --ylabel TEXT
   std::vector<std::string> varies;   ///< sweep --vary PATH=VALUES (repeatable)
   std::vector<std::string> metrics;  ///< sweep --metric NAME=EXPR (repeatable)
   bool zip = false;                  ///< sweep --zip

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "engine/output.h"
+#include "engine/quoting.h"
 #include "engine/registry.h"
+#include "engine/text.h"
 #include "plot/gnuplot.h"
 
 namespace plot {
@@ -30,30 +32,24 @@ std::vector<std::string> header(const std::string& path) {
   return cols;
 }
 
-std::string sq(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-std::string dq(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-int column(const std::vector<std::string>& cols, const std::string& name,
-           const std::string& file) {
+int column(const std::vector<std::string>& cols, const std::string& name, const std::string& file,
+           const char* flag) {
   for (std::size_t i = 0; i < cols.size(); ++i)
     if (cols[i] == name) return static_cast<int>(i) + 1;
   std::string msg = "plot: '" + file + "' has no column '" + name + "'";
+  // A vector or matrix signal is logged as NAME[1], NAME[2], ... (NAME[r][c]): name one element.
+  std::vector<std::string> elements;
+  for (const auto& c : cols)
+    if (c.size() > name.size() + 1 && c.compare(0, name.size(), name) == 0 &&
+        c[name.size()] == '[')
+      elements.push_back(c);
+  if (!elements.empty())
+    throw std::runtime_error(msg + "; '" + name + "' is logged per element: give one, e.g. " +
+                             flag + " " + elements.front() + " (its columns: " +
+                             engine::text::list(elements, 12) + ")");
   const auto near = engine::closest_names(name, cols, 3, 2);
   if (!near.empty()) msg += "; " + engine::did_you_mean(near);
-  std::string list;
-  for (std::size_t i = 0; i < cols.size() && i < 40; ++i) list += (i ? ", " : "") + cols[i];
-  throw std::runtime_error(msg + " (columns: " + list + (cols.size() > 40 ? ", ..." : "") + ")");
+  throw std::runtime_error(msg + " (columns: " + engine::text::list(cols, 40) + ")");
 }
 
 }  // namespace
@@ -67,30 +63,32 @@ std::string overlay_script(const Overlay& o, const std::string& out) {
   const fs::path op(out);
   const bool svg = op.extension() == ".svg" ||
                    (op.extension() == ".part" && op.stem().extension() == ".svg");
+  const std::string xlabel = o.xlabel.value_or(o.x);
+  const std::string ylabel = o.ylabel.value_or(o.ys.size() == 1 ? o.ys[0] : "");
   std::ostringstream s;
   s << "set encoding utf8\nset datafile separator ','\n"
     << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\nset border lw 1\n"
     << (svg ? "set terminal svg size " : "set terminal pngcairo size ") << o.width << ","
     << o.height << (svg ? " font 'sans-serif,11' background rgb 'white'\n" : " font 'sans,11'\n")
-    << "set output " << sq(out) << "\n"
-    << "set xlabel " << dq(o.x) << " noenhanced\n"
+    << "set output " << engine::gnuplot_path(out, "plot: -o") << "\n"
     << "set key above Left reverse noenhanced samplen 2.5 spacing 1.1\n"
     << "set offsets 0, 0, graph 0.05, graph 0.05\n";
-  if (!o.title.empty()) s << "set title " << dq(o.title) << " noenhanced\n";
-  if (o.ys.size() == 1) s << "set ylabel " << dq(o.ys[0]) << " noenhanced\n";
+  if (!xlabel.empty()) s << "set xlabel " << engine::gnuplot_text(xlabel) << " noenhanced\n";
+  if (!o.title.empty()) s << "set title " << engine::gnuplot_text(o.title) << " noenhanced\n";
+  if (!ylabel.empty()) s << "set ylabel " << engine::gnuplot_text(ylabel) << " noenhanced\n";
   std::string plot;
   for (std::size_t f = 0; f < o.csvs.size(); ++f) {
+    const std::string csv = engine::gnuplot_path(o.csvs[f], "plot: CSV file");
     const auto cols = header(o.csvs[f]);
-    const int xc = column(cols, o.x, o.csvs[f]);
+    const int xc = column(cols, o.x, o.csvs[f], "--x");
     const std::string label =
         o.labels.empty() ? fs::path(o.csvs[f]).stem().string() : o.labels[f];
     for (std::size_t k = 0; k < o.ys.size(); ++k) {
-      const int yc = column(cols, o.ys[k], o.csvs[f]);
-      plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + sq(o.csvs[f]) +
-              " skip 1 using " + std::to_string(xc) + ":" + std::to_string(yc) +
-              " with lines lw 1.5 " + kDash[k % kDash.size()] + " lc rgb '" +
-              kOverlayCycle[f % kOverlayCycle.size()] + "' title " + dq(label + ": " + o.ys[k]) +
-              " noenhanced";
+      const int yc = column(cols, o.ys[k], o.csvs[f], "--y");
+      plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + csv + " skip 1 using " +
+              std::to_string(xc) + ":" + std::to_string(yc) + " with lines lw 1.5 " +
+              kDash[k % kDash.size()] + " lc rgb '" + kOverlayCycle[f % kOverlayCycle.size()] +
+              "' title " + engine::gnuplot_text(label + ": " + o.ys[k]) + " noenhanced";
     }
   }
   s << plot << "\nunset output\n";
@@ -101,6 +99,7 @@ void render_overlay(const Overlay& o, const std::string& out) {
   const std::string ext = fs::path(out).extension().string();
   if (ext != ".png" && ext != ".svg")
     throw std::runtime_error("plot: -o '" + out + "': use a .png or .svg file name");
+  engine::gnuplot_path(out, "plot: -o");  // refused before anything is written
   const std::string part = out + ".part", script = out + ".gp.part";
   engine::write_file_atomic(script, overlay_script(o, part));
   try {
