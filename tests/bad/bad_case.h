@@ -36,6 +36,7 @@ struct Case {
   /// `filematch:` / `nofilematch:` (path or glob, regex): the file's text must / must not match.
   std::vector<std::pair<std::string, std::string>> filematch, nofilematch;
   std::vector<std::string> json;            ///< raw paths / globs of files that must be JSON
+  std::vector<std::string> extra_args;      ///< `arg:` values, escapes decoded (raw otherwise)
 };
 
 /// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
@@ -46,8 +47,12 @@ Case parse_case(const std::string& text, const std::string& file);
 std::string substitute(const std::string& s, const std::string& out, const std::string& gen,
                        const std::string& dir);
 
-/// Split on runs of spaces/tabs (no quoting: a case that needs a space uses a generator).
+/// Split on runs of spaces/tabs (no quoting: a case that needs a space uses `arg:`).
 std::vector<std::string> split_args(const std::string& s);
+
+/// The argument of an `arg:` line: `value` whole, with \n, \t, \\ and \xHH decoded. Throws
+/// std::runtime_error for another escape or a '\' at the end.
+std::string decode_arg(const std::string& value);
 
 /// Write the generator's input to `path` (and, for nest_files, its siblings). Throws
 /// std::runtime_error for an unknown generator or wrong argument count.

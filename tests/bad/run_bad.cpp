@@ -206,6 +206,7 @@ int main(int argc, char** argv) {
     args.push_back(fs::absolute(blocksim).string());
     for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.args, out, gen, c.dir)))
       args.push_back(a);
+    for (const auto& a : c.extra_args) args.push_back(badcorpus::substitute(a, out, gen, c.dir));
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
     for (const auto& d : c.mkdirs) fs::create_directories(badcorpus::substitute(d, out, gen, c.dir));
