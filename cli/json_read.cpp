@@ -1,6 +1,9 @@
 #include "cli/json_read.h"
 
+#include <algorithm>
 #include <cstdlib>
+
+#include "engine/file_read.h"
 
 namespace cli {
 
@@ -24,7 +27,7 @@ class Parser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(i_));
+    throw JsonError("JSON: " + what + " at offset " + std::to_string(i_), i_);
   }
   void ws() {
     while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\t' || t_[i_] == '\r')) ++i_;
@@ -77,28 +80,25 @@ class Parser {
     ++i_;
     return s;
   }
+  // One level per array or object: the parse, and later the destruction of the tree, recurse
+  // once per level, so the depth is bounded before the stack is.
+  struct Nest {
+    Parser& p;
+    explicit Nest(Parser& parser) : p(parser) {
+      if (++p.depth_ > kMaxJsonDepth)
+        p.fail("arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    }
+    ~Nest() { --p.depth_; }
+  };
+
   Json value() {
     ws();
     if (i_ >= t_.size()) fail("unexpected end");
     Json v;
     const char c = t_[i_];
-    if (c == '{') {
-      ++i_;
-      v.kind = Json::Kind::kObject;
-      if (eat('}')) return v;
-      do {
-        std::string k = str();
-        if (!eat(':')) fail("expected ':'");
-        v.object.push_back(Json::Member{std::move(k), value()});
-      } while (eat(','));
-      if (!eat('}')) fail("expected '}'");
-    } else if (c == '[') {
-      ++i_;
-      v.kind = Json::Kind::kArray;
-      if (eat(']')) return v;
-      do v.array.push_back(value());
-      while (eat(','));
-      if (!eat(']')) fail("expected ']'");
+    if (c == '{' || c == '[') {
+      const Nest nest(*this);
+      container(v, c);
     } else if (c == '"') {
       v.kind = Json::Kind::kString;
       v.string = str();
@@ -118,12 +118,56 @@ class Parser {
     return v;
   }
 
+  void container(Json& v, char c) {
+    if (c == '{') {
+      ++i_;
+      v.kind = Json::Kind::kObject;
+      if (eat('}')) return;
+      do {
+        std::string k = str();
+        if (!eat(':')) fail("expected ':'");
+        v.object.push_back(Json::Member{std::move(k), value()});
+      } while (eat(','));
+      if (!eat('}')) fail("expected '}'");
+    } else if (c == '[') {
+      ++i_;
+      v.kind = Json::Kind::kArray;
+      if (eat(']')) return;
+      do v.array.push_back(value());
+      while (eat(','));
+      if (!eat(']')) fail("expected ']'");
+    }
+  }
+
   const std::string& t_;
   std::size_t i_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
 
 Json parse_json(const std::string& text) { return Parser(text).document(); }
+
+Json parse_json_file(const std::string& path, const std::string& what) {
+  const std::string text = engine::read_regular_file(path, engine::kMaxRecordFileBytes, what);
+  try {
+    return parse_json(text);
+  } catch (const JsonError& e) {
+    const std::size_t at = std::min(e.offset, text.size());
+    std::size_t line = 1, column = 1;
+    for (std::size_t k = 0; k < at; ++k) {
+      if (text[k] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string msg = e.what();
+    msg = msg.substr(0, msg.rfind(" at offset "));
+    throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                             ": " + msg + " (the " + what + ")");
+  }
+}
 
 }  // namespace cli

@@ -26,7 +26,23 @@ struct Json::Member {
   Json second;
 };
 
-/// Parse `text`; throws std::runtime_error with the offset of the problem.
+/// Deepest nesting of arrays and objects parse_json accepts (the records this program writes
+/// nest a few levels).
+inline constexpr int kMaxJsonDepth = 256;
+
+/// A syntax error (or nesting deeper than kMaxJsonDepth) at byte `offset` of the text.
+class JsonError : public std::runtime_error {
+ public:
+  JsonError(const std::string& what, std::size_t at) : std::runtime_error(what), offset(at) {}
+  std::size_t offset;
+};
+
+/// Parse `text`; throws JsonError ("JSON: expected ':' at offset 40").
 Json parse_json(const std::string& text);
+
+/// Read `path` (a regular file of at most engine::kMaxRecordFileBytes; `what` names it in
+/// messages: "run record") and parse it. Throws engine::FileReadError, or std::runtime_error
+/// "PATH:LINE:COLUMN: JSON: expected ':'" for a syntax error.
+Json parse_json_file(const std::string& path, const std::string& what);
 
 }  // namespace cli

@@ -22,6 +22,7 @@ add_library(blocksim_engine
   run_record.cpp
   reinit.cpp
   metrics.cpp
+  file_read.cpp
   huge_pages.cpp
 )
 target_include_directories(blocksim_engine PUBLIC
