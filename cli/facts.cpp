@@ -9,21 +9,15 @@
 #include <stdexcept>
 
 #include "cli/json_read.h"
+#include "engine/file_read.h"
 #include "engine/metrics.h"
 #include "engine/output.h"
+#include "engine/xml_loader.h"
 
 namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the facts file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Reads the members of one JSON object, each at most once, and rejects any member nobody read
 // (a misspelt key is an error, as in the XML loader).
@@ -140,13 +134,7 @@ Fact read_fact(const Json& j, const std::string& where, const FigureEntry& fig,
 }  // namespace
 
 FactsFile load_facts(const std::string& path) {
-  Json doc;
-  try {
-    doc = parse_json(read_file(path));
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).rfind(path, 0) == 0) throw;
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  const Json doc = parse_json_file(path, "facts file");  // its errors name the file
   const fs::path dir = fs::path(path).parent_path();
   Reader top(doc, path);
   FactsFile out;
@@ -187,7 +175,10 @@ FactsFile load_facts(const std::string& path) {
     if (fig.diagram.empty() && fig.note.empty())
       rf.fail("a figure needs \"experiments\", a \"diagram\" or a \"note\" saying why it has neither");
     if (const auto d = rf.num("depth")) {
-      if (*d < 0 || *d != std::floor(*d)) rf.fail("\"depth\" must be a whole number >= 0");
+      // Checked before the conversion: a double out of int's range has no int value.
+      if (!(*d >= 0 && *d <= engine::kMaxNesting) || *d != std::floor(*d))
+        rf.fail("\"depth\" must be a whole number in 0.." + std::to_string(engine::kMaxNesting) +
+                " (subsystems nest at most that deep), got " + engine::format_double(*d));
       fig.depth = static_cast<int>(*d);
     }
     if (const Json* s = rf.get("spec")) {

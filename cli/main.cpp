@@ -44,6 +44,7 @@
 #include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/datasheet.h"
+#include "engine/file_read.h"
 #include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/run_record.h"
@@ -140,14 +141,6 @@ std::string stem(const std::string& path) { return std::filesystem::path(path).s
 
 // Default base name of a run's files (blocksim/sweep.h, shared with `blocksim sweep`).
 using blocksim::default_run_name;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void progress_bar(double t, double t_end) {
   const int width = 40;
@@ -301,7 +294,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg);
 // `blocksim rerun RUN.json`: the recorded command again, after checking every recorded file
 // still has its SHA-256.
 int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
-  const cli::Json rec = cli::parse_json(read_text(o.file));
+  const cli::Json rec = cli::parse_json_file(o.file, "run record");
   const cli::Json* argv = rec.get("argv");
   const cli::Json* files = rec.get("files");
   const cli::Json* diagram = rec.get("diagram");
@@ -335,7 +328,8 @@ int cmd_rerun(const cli::Options& o, const engine::Registry& reg) {
     const std::string path = (top_dir / p->string).lexically_normal().string();
     std::string now;
     try {
-      now = engine::sha256_hex(read_text(path));
+      now = engine::sha256_hex(
+          engine::read_regular_file(path, engine::kMaxDataFileBytes, "recorded file"));
     } catch (const std::exception&) {
       now = "(missing)";
     }

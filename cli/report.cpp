@@ -343,7 +343,7 @@ int cmd_report(const Options& o) {
     const fs::path json = out / "runs" / (e.stem + ".json");
     if (fs::exists(json)) {
       try {
-        const Json rec = parse_json(read_text_file(json.string()));
+        const Json rec = parse_json_file(json.string(), "run record");
         if (const Json* w = find_key(rec, "wall_seconds"); w && w->kind == Json::Kind::kNumber)
           e.wall = w->number;
       } catch (const std::exception&) {
