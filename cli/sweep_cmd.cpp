@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include "blocksim/sweep.h"
 #include "cli/json_read.h"
 #include "cli/mat_output.h"
+#include "engine/file_read.h"
 #include "engine/output.h"
 #include "engine/run_record.h"
 #include "engine/sha256.h"
@@ -141,6 +143,10 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
   for (long i = 0; i < grid->size(); ++i)
     if (!o.shard || i % o.shard->second == o.shard->first - 1) indices.push_back(i);
 
+  if (o.jobs > blocksim::hardware_threads())  // more threads than cores finish no sooner
+    std::cerr << "blocksim: --jobs " << o.jobs << ": this machine has "
+              << blocksim::hardware_threads() << " hardware threads; running at most "
+              << blocksim::hardware_threads() << " at once\n";
   const std::string dir = *o.out;
   fs::create_directories(dir);
   const std::string fp = blocksim::fingerprint(sweep, *base);
@@ -242,9 +248,9 @@ int cmd_sweep_merge(const Options& o) {
       Piece pc;
       pc.json_path = p.string();
       try {
-        pc.record = parse_json(read_file(pc.json_path));
+        pc.record = parse_json_file(pc.json_path, "shard record");
       } catch (const std::exception& e) {
-        return fail(pc.json_path + ": " + e.what());
+        return fail(e.what());
       }
       const Json* fp = pc.record.get("fingerprint");
       const Json* pts = pc.record.get("points");
@@ -254,12 +260,42 @@ int cmd_sweep_merge(const Options& o) {
       if (!fp || !pts || !sh || !man || !sh->get("k") || !sh->get("n"))
         return fail(pc.json_path + ": not a shard record of blocksim sweep (fingerprint, points, "
                     "shard, manifest)");
+      // Every count is checked before it is converted or used: a double outside long's or
+      // int's range has no integer value, and the points bound what is allocated below.
+      auto whole = [](const Json* v, double lo, double hi) {
+        return v->kind == Json::Kind::kNumber && v->number >= lo && v->number <= hi &&
+               v->number == std::floor(v->number);
+      };
+      const double max_points = static_cast<double>(blocksim::Grid::kMaxPoints);
+      if (fp->kind != Json::Kind::kString)
+        return fail(pc.json_path + ": \"fingerprint\" must be a string");
+      if (!whole(pts, 0, max_points))
+        return fail(pc.json_path + ": \"points\" must be a whole number in 0.." +
+                    std::to_string(blocksim::Grid::kMaxPoints) + " (a sweep's largest grid)");
+      const Json* k = sh->get("k");
+      const Json* n = sh->get("n");
+      if (!whole(n, 1, max_points) || !whole(k, 1, n->kind == Json::Kind::kNumber ? n->number : 0))
+        return fail(pc.json_path + ": \"shard\" must hold whole numbers k and n with 1 <= k <= "
+                    "n <= " + std::to_string(blocksim::Grid::kMaxPoints));
       pc.fingerprint = fp->string;
       pc.points = static_cast<long>(pts->number);
-      pc.k = static_cast<int>(sh->get("k")->number);
-      pc.n = static_cast<int>(sh->get("n")->number);
-      pc.interrupted = intr && intr->boolean;
-      pc.csv_path = (fs::path(d) / man->string).string();
+      pc.k = static_cast<int>(k->number);
+      pc.n = static_cast<int>(n->number);
+      const std::string expected_name = "sweep.shard-" + std::to_string(pc.k) + "-of-" +
+                                        std::to_string(pc.n) + ".json";
+      if (p.filename().string() != expected_name)
+        return fail(pc.json_path + ": its \"shard\" says " + std::to_string(pc.k) + " of " +
+                    std::to_string(pc.n) + ", its name " + p.filename().string());
+      pc.interrupted = intr && intr->kind == Json::Kind::kBool && intr->boolean;
+      // The manifest is a file beside the record, named by a plain file name: a record naming
+      // a path elsewhere ("/etc/passwd", "../x.csv") is refused before anything is read.
+      const std::string m = man->kind == Json::Kind::kString ? man->string : "";
+      if (m.empty() || m == "." || m == ".." || m.find('/') != std::string::npos ||
+          m.find('\0') != std::string::npos)
+        return fail(pc.json_path + ": \"manifest\" must be a plain file name in the shard's "
+                    "folder (such as sweep.shard-1-of-2.csv), got " +
+                    (man->kind == Json::Kind::kString ? engine::text::quote(m) : "no string"));
+      pc.csv_path = (fs::path(d) / m).string();
       pieces.push_back(std::move(pc));
     }
   }
@@ -273,6 +309,9 @@ int cmd_sweep_merge(const Options& o) {
     if (p.n != first.n)
       return fail(p.json_path + " is a shard of " + std::to_string(p.n) + ", " + first.json_path +
                   " of " + std::to_string(first.n));
+    if (p.points != first.points)
+      return fail(p.json_path + " says the sweep has " + std::to_string(p.points) + " points, " +
+                  first.json_path + " " + std::to_string(first.points));
   }
   std::map<int, std::vector<std::string>> shard_sources;
   for (const auto& p : pieces) shard_sources[p.k].push_back(p.json_path);
@@ -282,7 +321,7 @@ int cmd_sweep_merge(const Options& o) {
   for (const auto& p : pieces) {
     std::string text;
     try {
-      text = read_file(p.csv_path);
+      text = engine::read_regular_file(p.csv_path, engine::kMaxDataFileBytes, "shard manifest");
     } catch (const std::exception& e) {
       return fail(e.what());
     }
@@ -312,33 +351,51 @@ int cmd_sweep_merge(const Options& o) {
       by_index[idx].emplace_back(line, p.csv_path);
     }
   }
+  // Missing indices: the gaps between the listed ones (only the first few are named, so their
+  // number never costs more than the manifests did).
+  long missing_count = first.points - static_cast<long>(by_index.size());
   std::vector<std::string> missing, dup;
-  for (long i = 0; i < first.points; ++i) {
-    const auto it = by_index.find(i);
-    if (it == by_index.end()) {
-      missing.push_back(std::to_string(i));
-    } else if (it->second.size() > 1) {
+  long expect = 0;
+  auto note_missing = [&](long upto) {
+    for (; expect < upto && missing.size() < engine::text::kListLimit; ++expect)
+      missing.push_back(std::to_string(expect));
+  };
+  for (const auto& [i, lines] : by_index) {
+    note_missing(i);
+    expect = i + 1;
+    if (lines.size() > 1 && dup.size() < 5) {
       std::string where;
-      for (const auto& [line, src] : it->second) where += (where.empty() ? "" : ", ") + src;
+      for (const auto& [line, src] : lines) where += (where.empty() ? "" : ", ") + src;
       dup.push_back(std::to_string(i) + " (in " + where + ")");
     }
   }
-  if (!missing.empty() || !dup.empty()) {
+  note_missing(first.points);
+  long dup_count = 0;
+  for (const auto& [i, lines] : by_index) dup_count += lines.size() > 1 ? 1 : 0;
+  auto more = [](long total, std::size_t shown) {
+    return total > static_cast<long>(shown)
+               ? ", \u2026 (" + std::to_string(total - static_cast<long>(shown)) + " more)"
+               : std::string();
+  };
+  if (missing_count > 0 || dup_count > 0) {
     std::string msg;
-    if (!missing.empty()) {
-      msg += std::to_string(missing.size()) + " of " + std::to_string(first.points) +
-             " indices missing: " + engine::text::list(missing);
-      std::vector<std::string> absent;
-      for (int k = 1; k <= first.n; ++k)
+    if (missing_count > 0) {
+      msg += std::to_string(missing_count) + " of " + std::to_string(first.points) +
+             " indices missing: " + engine::text::list(missing) + more(missing_count, missing.size());
+      std::vector<std::string> absent;  // every k is in 1..n (checked above)
+      const long absent_count = first.n - static_cast<long>(shard_sources.size());
+      for (int k = 1; k <= first.n && absent.size() < engine::text::kListLimit &&
+                      static_cast<long>(absent.size()) < absent_count; ++k)
         if (!shard_sources.count(k)) absent.push_back(std::to_string(k));
       if (!absent.empty())
-        msg += "; shards not given (of " + std::to_string(first.n) + "): " + engine::text::list(absent);
+        msg += "; shards not given (of " + std::to_string(first.n) + "): " +
+               engine::text::list(absent) + more(absent_count, absent.size());
       for (const auto& p : pieces)
         if (p.interrupted) msg += "; " + p.json_path + " was interrupted";
     }
-    if (!dup.empty())
+    if (dup_count > 0)
       msg += std::string(msg.empty() ? "" : "; ") + "indices listed more than once: " +
-             engine::text::list(dup, 5);
+             engine::text::list(dup, 5) + more(dup_count, dup.size());
     return fail(msg);
   }
 
