@@ -60,6 +60,7 @@ struct Metric::Node {
   std::string column;
   const char* function = "";  ///< name, for messages
   bool scalar = true;         ///< a single value (not one per row)
+  int depth = 1;              ///< levels of the tree below and including this node
   std::vector<std::unique_ptr<Node>> args;
 };
 
@@ -104,10 +105,27 @@ class Parser {
     }
     return false;
   }
-  static std::unique_ptr<Node> make(Op op, std::unique_ptr<Node> a, std::unique_ptr<Node> b) {
+  // Evaluation, columns() and the destruction of the tree recurse once per level of the tree,
+  // and the parse once per unary() (every nested unary operator, parenthesis, function call
+  // and power passes through it): both are bounded (kMaxMetricDepth) before the stack is. A
+  // chain a+b+c+... is as deep as it is long.
+  [[noreturn]] void too_deep(std::size_t pos) const {
+    fail(pos, "the expression nests deeper than " + std::to_string(kMaxMetricDepth) +
+                  " levels (each operator, function call and parenthesis adds one)");
+  }
+  struct Nest {
+    Parser& p;
+    explicit Nest(Parser& parser) : p(parser) {
+      if (++p.depth_ > kMaxMetricDepth) p.too_deep(p.i_);
+    }
+    ~Nest() { --p.depth_; }
+  };
+  std::unique_ptr<Node> make(Op op, std::unique_ptr<Node> a, std::unique_ptr<Node> b) const {
     auto n = std::make_unique<Node>();
     n->op = op;
     n->scalar = a->scalar && (!b || b->scalar);
+    n->depth = 1 + std::max(a->depth, b ? b->depth : 0);
+    if (n->depth > kMaxMetricDepth) too_deep(i_);
     n->args.push_back(std::move(a));
     if (b) n->args.push_back(std::move(b));
     return n;
@@ -136,6 +154,7 @@ class Parser {
     }
   }
   std::unique_ptr<Node> unary() {
+    const Nest nest(*this);
     if (eat('-')) return make(Op::kNeg, unary(), nullptr);
     if (eat('+')) return unary();
     return power();
@@ -233,6 +252,8 @@ class Parser {
         skip();
         arg_pos.push_back(i_);
         n->args.push_back(expr());
+        n->depth = std::max(n->depth, 1 + n->args.back()->depth);
+        if (n->depth > kMaxMetricDepth) too_deep(i_);
         if (eat(',')) continue;
         if (eat(')')) break;
         fail(i_, "expected ',' or ')', found " + found());
@@ -262,6 +283,7 @@ class Parser {
 
   std::string_view s_;
   std::size_t i_ = 0;
+  int depth_ = 0;
 };
 
 // A value during evaluation: one number, or one per kept row.

@@ -36,6 +36,7 @@
 /// Errors are MetricError, always naming the metric text:
 ///   metric "max(abs(phidot9))": unknown column 'phidot9' (did you mean 'phidot1'?)
 ///   metric "max(x,,)" at character 7: expected an expression, found ','
+///   metric "-----...---x" at character 257: the expression nests deeper than 256 levels (...)
 
 #include <memory>
 #include <stdexcept>
@@ -46,6 +47,10 @@
 #include "engine/simulation.h"
 
 namespace engine {
+
+/// Deepest metric accepted: levels of operators, function calls and parentheses (a sum of n
+/// terms is n - 1 levels deep). Deeper is a MetricError at parse().
+inline constexpr int kMaxMetricDepth = 256;
 
 /// A located metric error (parse position, unknown column with a suggestion, time outside the
 /// log, empty log).
