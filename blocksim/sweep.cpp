@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "engine/output.h"
@@ -323,9 +324,7 @@ PointResult run_point(const Model& base, const Sweep& sweep, const Grid& grid, l
 void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
                 const std::vector<long>& indices, int jobs,
                 const std::function<void(PointResult&&)>& done, const std::atomic<bool>* stop) {
-  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs),
-                                                std::max<std::size_t>(1, indices.size())));
+  jobs = effective_jobs(jobs, indices.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> abort{false};
   std::mutex error_mutex;
@@ -349,11 +348,37 @@ void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
   if (jobs == 1) {
     worker();
   } else {
+    // A thread the system cannot start (a process or memory limit) stops the sweep with an
+    // error: the points already started finish, no new one starts.
     std::vector<std::thread> threads;
-    for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+    std::string start_error;
+    threads.reserve(static_cast<std::size_t>(jobs));
+    for (int j = 0; j < jobs; ++j) {
+      try {
+        threads.emplace_back(worker);
+      } catch (const std::system_error& e) {
+        abort.store(true);
+        start_error = "cannot start thread " + std::to_string(j + 1) + " of " +
+                      std::to_string(jobs) + " for the sweep's runs (" + e.code().message() +
+                      "); the sweep was stopped: run it with fewer jobs";
+        break;
+      }
+    }
     for (auto& t : threads) t.join();
+    if (!start_error.empty() && !error) throw SweepError(start_error);
   }
   if (error) std::rethrow_exception(error);
+}
+
+int hardware_threads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int effective_jobs(int requested, std::size_t points) {
+  const int hw = hardware_threads();
+  const int jobs = requested <= 0 ? hw : std::min(requested, hw);
+  return static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(1, points)));
 }
 
 void write_point_files(const std::string& dir, const Sweep& sweep, const PointResult& r,

@@ -163,12 +163,20 @@ struct PointResult {
 PointResult run_point(const Model& base, const Sweep& sweep, const Grid& grid, long index,
                       const std::atomic<bool>* stop = nullptr);
 
-/// Run `indices` on `jobs` threads (0: std::thread::hardware_concurrency()), all sharing
-/// `base`. `done` is called once per finished point, from the worker thread that ran it, possibly
+/// The threads run_points() uses for `requested` jobs over `points` points: one per hardware
+/// thread for 0, never more than the hardware threads (each point is a CPU-bound run holding
+/// its log in memory: more threads than cores finish no sooner), nor than the points, nor
+/// fewer than 1.
+int effective_jobs(int requested, std::size_t points);
+/// std::thread::hardware_concurrency(), at least 1.
+int hardware_threads();
+
+/// Run `indices` on effective_jobs(jobs, indices.size()) threads, all sharing `base`. `done` is called once per finished point, from the worker thread that ran it, possibly
 /// concurrently with other calls (it must be thread-safe); points are taken in the order of
 /// `indices`. When `stop` becomes true no new point starts and running ones stop early (their
 /// results come with interrupted = true). Returns when every started point is done; an
-/// exception thrown by `done` stops the sweep and is rethrown here.
+/// exception thrown by `done` stops the sweep and is rethrown here; a thread the system cannot
+/// start stops it too (no new point starts, started ones finish) and throws SweepError.
 void run_points(const Model& base, const Sweep& sweep, const Grid& grid,
                 const std::vector<long>& indices, int jobs,
                 const std::function<void(PointResult&&)>& done,
