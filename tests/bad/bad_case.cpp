@@ -1,6 +1,9 @@
 #include "tests/bad/bad_case.h"
 
 #include <glob.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
@@ -160,6 +163,82 @@ void gen_chain_blocks(long long n, const std::string& path) {
   write_text(path, s);
 }
 
+// Generators for the readers of JSON files and metrics (run records, facts, shard records).
+
+void gen_json_nest(long long n, const std::string& path) {
+  write_text(path, std::string(static_cast<std::size_t>(n), '['));  // never closed
+}
+
+void make_fifo(const std::string& path) {
+  std::filesystem::remove(path);
+  if (::mkfifo(path.c_str(), 0644) != 0)
+    throw std::runtime_error("cannot make the FIFO " + path + ": " + std::strerror(errno));
+}
+
+void gen_fifo(long long, const std::string& path) { make_fifo(path); }
+
+void gen_sparse_mib(long long n, const std::string& path) {
+  write_text(path, "");
+  std::filesystem::resize_file(path, static_cast<std::uintmax_t>(n) << 20);  // a hole: no disk
+}
+
+std::string json_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) o += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+  return o + "\"";
+}
+
+void gen_record_fifo(long long, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  const std::string diagram = (p.parent_path() / (stem + "_diagram.xml")).string();
+  write_text(diagram, std::string("<?xml version=\"1.0\"?>\n") + kRoot +
+                          "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
+                          "<log signal=\"src.out\" name=\"y\"/>\n</diagram>\n");
+  make_fifo((p.parent_path() / (stem + ".fifo")).string());
+  write_text(path, "{\"argv\": [\"run\", " + json_quote(diagram) + "],\n \"diagram\": " +
+                       json_quote(diagram) + ",\n \"files\": [{\"path\": " +
+                       json_quote(stem + ".fifo") + ", \"sha256\": \"" + std::string(64, '0') +
+                       "\"}]}\n");
+}
+
+void gen_facts_metric_neg(long long n, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const std::string exp = p.stem().string() + "_exp.xml";
+  write_text((p.parent_path() / exp).string(),
+             std::string("<?xml version=\"1.0\"?>\n") + kRoot +
+                 "\n<block id=\"src\" type=\"Constant\" value=\"1\"/>\n"
+                 "<log signal=\"src.out\" name=\"y\"/>\n</diagram>\n");
+  const std::string metric = std::string(static_cast<std::size_t>(n), '-') + "final(y)";
+  write_text(path, "{\"chapter\": \"1\", \"title\": \"generated\", \"figures\": [{\n"
+                   " \"id\": \"fig_1\", \"number\": \"1.1\", \"title\": \"t\",\n"
+                   " \"experiments\": [" + json_quote(exp) + "],\n"
+                   " \"spec\": {\"section\": \"1\", \"text\": \"t\"},\n"
+                   " \"facts\": [{\"statement\": \"s\", \"spec_value\": 1, \"metric\": \"" +
+                   metric + "\", \"tol\": {\"abs\": 0}, \"why\": \"w\"}]}]}\n");
+}
+
+void gen_shard_json_nest(long long n, const std::string& path) {
+  // {gen} itself is a note; the shard folder is {gen}.d (args: sweep-merge {gen}.d).
+  write_text(path, "see the folder beside this file\n");
+  const std::string dir = path + ".d";
+  std::filesystem::create_directories(dir);
+  write_text(dir + "/sweep.shard-1-of-1.json", std::string(static_cast<std::size_t>(n), '['));
+}
+
+void gen_shard_fifo(long long, const std::string& path) {
+  // A valid shard record in {gen}.d whose manifest, sweep.shard-1-of-1.csv, is a FIFO.
+  write_text(path, "see the folder beside this file\n");
+  const std::string dir = path + ".d";
+  std::filesystem::create_directories(dir);
+  write_text(dir + "/sweep.shard-1-of-1.json",
+             "{\"fingerprint\": \"" + std::string(64, '0') + "\", \"points\": 1, "
+             "\"shard\": {\"k\": 1, \"n\": 1}, \"manifest\": \"sweep.shard-1-of-1.csv\"}\n");
+  make_fifo(dir + "/sweep.shard-1-of-1.csv");
+}
+
 struct Generator {
   const char* name;
   void (*fn)(long long, const std::string&);
@@ -168,6 +247,10 @@ constexpr Generator kGenerators[] = {
     {"nest_inline", gen_nest_inline}, {"nest_files", gen_nest_files},
     {"long_id", gen_long_id},         {"long_expr", gen_long_expr},
     {"chain_params", gen_chain_params}, {"chain_blocks", gen_chain_blocks},
+    {"json_nest", gen_json_nest},     {"fifo", gen_fifo},
+    {"sparse_mib", gen_sparse_mib},   {"record_fifo", gen_record_fifo},
+    {"facts_metric_neg", gen_facts_metric_neg}, {"shard_json_nest", gen_shard_json_nest},
+    {"shard_fifo", gen_shard_fifo},
 };
 
 // ECMAScript, with ^ and $ at line boundaries (stderr is many lines).
@@ -253,13 +336,39 @@ Case parse_case(const std::string& text, const std::string& file) {
       }
       if (used == 0 || used != value.size() || !(c.interrupt > 0))
         fail_at(file, line, "interrupt: expected seconds > 0, got '" + value + "'");
+    } else if (key == "rlimit") {
+      const auto eq = value.find('=');
+      const std::string name = eq == std::string::npos ? value : value.substr(0, eq);
+      static const std::pair<const char*, int> kLimits[] = {
+          {"STACK", RLIMIT_STACK}, {"AS", RLIMIT_AS}, {"NOFILE", RLIMIT_NOFILE},
+          {"FSIZE", RLIMIT_FSIZE}, {"CPU", RLIMIT_CPU}};
+      int resource = -1;
+      for (const auto& [n, r] : kLimits)
+        if (name == n) resource = r;
+      if (eq == std::string::npos || resource < 0)
+        fail_at(file, line, "rlimit: expected NAME=VALUE with NAME one of STACK, AS, NOFILE, FSIZE, CPU, got '" + value + "'");
+      const long long v = to_int(value.substr(eq + 1), file, line, "rlimit");
+      if (v < 0) fail_at(file, line, "rlimit: the value must be >= 0");
+      c.rlimits.emplace_back(resource, static_cast<unsigned long long>(v));
+    } else if (key == "mat_plugin") {
+      if (!c.mat_plugin.empty()) fail_at(file, line, "mat_plugin: given twice");
+      const auto parts = split_args(value);
+      if (parts.size() == 1 && parts[0] == "fifo") {
+        c.mat_plugin = "fifo";
+      } else if (parts.size() == 2 && parts[0] == "truncate") {
+        c.mat_plugin = "truncate";
+        c.mat_plugin_bytes = to_int(parts[1], file, line, "mat_plugin");
+        if (c.mat_plugin_bytes < 0) fail_at(file, line, "mat_plugin: truncate needs BYTES >= 0");
+      } else {
+        fail_at(file, line, "mat_plugin: expected 'truncate BYTES' or 'fifo', got '" + value + "'");
+      }
     } else if (key == "files") {
       c.files.push_back(value);
     } else if (key == "nofiles") {
       c.nofiles.push_back(value);
     } else {
       fail_at(file, line,
-              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, files, nofiles)");
+              "unknown key '" + key + "' (known: args, exit, match, nomatch, gen, env, timeout, interrupt, rlimit, mat_plugin, files, nofiles)");
     }
   }
   if (c.interrupt >= c.timeout) fail_at(file, line, "interrupt: must come before the timeout");

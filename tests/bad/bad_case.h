@@ -26,7 +26,18 @@ struct Case {
   double timeout = kDefaultTimeout;         ///< s
   double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
+  /// `rlimit: NAME=VALUE`: setrlimit(RLIMIT_NAME, VALUE) (soft and hard) in the child before
+  /// execve; NAME one of STACK, AS, NOFILE, FSIZE, CPU.
+  std::vector<std::pair<int, unsigned long long>> rlimits;
+  /// `mat_plugin: truncate N` / `mat_plugin: fifo`: run a link of the binary from DIR/host/,
+  /// beside a blocksim_mat.so that is the first N bytes of the real one (beside the binary) or
+  /// a FIFO. Empty: not used.
+  std::string mat_plugin;       ///< "", "truncate" or "fifo"
+  long long mat_plugin_bytes = 0;
 };
+
+/// The plugin file name `mat_plugin:` replaces (the build's blocksim_mat module).
+inline constexpr const char* kMatPluginName = "blocksim_mat.so";
 
 /// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
 /// `exit:`, a bad number or an invalid regex.

@@ -8,6 +8,7 @@
 //   --touch PATH      create an empty file PATH
 //   --sleep S         sleep S seconds (in a child process too, to test the group kill)
 //   --abort           die by SIGABRT
+//   --whoami          write the path of its own executable (/proc/self/exe) to stderr
 //   --exit N          exit with status N (default 0), after everything else
 
 #include <unistd.h>
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
     else if (a == "--touch") { std::ofstream{v}; ++i; }
     else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
     else if (a == "--abort") { std::fflush(stderr); std::abort(); }
+    else if (a == "--whoami") { char p[4096]; const ssize_t n = readlink("/proc/self/exe", p, sizeof p - 1); std::fprintf(stderr, "%.*s\n", static_cast<int>(n > 0 ? n : 0), p); }
     else if (a == "--exit") { code = std::atoi(v); ++i; }
     else { std::fprintf(stderr, "bad_corpus_fake: unknown argument '%s'\n", a.c_str()); return 99; }
   }

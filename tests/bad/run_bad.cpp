@@ -14,6 +14,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -83,7 +85,8 @@ std::vector<std::string> child_env(const std::vector<std::string>& extra) {
 Outcome run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env,
                     const std::string& cwd, double timeout, double interrupt,
                     const std::string& out_file,
-                    const std::string& err_file) {
+                    const std::string& err_file,
+                    const std::vector<std::pair<int, unsigned long long>>& rlimits = {}) {
   std::vector<char*> cargv, cenv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
   cargv.push_back(nullptr);
@@ -103,6 +106,14 @@ Outcome run_process(const std::vector<std::string>& argv, const std::vector<std:
     ::dup2(nfd, 0);
     ::dup2(ofd, 1);
     ::dup2(efd, 2);
+    for (const auto& [resource, value] : rlimits) {
+      const rlimit rl{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
+      if (::setrlimit(resource, &rl) != 0) {
+        const char msg[] = "bad_corpus_runner: setrlimit failed\n";
+        (void)!::write(2, msg, sizeof msg - 1);
+        ::_exit(127);
+      }
+    }
     if (::chdir(cwd.c_str()) != 0) {
       const char msg[] = "bad_corpus_runner: chdir to the case directory failed\n";
       (void)!::write(2, msg, sizeof msg - 1);
@@ -195,12 +206,35 @@ int main(int argc, char** argv) {
       badcorpus::generate(c.gen_name, c.gen_args, gen);
     }
     args.push_back(fs::absolute(blocksim).string());
+    if (!c.mat_plugin.empty()) {
+      // A link of the binary in DIR/host/ (it looks for its plugin beside itself), beside a
+      // broken blocksim_mat.so: the first N bytes of the real one, or a FIFO.
+      const fs::path real = fs::path(args[0]).parent_path() / badcorpus::kMatPluginName;
+      const fs::path host = wdir / "host";
+      fs::create_directories(host);
+      const fs::path exe = host / fs::path(args[0]).filename();
+      std::error_code ec;
+      fs::create_hard_link(args[0], exe, ec);
+      if (ec) fs::copy_file(args[0], exe);
+      const fs::path plugin = host / badcorpus::kMatPluginName;
+      if (c.mat_plugin == "fifo") {
+        if (::mkfifo(plugin.c_str(), 0644) != 0)
+          throw std::runtime_error("cannot make the FIFO " + plugin.string());
+      } else {
+        if (!fs::is_regular_file(real))
+          throw std::runtime_error("mat_plugin: no " + real.string() +
+                                   " to truncate (blocksim built without matio?)");
+        std::string bytes = read_file(real.string(), static_cast<std::size_t>(c.mat_plugin_bytes));
+        std::ofstream(plugin, std::ios::binary) << bytes;
+      }
+      args[0] = exe.string();
+    }
     for (const auto& a : badcorpus::split_args(badcorpus::substitute(c.args, out, gen, c.dir)))
       args.push_back(a);
     std::vector<std::string> env;
     for (const auto& e : c.env) env.push_back(badcorpus::substitute(e, out, gen, c.dir));
     o = run_process(args, child_env(env), c.dir, c.timeout, c.interrupt, (wdir / "stdout.txt").string(),
-                    (wdir / "stderr.txt").string());
+                    (wdir / "stderr.txt").string(), c.rlimits);
   } catch (const std::exception& e) {
     std::cerr << "bad_corpus_runner: " << case_file << ": cannot run: " << e.what() << "\n";
     return 2;
