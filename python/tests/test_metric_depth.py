@@ -43,6 +43,7 @@ def run_child(text):
         ("a sum of 100000 terms", "+".join(["x"] * 100000)),
         ("100000 nested calls", "abs(" * 100000 + "x" + ")" * 100000),
     ],
+    ids=["unary_minus", "parentheses", "sum", "calls"],
 )
 def test_deep_metric_raises_metric_error(name, text):
     r = run_child(text)
