@@ -148,7 +148,8 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
     grid           {"loop.G3": [2, 5, 10], "U": "0.05:0.05:0.2"}: each varied dotted path with
                    its values (numbers, expressions, vectors, or one `--vary` string)
     metrics        {"name": "final(l1-l1_ref)", ...}, each evaluated over every run's log
-    jobs           threads sharing the compiled model (0: one per hardware thread)
+    jobs           threads sharing the compiled model (0: one per hardware thread; never more
+                   than the hardware threads)
     client         a dask.distributed.Client: each point is a task; each worker process loads
                    and compiles the model once (the file must be readable at the same path there)
     zip            pair the axes value by value instead of taking every combination
