@@ -94,6 +94,9 @@ class Parser {
   Json value() {
     ws();
     if (i_ >= t_.size()) fail("unexpected end");
+    // Each value costs a node of ~100 bytes: "[0,0,0,...]" would cost 50 times its text.
+    if (++values_ > kMaxJsonValues)
+      fail("more than " + std::to_string(kMaxJsonValues) + " values in one document");
     Json v;
     const char c = t_[i_];
     if (c == '{' || c == '[') {
@@ -142,6 +145,7 @@ class Parser {
   const std::string& t_;
   std::size_t i_ = 0;
   int depth_ = 0;
+  std::size_t values_ = 0;
 };
 
 }  // namespace

@@ -29,15 +29,20 @@ struct Json::Member {
 /// Deepest nesting of arrays and objects parse_json accepts (the records this program writes
 /// nest a few levels).
 inline constexpr int kMaxJsonDepth = 256;
+/// Most values (numbers, strings, arrays, ... each counts) in one document parse_json accepts:
+/// a record this program writes holds one value per ~30 bytes, so 2 million is a record near
+/// the 64 MiB limit of engine::kMaxRecordFileBytes; a tree of them takes ~200 MB.
+inline constexpr std::size_t kMaxJsonValues = 2000000;
 
-/// A syntax error (or nesting deeper than kMaxJsonDepth) at byte `offset` of the text.
+/// A syntax error (or a limit exceeded) at byte `offset` of the text.
 class JsonError : public std::runtime_error {
  public:
   JsonError(const std::string& what, std::size_t at) : std::runtime_error(what), offset(at) {}
   std::size_t offset;
 };
 
-/// Parse `text`; throws JsonError ("JSON: expected ':' at offset 40").
+/// Parse `text`; throws JsonError ("JSON: expected ':' at offset 40"), also for nesting deeper
+/// than kMaxJsonDepth or more than kMaxJsonValues values.
 Json parse_json(const std::string& text);
 
 /// Read `path` (a regular file of at most engine::kMaxRecordFileBytes; `what` names it in

@@ -169,6 +169,13 @@ void gen_json_nest(long long n, const std::string& path) {
   write_text(path, std::string(static_cast<std::size_t>(n), '['));  // never closed
 }
 
+void gen_json_wide(long long n, const std::string& path) {
+  std::string s = "[";
+  s.reserve(static_cast<std::size_t>(n) * 2 + 2);
+  for (long long i = 0; i < n; ++i) s += i ? ",0" : "0";
+  write_text(path, s + "]");
+}
+
 void make_fifo(const std::string& path) {
   std::filesystem::remove(path);
   if (::mkfifo(path.c_str(), 0644) != 0)
@@ -247,7 +254,8 @@ constexpr Generator kGenerators[] = {
     {"nest_inline", gen_nest_inline}, {"nest_files", gen_nest_files},
     {"long_id", gen_long_id},         {"long_expr", gen_long_expr},
     {"chain_params", gen_chain_params}, {"chain_blocks", gen_chain_blocks},
-    {"json_nest", gen_json_nest},     {"fifo", gen_fifo},
+    {"json_nest", gen_json_nest},     {"json_wide", gen_json_wide},
+    {"fifo", gen_fifo},
     {"sparse_mib", gen_sparse_mib},   {"record_fifo", gen_record_fifo},
     {"facts_metric_neg", gen_facts_metric_neg}, {"shard_json_nest", gen_shard_json_nest},
     {"shard_fifo", gen_shard_fifo},
