@@ -244,24 +244,30 @@ class Parser {
     n->op = f->op;
     n->function = f->name;
     std::vector<std::size_t> arg_pos;
+    std::size_t given = 0;  // arguments beyond the arity are parsed and counted, not kept
     skip();
     if (i_ < s_.size() && s_[i_] == ')') {
       ++i_;
     } else {
       for (;;) {
         skip();
-        arg_pos.push_back(i_);
-        n->args.push_back(expr());
-        n->depth = std::max(n->depth, 1 + n->args.back()->depth);
-        if (n->depth > kMaxMetricDepth) too_deep(i_);
+        ++given;
+        if (static_cast<int>(n->args.size()) < f->arity) {
+          arg_pos.push_back(i_);
+          n->args.push_back(expr());
+          n->depth = std::max(n->depth, 1 + n->args.back()->depth);
+          if (n->depth > kMaxMetricDepth) too_deep(i_);
+        } else {
+          (void)expr();
+        }
         if (eat(',')) continue;
         if (eat(')')) break;
         fail(i_, "expected ',' or ')', found " + found());
       }
     }
-    if (static_cast<int>(n->args.size()) != f->arity)
+    if (given != static_cast<std::size_t>(f->arity))
       fail(start, std::string(f->name) + "() takes " + std::to_string(f->arity) + " argument" +
-                      (f->arity == 1 ? "" : "s") + ", got " + std::to_string(n->args.size()));
+                      (f->arity == 1 ? "" : "s") + ", got " + std::to_string(given));
     // Which arguments must be scalars (a single value, not a column expression).
     auto need_scalar = [&](std::size_t k, const char* what) {
       if (!n->args[k]->scalar)
