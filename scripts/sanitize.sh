@@ -18,7 +18,8 @@ set -euo pipefail
 # ASan's frames are several times larger than a release build's: the loader's and compiler's
 # recursion over subsystems nested to the 256-level limit needs more than the default 8 MiB of
 # stack under it (a release build runs the same 256-deep diagram in the default stack).
-ulimit -s 262144 2>/dev/null || ulimit -s unlimited 2>/dev/null || true
+# The soft limit only: the corpus case crash/thread_start_fails raises it much further.
+ulimit -S -s 262144 2>/dev/null || ulimit -S -s unlimited 2>/dev/null || true
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh sanitize
 

@@ -26,8 +26,8 @@ struct Case {
   double timeout = kDefaultTimeout;         ///< s
   double interrupt = 0.0;                   ///< s after start to send SIGINT (0: never)
   std::vector<std::string> files, nofiles;  ///< raw paths / globs
-  /// `rlimit: NAME=VALUE`: setrlimit(RLIMIT_NAME, VALUE) (soft and hard) in the child before
-  /// execve; NAME one of STACK, AS, NOFILE, FSIZE, CPU.
+  /// `rlimit: NAME=VALUE`: the soft limit RLIMIT_NAME (and the hard one where it is lower) set
+  /// to VALUE in the child before execve; NAME one of STACK, AS, NOFILE, FSIZE, CPU.
   std::vector<std::pair<int, unsigned long long>> rlimits;
   /// `mat_plugin: truncate N` / `mat_plugin: fifo`: run a link of the binary from DIR/host/,
   /// beside a blocksim_mat.so that is the first N bytes of the real one (beside the binary) or

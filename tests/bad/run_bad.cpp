@@ -107,9 +107,13 @@ Outcome run_process(const std::vector<std::string>& argv, const std::vector<std:
     ::dup2(ofd, 1);
     ::dup2(efd, 2);
     for (const auto& [resource, value] : rlimits) {
-      const rlimit rl{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
+      // The soft limit; the hard one only where it is lower (raising it needs privileges).
+      rlimit rl{};
+      ::getrlimit(resource, &rl);
+      rl.rlim_cur = static_cast<rlim_t>(value);
+      if (rl.rlim_max != RLIM_INFINITY && rl.rlim_max < rl.rlim_cur) rl.rlim_max = rl.rlim_cur;
       if (::setrlimit(resource, &rl) != 0) {
-        const char msg[] = "bad_corpus_runner: setrlimit failed\n";
+        const char msg[] = "bad_corpus_runner: setrlimit failed (a hard limit below the case's rlimit:?)\n";
         (void)!::write(2, msg, sizeof msg - 1);
         ::_exit(127);
       }
