@@ -34,6 +34,7 @@
 #include "plot/overlay.h"
 #include "engine/compile.h"
 #include "engine/datasheet.h"
+#include "engine/file_read.h"
 #include "engine/output.h"
 #include "engine/parameters.h"
 #include "engine/run_record.h"

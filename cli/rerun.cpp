@@ -11,6 +11,7 @@
 
 #include "cli/json_read.h"
 #include "engine/errors.h"
+#include "engine/file_read.h"
 #include "engine/parameters.h"
 #include "engine/sha256.h"
 #include "engine/xml_loader.h"
@@ -20,13 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 [[noreturn]] void refuse(const std::string& record, const std::string& message,
                          const std::string& hint) {
@@ -102,7 +96,7 @@ int cmd_rerun(const Options& o, const engine::Registry& reg,
                        a + "' (the run is the recorded one; change it with blocksim run)");
     }
   }
-  const Json rec = parse_json(read_text(o.file));
+  const Json rec = parse_json_file(o.file, "run record");
   const Json* argv = rec.get("argv");
   const Json* files = rec.get("files");
   const Json* diagram = rec.get("diagram");
@@ -149,15 +143,16 @@ int cmd_rerun(const Options& o, const engine::Registry& reg,
     if (!p || !h) continue;
     const std::string path = (top_dir / p->string).lexically_normal().string();
     diagram_listed = diagram_listed || same_file(path, diagram->string);
-    std::string now;
+    std::string now, msg;
     try {
-      now = engine::sha256_hex(read_text(path));
-    } catch (const std::exception&) {
-      now = "(missing)";
+      now = engine::sha256_hex(
+          engine::read_regular_file(path, engine::kMaxDataFileBytes, "recorded file"));
+      msg = path + " changed since the run (sha256 recorded " + h->string.substr(0, 12) +
+            "..., now " + now.substr(0, 12) + "...)";
+    } catch (const std::exception& e) {  // missing, not a regular file, too large
+      msg = "cannot check " + path + " against its recorded sha256: " + e.what();
     }
     if (now == h->string) continue;
-    const std::string msg = path + " changed since the run (sha256 recorded " +
-                            h->string.substr(0, 12) + "..., now " + now.substr(0, 12) + "...)";
     if (!o.force) refuse(o.file, msg, "pass --force to run it anyway");
     std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
   }

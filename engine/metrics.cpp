@@ -60,6 +60,7 @@ struct Metric::Node {
   std::string column;
   const char* function = "";  ///< name, for messages
   bool scalar = true;         ///< a single value (not one per row)
+  int depth = 1;              ///< levels of the tree below and including this node
   std::vector<std::unique_ptr<Node>> args;
 };
 
@@ -104,10 +105,27 @@ class Parser {
     }
     return false;
   }
-  static std::unique_ptr<Node> make(Op op, std::unique_ptr<Node> a, std::unique_ptr<Node> b) {
+  // Evaluation, columns() and the destruction of the tree recurse once per level of the tree,
+  // and the parse once per unary() (every nested unary operator, parenthesis, function call
+  // and power passes through it): both are bounded (kMaxMetricDepth) before the stack is. A
+  // chain a+b+c+... is as deep as it is long.
+  [[noreturn]] void too_deep(std::size_t pos) const {
+    fail(pos, "the expression nests deeper than " + std::to_string(kMaxMetricDepth) +
+                  " levels (each operator, function call and parenthesis adds one)");
+  }
+  struct Nest {
+    Parser& p;
+    explicit Nest(Parser& parser) : p(parser) {
+      if (++p.depth_ > kMaxMetricDepth) p.too_deep(p.i_);
+    }
+    ~Nest() { --p.depth_; }
+  };
+  std::unique_ptr<Node> make(Op op, std::unique_ptr<Node> a, std::unique_ptr<Node> b) const {
     auto n = std::make_unique<Node>();
     n->op = op;
     n->scalar = a->scalar && (!b || b->scalar);
+    n->depth = 1 + std::max(a->depth, b ? b->depth : 0);
+    if (n->depth > kMaxMetricDepth) too_deep(i_);
     n->args.push_back(std::move(a));
     if (b) n->args.push_back(std::move(b));
     return n;
@@ -136,6 +154,7 @@ class Parser {
     }
   }
   std::unique_ptr<Node> unary() {
+    const Nest nest(*this);
     if (eat('-')) return make(Op::kNeg, unary(), nullptr);
     if (eat('+')) return unary();
     return power();
@@ -225,22 +244,30 @@ class Parser {
     n->op = f->op;
     n->function = f->name;
     std::vector<std::size_t> arg_pos;
+    std::size_t given = 0;  // arguments beyond the arity are parsed and counted, not kept
     skip();
     if (i_ < s_.size() && s_[i_] == ')') {
       ++i_;
     } else {
       for (;;) {
         skip();
-        arg_pos.push_back(i_);
-        n->args.push_back(expr());
+        ++given;
+        if (static_cast<int>(n->args.size()) < f->arity) {
+          arg_pos.push_back(i_);
+          n->args.push_back(expr());
+          n->depth = std::max(n->depth, 1 + n->args.back()->depth);
+          if (n->depth > kMaxMetricDepth) too_deep(i_);
+        } else {
+          (void)expr();
+        }
         if (eat(',')) continue;
         if (eat(')')) break;
         fail(i_, "expected ',' or ')', found " + found());
       }
     }
-    if (static_cast<int>(n->args.size()) != f->arity)
+    if (given != static_cast<std::size_t>(f->arity))
       fail(start, std::string(f->name) + "() takes " + std::to_string(f->arity) + " argument" +
-                      (f->arity == 1 ? "" : "s") + ", got " + std::to_string(n->args.size()));
+                      (f->arity == 1 ? "" : "s") + ", got " + std::to_string(given));
     // Which arguments must be scalars (a single value, not a column expression).
     auto need_scalar = [&](std::size_t k, const char* what) {
       if (!n->args[k]->scalar)
@@ -262,6 +289,7 @@ class Parser {
 
   std::string_view s_;
   std::size_t i_ = 0;
+  int depth_ = 0;
 };
 
 // A value during evaluation: one number, or one per kept row.

@@ -37,7 +37,18 @@ struct Case {
   std::vector<std::pair<std::string, std::string>> filematch, nofilematch;
   std::vector<std::string> json;            ///< raw paths / globs of files that must be JSON
   std::vector<std::string> extra_args;      ///< `arg:` values, escapes decoded (raw otherwise)
+  /// `rlimit: NAME=VALUE`: the soft limit RLIMIT_NAME (and the hard one where it is lower) set
+  /// to VALUE in the child before execve; NAME one of STACK, AS, NOFILE, FSIZE, CPU.
+  std::vector<std::pair<int, unsigned long long>> rlimits;
+  /// `mat_plugin: truncate N` / `mat_plugin: fifo`: run a link of the binary from DIR/host/,
+  /// beside a blocksim_mat.so that is the first N bytes of the real one (beside the binary) or
+  /// a FIFO. Empty: not used.
+  std::string mat_plugin;       ///< "", "truncate" or "fifo"
+  long long mat_plugin_bytes = 0;
 };
+
+/// The plugin file name `mat_plugin:` replaces (the build's blocksim_mat module).
+inline constexpr const char* kMatPluginName = "blocksim_mat.so";
 
 /// Parse a case; throws std::runtime_error "FILE:LINE: ..." on an unknown key, a missing
 /// `exit:`, a bad number or an invalid regex.

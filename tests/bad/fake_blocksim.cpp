@@ -12,6 +12,7 @@
 //   --abort           die by SIGABRT
 //   --claim PATH      create PATH, or exit 3 at once if it exists (of two copies run at once,
 //                     the second to get there fails)
+//   --whoami          write the path of its own executable (/proc/self/exe) to stderr
 //   --exit N          exit with status N (default 0), after everything else
 
 #include <fcntl.h>
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     else if (a == "--sleep") { if (fork() == 0) { sleep(static_cast<unsigned>(std::atoi(v))); _exit(0); } sleep(static_cast<unsigned>(std::atoi(v))); ++i; }
     else if (a == "--claim") { const int fd = open(v, O_WRONLY | O_CREAT | O_EXCL, 0644); if (fd < 0) return 3; close(fd); ++i; }
     else if (a == "--abort") { std::fflush(stderr); std::abort(); }
+    else if (a == "--whoami") { char p[4096]; const ssize_t n = readlink("/proc/self/exe", p, sizeof p - 1); std::fprintf(stderr, "%.*s\n", static_cast<int>(n > 0 ? n : 0), p); }
     else if (a == "--exit") { code = std::atoi(v); ++i; }
     else { std::fprintf(stderr, "bad_corpus_fake: unknown argument '%s'\n", a.c_str()); return 99; }
   }
