@@ -423,7 +423,7 @@ Value ExpressionScope::evaluate(const std::string& text) const {
     }
     mu::Parser& p = parser->impl_->p;
     p.ClearConst();  // another scope's (or an earlier value's) constants must not leak in
-    p.InitConst();   // muparser's own (_pi, _e)
+    mup::define_constants(p);  // muparser's own names (_pi, _e), correctly rounded
     return p;
   };
   try {

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <numbers>
 #include <regex>
 
 namespace engine::mup {
@@ -62,7 +63,15 @@ void fuse_operands(std::vector<ExprToken>& tokens) {
 
 }  // namespace
 
+void define_constants(mu::Parser& p) {
+  // muparser's own names, as the doubles closest to pi and e (its built-in _pi is a truncated
+  // 3.141592653589 under GCC), so that _pi == pi and _e == e exactly.
+  p.DefineConst("_pi", std::numbers::pi);
+  p.DefineConst("_e", std::numbers::e);
+}
+
 void define_functions(mu::Parser& p) {
+  define_constants(p);
   p.DefineFun("atan2", fn_atan2);
   p.DefineFun("floor", fn_floor);
   p.DefineFun("ceil", fn_ceil);

@@ -13,8 +13,12 @@
 
 namespace engine::mup {
 
+/// Defines muparser's constants _pi and _e as the correctly rounded doubles of pi and e
+/// (std::numbers), the values of the expression language's pi and e.
+void define_constants(mu::Parser& p);
+
 /// Adds blocksim's functions to muparser's built-ins: atan2(y, x), floor, ceil, fmod, pow,
-/// hypot.
+/// hypot; and the constants of define_constants.
 void define_functions(mu::Parser& p);
 
 /// Binds the scope's parameters as constants: scalars by name, the elements of vector
