@@ -301,7 +301,7 @@ struct Simulation::Impl {
   std::vector<int>& g_fired;
   std::unique_ptr<bool[]>& rate_hit;
   RunState& rs;
-  std::vector<double> g, xi, held;
+  std::vector<double> g, g_pre, xi, held;  ///< g, g_pre: zero-crossing values at a major step
   /// The signals hold the minor outputs at (roots_t, roots_x): set by roots(), cleared by every
   /// other evaluation. A major step at that very point without a hit or event reuses them.
   bool roots_valid = false;
@@ -399,6 +399,7 @@ struct Simulation::Impl {
     // Buffers: the workspace at the model's initial values, and the engine's own.
     ws->reset();
     g.assign(tab.num_g, 0.0);
+    g_pre.assign(tab.num_g, 0.0);
     xi.assign(tab.num_x, 0.0);
     held.assign(tab.num_signals, 0.0);
     roots_x.assign(tab.num_x, 0.0);
@@ -558,13 +559,7 @@ struct Simulation::Impl {
     roots_valid = true;
     roots_t = t;
     std::copy(xs, xs + tab.num_x, roots_x.begin());
-    for (int b : cd.zc_blocks) {
-      const BlockLayout& L = tab.blocks[b];
-      current_block = b;
-      Eval ev(tab, rs, b);
-      L.block->calc_zero_crossings(ev, VectorRef(gout + L.g_begin, L.g_size));
-    }
-    current_block = -1;
+    eval_zero_crossings(gout);
     return solvers::kCallbackOk;
   }
 
@@ -593,6 +588,31 @@ struct Simulation::Impl {
   }
 
   double out_time(long long k) const { return tick.time(k * out_ticks); }
+
+  /// The zero-crossing functions at the signals as they are now, into `out` (num_g values).
+  void eval_zero_crossings(double* out) {
+    for (int b : cd.zc_blocks) {
+      const BlockLayout& L = tab.blocks[b];
+      current_block = b;
+      Eval ev(tab, rs, b);
+      L.block->calc_zero_crossings(ev, VectorRef(out + L.g_begin, L.g_size));
+    }
+    current_block = -1;
+  }
+
+  /// A located crossing (g_fired) says on which side of zero its function ended the solver's
+  /// step. When this major step moved the function (a held output of a hit, or memory that an
+  /// earlier update pass changed) back strictly to the side it came from, the crossing is
+  /// undone: it is cleared, and the block decides from its inputs as they are now, as at a
+  /// major step without an event. A function this step did not change keeps its crossing, so a
+  /// value a rounding error short of zero at a located root still counts as crossed.
+  void drop_undone_crossings() {
+    eval_zero_crossings(g.data());
+    for (int i = 0; i < tab.num_g; ++i) {
+      if (g_fired[i] == 0 || g[i] == g_pre[i]) continue;
+      if ((g_fired[i] > 0 && g[i] < 0.0) || (g_fired[i] < 0 && g[i] > 0.0)) g_fired[i] = 0;
+    }
+  }
 
   /// Steps 1-4 of a major step at rs.t with x. Returns true if the solver must restart; `hard`
   /// (if given) is set when a state was reset or memory changed, i.e. more than a held discrete
@@ -625,9 +645,20 @@ struct Simulation::Impl {
     // major step with none of them (a continuous diagram between output times) leaves them
     // to the next evaluation, which computes every output it reads.
     const bool row_now = out_k <= out_k_max && out_time(out_k) == rs.t;
+    const bool fired = std::any_of(g_fired.begin(), g_fired.end(), [](int f) { return f != 0; });
     const bool needed = any_hit || row_now || !cd.major_blocks.empty() || rs.t >= settings.t_end ||
-                        std::any_of(g_fired.begin(), g_fired.end(), [](int f) { return f != 0; });
-    if (!needed) {
+                        fired;
+    if (fired) {
+      // The zero-crossing functions as the solver saw them when it located the crossing:
+      // the outputs at (t, x) before this step's hits and memory updates. Without a hit they
+      // are also this major step's first outputs.
+      compute_outputs(false, true);
+      eval_zero_crossings(g_pre.data());
+      if (any_hit) {
+        compute_outputs(true, false);
+        drop_undone_crossings();
+      }
+    } else if (!needed) {
       ++stats.major_outputs_skipped;
       roots_valid = false;
     } else if (reuse()) {
@@ -637,6 +668,7 @@ struct Simulation::Impl {
     }
     bool restart = false;
     for (int iter = 0;; ++iter) {
+      if (fired && iter > 0) drop_undone_crossings();  // memory changed in the pass before
       bool changed = false;
       for (int b : cd.major_blocks) {
         current_block = b;
@@ -789,12 +821,28 @@ RunResult Simulation::run() {
     return std::move(result);
   };
 
+  bool rows_at_major_steps = false;
   try {
-    // Without continuous states there is nothing to integrate (and CVODE needs one state).
-    if (tab.num_x == 0)
-      m.solver = std::make_unique<solvers::NullSolver>();
-    else
+    // Without continuous states there is nothing to integrate (and CVODE needs one state);
+    // the steps are still as long as the chosen solver's: max_step under CVODE, the fixed
+    // step under rk4 and euler.
+    if (tab.num_x == 0) {
+      const solvers::SolverInfo* info = solvers::find_solver(m.settings.solver.method);
+      m.solver = std::make_unique<solvers::NullSolver>(
+          info && info->fixed_step() ? m.settings.solver.fixed_step : m.settings.solver.max_step);
+    } else {
       m.solver = solvers::make_solver(m.settings.solver);
+    }
+    // Output rows at major steps (the stepping contract, docs/stepping.md). The stateless
+    // path stops at every output time. rk4 and euler do not locate mode changes inside their
+    // steps, so they stop there too when a block keeps memory (modes) updated at major steps,
+    // which could be stale inside a step; without one, a row inside a step is what a major
+    // step there would compute, from the dense output. CVODE locates every mode change (zero
+    // crossings), so the modes hold across each of its steps and its rows come from its
+    // dense output.
+    const bool modes = std::any_of(cd.major_blocks.begin(), cd.major_blocks.end(),
+                                   [&](int b) { return tab.blocks[b].mem_size > 0; });
+    rows_at_major_steps = tab.num_x == 0 || (!m.solver->adaptive() && modes);
   } catch (const std::invalid_argument& e) {
     Diagnostic dg;
     dg.loc.file = where;
@@ -836,6 +884,10 @@ RunResult Simulation::run() {
         if (hit_tick < 0 || nh < hit_tick) hit_tick = nh;
       double t_stop = t_end;
       if (hit_tick >= 0 && m.tick.time(hit_tick) < t_end) t_stop = m.tick.time(hit_tick);
+      if (rows_at_major_steps && m.out_k <= m.out_k_max) {
+        const double to = m.out_time(m.out_k);
+        if (to > t && to < t_stop) t_stop = to;
+      }
 
       solvers::StepResult sr;
       if (t_stop > t) {

@@ -2,14 +2,28 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace solvers {
+
+namespace {
+// A remaining distance to the stop time within this fraction of max_step counts as a full
+// step (the fixed-step solvers' rule, so stop times on the grid are hit exactly).
+constexpr double kLandingFraction = 1e-9;
+}  // namespace
+
+NullSolver::NullSolver(double max_step) : h_(max_step) {
+  if (!(h_ >= 0.0) || !std::isfinite(h_))
+    throw std::invalid_argument("NullSolver: max_step must be >= 0 and finite, got " +
+                                std::to_string(h_));
+}
 
 void NullSolver::initialize(const OdeSystem& system, double t0, std::span<const double> x0) {
   if (system.num_states != 0 || !x0.empty())
     throw std::invalid_argument("NullSolver: the system has continuous states");
   system_ = &system;
-  t_ = t_prev_ = t0;
+  t_ = t_prev_ = t_origin_ = t0;
+  k_ = 0;
   g_lo_.assign(system.num_roots, 0.0);
   g_hi_.assign(system.num_roots, 0.0);
   g_mid_.assign(system.num_roots, 0.0);
@@ -19,7 +33,8 @@ void NullSolver::initialize(const OdeSystem& system, double t0, std::span<const 
 }
 
 void NullSolver::reinitialize(double t, std::span<const double>) {
-  t_ = t_prev_ = t;
+  t_ = t_prev_ = t_origin_ = t;
+  k_ = 0;
   ++stats_.reinits;
   if (system_->num_roots > 0) eval_roots(t_, g_lo_);
 }
@@ -35,7 +50,17 @@ StepResult NullSolver::step(double t_stop) {
   StepResult r;
   ++stats_.steps;
   t_prev_ = t_;
-  double hi = t_stop;
+  // The step's end: the stop time, or the next point of the max_step grid before it.
+  double end = t_stop;
+  bool land = true;
+  if (h_ > 0.0) {
+    const double next = t_origin_ + static_cast<double>(k_ + 1) * h_;
+    if (next < t_stop - kLandingFraction * h_) {
+      end = next;
+      land = false;
+    }
+  }
+  double hi = end;
   bool crossed = false;
   if (system_->num_roots > 0) {
     eval_roots(hi, g_hi_);
@@ -65,6 +90,12 @@ StepResult NullSolver::step(double t_stop) {
     g_lo_ = g_hi_;
   }
   t_ = hi;
+  if (crossed || land) {  // the engine restarts the solver after an event; a stop is an origin
+    t_origin_ = t_;
+    k_ = 0;
+  } else {
+    ++k_;
+  }
   r.t = t_;
   r.reached_stop = !crossed && t_ == t_stop;
   r.root_found = crossed;
