@@ -1,18 +1,24 @@
 #pragma once
 /// Simulation: owns time, the state vectors and every signal value; drives a Solver.
 ///
-/// Semantics (Simulink's): a major step happens at t0, after every accepted solver step, at
-/// every located zero crossing and at every discrete sample hit. At a major step the engine
+/// Semantics (Simulink's; the full contract is docs/stepping.md): a major step happens at t0,
+/// after every accepted solver step, at every located zero crossing and at every discrete
+/// sample hit. Steps are bounded by max_step (CVODE) or are the fixed step (rk4, euler), with
+/// or without continuous states; without continuous states, and under rk4/euler when a block
+/// keeps memory (modes), every output time is a step end too. At a major step the engine
 ///   1. computes the outputs (continuous ones, and discrete ones whose rate hits now),
-///   2. lets blocks update memory / reset states (update_major) until nothing changes,
+///   2. lets blocks update memory / reset states (update_major) until nothing changes; a
+///      located crossing that this step's hits or memory changes undid is dropped first,
 ///   3. logs the row if t is an output time,
 ///   4. updates the discrete states of the rates that hit,
 ///   5. re-initialises the solver if a state was reset, memory changed or a held discrete
 ///      output changed (a discontinuity for the solver).
-/// Between major steps the solver sees x' = f(t, x) with memory and discrete outputs frozen.
-/// Output rows at t_k = k * output_step come from the solver's own dense output. Sample hits
-/// and output times are integer multiples of one base tick (an exact rational), so equal
-/// times compare equal and no hit is lost to floating-point drift.
+/// Between major steps the solver sees x' = f(t, x) with memory and discrete outputs frozen;
+/// modes are never updated there. An output row that is not at a major step (CVODE with
+/// states, whose located crossings keep every mode constant across a step; rk4/euler without
+/// memory) comes from the solver's own dense output. Sample hits and output times are integer
+/// multiples of one base tick (an exact rational), so equal times compare equal and no hit is
+/// lost to floating-point drift.
 
 #include <atomic>
 #include <chrono>
