@@ -829,7 +829,8 @@ RunResult Simulation::run() {
     if (tab.num_x == 0) {
       const solvers::SolverInfo* info = solvers::find_solver(m.settings.solver.method);
       m.solver = std::make_unique<solvers::NullSolver>(
-          info && info->fixed_step() ? m.settings.solver.fixed_step : m.settings.solver.max_step);
+          info && info->fixed_step() ? m.settings.solver.fixed_step : m.settings.solver.max_step,
+          m.settings.solver.max_num_steps);
     } else {
       m.solver = solvers::make_solver(m.settings.solver);
     }

@@ -1,5 +1,6 @@
 #include "solvers/null_solver.h"
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,10 +13,14 @@ namespace {
 constexpr double kLandingFraction = 1e-9;
 }  // namespace
 
-NullSolver::NullSolver(double max_step) : h_(max_step) {
+NullSolver::NullSolver(double max_step, long max_num_steps)
+    : h_(max_step), max_num_steps_(max_num_steps) {
   if (!(h_ >= 0.0) || !std::isfinite(h_))
     throw std::invalid_argument("NullSolver: max_step must be >= 0 and finite, got " +
                                 std::to_string(h_));
+  if (max_num_steps_ <= 0)
+    throw std::invalid_argument("NullSolver: max_num_steps must be > 0, got " +
+                                std::to_string(max_num_steps_));
 }
 
 void NullSolver::initialize(const OdeSystem& system, double t0, std::span<const double> x0) {
@@ -47,6 +52,14 @@ void NullSolver::eval_roots(double t, std::vector<double>& g) {
 
 StepResult NullSolver::step(double t_stop) {
   if (!(t_stop > t_)) throw std::invalid_argument("NullSolver: stop time not after current time");
+  if (stats_.steps >= max_num_steps_) {
+    char t[32];
+    const auto end = std::to_chars(t, t + sizeof t, t_).ptr;  // shortest round-trip form
+    throw SolverError("TOO_MUCH_WORK", 0, t_,
+                      "no continuous states: failed at t = " + std::string(t, end) +
+                          " s: TOO_MUCH_WORK: max_num_steps = " + std::to_string(max_num_steps_) +
+                          " steps taken");
+  }
   StepResult r;
   ++stats_.steps;
   t_prev_ = t_;

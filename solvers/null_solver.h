@@ -24,8 +24,10 @@ namespace solvers {
 class NullSolver final : public Solver {
  public:
   /// max_step: the longest step (s), 0 for no limit; throws std::invalid_argument when
-  /// negative or not finite.
-  explicit NullSolver(double max_step = 0.0);
+  /// negative or not finite. max_num_steps: the steps allowed over the whole run (as for the
+  /// other solvers, SolverSettings::max_num_steps); one more throws SolverError
+  /// "TOO_MUCH_WORK".
+  explicit NullSolver(double max_step = 0.0, long max_num_steps = 100000000);
 
   void initialize(const OdeSystem& system, double t0, std::span<const double> x0) override;
   void reinitialize(double t, std::span<const double> x) override;
@@ -43,6 +45,7 @@ class NullSolver final : public Solver {
 
   const OdeSystem* system_ = nullptr;
   double h_ = 0.0;            // longest step, 0: none
+  long max_num_steps_;
   double t_ = 0.0, t_prev_ = 0.0;
   double t_origin_ = 0.0;     // step ends are t_origin_ + k_ * h_
   long k_ = 0;
