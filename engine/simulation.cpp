@@ -835,15 +835,13 @@ RunResult Simulation::run() {
       m.solver = solvers::make_solver(m.settings.solver);
     }
     // Output rows at major steps (the stepping contract, docs/stepping.md). The stateless
-    // path stops at every output time. rk4 and euler do not locate mode changes inside their
-    // steps, so they stop there too when a block keeps memory (modes) updated at major steps,
-    // which could be stale inside a step; without one, a row inside a step is what a major
-    // step there would compute, from the dense output. CVODE locates every mode change (zero
-    // crossings), so the modes hold across each of its steps and its rows come from its
-    // dense output.
-    const bool modes = std::any_of(cd.major_blocks.begin(), cd.major_blocks.end(),
-                                   [&](int b) { return tab.blocks[b].mem_size > 0; });
-    rows_at_major_steps = tab.num_x == 0 || (!m.solver->adaptive() && modes);
+    // path stops at every output time. rk4 and euler report a zero crossing only at the end
+    // of the step that contains it, so inside that step the block's mode is the one before
+    // the crossing: with zero-crossing functions in the diagram they stop at every output
+    // time too. Otherwise a row inside a step comes from the dense output, as under CVODE,
+    // whose located crossings end its steps (no mode changes inside one); memory without a
+    // zero crossing is bookkeeping that holds inside a step (Unwrap, Derivative).
+    rows_at_major_steps = tab.num_x == 0 || (!m.solver->adaptive() && tab.num_g > 0);
   } catch (const std::invalid_argument& e) {
     Diagnostic dg;
     dg.loc.file = where;

@@ -4,8 +4,9 @@
 /// Semantics (Simulink's; the full contract is docs/stepping.md): a major step happens at t0,
 /// after every accepted solver step, at every located zero crossing and at every discrete
 /// sample hit. Steps are bounded by max_step (CVODE) or are the fixed step (rk4, euler), with
-/// or without continuous states; without continuous states, and under rk4/euler when a block
-/// keeps memory (modes), every output time is a step end too. At a major step the engine
+/// or without continuous states; without continuous states, and under rk4/euler when the
+/// diagram has zero-crossing functions, every output time is a step end too. At a major step
+/// the engine
 ///   1. computes the outputs (continuous ones, and discrete ones whose rate hits now),
 ///   2. lets blocks update memory / reset states (update_major) until nothing changes; a
 ///      located crossing that this step's hits or memory changes undid is dropped first,
@@ -16,9 +17,9 @@
 /// Between major steps the solver sees x' = f(t, x) with memory and discrete outputs frozen;
 /// modes are never updated there. An output row that is not at a major step (CVODE with
 /// states, whose located crossings keep every mode constant across a step; rk4/euler without
-/// memory) comes from the solver's own dense output. Sample hits and output times are integer
-/// multiples of one base tick (an exact rational), so equal times compare equal and no hit is
-/// lost to floating-point drift.
+/// zero crossings) comes from the solver's own dense output. Sample hits and output times
+/// are integer multiples of one base tick (an exact rational), so equal times compare equal
+/// and no hit is lost to floating-point drift.
 
 #include <atomic>
 #include <chrono>
