@@ -233,7 +233,8 @@ void render_dot(const std::string& dot_text, const std::string& out) {
   if (ext != ".svg" && ext != ".png" && ext != ".pdf")
     throw std::runtime_error("draw: cannot tell the format of '" + out +
                              "' (use .svg, .png, .pdf or .dot)");
-  const std::string part = out + ".part", dot_file = out + ".dot.part";
+  // Temporary names unique to this process: two drawings of the same name at once do not mix.
+  const std::string part = engine::part_path(out), dot_file = engine::part_path(out + ".dot");
   engine::write_file_atomic(dot_file, dot_text);
   const char* env = std::getenv("BLOCKSIM_DOT");
   std::string program = env && *env ? env : "dot";

@@ -271,7 +271,7 @@ std::vector<OptionSpec> make_options() {
        .help = "subsystems nested deeper than N are drawn as one box",
        .apply = [](Options& o, const Str& f, const Str& v) {
          const double d = parse_number(f, v);
-         if (d < 0 || d != static_cast<int>(d))
+         if (!(d >= 0 && d <= 1e6) || d != std::floor(d))  // range first: no cast of 1e300
            throw UsageError("--depth expects a whole number >= 0, got '" + v + "'");
          o.depth = static_cast<int>(d);
        }},

@@ -406,7 +406,7 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
   const fs::path here = fs::absolute(dir).lexically_normal();
   const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg",
                           fig.loc.str(), footer_text(run)};
-  const std::string png_part = r.png + ".part", svg_part = r.svg + ".part";
+  const std::string png_part = engine::part_path(r.png), svg_part = engine::part_path(r.svg);
   std::string script, commands;
   try {  // a path gnuplot could not take (a control character in it) is refused here
     script = gnuplot_script(fig, log.columns, paths);

@@ -60,9 +60,17 @@ std::string overlay_script(const Overlay& o, const std::string& out) {
   if (!o.labels.empty() && o.labels.size() != o.csvs.size())
     throw std::runtime_error("plot: " + std::to_string(o.labels.size()) + " --label for " +
                              std::to_string(o.csvs.size()) + " CSV files; give one per file");
-  const fs::path op(out);
-  const bool svg = op.extension() == ".svg" ||
-                   (op.extension() == ".part" && op.stem().extension() == ".svg");
+  // The terminal follows the image's name; a temporary name (engine::part_path: "<out>.<pid>-
+  // <n>.part", or "<out>.part") is read as the name it stands for.
+  std::string named = out;
+  if (named.size() > 5 && named.compare(named.size() - 5, 5, ".part") == 0) {
+    named.resize(named.size() - 5);
+    const auto dot = named.find_last_of('.');
+    if (dot != std::string::npos && dot + 1 < named.size() &&
+        named.find_first_not_of("0123456789-", dot + 1) == std::string::npos)
+      named.resize(dot);
+  }
+  const bool svg = fs::path(named).extension() == ".svg";
   const std::string xlabel = o.xlabel.value_or(o.x);
   const std::string ylabel = o.ylabel.value_or(o.ys.size() == 1 ? o.ys[0] : "");
   std::ostringstream s;
@@ -100,7 +108,8 @@ void render_overlay(const Overlay& o, const std::string& out) {
   if (ext != ".png" && ext != ".svg")
     throw std::runtime_error("plot: -o '" + out + "': use a .png or .svg file name");
   engine::gnuplot_path(out, "plot: -o");  // refused before anything is written
-  const std::string part = out + ".part", script = out + ".gp.part";
+  // Temporary names unique to this process: two plots of the same name at once do not mix.
+  const std::string part = engine::part_path(out), script = engine::part_path(out + ".gp");
   engine::write_file_atomic(script, overlay_script(o, part));
   try {
     run_gnuplot(script);
