@@ -7,12 +7,6 @@
 
 namespace solvers {
 
-namespace {
-// A remaining distance to the stop time within this fraction of max_step counts as a full
-// step (the fixed-step solvers' rule, so stop times on the grid are hit exactly).
-constexpr double kLandingFraction = 1e-9;
-}  // namespace
-
 NullSolver::NullSolver(double max_step, long max_num_steps)
     : h_(max_step), max_num_steps_(max_num_steps) {
   if (!(h_ >= 0.0) || !std::isfinite(h_))

@@ -18,9 +18,6 @@ std::string format_seconds(double t) {
   return std::string(buf, res.ptr);
 }
 
-// A remaining distance to the stop time within this fraction of h counts as a full step.
-constexpr double kLandingFraction = 1e-9;
-
 }  // namespace
 
 FixedStepSolver::FixedStepSolver(Method method, const SolverSettings& settings)

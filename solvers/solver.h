@@ -18,6 +18,11 @@
 
 namespace solvers {
 
+/// Fixed-step stepping (rk4, euler, and the stateless stepper's max_step grid): a remaining
+/// distance to the stop time within this fraction of the step counts as a full step, so stop
+/// times on the grid are hit exactly despite rounding of k h.
+inline constexpr double kLandingFraction = 1e-9;
+
 /// Return codes of the callbacks, CVODE's convention: 0 success, > 0 recoverable (the solver
 /// retries with a smaller step), < 0 unrecoverable (the solver stops and reports the failure).
 constexpr int kCallbackOk = 0;
