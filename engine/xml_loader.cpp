@@ -37,7 +37,7 @@ const std::vector<std::string> kMetadata = {"figure", "title", "description"};
 
 using text::quote;
 
-std::string join(const std::vector<std::string>& v) {
+std::string listed(const std::vector<std::string>& v) {
   return text::list(v);
 }
 
@@ -181,7 +181,7 @@ class NodeAttrs {
       if (std::find(known.begin(), known.end(), name) != known.end())
         continue;
       std::string msg = "unknown attribute " + quote(name) + " of " + tag_of(node) +
-                        " (known: " + join(known) + ")";
+                        " (known: " + listed(known) + ")";
       const auto close = closest_names(name, known, 2, 1);
       if (!close.empty())
         msg += "; " + did_you_mean(close);
@@ -535,7 +535,7 @@ class Loader {
         continue;
       std::string msg = overrides.origin + ": unknown parameter " + quote(item.name) +
                         (names.empty() ? " (the diagram has no parameters)"
-                                       : " (parameters: " + join(names) + ")");
+                                       : " (parameters: " + listed(names) + ")");
       const auto close = closest_names(item.name, names, 2, 1);
       if (!close.empty())
         msg += "; " + did_you_mean(close);
@@ -686,7 +686,7 @@ class Loader {
   [[noreturn]] void unknown_element(const Source& src, const pugi::xml_node& n) const {
     std::vector<std::string> known = kElements;
     known.insert(known.end(), options_.extra_tags.begin(), options_.extra_tags.end());
-    std::string msg = "unknown element <" + text::clip(n.name()) + "> (known: " + join(known) + ")";
+    std::string msg = "unknown element <" + text::clip(n.name()) + "> (known: " + listed(known) + ")";
     const auto close = closest_names(n.name(), known, 2, 1);
     if (!close.empty())
       msg += "; did you mean <" + close.front() + ">?";
@@ -791,7 +791,7 @@ class Loader {
         std::string msg = "--set: unknown parameter " + quote(qid + "." + name) + ": block " +
                           quote(qid) + " (" + type + ") has no attribute " + quote(name);
         if (!known.empty())
-          msg += " (known: " + join(known) + ")";
+          msg += " (known: " + listed(known) + ")";
         const auto close = closest_names(name, known, 2, 3);
         std::vector<std::string> paths;
         for (const auto& c : close) paths.push_back(qid + "." + c);
@@ -866,7 +866,7 @@ class Loader {
         unknown.push_back(name);
     for (const auto& name : unknown) {
       std::string msg = "unknown attribute " + quote(name) +
-                        (known.empty() ? "" : " (known: " + join(known) + ")");
+                        (known.empty() ? "" : " (known: " + listed(known) + ")");
       auto close = closest_names(name, known, 2, 1);
       if (close.empty() && unknown.size() == 1 && !missing.empty())
         close = {missing};  // the one unknown attribute is likely the missing one misspelt
@@ -980,7 +980,7 @@ class Loader {
       fail(SourceLoc{},
            "cannot open " + quote(beside) + " (included from " + from.str() + ")" +
                (search_.empty() ? "" : "; not in the include directories either (" +
-                                           join(search_) + ")"),
+                                           listed(search_) + ")"),
            "subsystem files are found relative to the including file, then in the --include-path "
            "and BLOCKSIM_PATH directories");
     }
@@ -990,7 +990,7 @@ class Loader {
     if (!allowed(fs::path(canon)))
       fail(from,
            "subsystem file " + quote(file) + " (" + quote(canon) +
-               ") is outside the directories a diagram may include from: " + join(roots_),
+               ") is outside the directories a diagram may include from: " + listed(roots_),
            "includes stay inside the top diagram's directory tree; allow another directory "
            "with --include-path DIR (repeatable) or BLOCKSIM_PATH=DIR1:DIR2 "
            "(LoadOptions::include_paths from C++)");
