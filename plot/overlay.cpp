@@ -22,7 +22,7 @@ const std::vector<std::string> kDash = {"dt solid", "dt 2", "dt 3", "dt 4"};
 
 std::vector<std::string> header(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("plot: cannot read '" + path + "'");
+  if (!in) throw std::runtime_error("plot: cannot read '" + engine::visible_controls(path) + "'");
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -106,7 +106,8 @@ std::string overlay_script(const Overlay& o, const std::string& out) {
 void render_overlay(const Overlay& o, const std::string& out) {
   const std::string ext = fs::path(out).extension().string();
   if (ext != ".png" && ext != ".svg")
-    throw std::runtime_error("plot: -o '" + out + "': use a .png or .svg file name");
+    throw std::runtime_error("plot: -o '" + engine::visible_controls(out) +
+                             "': use a .png or .svg file name");
   engine::gnuplot_path(out, "plot: -o");  // refused before anything is written
   // Temporary names unique to this process: two plots of the same name at once do not mix.
   const std::string part = engine::part_path(out), script = engine::part_path(out + ".gp");
