@@ -83,17 +83,34 @@ std::string sweep_json(const blocksim::Sweep& s, long points, const std::string&
 // The equivalent `blocksim run` command of one point (so `blocksim rerun RUN.json` works):
 // the sweep's arguments without the sweep options, plus the point's --set values, its --out
 // and --run-name.
+// The option row of `command` spelt `a` (name or alias), or nullptr.
+const OptionSpec* option_of(const std::string& a, const std::string& command) {
+  for (const OptionSpec& spec : option_table()) {
+    if (a != spec.name && (spec.alias.empty() || a != spec.alias)) continue;
+    for (const auto& c : spec.commands)
+      if (c == command) return &spec;
+  }
+  return nullptr;
+}
+
+// The `blocksim run` command a point's record holds: the sweep's options that run also takes
+// (read from the option table, so a new sweep-only option is never passed on to run), the
+// point's values as --set, and its folder and name.
 std::vector<std::string> run_argv(const Options& o, const blocksim::PointResult& r) {
   std::vector<std::string> out{"run"};
   for (std::size_t i = 2; i < o.argv.size(); ++i) {
     const std::string& a = o.argv[i];
-    if (a == "--vary" || a == "--metric" || a == "--jobs" || a == "--shard" || a == "--out" ||
-        a == "-o") {
-      ++i;
+    const OptionSpec* sweep = option_of(a, "sweep");
+    if (!sweep) {  // the diagram FILE
+      out.push_back(a);
       continue;
     }
-    if (a == "--zip") continue;
-    out.push_back(a);
+    const bool takes_value = !sweep->metavar.empty();
+    if (sweep->name != "--out" && option_of(a, "run")) {
+      out.push_back(a);
+      if (takes_value && i + 1 < o.argv.size()) out.push_back(o.argv[i + 1]);
+    }
+    if (takes_value) ++i;
   }
   for (const auto& [k, v] : r.params) {
     out.push_back("--set");
