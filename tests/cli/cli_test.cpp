@@ -272,7 +272,7 @@ TEST_CASE("rerun: a run made with relative paths reruns from any directory (the 
   CHECK(changed.out.find("rerun: d/vdp.xml changed since the run") != std::string::npos);
 }
 
-TEST_CASE("run --figures: one folder per run, caption with the value used, footer; a file "
+TEST_CASE("run --figures: one folder per run, caption with the value used, footer, and a file "
           "without figures warns") {
   const fs::path dir = fresh_dir("figures");
   const std::string file = tests::source_path("tests/data/cli/vdp_figure.xml");

@@ -192,7 +192,7 @@ TEST_CASE("expression: is_identifier") {
   CHECK_FALSE(engine::is_identifier("a-b"));
 }
 
-TEST_CASE("ExpressionParser: one parser serves many scopes; no scope's names or old values leak "
+TEST_CASE("ExpressionParser: one parser serves many scopes, and no scope's names or old values leak "
           "into another's evaluation") {
   engine::ExpressionParser parser;  // as the loader owns one per load
   engine::ExpressionScope a(&parser), b(&parser);

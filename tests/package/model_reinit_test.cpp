@@ -114,7 +114,7 @@ TEST_CASE("Model::set: each kind of parameter evaluates only its dependents, no 
   }
 }
 
-TEST_CASE("Model::set: a sequence of sets, each on the last, equals one fresh load with all; "
+TEST_CASE("Model::set: a sequence of sets, each on the last, equals one fresh load with all, and "
           "the copy it started from is untouched") {
   auto m = blocksim::Model::load(kTop);
   const blocksim::Model before = m;  // shares the loaded and compiled model with m
@@ -126,7 +126,7 @@ TEST_CASE("Model::set: a sequence of sets, each on the last, equals one fresh lo
   check_same_as_fresh(before);
 }
 
-TEST_CASE("Model::set: a size change or a param in a <log> name compiles anew; a run setting "
+TEST_CASE("Model::set: a size change or a param in a <log> name compiles anew, and a run setting "
           "loads anew and swaps the blocks in") {
   {
     auto m = blocksim::Model::load(kTop);
