@@ -366,9 +366,6 @@ int main(int argc, char** argv) {
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;
-  } catch (const cli::UsageError& e) {  // a command's own check of its options (rerun)
-    std::cerr << "blocksim: " << e.what() << "\n\n" << cli::short_usage(o.command);
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "blocksim: " << e.what() << "\n";
     return 1;

@@ -341,11 +341,15 @@ bool named(const OptionSpec& row, const Str& spelling) {
   return row.name == spelling || (!row.alias.empty() && row.alias == spelling);
 }
 
+}  // namespace
+
 const OptionSpec* find_option(const Str& spelling, const Str& command) {
   for (const auto& row : option_table())
     if (named(row, spelling) && takes(row, command)) return &row;
   return nullptr;
 }
+
+namespace {
 
 // "a", "a and b", "a, b and c".
 Str and_list(const std::vector<Str>& items) {

@@ -112,6 +112,8 @@ const std::vector<CommandSpec>& command_table();
 const std::vector<OptionSpec>& option_table();
 /// The command of that name, or nullptr.
 const CommandSpec* find_command(const std::string& name);
+/// The row of the option spelt `spelling` (name or alias) that `command` takes, or nullptr.
+const OptionSpec* find_option(const std::string& spelling, const std::string& command);
 
 /// `blocksim --help`: every command and every option (with the commands that take it).
 std::string help_text();

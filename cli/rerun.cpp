@@ -31,14 +31,10 @@ namespace fs = std::filesystem;
   throw engine::DiagramError(std::move(d));
 }
 
-/// An option of `blocksim run` that takes a value (the next argument), from the option table.
+/// An option of `blocksim run` that takes a value (the next argument).
 bool takes_value(const std::string& a) {
-  for (const OptionSpec& spec : option_table()) {
-    if (spec.metavar.empty() || (a != spec.name && a != spec.alias)) continue;
-    for (const auto& c : spec.commands)
-      if (c == "run") return true;
-  }
-  return false;
+  const OptionSpec* row = find_option(a, "run");
+  return row && !row->metavar.empty();
 }
 
 /// `args` (the recorded command, "run" first) without every `flag VALUE` pair of the flags in
@@ -83,19 +79,8 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 int cmd_rerun(const Options& o, const engine::Registry& reg,
               int (*run)(const Options&, const engine::Registry&)) {
-  // Options of run that rerun does not pass on are refused, not ignored: the run is the
-  // recorded one (a changed --set would be another run, not this one again).
-  for (std::size_t i = 2; i < o.argv.size(); ++i) {
-    const std::string& a = o.argv[i];
-    if (a == "--out" || a == "-o" || a == "--figures" || a == "--run-name" ||
-        a == "--include-path" || a == "--max-output") {
-      ++i;
-    } else if (!a.empty() && a[0] == '-' && a != "--force" && a != "--quiet" && a != "-q") {
-      throw UsageError("rerun takes --force, --out, --figures, --run-name, --include-path, "
-                       "--max-output and --quiet, not '" +
-                       a + "' (the run is the recorded one; change it with blocksim run)");
-    }
-  }
+  // Options of run that rerun does not pass on (--set, --t-end, ...) never reach here: the
+  // option table refuses them for rerun (a changed --set would be another run, not this one).
   const Json rec = parse_json_file(o.file, "run record");
   const Json* argv = rec.get("argv");
   const Json* files = rec.get("files");

@@ -83,16 +83,6 @@ std::string sweep_json(const blocksim::Sweep& s, long points, const std::string&
 // The equivalent `blocksim run` command of one point (so `blocksim rerun RUN.json` works):
 // the sweep's arguments without the sweep options, plus the point's --set values, its --out
 // and --run-name.
-// The option row of `command` spelt `a` (name or alias), or nullptr.
-const OptionSpec* option_of(const std::string& a, const std::string& command) {
-  for (const OptionSpec& spec : option_table()) {
-    if (a != spec.name && (spec.alias.empty() || a != spec.alias)) continue;
-    for (const auto& c : spec.commands)
-      if (c == command) return &spec;
-  }
-  return nullptr;
-}
-
 // The `blocksim run` command a point's record holds: the sweep's options that run also takes
 // (read from the option table, so a new sweep-only option is never passed on to run), the
 // point's values as --set, and its folder and name.
@@ -100,13 +90,13 @@ std::vector<std::string> run_argv(const Options& o, const blocksim::PointResult&
   std::vector<std::string> out{"run"};
   for (std::size_t i = 2; i < o.argv.size(); ++i) {
     const std::string& a = o.argv[i];
-    const OptionSpec* sweep = option_of(a, "sweep");
+    const OptionSpec* sweep = find_option(a, "sweep");
     if (!sweep) {  // the diagram FILE
       out.push_back(a);
       continue;
     }
     const bool takes_value = !sweep->metavar.empty();
-    if (sweep->name != "--out" && option_of(a, "run")) {
+    if (sweep->name != "--out" && find_option(a, "run")) {
       out.push_back(a);
       if (takes_value && i + 1 < o.argv.size()) out.push_back(o.argv[i + 1]);
     }
@@ -133,7 +123,7 @@ std::string other_sweep_in(const std::string& dir, const std::string& fp) {
   for (const auto& p : found) {
     std::string theirs;
     try {
-      const Json rec = parse_json(read_file(p.string()));
+      const Json rec = parse_json_file(p.string(), "sweep record");
       if (const Json* f = rec.get("fingerprint")) theirs = f->string;
     } catch (const std::exception&) {
       theirs.clear();
