@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "bench/lag_chain.h"
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/running/simulation.h"
 #include "solvers/cvode_solver.h"
 
 // ---- malloc counting (glibc): every heap allocation, C and C++, goes through malloc ------

@@ -30,9 +30,9 @@
 #include "blocks/continuous/integrator.h"
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/running/simulation.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Jacobian cost of a 3,333-state chain (10,000 blocks): dense finite differences against the
-// coloured ones on the structural pattern (engine/jacobian_pattern.h), with the dense, band and
+// coloured ones on the structural pattern (engine/compiling/jacobian_pattern.h), with the dense, band and
 // KLU linear solvers of solvers::CvodeSolver.
 //
 // System: the lag chain of bench_engine with N = 3333 stages, x_0 driven by a sine,
@@ -33,10 +33,10 @@
 #include <vector>
 
 #include "bench/lag_chain.h"
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/jacobian_pattern.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/compiling/jacobian_pattern.h"
+#include "engine/running/simulation.h"
 #include "solvers/cvode_solver.h"
 
 namespace {

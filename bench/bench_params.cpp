@@ -1,5 +1,5 @@
 // Benchmark (not a test): applying a parameter change to exp_7_3_line.xml (71 blocks) by the
-// paths of blocksim::Model::set (engine/reinit.h), and loading chains of N params.
+// paths of blocksim::Model::set (engine/compiling/reinit.h), and loading chains of N params.
 //   build/bench/bench_params [repetitions] [--chain N,N,...]
 // Per change of loop.G3, CPU time (CLOCK_PROCESS_CPUTIME_ID) of:
 //   fast path    reparameterize(): the dependents of loop.G3 evaluated again, their blocks made
@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "blocks/register_all.h"
-#include "engine/compile.h"
-#include "engine/reinit.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/compiling/reinit.h"
+#include "engine/loading/xml_loader.h"
 
 #ifndef BLOCKSIM_SOURCE_DIR
 #define BLOCKSIM_SOURCE_DIR "."

@@ -44,10 +44,10 @@
 #include <vector>
 
 #include "blocks/register_all.h"
-#include "engine/compile.h"
-#include "engine/registry.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/registry.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
 #include "blocks/sources/sine.h"
-#include "engine/diagram.h"
+#include "engine/model/diagram.h"
 
 namespace bench {
 

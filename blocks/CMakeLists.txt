@@ -1,8 +1,14 @@
-# Every .cpp under blocks/ belongs to the block library; each category folder has a register.cpp
-# that adds its types to a Registry (see blocks/register_all.h).
+# Every .cpp under blocks/ belongs to the block library: a block's .cpp declares its type
+# (engine::BlockRegistration, engine/model/registry.h), so a new block is a new file and nothing
+# else. Nothing calls into a block's object file by name, so the archive is linked whole
+# (blocksim_blocks is the interface that does so; blocksim_block_library holds the code).
 file(GLOB_RECURSE BLOCKSIM_BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(blocksim_blocks ${BLOCKSIM_BLOCK_SOURCES})
-target_include_directories(blocksim_blocks PUBLIC
+add_library(blocksim_block_library STATIC ${BLOCKSIM_BLOCK_SOURCES})
+target_include_directories(blocksim_block_library PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)
-target_compile_features(blocksim_blocks PUBLIC cxx_std_20)
-target_link_libraries(blocksim_blocks PUBLIC blocksim_engine PRIVATE muparser::muparser blocksim_warnings)
+target_compile_features(blocksim_block_library PUBLIC cxx_std_20)
+target_link_libraries(blocksim_block_library PUBLIC blocksim_engine
+  PRIVATE muparser::muparser blocksim_warnings)
+add_library(blocksim_blocks INTERFACE)
+target_link_libraries(blocksim_blocks INTERFACE
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,blocksim_block_library>")

@@ -3,8 +3,10 @@
 namespace blocks {
 
 void register_all(engine::Registry& r) {
+  // Every block type declared beside its block (engine::BlockRegistration).
+  for (const engine::BlockType& t : engine::builtin_block_types()) r.add(t.doc, t.factory);
+
   // Basic library (Simulink-style generic blocks).
-  register_sources(r);
   register_math(r);
   register_continuous(r);
   register_discrete(r);

@@ -2,11 +2,11 @@
 /// Registration of every block library. Each category has its own register function in
 /// blocks/<category>/register.cpp.
 
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 
-void register_sources(engine::Registry& r);
 void register_math(engine::Registry& r);
 void register_continuous(engine::Registry& r);
 void register_discrete(engine::Registry& r);

@@ -3,7 +3,7 @@
 /// signal as an Eigen vector.
 ///
 ///   auto m = blocksim::Model::load("diagrams/cobot/exp_5_3_line_free_resize.xml");
-///   m.set("kin.l_u", 1.0).set("rs.dl_1", 0.04);     // dotted paths, engine/parameters.h
+///   m.set("kin.l_u", 1.0).set("rs.dl_1", 0.04);     // dotted paths, engine/loading/parameters.h
 ///   blocksim::Result r = m.run();                    // the file's run settings
 ///   Eigen::VectorXd l1 = r.column("l1");
 ///
@@ -11,7 +11,7 @@
 /// blocksim::blocksim)`. Every block library is registered. A set() of a path the parameter
 /// table has, whose dependents reach no block type, file name, address or run setting and
 /// change no size, evaluates only those dependents again and swaps the blocks made again into
-/// a copy of the compiled model (engine::reparameterize, engine/reinit.h): no file is read.
+/// a copy of the compiled model (engine::reparameterize, engine/compiling/reinit.h): no file is read.
 /// Otherwise the files are loaded again with every set() so far, and the fresh blocks are
 /// swapped in (engine::reinitialize) or, when a size or the structure changed, the model is
 /// compiled again. Errors throw engine::DiagramError (load, compile, unknown path) with the
@@ -31,13 +31,13 @@
 #include <utility>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/output.h"
-#include "engine/parameters.h"
-#include "engine/registry.h"
-#include "engine/reinit.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/output/output.h"
+#include "engine/loading/parameters.h"
+#include "engine/model/registry.h"
+#include "engine/compiling/reinit.h"
+#include "engine/running/simulation.h"
 
 namespace blocksim {
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "blocks/register_all.h"
-#include "engine/output.h"
-#include "engine/xml_loader.h"
+#include "engine/output/output.h"
+#include "engine/loading/xml_loader.h"
 
 namespace blocksim {
 

@@ -1,4 +1,5 @@
 #include "blocksim/sweep.h"
+#include "engine/infra/suggest.h"
 
 #include <algorithm>
 #include <cctype>
@@ -16,11 +17,10 @@
 #include <system_error>
 #include <thread>
 
-#include "engine/output.h"
-#include "engine/registry.h"
-#include "engine/run_record.h"
-#include "engine/sha256.h"
-#include "engine/text.h"
+#include "engine/output/output.h"
+#include "engine/output/run_record.h"
+#include "engine/infra/sha256.h"
+#include "engine/infra/text.h"
 
 namespace blocksim {
 

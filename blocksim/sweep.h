@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "blocksim/blocksim.h"
-#include "engine/metrics.h"
+#include "engine/output/metrics.h"
 
 namespace blocksim {
 

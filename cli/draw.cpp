@@ -15,8 +15,8 @@
 #include <stdexcept>
 
 #include "cli/free_inputs.h"
-#include "engine/output.h"
-#include "engine/quoting.h"
+#include "engine/output/output.h"
+#include "engine/infra/quoting.h"
 
 extern char** environ;
 

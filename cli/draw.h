@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
 
 namespace cli {
 

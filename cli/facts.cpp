@@ -9,10 +9,10 @@
 #include <stdexcept>
 
 #include "cli/json_read.h"
-#include "engine/file_read.h"
-#include "engine/metrics.h"
-#include "engine/output.h"
-#include "engine/xml_loader.h"
+#include "engine/infra/file_read.h"
+#include "engine/output/metrics.h"
+#include "engine/output/output.h"
+#include "engine/loading/xml_loader.h"
 
 namespace cli {
 namespace {

@@ -29,13 +29,13 @@
 //
 // "<=" passes when measured <= spec_value + tolerance, ">=" when measured >= spec_value -
 // tolerance (a bound SPEC states, e.g. "stays within [0.403, 0.520]"). A metric is an
-// engine::Metric (engine/metrics.h) over the experiment's logged columns.
+// engine::Metric (engine/output/metrics.h) over the experiment's logged columns.
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "engine/simulation.h"
+#include "engine/running/simulation.h"
 
 namespace cli {
 

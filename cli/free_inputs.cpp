@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace cli {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/diagram.h"
+#include "engine/model/diagram.h"
 
 namespace cli {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "engine/file_read.h"
+#include "engine/infra/file_read.h"
 
 namespace cli {
 

@@ -32,14 +32,14 @@
 #include "cli/rerun.h"
 #include "cli/sweep_cmd.h"
 #include "plot/overlay.h"
-#include "engine/compile.h"
-#include "engine/datasheet.h"
-#include "engine/file_read.h"
-#include "engine/output.h"
-#include "engine/parameters.h"
-#include "engine/run_record.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/loading/datasheet.h"
+#include "engine/infra/file_read.h"
+#include "engine/output/output.h"
+#include "engine/loading/parameters.h"
+#include "engine/output/run_record.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 
 namespace {
 
@@ -141,7 +141,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
   info.overrides = o.sets;
   auto fields = engine::record_fields(*l.diagram, info);
-  // The JSON names the CSV it belongs to by its SHA-256 (engine/output.h).
+  // The JSON names the CSV it belongs to by its SHA-256 (engine/output/output.h).
   if (csv) {
     csv->finish();
     fields.emplace_back("csv_sha256", engine::json_string(engine::file_sha256(csv->part())));

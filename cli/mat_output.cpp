@@ -7,14 +7,14 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "engine/output.h"
+#include "engine/output/output.h"
 
 #ifdef BLOCKSIM_HAVE_MATIO
 #include <filesystem>
 
 #include "cli/mat/mat_plugin.h"
-#include "engine/output.h"
-#include "engine/file_read.h"
+#include "engine/output/output.h"
+#include "engine/infra/file_read.h"
 #include <dlfcn.h>
 #include <elf.h>
 #include <fcntl.h>

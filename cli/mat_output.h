@@ -15,8 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/running/simulation.h"
 
 namespace cli {
 

@@ -1,4 +1,5 @@
 #include "cli/options.h"
+#include "engine/infra/suggest.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -8,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "engine/registry.h"
 
 namespace cli {
 namespace {

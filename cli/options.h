@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/running/simulation.h"
 
 namespace cli {
 

@@ -22,8 +22,8 @@
 
 #include "cli/facts.h"
 #include "cli/json_read.h"
-#include "engine/output.h"
-#include "engine/run_record.h"
+#include "engine/output/output.h"
+#include "engine/output/run_record.h"
 
 namespace cli {
 namespace {

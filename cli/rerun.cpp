@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "cli/json_read.h"
-#include "engine/errors.h"
-#include "engine/file_read.h"
-#include "engine/parameters.h"
-#include "engine/sha256.h"
-#include "engine/xml_loader.h"
+#include "engine/infra/errors.h"
+#include "engine/infra/file_read.h"
+#include "engine/loading/parameters.h"
+#include "engine/infra/sha256.h"
+#include "engine/loading/xml_loader.h"
 
 namespace cli {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // `blocksim rerun RUN.json [--force] [--out DIR] [--figures DIR] [--run-name NAME] [--quiet]`:
-// the run a record describes (engine/run_record.h), again.
+// the run a record describes (engine/output/run_record.h), again.
 //
 // Before anything runs it checks the record: every file it lists must still have its SHA-256
 // (else it refuses, unless --force), and the diagram its argv runs must be its "diagram", one of
@@ -12,7 +12,7 @@
 // Any other option of run (--set, --t-end, ...) is a usage error: it is not the recorded run.
 
 #include "cli/options.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 
 namespace cli {
 

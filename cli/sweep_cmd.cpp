@@ -17,11 +17,11 @@
 #include "blocksim/sweep.h"
 #include "cli/json_read.h"
 #include "cli/mat_output.h"
-#include "engine/file_read.h"
-#include "engine/output.h"
-#include "engine/run_record.h"
-#include "engine/sha256.h"
-#include "engine/text.h"
+#include "engine/infra/file_read.h"
+#include "engine/output/output.h"
+#include "engine/output/run_record.h"
+#include "engine/infra/sha256.h"
+#include "engine/infra/text.h"
 
 namespace cli {
 namespace {

@@ -5,7 +5,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS blocksim_api blocksim_blocks blocksim_engine blocksim_solvers blocksim_warnings
+install(TARGETS blocksim_api blocksim_blocks blocksim_block_library blocksim_engine blocksim_solvers blocksim_warnings
   EXPORT blocksimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

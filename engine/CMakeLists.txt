@@ -1,30 +1,32 @@
 add_library(blocksim_engine
-  errors.cpp
-  block.cpp
-  diagram.cpp
-  expression.cpp
-  attributes.cpp
-  registry.cpp
-  text.cpp
-  quoting.cpp
-  xml_loader.cpp
-  compile.cpp
-  compile_report.cpp
-  datasheet.cpp
-  layout.cpp
-  muparser_support.cpp
-  simulation.cpp
-  workspace.cpp
-  plan.cpp
-  jacobian_pattern.cpp
-  output.cpp
-  parameters.cpp
-  sha256.cpp
-  run_record.cpp
-  reinit.cpp
-  metrics.cpp
-  file_read.cpp
-  huge_pages.cpp
+  infra/errors.cpp
+  model/block.cpp
+  model/diagram.cpp
+  loading/expression.cpp
+  loading/attributes.cpp
+  loading/create_block.cpp
+  model/registry.cpp
+  infra/text.cpp
+  infra/suggest.cpp
+  infra/quoting.cpp
+  loading/xml_loader.cpp
+  compiling/compile.cpp
+  compiling/compile_report.cpp
+  loading/datasheet.cpp
+  compiling/layout.cpp
+  loading/muparser_support.cpp
+  running/simulation.cpp
+  running/workspace.cpp
+  compiling/plan.cpp
+  compiling/jacobian_pattern.cpp
+  output/output.cpp
+  loading/parameters.cpp
+  infra/sha256.cpp
+  output/run_record.cpp
+  compiling/reinit.cpp
+  output/metrics.cpp
+  infra/file_read.cpp
+  infra/huge_pages.cpp
 )
 target_include_directories(blocksim_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)
@@ -33,9 +35,9 @@ target_link_libraries(blocksim_engine
   PUBLIC blocksim_solvers Eigen3::Eigen
   PRIVATE pugixml::pugixml muparser::muparser Boost::graph blocksim_warnings)
 # Boost.Graph's edge iterator trips GCC 12's -Wmaybe-uninitialized inside write_graphviz.
-set_source_files_properties(compile_report.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(compiling/compile_report.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-# Version and source commit for the run record (engine/run_record.h), fixed at configure time.
+# Version and source commit for the run record (engine/output/run_record.h), fixed at configure time.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE BLOCKSIM_SOURCE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
   RESULT_VARIABLE blocksim_git_rc ERROR_QUIET)
@@ -50,5 +52,5 @@ else()
 endif()
 # A generated header (rewritten only when its text changes), so a new commit recompiles only
 # run_record.cpp.
-configure_file(run_record_version.h.in ${PROJECT_BINARY_DIR}/generated/engine/run_record_version.h @ONLY)
+configure_file(output/run_record_version.h.in ${PROJECT_BINARY_DIR}/generated/engine/output/run_record_version.h @ONLY)
 target_include_directories(blocksim_engine PRIVATE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

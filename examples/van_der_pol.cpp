@@ -9,10 +9,10 @@
 
 #include "blocks/continuous/integrator.h"
 #include "blocks/math/fcn.h"
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/expression.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/loading/expression.h"
+#include "engine/running/simulation.h"
 
 int main() {
   engine::ExpressionScope params;

@@ -1,4 +1,5 @@
 #include "plot/figure.h"
+#include "engine/infra/suggest.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,8 +8,7 @@
 #include <cstdlib>
 #include <set>
 
-#include "engine/registry.h"
-#include "engine/text.h"
+#include "engine/infra/text.h"
 
 namespace plot {
 

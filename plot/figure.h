@@ -69,9 +69,9 @@
 #include <variant>
 #include <vector>
 
-#include "engine/diagram.h"
-#include "engine/errors.h"
-#include "engine/parameters.h"
+#include "engine/model/diagram.h"
+#include "engine/infra/errors.h"
+#include "engine/loading/parameters.h"
 
 namespace plot {
 

@@ -14,8 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/output.h"
-#include "engine/quoting.h"
+#include "engine/output/output.h"
+#include "engine/infra/quoting.h"
 
 extern char** environ;
 

@@ -19,9 +19,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/running/simulation.h"
 #include "plot/figure.h"
 
 namespace plot {
@@ -53,7 +53,7 @@ struct RunInfo {
 /// "" for an unnamed run.
 std::string footer_text(const RunInfo& run);
 
-/// The gnuplot script of `fig`; every text in it goes through engine/quoting.h (shown
+/// The gnuplot script of `fig`; every text in it goes through engine/infra/quoting.h (shown
 /// literally, never expanded by gnuplot). Throws engine::DiagramError (via check_columns) when
 /// an expression names a column that is not in `columns`, engine::QuotingError when a path
 /// holds a control character.

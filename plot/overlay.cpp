@@ -1,14 +1,14 @@
 #include "plot/overlay.h"
+#include "engine/infra/suggest.h"
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/output.h"
-#include "engine/quoting.h"
-#include "engine/registry.h"
-#include "engine/text.h"
+#include "engine/output/output.h"
+#include "engine/infra/quoting.h"
+#include "engine/infra/text.h"
 #include "plot/gnuplot.h"
 
 namespace plot {

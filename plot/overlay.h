@@ -21,7 +21,7 @@ struct Overlay {
 
 /// The gnuplot script: one line per (CSV, y column), legend "<label>: <y>"; the same colour
 /// per CSV, line styles solid/dashed/dotted per y column. Output path relative to nothing
-/// (used as given). Every text goes into the script through engine/quoting.h. Throws
+/// (used as given). Every text goes into the script through engine/infra/quoting.h. Throws
 /// std::runtime_error for a missing file or column (with the file's columns and a
 /// did-you-mean; for a vector logged as NAME[1], NAME[2], ...: its element columns), or no y
 /// column; engine::QuotingError for a file name with a control character.

@@ -4,7 +4,7 @@
 # works without installing; cmake --install puts it in the interpreter's site directory.
 pybind11_add_module(_blocksim module.cpp)
 # The extension is a shared object, so the static libraries it links are position-independent.
-set_target_properties(blocksim_solvers blocksim_engine blocksim_blocks blocksim_api
+set_target_properties(blocksim_solvers blocksim_engine blocksim_block_library blocksim_api
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine pugixml::pugixml
   blocksim_warnings)

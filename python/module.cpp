@@ -26,16 +26,17 @@
 #include <vector>
 
 #include "blocks/register_all.h"
+#include "engine/infra/suggest.h"
 #include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
-#include "engine/metrics.h"
-#include "engine/expression.h"
-#include "engine/output.h"
-#include "engine/parameters.h"
-#include "engine/registry.h"
-#include "engine/run_record.h"
-#include "engine/text.h"
-#include "engine/xml_loader.h"
+#include "engine/output/metrics.h"
+#include "engine/loading/expression.h"
+#include "engine/output/output.h"
+#include "engine/loading/parameters.h"
+#include "engine/model/registry.h"
+#include "engine/output/run_record.h"
+#include "engine/infra/text.h"
+#include "engine/loading/xml_loader.h"
 #ifdef BLOCKSIM_HAVE_MATIO
 #include "cli/mat_output.h"
 #endif

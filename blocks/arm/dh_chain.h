@@ -36,7 +36,7 @@
 #include <string>
 
 #include "blocks/arm/kinematics.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks::arm {
 

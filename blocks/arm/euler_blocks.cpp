@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks::arm {
 

@@ -15,7 +15,7 @@
 #include "blocks/arm/trajectory.h"
 #include "blocks/arm/transforms.h"
 #include "blocks/register_all.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 namespace {

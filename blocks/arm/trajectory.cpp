@@ -5,7 +5,7 @@
 
 #include "blocks/arm/polynomial.h"
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks::arm {
 

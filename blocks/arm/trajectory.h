@@ -25,7 +25,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks::arm {
 

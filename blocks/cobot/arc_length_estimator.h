@@ -31,7 +31,7 @@
 #include <string>
 
 #include "blocks/cobot/workspace_reference.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -13,8 +13,8 @@
 
 #include <string>
 
-#include "engine/block.h"
-#include "engine/eval.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

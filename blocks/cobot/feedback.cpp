@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "blocks/math/checks.h"
-#include "engine/errors.h"
-#include "engine/eval.h"
+#include "engine/infra/errors.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace {

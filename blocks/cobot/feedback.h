@@ -54,7 +54,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -57,7 +57,7 @@
 #include <string>
 
 #include "blocks/cobot/references.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

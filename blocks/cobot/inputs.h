@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "blocks/cobot/resize_kinematics.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks::cobot_inputs {
 

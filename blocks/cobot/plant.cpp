@@ -6,7 +6,7 @@
 #include <Eigen/LU>
 
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace cobot {

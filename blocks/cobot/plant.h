@@ -41,7 +41,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

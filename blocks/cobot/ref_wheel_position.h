@@ -21,8 +21,8 @@
 
 #include "blocks/cobot/inputs.h"
 #include "blocks/cobot/wheel_geometry.h"
-#include "engine/block.h"
-#include "engine/eval.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

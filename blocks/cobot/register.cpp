@@ -14,7 +14,7 @@
 #include "blocks/cobot/wheel_tangent.h"
 #include "blocks/cobot/workspace_reference.h"
 #include "blocks/register_all.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 namespace {

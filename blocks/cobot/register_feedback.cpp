@@ -8,7 +8,7 @@
 #include "blocks/cobot/feedback.h"
 #include "blocks/cobot/workspace_reference.h"
 #include "blocks/register_all.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 namespace {

@@ -1,8 +1,8 @@
 #include "blocks/cobot/resize_reference.h"
 
 #include "blocks/math/checks.h"
-#include "engine/errors.h"
-#include "engine/eval.h"
+#include "engine/infra/errors.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

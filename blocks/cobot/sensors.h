@@ -56,7 +56,7 @@
 
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

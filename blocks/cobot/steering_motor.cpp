@@ -6,7 +6,7 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/continuous/initial_condition.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

@@ -43,7 +43,7 @@
 
 #include "blocks/cobot/resize_kinematics.h"
 #include "blocks/cobot/wheel_geometry.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

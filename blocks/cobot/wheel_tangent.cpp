@@ -5,8 +5,8 @@
 #include "blocks/cobot/inputs.h"
 #include "blocks/cobot/resize_kinematics.h"
 #include "blocks/math/checks.h"
-#include "engine/errors.h"
-#include "engine/eval.h"
+#include "engine/infra/errors.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

@@ -44,7 +44,7 @@
 #include <string>
 
 #include "blocks/cobot/wheel_geometry.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

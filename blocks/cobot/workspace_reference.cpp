@@ -1,4 +1,5 @@
 #include "blocks/cobot/workspace_reference.h"
+#include "engine/infra/suggest.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +9,11 @@
 
 #include "blocks/cobot/references.h"
 #include "blocks/math/checks.h"
-#include "engine/attributes.h"
-#include "engine/errors.h"
-#include "engine/eval.h"
-#include "engine/muparser_support.h"
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/infra/errors.h"
+#include "engine/model/eval.h"
+#include "engine/loading/muparser_support.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 namespace {

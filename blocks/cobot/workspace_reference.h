@@ -47,10 +47,10 @@
 #include <vector>
 
 #include "blocks/cobot/resize_kinematics.h"
-#include "engine/attributes.h"
-#include "engine/block.h"
-#include "engine/expression.h"
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/block.h"
+#include "engine/loading/expression.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace {

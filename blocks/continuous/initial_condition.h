@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
-#include "engine/eval.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

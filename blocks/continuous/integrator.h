@@ -34,7 +34,7 @@
 #include <Eigen/Core>
 
 #include "blocks/nonlinear/edge.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -1,7 +1,7 @@
 #include "blocks/continuous/state_space.h"
 
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace {

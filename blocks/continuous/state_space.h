@@ -10,7 +10,7 @@
 ///
 /// State x (n, initial x0, zero by default). out feeds through from in only when D has a
 /// non-zero entry. StateSpace checks A n x n, B n x m, C p x n, D p x m; a scalar D = 0 means
-/// zeros(p, m). A bracket row literal reads as a column (engine/expression.h), so a column of
+/// zeros(p, m). A bracket row literal reads as a column (engine/loading/expression.h), so a column of
 /// n entries given for C (n > 1) is read as the 1 x n row it must be, and likewise a column
 /// for B when n = 1 and for D when p = 1.
 ///
@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

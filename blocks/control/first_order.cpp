@@ -5,7 +5,7 @@
 #include "blocks/continuous/initial_condition.h"
 #include "blocks/discrete/sample_period.h"
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

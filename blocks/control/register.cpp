@@ -10,7 +10,7 @@
 #include "blocks/control/first_order.h"
 #include "blocks/control/pid.h"
 #include "blocks/control/wrap_angle.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 namespace {

@@ -1,6 +1,6 @@
 #include "blocks/control/wrap_angle.h"
 
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

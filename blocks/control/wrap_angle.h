@@ -16,7 +16,7 @@
 #include <numbers>
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -1,7 +1,7 @@
 #include "blocks/discrete/discrete_integrator.h"
 
 #include "blocks/discrete/sample_period.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "blocks/math/checks.h"
-#include "engine/block.h"
-#include "engine/eval.h"
-#include "engine/sample_time.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
+#include "engine/model/sample_time.h"
 
 namespace blocks {
 

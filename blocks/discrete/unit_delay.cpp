@@ -1,7 +1,7 @@
 #include "blocks/discrete/unit_delay.h"
 
 #include "blocks/discrete/sample_period.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/errors.h"
+#include "engine/infra/errors.h"
 
 namespace blocks::checks {
 

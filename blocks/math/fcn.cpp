@@ -7,8 +7,8 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
-#include "engine/eval.h"
-#include "engine/muparser_support.h"
+#include "engine/model/eval.h"
+#include "engine/loading/muparser_support.h"
 
 namespace blocks {
 

@@ -13,7 +13,7 @@
 /// muparser's functions plus floor, ceil, fmod, pow, hypot. A non-scalar input must be used
 /// through its elements. The expression is compiled once per workspace (a parser evaluates on
 /// an internal stack, so each simulation has its own, bound to its own variables: the block's
-/// scratch) — unless muparser's bytecode of it is a tape (engine/expr_tape.h: anything but
+/// scratch) — unless muparser's bytecode of it is a tape (engine/model/expr_tape.h: anything but
 /// assignments and string functions), which the execution plan runs inline on the signals, equal
 /// to muparser to the last bit, with no parser per workspace. Evaluation does not allocate.
 /// Stateless; out feeds through from every input.
@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/block.h"
-#include "engine/expr_tape.h"
-#include "engine/expression.h"
+#include "engine/model/block.h"
+#include "engine/model/expr_tape.h"
+#include "engine/loading/expression.h"
 
 namespace mu {
 class Parser;
@@ -45,7 +45,7 @@ class Fcn final : public engine::Block {
   /// when the expression runs as a tape.
   std::unique_ptr<engine::BlockScratch> make_scratch() const override;
   /// KernelOp::kExpr when muparser's bytecode of the expression is a tape (almost always:
-  /// see engine/expr_tape.h), so the plan evaluates it inline; kNone otherwise.
+  /// see engine/model/expr_tape.h), so the plan evaluates it inline; kNone otherwise.
   engine::Kernel kernel(engine::OutputPort) const override;
   /// Whether the expression runs as a tape (no parser per workspace).
   bool uses_tape() const { return tape_.has_value(); }

@@ -9,7 +9,7 @@
 ///   in    in   inherited / n / c          –     u
 ///   out   out  inherited / n / r          –     y
 ///
-/// A bracket row literal "[a b c]" reads as an n x 1 column (engine/expression.h), hence the
+/// A bracket row literal "[a b c]" reads as an n x 1 column (engine/loading/expression.h), hence the
 /// element-wise rule for vectors (Simulink's default "K.*u"); write a matrix with ';' rows.
 /// Stateless; out feeds through from in.
 
@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -3,8 +3,8 @@
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
 #include "blocks/math/sum.h"
-#include "engine/errors.h"
-#include "engine/eval.h"
+#include "engine/infra/errors.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

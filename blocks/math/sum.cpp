@@ -5,7 +5,7 @@
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

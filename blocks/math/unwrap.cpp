@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace {

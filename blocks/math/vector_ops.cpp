@@ -1,6 +1,6 @@
 #include "blocks/math/vector_ops.h"
 
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 namespace {

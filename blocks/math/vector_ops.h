@@ -19,7 +19,7 @@
 
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

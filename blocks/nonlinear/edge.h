@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "engine/errors.h"
+#include "engine/infra/errors.h"
 
 namespace blocks {
 

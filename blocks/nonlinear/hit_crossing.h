@@ -16,7 +16,7 @@
 #include <string>
 
 #include "blocks/nonlinear/edge.h"
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -2,7 +2,7 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
-#include "engine/eval.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 

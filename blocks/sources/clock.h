@@ -3,22 +3,19 @@
 ///
 ///   y = t
 ///
-///   port  dir  size  unit  symbol
-///   out   out  1     s     t
-///
 /// Stateless, no inputs, continuous sample time.
 
 #include <string>
 
-#include "engine/block.h"
-#include "engine/eval.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
 
 namespace blocks {
 
 class Clock final : public engine::Block {
  public:
   explicit Clock(std::string id) : Block(std::move(id), "Clock") {
-    declare_output("out", engine::Shape::scalar(), &Clock::calc_y, engine::kNoFeedthrough, "s");
+    declare_output("out", engine::Shape::scalar(), &Clock::calc_y, engine::kNoFeedthrough, "s", "t");
   }
 
  private:

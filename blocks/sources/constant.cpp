@@ -1,9 +1,24 @@
 #include "blocks/sources/constant.h"
 
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kConstantRegistration{
+    {.type = "Constant",
+     .category = "sources",
+     .summary = "Constant scalar, vector or matrix",
+     .params = {{"value", "matrix", "", "-", "scalar, vector [a b c] or matrix [a b; c d]",
+                 "[1 2 3]", "finite"}},
+     .equation = "y = value",
+     .reference = "",
+     .notes = "Stateless; constant sample time (computed once before the run)."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Constant>(id, p.require<Eigen::MatrixXd>("value"));
+    }};
 
 Constant::Constant(std::string id, Eigen::MatrixXd value)
     : Block(std::move(id), "Constant"), value_(std::move(value)) {
@@ -11,7 +26,8 @@ Constant::Constant(std::string id, Eigen::MatrixXd value)
     throw engine::ParameterError("value", "expected a non-empty scalar, vector or matrix");
   checks::finite("value", value_);
   const int r = static_cast<int>(value_.rows()), c = static_cast<int>(value_.cols());
-  declare_output("out", engine::Shape::matrix(r, c), &Constant::calc_y, engine::kNoFeedthrough);
+  declare_output("out", engine::Shape::matrix(r, c), &Constant::calc_y, engine::kNoFeedthrough,
+                 "-", "the constant", "shape of value");
   set_sample_time(engine::SampleTime::constant());
 }
 

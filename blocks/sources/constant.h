@@ -3,16 +3,13 @@
 ///
 ///   y = value
 ///
-///   port  dir  size                 unit  symbol
-///   out   out  shape of `value`     –     y
-///
 /// Stateless, no inputs, constant sample time (computed once before the run).
 
 #include <string>
 
 #include <Eigen/Core>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 

@@ -4,23 +4,20 @@
 ///   y(t) = initial                              for t < start_time
 ///          initial + slope (t − start_time)     for t >= start_time
 ///
-///   port  dir  size  unit  symbol
-///   out   out  1     –     y
-///
 /// Memory "started" (0/1, initially 0) selects the branch; it changes only at major steps
 /// (at t0 from t >= start_time, later when the zero crossing g = t − start_time fires), so the
 /// kink at start_time is never inside a solver step. No inputs, continuous sample time.
 
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 
 class Ramp final : public engine::Block {
  public:
   /// slope [1/s], start_time [s], initial: finite.
-  Ramp(std::string id, double slope = 1.0, double start_time = 0.0, double initial = 0.0);
+  Ramp(std::string id, double slope, double start_time, double initial);
 
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;

@@ -3,22 +3,19 @@
 ///
 ///   y = amplitude sin(frequency t + phase) + bias
 ///
-///   port  dir  size  unit  symbol
-///   out   out  1     –     y
-///
 /// Parameters: amplitude [–], frequency [rad/s], phase [rad], bias [–], all finite.
 /// Stateless, no inputs, continuous sample time.
 
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 
 class Sine final : public engine::Block {
  public:
-  Sine(std::string id, double amplitude = 1.0, double frequency = 1.0, double phase = 0.0,
-       double bias = 0.0);
+  Sine(std::string id, double amplitude, double frequency, double phase, double bias);
+
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

@@ -1,16 +1,34 @@
 #include "blocks/sources/step.h"
 
 #include "blocks/math/checks.h"
-#include "engine/eval.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kStepRegistration{
+    {.type = "Step",
+     .category = "sources",
+     .summary = "Step from `before` to `after` at t = time",
+     .params = {{"time", "double", "1", "s", "step time", "", "finite"},
+                {"before", "double", "0", "-", "output for t < time", "", "finite"},
+                {"after", "double", "1", "-", "output for t >= time", "", "finite"}},
+     .equation = "y = before for t < time; after for t >= time",
+     .reference = "",
+     .notes = "Memory 'stepped' switched at major steps only (at t0 from t >= time, then when "
+              "the zero crossing t - time fires): the jump is never inside a step."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Step>(id, p.get<double>("time"), p.get<double>("before"),
+                                    p.get<double>("after"));
+    }};
 
 Step::Step(std::string id, double time, double before, double after)
     : Block(std::move(id), "Step"),
       time_(checks::finite("time", time)),
       before_(checks::finite("before", before)),
       after_(checks::finite("after", after)) {
-  declare_output("out", engine::Shape::scalar(), &Step::calc_y, engine::kNoFeedthrough);
+  declare_output("out", engine::Shape::scalar(), &Step::calc_y, engine::kNoFeedthrough, "-", "y");
   stepped_ = declare_mode("stepped", engine::SizeRule::fixed(1), 0.0);
   at_time_ = declare_zero_crossing("t - time", engine::SizeRule::fixed(1));
 }

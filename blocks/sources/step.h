@@ -4,9 +4,6 @@
 ///   y(t) = before  for t < time
 ///          after   for t >= time
 ///
-///   port  dir  size  unit  symbol
-///   out   out  1     –     y
-///
 /// Memory "stepped" (0/1, initially 0) is the only thing the output reads. It changes only at
 /// major steps: at t0 it is set from t >= time; later when the zero crossing g = t − time
 /// fires (the solver locates t = time), so no solver step ever sees the jump inside it.
@@ -14,14 +11,14 @@
 
 #include <string>
 
-#include "engine/block.h"
+#include "engine/model/block.h"
 
 namespace blocks {
 
 class Step final : public engine::Block {
  public:
   /// time [s], before, after: finite.
-  Step(std::string id, double time = 1.0, double before = 0.0, double after = 1.0);
+  Step(std::string id, double time, double before, double after);
 
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;

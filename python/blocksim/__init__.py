@@ -227,7 +227,7 @@ class Result:
 
 
 class Metric:
-    """A scalar over a run's log, parsed once (engine/metrics.h: final, max, rms, integral, at,
+    """A scalar over a run's log, parsed once (engine/output/metrics.h: final, max, rms, integral, at,
     cross, settle, ...); MetricError, located, for a bad expression or an unknown column."""
 
     def __init__(self, text):

@@ -14,7 +14,7 @@
 #include <doctest/doctest.h>
 
 #include "blocks/arm/kinematics.h"
-#include "engine/registry.h"
+#include "engine/model/registry.h"
 #include "tests/support/block_harness.h"
 #include "tests/support/make_block.h"
 #include "tests/support/run_diagram.h"

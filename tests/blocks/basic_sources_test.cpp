@@ -16,8 +16,8 @@
 #include "blocks/sources/ramp.h"
 #include "blocks/sources/sine.h"
 #include "blocks/sources/step.h"
-#include "engine/attributes.h"
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/registry.h"
 #include "tests/support/block_harness.h"
 #include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
@@ -99,7 +99,7 @@ TEST_CASE("Step: default parameters time = 1, before = 0, after = 1") {
 }
 
 TEST_CASE("Step: non-finite parameters are rejected") {
-  CHECK_THROWS_WITH_AS(blocks::Step("st", kNaN), doctest::Contains("expected a finite number"),
+  CHECK_THROWS_WITH_AS(blocks::Step("st", kNaN, 0.0, 1.0), doctest::Contains("expected a finite number"),
                        engine::ParameterError);
   try {
     tests::make_block("Step", {{"after", "1/0"}});
@@ -131,7 +131,7 @@ TEST_CASE("Ramp: defaults slope 1, start 0, initial 0 give y = t") {
   h.settle();
   h.set_time(2.5);
   CHECK_NEAR(h.eval_scalar("out"), 2.5, tests::kRoundoff);
-  CHECK_THROWS_WITH_AS(blocks::Ramp("r", 1.0, std::numeric_limits<double>::infinity()),
+  CHECK_THROWS_WITH_AS(blocks::Ramp("r", 1.0, std::numeric_limits<double>::infinity(), 0.0),
                        doctest::Contains("expected a finite number"), engine::ParameterError);
 }
 
@@ -150,7 +150,7 @@ TEST_CASE("Sine: defaults amplitude 1, frequency 1 rad/s, phase 0, bias 0") {
   tests::BlockHarness h(*block);
   h.set_time(std::numbers::pi / 4);
   CHECK_NEAR(h.eval_scalar("out"), 1.0, tests::kRoundoff);
-  CHECK_THROWS_WITH_AS(blocks::Sine("s", kNaN), doctest::Contains("expected a finite number"),
+  CHECK_THROWS_WITH_AS(blocks::Sine("s", kNaN, 1.0, 0.0, 0.0), doctest::Contains("expected a finite number"),
                        engine::ParameterError);
 }
 

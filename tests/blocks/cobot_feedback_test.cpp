@@ -16,10 +16,10 @@
 #include <Eigen/Core>
 #include <doctest/doctest.h>
 
-#include "engine/attributes.h"
-#include "engine/errors.h"
-#include "engine/expression.h"
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/infra/errors.h"
+#include "engine/loading/expression.h"
+#include "engine/model/registry.h"
 #include "tests/support/block_harness.h"
 #include "tests/support/make_block.h"
 #include "tests/support/run_diagram.h"

@@ -13,16 +13,17 @@
 #include <doctest/doctest.h>
 
 #include "blocks/control/backward_difference.h"
+#include "engine/loading/create_block.h"
 #include "blocks/control/first_order.h"
 #include "blocks/control/pid.h"
 #include "blocks/control/wrap_angle.h"
 #include "blocks/register_all.h"
-#include "engine/attributes.h"
-#include "engine/compile.h"
-#include "engine/expression.h"
-#include "engine/registry.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/loading/attributes.h"
+#include "engine/compiling/compile.h"
+#include "engine/loading/expression.h"
+#include "engine/model/registry.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 #include "tests/support/block_harness.h"
 #include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
@@ -500,7 +501,7 @@ TEST_CASE("FirstOrder y0=\"input\": starts at its input during the first major s
     const engine::ExpressionScope scope;
     engine::Attributes a("f", "FirstOrder", {{"tau", "0.1"}, {"y0", "input"}, {"period", period}},
                          scope);
-    const auto b = r.create("FirstOrder", "f", a);
+    const auto b = engine::create_block(r, "FirstOrder", "f", a);
     tests::BlockHarness h(*b);
     h.set("in", 1.5).set_sample_hit(true);
     h.settle();

@@ -1,7 +1,7 @@
 // Two `blocksim run` processes with the same --out and --run-name at once, many times: each
 // writes its own temporary files, both exit 0, and the CSV and JSON in place always belong to
 // the same run — after both finished, and for a reader that reads them while the runs commit
-// (holding a shared flock on the directory, engine/output.h). The runs differ only in x(0) = b,
+// (holding a shared flock on the directory, engine/output/output.h). The runs differ only in x(0) = b,
 // which is the CSV's first value of x and is named in the JSON's command, so a CSV of one run
 // with the JSON of the other is seen; the JSON's csv_sha256 must be the CSV's.
 // Fixture: tests/data/sweep/riccati.xml (x' = a x^2, x(0) = b), 100001 rows a run.
@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/sha256.h"
+#include "engine/infra/sha256.h"
 #include "tests/support/run_diagram.h"
 #include "tests/support/shell.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli/json_read.h"
-#include "engine/output.h"
+#include "engine/output/output.h"
 
 namespace {
 

@@ -10,10 +10,11 @@
 #include <set>
 #include <string>
 
-#include "engine/attributes.h"
-#include "engine/datasheet.h"
-#include "engine/expression.h"
-#include "engine/registry.h"
+#include "engine/loading/attributes.h"
+#include "engine/loading/create_block.h"
+#include "engine/loading/datasheet.h"
+#include "engine/loading/expression.h"
+#include "engine/model/registry.h"
 #include "tests/support/run_diagram.h"
 
 
@@ -42,7 +43,7 @@ TEST_CASE("every registered block has a complete datasheet matching its ports") 
     const engine::ExpressionScope scope;
     engine::Attributes attrs("b", type, raw, scope);
     std::unique_ptr<engine::Block> block;
-    REQUIRE_NOTHROW(block = reg.create(type, "b", attrs));
+    REQUIRE_NOTHROW(block = engine::create_block(reg, type, "b", attrs));
     for (const engine::PortDoc& p : doc.ports) CHECK((p.dir == "in" || p.dir == "out"));
     // The printed table is generated from the declared ports; each needs a description, from
     // its declaration or from the doc.
@@ -54,7 +55,7 @@ TEST_CASE("every registered block has a complete datasheet matching its ports") 
 }
 
 TEST_CASE("documented port rows agree with the declared ports: sizes and units") {
-  // The datasheet's port table is generated from the declarations (engine/datasheet.h); the
+  // The datasheet's port table is generated from the declarations (engine/loading/datasheet.h); the
   // BlockDoc rows that remain must not contradict them: a plain-number documented size is the
   // declared one, and a documented unit is the declared unit (a declared "" or "-" means
   // dimensionless or unstated, then the doc's unit stands).

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "engine/errors.h"
-#include "engine/xml_loader.h"
+#include "engine/infra/errors.h"
+#include "engine/loading/xml_loader.h"
 #include "tests/support/run_diagram.h"
 
 namespace {

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/eval.h"
-#include "engine/expression.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/model/eval.h"
+#include "engine/loading/expression.h"
 #include "tests/support/make_block.h"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/expression.h"
+#include "engine/loading/expression.h"
 #include "tests/support/run_diagram.h"
 
 TEST_CASE("the expression constants _pi, pi, _e and e are the doubles closest to pi and e") {

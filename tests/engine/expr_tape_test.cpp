@@ -1,4 +1,4 @@
-// ExprTape (engine/expr_tape.h): muparser's bytecode run by our own loop must give muparser's
+// ExprTape (engine/model/expr_tape.h): muparser's bytecode run by our own loop must give muparser's
 // results to the last bit. Random expressions over three variables (operators, comparisons,
 // logic, "?:", powers muparser fuses and powers it does not, one- to five-argument and
 // variable-argument functions, comma-separated results) are evaluated by muparser itself and
@@ -19,7 +19,7 @@
 #include <doctest/doctest.h>
 
 #include "blocks/math/fcn.h"
-#include "engine/muparser_support.h"
+#include "engine/loading/muparser_support.h"
 #include "tests/support/run_diagram.h"
 
 namespace {
@@ -244,7 +244,7 @@ TEST_CASE("Fcn: an expression that is not a tape still runs, on its parser") {
 }
 
 TEST_CASE("rewrite_indexing equals the regex replacement it hand-scans, on random texts") {
-  // The oracle: the regex the scanner replaced (engine/muparser_support.cpp).
+  // The oracle: the regex the scanner replaced (engine/loading/muparser_support.cpp).
   const std::regex indexed(R"(\b([A-Za-z_]\w*)\[\s*(\d+)\s*\])");
   std::mt19937 rng(42);
   // Pieces that form names, indices, spaces and near misses ("3u[1]", "a [1]", "u[x]").

@@ -1,6 +1,6 @@
 // Tests of engine/expression: scalar expressions (muparser), bracket literals, formatting.
 
-#include "engine/expression.h"
+#include "engine/loading/expression.h"
 
 #include <cmath>
 #include <limits>

@@ -1,7 +1,7 @@
-// engine/huge_pages.h: HugeHeap places the small objects allocated in its scope in memory
+// engine/infra/huge_pages.h: HugeHeap places the small objects allocated in its scope in memory
 // advised MADV_HUGEPAGE, does nothing for small estimates, and gives the rest back at the end.
 
-#include "engine/huge_pages.h"
+#include "engine/infra/huge_pages.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,8 +1,8 @@
-// engine::jacobian_pattern (engine/jacobian_pattern.h) on random diagrams of Integrators,
+// engine::jacobian_pattern (engine/compiling/jacobian_pattern.h) on random diagrams of Integrators,
 // Gains and Sums: the structural pattern holds every numeric non-zero of df/dx, and CVODE runs
 // with klu and band equal the dense run within the solver tolerance.
 
-#include "engine/jacobian_pattern.h"
+#include "engine/compiling/jacobian_pattern.h"
 
 #include <cmath>
 #include <random>
@@ -15,8 +15,8 @@
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
 #include "blocks/sources/sine.h"
-#include "engine/compile.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/running/simulation.h"
 
 namespace {
 

@@ -13,14 +13,15 @@
 #include <doctest/doctest.h>
 
 #include "blocks/math/gain.h"
+#include "engine/infra/suggest.h"
 #include "blocks/register_all.h"
 #include "blocks/sources/constant.h"
-#include "engine/compile.h"
-#include "engine/errors.h"
-#include "engine/expression.h"
-#include "engine/registry.h"
-#include "engine/text.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/infra/errors.h"
+#include "engine/loading/expression.h"
+#include "engine/model/registry.h"
+#include "engine/infra/text.h"
+#include "engine/loading/xml_loader.h"
 #include <sys/stat.h>
 #include <unistd.h>
 

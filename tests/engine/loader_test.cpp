@@ -8,11 +8,13 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/attributes.h"
-#include "engine/diagram.h"
-#include "engine/errors.h"
-#include "engine/registry.h"
-#include "engine/xml_loader.h"
+#include "engine/loading/attributes.h"
+#include "engine/loading/create_block.h"
+#include "engine/infra/suggest.h"
+#include "engine/model/diagram.h"
+#include "engine/infra/errors.h"
+#include "engine/model/registry.h"
+#include "engine/loading/xml_loader.h"
 
 #ifndef BLOCKSIM_TEST_DATA_DIR
 #define BLOCKSIM_TEST_DATA_DIR "tests/data"
@@ -611,7 +613,7 @@ TEST_CASE("Registry: types, suggestions, create, format_doc") {
 
   engine::ExpressionScope scope;
   engine::Attributes attrs("x", "Nope", {}, scope);
-  CHECK_THROWS_AS(r.create("Nope", "x", attrs), std::out_of_range);
+  CHECK_THROWS_AS(engine::create_block(r, "Nope", "x", attrs), std::out_of_range);
 
   engine::BlockDoc doc{.type = "Integrator",
                        .category = "continuous",

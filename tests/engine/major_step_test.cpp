@@ -9,8 +9,8 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/compile.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/running/simulation.h"
 #include "tests/support/run_diagram.h"
 
 namespace {

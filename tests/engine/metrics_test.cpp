@@ -1,4 +1,4 @@
-// Run metrics (engine/metrics.h) over a synthetic log whose every value is known in closed
+// Run metrics (engine/output/metrics.h) over a synthetic log whose every value is known in closed
 // form: t = 0..1 step 0.25, x = t^2, y = 1 - 2t, "R[1][2]" = 3, e a decaying alternating error.
 // Values computed by hand in the comments; tolerance kRoundoff (a few floating-point
 // operations on short decimals).
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/metrics.h"
+#include "engine/output/metrics.h"
 #include "tests/support/tolerances.h"
 
 namespace {

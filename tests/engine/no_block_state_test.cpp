@@ -1,5 +1,5 @@
 // A compiled model is shared by many simulations at once, so no block keeps run state in itself:
-// no `mutable` member, no `thread_local`, no static variable that is not const (engine/block.h).
+// no `mutable` member, no `thread_local`, no static variable that is not const (engine/model/block.h).
 // This guard reads the block sources (blocks/) with comments and string literals removed.
 
 #include <doctest/doctest.h>

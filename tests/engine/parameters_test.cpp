@@ -1,7 +1,7 @@
-// Parameters by dotted path (engine/parameters.h), the re-initialisation fast path
-// (engine/reinit.h), SHA-256 (engine/sha256.h) and state logging.
+// Parameters by dotted path (engine/loading/parameters.h), the re-initialisation fast path
+// (engine/compiling/reinit.h), SHA-256 (engine/infra/sha256.h) and state logging.
 
-#include "engine/parameters.h"
+#include "engine/loading/parameters.h"
 
 #include <cstdint>
 #include <memory>
@@ -10,12 +10,12 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/compile.h"
-#include "engine/errors.h"
-#include "engine/reinit.h"
-#include "engine/sha256.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/infra/errors.h"
+#include "engine/compiling/reinit.h"
+#include "engine/infra/sha256.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 #include "tests/support/run_diagram.h"
 
 using engine::DiagramError;

@@ -10,7 +10,7 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/simulation.h"
+#include "engine/running/simulation.h"
 #include "tests/support/run_diagram.h"
 
 namespace {

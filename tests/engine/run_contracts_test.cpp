@@ -13,10 +13,10 @@
 #include <sstream>
 #include <type_traits>
 
-#include "engine/compile.h"
-#include "engine/eval.h"
-#include "engine/output.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/eval.h"
+#include "engine/output/output.h"
+#include "engine/running/simulation.h"
 #include "solvers/solver.h"
 #include "tests/support/run_diagram.h"
 

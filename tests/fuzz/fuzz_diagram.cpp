@@ -29,11 +29,11 @@
 #include <string>
 
 #include "blocks/register_all.h"
-#include "engine/compile.h"
-#include "engine/errors.h"
-#include "engine/output.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/compiling/compile.h"
+#include "engine/infra/errors.h"
+#include "engine/output/output.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "engine/metrics.h"
+#include "engine/output/metrics.h"
 
 namespace {
 

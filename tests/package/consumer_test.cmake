@@ -8,7 +8,7 @@ function(run what)
   set(last_out "${out}" PARENT_SCOPE)
 endfunction()
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
-foreach(f include/blocksim/blocksim/blocksim.h include/blocksim/engine/diagram.h
+foreach(f include/blocksim/blocksim/blocksim.h include/blocksim/engine/model/diagram.h
           lib/cmake/blocksim/blocksimConfig.cmake lib/cmake/blocksim/blocksimTargets.cmake)
   if(NOT EXISTS ${WORK_DIR}/prefix/${f})
     message(FATAL_ERROR "the install tree lacks ${f}")

@@ -13,8 +13,8 @@
 
 #include "blocks/register_all.h"
 #include "blocksim/blocksim.h"
-#include "engine/parameters.h"
-#include "engine/xml_loader.h"
+#include "engine/loading/parameters.h"
+#include "engine/loading/xml_loader.h"
 
 namespace {
 

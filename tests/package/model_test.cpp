@@ -4,7 +4,7 @@
 #include <doctest/doctest.h>
 
 #include "blocksim/blocksim.h"
-#include "engine/errors.h"
+#include "engine/infra/errors.h"
 
 namespace {
 const std::string kLine = std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/cobot/exp_5_3_line_free_resize.xml";

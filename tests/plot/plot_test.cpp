@@ -13,12 +13,12 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/diagram.h"
-#include "engine/errors.h"
-#include "engine/output.h"
-#include "engine/registry.h"
-#include "engine/simulation.h"
-#include "engine/xml_loader.h"
+#include "engine/model/diagram.h"
+#include "engine/infra/errors.h"
+#include "engine/output/output.h"
+#include "engine/model/registry.h"
+#include "engine/running/simulation.h"
+#include "engine/loading/xml_loader.h"
 #include "plot/figure.h"
 #include "plot/gnuplot.h"
 #include "plot/overlay.h"

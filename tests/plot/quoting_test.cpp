@@ -1,4 +1,4 @@
-// Tests of engine/quoting.h, the one quoting of user text written into gnuplot scripts and DOT
+// Tests of engine/infra/quoting.h, the one quoting of user text written into gnuplot scripts and DOT
 // files: the exact literals, and what gnuplot and Graphviz read back from them (both programs
 // are declared dependencies of plot/ and draw).
 
@@ -12,8 +12,8 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/output.h"
-#include "engine/quoting.h"
+#include "engine/output/output.h"
+#include "engine/infra/quoting.h"
 #include "plot/gnuplot.h"
 #include "plot/overlay.h"
 #include "tests/support/shell.h"

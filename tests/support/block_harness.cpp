@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "engine/layout.h"
-#include "engine/workspace.h"
+#include "engine/compiling/layout.h"
+#include "engine/running/workspace.h"
 
 namespace tests {
 

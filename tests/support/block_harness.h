@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/block.h"
-#include "engine/eval.h"
+#include "engine/model/block.h"
+#include "engine/model/eval.h"
 
 namespace tests {
 

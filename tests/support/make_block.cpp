@@ -1,4 +1,5 @@
 #include "tests/support/make_block.h"
+#include "engine/loading/create_block.h"
 
 #include "tests/support/run_diagram.h"
 
@@ -8,7 +9,7 @@ std::unique_ptr<engine::Block> make_block(const std::string& type, engine::Attri
                                           const engine::ExpressionScope& scope,
                                           const std::string& id) {
   engine::Attributes attrs(id, type, std::move(raw), scope);
-  auto block = registry().create(type, id, attrs);
+  auto block = engine::create_block(registry(), type, id, attrs);
   attrs.finish();
   return block;
 }

@@ -7,9 +7,9 @@
 #include <memory>
 #include <string>
 
-#include "engine/attributes.h"
-#include "engine/block.h"
-#include "engine/expression.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/block.h"
+#include "engine/loading/expression.h"
 
 namespace tests {
 

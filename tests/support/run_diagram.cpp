@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "blocks/register_all.h"
-#include "engine/xml_loader.h"
+#include "engine/loading/xml_loader.h"
 
 namespace tests {
 

@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
-#include "engine/compile.h"
-#include "engine/diagram.h"
-#include "engine/registry.h"
-#include "engine/simulation.h"
+#include "engine/compiling/compile.h"
+#include "engine/model/diagram.h"
+#include "engine/model/registry.h"
+#include "engine/running/simulation.h"
 
 namespace tests {
 

@@ -1,0 +1,72 @@
+#pragma once
+/// Load a diagram from XML (format: README "XML diagram format").
+///
+///   <diagram name="..." t_end="20" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.01">
+///     <param name="mu" value="1"/>
+///     <block id="x1" type="Integrator" x0="2"/>
+///     <subsystem id="k1" file="fig_5_4_steering_rate.xml" alpha="-pi/6"/>
+///     <subsystem id="inner"> <inport name="u"/> ... <outport name="y" from="g.out"/> </subsystem>
+///     <connect from="x2.out" to="x1.in"/>
+///     <log signal="x1.out" name="x"/>
+///   </diagram>
+///
+/// Parameters: `<param>` values are expressions over earlier parameters. A file subsystem sees
+/// only its own parameters (its attributes override them, evaluated in the including scope); an
+/// inline subsystem also sees the enclosing scope. `--set` overrides parameters and block
+/// attributes by their dotted path in the flattened diagram ("mu", "loop.G3", "loop.plant.q0";
+/// engine/loading/parameters.h says what each means); the table of every settable path is left on the
+/// top Diagram (Diagram::parameters).
+/// Every problem throws DiagramError with file:line[:column], block id/type and a hint.
+///
+/// Limits and include policy (README "Limits and include policy"):
+/// - subsystems (inline or file) nest at most kMaxNesting levels below the top diagram;
+/// - a diagram file is a regular file of at most kMaxFileBytes (no directory, device, FIFO);
+/// - `<subsystem file=...>` is found relative to the including file, else in the include
+///   directories in order; after canonicalisation (symlinks, `..`) it must lie inside the top
+///   diagram's directory tree or an include directory: LoadOptions::include_paths (the CLI's
+///   `--include-path DIR`), then the colon-separated `BLOCKSIM_PATH` environment variable.
+
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/model/diagram.h"
+#include "engine/model/registry.h"
+
+namespace engine {
+
+/// Deepest nesting of subsystems below the top diagram ("subsystems nested deeper than 256").
+inline constexpr int kMaxNesting = 256;
+/// Largest diagram file read (64 MiB); a larger file is refused before it is read.
+inline constexpr long long kMaxFileBytes = 64ll * 1024 * 1024;
+
+struct LoadOptions {
+  /// Overrides by path (`--set path=value`, engine/loading/parameters.h); an unknown path is an error
+  /// with the closest paths as suggestions.
+  std::vector<std::pair<std::string, std::string>> overrides;
+  /// Element tags the engine does not use but keeps verbatim in Diagram::extras: set {"figure"}
+  /// to load experiment files (their <figure> declarations, plot/figure.h). Any other unknown
+  /// element is an error. blocksim::Model (engine/model.h) keeps figures by default.
+  std::set<std::string> extra_tags;
+  /// Directories `<subsystem file=...>` may read besides the top diagram's directory tree
+  /// (searched, in order, for a relative file not found beside the including file). Each must
+  /// be an existing directory.
+  std::vector<std::string> include_paths;
+  /// Also allow (and search) the directories of the `BLOCKSIM_PATH` environment variable
+  /// (colon-separated; empty and non-existent entries are skipped), after include_paths.
+  bool use_blocksim_path = true;
+};
+
+/// Load `path` and every subsystem file it includes (relative to the including file).
+std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
+                                      const LoadOptions& options = {});
+
+/// Load from text; `path` names it in messages and anchors relative subsystem files: the
+/// include root is the directory of `path` (the current directory when `path` has none).
+std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,
+                                           const Registry& registry,
+                                           const LoadOptions& options = {});
+
+}  // namespace engine

@@ -1,0 +1,99 @@
+#pragma once
+/// Block registry: XML type names -> factories and documentation.
+///
+/// Each block library has a register function (blocks/<category>/register.cpp) that adds its
+/// types with a BlockDoc, the block's datasheet. `blocksim blocks [TYPE]` prints the docs.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/model/block.h"
+
+namespace engine {
+
+class Attributes;
+
+struct PortDoc {
+  std::string name;
+  std::string dir;          ///< "in" or "out"
+  std::string size;         ///< "1", "3", "2x3", "n", "inherited", ...
+  std::string unit;         ///< SI unit or "-"
+  std::string description;
+};
+
+struct ParamDoc {
+  std::string name;
+  std::string type;           ///< "double", "int", "vector", "matrix", "string", "bool", "expr"
+  std::string default_value;  ///< "" when required
+  std::string unit;
+  std::string description;
+  std::string example;        ///< a valid value used by the documentation self-test when required
+  /// Allowed values, as the block's constructor enforces them: "finite", "> 0", ">= 0",
+  /// "[lo, hi]", "(lo, hi)", "[lo, hi)", "(lo, hi]" (the datasheet self-test gives a value just
+  /// outside and expects the block to refuse it), or free text the test does not read; "" any.
+  std::string range = "";
+};
+
+struct BlockDoc {
+  std::string type;       ///< XML type name == C++ class name
+  std::string category;   ///< sources, math, continuous, discrete, nonlinear, control, cobot, arm
+  std::string summary;    ///< one line
+  std::vector<PortDoc> ports;
+  std::vector<ParamDoc> params;
+  std::string equation;   ///< what it computes, plain text
+  std::string reference;  ///< equation numbers (dissertation / SPEC), "" for generic blocks
+  std::string notes;      ///< states, feedthrough, sample time, events
+};
+
+/// The factory of a block type: builds the block from its XML attributes. It reads each
+/// parameter with `p.get<T>(name)` (the documented default when the attribute is absent) or
+/// `p.require<T>(name)`; reading a parameter the type's BlockDoc does not list is a programming
+/// error (ENGINE_DEMAND), so a parameter is documented wherever it is read.
+using BlockFactory = std::function<std::unique_ptr<Block>(const std::string& id, Attributes&)>;
+
+class Registry {
+ public:
+  struct Entry {
+    BlockDoc doc;
+    BlockFactory factory;
+  };
+
+  /// Register a type; a duplicate type name is a programming error (ENGINE_DEMAND).
+  void add(BlockDoc doc, BlockFactory factory);
+  const Entry* find(const std::string& type) const;
+  std::vector<std::string> types() const;
+  /// Registered types closest to `type` (edit distance), best first, for "did you mean".
+  std::vector<std::string> suggestions(const std::string& type, int max = 3) const;
+
+ private:
+  std::map<std::string, Entry> entries_;
+};
+
+/// A block type: its documentation and its factory, declared once, beside the block.
+struct BlockType {
+  BlockDoc doc;
+  BlockFactory factory;
+};
+
+/// Adds a block type to the built-in library at static initialisation. Each block's .cpp
+/// defines one per type it provides, at namespace scope, named after the type:
+///
+///   const engine::BlockRegistration kStepRegistration{{.type = "Step", ...}, factory};
+///
+/// blocks::register_all() copies the built-in types into a Registry. The list is complete once
+/// main() runs and is never written again.
+class BlockRegistration {
+ public:
+  BlockRegistration(BlockDoc doc, BlockFactory factory);
+};
+
+/// The built-in block types registered so far, in registration order.
+const std::vector<BlockType>& builtin_block_types();
+
+/// Print one block's documentation (the `blocksim blocks TYPE` format).
+std::string format_doc(const BlockDoc& doc);
+
+}  // namespace engine
