@@ -10,5 +10,7 @@ target_compile_features(blocksim_block_library PUBLIC cxx_std_20)
 target_link_libraries(blocksim_block_library PUBLIC blocksim_engine
   PRIVATE muparser::muparser blocksim_warnings)
 add_library(blocksim_blocks INTERFACE)
+# (An exported LINK_LIBRARY does not get the package namespace by itself: say it for the install.)
 target_link_libraries(blocksim_blocks INTERFACE
-  "$<LINK_LIBRARY:WHOLE_ARCHIVE,blocksim_block_library>")
+  "$<BUILD_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,blocksim_block_library>>"
+  "$<INSTALL_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,blocksim::blocksim_block_library>>")

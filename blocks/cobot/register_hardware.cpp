@@ -9,6 +9,7 @@
 #include "blocks/cobot/plant.h"
 #include "blocks/cobot/sensors.h"
 #include "blocks/cobot/steering_motor.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/registry.h"
 
 namespace blocks {

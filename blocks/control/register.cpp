@@ -10,6 +10,7 @@
 #include "blocks/control/first_order.h"
 #include "blocks/control/pid.h"
 #include "blocks/control/wrap_angle.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/registry.h"
 
 namespace blocks {

@@ -138,8 +138,11 @@ Eigen::VectorXd Attributes::require<Eigen::VectorXd>(const std::string& name) {
 const std::string* Attributes::documented_default(const std::string& name) const {
   ENGINE_DEMAND(documented_ != nullptr);  // get<T>(name) without a default needs the BlockDoc
   for (const ParamDoc& p : *documented_)
-    if (p.name == name)
+    if (p.name == name) {
+      // "(...)" says what absence means and is no value: such a parameter is read with has().
+      ENGINE_DEMAND(p.default_value.empty() || p.default_value.front() != '(');
       return p.default_value.empty() ? nullptr : &p.default_value;
+    }
   ENGINE_DEMAND(!"the block type reads a parameter its BlockDoc does not document");
   return nullptr;
 }

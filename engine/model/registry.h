@@ -27,7 +27,11 @@ struct PortDoc {
 struct ParamDoc {
   std::string name;
   std::string type;           ///< "double", "int", "vector", "matrix", "string", "bool", "expr"
-  std::string default_value;  ///< "" when required
+  /// The default as attribute text ("1", "[0 0 0]", "true"): what the factory applies when the
+  /// attribute is absent (Attributes::get<T>(name)). "" when required. "(...)" when absence has
+  /// a meaning that no value states ("(equal split)", "(unbounded)"): the factory then reads the
+  /// parameter with has(), and the parentheses say what absence means.
+  std::string default_value;
   std::string unit;
   std::string description;
   std::string example;        ///< a valid value used by the documentation self-test when required

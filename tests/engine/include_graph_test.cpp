@@ -47,7 +47,7 @@ struct Include {
 
 // The quoted includes of `text`, in order.
 std::vector<Include> quoted_includes(const std::string& text) {
-  static const std::regex kInclude(R"(^\s*#\s*include\s*"([^"]+)")");
+  static const std::regex kInclude(R"re(^\s*#\s*include\s*"([^"]+)")re");
   std::vector<Include> out;
   std::istringstream in(text);
   std::string line;

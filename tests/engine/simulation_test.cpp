@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "engine/loading/expression.h"
 #include "tests/support/run_diagram.h"
 #include "tests/support/tolerances.h"
 
