@@ -60,3 +60,6 @@ endif()
 if(TARGET _blocksim)
   add_subdirectory(python)  # pytest over python/tests
 endif()
+# The example block of docs/adding-a-block.md, linked as a library block would be.
+blocksim_test(example_block_tests ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp
+  ${PROJECT_SOURCE_DIR}/examples/blocks/*.cpp)
