@@ -4,7 +4,7 @@ namespace blocks {
 
 void register_all(engine::Registry& r) {
   // Every block type declared beside its block (engine::BlockRegistration).
-  for (const engine::BlockType& t : engine::builtin_block_types()) r.add(t.doc, t.factory);
+  for (const engine::BlockType& t : engine::builtin_block_types()) r.add(t);
 
   // Basic library (Simulink-style generic blocks).
   register_math(r);

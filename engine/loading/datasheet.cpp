@@ -1,4 +1,6 @@
 #include "engine/loading/datasheet.h"
+
+#include <map>
 #include "engine/loading/create_block.h"
 
 #include "engine/loading/attributes.h"
@@ -76,6 +78,26 @@ std::vector<PortDoc> declared_port_rows(const BlockDoc& doc, const Block& block)
     if (!declared) rows.push_back(p);
   }
   return rows;
+}
+
+std::string block_table_markdown(const Registry& reg) {
+  auto cell = [](const std::string& s) {
+    std::string out;
+    for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out.empty() ? std::string("-") : out;
+  };
+  std::map<std::string, std::vector<std::string>> by_category;
+  for (const std::string& t : reg.types()) by_category[reg.find(t)->doc.category].push_back(t);
+  std::string s;
+  for (const auto& [category, types] : by_category) {
+    s += "\n## " + category + "\n\n| type | what it does | reference | declared in |\n|---|---|---|---|\n";
+    for (const std::string& t : types) {
+      const Registry::Entry* e = reg.find(t);
+      s += "| `" + t + "` | " + cell(e->doc.summary) + " | " + cell(e->doc.reference) + " | " +
+           (e->declared_in.empty() ? "-" : "`" + e->declared_in + "`") + " |\n";
+    }
+  }
+  return s;
 }
 
 std::string format_datasheet(const Registry& reg, const std::string& type) {

@@ -31,6 +31,10 @@ std::unique_ptr<Block> example_block(const Registry& reg, const std::string& typ
 /// Port rows of `doc` generated from `block`'s declarations (see the file comment).
 std::vector<PortDoc> declared_port_rows(const BlockDoc& doc, const Block& block);
 
+/// The block table of docs/blocks.md: per category (alphabetical), one Markdown table row per
+/// type with its summary, reference and the file its declaration lives in ('|' escaped).
+std::string block_table_markdown(const Registry& reg);
+
 /// The datasheet of `type` with generated port rows (format_doc's layout).
 std::string format_datasheet(const Registry& reg, const std::string& type);
 

@@ -73,13 +73,30 @@ std::vector<BlockType>& builtin_list() {
 
 }  // namespace
 
-BlockRegistration::BlockRegistration(BlockDoc doc, BlockFactory factory) {
+namespace {
+
+// `file` from the source tree's root: from the last "/blocks/" or "/examples/" on.
+std::string declaration_file(std::string file) {
+  for (const char* top : {"/blocks/", "/examples/"})
+    if (const auto at = file.rfind(top); at != std::string::npos) return file.substr(at + 1);
+  return file;
+}
+
+}  // namespace
+
+BlockRegistration::BlockRegistration(BlockDoc doc, BlockFactory factory,
+                                     std::source_location where) {
   ENGINE_DEMAND(!doc.type.empty());
   ENGINE_DEMAND(factory != nullptr);
-  builtin_list().push_back({std::move(doc), std::move(factory)});
+  builtin_list().push_back({std::move(doc), std::move(factory), declaration_file(where.file_name())});
 }
 
 const std::vector<BlockType>& builtin_block_types() { return builtin_list(); }
+
+void Registry::add(const BlockType& type) {
+  add(type.doc, type.factory);
+  entries_.at(type.doc.type).declared_in = type.declared_in;
+}
 
 const Registry::Entry* Registry::find(const std::string& type) const {
   auto it = entries_.find(type);

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <source_location>
 #include <string>
 #include <vector>
 
@@ -58,15 +59,24 @@ struct BlockDoc {
 /// error (ENGINE_DEMAND), so a parameter is documented wherever it is read.
 using BlockFactory = std::function<std::unique_ptr<Block>(const std::string& id, Attributes&)>;
 
+/// A block type: its documentation and its factory, declared once, beside the block.
+struct BlockType {
+  BlockDoc doc;
+  BlockFactory factory;
+  std::string declared_in;  ///< the source file of the declaration, from the source tree's root
+};
+
 class Registry {
  public:
   struct Entry {
     BlockDoc doc;
     BlockFactory factory;
+    std::string declared_in;  ///< BlockType::declared_in ("" when added by hand)
   };
 
   /// Register a type; a duplicate type name is a programming error (ENGINE_DEMAND).
   void add(BlockDoc doc, BlockFactory factory);
+  void add(const BlockType& type);
   const Entry* find(const std::string& type) const;
   std::vector<std::string> types() const;
   /// Registered types closest to `type` (edit distance), best first, for "did you mean".
@@ -74,12 +84,6 @@ class Registry {
 
  private:
   std::map<std::string, Entry> entries_;
-};
-
-/// A block type: its documentation and its factory, declared once, beside the block.
-struct BlockType {
-  BlockDoc doc;
-  BlockFactory factory;
 };
 
 /// Adds a block type to the built-in library at static initialisation. Each block's .cpp
@@ -91,7 +95,8 @@ struct BlockType {
 /// main() runs and is never written again.
 class BlockRegistration {
  public:
-  BlockRegistration(BlockDoc doc, BlockFactory factory);
+  BlockRegistration(BlockDoc doc, BlockFactory factory,
+                    std::source_location where = std::source_location::current());
 };
 
 /// The built-in block types registered so far, in registration order.

@@ -110,16 +110,14 @@ TEST_CASE("format_doc prints ports, parameters and the equation") {
   CHECK(text.find("dx/dt = u") != std::string::npos);
 }
 
-TEST_CASE("the README's block list names every registered block type") {
+TEST_CASE("the README points to the block table and the guide to writing a block") {
   std::ifstream f(std::string(BLOCKSIM_SOURCE_DIR) + "/README.md");
   REQUIRE(f.good());
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string readme = ss.str();
-  for (const std::string& type : tests::registry().types()) {
-    CAPTURE(type);
-    CHECK(readme.find("| `" + type + "` |") != std::string::npos);
-  }
+  CHECK(readme.find("(docs/blocks.md)") != std::string::npos);
+  CHECK(readme.find("(docs/adding-a-block.md)") != std::string::npos);
 }
 
 namespace {
