@@ -302,10 +302,14 @@ std::vector<OptionSpec> make_options() {
        .apply = [](Options& o, const Str&, const Str& v) { o.ylabel = v; }},
       // ---- report ---------------------------------------------------------------------------
       {.name = "--facts", .metavar = "FILE", .commands = {"report"},
-       .help = "a facts file to check (default: diagrams/cobot/facts_*.json and "
-               "diagrams/arm/facts_*.json, with every exp_*.xml beside them)",
+       .help = "a facts file to check (default: those of the report file's documents, with "
+               "every experiment of their folders)",
        .repeatable = true,
        .apply = [](Options& o, const Str&, const Str& v) { o.facts.push_back(v); }},
+      {.name = "--report-file", .metavar = "FILE", .commands = {"report"},
+       .help = "what the report covers: its title, documents, their facts files and experiments "
+               "(default: diagrams/report.json)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.report_file = v; }},
       {.name = "--jobs", .metavar = "N", .commands = {"report"},
        .help = "experiments run at a time (1..64, default 2)",
        .apply = [](Options& o, const Str& f, const Str& v) {

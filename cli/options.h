@@ -56,6 +56,7 @@ struct Options {
   int jobs = 1;                      ///< sweep --jobs N (0: hardware threads)
   std::optional<std::pair<int, int>> shard;  ///< sweep --shard K/N (1-based K)
   std::vector<std::string> facts;   ///< report --facts FILE (repeatable)
+  std::optional<std::string> report_file;  ///< report --report-file FILE: what it covers
   std::optional<int> report_jobs;   ///< report --jobs N: experiments run at a time
   std::vector<std::string> argv;
 };

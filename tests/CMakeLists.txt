@@ -44,7 +44,7 @@ target_compile_definitions(cli_tests PRIVATE BLOCKSIM_EXE="$<TARGET_FILE:blocksi
 add_dependencies(cli_tests blocksim)
 # tests/cli/options_table_test.cpp reads the option table itself (and parses with it).
 target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.cpp)
-target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/json_read.cpp)  # record_json_test.cpp
+target_link_libraries(cli_tests PRIVATE blocksim_report)  # record_json_test.cpp: the JSON reader
 if(TARGET blocksim_mat)  # tests/cli/lazy_load_test.cpp
   target_compile_definitions(cli_tests PRIVATE BLOCKSIM_MAT_PLUGIN="$<TARGET_FILE:blocksim_mat>")
 endif()

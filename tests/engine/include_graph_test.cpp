@@ -23,7 +23,8 @@ const std::vector<std::string>& floors() {
   static const std::vector<std::string> kFloors = {
       "solvers/",          "engine/infra/",  "engine/model/", "engine/loading/",
       "engine/compiling/", "engine/running/", "engine/output/", "blocks/",
-      "blocksim/",         "plot/",           "cli/",           "python/"};
+      "blocksim/",         "plot/",           "report/",        "cli/",
+      "python/"};
   return kFloors;
 }
 
@@ -114,7 +115,7 @@ std::string find_cycle(const std::map<std::string, std::vector<Include>>& graph)
 std::map<std::string, std::vector<Include>> library_graph() {
   const fs::path root = BLOCKSIM_SOURCE_DIR;
   std::map<std::string, std::vector<Include>> graph;
-  for (const std::string& top : {"solvers", "engine", "blocks", "blocksim", "plot", "cli", "python"})
+  for (const std::string& top : {"solvers", "engine", "blocks", "blocksim", "plot", "report", "cli", "python"})
     for (const auto& e : fs::recursive_directory_iterator(root / top)) {
       const std::string ext = e.path().extension().string();
       if (!e.is_regular_file() || (ext != ".h" && ext != ".cpp")) continue;

@@ -7,9 +7,9 @@ target_link_libraries(blocksim_fuzz PRIVATE blocksim_blocks blocksim_engine bloc
 target_compile_definitions(blocksim_fuzz PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(blocksim_fuzz PRIVATE -fsanitize=fuzzer)
 
-# The JSON reader (run records, facts files, shard records: cli/json_read.h) and the metric
+# The JSON reader (run records, facts files, shard records: report/json_read.h) and the metric
 # parser (engine/output/metrics.h) on their own, each with its dictionary (json.dict, metric.dict).
-add_executable(blocksim_fuzz_json fuzz_json.cpp ${PROJECT_SOURCE_DIR}/cli/json_read.cpp)
+add_executable(blocksim_fuzz_json fuzz_json.cpp ${PROJECT_SOURCE_DIR}/report/json_read.cpp)
 target_include_directories(blocksim_fuzz_json PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_fuzz_json PRIVATE blocksim_engine blocksim_warnings)
 target_link_options(blocksim_fuzz_json PRIVATE -fsanitize=fuzzer)

@@ -1,11 +1,11 @@
-#include "cli/json_read.h"
+#include "report/json_read.h"
 
 #include <algorithm>
 #include <cstdlib>
 
 #include "engine/infra/file_read.h"
 
-namespace cli {
+namespace report {
 
 const Json* Json::get(const std::string& key) const {
   for (const auto& [k, v] : object)
@@ -197,4 +197,4 @@ Json parse_json_file(const std::string& path, const std::string& what) {
   }
 }
 
-}  // namespace cli
+}  // namespace report

@@ -1,4 +1,4 @@
-#include "cli/facts.h"
+#include "report/facts.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -8,77 +8,19 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/json_read.h"
+#include "report/json_object.h"
+#include "report/json_read.h"
 #include "engine/infra/file_read.h"
 #include "engine/output/metrics.h"
 #include "engine/output/output.h"
 #include "engine/loading/xml_loader.h"
 
-namespace cli {
+namespace report {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Reads the members of one JSON object, each at most once, and rejects any member nobody read
-// (a misspelt key is an error, as in the XML loader).
-class Reader {
- public:
-  Reader(const Json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (j.kind != Json::Kind::kObject) fail("expected an object");
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(where_ + ": " + what);
-  }
-  const Json* get(const std::string& key) {
-    read_.push_back(key);
-    return j_.get(key);
-  }
-  std::string str(const std::string& key, bool required, const std::string& what = "") {
-    const Json* v = get(key);
-    if (!v) {
-      if (required) fail("missing \"" + key + "\"" + (what.empty() ? "" : " (" + what + ")"));
-      return "";
-    }
-    if (v->kind != Json::Kind::kString) fail("\"" + key + "\" must be a string");
-    return v->string;
-  }
-  std::optional<double> num(const std::string& key) {
-    const Json* v = get(key);
-    if (!v) return std::nullopt;
-    if (v->kind != Json::Kind::kNumber) fail("\"" + key + "\" must be a number");
-    return v->number;
-  }
-  std::vector<std::string> strings(const std::string& key) {
-    std::vector<std::string> out;
-    const Json* v = get(key);
-    if (!v) return out;
-    if (v->kind != Json::Kind::kArray) fail("\"" + key + "\" must be an array of strings");
-    for (const Json& e : v->array) {
-      if (e.kind != Json::Kind::kString) fail("\"" + key + "\" must be an array of strings");
-      out.push_back(e.string);
-    }
-    return out;
-  }
-  void finish() const {
-    for (const auto& m : j_.object) {
-      bool known = false;
-      for (const auto& k : read_) known = known || k == m.first;
-      if (!known) {
-        std::string list;
-        for (const auto& k : read_) list += (list.empty() ? "" : ", ") + k;
-        fail("unknown member \"" + m.first + "\" (known: " + list + ")");
-      }
-    }
-  }
-  const std::string& where() const { return where_; }
-
- private:
-  const Json& j_;
-  std::string where_;
-  std::vector<std::string> read_;
-};
-
-std::string resolve(const fs::path& dir, const std::string& rel, const Reader& r,
+std::string resolve(const fs::path& dir, const std::string& rel, const ObjectReader& r,
                     const std::string& key) {
   const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : dir / rel;
   if (!fs::is_regular_file(p))
@@ -88,7 +30,7 @@ std::string resolve(const fs::path& dir, const std::string& rel, const Reader& r
 
 Fact read_fact(const Json& j, const std::string& where, const FigureEntry& fig,
                const fs::path& dir) {
-  Reader r(j, where);
+  ObjectReader r(j, where);
   Fact f;
   f.where = where;
   f.statement = r.str("statement", true, "what SPEC states");
@@ -108,7 +50,7 @@ Fact read_fact(const Json& j, const std::string& where, const FigureEntry& fig,
     r.fail("\"compare\" must be \"near\", \"<=\" or \">=\", got \"" + f.compare + "\"");
   const Json* tol = r.get("tol");
   if (!tol) r.fail("missing \"tol\" ({\"abs\": ...} and/or {\"rel\": ...})");
-  Reader t(*tol, where + ".tol");
+  ObjectReader t(*tol, where + ".tol");
   const auto a = t.num("abs"), rel = t.num("rel");
   t.finish();
   if (!a && !rel) t.fail("give \"abs\" and/or \"rel\"");
@@ -136,7 +78,7 @@ Fact read_fact(const Json& j, const std::string& where, const FigureEntry& fig,
 FactsFile load_facts(const std::string& path) {
   const Json doc = parse_json_file(path, "facts file");  // its errors name the file
   const fs::path dir = fs::path(path).parent_path();
-  Reader top(doc, path);
+  ObjectReader top(doc, path);
   FactsFile out;
   out.path = path;
   out.chapter = top.str("chapter", true);
@@ -154,11 +96,11 @@ FactsFile load_facts(const std::string& path) {
   top.finish();
   for (std::size_t i = 0; i < figs->array.size(); ++i) {
     const std::string where0 = path + ": figures[" + std::to_string(i) + "]";
-    Reader r(figs->array[i], where0);
+    ObjectReader r(figs->array[i], where0);
     FigureEntry fig;
     fig.id = r.str("id", true);
     const std::string where = where0 + " (" + fig.id + ")";
-    Reader rf(figs->array[i], where);
+    ObjectReader rf(figs->array[i], where);
     fig.number = rf.str("number", true);
     fig.title = rf.str("title", true);
     rf.str("id", true);
@@ -182,7 +124,7 @@ FactsFile load_facts(const std::string& path) {
       fig.depth = static_cast<int>(*d);
     }
     if (const Json* s = rf.get("spec")) {
-      Reader rs(*s, where + ".spec");
+      ObjectReader rs(*s, where + ".spec");
       fig.spec_section = rs.str("section", true);
       fig.spec_text = rs.str("text", true);
       rs.finish();
@@ -281,4 +223,4 @@ std::string describe_tolerance(const Fact& f) {
   return "\u00b1" + t;
 }
 
-}  // namespace cli
+}  // namespace report

@@ -1,8 +1,9 @@
 #pragma once
-// The thesis facts of the conformance report (`blocksim report`, issue 12): one JSON file per
-// chapter (diagrams/cobot/facts_ch5.json, ..., diagrams/arm/facts_ch2.json), read by the report
-// and, through it, by the test suite (ctest `report.facts`), so that each check of a SPEC
-// number is written once, as data. Schema (README "Conformance report"):
+// The facts of the conformance report (`blocksim report`): one JSON file per chapter (the report
+// file diagrams/report.json names their folders: diagrams/cobot/facts_ch5.json, ...,
+// diagrams/arm/facts_ch2.json), read by the report and, through it, by the test suite (ctest
+// `report.facts`), so that each check of a SPEC number is written once, as data. Schema (README
+// "Conformance report"):
 //
 //   { "chapter": "5", "title": "...", "source": "SPEC.md ...",
 //     "errata": { "ER-11": "units of beta(s): ...", "P-1": "...", ... },   ids -> one line each
@@ -37,7 +38,7 @@
 
 #include "engine/running/simulation.h"
 
-namespace cli {
+namespace report {
 
 struct FactTolerance {
   double abs = 0.0;
@@ -102,4 +103,4 @@ engine::Log read_csv_log(const std::string& path);
 /// "±1e-3", "±1e-10 rel", "±(1e-12 + 1e-10 rel)", with "≤ v +" / "≥ v −" for bounds.
 std::string describe_tolerance(const Fact& f);
 
-}  // namespace cli
+}  // namespace report

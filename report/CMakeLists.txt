@@ -1,0 +1,12 @@
+# The conformance report (`blocksim report`): its model (model.h, read from diagrams/report.json),
+# the facts files (facts.h), the children that run and draw (jobs.h) and the page (report.h).
+add_library(blocksim_report
+  facts.cpp
+  html.cpp
+  jobs.cpp
+  json_read.cpp
+  model.cpp
+  report.cpp
+)
+target_include_directories(blocksim_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(blocksim_report PUBLIC blocksim_engine PRIVATE blocksim_warnings)
