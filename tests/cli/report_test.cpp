@@ -1,7 +1,9 @@
 // `blocksim report` end to end on small facts files written here (issue 12): a wrong fact and a
 // fact whose metric names no column show as failures, on the page and in the exit status; a
 // failed experiment fails its facts and is marked; a malformed facts file is an error naming
-// the element. The real facts files are checked by the ctest test report.facts.
+// the element; another report file (tests/data/report/) changes what the page covers, a
+// malformed one is an error naming the member. The real facts files are checked by the ctest
+// test report.facts.
 
 #include <doctest/doctest.h>
 #include <sys/wait.h>
@@ -181,5 +183,87 @@ TEST_CASE("report: --out must be new, empty or an earlier report (it replaces ru
   CHECK(blocksim(again).status == 0);
   CHECK(blocksim(again).status == 0);
   CHECK(fs::exists(dir / "report" / "index.html"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("report: another report file changes what the report covers and how the page names it") {
+  // tests/data/report/report_small.json: one document whose folder doc/ holds one facts file
+  // and two experiments, one of them named by no fact.
+  const fs::path dir = fresh_dir("report_file");
+  const std::string file = tests::source_path("tests/data/report/report_small.json");
+  const Result r = blocksim("report --report-file " + file + " --out " + (dir / "out").string());
+  INFO(r.out);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("report: 2 experiments, 1 diagram pictures") != std::string::npos);
+  CHECK(r.out.find("report: 1 facts, 1 passed, 0 failed; 2 experiments, 0 failed") != std::string::npos);
+  const std::string page = read(dir / "out" / "index.html");
+  CHECK(page.find("<title>small test report</title>") != std::string::npos);
+  CHECK(page.find("<h1>small test report</h1>\n<p class=\"meta\">The gain of <i>The Test "
+                  "Document</i> [Doc T] against REF. Generated ") != std::string::npos);
+  CHECK(page.find("<h3>test chapter one: a gain</h3>") != std::string::npos);
+  CHECK(page.find("<blockquote><b>REF 1.1:</b> y = 3 c with c = 2</blockquote>") != std::string::npos);
+  CHECK(page.find("<th>REF statement</th><th>REF value</th>") != std::string::npos);
+  CHECK(page.find("<p class=\"meta\">Figures of the test runs that no section shows.</p>") !=
+        std::string::npos);
+  // Both experiments of doc/ ran (exp_t_extra is named by no fact), nothing of the default one.
+  CHECK(count(page, "<tr class=\"experiment pass\">") == 2);
+  CHECK(page.find("doc/exp_t_extra.xml</code>") != std::string::npos);
+  CHECK(fs::exists(dir / "out" / "runs" / "exp_t_extra.csv"));
+  CHECK(page.find("Resizable") == std::string::npos);
+  CHECK(page.find("SPEC") == std::string::npos);
+  CHECK(page.find("diagrams/cobot") == std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("report: --facts without a report file: the built-in title and introduction") {
+  // Run where there is no diagrams/report.json: the page names no document.
+  const fs::path dir = fresh_dir("no_report_file");
+  const std::string exp = tests::source_path("diagrams/arm/exp_2_2_cuboid_transform.xml");
+  write(dir / "facts_t.json", facts_file(exp, kRight));
+  const auto r = tests::run_shell("cd " + dir.string() + " && " + BLOCKSIM_EXE +
+                                    " report --facts facts_t.json --out out");
+  INFO(r.out);
+  CHECK(r.status == 0);
+  const std::string page = read(dir / "out" / "index.html");
+  CHECK(page.find("<h1>blocksim conformance report</h1>\n<p class=\"meta\">The experiments of the "
+                  "facts files against the facts stated about each figure. Generated ") !=
+        std::string::npos);
+  CHECK(page.find("Doc A") == std::string::npos);
+  // Without --facts there is nothing to check: the message says what is missing.
+  const auto none = tests::run_shell("cd " + dir.string() + " && " + BLOCKSIM_EXE +
+                                       " report --out out2");
+  CHECK(none.status == 1);
+  CHECK(none.out.find("report: no report file diagrams/report.json") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out2"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("report: a malformed report file is an error naming the file and the member") {
+  const fs::path dir = fresh_dir("bad_report_file");
+  fs::create_directories(dir / "doc");
+  const std::string head = "{\"title\": \"t\", \"intro\": \"of {Doc X}\", \"other_figures\": \"o\", ";
+  write(dir / "r1.json", head + "\"documents\": [{\"id\": \"Doc T\", \"title\": \"T\", \"folder\": \"doc\"}]}");
+  Result r = blocksim("report --report-file " + (dir / "r1.json").string() + " --out " +
+                      (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find((dir / "r1.json").string() +
+                   ": \"intro\": {Doc X} names no document (documents: Doc T)") != std::string::npos);
+  write(dir / "r2.json", head + "\"documents\": [{\"id\": \"Doc X\", \"title\": \"T\", \"folder\": \"nodir\"}]}");
+  r = blocksim("report --report-file " + (dir / "r2.json").string() + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find((dir / "r2.json").string() + ": documents[0] (Doc X): \"folder\": no folder '" +
+                   (dir / "nodir").string() + "'") != std::string::npos);
+  write(dir / "r3.json", head + "\"documents\": [{\"id\": \"Doc X\", \"title\": \"T\", \"folder\": \"doc\","
+                                " \"italics\": true}]}");
+  r = blocksim("report --report-file " + (dir / "r3.json").string() + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("documents[0] (Doc X): unknown member \"italics\"") != std::string::npos);
+  // A document whose folder holds no facts file, and no --facts: nothing to check.
+  write(dir / "r4.json", head + "\"documents\": [{\"id\": \"Doc X\", \"title\": \"T\", \"folder\": \"doc\"}]}");
+  r = blocksim("report --report-file " + (dir / "r4.json").string() + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK(r.out.find("report: no facts files (" + (dir / "doc" / "facts_*.json").string()) !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out" / "index.html"));
   fs::remove_all(dir);
 }
