@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "report/json_object.h"
-#include "report/json_read.h"
 #include "engine/infra/file_read.h"
+#include "engine/loading/xml_loader.h"
 #include "engine/output/metrics.h"
 #include "engine/output/output.h"
-#include "engine/loading/xml_loader.h"
+#include "report/json_object.h"
+#include "report/json_read.h"
 
 namespace report {
 namespace {

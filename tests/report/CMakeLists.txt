@@ -1,6 +1,7 @@
-# The conformance report (issue 12). report.facts runs `blocksim report` on the real facts files
-# (diagrams/cobot/facts_ch*.json, diagrams/arm/facts_ch2.json): it fails when any fact fails or
-# any experiment fails, so every SPEC number there is checked here and nowhere else.
+# The conformance report. report.facts runs `blocksim report` on the real report file
+# (diagrams/report.json: the facts files diagrams/cobot/facts_ch*.json, diagrams/arm/facts_ch2.json
+# and every experiment beside them): it fails when any fact fails or any experiment fails, so
+# every SPEC number there is checked here and nowhere else.
 # report.chromium then renders the page it wrote in headless Chromium (chromium_check.sh).
 add_test(NAME report.facts
          COMMAND blocksim report --out ${CMAKE_BINARY_DIR}/report_test
