@@ -1,4 +1,5 @@
 #include "solvers/rk4_solver.h"
+#include "solvers/system_check.h"
 
 #include <algorithm>
 #include <charconv>
@@ -59,22 +60,7 @@ void FixedStepSolver::eval_roots(double t, const double* x, double* g) {
 }
 
 void FixedStepSolver::initialize(const OdeSystem& system, double t0, std::span<const double> x0) {
-  const std::string who = "solver '" + name() + "': ";
-  if (system.num_states < 0 || system.num_roots < 0) {
-    throw std::invalid_argument(who + "num_states and num_roots must be >= 0, got " +
-                                std::to_string(system.num_states) + " and " +
-                                std::to_string(system.num_roots));
-  }
-  if (!system.rhs)
-    throw std::invalid_argument(who + "OdeSystem::rhs is empty");
-  if (system.num_roots > 0 && !system.roots) {
-    throw std::invalid_argument(
-        who + "OdeSystem::roots is empty but num_roots = " + std::to_string(system.num_roots));
-  }
-  if (x0.size() != static_cast<std::size_t>(system.num_states)) {
-    throw std::invalid_argument(who + "x0 has size " + std::to_string(x0.size()) +
-                                ", expected num_states = " + std::to_string(system.num_states));
-  }
+  check_system(name(), system, x0, /*needs_a_state=*/false);
   system_ = &system;
   const auto n = static_cast<std::size_t>(system.num_states);
   const auto m = static_cast<std::size_t>(system.num_roots);

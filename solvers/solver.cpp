@@ -7,6 +7,7 @@
 
 #include "solvers/cvode_solver.h"
 #include "solvers/rk4_solver.h"
+#include "solvers/system_check.h"
 
 namespace solvers {
 
@@ -20,6 +21,30 @@ constexpr SolverInfo kSolvers[] = {
     {"euler", SolverInfo::Kind::kFixedStep, "forward Euler, fixed step"},
 };
 }  // namespace
+
+void check_system(const std::string& solver, const OdeSystem& system,
+                  std::span<const double> x0, bool needs_a_state) {
+  const std::string who = "solver '" + solver + "': ";
+  if (needs_a_state) {
+    if (system.num_states <= 0)
+      throw std::invalid_argument(who + "needs at least one state, got num_states = " +
+                                  std::to_string(system.num_states));
+    if (system.num_roots < 0)
+      throw std::invalid_argument(who + "num_roots must be >= 0, got " +
+                                  std::to_string(system.num_roots));
+  } else if (system.num_states < 0 || system.num_roots < 0) {
+    throw std::invalid_argument(who + "num_states and num_roots must be >= 0, got " +
+                                std::to_string(system.num_states) + " and " +
+                                std::to_string(system.num_roots));
+  }
+  if (!system.rhs) throw std::invalid_argument(who + "OdeSystem::rhs is empty");
+  if (system.num_roots > 0 && !system.roots)
+    throw std::invalid_argument(who + "OdeSystem::roots is empty but num_roots = " +
+                                std::to_string(system.num_roots));
+  if (x0.size() != static_cast<std::size_t>(system.num_states))
+    throw std::invalid_argument(who + "x0 has size " + std::to_string(x0.size()) +
+                                ", expected num_states = " + std::to_string(system.num_states));
+}
 
 std::span<const SolverInfo> solver_table() { return kSolvers; }
 

@@ -2,6 +2,7 @@
 // against closed-form solutions of x' = -x and x'' = -x.
 
 #include "solvers/solver.h"
+#include "solvers/system_check.h"
 
 #include <algorithm>
 #include <atomic>
@@ -657,6 +658,61 @@ TEST_CASE("initialize rejects a state vector of the wrong size") {
   CHECK_THROWS_AS(cvode->initialize(sys, 0.0, x0), std::invalid_argument);
   auto rk4 = solvers::make_solver(fixed_settings("rk4", 0.1));
   CHECK_THROWS_AS(rk4->initialize(sys, 0.0, x0), std::invalid_argument);
+}
+
+TEST_CASE("initialize: CVODE and the fixed-step solvers check the system with check_system") {
+  // One check for every solver (solvers/system_check.h): each initialize() gives the message
+  // check_system gives for the same system, so no solver keeps a copy of its own.
+  const double one[] = {1.0};
+  auto expect_same = [&](solvers::Solver& solver, const OdeSystem& sys,
+                         std::span<const double> x0, bool needs_a_state) {
+    std::string direct, via;
+    try {
+      solvers::check_system(solver.name(), sys, x0, needs_a_state);
+    } catch (const std::invalid_argument& e) {
+      direct = e.what();
+    }
+    try {
+      solver.initialize(sys, 0.0, x0);
+    } catch (const std::invalid_argument& e) {
+      via = e.what();
+    }
+    CHECK(!direct.empty());
+    CHECK(via == direct);
+  };
+  auto cvode = solvers::make_solver(cvode_settings("cvode-bdf", 1e-6, 1e-9));
+  auto rk4 = solvers::make_solver(fixed_settings("rk4", 0.1));
+  OdeSystem no_rhs = decay_system();
+  no_rhs.rhs = nullptr;
+  OdeSystem no_roots = decay_system(1);
+  no_roots.roots = nullptr;
+  OdeSystem negative = decay_system();
+  negative.num_roots = -1;
+  for (solvers::Solver* s : {cvode.get(), rk4.get()}) {
+    const bool needs = s == cvode.get();
+    expect_same(*s, no_rhs, one, needs);
+    expect_same(*s, no_roots, one, needs);
+    expect_same(*s, negative, one, needs);
+  }
+  OdeSystem none = decay_system();
+  none.num_states = 0;
+  expect_same(*cvode, none, {}, true);  // CVODE needs a state; RK4 takes a system without one
+  CHECK_NOTHROW(solvers::check_system("rk4", none, {}, false));
+  CHECK_THROWS_WITH_AS(solvers::check_system("cvode-bdf", none, {}, true),
+                       "solver 'cvode-bdf': needs at least one state, got num_states = 0",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(solvers::check_system("rk4", negative, one, false),
+                       "solver 'rk4': num_states and num_roots must be >= 0, got 1 and -1",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(solvers::check_system("rk4", no_rhs, one, false),
+                       "solver 'rk4': OdeSystem::rhs is empty", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(solvers::check_system("euler", no_roots, one, false),
+                       "solver 'euler': OdeSystem::roots is empty but num_roots = 1",
+                       std::invalid_argument);
+  const double two[] = {1.0, 2.0};
+  CHECK_THROWS_WITH_AS(solvers::check_system("cvode-adams", decay_system(), two, true),
+                       "solver 'cvode-adams': x0 has size 2, expected num_states = 1",
+                       std::invalid_argument);
 }
 
 TEST_CASE("CVODE stats are positive and cumulative across reinitialize") {
