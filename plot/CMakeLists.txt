@@ -2,6 +2,8 @@
 # (gnuplot.h). gnuplot itself is a run-time dependency (Debian: gnuplot-nox), found on PATH.
 add_library(blocksim_plot
   figure.cpp
+  figure_parse.cpp
+  figure_expr.cpp
   gnuplot.cpp
   overlay.cpp
 )
