@@ -24,7 +24,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli/mat_output.h"
+#include "engine/output/mat_output.h"
 #include "cli/draw.h"
 #include "cli/free_inputs.h"
 #include "cli/options.h"
@@ -102,7 +102,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   const std::string base = (std::filesystem::path(dir) / run_name).string();
   const std::string start_time = engine::utc_now_iso8601();
   if (o.format != "csv")  // refused before the run: the plugin is loaded here
-    if (const std::string why = cli::mat_unavailable(); !why.empty())
+    if (const std::string why = engine::mat_unavailable(); !why.empty())
       throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(l.compiled, settings);
@@ -159,7 +159,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     rec.emplace_back("overrides", ov);
     rec.emplace_back("json", json);
     try {
-      cli::write_mat(base + ".mat", *l.compiled, r.log, rec);
+      engine::write_mat(base + ".mat", *l.compiled, r.log, rec);
     } catch (const std::exception&) {  // the CSV and JSON are still written: nothing is lost
       mat_error = std::current_exception();
     }

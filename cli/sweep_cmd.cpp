@@ -16,7 +16,7 @@
 
 #include "blocksim/sweep.h"
 #include "cli/json_read.h"
-#include "cli/mat_output.h"
+#include "engine/output/mat_output.h"
 #include "engine/infra/file_read.h"
 #include "engine/output/output.h"
 #include "engine/output/run_record.h"
@@ -157,7 +157,7 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
     for (const auto& m : o.metrics) sweep.metrics.push_back(blocksim::parse_named_metric(m));
     grid.emplace(sweep.axes, sweep.zip);
     if (o.format != "csv")  // refused before any point runs: the plugin is loaded here
-      if (const std::string why = mat_unavailable(); !why.empty())
+      if (const std::string why = engine::mat_unavailable(); !why.empty())
         throw blocksim::SweepError("--format " + o.format + ": " + why);
     blocksim::Options mo;
     mo.logs = o.logs;
@@ -216,7 +216,7 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
                   {"diagram", r.model->compiled()->file}, {"name", r.model->compiled()->name},
                   {"run_name", r.name}, {"start_time", start_time},
                   {"completed", r.run->completed ? "true" : "false"}, {"json", json}};
-              write_mat((fs::path(dir) / (r.name + ".mat")).string(), *r.model->compiled(),
+              engine::write_mat((fs::path(dir) / (r.name + ".mat")).string(), *r.model->compiled(),
                         r.run->log, rec);
             }
           } catch (const std::exception& e) {

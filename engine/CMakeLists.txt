@@ -20,6 +20,7 @@ add_library(blocksim_engine
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp
   output/output.cpp
+  output/mat_output.cpp
   loading/parameters.cpp
   infra/sha256.cpp
   output/run_record.cpp
@@ -28,6 +29,8 @@ add_library(blocksim_engine
   infra/file_read.cpp
   infra/huge_pages.cpp
 )
+# The .mat writer plugin and its host side's settings (output/mat_plugin/CMakeLists.txt).
+add_subdirectory(output/mat_plugin)
 target_include_directories(blocksim_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)
 target_compile_features(blocksim_engine PUBLIC cxx_std_20)

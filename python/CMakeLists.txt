@@ -10,10 +10,9 @@ target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_en
   blocksim_warnings)
 set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
 if(TARGET blocksim_mat)
-  # to_mat loads the .mat plugin (cli/CMakeLists.txt) from the module's own directory: a copy
-  # of it goes next to _blocksim, in the build tree and when installed.
-  target_sources(_blocksim PRIVATE ${PROJECT_SOURCE_DIR}/cli/mat_output.cpp)
-  target_link_libraries(_blocksim PRIVATE blocksim_mat_host)
+  # to_mat (engine/output/mat_output.h) loads the .mat plugin (engine/output/mat_plugin/) from
+  # the module's own directory: a copy of it goes next to _blocksim, in the build tree and when
+  # installed.
   add_dependencies(_blocksim blocksim_mat)
   add_custom_command(TARGET _blocksim POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different
     $<TARGET_FILE:blocksim_mat> ${CMAKE_CURRENT_BINARY_DIR}/blocksim/)

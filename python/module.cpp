@@ -37,9 +37,7 @@
 #include "engine/output/run_record.h"
 #include "engine/infra/text.h"
 #include "engine/loading/xml_loader.h"
-#ifdef BLOCKSIM_HAVE_MATIO
-#include "cli/mat_output.h"
-#endif
+#include "engine/output/mat_output.h"
 
 namespace py = pybind11;
 
@@ -669,11 +667,7 @@ PYBIND11_MODULE(_blocksim, mod) {
   });
   mod.attr("__version__") = engine::blocksim_version();
   mod.attr("source_commit") = engine::blocksim_source_commit();
-#ifdef BLOCKSIM_HAVE_MATIO
-  mod.attr("has_mat") = true;
-#else
-  mod.attr("has_mat") = false;
-#endif
+  mod.attr("has_mat") = engine::mat_supported();
 
   py::class_<RunOutput, ResultPtr>(mod, "Result")
       .def_property_readonly("completed", [](const RunOutput& r) { return r.result.completed; })
@@ -704,11 +698,9 @@ PYBIND11_MODULE(_blocksim, mod) {
         engine::write_file_atomic(path, r.json);
       })
       .def("to_mat", [](const RunOutput& r, const std::string& path) {
-#ifdef BLOCKSIM_HAVE_MATIO
-        cli::write_mat(path, *r.compiled, r.result.log, r.record);
-#else
-        throw std::runtime_error(path + ": this blocksim was built without matio (Debian: libmatio-dev)");
-#endif
+        if (!engine::mat_supported())
+          throw std::runtime_error(path + ": this blocksim was built without matio (Debian: libmatio-dev)");
+        engine::write_mat(path, *r.compiled, r.result.log, r.record);
       });
 
   py::class_<PyModel>(mod, "Model")

@@ -1,7 +1,7 @@
 // Libraries loaded only when a run needs them. The .mat writer is a plugin
-// (cli/mat/mat_plugin.h): the blocksim executable must not link matio (its dependencies cost
-// every run ~20 ms of start-up), --format mat must work from the build tree, and a blocksim
-// without its plugin must refuse a .mat run before it starts. SUNDIALS's KLU solver and
+// (engine/output/mat_plugin/mat_plugin.h): the blocksim executable must not link matio (its
+// dependencies cost every run ~20 ms of start-up), --format mat must work from the build tree,
+// and a blocksim without its plugin must refuse a .mat run before it starts. SUNDIALS's KLU solver and
 // SuiteSparse are dlopened by the first linear_solver="klu" run (solvers/cvode_solver.cpp).
 
 #include <filesystem>

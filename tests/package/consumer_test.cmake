@@ -14,7 +14,7 @@ foreach(f include/blocksim/blocksim/blocksim.h include/blocksim/engine/model/dia
     message(FATAL_ERROR "the install tree lacks ${f}")
   endif()
 endforeach()
-# The .mat writer plugin (cli/mat/mat_plugin.h) is found from the installed command.
+# The .mat writer plugin (engine/output/mat_plugin/mat_plugin.h) is found from the installed command.
 if(EXISTS ${BUILD_DIR}/blocksim_mat.so)
   run("blocksim --format mat from the install tree" ${WORK_DIR}/prefix/bin/blocksim run
       ${SOURCE_DIR}/diagrams/demo/van_der_pol.xml --t-end 1 --format mat --quiet --out ${WORK_DIR}/mat)

@@ -1,8 +1,9 @@
 #pragma once
-// The interface between blocksim and its .mat writer, blocksim_mat.so (cli/mat/blocksim_mat.cpp):
-// a plugin so that only `--format mat|both` (and Python's Result.to_mat) load matio and what it
-// drags in (HDF5, curl, TLS, Kerberos, LDAP: ~40 shared objects whose loading and relocation
-// cost every other run of the command ~20 ms of CPU). cli/mat_output.cpp finds and dlopens it.
+// The interface between blocksim and its .mat writer, blocksim_mat.so (blocksim_mat.cpp beside
+// this file): a plugin so that only `--format mat|both` (and Python's Result.to_mat) load matio
+// and what it drags in (HDF5, curl, TLS, Kerberos, LDAP: ~40 shared objects whose loading and
+// relocation cost every other run of the command ~20 ms of CPU). engine/output/mat_output.cpp
+// finds and dlopens it.
 // Plain C so that the two sides share no C++ type; the version is checked on load.
 
 #include <stddef.h>

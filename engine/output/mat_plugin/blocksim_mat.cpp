@@ -1,11 +1,11 @@
-// blocksim_mat.so: the .mat writer plugin (cli/mat/mat_plugin.h), the only code that links matio.
+// blocksim_mat.so: the .mat writer plugin (engine/output/mat_plugin/mat_plugin.h), the only code that links matio.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
-#include "cli/mat/mat_plugin.h"
+#include "engine/output/mat_plugin/mat_plugin.h"
 #include <matio.h>
 
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/mat_output.h"
+#include "engine/output/mat_output.h"
 
 #include <algorithm>
 #include <cctype>
@@ -12,7 +12,7 @@
 #ifdef BLOCKSIM_HAVE_MATIO
 #include <filesystem>
 
-#include "cli/mat/mat_plugin.h"
+#include "engine/output/mat_plugin/mat_plugin.h"
 #include "engine/output/output.h"
 #include "engine/infra/file_read.h"
 #include <dlfcn.h>
@@ -27,7 +27,7 @@
 #include <cstring>
 #endif
 
-namespace cli {
+namespace engine {
 
 namespace {
 
@@ -290,4 +290,4 @@ void write_mat(const std::string& path, const engine::CompiledDiagram&, const en
 
 #endif
 
-}  // namespace cli
+}  // namespace engine

@@ -8,8 +8,9 @@
 //   run          struct of the run record: the JSON record's scalar fields as text, plus
 //                `json`, the whole record, and `variables`, a JSON object from each variable
 //                name to the signal it holds ({"t": "t", "pid_integral": "pid.integral"})
-// matio is linked only into the plugin blocksim_mat.so (cli/mat/mat_plugin.h), loaded on first
-// use from next to the executable (build tree), or ../lib/blocksim/ from it (install tree).
+// matio is linked only into the plugin blocksim_mat.so (engine/output/mat_plugin/mat_plugin.h),
+// loaded on first use from the directory of the executable or module this code is linked into
+// (the build tree; the Python package), or ../lib/blocksim/ from it (install tree).
 
 #include <string>
 #include <utility>
@@ -18,7 +19,7 @@
 #include "engine/compiling/compile.h"
 #include "engine/running/simulation.h"
 
-namespace cli {
+namespace engine {
 
 /// True when this build has matio (the plugin was built).
 bool mat_supported();
@@ -38,4 +39,4 @@ std::vector<std::pair<std::string, std::string>> mat_variables(
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,
                const std::vector<std::pair<std::string, std::string>>& record);
 
-}  // namespace cli
+}  // namespace engine
