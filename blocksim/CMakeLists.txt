@@ -1,6 +1,6 @@
 # The library entry point (blocksim/blocksim.h): it registers every block library, so it stands
 # above blocks/ like the command line does. Exported as blocksim::blocksim (see the top level).
-add_library(blocksim_api model.cpp sweep.cpp)
+add_library(blocksim_api model.cpp sweep.cpp free_inputs.cpp)
 find_package(Threads REQUIRED)
 target_include_directories(blocksim_api PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/blocksim>)

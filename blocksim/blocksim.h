@@ -55,6 +55,17 @@ struct Options {
   /// A run whose log, written as CSV, may exceed this many bytes is refused before it starts
   /// (engine::check_output_cap; 0: no cap), as `blocksim run --max-output`.
   double max_output_bytes = engine::kDefaultMaxOutputBytes;
+  /// Parameter values set when the files are loaded, (dotted path, expression), as
+  /// `--set PATH=EXPR`: overrides() starts with them, and every set() adds to them.
+  std::vector<std::pair<std::string, std::string>> sets;
+  /// Bind the inports of a subsystem file loaded on its own to zero placeholder sources
+  /// (blocksim/free_inputs.h), so that it compiles, as `blocksim check|graph|draw` do;
+  /// Model::free_inputs() names them.
+  bool free_inputs = false;
+  /// The file name in the messages about a bad `logs` or `log_states` entry ("--log" and
+  /// "--log-state" on the command line).
+  std::string log_origin = "log";
+  std::string log_state_origin = "log-state";
 };
 
 /// One run's logged columns and statistics.
@@ -76,6 +87,11 @@ class Model {
  public:
   /// Load and compile `file` (subsystem files relative to it).
   static Model load(const std::string& file, Options options = {});
+
+  /// Load `file` with `options` (its `sets`, figures, include paths) without compiling it: the
+  /// diagram with its parameter table, as load() reads it (no free inputs bound).
+  static std::shared_ptr<const engine::Diagram> read(const std::string& file,
+                                                     const Options& options = {});
 
   /// Set a parameter or block attribute by its dotted path ("loop.G3", "mu"); `expression` is
   /// evaluated where the parameter stands. Throws engine::DiagramError for an unknown path
@@ -99,7 +115,10 @@ class Model {
   const std::string& file() const { return file_; }
   const Options& options() const { return options_; }
 
+  /// The loaded diagram (with Options::free_inputs, the wrapper that binds the inports).
   const engine::Diagram& diagram() const { return *diagram_; }
+  /// The inports bound to placeholders (Options::free_inputs), in order; empty otherwise.
+  const std::vector<std::string>& free_inputs() const { return free_inputs_; }
   std::shared_ptr<const engine::CompiledDiagram> compiled() const { return compiled_; }
   const engine::ParameterTable& parameters() const { return *diagram_->parameters; }
   const std::vector<std::pair<std::string, std::string>>& overrides() const { return sets_; }
@@ -114,6 +133,11 @@ class Model {
   Model() = default;
   std::shared_ptr<engine::Diagram> load_with(
       const std::vector<std::pair<std::string, std::string>>& sets) const;
+  /// load_with(sets), its inports bound to placeholders (named in `free_inputs`) when
+  /// Options::free_inputs says so.
+  std::shared_ptr<engine::Diagram> load_bound(
+      const std::vector<std::pair<std::string, std::string>>& sets,
+      std::vector<std::string>& free_inputs) const;
   std::vector<engine::LogRequest> extra_logs() const;
 
   std::string file_;
@@ -122,6 +146,7 @@ class Model {
   std::vector<std::pair<std::string, std::string>> sets_;
   std::shared_ptr<const engine::Diagram> diagram_;
   std::shared_ptr<const engine::CompiledDiagram> compiled_;
+  std::vector<std::string> free_inputs_;
   bool recompiled_ = true;
   bool reloaded_ = true;
   engine::ReinitReport reinit_;

@@ -3,22 +3,51 @@
 #include <cstdio>
 
 #include "blocks/register_all.h"
+#include "blocksim/free_inputs.h"
 #include "engine/output/output.h"
 #include "engine/loading/xml_loader.h"
 
 namespace blocksim {
 
+namespace {
+
+std::shared_ptr<const engine::Registry> every_block_type() {
+  auto reg = std::make_shared<engine::Registry>();
+  blocks::register_all(*reg);
+  return reg;
+}
+
+}  // namespace
+
 Model Model::load(const std::string& file, Options options) {
   Model m;
   m.file_ = file;
   m.options_ = std::move(options);
-  auto reg = std::make_shared<engine::Registry>();
-  blocks::register_all(*reg);
-  m.registry_ = std::move(reg);
-  auto d = m.load_with({});
+  m.registry_ = every_block_type();
+  m.sets_ = m.options_.sets;
+  auto d = m.load_bound(m.sets_, m.free_inputs_);
   m.compiled_ = engine::compile(d, m.extra_logs());
   m.diagram_ = std::move(d);
   return m;
+}
+
+std::shared_ptr<const engine::Diagram> Model::read(const std::string& file,
+                                                   const Options& options) {
+  Model m;
+  m.file_ = file;
+  m.options_ = options;
+  m.registry_ = every_block_type();
+  return m.load_with(options.sets);
+}
+
+std::shared_ptr<engine::Diagram> Model::load_bound(
+    const std::vector<std::pair<std::string, std::string>>& sets,
+    std::vector<std::string>& free_inputs) const {
+  auto d = load_with(sets);
+  if (!options_.free_inputs) return d;
+  FreeInputs f = with_free_inputs(std::move(d));
+  free_inputs = std::move(f.names);
+  return f.diagram;
 }
 
 std::shared_ptr<engine::Diagram> Model::load_with(
@@ -32,11 +61,12 @@ std::shared_ptr<engine::Diagram> Model::load_with(
 
 std::vector<engine::LogRequest> Model::extra_logs() const {
   std::vector<engine::LogRequest> out;
-  for (const auto& [addr, name] : options_.logs) out.push_back({addr, name, {"log", 0, 0}});
+  for (const auto& [addr, name] : options_.logs)
+    out.push_back({addr, name, {options_.log_origin, 0, 0}});
   for (const auto& id : options_.log_states) {
     engine::LogRequest lr;
     lr.name = lr.state = id;
-    lr.loc = engine::SourceLoc{"log-state", 0, 0};
+    lr.loc = engine::SourceLoc{options_.log_state_origin, 0, 0};
     out.push_back(std::move(lr));
   }
   return out;
@@ -57,7 +87,8 @@ Model& Model::set(const std::string& path, const std::string& expression) {
     return *this;
   }
   const bool needs_compile = rep.needs_compile;
-  auto fresh = load_with(sets);  // throws for an unknown path; nothing changed yet
+  std::vector<std::string> free_inputs;
+  auto fresh = load_bound(sets, free_inputs);  // throws for an unknown path; nothing changed yet
   std::shared_ptr<const engine::CompiledDiagram> cd;
   if (!needs_compile) cd = engine::reinitialize(*compiled_, fresh, &rep);
   recompiled_ = cd == nullptr;
@@ -65,6 +96,7 @@ Model& Model::set(const std::string& path, const std::string& expression) {
   if (!cd) cd = engine::compile(fresh, extra_logs());
   compiled_ = std::move(cd);
   diagram_ = std::move(fresh);
+  free_inputs_ = std::move(free_inputs);
   sets_ = std::move(sets);
   reinit_ = std::move(rep);
   return *this;

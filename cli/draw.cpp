@@ -14,7 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/free_inputs.h"
+#include "blocksim/free_inputs.h"
 #include "engine/output/output.h"
 #include "engine/infra/quoting.h"
 
@@ -83,7 +83,7 @@ class Drawer {
     for (const auto& b : s.d->blocks()) {
       const engine::Block& blk = *b.block;
       const std::string id = ident(s.prefix + blk.id());
-      if (blk.type() == kFreeInputType) {
+      if (blk.type() == blocksim::kFreeInputType) {
         out_ << pad << id << " [shape=cds, fillcolor=\"#fff4d6\", label="
              << dot_quoted("free input " + blk.id().substr(5)) << "];\n";
         continue;
@@ -144,7 +144,7 @@ class Drawer {
     if (dot == std::string::npos) return ident(s.prefix + addr);
     const std::string id = addr.substr(0, dot), port = addr.substr(dot + 1);
     if (s.d->find_block(id)) {
-      if (s.d->find_block(id)->type() == kFreeInputType) return ident(s.prefix + id);
+      if (s.d->find_block(id)->type() == blocksim::kFreeInputType) return ident(s.prefix + id);
       return ident(s.prefix + id) + ":i_" + ident(port) + ":w";
     }
     if (s.d->find_subsystem(id)) {
@@ -195,7 +195,7 @@ class Drawer {
     for (const auto& c : s.d->connections()) {
       const std::string size = size_of(s, c.from);
       const engine::Block* src = s.d->find_block(c.from.substr(0, c.from.find('.')));
-      const std::string name = src && src->type() == kFreeInputType ? src->id().substr(5)
+      const std::string name = src && src->type() == blocksim::kFreeInputType ? src->id().substr(5)
                                                                      : signal_name(c.from);
       edge(source_end(s, c.from), dest_end(s, c.to),
            name + (size.empty() ? "" : " [" + size + "]"));

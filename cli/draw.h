@@ -14,7 +14,7 @@ namespace cli {
 /// every subsystem a cluster with its inports and outports as small nodes, or, nested deeper
 /// than `depth` levels (0: the top level only), one record box with its ports; every
 /// connection an edge labelled with the signal's name (the source port) and its size.
-/// Blocks of type FreeInput (cli/free_inputs.h) are drawn as "free input" arrows.
+/// Blocks of type FreeInput (blocksim/free_inputs.h) are drawn as "free input" arrows.
 std::string draw_dot(const engine::Diagram& d, const engine::CompiledDiagram& cd,
                      std::optional<int> depth);
 

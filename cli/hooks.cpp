@@ -4,12 +4,24 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/model_options.h"
 #include "cli/options.h"
 #include "plot/gnuplot.h"
 
 namespace cli {
 
-std::set<std::string> extra_tags() { return {"figure"}; }
+blocksim::Options model_options(const Options& o) {
+  blocksim::Options mo;  // figures: the <figure> elements are kept (plot/figure.h)
+  mo.sets = o.sets;
+  mo.logs = o.logs;
+  mo.log_states = o.log_states;
+  mo.log_origin = "--log";
+  mo.log_state_origin = "--log-state";
+  mo.include_paths = o.include_paths;
+  mo.max_output_bytes = o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes);
+  mo.free_inputs = o.command != "run";  // a subsystem file on its own: its inports are free
+  return mo;
+}
 
 std::string run_name_of(const std::string& base) {
   return std::filesystem::path(base).filename().string();

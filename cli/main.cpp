@@ -20,13 +20,14 @@
 #include <vector>
 
 #include "blocks/register_all.h"
+#include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
 #include <fstream>
 #include <sstream>
 
 #include "engine/output/mat_output.h"
 #include "cli/draw.h"
-#include "cli/free_inputs.h"
+#include "cli/model_options.h"
 #include "cli/options.h"
 #include "cli/report.h"
 #include "cli/rerun.h"
@@ -39,7 +40,6 @@
 #include "engine/loading/parameters.h"
 #include "engine/output/run_record.h"
 #include "engine/running/simulation.h"
-#include "engine/loading/xml_loader.h"
 
 namespace {
 
@@ -47,34 +47,9 @@ std::atomic<bool> g_stop{false};
 
 void on_sigint(int) { g_stop.store(true); }
 
-struct Loaded {
-  std::shared_ptr<engine::Diagram> diagram;
-  std::shared_ptr<const engine::CompiledDiagram> compiled;
-  std::vector<std::string> free_inputs;  ///< inports of a subsystem file (check, graph, draw)
-};
-
-Loaded load_and_compile(const cli::Options& o, const engine::Registry& reg) {
-  engine::LoadOptions lo;
-  lo.overrides = o.sets;
-  lo.extra_tags = cli::extra_tags();
-  lo.include_paths = o.include_paths;
-  Loaded l;
-  l.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(o.file, reg, lo));
-  if (o.command != "run") {  // a subsystem file on its own: its inports are free inputs
-    cli::FreeInputs f = cli::with_free_inputs(l.diagram);
-    l.diagram = f.diagram;
-    l.free_inputs = f.names;
-  }
-  std::vector<engine::LogRequest> extra;
-  for (const auto& [addr, name] : o.logs) extra.push_back({addr, name, {"--log", 0, 0}});
-  for (const auto& id : o.log_states) {
-    engine::LogRequest lr;
-    lr.name = lr.state = id;
-    lr.loc = engine::SourceLoc{"--log-state", 0, 0};
-    extra.push_back(std::move(lr));
-  }
-  l.compiled = engine::compile(l.diagram, extra);
-  return l;
+// Load and compile through the library (blocksim::Model), as Python and C++ users do.
+blocksim::Model load_and_compile(const cli::Options& o) {
+  return blocksim::Model::load(o.file, cli::model_options(o));
 }
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
@@ -91,11 +66,11 @@ void progress_bar(double t, double t_end) {
   std::fflush(stderr);
 }
 
-int cmd_run(const cli::Options& o, const engine::Registry& reg) {
-  Loaded l = load_and_compile(o, reg);
+int cmd_run(const cli::Options& o) {
+  const blocksim::Model m = load_and_compile(o);
   const engine::RunSettings settings =
-      engine::resolve_settings(l.diagram->settings, o.settings, o.file);
-  cli::before_run(o, *l.diagram, *l.compiled);
+      engine::resolve_settings(m.diagram().settings, o.settings, o.file);
+  cli::before_run(o, m.diagram(), *m.compiled());
   const std::string dir = o.out.value_or("results");
   std::filesystem::create_directories(dir);
   const std::string run_name = o.run_name.value_or(default_run_name(o.file, o.sets));
@@ -105,11 +80,10 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     if (const std::string why = engine::mat_unavailable(); !why.empty())
       throw std::runtime_error("--format " + o.format + ": " + why);
 
-  engine::Simulation sim(l.compiled, settings);
+  engine::Simulation sim(m.compiled(), settings);
   // Refused before the run: an output above the cap (--max-output), then a CSV above the free
   // disk space (CsvStream).
-  engine::check_output_cap(sim.columns(), sim.time_grid().rows(),
-                           o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes),
+  engine::check_output_cap(sim.columns(), sim.time_grid().rows(), m.options().max_output_bytes,
                            settings.loc);
   // From here on a temporary file exists: Ctrl-C and SIGTERM (a batch scheduler's time limit,
   // `kill`) stop the run, which then writes what it has, instead of ending the process.
@@ -140,17 +114,17 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   info.start_time = start_time;
   info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
   info.overrides = o.sets;
-  auto fields = engine::record_fields(*l.diagram, info);
+  auto fields = engine::record_fields(m.diagram(), info);
   // The JSON names the CSV it belongs to by its SHA-256 (engine/output/output.h).
   if (csv) {
     csv->finish();
     fields.emplace_back("csv_sha256", engine::json_string(engine::file_sha256(csv->part())));
   }
-  const std::string json = engine::metadata_json(*l.compiled, r, extras, fields);
+  const std::string json = engine::metadata_json(*m.compiled(), r, extras, fields);
   std::exception_ptr mat_error;
   if (o.format != "csv") {
     std::vector<std::pair<std::string, std::string>> rec{
-        {"diagram", l.compiled->file}, {"name", l.compiled->name}, {"run_name", run_name},
+        {"diagram", m.compiled()->file}, {"name", m.compiled()->name}, {"run_name", run_name},
         {"blocksim_version", engine::blocksim_version()},
         {"source_commit", engine::blocksim_source_commit()}, {"start_time", start_time},
         {"completed", r.completed ? "true" : "false"}, {"solver", settings.solver.method}};
@@ -159,7 +133,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
     rec.emplace_back("overrides", ov);
     rec.emplace_back("json", json);
     try {
-      engine::write_mat(base + ".mat", *l.compiled, r.log, rec);
+      engine::write_mat(base + ".mat", *m.compiled(), r.log, rec);
     } catch (const std::exception&) {  // the CSV and JSON are still written: nothing is lost
       mat_error = std::current_exception();
     }
@@ -181,7 +155,7 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   }
   if (csv) csv->committed();
   if (mat_error) std::rethrow_exception(mat_error);
-  cli::after_run(o, *l.diagram, *l.compiled, r, base);
+  cli::after_run(o, m.diagram(), *m.compiled(), r, base);
 
   if (!r.completed) {
     std::cerr << "blocksim: " << r.error->what() << "\n";
@@ -203,17 +177,17 @@ int cmd_run(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
-int cmd_check(const cli::Options& o, const engine::Registry& reg) {
-  Loaded l = load_and_compile(o, reg);
-  if (!l.free_inputs.empty()) {
+int cmd_check(const cli::Options& o) {
+  const blocksim::Model m = load_and_compile(o);
+  if (!m.free_inputs().empty()) {
     std::cout << "free inputs (inports of this subsystem file, bound to zero placeholders):";
-    for (const auto& n : l.free_inputs) std::cout << " " << n;
+    for (const auto& n : m.free_inputs()) std::cout << " " << n;
     std::cout << "\n\n";
   }
-  std::cout << l.compiled->describe();
-  for (const auto& w : cli::check_warnings(*l.diagram, *l.compiled)) std::cout << "warning: " << w << "\n";
+  std::cout << m.compiled()->describe();
+  for (const auto& w : cli::check_warnings(m.diagram(), *m.compiled())) std::cout << "warning: " << w << "\n";
   try {
-    const engine::RunSettings s = engine::resolve_settings(l.diagram->settings, o.settings, o.file);
+    const engine::RunSettings s = engine::resolve_settings(m.diagram().settings, o.settings, o.file);
     std::cout << "\nrun settings: t_end " << s.t_end << " s, output_step " << s.output_step
               << " s, solver " << s.solver.method;
     const solvers::SolverInfo* info = solvers::find_solver(s.solver.method);
@@ -232,12 +206,8 @@ int cmd_check(const cli::Options& o, const engine::Registry& reg) {
 }
 
 // `blocksim params FILE`: one row per settable path.
-int cmd_params(const cli::Options& o, const engine::Registry& reg) {
-  engine::LoadOptions lo;
-  lo.overrides = o.sets;
-  lo.extra_tags = cli::extra_tags();
-  lo.include_paths = o.include_paths;
-  const auto d = engine::load_diagram(o.file, reg, lo);
+int cmd_params(const cli::Options& o) {
+  const auto d = blocksim::Model::read(o.file, cli::model_options(o));
   std::vector<std::vector<std::string>> rows{{"path", "value", "unit", "type", "defined", "feeds"}};
   for (const auto& e : d->parameters->entries()) {
     std::string value = e.value;
@@ -262,9 +232,9 @@ int cmd_params(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
-int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
-  Loaded l = load_and_compile(o, reg);
-  const std::string dot = l.compiled->to_dot();
+int cmd_graph(const cli::Options& o) {
+  const blocksim::Model m = load_and_compile(o);
+  const std::string dot = m.compiled()->to_dot();
   if (o.out) {
     engine::write_file_atomic(*o.out, dot);
   } else {
@@ -273,13 +243,13 @@ int cmd_graph(const cli::Options& o, const engine::Registry& reg) {
   return 0;
 }
 
-int cmd_draw(const cli::Options& o, const engine::Registry& reg) {
-  Loaded l = load_and_compile(o, reg);
+int cmd_draw(const cli::Options& o) {
+  const blocksim::Model m = load_and_compile(o);
   const std::string out = o.out.value_or(stem(o.file) + ".svg");
-  cli::render_dot(cli::draw_dot(*l.diagram, *l.compiled, o.depth), out);
+  cli::render_dot(cli::draw_dot(m.diagram(), *m.compiled(), o.depth), out);
   if (!o.quiet) {
     std::cout << "wrote " << out;
-    if (!l.free_inputs.empty()) std::cout << " (" << l.free_inputs.size() << " free inputs)";
+    if (!m.free_inputs().empty()) std::cout << " (" << m.free_inputs().size() << " free inputs)";
     std::cout << "\n";
   }
   return 0;
@@ -299,7 +269,9 @@ int cmd_plot(const cli::Options& o) {
   return 0;
 }
 
-int cmd_blocks(const cli::Options& o, const engine::Registry& reg) {
+int cmd_blocks(const cli::Options& o) {
+  engine::Registry reg;
+  blocks::register_all(reg);
   if (!o.file.empty()) {
     const auto* e = reg.find(o.file);
     if (!e) {
@@ -345,16 +317,14 @@ int main(int argc, char** argv) {
     std::cout << "blocksim 0.1.0\n";
     return 0;
   }
-  engine::Registry reg;
-  blocks::register_all(reg);
   try {
     if (o.command == "plot") return cmd_plot(o);
-    if (o.command == "run") return cmd_run(o, reg);
-    if (o.command == "check") return cmd_check(o, reg);
-    if (o.command == "graph") return cmd_graph(o, reg);
-    if (o.command == "params") return cmd_params(o, reg);
-    if (o.command == "rerun") return cli::cmd_rerun(o, reg, cmd_run);
-    if (o.command == "draw") return cmd_draw(o, reg);
+    if (o.command == "run") return cmd_run(o);
+    if (o.command == "check") return cmd_check(o);
+    if (o.command == "graph") return cmd_graph(o);
+    if (o.command == "params") return cmd_params(o);
+    if (o.command == "rerun") return cli::cmd_rerun(o, cmd_run);
+    if (o.command == "draw") return cmd_draw(o);
     if (o.command == "sweep") {
       std::signal(SIGINT, on_sigint);
       std::signal(SIGTERM, on_sigint);  // a batch scheduler's time limit: stop as on Ctrl-C
@@ -362,7 +332,7 @@ int main(int argc, char** argv) {
     }
     if (o.command == "sweep-merge") return cli::cmd_sweep_merge(o);
     if (o.command == "report") return cli::cmd_report(o);
-    if (o.command == "blocks") return cmd_blocks(o, reg);
+    if (o.command == "blocks") return cmd_blocks(o);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -123,9 +123,6 @@ std::string command_help(const std::string& command);
 /// list of commands when `command` is "" or unknown.
 std::string short_usage(const std::string& command);
 
-/// Element tags the loader keeps for the CLI's own use (e.g. "figure").
-std::set<std::string> extra_tags();
-
 /// The run's name: the base name of its result files (`base` is DIR/<run name>, the file stem
 /// or the name given with --run-name).
 std::string run_name_of(const std::string& base);

@@ -9,12 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "blocksim/blocksim.h"
 #include "cli/json_read.h"
+#include "cli/model_options.h"
 #include "engine/infra/errors.h"
 #include "engine/infra/file_read.h"
 #include "engine/loading/parameters.h"
 #include "engine/infra/sha256.h"
-#include "engine/loading/xml_loader.h"
 
 namespace cli {
 namespace {
@@ -77,8 +78,7 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-int cmd_rerun(const Options& o, const engine::Registry& reg,
-              int (*run)(const Options&, const engine::Registry&)) {
+int cmd_rerun(const Options& o, int (*run)(const Options&)) {
   // Options of run that rerun does not pass on (--set, --t-end, ...) never reach here: the
   // option table refuses them for rerun (a changed --set would be another run, not this one).
   const Json rec = parse_json_file(o.file, "run record");
@@ -189,11 +189,7 @@ int cmd_rerun(const Options& o, const engine::Registry& reg,
   // The files this load reads are the recorded ones: an include the search now finds elsewhere
   // (a new file beside the including one, another include directory) is not the file checked.
   {
-    engine::LoadOptions lo;
-    lo.overrides = again.sets;
-    lo.extra_tags = extra_tags();
-    lo.include_paths = again.include_paths;
-    const auto d = engine::load_diagram(again.file, reg, lo);
+    const auto d = blocksim::Model::read(again.file, model_options(again));
     if (d->parameters) {
       std::vector<fs::path> recorded;
       for (const Json& f : files->array)
@@ -214,7 +210,7 @@ int cmd_rerun(const Options& o, const engine::Registry& reg,
   }
   if (o.quiet) again.quiet = true;
   if (o.max_output_bytes) again.max_output_bytes = o.max_output_bytes;
-  return run(again, reg);
+  return run(again);
 }
 
 }  // namespace cli

@@ -12,12 +12,10 @@
 // Any other option of run (--set, --t-end, ...) is a usage error: it is not the recorded run.
 
 #include "cli/options.h"
-#include "engine/model/registry.h"
 
 namespace cli {
 
 /// `run` is the run command (cli/main.cpp), given the Options of the rewritten argv.
-int cmd_rerun(const Options& o, const engine::Registry& reg,
-              int (*run)(const Options&, const engine::Registry&));
+int cmd_rerun(const Options& o, int (*run)(const Options&));
 
 }  // namespace cli

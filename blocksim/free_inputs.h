@@ -10,7 +10,7 @@
 
 #include "engine/model/diagram.h"
 
-namespace cli {
+namespace blocksim {
 
 /// Type name of the placeholder source blocks ("FreeInput").
 inline constexpr const char* kFreeInputType = "FreeInput";
@@ -27,4 +27,4 @@ struct FreeInputs {
 /// every consumer inherits its size).
 FreeInputs with_free_inputs(std::shared_ptr<engine::Diagram> d);
 
-}  // namespace cli
+}  // namespace blocksim

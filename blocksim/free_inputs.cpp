@@ -1,10 +1,10 @@
-#include "cli/free_inputs.h"
+#include "blocksim/free_inputs.h"
 
 #include <optional>
 
 #include "engine/model/block.h"
 
-namespace cli {
+namespace blocksim {
 namespace {
 
 // Placeholder for a free input: a zero signal of a given shape; stateless, no inputs.
@@ -73,4 +73,4 @@ FreeInputs with_free_inputs(std::shared_ptr<engine::Diagram> d) {
   return out;
 }
 
-}  // namespace cli
+}  // namespace blocksim
