@@ -16,6 +16,9 @@ add_library(blocksim_engine
   compiling/layout.cpp
   loading/muparser_support.cpp
   running/simulation.cpp
+  running/settings.cpp
+  running/time_grid.cpp
+  running/row_writer.cpp
   running/workspace.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp

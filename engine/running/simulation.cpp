@@ -3,283 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
-#include <numeric>
 #include <sstream>
 
 #include "engine/model/eval.h"
 #include "engine/compiling/jacobian_pattern.h"
-#include "engine/infra/text.h"
 #include "engine/running/workspace.h"
 #include "solvers/cvode_solver.h"
 #include "solvers/null_solver.h"
-#include <unistd.h>
 
 namespace engine {
-
-// ---- settings ---------------------------------------------------------------------------
-
-RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const std::string& where) {
-  std::vector<Diagnostic> problems;
-  // Diagram values are located at the <diagram> element; command-line values at the file with
-  // the flag named in the message.
-  SourceLoc diagram_loc = d.loc.known() ? d.loc : SourceLoc{where, 0, 0};
-  if (diagram_loc.file.empty()) diagram_loc.file = where;
-  auto missing = [&](const std::string& attr, const std::string& flag, const std::string& why) {
-    Diagnostic dg;
-    dg.loc = diagram_loc;
-    dg.message = "no " + attr + " given" + why;
-    dg.hint = "set " + attr + "=\"...\" on <diagram>, or pass " + flag;
-    problems.push_back(dg);
-  };
-  struct Value {
-    std::optional<double> v;
-    bool from_cli = false;
-  };
-  auto pick = [](const std::optional<double>& over, const std::optional<double>& base) {
-    return over ? Value{over, true} : Value{base, false};
-  };
-  // "<what> must be <rule>, got <value> (from <origin>)", located at the diagram or the flag.
-  auto bad = [&](const std::string& attr, const std::string& flag, const Value& val,
-                 const std::string& rule, const std::string& hint) {
-    Diagnostic dg;
-    dg.loc = val.from_cli ? SourceLoc{where, 0, 0} : diagram_loc;
-    dg.message = attr + " must be " + rule + ", got " + format_double(*val.v) +
-                 (val.from_cli ? " (from " + flag + ")" : " (attribute of <diagram>)");
-    dg.hint = hint;
-    problems.push_back(dg);
-  };
-  // A positive finite duration or tolerance.
-  auto positive = [&](const std::string& attr, const std::string& flag, const Value& val,
-                      const std::string& hint = "") {
-    if (!(*val.v > 0.0) || !std::isfinite(*val.v))
-      bad(attr, flag, val, "finite and > 0", hint);
-  };
-  RunSettings r;
-  r.loc = diagram_loc;
-  const Value t_end = pick(o.t_end, d.t_end);
-  const Value out = pick(o.output_step, d.output_step);
-  const auto solver = o.solver ? o.solver : d.solver;
-  const Value rtol = pick(o.rtol, d.rtol);
-  const Value atol = pick(o.atol, d.atol);
-  const Value max_step = pick(o.max_step, d.max_step);
-  const Value step = pick(o.step, d.step);
-  if (!t_end.v) missing("t_end", "--t-end", "");
-  else positive("t_end", "--t-end", t_end);
-  if (!out.v) missing("output_step", "--output-step", "");
-  else positive("output_step", "--output-step", out);
-  const auto restart = o.restart ? o.restart : d.restart;
-  const auto linear_solver = o.linear_solver ? o.linear_solver : d.linear_solver;
-  auto one_of = [&](const std::optional<std::string>& v, const std::string& attr,
-                    const std::vector<std::string>& names) {
-    if (v && std::find(names.begin(), names.end(), *v) == names.end()) {
-      Diagnostic dg;
-      dg.loc = diagram_loc;
-      dg.message = "unknown " + attr + " '" + *v + "' (known: " + text::join(names) + ")";
-      problems.push_back(dg);
-    }
-  };
-  one_of(restart, "restart", solvers::restart_policy_names());
-  one_of(linear_solver, "linear_solver", solvers::linear_solver_names());
-  std::string known;
-  for (const auto& n : solvers::solver_names()) known += (known.empty() ? "" : ", ") + n;
-  if (!solver) missing("solver", "--solver", " (" + known + ")");
-  if (solver) {
-    const solvers::SolverInfo* info = solvers::find_solver(*solver);
-    if (!info) {
-      Diagnostic dg;
-      dg.loc = o.solver ? SourceLoc{where, 0, 0} : diagram_loc;
-      dg.message = "unknown solver '" + *solver + "'" + (o.solver ? " (from --solver)" : "") +
-                   " (known: " + known + ")";
-      problems.push_back(dg);
-    } else if (info->adaptive()) {
-      if (!rtol.v) missing("rtol", "--rtol", " for solver " + *solver);
-      else positive("rtol", "--rtol", rtol, "a relative tolerance such as 1e-6");
-      if (!atol.v) missing("atol", "--atol", " for solver " + *solver);
-      else positive("atol", "--atol", atol, "an absolute tolerance such as 1e-8");
-      if (max_step.v && !(*max_step.v >= 0.0 && std::isfinite(*max_step.v)))
-        bad("max_step", "--max-step", max_step, "finite and >= 0", "0 means unlimited");
-    } else {
-      if (!step.v) missing("step", "--step", " for fixed-step solver " + *solver);
-      else positive("step", "--step", step);
-    }
-  }
-  if (!problems.empty()) throw DiagramError(problems);
-  r.t_end = *t_end.v;
-  r.output_step = *out.v;
-  r.solver.method = *solver;
-  r.solver.rtol = rtol.v.value_or(0.0);
-  r.solver.atol = atol.v.value_or(0.0);
-  r.solver.max_step = max_step.v.value_or(0.0);
-  r.solver.fixed_step = step.v.value_or(0.0);
-  // Documented defaults (README, root attributes; measurements under Performance).
-  r.solver.restart = restart.value_or("auto");
-  r.solver.linear_solver = linear_solver.value_or("auto");
-  return r;
-}
-
-namespace {
-
-/// Best rational approximation p/q of x with q <= max_den (continued fractions). Every
-/// product is checked; a convergent that would overflow ends the expansion.
-bool to_rational(double x, long long max_den, long long& p, long long& q) {
-  if (!(x > 0.0) || !std::isfinite(x) || x > 1e15) return false;
-  long long h0 = 0, h1 = 1, k0 = 1, k1 = 0;
-  double v = x;
-  for (int i = 0; i < 64; ++i) {
-    const double a_d = std::floor(v);
-    if (a_d > 1e15) break;
-    const long long a = static_cast<long long>(a_d);
-    long long h2, k2;
-    if (__builtin_mul_overflow(a, h1, &h2) || __builtin_add_overflow(h2, h0, &h2) ||
-        __builtin_mul_overflow(a, k1, &k2) || __builtin_add_overflow(k2, k0, &k2))
-      break;
-    if (k2 > max_den) break;
-    h0 = h1;
-    h1 = h2;
-    k0 = k1;
-    k1 = k2;
-    if (std::abs(static_cast<double>(h1) / static_cast<double>(k1) - x) <= 1e-12 * x) break;
-    const double frac = v - a_d;
-    if (frac < 1e-15) break;
-    v = 1.0 / frac;
-  }
-  p = h1;
-  q = k1;
-  return q > 0 && std::abs(static_cast<double>(p) / static_cast<double>(q) - x) <= 1e-12 * x;
-}
-
-/// Largest tick count the engine counts to: tick k's time is (k * num) / den in 64 bits.
-constexpr long long kMaxTicks = 4000000000000000000LL;  // 4e18 < 2^63 ~ 9.22e18, with margin
-
-DiagramError grid_error(const SourceLoc& loc, std::string message, std::string hint) {
-  Diagnostic dg;
-  dg.loc = loc;
-  dg.message = std::move(message);
-  dg.hint = std::move(hint);
-  return DiagramError(dg);
-}
-
-}  // namespace
-
-Tick common_tick(const std::vector<double>& durations, const std::string& where) {
-  const SourceLoc loc{where, 0, 0};
-  const std::string hint =
-      "use sample times, output_step and step that are simple multiples of one another "
-      "(e.g. 0.001, 0.01, 0.05)";
-  long long num = 0, den = 1;  // running gcd as num/den
-  double first = 0.0;
-  for (double d : durations) {
-    if (!(d > 0.0)) continue;
-    long long p, q;
-    if (!to_rational(d, 1000000000LL, p, q))
-      throw grid_error(loc,
-                       "time " + format_double(d) +
-                           " s is not a ratio of integers with a denominator <= 1e9 (and a "
-                           "value <= 1e15 s); sample times, output_step and step must be "
-                           "commensurate",
-                       hint);
-    if (num == 0) {
-      num = p;
-      den = q;
-      first = d;
-      continue;
-    }
-    // gcd(num/den, p/q) = gcd(num * (l/den), p * (l/q)) / l with l = lcm(den, q); every
-    // product checked (std::lcm itself would wrap silently).
-    const long long g0 = std::gcd(den, q);
-    long long l = 0, a = 0, b = 0;
-    const bool overflow = __builtin_mul_overflow(den / g0, q, &l) ||
-                          __builtin_mul_overflow(num, l / den, &a) ||
-                          __builtin_mul_overflow(p, l / q, &b) || l > kMaxTicks ||
-                          a > kMaxTicks || b > kMaxTicks;
-    if (overflow)
-      throw grid_error(loc,
-                       "sample times are not commensurate: " + format_double(first) + " s and " +
-                           format_double(d) + " s (with the times before) have a common tick "
-                           "finer than 64-bit tick counting can represent (1/" +
-                           std::to_string(den) + " s and 1/" + std::to_string(q) + " s)",
-                       hint);
-    num = std::gcd(a, b);
-    den = l;
-    const long long g = std::gcd(num, den);
-    num /= g;
-    den /= g;
-  }
-  if (num == 0) return {1, 1};
-  return {num, den};
-}
-
-TimeGrid plan_time_grid(const CompiledDiagram& cd, const RunSettings& s) {
-  const SourceLoc loc = s.loc.known() ? s.loc : SourceLoc{cd.file.empty() ? cd.name : cd.file, 0, 0};
-  TimeGrid g;
-  std::vector<double> durations{s.output_step};
-  for (const Rate& r : cd.rates) {
-    durations.push_back(r.period);
-    if (r.offset > 0.0) durations.push_back(r.offset);
-  }
-  const solvers::SolverInfo* info = solvers::find_solver(s.solver.method);
-  if (info && info->fixed_step()) durations.push_back(s.solver.fixed_step);
-  try {
-    g.tick = common_tick(durations, loc.file);
-  } catch (const DiagramError& e) {
-    std::vector<Diagnostic> ds = e.diagnostics();
-    for (Diagnostic& dg : ds) dg.loc = loc;
-    throw DiagramError(ds);
-  }
-  const double tick_s = static_cast<double>(g.tick.num) / static_cast<double>(g.tick.den);
-  // Ticks of a duration (exact for the durations above: each is a multiple of the tick, and
-  // common_tick bounded their counts).
-  auto ticks_of = [&](double d) {
-    return std::llround(d * static_cast<double>(g.tick.den) / static_cast<double>(g.tick.num));
-  };
-  g.out_ticks = ticks_of(s.output_step);
-  long long max_period = g.out_ticks;
-  for (const Rate& r : cd.rates) {
-    g.rate_period.push_back(ticks_of(r.period));
-    g.rate_offset.push_back(ticks_of(r.offset));
-    max_period = std::max(max_period, g.rate_period.back());
-  }
-  // Every tick the run counts is below end + one period (the next hit after t_end); its time
-  // is computed as (k * num) / den. All of it must fit in 64 bits.
-  const double limit = static_cast<double>(kMaxTicks / g.tick.num - max_period);
-  const double end_ticks = std::ceil(s.t_end / tick_s);
-  if (!(end_ticks < limit)) {
-    const double t_max = limit * tick_s;
-    throw grid_error(
-        loc,
-        "the time grid of this run cannot be represented: t_end = " + format_double(s.t_end) +
-            " s is " + format_double(end_ticks) + " ticks of " + format_double(tick_s) +
-            " s (the common tick of output_step = " + format_double(s.output_step) +
-            " s and the sample times), more than the " + format_double(limit) +
-            " that 64-bit tick counting represents; with this grid t_end can be at most " +
-            format_double(t_max) + " s",
-        "shorten t_end, or use a coarser output_step / sample times");
-  }
-  g.end_ticks = static_cast<long long>(end_ticks);
-  // Output rows: k * out_ticks <= end_ticks, and out_time(k) <= t_end.
-  g.out_k_max = g.end_ticks / g.out_ticks;
-  while (g.out_k_max > 0 && g.tick.time(g.out_k_max * g.out_ticks) > s.t_end) --g.out_k_max;
-  return g;
-}
-
-int Log::find(const std::string& name) const {
-  for (int i = 0; i < cols(); ++i)
-    if (columns[i] == name) return i;
-  return -1;
-}
-
-Eigen::VectorXd Log::column(const std::string& name) const {
-  const int c = find(name);
-  if (c < 0) {
-    std::string known;
-    for (const auto& n : columns) known += (known.empty() ? "" : ", ") + n;
-    throw std::out_of_range("no logged column '" + name + "' (columns: " + known + ")");
-  }
-  Eigen::VectorXd v(rows());
-  for (int r = 0; r < rows(); ++r) v[r] = at(r, c);
-  return v;
-}
 
 // ---- the run ----------------------------------------------------------------------------
 
@@ -312,17 +44,12 @@ struct Simulation::Impl {
   long long out_ticks = 0, out_k = 0, out_k_max = 0;
   std::vector<long long> rate_period, rate_offset, next_hit;
 
-  // Logging.
+  // The time grid of the settings, validated once.
   TimeGrid time_grid;
   bool grid_ready = false;
-  Log log;
-  std::size_t log_width = 0;
-  std::vector<double> row;  ///< the row being written (allocated once)
-  /// Where each logged column after t comes from: buffer (0 signals, 1 x, 2 xd) and offset.
-  std::vector<std::pair<int, int>> log_src;
-  RowSink* sink = nullptr;
-  bool keep_log = true;
-  bool logging = false;  ///< prepared for a run (not for derivatives() alone)
+
+  // The run's rows, to the log and the sink.
+  RowWriter writer;
 
   // Attribution of failures.
   int current_block = -1;
@@ -356,33 +83,6 @@ struct Simulation::Impl {
     return time_grid;
   }
 
-  std::vector<std::string> columns() const {
-    std::vector<std::string> c{"t"};
-    for (const LoggedSignal& ls : cd.logs) c.insert(c.end(), ls.columns.begin(), ls.columns.end());
-    return c;
-  }
-
-  /// Refuse, before the run, a kept log that could not fit in this machine's memory (instead
-  /// of a bare std::bad_alloc from the reservation, or later).
-  void check_log_memory(long long rows, std::size_t width) const {
-    const long long page = sysconf(_SC_PAGESIZE), pages = sysconf(_SC_PHYS_PAGES);
-    const double memory = page > 0 && pages > 0 ? static_cast<double>(page) * pages : 0.0;
-    const double bytes = static_cast<double>(rows) * static_cast<double>(width) * sizeof(double);
-    if ((memory > 0.0 && bytes > memory) ||
-        bytes > static_cast<double>(std::numeric_limits<std::ptrdiff_t>::max() / 2)) {
-      Diagnostic dg;
-      dg.loc = settings.loc;
-      if (!dg.loc.known()) dg.loc.file = cd.file.empty() ? cd.name : cd.file;
-      dg.message = "the in-memory log of this run would take " + format_double(bytes) +
-                   " bytes (" + std::to_string(rows) + " rows x " + std::to_string(width) +
-                   " columns x 8 bytes), more than this machine's " + format_double(memory) +
-                   " bytes of memory";
-      dg.hint =
-          "raise output_step or shorten t_end; `blocksim run` streams rows to disk instead";
-      throw DiagramError(dg);
-    }
-  }
-
   /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
   void prepare(bool for_run) {
     const TimeGrid& gr = grid();
@@ -404,22 +104,7 @@ struct Simulation::Impl {
     roots_x.assign(tab.num_x, 0.0);
     roots_valid = false;
 
-    log = Log{};
-    log.columns = columns();
-    log_width = log.columns.size();
-    row.assign(log_width, 0.0);
-    log_src.clear();
-    for (const LoggedSignal& ls : cd.logs)
-      for (int j = 0; j < ls.shape.size(); ++j)
-        log_src.emplace_back(ls.buffer == LoggedSignal::Buffer::kSignals  ? 0
-                             : ls.buffer == LoggedSignal::Buffer::kStates ? 1
-                                                                          : 2,
-                             ls.offset + j);
-    logging = for_run;
-    if (for_run && keep_log) {
-      check_log_memory(out_k_max + 1, log_width);
-      log.data.reserve(static_cast<std::size_t>(out_k_max + 1) * log_width);
-    }
+    writer.prepare(cd, settings.loc, for_run, out_k_max + 1);
 
     system.num_states = tab.num_x;
     system.num_roots = tab.num_g;
@@ -571,19 +256,8 @@ struct Simulation::Impl {
   }
 
   void write_row(double t) {
-    if (!logging) return;  // a standalone derivative evaluation logs nothing
-    const double* const from[3] = {rs.signals, rs.x, rs.xd};
-    double* r = row.data();
-    *r++ = t;
-    for (const auto& [buffer, offset] : log_src) *r++ = from[buffer][offset];
-    if (keep_log) {
-      ENGINE_DEMAND(log.data.size() + log_width <= log.data.capacity());
-      log.data.insert(log.data.end(), row.begin(), row.end());
-    } else {
-      ++log.rows_not_kept;
-    }
-    ++stats.output_rows;
-    if (sink) sink->write_row(row);
+    if (!writer.logging()) return;  // a standalone derivative evaluation logs nothing
+    writer.write(t, rs, stats.output_rows);
   }
 
   double out_time(long long k) const { return tick.time(k * out_ticks); }
@@ -816,7 +490,7 @@ RunResult Simulation::run() {
     const solvers::SolverStats ss = result.stats.solver;
     result.stats = m.stats;
     result.stats.solver = ss;
-    result.log = std::move(m.log);
+    result.log = std::move(m.writer.log);
     return std::move(result);
   };
 
@@ -994,10 +668,10 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
   }
 }
 
-void Simulation::set_row_sink(RowSink* sink) { impl_->sink = sink; }
-void Simulation::set_keep_log(bool keep) { impl_->keep_log = keep; }
+void Simulation::set_row_sink(RowSink* sink) { impl_->writer.sink = sink; }
+void Simulation::set_keep_log(bool keep) { impl_->writer.keep_log = keep; }
 const TimeGrid& Simulation::time_grid() { return impl_->grid(); }
-std::vector<std::string> Simulation::columns() const { return impl_->columns(); }
+std::vector<std::string> Simulation::columns() const { return log_columns(*cd_); }
 
 Eigen::VectorXd Simulation::final_state() const {
   return Eigen::Map<const Eigen::VectorXd>(impl_->x.data(),

@@ -32,107 +32,12 @@
 
 #include "engine/compiling/compile.h"
 #include "engine/infra/errors.h"
+#include "engine/running/row_writer.h"
+#include "engine/running/settings.h"
+#include "engine/running/time_grid.h"
 #include "solvers/solver.h"
 
 namespace engine {
-
-/// Fully resolved run settings (diagram attributes overridden by the command line).
-struct RunSettings {
-  double t_end = 0.0;        ///< s
-  double output_step = 0.0;  ///< s
-  solvers::SolverSettings solver;
-  /// Run every output through its block's calc function instead of the execution plan's
-  /// kernels (the same code: for tests and benchmarks of the plan).
-  bool generic_calc = false;
-  /// A major step without a hit or event at the point where the zero-crossing functions were
-  /// just evaluated reuses those outputs instead of computing them again (false: always
-  /// compute; for tests of the reuse).
-  bool reuse_root_outputs = true;
-  /// Where the settings were written (the <diagram> element), for time-grid and size errors;
-  /// just the file when unknown.
-  SourceLoc loc;
-};
-
-/// Merge the diagram's settings with overrides (CLI); throws DiagramError naming what is
-/// missing or invalid ("no rtol given: set rtol=\"...\" on <diagram> or pass --rtol").
-RunSettings resolve_settings(const SimSettings& diagram, const SimSettings& overrides,
-                             const std::string& where);
-
-/// Base tick of the sample-time grid: an exact rational num/den seconds.
-struct Tick {
-  long long num = 1, den = 1;
-  /// Time of tick k as one correctly rounded division (identical for identical k). The run
-  /// checks before it starts that k * num fits in 64 bits for every tick it will count
-  /// (plan_time_grid); a k beyond that is a broken invariant, not a wrapped product.
-  double time(long long k) const {
-    long long kn = 0;
-    ENGINE_DEMAND(!__builtin_mul_overflow(k, num, &kn));
-    return static_cast<double>(kn) / static_cast<double>(den);
-  }
-};
-
-/// Greatest common tick of the given positive durations (each approximated as a rational
-/// with denominator <= 1e9, relative error <= 1e-12). Throws DiagramError if they are not
-/// commensurate enough to count in 64-bit ticks. Every product is overflow-checked.
-Tick common_tick(const std::vector<double>& durations, const std::string& where);
-
-/// The integer time grid of a run: the base tick, the output step and every discrete rate in
-/// ticks, the last output row. Built before anything runs.
-struct TimeGrid {
-  Tick tick;
-  long long out_ticks = 0;    ///< output_step in ticks
-  long long out_k_max = 0;    ///< index of the last output row (rows = out_k_max + 1)
-  long long end_ticks = 0;    ///< ticks up to t_end (rounded up)
-  std::vector<long long> rate_period, rate_offset;  ///< per rate of the diagram, in ticks
-  long long rows() const { return out_k_max + 1; }
-};
-
-/// Time grid of `cd` run with `s`. Throws DiagramError (located at the settings) when the grid
-/// cannot be represented: durations not commensurate, a common tick too fine, or t_end so far
-/// away that its tick count overflows 64 bits (the message gives the largest t_end that fits).
-TimeGrid plan_time_grid(const CompiledDiagram& cd, const RunSettings& s);
-
-/// A sink's write failure (see RowSink).
-class OutputWriteError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Receives each output row (t first, then the logged columns) as the run produces it, e.g.
-/// a CSV file streamed to disk (engine/output/output.h). Must not throw from the stepping loop except
-/// for a real write failure (throw OutputWriteError: the run ends with completed = false and
-/// that message, blaming no block).
-class RowSink {
- public:
-  virtual ~RowSink() = default;
-  virtual void write_row(std::span<const double> row) = 0;
-};
-
-/// Logged samples: column 0 is t, one row per output time.
-///
-/// By default a Simulation keeps every row in `data` (the library API: tests, examples,
-/// analysis). A run that streams its rows to a RowSink may drop them from memory
-/// (Simulation::set_keep_log(false), what `blocksim run` does): then `data` stays empty,
-/// `rows_not_kept` counts the rows that went only to the sink, and rows() still counts all.
-class Log {
- public:
-  std::vector<std::string> columns;
-  std::vector<double> data;        ///< row-major, the rows kept in memory
-  long long rows_not_kept = 0;     ///< rows streamed to a sink and not kept in `data`
-  long long rows() const {
-    return (columns.empty() ? 0 : static_cast<long long>(data.size() / columns.size())) +
-           rows_not_kept;
-  }
-  bool kept() const { return rows_not_kept == 0; }
-  int cols() const { return static_cast<int>(columns.size()); }
-  double at(long long row, int col) const {
-    return data[static_cast<std::size_t>(row) * columns.size() + col];
-  }
-  /// Column index by name, -1 if absent.
-  int find(const std::string& name) const;
-  /// A whole column; throws std::out_of_range naming the known columns if absent.
-  Eigen::VectorXd column(const std::string& name) const;
-};
 
 struct RunStats {
   solvers::SolverStats solver;
