@@ -19,6 +19,7 @@ add_library(blocksim_engine
   running/settings.cpp
   running/time_grid.cpp
   running/row_writer.cpp
+  running/failure_report.cpp
   running/workspace.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 
 #include "engine/model/eval.h"
 #include "engine/compiling/jacobian_pattern.h"
+#include "engine/running/failure_report.h"
 #include "engine/running/workspace.h"
 #include "solvers/cvode_solver.h"
 #include "solvers/null_solver.h"
@@ -22,8 +22,8 @@ struct Simulation::Impl {
   std::unique_ptr<solvers::Solver> solver;
   solvers::OdeSystem system;
 
-  // Run-time values: the workspace (one per simulation; the model is shared), and the
-  // engine's own buffers. All allocated once, before the loop.
+  // Run state: the workspace (one per simulation; the model is shared), its buffers by name.
+  // All allocated once, before the loop (engine/running/workspace.h lists what lives there).
   std::unique_ptr<Workspace> ws;
   std::vector<double>& signals;
   std::vector<double>& x;
@@ -32,31 +32,14 @@ struct Simulation::Impl {
   std::vector<int>& g_fired;
   std::unique_ptr<bool[]>& rate_hit;
   RunState& rs;
-  std::vector<double> g, g_pre, xi, held;  ///< g, g_pre: zero-crossing values at a major step
-  /// The signals hold the minor outputs at (roots_t, roots_x): set by roots(), cleared by every
-  /// other evaluation. A major step at that very point without a hit or event reuses them.
-  bool roots_valid = false;
-  double roots_t = 0.0;
-  std::vector<double> roots_x;
-
-  // Tick bookkeeping.
-  Tick tick;
-  long long out_ticks = 0, out_k = 0, out_k_max = 0;
-  std::vector<long long> rate_period, rate_offset, next_hit;
+  RunBuffers& run;  ///< the engine's own: zero crossings, dense output, ticks, attribution
 
   // The time grid of the settings, validated once.
   TimeGrid time_grid;
   bool grid_ready = false;
 
-  // The run's rows, to the log and the sink.
+  // What the run reports: its rows (to the log and the sink) and its counters.
   RowWriter writer;
-
-  // Attribution of failures.
-  int current_block = -1;
-  int nonfinite_block = -1;
-  std::string nonfinite_what;
-  double nonfinite_t = 0.0;
-
   RunStats stats;
   std::function<void(double, double)> progress;
   bool prepared = false;
@@ -72,7 +55,8 @@ struct Simulation::Impl {
         mem(ws->mem),
         g_fired(ws->g_fired),
         rate_hit(ws->rate_hit),
-        rs(ws->rs) {}
+        rs(ws->rs),
+        run(ws->run) {}
 
   /// The time grid, validated once (throws DiagramError before anything runs).
   const TimeGrid& grid() {
@@ -86,25 +70,10 @@ struct Simulation::Impl {
   /// Tick grid, buffers and log, before a run (or a standalone derivative evaluation).
   void prepare(bool for_run) {
     const TimeGrid& gr = grid();
-    tick = gr.tick;
-    out_ticks = gr.out_ticks;
-    out_k_max = gr.out_k_max;
-    rate_period = gr.rate_period;
-    rate_offset = gr.rate_offset;
-    next_hit = gr.rate_offset;
-    out_k = 0;
     stats = RunStats{};
-
-    // Buffers: the workspace at the model's initial values, and the engine's own.
-    ws->reset();
-    g.assign(tab.num_g, 0.0);
-    g_pre.assign(tab.num_g, 0.0);
-    xi.assign(tab.num_x, 0.0);
-    held.assign(tab.num_signals, 0.0);
-    roots_x.assign(tab.num_x, 0.0);
-    roots_valid = false;
-
-    writer.prepare(cd, settings.loc, for_run, out_k_max + 1);
+    // The workspace at the model's initial values, at the start of the grid.
+    ws->start_run(gr);
+    writer.prepare(cd, settings.loc, for_run, gr.out_k_max + 1);
 
     system.num_states = tab.num_x;
     system.num_roots = tab.num_g;
@@ -127,7 +96,7 @@ struct Simulation::Impl {
   /// One output calculation, into its slot of the signal buffer.
   void calc_output(const ExecEntry& e) {
     const BlockLayout& L = tab.blocks[e.block];
-    current_block = e.block;
+    run.current_block = e.block;
     const int k = L.output_begin + e.output;
     Eval ev(tab, rs, e.block);
     L.block->outputs()[e.output].calc(*L.block, ev,
@@ -140,7 +109,7 @@ struct Simulation::Impl {
     run_plan_steps(cd.plan, steps, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                    [this](const PlanStep& st) {
                      const PlanGeneric& g = cd.plan.generics[st.c];
-                     current_block = g.block_index;
+                     run.current_block = g.block_index;
                      (*g.calc)(*g.block, Eval(tab, rs, g.block_index),
                                VectorRef(rs.signals + st.y, st.n));
                    });
@@ -155,11 +124,11 @@ struct Simulation::Impl {
       return;
     }
     ++rs.pass;
-    roots_valid = false;
+    run.roots_valid = false;
     ++stats.row_subset_evaluations;
     if (!cd.plan.rows.empty())
       run_plan(cd.plan.rows);
-    current_block = -1;
+    run.current_block = -1;
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
@@ -168,7 +137,7 @@ struct Simulation::Impl {
   /// -1 are minor_order), so it runs the plan too, with rs.major set for the generic steps.
   void compute_outputs(bool major, bool only_minor) {
     ++rs.pass;  // t, x or memory may have changed: every cache is stale
-    roots_valid = false;
+    run.roots_valid = false;
     if (!only_minor && major) {
       only_minor = true;
       for (std::size_t r = 0; r < cd.rates.size(); ++r) only_minor = only_minor && !rate_hit[r];
@@ -186,14 +155,14 @@ struct Simulation::Impl {
         calc_output(e);
       }
     }
-    current_block = -1;
+    run.current_block = -1;
   }
 
   void compute_constants() {
     ++rs.pass;
     for (const ExecEntry& e : cd.order)
       if (e.rate == -2) calc_output(e);
-    current_block = -1;
+    run.current_block = -1;
   }
 
   int rhs(double t, const double* xs, double* xdot) {
@@ -204,7 +173,7 @@ struct Simulation::Impl {
     compute_outputs(false, true);
     const auto derivatives = [&](int b) {
       const BlockLayout& L = tab.blocks[b];
-      current_block = b;
+      run.current_block = b;
       Eval ev(tab, rs, b);
       L.block->calc_derivatives(ev, VectorRef(xdot + L.x_begin, L.x_size));
     };
@@ -215,7 +184,7 @@ struct Simulation::Impl {
                      PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                      [&](const PlanStep& st) { derivatives(st.a); });
     }
-    current_block = -1;
+    run.current_block = -1;
     bool finite = true;  // no early exit: the check runs as one vector loop
     for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
     return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
@@ -223,15 +192,7 @@ struct Simulation::Impl {
 
   /// A non-finite derivative: remember which (for the error message), ask for a retry.
   [[gnu::noinline, gnu::cold]] int report_nonfinite(double t, const double* xdot) {
-    for (int i = 0; i < tab.num_x; ++i) {
-      if (!std::isfinite(xdot[i])) {
-        nonfinite_t = t;
-        nonfinite_what = "derivative of state '" + cd.state_names[i] + "' is " +
-                         (std::isnan(xdot[i]) ? "NaN" : "infinite");
-        nonfinite_block = block_of_state(i);
-        break;
-      }
-    }
+    note_nonfinite(cd, run, t, xdot);
     return solvers::kCallbackRecoverable;
   }
 
@@ -240,19 +201,11 @@ struct Simulation::Impl {
     rs.x = xs;
     rs.major = false;
     compute_outputs(false, true);
-    roots_valid = true;
-    roots_t = t;
-    std::copy(xs, xs + tab.num_x, roots_x.begin());
+    run.roots_valid = true;
+    run.roots_t = t;
+    std::copy(xs, xs + tab.num_x, run.roots_x.begin());
     eval_zero_crossings(gout);
     return solvers::kCallbackOk;
-  }
-
-  int block_of_state(int i) const {
-    for (int b : cd.state_blocks) {
-      const BlockLayout& L = tab.blocks[b];
-      if (i >= L.x_begin && i < L.x_begin + L.x_size) return b;
-    }
-    return -1;
   }
 
   void write_row(double t) {
@@ -260,17 +213,17 @@ struct Simulation::Impl {
     writer.write(t, rs, stats.output_rows);
   }
 
-  double out_time(long long k) const { return tick.time(k * out_ticks); }
+  double out_time(long long k) const { return run.tick.time(k * run.out_ticks); }
 
   /// The zero-crossing functions at the signals as they are now, into `out` (num_g values).
   void eval_zero_crossings(double* out) {
     for (int b : cd.zc_blocks) {
       const BlockLayout& L = tab.blocks[b];
-      current_block = b;
+      run.current_block = b;
       Eval ev(tab, rs, b);
       L.block->calc_zero_crossings(ev, VectorRef(out + L.g_begin, L.g_size));
     }
-    current_block = -1;
+    run.current_block = -1;
   }
 
   /// A located crossing (g_fired) says on which side of zero its function ended the solver's
@@ -280,10 +233,10 @@ struct Simulation::Impl {
   /// major step without an event. A function this step did not change keeps its crossing, so a
   /// value a rounding error short of zero at a located root still counts as crossed.
   void drop_undone_crossings() {
-    eval_zero_crossings(g.data());
+    eval_zero_crossings(run.g.data());
     for (int i = 0; i < tab.num_g; ++i) {
-      if (g_fired[i] == 0 || g[i] == g_pre[i]) continue;
-      if ((g_fired[i] > 0 && g[i] < 0.0) || (g_fired[i] < 0 && g[i] > 0.0)) g_fired[i] = 0;
+      if (g_fired[i] == 0 || run.g[i] == run.g_pre[i]) continue;
+      if ((g_fired[i] > 0 && run.g[i] < 0.0) || (g_fired[i] < 0 && run.g[i] > 0.0)) g_fired[i] = 0;
     }
   }
 
@@ -301,23 +254,23 @@ struct Simulation::Impl {
         if (e.rate < 0 || !rate_hit[e.rate]) continue;
         const int k = tab.blocks[e.block].output_begin + e.output;
         for (int j = 0; j < tab.output_shape[k].size(); ++j)
-          held[h++] = rs.signals[tab.output_offset[k] + j];
+          run.held[h++] = rs.signals[tab.output_offset[k] + j];
       }
     }
     // CVODE evaluated the zero-crossing functions at the end of the step it has just taken:
     // when nothing hit or fired, the signals already hold this point's outputs (same t, same
     // state bit for bit, memory unchanged since; no output reads whether the step is major).
     const auto reuse = [&] {
-      return settings.reuse_root_outputs && !any_hit && roots_valid && roots_t == rs.t &&
+      return settings.reuse_root_outputs && !any_hit && run.roots_valid && run.roots_t == rs.t &&
              std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
-             std::equal(roots_x.begin(), roots_x.end(), x.begin(),
+             std::equal(run.roots_x.begin(), run.roots_x.end(), x.begin(),
                         [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; });
     };
     // The outputs at this point are read by major-step blocks, the held outputs of a hit, an
     // event's blocks, an output row at this time and the final values (the last step); a
     // major step with none of them (a continuous diagram between output times) leaves them
     // to the next evaluation, which computes every output it reads.
-    const bool row_now = out_k <= out_k_max && out_time(out_k) == rs.t;
+    const bool row_now = run.out_k <= run.out_k_max && out_time(run.out_k) == rs.t;
     const bool fired = std::any_of(g_fired.begin(), g_fired.end(), [](int f) { return f != 0; });
     const bool needed = any_hit || row_now || !cd.major_blocks.empty() || rs.t >= settings.t_end ||
                         fired;
@@ -326,14 +279,14 @@ struct Simulation::Impl {
       // the outputs at (t, x) before this step's hits and memory updates. Without a hit they
       // are also this major step's first outputs.
       compute_outputs(false, true);
-      eval_zero_crossings(g_pre.data());
+      eval_zero_crossings(run.g_pre.data());
       if (any_hit) {
         compute_outputs(true, false);
         drop_undone_crossings();
       }
     } else if (!needed) {
       ++stats.major_outputs_skipped;
-      roots_valid = false;
+      run.roots_valid = false;
     } else if (reuse()) {
       ++stats.major_outputs_reused;
     } else {
@@ -344,14 +297,14 @@ struct Simulation::Impl {
       if (fired && iter > 0) drop_undone_crossings();  // memory changed in the pass before
       bool changed = false;
       for (int b : cd.major_blocks) {
-        current_block = b;
+        run.current_block = b;
         Eval ev(tab, rs, b);
         MajorStep m(tab, rs, x.data(), b);
         changed = tab.blocks[b].block->update_major(ev, m) || changed;
         restart = restart || m.state_reset();
         if (hard && m.state_reset()) *hard = true;
       }
-      current_block = -1;
+      run.current_block = -1;
       if (!changed) break;
       restart = true;
       if (hard) *hard = true;
@@ -370,13 +323,13 @@ struct Simulation::Impl {
         if (e.rate < 0 || !rate_hit[e.rate]) continue;
         const int k = tab.blocks[e.block].output_begin + e.output;
         for (int j = 0; j < tab.output_shape[k].size(); ++j)
-          if (held[h2++] != rs.signals[tab.output_offset[k] + j]) restart = true;
+          if (run.held[h2++] != rs.signals[tab.output_offset[k] + j]) restart = true;
       }
     }
     // Log at this time if it is an output time (after the hit outputs).
     if (row_now) {  // out_k and rs.t are unchanged since
       write_row(rs.t);
-      ++out_k;
+      ++run.out_k;
     }
     if (any_hit) {
       for (std::size_t r = 0; r < cd.rates.size(); ++r) {
@@ -385,68 +338,20 @@ struct Simulation::Impl {
         for (int b : cd.discrete_blocks[r]) {
           const BlockLayout& L = tab.blocks[b];
           if (L.xd_size == 0) continue;
-          current_block = b;
+          run.current_block = b;
           Eval ev(tab, rs, b);
           L.block->update_discrete(ev, VectorRef(xd.data() + L.xd_begin, L.xd_size));
         }
       }
-      current_block = -1;
+      run.current_block = -1;
     }
     rs.major = false;
     return restart;
   }
 
   SimulationError make_error(const std::string& flag, int flag_value, double t,
-                             const std::string& detail) {
-    SimulationError::Info info;
-    info.diagram = cd.file.empty() ? cd.name : cd.file;
-    info.t = t;
-    info.flag_name = flag;
-    info.flag = flag_value;
-    info.detail = detail;
-    int blame = -1;
-    if (nonfinite_block >= 0) {
-      blame = nonfinite_block;
-      info.detail = nonfinite_what + (detail.empty() ? "" : "; " + detail);
-    } else if (current_block >= 0) {
-      blame = current_block;
-    } else {
-      // Look for a non-finite signal, then for the state with the largest weighted error.
-      for (int b = 0; b < cd.num_blocks() && blame < 0; ++b) {
-        const BlockLayout& L = tab.blocks[b];
-        for (std::size_t o = 0; o < L.block->outputs().size() && blame < 0; ++o) {
-          const int k = L.output_begin + static_cast<int>(o);
-          for (int j = 0; j < tab.output_shape[k].size(); ++j) {
-            const double v = rs.signals[tab.output_offset[k] + j];
-            if (!std::isfinite(v)) {
-              blame = b;
-              info.signal = "output '" + L.block->outputs()[o].name + "'";
-              info.detail = std::string("is ") + (std::isnan(v) ? "NaN" : "infinite") +
-                            (detail.empty() ? "" : "; " + detail);
-              break;
-            }
-          }
-        }
-      }
-      if (blame < 0 && solver && tab.num_x > 0) {
-        std::vector<double> err(tab.num_x);
-        solver->local_error_weights(err);
-        const auto it = std::max_element(err.begin(), err.end());
-        if (*it > 0.0) {
-          const int i = static_cast<int>(it - err.begin());
-          blame = block_of_state(i);
-          info.signal = "state '" + cd.state_names[i] + "'";
-          std::ostringstream os;
-          os << "has the largest weighted local error (" << *it << ")";
-          info.detail = os.str() + (detail.empty() ? "" : "; " + detail);
-        }
-      }
-    }
-    if (blame >= 0) {
-      info.block = tab.blocks[blame].id;
-      info.block_type = tab.blocks[blame].block->type();
-    }
-    return SimulationError(info);
+                             const std::string& detail) const {
+    return failure_report(cd, rs, run, solver.get(), flag, flag_value, t, detail);
   }
 };
 
@@ -528,12 +433,12 @@ RunResult Simulation::run() {
     m.compute_constants();
     bool any_hit = false;
     for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-      m.rate_hit[r] = m.next_hit[r] == 0;
+      m.rate_hit[r] = m.run.next_hit[r] == 0;
       any_hit = any_hit || m.rate_hit[r];
     }
     m.major_step(any_hit);
     for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-      if (m.rate_hit[r]) m.next_hit[r] += m.rate_period[r];
+      if (m.rate_hit[r]) m.run.next_hit[r] += m.run.rate_period[r];
       m.rate_hit[r] = false;
     }
     m.solver->initialize(m.system, 0.0, m.x);
@@ -552,12 +457,12 @@ RunResult Simulation::run() {
         return finish();
       }
       long long hit_tick = -1;
-      for (long long nh : m.next_hit)
+      for (long long nh : m.run.next_hit)
         if (hit_tick < 0 || nh < hit_tick) hit_tick = nh;
       double t_stop = t_end;
-      if (hit_tick >= 0 && m.tick.time(hit_tick) < t_end) t_stop = m.tick.time(hit_tick);
-      if (rows_at_major_steps && m.out_k <= m.out_k_max) {
-        const double to = m.out_time(m.out_k);
+      if (hit_tick >= 0 && m.run.tick.time(hit_tick) < t_end) t_stop = m.run.tick.time(hit_tick);
+      if (rows_at_major_steps && m.run.out_k <= m.run.out_k_max) {
+        const double to = m.out_time(m.run.out_k);
         if (to > t && to < t_stop) t_stop = to;
       }
 
@@ -568,18 +473,18 @@ RunResult Simulation::run() {
         sr.t = t;
         sr.reached_stop = true;
       }
-      m.nonfinite_block = -1;  // the step succeeded: earlier retries are forgiven
+      m.run.nonfinite_block = -1;  // the step succeeded: earlier retries are forgiven
       // Dense output for output times strictly inside the step.
-      while (m.out_k <= m.out_k_max) {
-        const double to = m.out_time(m.out_k);
+      while (m.run.out_k <= m.run.out_k_max) {
+        const double to = m.out_time(m.run.out_k);
         if (!(to < sr.t))
           break;
-        m.solver->interpolate(to, m.xi);
+        m.solver->interpolate(to, m.run.xi);
         m.rs.t = to;
-        m.rs.x = m.xi.data();
+        m.rs.x = m.run.xi.data();
         m.compute_row_outputs();
         m.write_row(to);
-        ++m.out_k;
+        ++m.run.out_k;
       }
       t = sr.t;
       const auto xs = m.solver->state();
@@ -587,9 +492,9 @@ RunResult Simulation::run() {
       m.rs.t = t;
       // Which rates hit, which zero crossings fired.
       any_hit = false;
-      if (sr.reached_stop && hit_tick >= 0 && t == m.tick.time(hit_tick)) {
+      if (sr.reached_stop && hit_tick >= 0 && t == m.run.tick.time(hit_tick)) {
         for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-          m.rate_hit[r] = m.next_hit[r] == hit_tick;
+          m.rate_hit[r] = m.run.next_hit[r] == hit_tick;
           any_hit = any_hit || m.rate_hit[r];
         }
       }
@@ -602,7 +507,7 @@ RunResult Simulation::run() {
       const bool restart = m.major_step(any_hit, &hard) || sr.root_found;
       if (sr.root_found) std::fill(m.g_fired.begin(), m.g_fired.end(), 0);
       for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-        if (m.rate_hit[r]) m.next_hit[r] += m.rate_period[r];
+        if (m.rate_hit[r]) m.run.next_hit[r] += m.run.rate_period[r];
         m.rate_hit[r] = false;
       }
       // Only held discrete outputs changed: the solver may continue (restart policy "auto").
@@ -651,19 +556,19 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
     m.major_step(false);
   }
   int rc = solvers::kCallbackOk;
-  m.nonfinite_block = -1;
+  m.run.nonfinite_block = -1;
   try {
     rc = m.rhs(t, x.data(), xdot.data());
   } catch (const SimulationError&) {
     throw;
   } catch (const std::exception& e) {  // a block failed: name it (current_block)
     const SimulationError err = m.make_error("", 0, t, e.what());
-    m.current_block = -1;
+    m.run.current_block = -1;
     throw err;
   }
   if (rc != solvers::kCallbackOk) {  // a non-finite derivative: name its block and state
     const SimulationError err = m.make_error("", 0, t, "");
-    m.nonfinite_block = -1;
+    m.run.nonfinite_block = -1;
     throw err;
   }
 }

@@ -64,6 +64,27 @@ void Workspace::reset() {
   storage_.bind(rs);
 }
 
+void Workspace::start_run(const TimeGrid& grid) {
+  reset();
+  run.start(model_->tables, grid);
+}
+
+void RunBuffers::start(const EvalTables& tab, const TimeGrid& gr) {
+  tick = gr.tick;
+  out_ticks = gr.out_ticks;
+  out_k_max = gr.out_k_max;
+  rate_period = gr.rate_period;
+  rate_offset = gr.rate_offset;
+  next_hit = gr.rate_offset;
+  out_k = 0;
+  g.assign(tab.num_g, 0.0);
+  g_pre.assign(tab.num_g, 0.0);
+  xi.assign(tab.num_x, 0.0);
+  held.assign(tab.num_signals, 0.0);
+  roots_x.assign(tab.num_x, 0.0);
+  roots_valid = false;
+}
+
 std::unique_ptr<Workspace> CompiledDiagram::make_workspace() const {
   return std::make_unique<Workspace>(*this);
 }
