@@ -22,9 +22,10 @@ struct Simulation::Impl {
   std::unique_ptr<solvers::Solver> solver;
   solvers::OdeSystem system;
 
-  // Run state: the workspace (one per simulation; the model is shared), its buffers by name.
-  // All allocated once, before the loop (engine/running/workspace.h lists what lives there).
-  std::unique_ptr<Workspace> ws;
+  // Run state: the workspace (one per simulation; the model is shared), its buffers by name;
+  // the engine's own part is ws.run. All allocated once, before the loop
+  // (engine/running/workspace.h lists what lives there).
+  Workspace ws;
   std::vector<double>& signals;
   std::vector<double>& x;
   std::vector<double>& xd;
@@ -32,7 +33,6 @@ struct Simulation::Impl {
   std::vector<int>& g_fired;
   std::unique_ptr<bool[]>& rate_hit;
   RunState& rs;
-  RunBuffers& run;  ///< the engine's own: zero crossings, dense output, ticks, attribution
 
   // The time grid of the settings, validated once.
   TimeGrid time_grid;
@@ -48,15 +48,14 @@ struct Simulation::Impl {
       : cd(c),
         tab(c.tables),
         settings(std::move(s)),
-        ws(c.make_workspace()),
-        signals(ws->signals),
-        x(ws->x),
-        xd(ws->xd),
-        mem(ws->mem),
-        g_fired(ws->g_fired),
-        rate_hit(ws->rate_hit),
-        rs(ws->rs),
-        run(ws->run) {}
+        ws(c),
+        signals(ws.signals),
+        x(ws.x),
+        xd(ws.xd),
+        mem(ws.mem),
+        g_fired(ws.g_fired),
+        rate_hit(ws.rate_hit),
+        rs(ws.rs) {}
 
   /// The time grid, validated once (throws DiagramError before anything runs).
   const TimeGrid& grid() {
@@ -72,7 +71,7 @@ struct Simulation::Impl {
     const TimeGrid& gr = grid();
     stats = RunStats{};
     // The workspace at the model's initial values, at the start of the grid.
-    ws->start_run(gr);
+    ws.start_run(gr);
     writer.prepare(cd, settings.loc, for_run, gr.out_k_max + 1);
 
     system.num_states = tab.num_x;
@@ -96,7 +95,7 @@ struct Simulation::Impl {
   /// One output calculation, into its slot of the signal buffer.
   void calc_output(const ExecEntry& e) {
     const BlockLayout& L = tab.blocks[e.block];
-    run.current_block = e.block;
+    ws.run.current_block = e.block;
     const int k = L.output_begin + e.output;
     Eval ev(tab, rs, e.block);
     L.block->outputs()[e.output].calc(*L.block, ev,
@@ -109,7 +108,7 @@ struct Simulation::Impl {
     run_plan_steps(cd.plan, steps, rs.signals, PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                    [this](const PlanStep& st) {
                      const PlanGeneric& g = cd.plan.generics[st.c];
-                     run.current_block = g.block_index;
+                     ws.run.current_block = g.block_index;
                      (*g.calc)(*g.block, Eval(tab, rs, g.block_index),
                                VectorRef(rs.signals + st.y, st.n));
                    });
@@ -124,11 +123,11 @@ struct Simulation::Impl {
       return;
     }
     ++rs.pass;
-    run.roots_valid = false;
+    ws.run.roots_valid = false;
     ++stats.row_subset_evaluations;
     if (!cd.plan.rows.empty())
       run_plan(cd.plan.rows);
-    run.current_block = -1;
+    ws.run.current_block = -1;
   }
 
   /// Minor evaluation: the continuous outputs. Major step: also the discrete outputs of the
@@ -137,7 +136,7 @@ struct Simulation::Impl {
   /// -1 are minor_order), so it runs the plan too, with rs.major set for the generic steps.
   void compute_outputs(bool major, bool only_minor) {
     ++rs.pass;  // t, x or memory may have changed: every cache is stale
-    run.roots_valid = false;
+    ws.run.roots_valid = false;
     if (!only_minor && major) {
       only_minor = true;
       for (std::size_t r = 0; r < cd.rates.size(); ++r) only_minor = only_minor && !rate_hit[r];
@@ -155,14 +154,14 @@ struct Simulation::Impl {
         calc_output(e);
       }
     }
-    run.current_block = -1;
+    ws.run.current_block = -1;
   }
 
   void compute_constants() {
     ++rs.pass;
     for (const ExecEntry& e : cd.order)
       if (e.rate == -2) calc_output(e);
-    run.current_block = -1;
+    ws.run.current_block = -1;
   }
 
   int rhs(double t, const double* xs, double* xdot) {
@@ -173,7 +172,7 @@ struct Simulation::Impl {
     compute_outputs(false, true);
     const auto derivatives = [&](int b) {
       const BlockLayout& L = tab.blocks[b];
-      run.current_block = b;
+      ws.run.current_block = b;
       Eval ev(tab, rs, b);
       L.block->calc_derivatives(ev, VectorRef(xdot + L.x_begin, L.x_size));
     };
@@ -184,7 +183,7 @@ struct Simulation::Impl {
                      PlanBuffers{rs.signals, rs.x, rs.xd, rs.mem, rs.t},
                      [&](const PlanStep& st) { derivatives(st.a); });
     }
-    run.current_block = -1;
+    ws.run.current_block = -1;
     bool finite = true;  // no early exit: the check runs as one vector loop
     for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
     return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
@@ -192,7 +191,7 @@ struct Simulation::Impl {
 
   /// A non-finite derivative: remember which (for the error message), ask for a retry.
   [[gnu::noinline, gnu::cold]] int report_nonfinite(double t, const double* xdot) {
-    note_nonfinite(cd, run, t, xdot);
+    note_nonfinite(cd, ws.run, t, xdot);
     return solvers::kCallbackRecoverable;
   }
 
@@ -201,9 +200,9 @@ struct Simulation::Impl {
     rs.x = xs;
     rs.major = false;
     compute_outputs(false, true);
-    run.roots_valid = true;
-    run.roots_t = t;
-    std::copy(xs, xs + tab.num_x, run.roots_x.begin());
+    ws.run.roots_valid = true;
+    ws.run.roots_t = t;
+    std::copy(xs, xs + tab.num_x, ws.run.roots_x.begin());
     eval_zero_crossings(gout);
     return solvers::kCallbackOk;
   }
@@ -213,17 +212,17 @@ struct Simulation::Impl {
     writer.write(t, rs, stats.output_rows);
   }
 
-  double out_time(long long k) const { return run.tick.time(k * run.out_ticks); }
+  double out_time(long long k) const { return ws.run.tick.time(k * ws.run.out_ticks); }
 
   /// The zero-crossing functions at the signals as they are now, into `out` (num_g values).
   void eval_zero_crossings(double* out) {
     for (int b : cd.zc_blocks) {
       const BlockLayout& L = tab.blocks[b];
-      run.current_block = b;
+      ws.run.current_block = b;
       Eval ev(tab, rs, b);
       L.block->calc_zero_crossings(ev, VectorRef(out + L.g_begin, L.g_size));
     }
-    run.current_block = -1;
+    ws.run.current_block = -1;
   }
 
   /// A located crossing (g_fired) says on which side of zero its function ended the solver's
@@ -233,10 +232,11 @@ struct Simulation::Impl {
   /// major step without an event. A function this step did not change keeps its crossing, so a
   /// value a rounding error short of zero at a located root still counts as crossed.
   void drop_undone_crossings() {
-    eval_zero_crossings(run.g.data());
+    eval_zero_crossings(ws.run.g.data());
     for (int i = 0; i < tab.num_g; ++i) {
-      if (g_fired[i] == 0 || run.g[i] == run.g_pre[i]) continue;
-      if ((g_fired[i] > 0 && run.g[i] < 0.0) || (g_fired[i] < 0 && run.g[i] > 0.0)) g_fired[i] = 0;
+      if (g_fired[i] == 0 || ws.run.g[i] == ws.run.g_pre[i]) continue;
+      if ((g_fired[i] > 0 && ws.run.g[i] < 0.0) || (g_fired[i] < 0 && ws.run.g[i] > 0.0))
+        g_fired[i] = 0;
     }
   }
 
@@ -254,23 +254,24 @@ struct Simulation::Impl {
         if (e.rate < 0 || !rate_hit[e.rate]) continue;
         const int k = tab.blocks[e.block].output_begin + e.output;
         for (int j = 0; j < tab.output_shape[k].size(); ++j)
-          run.held[h++] = rs.signals[tab.output_offset[k] + j];
+          ws.run.held[h++] = rs.signals[tab.output_offset[k] + j];
       }
     }
     // CVODE evaluated the zero-crossing functions at the end of the step it has just taken:
     // when nothing hit or fired, the signals already hold this point's outputs (same t, same
     // state bit for bit, memory unchanged since; no output reads whether the step is major).
     const auto reuse = [&] {
-      return settings.reuse_root_outputs && !any_hit && run.roots_valid && run.roots_t == rs.t &&
+      return settings.reuse_root_outputs && !any_hit && ws.run.roots_valid &&
+             ws.run.roots_t == rs.t &&
              std::all_of(g_fired.begin(), g_fired.end(), [](int f) { return f == 0; }) &&
-             std::equal(run.roots_x.begin(), run.roots_x.end(), x.begin(),
+             std::equal(ws.run.roots_x.begin(), ws.run.roots_x.end(), x.begin(),
                         [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; });
     };
     // The outputs at this point are read by major-step blocks, the held outputs of a hit, an
     // event's blocks, an output row at this time and the final values (the last step); a
     // major step with none of them (a continuous diagram between output times) leaves them
     // to the next evaluation, which computes every output it reads.
-    const bool row_now = run.out_k <= run.out_k_max && out_time(run.out_k) == rs.t;
+    const bool row_now = ws.run.out_k <= ws.run.out_k_max && out_time(ws.run.out_k) == rs.t;
     const bool fired = std::any_of(g_fired.begin(), g_fired.end(), [](int f) { return f != 0; });
     const bool needed = any_hit || row_now || !cd.major_blocks.empty() || rs.t >= settings.t_end ||
                         fired;
@@ -279,14 +280,14 @@ struct Simulation::Impl {
       // the outputs at (t, x) before this step's hits and memory updates. Without a hit they
       // are also this major step's first outputs.
       compute_outputs(false, true);
-      eval_zero_crossings(run.g_pre.data());
+      eval_zero_crossings(ws.run.g_pre.data());
       if (any_hit) {
         compute_outputs(true, false);
         drop_undone_crossings();
       }
     } else if (!needed) {
       ++stats.major_outputs_skipped;
-      run.roots_valid = false;
+      ws.run.roots_valid = false;
     } else if (reuse()) {
       ++stats.major_outputs_reused;
     } else {
@@ -297,14 +298,14 @@ struct Simulation::Impl {
       if (fired && iter > 0) drop_undone_crossings();  // memory changed in the pass before
       bool changed = false;
       for (int b : cd.major_blocks) {
-        run.current_block = b;
+        ws.run.current_block = b;
         Eval ev(tab, rs, b);
         MajorStep m(tab, rs, x.data(), b);
         changed = tab.blocks[b].block->update_major(ev, m) || changed;
         restart = restart || m.state_reset();
         if (hard && m.state_reset()) *hard = true;
       }
-      run.current_block = -1;
+      ws.run.current_block = -1;
       if (!changed) break;
       restart = true;
       if (hard) *hard = true;
@@ -323,13 +324,13 @@ struct Simulation::Impl {
         if (e.rate < 0 || !rate_hit[e.rate]) continue;
         const int k = tab.blocks[e.block].output_begin + e.output;
         for (int j = 0; j < tab.output_shape[k].size(); ++j)
-          if (run.held[h2++] != rs.signals[tab.output_offset[k] + j]) restart = true;
+          if (ws.run.held[h2++] != rs.signals[tab.output_offset[k] + j]) restart = true;
       }
     }
     // Log at this time if it is an output time (after the hit outputs).
     if (row_now) {  // out_k and rs.t are unchanged since
       write_row(rs.t);
-      ++run.out_k;
+      ++ws.run.out_k;
     }
     if (any_hit) {
       for (std::size_t r = 0; r < cd.rates.size(); ++r) {
@@ -338,12 +339,12 @@ struct Simulation::Impl {
         for (int b : cd.discrete_blocks[r]) {
           const BlockLayout& L = tab.blocks[b];
           if (L.xd_size == 0) continue;
-          run.current_block = b;
+          ws.run.current_block = b;
           Eval ev(tab, rs, b);
           L.block->update_discrete(ev, VectorRef(xd.data() + L.xd_begin, L.xd_size));
         }
       }
-      run.current_block = -1;
+      ws.run.current_block = -1;
     }
     rs.major = false;
     return restart;
@@ -351,7 +352,7 @@ struct Simulation::Impl {
 
   SimulationError make_error(const std::string& flag, int flag_value, double t,
                              const std::string& detail) const {
-    return failure_report(cd, rs, run, solver.get(), flag, flag_value, t, detail);
+    return failure_report(cd, rs, ws.run, solver.get(), flag, flag_value, t, detail);
   }
 };
 
@@ -369,6 +370,7 @@ void Simulation::set_progress(std::function<void(double, double)> callback) {
 
 RunResult Simulation::run() {
   Impl& m = *impl_;
+  RunBuffers& state = m.ws.run;  // where the run is on its grid (engine/running/workspace.h)
   const CompiledDiagram& cd = *cd_;
   const EvalTables& tab = cd.tables;
   const std::string where = cd.file.empty() ? cd.name : cd.file;
@@ -433,12 +435,12 @@ RunResult Simulation::run() {
     m.compute_constants();
     bool any_hit = false;
     for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-      m.rate_hit[r] = m.run.next_hit[r] == 0;
+      m.rate_hit[r] = state.next_hit[r] == 0;
       any_hit = any_hit || m.rate_hit[r];
     }
     m.major_step(any_hit);
     for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-      if (m.rate_hit[r]) m.run.next_hit[r] += m.run.rate_period[r];
+      if (m.rate_hit[r]) state.next_hit[r] += state.rate_period[r];
       m.rate_hit[r] = false;
     }
     m.solver->initialize(m.system, 0.0, m.x);
@@ -457,12 +459,12 @@ RunResult Simulation::run() {
         return finish();
       }
       long long hit_tick = -1;
-      for (long long nh : m.run.next_hit)
+      for (long long nh : state.next_hit)
         if (hit_tick < 0 || nh < hit_tick) hit_tick = nh;
       double t_stop = t_end;
-      if (hit_tick >= 0 && m.run.tick.time(hit_tick) < t_end) t_stop = m.run.tick.time(hit_tick);
-      if (rows_at_major_steps && m.run.out_k <= m.run.out_k_max) {
-        const double to = m.out_time(m.run.out_k);
+      if (hit_tick >= 0 && state.tick.time(hit_tick) < t_end) t_stop = state.tick.time(hit_tick);
+      if (rows_at_major_steps && state.out_k <= state.out_k_max) {
+        const double to = m.out_time(state.out_k);
         if (to > t && to < t_stop) t_stop = to;
       }
 
@@ -473,18 +475,18 @@ RunResult Simulation::run() {
         sr.t = t;
         sr.reached_stop = true;
       }
-      m.run.nonfinite_block = -1;  // the step succeeded: earlier retries are forgiven
+      state.nonfinite_block = -1;  // the step succeeded: earlier retries are forgiven
       // Dense output for output times strictly inside the step.
-      while (m.run.out_k <= m.run.out_k_max) {
-        const double to = m.out_time(m.run.out_k);
+      while (state.out_k <= state.out_k_max) {
+        const double to = m.out_time(state.out_k);
         if (!(to < sr.t))
           break;
-        m.solver->interpolate(to, m.run.xi);
+        m.solver->interpolate(to, state.xi);
         m.rs.t = to;
-        m.rs.x = m.run.xi.data();
+        m.rs.x = state.xi.data();
         m.compute_row_outputs();
         m.write_row(to);
-        ++m.run.out_k;
+        ++state.out_k;
       }
       t = sr.t;
       const auto xs = m.solver->state();
@@ -492,9 +494,9 @@ RunResult Simulation::run() {
       m.rs.t = t;
       // Which rates hit, which zero crossings fired.
       any_hit = false;
-      if (sr.reached_stop && hit_tick >= 0 && t == m.run.tick.time(hit_tick)) {
+      if (sr.reached_stop && hit_tick >= 0 && t == state.tick.time(hit_tick)) {
         for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-          m.rate_hit[r] = m.run.next_hit[r] == hit_tick;
+          m.rate_hit[r] = state.next_hit[r] == hit_tick;
           any_hit = any_hit || m.rate_hit[r];
         }
       }
@@ -507,7 +509,7 @@ RunResult Simulation::run() {
       const bool restart = m.major_step(any_hit, &hard) || sr.root_found;
       if (sr.root_found) std::fill(m.g_fired.begin(), m.g_fired.end(), 0);
       for (std::size_t r = 0; r < cd.rates.size(); ++r) {
-        if (m.rate_hit[r]) m.run.next_hit[r] += m.run.rate_period[r];
+        if (m.rate_hit[r]) state.next_hit[r] += state.rate_period[r];
         m.rate_hit[r] = false;
       }
       // Only held discrete outputs changed: the solver may continue (restart policy "auto").
@@ -556,19 +558,19 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
     m.major_step(false);
   }
   int rc = solvers::kCallbackOk;
-  m.run.nonfinite_block = -1;
+  m.ws.run.nonfinite_block = -1;
   try {
     rc = m.rhs(t, x.data(), xdot.data());
   } catch (const SimulationError&) {
     throw;
   } catch (const std::exception& e) {  // a block failed: name it (current_block)
     const SimulationError err = m.make_error("", 0, t, e.what());
-    m.run.current_block = -1;
+    m.ws.run.current_block = -1;
     throw err;
   }
   if (rc != solvers::kCallbackOk) {  // a non-finite derivative: name its block and state
     const SimulationError err = m.make_error("", 0, t, "");
-    m.run.nonfinite_block = -1;
+    m.ws.run.nonfinite_block = -1;
     throw err;
   }
 }
