@@ -33,6 +33,7 @@
 #include "engine/loading/expression.h"
 #include "engine/output/output.h"
 #include "engine/loading/parameters.h"
+#include "engine/loading/datasheet.h"
 #include "engine/model/registry.h"
 #include "engine/output/run_record.h"
 #include "engine/infra/text.h"
@@ -571,7 +572,19 @@ py::dict doc_dict(const engine::BlockDoc& d) {
   out["equation"] = d.equation;
   out["reference"] = d.reference;
   out["notes"] = d.notes;
-  out["text"] = engine::format_doc(d);
+  out["text"] = engine::format_datasheet(registry(), d.type);  // the ports from the block's declaration
+  py::list params;
+  for (const engine::ParamDoc& p : d.params) {
+    py::dict pd;
+    pd["name"] = p.name;
+    pd["type"] = p.type;
+    pd["default"] = p.default_value;
+    pd["unit"] = p.unit;
+    pd["range"] = p.range;
+    pd["description"] = p.description;
+    params.append(pd);
+  }
+  out["params"] = params;
   return out;
 }
 

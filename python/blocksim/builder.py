@@ -171,7 +171,7 @@ class Builder:
         return self._element("param", [("name", name), ("value", value), ("unit", unit)])
 
     def add(self, id, type, **attrs):
-        """<block id=... type=... attrs...>."""
+        """<block id=... type=... attrs...>; the types and their parameters are listed below."""
         self._new_id(id)
         if not isinstance(type, str):
             raise TypeError(f"Builder.add(type=...): expected a block type name, got {type.__class__.__name__}")
@@ -256,3 +256,19 @@ class Builder:
             raise
         weakref.finalize(m, _remove_file_folder, sub, os.getpid())
         return m
+
+
+def _add_help():
+    """Builder.add's help: every block type with its parameters and defaults, from the blocks'
+    declarations (the datasheets `blocksim blocks TYPE` prints; blocksim.doc(TYPE) here)."""
+    lines = [Builder.add.__doc__.strip(), "",
+             "Block types (blocksim.doc(TYPE) gives the datasheet: ports, units, equation):", ""]
+    for d in _blocksim.blocks():
+        params = ", ".join(p["name"] + ("=" + p["default"] if p["default"] else "")
+                           for p in d["params"])
+        lines.append(f"  {d['type']}({params})")
+        lines.append(f"      {d['summary']}")
+    return "\n".join(lines) + "\n"
+
+
+Builder.add.__doc__ = _add_help()

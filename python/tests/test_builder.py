@@ -179,3 +179,18 @@ def test_builder_temporary_folder_of_a_worker_process_is_removed():
     del m
     gc.collect()
     assert not os.path.exists(f)
+
+
+def test_builder_add_help_lists_every_block_type_with_its_documented_parameters():
+    # help(Builder.add) comes from the block declarations: every type, each parameter with the
+    # default its datasheet documents.
+    import blocksim
+    text = blocksim.Builder.add.__doc__
+    for d in blocksim.blocks():
+        assert f"  {d['type']}(" in text, d["type"]
+    step = blocksim.doc("Step")
+    assert [p["name"] for p in step["params"]] == ["time", "before", "after"]
+    assert "  Step(time=1, before=0, after=1)" in text
+    assert "  Constant(value)" in text  # required: no default shown
+    # The datasheet text carries the ports declared by the block's constructor.
+    assert "ports:" in step["text"] and "out" in step["text"]
