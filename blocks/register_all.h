@@ -7,13 +7,6 @@
 
 namespace blocks {
 
-void register_math(engine::Registry& r);
-void register_continuous(engine::Registry& r);
-void register_discrete(engine::Registry& r);
-void register_nonlinear(engine::Registry& r);
-/// Generic control blocks: PID, first-order lag, backward difference, angle wrap
-/// (blocks/control/register.cpp).
-void register_control(engine::Registry& r);
 /// Resize kinematics of the cobot (blocks/cobot/register.cpp).
 void register_cobot(engine::Registry& r);
 /// Feedback of chapter 6: arc-length estimator, workspace and resize compensation

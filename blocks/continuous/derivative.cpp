@@ -3,9 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kDerivativeRegistration{
+    {.type = "Derivative",
+     .category = "continuous",
+     .summary = "Numerical derivative du/dt (secant from the last major step)",
+     .ports = {},
+     .params = {},
+     .equation = "y = (u - u_k)/(t - t_k); at t_k: (u_k - u_{k-1})/(t_k - t_{k-1}); 0 at t0",
+     .reference = "",
+     .notes = "Memory holds the inputs and times of the last two major steps. Depends on "
+              "the solver's steps, lags about half a step, amplifies noise and spikes at "
+              "discontinuities; prefer an analytic or filtered derivative. Feeds through."},
+    [](const std::string& id, engine::Attributes&) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Derivative>(id);
+    }};
 namespace {
 
 // t is past t_k by more than rounding.

@@ -5,10 +5,6 @@
 ///   y = (u − u_{k−1}) / (t − t_{k−1})    at the major step t = t_k itself
 ///   y = 0                                before two major steps are known (e.g. at t0)
 ///
-///   port  dir  size       unit    symbol
-///   in    in   inherited  –       u
-///   out   out  as in      [u]/s   y ≈ du/dt
-///
 /// Memory: u_{k−1}, u_k (like in), [t_{k−1}, t_k] and the number of samples kept (0, 1, 2),
 /// shifted at every major step; the shift leaves y unchanged at that instant, so it is not
 /// reported as a change (the solver is not restarted).

@@ -5,9 +5,59 @@
 
 #include "blocks/continuous/initial_condition.h"
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kIntegratorRegistration{
+    {.type = "Integrator",
+     .category = "continuous",
+     .summary = "Integrator with optional limits and external reset",
+     // Optional inputs the example instance (no reset, x0 a value) does not declare.
+     .ports = {{"reset", "in", "1 or n", "-", "reset trigger r (only with external_reset)"},
+               {"reset_value", "in", "n", "-",
+                "value after a reset (only with reset_value=\"port\")"},
+               {"x0", "in", "n", "-", "initial state, read at t0 (only with x0=\"port\")"}},
+     .params = {{"x0", "vector", "0", "-",
+                 "initial state (a scalar is broadcast), or \"port\": from input 'x0' at t0", "",
+                 "finite, within [lower, upper]"},
+                {"lower", "double", "(none: -inf)", "-", "lower limit of the state", "", "< upper"},
+                {"upper", "double", "(none: +inf)", "-", "upper limit of the state", "", "> lower"},
+                {"external_reset", "string", "none", "-",
+                 "none | rising | falling | either: adds input 'reset'", ""},
+                {"reset_value", "string", "x0", "-",
+                 "x0 | port: reset to x0, or to input 'reset_value'", ""}},
+     .equation = "dx/dt = u (0 while held at a limit), y = x",
+     .reference = "",
+     .notes = "No feedthrough. Limits: memory 'limit' (0, +1, -1) and zero crossings "
+              "'upper'/'lower'; the state is clamped onto a reached limit and held while u "
+              "points outward. Reset at a major step where 'reset' crossed 0 in the chosen "
+              "direction since the last major step (Simulink trigger rule); zero crossing "
+              "'reset' locates continuous crossings. x0=\"port\": the state is set from "
+              "input 'x0' at the first major step (external initial condition)."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Integrator::Options o;  // lower, upper: -inf, +inf (no limit) unless given
+      Eigen::VectorXd x0 = Eigen::VectorXd::Zero(1);
+      if (p.has("x0") && p.raw("x0") == "port")
+        o.x0_port = true;  // the state starts from input 'x0'
+      else
+        x0 = p.get<Eigen::VectorXd>("x0");
+      if (p.has("lower"))
+        o.lower = p.require<double>("lower");
+      if (p.has("upper"))
+        o.upper = p.require<double>("upper");
+      const std::string reset = p.get<std::string>("external_reset");
+      if (reset != "none")
+        o.reset = parse_edge("external_reset", reset);
+      const std::string value = p.get<std::string>("reset_value");
+      if (value != "x0" && value != "port")
+        throw engine::ParameterError("reset_value",
+                                     "expected 'x0' or 'port', got '" + value + "'");
+      o.reset_value_port = value == "port";
+      return std::make_unique<Integrator>(id, std::move(x0), o);
+    }};
 
 Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
     : Block(std::move(id), "Integrator"), x0_(std::move(x0)), opt_(options) {
@@ -31,14 +81,16 @@ Integrator::Integrator(std::string id, Eigen::VectorXd x0, Options options)
 
   const engine::Shape n = x0_.size() > 1 ? engine::Shape::vector(static_cast<int>(x0_.size()))
                                          : engine::Shape::inherited();
-  in_ = declare_input("in", n);
+  in_ = declare_input("in", n, "", "u", "n (inherited)");
   if (opt_.reset)
-    reset_ = declare_input("reset", engine::Shape::inherited());
+    reset_ = declare_input("reset", engine::Shape::inherited(), "",
+                           "reset trigger r (only with external_reset)", "1 or n");
   if (opt_.reset_value_port)
-    reset_value_ = declare_input("reset_value", n);
+    reset_value_ = declare_input("reset_value", n, "",
+                                 "value after a reset (only with reset_value=\"port\")", "n");
   if (opt_.x0_port)
-    x0_in_ = declare_input("x0", n);
-  out_ = declare_output("out", n, &Integrator::calc_y, engine::kNoFeedthrough);
+    x0_in_ = declare_input("x0", n, "", "initial state, read at t0 (only with x0=\"port\")", "n");
+  out_ = declare_output("out", n, &Integrator::calc_y, engine::kNoFeedthrough, "", "y = x", "n");
   x_ = declare_state("x", x0_, engine::SizeRule::like(out_));
   if (limited_) {
     limit_ = declare_mode("limit", engine::SizeRule::like(out_), 0.0);

@@ -5,12 +5,8 @@
 ///   ẋ = 0, x = lower|upper     (held at a limit while u points outward)
 ///   y = x
 ///
-///   port         dir  size                 unit  symbol
-///   in           in   n (inherited)        –     u
-///   reset        in   1 or n               –     r      only with external_reset
-///   reset_value  in   n                    –     x_r    only with reset_value = port
-///   x0           in   n                    –     x(0)   only with x0 = port (external IC)
-///   out          out  n                    –     y = x
+/// Inputs: u (n); r ("reset", 1 or n, only with external_reset); x_r ("reset_value", n, only
+/// with reset_value = port); x(0) ("x0", n, only with x0 = port: external IC). Output y = x.
 ///
 /// State x (n, initial x0, a scalar x0 is broadcast). No feedthrough: y depends on x only.
 /// Limits: memory "limit" per element (0 free, +1 held at upper, −1 held at lower) and two

@@ -1,9 +1,51 @@
 #include "blocks/continuous/state_space.h"
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kTransferFcnRegistration{
+    {.type = "TransferFcn",
+     .category = "continuous",
+     .summary = "SISO transfer function num(s)/den(s), proper",
+     .ports = {},
+     .params = {{"num", "vector", "", "-", "numerator, descending powers of s", "[1]"},
+                {"den", "vector", "", "-", "denominator, descending powers of s, den[0] != 0",
+                 "[1 2 1]"}},
+     .equation = "Y(s)/U(s) = num(s)/den(s); controllable canonical state-space form",
+     .reference = "",
+     .notes = "States: len(den) - 1, zero initially. Feedthrough only when biproper "
+              "(D = b0 != 0)."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const Eigen::VectorXd num = p.require<Eigen::VectorXd>("num");
+      return std::make_unique<TransferFcn>(id, num, p.require<Eigen::VectorXd>("den"));
+    }};
+
+const engine::BlockRegistration kStateSpaceRegistration{
+    {.type = "StateSpace",
+     .category = "continuous",
+     .summary = "Linear state-space system",
+     .ports = {},
+     .params = {{"A", "matrix", "", "-", "n x n", "[0 1; -1 -0.5]"},
+                {"B", "matrix", "", "-", "n x m", "[0; 1]"},
+                {"C", "matrix", "", "-", "p x n (a row literal [a b] is a 1 x n row)", "[1 0]"},
+                {"D", "matrix", "", "-", "p x m; 0 means zeros", "0"},
+                {"x0", "vector", "0", "-", "initial state (n, or a scalar broadcast)", ""}},
+     .equation = "dx/dt = A x + B u, y = C x + D u",
+     .reference = "",
+     .notes = "Feedthrough only when D has a non-zero entry."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Eigen::MatrixXd A = p.require<Eigen::MatrixXd>("A");
+      Eigen::MatrixXd B = p.require<Eigen::MatrixXd>("B");
+      Eigen::MatrixXd C = p.require<Eigen::MatrixXd>("C");
+      Eigen::MatrixXd D = p.require<Eigen::MatrixXd>("D");
+      Eigen::VectorXd x0 = p.get<Eigen::VectorXd>("x0");
+      return std::make_unique<StateSpace>(id, std::move(A), std::move(B), std::move(C),
+                                          std::move(D), std::move(x0));
+    }};
 namespace {
 
 std::string dims(const Eigen::MatrixXd& M) {
@@ -87,10 +129,14 @@ LinearSystem::LinearSystem(std::string id, std::string type, Matrices m)
       B_(std::move(m.B)),
       C_(std::move(m.C)),
       D_(std::move(m.D)) {
-  in_ = declare_input("in", engine::Shape::vector(static_cast<int>(B_.cols())));
+  // TransferFcn is SISO (1, 1); StateSpace's sizes follow B and C (m, p).
+  const bool siso = this->type() == "TransferFcn";
+  in_ = declare_input("in", engine::Shape::vector(static_cast<int>(B_.cols())), "", "u",
+                      siso ? "" : "m");
   const bool feedthrough = (D_.array() != 0.0).any();
   declare_output("out", engine::Shape::vector(static_cast<int>(C_.rows())), &LinearSystem::calc_y,
-                 feedthrough ? engine::Feedthrough::all() : engine::kNoFeedthrough);
+                 feedthrough ? engine::Feedthrough::all() : engine::kNoFeedthrough, "", "y",
+                 siso ? "" : "p");
   has_state_ = A_.rows() > 0;
   if (has_state_)
     x_ = declare_state("x", std::move(m.x0));

@@ -4,9 +4,7 @@
 ///   ẋ = A x + B u
 ///   y = C x + D u
 ///
-///   port  dir  size  unit  symbol
-///   in    in   m     –     u
-///   out   out  p     –     y
+/// Input u has m elements (columns of B), output y has p (rows of C).
 ///
 /// State x (n, initial x0, zero by default). out feeds through from in only when D has a
 /// non-zero entry. StateSpace checks A n x n, B n x m, C p x n, D p x m; a scalar D = 0 means
@@ -57,9 +55,9 @@ class LinearSystem : public engine::Block {
 
 class StateSpace final : public LinearSystem {
  public:
-  /// x0: n initial states; empty or a single element is broadcast (default 0).
+  /// x0: n initial states; empty or a single element is broadcast.
   StateSpace(std::string id, Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::MatrixXd C,
-             Eigen::MatrixXd D, Eigen::VectorXd x0 = Eigen::VectorXd());
+             Eigen::MatrixXd D, Eigen::VectorXd x0);
 };
 
 class TransferFcn final : public LinearSystem {

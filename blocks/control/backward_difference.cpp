@@ -1,9 +1,27 @@
 #include "blocks/control/backward_difference.h"
 
 #include "blocks/discrete/sample_period.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kBackwardDifferenceRegistration{
+    {.type = "BackwardDifference",
+     .category = "control",
+     .summary = "Sampled rate estimate (u[k] - u[k-1]) / T, first output 0",
+     .ports = {},
+     .params = {{"period", "double", "", "s", "sample period T > 0 (P-6: 0.001)", "0.001", "> 0"},
+                {"offset", "double", "0", "s", "first hit, 0 <= offset < period", "",
+                 "0 <= offset < period"}},
+     .equation = "y[k] = (u[k] - u[k-1]) / T for k >= 1, y[0] = 0",
+     .reference = "Fig 7.2 Derivative; SPEC 4.10, P-6 (backward difference), ER-30",
+     .notes = "Discrete states 'u_prev' and 'primed'. Feeds through at the hits."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const double period = p.require<double>("period");
+      return std::make_unique<BackwardDifference>(id, period, p.get<double>("offset"));
+    }};
 
 BackwardDifference::BackwardDifference(std::string id, double period, double offset)
     : Block(std::move(id), "BackwardDifference"), period_(period) {

@@ -5,10 +5,6 @@
 ///
 ///   y[k] = (u[k] − u[k−1]) / T   (k ≥ 1),    y[0] = 0           T = period
 ///
-///   port  dir  size       unit         symbol
-///   in    in   inherited  –            u[k]
-///   out   out  as in      [u]/s        y[k]
-///
 /// Discrete states "u_prev" (n, the input at the previous hit) and "primed" (1: 0 until the
 /// first hit has stored u_prev); sample time (period, offset). The first output is 0 because
 /// there is no previous sample (a rate estimate from power-up, not a jump from an assumed
@@ -22,7 +18,8 @@ namespace blocks {
 
 class BackwardDifference final : public engine::Block {
  public:
-  BackwardDifference(std::string id, double period, double offset = 0.0);
+  /// period > 0 [s], 0 <= offset < period.
+  BackwardDifference(std::string id, double period, double offset);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;

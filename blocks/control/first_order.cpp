@@ -5,9 +5,40 @@
 #include "blocks/continuous/initial_condition.h"
 #include "blocks/discrete/sample_period.h"
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kFirstOrderRegistration{
+    {.type = "FirstOrder",
+     .category = "control",
+     .summary = "First-order low-pass 1/(tau s + 1), continuous or exactly discretised",
+     .ports = {},
+     .params = {{"tau", "double", "", "s", "time constant tau > 0 (P-6: 0.02)", "0.02", "> 0"},
+                {"y0", "vector", "0", "-",
+                 "initial output (a scalar is broadcast), or \"input\": start at the input "
+                 "at t0",
+                 ""},
+                {"period", "double", "0", "s",
+                 "0: continuous; > 0: discrete (exact for a held input)", "", ">= 0"},
+                {"offset", "double", "0", "s",
+                 "first hit, 0 <= offset < period (discrete form only)", "",
+                 "0 <= offset < period"}},
+     .equation = "y' = (u - y)/tau; discrete: y[k+1] = y[k] + (1 - exp(-T/tau)) (u[k] - y[k])",
+     .reference = "Fig 7.2 LowPass; SPEC 4.10, P-6 (first order, 20 ms), ER-30",
+     .notes = "State 'y' (continuous or discrete). No feedthrough."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const double tau = p.require<double>("tau");
+      Eigen::VectorXd y0 = Eigen::VectorXd::Zero(1);
+      const bool from_input = p.has("y0") && p.raw("y0") == "input";
+      if (!from_input)
+        y0 = p.get<Eigen::VectorXd>("y0");
+      const double period = p.get<double>("period");
+      return std::make_unique<FirstOrder>(id, tau, std::move(y0), period, p.get<double>("offset"),
+                                          from_input);
+    }};
 
 FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period, double offset,
                        bool start_from_input)
@@ -28,8 +59,9 @@ FirstOrder::FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double pe
   if (y0.size() == 0)
     throw engine::ParameterError("y0", "expected a scalar or a vector");
   checks::finite("y0", Eigen::MatrixXd(y0));
-  in_ = declare_input("in", discrete_io_shape(y0));
-  out_ = declare_output("out", discrete_io_shape(y0), &FirstOrder::calc_y, engine::kNoFeedthrough);
+  in_ = declare_input("in", discrete_io_shape(y0), "", "u", "inherited (n)");
+  out_ = declare_output("out", discrete_io_shape(y0), &FirstOrder::calc_y, engine::kNoFeedthrough,
+                        "", "y", "n");
   if (period_ > 0.0) {
     set_sample_time(checked_sample_time(period_, offset));
     gain_ = -std::expm1(-period_ / tau_);  // 1 − e^(−T/τ), accurate for T << τ

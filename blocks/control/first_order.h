@@ -7,10 +7,6 @@
 ///   discrete   (period T > 0), exact for an input held over each sample (zero-order hold):
 ///             y[k] = x[k],   x[k+1] = x[k] + (1 − e^(−T/τ)) (u[k] − x[k]),   x[0] = y0
 ///
-///   port  dir  size            unit  symbol
-///   in    in   inherited (n)   –     u
-///   out   out  n               –     y
-///
 /// State "y" (n, initial y0, a scalar is broadcast; a vector y0 fixes n): continuous, or
 /// discrete with sample time (period, offset). No feedthrough in either form (y is the state;
 /// the discrete y[k] depends on u up to k − 1, which is exactly the continuous filter's value
@@ -30,8 +26,8 @@ namespace blocks {
 class FirstOrder final : public engine::Block {
  public:
   /// tau > 0 [s]; period 0 (continuous) or > 0 [s] (discrete, with 0 <= offset < period).
-  FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period = 0.0,
-             double offset = 0.0, bool start_from_input = false);
+  FirstOrder(std::string id, double tau, Eigen::VectorXd y0, double period, double offset,
+             bool start_from_input);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;

@@ -5,9 +5,68 @@
 
 #include "blocks/discrete/sample_period.h"
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kPidRegistration{
+    {.type = "Pid",
+     .category = "control",
+     .summary = "Parallel PID with filtered derivative, output limits and clamping "
+                "anti-windup; continuous or discrete (forward Euler)",
+     .ports = {},
+     .params = {{"kp", "double", "0", "-", "proportional gain Kp", "", "finite"},
+                {"ki", "double", "0", "1/s", "integral gain Ki", "", "finite"},
+                {"kd", "double", "0", "s", "derivative gain Kd", "", "finite"},
+                {"n", "double", "100", "1/s", "derivative filter coefficient N > 0", "", "> 0"},
+                {"lower", "double", "(none: -inf)", "-", "lower output limit", "", "< upper"},
+                {"upper", "double", "(none: +inf)", "-", "upper output limit", "", "> lower"},
+                {"anti_windup", "string", "clamping", "-",
+                 "clamping | none: stop integrating while saturated and the integrand "
+                 "drives further out",
+                 ""},
+                {"period", "double", "0", "s",
+                 "0: continuous; > 0: discrete, forward-Euler integrator and filter "
+                 "(N period < 2)",
+                 "", ">= 0"},
+                {"offset", "double", "0", "s",
+                 "first hit, 0 <= offset < period (discrete form only)", "",
+                 "0 <= offset < period"},
+                {"x0", "vector", "0", "-",
+                 "initial integral term I(0) in units of u (a scalar is broadcast)", "",
+                 "finite"}},
+     .equation = "u = sat(Kp e + I + D); I' = Ki e (0 while clamped); D = N (Kd e - F), "
+                 "F' = D, i.e. D(s) = Kd N s/(s + N). Discrete: I[k+1] = I[k] + T Ki e[k], "
+                 "F[k+1] = F[k] + T D[k]",
+     .reference = "Fig 7.5; SPEC 4.13 S-77 (cmd = sat(PID(e))); gains, limits: ER-30",
+     .notes = "Element-wise (n from e or a vector x0). States 'integral' (always) and "
+              "'filter' (Kd != 0), continuous or discrete. Continuous limits: memory "
+              "'saturation' with zero crossings 'upper'/'lower' (v - limit) and, with "
+              "clamping and Ki != 0, memory 'clamped' with zero crossing 'integrand'. "
+              "Feedthrough e -> u exactly when Kp != 0 or Kd != 0."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Pid::Params q;  // lower, upper: -inf, +inf (no limit) unless given
+      q.kp = p.get<double>("kp");
+      q.ki = p.get<double>("ki");
+      q.kd = p.get<double>("kd");
+      q.n = p.get<double>("n");
+      if (p.has("lower"))
+        q.lower = p.require<double>("lower");
+      if (p.has("upper"))
+        q.upper = p.require<double>("upper");
+      const std::string aw = p.get<std::string>("anti_windup");
+      if (aw != "clamping" && aw != "none")
+        throw engine::ParameterError("anti_windup",
+                                     "expected 'clamping' or 'none', got '" + aw + "'");
+      q.anti_windup = aw == "none" ? Pid::AntiWindup::kNone : Pid::AntiWindup::kClamping;
+      q.period = p.get<double>("period");
+      q.offset = p.get<double>("offset");
+      q.x0 = p.get<Eigen::VectorXd>("x0");
+      return std::make_unique<Pid>(id, std::move(q));
+    }};
+
 namespace {
 
 // Side of a switching surface g = 0 after a major step: the crossing direction when the
@@ -61,10 +120,11 @@ Pid::Pid(std::string id, Params p) : Block(std::move(id), "Pid"), p_(std::move(p
   clamp_modes_ = !discrete() && limited_ && p_.anti_windup == AntiWindup::kClamping && p_.ki != 0.0;
 
   const engine::Shape n = discrete_io_shape(p_.x0);
-  e_ = declare_input("e", n);
+  e_ = declare_input("e", n, "", "control error e", "n (inherited)");
   const bool feeds = p_.kp != 0.0 || p_.kd != 0.0;  // v uses e now through Kp e and N Kd e
   u_ = declare_output("u", n, &Pid::calc_u,
-                      feeds ? engine::Feedthrough{e_} : engine::kNoFeedthrough);
+                      feeds ? engine::Feedthrough{e_} : engine::kNoFeedthrough, "",
+                      "u = sat(Kp e + I + D, lower, upper)", "n");
   const auto like_u = engine::SizeRule::like(u_);
   if (discrete()) {
     set_sample_time(checked_sample_time(p_.period, p_.offset));

@@ -19,9 +19,7 @@
 ///   I[k+1] = I[k] + T Ki e[k]  (unless clamped at k),   F[k+1] = F[k] + T D[k]
 ///   The forward-Euler filter is stable only for N T < 2; larger values are rejected.
 ///
-///   port  dir  size                unit  symbol
-///   e     in   n (inherited)       –     e     control error
-///   u     out  n                   –     u     saturated command
+/// Input e: the control error; output u: the saturated command.
 ///
 /// One block with state (not a sub-diagram of primitives), so that the clamp can see v, e and
 /// the integrator together. Element-wise: n independent controllers with the same gains (n

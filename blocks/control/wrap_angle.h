@@ -4,10 +4,6 @@
 ///
 ///   wrap(x) = x − 2π round(x / 2π)        then −π is mapped to +π         SPEC 0.3
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  rad   x
-///   out   out  as in      rad   wrap(x)
-///
 /// Stateless; out feeds through from in. round() rounds halves away from zero, so the raw
 /// formula gives −π for x = π and 3π; the result is moved onto the closed end +π of the
 /// interval. Non-finite inputs give NaN.

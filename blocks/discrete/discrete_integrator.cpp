@@ -1,17 +1,35 @@
 #include "blocks/discrete/discrete_integrator.h"
 
 #include "blocks/discrete/sample_period.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kDiscreteIntegratorRegistration{
+    {.type = "DiscreteIntegrator",
+     .category = "discrete",
+     .summary = "Forward-Euler discrete integrator",
+     .ports = {},
+     .params = {discrete_x0_doc(), discrete_period_doc(), discrete_offset_doc()},
+     .equation = "y[k] = x[k], x[k+1] = x[k] + T u[k], x[0] = x0",
+     .reference = "",
+     .notes = "Discrete state x; sample time (period, offset). No feedthrough."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Eigen::VectorXd x0 = p.get<Eigen::VectorXd>("x0");
+      const double period = p.require<double>("period");
+      return std::make_unique<DiscreteIntegrator>(id, std::move(x0), period,
+                                                  p.get<double>("offset"));
+    }};
 
 DiscreteIntegrator::DiscreteIntegrator(std::string id, Eigen::VectorXd x0, double period,
                                        double offset)
     : Block(std::move(id), "DiscreteIntegrator"), x0_(checked_x0(x0)), period_(period) {
   set_sample_time(checked_sample_time(period, offset));
-  in_ = declare_input("in", discrete_io_shape(x0_));
+  in_ = declare_input("in", discrete_io_shape(x0_), "", "u[k]", "inherited (n)");
   out_ = declare_output("out", discrete_io_shape(x0_), &DiscreteIntegrator::calc_y,
-                        engine::kNoFeedthrough);
+                        engine::kNoFeedthrough, "", "y[k]", "n");
   x_ = declare_discrete_state("x", x0_, engine::SizeRule::like(out_));
 }
 

@@ -3,10 +3,6 @@
 ///
 ///   y[k] = x[k],   x[k+1] = x[k] + T u[k],   x[0] = x0            T = period
 ///
-///   port  dir  size                   unit  symbol
-///   in    in   inherited (n)          –     u[k]
-///   out   out  n                      –     y[k]
-///
 /// Discrete state x (n, initial x0, a scalar is broadcast); sample time (period, offset).
 /// No feedthrough (forward Euler).
 
@@ -20,7 +16,8 @@ namespace blocks {
 
 class DiscreteIntegrator final : public engine::Block {
  public:
-  DiscreteIntegrator(std::string id, Eigen::VectorXd x0, double period, double offset = 0.0);
+  /// x0: finite (a scalar is broadcast); period > 0, 0 <= offset < period.
+  DiscreteIntegrator(std::string id, Eigen::VectorXd x0, double period, double offset);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;

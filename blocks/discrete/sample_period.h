@@ -7,9 +7,23 @@
 #include "blocks/math/checks.h"
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 #include "engine/model/sample_time.h"
 
 namespace blocks {
+
+/// The parameters every discrete block documents alike (a function, not a global: the
+/// registrations that use them are built at static initialisation).
+inline engine::ParamDoc discrete_period_doc() {
+  return {"period", "double", "", "s", "sample period T > 0", "0.1", "> 0"};
+}
+inline engine::ParamDoc discrete_offset_doc() {
+  return {"offset", "double", "0", "s", "first hit, 0 <= offset < period", "",
+          "0 <= offset < period"};
+}
+inline engine::ParamDoc discrete_x0_doc() {
+  return {"x0", "vector", "0", "-", "initial state (a scalar is broadcast)", "", "finite"};
+}
 
 inline engine::SampleTime checked_sample_time(double period, double offset) {
   if (!(period > 0.0) || !std::isfinite(period))

@@ -1,15 +1,34 @@
 #include "blocks/discrete/unit_delay.h"
 
 #include "blocks/discrete/sample_period.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kUnitDelayRegistration{
+    {.type = "UnitDelay",
+     .category = "discrete",
+     .summary = "One-sample delay z^-1",
+     .ports = {},
+     .params = {discrete_x0_doc(), discrete_period_doc(), discrete_offset_doc()},
+     .equation = "y[k] = x[k], x[k+1] = u[k], x[0] = x0",
+     .reference = "",
+     .notes = "Discrete state x; sample time (period, offset), output held between hits. "
+              "No feedthrough: breaks algebraic loops."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Eigen::VectorXd x0 = p.get<Eigen::VectorXd>("x0");
+      const double period = p.require<double>("period");
+      return std::make_unique<UnitDelay>(id, std::move(x0), period, p.get<double>("offset"));
+    }};
 
 UnitDelay::UnitDelay(std::string id, Eigen::VectorXd x0, double period, double offset)
     : Block(std::move(id), "UnitDelay"), x0_(checked_x0(x0)) {
   set_sample_time(checked_sample_time(period, offset));
-  in_ = declare_input("in", discrete_io_shape(x0_));
-  out_ = declare_output("out", discrete_io_shape(x0_), &UnitDelay::calc_y, engine::kNoFeedthrough);
+  in_ = declare_input("in", discrete_io_shape(x0_), "", "u[k]", "inherited (n)");
+  out_ = declare_output("out", discrete_io_shape(x0_), &UnitDelay::calc_y, engine::kNoFeedthrough,
+                        "", "y[k] = u[k-1]", "n");
   x_ = declare_discrete_state("x", x0_, engine::SizeRule::like(out_));
 }
 

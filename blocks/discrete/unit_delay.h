@@ -3,10 +3,6 @@
 ///
 ///   y[k] = x[k],   x[k+1] = u[k],   x[0] = x0                     (z^-1)
 ///
-///   port  dir  size                   unit  symbol
-///   in    in   inherited (n)          –     u[k]
-///   out   out  n                      –     y[k]
-///
 /// Discrete state x (n, initial x0, a scalar is broadcast); sample time (period, offset):
 /// outputs computed at hits t = offset + k·period and held in between, x updated after them.
 /// No feedthrough, so a UnitDelay breaks algebraic loops.
@@ -21,7 +17,8 @@ namespace blocks {
 
 class UnitDelay final : public engine::Block {
  public:
-  UnitDelay(std::string id, Eigen::VectorXd x0, double period, double offset = 0.0);
+  /// x0: finite (a scalar is broadcast); period > 0, 0 <= offset < period.
+  UnitDelay(std::string id, Eigen::VectorXd x0, double period, double offset);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;

@@ -3,10 +3,6 @@
 ///
 ///   y(t) = u(t_k)   for t_k <= t < t_{k+1},   t_k = offset + k·period
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  –     u
-///   out   out  as in      –     y
-///
 /// No state: the engine computes a discrete block's outputs at its hits only and holds them.
 /// out feeds through from in (at the hits).
 
@@ -18,7 +14,8 @@ namespace blocks {
 
 class ZeroOrderHold final : public engine::Block {
  public:
-  ZeroOrderHold(std::string id, double period, double offset = 0.0);
+  /// period > 0, 0 <= offset < period.
+  ZeroOrderHold(std::string id, double period, double offset);
 
   engine::Kernel kernel(engine::OutputPort) const override;
  private:

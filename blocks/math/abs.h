@@ -3,10 +3,6 @@
 ///
 ///   y[k] = |u[k]|
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  –     u
-///   out   out  as in      –     y
-///
 /// Stateless; out feeds through from in. No zero crossing: |u| is continuous, and its kink at
 /// u = 0 only costs the variable-step solver a smaller step.
 
@@ -20,8 +16,8 @@ namespace blocks {
 class Abs final : public engine::Block {
  public:
   explicit Abs(std::string id) : Block(std::move(id), "Abs") {
-    in_ = declare_input("in", engine::Shape::inherited());
-    declare_output("out", engine::Shape::inherited(), &Abs::calc_y, {in_});
+    in_ = declare_input("in", engine::Shape::inherited(), "", "u");
+    declare_output("out", engine::Shape::inherited(), &Abs::calc_y, {in_}, "", "|u|", "as in");
   }
 
  private:

@@ -3,12 +3,7 @@
 ///
 ///   y[k] = atan2(y_in[k], x_in[k])  in (−π, π]
 ///
-///   port  dir  size                     unit  symbol
-///   in1   in   inherited (or scalar)    –     y   (ordinate)
-///   in2   in   as in1 (or scalar)       –     x   (abscissa)
-///   out   out  common shape             rad   angle
-///
-/// Scalars are expanded. The output jumps by 2π where the point crosses the negative x axis;
+/// in2 is as in1 or a scalar; scalars are expanded. The output jumps by 2π where the point crosses the negative x axis;
 /// follow it with Unwrap for a continuous angle. Stateless; out feeds through from both inputs.
 
 #include <string>

@@ -7,10 +7,31 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
-#include "engine/model/eval.h"
+#include "engine/loading/attributes.h"
 #include "engine/loading/muparser_support.h"
+#include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kFcnRegistration{
+    {.type = "Fcn",
+     .category = "math",
+     .summary = "Scalar or vector expression of the inputs (muparser)",
+     .ports = {{"in1..inN", "in", "inherited", "-", "u_i ('in' when N = 1)"}},
+     .params = {{"expr", "expr", "", "-",
+                 "expression(s) over u1..uN, u1[k] (1-based elements), u/u[k] when N = 1, "
+                 "t, diagram parameters; 'a, b' gives a 2-vector",
+                 "sin(u1) + 2*u1"},
+                {"inputs", "int", "1", "-", "number of inputs", "", ">= 1"}},
+     .equation = "y = f(u1, ..., uN, t)",
+     .reference = "",
+     .notes = "Stateless; out feeds through from every input. Compiled once; diagram "
+              "parameters are bound as constants when the block is built."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const int n = p.get<int>("inputs");
+      return std::make_unique<Fcn>(id, n, p.require<std::string>("expr"), &p.scope());
+    }};
 
 struct Fcn::Scratch final : engine::BlockScratch {
   std::vector<double> vars;  // input elements and t; never resized (the parser holds pointers)
@@ -21,7 +42,8 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     : Block(std::move(id), "Fcn"), expr_(expr), prototype_(std::make_unique<mu::Parser>()) {
   const int n = checks::count("inputs", inputs);
   for (int i = 0; i < n; ++i)
-    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
+    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited(), "",
+                                "u_i ('in' when N = 1)"));
   const std::string text = engine::mup::rewrite_indexing(expr);
 
   // Which elements of each input the expression uses: the words uI and uI__k (and u, u__k
@@ -107,8 +129,8 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
           tape_vars_[2 * (vars_of_[i].offset + k) + 1] = k;
         }
     }
-    out_ =
-        declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all());
+    out_ = declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all(),
+                          "", "y", "m (comma-separated expressions)");
   } catch (const mu::Parser::exception_type& e) {
     // Show rewritten names as written: "u1__2" -> "u1[2]".
     const std::string msg = engine::mup::restore_indexing(e.GetMsg());

@@ -3,10 +3,7 @@
 ///
 ///   y = f(u1, ..., uN, t)          e.g. "sin(u1) * k",  "u1[1]*u2, u1[2] - u2"
 ///
-///   port      dir  size       unit  symbol
-///   in1..inN  in   inherited  –     u_i     ("in" when N = 1)
-///   out       out  m          –     y       m = number of comma-separated expressions
-///
+/// The output has one element per comma-separated expression.
 /// Names in `expr`: uI (input I, a scalar), uI[k] (element k, 1-based, of a vector input I),
 /// u and u[k] as aliases of u1 when N = 1, t (time [s]), the diagram parameters (scalars, and
 /// elements p[k] of vector parameters) bound as constants at construction, pi, e, and
@@ -23,9 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/loading/expression.h"
 #include "engine/model/block.h"
 #include "engine/model/expr_tape.h"
-#include "engine/loading/expression.h"
 
 namespace mu {
 class Parser;

@@ -1,9 +1,30 @@
 #include "blocks/math/gain.h"
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kGainRegistration{
+    {.type = "Gain",
+     .category = "math",
+     .summary = "Scalar, element-wise (vector k) or matrix gain",
+     .ports = {},
+     .params = {{"k", "matrix", "", "-",
+                 "scalar: y = k u; vector [a b c]: y = k .* u; r x c matrix [a b; c d]: y = K u",
+                 "2", "finite"}},
+     .equation = "y = k u | k .* u | K u",
+     .reference = "",
+     .notes = "Stateless; out feeds through from in."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Gain>(id, p.require<Eigen::MatrixXd>("k"));
+    }};
+
+// The port sizes for the three kinds of k (scalar, vector n, matrix r x c).
+constexpr const char* kGainInSize = "inherited / n / c";
+constexpr const char* kGainOutSize = "as in / n / r";
 
 Gain::Gain(std::string id, Eigen::MatrixXd k) : Block(std::move(id), "Gain"), k_(std::move(k)) {
   if (k_.size() == 0)
@@ -12,16 +33,19 @@ Gain::Gain(std::string id, Eigen::MatrixXd k) : Block(std::move(id), "Gain"), k_
   const int r = static_cast<int>(k_.rows()), c = static_cast<int>(k_.cols());
   if (k_.size() == 1) {
     kind_ = Kind::kScalar;
-    in_ = declare_input("in", engine::Shape::inherited());
-    out_ = declare_output("out", engine::Shape::inherited(), &Gain::calc_y, {in_});
+    in_ = declare_input("in", engine::Shape::inherited(), "", "u", kGainInSize);
+    out_ = declare_output("out", engine::Shape::inherited(), &Gain::calc_y, {in_}, "", "y",
+                          kGainOutSize);
   } else if (c == 1) {
     kind_ = Kind::kElementwise;
-    in_ = declare_input("in", engine::Shape::inherited());
-    out_ = declare_output("out", engine::Shape::vector(r), &Gain::calc_y, {in_});
+    in_ = declare_input("in", engine::Shape::inherited(), "", "u", kGainInSize);
+    out_ = declare_output("out", engine::Shape::vector(r), &Gain::calc_y, {in_}, "", "y",
+                          kGainOutSize);
   } else {
     kind_ = Kind::kMatrix;
-    in_ = declare_input("in", engine::Shape::vector(c));
-    out_ = declare_output("out", engine::Shape::vector(r), &Gain::calc_y, {in_});
+    in_ = declare_input("in", engine::Shape::vector(c), "", "u", kGainInSize);
+    out_ = declare_output("out", engine::Shape::vector(r), &Gain::calc_y, {in_}, "", "y",
+                          kGainOutSize);
   }
 }
 

@@ -5,10 +5,6 @@
 ///   k n-vector [a b c]  y = k .* u          u of size n (or a scalar: y = k u), y size n
 ///   k r x c, c > 1      y = K u             u of size c, y of size r
 ///
-///   port  dir  size                       unit  symbol
-///   in    in   inherited / n / c          –     u
-///   out   out  inherited / n / r          –     y
-///
 /// A bracket row literal "[a b c]" reads as an n x 1 column (engine/loading/expression.h), hence the
 /// element-wise rule for vectors (Simulink's default "K.*u"); write a matrix with ';' rows.
 /// Stateless; out feeds through from in.

@@ -5,8 +5,24 @@
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kMinMaxRegistration{
+    {.type = "MinMax",
+     .category = "math",
+     .summary = "Element-wise min/max over inputs, or over the elements of one input",
+     .ports = {{"in1..inN", "in", "inherited", "-", "u_i ('in' when N = 1)"}},
+     .params = {{"function", "string", "min", "-", "'min' or 'max'", ""},
+                {"inputs", "int", "1", "-", "number of inputs", "", ">= 1"}},
+     .equation = "y = min_i u_i (element-wise); one input: y = min_k u[k]",
+     .reference = "",
+     .notes = "Stateless; out feeds through. No zero crossings (continuous output)."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<MinMax>(id, p.get<std::string>("function"), p.get<int>("inputs"));
+    }};
 
 MinMax::MinMax(std::string id, const std::string& function, int inputs)
     : Block(std::move(id), "MinMax") {
@@ -15,9 +31,10 @@ MinMax::MinMax(std::string id, const std::string& function, int inputs)
   max_ = function == "max";
   const int n = checks::count("inputs", inputs);
   for (int i = 0; i < n; ++i)
-    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited()));
+    in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited(), "",
+                                "u_i ('in' when N = 1)"));
   out_ = declare_output("out", n == 1 ? engine::Shape::scalar() : engine::Shape::inherited(),
-                        &MinMax::calc_y, engine::Feedthrough(in_));
+                        &MinMax::calc_y, engine::Feedthrough(in_), "", "y", "common shape / 1");
 }
 
 void MinMax::infer_sizes(engine::SizeContext& ctx) const {

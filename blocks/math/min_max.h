@@ -5,10 +5,6 @@
 ///   N >= 2 inputs   y[k] = min_i u_i[k]   (or max)      element-wise, scalars expanded
 ///   1 input         y = min_k u[k]        (or max)      scalar output
 ///
-///   port      dir  size                      unit  symbol
-///   in1..inN  in   inherited (equal/scalar)  –     u_i   ("in" when N = 1)
-///   out       out  common shape / 1          –     y
-///
 /// Stateless; out feeds through from every input. No zero crossings: the output is
 /// continuous, its kinks only cost the variable-step solver a smaller step.
 
@@ -22,7 +18,7 @@ namespace blocks {
 class MinMax final : public engine::Block {
  public:
   /// function: "min" or "max"; inputs >= 1.
-  MinMax(std::string id, const std::string& function, int inputs = 1);
+  MinMax(std::string id, const std::string& function, int inputs);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
 

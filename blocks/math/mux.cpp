@@ -4,9 +4,58 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kMuxRegistration{
+    {.type = "Mux",
+     .category = "math",
+     .summary = "Concatenate inputs into one vector",
+     .ports = {{"in1..inN", "in", "widths[i] or inherited", "-", "u_i ('in' when N = 1)"}},
+     .params = {{"widths", "vector", "(all inherited)", "-",
+                 "width of each input, -1 = inherited; replaces inputs", ""},
+                {"inputs", "int", "2", "-", "number of inputs (inherited widths)", "", ">= 1"}},
+     .equation = "y = [u1; u2; ...; uN]",
+     .reference = "",
+     .notes = "Stateless; out feeds through. Matrix inputs are flattened column-major."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const int n = p.get<int>("inputs");
+      if (!p.has("widths"))
+        return std::make_unique<Mux>(id, std::vector<int>(checks::count("inputs", n), -1));
+      const auto w = checks::integers("widths", p.require<Eigen::VectorXd>("widths"));
+      if (p.has("inputs") && n != static_cast<int>(w.size()))
+        throw engine::ParameterError("inputs", "expected " + std::to_string(w.size()) +
+                                                   " (the number of widths), got " +
+                                                   std::to_string(n));
+      return std::make_unique<Mux>(id, w);
+    }};
+
+const engine::BlockRegistration kDemuxRegistration{
+    {.type = "Demux",
+     .category = "math",
+     .summary = "Split a vector into parts",
+     .ports = {{"out1..outN", "out", "widths[i] / size(in)/N", "-", "y_i ('out' when N = 1)"}},
+     .params = {{"widths", "vector", "(equal split)", "-", "width of each output; replaces outputs",
+                 ""},
+                {"outputs", "int", "2", "-", "number of equal parts", "", ">= 1"}},
+     .equation = "[y1; ...; yN] = u",
+     .reference = "",
+     .notes = "Stateless; every output feeds through. Widths must sum to the input size; an "
+              "equal split needs a multiple of N."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const int n = p.get<int>("outputs");
+      if (!p.has("widths"))
+        return std::make_unique<Demux>(id, n);
+      const auto w = checks::integers("widths", p.require<Eigen::VectorXd>("widths"));
+      if (p.has("outputs") && n != static_cast<int>(w.size()))
+        throw engine::ParameterError("outputs", "expected " + std::to_string(w.size()) +
+                                                    " (the number of widths), got " +
+                                                    std::to_string(n));
+      return std::make_unique<Demux>(id, w);
+    }};
 namespace {
 
 std::string list(const std::vector<int>& v) {
@@ -29,12 +78,13 @@ Mux::Mux(std::string id, std::vector<int> widths) : Block(std::move(id), "Mux") 
   for (int i = 0; i < n; ++i) {
     const int w = widths[i];
     in_.push_back(declare_input(numbered_port("in", i, n),
-                                w > 0 ? engine::Shape::vector(w) : engine::Shape::inherited()));
+                                w > 0 ? engine::Shape::vector(w) : engine::Shape::inherited(), "",
+                                "u_i ('in' when N = 1)"));
   }
   const int total = std::accumulate(widths.begin(), widths.end(), 0);
   out_ =
       declare_output("out", all_known ? engine::Shape::vector(total) : engine::Shape::inherited(),
-                     &Mux::calc_y, engine::Feedthrough::all());
+                     &Mux::calc_y, engine::Feedthrough::all(), "", "y", "sum of widths");
 }
 
 void Mux::infer_sizes(engine::SizeContext& ctx) const {
@@ -76,7 +126,7 @@ Demux::Demux(std::string id, int outputs) : Block(std::move(id), "Demux") {
 }
 
 void Demux::declare_ports(int n) {
-  in_ = declare_input("in", engine::Shape::inherited());
+  in_ = declare_input("in", engine::Shape::inherited(), "", "u", "sum of widths / inherited");
   for (int k = 0; k < n; ++k) {
     const engine::Shape s =
         widths_.empty() ? engine::Shape::inherited() : engine::Shape::vector(widths_[k]);
@@ -85,7 +135,7 @@ void Demux::declare_ports(int n) {
         [k](const engine::Block& b, const engine::Eval& ev, engine::VectorRef y) {
           static_cast<const Demux&>(b).calc_part(k, ev, y);
         },
-        engine::Feedthrough::all(), "");
+        engine::Feedthrough::all(), "", "y_i ('out' when N = 1)");
     out_.push_back(engine::OutputPort{k});
   }
 }

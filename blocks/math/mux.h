@@ -4,13 +4,6 @@
 ///   Mux     y = [u1; u2; ...; uN]              (matrix inputs flattened column-major)
 ///   Demux   [y1; y2; ...; yN] = u
 ///
-///   Mux   port      dir  size                    unit  symbol
-///         in1..inN  in   widths[i] or inherited  –     u_i     ("in" when N = 1)
-///         out       out  Σ widths                –     y
-///   Demux port        dir  size                       unit  symbol
-///         in          in   Σ widths (or N·w)          –     u
-///         out1..outN  out  widths[i] (or w = size/N)  –     y_i   ("out" when N = 1)
-///
 /// Widths of -1 are inherited from the connection. Demux with `outputs` N splits equally;
 /// the input size must then be a multiple of N. Stateless; every output feeds through.
 

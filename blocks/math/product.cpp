@@ -4,9 +4,31 @@
 #include "blocks/math/port_names.h"
 #include "blocks/math/sum.h"
 #include "engine/infra/errors.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kProductRegistration{
+    {.type = "Product",
+     .category = "math",
+     .summary = "Multiply/divide inputs element-wise, or multiply the elements of one input",
+     .ports = {{"in1..inN", "in", "inherited", "-", "u_i ('in' when N = 1)"}},
+     .params = {{"ops", "string", "**", "-",
+                 "one '*' or '/' per input ('|' ignored; N means N '*'); a single operator "
+                 "multiplies the elements of its input",
+                 ""},
+                {"inputs", "int", "(from ops)", "-",
+                 "number of inputs; checked against ops, or alone gives N '*'", "", ">= 1"}},
+     .equation = "y = u1 .* u2 ./ u3 ... (scalars expanded); one input: y = Π_k u[k]",
+     .reference = "",
+     .notes = "Stateless; out feeds through from every input. No matrix product (use Gain)."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      int n = -1;
+      const std::string ops = operator_list_attribute(p, "ops", '*', n);
+      return std::make_unique<Product>(id, ops, n);
+    }};
 
 Product::Product(std::string id, const std::string& ops, int inputs)
     : Block(std::move(id), "Product") {
@@ -19,10 +41,11 @@ Product::Product(std::string id, const std::string& ops, int inputs)
     divide_.push_back(list[i] == '/');
     in_.push_back(
         declare_input(numbered_port("in", static_cast<int>(i), static_cast<int>(list.size())),
-                      engine::Shape::inherited()));
+                      engine::Shape::inherited(), "", "u_i ('in' when N = 1)"));
   }
   const engine::Shape out = in_.size() == 1 ? engine::Shape::scalar() : engine::Shape::inherited();
-  out_ = declare_output("out", out, &Product::calc_y, engine::Feedthrough(in_));
+  out_ = declare_output("out", out, &Product::calc_y, engine::Feedthrough(in_), "", "y",
+                        "common shape / 1");
 }
 
 void Product::infer_sizes(engine::SizeContext& ctx) const {

@@ -5,10 +5,6 @@
 ///   ops "**/"  (inputs in1..in3)   y = u1 .* u2 ./ u3     element-wise, scalars expanded
 ///   ops "*"    (one input in)      y = Π_k u[k]           scalar output ("/": 1 / Π)
 ///
-///   port        dir  size                      unit  symbol
-///   in1..inN    in   inherited (equal/scalar)  –     u_i   ("in" when N = 1)
-///   out         out  common input shape / 1    –     y
-///
 /// `ops` holds one '*' or '/' per input; '|' is ignored; a number N means N '*'. Division by
 /// zero gives ±inf/NaN (caught by the engine's non-finite output check). Matrix products are
 /// not offered (use Gain with a matrix). Stateless; out feeds through from every input.

@@ -3,8 +3,24 @@
 #include <algorithm>
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kSelectorRegistration{
+    {.type = "Selector",
+     .category = "math",
+     .summary = "Pick elements by 1-based index",
+     .ports = {},
+     .params = {{"indices", "vector", "", "-", "1-based indices into the input", "[2 1]", ">= 1"}},
+     .equation = "y[j] = u[indices[j]]",
+     .reference = "",
+     .notes = "Stateless; out feeds through. Indices beyond the input size are an error."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Selector>(
+          id, checks::integers("indices", p.require<Eigen::VectorXd>("indices")));
+    }};
 
 Selector::Selector(std::string id, std::vector<int> indices)
     : Block(std::move(id), "Selector"), indices_(std::move(indices)) {
@@ -14,9 +30,9 @@ Selector::Selector(std::string id, std::vector<int> indices)
     if (i < 1)
       throw engine::ParameterError("indices",
                                    "expected 1-based indices >= 1, got " + std::to_string(i));
-  in_ = declare_input("in", engine::Shape::inherited());
+  in_ = declare_input("in", engine::Shape::inherited(), "", "u");
   out_ = declare_output("out", engine::Shape::vector(static_cast<int>(indices_.size())),
-                        &Selector::calc_y, {in_});
+                        &Selector::calc_y, {in_}, "", "y", "len(indices)");
 }
 
 void Selector::infer_sizes(engine::SizeContext& ctx) const {

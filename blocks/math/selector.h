@@ -3,11 +3,7 @@
 ///
 ///   y[j] = u[indices[j]]
 ///
-///   port  dir  size                         unit  symbol
-///   in    in   inherited, >= max(indices)   –     u
-///   out   out  number of indices            –     y
-///
-/// Matrix inputs are indexed column-major. Stateless; out feeds through from in.
+/// The input needs at least max(indices) elements. Matrix inputs are indexed column-major. Stateless; out feeds through from in.
 
 #include <string>
 #include <vector>

@@ -5,9 +5,42 @@
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kSumRegistration{
+    {.type = "Sum",
+     .category = "math",
+     .summary = "Add/subtract inputs element-wise, or sum the elements of one input",
+     .ports = {{"in1..inN", "in", "inherited", "-", "u_i ('in' when N = 1)"}},
+     .params = {{"signs", "string", "++", "-",
+                 "one '+' or '-' per input ('|' ignored; N means N '+'); a single sign sums "
+                 "the elements of its input",
+                 ""},
+                {"inputs", "int", "(from signs)", "-",
+                 "number of inputs; checked against signs, or alone gives N '+'", "", ">= 1"}},
+     .equation = "y = Σ_i s_i u_i (scalars expanded); one input: y = s Σ_k u[k]",
+     .reference = "",
+     .notes = "Stateless; out feeds through from every input."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      int n = -1;
+      const std::string signs = operator_list_attribute(p, "signs", '+', n);
+      return std::make_unique<Sum>(id, signs, n);
+    }};
+
+std::string operator_list_attribute(engine::Attributes& p, const char* name, char plus,
+                                    int& inputs) {
+  inputs = p.has("inputs") ? p.require<int>("inputs") : -1;
+  if (inputs != -1)
+    checks::count("inputs", inputs);
+  // The documented default ("++", "**") is two inputs; a given `inputs` N makes it N copies:
+  // a fallback computed from another parameter.
+  const std::string fallback(inputs > 0 ? inputs : 2, plus);
+  return p.get<std::string>(name, fallback);
+}
 
 std::string parse_operator_list(const std::string& param, const std::string& text,
                                 const std::string& allowed) {
@@ -45,10 +78,11 @@ Sum::Sum(std::string id, const std::string& signs, int inputs) : Block(std::move
     signs_.push_back(ops[i] == '+' ? 1.0 : -1.0);
     in_.push_back(
         declare_input(numbered_port("in", static_cast<int>(i), static_cast<int>(ops.size())),
-                      engine::Shape::inherited()));
+                      engine::Shape::inherited(), "", "u_i ('in' when N = 1)"));
   }
   const engine::Shape out = in_.size() == 1 ? engine::Shape::scalar() : engine::Shape::inherited();
-  out_ = declare_output("out", out, &Sum::calc_y, engine::Feedthrough(in_));
+  out_ = declare_output("out", out, &Sum::calc_y, engine::Feedthrough(in_), "", "y",
+                        "common shape / 1");
 }
 
 void Sum::infer_sizes(engine::SizeContext& ctx) const {

@@ -4,10 +4,6 @@
 ///   signs "+-+"  (inputs in1..in3)   y = u1 − u2 + u3      element-wise, scalars expanded
 ///   signs "+"    (one input in)      y = Σ_k u[k]          scalar output ("-": −Σ)
 ///
-///   port        dir  size                      unit  symbol
-///   in1..inN    in   inherited (equal/scalar)  –     u_i   ("in" when N = 1)
-///   out         out  common input shape / 1    –     y
-///
 /// `signs` holds one '+' or '-' per input; '|' is a spacer and ignored (Simulink "|+-"); a
 /// number N means N '+' signs. Stateless; out feeds through from every input.
 
@@ -15,6 +11,10 @@
 #include <vector>
 
 #include "engine/model/block.h"
+
+namespace engine {
+class Attributes;
+}
 
 namespace blocks {
 
@@ -37,6 +37,12 @@ class Sum final : public engine::Block {
 /// Parses a Simulink sign/operator list: keeps the characters in `allowed`, drops '|', and
 /// expands a plain number N to N copies of allowed[0]. Throws ParameterError(param) on any
 /// other character or an empty list.
+/// The operator list of Sum/Product from the attribute `name` ("signs"/"ops") and/or
+/// "inputs" (N alone gives N copies of `plus`); `inputs` is set to the given number of inputs,
+/// or -1 when absent.
+std::string operator_list_attribute(engine::Attributes& p, const char* name, char plus,
+                                    int& inputs);
+
 std::string parse_operator_list(const std::string& param, const std::string& text,
                                 const std::string& allowed);
 

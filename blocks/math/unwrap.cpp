@@ -3,9 +3,26 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kUnwrapRegistration{
+    {.type = "Unwrap",
+     .category = "math",
+     .summary = "Continuous angle from a wrapped one",
+     .ports = {},
+     .params = {},
+     .equation = "y = u + 2 pi k, k updated at major steps when u jumps by more than pi",
+     .reference = "",
+     .notes = "Memory k, u_last, primed. Assumes the true change between major steps is "
+              "below pi (limit max_step). Minor steps apply the same correction relative to "
+              "u_last, so the output is continuous within a step. Feeds through."},
+    [](const std::string& id, engine::Attributes&) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Unwrap>(id);
+    }};
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -13,8 +30,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
 Unwrap::Unwrap(std::string id) : Block(std::move(id), "Unwrap") {
-  in_ = declare_input("in", engine::Shape::inherited(), "rad");
-  out_ = declare_output("out", engine::Shape::inherited(), &Unwrap::calc_y, {in_}, "rad");
+  in_ = declare_input("in", engine::Shape::inherited(), "rad", "wrapped angle");
+  out_ = declare_output("out", engine::Shape::inherited(), &Unwrap::calc_y, {in_}, "rad",
+                        "unwrapped angle", "as in");
   turns_ = declare_mode("k", engine::SizeRule::like(in_), 0.0);
   u_last_ = declare_mode("u_last", engine::SizeRule::like(in_), 0.0);
   primed_ = declare_mode("primed", engine::SizeRule::fixed(1), 0.0);

@@ -3,10 +3,6 @@
 ///
 ///   y = u + 2π (k − j),   j = round((u − u_last) / 2π)
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  rad   u   wrapped angle, e.g. from Atan2
-///   out   out  as in      rad   y   continuous angle
-///
 /// Memory: k (integer turns, initially 0), u_last (the input at the last major step) and
 /// `primed`. At each major step j is folded into k (k ← k − j) and u_last ← u, so at major
 /// steps y = u + 2π k, k changing whenever the input jumped by more than π since the last

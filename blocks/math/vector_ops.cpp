@@ -1,8 +1,49 @@
 #include "blocks/math/vector_ops.h"
 
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kDotProductRegistration{
+    {.type = "DotProduct",
+     .category = "math",
+     .summary = "Inner product of two vectors",
+     .ports = {},
+     .params = {},
+     .equation = "y = Σ_k a[k] b[k]",
+     .reference = "",
+     .notes = "Stateless; out feeds through from both inputs."},
+    [](const std::string& id, engine::Attributes&) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<DotProduct>(id);
+    }};
+
+const engine::BlockRegistration kCrossProductRegistration{
+    {.type = "CrossProduct",
+     .category = "math",
+     .summary = "Cross product: planar (2-D, scalar) or spatial (3-D)",
+     .ports = {},
+     .params = {},
+     .equation = "2-D: y = a_x b_y - a_y b_x; 3-D: y = a x b",
+     .reference = "",
+     .notes = "Stateless; out feeds through from both inputs."},
+    [](const std::string& id, engine::Attributes&) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<CrossProduct>(id);
+    }};
+
+const engine::BlockRegistration kNormRegistration{
+    {.type = "Norm",
+     .category = "math",
+     .summary = "Euclidean norm",
+     .ports = {},
+     .params = {},
+     .equation = "y = sqrt(Σ_k u[k]^2)",
+     .reference = "",
+     .notes = "Stateless; out feeds through."},
+    [](const std::string& id, engine::Attributes&) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Norm>(id);
+    }};
 namespace {
 
 // Both inputs known and of different sizes: report it.
@@ -19,9 +60,9 @@ bool sizes_differ(engine::SizeContext& ctx, engine::InputPort a, engine::InputPo
 }  // namespace
 
 DotProduct::DotProduct(std::string id) : Block(std::move(id), "DotProduct") {
-  a_ = declare_input("in1", engine::Shape::inherited());
-  b_ = declare_input("in2", engine::Shape::inherited());
-  declare_output("out", engine::Shape::scalar(), &DotProduct::calc_y, {a_, b_});
+  a_ = declare_input("in1", engine::Shape::inherited(), "", "a", "n");
+  b_ = declare_input("in2", engine::Shape::inherited(), "", "b", "n");
+  declare_output("out", engine::Shape::scalar(), &DotProduct::calc_y, {a_, b_}, "", "a . b");
 }
 
 void DotProduct::infer_sizes(engine::SizeContext& ctx) const {
@@ -33,9 +74,10 @@ void DotProduct::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
 }
 
 CrossProduct::CrossProduct(std::string id) : Block(std::move(id), "CrossProduct") {
-  a_ = declare_input("in1", engine::Shape::inherited());
-  b_ = declare_input("in2", engine::Shape::inherited());
-  out_ = declare_output("out", engine::Shape::inherited(), &CrossProduct::calc_y, {a_, b_});
+  a_ = declare_input("in1", engine::Shape::inherited(), "", "a", "2 or 3");
+  b_ = declare_input("in2", engine::Shape::inherited(), "", "b", "as in1");
+  out_ = declare_output("out", engine::Shape::inherited(), &CrossProduct::calc_y, {a_, b_}, "",
+                        "a x b", "1 or 3");
 }
 
 void CrossProduct::infer_sizes(engine::SizeContext& ctx) const {
@@ -65,8 +107,8 @@ void CrossProduct::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
 }
 
 Norm::Norm(std::string id) : Block(std::move(id), "Norm") {
-  in_ = declare_input("in", engine::Shape::inherited());
-  declare_output("out", engine::Shape::scalar(), &Norm::calc_y, {in_});
+  in_ = declare_input("in", engine::Shape::inherited(), "", "u");
+  declare_output("out", engine::Shape::scalar(), &Norm::calc_y, {in_}, "", "|u|");
 }
 
 void Norm::calc_y(const engine::Eval& ev, engine::VectorRef y) const {

@@ -5,15 +5,7 @@
 ///   CrossProduct  2-D: y = a_x b_y − a_y b_x (scalar);  3-D: y = a × b (3-vector)
 ///   Norm          y = |u| = sqrt(Σ_k u[k]²)
 ///
-///   block         port  dir  size                   unit  symbol
-///   DotProduct    in1   in   inherited n            –     a
-///                 in2   in   n                      –     b
-///                 out   out  1                      –     a · b
-///   CrossProduct  in1   in   2 or 3                 –     a
-///                 in2   in   same as in1            –     b
-///                 out   out  1 (2-D) or 3 (3-D)     –     a × b
-///   Norm          in    in   inherited              –     u
-///                 out   out  1                      –     |u|
+///   DotProduct: a, b of one size n.  CrossProduct: a, b both 2-D or both 3-D.
 ///
 /// Stateless; every output feeds through from every input.
 

@@ -1,16 +1,36 @@
 #include "blocks/nonlinear/hit_crossing.h"
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kHitCrossingRegistration{
+    {.type = "HitCrossing",
+     .category = "nonlinear",
+     .summary = "1 at the instant the input crosses a level",
+     .ports = {},
+     .params = {{"level", "double", "0", "-", "level to detect", "", "finite"},
+                {"direction", "string", "either", "-", "rising | falling | either", ""}},
+     .equation = "y = 1 at the major step where u - level crossed 0 in direction, else 0",
+     .reference = "",
+     .notes = "Zero crossing u - level stops the solver there; memory side, hit, t_hit. "
+              "No feedthrough."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const double level = p.get<double>("level");
+      const EdgeDirection d = parse_edge("direction", p.get<std::string>("direction"));
+      return std::make_unique<HitCrossing>(id, level, d);
+    }};
 
 HitCrossing::HitCrossing(std::string id, double level, EdgeDirection direction)
     : Block(std::move(id), "HitCrossing"),
       level_(checks::finite("level", level)),
       direction_(direction) {
-  in_ = declare_input("in", engine::Shape::inherited());
-  declare_output("out", engine::Shape::inherited(), &HitCrossing::calc_y, engine::kNoFeedthrough);
+  in_ = declare_input("in", engine::Shape::inherited(), "", "u");
+  declare_output("out", engine::Shape::inherited(), &HitCrossing::calc_y, engine::kNoFeedthrough,
+                 "", "1 at the crossing, else 0", "as in");
   side_ = declare_mode("side", engine::SizeRule::like(in_), kSideUnknown);
   hit_ = declare_mode("hit", engine::SizeRule::like(in_), 0.0);
   t_hit_ = declare_mode("t_hit", engine::SizeRule::like(in_), 0.0);

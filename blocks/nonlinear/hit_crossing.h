@@ -3,10 +3,6 @@
 ///
 ///   y = 1 at the major step where u − level crossed 0 in `direction`, else 0
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  –     u
-///   out   out  as in      –     y ∈ {0, 1}
-///
 /// The zero crossing u − level makes the solver stop at the crossing. Memory per element:
 /// the side of the level at the last major step (edge rule of blocks/nonlinear/edge.h),
 /// `hit` and the time `t_hit` of the last hit; the output is 1 only while t = t_hit, i.e. at
@@ -22,7 +18,8 @@ namespace blocks {
 
 class HitCrossing final : public engine::Block {
  public:
-  HitCrossing(std::string id, double level = 0.0, EdgeDirection direction = EdgeDirection::kEither);
+  /// level: finite.
+  HitCrossing(std::string id, double level, EdgeDirection direction);
 
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;

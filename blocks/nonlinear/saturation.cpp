@@ -1,9 +1,29 @@
 #include "blocks/nonlinear/saturation.h"
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
+
+const engine::BlockRegistration kSaturationRegistration{
+    {.type = "Saturation",
+     .category = "nonlinear",
+     .summary = "Limit the input to [lower, upper]",
+     .ports = {},
+     .params = {{"lower", "vector", "", "-", "lower limit (scalar or per element)", "-1",
+                 "finite"},
+                {"upper", "vector", "", "-", "upper limit, >= lower", "1", "finite, >= lower"}},
+     .equation = "y = min(max(u, lower), upper)",
+     .reference = "",
+     .notes = "Memory 'region' (-1, 0, +1) switched at major steps only; zero crossings "
+              "u - lower and u - upper locate the edges. Feeds through."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      Eigen::VectorXd lower = p.require<Eigen::VectorXd>("lower");
+      Eigen::VectorXd upper = p.require<Eigen::VectorXd>("upper");
+      return std::make_unique<Saturation>(id, std::move(lower), std::move(upper));
+    }};
 
 Saturation::Saturation(std::string id, Eigen::VectorXd lower, Eigen::VectorXd upper)
     : Block(std::move(id), "Saturation"), lower_(std::move(lower)), upper_(std::move(upper)) {
@@ -23,8 +43,9 @@ Saturation::Saturation(std::string id, Eigen::VectorXd lower, Eigen::VectorXd up
       throw engine::ParameterError("lower",
                                    "expected lower <= upper, got lower = " + checks::num(lo(i)) +
                                        " > upper = " + checks::num(hi(i)));
-  in_ = declare_input("in", engine::Shape::inherited());
-  out_ = declare_output("out", engine::Shape::inherited(), &Saturation::calc_y, {in_});
+  in_ = declare_input("in", engine::Shape::inherited(), "", "u");
+  out_ = declare_output("out", engine::Shape::inherited(), &Saturation::calc_y, {in_}, "", "y",
+                        "as in");
   region_ = declare_mode("region", engine::SizeRule::like(in_), 0.0);
   lower_zc_ = declare_zero_crossing("lower", engine::SizeRule::like(in_));
   upper_zc_ = declare_zero_crossing("upper", engine::SizeRule::like(in_));

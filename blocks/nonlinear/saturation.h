@@ -3,10 +3,6 @@
 ///
 ///   y = lower   (region −1)       y = u   (region 0)       y = upper   (region +1)
 ///
-///   port  dir  size       unit  symbol
-///   in    in   inherited  –     u
-///   out   out  as in      –     y
-///
 /// Memory "region" per element (−1, 0, +1, initially 0) selects the branch; zero crossings
 /// "lower" (u − lower) and "upper" (u − upper) locate the edges. The region changes only at
 /// major steps (from a located crossing, else from u), so within a solver step the output is

@@ -2,16 +2,33 @@
 
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 
+const engine::BlockRegistration kSwitchRegistration{
+    {.type = "Switch",
+     .category = "nonlinear",
+     .summary = "in1 while in2 >= threshold, else in3",
+     .ports = {},
+     .params = {{"threshold", "double", "0", "-", "switching threshold on in2", "", "finite"}},
+     .equation = "y = u1 if u2 >= threshold else u3",
+     .reference = "",
+     .notes = "Memory 'pass_first' switched at major steps only (zero crossing "
+              "u2 - threshold). Feeds through from in1 and in3; in2 acts through memory."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<Switch>(id, p.get<double>("threshold"));
+    }};
+
 Switch::Switch(std::string id, double threshold)
     : Block(std::move(id), "Switch"), threshold_(checks::finite("threshold", threshold)) {
-  u1_ = declare_input("in1", engine::Shape::inherited());
-  u2_ = declare_input("in2", engine::Shape::inherited());
-  u3_ = declare_input("in3", engine::Shape::inherited());
-  out_ = declare_output("out", engine::Shape::inherited(), &Switch::calc_y, {u1_, u3_});
+  u1_ = declare_input("in1", engine::Shape::inherited(), "", "u1 (passed when in2 >= threshold)");
+  u2_ = declare_input("in2", engine::Shape::inherited(), "", "u2, control", "1 or as out");
+  u3_ = declare_input("in3", engine::Shape::inherited(), "", "u3 (passed otherwise)", "as in1");
+  out_ = declare_output("out", engine::Shape::inherited(), &Switch::calc_y, {u1_, u3_}, "", "y",
+                        "common shape");
   pass_first_ = declare_mode("pass_first", engine::SizeRule::like(u2_), 0.0);
   control_ = declare_zero_crossing("u2 - threshold", engine::SizeRule::like(u2_));
 }

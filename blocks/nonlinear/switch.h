@@ -4,11 +4,7 @@
 ///   y = u1   if u2 >= threshold   (memory "pass_first" = 1)
 ///   y = u3   otherwise            (pass_first = 0)
 ///
-///   port  dir  size                  unit  symbol
-///   in1   in   inherited             –     u1
-///   in2   in   1 or size of out      –     u2   control (element-wise when a vector)
-///   in3   in   as in1 (or scalar)    –     u3
-///   out   out  common shape          –     y
+/// in2 is a scalar or has the size of out (element-wise control); in3 is as in1 or a scalar.
 ///
 /// Memory pass_first per control element (initially 0) changes only at major steps, from a
 /// located crossing of the zero-crossing function u2 − threshold or else from u2 >= threshold,
@@ -23,7 +19,8 @@ namespace blocks {
 
 class Switch final : public engine::Block {
  public:
-  explicit Switch(std::string id, double threshold = 0.0);
+  /// threshold: finite.
+  Switch(std::string id, double threshold);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;

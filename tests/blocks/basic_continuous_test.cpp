@@ -304,7 +304,7 @@ TEST_CASE("StateSpace: a non-zero D feeds through - two inputs, two outputs") {
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(2, 2);
   Eigen::MatrixXd C = Eigen::MatrixXd::Identity(2, 2);
   Eigen::MatrixXd D = (Eigen::MatrixXd(2, 2) << 0, 0, 0, 3).finished();
-  blocks::StateSpace block("ss", A, B, C, D);
+  blocks::StateSpace block("ss", A, B, C, D, tests::vec({0.0}));
   tests::BlockHarness h(block);
   CHECK(h.feeds_through("in", "out"));
   h.set("in", {1.0, 2.0}).set_states(tests::vec({0.5, 0.25}));
@@ -317,16 +317,20 @@ TEST_CASE("StateSpace: inconsistent sizes are rejected with the expected dimensi
   const Eigen::MatrixXd B2 = Eigen::MatrixXd::Ones(2, 1);
   const Eigen::MatrixXd C2 = Eigen::MatrixXd::Ones(1, 2);
   const Eigen::MatrixXd D1 = Eigen::MatrixXd::Ones(1, 1);
-  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", Eigen::MatrixXd::Ones(2, 3), B2, C2, D1),
+  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", Eigen::MatrixXd::Ones(2, 3), B2, C2, D1,
+                                          Eigen::VectorXd()),
                        doctest::Contains("expected a square n x n matrix, got 2x3"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, Eigen::MatrixXd::Ones(3, 1), C2, D1),
+  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, Eigen::MatrixXd::Ones(3, 1), C2, D1,
+                                          Eigen::VectorXd()),
                        doctest::Contains("expected 2 rows (A is 2x2), got 3x1"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, Eigen::MatrixXd::Ones(1, 3), D1),
+  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, Eigen::MatrixXd::Ones(1, 3), D1,
+                                          Eigen::VectorXd()),
                        doctest::Contains("expected 2 columns (A is 2x2), got 1x3"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, Eigen::MatrixXd::Ones(2, 1)),
+  CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, Eigen::MatrixXd::Ones(2, 1),
+                                          Eigen::VectorXd()),
                        doctest::Contains("expected 1x1 (rows of C x columns of B), got 2x1"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::StateSpace("ss", A2, B2, C2, D1, tests::vec({1.0, 2.0, 3.0})),

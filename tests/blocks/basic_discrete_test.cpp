@@ -55,14 +55,14 @@ TEST_CASE("Discrete blocks: period and offset are checked") {
   CHECK_THROWS_WITH_AS(tests::make_block("UnitDelay", {}),
                        doctest::Contains("missing required attribute 'period'"),
                        engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::UnitDelay("z", tests::vec({0.0}), 0.0),
+  CHECK_THROWS_WITH_AS(blocks::UnitDelay("z", tests::vec({0.0}), 0.0, 0.0),
                        doctest::Contains("expected a finite period > 0 s, got 0"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::ZeroOrderHold("h", 0.1, 0.1),
                        doctest::Contains("expected 0 <= offset < period"), engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", tests::vec({0.0}), 1.0, -0.5),
                        doctest::Contains("expected 0 <= offset < period"), engine::ParameterError);
-  CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", Eigen::VectorXd(), 1.0),
+  CHECK_THROWS_WITH_AS(blocks::DiscreteIntegrator("di", Eigen::VectorXd(), 1.0, 0.0),
                        doctest::Contains("expected a scalar or a vector"), engine::ParameterError);
 }
 
@@ -78,7 +78,7 @@ TEST_CASE("ZeroOrderHold: y = u at a hit, feedthrough, no state") {
 }
 
 TEST_CASE("DiscreteIntegrator: forward Euler y[k] = x[k], x[k+1] = x[k] + T u[k]") {
-  blocks::DiscreteIntegrator block("di", tests::vec({1.0}), 0.1);
+  blocks::DiscreteIntegrator block("di", tests::vec({1.0}), 0.1, 0.0);
   tests::BlockHarness h(block);
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set_sample_hit(true).set("in", 2.0);

@@ -316,6 +316,16 @@ TEST_CASE("Demux: outputs N splits equally - the input must be a multiple of N")
                        doctest::Contains("expected an integer >= 1"), engine::ParameterError);
 }
 
+TEST_CASE("Mux inputs and Demux outputs: -1 is a count like any other, refused") {
+  // The count's default (2) is the documented one; -1 is no longer read as "absent".
+  CHECK_THROWS_WITH_AS(tests::make_block("Mux", {{"inputs", "-1"}}),
+                       doctest::Contains("expected an integer >= 1, got -1"),
+                       engine::ParameterError);
+  CHECK_THROWS_WITH_AS(tests::make_block("Demux", {{"outputs", "-1"}}),
+                       doctest::Contains("expected an integer >= 1, got -1"),
+                       engine::ParameterError);
+}
+
 // ---- Selector ------------------------------------------------------------------------------
 
 TEST_CASE("Selector: 1-based indices, any order") {
@@ -448,7 +458,7 @@ TEST_CASE("MinMax: element-wise over inputs, or over the elements of one input")
 }
 
 TEST_CASE("MinMax: rejected function and input count") {
-  CHECK_THROWS_WITH_AS(blocks::MinMax("mm", "avg"), doctest::Contains("expected 'min' or 'max'"),
+  CHECK_THROWS_WITH_AS(blocks::MinMax("mm", "avg", 1), doctest::Contains("expected 'min' or 'max'"),
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(blocks::MinMax("mm", "min", 0),
                        doctest::Contains("expected an integer >= 1"), engine::ParameterError);

@@ -146,7 +146,7 @@ TEST_CASE("Switch: a located crossing decides - vector data with scalar expansio
 }
 
 TEST_CASE("Switch: element-wise control and size checks") {
-  blocks::Switch block("sw");
+  blocks::Switch block("sw", 0.0);
   tests::BlockHarness h(block);
   h.set("in1", {1.0, 2.0}).set("in2", {1.0, -1.0}).set("in3", {3.0, 4.0});
   h.settle();

@@ -30,7 +30,6 @@
 
 namespace blocks {
 void register_cobot_hardware(engine::Registry& r);  // blocks/cobot/register_hardware.cpp
-void register_control(engine::Registry& r);         // blocks/control/register.cpp
 }  // namespace blocks
 
 namespace {
@@ -41,15 +40,13 @@ using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 constexpr double kPi = std::numbers::pi;
 
-// Basic library + hardware and control blocks (each only if register_all does not add it yet).
+// Basic library + hardware blocks (only if register_all does not add them yet).
 const engine::Registry& registry() {
   static const engine::Registry reg = [] {
     engine::Registry r;
     blocks::register_all(r);
     if (r.find("CobotPlant") == nullptr)
       blocks::register_cobot_hardware(r);
-    if (r.find("Pid") == nullptr)
-      blocks::register_control(r);
     return r;
   }();
   return reg;

@@ -28,23 +28,17 @@
 #include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
-namespace blocks {
-void register_control(engine::Registry& r);  // blocks/control/register.cpp
-}
-
 namespace {
 
 using Strings = std::vector<std::string>;
 using engine::Shape;
 constexpr double kPi = std::numbers::pi;
 
-// Basic library + control blocks (register_control only if register_all does not yet).
+// The whole block library (the control blocks declare their types beside their blocks).
 const engine::Registry& registry() {
   static const engine::Registry reg = [] {
     engine::Registry r;
     blocks::register_all(r);
-    if (r.find("Pid") == nullptr)
-      blocks::register_control(r);
     return r;
   }();
   return reg;
@@ -404,7 +398,7 @@ TEST_CASE("WrapAngle: wrap(x) in (-pi, pi), pi included, SPEC 0.3 - element-wise
 // ---- FirstOrder -------------------------------------------------------------------------------
 
 TEST_CASE("FirstOrder continuous: y' = (u - y)/tau, no feedthrough - step response exact") {
-  blocks::FirstOrder block("f", 0.02, tests::vec({0.5}));
+  blocks::FirstOrder block("f", 0.02, tests::vec({0.5}), 0.0, 0.0, false);
   tests::BlockHarness h(block);
   CHECK_FALSE(h.feeds_through("in", "out"));
   h.set("in", {1.0, 2.0});
@@ -445,7 +439,7 @@ TEST_CASE("FirstOrder: rejected parameters") {
                        engine::ParameterError);
   CHECK_THROWS_WITH_AS(tests::make_block("FirstOrder", {}), Contains("tau"), engine::ParameterError);
   try {
-    blocks::FirstOrder f("f", 1.0, tests::vec({0.0, std::nan("")}));
+    blocks::FirstOrder f("f", 1.0, tests::vec({0.0, std::nan("")}), 0.0, 0.0, false);
     FAIL("expected a ParameterError");
   } catch (const engine::ParameterError& e) {
     CHECK(e.parameter() == "y0");
@@ -486,11 +480,12 @@ TEST_CASE("BackwardDifference: (u[k] - u[k-1]) / T, first output 0 - exact on a 
 
 // The datasheets themselves (ports, examples, equation references) are checked for every
 // registered type by tests/engine/block_docs_test.cpp.
-TEST_CASE("control family: register_control registers exactly these types, category control") {
-  engine::Registry reg;
-  blocks::register_control(reg);
-  CHECK(reg.types() == Strings{"BackwardDifference", "FirstOrder", "Pid", "WrapAngle"});
-  for (const std::string& type : reg.types()) CHECK(reg.find(type)->doc.category == "control");
+TEST_CASE("control family: the control category has exactly these types") {
+  Strings control;
+  for (const std::string& type : registry().types())
+    if (registry().find(type)->doc.category == "control")
+      control.push_back(type);
+  CHECK(control == Strings{"BackwardDifference", "FirstOrder", "Pid", "WrapAngle"});
 }
 
 TEST_CASE("FirstOrder y0=\"input\": starts at its input during the first major step, then filters") {
