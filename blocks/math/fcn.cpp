@@ -39,7 +39,7 @@ struct Fcn::Scratch final : engine::BlockScratch {
 };
 
 Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params)
-    : Block(std::move(id), "Fcn"), expr_(expr), prototype_(std::make_unique<mu::Parser>()) {
+    : Block(std::move(id), "Fcn"), expr_(expr) {
   const int n = checks::count("inputs", inputs);
   for (int i = 0; i < n; ++i)
     in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited(), "",
@@ -93,7 +93,9 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
   num_vars_ = total + 1;  // last slot: t
   std::vector<double> probe(num_vars_, 0.0);
 
-  mu::Parser& p = *prototype_;
+  // Built and checked here, then held const: after construction it is only copied.
+  auto prototype = std::make_unique<mu::Parser>();
+  mu::Parser& p = *prototype;
   const auto define_var = [&](const std::string& name, int index) {
     p.DefineVar(name, &probe[index]);
     var_names_.emplace_back(name, index);
@@ -137,6 +139,7 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     throw engine::ParameterError("expr", "in '" + expr + "': " + msg + " (names: u1..u" +
                                              std::to_string(n) + ", u1[k], t, diagram parameters)");
   }
+  prototype_ = std::move(prototype);
 }
 
 Fcn::~Fcn() = default;

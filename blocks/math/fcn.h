@@ -62,7 +62,7 @@ class Fcn final : public engine::Block {
   std::vector<InputVars> vars_of_;
   int num_vars_ = 0;                                    // input elements, then t
   std::vector<std::pair<std::string, int>> var_names_;  // parser name -> index into the vars
-  std::unique_ptr<mu::Parser> prototype_;  // checked at construction; never evaluated again
+  std::unique_ptr<const mu::Parser> prototype_;  // checked at construction; only copied after
   std::optional<engine::ExprTape> tape_;   // the prototype's bytecode, when it is a tape
   std::vector<int> tape_vars_;             // per tape variable: input, element (input -1: t)
   std::vector<engine::InputPort> in_;
