@@ -7,6 +7,8 @@
 /// those waits overlap. A hint changes no result; it only moves loads earlier.
 
 #include <cstddef>
+#include <cstdlib>
+#include <cstring>
 
 #include "engine/model/block.h"
 
@@ -15,6 +17,12 @@ namespace engine::detail {
 /// How many visits ahead the ports are requested; the object itself twice as far ahead, so
 /// that its port pointers can be read (from cache) when the ports are requested.
 inline constexpr std::size_t kPrefetchAhead = 8;
+
+/// The benchmarks' switch (bench/README.md): BLOCKSIM_PREFETCH=0 turns the hints off.
+inline const bool prefetch_on = [] {
+  const char* v = std::getenv("BLOCKSIM_PREFETCH");
+  return v == nullptr || std::strcmp(v, "0") != 0;
+}();
 
 inline void prefetch_object(const Block* b) {
   const char* p = reinterpret_cast<const char*>(b);
@@ -33,6 +41,8 @@ inline void prefetch_ports(const Block* b) {
 /// item i + 2 * kPrefetchAhead and the ports of item i + kPrefetchAhead.
 template <class BlockAt>
 inline void prefetch_blocks(BlockAt&& block_at, std::size_t i, std::size_t n) {
+  if (!prefetch_on)
+    return;
   if (i + 2 * kPrefetchAhead < n)
     prefetch_object(block_at(i + 2 * kPrefetchAhead));
   if (i + kPrefetchAhead < n)
@@ -43,6 +53,8 @@ inline void prefetch_blocks(BlockAt&& block_at, std::size_t i, std::size_t n) {
 /// i + kPrefetchAhead.
 template <class BlockAt>
 inline void prefetch_objects(BlockAt&& block_at, std::size_t i, std::size_t n) {
+  if (!prefetch_on)
+    return;
   if (i + kPrefetchAhead < n)
     prefetch_object(block_at(i + kPrefetchAhead));
 }

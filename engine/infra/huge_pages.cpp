@@ -21,11 +21,30 @@
 #endif
 
 namespace engine {
+namespace {
+
+// The benchmarks' switch (bench/README.md): BLOCKSIM_HUGE_PAGES=0 turns every hint of this
+// file off, BLOCKSIM_HUGE_PAGES=arrays keeps the arrays' hints and turns HugeHeap off.
+enum class Mode { kAll, kArrays, kOff };
+
+Mode mode() {
+  static const Mode m = [] {
+    const char* v = std::getenv("BLOCKSIM_HUGE_PAGES");
+    if (v == nullptr)
+      return Mode::kAll;
+    if (std::strcmp(v, "0") == 0)
+      return Mode::kOff;
+    return std::strcmp(v, "arrays") == 0 ? Mode::kArrays : Mode::kAll;
+  }();
+  return m;
+}
+
+}  // namespace
 
 void advise_huge_pages(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (p == nullptr || bytes < 2 * kHuge)
+  if (p == nullptr || bytes < 2 * kHuge || mode() == Mode::kOff)
     return;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
@@ -51,7 +70,7 @@ bool huge_pages_advisable() {
 bool HugeHeap::supported() {
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE) && \
     !defined(BLOCKSIM_FOREIGN_MALLOC)
-  return gettid() == getpid() && huge_pages_advisable();
+  return mode() == Mode::kAll && gettid() == getpid() && huge_pages_advisable();
 #else
   return false;
 #endif

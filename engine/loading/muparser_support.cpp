@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <numbers>
 #include <regex>
 
@@ -144,6 +146,14 @@ std::string restore_indexing(const std::string& message) {
 
 std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int num_vars,
                                 int results) {
+  // The benchmarks' switch (bench/README.md): BLOCKSIM_EXPR_TAPE=0 leaves every expression
+  // with its parser.
+  static const bool off = [] {
+    const char* v = std::getenv("BLOCKSIM_EXPR_TAPE");
+    return v != nullptr && std::strcmp(v, "0") == 0;
+  }();
+  if (off)
+    return std::nullopt;
   const mu::ParserByteCode& bc = p.GetByteCode();
   const std::size_t n = bc.GetSize();
   if (n == 0 || results < 1 || bc.GetMaxStackSize() + 1 > ExprTape::kMaxStack ||
