@@ -13,7 +13,6 @@
 #include "engine/infra/huge_pages.h"
 #include "engine/compiling/layout.h"
 #include "engine/loading/parameters.h"
-#include "engine/compiling/prefetch.h"
 #include "engine/model/registry.h"
 #include "engine/infra/text.h"
 
@@ -494,9 +493,7 @@ void Compiler::infer_shapes() {
   out_shape_.clear();
   in_shape_.reserve(driver_.size());
   out_shape_.reserve(out_base_[nb]);
-  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
-    detail::prefetch_blocks(block_at, b, nb);
     for (const auto& i : flat_[b].block->inputs()) in_shape_.push_back(i.shape);
     for (const auto& o : flat_[b].block->outputs()) out_shape_.push_back(o.shape);
   }
@@ -536,9 +533,7 @@ void Compiler::infer_shapes() {
       }
     }
     pending_edges.clear();
-    const auto now_at = [&](std::size_t i) { return flat_[blocks_now[i]].block; };
     for (std::size_t i = 0; i < blocks_now.size(); ++i) {
-      detail::prefetch_blocks(now_at, i, blocks_now.size());
       const int b = blocks_now[i];
       const std::span<Shape> outs = this->outs(b);
       was_known.resize(outs.size());
@@ -573,7 +568,6 @@ void Compiler::infer_shapes() {
   while (run_round(true) && ++n < limit) {
   }
   for (int b = 0; b < nb; ++b) {  // one last round reports the blocks' own size errors
-    detail::prefetch_blocks(block_at, b, nb);
     SizeContext ctx(*flat_[b].block, ins(b), outs(b), true);
     flat_[b].block->infer_sizes(ctx);
     for (const auto& m : ctx.errors()) error(*flat_[b].loc, m, "", b);
@@ -645,9 +639,7 @@ void Compiler::layout() {
   }
   // States, memory and zero crossings.
   detail::InitialValues init;
-  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
-    detail::prefetch_objects(block_at, b, nb);
     BlockLayout& L = t.blocks[b];
     std::vector<std::string> errors;
     detail::place_slots(t, L, *flat_[b].block, ins(b), outs(b), flat_[b].qid, init, errors);
@@ -676,9 +668,7 @@ void Compiler::layout() {
 
 void Compiler::collect_rates() {
   std::map<std::pair<double, double>, int> rate_index;
-  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < static_cast<int>(flat_.size()); ++b) {
-    detail::prefetch_objects(block_at, b, flat_.size());
     const SampleTime& st = flat_[b].block->sample_time();
     BlockLayout& L = out_->tables.blocks[b];
     if (st.kind == SampleTime::Kind::kConstant) {
@@ -727,9 +717,7 @@ void Compiler::order() {
     edge_of_input[in_v(fe.dst_block, fe.dst_input)] = e;
   }
   std::vector<int> ports;
-  const auto block_at = [this](std::size_t i) { return flat_[i].block; };
   for (int b = 0; b < nb; ++b) {
-    detail::prefetch_blocks(block_at, b, nb);
     const Block& blk = *flat_[b].block;
     const int nin = in_base_[b + 1] - in_base_[b];
     for (int o = 0; o < static_cast<int>(blk.outputs().size()); ++o) {

@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "engine/compiling/compile.h"
-#include "engine/compiling/prefetch.h"
 
 namespace engine {
 
@@ -293,9 +292,7 @@ std::vector<int> minor_levels(const EvalTables& tab, const std::vector<PlanStep>
   std::vector<int> level(steps.size(), 0);
   int generic_level = 0;
   num_levels = 1;
-  const auto block_at = [&](std::size_t i) { return tab.blocks[block_of[i]].block; };
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    detail::prefetch_objects(block_at, i, steps.size());
     const PlanStep& s = steps[i];
     const BlockLayout& L = tab.blocks[block_of[i]];
     const int nin = static_cast<int>(L.block->inputs().size());
@@ -365,11 +362,7 @@ void add_minor_steps(ExecPlan& plan, std::vector<PlanStep>& steps, const Compile
   const EvalTables& tab = cd.tables;
   std::vector<int> block_of;
   block_of.reserve(cd.minor_order.size());
-  const auto block_at = [&](std::size_t m) {
-    return tab.blocks[cd.order[cd.minor_order[m]].block].block;
-  };
   for (std::size_t m = 0; m < cd.minor_order.size(); ++m) {
-    detail::prefetch_blocks(block_at, m, cd.minor_order.size());
     if (!take(m))
       continue;
     const int i = cd.minor_order[m];
@@ -404,9 +397,7 @@ ExecPlan build_plan(const CompiledDiagram& cd) {
     add_minor_steps(
         plan, plan.rows, cd, [&](std::size_t m) { return need[m] != 0; }, off, size);
   plan.derivatives.reserve(cd.state_blocks.size());
-  const auto state_block_at = [&](std::size_t i) { return tab.blocks[cd.state_blocks[i]].block; };
   for (std::size_t i = 0; i < cd.state_blocks.size(); ++i) {
-    detail::prefetch_objects(state_block_at, i, cd.state_blocks.size());
     const int b = cd.state_blocks[i];
     const BlockLayout& L = tab.blocks[b];
     add_step(plan, plan.derivatives, tab, L, L.block->derivative_kernel(), L.x_begin, L.x_size,
