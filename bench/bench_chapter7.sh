@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Chapter-7 experiments (diagrams/cobot/exp_7_3_*.xml) before/after the restart policy:
+# Chapter-7 experiments (diagrams/cobot/exp_7_3_*.xml) under each restart policy:
 # CPU seconds (user + sys, /usr/bin/time, median of RUNS runs) with restart="always" (the
-# historic full restart with a new Jacobian at every changed sample hit), restart="reuse" and
+# full restart with a new Jacobian at every changed sample hit), restart="reuse" and
 # the default restart="auto", and each one's error against an rtol-1e-12 / atol-1e-14 run
 # (restart "always") of the same diagram: max over logged columns of
 # max_t |y - y_ref| / max_t |y_ref|. OLD_BIN=path/to/blocksim adds a column "old": that

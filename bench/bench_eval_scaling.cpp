@@ -1,4 +1,4 @@
-// Cost of one block evaluation at 1k, 10k and 100k blocks (issue 8, items 2 and 3): one
+// Cost of one block evaluation at 1k, 10k and 100k blocks: one
 // right-hand side of a diagram of scalar primitives, through the execution plan (kernels)
 // and through the generic calc functions, in ns per block.
 //

@@ -1,4 +1,4 @@
-// What fresh memory costs on this machine (issue 8, the load goal): a load of a 100k-block
+// What fresh memory costs on this machine: a load of a 100k-block
 // diagram touches 250-290 MB that the process never had before, and the kernel must fault in
 // and zero every page of it. This measures that cost alone, with no blocksim code: first
 // touch of an anonymous mapping with 4 KiB pages and with transparent huge pages (madvise),

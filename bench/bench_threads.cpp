@@ -1,4 +1,4 @@
-// N simulations of one shared CompiledDiagram, on 1 and on 2 threads (issue 8, item 1).
+// N simulations of one shared CompiledDiagram, on 1 and on 2 threads.
 //
 // The model (blocks, layout, plan) is compiled once and shared read-only; each Simulation
 // has its own Workspace. Diagram: diagrams/cobot/exp_5_3_line_free_resize.xml (chapter 5,

@@ -1,4 +1,4 @@
-// Whole-process benchmark (issue 8): `blocksim run diagrams/demo/van_der_pol.xml` against a
+// Whole-process benchmark: `blocksim run diagrams/demo/van_der_pol.xml` against a
 // hand-written CVODE program that integrates the same system with the same settings and
 // writes the same CSV.
 //

@@ -17,9 +17,8 @@
 # Not run: bench/bench_python.py (the Python module, timed against itself) and the scripts
 # bench_chapter7.sh / bench_sweep.sh (their workloads are the experiment and sweep lines).
 #
-# The timer is bench/process_cpu.py --vs. PAIR_TIMER="PROGRAM ARGS" replaces it with another
-# paired timer, called as  PROGRAM ARGS --vs 'BASE COMMAND' -- NEW COMMAND  and read from its
-# row "A/B cpu MIN MEDIAN MAX" (A the new build, B the base).
+# The timer is bench/process_cpu.py --vs; PAIR_TIMER="PROGRAM ARGS" names another paired timer
+# (see bench/pair.sh), A being the new build and B the base.
 # Last line: the geometric mean and the largest of the ratios.
 set -euo pipefail
 if [ $# -lt 2 ]; then
@@ -54,39 +53,21 @@ declare -A ARGS=(
 )
 
 ratios=()
-printf '%-36s %9s %9s %9s %s\n' benchmark base_cpu new_cpu new/base csv
-pair() {  # name, new command, base command (each one string, split as a shell splits words)
-  local name=$1 a=$2 b=$3 out ratio ca cb
-  if [ -n "${PAIR_TIMER:-}" ]; then
-    # shellcheck disable=SC2086
-    out=$($PAIR_TIMER -n "$runs" --vs "$b" -- $a 2>&1) || true
-  else
-    out=$(python3 "$here/process_cpu.py" -n "$runs" --vs "$b" "$a" 2>&1) || true
-  fi
-  ratio=$(awk '$1 == "A/B" && $2 == "cpu" { print $4 }' <<<"$out")
-  ca=$(awk '$1 == "A" && $2 == "cpu" { print $5 }' <<<"$out")
-  cb=$(awk '$1 == "B" && $2 == "cpu" { print $5 }' <<<"$out")
-  if [ -z "$ratio" ]; then
-    printf '%-36s failed: %s\n' "$name" "$(tail -1 <<<"$out")"
-    return
-  fi
-  ratios+=("$ratio")
-  printf '%-36s %9s %9s %9s %s\n' "$name" "${cb:--}" "${ca:--}" "$ratio" "${csv:-}"
-}
-
+# shellcheck source=bench/pair.sh
+. "$here/pair.sh"
+printf '%-40s %9s %9s %9s %s\n' benchmark base_cpu new_cpu new/base csv
 run_pair() {  # name, diagram file, extra args...: blocksim run with both builds
   local name=$1 file=$2
   shift 2
   "$base/blocksim" run "$file" --out "$tmp/base" --quiet "$@" >/dev/null
   "$new/blocksim" run "$file" --out "$tmp/new" --quiet "$@" >/dev/null
-  csv=same
+  local csv=same f
   for f in "$tmp/base"/*.csv; do
     cmp -s "$f" "$tmp/new/$(basename "$f")" || csv=DIFFERS
   done
   rm -rf "$tmp/base" "$tmp/new"
   pair "run $name" "$new/blocksim run $file --out $tmp/new --quiet $*" \
-    "$base/blocksim run $file --out $tmp/base --quiet $*"
-  csv=""
+    "$base/blocksim run $file --out $tmp/base --quiet $*" "$csv"
 }
 
 while read -r d; do
@@ -104,7 +85,7 @@ pair "sweep exp_7_3_line (16 runs)" \
 for src in "$here"/bench_*.cpp; do
   name=$(basename "$src" .cpp)
   if [ ! -x "$base/bench/$name" ] || [ ! -x "$new/bench/$name" ]; then
-    printf '%-36s skipped: not built in both builds\n' "$name"
+    printf '%-40s skipped: not built in both builds\n' "$name"
     continue
   fi
   pair "$name ${ARGS[$name]:-}" "$new/bench/$name ${ARGS[$name]:-}" \

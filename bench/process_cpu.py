@@ -38,15 +38,10 @@ def split(command):
 def run(argv, env):
     """One run: (cpu seconds, wall seconds)."""
     t0 = time.monotonic()
-    pid = os.fork()
-    if pid == 0:
-        null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(null, 1)
-        os.dup2(null, 2)
-        try:
-            os.execvpe(argv[0], argv, env)
-        finally:
-            os._exit(127)
+    # posix_spawn (vfork-like): the child's CPU is the program's, not a copy of this process
+    pid = os.posix_spawnp(argv[0], argv, env,
+                          file_actions=[(os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
+                                        (os.POSIX_SPAWN_DUP2, 1, 2)])
     _, status, usage = os.wait4(pid, 0)
     wall = time.monotonic() - t0
     if os.waitstatus_to_exitcode(status) != 0:

@@ -23,9 +23,10 @@
 namespace engine {
 namespace {
 
-// The benchmarks' switch (bench/README.md): BLOCKSIM_HUGE_PAGES=0 turns every hint of this
-// file off, BLOCKSIM_HUGE_PAGES=arrays keeps the arrays' hints and turns HugeHeap off.
-enum class Mode { kAll, kArrays, kOff };
+// The benchmarks' switch (bench/README.md), BLOCKSIM_HUGE_PAGES: 0 turns every hint of this
+// file off; "arrays" keeps the arrays' hints and turns HugeHeap off; "heap" keeps HugeHeap and
+// turns the arrays' hints off; unset (or anything else): all on.
+enum class Mode { kAll, kArrays, kHeap, kOff };
 
 Mode mode() {
   static const Mode m = [] {
@@ -34,17 +35,18 @@ Mode mode() {
       return Mode::kAll;
     if (std::strcmp(v, "0") == 0)
       return Mode::kOff;
+    if (std::strcmp(v, "heap") == 0)
+      return Mode::kHeap;
     return std::strcmp(v, "arrays") == 0 ? Mode::kArrays : Mode::kAll;
   }();
   return m;
 }
 
-}  // namespace
-
-void advise_huge_pages(const void* p, std::size_t bytes) {
+// The 2 MiB-aligned interior of [p, p + bytes), when it is at least 4 MiB.
+void advise_range(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (p == nullptr || bytes < 2 * kHuge || mode() == Mode::kOff)
+  if (p == nullptr || bytes < 2 * kHuge)
     return;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
@@ -54,6 +56,13 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
   (void)p;
   (void)bytes;
 #endif
+}
+
+}  // namespace
+
+void advise_huge_pages(const void* p, std::size_t bytes) {
+  if (mode() == Mode::kAll || mode() == Mode::kArrays)
+    advise_range(p, bytes);
 }
 
 bool huge_pages_advisable() {
@@ -70,7 +79,8 @@ bool huge_pages_advisable() {
 bool HugeHeap::supported() {
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE) && \
     !defined(BLOCKSIM_FOREIGN_MALLOC)
-  return mode() == Mode::kAll && gettid() == getpid() && huge_pages_advisable();
+  return (mode() == Mode::kAll || mode() == Mode::kHeap) && gettid() == getpid() &&
+         huge_pages_advisable();
 #else
   return false;
 #endif
@@ -102,10 +112,10 @@ HugeHeap::HugeHeap(std::size_t bytes) {
     contiguous = contiguous && pieces[i] > pieces[i - 1] &&
                  static_cast<std::size_t>(pieces[i] - pieces[i - 1]) <= kPiece + 64;
   if (contiguous) {
-    advise_huge_pages(pieces[0], static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece);
+    advise_range(pieces[0], static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece);
     advised_ = static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece;
   } else {
-    for (std::size_t i = 0; i < n; ++i) advise_huge_pages(pieces[i], kPiece);
+    for (std::size_t i = 0; i < n; ++i) advise_range(pieces[i], kPiece);
     advised_ = n * kPiece;
   }
   // 3. The fence (more than tcache and fastbins take, so freeing it coalesces), then the rest.
