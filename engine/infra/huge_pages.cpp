@@ -21,8 +21,29 @@
 #endif
 
 namespace engine {
+namespace {
 
-void advise_huge_pages(const void* p, std::size_t bytes) {
+// The benchmarks' switch (bench/README.md), BLOCKSIM_HUGE_PAGES: 0 turns every hint of this
+// file off; "arrays" keeps the arrays' hints and turns HugeHeap off; "heap" keeps HugeHeap and
+// turns the arrays' hints off; unset (or anything else): all on.
+enum class Mode { kAll, kArrays, kHeap, kOff };
+
+Mode mode() {
+  static const Mode m = [] {
+    const char* v = std::getenv("BLOCKSIM_HUGE_PAGES");
+    if (v == nullptr)
+      return Mode::kAll;
+    if (std::strcmp(v, "0") == 0)
+      return Mode::kOff;
+    if (std::strcmp(v, "heap") == 0)
+      return Mode::kHeap;
+    return std::strcmp(v, "arrays") == 0 ? Mode::kArrays : Mode::kAll;
+  }();
+  return m;
+}
+
+// The 2 MiB-aligned interior of [p, p + bytes), when it is at least 4 MiB.
+void advise_range(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   if (p == nullptr || bytes < 2 * kHuge)
@@ -35,6 +56,13 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
   (void)p;
   (void)bytes;
 #endif
+}
+
+}  // namespace
+
+void advise_huge_pages(const void* p, std::size_t bytes) {
+  if (mode() == Mode::kAll || mode() == Mode::kArrays)
+    advise_range(p, bytes);
 }
 
 bool huge_pages_advisable() {
@@ -51,7 +79,8 @@ bool huge_pages_advisable() {
 bool HugeHeap::supported() {
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE) && \
     !defined(BLOCKSIM_FOREIGN_MALLOC)
-  return gettid() == getpid() && huge_pages_advisable();
+  return (mode() == Mode::kAll || mode() == Mode::kHeap) && gettid() == getpid() &&
+         huge_pages_advisable();
 #else
   return false;
 #endif
@@ -83,10 +112,10 @@ HugeHeap::HugeHeap(std::size_t bytes) {
     contiguous = contiguous && pieces[i] > pieces[i - 1] &&
                  static_cast<std::size_t>(pieces[i] - pieces[i - 1]) <= kPiece + 64;
   if (contiguous) {
-    advise_huge_pages(pieces[0], static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece);
+    advise_range(pieces[0], static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece);
     advised_ = static_cast<std::size_t>(pieces[n - 1] - pieces[0]) + kPiece;
   } else {
-    for (std::size_t i = 0; i < n; ++i) advise_huge_pages(pieces[i], kPiece);
+    for (std::size_t i = 0; i < n; ++i) advise_range(pieces[i], kPiece);
     advised_ = n * kPiece;
   }
   // 3. The fence (more than tcache and fastbins take, so freeing it coalesces), then the rest.
