@@ -18,7 +18,6 @@ void register_all(engine::Registry& r) {
   register_cobot(r);
   register_cobot_feedback(r);
   register_cobot_hardware(r);
-  register_arm(r);
 }
 
 }  // namespace blocks

@@ -22,8 +22,6 @@ void register_cobot_feedback(engine::Registry& r);
 /// The cobot's plant model, steering motor and sensors of chapter 7
 /// (blocks/cobot/register_hardware.cpp).
 void register_cobot_hardware(engine::Registry& r);
-/// Industrial-arm library of the KUKA KR C 125/2 chapter (blocks/arm/register.cpp).
-void register_arm(engine::Registry& r);
 
 /// All of the above (and the domain libraries as they are added).
 void register_all(engine::Registry& r);

@@ -6,31 +6,22 @@
 ///   ^0_nT = ^0_1T ^1_2T ... ^{n-1}_nT                                K-9 (EK-5)
 ///   theta_i = direction_i q_i + theta_off_i (revolute), d_i = direction_i q_i + d_i (prismatic)
 ///
-///   port    dir  size   unit    symbol
-///   q       in   n      rad, m  q        joint values (KUKA axis values A_i)
-///   T       out  4x4    –, m    ^0_nT    flange pose
-///   p       out  3      m       k        flange position (column 4 of T)
-///   R       out  3x3    –       R        flange rotation
-///   frames  out  4x4n   –, m    ^0_iT    (frames="true") every link frame, i = 1..n
-///   links   out  4x4n   –, m    ^{i-1}_iT (links="true") every link transform (for K-6)
-///   J       out  6xn    m, –    J        (jacobian="true") geometric Jacobian [dp/dq; omega/qdot]
-///
-/// Stateless; every output feeds through from q.
+/// Input q: the joint values (KUKA axis values A_i). Outputs: the flange pose T = ^0_nT, its
+/// position p (column 4 of T) and rotation R; with frames="true" every link frame ^0_iT,
+/// with links="true" every link transform ^{i-1}_iT (for K-6), with jacobian="true" the
+/// geometric Jacobian J = [dp/dq; omega/qdot]. Stateless; every output feeds through from q.
 ///
 /// CartesianPointStorage: the taught start and end configurations (teach pendant) through FK
-/// to the start and end TCP poses (Fig 2.14, SPEC 4.14). Constant: no inputs.
-///   p_start, p_end (3, m), R_start, R_end (3x3), q_start, q_end (n, rad/m)
+/// to the start and end TCP poses (Fig 2.14, SPEC 4.14). Constant: no inputs; outputs the
+/// start and end positions, rotations and configurations.
 ///
 /// InverseKinematics: damped least-squares Newton on position and orientation (kinematics.h
 /// solve_ik), discrete with period T; warm-started from the previous sample's solution, which
-/// it keeps as the discrete state "q" (initial value q0); joint limits respected.
-///   port    dir  size   unit    symbol
-///   p       in   3      m       target flange position
-///   R       in   3x3    –       target flange rotation
-///   q       out  n      rad, m  the solution
-///   status  out  3      –       [converged (1), iterations, residual max(|e_p| m, |e_o| rad)]
-/// A target that is not reached within max_iterations (outside the workspace, beyond the
-/// joint limits) is a run-time error naming the block and the time: never a silent answer.
+/// it keeps as the discrete state "q" (initial value q0); joint limits respected. From the
+/// target flange position p and rotation R to the solution q and its status [converged (1),
+/// iterations, residual max(|e_p| m, |e_o| rad)]. A target that is not reached within
+/// max_iterations (outside the workspace, beyond the joint limits) is a run-time error naming
+/// the block and the time: never a silent answer.
 /// Outputs feed through from p and R at the block's own sample hits.
 
 #include <string>

@@ -6,22 +6,15 @@
 /// JointMotor: per axis (element-wise), the commanded joint rate u limited to the axis speed:
 ///   order 1:  q' = sat(K u, -v_max, v_max)                      (velocity-source drive)
 ///   order 2:  tau w' = sat(K u, -v_max, v_max) - w,  q' = w      (first-order speed loop)
-///   port  dir  size           unit    symbol
-///   u     in   n (inherited)  –       joint rate command (the Pid output)
-///   q     out  n              rad, m  q   joint position (state)
-///   qd    out  n              rad/s   q'  joint rate
-/// States "q" (initial q0) and, for order 2, "w" (initial 0). q has no feedthrough; qd feeds
-/// through from u for order 1 (it is sat(K u)) and not for order 2 (it is the state w).
-/// |qd| <= v_max in both.
+/// u is the joint rate command (the Pid output), q the joint position, qd = q' the joint rate;
+/// n from v_max or q0, else from u. States "q" (initial q0) and, for order 2, "w" (initial 0).
+/// q has no feedthrough; qd feeds through from u for order 1 (it is sat(K u)) and not for
+/// order 2 (it is the state w). |qd| <= v_max in both.
 ///
-/// PositionErrorCheck: the check of Fig 2.14, actual vs planned TCP position.
-///   port   dir  size  unit  symbol
-///   p_ref  in   3     m     planned (computed) position
-///   p      in   3     m     actual position (FK of the actual joints)
-///   e      out  3     m     p_ref - p
-///   err    out  1     m     |p_ref - p|
-///   match  out  1     –     1 while |p_ref - p| <= tol, else 0 ("repeat until equal")
-/// Stateless; every output feeds through from both inputs.
+/// PositionErrorCheck: the check of Fig 2.14, actual vs planned TCP position: p_ref the
+/// planned (computed) position, p the actual one (FK of the actual joints), e = p_ref - p,
+/// err = |e| and match = 1 while err <= tol, else 0 ("repeat until equal"). Stateless; every
+/// output feeds through from both inputs.
 
 #include <string>
 
@@ -33,12 +26,13 @@ namespace blocks::arm {
 
 class JointMotor final : public engine::Block {
  public:
+  /// Every field is given (the factory applies the documented defaults).
   struct Params {
-    int order = 1;
-    double gain = 1.0;  ///< K
-    double tau = 0.01;  ///< s, order 2
-    Eigen::VectorXd v_max = Eigen::VectorXd::Constant(1, 1e300);  ///< per axis (> 0)
-    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(1);
+    int order = 0;             ///< 1 or 2
+    double gain = 0.0;         ///< K
+    double tau = 0.0;          ///< s, order 2
+    Eigen::VectorXd v_max;     ///< per axis (> 0), or one for every axis
+    Eigen::VectorXd q0;        ///< per axis, or one for every axis
   };
   JointMotor(std::string id, Params p);
   void infer_sizes(engine::SizeContext& ctx) const override;

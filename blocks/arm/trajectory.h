@@ -9,16 +9,11 @@
 ///   quintic K-14 (= the K-15 linear solve; EK-15): q0, qf, v0, vf, a0, af
 ///   before t0: q = q0; after t0 + tf: q = q(tf) = qf (holds the end value); qd = qdd = 0 there
 ///
-///   port        dir  size  unit        symbol
-///   q0 .. tf    in   n/1   (as below)  boundary values named in `ports` (else parameters)
-///   q           out  n     rad or m    q(t)
-///   qd          out  n     /s          dq/dt
-///   qdd         out  n     /s^2        d2q/dt2
-///
-/// Boundary values q0, qf, v0, vf (both), a0, af (quintic) and the move time tf are parameters
-/// (vectors; a scalar is broadcast) or, when listed in `ports` (e.g. ports="q0 qf"), inputs
-/// read at every evaluation (n-vectors; tf a scalar > 0). n comes from the longest parameter
-/// vector or from the inputs. Stateless; the outputs feed through from every input.
+/// Outputs q(t), qd = dq/dt and qdd = d2q/dt2. Boundary values q0, qf, v0, vf (both), a0, af
+/// (quintic) and the move time tf are parameters (vectors; a scalar is broadcast) or, when
+/// listed in `ports` (e.g. ports="q0 qf"), inputs of the same name read at every evaluation
+/// (n-vectors; tf a scalar > 0). n comes from the longest parameter vector or from the inputs.
+/// Stateless; the outputs feed through from every input.
 
 #include <array>
 #include <string>
@@ -40,7 +35,7 @@ class PolyTrajectory final : public engine::Block {
     Kind kind = Kind::kCubic;
     std::array<Eigen::VectorXd, kNumValues> value;  ///< parameter values (ignored for ports)
     std::array<bool, kNumValues> port{};            ///< true: read from the input of that name
-    double t0 = 0.0;                                ///< s, start of the move
+    double t0 = 0.0;                                ///< s, start of the move (finite)
   };
 
   PolyTrajectory(std::string id, Params p);
