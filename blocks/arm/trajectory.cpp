@@ -1,6 +1,7 @@
 #include "blocks/arm/trajectory.h"
 
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -36,7 +37,7 @@ std::vector<engine::ParamDoc> poly_trajectory_params(bool quintic) {
     d.push_back({"af", "vector", "0", "/s^2", "end acceleration", "", "finite"});
   }
   d.push_back({"t0", "double", "0", "s", "start time of the move", "", "finite"});
-  d.push_back({"ports", "string", "(none)", "-",
+  d.push_back({"ports", "string", "none", "-",
                std::string("boundary values read from inputs of the same name instead of "
                            "parameters, e.g. \"q0 qf\" (any of q0 qf v0 vf ") +
                    (quintic ? "a0 af " : "") + "tf)",
@@ -53,8 +54,11 @@ std::unique_ptr<engine::Block> make_poly_trajectory(const std::string& id, engin
   using T = PolyTrajectory;
   T::Params q;
   q.kind = kind;
-  std::istringstream names(p.has("ports") ? p.get<std::string>("ports") : std::string());
-  for (std::string w; names >> w;) {
+  std::istringstream listed(p.get<std::string>("ports"));
+  using Words = std::istream_iterator<std::string>;
+  std::vector<std::string> names(Words{listed}, Words{});
+  if (names.size() == 1 && names[0] == "none") names.clear();  // the documented default
+  for (const std::string& w : names) {
     int k = 0;
     while (k < T::kNumValues && w != T::kNames[k]) ++k;
     if (k == T::kNumValues || (kind == T::Kind::kCubic && (k == T::kA0 || k == T::kAf)))
