@@ -61,7 +61,7 @@ void Registry::add(BlockDoc doc, BlockFactory factory) {
   ENGINE_DEMAND(factory != nullptr);
   ENGINE_DEMAND(entries_.count(doc.type) == 0);
   std::string type = doc.type;
-  entries_.emplace(std::move(type), Entry{std::move(doc), std::move(factory)});
+  entries_.emplace(std::move(type), Entry{std::move(doc), std::move(factory), ""});
 }
 
 namespace {

@@ -1,8 +1,9 @@
 #pragma once
 /// Block registry: XML type names -> factories and documentation.
 ///
-/// Each block library has a register function (blocks/<category>/register.cpp) that adds its
-/// types with a BlockDoc, the block's datasheet. `blocksim blocks [TYPE]` prints the docs.
+/// Each block type is declared once, beside its block, by an engine::BlockRegistration (a
+/// BlockDoc, the type's datasheet, and its factory); blocks::register_all() fills a Registry
+/// with them. `blocksim blocks [TYPE]` prints the datasheets.
 
 #include <functional>
 #include <map>
@@ -46,7 +47,10 @@ struct BlockDoc {
   std::string type;       ///< XML type name == C++ class name
   std::string category;   ///< sources, math, continuous, discrete, nonlinear, control, cobot, arm
   std::string summary;    ///< one line
-  std::vector<PortDoc> ports;
+  /// Only what no instance declares: a numbered family ("in1..inN") or an optional port the
+  /// example instance lacks. Every other port is described by its declaration in the block's
+  /// constructor (Block::declare_input / declare_output).
+  std::vector<PortDoc> ports = {};
   std::vector<ParamDoc> params;
   std::string equation;   ///< what it computes, plain text
   std::string reference;  ///< equation numbers (dissertation / SPEC), "" for generic blocks
