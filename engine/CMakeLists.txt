@@ -11,6 +11,13 @@ add_library(blocksim_engine
   infra/quoting.cpp
   loading/xml_loader.cpp
   compiling/compile.cpp
+  compiling/compile_flatten.cpp
+  compiling/compile_connect.cpp
+  compiling/compile_sizes.cpp
+  compiling/compile_layout.cpp
+  compiling/compile_rates.cpp
+  compiling/compile_order.cpp
+  compiling/compile_logs.cpp
   compiling/compile_report.cpp
   loading/datasheet.cpp
   compiling/layout.cpp
