@@ -10,6 +10,10 @@ add_library(blocksim_engine
   infra/suggest.cpp
   infra/quoting.cpp
   loading/xml_loader.cpp
+  loading/xml_loader_source.cpp
+  loading/xml_loader_params.cpp
+  loading/xml_loader_elements.cpp
+  loading/xml_loader_subsystems.cpp
   compiling/compile.cpp
   compiling/compile_flatten.cpp
   compiling/compile_connect.cpp
