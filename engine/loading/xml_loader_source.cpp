@@ -4,8 +4,8 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 
+#include "engine/infra/file_read.h"
 #include "engine/infra/sha256.h"
 #include "engine/loading/xml_loader_internal.h"
 
@@ -32,8 +32,9 @@ std::string mib(long long bytes) {
 
 // The text of a diagram file: a regular file of at most kMaxFileBytes. `from` is where it is
 // included (the subsystem element; unknown for the top file). Checked before opening, so a
-// FIFO or device is never opened, and read with a bound, so a file growing meanwhile cannot
-// exceed the limit.
+// FIFO or device is never opened; then read by read_regular_file (engine/infra/file_read.h),
+// which checks again what it opened and reads with the bound, so a file replaced or growing
+// meanwhile cannot block the load or exceed the limit.
 std::string read_diagram_file(const std::string& path, const SourceLoc& from) {
   auto refuse = [&](std::string msg, std::string hint = "") {
     fail(from, std::move(msg), std::move(hint));
@@ -49,25 +50,15 @@ std::string read_diagram_file(const std::string& path, const SourceLoc& from) {
   if (!fs::is_regular_file(st))
     refuse(quote(path) + " is not a regular file", "a diagram is read from a regular XML file");
   const auto size = fs::file_size(path, ec);
-  const std::string too_big = quote(path) + " is larger than the " + mib(kMaxFileBytes) +
-                              " a diagram file may have";
   if (!ec && size > static_cast<std::uintmax_t>(kMaxFileBytes))
-    refuse(too_big + " (" + std::to_string(size) + " bytes)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    refuse("cannot open " + quote(path));
-  std::string text;
-  if (!ec)
-    text.reserve(static_cast<std::size_t>(size));
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > static_cast<std::size_t>(kMaxFileBytes))
-      refuse(too_big);
+    refuse(quote(path) + " is larger than the " + mib(kMaxFileBytes) +
+           " a diagram file may have (" + std::to_string(size) + " bytes)");
+  try {
+    return read_regular_file(path, static_cast<std::uint64_t>(kMaxFileBytes), "diagram file");
+  } catch (const FileReadError& e) {
+    refuse(e.what());
   }
-  if (in.bad())
-    refuse("cannot read " + quote(path));
-  return text;
+  return {};  // not reached: refuse() throws
 }
 
 // Attributes of a node in document order; a repeated name is an error.
