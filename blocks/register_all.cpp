@@ -15,9 +15,6 @@ void register_all(engine::Registry& r) {
   register_control(r);
 
   // Domain libraries (declare their register functions in blocks/register_all.h).
-  register_cobot(r);
-  register_cobot_feedback(r);
-  register_cobot_hardware(r);
   register_arm(r);
 }
 

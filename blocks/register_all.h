@@ -14,14 +14,6 @@ void register_nonlinear(engine::Registry& r);
 /// Generic control blocks: PID, first-order lag, backward difference, angle wrap
 /// (blocks/control/register.cpp).
 void register_control(engine::Registry& r);
-/// Resize kinematics of the cobot (blocks/cobot/register.cpp).
-void register_cobot(engine::Registry& r);
-/// Feedback of chapter 6: arc-length estimator, workspace and resize compensation
-/// (blocks/cobot/register_feedback.cpp).
-void register_cobot_feedback(engine::Registry& r);
-/// The cobot's plant model, steering motor and sensors of chapter 7
-/// (blocks/cobot/register_hardware.cpp).
-void register_cobot_hardware(engine::Registry& r);
 /// Industrial-arm library of the KUKA KR C 125/2 chapter (blocks/arm/register.cpp).
 void register_arm(engine::Registry& r);
 

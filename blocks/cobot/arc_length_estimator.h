@@ -9,12 +9,8 @@
 /// fixed-point iteration converging to the nearest point; when the robot is at rest it stops
 /// at the foot point and stays there (the projection is zero) [SPEC 2.12, A.6].
 ///
-///   port    dir  size  unit  symbol
-///   R_c     in   3     m     R_c = [X, Y, l_u theta], measured pose
-///   s_hat   out  1     m     s^(1), the estimate at this sample
-///   R_ref   out  3     m     R_r(s_hat)   reference at the estimate (Fig. 6.5 inputs)
-///   T_ref   out  3     -     T_r(s_hat)
-///   kN_ref  out  3     1/m   kappaN_r(s_hat)
+/// The input is the measured pose R_c; s_hat is s^(1), the estimate at this sample, and
+/// R_ref, T_ref, kN_ref are the reference at the estimate (the inputs of Fig. 6.5).
 ///
 /// The reference path is the block's own (the attributes of WorkspaceReference: path, a, c,
 /// x0, ..., so the estimator and the workspace reference describe the same path).

@@ -4,9 +4,8 @@
 ///
 ///   s = s0 + U t,   U constant                                                Fig 5.7 / S-60
 ///
-///   port  dir  size  unit  symbol
-///   s     out  1     m     s   arc length of the reference motion
-///   U     out  1     m/s   U = ds/dt (signed; negative runs the path backwards, SPEC 3.7)
+/// Outputs s (arc length of the reference motion) and U = ds/dt (signed; negative runs the
+/// path backwards, SPEC 3.7).
 ///
 /// Parameters U [m/s] (0.5, SPEC 5.1), s0 [m] (0). No inputs, no state: s is a function of
 /// time only (continuous sample time), U is constant.
@@ -20,12 +19,12 @@ namespace blocks {
 
 class ArcLengthSource final : public engine::Block {
  public:
-  ArcLengthSource(std::string id, double U = 0.5, double s0 = 0.0)
+  ArcLengthSource(std::string id, double U, double s0)
       : Block(std::move(id), "ArcLengthSource"), U_(U), s0_(s0) {
     declare_output("s", engine::Shape::scalar(), &ArcLengthSource::calc_s,
-                   engine::Feedthrough::all(), "m");
+                   engine::Feedthrough::all(), "m", "arc length");
     declare_output("U", engine::Shape::scalar(), &ArcLengthSource::calc_U,
-                   engine::Feedthrough::all(), "m/s");
+                   engine::Feedthrough::all(), "m/s", "workspace speed ds/dt (constant)");
   }
 
  private:

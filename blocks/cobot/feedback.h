@@ -7,24 +7,12 @@
 ///   the tangent is taken along the path's forward direction; off by default).
 ///   Errors are reference minus actual (SPEC 2.12). G_1, G_2 are diagonal gains on (X, Y,
 ///   l_u theta) (scalars are broadcast); L is the unit constant (SPEC P-9: 1 m).
-///   port   dir  size  unit  symbol
-///   R_ref  in   3     m     R_r(s_hat)
-///   T_ref  in   3     -     T_r(s_hat)
-///   R_c    in   3     m     measured pose
-///   T_c    in   3     -     measured tangent
-///   U      in   1     m/s   speed along the path (read only with tangent_sign = "U")
-///   dkN    out  3     1/m   delta kappaN, added to the reference kappaN
 ///
 /// ResizeFeedback — resize compensation, eq. (6.5) = S-65, with an optional damping term that
 /// the dissertation does not have (the printed law alone makes the size error an undamped
 /// oscillator in s, SPEC 2.12 and A.5):
 ///   ddE_fb = (G_3 / L^2) (E_ref - E_c) [ + (G_4 / L) (dE_ref - dE_c) ]
-///   port    dir  size  unit          symbol
-///   E_ref   in   2     m, rad        E_i reference
-///   E_c     in   2     m, rad        E_i measured
-///   dE_ref  in   2     -, rad/m      only when G4 is given
-///   dE_c    in   2     -, rad/m      only when G4 is given
-///   ddE_fb  out  2     1/m, rad/m^2  delta(E_i''), added to the reference E_i''
+///   The inputs dE_ref and dE_c exist only when G4 is given.
 ///   G_3 is one gain per wheel; use +10 for the helix too (erratum ER-16: the printed -10
 ///   diverges).
 ///
@@ -32,21 +20,10 @@
 /// SPEC 4.9 [I]):  T_c = R_dot / |R_dot|,  U = T_ref . R_dot.
 ///   With |R_dot| < min_speed (robot at rest) the tangent is undefined: T_c = T_ref (no
 ///   tangent error) and U = T_ref . R_dot.
-///   port   dir  size  unit  symbol
-///   R_dot  in   3     m/s   measured pose rate
-///   T_ref  in   3     -     reference tangent at s_hat
-///   T_c    out  3     -     measured tangent
-///   U      out  1     m/s   speed along the reference
 ///
 /// MeasuredResize — the measured resize coordinates of one wheel (Fig. 6.5 "SizeFeedback"):
 ///   E_c = [l_c, alpha],  dE_c = [l_dot / U, 0]  (dl/ds from the time rate; 0 while
 ///   |U| < min_speed).
-///   port   dir  size  unit    symbol
-///   l_c    in   1     m       measured size
-///   l_dot  in   1     m/s     its time rate
-///   U      in   1     m/s     speed along the reference
-///   E_c    out  2     m, rad
-///   dE_c   out  2     -, rad/m
 ///
 /// All four are stateless and feed through from every input.
 
@@ -61,7 +38,7 @@ namespace blocks {
 class WorkspaceFeedback final : public engine::Block {
  public:
   WorkspaceFeedback(std::string id, const Eigen::Vector3d& G1, const Eigen::Vector3d& G2,
-                    double L = 1.0, bool tangent_sign = false);
+                    double L, bool tangent_sign);
 
  private:
   void calc(const engine::Eval& ev, engine::VectorRef y) const;
@@ -74,7 +51,7 @@ class WorkspaceFeedback final : public engine::Block {
 class ResizeFeedback final : public engine::Block {
  public:
   /// damping: include the G4 term and its inputs.
-  ResizeFeedback(std::string id, double G3, double L = 1.0, bool damping = false, double G4 = 0.0);
+  ResizeFeedback(std::string id, double G3, double L, bool damping, double G4);
 
  private:
   void calc(const engine::Eval& ev, engine::VectorRef y) const;
@@ -85,7 +62,7 @@ class ResizeFeedback final : public engine::Block {
 
 class MeasuredMotion final : public engine::Block {
  public:
-  explicit MeasuredMotion(std::string id, double min_speed = 1e-9);
+  MeasuredMotion(std::string id, double min_speed);
 
  private:
   void calc_T(const engine::Eval& ev, engine::VectorRef y) const;
@@ -96,7 +73,7 @@ class MeasuredMotion final : public engine::Block {
 
 class MeasuredResize final : public engine::Block {
  public:
-  MeasuredResize(std::string id, double alpha, double min_speed = 1e-9);
+  MeasuredResize(std::string id, double alpha, double min_speed);
 
  private:
   void calc_E(const engine::Eval& ev, engine::VectorRef y) const;

@@ -7,11 +7,7 @@
 ///   beta = c_amp sin(c_freq s) + c_off,  beta' = c_amp c_freq cos(c_freq s),
 ///   beta'' = -c_amp c_freq^2 sin(c_freq s)
 ///
-///   port    dir  size  unit     symbol
-///   s       in   1     m        arc length
-///   beta    out  1     rad      beta     swash-plate (crank) angle
-///   dbeta   out  1     rad/m    beta'
-///   ddbeta  out  1     rad/m^2  beta''
+///   s (arc length) in; beta (the swash-plate, crank, angle), beta', beta'' out.
 ///
 ///   parameters c_amp [rad] 0.1, c_freq [rad/m] 3, c_off [rad] 0.2 (E-5.4.2). Feeds through.
 ///
@@ -23,13 +19,8 @@
 ///   l_bb = -d_c cos(beta) - d_c k (cos(2 beta)/D + k^2 sin^2(beta) cos^2(beta)/D^3) S-7
 ///   dl = l_b dbeta,   ddl = l_bb dbeta^2 + l_b ddbeta                                S-8
 ///
-///   port    dir  size  unit           symbol
-///   beta    in   1     rad            beta
-///   dbeta   in   1     rad/m (rad/s)  beta' (or the time derivative)
-///   ddbeta  in   1     rad/m^2        beta''
-///   l       out  1     m              l(beta)
-///   dl      out  1     m/m (m/s)      l' (or the time derivative)
-///   ddl     out  1     1/m (m/s^2)    l''
+///   beta, beta', beta'' in (rad, rad/m, rad/m^2, or the time derivatives in rad/s, rad/s^2);
+///   l(beta), l', l'' out (m, m/m, 1/m, or m/s, m/s^2 from time derivatives).
 ///
 ///   parameters d_r [m] 0.1475 (rod), d_c [m] 0.125 (crank), 0 < d_c < d_r: then
 ///   k sin(beta) < 1 for every beta, so the rod angle gamma = asin(k sin beta) (S-2) and D > 0
@@ -41,14 +32,6 @@
 ///
 /// ResizeAssemble (Fig 5.17 "Assemble"): E_i = [l, alpha], E_i' = [l', 0], E_i'' = [l'', 0]
 /// (alpha_i constant, SPEC 4.7).
-///
-///   port  dir  size  unit            symbol
-///   l     in   1     m               l
-///   dl    in   1     –               l'
-///   ddl   in   1     1/m             l''
-///   E     out  2     [m, rad]        E_i
-///   dE    out  2     [–, rad/m]      E_i'
-///   ddE   out  2     [1/m, rad/m^2]  E_i''
 ///
 ///   parameter alpha [rad] (required). Feedthrough: E from l, dE from dl, ddE from ddl.
 ///
@@ -63,7 +46,7 @@ namespace blocks {
 
 class DiscAngle final : public engine::Block {
  public:
-  DiscAngle(std::string id, double c_amp = 0.1, double c_freq = 3.0, double c_off = 0.2);
+  DiscAngle(std::string id, double c_amp, double c_freq, double c_off);
 
  private:
   void calc_beta(const engine::Eval& ev, engine::VectorRef y) const;
@@ -77,7 +60,7 @@ class DiscAngle final : public engine::Block {
 class SwashPlate final : public engine::Block {
  public:
   /// Throws engine::ParameterError unless 0 < d_c < d_r (finite).
-  SwashPlate(std::string id, double d_r = 0.1475, double d_c = 0.125);
+  SwashPlate(std::string id, double d_r, double d_c);
 
  private:
   void calc_l(const engine::Eval& ev, engine::VectorRef y) const;

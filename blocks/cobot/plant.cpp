@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 
 #include "blocks/math/checks.h"
+#include "engine/loading/attributes.h"
+#include "engine/model/registry.h"
 #include "engine/model/eval.h"
 
 namespace blocks {
@@ -78,6 +80,30 @@ PlantMotion plant_motion(const Eigen::Vector4d& q, const Eigen::Vector3d& phi_c,
 
 }  // namespace cobot
 
+const engine::BlockRegistration kCobotPlantRegistration{
+    {.type = "CobotPlant",
+     .category = "cobot",
+     .summary = "Proposed kinematic plant of the pushed cobot (non-slipping steered wheels, "
+                "common size l)",
+     .params = {{"q0", "vector", "", "m, m, rad, m", "initial [X0 Y0 theta0 l0]",
+                 "[0.4536 0.0113 0.0339 0.226]", "4 finite values"},
+                {"alpha", "vector", "[-pi/6 pi/2 7*pi/6]", "rad", "module angles alpha_i", "",
+                 "3 finite values"},
+                {"l_u", "double", "1", "m/rad", "unit constant l_u", "", "> 0"}},
+     .equation = "A(q, phi) qdot = 0 with row i [-sin phi_i, cos phi_i, (l/l_u) cos(phi_i - "
+                 "psi_i), sin(psi_i - phi_i)]; w = unit null vector (signed 3x3 minors), "
+                 "T_ref.w_{1:3} > 0; qdot = (U_push / T_ref.w_{1:3}) w",
+     .reference = "SPEC Appendix B (P-7), B-1; eqs. (5.1), (5.2) / S-37, S-38; S-70",
+     .notes = "State q = [X, Y, l_u theta, l] (4). R, l: no feedthrough; phi from phi_c; "
+              "R_dot, l_dot, theta_dot from all inputs. l is free (mechanism range not "
+              "enforced). Throws (run stops, block named) when rank A < 3 or the motion "
+              "is orthogonal to T_ref."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      const Eigen::VectorXd q0 = p.require<Eigen::VectorXd>("q0");
+      const Eigen::VectorXd alpha = p.get<Eigen::VectorXd>("alpha");  // SPEC 5.1
+      return std::make_unique<CobotPlant>(id, q0, alpha, p.get<double>("l_u"));
+    }};
+
 CobotPlant::CobotPlant(std::string id, const Eigen::VectorXd& q0, const Eigen::VectorXd& alpha,
                        double l_u)
     : Block(std::move(id), "CobotPlant"), l_u_(l_u) {
@@ -93,21 +119,26 @@ CobotPlant::CobotPlant(std::string id, const Eigen::VectorXd& q0, const Eigen::V
     throw engine::ParameterError(
         "l_u", "expected a finite unit constant l_u > 0 m/rad, got " + checks::num(l_u_));
   alpha_ = alpha;
-  U_ = declare_input("U_push", engine::Shape::scalar(), "m/s");
-  phi_c_ = declare_input("phi_c", engine::Shape::vector(3), "rad");
-  T_ref_ = declare_input("T_ref", engine::Shape::vector(3), "-");
+  U_ = declare_input("U_push", engine::Shape::scalar(), "m/s", "signed push speed");
+  phi_c_ = declare_input("phi_c", engine::Shape::vector(3), "rad",
+                         "body-frame steering angles phi_i^C");
+  T_ref_ = declare_input("T_ref", engine::Shape::vector(3), "-",
+                         "reference tangent T(s_hat): sign of w, speed scale");
   Eigen::VectorXd x0 = q0;
   x0[2] = l_u_ * q0[2];  // state R_3 = l_u θ
   q_ = declare_state("q", std::move(x0));
-  declare_output("R", engine::Shape::vector(3), &CobotPlant::calc_R, engine::kNoFeedthrough, "m");
-  declare_output("l", engine::Shape::scalar(), &CobotPlant::calc_l, engine::kNoFeedthrough, "m");
+  declare_output("R", engine::Shape::vector(3), &CobotPlant::calc_R, engine::kNoFeedthrough, "m",
+                 "[X, Y, l_u theta] (state)");
+  declare_output("l", engine::Shape::scalar(), &CobotPlant::calc_l, engine::kNoFeedthrough, "m",
+                 "resize distance l (state)");
   declare_output("R_dot", engine::Shape::vector(3), &CobotPlant::calc_R_dot,
-                 engine::Feedthrough::all(), "m/s");
+                 engine::Feedthrough::all(), "m/s", "dR/dt");
   declare_output("l_dot", engine::Shape::scalar(), &CobotPlant::calc_l_dot,
-                 engine::Feedthrough::all(), "m/s");
-  declare_output("phi", engine::Shape::vector(3), &CobotPlant::calc_phi, {phi_c_}, "rad");
+                 engine::Feedthrough::all(), "m/s", "dl/dt");
+  declare_output("phi", engine::Shape::vector(3), &CobotPlant::calc_phi, {phi_c_}, "rad",
+                 "world steering angles theta + phi_i^C");
   declare_output("theta_dot", engine::Shape::scalar(), &CobotPlant::calc_theta_dot,
-                 engine::Feedthrough::all(), "rad/s");
+                 engine::Feedthrough::all(), "rad/s", "dtheta/dt");
 }
 
 cobot::PlantMotion CobotPlant::motion(const engine::Eval& ev) const {

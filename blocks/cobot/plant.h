@@ -15,16 +15,8 @@
 /// push speed is the speed along the reference tangent, the sensed U of Appendix B); q̇ does
 /// not depend on the sign chosen for w (λ w is invariant), the sign rule only fixes w itself.
 ///
-///   port       dir  size  unit        symbol
-///   U_push     in   1     m/s         U_push   signed push speed (negative: pulled back)
-///   phi_c      in   3     rad         φ_i^C    body-frame steering angles of the wheels
-///   T_ref      in   3     –           T(ŝ)     reference tangent at the estimated arc length
-///   R          out  3     m           [X, Y, l_u θ]  = q_{1:3}
-///   l          out  1     m           l = q_4        common resize distance
-///   R_dot      out  3     m/s         Ṙ = q̇_{1:3}
-///   l_dot      out  1     m/s         l̇ = q̇_4
-///   phi        out  3     rad         φ_i = θ + φ_i^C   world steering angles
-///   theta_dot  out  1     rad/s       θ̇ = q̇_3 / l_u
+/// Inputs: U_push (signed; negative: pulled back), φ_i^C, T_ref = T(ŝ) at the estimated arc
+/// length. Outputs: R = q_{1:3}, l = q_4, Ṙ, l̇, φ_i = θ + φ_i^C, θ̇ = q̇_3 / l_u.
 ///
 /// Parameters: alpha [rad] (3 module angles, default [−π/6, π/2, 7π/6], SPEC 5.1), l_u [m/rad]
 /// (1), q0 = [X0, Y0, θ0, l0] (m, m, rad, m; required; the state starts at [X0, Y0, l_u θ0, l0]).
@@ -72,7 +64,7 @@ class CobotPlant final : public engine::Block {
  public:
   /// q0 = [X0, Y0, θ0, l0] (θ0 in rad).
   CobotPlant(std::string id, const Eigen::VectorXd& q0, const Eigen::VectorXd& alpha,
-             double l_u = 1.0);
+             double l_u);
 
   const Eigen::Vector3d& alpha() const { return alpha_; }
   double l_u() const { return l_u_; }

@@ -5,11 +5,6 @@
 ///         = [X, Y] + l_i e_r,i               (prototype, eqs. (5.1), (5.2) / S-37, S-38)
 ///         = [X, Y] + l_i e_r,i + d e_t,i     (offset, blocks/cobot/wheel_geometry.h)
 ///
-///   port  dir  size  unit      symbol
-///   R     in   3     m         R = [X, Y, l_u theta]
-///   E     in   2     [m, rad]  E_i = [l_i, alpha_i]
-///   r_i   out  2     m         r_i,r
-///
 /// Parameters geometry (prototype | offset), d [m], l_u [m/rad] as WheelTangent; the geometry
 /// object is built once in the constructor. Stateless; r_i feeds through from R and E. Defined
 /// everywhere (no SPEC 2.9 guard: the position exists where the tangent does not).
@@ -31,9 +26,10 @@ class RefWheelPosition final : public engine::Block {
   RefWheelPosition(std::string id, std::unique_ptr<const cobot::WheelGeometry> geometry)
       : Block(std::move(id), "RefWheelPosition"), geometry_(std::move(geometry)) {
     ENGINE_DEMAND(geometry_ != nullptr);
-    R_ = declare_input("R", engine::Shape::vector(3), "m");
-    E_ = declare_input("E", engine::Shape::vector(2), "m, rad");
-    declare_output("r_i", engine::Shape::vector(2), &RefWheelPosition::calc_r, {R_, E_}, "m");
+    R_ = declare_input("R", engine::Shape::vector(3), "m", "R = [X, Y, l_u theta]");
+    E_ = declare_input("E", engine::Shape::vector(2), "m, rad", "E_i = [l_i, alpha_i]");
+    declare_output("r_i", engine::Shape::vector(2), &RefWheelPosition::calc_r, {R_, E_}, "m",
+                   "wheel position");
   }
   const cobot::WheelGeometry& geometry() const { return *geometry_; }
 

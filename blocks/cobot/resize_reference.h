@@ -9,11 +9,8 @@
 ///
 /// ConstantSize (E-5.4.1, the chapter-7 size references): E_i = [l, alpha], E_i' = E_i'' = 0.
 ///
-///   port  dir  size  unit            symbol
-///   s     in   1     m               arc length
-///   E     out  2     [m, rad]        E_i = [l_i, alpha_i]
-///   dE    out  2     [–, rad/m]      E_i' = [l_i', 0]
-///   ddE   out  2     [1/m, rad/m^2]  E_i'' = [l_i'', 0]
+/// Both take the arc length s and give E_i = [l_i, alpha_i], E_i' = [l_i', 0] and
+/// E_i'' = [l_i'', 0].
 ///
 /// FreeResize parameters: l0 [m] 0.2, alpha [rad] (required), s0 [m] 0, w [m] 1 (> 0), dl [m]
 /// 0 (0 = constant size l0), profile bump | smoothstep. Both are C^2 (l, l', l'' continuous).

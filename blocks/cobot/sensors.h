@@ -8,10 +8,6 @@
 ///
 ///   counts[k] = floor(ratio · angle(t_k) · N / 2π)              N = counts_per_rev
 ///
-///   port    dir  size       unit   symbol
-///   angle   in   inherited  rad    joint (or shaft) angle driving the encoder
-///   counts  out  as in      count  integer-valued, multi-turn
-///
 ///   Discrete (period, offset): counts are taken at the sample hits and held in between, the
 ///   way the prototype's I/O board reads the counters each control sample (P-6: 1 ms). This
 ///   was chosen over a continuous quantiser with zero crossings at every count boundary,
@@ -24,10 +20,6 @@
 /// EncoderToAngle (Fig 7.2 "ToRad" + "Ratio" + "Offset"):
 ///
 ///   angle = 2π · counts / (N · ratio) + offset
-///
-///   port    dir  size       unit   symbol
-///   counts  in   inherited  count
-///   angle   out  as in      rad    calibrated joint angle
 ///
 ///   Parameters counts_per_rev N (required), ratio (1), offset [rad] (0; the initial angle of
 ///   the joint, not given in the thesis). Stateless; angle feeds through from counts. The
@@ -43,12 +35,6 @@
 ///   Ẏ =  d_1 cos θ_1 θ̇_1 + d_2 cos(θ_1 + θ_2)(θ̇_1 + θ̇_2)                       S-12
 ///   θ̇ = θ̇_1 + θ̇_2 + θ̇_3                                                        S-12
 ///
-///   port   dir  size  unit   symbol
-///   q      in   3     rad    [θ_1, θ_2, θ_3]   arm joint angles
-///   q_dot  in   3     rad/s  joint rates
-///   R      out  3     m      R_c = [X, Y, l_u θ]   (arm base at the workspace origin, SPEC 2.3)
-///   R_dot  out  3     m/s    Ṙ_c = [Ẋ, Ẏ, l_u θ̇]
-///
 ///   Parameters d1, d2 [m] > 0 (required, ER-30), l_u [m/rad] (1). Stateless; R feeds
 ///   through from q, R_dot from q and q_dot.
 ///
@@ -62,8 +48,7 @@ namespace blocks {
 
 class Encoder final : public engine::Block {
  public:
-  Encoder(std::string id, double counts_per_rev, double period, double offset = 0.0,
-          double ratio = 1.0);
+  Encoder(std::string id, double counts_per_rev, double period, double offset, double ratio);
 
  private:
   void calc_counts(const engine::Eval& ev, engine::VectorRef y) const;
@@ -74,7 +59,7 @@ class Encoder final : public engine::Block {
 
 class EncoderToAngle final : public engine::Block {
  public:
-  EncoderToAngle(std::string id, double counts_per_rev, double ratio = 1.0, double offset = 0.0);
+  EncoderToAngle(std::string id, double counts_per_rev, double ratio, double offset);
 
  private:
   void calc_angle(const engine::Eval& ev, engine::VectorRef y) const;
@@ -85,7 +70,7 @@ class EncoderToAngle final : public engine::Block {
 
 class ArmKinematics final : public engine::Block {
  public:
-  ArmKinematics(std::string id, double d1, double d2, double l_u = 1.0);
+  ArmKinematics(std::string id, double d1, double d2, double l_u);
 
  private:
   void calc_R(const engine::Eval& ev, engine::VectorRef y) const;

@@ -6,12 +6,6 @@
 ///
 ///   τ ω̇_i = K cmd_i − ω_i,     φ̇_i^C = ω_i                      per wheel (element-wise)
 ///
-///   port   dir  size            unit   symbol
-///   cmd    in   inherited (n)   –      cmd_i    analog command (PID output after the limiter)
-///   phi0   in   n               rad    φ^C(0)   only with phi0 = "port", read at t0
-///   phi_c  out  n               rad    φ_i^C    body-frame steering angle
-///   omega  out  n               rad/s  ω_i      steering rate φ̇_i^C
-///
 /// Parameters: tau [s] > 0 (0.02; not given in the thesis, ER-30), gain K [rad/s per unit
 /// command] (1), phi0 [rad] (0; a scalar is broadcast, a vector fixes n; or "port": the
 /// angles are set from input 'phi0' at the first major step, e.g. the nominal reference angles

@@ -3,11 +3,8 @@
 ///
 ///   φ̇_i = u_i · (t_i × κ_i n_i)                                    eq. (4.1) / S-13
 ///
-///   port        dir  size  unit   symbol
-///   u_i         in   1     m/s    u_i       wheel speed, eq. (4.14) / S-24
-///   t_i         in   2     –      t_i       unit tangent, eq. (4.6) / S-17
-///   kn_i        in   2     1/m    κ_i n_i   curvature vector, eq. (4.25) / S-30
-///   phi_dot_i   out  1     rad/s  φ̇_i      world-frame steering rate
+/// u_i is the wheel speed of eq. (4.14) / S-24, t_i the unit tangent of eq. (4.6) / S-17,
+/// κ_i n_i the curvature vector of eq. (4.25) / S-30; φ̇_i is the world-frame steering rate.
 ///
 /// Stateless. phi_dot_i feeds through from all three inputs. The planar cross product is
 /// a × b = a_x b_y − a_y b_x (SPEC 0.3); the printed (4.1) drops the index i (ER-7).
@@ -22,11 +19,11 @@ namespace blocks {
 class SteeringRate final : public engine::Block {
  public:
   explicit SteeringRate(std::string id) : Block(std::move(id), "SteeringRate") {
-    u_ = declare_input("u_i", engine::Shape::scalar(), "m/s");
-    t_ = declare_input("t_i", engine::Shape::vector(2), "-");
-    kn_ = declare_input("kn_i", engine::Shape::vector(2), "1/m");
+    u_ = declare_input("u_i", engine::Shape::scalar(), "m/s", "wheel speed");
+    t_ = declare_input("t_i", engine::Shape::vector(2), "-", "wheel unit tangent");
+    kn_ = declare_input("kn_i", engine::Shape::vector(2), "1/m", "wheel curvature vector");
     declare_output("phi_dot_i", engine::Shape::scalar(), &SteeringRate::calc_phi_dot, {u_, t_, kn_},
-                   "rad/s");
+                   "rad/s", "world steering rate");
   }
 
  private:

@@ -16,21 +16,7 @@
 /// with psi_i = R_3/l_u + alpha_i, e_r,i = [cos psi_i, sin psi_i], e_t,i = [-sin psi_i,
 /// cos psi_i], omega_i = T_3/l_u + alpha_i', omega_i' = kN_3/l_u + alpha_i''.
 ///
-///   port       dir  size  unit            symbol
-///   R          in   3     m               R = [X, Y, l_u theta]
-///   T          in   3     –               T = dR/ds
-///   kN         in   3     1/m             kappaN = d2R/ds2
-///   E          in   2     [m, rad]        E_i = [l_i, alpha_i]
-///   dE         in   2     [–, rad/m]      E_i'
-///   ddE        in   2     [1/m, rad/m^2]  E_i''
-///   U          in   1     m/s             U = ds/dt (signed)
-///   t_i        out  2     –               wheel unit tangent
-///   kn_i       out  2     1/m             kappa_i n_i
-///   sigma_i    out  1     –               ds/ds_i
-///   u_i        out  1     m/s             wheel speed
-///   phi_dot_i  out  1     rad/s           world steering rate
-///   r_i        out  2     m               wheel position
-///   phi_i      out  1     rad             world steering angle (checking only, SPEC 3.6)
+/// phi_i, the world steering angle, is for checking only (SPEC 3.6).
 ///
 /// Parameter l_u [m/rad] (> 0). Stateless. Feedthrough: r_i from R, E; t_i, sigma_i, phi_i
 /// from R, T, E, dE; u_i from those and U; kn_i from R, T, kN, E, dE, ddE; phi_dot_i from all.
@@ -50,7 +36,7 @@ namespace blocks {
 class WheelKinematics final : public engine::Block {
  public:
   /// l_u: unit constant [m/rad], > 0 (engine::ParameterError otherwise).
-  WheelKinematics(std::string id, double l_u = 1.0);
+  WheelKinematics(std::string id, double l_u);
   /// Unit constant l_u [m/rad].
   double l_u() const { return geometry_.l_u(); }
 

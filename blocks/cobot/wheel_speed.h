@@ -3,10 +3,8 @@
 ///
 ///   u_i = U ds_i/ds = U / σ_i                          eq. (4.14) corrected (ER-2) / S-24
 ///
-///   port     dir  size  unit  symbol
-///   U        in   1     m/s   U = ds/dt     workspace speed (signed)
-///   sigma_i  in   1     –     σ_i = ds/ds_i  speed ratio, eq. (4.13) corrected / S-23
-///   u_i      out  1     m/s   u_i = ds_i/dt  wheel speed (signed like U, SPEC 3.7)
+/// U = ds/dt is the workspace speed (signed), σ_i = ds/ds_i the speed ratio of eq. (4.13)
+/// corrected / S-23, u_i = ds_i/dt the wheel speed (signed like U, SPEC 3.7).
 ///
 /// The printed (4.14) reads u_i = U ds/ds_i; it gives the right number only together with the
 /// printed exponent of (4.13) (ER-1, ER-2). σ_i comes from WheelTangent and is > 0 there.
@@ -25,9 +23,10 @@ namespace blocks {
 class WheelSpeed final : public engine::Block {
  public:
   explicit WheelSpeed(std::string id) : Block(std::move(id), "WheelSpeed") {
-    U_ = declare_input("U", engine::Shape::scalar(), "m/s");
-    sigma_ = declare_input("sigma_i", engine::Shape::scalar(), "-");
-    declare_output("u_i", engine::Shape::scalar(), &WheelSpeed::calc_u, {U_, sigma_}, "m/s");
+    U_ = declare_input("U", engine::Shape::scalar(), "m/s", "workspace speed");
+    sigma_ = declare_input("sigma_i", engine::Shape::scalar(), "-", "ds/ds_i from WheelTangent");
+    declare_output("u_i", engine::Shape::scalar(), &WheelSpeed::calc_u, {U_, sigma_}, "m/s",
+                   "wheel speed ds_i/dt");
   }
 
  private:

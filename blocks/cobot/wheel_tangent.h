@@ -8,15 +8,7 @@
 ///   Q_i = |J_i(R) T + J_i(E) E_i'|^2,  sigma_i = ds/ds_i = Q_i^(-1/2)      eq. (4.13), S-23
 ///   t_i = J_i(R) T sigma_i + J_i(E) E_i' sigma_i                          eq. (4.6),  S-17
 ///
-///   port     dir  size  unit        symbol
-///   R        in   3     m           R = [X, Y, l_u theta]   workspace position
-///   T        in   3     –           T = dR/ds               workspace tangent
-///   E        in   2     [m, rad]    E_i = [l_i, alpha_i]    resize coordinates
-///   dE       in   2     [–, rad/m]  E_i'                    resize derivative
-///   t_i      out  2     –           t_i                     wheel unit tangent
-///   J_R      out  2x3   –           J_i(R)                  column-major in the signal
-///   J_E      out  2x2   [–, m/rad]  J_i(E)                  column-major in the signal
-///   sigma_i  out  1     –           sigma_i = ds/ds_i       speed ratio
+/// J_R and J_E are written column-major in their signals.
 ///
 /// WheelCurvature, eqs. (4.15)-(4.31) corrected (ER-3..ER-6) / S-28..S-36, S-30:
 ///
@@ -24,11 +16,8 @@
 ///               + M_E,i E_i' sigma_i^2 + J_i(E) E_i'' sigma_i^2 + J_i(E) E_i' d2s/ds_i^2   (4.25)
 ///   d2s/ds_i^2 = -(dQ_i/ds_i) / (2 Q_i^(3/2))                                             (4.26)
 ///
-///   port         dir  size  unit            symbol
-///   R, T, E, dE  in         as WheelTangent
-///   kN           in   3     1/m             kappaN = d2R/ds2
-///   ddE          in   2     [1/m, rad/m^2]  E_i''
-///   kn_i         out  2     1/m             kappa_i n_i   wheel curvature vector
+/// Inputs as WheelTangent's plus kappaN = d2R/ds2 and E_i''; the output is kappa_i n_i, the
+/// wheel curvature vector.
 ///
 /// Parameters (both blocks): geometry = prototype (eqs. (5.1), (5.2)) | offset (wheel at
 /// perpendicular offset d [m] from its slide, wheel_geometry.h), l_u [m/rad]. The geometry
@@ -43,8 +32,12 @@
 #include <memory>
 #include <string>
 
+#include <vector>
+
 #include "blocks/cobot/wheel_geometry.h"
+#include "engine/loading/attributes.h"
 #include "engine/model/block.h"
+#include "engine/model/registry.h"
 
 namespace blocks {
 
@@ -52,6 +45,11 @@ namespace blocks {
 /// Throws engine::ParameterError naming geometry, d or l_u.
 std::unique_ptr<const cobot::WheelGeometry> make_wheel_geometry(const std::string& geometry,
                                                                 double d, double l_u);
+/// The wheel operator from the attributes geometry, d and l_u (WheelTangent, WheelCurvature,
+/// RefWheelPosition), with their documented defaults.
+std::unique_ptr<const cobot::WheelGeometry> wheel_geometry_from(engine::Attributes& p);
+/// The datasheet entries of those attributes.
+std::vector<engine::ParamDoc> wheel_geometry_param_docs();
 
 class WheelTangent final : public engine::Block {
  public:

@@ -125,10 +125,13 @@ WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
       kN_expr_ = std::make_unique<UserExpr>("kN", p.kN, params, p.check_from);
       break;
   }
-  s_ = declare_input("s", engine::Shape::scalar(), "m");
-  declare_output("R", engine::Shape::vector(3), &WorkspaceReference::calc_R, {s_}, "m");
-  declare_output("T", engine::Shape::vector(3), &WorkspaceReference::calc_T, {s_}, "-");
-  declare_output("kN", engine::Shape::vector(3), &WorkspaceReference::calc_kN, {s_}, "1/m");
+  s_ = declare_input("s", engine::Shape::scalar(), "m", "arc length");
+  declare_output("R", engine::Shape::vector(3), &WorkspaceReference::calc_R, {s_}, "m",
+                 "R = [X, Y, l_u theta]");
+  declare_output("T", engine::Shape::vector(3), &WorkspaceReference::calc_T, {s_}, "-",
+                 "T = dR/ds (|T| = 1)");
+  declare_output("kN", engine::Shape::vector(3), &WorkspaceReference::calc_kN, {s_}, "1/m",
+                 "kappaN = d2R/ds2");
 }
 
 WorkspaceReference::~WorkspaceReference() = default;
@@ -216,19 +219,18 @@ WorkspaceReference::Params read_path_params(engine::Attributes& p) {
         "path", "attribute 'path': expected 'line', 'helix' or 'user', got '" + path + "'" +
                     (close.empty() ? "" : "; " + engine::did_you_mean(close)));
   }
-  q.x0 = p.get<double>("x0", q.x0);
-  q.y0 = p.get<double>("y0", q.y0);
-  q.heading = p.get<double>("heading", q.heading);
-  q.theta0 = p.get<double>("theta0", q.theta0);
-  q.a = p.get<double>("a", q.a);
-  q.c = p.get<double>("c", q.c);
-  q.R = p.get<std::string>("R", "");
-  q.T = p.get<std::string>("T", "");
-  q.kN = p.get<std::string>("kN", "");
-  q.l_u = p.get<double>("l_u", q.l_u);
-  Eigen::VectorXd range(2);
-  range << q.check_from, q.check_to;
-  range = p.get<Eigen::VectorXd>("check_range", range);
+  q.x0 = p.get<double>("x0");
+  q.y0 = p.get<double>("y0");
+  q.heading = p.get<double>("heading");
+  q.theta0 = p.get<double>("theta0");
+  q.a = p.get<double>("a");
+  q.c = p.get<double>("c");
+  // Absent expressions are empty: the block refuses that for a user path.
+  q.R = p.has("R") ? p.require<std::string>("R") : "";
+  q.T = p.has("T") ? p.require<std::string>("T") : "";
+  q.kN = p.has("kN") ? p.require<std::string>("kN") : "";
+  q.l_u = p.get<double>("l_u");
+  const Eigen::VectorXd range = p.get<Eigen::VectorXd>("check_range");
   if (range.size() != 2)
     throw engine::ParameterError("check_range",
                                  "attribute 'check_range': expected [from to] (2 values, m), got " +
@@ -240,22 +242,42 @@ WorkspaceReference::Params read_path_params(engine::Attributes& p) {
 
 std::vector<engine::ParamDoc> path_param_docs() {
   return {{"path", "string", "", "-", "line | helix | user", "helix"},
-          {"x0", "double", "0.464", "m", "line: X of the start point", ""},
-          {"y0", "double", "0", "m", "line: Y of the start point", ""},
-          {"heading", "double", "pi/2", "rad", "line: direction of travel in the plane", ""},
-          {"theta0", "double", "0", "rad", "line: constant orientation", ""},
-          {"a", "double", "0.464", "m", "helix: radius", ""},
-          {"c", "double", "1", "m", "helix: orientation pitch (theta = c s / k)", ""},
+          {"x0", "double", "0.464", "m", "line: X of the start point", "", "finite"},
+          {"y0", "double", "0", "m", "line: Y of the start point", "", "finite"},
+          {"heading", "double", "pi/2", "rad", "line: direction of travel in the plane", "",
+           "finite"},
+          {"theta0", "double", "0", "rad", "line: constant orientation", "", "finite"},
+          {"a", "double", "0.464", "m", "helix: radius", "", "finite"},
+          {"c", "double", "1", "m", "helix: orientation pitch (theta = c s / k)", "", "finite"},
           {"R", "expr", "(user: required)", "m",
            "user: 3 comma-separated expressions in s and the diagram parameters, e.g. "
            "\"a*cos(s/k), a*sin(s/k), c*s/k\"",
            ""},
           {"T", "expr", "(user: required)", "-", "user: dR/ds, 3 expressions in s", ""},
           {"kN", "expr", "(user: required)", "1/m", "user: d2R/ds2, 3 expressions in s", ""},
-          {"l_u", "double", "1", "m/rad", "unit constant (line: R_3 = l_u theta0)", ""},
+          {"l_u", "double", "1", "m/rad", "unit constant (line: R_3 = l_u theta0)", "", "> 0"},
           {"check_range", "vector", "[0 1]", "m",
-           "user: s interval of the consistency check of `blocksim check`", ""}};
+           "user: s interval of the consistency check of `blocksim check`", "",
+           "[from to], from < to"}};
 }
+
+const engine::BlockRegistration kWorkspaceReferenceRegistration{
+    {.type = "WorkspaceReference",
+     .category = "cobot",
+     .summary = "Workspace reference R(s), T = dR/ds, kappaN = d2R/ds2: line, helix or user",
+     .params = path_param_docs(),
+     .equation = "line: R = [x0 + s cos h, y0 + s sin h, l_u theta0], T = [cos h, sin h, 0], "
+                 "kN = 0; helix (k = sqrt(a^2+c^2), p = s/k): R = [a cos p, a sin p, c p], "
+                 "T = dR/ds, kN = [-(a/k^2) cos p, -(a/k^2) sin p, 0]; user: the expressions",
+     .reference = "Fig 5.2; (5.64)-(5.66) / S-57; (5.67)-(5.69) / S-58",
+     .notes = "Every parameter is accepted whatever the path (the Fig 5.2 subsystem forwards "
+              "all); those of other kinds are ignored. Stateless; feeds through from s. "
+              "User path: check warnings when T differs from the central difference of R, "
+              "kN from that of T (h = 1e-4 m, relative 1e-5) or |T| from 1 (1e-6) at 21 "
+              "points of check_range."},
+    [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
+      return std::make_unique<WorkspaceReference>(id, read_path_params(p), &p.scope());
+    }};
 
 std::vector<std::string> WorkspaceReference::check_warnings() const {
   if (p_.path != Path::kUser)

@@ -13,11 +13,7 @@
 ///          hypot). Example: R = "a*cos(s/k), a*sin(s/k), c*s/k". The third component is
 ///          R_3 = l_u theta in metres.
 ///
-///   port  dir  size  unit  symbol
-///   s     in   1     m     arc length of the reference (SPEC 1.1: |T| = 1)
-///   R     out  3     m     R = [X, Y, l_u theta]
-///   T     out  3     –     T = dR/ds
-///   kN    out  3     1/m   kappaN = d2R/ds2
+/// The input s is the arc length of the reference (SPEC 1.1: |T| = 1).
 ///
 /// Parameters, by path kind (every one is accepted whatever `path` is, because the Fig 5.2
 /// subsystem forwards all of them; those of other kinds are read and ignored):
@@ -92,7 +88,8 @@ class WorkspaceReference final : public engine::Block {
 
   Params p_;
   double cos_h_ = 0.0, sin_h_ = 1.0;  // line heading
-  std::unique_ptr<UserExpr> R_expr_, T_expr_, kN_expr_;
+  // Built in the constructor and only read after it (instantiate() is const).
+  std::unique_ptr<const UserExpr> R_expr_, T_expr_, kN_expr_;
   engine::InputPort s_;
 };
 

@@ -816,14 +816,21 @@ TEST_CASE("Guard: R = 0, T = (0, 0, 1), l = 0 puts the wheel at the centre of ro
 
 // ---- Registry ------------------------------------------------------------------------------
 
-TEST_CASE("register_cobot: 13 documented types in category cobot, each citing equations") {
+TEST_CASE("cobot category: exactly these 23 documented types, each citing equations") {
   engine::Registry registry;
-  blocks::register_cobot(registry);
+  blocks::register_all(registry);
+  // Resize kinematics (chapters 4, 5), feedback (chapter 6), hardware (chapter 7).
   const Strings types = {
-      "ArcLengthSource", "WorkspaceReference", "FreeResize",     "ConstantSize",   "DiscAngle",
-      "SwashPlate",      "ResizeAssemble",     "WheelTangent",   "WheelCurvature", "WheelSpeed",
-      "SteeringRate",    "RefWheelPosition",   "WheelKinematics"};
-  CHECK(registry.types().size() == types.size());
+      "ArcLengthSource",    "WorkspaceReference", "FreeResize",        "ConstantSize",
+      "DiscAngle",          "SwashPlate",         "ResizeAssemble",    "WheelTangent",
+      "WheelCurvature",     "WheelSpeed",         "SteeringRate",      "RefWheelPosition",
+      "WheelKinematics",    "ArcLengthEstimator", "WorkspaceFeedback", "ResizeFeedback",
+      "MeasuredMotion",     "MeasuredResize",     "CobotPlant",        "SteeringMotor",
+      "Encoder",            "EncoderToAngle",     "ArmKinematics"};
+  Strings in_category;
+  for (const std::string& type : registry.types())
+    if (registry.find(type)->doc.category == "cobot") in_category.push_back(type);
+  CHECK(in_category.size() == types.size());
   for (const std::string& type : types) {
     CAPTURE(type);
     const engine::Registry::Entry* e = registry.find(type);

@@ -442,7 +442,7 @@ TEST_CASE("MeasuredResize: E_c = [l_c, alpha], dE_c = [l_dot/U, 0], 0 at rest") 
           "attribute 'min_speed': expected > 0 m/s, got -1");
 }
 
-TEST_CASE("register_cobot_feedback: the five types are documented in category cobot") {
+TEST_CASE("cobot feedback: the five types are documented in category cobot") {
   for (const std::string type : {"ArcLengthEstimator", "WorkspaceFeedback", "ResizeFeedback",
                                  "MeasuredMotion", "MeasuredResize"}) {
     CAPTURE(type);

@@ -28,11 +28,6 @@
 #include "tests/support/make_block.h"
 #include "tests/support/tolerances.h"
 
-namespace blocks {
-void register_cobot_hardware(engine::Registry& r);  // blocks/cobot/register_hardware.cpp
-void register_control(engine::Registry& r);         // blocks/control/register.cpp
-}  // namespace blocks
-
 namespace {
 
 using Strings = std::vector<std::string>;
@@ -41,15 +36,11 @@ using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 constexpr double kPi = std::numbers::pi;
 
-// Basic library + hardware and control blocks (each only if register_all does not add it yet).
+// Every block library (the hardware and control blocks among them).
 const engine::Registry& registry() {
   static const engine::Registry reg = [] {
     engine::Registry r;
     blocks::register_all(r);
-    if (r.find("CobotPlant") == nullptr)
-      blocks::register_cobot_hardware(r);
-    if (r.find("Pid") == nullptr)
-      blocks::register_control(r);
     return r;
   }();
   return reg;
@@ -188,7 +179,7 @@ TEST_CASE("CobotPlant: helix c = 1 steering (Fig 7.15 facts) rotates the robot r
   const double p0 = 0.35685;  // polar angle of the E-7.3H start (SPEC 5.3)
   const Vec4 q0(a * std::cos(p0), a * std::sin(p0), p0, l);
   const Vec3 T0(-(a / k) * std::sin(p0), (a / k) * std::cos(p0), 1.0 / k);  // S-58
-  blocks::CobotPlant block("plant", q0, kAlpha);
+  blocks::CobotPlant block("plant", q0, kAlpha, 1.0);
   tests::BlockHarness h(block);
   h.set("U_push", U).set("phi_c", Eigen::MatrixXd(phi_c)).set("T_ref", Eigen::MatrixXd(T0));
   CHECK_NEAR(h.eval("R_dot"), Eigen::VectorXd(U * T0), tests::kRoundoff);
@@ -460,9 +451,12 @@ TEST_CASE("ArmKinematics: R_dot (S-12) equals central differences of R along q +
 
 // The datasheets themselves (ports, examples, equation references) are checked for every
 // registered type by tests/engine/block_docs_test.cpp.
-TEST_CASE("cobot family: register_cobot_hardware registers exactly these types, category cobot") {
-  engine::Registry reg;
-  blocks::register_cobot_hardware(reg);
-  CHECK(reg.types() == Strings{"ArmKinematics", "CobotPlant", "Encoder", "EncoderToAngle", "SteeringMotor"});
-  for (const std::string& type : reg.types()) CHECK(reg.find(type)->doc.category == "cobot");
+TEST_CASE("cobot family: the five hardware types are registered in category cobot") {
+  for (const std::string& type :
+       Strings{"ArmKinematics", "CobotPlant", "Encoder", "EncoderToAngle", "SteeringMotor"}) {
+    CAPTURE(type);
+    const engine::Registry::Entry* e = registry().find(type);
+    REQUIRE(e != nullptr);
+    CHECK(e->doc.category == "cobot");
+  }
 }
