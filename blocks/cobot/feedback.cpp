@@ -85,7 +85,9 @@ const engine::BlockRegistration kResizeFeedbackRegistration{
       const double G3 = p.require<double>("G3");
       const double L = p.get<double>("L");
       const bool damping = p.has("G4");  // absent: the printed law (6.5), no damping inputs
-      const double G4 = damping ? p.require<double>("G4") : 0.0;
+      // Unused without damping; read with a fallback (its default "(absent: ...)" is no value)
+      // so that, absent, G4 is still among the known attributes an unknown one's message lists.
+      const double G4 = p.get<double>("G4", 0.0);
       return std::make_unique<ResizeFeedback>(id, G3, L, damping, G4);
     }};
 

@@ -225,10 +225,12 @@ WorkspaceReference::Params read_path_params(engine::Attributes& p) {
   q.theta0 = p.get<double>("theta0");
   q.a = p.get<double>("a");
   q.c = p.get<double>("c");
-  // Absent expressions are empty: the block refuses that for a user path.
-  q.R = p.has("R") ? p.require<std::string>("R") : "";
-  q.T = p.has("T") ? p.require<std::string>("T") : "";
-  q.kN = p.has("kN") ? p.require<std::string>("kN") : "";
+  // Absent expressions are empty: the block refuses that for a user path. Read with a fallback
+  // (their default "(user: required)" is no value) so that, absent, they are still among the
+  // known attributes that an unknown attribute's message lists.
+  q.R = p.get<std::string>("R", "");
+  q.T = p.get<std::string>("T", "");
+  q.kN = p.get<std::string>("kN", "");
   q.l_u = p.get<double>("l_u");
   const Eigen::VectorXd range = p.get<Eigen::VectorXd>("check_range");
   if (range.size() != 2)

@@ -453,3 +453,15 @@ TEST_CASE("cobot feedback: the five types are documented in category cobot") {
     CHECK_FALSE(e->doc.equation.empty());
   }
 }
+
+TEST_CASE("cobot: an unknown attribute's message lists every attribute, the absent optional ones too") {
+  // The expressions of a user path and ResizeFeedback's G4 are optional without a default
+  // value; the "known" list still names them (the datasheet's parameter list, in its order).
+  rejects("WorkspaceReference", {{"path", "line"}, {"hedding", "1"}},
+          "unknown attribute 'hedding' (known: path, x0, y0, heading, theta0, a, c, R, T, kN, "
+          "l_u, check_range); did you mean 'heading'?");
+  rejects("ArcLengthEstimator", {{"path", "helix"}, {"G1", "50"}},
+          "unknown attribute 'G1' (known: period, offset, s0, init_iterations, path, x0, y0, "
+          "heading, theta0, a, c, R, T, kN, l_u, check_range)");
+  rejects("ResizeFeedback", {{"G3", "10"}, {"G5", "1"}}, "unknown attribute 'G5' (known: G3, L, G4)");
+}
