@@ -33,8 +33,9 @@ namespace blocks {
 
 class ArcLengthEstimator final : public engine::Block {
  public:
+  /// Every field is given by the factory (the defaults are the datasheet's).
   struct Params {
-    double period = 0.001;    ///< s
+    double period = 0.0;      ///< s
     double offset = 0.0;      ///< s
     double s0 = 0.0;          ///< m, estimate before the first sample
     int init_iterations = 0;  ///< extra S-61 iterations at the first sample

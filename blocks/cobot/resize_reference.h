@@ -28,11 +28,12 @@ namespace blocks {
 
 class FreeResize final : public engine::Block {
  public:
+  /// Every field is given by the factory (the defaults are the datasheet's).
   struct Params {
-    double l0 = 0.2;     ///< base size [m]
+    double l0 = 0.0;     ///< base size [m]
     double alpha = 0.0;  ///< module angle alpha_i [rad]
     double s0 = 0.0;     ///< start of the window [m]
-    double w = 1.0;      ///< window length [m], > 0
+    double w = 0.0;      ///< window length [m], > 0
     double dl = 0.0;     ///< peak (bump) or final (smoothstep) change of l_i [m]
     cobot::ResizeProfile profile = cobot::ResizeProfile::kBump;
   };

@@ -35,10 +35,12 @@ const engine::BlockRegistration kSteeringMotorRegistration{
       SteeringMotor::Params q;
       q.tau = p.get<double>("tau");
       q.gain = p.get<double>("gain");
-      if (p.has("phi0") && p.raw("phi0") == "port")
+      if (p.has("phi0") && p.raw("phi0") == "port") {
         q.phi0_port = true;
-      else
+        q.phi0 = Eigen::VectorXd::Zero(1);  // placeholder: the angles come from the input
+      } else {
         q.phi0 = p.get<Eigen::VectorXd>("phi0");
+      }
       q.omega0 = p.get<Eigen::VectorXd>("omega0");
       return std::make_unique<SteeringMotor>(id, std::move(q));
     }};

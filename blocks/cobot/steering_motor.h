@@ -24,12 +24,13 @@ namespace blocks {
 
 class SteeringMotor final : public engine::Block {
  public:
+  /// Every field is given by the factory (the defaults are the datasheet's).
   struct Params {
-    double tau = 0.02;  ///< s
-    double gain = 1.0;  ///< rad/s per unit command
-    Eigen::VectorXd phi0 = Eigen::VectorXd::Zero(1);
-    Eigen::VectorXd omega0 = Eigen::VectorXd::Zero(1);
-    bool phi0_port = false;
+    double tau = 0.0;         ///< s
+    double gain = 0.0;        ///< rad/s per unit command
+    Eigen::VectorXd phi0;     ///< initial angles (a placeholder scalar with phi0_port)
+    Eigen::VectorXd omega0;   ///< initial rates
+    bool phi0_port = false;   ///< phi0 from the input 'phi0' at t0
   };
 
   SteeringMotor(std::string id, Params p);

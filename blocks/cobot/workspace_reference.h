@@ -38,7 +38,6 @@
 /// evaluation does not allocate.
 
 #include <memory>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -53,13 +52,14 @@ namespace blocks {
 class WorkspaceReference final : public engine::Block {
  public:
   enum class Path { kLine, kHelix, kUser };
+  /// Every field is given by read_path_params (the defaults are the datasheet's).
   struct Params {
     Path path = Path::kLine;
-    double x0 = 0.464, y0 = 0.0, heading = std::numbers::pi / 2.0, theta0 = 0.0;  // line
-    double a = 0.464, c = 1.0;                                                    // helix
-    std::string R, T, kN;                                                         // user
-    double l_u = 1.0;
-    double check_from = 0.0, check_to = 1.0;  ///< check_range [m]
+    double x0 = 0.0, y0 = 0.0, heading = 0.0, theta0 = 0.0;  // line
+    double a = 0.0, c = 0.0;                                 // helix
+    std::string R, T, kN;                                    // user
+    double l_u = 0.0;
+    double check_from = 0.0, check_to = 0.0;  ///< check_range [m]
   };
 
   /// `params`: diagram parameters bound as constants in the user expressions (may be null).
