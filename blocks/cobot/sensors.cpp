@@ -13,7 +13,7 @@
 namespace blocks {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kEncoderTwoPi = 2.0 * std::numbers::pi;
 constexpr double kBoundaryTol = 1e-12;  // relative: "just below a count boundary" counts as on it
 
 double checked_counts_per_rev(double n) {
@@ -124,7 +124,7 @@ Encoder::Encoder(std::string id, double counts_per_rev, double period, double of
 void Encoder::calc_counts(const engine::Eval& ev, engine::VectorRef y) const {
   const auto angle = ev.input(angle_);
   for (Eigen::Index i = 0; i < y.size(); ++i) {
-    const double x = ratio_ * angle[i] * counts_per_rev_ / kTwoPi;     // shaft turns × N
+    const double x = ratio_ * angle[i] * counts_per_rev_ / kEncoderTwoPi;  // shaft turns × N
     y[i] = std::floor(x + kBoundaryTol * std::max(1.0, std::abs(x)));  // floor(angle N / 2π)
   }
 }
@@ -143,7 +143,7 @@ EncoderToAngle::EncoderToAngle(std::string id, double counts_per_rev, double rat
 
 void EncoderToAngle::calc_angle(const engine::Eval& ev, engine::VectorRef y) const {
   // ToRad (2π/N), Ratio (1/ratio), Offset: Fig 7.2.
-  y = (kTwoPi / (counts_per_rev_ * ratio_)) * ev.input(counts_).array() + offset_;
+  y = (kEncoderTwoPi / (counts_per_rev_ * ratio_)) * ev.input(counts_).array() + offset_;
 }
 
 // ---- ArmKinematics --------------------------------------------------------------------------
