@@ -13,11 +13,7 @@
 ///          hypot). Example: R = "a*cos(s/k), a*sin(s/k), c*s/k". The third component is
 ///          R_3 = l_u theta in metres.
 ///
-///   port  dir  size  unit  symbol
-///   s     in   1     m     arc length of the reference (SPEC 1.1: |T| = 1)
-///   R     out  3     m     R = [X, Y, l_u theta]
-///   T     out  3     –     T = dR/ds
-///   kN    out  3     1/m   kappaN = d2R/ds2
+/// The input s is the arc length of the reference (SPEC 1.1: |T| = 1).
 ///
 /// Parameters, by path kind (every one is accepted whatever `path` is, because the Fig 5.2
 /// subsystem forwards all of them; those of other kinds are read and ignored):
@@ -42,7 +38,6 @@
 /// evaluation does not allocate.
 
 #include <memory>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -57,13 +52,14 @@ namespace blocks {
 class WorkspaceReference final : public engine::Block {
  public:
   enum class Path { kLine, kHelix, kUser };
+  /// Every field is given by read_path_params (the defaults are the datasheet's).
   struct Params {
     Path path = Path::kLine;
-    double x0 = 0.464, y0 = 0.0, heading = std::numbers::pi / 2.0, theta0 = 0.0;  // line
-    double a = 0.464, c = 1.0;                                                    // helix
-    std::string R, T, kN;                                                         // user
-    double l_u = 1.0;
-    double check_from = 0.0, check_to = 1.0;  ///< check_range [m]
+    double x0 = 0.0, y0 = 0.0, heading = 0.0, theta0 = 0.0;  // line
+    double a = 0.0, c = 0.0;                                 // helix
+    std::string R, T, kN;                                    // user
+    double l_u = 0.0;
+    double check_from = 0.0, check_to = 0.0;  ///< check_range [m]
   };
 
   /// `params`: diagram parameters bound as constants in the user expressions (may be null).
@@ -92,7 +88,8 @@ class WorkspaceReference final : public engine::Block {
 
   Params p_;
   double cos_h_ = 0.0, sin_h_ = 1.0;  // line heading
-  std::unique_ptr<UserExpr> R_expr_, T_expr_, kN_expr_;
+  // Built in the constructor and only read after it (instantiate() is const).
+  std::unique_ptr<const UserExpr> R_expr_, T_expr_, kN_expr_;
   engine::InputPort s_;
 };
 
