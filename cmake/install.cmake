@@ -13,7 +13,9 @@ install(TARGETS blocksim_api blocksim_blocks blocksim_block_library blocksim_eng
 install(TARGETS blocksim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY engine solvers blocks blocksim
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/blocksim
-  FILES_MATCHING PATTERN "*.h")
+  FILES_MATCHING PATTERN "*.h"
+  # The loader's and the compiler's internal headers are not part of the API.
+  PATTERN "xml_loader_internal.h" EXCLUDE PATTERN "compile_passes.h" EXCLUDE)
 install(EXPORT blocksimTargets NAMESPACE blocksim::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/blocksim)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/blocksimConfig.cmake.in

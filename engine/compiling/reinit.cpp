@@ -167,7 +167,7 @@ std::shared_ptr<const CompiledDiagram> reparameterize(const CompiledDiagram& com
   if (at < 0)
     return refuse("'" + path + "' is not in the parameter table");
 
-  // 1. The entry takes the new text, as a --set of it would (engine/loading/xml_loader.cpp).
+  // 1. The entry takes the new text, as a --set of it would (engine/loading/xml_loader_params.cpp).
   auto table = std::make_shared<ParameterTable>(*top->parameters);
   const auto i = static_cast<std::size_t>(at);
   {

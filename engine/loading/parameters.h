@@ -57,7 +57,7 @@ struct ParameterEntry {
   std::vector<std::string> feeds;  ///< paths of the params/attributes whose text uses it
 
   // What engine/compiling/reinit.h needs to evaluate the entry again without loading the files.
-  /// How `source` becomes the value (the loader's rules, engine/loading/xml_loader.cpp):
+  /// How `source` becomes the value (the loader's rules, engine/loading/xml_loader_params.cpp):
   ///   kNumber             evaluate(source)               a number <param> or its --set
   ///   kSubstitutedNumber  evaluate(substitute(source))   a number <param> given by the
   ///                                                      including <subsystem> element

@@ -320,7 +320,7 @@ std::string json_string(const std::string& s) {
     if (n == 0) {
       // Not UTF-8 (a Latin-1 file name, a cut sequence): the byte as a lone low surrogate,
       // U+DC80..U+DCFF, as Python's "surrogateescape" does. The text stays valid UTF-8 JSON
-      // and keeps every byte: `blocksim rerun` (cli/json_read.cpp) and Python's
+      // and keeps every byte: `blocksim rerun` (report/json_read.cpp) and Python's
       // os.fsencode() turn it back into the same byte.
       char b[8];
       std::snprintf(b, sizeof b, "\\udc%02x", static_cast<unsigned>(c));

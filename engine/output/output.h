@@ -122,7 +122,7 @@ std::string format_double(double v);
 
 /// JSON string literal with escapes, valid UTF-8 whatever bytes `s` holds: well-formed UTF-8
 /// is kept as it is, every other byte 0xXX is written as the lone surrogate \udcXX
-/// (U+DC80..U+DCFF, Python's "surrogateescape"), which cli/json_read.cpp and Python's
+/// (U+DC80..U+DCFF, Python's "surrogateescape"), which report/json_read.cpp and Python's
 /// os.fsencode() turn back into the byte.
 std::string json_string(const std::string& s);
 

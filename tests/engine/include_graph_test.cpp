@@ -115,7 +115,7 @@ std::string find_cycle(const std::map<std::string, std::vector<Include>>& graph)
 std::map<std::string, std::vector<Include>> library_graph() {
   const fs::path root = BLOCKSIM_SOURCE_DIR;
   std::map<std::string, std::vector<Include>> graph;
-  for (const std::string& top : {"solvers", "engine", "blocks", "blocksim", "plot", "report", "cli", "python"})
+  for (const char* top : {"solvers", "engine", "blocks", "blocksim", "plot", "report", "cli", "python"})
     for (const auto& e : fs::recursive_directory_iterator(root / top)) {
       const std::string ext = e.path().extension().string();
       if (!e.is_regular_file() || (ext != ".h" && ext != ".cpp")) continue;
