@@ -15,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 pid_t start(const Job& j) {
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("report: fork failed");

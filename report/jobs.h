@@ -2,10 +2,16 @@
 // The child processes of the report: each experiment's `blocksim run` and each figure's
 // `blocksim draw`, run a few at a time.
 
+#include <chrono>
 #include <string>
 #include <vector>
 
 namespace report {
+
+/// Seconds of the steady clock since `t0`.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 /// One `blocksim ...` child: its argv, the file its stdout and stderr go to, and how it ended.
 struct Job {

@@ -30,10 +30,6 @@ using Clock = std::chrono::steady_clock;
 /// diagrams/ only when DIR is new, empty or carries it.
 constexpr const char* kMarker = ".blocksim-report";
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 struct Experiment {
   std::string path;  ///< as given (relative to the current directory)
   std::string stem;  ///< run name
