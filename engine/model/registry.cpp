@@ -57,11 +57,19 @@ std::string or_dash(const std::string& s) {
 }  // namespace
 
 void Registry::add(BlockDoc doc, BlockFactory factory) {
-  ENGINE_DEMAND(!doc.type.empty());
-  ENGINE_DEMAND(factory != nullptr);
-  ENGINE_DEMAND(entries_.count(doc.type) == 0);
-  std::string type = doc.type;
-  entries_.emplace(std::move(type), Entry{std::move(doc), std::move(factory), ""});
+  insert(Entry{std::move(doc), std::move(factory), ""});
+}
+
+void Registry::add(const BlockType& type) {
+  insert(Entry{type.doc, type.factory, type.declared_in});
+}
+
+void Registry::insert(Entry entry) {
+  ENGINE_DEMAND(!entry.doc.type.empty());
+  ENGINE_DEMAND(entry.factory != nullptr);
+  std::string type = entry.doc.type;
+  const bool added = entries_.emplace(std::move(type), std::move(entry)).second;
+  ENGINE_DEMAND(added);  // a duplicate type name
 }
 
 namespace {
@@ -92,11 +100,6 @@ BlockRegistration::BlockRegistration(BlockDoc doc, BlockFactory factory,
 }
 
 const std::vector<BlockType>& builtin_block_types() { return builtin_list(); }
-
-void Registry::add(const BlockType& type) {
-  add(type.doc, type.factory);
-  entries_.at(type.doc.type).declared_in = type.declared_in;
-}
 
 const Registry::Entry* Registry::find(const std::string& type) const {
   auto it = entries_.find(type);

@@ -87,6 +87,7 @@ class Registry {
   std::vector<std::string> suggestions(const std::string& type, int max = 3) const;
 
  private:
+  void insert(Entry entry);  // the one way in: checks the entry and that its type is new
   std::map<std::string, Entry> entries_;
 };
 
