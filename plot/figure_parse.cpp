@@ -455,22 +455,57 @@ Figure parse_figure(const ExtraElement& e) {
   return f;
 }
 
-std::string substitute_params(const std::string& text,
-                              const std::vector<engine::ParamRecord>& params,
-                              const engine::SourceLoc& loc, const std::string& what,
-                              const engine::ParameterTable* table) {
-  // The value of `name`: a top-level parameter, or (with a table) a dotted path such as
-  // loop.c, the value the subsystem instance used (its <subsystem> attribute or a --set).
-  auto find = [&](const std::string& name) -> const std::string* {
-    for (const auto& p : params)
-      if (p.name == name)
-        return &p.value;
-    if (table && name.find('.') != std::string::npos)
-      if (const engine::ParameterEntry* e = table->find(name))
-        return &e->value;
-    return nullptr;
-  };
-  auto is_path = [](const std::string& name) {
+namespace {
+
+// ${...} substitution in figure text (substitute_params in plot/figure.h), one text at a time.
+class Substituter {
+ public:
+  Substituter(const std::vector<engine::ParamRecord>& params, const SourceLoc& loc,
+              const std::string& what, const engine::ParameterTable* table)
+      : params_(params), loc_(loc), what_(what), table_(table) {}
+
+  std::string run(const std::string& text) const {
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+      const bool dollar = text[i] == '$' && i + 1 < text.size() && text[i + 1] == '{';
+      if (dollar) {
+        const std::size_t open = i + 1;
+        const std::size_t close = matching_brace(text, open);
+        if (close == std::string::npos)
+          unknown(text.substr(open + 1));
+        out += dollar_form(text.substr(open + 1, close - open - 1));
+        i = close + 1;
+        continue;
+      }
+      if (text[i] == '{') {  // {name}: the value when it names a parameter, else literal
+        const std::size_t close = text.find('}', i);
+        const std::string name =
+            close == std::string::npos ? "" : trim(text.substr(i + 1, close - i - 1));
+        if (const std::string* v = is_path(name) ? find(name) : nullptr) {
+          out += *v;
+          i = close + 1;
+          continue;
+        }
+      }
+      out += text[i++];
+    }
+    return out;
+  }
+
+ private:
+  // The '}' that closes the '{' at `open` (braces nest), or npos.
+  static std::size_t matching_brace(const std::string& text, std::size_t open) {
+    int depth = 0;
+    for (std::size_t k = open; k < text.size(); ++k) {
+      if (text[k] == '{')
+        ++depth;
+      else if (text[k] == '}' && --depth == 0)
+        return k;
+    }
+    return std::string::npos;
+  }
+
+  static bool is_path(const std::string& name) {
     if (name.empty() || name.back() == '.')
       return false;
     for (std::size_t k = 0; k < name.size(); ++k) {
@@ -479,38 +514,103 @@ std::string substitute_params(const std::string& text,
         return false;
     }
     return true;
-  };
-  std::string out;
-  for (std::size_t i = 0; i < text.size();) {
-    const bool dollar = text[i] == '$' && i + 1 < text.size() && text[i + 1] == '{';
-    if (dollar || text[i] == '{') {
-      const std::size_t open = dollar ? i + 1 : i;
-      const std::size_t close = text.find('}', open);
-      const std::string name =
-          close == std::string::npos ? "" : trim(text.substr(open + 1, close - open - 1));
-      if (const std::string* v = is_path(name) ? find(name) : nullptr) {
-        out += *v;
-        i = close + 1;
-        continue;
-      }
-      if (dollar) {
-        std::vector<std::string> names;
-        for (const auto& q : params) names.push_back(q.name);
-        std::string msg = what + ": \"${" + (close == std::string::npos ? text.substr(open + 1)
-                                                                         : name) +
-                          "}\" is not a parameter of the diagram" +
-                          (names.empty() ? " (it has none)" : " (parameters: " + join(names) + ")");
-        auto near = engine::closest_names(name, names, 2, 1);
-        if (table && near.empty())
-          near = table->suggestions(name);
-        if (!near.empty())
-          msg += "; " + engine::did_you_mean(near);
-        fail(loc, msg, "write {name} for text that is substituted only when it names a parameter");
-      }
-    }
-    out += text[i++];
   }
-  return out;
+
+  // The value of `name`: a top-level parameter, or (with a table) a dotted path such as
+  // loop.c, the value the subsystem instance used (its <subsystem> attribute or a --set).
+  const std::string* find(const std::string& name) const {
+    for (const auto& p : params_)
+      if (p.name == name)
+        return &p.value;
+    if (table_ && name.find('.') != std::string::npos)
+      if (const engine::ParameterEntry* e = table_->find(name))
+        return &e->value;
+    return nullptr;
+  }
+
+  // The inside of ${...}: "name", or "name?key=text|key=text|*=text".
+  std::string dollar_form(const std::string& inside) const {
+    const std::size_t q = inside.find('?');
+    const std::string name = trim(inside.substr(0, q));
+    const std::string* v = is_path(name) ? find(name) : nullptr;
+    if (!v)
+      unknown(name, q != std::string::npos);
+    if (q == std::string::npos)
+      return *v;
+    return choose(name, *v, inside.substr(q + 1));
+  }
+
+  // The text of the alternative whose key is `value` ('*': any other value). Every
+  // alternative is substituted, so a misspelt name fails in every run, not only in the one
+  // that picks it.
+  std::string choose(const std::string& name, const std::string& value,
+                     const std::string& alternatives) const {
+    const std::string form = "${" + name + "?...}";
+    std::vector<std::string> keys;
+    std::optional<std::string> picked, fallback;
+    std::size_t b = 0;
+    int depth = 0;
+    for (std::size_t k = 0; k <= alternatives.size(); ++k) {
+      const char c = k < alternatives.size() ? alternatives[k] : '|';
+      if (c == '{') ++depth;
+      if (c == '}') --depth;
+      if (c != '|' || depth > 0)
+        continue;
+      const std::string alt = alternatives.substr(b, k - b);
+      b = k + 1;
+      const std::size_t eq = alt.find('=');
+      const std::string key = trim(alt.substr(0, eq));
+      if (eq == std::string::npos || key.empty())
+        fail(loc_, what_ + ": " + form + ": alternative " + quote(alt) +
+                       " is not VALUE=TEXT",
+             "write ${" + name + "?VALUE=TEXT|VALUE=TEXT|*=TEXT}: the TEXT of the VALUE " + name +
+                 " has in the run (* for any other value)");
+      if (std::find(keys.begin(), keys.end(), key) != keys.end())
+        fail(loc_, what_ + ": " + form + ": value " + quote(key) + " is given twice");
+      keys.push_back(key);
+      std::string text = run(alt.substr(eq + 1));
+      if (key == "*")
+        fallback = std::move(text);
+      else if (key == value)
+        picked = std::move(text);
+    }
+    if (picked)
+      return *picked;
+    if (fallback)
+      return *fallback;
+    fail(loc_,
+         what_ + ": " + form + ": " + name + " is " + quote(value) +
+             " in this run, and no alternative names it (alternatives: " + join(keys) + ")",
+         "add " + value + "=TEXT, or *=TEXT for every other value");
+  }
+
+  [[noreturn]] void unknown(const std::string& name, bool choice = false) const {
+    std::vector<std::string> names;
+    for (const auto& q : params_) names.push_back(q.name);
+    std::string msg = what_ + ": \"${" + name + (choice ? "?...}" : "}") +
+                      "\" is not a parameter of the diagram" +
+                      (names.empty() ? " (it has none)" : " (parameters: " + join(names) + ")");
+    auto near = engine::closest_names(name, names, 2, 1);
+    if (table_ && near.empty())
+      near = table_->suggestions(name);
+    if (!near.empty())
+      msg += "; " + engine::did_you_mean(near);
+    fail(loc_, msg, "write {name} for text that is substituted only when it names a parameter");
+  }
+
+  const std::vector<engine::ParamRecord>& params_;
+  const SourceLoc& loc_;
+  const std::string& what_;
+  const engine::ParameterTable* table_;
+};
+
+}  // namespace
+
+std::string substitute_params(const std::string& text,
+                              const std::vector<engine::ParamRecord>& params,
+                              const engine::SourceLoc& loc, const std::string& what,
+                              const engine::ParameterTable* table) {
+  return Substituter(params, loc, what, table).run(text);
 }
 
 namespace {

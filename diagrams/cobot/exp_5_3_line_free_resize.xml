@@ -77,13 +77,13 @@
     <panel xlabel="t [s]" ylabel="s [m]"> <series x="t" y="s" title="s = U t"/> </panel>
     <panel xlabel="t [s]" ylabel="U [m/s]" y_range="[0 0.6]"> <series x="t" y="U" title="U"/> </panel>
   </figure>
-  <figure id="fig_5_8" number="5.8" caption="Free-resize reference speed dl_i/ds, straight line" note="profile and amplitude: SPEC proposals P-1, P-2"
+  <figure id="fig_5_8" number="5.8" caption="Free-resize reference speed dl_i/ds, ${ws.path?line=straight line|helix=helix|user=user path}" note="profile and amplitude: SPEC proposals P-1, P-2"
           xlabel="s [m]" ylabel="dl_i/ds [-]">
     <series x="s" y="dE1[1]" style="line" color="#1f77b4" title="wheel 1"/>
     <series x="s" y="dE2[1]" style="line" color="#d62728" title="wheel 2"/>
     <series x="s" y="dE3[1]" style="line" color="#2ca02c" title="wheel 3"/>
   </figure>
-  <figure id="fig_5_9" number="5.9" caption="Straight line with free resize: centre and wheel paths" note="crosses: reference wheel positions (Fig. 5.6); arrows: wheel tangents; dashed: robot outline"
+  <figure id="fig_5_9" number="5.9" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: centre and wheel paths" note="crosses: reference wheel positions (Fig. 5.6); arrows: wheel tangents; dashed: robot outline"
           xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
     <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
     <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
@@ -97,7 +97,7 @@
     <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.03" every="20" color="#2ca02c"/>
     <polygon x="x1 x2 x3" y="y1 y2 y3" every="25" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_5_10" number="5.10" caption="Straight line with free resize: steering angles"
+  <figure id="fig_5_10" number="5.10" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: steering angles"
           xlabel="s [m]" ylabel="world steering angle [rad]">
     <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
     <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>
@@ -106,7 +106,7 @@
     <series x="s" y="phi2_ref" style="cross" every="5" color="#d62728" title="phi2 unwrapped atan2"/>
     <series x="s" y="phi3_ref" style="cross" every="5" color="#2ca02c" title="phi3 unwrapped atan2"/>
   </figure>
-  <figure id="fig_5_11" number="5.11" caption="Straight line with free resize: wheel distances l_i"
+  <figure id="fig_5_11" number="5.11" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: wheel distances l_i"
           xlabel="s [m]" ylabel="l_i [m]">
     <series x="s" y="l1" style="line" color="#1f77b4" title="l1 = |r1 - [X,Y]| (simulated)"/>
     <series x="s" y="l2" style="line" color="#d62728" title="l2 = |r2 - [X,Y]| (simulated)"/>

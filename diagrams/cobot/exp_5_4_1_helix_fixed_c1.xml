@@ -72,7 +72,7 @@
   <log signal="ws.kN" name="kN"/>
   <log signal="ws.R" name="R"/>
 
-  <figure id="fig_5_12" number="5.12" caption="Helix reference in the workspace (a = ${a} m, c = ${c})" layout="1x2" size="1300x600"
+  <figure id="fig_5_12" number="5.12" caption="${ws.path?line=Straight line|helix=Helix|user=User path} reference in the workspace${ws.path?helix= (a = ${ws.a} m, c = ${ws.c})|*=}" layout="1x2" size="1300x600"
           note="left: XY projection with tangent (T) and curvature (kN) arrows; right: orientation">
     <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal">
       <series x="R[1]" y="R[2]" style="line" width="2" color="black" title="R(s), XY projection"/>
@@ -80,10 +80,10 @@
       <arrows x="R[1]" y="R[2]" dx="kN[1]" dy="kN[2]" scale="0.3" every="60" color="#d62728" title="kN (curvature)"/>
     </panel>
     <panel xlabel="s [m]" ylabel="l_u theta = R_3 [m]">
-      <series x="s" y="R[3]" style="line" title="R_3 = c s / sqrt(a^2 + c^2)"/>
+      <series x="s" y="R[3]" style="line" title="${ws.path?helix=R_3 = c s / sqrt(a^2 + c^2)|*=R_3}"/>
     </panel>
   </figure>
-  <figure id="fig_5_13" number="5.13" caption="Helix, fixed size, c = ${c}: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
+  <figure id="fig_5_13" number="5.13" caption="${ws.path?helix=Helix, fixed size, c = ${ws.c}|line=Straight line, fixed size|user=User path, fixed size}: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
           xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
     <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
     <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
@@ -97,7 +97,7 @@
     <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.05" every="100" color="#2ca02c"/>
     <polygon x="x1 x2 x3" y="y1 y2 y3" every="200" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_5_14" number="5.14" caption="Helix, fixed size, c = ${c}: steering angles"
+  <figure id="fig_5_14" number="5.14" caption="${ws.path?helix=Helix, fixed size, c = ${ws.c}|line=Straight line, fixed size|user=User path, fixed size}: steering angles"
           xlabel="s [m]" ylabel="world steering angle [rad]">
     <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
     <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>

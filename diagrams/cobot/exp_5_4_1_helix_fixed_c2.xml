@@ -72,7 +72,7 @@
   <log signal="ws.kN" name="kN"/>
   <log signal="ws.R" name="R"/>
 
-  <figure id="fig_5_15" number="5.15" caption="Helix, fixed size, c = ${c}: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
+  <figure id="fig_5_15" number="5.15" caption="${ws.path?helix=Helix, fixed size, c = ${ws.c}|line=Straight line, fixed size|user=User path, fixed size}: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
           xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
     <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
     <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
@@ -86,7 +86,7 @@
     <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.05" every="100" color="#2ca02c"/>
     <polygon x="x1 x2 x3" y="y1 y2 y3" every="200" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_5_16" number="5.16" caption="Helix, fixed size, c = ${c}: steering angles"
+  <figure id="fig_5_16" number="5.16" caption="${ws.path?helix=Helix, fixed size, c = ${ws.c}|line=Straight line, fixed size|user=User path, fixed size}: steering angles"
           xlabel="s [m]" ylabel="world steering angle [rad]">
     <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
     <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>

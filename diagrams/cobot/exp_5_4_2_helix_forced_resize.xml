@@ -88,7 +88,7 @@
       <series x="s" y="ddl" style="dotted" title="d2l/ds2"/>
     </panel>
   </figure>
-  <figure id="fig_5_18" number="5.18" caption="Helix with forced resize: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
+  <figure id="fig_5_18" number="5.18" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with forced resize: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
           xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
     <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
     <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
@@ -102,7 +102,7 @@
     <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.05" every="100" color="#2ca02c"/>
     <polygon x="x1 x2 x3" y="y1 y2 y3" every="200" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_5_19" number="5.19" caption="Helix with forced resize: steering angles" layout="2x1" size="900x900">
+  <figure id="fig_5_19" number="5.19" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with forced resize: steering angles" layout="2x1" size="900x900">
     <panel xlabel="s [m]" ylabel="world steering angle [rad]">
       <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
       <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>
@@ -120,7 +120,7 @@
       <series x="s" y="phi3_c" style="line" color="#2ca02c" title="phi3^C body frame"/>
     </panel>
   </figure>
-  <figure id="fig_5_20" number="5.20" caption="Helix with forced resize: wheel distances l_i"
+  <figure id="fig_5_20" number="5.20" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with forced resize: wheel distances l_i"
           note="l1, l2 and l3 coincide (equal to 1e-14 m): the three wheels are resized alike, so one line shows all three"
           xlabel="s [m]" ylabel="l_i [m]">
     <series x="s" y="l1" style="line" color="#1f77b4" title="l1 = |r1 - [X,Y]| (simulated)"/>

@@ -73,13 +73,13 @@
   <log signal="rs.E3" name="E3"/>
   <log signal="rs.dE3" name="dE3"/>
 
-  <figure id="fig_5_21" number="5.21" caption="Free-resize reference speed dl_i/ds, helix" note="profile and amplitudes: SPEC proposals P-1, P-3 (caption of the original says straight line: ER-12)"
+  <figure id="fig_5_21" number="5.21" caption="Free-resize reference speed dl_i/ds, ${ws.path?line=straight line|helix=helix|user=user path}" note="profile and amplitudes: SPEC proposals P-1, P-3 (caption of the original says straight line: ER-12)"
           xlabel="s [m]" ylabel="dl_i/ds [-]">
     <series x="s" y="dE1[1]" style="line" color="#1f77b4" title="wheel 1"/>
     <series x="s" y="dE2[1]" style="line" color="#d62728" title="wheel 2"/>
     <series x="s" y="dE3[1]" style="line" color="#2ca02c" title="wheel 3"/>
   </figure>
-  <figure id="fig_5_22" number="5.22" caption="Helix with free resize: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
+  <figure id="fig_5_22" number="5.22" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: centre and wheel paths" note="crosses: reference wheel positions; arrows: wheel tangents; dashed: robot outline"
           xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800">
     <series x="X" y="Y" style="line" width="3" color="black" title="centre [X, Y]"/>
     <series x="x1" y="y1" style="line" color="#1f77b4" title="wheel 1 (integrated)"/>
@@ -93,7 +93,7 @@
     <arrows x="x3" y="y3" dx="cos(phi3)" dy="sin(phi3)" scale="0.05" every="100" color="#2ca02c"/>
     <polygon x="x1 x2 x3" y="y1 y2 y3" every="200" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_5_23" number="5.23" caption="Helix with free resize: steering angles" layout="2x1" size="900x900">
+  <figure id="fig_5_23" number="5.23" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: steering angles" layout="2x1" size="900x900">
     <panel xlabel="s [m]" ylabel="world steering angle [rad]">
       <series x="s" y="phi1" style="line" color="#1f77b4" title="phi1 integrated"/>
       <series x="s" y="phi2" style="line" color="#d62728" title="phi2 integrated"/>
@@ -111,7 +111,7 @@
       <series x="s" y="phi3_c" style="line" color="#2ca02c" title="phi3^C body frame"/>
     </panel>
   </figure>
-  <figure id="fig_5_24" number="5.24" caption="Helix with free resize: wheel distances L_i"
+  <figure id="fig_5_24" number="5.24" caption="${ws.path?line=Straight line|helix=Helix|user=User path} with free resize: wheel distances L_i"
           xlabel="s [m]" ylabel="l_i [m]">
     <series x="s" y="l1" style="line" color="#1f77b4" title="l1 = |r1 - [X,Y]| (simulated)"/>
     <series x="s" y="l2" style="line" color="#d62728" title="l2 = |r2 - [X,Y]| (simulated)"/>

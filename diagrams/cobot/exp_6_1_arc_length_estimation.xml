@@ -30,7 +30,7 @@
   <log signal="Rr.out3" name="theta_ref"/>
 
   <figure id="fig_6_3" number="6.3" caption="Arc-length estimation: off-reference motion and the estimated reference points"
-          note="SPEC P-4 (helix a = ${a} m, c = ${c}, e0 = [0.05, -0.05, 0.10], tau = 1 s); ticks: orientation"
+          note="SPEC P-4 (${sim.path?helix=helix a = ${sim.a} m, c = ${sim.c}|line=straight line|user=user path}, e0 = [0.05, -0.05, 0.10], tau = 1 s); ticks: orientation"
           layout="1x2" size="1400x850">
     <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal" legend="below">
       <series x="X" y="Y" style="line" color="black" title="robot R_c (off the path)"/>

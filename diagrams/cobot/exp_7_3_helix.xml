@@ -71,14 +71,14 @@
   <log signal="loop.r3" name="r3"/>
   <log signal="loop.r3_ref" name="r3_ref"/>
 
-  <figure id="fig_7_12" number="7.12" caption="Helix c = ${loop.c}: workspace path" xlabel="X [m]" ylabel="Y [m]" aspect="equal"
+  <figure id="fig_7_12" number="7.12" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: workspace path" xlabel="X [m]" ylabel="Y [m]" aspect="equal"
           note="solid: simulated robot centre; crosses: reference at s_hat; arrows: orientation theta (robot black, reference red)">
     <series x="X" y="Y" style="line" width="2" color="black" title="robot centre"/>
     <series x="X_ref" y="Y_ref" style="cross" every="20" color="#d62728" title="reference R(s_hat)"/>
     <arrows x="X" y="Y" dx="cos(theta)" dy="sin(theta)" scale="0.03" every="50" color="black" title="robot orientation"/>
     <arrows x="X_ref" y="Y_ref" dx="cos(theta_ref)" dy="sin(theta_ref)" scale="0.03" every="50" color="#d62728" title="reference orientation"/>
   </figure>
-  <figure id="fig_7_13" number="7.13" caption="Helix c = ${loop.c}: wheel paths" xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800"
+  <figure id="fig_7_13" number="7.13" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: wheel paths" xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800"
           note="solid: simulated wheels; crosses: reference wheel paths (l_ref at s_hat); dashed: robot outline">
     <series x="X" y="Y" style="line" width="2" color="black" title="centre"/>
     <series x="r1[1]" y="r1[2]" style="line" color="#1f77b4" title="wheel 1"/>
@@ -89,12 +89,12 @@
     <series x="r3_ref[1]" y="r3_ref[2]" style="cross" every="20" color="#2ca02c" title="wheel 3 reference"/>
     <polygon x="r1[1] r2[1] r3[1]" y="r1[2] r2[2] r3[2]" every="100" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_7_14" number="7.14" caption="Helix c = ${loop.c}: X, Y and theta" layout="3x1" size="900x950">
+  <figure id="fig_7_14" number="7.14" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: X, Y and theta" layout="3x1" size="900x950">
     <panel xlabel="t [s]" ylabel="X [m]"> <series x="t" y="X" title="X"/> <series x="t" y="X_ref" style="cross" every="40" title="X reference"/> </panel>
     <panel xlabel="t [s]" ylabel="Y [m]"> <series x="t" y="Y" title="Y"/> <series x="t" y="Y_ref" style="cross" every="40" title="Y reference"/> </panel>
     <panel xlabel="t [s]" ylabel="theta [rad]"> <series x="t" y="theta" title="theta"/> <series x="t" y="theta_ref" style="cross" every="40" title="theta reference"/> </panel>
   </figure>
-  <figure id="fig_7_15" number="7.15" caption="Helix c = ${loop.c}: steering angles" layout="2x1" size="900x950"
+  <figure id="fig_7_15" number="7.15" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: steering angles" layout="2x1" size="900x950"
           note="top: world frame; bottom: body frame (what the steering encoders measure)">
     <panel xlabel="t [s]" ylabel="world steering angle [rad]">
       <series x="t" y="phi1_world" color="#1f77b4" title="wheel 1"/>
@@ -113,7 +113,7 @@
       <series x="t" y="phi3_ref" style="cross" every="40" color="#2ca02c" title="wheel 3 reference"/>
     </panel>
   </figure>
-  <figure id="fig_7_16" number="7.16" caption="Helix c = ${loop.c}: steering rates (body frame)" xlabel="t [s]" ylabel="steering rate [rad/s]">
+  <figure id="fig_7_16" number="7.16" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: steering rates (body frame)" xlabel="t [s]" ylabel="steering rate [rad/s]">
     <series x="t" y="phidot1_meas" color="#1f77b4" title="wheel 1 measured"/>
     <series x="t" y="phidot2_meas" color="#d62728" title="wheel 2 measured"/>
     <series x="t" y="phidot3_meas" color="#2ca02c" title="wheel 3 measured"/>
@@ -121,7 +121,7 @@
     <series x="t" y="phidot2" style="cross" every="40" color="#d62728" title="wheel 2 reference (with compensation)"/>
     <series x="t" y="phidot3" style="cross" every="40" color="#2ca02c" title="wheel 3 reference (with compensation)"/>
   </figure>
-  <figure id="fig_7_17" number="7.17" caption="Helix c = ${loop.c}: size" size="1100x650" note="pulled back after t = 4 s: the undamped law (6.5) retraces its oscillation as s runs backwards, so l falls back toward 0.20 m (SPEC: approaches 0.22)"
+  <figure id="fig_7_17" number="7.17" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: size" size="1100x650" note="pulled back after t = 4 s: the undamped law (6.5) retraces its oscillation as s runs backwards, so l falls back toward 0.20 m (SPEC: approaches 0.22)"
           xlabel="t [s]" ylabel="l [m]">
     <series x="t" y="l" title="l (simulated)"/>
     <series x="t" y="l_ref" style="cross" every="40" title="l reference"/>

@@ -71,7 +71,7 @@
   <log signal="loop.r3" name="r3"/>
   <log signal="loop.r3_ref" name="r3_ref"/>
 
-  <figure id="fig_7_6" number="7.6" caption="Straight line: workspace path" layout="1x2" size="1250x700"
+  <figure id="fig_7_6" number="7.6" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: workspace path" layout="1x2" size="1250x700"
           note="left: path (solid: robot centre; crosses: reference at s_hat; arrows: theta, robot black, reference red); right: the 1 cm start offset, zoomed">
     <panel xlabel="X [m]" ylabel="Y [m]" aspect="equal">
       <series x="X" y="Y" style="line" width="2" color="black" title="robot centre"/>
@@ -84,7 +84,7 @@
       <series x="Y_ref" y="0*Y_ref" style="dashed" color="#d62728" title="reference (offset 0)"/>
     </panel>
   </figure>
-  <figure id="fig_7_7" number="7.7" caption="Straight line: wheel paths" xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800"
+  <figure id="fig_7_7" number="7.7" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: wheel paths" xlabel="x [m]" ylabel="y [m]" aspect="equal" size="900x800"
           note="solid: simulated wheels; crosses: reference wheel paths (l_ref at s_hat); dashed: robot outline">
     <series x="X" y="Y" style="line" width="2" color="black" title="centre"/>
     <series x="r1[1]" y="r1[2]" style="line" color="#1f77b4" title="wheel 1"/>
@@ -95,12 +95,12 @@
     <series x="r3_ref[1]" y="r3_ref[2]" style="cross" every="20" color="#2ca02c" title="wheel 3 reference"/>
     <polygon x="r1[1] r2[1] r3[1]" y="r1[2] r2[2] r3[2]" every="100" style="dashed" color="gray40" title="robot outline"/>
   </figure>
-  <figure id="fig_7_8" number="7.8" caption="Straight line: X, Y and theta" layout="3x1" size="900x950">
+  <figure id="fig_7_8" number="7.8" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: X, Y and theta" layout="3x1" size="900x950">
     <panel xlabel="t [s]" ylabel="X [m]"> <series x="t" y="X" title="X"/> <series x="t" y="X_ref" style="cross" every="25" title="X reference"/> </panel>
     <panel xlabel="t [s]" ylabel="Y [m]"> <series x="t" y="Y" title="Y"/> <series x="t" y="Y_ref" style="cross" every="25" title="Y reference"/> </panel>
     <panel xlabel="t [s]" ylabel="theta [rad]"> <series x="t" y="theta" title="theta"/> <series x="t" y="theta_ref" style="cross" every="25" title="theta reference"/> </panel>
   </figure>
-  <figure id="fig_7_9" number="7.9" caption="Straight line: steering angles" layout="2x1" size="900x950"
+  <figure id="fig_7_9" number="7.9" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: steering angles" layout="2x1" size="900x950"
           note="top: world frame; bottom: body frame (what the steering encoders measure)">
     <panel xlabel="t [s]" ylabel="world steering angle [rad]">
       <series x="t" y="phi1_world" color="#1f77b4" title="wheel 1"/>
@@ -119,7 +119,7 @@
       <series x="t" y="phi3_ref" style="cross" every="25" color="#2ca02c" title="wheel 3 reference"/>
     </panel>
   </figure>
-  <figure id="fig_7_10" number="7.10" caption="Straight line: steering rates (body frame)" xlabel="t [s]" ylabel="steering rate [rad/s]">
+  <figure id="fig_7_10" number="7.10" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: steering rates (body frame)" xlabel="t [s]" ylabel="steering rate [rad/s]">
     <series x="t" y="phidot1_meas" color="#1f77b4" title="wheel 1 measured"/>
     <series x="t" y="phidot2_meas" color="#d62728" title="wheel 2 measured"/>
     <series x="t" y="phidot3_meas" color="#2ca02c" title="wheel 3 measured"/>
@@ -127,7 +127,7 @@
     <series x="t" y="phidot2" style="cross" every="25" color="#d62728" title="wheel 2 reference (with compensation)"/>
     <series x="t" y="phidot3" style="cross" every="25" color="#2ca02c" title="wheel 3 reference (with compensation)"/>
   </figure>
-  <figure id="fig_7_11" number="7.11" caption="Straight line: size" xlabel="t [s]" ylabel="l [m]">
+  <figure id="fig_7_11" number="7.11" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path}: size" xlabel="t [s]" ylabel="l [m]">
     <series x="t" y="l" title="l (simulated)"/>
     <series x="t" y="l_ref" style="cross" every="25" title="l reference"/>
   </figure>

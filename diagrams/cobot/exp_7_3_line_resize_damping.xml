@@ -30,7 +30,7 @@
   <figure id="fig_resize_damping" number="(new)" caption="Resize error l - l_ref: printed law (6.5) and with damping"
           note="E-7.3L pushed 2 m; damping G4 = 2 sqrt(G3) (critical), not in the dissertation"
           xlabel="distance pushed [m]" ylabel="l - l_ref [m]">
-    <series x="0.1*t" y="l_err_printed" style="line" color="#d62728" title="printed (6.5), G3 = 10"/>
+    <series x="0.1*t" y="l_err_printed" style="line" color="#d62728" title="printed (6.5), G3 = ${G3}"/>
     <series x="0.1*t" y="l_err_damped" style="line" color="#1f77b4" title="with damping, G4 = 2 sqrt(G3)"/>
     <series x="0.1*t" y="0.001" style="dotted" color="gray40" title="+-1 mm"/>
     <series x="0.1*t" y="-0.001" style="dotted" color="gray40"/>

@@ -32,7 +32,7 @@
   <log signal="meas_split.out2" name="phidot2_meas"/>
   <log signal="meas_split.out3" name="phidot3_meas"/>
 
-  <figure id="fig_7_10_steering_loop" number="7.10 (loop)" caption="Straight line with the steering loop: steering rates (body frame)"
+  <figure id="fig_7_10_steering_loop" number="7.10 (loop)" caption="${loop.path?line=Straight line|helix=Helix c = ${loop.c}|user=User path} with the steering loop: steering rates (body frame)"
           note="measured through encoder + 20 ms low-pass + backward difference (proposals, ER-30)"
           xlabel="t [s]" ylabel="steering rate [rad/s]">
     <series x="t" y="phidot1_meas" color="#1f77b4" title="wheel 1 measured"/>
