@@ -27,6 +27,9 @@
 ///   number    dissertation figure number; the title line reads "Fig. <number> — <caption>"
 ///   caption   title text (the title is just the caption without a number; none without both)
 ///   note      small second title line, e.g. "profile: SPEC proposal P-1" for a [P] figure
+///   (caption, note and the xlabel, ylabel and title of every element take the diagram's
+///   parameters with the values the run used: ${a}, ${loop.c}, and ${loop.path?line=Straight
+///   line|helix=Helix|*=...} for text chosen by a parameter's value; see substitute_params)
 ///   size      "WxH" image size in pixels, 100..10000 each; default 900x650
 ///   layout    "RxC" grid of <panel> children (row by row); default "Nx1" for N panels.
 ///             Requires <panel> children; the title spans the whole grid.
@@ -158,7 +161,19 @@ std::vector<Figure> parse_figures(const engine::Diagram& d);
 ///   ${sub.p}  with `table` (the diagram's ParameterTable): the value a dotted path had in the
 ///             run, e.g. ${loop.c}, the parameter c of subsystem instance loop as its
 ///             <subsystem> element or a --set gave it; {sub.p} likewise, literal if unknown
-/// Numbers print as the loader formats them (ParamRecord::value: "0.464", "1").
+///   ${name?VALUE=TEXT|VALUE=TEXT|*=TEXT}
+///             the TEXT of the alternative whose VALUE is the value `name` (or a dotted path)
+///             had in the run; `*` matches any other value. VALUE is trimmed, TEXT is taken as
+///             written up to the next top-level '|' (spaces and '=' kept) and is figure text
+///             itself (${...} and {...} in it are substituted). A caption that names the
+///             path a run used:
+///               caption="${loop.path?line=Straight line|helix=Helix|user=User path}: size"
+///             Errors (at `loc`): a value no alternative names and no `*`; an alternative that
+///             is not VALUE=TEXT; a VALUE given twice; an unknown name in any alternative,
+///             also one the run does not pick (every alternative is substituted); choices
+///             nested more than 16 deep.
+/// Numbers print as the loader formats them (ParamRecord::value: "0.464", "1"); a VALUE is
+/// compared with that text (${c?1=...}).
 std::string substitute_params(const std::string& text,
                               const std::vector<engine::ParamRecord>& params,
                               const engine::SourceLoc& loc, const std::string& what,

@@ -464,7 +464,8 @@ class Substituter {
               const std::string& what, const engine::ParameterTable* table)
       : params_(params), loc_(loc), what_(what), table_(table) {}
 
-  std::string run(const std::string& text) const {
+  // `depth`: how many ${name?...} alternatives the text stands in.
+  std::string run(const std::string& text, int depth = 0) const {
     std::string out;
     for (std::size_t i = 0; i < text.size();) {
       const bool dollar = text[i] == '$' && i + 1 < text.size() && text[i + 1] == '{';
@@ -473,7 +474,7 @@ class Substituter {
         const std::size_t close = matching_brace(text, open);
         if (close == std::string::npos)
           unknown(text.substr(open + 1));
-        out += dollar_form(text.substr(open + 1, close - open - 1));
+        out += dollar_form(text.substr(open + 1, close - open - 1), depth);
         i = close + 1;
         continue;
       }
@@ -529,7 +530,7 @@ class Substituter {
   }
 
   // The inside of ${...}: "name", or "name?key=text|key=text|*=text".
-  std::string dollar_form(const std::string& inside) const {
+  std::string dollar_form(const std::string& inside, int depth) const {
     const std::size_t q = inside.find('?');
     const std::string name = trim(inside.substr(0, q));
     const std::string* v = is_path(name) ? find(name) : nullptr;
@@ -537,38 +538,42 @@ class Substituter {
       unknown(name, q != std::string::npos);
     if (q == std::string::npos)
       return *v;
-    return choose(name, *v, inside.substr(q + 1));
+    if (depth >= kMaxChoiceDepth)
+      fail(loc_, what_ + ": ${" + name + "?...} nested deeper than " +
+                     std::to_string(kMaxChoiceDepth) + " choices");
+    return choose(name, *v, inside.substr(q + 1), depth + 1);
   }
 
   // The text of the alternative whose key is `value` ('*': any other value). Every
   // alternative is substituted, so a misspelt name fails in every run, not only in the one
   // that picks it.
   std::string choose(const std::string& name, const std::string& value,
-                     const std::string& alternatives) const {
+                     const std::string& alternatives, int depth) const {
     const std::string form = "${" + name + "?...}";
     std::vector<std::string> keys;
     std::optional<std::string> picked, fallback;
     std::size_t b = 0;
-    int depth = 0;
+    int braces = 0;
     for (std::size_t k = 0; k <= alternatives.size(); ++k) {
       const char c = k < alternatives.size() ? alternatives[k] : '|';
-      if (c == '{') ++depth;
-      if (c == '}') --depth;
-      if (c != '|' || depth > 0)
+      if (c == '{')
+        ++braces;
+      if (c == '}')
+        --braces;
+      if (c != '|' || braces > 0)
         continue;
       const std::string alt = alternatives.substr(b, k - b);
       b = k + 1;
       const std::size_t eq = alt.find('=');
       const std::string key = trim(alt.substr(0, eq));
       if (eq == std::string::npos || key.empty())
-        fail(loc_, what_ + ": " + form + ": alternative " + quote(alt) +
-                       " is not VALUE=TEXT",
+        fail(loc_, what_ + ": " + form + ": alternative " + quote(alt) + " is not VALUE=TEXT",
              "write ${" + name + "?VALUE=TEXT|VALUE=TEXT|*=TEXT}: the TEXT of the VALUE " + name +
                  " has in the run (* for any other value)");
       if (std::find(keys.begin(), keys.end(), key) != keys.end())
         fail(loc_, what_ + ": " + form + ": value " + quote(key) + " is given twice");
       keys.push_back(key);
-      std::string text = run(alt.substr(eq + 1));
+      std::string text = run(alt.substr(eq + 1), depth);
       if (key == "*")
         fallback = std::move(text);
       else if (key == value)
@@ -597,6 +602,8 @@ class Substituter {
       msg += "; " + engine::did_you_mean(near);
     fail(loc_, msg, "write {name} for text that is substituted only when it names a parameter");
   }
+
+  static constexpr int kMaxChoiceDepth = 16;  // the recursion stays shallow on any text
 
   const std::vector<engine::ParamRecord>& params_;
   const SourceLoc& loc_;

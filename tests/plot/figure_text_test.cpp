@@ -31,7 +31,8 @@ std::vector<plot::Figure> figures_of(const std::string& file, const Sets& sets =
   engine::LoadOptions lo;
   lo.extra_tags = {"figure"};
   lo.overrides = sets;
-  return plot::parse_figures(*engine::load_diagram(tests::source_path(file), tests::registry(), lo));
+  return plot::parse_figures(
+      *engine::load_diagram(tests::source_path(file), tests::registry(), lo));
 }
 
 const plot::Figure& by_id(const std::vector<plot::Figure>& figs, const std::string& id) {
@@ -49,7 +50,8 @@ std::vector<std::string> text_lines(const plot::Figure& f) {
     out.push_back("xlabel " + p.xlabel);
     out.push_back("ylabel " + p.ylabel);
     for (const auto& item : p.items) {
-      const std::string& t = std::visit([](const auto& i) -> const std::string& { return i.pen.title; }, item);
+      const std::string& t =
+          std::visit([](const auto& i) -> const std::string& { return i.pen.title; }, item);
       if (!t.empty())
         out.push_back("item " + t);
     }
@@ -87,7 +89,8 @@ const std::string kPathParams =
 }  // namespace
 
 TEST_CASE("figure text: ${path?line=...|helix=...} is the text of the value the run used") {
-  const std::string body = kPathParams +
+  const std::string body =
+      kPathParams +
       "<figure id='f' caption='${path?line=Straight line|helix=Helix c = ${c}|user=User path}: X'"
       " note='${path?helix=a helix|*=path ${path}}' xlabel='{c} ${path?line=s|*=t} [s]'>"
       "<series x='t' y='X' title='${path?line=centre on the line|*=centre}'/></figure>\n";
@@ -109,30 +112,36 @@ TEST_CASE("figure text: ${path?line=...|helix=...} is the text of the value the 
   CHECK(figs[0].note == "path user");
 
   // A number parameter is compared by its printed value; the text keeps its spaces and '='.
-  figs = plot::parse_figures(*load(kPathParams +
+  figs = plot::parse_figures(*load(
+      kPathParams +
       "<figure id='f' caption='[${c?1= one = 1 |*=other}]'><series x='t' y='X'/></figure>\n"));
   CHECK(figs[0].caption == "[ one = 1 ]");
 }
 
 TEST_CASE("figure text: a wrong ${name?...} is located before the run, with what to write") {
   // a value no alternative names (and no *): which value, which alternatives, the fix
-  std::string e = parse_error(kPathParams +
-      "<figure id='f' caption='${path?line=Straight line|helix=Helix}'><series x='t' y='X'/>"
-      "</figure>\n", {{"path", "user"}});
+  std::string e = parse_error(
+      kPathParams +
+          "<figure id='f' caption='${path?line=Straight line|helix=Helix}'><series x='t' y='X'/>"
+          "</figure>\n",
+      {{"path", "user"}});
   CHECK(contains(e, "figs.xml:4"));
   CHECK(contains(e, "'caption'"));
-  CHECK(contains(e, "path is 'user' in this run, and no alternative names it (alternatives: line, helix)"));
+  CHECK(contains(
+      e, "path is 'user' in this run, and no alternative names it (alternatives: line, helix)"));
   CHECK(contains(e, "add user=TEXT, or *=TEXT"));
 
   // the parameter is misspelt: the parameters and a suggestion
   e = parse_error(kPathParams +
-      "<figure id='f' caption='${pth?line=Straight line|*=other}'><series x='t' y='X'/></figure>\n");
+                  "<figure id='f' caption='${pth?line=Straight line|*=other}'><series x='t' "
+                  "y='X'/></figure>\n");
   CHECK(contains(e, "figs.xml:4"));
   CHECK(contains(e, "\"${pth?...}\" is not a parameter of the diagram (parameters: path, c)"));
   CHECK(contains(e, "did you mean 'path'"));
 
   // a misspelt name in an alternative the run does not pick is an error all the same
-  e = parse_error(kPathParams +
+  e = parse_error(
+      kPathParams +
       "<figure id='f' note='${path?line=line|helix=Helix c = ${cc}}'><series x='t' y='X'/>"
       "</figure>\n");
   CHECK(contains(e, "figs.xml:4"));
@@ -141,10 +150,11 @@ TEST_CASE("figure text: a wrong ${name?...} is located before the run, with what
 
   // an alternative that is not VALUE=TEXT, a value given twice, a dotted path misspelt
   e = parse_error(kPathParams +
-      "<figure id='f'><series x='t' y='X' title='${path?line|*=x}'/></figure>\n");
+                  "<figure id='f'><series x='t' y='X' title='${path?line|*=x}'/></figure>\n");
   CHECK(contains(e, "'title'"));
   CHECK(contains(e, "alternative 'line' is not VALUE=TEXT"));
-  e = parse_error(kPathParams +
+  e = parse_error(
+      kPathParams +
       "<figure id='f' caption='${path?line=a|line=b}'><series x='t' y='X'/></figure>\n");
   CHECK(contains(e, "value 'line' is given twice"));
   e = parse_error(
@@ -152,6 +162,21 @@ TEST_CASE("figure text: a wrong ${name?...} is located before the run, with what
       "<figure id='f' caption='${loop.pth?line=a|*=b}'><series x='t' y='X'/></figure>\n");
   CHECK(contains(e, "figs.xml:3"));
   CHECK(contains(e, "did you mean 'loop.path'"));
+
+  // choices nested without end: an error, not a recursion as deep as the text is long
+  std::string deep;
+  for (int k = 0; k < 20000; ++k) deep += "${path?line=";
+  deep += "x";
+  for (int k = 0; k < 20000; ++k) deep += "|*=}";
+  e = parse_error(kPathParams + "<figure id='f' caption='" + deep +
+                  "'><series x='t' y='X'/></figure>\n");
+  CHECK(contains(e, "figs.xml:4"));
+  CHECK(contains(e, "nested deeper than 16 choices"));
+  std::string ok = "x";
+  for (int k = 0; k < 16; ++k) ok = "${path?line=" + ok + "|*=}";
+  CHECK(plot::parse_figures(*load(kPathParams + "<figure id='f' caption='" + ok +
+                                  "'><series x='t' y='X'/></figure>\n"))[0]
+            .caption == "x");
 }
 
 TEST_CASE("shipped experiments: with the files' values every figure's text is the baseline's") {
@@ -203,7 +228,8 @@ TEST_CASE("shipped experiments: --set of the path titles the figures by that pat
   auto figs = figures_of("diagrams/cobot/exp_7_3_line.xml", {{"loop.path", "helix"}});
   CHECK(by_id(figs, "fig_7_6").title() == "Fig. 7.6 \u2014 Helix c = 1: workspace path");
   CHECK(by_id(figs, "fig_7_11").title() == "Fig. 7.11 \u2014 Helix c = 1: size");
-  figs = figures_of("diagrams/cobot/exp_7_3_line.xml", {{"loop.path", "helix"}, {"loop.c", "0.464"}});
+  figs =
+      figures_of("diagrams/cobot/exp_7_3_line.xml", {{"loop.path", "helix"}, {"loop.c", "0.464"}});
   CHECK(by_id(figs, "fig_7_8").title() == "Fig. 7.8 \u2014 Helix c = 0.464: X, Y and theta");
   figs = figures_of("diagrams/cobot/exp_7_3_helix.xml", {{"loop.path", "line"}});
   CHECK(by_id(figs, "fig_7_12").title() == "Fig. 7.12 \u2014 Straight line: workspace path");
@@ -226,7 +252,8 @@ TEST_CASE("shipped experiments: --set of the path titles the figures by that pat
   figs = figures_of("diagrams/cobot/exp_5_4_1_helix_fixed_c2.xml", {{"ws.c", "3"}});
   CHECK(by_id(figs, "fig_5_16").caption == "Helix, fixed size, c = 3: steering angles");
   figs = figures_of("diagrams/cobot/exp_5_4_2_helix_forced_resize.xml", {{"ws.path", "line"}});
-  CHECK(by_id(figs, "fig_5_18").caption == "Straight line with forced resize: centre and wheel paths");
+  CHECK(by_id(figs, "fig_5_18").caption ==
+        "Straight line with forced resize: centre and wheel paths");
   figs = figures_of("diagrams/cobot/exp_5_4_3_helix_free_resize.xml", {{"ws.path", "line"}});
   CHECK(by_id(figs, "fig_5_21").caption == "Free-resize reference speed dl_i/ds, straight line");
 
