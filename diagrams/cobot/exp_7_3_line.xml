@@ -79,7 +79,7 @@
       <arrows x="X" y="Y" dx="cos(theta)" dy="sin(theta)" scale="0.03" every="40" color="black" title="robot orientation"/>
       <arrows x="X_ref" y="Y_ref" dx="cos(theta_ref)" dy="sin(theta_ref)" scale="0.03" every="40" color="#d62728" title="reference orientation"/>
     </panel>
-    <panel xlabel="Y [m] (along the line)" ylabel="lateral offset X - X_ref [cm]" legend="below">
+    <panel xlabel="${loop.path?line=Y [m] (along the line)|*=Y [m]}" ylabel="${loop.path?line=lateral offset X - X_ref [cm]|*=X - X_ref [cm]}" legend="below">
       <series x="Y" y="100*(X - X_ref)" style="line" width="2" color="black" title="robot centre - reference (zoomed)"/>
       <series x="Y_ref" y="0*Y_ref" style="dashed" color="#d62728" title="reference (offset 0)"/>
     </panel>

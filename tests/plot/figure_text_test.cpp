@@ -228,6 +228,8 @@ TEST_CASE("shipped experiments: --set of the path titles the figures by that pat
   auto figs = figures_of("diagrams/cobot/exp_7_3_line.xml", {{"loop.path", "helix"}});
   CHECK(by_id(figs, "fig_7_6").title() == "Fig. 7.6 \u2014 Helix c = 1: workspace path");
   CHECK(by_id(figs, "fig_7_11").title() == "Fig. 7.11 \u2014 Helix c = 1: size");
+  CHECK(by_id(figs, "fig_7_6").panels[1].xlabel == "Y [m]");  // not "(along the line)"
+  CHECK(by_id(figs, "fig_7_6").panels[1].ylabel == "X - X_ref [cm]");
   figs =
       figures_of("diagrams/cobot/exp_7_3_line.xml", {{"loop.path", "helix"}, {"loop.c", "0.464"}});
   CHECK(by_id(figs, "fig_7_8").title() == "Fig. 7.8 \u2014 Helix c = 0.464: X, Y and theta");
