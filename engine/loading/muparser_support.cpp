@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <numbers>
 #include <regex>
+#include <utility>
 
 namespace engine::mup {
 namespace {
@@ -27,6 +29,45 @@ double fn_pow(double x, double y) {
 }
 double fn_hypot(double x, double y) {
   return std::hypot(x, y);
+}
+
+// The Taylor rule of each function pointer a tape can call: the functions of define_functions
+// and muparser's built-ins, found by name in a parser that has them, and the unary minus (an
+// infix operator, found by compiling "-x"). Built once; read-only after.
+const std::map<void (*)(), ExprFn>& fn_rules() {
+  static const std::map<void (*)(), ExprFn> rules = [] {
+    static const std::pair<const char*, ExprFn> kNames[] = {
+        {"sin", ExprFn::kSin},     {"cos", ExprFn::kCos},     {"tan", ExprFn::kTan},
+        {"asin", ExprFn::kAsin},   {"acos", ExprFn::kAcos},   {"atan", ExprFn::kAtan},
+        {"sinh", ExprFn::kSinh},   {"cosh", ExprFn::kCosh},   {"tanh", ExprFn::kTanh},
+        {"asinh", ExprFn::kAsinh}, {"acosh", ExprFn::kAcosh}, {"atanh", ExprFn::kAtanh},
+        {"exp", ExprFn::kExp},     {"ln", ExprFn::kLn},       {"log", ExprFn::kLn},
+        {"log10", ExprFn::kLog10}, {"log2", ExprFn::kLog2},   {"sqrt", ExprFn::kSqrt},
+        {"abs", ExprFn::kAbs},     {"sign", ExprFn::kSign},   {"rint", ExprFn::kRint},
+        {"floor", ExprFn::kFloor}, {"ceil", ExprFn::kCeil},   {"atan2", ExprFn::kAtan2},
+        {"fmod", ExprFn::kFmod},   {"pow", ExprFn::kPow},     {"hypot", ExprFn::kHypot},
+        {"sum", ExprFn::kSum},     {"avg", ExprFn::kAvg},     {"min", ExprFn::kMin},
+        {"max", ExprFn::kMax}};
+    std::map<void (*)(), ExprFn> out;
+    mu::Parser p;
+    define_functions(p);
+    const auto& defs = p.GetFunDef();
+    for (const auto& [name, rule] : kNames) {
+      const auto it = defs.find(name);
+      if (it != defs.end() && it->second.GetAddr() != nullptr)
+        out[reinterpret_cast<void (*)()>(it->second.GetAddr())] = rule;
+    }
+    double x = 0.5;
+    p.DefineVar("x", &x);
+    p.SetExpr("-x");
+    p.Eval();
+    const mu::ParserByteCode& bc = p.GetByteCode();
+    for (std::size_t i = 0; i < bc.GetSize(); ++i)
+      if (bc.GetBase()[i].Cmd == mu::cmFUNC && bc.GetBase()[i].Fun.argc == 1)
+        out[reinterpret_cast<void (*)()>(bc.GetBase()[i].Fun.cb._pRawFun)] = ExprFn::kNeg;
+    return out;
+  }();
+  return rules;
 }
 
 // "push a variable or a value; + - * /" as one token (see ExprTape), unless there are jumps.
@@ -145,14 +186,14 @@ std::string restore_indexing(const std::string& message) {
 }
 
 std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int num_vars,
-                                int results) {
+                                int results, bool for_derivatives) {
   // The benchmarks' switch (bench/README.md): BLOCKSIM_EXPR_TAPE=0 leaves every expression
-  // with its parser.
+  // with its parser (not one that is differentiated: only a tape has derivatives).
   static const bool off = [] {
     const char* v = std::getenv("BLOCKSIM_EXPR_TAPE");
     return v != nullptr && std::strcmp(v, "0") == 0;
   }();
-  if (off)
+  if (off && !for_derivatives)
     return std::nullopt;
   const mu::ParserByteCode& bc = p.GetByteCode();
   const std::size_t n = bc.GetSize();
@@ -250,6 +291,8 @@ std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int
         if (t.Fun.cb._pUserData != nullptr || t.Fun.cb._pRawFun == nullptr || t.Fun.argc > 5)
           return std::nullopt;
         k.fn = reinterpret_cast<void (*)()>(t.Fun.cb._pRawFun);
+        if (const auto r = fn_rules().find(k.fn); r != fn_rules().end())
+          k.rule = r->second;
         if (t.Fun.argc >= 0) {
           k.code = ExprCode::kFun;
           k.argc = t.Fun.argc;
@@ -272,6 +315,18 @@ std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int
     return std::nullopt;
   fuse_operands(tape.tokens);
   return tape;
+}
+
+std::optional<std::string> function_without_rule(const mu::ParserBase& p, const ExprTape& tape) {
+  for (const ExprToken& k : tape.tokens) {
+    if ((k.code != ExprCode::kFun && k.code != ExprCode::kFunMulti) || k.rule != ExprFn::kNone)
+      continue;
+    for (const auto& [name, cb] : p.GetFunDef())
+      if (reinterpret_cast<void (*)()>(cb.GetAddr()) == k.fn)
+        return name;
+    return std::string("an operator");
+  }
+  return std::nullopt;
 }
 
 }  // namespace engine::mup

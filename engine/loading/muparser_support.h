@@ -36,8 +36,15 @@ std::string restore_indexing(const std::string& message);
 /// The tape of p's compiled bytecode (p must have been evaluated once, which compiles it), with
 /// `results` results (Eval's count). Its variables are numbered by address: the variable at
 /// vars + i is variable i, for i < num_vars. Nothing when the bytecode has a token a tape does
-/// not run (see ExprTape) or reads a variable outside that array.
+/// not run (see ExprTape) or reads a variable outside that array. Each function token carries
+/// its Taylor rule (ExprToken::rule; kNone for a function without one). `for_derivatives`: the
+/// tape is to be differentiated (engine/model/expr_taylor.h), so the benchmarks' switch
+/// BLOCKSIM_EXPR_TAPE=0 does not withhold it.
 std::optional<ExprTape> tape_of(const mu::ParserBase& p, const double* vars, int num_vars,
-                                int results);
+                                int results, bool for_derivatives = false);
+
+/// The name (as p defines it) of the first function of `tape` that has no Taylor rule, or
+/// nothing when every one has: what a block that differentiates an expression refuses.
+std::optional<std::string> function_without_rule(const mu::ParserBase& p, const ExprTape& tape);
 
 }  // namespace engine::mup

@@ -47,8 +47,23 @@ enum class ExprCode : std::uint8_t {
 };
 // clang-format on
 
+/// Which function a kFun / kFunMulti token calls, for the Taylor evaluation
+/// (engine/model/expr_taylor.h): set by mup::tape_of from the function pointer; kNone for a
+/// function that has no Taylor rule (evaluate() does not read it).
+// clang-format off
+enum class ExprFn : std::uint8_t {
+  kNone,
+  kSin, kCos, kTan, kAsin, kAcos, kAtan, kSinh, kCosh, kTanh, kAsinh, kAcosh, kAtanh,
+  kExp, kLn, kLog10, kLog2, kSqrt, kAbs, kSign, kRint, kFloor, kCeil,
+  kNeg, kPlus,                   // the unary operators - and +
+  kAtan2, kFmod, kPow, kHypot,   // two arguments
+  kSum, kAvg, kMin, kMax,        // variable argument count
+};
+// clang-format on
+
 struct ExprToken {
   ExprCode code = ExprCode::kEnd;
+  ExprFn rule = ExprFn::kNone;  ///< kFun / kFunMulti: the function (in code's padding)
   int argc = 0;  ///< kFun / kFunMulti: argument count
   int var = 0;   ///< kVar..kVarMul: variable index
   int jump = 0;  ///< kIf / kElse: tokens to skip
