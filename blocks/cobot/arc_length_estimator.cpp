@@ -33,7 +33,8 @@ const engine::BlockRegistration kArcLengthEstimatorRegistration{
      .reference = "Fig 6.1, 6.2; eq. (6.1) / S-61; SPEC 2.12, 4.8, A.6",
      .notes = "Discrete (period, offset): state [s^(0), primed]; outputs feed through from "
               "R_c at hits and are held between them. The reference path is the block's own "
-              "(attributes of WorkspaceReference). At rest the estimate stays at the foot "
+              "(attributes of WorkspaceReference; a user path needs only R, and `blocksim check` "
+              "checks it as WorkspaceReference does). At rest the estimate stays at the foot "
               "point; on a line it reaches it in one step."},
     [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
       ArcLengthEstimator::Params e;
@@ -76,30 +77,23 @@ ArcLengthEstimator::ArcLengthEstimator(std::string id, const Params& p,
   set_sample_time(engine::SampleTime::discrete(p.period, p.offset));
 }
 
-std::unique_ptr<engine::BlockScratch> ArcLengthEstimator::make_scratch() const {
-  return path_->make_scratch();
-}
-
-double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c,
-                                engine::BlockScratch* path) const {
-  const cobot::PathPoint ref = path_->at(s_prev, path);
-  return s_prev + (R_c - ref.R).dot(ref.T);  // eq. (6.1) / S-61
+std::vector<std::string> ArcLengthEstimator::check_warnings() const {
+  return path_->check_warnings();  // the reference path's own check (a user path's)
 }
 
 double ArcLengthEstimator::step(double s_prev, const Eigen::Vector3d& R_c) const {
-  const auto path = path_->make_scratch();
-  return step(s_prev, R_c, path.get());
+  const cobot::PathPoint ref = path_->at(s_prev);
+  return s_prev + (R_c - ref.R).dot(ref.T);  // eq. (6.1) / S-61
 }
 
 void ArcLengthEstimator::calc_estimate(const engine::Eval& ev, Estimate& e) const {
-  engine::BlockScratch* path = ev.scratch_or_null();
   const auto x = ev.discrete_state(x_);
   const Eigen::Vector3d R_c = ev.input(R_c_);
   double s = x[0];
   const int n = x[1] == 0.0 ? p_.init_iterations + 1 : 1;  // first sample: settle at rest
-  for (int k = 0; k < n; ++k) s = step(s, R_c, path);
+  for (int k = 0; k < n; ++k) s = step(s, R_c);
   e.s_hat = s;
-  e.ref = path_->at(s, path);  // R_r, T_r, kappaN_r at s_hat
+  e.ref = path_->at(s);  // R_r, T_r, kappaN_r at s_hat
 }
 
 void ArcLengthEstimator::calc_s(const engine::Eval& ev, engine::VectorRef y) const {

@@ -25,6 +25,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "blocks/cobot/workspace_reference.h"
 #include "engine/model/block.h"
@@ -45,8 +46,8 @@ class ArcLengthEstimator final : public engine::Block {
                      const engine::ExpressionScope* scope = nullptr);
 
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
-  /// The reference path's scratch (its parsers, for a user path).
-  std::unique_ptr<engine::BlockScratch> make_scratch() const override;
+  /// The reference path's check (WorkspaceReference::check_warnings: a user path's).
+  std::vector<std::string> check_warnings() const override;
 
   /// One S-61 step from s_prev for the measured pose R_c.
   double step(double s_prev, const Eigen::Vector3d& R_c) const;
@@ -56,7 +57,6 @@ class ArcLengthEstimator final : public engine::Block {
     double s_hat = 0.0;    // s^(1)
     cobot::PathPoint ref;  // R_r, T_r, kappaN_r at s_hat
   };
-  double step(double s_prev, const Eigen::Vector3d& R_c, engine::BlockScratch* path) const;
   // s^(1) from the state and R_c, and the reference there: once per evaluation, for all outputs.
   void calc_estimate(const engine::Eval& ev, Estimate& e) const;
   void calc_s(const engine::Eval& ev, engine::VectorRef y) const;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "blocks/cobot/references.h"
+#include "blocks/cobot/user_curve.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/infra/errors.h"
@@ -30,65 +31,17 @@ std::string fmt(const Eigen::Vector3d& v) {
   return "[" + fmt(v(0)) + ", " + fmt(v(1)) + ", " + fmt(v(2)) + "]";
 }
 
+// A hand-written T or kN: not absent, blank or "derived" (the word the Fig 5.2 subsystem and
+// the closed loop's files pass when the user gives none).
+bool given(const std::string& text) {
+  const std::size_t b = text.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos)
+    return false;
+  const std::size_t e = text.find_last_not_of(" \t\r\n");
+  return text.substr(b, e - b + 1) != "derived";
+}
+
 }  // namespace
-
-// Three comma-separated muparser expressions in s, checked once at construction (the
-// prototype); each workspace evaluates its own copy, bound to its own s (see Evaluator).
-class WorkspaceReference::UserExpr {
- public:
-  UserExpr(const std::string& attr, const std::string& text, const engine::ExpressionScope* params,
-           double s_probe)
-      : probe_(s_probe) {
-    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-      throw engine::ParameterError(attr, "attribute '" + attr +
-                                             "': required for path=\"user\" (three "
-                                             "comma-separated expressions in s)");
-    try {
-      engine::mup::define_functions(prototype_);
-      prototype_.DefineVar("s", &probe_);
-      prototype_.DefineConst("pi", std::numbers::pi);
-      prototype_.DefineConst("e", std::numbers::e);
-      if (params)  // the block's own s shadows a parameter of that name
-        engine::mup::define_parameters(prototype_, *params,
-                                       [](const std::string& name) { return name == "s"; });
-      prototype_.SetExpr(engine::mup::rewrite_indexing(text));
-      int n = 0;
-      prototype_.Eval(n);  // checks the expression and counts its results
-      if (n != 3)
-        throw engine::ParameterError(attr, "attribute '" + attr +
-                                               "': expected 3 comma-separated expressions in s " +
-                                               "(X, Y and l_u theta components), got " +
-                                               std::to_string(n) + " in '" + text + "'");
-    } catch (const mu::Parser::exception_type& e) {
-      const std::string msg = engine::mup::restore_indexing(e.GetMsg());
-      throw engine::ParameterError(attr, "attribute '" + attr + "': in '" + text + "': " + msg +
-                                             " (names: s, pi, e, diagram parameters)");
-    }
-  }
-
-  /// A copy of the prototype evaluating at *s, compiled to bytecode now.
-  void instantiate(mu::Parser& p, double* s) const {
-    p = prototype_;
-    p.DefineVar("s", s);
-    int n = 0;
-    p.Eval(n);
-  }
-
- private:
-  double probe_;  // the prototype's s while checking; the prototype is never evaluated again
-  mu::Parser prototype_;
-};
-
-// One workspace's parsers of a user path: R, T, kN, each bound to `s` (the block's scratch).
-struct WorkspaceReference::Evaluator final : engine::BlockScratch {
-  double s = 0.0;
-  mu::Parser R, T, kN;
-  static Eigen::Vector3d eval(mu::Parser& p) {
-    int n = 0;
-    const double* r = p.Eval(n);
-    return {r[0], r[1], r[2]};
-  }
-};
 
 WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
                                        const engine::ExpressionScope* params)
@@ -120,11 +73,18 @@ WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
         throw engine::ParameterError(
             "a", "attribute 'a': a helix needs a > 0 or c != 0 (k = sqrt(a^2 + c^2) = 0, S-58)");
       break;
-    case Path::kUser:
-      R_expr_ = std::make_unique<UserExpr>("R", p.R, params, p.check_from);
-      T_expr_ = std::make_unique<UserExpr>("T", p.T, params, p.check_from);
-      kN_expr_ = std::make_unique<UserExpr>("kN", p.kN, params, p.check_from);
+    case Path::kUser: {
+      const std::string count = "X, Y and l_u theta components";
+      R_expr_ = std::make_unique<cobot::UserCurve>(
+          "R", p.R, 3, "required for path=\"user\" (three comma-separated expressions in s)",
+          count, params);
+      // T and kN, when given, are only compared with the derived ones (check_warnings).
+      if (given(p.T))
+        T_expr_ = std::make_unique<cobot::UserCurve>("T", p.T, 3, "", count, params);
+      if (given(p.kN))
+        kN_expr_ = std::make_unique<cobot::UserCurve>("kN", p.kN, 3, "", count, params);
       break;
+    }
   }
   s_ = declare_input("s", engine::Shape::scalar(), "m", "arc length");
   declare_output("R", engine::Shape::vector(3), &WorkspaceReference::calc_R, {s_}, "m",
@@ -137,17 +97,7 @@ WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
 
 WorkspaceReference::~WorkspaceReference() = default;
 
-std::unique_ptr<engine::BlockScratch> WorkspaceReference::make_scratch() const {
-  if (p_.path != Path::kUser)
-    return nullptr;  // line and helix are closed forms of the parameters
-  auto ev = std::make_unique<Evaluator>();
-  R_expr_->instantiate(ev->R, &ev->s);
-  T_expr_->instantiate(ev->T, &ev->s);
-  kN_expr_->instantiate(ev->kN, &ev->s);
-  return ev;
-}
-
-cobot::PathPoint WorkspaceReference::at(double s, engine::BlockScratch* scratch) const {
+cobot::PathPoint WorkspaceReference::at(double s) const {
   switch (p_.path) {
     case Path::kLine: {
       cobot::PathPoint q;
@@ -161,48 +111,25 @@ cobot::PathPoint WorkspaceReference::at(double s, engine::BlockScratch* scratch)
     case Path::kUser:
       break;
   }
-  ENGINE_DEMAND(scratch != nullptr);
-  Evaluator& ev = static_cast<Evaluator&>(*scratch);
-  ev.s = s;
-  return {Evaluator::eval(ev.R), Evaluator::eval(ev.T), Evaluator::eval(ev.kN)};
+  cobot::PathPoint q;  // R(s) and its derivatives T = dR/ds, kN = d2R/ds2 by the AD
+  R_expr_->eval2(s, q.R.data(), q.T.data(), q.kN.data());
+  return q;
 }
 
-cobot::PathPoint WorkspaceReference::at(double s) const {
-  const auto scratch = make_scratch();
-  return at(s, scratch.get());
+cobot::PathPoint WorkspaceReference::at(double s, engine::BlockScratch*) const {
+  return at(s);
 }
 
 void WorkspaceReference::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
-  const double s = ev.input(s_)[0];
-  if (p_.path != Path::kUser) {
-    y = at(s, nullptr).R;
-    return;
-  }
-  Evaluator& e = ev.scratch<Evaluator>();
-  e.s = s;
-  y = Evaluator::eval(e.R);
+  y = at(ev.input(s_)[0]).R;
 }
 
 void WorkspaceReference::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
-  const double s = ev.input(s_)[0];
-  if (p_.path != Path::kUser) {
-    y = at(s, nullptr).T;
-    return;
-  }
-  Evaluator& e = ev.scratch<Evaluator>();
-  e.s = s;
-  y = Evaluator::eval(e.T);
+  y = at(ev.input(s_)[0]).T;
 }
 
 void WorkspaceReference::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
-  const double s = ev.input(s_)[0];
-  if (p_.path != Path::kUser) {
-    y = at(s, nullptr).kN;
-    return;
-  }
-  Evaluator& e = ev.scratch<Evaluator>();
-  e.s = s;
-  y = Evaluator::eval(e.kN);
+  y = at(ev.input(s_)[0]).kN;
 }
 
 WorkspaceReference::Params read_path_params(engine::Attributes& p) {
@@ -256,8 +183,12 @@ std::vector<engine::ParamDoc> path_param_docs() {
            "user: 3 comma-separated expressions in s and the diagram parameters, e.g. "
            "\"a*cos(s/k), a*sin(s/k), c*s/k\"",
            ""},
-          {"T", "expr", "(user: required)", "-", "user: dR/ds, 3 expressions in s", ""},
-          {"kN", "expr", "(user: required)", "1/m", "user: d2R/ds2, 3 expressions in s", ""},
+          {"T", "expr", "derived", "-",
+           "user, optional: dR/ds as 3 expressions in s, compared with the derived dR/ds by "
+           "`blocksim check` (the run uses the derived one); derived or absent: not given",
+           ""},
+          {"kN", "expr", "derived", "1/m",
+           "user, optional: d2R/ds2 as 3 expressions in s, compared like T", ""},
           {"l_u", "double", "1", "m/rad", "unit constant (line: R_3 = l_u theta0)", "", "> 0"},
           {"check_range", "vector", "[0 1]", "m",
            "user: s interval of the consistency check of `blocksim check`", "",
@@ -271,13 +202,16 @@ const engine::BlockRegistration kWorkspaceReferenceRegistration{
      .params = path_param_docs(),
      .equation = "line: R = [x0 + s cos h, y0 + s sin h, l_u theta0], T = [cos h, sin h, 0], "
                  "kN = 0; helix (k = sqrt(a^2+c^2), p = s/k): R = [a cos p, a sin p, c p], "
-                 "T = dR/ds, kN = [-(a/k^2) cos p, -(a/k^2) sin p, 0]; user: the expressions",
+                 "T = dR/ds, kN = [-(a/k^2) cos p, -(a/k^2) sin p, 0]; user: R the "
+                 "expressions, T = dR/ds and kN = d2R/ds2 by automatic differentiation of R "
+                 "(exact to rounding)",
      .reference = "Fig 5.2; (5.64)-(5.66) / S-57; (5.67)-(5.69) / S-58",
      .notes = "Every parameter is accepted whatever the path (the Fig 5.2 subsystem forwards "
               "all); those of other kinds are ignored. Stateless; feeds through from s. "
-              "User path: check warnings when T differs from the central difference of R, "
-              "kN from that of T (h = 1e-4 m, relative 1e-5) or |T| from 1 (1e-6) at 21 "
-              "points of check_range."},
+              "User path: `blocksim check` warns where a piecewise R has a gap (R jumps, "
+              "relative 1e-9) or a kink (T jumps, 1e-8) in check_range (a jump of kN alone, "
+              "arcs meeting with a common tangent, is accepted), where a given T or kN differs "
+              "from the derived one (relative 1e-9) and where |T| differs from 1 (1e-6)."},
     [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
       return std::make_unique<WorkspaceReference>(id, read_path_params(p), &p.scope());
     }};
@@ -285,62 +219,102 @@ const engine::BlockRegistration kWorkspaceReferenceRegistration{
 std::vector<std::string> WorkspaceReference::check_warnings() const {
   if (p_.path != Path::kUser)
     return {};  // line and helix are exact (SPEC 2.11)
-  constexpr int kPoints = 21;
-  constexpr double h = 1e-4;          // difference step [m]
-  constexpr double kTolDeriv = 1e-5;  // relative to max(1, |value|_inf), see the header
-  constexpr double kTolUnit = 1e-6;   // ||T| - 1|
+  constexpr int kPoints = 1001;        // grid of check_range for the joints
+  constexpr int kComparePoints = 201;  // points of the T and kN comparison
+  constexpr double kTolDeriv = 1e-9;   // given T, kN vs derived, relative to max(1, |value|_inf)
+  constexpr double kTolGap = 1e-9;     // R across a joint, relative to max(1, |R|_inf)
+  constexpr double kTolKink = 1e-8;    // T across a joint, relative to max(1, |T|_inf)
+  constexpr double kTolUnit = 1e-6;    // ||T| - 1|
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const char* const kComponent[] = {"1 (X)", "2 (Y)", "3 (l_u theta)"};
+  const std::string range = "check_range [" + fmt(p_.check_from) + ", " + fmt(p_.check_to) + "] m";
+  const auto rel = [](const Eigen::Vector3d& v, const Eigen::Vector3d& w, int& component) {
+    const double scale = std::max(1.0, v.cwiseAbs().maxCoeff());
+    double worst = -1.0;
+    for (int j = 0; j < 3; ++j) {
+      double e = std::abs(v(j) - w(j)) / scale;
+      if (!std::isfinite(e))
+        e = kInf;  // NaN or inf: the worst disagreement
+      if (e > worst)
+        worst = e, component = j;
+    }
+    return worst;
+  };
+  std::vector<std::string> out;
 
+  // Joints of a piecewise R: a gap (R jumps) or a kink (T jumps) is reported; a jump of kN
+  // only (two arcs meeting with a common tangent) is a legitimate joint.
+  const auto joints = R_expr_->joints(p_.check_from, p_.check_to, kPoints);
+  std::vector<double> joint_s;
+  for (const auto& j : joints) {
+    joint_s.push_back(j.s_right);
+    int c = 0;
+    const Eigen::Vector3d fl = j.f_left, fr = j.f_right, dl = j.d_left, dr = j.d_right;
+    if (rel(fl, fr, c) > kTolGap)
+      out.push_back("user path: R has a gap at s = " + fmt(j.s_right) + " m: R jumps from " +
+                    fmt(fl) + " to " + fmt(fr) + " (component " + kComponent[c] + ")");
+    else if (rel(dl, dr, c) > kTolKink)
+      out.push_back("user path: R has a kink at s = " + fmt(j.s_right) +
+                    " m: T = dR/ds jumps from " + fmt(dl) + " to " + fmt(dr) + " (component " +
+                    kComponent[c] + ")");
+  }
+  // Points of the comparison: a grid, less those at a joint (where the user's T or kN may
+  // take the other side's branch: both are right there).
+  std::vector<double> points;
+  for (int j = 0; j < kComparePoints; ++j) {
+    const double s = p_.check_from + (p_.check_to - p_.check_from) * j / (kComparePoints - 1);
+    bool near_joint = false;
+    for (const double js : joint_s)
+      near_joint = near_joint || std::abs(s - js) <= 1e-9 * std::max(1.0, std::abs(js));
+    if (!near_joint)
+      points.push_back(s);
+  }
   struct Worst {
     double err = -1.0, s = 0.0;
     int component = 0;
-    Eigen::Vector3d value = Eigen::Vector3d::Zero(), fd = Eigen::Vector3d::Zero();
-    void add(double s_at, const Eigen::Vector3d& v, const Eigen::Vector3d& d) {
-      const double scale = std::max(1.0, v.cwiseAbs().maxCoeff());
-      for (int j = 0; j < 3; ++j) {
-        double e = std::abs(v(j) - d(j)) / scale;
-        if (!std::isfinite(e))
-          e = std::numeric_limits<double>::infinity();  // NaN or inf: the worst disagreement
-        if (e > err) {
-          err = e, s = s_at, component = j, value = v, fd = d;
-        }
-      }
+    Eigen::Vector3d given = Eigen::Vector3d::Zero(), derived = Eigen::Vector3d::Zero();
+  };
+  const auto compare = [&](const cobot::UserCurve* given, bool second, const char* name,
+                           const char* derived) {
+    if (!given)
+      return;
+    Worst w;
+    for (const double s : points) {
+      const cobot::PathPoint q = at(s);
+      Eigen::Vector3d g, g1, g2;
+      given->eval2(s, g.data(), g1.data(), g2.data());
+      const Eigen::Vector3d& d = second ? q.kN : q.T;
+      int c = 0;
+      const double e = rel(g, d, c);
+      if (e > w.err)
+        w.err = e, w.s = s, w.component = c, w.given = g, w.derived = d;
     }
+    if (w.err > kTolDeriv)
+      out.push_back(std::string("user path: ") + name + " does not match " + derived +
+                    " (derived exactly from R) in " + range + ": worst at s = " + fmt(w.s) +
+                    " m, component " + kComponent[w.component] + ": " + name + " = " +
+                    fmt(w.given) + ", " + derived + " = " + fmt(w.derived) +
+                    ", relative difference " + fmt(w.err) + " > 1e-09; the run uses " + derived);
   };
-  const auto scratch = make_scratch();
-  Evaluator& ev = static_cast<Evaluator&>(*scratch);
-  const auto eval = [&ev](mu::Parser& p, double s) {
-    ev.s = s;
-    return Evaluator::eval(p);
-  };
-  Worst wT, wK;
+  compare(T_expr_.get(), false, "T", "dR/ds");
+  compare(kN_expr_.get(), true, "kN", "d2R/ds2");
+
+  // |T| = 1 (s is the arc length), on the grid and on both sides of every joint.
   double unit_err = -1.0, unit_s = 0.0, unit_norm = 1.0;
-  for (int j = 0; j < kPoints; ++j) {
-    const double s = p_.check_from + (p_.check_to - p_.check_from) * j / (kPoints - 1);
-    const Eigen::Vector3d T = eval(ev.T, s);
-    wT.add(s, T, (eval(ev.R, s + h) - eval(ev.R, s - h)) / (2.0 * h));
-    wK.add(s, eval(ev.kN, s), (eval(ev.T, s + h) - eval(ev.T, s - h)) / (2.0 * h));
-    double e = std::abs(T.norm() - 1.0);
+  const auto unit = [&](double s) {
+    const double n = at(s).T.norm();
+    double e = std::abs(n - 1.0);
     if (!std::isfinite(e))
       e = kInf;
-    if (e > unit_err) {
-      unit_err = e, unit_s = s, unit_norm = T.norm();
-    }
-  }
-
-  static const char* const kComponent[] = {"1 (X)", "2 (Y)", "3 (l_u theta)"};
-  std::vector<std::string> out;
-  const auto report = [&](const Worst& w, const char* name, const char* of) {
-    if (w.err <= kTolDeriv)
-      return;
-    out.push_back(std::string("user path: ") + name + " does not match the central difference of " +
-                  of + " (h = 1e-4 m) in check_range [" + fmt(p_.check_from) + ", " +
-                  fmt(p_.check_to) + "] m: worst at s = " + fmt(w.s) + " m, component " +
-                  kComponent[w.component] + ": " + name + " = " + fmt(w.value) + ", d" + of +
-                  "/ds = " + fmt(w.fd) + ", relative difference " + fmt(w.err) + " > 1e-05");
+    if (e > unit_err)
+      unit_err = e, unit_s = s, unit_norm = n;
   };
-  report(wT, "T", "R");
-  report(wK, "kN", "T");
+  for (int j = 0; j < 21; ++j)
+    unit(p_.check_from + (p_.check_to - p_.check_from) * j / 20);
+  for (const auto& j : joints) {
+    unit(j.s_left);
+    unit(j.s_right);
+  }
   if (unit_err > kTolUnit)
     out.push_back("user path: |T| = " + fmt(unit_norm) + " at s = " + fmt(unit_s) +
                   " m differs from 1 by " + fmt(unit_err) +

@@ -7,11 +7,14 @@
 ///   helix  (5.67)-(5.69) / S-58, k = sqrt(a^2 + c^2), p = s/k:
 ///          R = [a cos p, a sin p, c p],  T = [-(a/k) sin p, (a/k) cos p, c/k],
 ///          kappaN = [-(a/k^2) cos p, -(a/k^2) sin p, 0]
-///   user   R, T, kN each "e1, e2, e3": three muparser expressions in s [m] and the diagram
+///   user   R = "X(s), Y(s), R_3(s)": three muparser expressions in s [m] and the diagram
 ///          parameters (scalars, and elements p[k] of vector parameters, bound as constants when
 ///          the block is built), pi, e and muparser's functions (+ floor, ceil, fmod, pow,
 ///          hypot). Example: R = "a*cos(s/k), a*sin(s/k), c*s/k". The third component is
-///          R_3 = l_u theta in metres.
+///          R_3 = l_u theta in metres. T = dR/ds and kN = d2R/ds2 are derived from R by
+///          forward-mode automatic differentiation (blocks/cobot/user_curve.h), exact to
+///          rounding; a piecewise R ("?:", comparisons, abs, min, max, ...) has the derivatives
+///          of the piece its value takes, one-sided at a joint.
 ///
 /// The input s is the arc length of the reference (SPEC 1.1: |T| = 1).
 ///
@@ -22,26 +25,33 @@
 ///   heading     [rad]  line: direction of travel, pi/2 (+Y)
 ///   theta0      [rad]  line: constant orientation, 0
 ///   a           [m]    helix: radius, 0.464;   c [m] helix: orientation pitch, 1 (a, c not both 0)
-///   R, T, kN    user: expressions as above (required for user; text ignored otherwise)
+///   R           user: the expressions above (required for user; text ignored otherwise)
+///   T, kN       user, optional: hand-written dR/ds and d2R/ds2, only compared with the derived
+///               ones by `blocksim check` (the run uses the derived ones)
 ///   l_u         [m/rad] 1: converts theta0 to R_3 (line; helix and user give R_3 directly)
-///   check_range [m] "[0 1]": s interval of the user-path consistency check
+///   check_range [m] "[0 1]": s interval of the user-path check
 ///
-/// check_warnings() (printed by `blocksim check`) tests a user path at 21 points of
-/// check_range: T against the central difference of R, kN against that of T, with h = 1e-4 m.
-/// Tolerance 1e-5 relative to max(1, |value|_inf): the difference error is h^2 |f'''|/6 +
-/// eps |f|/h ~ 1.7e-9 |f'''| + 2e-12 |f|, below 1e-6 for curvature radii above ~0.05 m (the
-/// cobot paths have >= 0.46 m), while a wrong expression (sign, factor, frequency) is off by
-/// O(1e-2..1). It also warns when ||T| - 1| > 1e-6 (s is then not the arc length, SPEC 1.1;
-/// 1e-6 catches a constant such as k rounded to 5 digits). No warnings for line and helix.
+/// check_warnings() (printed by `blocksim check`) for a user path, over check_range:
+///   - joints: where the piece of a piecewise R changes between two of 1001 grid points
+///     (located by bisection to adjacent doubles), R must not jump (a gap: relative 1e-9 of
+///     max(1, |R|_inf)) nor T (a kink: 1e-8); a jump of kN alone is a legitimate joint (two
+///     arcs with a common tangent) and gives no warning;
+///   - a given T (kN) is compared with the derived one at 201 points (less those at a
+///     joint, where either side is right): relative difference 1e-9 of max(1, |given|_inf)
+///     (both are exact to rounding, ~1e-15; a constant rounded to 6 digits is off by 1e-6);
+///   - ||T| - 1| > 1e-6 at 21 points and at both sides of every joint: s is then not the
+///     arc length (SPEC 1.1; 1e-6 catches a constant such as k rounded to 5 digits).
+/// No warnings for line and helix.
 ///
-/// Stateless; R, T, kN feed through from s. The user expressions are compiled once;
-/// evaluation does not allocate.
+/// Stateless; R, T, kN feed through from s. The user expression is compiled once to a tape;
+/// evaluation does not allocate and needs no scratch.
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "blocks/cobot/resize_kinematics.h"
+#include "blocks/cobot/user_curve.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/block.h"
 #include "engine/loading/expression.h"
@@ -70,18 +80,12 @@ class WorkspaceReference final : public engine::Block {
 
   std::vector<std::string> check_warnings() const override;
 
-  /// The parsers of a user path, bound to their own s (null for line and helix).
-  std::unique_ptr<engine::BlockScratch> make_scratch() const override;
-
-  /// R, T, kappaN at arc length s [m] (what the outputs give). `scratch`: from make_scratch(),
-  /// owned by the caller's workspace (may be null unless the path is "user").
-  cobot::PathPoint at(double s, engine::BlockScratch* scratch) const;
-  /// The same with a scratch made for this call (slow for a user path: outside runs only).
+  /// R, T, kappaN at arc length s [m] (what the outputs give). Allocates nothing.
   cobot::PathPoint at(double s) const;
+  /// The same (the scratch is not used: a user path needs none).
+  cobot::PathPoint at(double s, engine::BlockScratch* scratch) const;
 
  private:
-  class UserExpr;
-  struct Evaluator;
   void calc_R(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_T(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_kN(const engine::Eval& ev, engine::VectorRef y) const;
@@ -89,7 +93,8 @@ class WorkspaceReference final : public engine::Block {
   Params p_;
   double cos_h_ = 0.0, sin_h_ = 1.0;  // line heading
   // Built in the constructor and only read after it (instantiate() is const).
-  std::unique_ptr<const UserExpr> R_expr_, T_expr_, kN_expr_;
+  std::unique_ptr<const cobot::UserCurve> R_expr_;          // user: R(s), differentiated
+  std::unique_ptr<const cobot::UserCurve> T_expr_, kN_expr_;  // user, optional: for the check
   engine::InputPort s_;
 };
 

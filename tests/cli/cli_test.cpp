@@ -152,13 +152,13 @@ TEST_CASE("graph prints Graphviz DOT of the flattened diagram") {
   CHECK(r.out.find("out -> in1 [1]") != std::string::npos);
 }
 
-TEST_CASE("check warns when a user path's kN disagrees with finite differences of its T") {
+TEST_CASE("check warns when a user path's kN disagrees with the second derivative of R") {
   const Result r =
       blocksim("check " + tests::source_path("tests/data/cli/user_path_wrong_kN.xml"));
   CHECK(r.status == 0);  // a warning, not an error
   CHECK(r.out.find("warning: ") != std::string::npos);
-  CHECK(r.out.find("block 'ref' (WorkspaceReference): user path: kN does not match the central "
-                   "difference of T") != std::string::npos);
+  CHECK(r.out.find("block 'ref' (WorkspaceReference): user path: kN does not match d2R/ds2") !=
+        std::string::npos);
   CHECK(r.out.find("component 2 (Y)") != std::string::npos);
   CHECK(r.out.find("T does not match") == std::string::npos);  // T itself is right
 }
