@@ -10,6 +10,8 @@
 #include "engine/loading/attributes.h"
 #include "engine/loading/muparser_support.h"
 #include "engine/model/eval.h"
+#include "engine/model/expr_taylor.h"
+#include "engine/infra/errors.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -23,14 +25,28 @@ const engine::BlockRegistration kFcnRegistration{
                  "expression(s) over u1..uN, u1[k] (1-based elements), u/u[k] when N = 1, "
                  "t, diagram parameters; 'a, b' gives a 2-vector",
                  "sin(u1) + 2*u1"},
-                {"inputs", "int", "1", "-", "number of inputs", "", ">= 1"}},
-     .equation = "y = f(u1, ..., uN, t)",
+                {"inputs", "int", "1", "-", "number of inputs", "", ">= 1"},
+                {"derivative", "int", "0", "-",
+                 "D > 0: out = [f; df/dx; ...; d^D f/dx^D], x = wrt (exact, by automatic "
+                 "differentiation)",
+                 "", "[0, 3]"},
+                {"wrt", "string", "u1", "-",
+                 "variable of the derivatives: u (N = 1), uI (a scalar input) or t", "",
+                 "u | uI | t"}},
+     .equation = "y = f(u1, ..., uN, t); derivative D > 0: y = [f; f'; ...; f^(D)], "
+                 "f^(k) = d^k f / d wrt^k",
      .reference = "",
      .notes = "Stateless; out feeds through from every input. Compiled once; diagram "
-              "parameters are bound as constants when the block is built."},
+              "parameters are bound as constants when the block is built. With derivative D "
+              "> 0 the output has m (D + 1) elements (m expressions), stacked by derivative; "
+              "at a joint of a piecewise expression (?:, comparisons, abs, min, max) the "
+              "derivatives are the branch's its value takes (one-sided)."},
     [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
       const int n = p.get<int>("inputs");
-      return std::make_unique<Fcn>(id, n, p.require<std::string>("expr"), &p.scope());
+      const std::string expr = p.require<std::string>("expr");
+      const int derivative = p.get<int>("derivative");
+      return std::make_unique<Fcn>(id, n, expr, &p.scope(), derivative,
+                                   p.get<std::string>("wrt"));
     }};
 
 struct Fcn::Scratch final : engine::BlockScratch {
@@ -38,9 +54,35 @@ struct Fcn::Scratch final : engine::BlockScratch {
   mu::Parser parser;
 };
 
-Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params)
-    : Block(std::move(id), "Fcn"), expr_(expr) {
+Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::ExpressionScope* params,
+         int derivative, const std::string& wrt)
+    : Block(std::move(id), "Fcn"), expr_(expr), derivative_(derivative) {
   const int n = checks::count("inputs", inputs);
+  if (derivative < 0 || derivative > 3)
+    throw engine::ParameterError("derivative", "attribute 'derivative': expected 0..3, got " +
+                                                   std::to_string(derivative));
+  if (derivative > 0) {
+    // wrt: "t", "u" (N = 1) or "uI", I in 1..N
+    const std::string_view w(wrt);
+    int input = -2;
+    if (w == "t")
+      input = -1;
+    else if (w == "u" && n == 1)
+      input = 0;
+    else if (w.size() > 1 && w[0] == 'u' && w.size() <= 7 &&
+             std::all_of(w.begin() + 1, w.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+             w[1] != '0') {
+      const int i = std::stoi(std::string(w.substr(1)));
+      if (i >= 1 && i <= n)
+        input = i - 1;
+    }
+    if (input == -2)
+      throw engine::ParameterError(
+          "wrt", "attribute 'wrt': expected " +
+                     std::string(n == 1 ? "u, u1" : "u1..u" + std::to_string(n)) +
+                     " or t (the variable of the derivatives), got '" + wrt + "'");
+    wrt_input_ = input;
+  }
   for (int i = 0; i < n; ++i)
     in_.push_back(declare_input(numbered_port("in", i, n), engine::Shape::inherited(), "",
                                 "u_i ('in' when N = 1)"));
@@ -121,7 +163,22 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
     p.SetExpr(text);
     int m = 0;
     p.Eval(m);  // checks the expression and counts its results
-    tape_ = engine::mup::tape_of(p, probe.data(), num_vars_, m);
+    results_ = m;
+    tape_ = engine::mup::tape_of(p, probe.data(), num_vars_, m, derivative_ > 0);
+    if (derivative_ > 0) {
+      if (!tape_)
+        throw engine::ParameterError(
+            "expr", "in '" + expr +
+                        "': the expression cannot be differentiated (an assignment, or more "
+                        "than " +
+                        std::to_string(engine::ExprTape::kMaxStack - 1) +
+                        " values pending at once); derivative needs an expression tape");
+      if (const auto fn = engine::mup::function_without_rule(p, *tape_))
+        throw engine::ParameterError("expr", "in '" + expr + "': function '" + *fn +
+                                                 "' has no derivative rule (derivative = " +
+                                                 std::to_string(derivative_) + ")");
+      wrt_var_ = wrt_input_ < 0 ? total : vars_of_[wrt_input_].offset;
+    }
     if (tape_) {
       tape_vars_.assign(2 * static_cast<std::size_t>(num_vars_), 0);
       tape_vars_[2 * total] = -1;  // t
@@ -131,8 +188,13 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
           tape_vars_[2 * (vars_of_[i].offset + k) + 1] = k;
         }
     }
-    out_ = declare_output("out", engine::Shape::vector(m), &Fcn::calc_y, engine::Feedthrough::all(),
-                          "", "y", "m (comma-separated expressions)");
+    if (derivative_ == 0)
+      out_ = declare_output("out", engine::Shape::vector(m), &Fcn::calc_y,
+                            engine::Feedthrough::all(), "", "y", "m (comma-separated expressions)");
+    else
+      out_ = declare_output("out", engine::Shape::vector(m * (derivative_ + 1)), &Fcn::calc_y,
+                            engine::Feedthrough::all(), "", "y = [f; f'; ...; f^(D)]",
+                            "m (D + 1)");
   } catch (const mu::Parser::exception_type& e) {
     // Show rewritten names as written: "u1__2" -> "u1[2]".
     const std::string msg = engine::mup::restore_indexing(e.GetMsg());
@@ -146,7 +208,7 @@ Fcn::~Fcn() = default;
 
 engine::Kernel Fcn::kernel(engine::OutputPort) const {
   engine::Kernel k;
-  if (tape_) {
+  if (tape_ && derivative_ == 0) {
     k.op = engine::KernelOp::kExpr;
     k.expr = &*tape_;
     k.idx = tape_vars_.data();
@@ -155,7 +217,7 @@ engine::Kernel Fcn::kernel(engine::OutputPort) const {
 }
 
 std::unique_ptr<engine::BlockScratch> Fcn::make_scratch() const {
-  if (tape_)
+  if (tape_ || derivative_ > 0)
     return nullptr;
   auto s = std::make_unique<Scratch>();
   s->vars.assign(num_vars_, 0.0);
@@ -176,6 +238,10 @@ void Fcn::infer_sizes(engine::SizeContext& ctx) const {
       ctx.fail("input '" + inputs()[i].name + "' has " + std::to_string(s.size()) +
                " elements but '" + expr_ + "' uses " + name + " as a scalar; write its elements " +
                name + "[1].." + name + "[" + std::to_string(s.size()) + "]");
+    if (derivative_ > 0 && wrt_input_ == static_cast<int>(i) && s.size() != 1)
+      ctx.fail("input '" + inputs()[i].name + "' has " + std::to_string(s.size()) +
+               " elements; the derivatives (derivative = " + std::to_string(derivative_) +
+               ") are with respect to it, which must be a scalar");
     if (vars_of_[i].count > 1 && s.size() < vars_of_[i].count)
       ctx.fail("'" + expr_ + "' uses " + name + "[" + std::to_string(vars_of_[i].count) +
                "] but input '" + inputs()[i].name + "' has " + std::to_string(s.size()) +
@@ -183,7 +249,31 @@ void Fcn::infer_sizes(engine::SizeContext& ctx) const {
   }
 }
 
+template <int N>
+void Fcn::calc_derivatives(const engine::Eval& ev, engine::VectorRef y) const {
+  using T = engine::Taylor<N>;
+  T r[engine::ExprTape::kMaxStack];
+  const auto var = [&](int v) {
+    const int input = tape_vars_[2 * v];
+    const double x = input < 0 ? ev.t() : ev.input(in_[input])[tape_vars_[2 * v + 1]];
+    return v == wrt_var_ ? T::variable(x) : T::constant(x);
+  };
+  engine::evaluate_taylor<N>(*tape_, var, r, results_);
+  for (int k = 0; k < N; ++k)
+    for (int j = 0; j < results_; ++j) y[k * results_ + j] = r[j].derivative(k);
+}
+
 void Fcn::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
+  switch (derivative_) {
+    case 1:
+      return calc_derivatives<2>(ev, y);
+    case 2:
+      return calc_derivatives<3>(ev, y);
+    case 3:
+      return calc_derivatives<4>(ev, y);
+    default:
+      break;
+  }
   if (tape_) {
     engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = f(u, t), muparser's bytecode
     return;

@@ -14,6 +14,13 @@
 /// assignments and string functions), which the execution plan runs inline on the signals, equal
 /// to muparser to the last bit, with no parser per workspace. Evaluation does not allocate.
 /// Stateless; out feeds through from every input.
+///
+/// Derivatives (`derivative` = D in 1..3, with respect to `wrt`: a scalar input u, uI, or t):
+/// out = [f; df/dx; ...; d^D f/dx^D] stacked (m (D + 1) elements for m expressions), computed
+/// from the same tape by forward-mode automatic differentiation (engine/model/expr_taylor.h),
+/// exact to rounding; f equals the output with D = 0 bit for bit. At a joint of a piecewise
+/// expression ("?:", comparisons, abs, min, max, ...) the derivatives are those of the branch
+/// the value takes (one-sided).
 
 #include <memory>
 #include <optional>
@@ -33,8 +40,11 @@ namespace blocks {
 class Fcn final : public engine::Block {
  public:
   /// params: values bound as constants (block names u*, t take precedence).
+  /// `derivative`: 0 (the expression only) .. 3; `wrt`: the variable of the derivatives ("u",
+  /// "uI" or "t"; ignored when derivative = 0).
   Fcn(std::string id, int inputs, const std::string& expr,
-      const engine::ExpressionScope* params = nullptr);
+      const engine::ExpressionScope* params = nullptr, int derivative = 0,
+      const std::string& wrt = "u1");
   ~Fcn() override;
 
   void infer_sizes(engine::SizeContext& ctx) const override;
@@ -56,6 +66,8 @@ class Fcn final : public engine::Block {
     bool plain = false;  // used as a whole ("u1"), so must be a scalar
   };
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+  template <int N>
+  void calc_derivatives(const engine::Eval& ev, engine::VectorRef y) const;
 
   std::string expr_;
   struct Scratch;
@@ -65,6 +77,10 @@ class Fcn final : public engine::Block {
   std::unique_ptr<const mu::Parser> prototype_;  // checked at construction; only copied after
   std::optional<engine::ExprTape> tape_;   // the prototype's bytecode, when it is a tape
   std::vector<int> tape_vars_;             // per tape variable: input, element (input -1: t)
+  int derivative_ = 0;   // derivatives output (0: the expression only)
+  int wrt_var_ = -1;     // tape variable of the derivatives (derivative > 0)
+  int wrt_input_ = -1;   // its input (-1: t)
+  int results_ = 1;      // comma-separated expressions
   std::vector<engine::InputPort> in_;
   engine::OutputPort out_;
 };
