@@ -15,13 +15,22 @@
 /// FreeResize parameters: l0 [m] 0.2, alpha [rad] (required), s0 [m] 0, w [m] 1 (> 0), dl [m]
 /// 0 (0 = constant size l0), profile bump | smoothstep. Both are C^2 (l, l', l'' continuous).
 /// ConstantSize parameters: l [m] 0.2, alpha [rad] (required).
+///
+/// UserResize: E = "l_i(s), alpha_i(s)", two muparser expressions in s [m] and the diagram
+/// parameters (as WorkspaceReference's user path); E_i' and E_i'' are derived by forward-mode
+/// automatic differentiation (blocks/cobot/user_curve.h), exact to rounding. `blocksim check`
+/// locates a gap (E jumps) or a kink (E' jumps) of a piecewise E over check_range [m]
+/// (default [0 1]); a jump of E'' alone is accepted.
 /// Stateless. FreeResize's outputs feed through from s. ConstantSize's outputs do not depend on
 /// s: its input only keeps the generator interface (so the two are interchangeable in a
 /// diagram), and no feedthrough is declared.
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "blocks/cobot/references.h"
+#include "blocks/cobot/user_curve.h"
 #include "engine/model/block.h"
 
 namespace blocks {
@@ -47,6 +56,27 @@ class FreeResize final : public engine::Block {
   cobot::ResizePoint at(const engine::Eval& ev) const;
 
   Params p_;
+  engine::InputPort s_;
+};
+
+class UserResize final : public engine::Block {
+ public:
+  /// `E`: the two expressions; `params`: diagram parameters bound as constants (may be null);
+  /// check_range [from, to] in m. Throws engine::ParameterError naming the attribute at fault.
+  UserResize(std::string id, const std::string& E, double check_from, double check_to,
+             const engine::ExpressionScope* params = nullptr);
+
+  std::vector<std::string> check_warnings() const override;
+  /// E_i, E_i', E_i'' at s [m].
+  cobot::ResizePoint at(double s) const;
+
+ private:
+  void calc_E(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_dE(const engine::Eval& ev, engine::VectorRef y) const;
+  void calc_ddE(const engine::Eval& ev, engine::VectorRef y) const;
+
+  std::unique_ptr<const cobot::UserCurve> E_;
+  double check_from_ = 0.0, check_to_ = 1.0;
   engine::InputPort s_;
 };
 
