@@ -264,16 +264,17 @@ TEST_CASE("WorkspaceReference check warnings: wrong T, wrong kN, |T| != 1 (SPEC 
   const std::string T = "-(a/k)*sin(s/k), (a/k)*cos(s/k), c/k";
   const std::string kN = "-(a/k^2)*cos(s/k), -(a/k^2)*sin(s/k), 0";
 
-  // T without its third component: disagrees with dR/ds there, and |T| = a/k != 1.
+  // T without its third component: disagrees with dR/ds there (the run uses dR/ds, whose
+  // norm is 1: no |T| warning).
   auto wrong_T = tests::make_block(
       "WorkspaceReference",
       {{"path", "user"}, {"R", R}, {"T", "-(a/k)*sin(s/k), (a/k)*cos(s/k), 0"}, {"kN", kN}}, scope);
   const Strings w = wrong_T->check_warnings();
-  REQUIRE(w.size() == 2);
-  CHECK(w[0].find("user path: T does not match the central difference of R") != std::string::npos);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("user path: T does not match dR/ds (derived exactly from R)") !=
+        std::string::npos);
   CHECK(w[0].find("component 3 (l_u theta)") != std::string::npos);
   CHECK(w[0].find("relative difference 0.907108") != std::string::npos);  // c/k, SPEC 2.11
-  CHECK(w[1].find("|T| = 0.420898 at s = 0 m differs from 1") != std::string::npos);  // a/k
 
   // kN with the wrong sign (pointing away from the axis).
   auto wrong_kN =
@@ -282,7 +283,7 @@ TEST_CASE("WorkspaceReference check warnings: wrong T, wrong kN, |T| != 1 (SPEC 
            scope);
   const Strings k = wrong_kN->check_warnings();
   REQUIRE(k.size() == 1);
-  CHECK(k[0].find("kN does not match the central difference of T") != std::string::npos);
+  CHECK(k[0].find("kN does not match d2R/ds2") != std::string::npos);
   CHECK(k[0].find("worst at s = 0 m") != std::string::npos);  // |kN_1| largest at p = 0
 
   // Consistent, but not arc-length parameterised: only the |T| warning.
@@ -816,7 +817,7 @@ TEST_CASE("Guard: R = 0, T = (0, 0, 1), l = 0 puts the wheel at the centre of ro
 
 // ---- Registry ------------------------------------------------------------------------------
 
-TEST_CASE("cobot category: exactly these 23 documented types, each citing equations") {
+TEST_CASE("cobot category: exactly these 24 documented types, each citing equations") {
   engine::Registry registry;
   blocks::register_all(registry);
   // Resize kinematics (chapters 4, 5), feedback (chapter 6), hardware (chapter 7).
@@ -826,7 +827,7 @@ TEST_CASE("cobot category: exactly these 23 documented types, each citing equati
       "WheelCurvature",     "WheelSpeed",         "SteeringRate",      "RefWheelPosition",
       "WheelKinematics",    "ArcLengthEstimator", "WorkspaceFeedback", "ResizeFeedback",
       "MeasuredMotion",     "MeasuredResize",     "CobotPlant",        "SteeringMotor",
-      "Encoder",            "EncoderToAngle",     "ArmKinematics"};
+      "Encoder",            "EncoderToAngle",     "ArmKinematics",     "UserResize"};
   Strings in_category;
   for (const std::string& type : registry.types())
     if (registry.find(type)->doc.category == "cobot") in_category.push_back(type);
