@@ -31,25 +31,23 @@ COLORS = {1: "#1f77b4", 2: "#d62728", 3: "#2ca02c"}
 
 
 def figure_eight(r):
-    """R(s), T = dR/ds, kN = d2R/ds2 of two circles of radius r joined at the origin (s is the
-    arc length: |T| = 1), as the three comma-separated expressions WorkspaceReference reads."""
+    """R(s) of two circles of radius r joined at the origin (s is the arc length: |T| = 1), as
+    the three comma-separated expressions WorkspaceReference reads; T = dR/ds and
+    kN = d2R/ds2 are derived from it by automatic differentiation."""
     P = repr(2 * math.pi * r)  # one loop
     r = repr(r)
     sgn = f"(s<{P}?1:-1)"
-    R = f"{r}*sin(s/{r}), {sgn}*{r}*(1-cos(s/{r})), 0"
-    T = f"cos(s/{r}), {sgn}*sin(s/{r}), 0"
-    kN = f"-sin(s/{r})/{r}, {sgn}*cos(s/{r})/{r}, 0"
-    return R, T, kN
+    return f"{r}*sin(s/{r}), {sgn}*{r}*(1-cos(s/{r})), 0"
 
 
 def build(r=0.6, U=0.5, l0=0.2):
     loop = 2 * math.pi * r
-    R, T, kN = figure_eight(r)
+    R = figure_eight(r)
     b = blocksim.Builder("figure_eight_free_resize", title="Figure eight with free resize",
                          t_end=2 * loop / U, solver="rk4", step=0.001, output_step=0.01)
     b.add("arc", "ArcLengthSource", U=U)
     b.subsystem("ws", file=COBOT / "fig_5_2_workspace_reference.xml", path="user",
-                R_user=R, T_user=T, kN_user=kN, check_range=[0, 2 * loop])
+                R_user=R, check_range=[0, 2 * loop])
     b.subsystem("rs", file=COBOT / "fig_5_3_resize_reference.xml", l0=l0,
                 s0_1=0.25 * loop, w_1=0.5 * loop, dl_1=0.08,
                 s0_2=1.25 * loop, w_2=0.5 * loop, dl_2=0.06)
