@@ -87,6 +87,8 @@ WorkspaceReference::WorkspaceReference(std::string id, const Params& p,
     }
   }
   s_ = declare_input("s", engine::Shape::scalar(), "m", "arc length");
+  if (p.path == Path::kUser)  // R, T, kN from one Taylor evaluation, read by the three outputs
+    point_ = declare_cache("point", &WorkspaceReference::calc_point, {s_});
   declare_output("R", engine::Shape::vector(3), &WorkspaceReference::calc_R, {s_}, "m",
                  "R = [X, Y, l_u theta]");
   declare_output("T", engine::Shape::vector(3), &WorkspaceReference::calc_T, {s_}, "-",
@@ -120,16 +122,20 @@ cobot::PathPoint WorkspaceReference::at(double s, engine::BlockScratch*) const {
   return at(s);
 }
 
+void WorkspaceReference::calc_point(const engine::Eval& ev, cobot::PathPoint& q) const {
+  q = at(ev.input(s_)[0]);
+}
+
 void WorkspaceReference::calc_R(const engine::Eval& ev, engine::VectorRef y) const {
-  y = at(ev.input(s_)[0]).R;
+  y = p_.path == Path::kUser ? ev.cache(point_).R : at(ev.input(s_)[0]).R;
 }
 
 void WorkspaceReference::calc_T(const engine::Eval& ev, engine::VectorRef y) const {
-  y = at(ev.input(s_)[0]).T;
+  y = p_.path == Path::kUser ? ev.cache(point_).T : at(ev.input(s_)[0]).T;
 }
 
 void WorkspaceReference::calc_kN(const engine::Eval& ev, engine::VectorRef y) const {
-  y = at(ev.input(s_)[0]).kN;
+  y = p_.path == Path::kUser ? ev.cache(point_).kN : at(ev.input(s_)[0]).kN;
 }
 
 WorkspaceReference::Params read_path_params(engine::Attributes& p) {

@@ -86,6 +86,7 @@ class WorkspaceReference final : public engine::Block {
   cobot::PathPoint at(double s, engine::BlockScratch* scratch) const;
 
  private:
+  void calc_point(const engine::Eval& ev, cobot::PathPoint& q) const;
   void calc_R(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_T(const engine::Eval& ev, engine::VectorRef y) const;
   void calc_kN(const engine::Eval& ev, engine::VectorRef y) const;
@@ -96,6 +97,7 @@ class WorkspaceReference final : public engine::Block {
   std::unique_ptr<const cobot::UserCurve> R_expr_;          // user: R(s), differentiated
   std::unique_ptr<const cobot::UserCurve> T_expr_, kN_expr_;  // user, optional: for the check
   engine::InputPort s_;
+  engine::CacheSlot<cobot::PathPoint> point_;  // user path only
 };
 
 /// Reads the reference-path attributes (path, x0, y0, heading, theta0, a, c, R, T, kN, l_u,

@@ -40,7 +40,7 @@ const engine::BlockRegistration kFcnRegistration{
               "parameters are bound as constants when the block is built. With derivative D "
               "> 0 the output has m (D + 1) elements (m expressions), stacked by derivative; "
               "at a joint of a piecewise expression (?:, comparisons, abs, min, max) the "
-              "derivatives are the branch's its value takes (one-sided)."},
+              "derivatives are those of the branch the value takes (one-sided)."},
     [](const std::string& id, engine::Attributes& p) -> std::unique_ptr<engine::Block> {
       const int n = p.get<int>("inputs");
       const std::string expr = p.require<std::string>("expr");

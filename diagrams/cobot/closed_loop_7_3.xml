@@ -12,10 +12,6 @@
   <param name="a" value="0.464"/>
   <param name="c" value="1"/>
   <param name="x0" value="0.464"/>
-  <param name="R_user" type="string" value="0.464, s, 0"/>  <!-- path=user: R(s) = [X, Y, l_u theta] -->
-  <param name="T_user" type="string" value="derived"/>       <!-- path=user, optional ("derived": from R_user) -->
-  <param name="kN_user" type="string" value="derived"/>      <!-- path=user, optional ("derived": from R_user) -->
-  <param name="check_range" value="[0 1]"/>           <!-- path=user: s range checked [m] -->
   <param name="l_u" value="1"/>
   <param name="q0" value="[0.4536 0.0113 0.0339 0.226]"/>   <!-- [X0 Y0 theta0 l0] -->
   <param name="l_ref" value="0.2"/>
@@ -40,8 +36,7 @@
   <block id="R_dot_s" type="ZeroOrderHold" period="period"/>
   <block id="l_s" type="ZeroOrderHold" period="period"/>
   <block id="l_dot_s" type="ZeroOrderHold" period="period"/>
-  <subsystem id="ctrl" file="fig_6_5_feedback.xml" path="${path}" a="a" c="c" x0="x0"
-             R_user="${R_user}" T_user="${T_user}" kN_user="${kN_user}" check_range="check_range"
+  <subsystem id="ctrl" file="fig_6_5_feedback.xml" path="${path}" a="a" c="c" x0="x0" R_user="${R_user}" T_user="${T_user}" kN_user="${kN_user}" check_range="check_range"
              l_u="l_u" l_ref="l_ref" alpha1="alpha1" alpha2="alpha2" alpha3="alpha3" G1="G1"
              G2="G2" G3="G3" G4="G4" L="L" tangent_sign="${tangent_sign}" period="period"
              init_iterations="init_iterations"/>
@@ -124,4 +119,11 @@
   <outport name="R_ref" from="ctrl.R_ref"/>
   <outport name="U" from="ctrl.U"/>
   <outport name="l_ref" from="l_ref_c.out"/>
+
+  <!-- path=user: R(s) = [X, Y, l_u theta] as three expressions in s; T and kN are derived from
+       it ("derived"), or compared with it by `blocksim check` when written -->
+  <param name="R_user" type="string" value="0.464, s, 0"/>
+  <param name="T_user" type="string" value="derived"/>
+  <param name="kN_user" type="string" value="derived"/>
+  <param name="check_range" value="[0 1]"/>           <!-- path=user: s range checked [m] -->
 </diagram>

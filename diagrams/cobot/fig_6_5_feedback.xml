@@ -13,10 +13,6 @@
   <param name="a" value="0.464"/>
   <param name="c" value="1"/>
   <param name="x0" value="0.464"/>
-  <param name="R_user" type="string" value="0.464, s, 0"/>  <!-- path=user: R(s) = [X, Y, l_u theta] -->
-  <param name="T_user" type="string" value="derived"/>       <!-- path=user, optional ("derived": from R_user) -->
-  <param name="kN_user" type="string" value="derived"/>      <!-- path=user, optional ("derived": from R_user) -->
-  <param name="check_range" value="[0 1]"/>           <!-- path=user: s range checked [m] -->
   <param name="l_u" value="1"/>
   <param name="l_ref" value="0.2"/>                   <!-- size reference [m] -->
   <param name="alpha1" value="-pi/6"/>
@@ -36,8 +32,7 @@
   <inport name="l_dot"/>   <!-- measured size rate -->
 
   <block id="est" type="ArcLengthEstimator" period="period" init_iterations="init_iterations"
-         path="${path}" a="a" c="c" x0="x0" l_u="l_u"
-         R="${R_user}" T="${T_user}" kN="${kN_user}" check_range="check_range"/>
+         path="${path}" a="a" c="c" x0="x0" l_u="l_u" R="${R_user}" T="${T_user}" kN="${kN_user}" check_range="check_range"/>
   <block id="motion" type="MeasuredMotion"/>
   <block id="wfb" type="WorkspaceFeedback" G1="G1" G2="G2" L="L" tangent_sign="${tangent_sign}"/>
   <block id="kN_cmd" type="Sum" signs="++"/>
@@ -198,4 +193,11 @@
   <outport name="T_c" from="motion.T_c"/>
   <outport name="dkN" from="wfb.dkN"/>
   <outport name="theta_dot" from="theta_dot.out"/>
+
+  <!-- path=user: R(s) = [X, Y, l_u theta] as three expressions in s; T and kN are derived from
+       it ("derived"), or compared with it by `blocksim check` when written -->
+  <param name="R_user" type="string" value="0.464, s, 0"/>
+  <param name="T_user" type="string" value="derived"/>
+  <param name="kN_user" type="string" value="derived"/>
+  <param name="check_range" value="[0 1]"/>           <!-- path=user: s range checked [m] -->
 </diagram>
