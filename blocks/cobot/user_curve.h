@@ -58,8 +58,13 @@ class UserCurve {
     Eigen::VectorXd d_left, d_right;     ///< the first derivatives there
   };
   /// The joints in [from, to]: every interval of a grid of `points` points whose ends have
-  /// different signatures, narrowed by bisection to two adjacent doubles. Two joints within
-  /// one grid interval are found as one.
+  /// different signatures, narrowed by bisection to two adjacent doubles; and every interval
+  /// without a decision whose first derivative (or value) changes by more than
+  /// 4 (h max|f''| + h^2 max|f'''|) (resp. 4 (h max|f'| + h^2 max|f''|)) at its ends allow,
+  /// narrowed by bisection to the half that keeps that excess: a kink without a decision
+  /// (sqrt(s^2) at 0, hypot(s - 1, 0) at 1) keeps it at every scale, a smooth but undersampled
+  /// piece loses it and is not reported. Two joints within one grid interval are found as one.
+  /// Telling a gap, a kink or a jump of a higher derivative only apart is the caller's.
   std::vector<Joint> joints(double from, double to, int points) const;
 
  private:

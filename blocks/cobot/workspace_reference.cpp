@@ -315,8 +315,13 @@ std::vector<std::string> WorkspaceReference::check_warnings() const {
     if (e > unit_err)
       unit_err = e, unit_s = s, unit_norm = n;
   };
-  for (int j = 0; j < 21; ++j)
-    unit(p_.check_from + (p_.check_to - p_.check_from) * j / 20);
+  for (int j = 0; j < 21; ++j) {
+    const double s = p_.check_from + (p_.check_to - p_.check_from) * j / 20;
+    bool at_joint = false;  // a joint is checked on its two sides (below)
+    for (const auto& jt : joints) at_joint = at_joint || (s >= jt.s_left && s <= jt.s_right);
+    if (!at_joint)
+      unit(s);
+  }
   for (const auto& j : joints) {
     unit(j.s_left);
     unit(j.s_right);

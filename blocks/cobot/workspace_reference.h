@@ -32,10 +32,11 @@
 ///   check_range [m] "[0 1]": s interval of the user-path check
 ///
 /// check_warnings() (printed by `blocksim check`) for a user path, over check_range:
-///   - joints: where the piece of a piecewise R changes between two of 1001 grid points
-///     (located by bisection to adjacent doubles), R must not jump (a gap: relative 1e-9 of
-///     max(1, |R|_inf)) nor T (a kink: 1e-8); a jump of kN alone is a legitimate joint (two
-///     arcs with a common tangent) and gives no warning;
+///   - joints: where the piece of a piecewise R changes between two of 1001 grid points, or
+///     where T changes more than its derivatives allow a smooth piece (a kink without a
+///     decision, as sqrt(x^2)) (located by bisection to adjacent doubles, UserCurve::joints),
+///     R must not jump (a gap: relative 1e-9 of max(1, |R|_inf)) nor T (a kink: 1e-8); a jump
+///     of kN alone is a legitimate joint (two arcs with a common tangent): no warning;
 ///   - a given T (kN) is compared with the derived one at 201 points (less those at a
 ///     joint, where either side is right): relative difference 1e-9 of max(1, |given|_inf)
 ///     (both are exact to rounding, ~1e-15; a constant rounded to 6 digits is off by 1e-6);

@@ -156,6 +156,24 @@ TEST_CASE("User path check: a kink and a gap are located") {
                                                     {"R", "s, abs(s - 0.25), 0"},
                                                     {"check_range", "[0 1]"}});
   CHECK(has(v->check_warnings(), "R has a kink at s = 0.25 m"));
+
+  // kinks without any decision (no ?:, comparison, abs, min, max): found by the derivatives
+  auto q = tests::make_block("WorkspaceReference", {{"path", "user"},
+                                                    {"R", "s, sqrt((s - 0.25)^2), 0"},
+                                                    {"check_range", "[0 1]"}});
+  const Strings qw = q->check_warnings();
+  CHECK_MESSAGE(has(qw, "R has a kink at s = 0.25 m: T = dR/ds jumps from [1, -1, 0] to [1, 1, 0]"),
+                join(qw));
+  auto hy = tests::make_block("WorkspaceReference", {{"path", "user"},
+                                                     {"R", "s, hypot(s - 0.6, 0), 0"},
+                                                     {"check_range", "[0 1]"}});
+  CHECK(has(hy->check_warnings(), "R has a kink at s = 0.6 m"));
+  // a smooth path of high curvature (radius 1/300 m, 50 turns over the range) is no kink
+  auto fast = tests::make_block("WorkspaceReference", {{"path", "user"},
+                                                       {"R", "cos(300*s)/300, sin(300*s)/300, 0"},
+                                                       {"check_range", "[0 1]"}});
+  const Strings fw = fast->check_warnings();
+  CHECK_MESSAGE(fw.empty(), join(fw));
 }
 
 TEST_CASE("User path check: a wrong hand-written kN is reported, also in the estimator") {
