@@ -52,6 +52,11 @@ if(BLOCKSIM_PYTHON)
   endif()
 endif()
 include(cmake/install.cmake)
+# blocksim_add_block_library (a block plugin, docs/adding-a-block.md) in this build too: against
+# the shared library target itself (tests/package/plugins/, or a project that adds blocksim as
+# a subdirectory).
+set(BLOCKSIM_PLUGIN_LINK_TARGET blocksim_shared)
+include(cmake/blocksimPlugin.cmake)
 if(BLOCKSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

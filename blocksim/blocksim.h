@@ -52,6 +52,10 @@ struct Options {
   /// Directories `<subsystem file=...>` may read besides the file's own directory tree, as
   /// `--include-path DIR` (engine::LoadOptions::include_paths).
   std::vector<std::string> include_paths;
+  /// Block plugins to load (engine/loading/plugins.h), as `--plugin FILE`: paths relative to
+  /// the current directory. Their types and those of the diagram's <plugin file=...> elements
+  /// join the built-in ones in this model's registry only.
+  std::vector<std::string> plugins;
   /// A run whose log, written as CSV, may exceed this many bytes is refused before it starts
   /// (engine::check_output_cap; 0: no cap), as `blocksim run --max-output`.
   double max_output_bytes = engine::kDefaultMaxOutputBytes;
@@ -66,6 +70,8 @@ struct Options {
   /// "--log-state" on the command line).
   std::string log_origin = "log";
   std::string log_state_origin = "log-state";
+  /// The file name in the messages about a bad `plugins` entry ("--plugin" on the command line).
+  std::string plugin_origin = "plugins";
 };
 
 /// One run's logged columns and statistics.
@@ -118,6 +124,8 @@ class Model {
 
   const std::string& file() const { return file_; }
   const Options& options() const { return options_; }
+  /// The block types this model was loaded with: the built-in ones and its plugins'.
+  const engine::Registry& registry() const { return *registry_; }
 
   /// The loaded diagram (with Options::free_inputs, the wrapper that binds the inports).
   const engine::Diagram& diagram() const { return *diagram_; }
@@ -138,15 +146,18 @@ class Model {
   std::shared_ptr<engine::Diagram> load_with(
       const std::vector<std::pair<std::string, std::string>>& sets) const;
   /// load_with(sets), its inports bound to placeholders (named in `free_inputs`) when
-  /// Options::free_inputs says so.
+  /// Options::free_inputs says so; `registry` is the block types the load used (the built-in
+  /// ones and the plugins').
   std::shared_ptr<engine::Diagram> load_bound(
       const std::vector<std::pair<std::string, std::string>>& sets,
-      std::vector<std::string>& free_inputs) const;
+      std::vector<std::string>& free_inputs,
+      std::shared_ptr<const engine::Registry>& registry) const;
   std::vector<engine::LogRequest> extra_logs() const;
 
   std::string file_;
   Options options_;
-  std::shared_ptr<const engine::Registry> registry_;
+  std::shared_ptr<const engine::Registry> builtins_;  // what every load starts from
+  std::shared_ptr<const engine::Registry> registry_;  // builtins_ and the plugins of the last load
   std::vector<std::pair<std::string, std::string>> sets_;
   std::shared_ptr<const engine::Diagram> diagram_;
   std::shared_ptr<const engine::CompiledDiagram> compiled_;

@@ -23,9 +23,9 @@ Model Model::load(const std::string& file, Options options) {
   Model m;
   m.file_ = file;
   m.options_ = std::move(options);
-  m.registry_ = every_block_type();
+  m.builtins_ = every_block_type();
   m.sets_ = m.options_.sets;
-  auto d = m.load_bound(m.sets_, m.free_inputs_);
+  auto d = m.load_bound(m.sets_, m.free_inputs_, m.registry_);
   m.compiled_ = engine::compile(d, m.extra_logs());
   m.diagram_ = std::move(d);
   return m;
@@ -36,14 +36,16 @@ std::shared_ptr<const engine::Diagram> Model::read(const std::string& file,
   Model m;
   m.file_ = file;
   m.options_ = options;
-  m.registry_ = every_block_type();
+  m.builtins_ = m.registry_ = every_block_type();
   return m.load_with(options.sets);
 }
 
 std::shared_ptr<engine::Diagram> Model::load_bound(
     const std::vector<std::pair<std::string, std::string>>& sets,
-    std::vector<std::string>& free_inputs) const {
+    std::vector<std::string>& free_inputs,
+    std::shared_ptr<const engine::Registry>& registry) const {
   auto d = load_with(sets);
+  registry = d->parameters && d->parameters->registry ? d->parameters->registry : builtins_;
   if (!options_.free_inputs) return d;
   FreeInputs f = with_free_inputs(std::move(d));
   free_inputs = std::move(f.names);
@@ -56,7 +58,9 @@ std::shared_ptr<engine::Diagram> Model::load_with(
   lo.overrides = sets;
   if (options_.figures) lo.extra_tags = {"figure"};
   lo.include_paths = options_.include_paths;
-  return std::shared_ptr<engine::Diagram>(engine::load_diagram(file_, *registry_, lo));
+  lo.plugins = options_.plugins;
+  lo.plugin_origin = options_.plugin_origin;
+  return std::shared_ptr<engine::Diagram>(engine::load_diagram(file_, *builtins_, lo));
 }
 
 std::vector<engine::LogRequest> Model::extra_logs() const {
@@ -88,7 +92,8 @@ Model& Model::set(const std::string& path, const std::string& expression) {
   }
   const bool needs_compile = rep.needs_compile;
   std::vector<std::string> free_inputs;
-  auto fresh = load_bound(sets, free_inputs);  // throws for an unknown path; nothing changed yet
+  std::shared_ptr<const engine::Registry> registry;
+  auto fresh = load_bound(sets, free_inputs, registry);  // throws for an unknown path; nothing changed yet
   std::shared_ptr<const engine::CompiledDiagram> cd;
   if (!needs_compile) cd = engine::reinitialize(*compiled_, fresh, &rep);
   recompiled_ = cd == nullptr;
@@ -97,6 +102,7 @@ Model& Model::set(const std::string& path, const std::string& expression) {
   compiled_ = std::move(cd);
   diagram_ = std::move(fresh);
   free_inputs_ = std::move(free_inputs);
+  registry_ = std::move(registry);
   sets_ = std::move(sets);
   reinit_ = std::move(rep);
   return *this;
@@ -123,7 +129,8 @@ Model& Model::set(const std::vector<std::pair<std::string, std::string>>& change
   auto sets = sets_;
   sets.insert(sets.end(), changes.begin(), changes.end());
   std::vector<std::string> free_inputs;
-  auto fresh = load_bound(sets, free_inputs);  // throws the located error; nothing changed yet
+  std::shared_ptr<const engine::Registry> registry;
+  auto fresh = load_bound(sets, free_inputs, registry);  // throws the located error; nothing changed yet
   engine::ReinitReport rep;
   std::shared_ptr<const engine::CompiledDiagram> cd = engine::reinitialize(*compiled_, fresh, &rep);
   recompiled_ = cd == nullptr;
@@ -132,6 +139,7 @@ Model& Model::set(const std::vector<std::pair<std::string, std::string>>& change
   compiled_ = std::move(cd);
   diagram_ = std::move(fresh);
   free_inputs_ = std::move(free_inputs);
+  registry_ = std::move(registry);
   sets_ = std::move(sets);
   reinit_ = std::move(rep);
   return *this;

@@ -44,6 +44,8 @@ add_library(blocksim_engine
   output/metrics.cpp
   infra/file_read.cpp
   infra/huge_pages.cpp
+  infra/shared_object.cpp
+  loading/plugins.cpp
 )
 # The .mat writer plugin and its host side's settings (output/mat_plugin/CMakeLists.txt).
 add_subdirectory(output/mat_plugin)
@@ -52,7 +54,7 @@ target_include_directories(blocksim_engine PUBLIC
 target_compile_features(blocksim_engine PUBLIC cxx_std_20)
 target_link_libraries(blocksim_engine
   PUBLIC blocksim_solvers Eigen3::Eigen
-  PRIVATE pugixml::pugixml muparser::muparser Boost::graph blocksim_warnings)
+  PRIVATE pugixml::pugixml muparser::muparser Boost::graph blocksim_warnings ${CMAKE_DL_LIBS})
 # Boost.Graph's edge iterator trips GCC 12's -Wmaybe-uninitialized inside write_graphviz.
 set_source_files_properties(compiling/compile_report.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
@@ -72,4 +74,16 @@ endif()
 # A generated header (rewritten only when its text changes), so a new commit recompiles only
 # run_record.cpp.
 configure_file(output/run_record_version.h.in ${PROJECT_BINARY_DIR}/generated/engine/output/run_record_version.h @ONLY)
+# The version a block plugin is built against (engine/model/plugin_abi.h), installed with the
+# headers (cmake/install.cmake).
+configure_file(model/version.h.in ${PROJECT_BINARY_DIR}/generated/engine/model/version.h @ONLY)
 target_include_directories(blocksim_engine PRIVATE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+
+# The engine's usage requirements without its code: for the static libraries linked only into
+# programs that get the engine from elsewhere (plot/ and report/ into the blocksim command,
+# which links libblocksim.so; into test executables, which link the static engine).
+add_library(blocksim_engine_headers INTERFACE)
+target_include_directories(blocksim_engine_headers INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_features(blocksim_engine_headers INTERFACE cxx_std_20)
+target_link_libraries(blocksim_engine_headers INTERFACE Eigen3::Eigen
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)

@@ -8,4 +8,4 @@ add_library(blocksim_plot
   overlay.cpp
 )
 target_include_directories(blocksim_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(blocksim_plot PUBLIC blocksim_engine PRIVATE blocksim_warnings)
+target_link_libraries(blocksim_plot PUBLIC blocksim_engine_headers PRIVATE blocksim_warnings)

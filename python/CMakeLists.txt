@@ -3,11 +3,10 @@
 #   PYTHONPATH=build/python python3 -c "import blocksim"
 # works without installing; cmake --install puts it in the interpreter's site directory.
 pybind11_add_module(_blocksim module.cpp)
-# The extension is a shared object, so the static libraries it links are position-independent.
-set_target_properties(blocksim_solvers blocksim_engine blocksim_block_library blocksim_api
-  PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(_blocksim PRIVATE blocksim_api blocksim_blocks blocksim_engine pugixml::pugixml
-  blocksim_warnings)
+# The engine comes from libblocksim.so (blocksim/CMakeLists.txt): Python loads extension modules
+# RTLD_LOCAL, so a block plugin loaded from Python resolves the engine's symbols in that shared
+# library, the one copy the module uses too.
+target_link_libraries(_blocksim PRIVATE blocksim_shared pugixml::pugixml blocksim_warnings)
 set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
 if(TARGET blocksim_mat)
   # to_mat (engine/output/mat_output.h) loads the .mat plugin (engine/output/mat_plugin/) from
@@ -39,6 +38,10 @@ else:
   set(BLOCKSIM_PYTHON_INSTALL_DIR ${_py_site} CACHE STRING
       "Where cmake --install puts the blocksim package, relative to the install prefix")
 endif()
+# Installed, the module finds libblocksim.so in the prefix's libdir, relative to its own directory.
+include(GNUInstallDirs)
+file(RELATIVE_PATH _blocksim_py_lib_rel /${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(_blocksim PROPERTIES INSTALL_RPATH "$ORIGIN/${_blocksim_py_lib_rel}")
 install(TARGETS _blocksim LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
 if(TARGET blocksim_mat)
   install(TARGETS blocksim_mat LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)

@@ -9,4 +9,4 @@ add_library(blocksim_report
   report.cpp
 )
 target_include_directories(blocksim_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(blocksim_report PUBLIC blocksim_engine PRIVATE blocksim_warnings)
+target_link_libraries(blocksim_report PUBLIC blocksim_engine_headers PRIVATE blocksim_warnings)

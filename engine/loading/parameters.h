@@ -20,6 +20,7 @@
 /// on the top Diagram; `blocksim params FILE` prints it, the run record stores it.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,15 @@ struct FileRecord {
   std::string path;
   std::string sha256;
 };
+
+/// A block plugin a load used (engine/loading/plugins.h), for the run record.
+struct PluginRecord {
+  std::string file;    ///< as written (<plugin file=...>, --plugin)
+  std::string path;    ///< the file opened
+  std::string sha256;  ///< of its bytes
+};
+
+class Registry;  // engine/model/registry.h
 
 struct ParameterEntry {
   enum class Kind { kParam, kAttribute };
@@ -143,6 +153,11 @@ class ParameterTable {
   /// The include directories the load searched (LoadOptions::include_paths, then
   /// BLOCKSIM_PATH's existing entries), canonical, in search order.
   std::vector<std::string> include_dirs;
+  /// The block plugins the load used (--plugin first, then <plugin> elements), in load order.
+  std::vector<PluginRecord> plugins;
+  /// The block types the load used when plugins added to the registry it was given (that one
+  /// with the plugins' types); null when no plugin was loaded.
+  std::shared_ptr<const Registry> registry;
 
  private:
   // The param `name` as seen from `prefix` (inline scopes look outward) among the entries

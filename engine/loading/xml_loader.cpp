@@ -28,12 +28,22 @@ std::unique_ptr<Diagram> Loader::load_top(std::string text, const std::string& p
   // --set values are taken by path where each parameter or attribute is loaded (paths_).
   top_path_ = path;
   table_->add_scope("", "", false);
+  // --plugin files (as given, relative to the current directory): before the diagram's text.
+  for (const auto& file : options_.plugins) {
+    const SourceLoc from{options_.plugin_origin, 0, 0};
+    if (blank(file)) fail(from, "expected a block plugin file, got an empty text");
+    std::error_code ec;
+    if (!fs::exists(fs::path(file), ec))
+      fail(from, "cannot open block plugin " + quote(file) + ": no such file");
+    use_plugin(from, file, file);
+  }
   const Source& src = parse(std::move(text), path);
   chain_.push_back({path.empty() ? "" : canonical(path), path});
   auto d = load_root(src, set, "", /*top=*/true);
   chain_.pop_back();
   paths_.check_all_used(*table_, path);
   d->source_hash = hash_.hex();
+  table_->registry = own_registry_;
   d->parameters = table_;
   return d;
 }

@@ -21,6 +21,8 @@
 /// Limits and include policy (README "Limits and include policy"):
 /// - subsystems (inline or file) nest at most kMaxNesting levels below the top diagram;
 /// - a diagram file is a regular file of at most kMaxFileBytes (no directory, device, FIFO);
+/// - `<plugin file=...>` (a block plugin, engine/loading/plugins.h) is found and allowed as a
+///   subsystem file is; its types serve the whole load, wherever in the hierarchy it stands;
 /// - `<subsystem file=...>` is found relative to the including file, else in the include
 ///   directories in order; after canonicalisation (symlinks, `..`) it must lie inside the top
 ///   diagram's directory tree or an include directory: LoadOptions::include_paths (the CLI's
@@ -57,6 +59,13 @@ struct LoadOptions {
   /// Also allow (and search) the directories of the `BLOCKSIM_PATH` environment variable
   /// (colon-separated; empty and non-existent entries are skipped), after include_paths.
   bool use_blocksim_path = true;
+  /// Block plugins to load before the diagram (engine/loading/plugins.h), as `--plugin FILE`:
+  /// paths as given (relative to the current directory). Their types, and those of the
+  /// diagram's <plugin file=...> elements, are added to a copy of the registry the load was
+  /// given; that copy is left in the diagram's ParameterTable::registry.
+  std::vector<std::string> plugins;
+  /// The file name in the messages about an entry of `plugins` ("--plugin" on the command line).
+  std::string plugin_origin = "plugins";
 };
 
 /// Load `path` and every subsystem file it includes (relative to the including file).

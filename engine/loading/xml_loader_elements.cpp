@@ -15,7 +15,7 @@ namespace {
 // ---- vocabulary of the format ----------------------------------------------------------------
 
 const std::vector<std::string> kElements = {"param",   "block",   "subsystem", "inport",
-                                            "outport", "connect", "log"};
+                                            "outport", "connect", "log",   "plugin"};
 
 // `s` with CR, LF and tab shown as \r, \n, \t, so a message stays on its lines.
 std::string visible(const std::string& s) {
@@ -76,6 +76,10 @@ void Loader::load_elements(const Source& src, const pugi::xml_node& body, Diagra
     connections += std::strcmp(name, "connect") == 0;
   }
   d.reserve(blocks, connections);
+  // Block plugins first: their types serve every block of the body, wherever they stand.
+  for (const pugi::xml_node& n : body.children())
+    if (n.type() == pugi::node_element && std::strcmp(n.name(), "plugin") == 0)
+      load_plugin_element(src, n, scope, prefix);
   for (const pugi::xml_node& n : body.children()) {
     if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
       if (!blank(n.value()))
@@ -86,8 +90,8 @@ void Loader::load_elements(const Source& src, const pugi::xml_node& body, Diagra
     if (n.type() != pugi::node_element)
       continue;
     const std::string tag = n.name();
-    if (tag == "param")
-      continue;  // done by load_params
+    if (tag == "param" || tag == "plugin")
+      continue;  // done by load_params, above
     if (tag == "inport" || tag == "outport" || tag == "connect" || tag == "log")
       for (const pugi::xml_attribute& at : n.attributes())
         note_substitutions(prefix, at.value());  // `${}` in an address: a change compiles
@@ -200,9 +204,9 @@ void Loader::load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
   const std::string qid = prefix + id;
   if (type.empty())
     fail(loc, "<block> is missing required attribute 'type'", "", qid);
-  const Registry::Entry* entry = registry_.find(type);
+  const Registry::Entry* entry = registry_->find(type);
   if (!entry) {
-    const auto close = registry_.suggestions(type);
+    const auto close = registry_->suggestions(type);
     fail(loc,
          "unknown block type " + quote(type) +
              (close.empty() ? "" : " (" + did_you_mean(close) + ")"),
@@ -222,7 +226,7 @@ void Loader::load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
   attrs.set_data_files(&data_files);
   std::unique_ptr<Block> block;
   try {
-    block = create_block(registry_, type, id, attrs);
+    block = create_block(*registry_, type, id, attrs);
     attrs.finish();
   } catch (const DiagramError&) {
     throw;
@@ -251,7 +255,7 @@ void Loader::load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
                                               const std::string& missing, const std::string& qid,
                                               const std::string& type) const {
   std::vector<std::string> known = attrs.asked();
-  if (const Registry::Entry* e = registry_.find(type))
+  if (const Registry::Entry* e = registry_->find(type))
     for (const auto& p : e->doc.params)
       if (std::find(known.begin(), known.end(), p.name) == known.end())
         known.push_back(p.name);

@@ -210,7 +210,7 @@ struct Overrides {
 class Loader {
  public:
   Loader(const Registry& registry, const LoadOptions& options)
-      : registry_(registry), options_(options), paths_(options.overrides),
+      : registry_(&registry), options_(options), paths_(options.overrides),
         table_(std::make_shared<ParameterTable>()) {}
 
   std::unique_ptr<Diagram> load_top(std::string text, const std::string& path);
@@ -274,7 +274,17 @@ class Loader {
                                      const SourceLoc& from, Overrides& overrides,
                                      const std::string& prefix);
 
-  const Registry& registry_;
+  // ---- block plugins (xml_loader_subsystems.cpp) --------------------------------------------
+  // <plugin file=...>: found as a subsystem file is, under the include policy, then loaded.
+  void load_plugin_element(const Source& src, const pugi::xml_node& n,
+                           const ExpressionScope& scope, const std::string& prefix);
+  // The plugin at `path` (`file` as written, asked for at `from`) loaded, its types added to
+  // this load's registry (a copy of the one given, made on the first plugin), recorded in the
+  // table and the content hash.
+  void use_plugin(const SourceLoc& from, const std::string& file, const std::string& path);
+
+  const Registry* registry_;              // the given registry, or own_registry_
+  std::shared_ptr<Registry> own_registry_;  // the given one with this load's plugins' types
   ExpressionParser parser_;  // evaluates every expression of this load (engine/loading/expression.h)
   const LoadOptions& options_;
   ContentHash hash_;

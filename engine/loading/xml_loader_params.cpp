@@ -143,7 +143,7 @@ void Loader::apply_attribute_overrides(const SourceLoc& loc, const std::string& 
     if (found)
       continue;
     std::vector<std::string> known;
-    if (const Registry::Entry* e = registry_.find(type))
+    if (const Registry::Entry* e = registry_->find(type))
       for (const auto& pd : e->doc.params) known.push_back(pd.name);
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       std::string msg = "--set: unknown parameter " + quote(qid + "." + name) + ": block " +

@@ -3,6 +3,7 @@
 // including scope as overrides of its parameters.
 
 #include "engine/loading/conditional.h"
+#include "engine/loading/plugins.h"
 #include "engine/loading/xml_loader_internal.h"
 
 namespace engine::loader_detail {
@@ -201,6 +202,63 @@ std::unique_ptr<Diagram> Loader::load_file(const Source& including, const std::s
   auto d = load_root(src, overrides, prefix, /*top=*/false);
   chain_.pop_back();
   return d;
+}
+
+// <plugin file="..."/>: a block plugin, found as a subsystem file is (beside the including file,
+// then in the include directories) and allowed only inside the same directories.
+void Loader::load_plugin_element(const Source& src, const pugi::xml_node& n,
+                                 const ExpressionScope& scope, const std::string& prefix) {
+  static const std::vector<std::string> kPluginAttrs = {"file"};
+  const NodeAttrs a(src, n, kPluginAttrs);
+  expect_empty(src, n);
+  const SourceLoc loc = a.loc();
+  if (const auto raw = a.get("file")) note_substitutions(prefix, *raw);  // a change reloads
+  const std::string file = a.require("file", scope);
+  const std::string path = locate(src, file);
+  if (path.empty()) {
+    const std::string beside =
+        (fs::path(src.path).parent_path() / fs::path(file)).lexically_normal().string();
+    fail(loc,
+         "cannot open block plugin " + quote(beside) + ": no such file" +
+             (search_.empty() ? "" : "; not in the include directories either (" +
+                                         listed(search_) + ")"),
+         "a plugin file is found relative to the including file, then in the --include-path "
+         "and BLOCKSIM_PATH directories");
+  }
+  std::error_code ec;
+  const fs::path real = fs::canonical(path, ec);
+  const std::string canon = ec ? canonical(path) : real.string();
+  if (!allowed(fs::path(canon)))
+    fail(loc,
+         "block plugin " + quote(file) + " (" + quote(canon) +
+             ") is outside the directories a diagram may include from: " + listed(roots_),
+         "allow another directory with --include-path DIR (repeatable) or "
+         "BLOCKSIM_PATH=DIR1:DIR2, or load it with --plugin FILE");
+  use_plugin(loc, file, path);
+}
+
+void Loader::use_plugin(const SourceLoc& from, const std::string& file, const std::string& path) {
+  std::shared_ptr<const Plugin> p;
+  try {
+    p = load_block_plugin(path);
+  } catch (const PluginError& e) {
+    fail(from, e.what(),
+         "a block plugin is built with blocksim_add_block_library against this blocksim's "
+         "installed package (docs/adding-a-block.md, \"As a plugin\")");
+  }
+  if (!own_registry_) {
+    own_registry_ = std::make_shared<Registry>(*registry_);
+    registry_ = own_registry_.get();
+  }
+  try {
+    add_plugin_types(*own_registry_, *p);
+  } catch (const PluginError& e) {
+    fail(from, e.what());
+  }
+  for (const auto& r : table_->plugins)
+    if (r.sha256 == p->sha256 && r.path == path) return;  // named twice: recorded once
+  hash_.add(p->sha256);
+  table_->plugins.push_back({file, path, p->sha256});
 }
 
 }  // namespace engine::loader_detail

@@ -57,11 +57,21 @@ std::string or_dash(const std::string& s) {
 }  // namespace
 
 void Registry::add(BlockDoc doc, BlockFactory factory) {
-  insert(Entry{std::move(doc), std::move(factory), ""});
+  insert(Entry{std::move(doc), std::move(factory), "", ""});
 }
 
 void Registry::add(const BlockType& type) {
-  insert(Entry{type.doc, type.factory, type.declared_in});
+  insert(Entry{type.doc, type.factory, type.declared_in, ""});
+}
+
+const Registry::Entry* Registry::add_from_plugin(const BlockType& type,
+                                                 const std::string& plugin) {
+  ENGINE_DEMAND(!type.doc.type.empty());
+  ENGINE_DEMAND(type.factory != nullptr);
+  if (const Entry* there = find(type.doc.type))
+    return there->plugin == plugin ? nullptr : there;
+  entries_.emplace(type.doc.type, Entry{type.doc, type.factory, type.declared_in, plugin});
+  return nullptr;
 }
 
 void Registry::insert(Entry entry) {

@@ -76,11 +76,18 @@ class Registry {
     BlockDoc doc;
     BlockFactory factory;
     std::string declared_in;  ///< BlockType::declared_in ("" when added by hand)
+    /// The block plugin that declared the type (its canonical path, engine/loading/plugins.h);
+    /// "" for a built-in type or one added by hand.
+    std::string plugin = "";
   };
 
   /// Register a type; a duplicate type name is a programming error (ENGINE_DEMAND).
   void add(BlockDoc doc, BlockFactory factory);
   void add(const BlockType& type);
+  /// Add a type of the block plugin `plugin` (canonical path). Returns nullptr when it is added
+  /// or already there from that same plugin (a diagram and --plugin naming one file), else the
+  /// entry already registered under its name (a built-in, another plugin's), adding nothing.
+  const Entry* add_from_plugin(const BlockType& type, const std::string& plugin);
   const Entry* find(const std::string& type) const;
   std::vector<std::string> types() const;
   /// Registered types closest to `type` (edit distance), best first, for "did you mean".
@@ -98,11 +105,33 @@ class Registry {
 ///
 /// blocks::register_all() copies the built-in types into a Registry. The list is complete once
 /// main() runs and is never written again.
+///
+/// The same declaration in a block plugin's source (compiled with BLOCKSIM_PLUGIN defined, as
+/// blocksim_add_block_library does) adds the type to the plugin's own list instead, when the
+/// plugin is loaded; the plugin's entry point (blocksim_register_blocks, plugin_entry.cpp)
+/// hands that list to the host, which adds it to the registry of the model that loads it.
+#ifndef BLOCKSIM_PLUGIN
 class BlockRegistration {
  public:
   BlockRegistration(BlockDoc doc, BlockFactory factory,
                     std::source_location where = std::source_location::current());
 };
+#else
+namespace plugin_detail {
+/// The plugin's block types (defined in plugin_entry.cpp, one list per plugin).
+std::vector<BlockType>& plugin_block_types();
+}  // namespace plugin_detail
+inline namespace plugin_side {  // another class than the host's, of the same spelling
+class BlockRegistration {
+ public:
+  BlockRegistration(BlockDoc doc, BlockFactory factory,
+                    std::source_location where = std::source_location::current()) {
+    plugin_detail::plugin_block_types().push_back(
+        {std::move(doc), std::move(factory), where.file_name()});
+  }
+};
+}  // namespace plugin_side
+#endif
 
 /// The built-in block types registered so far, in registration order.
 const std::vector<BlockType>& builtin_block_types();
