@@ -18,6 +18,8 @@ blocksim::Options model_options(const Options& o) {
   mo.log_origin = "--log";
   mo.log_state_origin = "--log-state";
   mo.include_paths = o.include_paths;
+  mo.plugins = o.plugins;
+  mo.plugin_origin = "--plugin";
   mo.max_output_bytes = o.max_output_bytes.value_or(engine::kDefaultMaxOutputBytes);
   mo.free_inputs = o.command != "run";  // a subsystem file on its own: its inports are free
   return mo;

@@ -35,6 +35,7 @@
 #include "plot/overlay.h"
 #include "engine/compiling/compile.h"
 #include "engine/loading/datasheet.h"
+#include "engine/loading/plugins.h"
 #include "engine/infra/file_read.h"
 #include "engine/output/output.h"
 #include "engine/loading/parameters.h"
@@ -272,6 +273,14 @@ int cmd_plot(const cli::Options& o) {
 int cmd_blocks(const cli::Options& o) {
   engine::Registry reg;
   blocks::register_all(reg);
+  for (const auto& file : o.plugins) {  // --plugin: their types are listed with the built-in ones
+    try {
+      engine::add_plugin_types(reg, *engine::load_block_plugin(file));
+    } catch (const engine::PluginError& e) {
+      std::cerr << "--plugin: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (!o.file.empty()) {
     const auto* e = reg.find(o.file);
     if (!e) {

@@ -8,7 +8,7 @@
 namespace cli {
 
 /// The library options of a command that loads a diagram: its --set, --log, --log-state,
-/// --include-path and --max-output, the <figure> elements kept; a command other than run binds
+/// --include-path, --plugin and --max-output, the <figure> elements kept; a command other than run binds
 /// a subsystem file's inports to placeholders (check, graph, draw).
 blocksim::Options model_options(const Options& o);
 

@@ -131,6 +131,15 @@ std::vector<OptionSpec> make_options() {
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
        .apply = add_include_path},
+      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks"},
+       .help = "load the block plugin FILE (a shared library built with "
+               "blocksim_add_block_library) before the diagram: its block types join the "
+               "built-in ones (blocks: their datasheets are listed too)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& flag, const Str& file) {
+         if (file.empty()) throw UsageError(flag + " needs a plugin file");
+         o.plugins.push_back(file);
+       }},
       // ---- where results go ---------------------------------------------------------------
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"run"},
        .help = "output directory (default: results)",

@@ -32,6 +32,7 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> sets;
   std::vector<std::pair<std::string, std::string>> logs;  ///< address, name
   std::vector<std::string> include_paths;  ///< --include-path DIR (repeatable)
+  std::vector<std::string> plugins;        ///< --plugin FILE (repeatable)
   engine::SimSettings settings;                            ///< CLI overrides
   bool quiet = false;
   bool list = false;  ///< blocks --list: one line per type

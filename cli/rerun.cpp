@@ -141,6 +141,29 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
     if (!o.force) refuse(o.file, msg, "pass --force to run it anyway");
     std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
   }
+  // Every recorded block plugin still has its hash (checked before the load below opens it).
+  if (const Json* plugins = rec.get("plugins"); plugins && plugins->kind == Json::Kind::kArray) {
+    for (const Json& p : plugins->array) {
+      const Json* path = p.get("path");
+      const Json* h = p.get("sha256");
+      if (!path || !h || path->kind != Json::Kind::kString || h->kind != Json::Kind::kString)
+        refuse(o.file, "an entry of the record's \"plugins\" lacks its \"path\" or \"sha256\"",
+               "\"plugins\" lists every block plugin the run loaded, with its SHA-256");
+      std::string now, msg;
+      try {
+        now = engine::sha256_hex(
+            engine::read_regular_file(path->string, engine::kMaxPluginFileBytes, "recorded plugin"));
+        msg = "block plugin " + path->string + " changed since the run (sha256 recorded " +
+              h->string.substr(0, 12) + "..., now " + now.substr(0, 12) + "...)";
+      } catch (const std::exception& e) {
+        msg = "cannot check block plugin " + path->string + " against its recorded sha256: " +
+              e.what();
+      }
+      if (now == h->string) continue;
+      if (!o.force) refuse(o.file, msg, "pass --force to run it anyway");
+      std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+    }
+  }
   if (!diagram_listed)
     refuse(o.file,
            "the record's \"files\" do not list its \"diagram\" '" + diagram->string +

@@ -163,6 +163,8 @@ int cmd_sweep(const Options& o, const std::atomic<bool>& stop) {
     mo.logs = o.logs;
     mo.log_states = o.log_states;
     mo.include_paths = o.include_paths;
+    mo.plugins = o.plugins;
+    mo.plugin_origin = "--plugin";
     base.emplace(blocksim::prepare_base(sweep, mo));
     (void)engine::resolve_settings(base->diagram().settings, sweep.settings, sweep.file);
   } catch (const blocksim::SweepError& e) {

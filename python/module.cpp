@@ -37,6 +37,7 @@
 #include "engine/model/registry.h"
 #include "engine/output/run_record.h"
 #include "engine/infra/text.h"
+#include "engine/loading/plugins.h"
 #include "engine/loading/xml_loader.h"
 #include "engine/output/mat_output.h"
 
@@ -56,6 +57,25 @@ const engine::Registry& registry() {
     return r;
   }();
   return reg;
+}
+
+// The built-in types and those of the block plugins `plugins` (blocks(plugins=...), doc(...)):
+// the built-in registry itself when there are none. A bad plugin is a DiagramError located at
+// "plugins".
+std::shared_ptr<const engine::Registry> registry_with(const std::vector<std::string>& plugins) {
+  if (plugins.empty()) return std::shared_ptr<const engine::Registry>(&registry(), [](auto*) {});
+  auto r = std::make_shared<engine::Registry>(registry());
+  for (const auto& file : plugins) {
+    try {
+      engine::add_plugin_types(*r, *engine::load_block_plugin(file));
+    } catch (const engine::PluginError& e) {
+      engine::Diagnostic d;
+      d.loc = engine::SourceLoc{"plugins", 0, 0};
+      d.message = e.what();
+      throw engine::DiagramError(std::move(d));
+    }
+  }
+  return r;
 }
 
 // One finished (or stopped) run: the log, the settings it ran with and its JSON record.
@@ -327,6 +347,7 @@ std::vector<std::string> run_argv(const std::string& file, const Pairs& sets,
   std::vector<std::string> argv{"run", file};
   for (const auto& a : assignments(sets)) argv.insert(argv.end(), {"--set", a});
   for (const auto& d : o.include_paths) argv.insert(argv.end(), {"--include-path", d});
+  for (const auto& p : o.plugins) argv.insert(argv.end(), {"--plugin", p});
   for (const auto& [addr, name] : o.logs)
     argv.insert(argv.end(), {"--log", name == addr ? addr : addr + "=" + name});
   for (const auto& id : o.log_states) argv.insert(argv.end(), {"--log-state", id});
@@ -564,7 +585,7 @@ py::list param_entries(const PyModel& pm) {
   return out;
 }
 
-py::dict doc_dict(const engine::BlockDoc& d) {
+py::dict doc_dict(const engine::BlockDoc& d, const engine::Registry& reg = registry()) {
   py::dict out;
   out["type"] = d.type;
   out["category"] = d.category;
@@ -572,7 +593,7 @@ py::dict doc_dict(const engine::BlockDoc& d) {
   out["equation"] = d.equation;
   out["reference"] = d.reference;
   out["notes"] = d.notes;
-  out["text"] = engine::format_datasheet(registry(), d.type);  // the ports from the block's declaration
+  out["text"] = engine::format_datasheet(reg, d.type);  // the ports from the block's declaration
   py::list params;
   for (const engine::ParamDoc& p : d.params) {
     py::dict pd;
@@ -643,10 +664,11 @@ std::string write_diagram(const py::tuple& root) {
   return out.str();
 }
 
-const engine::Registry::Entry& find_block(const std::string& type) {
-  const auto* e = registry().find(type);
+const engine::Registry::Entry& find_block(const std::string& type,
+                                          const engine::Registry& reg = registry()) {
+  const auto* e = reg.find(type);
   if (!e) {
-    const auto near = registry().suggestions(type);
+    const auto near = reg.suggestions(type);
     throw py::key_error("unknown block type '" + type + "'" +
                         (near.empty() ? "" : " (" + engine::did_you_mean(near) + ")"));
   }
@@ -717,15 +739,19 @@ PYBIND11_MODULE(_blocksim, mod) {
       });
 
   py::class_<PyModel>(mod, "Model")
-      .def_static("load", [](const std::string& path, const std::vector<std::string>& include_paths) {
+      .def_static("load", [](const std::string& path, const std::vector<std::string>& include_paths,
+                             const std::vector<std::string>& plugins) {
         blocksim::Options o;
         o.include_paths = include_paths;
+        o.plugins = plugins;
         return PyModel{blocksim::Model::load(path, o), path};
-      }, py::arg("path"), py::arg("include_paths") = std::vector<std::string>{})
+      }, py::arg("path"), py::arg("include_paths") = std::vector<std::string>{},
+         py::arg("plugins") = std::vector<std::string>{})
       .def_property_readonly("file", [](const PyModel& m) { return m.file; })
       .def_property_readonly("include_paths", [](const PyModel& m) {
         return m.model.options().include_paths;
       })
+      .def_property_readonly("plugins", [](const PyModel& m) { return m.model.options().plugins; })
       .def("unknown_parameter", &unknown_parameter)
       .def_property_readonly("name", [](const PyModel& m) { return m.model.compiled()->name; })
       .def("describe", [](const PyModel& m) { return m.model.compiled()->describe(); })
@@ -769,21 +795,28 @@ PYBIND11_MODULE(_blocksim, mod) {
         if (i < 0 || i >= s.grid.size()) throw py::index_error("no point " + std::to_string(i));
         return s.grid.point(i);
       })
-      .def("prepare", [](const PySweep& s, const std::vector<std::string>& include_paths) {
+      .def("prepare", [](const PySweep& s, const std::vector<std::string>& include_paths,
+                         const std::vector<std::string>& plugins) {
         blocksim::Options o;
         o.include_paths = include_paths;
+        o.plugins = plugins;
         return PyModel{blocksim::prepare_base(s.sweep, o), s.sweep.file};
       }, py::arg("include_paths") = std::vector<std::string>{},
+         py::arg("plugins") = std::vector<std::string>{},
       "Load and compile the file once, set the fixed values, check the paths and metrics")
       .def("run", &sweep_points, py::arg("base"), py::arg("indices") = py::none(),
            py::arg("jobs") = 1, py::arg("keep_runs") = false);
 
-  mod.def("blocks", [] {
+  mod.def("blocks", [](const std::vector<std::string>& plugins) {
+    const auto reg = registry_with(plugins);
     py::list out;
-    for (const auto& t : registry().types()) out.append(doc_dict(registry().find(t)->doc));
+    for (const auto& t : reg->types()) out.append(doc_dict(reg->find(t)->doc, *reg));
     return out;
-  });
-  mod.def("doc", [](const std::string& type) { return doc_dict(find_block(type).doc); });
+  }, py::arg("plugins") = std::vector<std::string>{});
+  mod.def("doc", [](const std::string& type, const std::vector<std::string>& plugins) {
+    const auto reg = registry_with(plugins);
+    return doc_dict(find_block(type, *reg).doc, *reg);
+  }, py::arg("type"), py::arg("plugins") = std::vector<std::string>{});
   mod.def("_write_diagram", &write_diagram, py::arg("root"),
           "The XML text of (tag, [(attribute, value)], [children]) nodes, escaped by pugixml");
   mod.def("is_identifier", [](const std::string& s) { return engine::is_identifier(s); });

@@ -65,6 +65,19 @@ std::vector<std::pair<std::string, std::string>> record_fields(const Diagram& to
       resolved += "\n  ";
   }
   f.emplace_back("files", files + "]");
+  std::string plugins = "[";
+  if (top.parameters) {
+    const auto& ps = top.parameters->plugins;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      std::error_code pec;
+      const std::filesystem::path canon = std::filesystem::canonical(ps[i].path, pec);
+      plugins += std::string(i ? "," : "") + "\n    {\"file\": " + json_string(ps[i].file) +
+                 ", \"path\": " + json_string(pec ? ps[i].path : canon.string()) +
+                 ", \"sha256\": " + json_string(ps[i].sha256) + "}";
+    }
+    if (!ps.empty()) plugins += "\n  ";
+  }
+  f.emplace_back("plugins", plugins + "]");
   std::string dirs = "[";
   if (top.parameters)
     for (std::size_t i = 0; i < top.parameters->include_dirs.size(); ++i)

@@ -7,6 +7,9 @@
 ///   "cwd"               the working directory the relative paths of "diagram" and "argv"
 ///                       are relative to (`blocksim rerun` runs from it)
 ///   "files"             every file read: path relative to the top file's directory, SHA-256
+///   "plugins"           every block plugin loaded (--plugin, <plugin file=...>): "file" as
+///                       given, "path" canonical, "sha256" (`blocksim rerun` refuses a changed
+///                       one, as a changed file)
 ///   "include_paths"     the include directories the load searched, absolute, in order: the
 ///                       --include-path values, then BLOCKSIM_PATH's (`blocksim rerun` passes
 ///                       them back, so a rerun needs neither)

@@ -261,6 +261,7 @@ class Model:
     file = property(lambda self: self._m.file)
     name = property(lambda self: self._m.name)
     include_path = property(lambda self: list(self._m.include_paths))
+    plugins = property(lambda self: list(self._m.plugins))
 
     @property
     def params(self):
@@ -318,24 +319,32 @@ class Model:
         return f"<blocksim.Model {self.name} from {self.file}>"
 
 
-def load(path, include_path=None):
+def load(path, include_path=None, plugins=None):
     """Load and compile an experiment or diagram file (DiagramError, located, if it is wrong).
 
     include_path  a directory or a list of directories <subsystem file=...> may read besides
                   the file's own directory tree (as `--include-path DIR`)
+    plugins       a block plugin file or a list of them, loaded before the file (as
+                  `--plugin FILE`): their block types join the built-in ones for this model
     """
     return Model(_blocksim.Model.load(_path("load(path=...)", path),
-                                      _paths("load(include_path=...)", include_path)))
+                                      _paths("load(include_path=...)", include_path),
+                                      [_os.path.abspath(p) for p in
+                                       _paths("load(plugins=...)", plugins)]))
 
 
 from ._sweep import sweep  # noqa: E402,F401
 
 
-def blocks():
-    """Datasheets of every block type: list of dicts (type, category, summary, equation, ..., text)."""
-    return _blocksim.blocks()
+def blocks(plugins=None):
+    """Datasheets of every block type: list of dicts (type, category, summary, equation, ..., text).
+
+    plugins  a block plugin file or a list of them: their types are listed too
+    """
+    return _blocksim.blocks(_paths("blocks(plugins=...)", plugins))
 
 
-def doc(type_name):
-    """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text')."""
-    return _blocksim.doc(_str("doc(type_name=...)", type_name))
+def doc(type_name, plugins=None):
+    """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text');
+    plugins as in blocks()."""
+    return _blocksim.doc(_str("doc(type_name=...)", type_name), _paths("doc(plugins=...)", plugins))

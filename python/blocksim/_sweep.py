@@ -125,13 +125,13 @@ def _file_key(path):
 def _worker_sweep(spec):
     """The Sweep and its base model for `spec` in this worker process, built on first use."""
     global _worker_compiles
-    file, axes, zip_, sets, settings, metrics, include_paths, cap = spec
+    file, axes, zip_, sets, settings, metrics, include_paths, plugins, cap = spec
     key = (_file_key(file), repr(spec))
     with _WORKER_LOCK:  # a worker with several threads compiles once too
         hit = _WORKER_CACHE.get(key)
         if hit is None:
             sw = _blocksim.Sweep(file, axes, zip_, dict(sets), dict(settings), metrics, **dict(cap))
-            hit = (sw, sw.prepare(list(include_paths)))
+            hit = (sw, sw.prepare(list(include_paths), list(plugins)))
             _worker_compiles += 1
             _WORKER_CACHE[key] = hit
             while len(_WORKER_CACHE) > _WORKER_CACHE_SIZE:
@@ -197,9 +197,11 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
         file = model_or_file.file
         fixed = [tuple(kv) for kv in model_or_file.overrides()]
         include_paths = model_or_file.include_path
+        plugins = model_or_file.plugins
     else:
         file, fixed = _path("sweep(model_or_file=...)", model_or_file), []
         include_paths = []
+        plugins = []
     if set is not None:
         if not hasattr(set, "items"):
             raise TypeError(f"sweep(set=...): expected a dict {{path: value}}, got {type(set).__name__}")
@@ -218,13 +220,14 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
     from . import _size
     cap = {} if max_output is None else {"max_output": _size("sweep(max_output=...)", max_output)}
     sw = _blocksim.Sweep(file, axes, bool(zip), dict(fixed), settings, mets, **cap)
-    base = sw.prepare(include_paths)  # errors before any run; the threads share this compiled model
+    base = sw.prepare(include_paths, plugins)  # errors before any run; the threads share this compiled model
     if client is not None:
         if runs:
             raise ValueError("runs=True keeps each run's log in memory here; with client= the "
                              "runs live in the workers (ask for metrics instead)")
         spec = (os.path.abspath(file), axes, bool(zip), tuple(fixed), tuple(sorted(settings.items())),
-                mets, tuple(os.path.abspath(d) for d in include_paths), tuple(cap.items()))
+                mets, tuple(os.path.abspath(d) for d in include_paths),
+                tuple(os.path.abspath(p) for p in plugins), tuple(cap.items()))
         rows = _run_dask(client, spec, sw.size)
         return _table(sw, list(rows), as_frame)
     try:
