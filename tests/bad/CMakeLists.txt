@@ -12,6 +12,9 @@ target_link_libraries(bad_corpus_runner PRIVATE bad_corpus blocksim_warnings)
 add_executable(bad_corpus_fake fake_blocksim.cpp)
 target_link_libraries(bad_corpus_fake PRIVATE blocksim_warnings)
 add_dependencies(bad_corpus_runner blocksim bad_corpus_fake)
+if(TARGET blocksim_test_plugins)  # plugin/ cases load them
+  add_dependencies(bad_corpus_runner blocksim_test_plugins)
+endif()
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
@@ -35,5 +38,9 @@ foreach(_case IN LISTS _cases)
              COMMAND bad_corpus_runner --blocksim $<TARGET_FILE:blocksim>
                      --work ${_work}/${_class}.${_name} ${_case})
     set_tests_properties(${_test} PROPERTIES LABELS "bad")
+    if(_class STREQUAL "plugin")  # the test plugins (tests/package/plugins/) by BLOCKSIM_PATH
+      set_tests_properties(${_test} PROPERTIES
+        ENVIRONMENT "BLOCKSIM_PATH=${PROJECT_BINARY_DIR}/tests/plugins")
+    endif()
   endif()
 endforeach()

@@ -26,6 +26,22 @@ else()
   message(STATUS "matio or python3-scipy missing: the .mat round-trip test is not registered")
 endif()
 
+# Block plugins: the test plugins of the build tree (plugins/), and examples/plugin built against
+# the install tree and used from the installed command and Python module.
+add_subdirectory(plugins)
+set(_plugin_python "")
+if(TARGET _blocksim)
+  set(_plugin_python ${Python3_EXECUTABLE})
+endif()
+add_test(NAME package_plugin_builds_against_the_install_tree_and_runs
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin -DPYTHON=${_plugin_python}
+          -DPYTHON_DIR=${BLOCKSIM_PYTHON_INSTALL_DIR}
+          -DTEST_PLUGINS=${PROJECT_BINARY_DIR}/tests/plugins
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.cmake)
+set_tests_properties(package_plugin_builds_against_the_install_tree_and_runs PROPERTIES
+  TIMEOUT 900 RUN_SERIAL TRUE)
+
 # The library entry point itself.
 add_executable(model_tests model_test.cpp sweep_test.cpp model_reinit_test.cpp)
 target_link_libraries(model_tests PRIVATE blocksim::blocksim blocksim_test_support blocksim_warnings)

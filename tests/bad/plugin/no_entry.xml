@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<diagram name="no_entry" t_end="1" solver="rk4" step="0.1" output_step="0.1">
+  <plugin file="libblocksim_test_no_entry.so"/>
+  <block id="c" type="Constant" value="1"/>
+
+  <log signal="c.out" name="c"/>
+</diagram>

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<diagram name="not_a_plugin" t_end="1" solver="rk4" step="0.1" output_step="0.1">
+  <plugin file="not_a_plugin.dat"/>
+  <block id="c" type="Constant" value="1"/>
+
+  <log signal="c.out" name="c"/>
+</diagram>
