@@ -13,10 +13,14 @@ add_library(blocksim::blocksim ALIAS blocksim_api)
 # target exported as blocksim::blocksim by `cmake --install` (cmake/install.cmake). In the build
 # tree the test executables keep linking the static archives (blocksim::blocksim here is
 # blocksim_api): they load no plugin. The archives are position-independent; calls inside the
-# library stay direct (-Bsymbolic-functions: the linker binds them to the library's own
-# functions, no PLT).
+# library stay direct and may be inlined as in the static build: -fno-semantic-interposition
+# (the compiler may assume no other object replaces a function of the library) and
+# -Bsymbolic-functions (the linker binds them to the library's own functions, no PLT).
 set_target_properties(blocksim_solvers blocksim_engine blocksim_block_library blocksim_api
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
+foreach(t blocksim_solvers blocksim_engine blocksim_block_library blocksim_api)
+  target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+endforeach()
 add_library(blocksim_shared SHARED library.cpp)
 # blocksim_block_library comes whole through blocksim_blocks; the others are forced whole here.
 target_link_libraries(blocksim_shared PRIVATE blocksim_api blocksim_blocks blocksim_engine
