@@ -229,6 +229,24 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
                  "to run it anyway");
         std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
       }
+      // The same for the block plugins: each one the load uses is one the record lists.
+      std::vector<std::string> recorded_plugins;
+      if (const Json* ps = rec.get("plugins"); ps && ps->kind == Json::Kind::kArray)
+        for (const Json& p : ps->array)
+          if (const Json* path = p.get("path"); path && path->kind == Json::Kind::kString)
+            recorded_plugins.push_back(path->string);
+      for (const auto& p : d->parameters->plugins) {
+        bool found = false;
+        for (const auto& r : recorded_plugins) found = found || same_file(r, p.path);
+        if (found) continue;
+        const std::string msg = "the run would load block plugin " + p.path +
+                                ", which the record does not list (it loaded other plugins)";
+        if (!o.force)
+          refuse(o.file, msg,
+                 "a <plugin> file is now found elsewhere than when the run was made; pass "
+                 "--force to run it anyway");
+        std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+      }
     }
   }
   if (o.quiet) again.quiet = true;

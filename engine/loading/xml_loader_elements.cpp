@@ -241,6 +241,9 @@ void Loader::load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
     fail(loc, msg, unknown ? hint : "", qid, type);
   } catch (const std::exception& e) {  // ExpressionError, std::invalid_argument, ...
     fail(loc, e.what(), "", qid, type);
+  } catch (...) {  // a plugin's factory may throw anything
+    fail(loc, "the block's factory threw an exception that is not a std::exception", "", qid,
+         type);
   }
   record_attributes(loc, id, qid, type, *entry, substitutes ? written : attrs.all(), attrs, scope,
                     prefix);

@@ -42,6 +42,15 @@ add_test(NAME package_plugin_builds_against_the_install_tree_and_runs
 set_tests_properties(package_plugin_builds_against_the_install_tree_and_runs PROPERTIES
   TIMEOUT 900 RUN_SERIAL TRUE)
 
+# The plugin cache and the per-model registry: linked against libblocksim.so (a program that
+# loads plugins shares the engine with them), with doctest only.
+add_executable(plugin_tests plugin_cache_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/doctest_main.cpp)
+target_link_libraries(plugin_tests PRIVATE blocksim_shared doctest::doctest blocksim_warnings)
+target_compile_definitions(plugin_tests PRIVATE
+  BLOCKSIM_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins")
+add_dependencies(plugin_tests blocksim_test_plugins)
+doctest_discover_tests(plugin_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # The library entry point itself.
 add_executable(model_tests model_test.cpp sweep_test.cpp model_reinit_test.cpp)
 target_link_libraries(model_tests PRIVATE blocksim::blocksim blocksim_test_support blocksim_warnings)

@@ -1,6 +1,6 @@
 // Test plugin: a block that throws where its attribute `throw_in` says, so that the host's
 // handling of an exception from plugin code is seen: "constructor" throws in the factory,
-// "calc" in the output function, "derivatives" in calc_derivatives (from t >= at), "none" is a
+// "constructor_int" throws an int there (no std::exception), "calc" in the output function, "derivatives" in calc_derivatives (from t >= at), "none" is a
 // plain integrator of its input. Built twice (blocksim_test_throwing, blocksim_test_twin): two
 // plugins declaring the same type.
 #include <memory>
@@ -19,9 +19,10 @@ class Thrower final : public engine::Block {
   Thrower(std::string id, std::string where, double at)
       : Block(std::move(id), "TestThrower"), where_(std::move(where)), at_(at) {
     if (where_ == "constructor") throw std::runtime_error("the test plugin's constructor throws");
+    if (where_ == "constructor_int") throw 42;  // not a std::exception
     if (where_ != "calc" && where_ != "derivatives" && where_ != "none")
-      throw engine::ParameterError("throw_in", "expected constructor, calc, derivatives or none, "
-                                               "got '" + where_ + "'");
+      throw engine::ParameterError("throw_in", "expected constructor, constructor_int, calc, "
+                                               "derivatives or none, got '" + where_ + "'");
     in_ = declare_input("in", engine::Shape::scalar(), "-", "u");
     declare_output("out", engine::Shape::scalar(), &Thrower::calc_y, engine::kNoFeedthrough, "-",
                    "x");
@@ -50,7 +51,8 @@ const engine::BlockRegistration kThrowerRegistration{
     {.type = "TestThrower",
      .category = "test",
      .summary = "Integrator that throws where it is told to (a test plugin)",
-     .params = {{"throw_in", "string", "none", "-", "constructor, calc, derivatives or none", "",
+     .params = {{"throw_in", "string", "none", "-",
+                 "constructor, constructor_int, calc, derivatives or none", "",
                  ""},
                 {"at", "double", "0", "s", "calc and derivatives throw from this time on", "",
                  "finite"}},
