@@ -220,8 +220,9 @@ int main(int argc, char** argv) {
     }
     args.push_back(fs::absolute(blocksim).string());
     if (!c.mat_plugin.empty()) {
-      // A link of the binary in DIR/host/ (it looks for its plugin beside itself), beside a
-      // broken blocksim_mat.so: the first N bytes of the real one, or a FIFO.
+      // A link of the binary and of its libblocksim.so in DIR/host/ (the engine looks for its
+      // plugin beside itself; LD_LIBRARY_PATH=DIR/host makes the binary load that link), beside
+      // a broken blocksim_mat.so: the first N bytes of the real one, or a FIFO.
       const fs::path real = fs::path(args[0]).parent_path() / badcorpus::kMatPluginName;
       const fs::path host = wdir / "host";
       fs::create_directories(host);
@@ -229,6 +230,16 @@ int main(int argc, char** argv) {
       std::error_code ec;
       fs::create_hard_link(args[0], exe, ec);
       if (ec) fs::copy_file(args[0], exe);
+      bool linked_library = false;
+      for (const auto& f : fs::directory_iterator(fs::path(args[0]).parent_path())) {
+        const std::string name = f.path().filename().string();
+        if (name.rfind("libblocksim.so", 0) != 0) continue;
+        std::error_code lec;
+        fs::create_hard_link(fs::canonical(f.path()), host / name, lec);
+        if (lec) fs::copy_file(fs::canonical(f.path()), host / name);
+        linked_library = true;
+      }
+      if (linked_library) c.env.push_back("LD_LIBRARY_PATH=" + host.string());
       const fs::path plugin = host / badcorpus::kMatPluginName;
       if (c.mat_plugin == "fifo") {
         if (::mkfifo(plugin.c_str(), 0644) != 0)
