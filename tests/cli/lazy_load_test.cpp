@@ -74,11 +74,17 @@ TEST_CASE("mat plugin: --format mat from the build tree loads it and writes a MA
 }
 
 TEST_CASE("mat plugin: without it --format mat is refused before the run, csv still runs") {
-  // A copy of the executable in a directory without blocksim_mat.so (nor ../lib/blocksim/).
+  // A copy of the executable and of libblocksim.so (the engine, which looks for the plugin
+  // beside itself; LD_LIBRARY_PATH makes the copy load it) in a directory without
+  // blocksim_mat.so (nor ../lib/blocksim/).
   const fs::path d = mat_test_dir("missing");
   fs::create_directories(d / "bin");
   fs::copy_file(BLOCKSIM_EXE, d / "bin" / "blocksim");
-  const std::string exe = (d / "bin" / "blocksim").string();
+  for (const auto& f : fs::directory_iterator(fs::path(BLOCKSIM_EXE).parent_path()))
+    if (f.path().filename().string().rfind("libblocksim.so", 0) == 0)
+      fs::copy_file(fs::canonical(f.path()), d / "bin" / f.path().filename());
+  const std::string exe = "LD_LIBRARY_PATH='" + (d / "bin").string() + "' " +
+                          (d / "bin" / "blocksim").string();
   const tests::ShellResult r =
       tests::run_shell(exe + " run '" + kVdp + "' --t-end 1 --format both --quiet --out '" +
                        (d / "out").string() + "'");
