@@ -25,7 +25,8 @@ add_library(blocksim_shared SHARED library.cpp)
 # blocksim_block_library comes whole through blocksim_blocks; the others are forced whole here.
 target_link_libraries(blocksim_shared PRIVATE blocksim_api blocksim_blocks blocksim_engine
   blocksim_solvers blocksim_warnings)
-target_link_options(blocksim_shared PRIVATE "LINKER:-Bsymbolic-functions" "LINKER:--no-undefined"
+# (No --no-undefined: a sanitizer build links only its executables with the sanitizer runtime.)
+target_link_options(blocksim_shared PRIVATE "LINKER:-Bsymbolic-functions"
   "LINKER:--whole-archive" $<TARGET_FILE:blocksim_api> $<TARGET_FILE:blocksim_engine>
   $<TARGET_FILE:blocksim_solvers> "LINKER:--no-whole-archive")
 target_include_directories(blocksim_shared INTERFACE
