@@ -14,8 +14,10 @@ namespace {
 
 // ---- vocabulary of the format ----------------------------------------------------------------
 
+// (<plugin> is read before the others, engine/loading/xml_loader_subsystems.cpp; it is not
+// listed here so that the message about an unknown element stays as it was.)
 const std::vector<std::string> kElements = {"param",   "block",   "subsystem", "inport",
-                                            "outport", "connect", "log",   "plugin"};
+                                            "outport", "connect", "log"};
 
 // `s` with CR, LF and tab shown as \r, \n, \t, so a message stays on its lines.
 std::string visible(const std::string& s) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "blocksim/blocksim.h"
+#include "engine/loading/parameters.h"
 #include "engine/loading/plugins.h"
 
 namespace {
@@ -88,4 +89,26 @@ TEST_CASE("plugins: models loaded on several threads at once share the plugin, n
   m2.set("c.value", 3.0);
   const Eigen::VectorXd x = m2.run().column("x");
   CHECK(x[x.size() - 1] == doctest::Approx(3.0).epsilon(1e-12));
+}
+
+TEST_CASE("plugins: the content hash of a load includes its plugins' bytes") {
+  const auto dir = std::filesystem::temp_directory_path() / "blocksim_plugin_cache_test";
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "plain.xml").string();
+  FILE* f = std::fopen(file.c_str(), "w");
+  std::fputs("<diagram name=\"plain\" t_end=\"1\" solver=\"rk4\" step=\"0.5\" output_step=\"0.5\">\n"
+             "  <block id=\"c\" type=\"Constant\" value=\"2\"/>\n"
+             "  <log signal=\"c.out\" name=\"c\"/>\n"
+             "</diagram>\n", f);
+  std::fclose(f);
+  blocksim::Options with;
+  with.plugins = {kThrowing};
+  const auto plain = blocksim::Model::load(file);
+  const auto plugged = blocksim::Model::load(file, with);
+  CHECK(plain.diagram().source_hash != plugged.diagram().source_hash);
+  CHECK(plugged.diagram().source_hash == blocksim::Model::load(file, with).diagram().source_hash);
+  REQUIRE(plugged.diagram().parameters->plugins.size() == 1);
+  CHECK(plugged.diagram().parameters->plugins[0].file == kThrowing);
+  CHECK(plugged.diagram().parameters->plugins[0].sha256 == engine::load_block_plugin(kThrowing)->sha256);
+  CHECK(plain.diagram().parameters->plugins.empty());
 }
