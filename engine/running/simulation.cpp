@@ -14,6 +14,11 @@
 
 namespace engine {
 
+namespace {
+// What a run reports when a block throws something that is not a std::exception.
+constexpr const char* kNotAnException = "threw an exception that is not a std::exception";
+}  // namespace
+
 // ---- the run ----------------------------------------------------------------------------
 
 struct Simulation::Impl {
@@ -692,6 +697,8 @@ RunResult Simulation::run() {
     fail(SimulationError(info));
   } catch (const std::exception& e) {
     fail(m.make_error("", 0, m.rs.t, e.what()));
+  } catch (...) {  // a block (a plugin's, say) threw something else: still name it, keep the rows
+    fail(m.make_error("", 0, m.rs.t, kNotAnException));
   }
   return finish();
 }
@@ -714,6 +721,10 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
     throw;
   } catch (const std::exception& e) {  // a block failed: name it (current_block)
     const SimulationError err = m.make_error("", 0, t, e.what());
+    m.ws.run.current_block = -1;
+    throw err;
+  } catch (...) {
+    const SimulationError err = m.make_error("", 0, t, kNotAnException);
     m.ws.run.current_block = -1;
     throw err;
   }

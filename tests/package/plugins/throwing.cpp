@@ -1,6 +1,7 @@
 // Test plugin: a block that throws where its attribute `throw_in` says, so that the host's
 // handling of an exception from plugin code is seen: "constructor" throws in the factory,
-// "constructor_int" throws an int there (no std::exception), "calc" in the output function, "derivatives" in calc_derivatives (from t >= at), "none" is a
+// "constructor_int" throws an int there (no std::exception), "calc" in the output function,
+// "calc_int" an int there, "derivatives" in calc_derivatives (from t >= at), "none" is a
 // plain integrator of its input. Built twice (blocksim_test_throwing, blocksim_test_twin): two
 // plugins declaring the same type.
 #include <memory>
@@ -20,9 +21,9 @@ class Thrower final : public engine::Block {
       : Block(std::move(id), "TestThrower"), where_(std::move(where)), at_(at) {
     if (where_ == "constructor") throw std::runtime_error("the test plugin's constructor throws");
     if (where_ == "constructor_int") throw 42;  // not a std::exception
-    if (where_ != "calc" && where_ != "derivatives" && where_ != "none")
+    if (where_ != "calc" && where_ != "calc_int" && where_ != "derivatives" && where_ != "none")
       throw engine::ParameterError("throw_in", "expected constructor, constructor_int, calc, "
-                                               "derivatives or none, got '" + where_ + "'");
+                                               "calc_int, derivatives or none, got '" + where_ + "'");
     in_ = declare_input("in", engine::Shape::scalar(), "-", "u");
     declare_output("out", engine::Shape::scalar(), &Thrower::calc_y, engine::kNoFeedthrough, "-",
                    "x");
@@ -38,6 +39,7 @@ class Thrower final : public engine::Block {
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const {
     if (where_ == "calc" && ev.t() >= at_) throw std::runtime_error("the test plugin's calc throws");
+    if (where_ == "calc_int" && ev.t() >= at_) throw 7;  // not a std::exception
     y = ev.state(x_);
   }
 
@@ -52,7 +54,7 @@ const engine::BlockRegistration kThrowerRegistration{
      .category = "test",
      .summary = "Integrator that throws where it is told to (a test plugin)",
      .params = {{"throw_in", "string", "none", "-",
-                 "constructor, constructor_int, calc, derivatives or none", "",
+                 "constructor, constructor_int, calc, calc_int, derivatives or none", "",
                  ""},
                 {"at", "double", "0", "s", "calc and derivatives throw from this time on", "",
                  "finite"}},
