@@ -2,7 +2,9 @@
 # the pure-Python part. In the build tree it is build/python/blocksim, so
 #   PYTHONPATH=build/python python3 -c "import blocksim"
 # works without installing; cmake --install puts it in the interpreter's site directory.
-pybind11_add_module(_blocksim module.cpp)
+# python_block.cpp: the block type "python" (blocks written in Python), registered with the
+# built-in types when the module is imported.
+pybind11_add_module(_blocksim module.cpp python_block.cpp)
 # The extension is a shared object, so the static libraries it links are position-independent.
 set_target_properties(blocksim_solvers blocksim_engine blocksim_block_library blocksim_api
   PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -201,6 +201,15 @@ void Loader::load_block(const Source& src, const pugi::xml_node& n, Diagram& d,
   if (type.empty())
     fail(loc, "<block> is missing required attribute 'type'", "", qid);
   const Registry::Entry* entry = registry_.find(type);
+  if (!entry && type == "python") {  // registered by the Python module only
+    const pugi::xml_attribute cls = n.attribute("class");
+    fail(loc,
+         "block type 'python'" +
+             (cls ? " (class " + quote(text::clip(cls.value())) + ")" : std::string()) +
+             " is a block written in Python: it runs only when the diagram is loaded from "
+             "Python (blocksim.load)",
+         "", qid);
+  }
   if (!entry) {
     const auto close = registry_.suggestions(type);
     fail(loc,

@@ -12,6 +12,12 @@
     blocksim.Metric("final(l1-l1_ref)").evaluate(r)      # the metrics of `blocksim sweep`
     t = blocksim.sweep(m, {"loop.G3": [2, 5, 10]}, metrics={"e": "final(l1-l1_ref)"}, jobs=2)
 
+Blocks written in Python: a subclass of ``blocksim.PythonBlock`` declares its ports,
+parameters and states as class attributes and computes in ``outputs(t, x, u, p)``,
+``derivatives``, ``update`` and ``zero_crossings``; ``Builder.add("id", Cls, k=2)`` or
+``<block type="python" class="module:Cls" k="2"/>`` puts it in a diagram loaded from Python
+(help(blocksim.PythonBlock); docs/adding-a-block.md, "Blocks in Python").
+
 A failed run raises SimulationError (``raise_on_error=False`` returns the result instead,
 with ``completed == False``); the exception's ``result`` holds the rows computed before the
 failure. Ctrl-C stops a run and raises KeyboardInterrupt, whose ``result`` is the partial run.
@@ -28,9 +34,10 @@ import numpy as _np
 from . import _blocksim
 from ._blocksim import DiagramError, SimulationError, MetricError, SweepError, __version__  # noqa: F401
 from .builder import Builder  # noqa: F401
+from ._pyblock import PythonBlock  # noqa: F401
 
 __all__ = ["load", "Model", "Result", "Params", "Builder", "Metric", "sweep", "DiagramError",
-           "SimulationError", "MetricError", "SweepError", "blocks", "doc", "__version__"]
+           "SimulationError", "MetricError", "SweepError", "blocks", "doc", "PythonBlock", "__version__"]
 
 _NUMBER = _re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$")
 
@@ -337,5 +344,9 @@ def blocks():
 
 
 def doc(type_name):
-    """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text')."""
+    """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text');
+    for a subclass of PythonBlock, its datasheet from its docstring and class attributes."""
+    if isinstance(type_name, type) and issubclass(type_name, PythonBlock):
+        from ._pyblock import datasheet
+        return datasheet(type_name)
     return _blocksim.doc(_str("doc(type_name=...)", type_name))

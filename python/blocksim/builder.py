@@ -22,6 +22,7 @@ removed when the Model is no longer referenced, the folder when the process exit
 """
 
 import atexit
+import builtins
 import os
 import shutil
 import tempfile
@@ -171,8 +172,18 @@ class Builder:
         return self._element("param", [("name", name), ("value", value), ("unit", unit)])
 
     def add(self, id, type, **attrs):
-        """<block id=... type=... attrs...>; the types and their parameters are listed below."""
+        """<block id=... type=... attrs...>; the types and their parameters are listed below.
+        A subclass of blocksim.PythonBlock as `type` writes type="python"
+        class="module:Class", its attributes setting the class's parameters."""
         self._new_id(id)
+        if isinstance(type, builtins.type):
+            from ._pyblock import PythonBlock, spec_of
+            if issubclass(type, PythonBlock):
+                if "class" in attrs:
+                    raise TypeError("Builder.add: a PythonBlock class is named by `type`; "
+                                    "drop class=...")
+                return self._element("block", [("id", id), ("type", "python"),
+                                               ("class", spec_of(type))] + list(attrs.items()))
         if not isinstance(type, str):
             raise TypeError(f"Builder.add(type=...): expected a block type name, got {type.__class__.__name__}")
         return self._element("block", [("id", id), ("type", type)] + list(attrs.items()))
