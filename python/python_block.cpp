@@ -12,7 +12,6 @@
 // The GIL is taken around each Python call only (runs release it). Per call the C++ side copies
 // the inputs and the state into the scratch's preallocated arrays and allocates nothing itself;
 // what Python allocates is the float t, the method's own objects and the values it returns.
-#define PYBIND11_DETAILED_ERROR_MESSAGES
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -22,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -111,6 +111,7 @@ class PythonBlock final : public engine::Block {
   engine::StateSlot x_;
   engine::DiscreteSlot xd_;
   engine::ZeroCrossingSlot zc_;
+  engine::ModeSlot handled_;  // the time of the last event on_zero_crossing was called at
   engine::CacheSlot<Computed> all_outputs_;
   // Borrowed from objects_ (which keeps them alive): the callables and the parameters.
   PyObject* outputs_fn_ = nullptr;
@@ -119,7 +120,8 @@ class PythonBlock final : public engine::Block {
   PyObject* zero_crossings_fn_ = nullptr;
   PyObject* reset_fn_ = nullptr;
   PyObject* params_ = nullptr;
-  std::vector<PyObject*> out_keys_;  // interned output names
+  std::vector<PyObject*> out_keys_;  // the output names as Python strings
+  std::vector<std::string> out_names_;
   std::unique_ptr<Objects> objects_;
 };
 
@@ -141,8 +143,11 @@ PythonBlock::PythonBlock(const std::string& id, engine::Attributes& p)
   try {
     d = helpers().attr("declaration")(spec);
   } catch (py::error_already_set& e) {
-    if (e.matches(PyExc_ValueError) || e.matches(PyExc_TypeError))
-      throw engine::ParameterError("class", py::str(e.value()).cast<std::string>());
+    if (e.matches(PyExc_ValueError) || e.matches(PyExc_TypeError)) {
+      // "class Name: ..." is about the class's declaration; anything else about finding it.
+      const std::string msg = py::str(e.value()).cast<std::string>();
+      throw engine::ParameterError(msg.rfind("class ", 0) == 0 ? "" : "class", msg);
+    }
     throw engine::ParameterError("class", "'" + spec + "': " + e.what());
   }
   class_name_ = d["name"].cast<std::string>();
@@ -220,6 +225,7 @@ PythonBlock::PythonBlock(const std::string& id, engine::Attributes& p)
                },
                feedthrough(), "");
     out_keys_.push_back(objects_->add(py::str(outs_[k].name)).ptr());
+    out_names_.push_back(outs_[k].name);
   }
 
   // States: x0 from a parameter or a value, a single number broadcast.
@@ -281,6 +287,9 @@ PythonBlock::PythonBlock(const std::string& id, engine::Attributes& p)
   nz_ = d["nz"].cast<int>();
   if (nz_ > 0) zc_ = declare_zero_crossing("g", engine::SizeRule::fixed(nz_));
   has_reset_ = d["has_reset"].cast<bool>();
+  if (has_reset_)
+    handled_ = declare_mode("event time", engine::SizeRule::fixed(1),
+                            -std::numeric_limits<double>::infinity());
   if (has_reset_ && nx == 0)
     throw engine::ParameterError("class", "class " + class_name_ +
                                               ": on_zero_crossing returns a new state, but the "
@@ -328,7 +337,7 @@ std::unique_ptr<engine::BlockScratch> PythonBlock::make_scratch() const {
   py::error_already_set e;  // takes the error indicator
   std::string tb;
   try {
-    tb = helpers().attr("format_exception")(e.value()).cast<std::string>();
+    tb = helpers().attr("format_exception")(e.value(), e.trace()).cast<std::string>();
   } catch (py::error_already_set& again) {
     tb = e.what();
   }
@@ -395,8 +404,7 @@ void PythonBlock::calc_all_outputs(const engine::Eval& ev, Computed&) const {
   py::gil_scoped_acquire gil;
   const py::object r = call(ev, s, outputs_fn_, "outputs");
   PyObject* d = r.ptr();
-  std::vector<std::string> names;
-  for (const Port& port : outs_) names.push_back(port.name);
+  const std::vector<std::string>& names = out_names_;
   if (!PyDict_Check(d))
     throw std::runtime_error(class_name_ + ".outputs() returned " +
                              py::str(py::type::of(r).attr("__name__")).cast<std::string>() +
@@ -463,7 +471,10 @@ bool PythonBlock::update_major(const engine::Eval& ev, engine::MajorStep& m) con
   if (!has_reset_) return false;
   bool fired = false;
   for (int j = 0; j < nz_; ++j) fired = fired || ev.zero_crossing_fired(zc_, j) != 0;
-  if (!fired) return false;
+  // Once per event: the engine calls update_major again until nothing changes, with the same
+  // crossings fired.
+  if (!fired || ev.memory(handled_)[0] == ev.t()) return false;
+  m.memory(handled_)[0] = ev.t();
   Scratch& s = ev.scratch<Scratch>();
   py::gil_scoped_acquire gil;
   py::tuple directions(nz_);

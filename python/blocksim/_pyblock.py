@@ -349,8 +349,8 @@ def datasheet(cls):
     }
 
 
-def format_exception(exc):
-    """The traceback of `exc`, formatted, without the frames of this module."""
+def format_exception(exc, tb):
+    """Exception `exc` raised with traceback `tb`, formatted as Python prints it."""
     import traceback
-    return "".join(traceback.format_exception(type(exc), exc, exc.__traceback__)).rstrip()
+    return "".join(traceback.format_exception(type(exc), exc, tb)).rstrip()
 

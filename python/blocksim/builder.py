@@ -174,7 +174,7 @@ class Builder:
     def add(self, id, type, **attrs):
         """<block id=... type=... attrs...>; the types and their parameters are listed below.
         A subclass of blocksim.PythonBlock as `type` writes type="python"
-        class="module:Class", its attributes setting the class's parameters."""
+        class="module:Class" and each of the class's parameters (its default unless given)."""
         self._new_id(id)
         if isinstance(type, builtins.type):
             from ._pyblock import PythonBlock, spec_of
@@ -182,8 +182,14 @@ class Builder:
                 if "class" in attrs:
                     raise TypeError("Builder.add: a PythonBlock class is named by `type`; "
                                     "drop class=...")
+                # Every parameter is written (its default when not given), so that each is
+                # settable by its path (Model.set("id.name", ...)) like a written attribute.
+                params = type.parameters if isinstance(type.parameters, dict) else {}
+                pairs = [(k, attrs.get(k, v)) for k, v in params.items()
+                         if k in attrs or (isinstance(k, str) and k not in ("id", "type", "class"))]
+                pairs += [(k, v) for k, v in attrs.items() if k not in params]
                 return self._element("block", [("id", id), ("type", "python"),
-                                               ("class", spec_of(type))] + list(attrs.items()))
+                                               ("class", spec_of(type))] + pairs)
         if not isinstance(type, str):
             raise TypeError(f"Builder.add(type=...): expected a block type name, got {type.__class__.__name__}")
         return self._element("block", [("id", id), ("type", type)] + list(attrs.items()))
