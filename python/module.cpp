@@ -371,6 +371,25 @@ struct PyModel {
   std::string file;
 };
 
+// Runs `work` on this thread (one Python does not know) from inside a Python frame, with the
+// GIL released: the blocks written in Python that the work calls (python/python_block.cpp)
+// then reuse this thread's Python frame stack, which CPython otherwise maps and unmaps again
+// at every call (it frees a thread's frame stack whenever its outermost Python call returns).
+void run_in_python_frame(const std::function<void()>& work) {
+  py::gil_scoped_acquire gil;
+  std::exception_ptr error;
+  py::cpp_function body([&] {
+    py::gil_scoped_release release;
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  py::module_::import("blocksim._pyblock").attr("call")(body);
+  if (error) std::rethrow_exception(error);
+}
+
 // Runs `work` with the GIL released on a thread of its own while this (the calling) thread
 // polls Python's signal handlers every 50 ms: Ctrl-C sets `stop` (the work stops early) and
 // leaves the KeyboardInterrupt fetched in `*pending` (null when none). Any exception of the
@@ -385,7 +404,7 @@ void run_interruptible(const std::function<void()>& work, std::atomic<bool>& sto
     py::gil_scoped_release release;
     std::thread runner([&] {
       try {
-        work();
+        run_in_python_frame(work);
       } catch (...) {
         error = std::current_exception();
       }

@@ -59,6 +59,38 @@ struct Objects {
   }
 };
 
+// The GIL for one Python call. A thread the engine runs on (a run's thread, a sweep's worker)
+// has no Python thread state of its own: taking the GIL there would make one and delete it
+// again on every call (most of a call's cost). The first call on such a thread makes one that
+// lives until the thread ends.
+class Gil {
+ public:
+  Gil() {
+    if (!kept_.made) kept_.make();
+  }
+
+ private:
+  struct Kept {
+    bool made = false;
+    bool own = false;
+    void make() {
+      made = true;
+      if (PyGILState_GetThisThreadState() != nullptr) return;  // a Python thread: it has one
+      py::gil_scoped_acquire gil;
+      gil.inc_ref();  // outlives `gil`: pybind11 finds it again in its thread-local slot
+      own = true;
+    }
+    ~Kept() {
+      if (!own || !Py_IsInitialized() || _Py_IsFinalizing()) return;
+      py::gil_scoped_acquire gil;
+      gil.dec_ref();  // `gil`'s own release then deletes the thread state
+    }
+  };
+  static thread_local Kept kept_;  // interpreter plumbing of the thread, no run state
+  py::gil_scoped_acquire gil_;
+};
+thread_local Gil::Kept Gil::kept_;
+
 py::module_ helpers() { return py::module_::import("blocksim._pyblock"); }
 
 std::string shape_text(int rows, int cols) {
@@ -310,7 +342,7 @@ PythonBlock::PythonBlock(const std::string& id, engine::Attributes& p)
 PythonBlock::~PythonBlock() = default;
 
 std::unique_ptr<engine::BlockScratch> PythonBlock::make_scratch() const {
-  py::gil_scoped_acquire gil;
+  Gil gil;
   auto s = std::make_unique<Scratch>();
   py::dict u;
   for (const Port& port : ins_) {
@@ -401,7 +433,7 @@ void PythonBlock::read_values(PyObject* v, double* out, int rows, int cols,
 
 void PythonBlock::calc_all_outputs(const engine::Eval& ev, Computed&) const {
   Scratch& s = ev.scratch<Scratch>();
-  py::gil_scoped_acquire gil;
+  Gil gil;
   const py::object r = call(ev, s, outputs_fn_, "outputs");
   PyObject* d = r.ptr();
   const std::vector<std::string>& names = out_names_;
@@ -446,7 +478,7 @@ void PythonBlock::calc_output(const engine::Eval& ev, engine::VectorRef y, int k
 void PythonBlock::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const {
   if (nc_ == 0) return;
   Scratch& s = ev.scratch<Scratch>();
-  py::gil_scoped_acquire gil;
+  Gil gil;
   const py::object r = call(ev, s, derivatives_fn_, "derivatives");
   read_values(r.ptr(), xdot.data(), nc_, 1, class_name_ + ".derivatives()");
 }
@@ -454,7 +486,7 @@ void PythonBlock::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdo
 void PythonBlock::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
   if (nd_ == 0) return;
   Scratch& s = ev.scratch<Scratch>();
-  py::gil_scoped_acquire gil;
+  Gil gil;
   const py::object r = call(ev, s, update_fn_, "update", xd.data());
   read_values(r.ptr(), xd.data(), nd_, 1, class_name_ + ".update()");
 }
@@ -462,7 +494,7 @@ void PythonBlock::update_discrete(const engine::Eval& ev, engine::VectorRef xd) 
 void PythonBlock::calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const {
   if (nz_ == 0) return;
   Scratch& s = ev.scratch<Scratch>();
-  py::gil_scoped_acquire gil;
+  Gil gil;
   const py::object r = call(ev, s, zero_crossings_fn_, "zero_crossings");
   read_values(r.ptr(), g.data(), nz_, 1, class_name_ + ".zero_crossings()");
 }
@@ -476,7 +508,7 @@ bool PythonBlock::update_major(const engine::Eval& ev, engine::MajorStep& m) con
   if (!fired || ev.memory(handled_)[0] == ev.t()) return false;
   m.memory(handled_)[0] = ev.t();
   Scratch& s = ev.scratch<Scratch>();
-  py::gil_scoped_acquire gil;
+  Gil gil;
   py::tuple directions(nz_);
   for (int j = 0; j < nz_; ++j) directions[j] = ev.zero_crossing_fired(zc_, j);
   const py::object r = call(ev, s, reset_fn_, "on_zero_crossing", nullptr, directions.ptr());

@@ -349,6 +349,11 @@ def datasheet(cls):
     }
 
 
+def call(f):
+    """f(): a run's thread calls its work through this Python frame (python/module.cpp)."""
+    return f()
+
+
 def format_exception(exc, tb):
     """Exception `exc` raised with traceback `tb`, formatted as Python prints it."""
     import traceback
