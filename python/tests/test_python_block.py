@@ -527,5 +527,52 @@ def test_inputs_and_state_are_read_only_views_of_this_call():
         loaded(Writes).run()
 
 
+# --- The page's example, and the cost of a call ----------------------------------------------
+
+def test_the_example_of_docs_adding_a_block_runs_as_the_page_says():
+    import pathlib
+    import re
+    page = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "adding-a-block.md").read_text()
+    section = page[page.index("## Blocks in Python"):]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    scope = {"__name__": "adding_a_block_example"}
+    exec(compile(code, "docs/adding-a-block.md", "exec"), scope)
+    r = scope["r"]
+    # y = 1 - exp(-t / tau), tau = 2 T = 0.5; CVODE at rtol 1e-9, atol 1e-12.
+    np.testing.assert_allclose(r["y"], 1 - np.exp(-r.t / 0.5), rtol=0, atol=1e-8)
+    assert blocksim.doc(scope["Lag"])["summary"] == "First-order lag: tau dx/dt = u - x, y = x."
+
+
+def test_a_python_block_call_costs_microseconds_not_tens():
+    # 40k outputs() calls (1 s of rk4 at 1e-4, four stages a step). Without the run's thread
+    # running inside a Python frame, each call mapped and unmapped the thread's frame stack:
+    # about 20 us a call. The bound, 5 us, leaves room for a loaded machine (0.25 us measured).
+    class Pass(blocksim.PythonBlock):
+        input_ports = {"u": 1}
+        output_ports = {"y": 1}
+
+        def outputs(self, t, x, u, p):
+            return {"y": u["u"][0]}
+
+    b = blocksim.Builder("pass", t_end=1, solver="rk4", step=1e-4, output_step=0.1)
+    b.add("clk", "Clock")
+    b.add("blk", Pass)
+    b.add("x", "Integrator")
+    b.connect("clk.out", "blk.u")
+    b.connect("blk.y", "x.in")
+    b.log("x.out", "x")
+    m = b.load()
+    m.run()
+    best = min(_cpu_of(m.run) for _ in range(3))
+    assert best / 40000 < 5e-6, f"{best / 40000 * 1e9:.0f} ns per call"
+
+
+def _cpu_of(f):
+    import time
+    c0 = time.process_time()
+    f()
+    return time.process_time() - c0
+
+
 if __name__ == "__main__":
     sys.exit(pytest.main([__file__, "-q"]))
