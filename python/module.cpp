@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -547,15 +548,55 @@ py::list sweep_points(const PySweep& ps, const PyModel& base, const py::object& 
   std::vector<blocksim::PointResult> done;
   std::atomic<bool> stop{false};
   PyObject* pending[3] = {nullptr, nullptr, nullptr};
+  const auto finished = [&](blocksim::PointResult&& r) {
+    if (!keep) r.run.reset();
+    std::lock_guard<std::mutex> lock(mu);
+    done.push_back(std::move(r));
+  };
   run_interruptible(
       [&] {
-        blocksim::run_points(base.model, ps.sweep, ps.grid, idx, jobs,
-                             [&](blocksim::PointResult&& r) {
-                               if (!keep) r.run.reset();
-                               std::lock_guard<std::mutex> lock(mu);
-                               done.push_back(std::move(r));
-                             },
-                             &stop);
+        const int threads = blocksim::effective_jobs(jobs, idx.size());
+        if (threads == 1) {
+          blocksim::run_points(base.model, ps.sweep, ps.grid, idx, 1, finished, &stop);
+          return;
+        }
+        // run_points' workers, each on a thread that runs inside a Python frame (as the run's
+        // own thread does, run_in_python_frame): one point at a time from a shared counter.
+        std::atomic<std::size_t> next{0};
+        std::mutex error_mutex;
+        std::exception_ptr error;
+        const auto worker = [&] {
+          try {
+            run_in_python_frame([&] {
+              for (;;) {
+                if (stop.load()) return;
+                const std::size_t k = next.fetch_add(1);
+                if (k >= idx.size()) return;
+                blocksim::run_points(base.model, ps.sweep, ps.grid, {idx[k]}, 1, finished, &stop);
+              }
+            });
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+            next.store(idx.size());
+          }
+        };
+        std::vector<std::thread> pool;
+        std::string start_error;
+        for (int j = 0; j < threads; ++j) {
+          try {
+            pool.emplace_back(worker);
+          } catch (const std::system_error& e) {
+            next.store(idx.size());
+            start_error = "cannot start thread " + std::to_string(j + 1) + " of " +
+                          std::to_string(threads) + " for the sweep's runs (" +
+                          e.code().message() + "); the sweep was stopped: run it with fewer jobs";
+            break;
+          }
+        }
+        for (auto& t : pool) t.join();
+        if (error) std::rethrow_exception(error);
+        if (!start_error.empty()) throw blocksim::SweepError(start_error);
       },
       stop, pending);
   std::sort(done.begin(), done.end(), [](const auto& a, const auto& b) { return a.index < b.index; });

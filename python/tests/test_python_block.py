@@ -561,10 +561,15 @@ def test_a_python_block_call_costs_microseconds_not_tens():
     b.connect("clk.out", "blk.u")
     b.connect("blk.y", "x.in")
     b.log("x.out", "x")
+    b.param("k", 1)
     m = b.load()
     m.run()
     best = min(_cpu_of(m.run) for _ in range(3))
     assert best / 40000 < 5e-6, f"{best / 40000 * 1e9:.0f} ns per call"
+    # The same on a sweep's two worker threads: 4 runs, 160k calls.
+    sweep = min(_cpu_of(lambda: blocksim.sweep(m, {"k": [1, 2, 3, 4]}, jobs=2, as_frame=False))
+                for _ in range(2))
+    assert sweep / 160000 < 5e-6, f"{sweep / 160000 * 1e9:.0f} ns per call in a sweep"
 
 
 def _cpu_of(f):
