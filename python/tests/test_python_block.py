@@ -282,6 +282,30 @@ def test_a_parameter_of_the_wrong_kind_is_located():
         b.load()
 
 
+def test_feedthrough_is_what_the_compiler_orders_by():
+    # u = -x(position): a loop through the block. With feedthrough = [] its output reads only
+    # the state, so the loop has a state in it; declared as reading u (the default: all
+    # inputs), the same loop is algebraic.
+    def loop(cls):
+        b = blocksim.Builder("loop", t_end=1, solver="rk4", step=0.01, output_step=0.5)
+        b.add("plant", cls)
+        b.add("pick", "Selector", indices=[1])
+        b.add("neg", "Gain", k=-1)
+        b.connect("plant.x", "pick.in")
+        b.connect("pick.out", "neg.in")
+        b.connect("neg.out", "plant.u")
+        b.log("plant.x", "x")
+        return b.load()
+
+    assert loop(MassSpringActuator).run().completed
+
+    class ReadsU(MassSpringActuator):
+        feedthrough = None
+
+    with pytest.raises(blocksim.DiagramError, match=r"algebraic loop"):
+        loop(ReadsU)
+
+
 # --- Bad declarations and bad values ----------------------------------------------------------
 
 def loaded(cls, t_end=1, **attrs):
