@@ -125,7 +125,7 @@ def _resolve(spec):
 # --- The declaration, checked ---------------------------------------------------------------
 
 def _is_number(v):
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) or isinstance(v, bool)
+    return isinstance(v, numbers.Real)  # bool too: True is 1
 
 
 def _shape(where, size):
