@@ -1,6 +1,7 @@
 """Blocks written in Python (blocksim.PythonBlock, <block type="python" class="module:Class">)."""
 
 import math
+import re
 import subprocess
 import sys
 import threading
@@ -428,6 +429,33 @@ def test_a_python_exception_is_a_simulation_error_with_block_time_and_traceback(
     assert r.rows == 3 and not r.completed  # t = 0, 0.1, 0.2 kept
     again = loaded(Fails).run(raise_on_error=False)
     assert not again.completed and "ZeroDivisionError" in again.error
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+@pytest.mark.parametrize("method", ["derivatives", "zero_crossings"])
+def test_an_exception_in_any_method_under_any_solver_names_the_method(solver, method):
+    class Raises(BouncingBall):
+        def derivatives(self, t, x, u, p):
+            if method == "derivatives" and t > 0.2:
+                raise KeyError("from derivatives")
+            return [x[1], -p["g"]]
+
+        def zero_crossings(self, t, x, u, p):
+            if method == "zero_crossings" and t > 0.2:
+                raise KeyError("from zero_crossings")
+            return [x[0] + 1]
+
+    b = blocksim.Builder("r", t_end=1, output_step=0.1, **settings(solver))
+    b.add("blk", Raises)
+    b.log("blk.h", "h")
+    with pytest.raises(blocksim.SimulationError) as info:
+        b.load().run()
+    msg = str(info.value)
+    assert re.search(rf"block 'blk' \(python\) \S*Raises\.{method}\(\) raised Traceback", msg), msg
+    assert f"KeyError: 'from {method}'" in msg
+    # The time named is the call's (CVODE's trial point may lie past its last accepted step).
+    assert float(re.search(r"failed at t = (\S+) s", msg).group(1)) > 0.2
+    assert not info.value.result.completed
 
 
 def test_the_class_is_imported_by_module_and_name(tmp_path, monkeypatch):
