@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -392,6 +393,25 @@ struct PyModel {
   std::string file;
 };
 
+// Runs `work` on this thread (one Python does not know) from inside a Python frame, with the
+// GIL released: the blocks written in Python that the work calls (python/python_block.cpp)
+// then reuse this thread's Python frame stack, which CPython otherwise maps and unmaps again
+// at every call (it frees a thread's frame stack whenever its outermost Python call returns).
+void run_in_python_frame(const std::function<void()>& work) {
+  py::gil_scoped_acquire gil;
+  std::exception_ptr error;
+  py::cpp_function body([&] {
+    py::gil_scoped_release release;
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  py::module_::import("blocksim._pyblock").attr("call")(body);
+  if (error) std::rethrow_exception(error);
+}
+
 // Runs `work` with the GIL released on a thread of its own while this (the calling) thread
 // polls Python's signal handlers every 50 ms: Ctrl-C sets `stop` (the work stops early) and
 // leaves the KeyboardInterrupt fetched in `*pending` (null when none). Any exception of the
@@ -406,7 +426,7 @@ void run_interruptible(const std::function<void()>& work, std::atomic<bool>& sto
     py::gil_scoped_release release;
     std::thread runner([&] {
       try {
-        work();
+        run_in_python_frame(work);
       } catch (...) {
         error = std::current_exception();
       }
@@ -549,15 +569,55 @@ py::list sweep_points(const PySweep& ps, const PyModel& base, const py::object& 
   std::vector<blocksim::PointResult> done;
   std::atomic<bool> stop{false};
   PyObject* pending[3] = {nullptr, nullptr, nullptr};
+  const auto finished = [&](blocksim::PointResult&& r) {
+    if (!keep) r.run.reset();
+    std::lock_guard<std::mutex> lock(mu);
+    done.push_back(std::move(r));
+  };
   run_interruptible(
       [&] {
-        blocksim::run_points(base.model, ps.sweep, ps.grid, idx, jobs,
-                             [&](blocksim::PointResult&& r) {
-                               if (!keep) r.run.reset();
-                               std::lock_guard<std::mutex> lock(mu);
-                               done.push_back(std::move(r));
-                             },
-                             &stop);
+        const int threads = blocksim::effective_jobs(jobs, idx.size());
+        if (threads == 1) {
+          blocksim::run_points(base.model, ps.sweep, ps.grid, idx, 1, finished, &stop);
+          return;
+        }
+        // run_points' workers, each on a thread that runs inside a Python frame (as the run's
+        // own thread does, run_in_python_frame): one point at a time from a shared counter.
+        std::atomic<std::size_t> next{0};
+        std::mutex error_mutex;
+        std::exception_ptr error;
+        const auto worker = [&] {
+          try {
+            run_in_python_frame([&] {
+              for (;;) {
+                if (stop.load()) return;
+                const std::size_t k = next.fetch_add(1);
+                if (k >= idx.size()) return;
+                blocksim::run_points(base.model, ps.sweep, ps.grid, {idx[k]}, 1, finished, &stop);
+              }
+            });
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+            next.store(idx.size());
+          }
+        };
+        std::vector<std::thread> pool;
+        std::string start_error;
+        for (int j = 0; j < threads; ++j) {
+          try {
+            pool.emplace_back(worker);
+          } catch (const std::system_error& e) {
+            next.store(idx.size());
+            start_error = "cannot start thread " + std::to_string(j + 1) + " of " +
+                          std::to_string(threads) + " for the sweep's runs (" +
+                          e.code().message() + "); the sweep was stopped: run it with fewer jobs";
+            break;
+          }
+        }
+        for (auto& t : pool) t.join();
+        if (error) std::rethrow_exception(error);
+        if (!start_error.empty()) throw blocksim::SweepError(start_error);
       },
       stop, pending);
   std::sort(done.begin(), done.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
