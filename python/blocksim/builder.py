@@ -258,16 +258,17 @@ class Builder:
             raise
         return path
 
-    def load(self, path=None, include_path=None):
+    def load(self, path=None, include_path=None, plugins=None):
         """Save (to `path`, or a file in this process's temporary folder) and load it as a
-        blocksim.Model. The temporary file lives as long as the Model (a set() may read it again)."""
+        blocksim.Model. The temporary file lives as long as the Model (a set() may read it again).
+        include_path and plugins as in blocksim.load."""
         from . import load
         if path is not None:
-            return load(self.save(path), include_path=include_path)
+            return load(self.save(path), include_path=include_path, plugins=plugins)
         sub = tempfile.mkdtemp(dir=_tmp_root())
         try:
             m = load(self.save(os.path.join(sub, (self._name or "diagram") + ".xml")),
-                     include_path=include_path)
+                     include_path=include_path, plugins=plugins)
         except BaseException:
             shutil.rmtree(sub, ignore_errors=True)
             raise

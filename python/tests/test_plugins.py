@@ -72,3 +72,14 @@ def test_sweep_on_dask_workers_loads_the_plugins_of_the_model(thrower):
         cluster.close()
     assert list(t["status"]) == ["completed", "completed"], list(t["message"])
     np.testing.assert_allclose(t["xf"], [1, 3], rtol=0, atol=1e-15)
+
+
+def test_builder_load_passes_the_plugins():
+    b = blocksim.Builder("built", t_end=1, solver="rk4", step=0.25, output_step=0.25)
+    b.add("c", "Constant", value=2).add("t", "TestThrower").connect("c.out", "t.in")
+    b.log("t.out", "x")
+    with pytest.raises(blocksim.DiagramError, match="unknown block type 'TestThrower'"):
+        b.load()
+    # x' = 2 from x = 0: exact in rk4 (a polynomial of degree 1), so 1e-15 is rounding only
+    np.testing.assert_allclose(b.load(plugins=[PLUGIN]).run()["x"], [0, 0.5, 1, 1.5, 2],
+                               rtol=0, atol=1e-15)
