@@ -294,7 +294,7 @@ class Parser {
 };
 
 // A value during evaluation: one number, or one per kept row.
-struct Value {
+struct MetricValue {
   bool scalar = true;
   double s = 0.0;
   std::vector<double> v;
@@ -307,13 +307,13 @@ class Evaluator {
     rows_ = log.cols() ? log.data.size() / static_cast<std::size_t>(log.cols()) : 0;
   }
 
-  Value eval(const Node& n) const {
+  MetricValue eval(const Node& n) const {
     switch (n.op) {
       case Op::kNumber:
         return {true, n.number, {}};
       case Op::kColumn: {
         const int c = column_index(n.column);
-        Value r{false, 0.0, std::vector<double>(rows_)};
+        MetricValue r{false, 0.0, std::vector<double>(rows_)};
         for (std::size_t k = 0; k < rows_; ++k) r.v[k] = log_.at(static_cast<long long>(k), c);
         return r;
       }
@@ -355,17 +355,17 @@ class Evaluator {
   }
 
   template <class F>
-  static Value map(Value a, F f) {
+  static MetricValue map(MetricValue a, F f) {
     if (a.scalar) return {true, f(a.s), {}};
     for (double& x : a.v) x = f(x);
     return a;
   }
   template <class F>
-  Value zip(const Node& n, F f) const {
-    const Value a = eval(*n.args[0]);
-    const Value b = eval(*n.args[1]);
+  MetricValue zip(const Node& n, F f) const {
+    const MetricValue a = eval(*n.args[0]);
+    const MetricValue b = eval(*n.args[1]);
     if (a.scalar && b.scalar) return {true, f(a.s, b.s), {}};
-    Value r{false, 0.0, std::vector<double>(rows_)};
+    MetricValue r{false, 0.0, std::vector<double>(rows_)};
     for (std::size_t k = 0; k < rows_; ++k) r.v[k] = f(a[k], b[k]);
     return r;
   }
@@ -379,7 +379,7 @@ class Evaluator {
       case Op::kInitial: return eval(*n.args[0])[0];
       case Op::kMax:
       case Op::kMin: {
-        const Value e = eval(*n.args[0]);
+        const MetricValue e = eval(*n.args[0]);
         double m = e[0];
         for (std::size_t k = 0; k < N; ++k) {
           if (std::isnan(e[k])) return kNaN;
@@ -389,14 +389,14 @@ class Evaluator {
       }
       case Op::kMean:
       case Op::kRms: {
-        const Value e = eval(*n.args[0]);
+        const MetricValue e = eval(*n.args[0]);
         double sum = 0.0;
         for (std::size_t k = 0; k < N; ++k) sum += n.op == Op::kMean ? e[k] : e[k] * e[k];
         const double mean = sum / static_cast<double>(N);
         return n.op == Op::kMean ? mean : std::sqrt(mean);
       }
       case Op::kIntegral: {
-        const Value e = eval(*n.args[0]);
+        const MetricValue e = eval(*n.args[0]);
         double sum = 0.0;
         for (std::size_t k = 1; k < N; ++k) sum += 0.5 * (t(k) - t(k - 1)) * (e[k] + e[k - 1]);
         return sum;
@@ -407,7 +407,7 @@ class Evaluator {
         if (!(T >= t0 && T <= t1))
           fail("at(" + text::format_number(T) + ", ...): the time is outside the logged span [" +
                text::format_number(t0) + ", " + text::format_number(t1) + "] s");
-        const Value e = eval(*n.args[1]);
+        const MetricValue e = eval(*n.args[1]);
         std::size_t lo = 0, hi = N - 1;  // first row with t >= T, by bisection
         while (lo < hi) {
           const std::size_t mid = lo + (hi - lo) / 2;
@@ -421,9 +421,9 @@ class Evaluator {
         return e[lo - 1] + f * (e[lo] - e[lo - 1]);
       }
       case Op::kCross: {
-        const Value x = eval(*n.args[0]);
+        const MetricValue x = eval(*n.args[0]);
         const double x0 = eval(*n.args[1]).s;
-        const Value e = eval(*n.args[2]);
+        const MetricValue e = eval(*n.args[2]);
         for (std::size_t k = 0; k < N; ++k) {
           const double d = x[k] - x0;
           if (d == 0.0) return e[k];
@@ -440,7 +440,7 @@ class Evaluator {
         const double tol = eval(*n.args[1]).s;
         if (!(tol >= 0.0))
           fail("settle(..., tol): tol must be >= 0, got " + text::format_number(tol));
-        const Value e = eval(*n.args[0]);
+        const MetricValue e = eval(*n.args[0]);
         auto inside = [&](std::size_t k) { return std::fabs(e[k]) <= tol; };
         if (!inside(N - 1)) return kNaN;
         std::size_t k = N - 1;

@@ -537,6 +537,37 @@ def test_a_sweep_on_two_threads_equals_serial_runs():
     assert len(set(table["v"])) == 4
 
 
+
+def test_a_sweep_on_dask_workers_imports_the_class_by_its_module(tmp_path, monkeypatch):
+    # The workers are other processes: they import the class's module like any Python code,
+    # from their own sys.path (a LocalCluster's worker processes start with the client's).
+    distributed = pytest.importorskip("distributed")
+    (tmp_path / "userblocks_dask_gain.py").write_text(
+        "import blocksim\n"
+        "class Gain(blocksim.PythonBlock):\n"
+        "    input_ports = {'u': 1}\n"
+        "    output_ports = {'y': 1}\n"
+        "    parameters = {'k': 1.0}\n"
+        "    def outputs(self, t, x, u, p):\n"
+        "        return {'y': p['k'] * u['u'][0]}\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import userblocks_dask_gain
+    b = blocksim.Builder("dask_gain", t_end=1, solver="rk4", step=0.1, output_step=0.5)
+    b.add("clk", "Clock").add("g", userblocks_dask_gain.Gain, k=1).connect("clk.out", "g.u")
+    b.log("g.y", "y")
+    m = b.load(tmp_path / "dask_gain.xml")
+    cluster = distributed.LocalCluster(n_workers=1, processes=True, threads_per_worker=1,
+                                       host="127.0.0.1", dashboard_address=None)
+    try:
+        with distributed.Client(cluster) as client:
+            t = blocksim.sweep(m, {"g.k": [2, 5]}, metrics={"yf": "final(y)"}, client=client,
+                               as_frame=False)
+    finally:
+        cluster.close()
+    assert list(t["status"]) == ["completed", "completed"], list(t["message"])
+    # y = k t at t = 1: k * 1.0 exactly (Clock's t is the grid time 1.0)
+    np.testing.assert_array_equal(t["yf"], [2.0, 5.0])
+
 # --- Datasheet, docs --------------------------------------------------------------------------
 
 def test_doc_of_a_python_block_comes_from_its_docstring_and_attributes():
