@@ -418,8 +418,10 @@ void PythonBlock::read_values(PyObject* v, double* out, int rows, int cols,
     if (ok && arr.ndim() == 1 && cols != 1) ok = false;  // a matrix is returned as a matrix
     if (!ok) {
       std::string got;
-      for (py::ssize_t k = 0; k < arr.ndim(); ++k)
-        got += (k ? "x" : "") + std::to_string(arr.shape(k));
+      for (py::ssize_t k = 0; k < arr.ndim(); ++k) {
+        if (k) got += 'x';
+        got += std::to_string(arr.shape(k));
+      }
       throw std::runtime_error(what + ": expected " + expected + ", got " +
                                (arr.ndim() == 0 ? std::string("a number") : got + " values"));
     }

@@ -260,7 +260,8 @@ inline std::uint64_t bits(double v) {
 template <int N>
 inline T<N> apply1(const ExprToken& k, const T<N>& a, std::uint64_t* h) {
   const double a0 = a.c[0];
-  const double y0 = expr_detail::call(k, &a0);
+  // A one-argument function (kFun, argc 1): the call evaluate() makes, with a0 alone.
+  const double y0 = reinterpret_cast<double (*)(double)>(k.fn)(a0);
   const T<N> one = T<N>::constant(1.0);
   T<N> y;
   switch (k.rule) {
@@ -346,7 +347,8 @@ inline T<N> apply1(const ExprToken& k, const T<N>& a, std::uint64_t* h) {
 template <int N>
 inline T<N> apply2(const ExprToken& k, const T<N>& a, const T<N>& b, std::uint64_t* h) {
   const double ab[2] = {a.c[0], b.c[0]};
-  const double y0 = expr_detail::call(k, ab);
+  // A two-argument function (kFun, argc 2): the call evaluate() makes.
+  const double y0 = reinterpret_cast<double (*)(double, double)>(k.fn)(ab[0], ab[1]);
   T<N> y;
   switch (k.rule) {
     case ExprFn::kAtan2: {  // atan2(a, b)' = (b a' - a b') / (a^2 + b^2)

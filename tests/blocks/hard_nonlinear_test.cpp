@@ -937,7 +937,7 @@ TEST_CASE("the nonlinear blocks' memory starts afresh when one simulation runs a
   const engine::RunResult second = sim.run();
   REQUIRE(first.completed);
   REQUIRE(second.completed);
-  for (const std::string& name : {"d", "re", "x"}) {
+  for (const char* name : {"d", "re", "x"}) {
     CAPTURE(name);
     const Eigen::VectorXd a = first.log.column(name), b = second.log.column(name);
     REQUIRE(a.size() == b.size());

@@ -464,7 +464,7 @@ TEST_CASE("gnuplot_script: labels, legend and title text are shown literally") {
             " xlabel='s_i [m]' ylabel='φ_i^C [rad]'>"
             "<series x='t' y='X' title='x_1 \"ref\"'/></figure>\n"));
   const std::string gp =
-      plot::gnuplot_script(figs[0], {"t", "X"}, {"/data/run.csv", "/out/f.png", "/out/f.svg", ""});
+      plot::gnuplot_script(figs[0], {"t", "X"}, {"/data/run.csv", "/out/f.png", "/out/f.svg", "", ""});
   CAPTURE(gp);
   // the enhanced-text title escapes every markup character with one backslash (a single-quoted
   // gnuplot string keeps backslashes as they are); its lines are joined by "\n"
@@ -489,7 +489,7 @@ TEST_CASE(
   const auto figs = plot::parse_figures(
       *load("<figure id='f'><series x='t' y='X' style='cross' every='50'/></figure>\n"));
   const std::string gp =
-      plot::gnuplot_script(figs[0], log.columns, {csv, "/unused.png", "/unused.svg", ""});
+      plot::gnuplot_script(figs[0], log.columns, {csv, "/unused.png", "/unused.svg", "", ""});
   const std::string clause = "csv skip 1 every 50 using (column(1)):(column(2))";
   REQUIRE(contains(gp, clause));
   const std::string table = (dir / "table.txt").string();
