@@ -33,6 +33,7 @@ add_library(blocksim_engine
   running/row_writer.cpp
   running/failure_report.cpp
   running/workspace.cpp
+  analysis/linearize.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp
   output/output.cpp

@@ -504,6 +504,70 @@ struct Simulation::Impl {
     return restart;
   }
 
+  /// rhs() through each output's calc function, with additive offsets on some outputs
+  /// (Simulation::derivatives_with_offsets). A constant output's slot gets its offset for
+  /// the evaluation and its value back afterwards.
+  int rhs_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
+                       double* xdot) {
+    ++stats.rhs_calls;
+    rs.t = t;
+    rs.x = xs;
+    rs.major = false;
+    ++rs.pass;
+    ws.run.roots_valid = false;
+    const bool groups = !cd.groups.empty();
+    const auto slot = [&](const Simulation::SignalOffset& o) {
+      return rs.signals + tab.output_offset[tab.blocks[o.block].output_begin + o.output];
+    };
+    std::vector<double> saved;  // constant outputs' values, restored below
+    std::vector<char> is_constant(offs.size(), 0);
+    for (std::size_t i = 0; i < offs.size(); ++i)
+      for (const ExecEntry& e : cd.order)
+        if (e.rate == -2 && e.block == offs[i].block && e.output == offs[i].output) {
+          is_constant[i] = 1;
+          double* y = slot(offs[i]);
+          for (std::size_t j = 0; j < offs[i].du.size(); ++j) {
+            saved.push_back(y[j]);
+            y[j] += offs[i].du[j];
+          }
+        }
+    const auto restore = [&] {
+      std::size_t at = 0;
+      for (std::size_t i = 0; i < offs.size(); ++i)
+        if (is_constant[i]) {
+          double* y = slot(offs[i]);
+          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at++];
+        }
+    };
+    try {
+      for (const int i : cd.minor_order) {
+        const ExecEntry& e = cd.order[i];
+        if (groups && !outputs_run(e.block)) continue;
+        calc_output(e);
+        for (const Simulation::SignalOffset& o : offs)
+          if (o.block == e.block && o.output == e.output) {
+            double* y = slot(o);
+            for (std::size_t j = 0; j < o.du.size(); ++j) y[j] += o.du[j];
+          }
+      }
+      for (int b : cd.state_blocks) {
+        if (groups && !outputs_run(b)) continue;
+        const BlockLayout& L = tab.blocks[b];
+        ws.run.current_block = b;
+        L.block->calc_derivatives(Eval(tab, rs, b), VectorRef(xdot + L.x_begin, L.x_size));
+      }
+    } catch (...) {
+      restore();
+      throw;
+    }
+    restore();
+    ws.run.current_block = -1;
+    if (groups) hold_disabled_states(xdot);
+    bool finite = true;
+    for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
+    return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
+  }
+
   SimulationError make_error(const std::string& flag, int flag_value, double t,
                              const std::string& detail) const {
     return failure_report(cd, rs, ws.run, solver.get(), flag, flag_value, t, detail);
@@ -704,9 +768,20 @@ RunResult Simulation::run() {
 }
 
 void Simulation::derivatives(double t, std::span<const double> x, std::span<double> xdot) {
+  derivatives_with_offsets(t, x, {}, xdot);
+}
+
+void Simulation::derivatives_with_offsets(double t, std::span<const double> x,
+                                          std::span<const SignalOffset> offsets,
+                                          std::span<double> xdot) {
   Impl& m = *impl_;
   ENGINE_DEMAND(static_cast<int>(x.size()) == cd_->tables.num_x);
   ENGINE_DEMAND(static_cast<int>(xdot.size()) == cd_->tables.num_x);
+  for (const SignalOffset& o : offsets) {
+    ENGINE_DEMAND(o.block >= 0 && o.block < cd_->num_blocks());
+    const int k = cd_->tables.blocks[o.block].output_begin + o.output;
+    ENGINE_DEMAND(static_cast<int>(o.du.size()) == cd_->tables.output_shape[k].size());
+  }
   if (!m.prepared) {
     m.prepare(false);
     m.rs.t = 0.0;
@@ -716,7 +791,8 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
   int rc = solvers::kCallbackOk;
   m.ws.run.nonfinite_block = -1;
   try {
-    rc = m.rhs(t, x.data(), xdot.data());
+    rc = offsets.empty() ? m.rhs(t, x.data(), xdot.data())
+                         : m.rhs_with_offsets(t, x.data(), offsets, xdot.data());
   } catch (const SimulationError&) {
     throw;
   } catch (const std::exception& e) {  // a block failed: name it (current_block)
@@ -734,6 +810,8 @@ void Simulation::derivatives(double t, std::span<const double> x, std::span<doub
     throw err;
   }
 }
+
+std::span<const double> Simulation::signals() const { return impl_->signals; }
 
 void Simulation::set_row_sink(RowSink* sink) { impl_->writer.sink = sink; }
 void Simulation::set_keep_log(bool keep) { impl_->writer.keep_log = keep; }

@@ -100,6 +100,22 @@ class Simulation {
   /// block and state when a block's derivative is not finite or a block fails.
   void derivatives(double t, std::span<const double> x, std::span<double> xdot);
 
+  /// An additive offset on one output signal, for perturbed evaluations (linearisation):
+  /// `du` (the signal's size) is added to the output's value right after its block computes
+  /// it, so every block that reads the signal sees the perturbed value.
+  struct SignalOffset {
+    int block = 0, output = 0;
+    std::span<const double> du;
+  };
+  /// derivatives() with `offsets` applied, through a separate evaluation path (each output's
+  /// own calc function, in execution order): runs never read the offsets. Afterwards
+  /// signals() holds this evaluation's outputs (offsets included). Constant outputs keep
+  /// their values across calls. Throws as derivatives() does.
+  void derivatives_with_offsets(double t, std::span<const double> x,
+                                std::span<const SignalOffset> offsets, std::span<double> xdot);
+  /// The signal buffer as the last evaluation left it (CompiledDiagram's output offsets).
+  std::span<const double> signals() const;
+
   /// After run(): final continuous state, and a signal's final value by address.
   Eigen::VectorXd final_state() const;
   Eigen::VectorXd final_value(const std::string& address) const;

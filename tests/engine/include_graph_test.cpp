@@ -22,7 +22,8 @@ namespace {
 const std::vector<std::string>& floors() {
   static const std::vector<std::string> kFloors = {
       "solvers/",          "engine/infra/",  "engine/model/", "engine/loading/",
-      "engine/compiling/", "engine/running/", "engine/output/", "blocks/",
+      "engine/compiling/", "engine/running/", "engine/output/", "engine/analysis/",
+      "blocks/",
       "blocksim/",         "plot/",           "report/",        "cli/",
       "python/"};
   return kFloors;
