@@ -27,6 +27,7 @@
 
 #include "engine/output/mat_output.h"
 #include "cli/draw.h"
+#include "cli/linearize_cmd.h"
 #include "cli/model_options.h"
 #include "cli/options.h"
 #include "cli/report.h"
@@ -342,6 +343,7 @@ int main(int argc, char** argv) {
     if (o.command == "sweep-merge") return cli::cmd_sweep_merge(o);
     if (o.command == "report") return cli::cmd_report(o);
     if (o.command == "blocks") return cmd_blocks(o);
+    if (o.command == "linearize") return cli::cmd_linearize(o);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;

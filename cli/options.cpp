@@ -69,8 +69,10 @@ std::pair<Str, Str> split_eq(const Str& kv) {
 }
 
 // Command groups of the option table.
-const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep"};  // --set too
+const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep",
+                                "linearize"};  // --set too
 const std::vector<Str> kSimulating{"run", "check", "sweep"};  // run settings, --log
+const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize"};
 const char* const kAllCommands = "*";
 
 std::vector<CommandSpec> make_commands() {
@@ -96,6 +98,8 @@ std::vector<CommandSpec> make_commands() {
        "merge the manifests of sweep --shard runs"},
       {"report", "", Operands::kNone, "FILE (use --facts FILE)",
        "run the experiments, check their facts: DIR/index.html"},
+      {"linearize", "FILE", Operands::kOne, "a diagram FILE",
+       "A, B, C, D around an operating point: DIR/<name>.linear.json"},
   };
 }
 
@@ -131,7 +135,7 @@ std::vector<OptionSpec> make_options() {
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
        .apply = add_include_path},
-      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks"},
+      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize"},
        .help = "load the block plugin FILE (a shared library built with "
                "blocksim_add_block_library) before the diagram: its block types join the "
                "built-in ones (blocks: their datasheets are listed too)",
@@ -174,7 +178,7 @@ std::vector<OptionSpec> make_options() {
                "instead of the recorded folder",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
-      {.name = "--run-name", .metavar = "NAME", .commands = {"run"},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize"},
        .help = "base name of the result files (default: the file stem, followed by the --set "
                "values when any are given)",
        .refusals = {{"sweep", "sweep names each run from its values"}},
@@ -211,32 +215,58 @@ std::vector<OptionSpec> make_options() {
        .repeatable = true,
        .apply = [](Options& o, const Str&, const Str& v) { o.log_states.push_back(v); }},
       // ---- run settings (override the diagram's) --------------------------------------------
-      {.name = "--t-end", .metavar = "T", .commands = kSimulating, .help = "end time [s]",
+      {.name = "--t-end", .metavar = "T", .commands = kRunSettings, .help = "end time [s]",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.t_end = parse_number(f, v); }},
-      {.name = "--solver", .metavar = "S", .commands = kSimulating,
+      {.name = "--solver", .metavar = "S", .commands = kRunSettings,
        .help = "cvode-bdf | cvode-adams | rk4 | euler",
        .apply = [](Options& o, const Str&, const Str& v) { o.settings.solver = v; }},
-      {.name = "--rtol", .metavar = "R", .commands = kSimulating,
+      {.name = "--rtol", .metavar = "R", .commands = kRunSettings,
        .help = "relative tolerance (CVODE)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.rtol = parse_number(f, v); }},
-      {.name = "--atol", .metavar = "A", .commands = kSimulating,
+      {.name = "--atol", .metavar = "A", .commands = kRunSettings,
        .help = "absolute tolerance (CVODE)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.atol = parse_number(f, v); }},
-      {.name = "--max-step", .metavar = "H", .commands = kSimulating,
+      {.name = "--max-step", .metavar = "H", .commands = kRunSettings,
        .help = "largest CVODE step [s] (0: unlimited)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.max_step = parse_number(f, v); }},
-      {.name = "--step", .metavar = "H", .commands = kSimulating,
+      {.name = "--step", .metavar = "H", .commands = kRunSettings,
        .help = "fixed step [s] (rk4, euler)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.step = parse_number(f, v); }},
-      {.name = "--restart", .metavar = "P", .commands = kSimulating,
+      {.name = "--restart", .metavar = "P", .commands = kRunSettings,
        .help = "CVODE at discontinuities: always | reuse | auto (default auto)",
        .apply = [](Options& o, const Str&, const Str& v) { o.settings.restart = v; }},
-      {.name = "--linear-solver", .metavar = "L", .commands = kSimulating,
+      {.name = "--linear-solver", .metavar = "L", .commands = kRunSettings,
        .help = "CVODE's linear solver: auto | dense | klu | band (default auto)",
        .apply = [](Options& o, const Str&, const Str& v) { o.settings.linear_solver = v; }},
-      {.name = "--output-step", .metavar = "H", .commands = kSimulating,
+      {.name = "--output-step", .metavar = "H", .commands = kRunSettings,
        .help = "logging interval [s]",
        .apply = [](Options& o, const Str& f, const Str& v) { o.settings.output_step = parse_number(f, v); }},
+      // ---- linearize ------------------------------------------------------------------------
+      {.name = "--input", .metavar = "ADDR", .commands = {"linearize"},
+       .help = "an input point: a signal (blk.port) to which the perturbation is added where "
+               "it is read; B's and D's columns follow the order given",
+       .repeatable = true,
+       .required = "at least one --input ADDR",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_inputs.push_back(v);
+       }},
+      {.name = "--output", .metavar = "ADDR", .commands = {"linearize"},
+       .help = "an output point: a signal (blk.port) that is read; C's and D's rows follow "
+               "the order given",
+       .repeatable = true,
+       .required = "at least one --output ADDR",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_outputs.push_back(v);
+       }},
+      {.name = "--at", .metavar = "T", .commands = {"linearize"},
+       .help = "the operating point: the simulated state at time T [s] (default 0, the initial "
+               "state)",
+       .apply = [](Options& o, const Str& f, const Str& v) { o.at = parse_number(f, v); }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize"},
+       .help = "output directory (default: results)",
+       .apply = set_out},
       // ---- sweep ----------------------------------------------------------------------------
       {.name = "--vary", .metavar = "PATH=VALUES", .commands = {"sweep"},
        .help = "values as a list V1,V2,... (each an expression) or a range A:STEP:B (B "
@@ -329,7 +359,8 @@ std::vector<OptionSpec> make_options() {
        }},
       // ---- every command --------------------------------------------------------------------
       {.name = "--quiet", .alias = "-q",
-       .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report"},
+       .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report",
+                    "linearize"},
        .help = "no progress bar or 'wrote' lines",
        .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
       // Found before the other arguments are parsed (asks_help), wherever it stands.

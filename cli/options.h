@@ -59,6 +59,9 @@ struct Options {
   std::vector<std::string> facts;   ///< report --facts FILE (repeatable)
   std::optional<std::string> report_file;  ///< report --report-file FILE: what it covers
   std::optional<int> report_jobs;   ///< report --jobs N: experiments run at a time
+  std::vector<std::string> lin_inputs;   ///< linearize --input ADDR (repeatable)
+  std::vector<std::string> lin_outputs;  ///< linearize --output ADDR (repeatable)
+  std::optional<double> at;              ///< linearize --at T
   std::vector<std::string> argv;
 };
 
