@@ -202,3 +202,41 @@ TEST_CASE("linearize: a bad address, a time outside the run and a discrete diagr
   CHECK(m.find("continuous diagrams only") != std::string::npos);
   CHECK(m.find("'d'") != std::string::npos);
 }
+
+TEST_CASE("linearize: a vector signal gives one input or output per element, named addr[k]") {
+  const std::string xml = R"(<diagram name="vec" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="u"  type="Constant" value="1"/>
+  <block id="ss" type="StateSpace" A="[-1 0; 0 -2]" B="[1; 3]" C="[1 0; 0 1]" D="[0; 0]"/>
+  <connect from="u.out" to="ss.in"/>
+</diagram>)";
+  // The perturbation of ss.out is added to the signal that is read: D's block for it is I.
+  const Linearized r = lin(xml, {"u.out", "ss.out"}, {"ss.out"});
+  CHECK(r.lm.input_names == std::vector<std::string>{"u.out", "ss.out[1]", "ss.out[2]"});
+  CHECK(r.lm.output_names == std::vector<std::string>{"ss.out[1]", "ss.out[2]"});
+  Eigen::MatrixXd A(2, 2), B(2, 3), C(2, 2), D(2, 3);
+  A << -1, 0, 0, -2;
+  B << 1, 0, 0, 3, 0, 0;
+  C << 1, 0, 0, 1;
+  D << 0, 1, 0, 0, 0, 1;
+  CHECK(max_abs_diff(r.lm.A, A) < kLinearTol);
+  CHECK(max_abs_diff(r.lm.B, B) < kLinearTol);
+  CHECK(max_abs_diff(r.lm.C, C) < kLinearTol);
+  CHECK(max_abs_diff(r.lm.D, D) < kLinearTol);
+}
+
+TEST_CASE("linear_model_json: the keys of the record, numbers that read back, [] for no rows") {
+  engine::LinearModel m;
+  m.A = Eigen::MatrixXd(1, 1);
+  m.A << 0.1;
+  m.B = Eigen::MatrixXd(1, 0);
+  m.C = Eigen::MatrixXd(0, 1);
+  m.D = Eigen::MatrixXd(0, 0);
+  m.state_names = {"x.x"};
+  m.t = 2.5;
+  m.error_estimate = 1e-12;
+  const std::string j = engine::linear_model_json(m);
+  CHECK(j ==
+        "{\n  \"A\": [\n    [0.1]\n  ],\n  \"B\": [\n    []\n  ],\n  \"C\": [],\n  \"D\": [],\n"
+        "  \"states\": [\"x.x\"],\n  \"inputs\": [],\n  \"outputs\": [],\n  \"t\": 2.5,\n"
+        "  \"sample_time\": 0,\n  \"error_estimate\": 1e-12\n}\n");
+}
