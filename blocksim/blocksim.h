@@ -31,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/analysis/linearize.h"
 #include "engine/compiling/compile.h"
 #include "engine/model/diagram.h"
 #include "engine/output/output.h"
@@ -115,6 +116,14 @@ class Model {
 
   /// Run with the file's settings, each overridden by `settings` where given.
   Result run(const engine::SimSettings& settings = {}) const;
+
+  /// A, B, C, D around the simulated state at time `at` (engine/analysis/linearize.h):
+  /// `inputs` are signal addresses perturbed where they are read, `outputs` signal addresses
+  /// read; run settings as run()'s. Throws engine::DiagramError for an address that is not a
+  /// signal, `at` outside the run, a diagram with discrete states.
+  engine::LinearModel linearize(const std::vector<std::string>& inputs,
+                                const std::vector<std::string>& outputs, double at = 0.0,
+                                const engine::SimSettings& settings = {}) const;
 
   /// A copy that also logs `logs` (address, column name) and the states of `log_states`
   /// (compiled again; the loaded diagram and the values set are shared). Throws

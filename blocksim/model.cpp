@@ -163,4 +163,15 @@ Result Model::run(const engine::SimSettings& settings) const {
   return Result(sim.run());
 }
 
+engine::LinearModel Model::linearize(const std::vector<std::string>& inputs,
+                                     const std::vector<std::string>& outputs, double at,
+                                     const engine::SimSettings& settings) const {
+  engine::LinearizeRequest q;
+  q.inputs = inputs;
+  q.outputs = outputs;
+  q.at = at;
+  return engine::linearize(compiled_, engine::resolve_settings(diagram_->settings, settings, file_),
+                           q);
+}
+
 }  // namespace blocksim

@@ -8,7 +8,6 @@
 #include "cli/model_options.h"
 #include "engine/analysis/linearize.h"
 #include "engine/output/output.h"
-#include "engine/running/settings.h"
 
 namespace cli {
 
@@ -16,13 +15,8 @@ int cmd_linearize(const Options& o) {
   blocksim::Options mo = model_options(o);
   mo.free_inputs = false;  // as run: the diagram as it runs
   const blocksim::Model m = blocksim::Model::load(o.file, mo);
-  const engine::RunSettings settings =
-      engine::resolve_settings(m.diagram().settings, o.settings, o.file);
-  engine::LinearizeRequest q;
-  q.inputs = o.lin_inputs;
-  q.outputs = o.lin_outputs;
-  q.at = o.at.value_or(0.0);
-  const engine::LinearModel lm = engine::linearize(m.compiled(), settings, q);
+  const engine::LinearModel lm = m.linearize(o.lin_inputs, o.lin_outputs, o.at.value_or(0.0),
+                                             o.settings);
   for (const std::string& w : lm.warnings) std::cerr << "warning: " << w << "\n";
 
   const std::string dir = o.out.value_or("results");
