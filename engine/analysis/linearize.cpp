@@ -103,7 +103,7 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
     const RunResult r = sim.run();
     if (!r.completed)
       refuse(cd, "the run to the operating point t = " + text::format_number(request.at) +
-                     " did not complete: " +
+                     " did not complete:\n  " +
                      std::string(r.error ? r.error->what() : "interrupted"));
     xop = sim.final_state();
   }
