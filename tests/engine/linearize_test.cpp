@@ -240,3 +240,27 @@ TEST_CASE("linear_model_json: the keys of the record, numbers that read back, []
         "  \"states\": [\"x.x\"],\n  \"inputs\": [],\n  \"outputs\": [],\n  \"t\": 2.5,\n"
         "  \"sample_time\": 0,\n  \"error_estimate\": 1e-12\n}\n");
 }
+
+TEST_CASE("Simulation::derivatives_with_offsets: zero offsets give derivatives() to the last bit") {
+  // The offset path calls each output's calc function; runs go through the execution plan's
+  // kernels. Both must be the same model: equal bits, not a tolerance.
+  for (const std::string& xml : {std::string(kLoop), van_der_pol(0.7, -0.3)}) {
+    const auto cd = tests::compile_text(xml);
+    engine::Simulation sim(cd, engine::resolve_settings(cd->source->settings, {}, cd->file));
+    const int n = cd->tables.num_x;
+    std::vector<double> x(static_cast<std::size_t>(n)), plain(x.size()), zero(x.size());
+    for (int i = 0; i < n; ++i) x[i] = 0.3 * (i + 1) - 0.45;
+    sim.derivatives(0.25, x, plain);
+    std::vector<engine::Simulation::SignalOffset> offs;
+    std::vector<double> zeros(8, 0.0);
+    for (int b = 0; b < cd->num_blocks(); ++b) {
+      if (cd->tables.blocks[b].block->outputs().empty()) continue;
+      const int k = cd->tables.blocks[b].output_begin;
+      const int size = cd->tables.output_shape[k].size();
+      offs.push_back({b, 0, std::span<const double>(zeros.data(), static_cast<std::size_t>(size))});
+    }
+    REQUIRE_FALSE(offs.empty());
+    sim.derivatives_with_offsets(0.25, x, offs, zero);
+    CHECK(zero == plain);
+  }
+}
