@@ -827,7 +827,35 @@ PYBIND11_MODULE(_blocksim, mod) {
       .def("run", &run_model, py::arg("settings") = py::dict(), py::arg("set") = py::none(),
            py::arg("raise_on_error") = true, py::arg("logs") = Pairs{},
            py::arg("log_states") = std::vector<std::string>{},
-           py::arg("max_output") = engine::kDefaultMaxOutputBytes);
+           py::arg("max_output") = engine::kDefaultMaxOutputBytes)
+      // A, B, C, D (rows x columns arrays) and the names (engine/analysis/linearize.h)
+      .def("linearize", [](const PyModel& m, const std::vector<std::string>& inputs,
+                           const std::vector<std::string>& outputs, double at,
+                           const py::dict& settings) {
+        const engine::LinearModel lm =
+            m.model.linearize(inputs, outputs, at, settings_of(settings, "Model.linearize"));
+        const auto array = [](const Eigen::MatrixXd& M) {
+          py::array_t<double> a({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
+          auto v = a.mutable_unchecked<2>();
+          for (Eigen::Index i = 0; i < M.rows(); ++i)
+            for (Eigen::Index j = 0; j < M.cols(); ++j) v(i, j) = M(i, j);
+          return a;
+        };
+        py::dict d;
+        d["A"] = array(lm.A);
+        d["B"] = array(lm.B);
+        d["C"] = array(lm.C);
+        d["D"] = array(lm.D);
+        d["state_names"] = lm.state_names;
+        d["input_names"] = lm.input_names;
+        d["output_names"] = lm.output_names;
+        d["t"] = lm.t;
+        d["sample_time"] = lm.sample_time;
+        d["error_estimate"] = lm.error_estimate;
+        d["warnings"] = lm.warnings;
+        return d;
+      }, py::arg("inputs"), py::arg("outputs"), py::arg("at") = 0.0,
+         py::arg("settings") = py::dict());
 
   py::class_<engine::Metric>(mod, "Metric")
       .def(py::init(&engine::Metric::parse), py::arg("text"))

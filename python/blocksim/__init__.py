@@ -322,8 +322,42 @@ class Model:
             raise
         return Result(raw)
 
+    def linearize(self, inputs, outputs, at=0.0, t_end=None, solver=None, rtol=None, atol=None,
+                  max_step=None, step=None):
+        """A, B, C, D around the simulated state at time ``at`` (default 0, the initial state).
+
+        inputs   signal addresses ("blk.port"): the perturbation is added to the signal
+                 wherever it is read; B's and D's columns follow their order
+        outputs  signal addresses that are read; C's and D's rows follow their order
+        As `blocksim linearize` (continuous diagrams; DiagramError for an address that is not
+        a signal, ``at`` outside the run, a diagram with discrete states)."""
+        settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, max_step=max_step,
+                        step=step)
+        d = self._m.linearize(_names("Model.linearize(inputs=...)", inputs, "a signal address"),
+                              _names("Model.linearize(outputs=...)", outputs, "a signal address"),
+                              float(at), settings)
+        return LinearModel(d)
+
     def __repr__(self):
         return f"<blocksim.Model {self.name} from {self.file}>"
+
+
+class LinearModel:
+    """x' = A x + B u, y = C x + D u around an operating point (Model.linearize)."""
+
+    def __init__(self, d):
+        self.A, self.B, self.C, self.D = d["A"], d["B"], d["C"], d["D"]
+        self.state_names = list(d["state_names"])
+        self.input_names = list(d["input_names"])
+        self.output_names = list(d["output_names"])
+        self.t = d["t"]
+        self.sample_time = d["sample_time"]
+        self.error_estimate = d["error_estimate"]
+        self.warnings = list(d["warnings"])
+
+    def __repr__(self):
+        return (f"<blocksim.LinearModel {len(self.state_names)} states, "
+                f"{len(self.input_names)} inputs, {len(self.output_names)} outputs at t = {self.t}>")
 
 
 def load(path, include_path=None, plugins=None):
