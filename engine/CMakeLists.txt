@@ -45,6 +45,7 @@ add_library(blocksim_engine
   infra/file_read.cpp
   infra/huge_pages.cpp
   infra/shared_object.cpp
+  infra/lti.cpp
   loading/plugins.cpp
 )
 # The .mat writer plugin and its host side's settings (output/mat_plugin/CMakeLists.txt).
@@ -57,6 +58,8 @@ target_link_libraries(blocksim_engine
   PRIVATE pugixml::pugixml muparser::muparser Boost::graph blocksim_warnings ${CMAKE_DL_LIBS})
 # Boost.Graph's edge iterator trips GCC 12's -Wmaybe-uninitialized inside write_graphviz.
 set_source_files_properties(compiling/compile_report.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# GCC 12 sees a maybe-uninitialized value inside Eigen's triangular product (Hessenberg's Q).
+set_source_files_properties(infra/lti.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # Version and source commit for the run record (engine/output/run_record.h), fixed at configure time.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
