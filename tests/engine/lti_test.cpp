@@ -270,3 +270,89 @@ TEST_CASE("lti::zeros: (s + 3)/((s + 1)(s + 2)) and the same plus 1") {
   // 1/(s^2 + 3 s + 2): no finite zero.
   CHECK(engine::lti::zeros(A, B, (MatrixXd(1, 2) << 1, 0).finished(), MatrixXd::Zero(1, 1)).empty());
 }
+
+namespace {
+
+/// "name rows cols v..." lines of lti_scipy_reference.py; other lines are ignored.
+std::map<std::string, MatrixXd> parse_reference(const std::string& text) {
+  std::map<std::string, MatrixXd> out;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream in(line);
+    std::string name;
+    Eigen::Index rows = 0, cols = 0;
+    if (!(in >> name >> rows >> cols) || rows <= 0 || cols <= 0) continue;
+    MatrixXd M(rows, cols);
+    bool ok = true;
+    for (Eigen::Index i = 0; i < rows && ok; ++i)
+      for (Eigen::Index j = 0; j < cols && ok; ++j) ok = static_cast<bool>(in >> M(i, j));
+    if (ok) out[name] = M;
+  }
+  return out;
+}
+
+std::vector<cd> complex_row(const std::map<std::string, MatrixXd>& ref, const std::string& name) {
+  const MatrixXd& re = ref.at(name + "_re");
+  const MatrixXd& im = ref.at(name + "_im");
+  std::vector<cd> v;
+  for (Eigen::Index k = 0; k < re.cols(); ++k) v.emplace_back(re(0, k), im(0, k));
+  return v;
+}
+
+/// Every reference value has a computed one within `rel` (a conjugate pair's order may differ).
+bool same_set(const std::vector<cd>& got, const std::vector<cd>& ref, double rel) {
+  if (got.size() != ref.size()) return false;
+  for (cd r : ref) {
+    bool found = false;
+    for (cd g : got) found = found || close(g, r, rel);
+    if (!found) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("lti: a 4-state MIMO model against scipy.signal (freqresp, cont2discrete, ss2zpk)") {
+  const std::string python = "/usr/bin/python3";
+  if (tests::run_shell(python + " -c 'import scipy.signal'").status != 0) {
+    MESSAGE("skipped: " << python << " with scipy is not available");
+    return;
+  }
+  const auto run = tests::run_shell(python + " " BLOCKSIM_SOURCE_DIR "/tests/engine/lti_scipy_reference.py");
+  INFO(run.out);
+  REQUIRE(run.status == 0);
+  const auto ref = parse_reference(run.out);
+  REQUIRE(ref.count("poles_re") == 1);
+  const MatrixXd &A = ref.at("A"), &B = ref.at("B"), &C = ref.at("C"), &D = ref.at("D");
+  const double h = ref.at("h")(0, 0);
+  const MatrixXd& wm = ref.at("w");
+  const std::vector<double> w(wm.data(), wm.data() + wm.size());
+  // 1e-10 relative: scipy goes through the transfer function's polynomial coefficients, which
+  // costs a few digits against the state-space route; both agree far inside this bound.
+  constexpr double kScipy = 1e-10;
+
+  const auto d = engine::lti::c2d_zoh(A, B, h);
+  CHECK_NEAR(d.A, ref.at("Ad"), tests::Tol{0.0, kScipy});
+  CHECK_NEAR(d.B, ref.at("Bd"), tests::Tol{kScipy * ref.at("Bd").cwiseAbs().maxCoeff(), 0.0});
+
+  const auto G = engine::lti::freqresp(A, B, C, D, w);
+  const auto Gd = engine::lti::freqresp(d.A, d.B, C, D, w, h);
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const std::string ch = std::to_string(i) + "_" + std::to_string(j);
+      const auto g = complex_row(ref, "G_" + ch), gd = complex_row(ref, "Gd_" + ch);
+      for (std::size_t k = 0; k < w.size(); ++k) {
+        INFO("channel " << ch << ", w = " << w[k]);
+        CHECK(close(G[k](i, j), g[k], kScipy));
+        CHECK(close(Gd[k](i, j), gd[k], kScipy));
+      }
+    }
+
+  std::vector<cd> p;
+  for (const Pole& q : engine::lti::poles(A)) p.push_back(q.value);
+  CHECK(same_set(p, complex_row(ref, "poles"), kScipy));
+  CHECK(same_set(engine::lti::zeros(A, B.col(0), C.row(0), D.block(0, 0, 1, 1)),
+                 complex_row(ref, "zeros_0_0"), kScipy));
+  CHECK(close(engine::lti::dcgain(A, B, C, D).gain(0, 0), ref.at("dcgain_0_0")(0, 0), kScipy));
+}
