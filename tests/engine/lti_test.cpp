@@ -69,7 +69,7 @@ TEST_CASE("lti::poles: a second-order system's poles, damping ratio and natural 
   }
 }
 
-TEST_CASE("lti::poles: sorted by natural frequency; a pole at the origin has wn = 0, zeta NaN") {
+TEST_CASE("lti::poles: sorted by natural frequency, a pole at the origin has wn = 0, zeta NaN") {
   const MatrixXd A = (MatrixXd(3, 3) << -4, 0, 0, 0, 0, 0, 0, 0, 1).finished();
   const auto p = engine::lti::poles(A);
   REQUIRE(p.size() == 3);
