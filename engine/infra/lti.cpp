@@ -145,6 +145,45 @@ double wrap_phase_margin(double deg) {
   return pm;
 }
 
+/// Orthonormal basis of the Krylov subspace span{b, A b, A^2 b, ...} (Arnoldi with classical
+/// Gram-Schmidt done twice); a new direction shorter than 1e-10 ||A||_F ends it.
+Eigen::MatrixXd krylov_basis(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+  const auto n = A.rows();
+  Eigen::MatrixXd V(n, 0);
+  if (b.norm() == 0.0) return V;
+  const double tol = 1e-10 * A.norm();
+  Eigen::VectorXd v = b;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (int pass = 0; pass < 2; ++pass) v -= V * (V.transpose() * v);
+    const double nv = v.norm();
+    if (nv == 0.0 || (k > 0 && nv <= tol)) break;
+    V.conservativeResize(n, k + 1);
+    V.col(k) = v / nv;
+    v = A * V.col(k);
+  }
+  return V;
+}
+
+/// The DC gain of channel c (sI - A)^-1 b + d when the model has a pole at s = 0 (z = 1): the
+/// channel is reduced to its controllable and observable part first (two Krylov bases), where
+/// that pole survives only if the channel sees it.
+double channel_dcgain(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::RowVectorXd& c,
+                      double d, bool discrete) {
+  const Eigen::MatrixXd V = krylov_basis(A, b);
+  const Eigen::MatrixXd Ar = V.transpose() * A * V;
+  const Eigen::RowVectorXd cr = c * V;
+  const Eigen::MatrixXd W = krylov_basis(Ar.transpose(), cr.transpose());
+  if (W.cols() == 0) return d;
+  const Eigen::MatrixXd Am = W.transpose() * Ar * W;
+  const Eigen::VectorXd bm = W.transpose() * (V.transpose() * b);
+  const Eigen::RowVectorXd cm = cr * W;
+  const Eigen::MatrixXd M = discrete ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(Am.rows(), Am.cols()) - Am)
+                                     : Eigen::MatrixXd(-Am);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+  if (!lu.isInvertible()) return kInf;
+  return (cm * lu.solve(bm))(0, 0) + d;
+}
+
 bool by_modulus(cd a, cd b) {
   if (std::abs(a) != std::abs(b)) return std::abs(a) < std::abs(b);
   return a.imag() < b.imag();
@@ -180,7 +219,10 @@ DcGain dcgain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
   if (!lu.isInvertible()) {
     r.singular = true;
-    r.gain = Eigen::MatrixXd::Constant(D.rows(), D.cols(), kInf);
+    r.gain.resize(D.rows(), D.cols());
+    for (Eigen::Index i = 0; i < D.rows(); ++i)
+      for (Eigen::Index j = 0; j < D.cols(); ++j)
+        r.gain(i, j) = channel_dcgain(A, B.col(j), C.row(i), D(i, j), h > 0.0);
     return r;
   }
   r.gain = C * lu.solve(B) + D;

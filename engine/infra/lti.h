@@ -34,8 +34,10 @@ struct DcGain {
   /// Continuous: -C A^-1 B + D; discrete: C (I - A)^-1 B + D (outputs x inputs).
   Eigen::MatrixXd gain;
   /// True when A (continuous) or I - A (discrete) is singular to working precision: the model
-  /// has a pole at s = 0 (z = 1). Then every entry of `gain` is +inf: the channels where that
-  /// pole is cancelled by a zero are not told apart (that needs a minimal realisation).
+  /// has a pole at s = 0 (z = 1). Then each channel is reduced to its controllable and
+  /// observable part (Krylov bases, rank decided at 1e-10 ||A||_F); an entry is +inf (whatever
+  /// the sign of the gain near s = 0) where that pole remains, and finite where the channel
+  /// does not see it.
   bool singular = false;
 };
 DcGain dcgain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,

@@ -356,3 +356,24 @@ TEST_CASE("lti: a 4-state MIMO model against scipy.signal (freqresp, cont2discre
                  complex_row(ref, "zeros_0_0"), kScipy));
   CHECK(close(engine::lti::dcgain(A, B, C, D).gain(0, 0), ref.at("dcgain_0_0")(0, 0), kScipy));
 }
+
+TEST_CASE("lti::dcgain: a pole at s = 0 makes only the channels that see it infinite") {
+  // x1' = u1 (an integrator), x2' = -x2 + u1 + u2; y1 = x1 + x2, y2 = x2.
+  // G = [[1/s + 1/(s+1), 1/(s+1)], [1/(s+1), 1/(s+1)]]: only y1 <- u1 sees the pole at 0.
+  const MatrixXd A = (MatrixXd(2, 2) << 0, 0, 0, -1).finished();
+  const MatrixXd B = (MatrixXd(2, 2) << 1, 0, 1, 1).finished();
+  const MatrixXd C = (MatrixXd(2, 2) << 1, 1, 0, 1).finished();
+  const MatrixXd D = (MatrixXd(2, 2) << 0, 0.5, 0, 0).finished();
+  const auto g = engine::lti::dcgain(A, B, C, D);
+  CHECK(g.singular);
+  CHECK(std::isinf(g.gain(0, 0)));
+  CHECK(close(g.gain(0, 1), 1.5, kRel));
+  CHECK(close(g.gain(1, 0), 1.0, kRel));
+  CHECK(close(g.gain(1, 1), 1.0, kRel));
+  // Discrete: z = 1 uncontrollable from the input: x1[k+1] = x1[k], x2[k+1] = 0.5 x2[k] + u.
+  const MatrixXd Ad = (MatrixXd(2, 2) << 1, 0, 0, 0.5).finished();
+  const auto gd = engine::lti::dcgain(Ad, (MatrixXd(2, 1) << 0, 1).finished(),
+                                      (MatrixXd(1, 2) << 1, 1).finished(), MatrixXd::Zero(1, 1), 0.1);
+  CHECK(gd.singular);
+  CHECK(close(gd.gain(0, 0), 2.0, kRel));  // 1/(1 - 0.5)
+}
