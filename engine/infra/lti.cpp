@@ -343,6 +343,12 @@ std::vector<std::complex<double>> zeros(const Eigen::MatrixXd& A, const Eigen::M
   Eigen::MatrixXd M(n + 1, n + 1), N = Eigen::MatrixXd::Zero(n + 1, n + 1);
   M << A, B, C, D;
   N.topLeftCorner(n, n).setIdentity();
+  // A transfer function that is identically zero makes the pencil singular (det(M - lambda N) = 0
+  // for every lambda) and QZ returns arbitrary values: the pencil is singular when it loses rank
+  // at an arbitrary point, then there are no zeros to report.
+  const cd probe = cd(0.7548776662, 0.5698402910) * (1.0 + A.norm());
+  Eigen::FullPivLU<Eigen::MatrixXcd> at_probe(M.cast<cd>() - probe * N.cast<cd>());
+  if (!at_probe.isInvertible()) return out;
   Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(M, N, false);
   if (ges.info() != Eigen::Success) throw std::runtime_error("zeros: the QZ iteration did not converge");
   const double tol = 1e-10 * std::sqrt(static_cast<double>(n));

@@ -105,8 +105,10 @@ std::vector<double> default_grid(const Eigen::MatrixXd& A, double h = 0.0);
 /// Finite invariant zeros of the SISO model (A, B, C, D): the finite generalised eigenvalues
 /// lambda of the Rosenbrock pencil [[A, B], [C, D]] - lambda [[I, 0], [0, 0]] (QZ). An
 /// eigenvalue alpha/beta counts as finite when |beta| > 1e-10 x sqrt(n) (the norm of the
-/// right-hand matrix); the others are the zeros at infinity. Sorted like poles(): by modulus,
-/// then by imaginary part.
+/// right-hand matrix); the others are the zeros at infinity. Sorted by modulus, then by
+/// imaginary part. The invariant zeros of a non-minimal model include its uncontrollable and
+/// unobservable modes (a pole cancelled by a zero), as MATLAB's tzero reports them. A transfer
+/// function that is identically zero (a singular pencil) has no zeros: the list is empty.
 std::vector<std::complex<double>> zeros(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                         const Eigen::MatrixXd& C, const Eigen::MatrixXd& D);
 

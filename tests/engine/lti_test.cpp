@@ -151,6 +151,13 @@ TEST_CASE("lti::freqresp: a discrete first-order system b/(z - a)") {
     CHECK(close(G[k](0, 0), b / (std::exp(cd(0, w[k] * h)) - a), kRel));
 }
 
+TEST_CASE("lti::freqresp: at a pole on the imaginary axis the response is +inf") {
+  const ThirdOrderLoop loop{1.0};  // a pole at s = 0
+  const auto G = engine::lti::freqresp(loop.A(), loop.B(), loop.C(), loop.D(), {0.0, 1.0});
+  CHECK(std::isinf(G[0](0, 0).real()));
+  CHECK(std::isfinite(std::abs(G[1](0, 0))));
+}
+
 TEST_CASE("lti::dcgain: continuous, discrete, and a pole at s = 0 / z = 1") {
   const SecondOrder sys{0.4, 2.0};
   const auto g = engine::lti::dcgain(sys.A(), sys.B(), sys.C(), sys.D());
@@ -269,6 +276,17 @@ TEST_CASE("lti::zeros: (s + 3)/((s + 1)(s + 2)) and the same plus 1") {
   CHECK(close(z1[1], cd(-2, 1), kRel));
   // 1/(s^2 + 3 s + 2): no finite zero.
   CHECK(engine::lti::zeros(A, B, (MatrixXd(1, 2) << 1, 0).finished(), MatrixXd::Zero(1, 1)).empty());
+  // G = 0 (C = 0, D = 0): the pencil is singular, no zeros rather than QZ's arbitrary values.
+  CHECK(engine::lti::zeros(A, B, MatrixXd::Zero(1, 2), MatrixXd::Zero(1, 1)).empty());
+  // An uncontrollable mode at -5 is an invariant zero: (s + 3)/((s + 1)(s + 2)) plus x3' = -5 x3.
+  MatrixXd A3 = MatrixXd::Zero(3, 3);
+  A3.topLeftCorner(2, 2) = A;
+  A3(2, 2) = -5;
+  const auto z3 = engine::lti::zeros(A3, (MatrixXd(3, 1) << 0, 1, 0).finished(),
+                                     (MatrixXd(1, 3) << 3, 1, 1).finished(), MatrixXd::Zero(1, 1));
+  REQUIRE(z3.size() == 2);
+  CHECK(close(z3[0], cd(-3, 0), kRel));
+  CHECK(close(z3[1], cd(-5, 0), kRel));
 }
 
 namespace {
