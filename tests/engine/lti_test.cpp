@@ -205,7 +205,7 @@ TEST_CASE("lti::c2d_zoh: first order, an integrator and a double integrator") {
 }
 
 TEST_CASE("lti::margins: K/(s(s+1)(s+2)) has its phase crossover at sqrt(2) and GM = 6/K") {
-  for (double K : {0.5, 2.0, 4.0}) {
+  for (double K : {0.5, 2.0, 4.0, 10.0}) {  // K = 10: an unstable loop, GM < 1 and PM < 0
     const ThirdOrderLoop loop{K};
     const auto m = engine::lti::margins(loop.A(), loop.B(), loop.C(), loop.D());
     INFO("K = " << K);
@@ -260,6 +260,12 @@ TEST_CASE("lti::margins over a grid: a loop given as a function") {
   CHECK(close(m.gain_crossover, wc, 1e-10));
   CHECK(close(m.phase_margin, 180.0 - (wc + std::atan(wc)) * 180.0 / std::numbers::pi, 1e-10));
   CHECK(m.phase_crossovers.size() >= 2);  // the delay winds the phase past -180 deg repeatedly
+  // The reported gain margin is the one closest to instability: the first crossover,
+  // w + atan(w) = pi (Newton here), where |L| = 2/sqrt(1 + w^2) is largest.
+  double w1 = 2.0;
+  for (int i = 0; i < 100; ++i) w1 -= (w1 + std::atan(w1) - std::numbers::pi) / (1 + 1 / (1 + w1 * w1));
+  CHECK(close(m.phase_crossover, w1, 1e-10));
+  CHECK(close(m.gain_margin, std::sqrt(1 + w1 * w1) / 2, 1e-10));
 }
 
 TEST_CASE("lti::zeros: (s + 3)/((s + 1)(s + 2)) and the same plus 1") {
