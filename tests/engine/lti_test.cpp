@@ -401,3 +401,13 @@ TEST_CASE("lti::dcgain: a pole at s = 0 makes only the channels that see it infi
   CHECK(gd.singular);
   CHECK(close(gd.gain(0, 0), 2.0, kRel));  // 1/(1 - 0.5)
 }
+
+TEST_CASE("lti: sizes that do not agree and a MIMO model where SISO is needed are refused") {
+  const MatrixXd A = MatrixXd::Identity(2, 2) * -1.0, B = MatrixXd::Ones(2, 2), C = MatrixXd::Ones(1, 2);
+  CHECK_THROWS_AS(engine::lti::freqresp(A, MatrixXd::Ones(3, 1), C, MatrixXd::Zero(1, 1), {1.0}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(engine::lti::dcgain(A, B, C, MatrixXd::Zero(1, 1)), std::invalid_argument);
+  CHECK_THROWS_AS(engine::lti::margins(A, B, C, MatrixXd::Zero(1, 2)), std::invalid_argument);
+  CHECK_THROWS_AS(engine::lti::zeros(A, B, C, MatrixXd::Zero(1, 2)), std::invalid_argument);
+  CHECK_THROWS_AS(engine::lti::poles(MatrixXd::Ones(2, 3)), std::invalid_argument);
+}
