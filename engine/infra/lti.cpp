@@ -254,6 +254,38 @@ Discrete c2d_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double h) {
   return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
 }
 
+std::vector<Eigen::MatrixXd> step(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                  const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
+                                  const std::vector<double>& t, double h) {
+  check_sizes(A, B, C, D);
+  std::vector<Eigen::MatrixXd> out;
+  out.reserve(t.size());
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), B.cols());  // one state column per input
+  double t_prev = 0.0;
+  long k_prev = 0;
+  double dt_prev = 0.0;
+  Discrete d;
+  for (double tk : t) {
+    if (!(tk >= t_prev) || !std::isfinite(tk))
+      throw std::invalid_argument("step: times must be finite, >= 0 and ascending; got " +
+                                  std::to_string(tk) + " after " + std::to_string(t_prev));
+    if (h > 0.0) {
+      const long k = static_cast<long>(std::floor(tk / h + 1e-9));  // 1e-9: t = k h up to rounding
+      for (; k_prev < k; ++k_prev) X = A * X + B;
+    } else if (tk > t_prev && A.rows() > 0) {
+      const double dt = tk - t_prev;
+      if (std::abs(dt - dt_prev) > 4 * std::numeric_limits<double>::epsilon() * dt) {
+        d = c2d_zoh(A, B, dt);
+        dt_prev = dt;
+      }
+      X = d.A * X + d.B;
+    }
+    t_prev = tk;
+    out.push_back(C * X + D);
+  }
+  return out;
+}
+
 Margins margins(const std::function<std::complex<double>(double)>& L, const std::vector<double>& w) {
   Margins r;
   const auto log_mag = [&](double x) { return std::log(std::abs(L(x))); };

@@ -63,6 +63,15 @@ struct Discrete {
 };
 Discrete c2d_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double h);
 
+/// Unit step response from the zero state: one outputs x inputs matrix per time of `t` (entry
+/// (i, j): output i when input j steps from 0 to 1 at t = 0, the others stay 0), ascending times
+/// >= 0. Continuous (h = 0): exact at every t, each interval advanced by the zero-order-hold
+/// discretisation (a step is held constant), one matrix exponential per distinct interval
+/// length. Discrete (h > 0): the output at sample k = floor(t/h) (held between samples).
+std::vector<Eigen::MatrixXd> step(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                  const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
+                                  const std::vector<double>& t, double h = 0.0);
+
 /// Gain and phase margins of a SISO loop transfer function L (the loop closed by negative
 /// unit feedback).
 ///

@@ -411,3 +411,37 @@ TEST_CASE("lti: sizes that do not agree and a MIMO model where SISO is needed ar
   CHECK_THROWS_AS(engine::lti::zeros(A, B, C, MatrixXd::Zero(1, 2)), std::invalid_argument);
   CHECK_THROWS_AS(engine::lti::poles(MatrixXd::Ones(2, 3)), std::invalid_argument);
 }
+
+TEST_CASE("lti::step: first and second order against their closed forms, and a discrete model") {
+  // Values are O(1); a 200-step recursion accumulates rounding of ~200 eps: 1e-12 absolute.
+  const tests::Tol tol{1e-12, 0.0};
+  std::vector<double> t;
+  for (int k = 0; k <= 200; ++k) t.push_back(0.01 * k);
+  {
+    const auto y = engine::lti::step(MatrixXd::Constant(1, 1, -2.0), MatrixXd::Constant(1, 1, 3.0),
+                                     MatrixXd::Ones(1, 1), MatrixXd::Zero(1, 1), t);
+    REQUIRE(y.size() == t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) CHECK_NEAR(y[k](0, 0), 1.5 * (1 - std::exp(-2 * t[k])), tol);
+  }
+  {
+    const SecondOrder sys{0.3, 5.0};
+    const double wd = sys.wn * std::sqrt(1 - sys.zeta * sys.zeta);
+    const auto y = engine::lti::step(sys.A(), sys.B(), sys.C(), sys.D(), t);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double ref = 1 - std::exp(-sys.zeta * sys.wn * t[k]) *
+                                 (std::cos(wd * t[k]) + sys.zeta / std::sqrt(1 - sys.zeta * sys.zeta) * std::sin(wd * t[k]));
+      CHECK_NEAR(y[k](0, 0), ref, tol);
+    }
+  }
+  {
+    // x[k+1] = 0.5 x[k] + u, y = x + 0.25 u: y[k] = 2 (1 - 0.5^k) + 0.25, held between samples.
+    const double h = 0.1;
+    const auto y = engine::lti::step(MatrixXd::Constant(1, 1, 0.5), MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1),
+                                     MatrixXd::Constant(1, 1, 0.25), {0.0, 0.1, 0.25, 0.3, 1.0}, h);
+    const std::vector<double> k{0, 1, 2, 3, 10};
+    for (std::size_t i = 0; i < k.size(); ++i) CHECK_NEAR(y[i](0, 0), 2 * (1 - std::pow(0.5, k[i])) + 0.25, tol);
+  }
+  CHECK_THROWS_AS(engine::lti::step(MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1),
+                                    MatrixXd::Zero(1, 1), {1.0, 0.5}),
+                  std::invalid_argument);
+}
