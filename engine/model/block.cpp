@@ -73,6 +73,10 @@ void Block::infer_sizes(SizeContext& ctx) const {
 
 void Block::calc_derivatives(const Eval&, VectorRef) const {}
 void Block::update_discrete(const Eval&, VectorRef) const {}
+bool Block::output_jacobian(OutputPort, const Eval&, JacobianSink&) const { return false; }
+bool Block::derivative_jacobian(const Eval&, JacobianSink&) const { return false; }
+bool Block::discrete_jacobian(const Eval&, JacobianSink&) const { return false; }
+std::string Block::nondifferentiable(const Eval&) const { return ""; }
 void Block::calc_zero_crossings(const Eval&, VectorRef) const {}
 bool Block::update_major(const Eval&, MajorStep&) const { return false; }
 

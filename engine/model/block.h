@@ -45,6 +45,8 @@
 
 namespace engine {
 
+class JacobianSink;
+
 class Eval;
 class SizeContext;
 class MajorStep;
@@ -253,6 +255,23 @@ class Block {
   /// The same for calc_derivatives (y is ẋ): kNone (the default) calls calc_derivatives;
   /// a block that returns a kernel computes its derivatives with run_kernel() on it too.
   virtual Kernel derivative_kernel() const { return {}; }
+
+  // ---- linearization (engine/model/jacobian.h); the defaults declare nothing --------------
+
+  /// The exact Jacobian of output `o` at the point `ev` shows: write ∂y_i/∂u, ∂y_i/∂x and
+  /// ∂y_i/∂xd through `J` and return true. False (the default): not declared, the engine
+  /// differentiates the output numerically.
+  virtual bool output_jacobian(OutputPort o, const Eval& ev, JacobianSink& J) const;
+  /// The same for ẋ (rows: the block's continuous states, all slots concatenated).
+  virtual bool derivative_jacobian(const Eval& ev, JacobianSink& J) const;
+  /// The same for the new discrete state of update_discrete (rows: the block's discrete
+  /// states).
+  virtual bool discrete_jacobian(const Eval& ev, JacobianSink& J) const;
+  /// At a point where the block is not differentiable (a saturation exactly at a limit, a
+  /// switch exactly at its threshold, a relay), one line saying where and which side's
+  /// derivative the Jacobians above (or the numerical ones) take, e.g. "input at the upper
+  /// limit 2: the saturated side (slope 0) is taken"; "" (the default) where it is smooth.
+  virtual std::string nondifferentiable(const Eval& ev) const;
 
  protected:
   /// An input: name, shape, unit, a one-line description and, when the size follows a
