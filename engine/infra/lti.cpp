@@ -392,4 +392,23 @@ std::vector<std::complex<double>> zeros(const Eigen::MatrixXd& A, const Eigen::M
   return out;
 }
 
+StateSpace inverse(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                   const Eigen::MatrixXd& D) {
+  check_sizes(A, B, C, D);
+  if (D.rows() != D.cols() || D.rows() == 0)
+    throw std::invalid_argument("the inverse system needs a square D (as many outputs as inputs); "
+                                "got D " + dims(D));
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(D);
+  if (!(lu.rcond() >= 1e-12))
+    throw std::invalid_argument("the inverse system needs an invertible D; D " + dims(D) +
+                                " is singular (reciprocal condition number " +
+                                std::to_string(lu.rcond()) + ")");
+  StateSpace s;
+  s.D = lu.inverse();
+  s.B = B * s.D;
+  s.C = -s.D * C;
+  s.A = A + B * s.C;
+  return s;
+}
+
 }  // namespace engine::lti

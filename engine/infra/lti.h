@@ -121,4 +121,16 @@ std::vector<double> default_grid(const Eigen::MatrixXd& A, double h = 0.0);
 std::vector<std::complex<double>> zeros(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                         const Eigen::MatrixXd& C, const Eigen::MatrixXd& D);
 
+/// A state-space model x' = A x + B u, y = C x + D u (or its discrete counterpart).
+struct StateSpace {
+  Eigen::MatrixXd A, B, C, D;
+};
+
+/// The inverse system of a square model with an invertible D (as many outputs as inputs):
+/// (A - B D^-1 C, B D^-1, -D^-1 C, D^-1), whose transfer function is G(s)^-1 wherever neither
+/// has a pole; the same formula holds for a discrete model. Throws std::invalid_argument when D
+/// is not square or is singular (its reciprocal condition number below 1e-12), naming D's size.
+StateSpace inverse(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                   const Eigen::MatrixXd& D);
+
 }  // namespace engine::lti

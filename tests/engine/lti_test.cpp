@@ -445,3 +445,29 @@ TEST_CASE("lti::step: first and second order against their closed forms, and a d
                                     MatrixXd::Zero(1, 1), {1.0, 0.5}),
                   std::invalid_argument);
 }
+
+TEST_CASE("lti::inverse: (s + 3)/(s + 1) inverts to (s + 1)/(s + 3), a 2x2 model to G^-1") {
+  // (s + 3)/(s + 1) = 1 + 2/(s + 1): A = -1, B = 1, C = 2, D = 1; its inverse 1 - 2/(s + 3).
+  const auto inv = engine::lti::inverse(MatrixXd::Constant(1, 1, -1.0), MatrixXd::Ones(1, 1),
+                                        MatrixXd::Constant(1, 1, 2.0), MatrixXd::Ones(1, 1));
+  CHECK(close(inv.A(0, 0), -3.0, kRel));
+  CHECK(close(inv.B(0, 0), 1.0, kRel));
+  CHECK(close(inv.C(0, 0), -2.0, kRel));
+  CHECK(close(inv.D(0, 0), 1.0, kRel));
+  // A 2-state, 2x2 model: G^-1(jw) G(jw) = I at several frequencies (a few 2x2 solves: 1e-12).
+  const MatrixXd A = (MatrixXd(2, 2) << -1, 2, -3, -4).finished();
+  const MatrixXd B = (MatrixXd(2, 2) << 1, 0, 0.5, 2).finished();
+  const MatrixXd C = (MatrixXd(2, 2) << 1, 1, 0, 3).finished();
+  const MatrixXd D = (MatrixXd(2, 2) << 2, 0.5, -1, 1).finished();
+  const auto gi = engine::lti::inverse(A, B, C, D);
+  const std::vector<double> w{0.0, 0.3, 1.0, 7.0};
+  const auto G = engine::lti::freqresp(A, B, C, D, w), Gi = engine::lti::freqresp(gi.A, gi.B, gi.C, gi.D, w);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const Eigen::MatrixXcd I = Gi[k] * G[k];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) CHECK(std::abs(I(i, j) - (i == j ? 1.0 : 0.0)) < 1e-12);
+  }
+  // A singular or non-square D is refused.
+  CHECK_THROWS_AS(engine::lti::inverse(A, B, C, MatrixXd::Zero(2, 2)), std::invalid_argument);
+  CHECK_THROWS_AS(engine::lti::inverse(A, B.leftCols(1), C, D.leftCols(1)), std::invalid_argument);
+}
