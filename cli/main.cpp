@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "engine/output/mat_output.h"
+#include "cli/bode_cmd.h"
 #include "cli/draw.h"
 #include "cli/linearize_cmd.h"
 #include "cli/model_options.h"
@@ -344,6 +345,8 @@ int main(int argc, char** argv) {
     if (o.command == "report") return cli::cmd_report(o);
     if (o.command == "blocks") return cmd_blocks(o);
     if (o.command == "linearize") return cli::cmd_linearize(o);
+    if (o.command == "bode") return cli::cmd_bode(o);
+    if (o.command == "poles") return cli::cmd_poles(o);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -70,9 +70,9 @@ std::pair<Str, Str> split_eq(const Str& kv) {
 
 // Command groups of the option table.
 const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep",
-                                "linearize"};  // --set too
+                                "linearize", "bode", "poles"};  // --set too
 const std::vector<Str> kSimulating{"run", "check", "sweep"};  // run settings, --log
-const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize"};
+const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize", "bode", "poles"};
 const char* const kAllCommands = "*";
 
 std::vector<CommandSpec> make_commands() {
@@ -100,6 +100,10 @@ std::vector<CommandSpec> make_commands() {
        "run the experiments, check their facts: DIR/index.html"},
       {"linearize", "FILE", Operands::kOne, "a diagram FILE",
        "A, B, C, D around an operating point: DIR/<name>.linear.json"},
+      {"bode", "FILE", Operands::kOne, "a diagram FILE",
+       "frequency response (DIR/<name>.bode.csv, .png); --loop: margins, closed-loop poles"},
+      {"poles", "FILE", Operands::kOne, "a diagram FILE",
+       "eigenvalues of A around an operating point, with damping and natural frequency"},
   };
 }
 
@@ -135,7 +139,7 @@ std::vector<OptionSpec> make_options() {
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
        .apply = add_include_path},
-      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize"},
+      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize", "bode", "poles"},
        .help = "load the block plugin FILE (a shared library built with "
                "blocksim_add_block_library) before the diagram: its block types join the "
                "built-in ones (blocks: their datasheets are listed too)",
@@ -178,7 +182,7 @@ std::vector<OptionSpec> make_options() {
                "instead of the recorded folder",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
-      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize"},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize", "bode", "poles"},
        .help = "base name of the result files (default: the file stem, followed by the --set "
                "values when any are given)",
        .refusals = {{"sweep", "sweep names each run from its values"}},
@@ -260,12 +264,71 @@ std::vector<OptionSpec> make_options() {
          if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
          o.lin_outputs.push_back(v);
        }},
-      {.name = "--at", .metavar = "T", .commands = {"linearize"},
+      {.name = "--at", .metavar = "T", .commands = {"linearize", "bode", "poles"},
        .help = "the operating point: the simulated state at time T [s] (default 0, the initial "
                "state)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.at = parse_number(f, v); }},
-      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize"},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize", "bode"},
        .help = "output directory (default: results)",
+       .apply = set_out},
+      {.name = "--format", .metavar = "F", .commands = {"linearize"},
+       .help = "json | mat | both (default json): DIR/<name>.linear.json, DIR/<name>.linear.mat "
+               "(MATLAB v5) or both",
+       .apply = [](Options& o, const Str&, const Str& v) {
+         if (v != "json" && v != "mat" && v != "both")
+           throw UsageError("--format expects json, mat or both, got '" + v + "'");
+         o.lin_format = v;
+       }},
+      // ---- bode, poles ----------------------------------------------------------------------
+      {.name = "--input", .metavar = "ADDR", .commands = {"bode"},
+       .help = "an input point (blk.port), as for linearize; one column pair of the CSV per "
+               "(output, input); with --output, or --loop instead",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_inputs.push_back(v);
+       }},
+      {.name = "--output", .metavar = "ADDR", .commands = {"bode"},
+       .help = "an output point (blk.port), as for linearize",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_outputs.push_back(v);
+       }},
+      {.name = "--loop", .metavar = "ADDR", .commands = {"bode"},
+       .help = "the loop transfer function L opened at the scalar signal ADDR (negative "
+               "feedback: L = -return/injection) instead of --input/--output; prints and "
+               "writes DIR/<name>.margins.json: gain and phase margins, their frequencies, "
+               "the closed-loop poles",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         if (o.loop)
+           throw UsageError(f + " is given once: the margins are those of one SISO loop (got '" +
+                            *o.loop + "' and '" + v + "')");
+         o.loop = v;
+       }},
+      {.name = "--w", .metavar = "A:B:N", .commands = {"bode"},
+       .help = "N frequencies log-spaced from 10^A to 10^B rad/s (A < B, N >= 2; default: a "
+               "decade below the slowest pole or zero to a decade above the fastest, whole "
+               "decades, 400 points; a discrete model up to pi/h)",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         const auto c1 = v.find(':');
+         const auto c2 = c1 == Str::npos ? Str::npos : v.find(':', c1 + 1);
+         if (c2 == Str::npos || v.find(':', c2 + 1) != Str::npos)
+           throw UsageError(f + " expects A:B:N (e.g. -2:3:400), got '" + v + "'");
+         const double a = parse_number(f + " A", v.substr(0, c1));
+         const double b = parse_number(f + " B", v.substr(c1 + 1, c2 - c1 - 1));
+         const double n = parse_number(f + " N", v.substr(c2 + 1));
+         if (!(a < b))
+           throw UsageError(f + " " + v + ": A must be below B (frequencies 10^A to 10^B rad/s)");
+         if (n < 2 || n > 1e6 || n != std::floor(n))
+           throw UsageError(f + " " + v + ": N must be a whole number of points, 2 to 1000000");
+         if (a < -300 || b > 300)
+           throw UsageError(f + " " + v + ": A and B must lie in [-300, 300]");
+         o.w_grid = Options::WGrid{a, b, static_cast<int>(n)};
+       }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"poles"},
+       .help = "also write DIR/<name>.poles.json (default: print only)",
        .apply = set_out},
       // ---- sweep ----------------------------------------------------------------------------
       {.name = "--vary", .metavar = "PATH=VALUES", .commands = {"sweep"},
@@ -360,7 +423,7 @@ std::vector<OptionSpec> make_options() {
       // ---- every command --------------------------------------------------------------------
       {.name = "--quiet", .alias = "-q",
        .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report",
-                    "linearize"},
+                    "linearize", "bode", "poles"},
        .help = "no progress bar or 'wrote' lines",
        .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
       // Found before the other arguments are parsed (asks_help), wherever it stands.

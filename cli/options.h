@@ -62,6 +62,14 @@ struct Options {
   std::vector<std::string> lin_inputs;   ///< linearize --input ADDR (repeatable)
   std::vector<std::string> lin_outputs;  ///< linearize --output ADDR (repeatable)
   std::optional<double> at;              ///< linearize --at T
+  std::string lin_format = "json";       ///< linearize --format json | mat | both
+  /// bode --w A:B:N: N frequencies log-spaced from 10^A to 10^B rad/s
+  struct WGrid {
+    double a = 0.0, b = 0.0;
+    int n = 0;
+  };
+  std::optional<WGrid> w_grid;
+  std::optional<std::string> loop;  ///< bode --loop ADDR
   std::vector<std::string> argv;
 };
 

@@ -6,6 +6,7 @@ add_library(blocksim_plot
   figure_expr.cpp
   gnuplot.cpp
   overlay.cpp
+  bode.cpp
 )
 target_include_directories(blocksim_plot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_plot PUBLIC blocksim_engine_headers PRIVATE blocksim_warnings)

@@ -219,6 +219,44 @@ void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const
   }
 }
 
+void write_mat_variables(const std::string& path, const std::vector<MatVariable>& variables) {
+  const blocksim_mat_api* mat_api = mat_plugin().api;
+  if (!mat_api)
+    throw std::runtime_error("cannot write '" + path + "': " + mat_plugin().error);
+  const std::string part = engine::part_path(path);
+  char why[512] = "";
+  void* mat = mat_api->create(part.c_str(), why, sizeof why);
+  if (!mat) throw std::runtime_error("cannot write '" + part + "': " + why);
+  std::string failed;  // the first failure: what and why
+  for (const MatVariable& v : variables) {
+    int rc = 0;
+    if (v.is_cell) {
+      std::vector<const char*> texts;
+      std::vector<std::size_t> lengths;
+      for (const std::string& t : v.texts) {
+        texts.push_back(t.data());
+        lengths.push_back(t.size());
+      }
+      rc = mat_api->write_text_cell(mat, v.name.c_str(), texts.size(), texts.data(), lengths.data(),
+                                    why, sizeof why);
+    } else {
+      rc = mat_api->write_matrix(mat, v.name.c_str(), v.rows, v.cols, v.data.data(), why, sizeof why);
+    }
+    if (rc != 0) {
+      failed = "variable " + v.name + ": " + why;
+      break;
+    }
+  }
+  if (mat_api->close(mat, why, sizeof why) != 0 && failed.empty())
+    failed = std::string("closing the file: ") + why;
+  if (failed.empty() && std::rename(part.c_str(), path.c_str()) != 0)
+    failed = std::string("cannot rename it: ") + std::strerror(errno);
+  if (!failed.empty()) {
+    std::remove(part.c_str());
+    throw std::runtime_error("cannot write '" + path + "' (matio): " + failed);
+  }
+}
+
 MatMatrix read_mat_matrix(const std::string& path, const std::string& variable) {
   const blocksim_mat_api* mat_api = mat_plugin().api;
   if (!mat_api) throw MatReadError("cannot read '" + path + "': " + mat_plugin().error, false, {});
@@ -263,6 +301,11 @@ std::string mat_unavailable() {
 
 void write_mat(const std::string& path, const engine::CompiledDiagram&, const engine::Log&,
                const std::vector<std::pair<std::string, std::string>>&) {
+  throw std::runtime_error("cannot write '" + path +
+                           "': this blocksim was built without matio (Debian: libmatio-dev)");
+}
+
+void write_mat_variables(const std::string& path, const std::vector<MatVariable>&) {
   throw std::runtime_error("cannot write '" + path +
                            "': this blocksim was built without matio (Debian: libmatio-dev)");
 }

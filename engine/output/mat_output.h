@@ -61,4 +61,20 @@ MatMatrix read_mat_matrix(const std::string& path, const std::string& variable);
 void write_mat(const std::string& path, const engine::CompiledDiagram& cd, const engine::Log& log,
                const std::vector<std::pair<std::string, std::string>>& record);
 
+/// One variable of write_mat_variables(): a real double matrix (rows x cols, column-major
+/// `data`) or, when `is_cell`, an n x 1 cell array of char row vectors (`texts`).
+struct MatVariable {
+  std::string name;  ///< a MATLAB identifier (letter first; letters, digits, '_'; <= 63)
+  std::size_t rows = 0, cols = 0;
+  std::vector<double> data;
+  bool is_cell = false;
+  std::vector<std::string> texts;
+};
+
+/// Write `path` atomically (a part file renamed when complete) holding `variables`, in order,
+/// through the plugin (e.g. `blocksim linearize --format mat`: A, B, C, D, states, ...). A
+/// failure throws std::runtime_error naming the file, the variable and why; nothing is left at
+/// `path` or beside it.
+void write_mat_variables(const std::string& path, const std::vector<MatVariable>& variables);
+
 }  // namespace engine

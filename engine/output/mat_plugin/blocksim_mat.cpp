@@ -138,8 +138,35 @@ int read_matrix(const char* path, const char* name, size_t* rows, size_t* cols, 
 
 void free_data(double* data) { std::free(data); }
 
+int write_text_cell(void* file, const char* name, size_t n, const char* const* texts,
+                    const size_t* lengths, char* why, size_t why_size) {
+  begin_call();
+  std::vector<matvar_t*> cells(n + 1, nullptr);  // matio's cell data: n variables, then NULL
+  const auto free_cells = [&] {
+    for (matvar_t* c : cells)
+      if (c) Mat_VarFree(c);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    size_t dims[2] = {1, lengths[i]};
+    cells[i] = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(texts[i]), 0);
+    if (!cells[i]) {
+      free_cells();
+      return fail(why, why_size, "matio could not create a cell of the cell array");
+    }
+  }
+  size_t dims[2] = {n, 1};
+  matvar_t* cell = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, n ? cells.data() : nullptr, 0);
+  if (!cell) {
+    free_cells();
+    return fail(why, why_size, "matio could not create the cell array");
+  }
+  const bool ok = Mat_VarWrite(static_cast<mat_t*>(file), cell, MAT_COMPRESSION_NONE) == 0;
+  Mat_VarFree(cell);  // frees the cells too (copied pointers, not data: MAT_F_DONT_COPY_DATA off)
+  return ok ? 0 : fail(why, why_size, "matio could not write the cell array");
+}
+
 const blocksim_mat_api kApi = {BLOCKSIM_MAT_PLUGIN_VERSION, create, write_matrix, write_text_struct,
-                               close, read_matrix, free_data};
+                               close, read_matrix, free_data, write_text_cell};
 
 }  // namespace
 

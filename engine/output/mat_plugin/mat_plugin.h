@@ -8,7 +8,7 @@
 
 #include <stddef.h>
 
-#define BLOCKSIM_MAT_PLUGIN_VERSION 3
+#define BLOCKSIM_MAT_PLUGIN_VERSION 4
 #define BLOCKSIM_MAT_PLUGIN_ENTRY "blocksim_mat_plugin"
 
 extern "C" {
@@ -35,6 +35,9 @@ struct blocksim_mat_api {
   int (*read_matrix)(const char* path, const char* name, size_t* rows, size_t* cols,
                      double** data, char* why, size_t why_size);
   void (*free_data)(double* data);
+  /// An n x 1 cell array of char row vectors (uncompressed): texts[i] (lengths[i] bytes).
+  int (*write_text_cell)(void* file, const char* name, size_t n, const char* const* texts,
+                         const size_t* lengths, char* why, size_t why_size);
 };
 
 /// The plugin's one exported symbol.

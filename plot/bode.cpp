@@ -1,0 +1,163 @@
+#include "plot/bode.h"
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "engine/infra/quoting.h"
+#include "engine/output/output.h"
+
+namespace plot {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The figures' colour cycle and fonts (plot/gnuplot.cpp).
+const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
+                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
+constexpr const char* kPngFont = "sans,11";
+constexpr const char* kSvgFont = "sans-serif,11";
+
+std::string num(double v) { return engine::format_double(v); }
+
+// One panel's plot command: every curve's `column` against w.
+std::string plot_command(const BodeFigure& fig, bool magnitude) {
+  std::string s;
+  for (std::size_t i = 0; i < fig.curves.size(); ++i) {
+    const BodeCurve& c = fig.curves[i];
+    s += (i == 0 ? "  plot " : ", \\\n       ");
+    s += "csv skip 1 using 1:" + std::to_string(magnitude ? c.mag_column : c.phase_column) +
+         " with lines lw 1.5 dt solid lc rgb " + engine::gnuplot_text(kCycle[i % kCycle.size()]) +
+         " " + (c.title.empty() ? "notitle" : "title " + engine::gnuplot_text(c.title) + " noenhanced");
+  }
+  return s + "\n";
+}
+
+std::string vertical(int tag, double w, const char* dash) {
+  return "  set arrow " + std::to_string(tag) + " from " + num(w) + ", graph 0 to " + num(w) +
+         ", graph 1 nohead back lw 1 " + dash + " lc rgb '#707070'\n";
+}
+
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+}
+
+}  // namespace
+
+std::string bode_script(const BodeFigure& fig, const ScriptPaths& paths) {
+  const std::string id = engine::gnuplot_comment(fig.id);
+  std::ostringstream s;
+  s << "# Bode plot" << (fig.title.empty() ? "" : ": " + engine::gnuplot_comment(fig.title)) << "\n"
+    << "# Written by blocksim bode. Edit and re-run:\n"
+    << "#   gnuplot " << id << ".gp                              (rewrites the PNG and SVG)\n"
+    << "#   gnuplot -e \"csv='other.bode.csv'\" " << id << ".gp   (same columns, another CSV)\n"
+    << "# Data columns are addressed by number: ";
+  for (std::size_t i = 0; i < fig.columns.size(); ++i)
+    s << (i ? ", " : "") << i + 1 << " " << engine::gnuplot_comment(fig.columns[i]);
+  s << "\n\n"
+    << "# Relative paths are relative to this script's folder (found from ARG0).\n"
+    << "script_dir = ''\n"
+    << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
+       "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
+    << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
+    << "if (!exists(\"csv\")) csv = here(" << engine::gnuplot_path(paths.csv, "data file") << ")\n"
+    << "if (!exists(\"png_out\")) png_out = here(" << engine::gnuplot_path(paths.png, "image") << ")\n"
+    << "if (!exists(\"svg_out\")) svg_out = here(" << engine::gnuplot_path(paths.svg, "image") << ")\n\n"
+    << "set encoding utf8\n"
+    << "set datafile separator ','\n"
+    << "set logscale x 10\n"
+    << "set format x '10^{%T}'\n"
+    << "set mxtics 10\n"
+    << "set grid back xtics mxtics ytics lt 1 lc rgb '#e0e0e0' lw 1, lt 1 lc rgb '#f0f0f0' lw 1\n"
+    << "set border lw 1\n"
+    << "set lmargin 11\n"
+    << "set offsets 0, 0, graph 0.05, graph 0.05\n";
+
+  std::string body;
+  if (!fig.title.empty()) body = engine::gnuplot_enhanced_body(fig.title);
+  if (!fig.note.empty())
+    body += (body.empty() ? "" : "\n") + ("{/*0.8 " + engine::gnuplot_enhanced_body(fig.note) + "}");
+  if (!paths.footer.empty()) body = "{/*0.7 \\ }\n" + body;
+  const std::string title =
+      body.empty() ? "" : " title " + engine::gnuplot_lines(body) + " enhanced font ',13'";
+
+  const std::string size = std::to_string(fig.width) + "," + std::to_string(fig.height);
+  const bool titled = !fig.curves.empty() && !fig.curves.front().title.empty();
+  s << "\ndo for [pass = 1:2] {\n"
+    << "  if (pass == 1) {\n"
+    << "    set terminal pngcairo size " << size << " enhanced font '" << kPngFont << "'\n"
+    << "    set output png_out\n"
+    << "  } else {\n"
+    << "    set terminal svg size " << size << " enhanced font '" << kSvgFont
+    << "' background rgb 'white'\n"
+    << "    set output svg_out\n"
+    << "  }\n"
+    << "  set multiplot layout 2,1 rowsfirst" << title << "\n"
+    << (titled ? "  set key default\n  set key above Left reverse noenhanced samplen 2.5 spacing 1.1\n"
+               : "  unset key\n");
+  if (!paths.footer.empty())
+    s << "  set label 1001 " << engine::gnuplot_text(paths.footer)
+      << " at screen 0.995, screen 0.99 right front font ',8' tc rgb '#707070' noenhanced\n";
+  // magnitude
+  s << "\n  # magnitude\n  unset xlabel\n  set ylabel 'magnitude [dB]' noenhanced\n";
+  if (fig.loop) s << "  set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead back lw 1 lc rgb '#707070'\n";
+  if (fig.gain_crossover) s << vertical(2, *fig.gain_crossover, "dt 2");
+  if (fig.nyquist) s << vertical(3, *fig.nyquist, "dt 3");
+  s << plot_command(fig, true) << "  unset arrow\n";
+  if (!paths.footer.empty()) s << "  unset label 1001\n";
+  // phase
+  s << "\n  # phase\n  unset key\n  set xlabel '\xcf\x89 [rad/s]' noenhanced\n"
+    << "  set ylabel 'phase [deg]' noenhanced\n";
+  if (fig.loop) s << "  set arrow 1 from graph 0, first -180 to graph 1, first -180 nohead back lw 1 lc rgb '#707070'\n";
+  if (fig.phase_crossover) s << vertical(2, *fig.phase_crossover, "dt 2");
+  if (fig.nyquist) s << vertical(3, *fig.nyquist, "dt 3");
+  s << plot_command(fig, false) << "  unset arrow\n"
+    << "\n  unset multiplot\n"
+    << "  unset output\n"
+    << "}\n";
+  return s.str();
+}
+
+Rendered render_bode(const BodeFigure& fig, const std::string& csv_path, const std::string& dir,
+                     const RunInfo& run) {
+  const std::string what = "the Bode figure '" + fig.id + "'";
+  const fs::path here = fs::absolute(dir).lexically_normal();
+  const fs::path csv = fs::absolute(csv_path).lexically_normal();
+  Rendered r;
+  r.script = (here / (fig.id + ".gp")).string();
+  r.png = (here / (fig.id + ".png")).string();
+  r.svg = (here / (fig.id + ".svg")).string();
+  const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg", "",
+                          footer_text(run)};
+  const std::string png_part = engine::part_path(r.png), svg_part = engine::part_path(r.svg);
+  std::string script, commands;
+  try {
+    script = bode_script(fig, paths);
+    commands = "png_out=" + engine::gnuplot_path(png_part, "image") +
+               "; svg_out=" + engine::gnuplot_path(svg_part, "image");
+  } catch (const engine::QuotingError& e) {
+    throw std::runtime_error(what + ": " + e.what());
+  }
+  fs::create_directories(here);
+  engine::write_file_atomic(r.script, script);
+  try {
+    r.warnings = run_gnuplot(r.script, commands);
+    for (const auto& part : {png_part, svg_part}) {
+      std::error_code ec;
+      if (fs::file_size(part, ec) == 0 || ec)
+        throw std::runtime_error("gnuplot wrote no image '" + part + "' from '" + r.script + "'");
+    }
+    fs::rename(png_part, r.png);
+    fs::rename(svg_part, r.svg);
+  } catch (const std::exception& e) {
+    remove_quietly(png_part);
+    remove_quietly(svg_part);
+    throw std::runtime_error(what + ": " + e.what());
+  }
+  return r;
+}
+
+}  // namespace plot
