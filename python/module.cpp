@@ -1,6 +1,8 @@
 // The compiled part of the Python module (`blocksim._blocksim`); python/blocksim/__init__.py
 // wraps it. Logged columns are numpy views of the run's Log (row-major, so a column is a
 // strided view); each array's base is the Result, which keeps the Log alive.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -41,6 +43,7 @@
 #include "engine/loading/plugins.h"
 #include "engine/loading/xml_loader.h"
 #include "engine/output/mat_output.h"
+#include "engine/infra/lti.h"
 
 namespace py = pybind11;
 
@@ -737,6 +740,66 @@ const engine::Registry::Entry& find_block(const std::string& type,
 
 }  // namespace
 
+// `_blocksim._lti`: engine/infra/lti.h for LinearModel's methods (python/blocksim/__init__.py).
+// Matrices come in as float64 arrays; results go out as numpy arrays.
+static void bind_lti(py::module_& mod) {
+  using Eigen::MatrixXd;
+  py::module_ lti = mod.def_submodule("_lti", "engine::lti (use LinearModel's methods)");
+  // (values complex[n], damping[n], natural_frequency[n]), sorted as lti::poles sorts them.
+  lti.def("poles", [](const MatrixXd& A, double h) {
+    const auto ps = engine::lti::poles(A, h);
+    py::array_t<std::complex<double>> v(static_cast<py::ssize_t>(ps.size()));
+    py::array_t<double> z(static_cast<py::ssize_t>(ps.size())), w(static_cast<py::ssize_t>(ps.size()));
+    auto vv = v.mutable_unchecked<1>();
+    auto zz = z.mutable_unchecked<1>();
+    auto ww = w.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      vv(i) = ps[i].value;
+      zz(i) = ps[i].damping;
+      ww(i) = ps[i].natural_frequency;
+    }
+    return py::make_tuple(v, z, w);
+  }, py::arg("A"), py::arg("h") = 0.0);
+  lti.def("zeros", [](const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D) {
+    const auto zs = engine::lti::zeros(A, B, C, D);
+    py::array_t<std::complex<double>> v(static_cast<py::ssize_t>(zs.size()));
+    auto vv = v.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < zs.size(); ++i) vv(i) = zs[i];
+    return v;
+  });
+  // complex[len(w), ny, nu]
+  lti.def("freqresp", [](const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D,
+                         const std::vector<double>& w, double h) {
+    const auto G = engine::lti::freqresp(A, B, C, D, w, h);
+    py::array_t<std::complex<double>> out({static_cast<py::ssize_t>(w.size()),
+                                           static_cast<py::ssize_t>(C.rows()),
+                                           static_cast<py::ssize_t>(B.cols())});
+    auto o = out.mutable_unchecked<3>();
+    for (std::size_t k = 0; k < G.size(); ++k)
+      for (Eigen::Index i = 0; i < G[k].rows(); ++i)
+        for (Eigen::Index j = 0; j < G[k].cols(); ++j) o(k, i, j) = G[k](i, j);
+    return out;
+  }, py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("w"), py::arg("h") = 0.0);
+  // float[len(t), ny, nu]
+  lti.def("step", [](const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D,
+                     const std::vector<double>& t, double h) {
+    const auto Y = engine::lti::step(A, B, C, D, t, h);
+    py::array_t<double> out({static_cast<py::ssize_t>(t.size()), static_cast<py::ssize_t>(C.rows()),
+                             static_cast<py::ssize_t>(B.cols())});
+    auto o = out.mutable_unchecked<3>();
+    for (std::size_t k = 0; k < Y.size(); ++k)
+      for (Eigen::Index i = 0; i < Y[k].rows(); ++i)
+        for (Eigen::Index j = 0; j < Y[k].cols(); ++j) o(k, i, j) = Y[k](i, j);
+    return out;
+  }, py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("t"), py::arg("h") = 0.0);
+  // (gain[ny, nu], singular)
+  lti.def("dcgain", [](const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D,
+                       double h) {
+    const auto g = engine::lti::dcgain(A, B, C, D, h);
+    return py::make_tuple(MatrixXd(g.gain), g.singular);
+  }, py::arg("A"), py::arg("B"), py::arg("C"), py::arg("D"), py::arg("h") = 0.0);
+}
+
 PYBIND11_MODULE(_blocksim, mod) {
   mod.doc() = "blocksim engine bindings (use the blocksim package)";
   g_diagram_error = PyErr_NewException("blocksim.DiagramError", PyExc_ValueError, nullptr);
@@ -763,6 +826,7 @@ PYBIND11_MODULE(_blocksim, mod) {
   mod.attr("__version__") = engine::blocksim_version();
   mod.attr("source_commit") = engine::blocksim_source_commit();
   mod.attr("has_mat") = engine::mat_supported();
+  bind_lti(mod);
 
   py::class_<RunOutput, ResultPtr>(mod, "Result")
       .def_property_readonly("completed", [](const RunOutput& r) { return r.result.completed; })

@@ -342,8 +342,23 @@ class Model:
         return f"<blocksim.Model {self.name} from {self.file}>"
 
 
+def _dense(M):
+    """A float64 ndarray of M (a numpy array or a scipy.sparse matrix)."""
+    return _np.asarray(M.toarray() if hasattr(M, "toarray") else M, dtype=float)
+
+
 class LinearModel:
-    """x' = A x + B u, y = C x + D u around an operating point (Model.linearize)."""
+    """x' = A x + B u, y = C x + D u around an operating point (Model.linearize); for a
+    discrete model (sample_time h > 0) x[k+1] = A x[k] + B u[k].
+
+    The methods compute through blocksim's own LTI numerics (the same as `blocksim bode` and
+    `blocksim poles`). A model written by hand works too::
+
+        >>> import numpy as np, blocksim
+        >>> lin = blocksim.LinearModel.from_matrices([[-1.0]], [[1.0]], [[2.0]], [[0.0]])
+        >>> lin.dcgain()
+        2.0
+    """
 
     def __init__(self, d):
         self.A, self.B, self.C, self.D = d["A"], d["B"], d["C"], d["D"]
@@ -354,6 +369,102 @@ class LinearModel:
         self.sample_time = d["sample_time"]
         self.error_estimate = d["error_estimate"]
         self.warnings = list(d["warnings"])
+
+    @classmethod
+    def from_matrices(cls, A, B, C, D, sample_time=0.0):
+        """A LinearModel of given matrices (states x1.., inputs u1.., outputs y1..)::
+
+            >>> blocksim.LinearModel.from_matrices([[0, 1], [-2, -3]], [[0], [1]], [[1, 0]], [[0]])
+            <blocksim.LinearModel 2 states, 1 inputs, 1 outputs at t = 0.0>
+        """
+        A, B, C, D = (_np.atleast_2d(_np.asarray(M, dtype=float)) for M in (A, B, C, D))
+        return cls(dict(A=A, B=B, C=C, D=D,
+                        state_names=[f"x{i + 1}" for i in range(A.shape[0])],
+                        input_names=[f"u{j + 1}" for j in range(B.shape[1])],
+                        output_names=[f"y{i + 1}" for i in range(C.shape[0])],
+                        t=0.0, sample_time=float(sample_time), error_estimate=0.0, warnings=[]))
+
+    def _abcd(self):
+        return tuple(_dense(M) for M in (self.A, self.B, self.C, self.D))
+
+    def _siso(self, what):
+        ny, nu = len(self.output_names), len(self.input_names)
+        if (ny, nu) != (1, 1):
+            raise ValueError(f"LinearModel.{what} is for a single-input single-output model; this "
+                             f"one has {nu} input{'s' if nu != 1 else ''} and {ny} output"
+                             f"{'s' if ny != 1 else ''} (linearize with one input and one output)")
+
+    def poles(self):
+        """Eigenvalues of A (complex numpy array), sorted by natural frequency, then by imaginary
+        part; for a discrete model the eigenvalues z of A (their damping is that of log(z)/h)::
+
+            >>> lin = blocksim.LinearModel.from_matrices([[0, 1], [-2, -3]], [[0], [1]], [[1, 0]], [[0]])
+            >>> lin.poles()
+            array([-1.+0.j, -2.+0.j])
+        """
+        values, _, _ = _blocksim._lti.poles(_dense(self.A), float(self.sample_time))
+        return values
+
+    def damping(self):
+        """(poles, damping ratios, natural frequencies in rad/s) as three numpy arrays, as
+        `blocksim poles` prints them (a pole at s = 0 has damping NaN)::
+
+            >>> lin = blocksim.LinearModel.from_matrices([[0, 1], [-4, -2]], [[0], [1]], [[1, 0]], [[0]])
+            >>> p, zeta, wn = lin.damping()
+            >>> float(zeta[0]), float(wn[0])
+            (0.5, 2.0)
+        """
+        return _blocksim._lti.poles(_dense(self.A), float(self.sample_time))
+
+    def zeros(self):
+        """Finite invariant zeros of a SISO model (complex numpy array, sorted by modulus);
+        ValueError for a model with more than one input or output::
+
+            >>> lin = blocksim.LinearModel.from_matrices([[0, 1], [-2, -3]], [[0], [1]], [[3, 1]], [[0]])
+            >>> lin.zeros().real    # (s + 3) / (s^2 + 3 s + 2)
+            array([-3.])
+        """
+        self._siso("zeros()")
+        return _blocksim._lti.zeros(*self._abcd())
+
+    def freqresp(self, w):
+        """The frequency response at the frequencies w (rad/s): G(jw) = C (jw I - A)^-1 B + D,
+        or G(e^{jwh}) for a discrete model. A complex array of shape (len(w),) for a SISO model,
+        (len(w), outputs, inputs) otherwise::
+
+            >>> lin = blocksim.LinearModel.from_matrices([[-1.0]], [[1.0]], [[1.0]], [[0.0]])
+            >>> lin.freqresp([0.0, 1.0])   # 1 / (s + 1)
+            array([1. +0.j , 0.5-0.5j])
+        """
+        G = _blocksim._lti.freqresp(*self._abcd(), [float(x) for x in _np.atleast_1d(w)],
+                                    float(self.sample_time))
+        return G[:, 0, 0] if G.shape[1:] == (1, 1) else G
+
+    def step(self, t):
+        """The unit step response from the zero state at the times t (ascending, >= 0): entry
+        [k, i, j] is output i at t[k] when input j steps from 0 to 1 at t = 0 (the others stay
+        0). Shape (len(t),) for a SISO model, (len(t), outputs, inputs) otherwise; a discrete
+        model holds each sample until the next::
+
+            >>> lin = blocksim.LinearModel.from_matrices([[-2.0]], [[2.0]], [[1.0]], [[0.0]])
+            >>> y = lin.step([0.0, 1.0])   # 1 - exp(-2 t)
+            >>> round(float(y[1]), 6)
+            0.864665
+        """
+        Y = _blocksim._lti.step(*self._abcd(), [float(x) for x in _np.atleast_1d(t)],
+                                float(self.sample_time))
+        return Y[:, 0, 0] if Y.shape[1:] == (1, 1) else Y
+
+    def dcgain(self):
+        """The steady-state gain -C A^-1 B + D (discrete: C (I - A)^-1 B + D): a float for a
+        SISO model, an (outputs, inputs) array otherwise; inf in a channel that sees a pole at
+        s = 0 (z = 1)::
+
+            >>> blocksim.LinearModel.from_matrices([[0, 1], [-2, -3]], [[0], [1]], [[4, 0]], [[0]]).dcgain()
+            2.0
+        """
+        gain, _ = _blocksim._lti.dcgain(*self._abcd(), float(self.sample_time))
+        return float(gain[0, 0]) if gain.shape == (1, 1) else gain
 
     def __repr__(self):
         return (f"<blocksim.LinearModel {len(self.state_names)} states, "

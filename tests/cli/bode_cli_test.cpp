@@ -247,3 +247,34 @@ TEST_CASE("blocksim linearize --format: mat writes the .mat alone, both writes b
   fs::remove_all(dir);
 }
 #endif
+
+TEST_CASE("blocksim bode --loop: a margin without a crossover is printed inf, recorded null with a reason") {
+  const std::string file = tests::source_path("tests/data/bode/first_order.xml");
+  const fs::path dir = fresh_dir("inf");
+  // K = 0.5: |L| < 1 everywhere and the phase stays above -90 deg: both margins infinite.
+  auto r = blocksim("bode " + file + " --loop e.out --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("gain margin   inf (no phase crossover") != std::string::npos);
+  CHECK(r.out.find("phase margin  inf (no gain crossover") != std::string::npos);
+  report::Json j = report::parse_json(tests::read_file(dir / "first_order.margins.json"));
+  for (const char* key : {"gain_margin", "gain_margin_db", "phase_crossover", "phase_margin_deg", "gain_crossover"}) {
+    CAPTURE(key);
+    REQUIRE(j.get(key) != nullptr);
+    CHECK(j.get(key)->kind == report::Json::Kind::kNull);
+  }
+  CHECK(j.get("gain_margin_reason")->string.find("no phase crossover") != std::string::npos);
+  CHECK(j.get("phase_margin_reason")->string.find("no gain crossover") != std::string::npos);
+  // K = 2: |L(jw)| = 1 at w = sqrt(3), where the phase is -60 deg: PM = 120 deg; GM still inf.
+  r = blocksim("bode " + file + " --loop e.out --set K=2 --out " + dir.string());
+  REQUIRE(r.status == 0);
+  j = report::parse_json(tests::read_file(dir / "first_order__K=2.margins.json"));
+  CHECK(rel_close(j.get("gain_crossover")->number, std::sqrt(3.0), kTol));
+  CHECK(rel_close(j.get("phase_margin_deg")->number, 120.0, kTol));
+  CHECK(j.get("gain_margin")->kind == report::Json::Kind::kNull);
+  CHECK(j.get("phase_margin_reason") == nullptr);
+  // The closed loop s + 1 + K: one pole at -(1 + K).
+  REQUIRE(j.get("closed_loop_poles")->array.size() == 1);
+  CHECK(rel_close(j.get("closed_loop_poles")->array[0].get("re")->number, -3.0, kTol));
+  fs::remove_all(dir);
+}
