@@ -213,6 +213,7 @@ double mag_db(cd v) { return 20.0 * std::log10(std::abs(v)); }
 struct BodeData {
   std::vector<std::string> columns;
   std::vector<plot::BodeCurve> curves;
+  std::vector<std::string> zero;  ///< channels whose response is zero at every frequency
   std::string csv;
 };
 
@@ -245,8 +246,11 @@ BodeData bode_csv(const std::vector<double>& w, const std::vector<Eigen::MatrixX
     for (std::size_t k = 0; k < w.size(); ++k) v[k] = G[k](ch.out, ch.in);
     std::vector<double> mag(w.size());
     for (std::size_t k = 0; k < w.size(); ++k) mag[k] = mag_db(v[k]);
-    d.curves.push_back({ch.legend, static_cast<int>(d.columns.size()) + 1,
-                        static_cast<int>(d.columns.size()) + 2});
+    if (std::any_of(mag.begin(), mag.end(), [](double m) { return std::isfinite(m); }))
+      d.curves.push_back({ch.legend, static_cast<int>(d.columns.size()) + 1,
+                          static_cast<int>(d.columns.size()) + 2});
+    else
+      d.zero.push_back(ch.tag);
     d.columns.push_back("mag_db[" + ch.tag + "]");
     d.columns.push_back("phase_deg[" + ch.tag + "]");
     cols.push_back(std::move(mag));
@@ -414,10 +418,16 @@ int cmd_bode(const Options& o) {
     if (std::isfinite(mg.phase_margin)) fig.gain_crossover = mg.gain_crossover;
   }
   if (h > 0) fig.nyquist = std::numbers::pi / h;
-  const plot::Rendered r = plot::render_bode(fig, base + ".bode.csv", dir, {name, o.sets});
+  // A response that is zero everywhere (-inf dB: an input that reaches no output) has no
+  // curve to draw; its columns are in the CSV all the same.
+  for (const std::string& z : data.zero)
+    std::cerr << "warning: the response " << z << " is zero at every frequency: not drawn\n";
+  const std::string png =
+      fig.curves.empty() ? "" : plot::render_bode(fig, base + ".bode.csv", dir, {name, o.sets}).png;
   if (!o.quiet) {
     std::cout << "wrote " << base << ".bode.csv (" << w.size() << " frequencies, "
-              << g6(w.front()) << " to " << g6(w.back()) << " rad/s), " << r.png;
+              << g6(w.front()) << " to " << g6(w.back()) << " rad/s)"
+              << (png.empty() ? " (no figure: every response is zero)" : ", " + png);
     if (loop) std::cout << " and " << base << ".margins.json";
     std::cout << "\n";
   }
