@@ -78,6 +78,7 @@ struct Simulation::Impl {
     stats = RunStats{};
     // The workspace at the model's initial values, at the start of the grid.
     ws.start_run(gr);
+    apply_initial_state();
     any_switched_on = false;  // (a run that failed inside a major step may have left it set)
     writer.prepare(cd, settings.loc, for_run, gr.out_k_max + 1);
 
@@ -568,6 +569,81 @@ struct Simulation::Impl {
     return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
   }
 
+  // ---- operating points (Simulation::set_initial_state, sample_hit_with_offsets) ----------
+
+  Eigen::VectorXd initial_x, initial_xd;  ///< overrides of the model's initial states (empty: none)
+
+  void apply_initial_state() {
+    if (initial_x.size() > 0) std::copy_n(initial_x.data(), tab.num_x, x.begin());
+    if (initial_xd.size() > 0) std::copy_n(initial_xd.data(), tab.num_xd, xd.begin());
+  }
+
+  /// Every output as at a hit of every rate, ẋ, then the discrete updates in place in xd.
+  void hit_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
+                        double* xdot) {
+    ++stats.rhs_calls;
+    rs.t = t;
+    rs.x = xs;
+    rs.major = false;
+    ++rs.pass;
+    ws.run.roots_valid = false;
+    const bool groups = !cd.groups.empty();
+    const auto slot = [&](const Simulation::SignalOffset& o) {
+      return rs.signals + tab.output_offset[tab.blocks[o.block].output_begin + o.output];
+    };
+    const auto add = [&](const Simulation::SignalOffset& o) {
+      double* y = slot(o);
+      for (std::size_t j = 0; j < o.du.size(); ++j) y[j] += o.du[j];
+    };
+    // Constant outputs are computed once: their offsets are added now, their values put back
+    // below.
+    std::vector<double> saved;
+    std::vector<char> is_constant(offs.size(), 0);
+    for (std::size_t i = 0; i < offs.size(); ++i)
+      for (const ExecEntry& e : cd.order)
+        if (e.rate == -2 && e.block == offs[i].block && e.output == offs[i].output) {
+          is_constant[i] = 1;
+          const double* y = slot(offs[i]);
+          saved.insert(saved.end(), y, y + offs[i].du.size());
+          add(offs[i]);
+        }
+    const auto restore = [&] {
+      std::size_t at = 0;
+      for (std::size_t i = 0; i < offs.size(); ++i)
+        if (is_constant[i]) {
+          double* y = slot(offs[i]);
+          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at++];
+        }
+    };
+    try {
+      for (const ExecEntry& e : cd.order) {
+        if (e.rate == -2 || (groups && !outputs_run(e.block))) continue;
+        calc_output(e);
+        for (const Simulation::SignalOffset& o : offs)
+          if (o.block == e.block && o.output == e.output) add(o);
+      }
+      for (int b : cd.state_blocks) {
+        if (groups && !outputs_run(b)) continue;
+        const BlockLayout& L = tab.blocks[b];
+        ws.run.current_block = b;
+        L.block->calc_derivatives(Eval(tab, rs, b), VectorRef(xdot + L.x_begin, L.x_size));
+      }
+      for (const std::vector<int>& blocks : cd.discrete_blocks)
+        for (int b : blocks) {
+          const BlockLayout& L = tab.blocks[b];
+          if (L.xd_size == 0 || (groups && !block_active(b))) continue;
+          ws.run.current_block = b;
+          L.block->update_discrete(Eval(tab, rs, b), VectorRef(xd.data() + L.xd_begin, L.xd_size));
+        }
+    } catch (...) {
+      restore();
+      throw;
+    }
+    restore();
+    ws.run.current_block = -1;
+    if (groups) hold_disabled_states(xdot);
+  }
+
   SimulationError make_error(const std::string& flag, int flag_value, double t,
                              const std::string& detail) const {
     return failure_report(cd, rs, ws.run, solver.get(), flag, flag_value, t, detail);
@@ -812,6 +888,59 @@ void Simulation::derivatives_with_offsets(double t, std::span<const double> x,
 }
 
 std::span<const double> Simulation::signals() const { return impl_->signals; }
+
+void Simulation::set_initial_state(Eigen::VectorXd x0, Eigen::VectorXd xd0) {
+  ENGINE_DEMAND(x0.size() == 0 || x0.size() == cd_->tables.num_x);
+  ENGINE_DEMAND(xd0.size() == 0 || xd0.size() == cd_->tables.num_xd);
+  impl_->initial_x = std::move(x0);
+  impl_->initial_xd = std::move(xd0);
+}
+
+void Simulation::sample_hit_with_offsets(double t, std::span<const double> x,
+                                         std::span<const double> xd,
+                                         std::span<const SignalOffset> offsets,
+                                         std::span<double> xdot, std::span<double> xd_next) {
+  Impl& m = *impl_;
+  const EvalTables& tab = cd_->tables;
+  ENGINE_DEMAND(static_cast<int>(x.size()) == tab.num_x);
+  ENGINE_DEMAND(static_cast<int>(xdot.size()) == tab.num_x);
+  ENGINE_DEMAND(static_cast<int>(xd.size()) == tab.num_xd);
+  ENGINE_DEMAND(static_cast<int>(xd_next.size()) == tab.num_xd);
+  for (const SignalOffset& o : offsets) {
+    ENGINE_DEMAND(o.block >= 0 && o.block < cd_->num_blocks());
+    const int k = tab.blocks[o.block].output_begin + o.output;
+    ENGINE_DEMAND(static_cast<int>(o.du.size()) == tab.output_shape[k].size());
+  }
+  if (!m.prepared) {
+    m.prepare(false);
+    m.rs.t = 0.0;
+    m.compute_constants();
+    m.major_step(false);
+  }
+  std::copy(xd.begin(), xd.end(), m.xd.begin());
+  try {
+    m.hit_with_offsets(t, x.data(), offsets, xdot.data());
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {  // a block failed: name it (current_block)
+    const SimulationError err = m.make_error("", 0, t, e.what());
+    m.ws.run.current_block = -1;
+    throw err;
+  } catch (...) {
+    const SimulationError err = m.make_error("", 0, t, kNotAnException);
+    m.ws.run.current_block = -1;
+    throw err;
+  }
+  std::copy(m.xd.begin(), m.xd.end(), xd_next.begin());
+  bool finite = true;
+  for (int i = 0; i < tab.num_x; ++i) finite = finite && std::isfinite(xdot[i]);
+  if (!finite) {  // a non-finite derivative: name its block and state
+    note_nonfinite(*cd_, m.ws.run, t, xdot.data());
+    const SimulationError err = m.make_error("", 0, t, "");
+    m.ws.run.nonfinite_block = -1;
+    throw err;
+  }
+}
 
 void Simulation::set_row_sink(RowSink* sink) { impl_->writer.sink = sink; }
 void Simulation::set_keep_log(bool keep) { impl_->writer.keep_log = keep; }

@@ -116,6 +116,21 @@ class Simulation {
   /// The signal buffer as the last evaluation left it (CompiledDiagram's output offsets).
   std::span<const double> signals() const;
 
+  // ---- operating points (engine/analysis/trim.h) ------------------------------------------
+  /// Start from these states instead of the model's initial values: every later run (and the
+  /// first standalone evaluation) sets them right after the workspace takes its initial
+  /// values, before the first major step. `x0` has num_x values, `xd0` num_xd (an empty
+  /// vector keeps that part's initial values).
+  void set_initial_state(Eigen::VectorXd x0, Eigen::VectorXd xd0);
+  /// One evaluation as at a sample hit of every rate at time t, from the states (x, xd), with
+  /// `offsets` applied (as derivatives_with_offsets): every output (continuous and discrete)
+  /// in execution order, ẋ into `xdot`, then every discrete block's update, the discrete
+  /// states after it into `xd_next`. Memory stays as the last major step left it;
+  /// signals() then holds this evaluation's outputs. Throws as derivatives() does.
+  void sample_hit_with_offsets(double t, std::span<const double> x, std::span<const double> xd,
+                               std::span<const SignalOffset> offsets, std::span<double> xdot,
+                               std::span<double> xd_next);
+
   /// After run(): final continuous state, and a signal's final value by address.
   Eigen::VectorXd final_state() const;
   Eigen::VectorXd final_value(const std::string& address) const;
