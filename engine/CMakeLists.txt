@@ -34,6 +34,7 @@ add_library(blocksim_engine
   running/failure_report.cpp
   running/workspace.cpp
   analysis/linearize.cpp
+  analysis/trim.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp
   output/output.cpp
@@ -57,6 +58,8 @@ target_compile_features(blocksim_engine PUBLIC cxx_std_20)
 target_link_libraries(blocksim_engine
   PUBLIC blocksim_solvers Eigen3::Eigen
   PRIVATE pugixml::pugixml muparser::muparser Boost::graph blocksim_warnings ${CMAKE_DL_LIBS})
+# Operating points (analysis/trim.cpp): KINSOL, from the same SUNDIALS as CVODE.
+target_link_libraries(blocksim_engine PRIVATE SUNDIALS::kinsol_shared)
 # Boost.Graph's edge iterator trips GCC 12's -Wmaybe-uninitialized inside write_graphviz.
 set_source_files_properties(compiling/compile_report.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # GCC 12 sees a maybe-uninitialized value inside Eigen's triangular product (Hessenberg's Q).
