@@ -107,6 +107,22 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
                      std::string(r.error ? r.error->what() : "interrupted"));
     xop = sim.final_state();
   }
+  // An operating point from trim: its states, its inputs as constant offsets (op_offsets).
+  std::vector<Simulation::SignalOffset> op_offsets;
+  if (request.op) {
+    const auto [x0, xd0] = initial_state_of(cd, *request.op, request.op->source);
+    sim.set_initial_state(x0, xd0);
+    xop = x0;
+    lm.t = request.op->t;
+    for (const auto& [address, v] : request.op->inputs) {
+      std::vector<std::string> ignored;
+      const Point p = resolve(cd, {address}, "the operating point's input", ignored).front();
+      if (static_cast<int>(v.size()) != p.size)
+        refuse(cd, "the operating point's input '" + address + "' has " + std::to_string(v.size()) +
+                       " values; the signal has " + std::to_string(p.size));
+      op_offsets.push_back({p.block, p.output, std::span<const double>(v)});
+    }
+  }
   const double t = request.at;
   lm.x = xop;
 
@@ -122,6 +138,7 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
   for (const Point& p : in)
     offsets.push_back({p.block, p.output,
                        std::span<const double>(du.data() + p.first, static_cast<std::size_t>(p.size))});
+  offsets.insert(offsets.end(), op_offsets.begin(), op_offsets.end());  // (an operating point's)
 
   // One evaluation: ẋ and y at (x, u0 + du).
   Eigen::VectorXd f(nx), g(ny);

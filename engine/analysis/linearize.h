@@ -20,9 +20,11 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/analysis/trim.h"
 #include "engine/compiling/compile.h"
 #include "engine/running/settings.h"
 
@@ -32,6 +34,9 @@ struct LinearizeRequest {
   std::vector<std::string> inputs;   ///< signal addresses, B's columns and D's in this order
   std::vector<std::string> outputs;  ///< signal addresses, C's rows and D's in this order
   double at = 0.0;                   ///< operating point time, 0 <= at <= the run's t_end
+  /// An operating point (engine/analysis/trim.h) instead of the state at `at`: its states,
+  /// and its input values added as constant offsets to their signals.
+  std::optional<OperatingPoint> op;
 };
 
 struct LinearModel {

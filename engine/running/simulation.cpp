@@ -532,12 +532,13 @@ struct Simulation::Impl {
             y[j] += offs[i].du[j];
           }
         }
-    const auto restore = [&] {
-      std::size_t at = 0;
-      for (std::size_t i = 0; i < offs.size(); ++i)
+    const auto restore = [&] {  // the last saved first: two offsets on one output undo in turn
+      std::size_t at = saved.size();
+      for (std::size_t i = offs.size(); i-- > 0;)
         if (is_constant[i]) {
           double* y = slot(offs[i]);
-          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at++];
+          at -= offs[i].du.size();
+          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at + j];
         }
     };
     try {
@@ -607,12 +608,13 @@ struct Simulation::Impl {
           saved.insert(saved.end(), y, y + offs[i].du.size());
           add(offs[i]);
         }
-    const auto restore = [&] {
-      std::size_t at = 0;
-      for (std::size_t i = 0; i < offs.size(); ++i)
+    const auto restore = [&] {  // the last saved first: two offsets on one output undo in turn
+      std::size_t at = saved.size();
+      for (std::size_t i = offs.size(); i-- > 0;)
         if (is_constant[i]) {
           double* y = slot(offs[i]);
-          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at++];
+          at -= offs[i].du.size();
+          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at + j];
         }
     };
     try {

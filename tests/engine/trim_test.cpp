@@ -2,6 +2,8 @@
 // points with no solution, located errors, and runs started from an operating point.
 #include "engine/analysis/trim.h"
 
+#include "engine/analysis/linearize.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -268,4 +270,27 @@ TEST_CASE("a run started from an operating point stays there; the op is checked 
     CHECK_THROWS_WITH(engine::initial_state_of(*cd, bad, "op.json"),
                       doctest::Contains("\"states\" has no \""));
   }
+}
+
+TEST_CASE("linearize at an operating point: its states, and its inputs added to their signals") {
+  // x = 4 needs u + u^2/2 = 4, u = 2; there A = -1, B = 1 + u = 3 (1 at the diagram's own
+  // u = 0, so B tells whether the op's input was applied). Central differences of a quadratic
+  // have no truncation error: rounding only, ~eps |f| / h ~ 1e-10; 1e-8 leaves margin.
+  engine::TrimRequest q;
+  q.inputs = {"u.out"};
+  q.fix_outputs = {fix("x.out", {4.0})};
+  const Trimmed t = trim_text(read_data("quadratic_input.xml"), q);
+  REQUIRE(t.r.op.converged);
+  CHECK(std::abs(named(t.r.op.inputs, "u.out")[0] - 2.0) < kTol);
+  engine::LinearizeRequest lq;
+  lq.inputs = {"u.out"};
+  lq.outputs = {"f.out"};
+  lq.op = t.r.op;
+  const engine::RunSettings s = engine::resolve_settings(t.cd->source->settings, {}, t.cd->file);
+  const engine::LinearModel lm = engine::linearize(t.cd, s, lq);
+  CHECK(lm.x[0] == doctest::Approx(4.0).epsilon(1e-12));
+  CHECK(std::abs(lm.A(0, 0) + 1.0) < 1e-8);
+  CHECK(std::abs(lm.B(0, 0) - 3.0) < 1e-8);
+  CHECK(std::abs(lm.D(0, 0) - 3.0) < 1e-8);
+  CHECK(std::abs(lm.C(0, 0) + 1.0) < 1e-8);
 }
