@@ -6,6 +6,7 @@
 #include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
 #include "cli/model_options.h"
+#include "cli/trim_cmd.h"
 #include "engine/analysis/linearize.h"
 #include "engine/output/output.h"
 
@@ -15,8 +16,17 @@ int cmd_linearize(const Options& o) {
   blocksim::Options mo = model_options(o);
   mo.free_inputs = false;  // as run: the diagram as it runs
   const blocksim::Model m = blocksim::Model::load(o.file, mo);
-  const engine::LinearModel lm = m.linearize(o.lin_inputs, o.lin_outputs, o.at.value_or(0.0),
-                                             o.settings);
+  engine::LinearModel lm;
+  if (o.at_op) {  // --at OP.json: an operating point written by blocksim trim
+    engine::LinearizeRequest q;
+    q.inputs = o.lin_inputs;
+    q.outputs = o.lin_outputs;
+    q.op = read_operating_point(*o.at_op);
+    lm = engine::linearize(m.compiled(),
+                           engine::resolve_settings(m.diagram().settings, o.settings, o.file), q);
+  } else {
+    lm = m.linearize(o.lin_inputs, o.lin_outputs, o.at.value_or(0.0), o.settings);
+  }
   for (const std::string& w : lm.warnings) std::cerr << "warning: " << w << "\n";
 
   const std::string dir = o.out.value_or("results");

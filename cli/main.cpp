@@ -33,6 +33,7 @@
 #include "cli/report.h"
 #include "cli/rerun.h"
 #include "cli/sweep_cmd.h"
+#include "cli/trim_cmd.h"
 #include "plot/overlay.h"
 #include "engine/compiling/compile.h"
 #include "engine/loading/datasheet.h"
@@ -83,6 +84,18 @@ int cmd_run(const cli::Options& o) {
       throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(m.compiled(), settings);
+  if (o.initial) {  // --initial OP.json: its states replace the diagram's initial values
+    const engine::OperatingPoint op = cli::read_operating_point(*o.initial);
+    const auto [x0, xd0] = engine::initial_state_of(*m.compiled(), op, *o.initial);
+    sim.set_initial_state(x0, xd0);
+    if (!op.inputs.empty()) {
+      std::string names;
+      for (const auto& [a, v] : op.inputs) names += (names.empty() ? "" : ", ") + a;
+      std::cerr << "warning: " << *o.initial << ": its inputs (" << names
+                << ") are not applied: a run has no input points; give the diagram's sources "
+                   "those values (e.g. with --set) to hold the point\n";
+    }
+  }
   // Refused before the run: an output above the cap (--max-output), then a CSV above the free
   // disk space (CsvStream).
   engine::check_output_cap(sim.columns(), sim.time_grid().rows(), m.options().max_output_bytes,
@@ -344,6 +357,7 @@ int main(int argc, char** argv) {
     if (o.command == "report") return cli::cmd_report(o);
     if (o.command == "blocks") return cmd_blocks(o);
     if (o.command == "linearize") return cli::cmd_linearize(o);
+    if (o.command == "trim") return cli::cmd_trim(o);
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;

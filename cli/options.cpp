@@ -68,11 +68,27 @@ std::pair<Str, Str> split_eq(const Str& kv) {
   return {kv.substr(0, eq), eq == Str::npos ? Str() : kv.substr(eq + 1)};
 }
 
+// --fix-state ID=V, --fix-input ADDR=V, --fix-output ADDR=V: the target and the value(s).
+engine::TrimFix parse_fix(const Str& flag, const Str& kv, const char* what) {
+  const auto eq = kv.find('=');
+  if (eq == Str::npos || eq == 0 || eq + 1 == kv.size())
+    throw UsageError(flag + " expects " + what + "=V, got '" + kv + "'");
+  engine::TrimFix f;
+  f.target = kv.substr(0, eq);
+  f.option = flag + " " + kv;
+  try {
+    f.values = engine::parse_trim_value(f.option, kv.substr(eq + 1));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return f;
+}
+
 // Command groups of the option table.
 const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep",
-                                "linearize"};  // --set too
+                                "linearize", "trim"};  // --set too
 const std::vector<Str> kSimulating{"run", "check", "sweep"};  // run settings, --log
-const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize"};
+const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize", "trim"};
 const char* const kAllCommands = "*";
 
 std::vector<CommandSpec> make_commands() {
@@ -100,6 +116,8 @@ std::vector<CommandSpec> make_commands() {
        "run the experiments, check their facts: DIR/index.html"},
       {"linearize", "FILE", Operands::kOne, "a diagram FILE",
        "A, B, C, D around an operating point: DIR/<name>.linear.json"},
+      {"trim", "FILE", Operands::kOne, "a diagram FILE",
+       "an operating point (x' = 0, discrete states fixed) with KINSOL: DIR/<name>.op.json"},
   };
 }
 
@@ -135,7 +153,7 @@ std::vector<OptionSpec> make_options() {
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
        .apply = add_include_path},
-      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize"},
+      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize", "trim"},
        .help = "load the block plugin FILE (a shared library built with "
                "blocksim_add_block_library) before the diagram: its block types join the "
                "built-in ones (blocks: their datasheets are listed too)",
@@ -178,7 +196,7 @@ std::vector<OptionSpec> make_options() {
                "instead of the recorded folder",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
-      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize"},
+      {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize", "trim"},
        .help = "base name of the result files (default: the file stem, followed by the --set "
                "values when any are given)",
        .refusals = {{"sweep", "sweep names each run from its values"}},
@@ -262,11 +280,60 @@ std::vector<OptionSpec> make_options() {
        }},
       {.name = "--at", .metavar = "T", .commands = {"linearize"},
        .help = "the operating point: the simulated state at time T [s] (default 0, the initial "
-               "state)",
-       .apply = [](Options& o, const Str& f, const Str& v) { o.at = parse_number(f, v); }},
-      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize"},
+               "state), or OP.json, an operating point written by blocksim trim (its states, "
+               "and its inputs added to their signals)",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.size() > 5 && v.compare(v.size() - 5, 5, ".json") == 0)
+           o.at_op = v;
+         else
+           o.at = parse_number(f, v);
+       }},
+      {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize", "trim"},
        .help = "output directory (default: results)",
        .apply = set_out},
+      // ---- trim -----------------------------------------------------------------------------
+      {.name = "--input", .metavar = "ADDR", .commands = {"trim"},
+       .help = "an input point: a signal (blk.port) to which a value u is added where it is "
+               "read; u is an unknown unless --fix-input gives it (u = 0: the diagram as it is)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_inputs.push_back(v);
+       }},
+      {.name = "--output", .metavar = "ADDR", .commands = {"trim"},
+       .help = "a signal (blk.port) whose value at the point is written to the op.json",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         if (v.empty()) throw UsageError(f + " needs a signal address (blk.port)");
+         o.lin_outputs.push_back(v);
+       }},
+      {.name = "--fix-state", .metavar = "ID=V", .commands = {"trim"},
+       .help = "hold block ID's state vector (continuous states, then discrete ones) at V, or "
+               "its k-th element with ID[k]=V; V is a number or expression (one for every "
+               "element) or a list [a, b]",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) { o.fix_states.push_back(parse_fix(f, v, "ID")); }},
+      {.name = "--fix-input", .metavar = "ADDR=V", .commands = {"trim"},
+       .help = "give the --input point ADDR the value V instead of solving for it",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) { o.fix_inputs.push_back(parse_fix(f, v, "ADDR")); }},
+      {.name = "--fix-output", .metavar = "ADDR=V", .commands = {"trim"},
+       .help = "one more equation: the signal ADDR equals V at the point",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& f, const Str& v) { o.fix_outputs.push_back(parse_fix(f, v, "ADDR")); }},
+      {.name = "--tolerance", .metavar = "R", .commands = {"trim"},
+       .help = "largest residual accepted, the max-norm of x', of xd+ - xd and of the "
+               "--fix-output differences (default 1e-9)",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         const double r = parse_number(f, v);
+         if (!(r > 0)) throw UsageError(f + " expects a positive number, got '" + v + "'");
+         o.trim_tolerance = r;
+       }},
+      // ---- run from an operating point ------------------------------------------------------
+      {.name = "--initial", .metavar = "OP.json", .commands = {"run"},
+       .help = "start from the states of an operating point written by blocksim trim (its "
+               "inputs are not applied: a run has no input points)",
+       .apply = [](Options& o, const Str&, const Str& v) { o.initial = v; }},
       // ---- sweep ----------------------------------------------------------------------------
       {.name = "--vary", .metavar = "PATH=VALUES", .commands = {"sweep"},
        .help = "values as a list V1,V2,... (each an expression) or a range A:STEP:B (B "
@@ -360,7 +427,7 @@ std::vector<OptionSpec> make_options() {
       // ---- every command --------------------------------------------------------------------
       {.name = "--quiet", .alias = "-q",
        .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report",
-                    "linearize"},
+                    "linearize", "trim"},
        .help = "no progress bar or 'wrote' lines",
        .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
       // Found before the other arguments are parsed (asks_help), wherever it stands.

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/analysis/trim.h"
 #include "engine/compiling/compile.h"
 #include "engine/model/diagram.h"
 #include "engine/running/simulation.h"
@@ -62,6 +63,12 @@ struct Options {
   std::vector<std::string> lin_inputs;   ///< linearize --input ADDR (repeatable)
   std::vector<std::string> lin_outputs;  ///< linearize --output ADDR (repeatable)
   std::optional<double> at;              ///< linearize --at T
+  std::optional<std::string> at_op;      ///< linearize --at OP.json (an operating point)
+  std::vector<engine::TrimFix> fix_states;   ///< trim --fix-state ID=V (repeatable)
+  std::vector<engine::TrimFix> fix_inputs;   ///< trim --fix-input ADDR=V (repeatable)
+  std::vector<engine::TrimFix> fix_outputs;  ///< trim --fix-output ADDR=V (repeatable)
+  std::optional<double> trim_tolerance;      ///< trim --tolerance R
+  std::optional<std::string> initial;        ///< run --initial OP.json
   std::vector<std::string> argv;
 };
 

@@ -49,6 +49,7 @@ const std::map<std::string, std::string> kSample{
     {"H", "0.01"},         {"P", "auto"},        {"L", "dense"},      {"PATH=VALUES", "a=1,2"},
     {"NAME=EXPR", "m=final(x)"}, {"N", "2"},     {"K/N", "1/2"},      {"COLUMN", "x"},
     {"TEXT", "t"},         {"ADDR", "x.y"},
+    {"ID=V", "b=1"},       {"ADDR=V", "x.y=[1, 2]"}, {"OP.json", "op.json"},
 };
 
 // argv of `blocksim COMMAND` with its operand and required options, then `extra`.
@@ -88,7 +89,7 @@ bool takes(const cli::OptionSpec& row, const std::string& command) {
 TEST_CASE("options table: every command it names exists, no command has one option twice") {
   std::set<std::string> commands;
   for (const auto& c : cli::command_table()) commands.insert(c.name);
-  CHECK(commands.size() == 12);
+  CHECK(commands.size() == 13);
   std::set<std::pair<std::string, std::string>> seen;  // (command, spelling)
   for (const auto& row : cli::option_table()) {
     CAPTURE(row.name);
@@ -213,7 +214,7 @@ TEST_CASE("options: a misspelt option gets the closest one of its command") {
   CHECK(usage_error({"blocksim", "sweep", "f.xml", "--vary", "a=1", "--out", "d", "--figures",
                      "x"}) == "--figures is an option of run and rerun; sweep writes no figures");
   CHECK(usage_error({"blocksim", "blocks", "--include-path", "x"}) ==
-        "--include-path is an option of run, check, graph, params, rerun, draw, sweep, report and linearize");
+        "--include-path is an option of run, check, graph, params, rerun, draw, sweep, report, linearize and trim");
   const auto r = blocksim("run --t_end 5");
   CHECK(r.status == 2);
   CHECK(r.out.find("usage: blocksim run FILE [options]\nrun 'blocksim run --help' for its "
