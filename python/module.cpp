@@ -30,6 +30,7 @@
 #include "engine/infra/suggest.h"
 #include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
+#include "engine/analysis/trim.h"
 #include "engine/output/metrics.h"
 #include "engine/loading/expression.h"
 #include "engine/output/output.h"
@@ -908,4 +909,73 @@ PYBIND11_MODULE(_blocksim, mod) {
   mod.def("_write_diagram", &write_diagram, py::arg("root"),
           "The XML text of (tag, [(attribute, value)], [children]) nodes, escaped by pugixml");
   mod.def("is_identifier", [](const std::string& s) { return engine::is_identifier(s); });
+  // An operating point (engine/analysis/trim.h), for Model.trim: fixes as (target, value)
+  // with a value a number, a list of numbers or expression text.
+  mod.def("_trim", [](const PyModel& m, const std::vector<std::string>& inputs,
+                      const std::vector<std::string>& outputs,
+                      const std::vector<std::pair<std::string, py::object>>& fix_states,
+                      const std::vector<std::pair<std::string, py::object>>& fix_inputs,
+                      const std::vector<std::pair<std::string, py::object>>& fix_outputs,
+                      double tolerance, const py::dict& settings) {
+    const auto fixes = [](const std::vector<std::pair<std::string, py::object>>& in,
+                          const std::string& where) {
+      std::vector<engine::TrimFix> out;
+      for (const auto& [target, v] : in) {
+        engine::TrimFix f;
+        f.target = target;
+        f.option = "Model.trim(" + where + "=...) '" + target + "'";
+        try {
+          if (py::isinstance<py::str>(v))
+            f.values = engine::parse_trim_value(f.option, v.cast<std::string>());
+          else if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))
+            f.values = {v.cast<double>()};
+          else
+            f.values = v.cast<std::vector<double>>();
+        } catch (const py::cast_error&) {
+          throw py::type_error(f.option + ": expected a number, a list of numbers or text");
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+        if (f.values.empty()) throw py::value_error(f.option + ": no value");
+        out.push_back(std::move(f));
+      }
+      return out;
+    };
+    engine::TrimRequest q;
+    q.inputs = inputs;
+    q.outputs = outputs;
+    q.fix_states = fixes(fix_states, "fix_states");
+    q.fix_inputs = fixes(fix_inputs, "fix_inputs");
+    q.fix_outputs = fixes(fix_outputs, "fix_outputs");
+    q.tolerance = tolerance;
+    const engine::TrimResult r = engine::trim(
+        m.model.compiled(),
+        engine::resolve_settings(m.model.diagram().settings, settings_of(settings, "Model.trim"),
+                                 m.model.file()),
+        q);
+    const auto named = [](const engine::NamedValues& nv, bool scalar_if_one) {
+      py::dict d;
+      for (const auto& [k, v] : nv) {
+        if (scalar_if_one && v.size() == 1)
+          d[py::str(k)] = v[0];
+        else
+          d[py::str(k)] = v;
+      }
+      return d;
+    };
+    py::dict d;
+    d["states"] = named(r.op.states, false);
+    d["inputs"] = named(r.op.inputs, true);
+    d["outputs"] = named(r.op.outputs, true);
+    d["residual"] = r.op.residual;
+    d["t"] = r.op.t;
+    d["converged"] = r.op.converged;
+    d["iterations"] = r.op.iterations;
+    d["method"] = r.op.method;
+    d["worst"] = r.worst;
+    d["warnings"] = r.warnings;
+    return d;
+  }, py::arg("model"), py::arg("inputs"), py::arg("outputs"), py::arg("fix_states"),
+     py::arg("fix_inputs"), py::arg("fix_outputs"), py::arg("tolerance"),
+     py::arg("settings") = py::dict());
 }

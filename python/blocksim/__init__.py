@@ -338,6 +338,38 @@ class Model:
                               float(at), settings)
         return LinearModel(d)
 
+    def trim(self, inputs=(), fix_states=None, fix_inputs=None, fix_outputs=None, outputs=(),
+             tolerance=1e-9, t_end=None, solver=None, rtol=None, atol=None, max_step=None,
+             step=None):
+        """An operating point, as `blocksim trim`: x' = 0, discrete states at a fixed point,
+        each fixed output at its value.
+
+        inputs       signal addresses whose values (added to the signal) are unknowns
+        fix_states   {block id or "id[k]": value}: states held (not solved for)
+        fix_inputs   {input address: value}: inputs given instead of solved for
+        fix_outputs  {signal address: value}: one more equation each
+        outputs      more signals whose values at the point are returned
+        A value is a number, a list of numbers or expression text ("pi/4").
+        Returns a dict: "states" (block id -> list: continuous states, then discrete ones),
+        "inputs" and "outputs" (address -> float, a list for a vector signal), "residual",
+        "t", "converged", "iterations", "method", "worst" (the largest residuals when not
+        converged) and "warnings". DiagramError for a fix that names nothing."""
+        settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, max_step=max_step,
+                        step=step)
+
+        def fixes(where, d):
+            if d is None:
+                return []
+            if not isinstance(d, dict):
+                raise _type_error(f"Model.trim({where}=...)", "a dict", d)
+            return [(_str(f"Model.trim({where}=...)", k), v) for k, v in d.items()]
+
+        return _blocksim._trim(self._m,
+                               _names("Model.trim(inputs=...)", inputs, "a signal address"),
+                               _names("Model.trim(outputs=...)", outputs, "a signal address"),
+                               fixes("fix_states", fix_states), fixes("fix_inputs", fix_inputs),
+                               fixes("fix_outputs", fix_outputs), float(tolerance), settings)
+
     def __repr__(self):
         return f"<blocksim.Model {self.name} from {self.file}>"
 
