@@ -294,3 +294,45 @@ TEST_CASE("linearize at an operating point: its states, and its inputs added to 
   CHECK(std::abs(lm.D(0, 0) - 3.0) < 1e-8);
   CHECK(std::abs(lm.C(0, 0) + 1.0) < 1e-8);
 }
+
+TEST_CASE("trim: a block's state vector: ID[k] fixes one element, a list fixes them all") {
+  // x1' = -x1 + u, x2' = -2 x2 + u: x2 = 0.5 needs u = 1, and then x1 = 1.
+  const std::string xml = R"(<diagram name="ss" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="u"  type="Constant" value="0"/>
+  <block id="ss" type="StateSpace" A="[-1 0; 0 -2]" B="[1; 1]" C="[1 0]" D="0"/>
+  <connect from="u.out" to="ss.in"/>
+</diagram>)";
+  SUBCASE("ss[2] = 0.5: as many unknowns (x1, u) as equations, KINSOL") {
+    engine::TrimRequest q;
+    q.inputs = {"u.out"};
+    q.fix_states = {fix("ss[2]", {0.5})};
+    const Trimmed t = trim_text(xml, q);
+    CHECK(t.r.op.converged);
+    CHECK(t.r.op.method == "kinsol");
+    const std::vector<double>& x = named(t.r.op.states, "ss");
+    REQUIRE(x.size() == 2);
+    CHECK(std::abs(x[0] - 1.0) < kTol);
+    CHECK(x[1] == 0.5);
+    CHECK(std::abs(named(t.r.op.inputs, "u.out")[0] - 1.0) < kTol);
+  }
+  SUBCASE("ss = [1, 0.5]: one unknown, two equations (consistent), Gauss-Newton") {
+    engine::TrimRequest q;
+    q.inputs = {"u.out"};
+    q.fix_states = {fix("ss", {1.0, 0.5})};
+    const Trimmed t = trim_text(xml, q);
+    CHECK(t.r.op.converged);
+    CHECK(t.r.op.method == "gauss-newton");
+    CHECK(std::abs(named(t.r.op.inputs, "u.out")[0] - 1.0) < kTol);
+  }
+  SUBCASE("ss = [1, 0.25]: inconsistent, the least-squares u and the residual") {
+    // min over u of (u - 1)^2 + (u - 0.5)^2: u = 0.75, residuals 0.25 and 0.25.
+    engine::TrimRequest q;
+    q.inputs = {"u.out"};
+    q.fix_states = {fix("ss", {1.0, 0.25})};
+    const Trimmed t = trim_text(xml, q);
+    CHECK_FALSE(t.r.op.converged);
+    CHECK(std::abs(named(t.r.op.inputs, "u.out")[0] - 0.75) < 1e-10);
+    CHECK(std::abs(t.r.op.residual - 0.25) < 1e-10);
+    CHECK(t.r.worst.size() == 2);
+  }
+}
