@@ -179,7 +179,9 @@ int kin_residual(N_Vector uv, N_Vector fv, void* user) {
     d.z = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(uv), d.p->n);
     d.p->residual(d.z, d.f);
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(fv), d.p->m) = d.f;
-    return 0;
+    return d.f.allFinite() ? 0 : 1;
+  } catch (const SimulationError&) {
+    return 1;  // recoverable: the line search tries a shorter step
   } catch (...) {
     d.error = std::current_exception();
     return -1;  // unrecoverable: KINSOL stops
@@ -260,7 +262,11 @@ long solve_gauss_newton(Problem& p, Eigen::VectorXd& z, double tolerance, int ma
     bool improved = false;
     for (int k = 0; k < 40; ++k, lambda /= 2) {
       zt = z + lambda * step;
-      p.residual(zt, ft);
+      try {
+        p.residual(zt, ft);
+      } catch (const SimulationError&) {  // a point where the diagram fails: a shorter step
+        continue;
+      }
       if (ft.allFinite() && ft.squaredNorm() < f.squaredNorm()) {
         improved = true;
         break;

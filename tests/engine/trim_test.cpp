@@ -336,3 +336,30 @@ TEST_CASE("trim: a block's state vector: ID[k] fixes one element, a list fixes t
     CHECK(t.r.worst.size() == 2);
   }
 }
+
+TEST_CASE("trim: a full Newton step where the diagram fails (sqrt of a negative) is shortened") {
+  // x' = sqrt(x) - 1 from x = 9: Newton's first step lands at x = -3, where the derivative is
+  // not finite; the line search takes a shorter step and the iteration reaches x = 1. The
+  // residual's 1e-12 bounds x's error by 2e-12 (|f'| = 1/2 there).
+  const std::string xml = R"(<diagram name="sq" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="u"  type="Constant" value="0"/>
+  <block id="f"  type="Fcn" inputs="2" expr="sqrt(u1) - 1 + 0*u2"/>
+  <block id="x"  type="Integrator" x0="9"/>
+  <connect from="x.out" to="f.in1"/>
+  <connect from="u.out" to="f.in2"/>
+  <connect from="f.out" to="x.in"/>
+</diagram>)";
+  SUBCASE("KINSOL (one unknown, one equation)") {
+    const Trimmed t = trim_text(xml, {});
+    CHECK(t.r.op.converged);
+    CHECK(std::abs(named(t.r.op.states, "x")[0] - 1.0) < 1e-10);
+  }
+  SUBCASE("Gauss-Newton (a free input that changes nothing: two unknowns)") {
+    engine::TrimRequest q;
+    q.inputs = {"u.out"};
+    const Trimmed t = trim_text(xml, q);
+    CHECK(t.r.op.converged);
+    CHECK(t.r.op.method == "gauss-newton");
+    CHECK(std::abs(named(t.r.op.states, "x")[0] - 1.0) < 1e-10);
+  }
+}
