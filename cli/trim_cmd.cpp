@@ -13,10 +13,12 @@ namespace cli {
 
 namespace {
 
+// A value for a message: a number, or a list (its first 8 elements when longer).
 std::string values_text(const std::vector<double>& v) {
   if (v.size() == 1) return engine::format_double(v[0]);
   std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + engine::format_double(v[i]);
+  for (std::size_t i = 0; i < v.size() && i < 8; ++i) s += (i ? ", " : "") + engine::format_double(v[i]);
+  if (v.size() > 8) s += ", ... (" + std::to_string(v.size()) + " values)";
   return s + "]";
 }
 
@@ -47,9 +49,19 @@ int cmd_trim(const Options& o) {
     std::cerr << "  largest residuals:\n";
     for (const std::string& w : r.worst) std::cerr << "    " << w << "\n";
     std::cerr << "  closest point:\n";
-    for (const auto& [id, v] : op.states) std::cerr << "    state " << id << " = " << values_text(v) << "\n";
-    for (const auto& [a, v] : op.inputs) std::cerr << "    input " << a << " = " << values_text(v) << "\n";
-    for (const auto& [a, v] : op.outputs) std::cerr << "    output " << a << " = " << values_text(v) << "\n";
+    std::size_t shown = 0, hidden = 0;  // at most 12 lines of it
+    const auto list = [&](const char* what, const engine::NamedValues& nv) {
+      for (const auto& [name, v] : nv) {
+        if (shown++ < 12)
+          std::cerr << "    " << what << " " << name << " = " << values_text(v) << "\n";
+        else
+          ++hidden;
+      }
+    };
+    list("input", op.inputs);
+    list("state", op.states);
+    list("output", op.outputs);
+    if (hidden) std::cerr << "    ... and " << hidden << " more\n";
     std::cerr << "  nothing written; free more states or inputs (--input), or fix fewer\n";
     return 1;
   }
