@@ -363,3 +363,36 @@ TEST_CASE("trim: a full Newton step where the diagram fails (sqrt of a negative)
     CHECK(std::abs(named(t.r.op.states, "x")[0] - 1.0) < 1e-10);
   }
 }
+
+TEST_CASE("trim: a continuous plant under a discrete integral controller; the run from it stays") {
+  // p' = -p + k, k+ = k + 0.1 (r - p), r = 2: the fixed point p = k = 2.
+  const std::string xml = R"(<diagram name="mixed" t_end="1" solver="cvode-bdf" rtol="1e-10" atol="1e-12" output_step="0.1">
+  <block id="r"   type="Constant" value="2"/>
+  <block id="e"   type="Sum" signs="+-"/>
+  <block id="k"   type="DiscreteStateSpace" A="[1]" B="[0.1]" C="[1]" D="0" period="0.1"/>
+  <block id="p"   type="Integrator" x0="0"/>
+  <block id="pf"  type="Fcn" inputs="2" expr="-u1 + u2"/>
+  <connect from="r.out" to="e.in1"/>
+  <connect from="p.out" to="e.in2"/>
+  <connect from="e.out" to="k.in"/>
+  <connect from="p.out" to="pf.in1"/>
+  <connect from="k.out" to="pf.in2"/>
+  <connect from="pf.out" to="p.in"/>
+  <log signal="p.out" name="p"/>
+  <log signal="k.out" name="k"/>
+</diagram>)";
+  const Trimmed t = trim_text(xml, {});
+  REQUIRE(t.r.op.converged);
+  CHECK(std::abs(named(t.r.op.states, "p")[0] - 2.0) < kTol);
+  CHECK(std::abs(named(t.r.op.states, "k")[0] - 2.0) < kTol);
+
+  const auto [x0, xd0] = engine::initial_state_of(*t.cd, t.r.op, "op.json");
+  REQUIRE(xd0.size() == 1);
+  engine::Simulation sim(t.cd, engine::resolve_settings(t.cd->source->settings, {}, t.cd->file));
+  sim.set_initial_state(x0, xd0);
+  const engine::RunResult r = sim.run();
+  REQUIRE(r.completed);
+  // From the diagram's own start (p = k = 0) both would rise towards 2 over many periods.
+  CHECK((r.log.column("p").array() - 2.0).abs().maxCoeff() < 1e-9);
+  CHECK((r.log.column("k").array() - 2.0).abs().maxCoeff() < 1e-9);
+}
