@@ -94,7 +94,7 @@ TEST_CASE("trim: the inverted pendulum (theta fixed at pi) needs no torque") {
   CHECK(std::abs(named(t.r.op.inputs, "tau.out")[0] - m * g * l * std::sin(kPi)) < kTol);
 }
 
-TEST_CASE("trim: the pendulum held at pi/4 needs tau = m g l sin(pi/4); ID[k] fixes one element") {
+TEST_CASE("trim: the pendulum held at pi/4 needs tau = m g l sin(pi/4), ID[k] fixes one element") {
   engine::TrimRequest q;
   q.inputs = {"tau.out"};
   q.fix_states = {fix("theta[1]", {kPi / 4})};
@@ -196,7 +196,7 @@ TEST_CASE("trim: located errors for fixes that name nothing") {
   CHECK(message(q).find("pendulum.xml") != std::string::npos);
 }
 
-TEST_CASE("parse_trim_value: numbers, expressions, lists; anything else named") {
+TEST_CASE("parse_trim_value: numbers, expressions, lists, anything else named") {
   CHECK(engine::parse_trim_value("--fix-state p=V", "2.5") == std::vector<double>{2.5});
   CHECK(engine::parse_trim_value("--fix-state p=V", "pi/4") == std::vector<double>{kPi / 4});
   CHECK(engine::parse_trim_value("--fix-state p=V", "[0, 1]") == std::vector<double>{0.0, 1.0});
@@ -220,7 +220,7 @@ TEST_CASE("operating_point_json: the keys, a scalar input as a number, states as
         "  \"t\": 0,\n  \"converged\": true,\n  \"iterations\": 3,\n  \"method\": \"kinsol\"\n}\n");
 }
 
-TEST_CASE("a run started from an operating point stays there; the op is checked against the diagram") {
+TEST_CASE("a run started from an operating point stays there, the op is checked against the diagram") {
   // The pendulum held at pi/4 by a constant torque: the torque goes into the diagram's
   // Constant (a run has no input points), the states into Simulation::set_initial_state.
   const double tau = m * g * l * std::sin(kPi / 4);
@@ -364,7 +364,7 @@ TEST_CASE("trim: a full Newton step where the diagram fails (sqrt of a negative)
   }
 }
 
-TEST_CASE("trim: a continuous plant under a discrete integral controller; the run from it stays") {
+TEST_CASE("trim: a continuous plant under a discrete integral controller, the run from it stays") {
   // p' = -p + k, k+ = k + 0.1 (r - p), r = 2: the fixed point p = k = 2.
   const std::string xml = R"(<diagram name="mixed" t_end="1" solver="cvode-bdf" rtol="1e-10" atol="1e-12" output_step="0.1">
   <block id="r"   type="Constant" value="2"/>
