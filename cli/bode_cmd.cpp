@@ -1,4 +1,5 @@
 #include "cli/bode_cmd.h"
+#include "cli/linearize_cmd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +47,7 @@ blocksim::Model load(const Options& o) {
 engine::LinearModel linearize(const blocksim::Model& m, const Options& o,
                               const std::vector<std::string>& inputs,
                               const std::vector<std::string>& outputs) {
-  engine::LinearModel lm = m.linearize(inputs, outputs, o.at.value_or(0.0), o.settings);
+  engine::LinearModel lm = linearize_point(m, o, inputs, outputs);
   for (const std::string& w : lm.warnings) std::cerr << "warning: " << w << "\n";
   return lm;
 }

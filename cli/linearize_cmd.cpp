@@ -6,6 +6,7 @@
 #include "blocksim/blocksim.h"
 #include "blocksim/sweep.h"
 #include "cli/model_options.h"
+#include "cli/trim_cmd.h"
 #include "engine/analysis/linearize.h"
 #include "engine/output/mat_output.h"
 #include "engine/output/output.h"
@@ -53,6 +54,19 @@ std::vector<engine::MatVariable> linear_model_mat(const engine::LinearModel& lm)
 
 }  // namespace
 
+engine::LinearModel linearize_point(const blocksim::Model& m, const Options& o,
+                                    const std::vector<std::string>& inputs,
+                                    const std::vector<std::string>& outputs) {
+  if (!o.at_op) return m.linearize(inputs, outputs, o.at.value_or(0.0), o.settings);
+  // --at OP.json: an operating point written by blocksim trim
+  engine::LinearizeRequest q;
+  q.inputs = inputs;
+  q.outputs = outputs;
+  q.op = read_operating_point(*o.at_op);
+  return engine::linearize(m.compiled(),
+                           engine::resolve_settings(m.diagram().settings, o.settings, o.file), q);
+}
+
 int cmd_linearize(const Options& o) {
   blocksim::Options mo = model_options(o);
   mo.free_inputs = false;  // as run: the diagram as it runs
@@ -60,8 +74,7 @@ int cmd_linearize(const Options& o) {
     if (const std::string why = engine::mat_unavailable(); !why.empty())
       throw std::runtime_error("--format " + o.lin_format + ": " + why);
   const blocksim::Model m = blocksim::Model::load(o.file, mo);
-  const engine::LinearModel lm = m.linearize(o.lin_inputs, o.lin_outputs, o.at.value_or(0.0),
-                                             o.settings);
+  const engine::LinearModel lm = linearize_point(m, o, o.lin_inputs, o.lin_outputs);
   for (const std::string& w : lm.warnings) std::cerr << "warning: " << w << "\n";
 
   const std::string dir = o.out.value_or("results");
