@@ -19,6 +19,10 @@ class Abs final : public engine::Block {
     in_ = declare_input("in", engine::Shape::inherited(), "", "u");
     declare_output("out", engine::Shape::inherited(), &Abs::calc_y, {in_}, "", "|u|", "as in");
   }
+  /// Slope sign(u); at u = 0 the side u > 0 (slope 1) is taken.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const { y = ev.input(in_).cwiseAbs(); }

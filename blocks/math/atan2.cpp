@@ -1,9 +1,11 @@
 #include "blocks/math/atan2.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "blocks/math/elementwise.h"
 #include "engine/loading/attributes.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -36,6 +38,43 @@ void Atan2::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   const auto yi = ev.input(y_);
   const auto xi = ev.input(x_);
   for (Eigen::Index k = 0; k < y.size(); ++k) y[k] = std::atan2(expand(yi, k), expand(xi, k));
+}
+
+bool Atan2::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                            engine::JacobianSink& J) const {
+  const auto yi = ev.input(y_);
+  const auto xi = ev.input(x_);
+  const Eigen::Index n = std::max(yi.size(), xi.size());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double a = expand(yi, k), b = expand(xi, k);
+    const double r2 = a * a + b * b;
+    if (r2 == 0.0)
+      continue;  // the origin: no derivative (nondifferentiable says so); slope 0 taken
+    const int row = static_cast<int>(k);
+    J.input(row, y_, yi.size() == 1 ? 0 : row, b / r2);
+    J.input(row, x_, xi.size() == 1 ? 0 : row, -a / r2);
+  }
+  return true;
+}
+
+std::string Atan2::nondifferentiable(const engine::Eval& ev) const {
+  const auto yi = ev.input(y_);
+  const auto xi = ev.input(x_);
+  const Eigen::Index n = std::max(yi.size(), xi.size());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double a = expand(yi, k), b = expand(xi, k);
+    const std::string at = "element " + std::to_string(k + 1);
+    if (a == 0.0 && b == 0.0)
+      return at +
+             " is at the origin (in1 = in2 = 0), where atan2 has no derivative: slope 0 "
+             "is taken";
+    if (a == 0.0 && b < 0.0)
+      return at +
+             " is on the negative x axis, where the angle jumps by 2 pi: the derivative "
+             "of the side the value takes (" +
+             std::string(std::signbit(a) ? "-pi" : "pi") + ") is taken";
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -16,6 +16,11 @@ class Atan2 final : public engine::Block {
  public:
   explicit Atan2(std::string id);
   void infer_sizes(engine::SizeContext& ctx) const override;
+  /// d atan2(y, x) = (x dy - y dx) / (x² + y²); not differentiable at the origin and on the
+  /// negative x axis (the 2 pi jump).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
 #include "engine/loading/attributes.h"
@@ -179,6 +180,7 @@ Fcn::Fcn(std::string id, int inputs, const std::string& expr, const engine::Expr
                                                  std::to_string(derivative_) + ")");
       wrt_var_ = wrt_input_ < 0 ? total : vars_of_[wrt_input_].offset;
     }
+    differentiable_ = tape_ && !engine::mup::function_without_rule(p, *tape_);
     if (tape_) {
       tape_vars_.assign(2 * static_cast<std::size_t>(num_vars_), 0);
       tape_vars_[2 * total] = -1;  // t
@@ -288,6 +290,13 @@ void Fcn::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   int m = 0;
   const double* r = s.parser.Eval(m);
   for (int k = 0; k < y.size() && k < m; ++k) y[k] = r[k];
+}
+
+bool Fcn::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                          engine::JacobianSink& J) const {
+  if (derivative_ != 0 || !differentiable_)
+    return false;
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

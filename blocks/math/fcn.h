@@ -54,6 +54,12 @@ class Fcn final : public engine::Block {
   /// KernelOp::kExpr when muparser's bytecode of the expression is a tape (almost always:
   /// see engine/model/expr_tape.h), so the plan evaluates it inline; kNone otherwise.
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact, from the expression tape by forward-mode automatic differentiation (one pass per
+  /// input element the expression reads), the derivatives of the branch the value takes.
+  /// Not declared (numerical) with derivative > 0, without a tape, or when a function of the
+  /// expression has no derivative rule.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// Whether the expression runs as a tape (no parser per workspace).
   bool uses_tape() const { return tape_.has_value(); }
   /// The expression as given.
@@ -78,6 +84,7 @@ class Fcn final : public engine::Block {
   std::optional<engine::ExprTape> tape_;   // the prototype's bytecode, when it is a tape
   std::vector<int> tape_vars_;             // per tape variable: input, element (input -1: t)
   int derivative_ = 0;   // derivatives output (0: the expression only)
+  bool differentiable_ = false;  // a tape with a derivative rule for every function
   int wrt_var_ = -1;     // tape variable of the derivatives (derivative > 0)
   int wrt_input_ = -1;   // its input (-1: t)
   int results_ = 1;      // comma-separated expressions

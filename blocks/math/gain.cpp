@@ -1,5 +1,6 @@
 #include "blocks/math/gain.h"
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
@@ -74,6 +75,11 @@ engine::Kernel Gain::kernel(engine::OutputPort) const {
 
 void Gain::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = k u, k .* u or K u
+}
+
+bool Gain::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                           engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

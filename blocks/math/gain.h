@@ -24,6 +24,9 @@ class Gain final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact: the derivative of the kernel (blocks/jacobian_kernels.h).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   enum class Kind { kScalar, kElementwise, kMatrix };

@@ -21,6 +21,11 @@ class MinMax final : public engine::Block {
   MinMax(std::string id, const std::string& function, int inputs);
 
   void infer_sizes(engine::SizeContext& ctx) const override;
+  /// Slope 1 for the input (element) that gives the value, 0 for the others; at a tie the
+  /// first of the tied ones (the one calc returns) is taken.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

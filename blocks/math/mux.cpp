@@ -2,6 +2,7 @@
 
 #include <numeric>
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
 #include "engine/loading/attributes.h"
@@ -174,6 +175,16 @@ engine::Kernel Demux::kernel(engine::OutputPort p) const {
 
 void Demux::calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(engine::OutputPort{k}), ev.kernel_args(y));
+}
+
+bool Mux::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                          engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
+}
+
+bool Demux::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                            engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

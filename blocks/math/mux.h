@@ -22,6 +22,10 @@ class Mux final : public engine::Block {
   void infer_sizes(engine::SizeContext& ctx) const override;
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact: the derivative of the kernel (blocks/jacobian_kernels.h).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
@@ -39,6 +43,10 @@ class Demux final : public engine::Block {
   void infer_sizes(engine::SizeContext& ctx) const override;
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact: the derivative of the kernel (blocks/jacobian_kernels.h).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+
  private:
   void declare_ports(int n);
   void calc_part(int k, const engine::Eval& ev, engine::VectorRef y) const;

@@ -1,5 +1,6 @@
 #include "blocks/math/product.h"
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
 #include "blocks/math/sum.h"
@@ -63,6 +64,11 @@ engine::Kernel Product::kernel(engine::OutputPort) const {
 
 void Product::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = Π_i u_i^(±1) (one input: Π u[k])
+}
+
+bool Product::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                              engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/registry.h"
@@ -52,6 +53,11 @@ engine::Kernel Selector::kernel(engine::OutputPort) const {
 
 void Selector::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y[j] = u[indices[j]]
+}
+
+bool Selector::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                               engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

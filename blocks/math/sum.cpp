@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "blocks/math/elementwise.h"
 #include "blocks/math/port_names.h"
@@ -100,6 +101,11 @@ engine::Kernel Sum::kernel(engine::OutputPort) const {
 
 void Sum::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(out_), ev.kernel_args(y));  // y = sum_i s_i u_i (one input: ±Σ u[k])
+}
+
+bool Sum::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                          engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

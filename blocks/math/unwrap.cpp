@@ -5,6 +5,7 @@
 
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -69,6 +70,12 @@ bool Unwrap::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
     u_last[i] = u[i];
   }
   return false;
+}
+
+bool Unwrap::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                             engine::JacobianSink& J) const {
+  for (int k = 0; k < ev.input_size(in_); ++k) J.input(k, in_, k, 1.0);
+  return true;
 }
 
 }  // namespace blocks

@@ -24,6 +24,9 @@ class Unwrap final : public engine::Block {
   explicit Unwrap(std::string id);
 
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Slope 1: the turns added are constant between wraps.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

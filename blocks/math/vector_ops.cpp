@@ -2,6 +2,7 @@
 
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -113,6 +114,54 @@ Norm::Norm(std::string id) : Block(std::move(id), "Norm") {
 
 void Norm::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   y[0] = ev.input(in_).norm();  // sqrt(Σ u[k]²)
+}
+
+bool DotProduct::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                 engine::JacobianSink& J) const {
+  const auto a = ev.input(a_);
+  const auto b = ev.input(b_);
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    J.input(0, a_, static_cast<int>(k), b[k]);
+    J.input(0, b_, static_cast<int>(k), a[k]);
+  }
+  return true;
+}
+
+bool CrossProduct::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                   engine::JacobianSink& J) const {
+  const auto a = ev.input(a_);
+  const auto b = ev.input(b_);
+  // y_r = a_i b_j - a_j b_i for the pairs (i, j) of calc_y.
+  const auto term = [&](int r, int i, int j) {
+    J.input(r, a_, i, b[j]);
+    J.input(r, b_, j, a[i]);
+    J.input(r, a_, j, -b[i]);
+    J.input(r, b_, i, -a[j]);
+  };
+  if (a.size() == 2) {
+    term(0, 0, 1);
+  } else {
+    term(0, 1, 2);
+    term(1, 2, 0);
+    term(2, 0, 1);
+  }
+  return true;
+}
+
+bool Norm::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                           engine::JacobianSink& J) const {
+  const auto u = ev.input(in_);
+  const double n = u.norm();
+  if (n == 0.0)
+    return true;  // no derivative at 0 (nondifferentiable says so): slope 0
+  for (Eigen::Index k = 0; k < u.size(); ++k) J.input(0, in_, static_cast<int>(k), u[k] / n);
+  return true;
+}
+
+std::string Norm::nondifferentiable(const engine::Eval& ev) const {
+  if (ev.input(in_).norm() == 0.0)
+    return "input is the zero vector, where the norm has no derivative: slope 0 is taken";
+  return "";
 }
 
 }  // namespace blocks

@@ -19,6 +19,9 @@ class DotProduct final : public engine::Block {
  public:
   explicit DotProduct(std::string id);
   void infer_sizes(engine::SizeContext& ctx) const override;
+  /// ∂y/∂a = b, ∂y/∂b = a.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
@@ -29,6 +32,9 @@ class CrossProduct final : public engine::Block {
  public:
   explicit CrossProduct(std::string id);
   void infer_sizes(engine::SizeContext& ctx) const override;
+  /// Bilinear: ∂(a x b)/∂a = -[b]x, ∂(a x b)/∂b = [a]x.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
@@ -39,6 +45,10 @@ class CrossProduct final : public engine::Block {
 class Norm final : public engine::Block {
  public:
   explicit Norm(std::string id);
+  /// ∂|u|/∂u = u / |u|; at u = 0 (no derivative) slope 0 is taken.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
