@@ -17,6 +17,7 @@
 #include "engine/loading/attributes.h"
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -51,6 +52,32 @@ class CoulombViscousFriction final : public engine::Block {
       }
     }
     return changed;
+  }
+
+  /// Slope gain (the Coulomb term is constant on each side of 0).
+  bool output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override {
+    if (gain_ != 0.0)
+      for (int i = 0; i < ev.input_size(in_); ++i) J.input(i, in_, i, gain_);
+    return true;
+  }
+
+  /// An input at 0, where the output jumps by 2 offset: the side the sign memory takes.
+  std::string nondifferentiable(const engine::Eval& ev) const override {
+    const auto u = ev.input(in_);
+    const auto sign = ev.memory(sign_);
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      if (u[i] != 0.0 || offset_ == 0.0)
+        continue;
+      const double s = sign[i];
+      return (u.size() == 1 ? std::string("input") : "input element " + std::to_string(i + 1)) +
+             " at 0, where the Coulomb friction jumps: " +
+             (s > 0   ? "the positive side (+offset)"
+              : s < 0 ? "the negative side (-offset)"
+                      : "the value 0 (no offset)") +
+             " and slope gain are taken";
+    }
+    return "";
   }
 
  private:

@@ -19,6 +19,7 @@
 #include "engine/loading/attributes.h"
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -85,6 +86,33 @@ class DeadZone final : public engine::Block {
       }
     }
     return changed;
+  }
+
+  /// Slope 1 outside the dead band, 0 inside (by the region memory, as calc_y).
+  bool output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override {
+    const auto region = ev.memory(region_);
+    for (Eigen::Index i = 0; i < region.size(); ++i)
+      if (region[i] != 0.0)
+        J.input(static_cast<int>(i), in_, static_cast<int>(i), 1.0);
+    return true;
+  }
+
+  /// An input exactly on an edge of the band: the side the region memory takes.
+  std::string nondifferentiable(const engine::Eval& ev) const override {
+    const auto u = ev.input(in_);
+    const auto region = ev.memory(region_);
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      const bool at_lo = u[i] == lo(i), at_hi = u[i] == hi(i);
+      if (!at_lo && !at_hi)
+        continue;
+      return (u.size() == 1 ? std::string("input") : "input element " + std::to_string(i + 1)) +
+             " at the " +
+             (at_hi ? "upper edge " + checks::num(hi(i)) : "lower edge " + checks::num(lo(i))) +
+             " of the dead zone: " +
+             (region[i] == 0.0 ? "the inside (slope 0)" : "the outside (slope 1)") + " is taken";
+    }
+    return "";
   }
 
  private:

@@ -6,6 +6,7 @@
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -89,6 +90,13 @@ bool MultiportSwitch::update_major(const engine::Eval& ev, engine::MajorStep& m)
   if (sel[0] == i)
     return false;
   sel[0] = i;
+  return true;
+}
+
+bool MultiportSwitch::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                      engine::JacobianSink& J) const {
+  const int i = static_cast<int>(ev.memory(selected_)[0]);
+  for (int k = 0; k < ev.input_size(data_[i - 1]); ++k) J.input(k, data_[i - 1], k, 1.0);
   return true;
 }
 

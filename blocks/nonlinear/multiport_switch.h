@@ -26,6 +26,9 @@ class MultiportSwitch final : public engine::Block {
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Slope 1 from the data input the memory selects, 0 from the others and the control.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

@@ -72,6 +72,13 @@ class Quantizer final : public engine::Block {
     return changed;
   }
 
+ public:
+  /// The output reads memory alone (the held multiple of q): slope 0, nothing to write.
+  bool output_jacobian(engine::OutputPort, const engine::Eval&,
+                       engine::JacobianSink&) const override {
+    return true;
+  }
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const {
     const auto k = ev.memory(level_);

@@ -74,6 +74,31 @@ class Relay final : public engine::Block {
     return changed;
   }
 
+  /// The output reads the memory alone: slope 0 everywhere (nothing to write).
+  bool output_jacobian(engine::OutputPort, const engine::Eval&,
+                       engine::JacobianSink&) const override {
+    return true;
+  }
+
+  /// An input at a threshold: the relay's state there, which the linearization keeps.
+  std::string nondifferentiable(const engine::Eval& ev) const override {
+    const auto u = ev.input(in_);
+    const auto on = ev.memory(on_);
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      const bool at_on = u[i] == on_threshold_, at_off = u[i] == off_threshold_;
+      if (!at_on && !at_off)
+        continue;
+      const std::string what = u.size() == 1 ? "input" : "input element " + std::to_string(i + 1);
+      const std::string where = at_on && at_off
+                                    ? "the switching threshold " + checks::num(on_threshold_)
+                                : at_on ? "the on threshold " + checks::num(on_threshold_)
+                                        : "the off threshold " + checks::num(off_threshold_);
+      return what + " at " + where + ": the relay stays " + (on[i] != 0.0 ? "on" : "off") +
+             " (output " + checks::num(on[i] != 0.0 ? on_value_ : off_value_) + ", slope 0)";
+    }
+    return "";
+  }
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const {
     const auto on = ev.memory(on_);

@@ -1,5 +1,6 @@
 #include "blocks/nonlinear/saturation.h"
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "blocks/nonlinear/edge.h"
 #include "engine/loading/attributes.h"
@@ -101,6 +102,28 @@ bool Saturation::update_major(const engine::Eval& ev, engine::MajorStep& m) cons
     }
   }
   return changed;
+}
+
+bool Saturation::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                                 engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
+}
+
+std::string Saturation::nondifferentiable(const engine::Eval& ev) const {
+  const auto u = ev.input(in_);
+  const auto region = ev.memory(region_);
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const bool at_lo = u[i] == lo(i), at_hi = u[i] == hi(i);
+    if (!at_lo && !at_hi)
+      continue;
+    const std::string what = u.size() == 1 ? "input" : "input element " + std::to_string(i + 1);
+    const std::string limit =
+        at_hi ? "upper limit " + checks::num(hi(i)) : "lower limit " + checks::num(lo(i));
+    const std::string side =
+        region[i] == 0.0 ? "the linear side (slope 1)" : "the saturated side (slope 0)";
+    return what + " at the " + limit + ": " + side + " is taken";
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -30,6 +30,12 @@ class Saturation final : public engine::Block {
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Slope 1 in region 0, 0 in a saturated region (the region memory, as calc_y).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  /// An input exactly at a limit: the limit and the side the region memory takes.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
   double lo(Eigen::Index i) const { return lower_[lower_.size() == 1 ? 0 : i]; }

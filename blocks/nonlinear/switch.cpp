@@ -4,6 +4,7 @@
 #include "blocks/math/elementwise.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -80,6 +81,34 @@ bool Switch::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
     }
   }
   return changed;
+}
+
+bool Switch::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                             engine::JacobianSink& J) const {
+  const auto pass = ev.memory(pass_first_);
+  const int n1 = ev.input_size(u1_), n3 = ev.input_size(u3_);
+  const int ny = ev.output_shape(out_).size();
+  for (int k = 0; k < ny; ++k) {
+    if (expand(pass, k) != 0.0)
+      J.input(k, u1_, n1 == 1 ? 0 : k, 1.0);
+    else
+      J.input(k, u3_, n3 == 1 ? 0 : k, 1.0);
+  }
+  return true;
+}
+
+std::string Switch::nondifferentiable(const engine::Eval& ev) const {
+  const auto u2 = ev.input(u2_);
+  const auto pass = ev.memory(pass_first_);
+  for (Eigen::Index k = 0; k < u2.size(); ++k) {
+    if (u2[k] != threshold_)
+      continue;
+    const std::string what =
+        u2.size() == 1 ? "control in2" : "control in2 element " + std::to_string(k + 1);
+    return what + " at the threshold " + checks::num(threshold_) + ": " +
+           (pass[k] != 0.0 ? "in1" : "in3") + " is passed (the side the switch holds)";
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -25,6 +25,11 @@ class Switch final : public engine::Block {
   void infer_sizes(engine::SizeContext& ctx) const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Slope 1 from the input the memory passes (in1 or in3), 0 from the others.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  /// The control exactly at the threshold: which input is passed.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
