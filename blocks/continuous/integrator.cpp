@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "blocks/continuous/initial_condition.h"
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
@@ -251,6 +252,39 @@ bool Integrator::update_major(const engine::Eval& ev, engine::MajorStep& m) cons
     }
   }
   return changed;
+}
+
+bool Integrator::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                                 engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
+}
+
+bool Integrator::derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  const int n = ev.input_size(in_);
+  for (int i = 0; i < n; ++i)
+    if (!limited_ || ev.memory(limit_)[i] == 0.0)
+      J.input(i, in_, i, 1.0);  // free: ẋ = u; held: ẋ = 0
+  return true;
+}
+
+std::string Integrator::nondifferentiable(const engine::Eval& ev) const {
+  if (!limited_)
+    return "";
+  const auto x = ev.state(x_);
+  const auto mode = ev.memory(limit_);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const bool at_hi = x[i] == opt_.upper, at_lo = x[i] == opt_.lower;
+    if (!at_hi && !at_lo && mode[i] == 0.0)
+      continue;
+    const std::string what = x.size() == 1 ? "state" : "state element " + std::to_string(i + 1);
+    const std::string limit = (mode[i] > 0 || (mode[i] == 0.0 && at_hi))
+                                  ? "upper limit " + checks::num(opt_.upper)
+                                  : "lower limit " + checks::num(opt_.lower);
+    return what + " at the " + limit + ": " +
+           (mode[i] != 0.0 ? "the held side (dx/dt = 0) is taken"
+                           : "the free side (dx/dt = u) is taken");
+  }
+  return "";
 }
 
 }  // namespace blocks

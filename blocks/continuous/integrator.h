@@ -58,6 +58,13 @@ class Integrator final : public engine::Block {
   }
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// y = x: ∂y/∂x = I. ẋ = u: ∂ẋ/∂u = I, except for an element held at a limit (ẋ = 0).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
+  /// A state exactly at a limit: whether it is held there (slope 0) or free (slope 1).
+  std::string nondifferentiable(const engine::Eval& ev) const override;
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
   bool limited() const { return limited_; }

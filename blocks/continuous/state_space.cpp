@@ -1,5 +1,6 @@
 #include "blocks/continuous/state_space.h"
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
@@ -162,5 +163,21 @@ StateSpace::StateSpace(std::string id, Eigen::MatrixXd A, Eigen::MatrixXd B, Eig
 
 TransferFcn::TransferFcn(std::string id, const Eigen::VectorXd& num, const Eigen::VectorXd& den)
     : LinearSystem(std::move(id), "TransferFcn", realise(num, den)) {}
+
+bool LinearSystem::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                   engine::JacobianSink& J) const {
+  write_input(J, D_, in_);
+  if (has_state_)
+    write_state(J, C_);
+  return true;
+}
+
+bool LinearSystem::derivative_jacobian(const engine::Eval&, engine::JacobianSink& J) const {
+  if (!has_state_)
+    return true;
+  write_state(J, A_);
+  write_input(J, B_, in_);
+  return true;
+}
 
 }  // namespace blocks

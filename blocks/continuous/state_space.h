@@ -34,6 +34,10 @@ class LinearSystem : public engine::Block {
   };
 
   void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
+  /// Exact: ∂y/∂x = C, ∂y/∂u = D; ∂ẋ/∂x = A, ∂ẋ/∂u = B.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
 
   const Eigen::MatrixXd& A() const { return A_; }
   const Eigen::MatrixXd& B() const { return B_; }

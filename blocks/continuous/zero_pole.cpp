@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
@@ -129,6 +130,23 @@ void ZeroPole::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) 
     return;
   xdot.noalias() = A_ * ev.state(x_);  // ẋ = A x + B u
   xdot.noalias() += B_ * ev.input(in_);
+}
+
+bool ZeroPole::output_jacobian(engine::OutputPort, const engine::Eval&,
+                               engine::JacobianSink& J) const {
+  if (D_ != 0.0)
+    J.input(0, in_, 0, D_);
+  if (has_state_)
+    write_state(J, C_);
+  return true;
+}
+
+bool ZeroPole::derivative_jacobian(const engine::Eval&, engine::JacobianSink& J) const {
+  if (!has_state_)
+    return true;
+  write_state(J, A_);
+  write_input(J, B_, in_);
+  return true;
 }
 
 }  // namespace blocks
