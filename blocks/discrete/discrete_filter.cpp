@@ -5,6 +5,7 @@
 #include "blocks/discrete/sample_period.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -83,6 +84,34 @@ void DiscreteFilter::update_discrete(const engine::Eval& ev, engine::VectorRef x
     for (int i = 0; i + 1 < n_; ++i) z[i] = z[i + 1] + x * b_[i + 1] - y * a_[i + 1];
     z[n_ - 1] = x * b_[n_] - y * a_[n_];
   }
+}
+
+bool DiscreteFilter::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                     engine::JacobianSink& J) const {
+  for (int c = 0; c < ev.input_size(in_); ++c) {
+    if (b_[0] != 0.0)
+      J.input(c, in_, c, b_[0]);
+    if (n_ > 0)
+      J.discrete_state(c, c * n_, 1.0);
+  }
+  return true;
+}
+
+bool DiscreteFilter::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  for (int c = 0; c < ev.input_size(in_) && n_ > 0; ++c) {
+    const int o = c * n_;
+    for (int i = 0; i < n_; ++i) {
+      // z⁺[i] = z[i+1] + b[i+1] u - a[i+1] (z[0] + b0 u)   (no z[i+1] for the last)
+      if (i + 1 < n_)
+        J.discrete_state(o + i, o + i + 1, 1.0);
+      if (a_[i + 1] != 0.0)
+        J.discrete_state(o + i, o, -a_[i + 1]);
+      const double du = b_[i + 1] - a_[i + 1] * b_[0];
+      if (du != 0.0)
+        J.input(o + i, in_, c, du);
+    }
+  }
+  return true;
 }
 
 }  // namespace blocks

@@ -26,6 +26,11 @@ class DiscreteFilter final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  /// Exact, per channel (direct form II transposed): y = z0 + b0 u,
+  /// z⁺[i] = z[i+1] + b[i+1] u - a[i+1] y.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

@@ -3,6 +3,7 @@
 #include "blocks/discrete/sample_period.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -43,6 +44,20 @@ void DiscreteIntegrator::calc_y(const engine::Eval& ev, engine::VectorRef y) con
 
 void DiscreteIntegrator::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
   xd += period_ * ev.input(in_);  // x[k+1] = x[k] + T u[k]
+}
+
+bool DiscreteIntegrator::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                         engine::JacobianSink& J) const {
+  for (int i = 0; i < ev.output_shape(out_).size(); ++i) J.discrete_state(i, i, 1.0);
+  return true;
+}
+
+bool DiscreteIntegrator::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  for (int i = 0; i < ev.input_size(in_); ++i) {
+    J.discrete_state(i, i, 1.0);
+    J.input(i, in_, i, period_);
+  }
+  return true;
 }
 
 }  // namespace blocks

@@ -21,6 +21,10 @@ class DiscreteIntegrator final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  /// Exact: ∂y/∂x = I; x[k+1] = x[k] + T u[k]: ∂x⁺/∂x = I, ∂x⁺/∂u = T I.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

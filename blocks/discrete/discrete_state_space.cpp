@@ -2,6 +2,7 @@
 
 #include "blocks/continuous/state_space.h"
 #include "blocks/discrete/sample_period.h"
+#include "blocks/jacobian_kernels.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
 #include "engine/model/registry.h"
@@ -79,6 +80,19 @@ void DiscreteStateSpace::update_discrete(const engine::Eval& ev, engine::VectorR
   next.noalias() = A_ * xd;  // x[k+1] = A x[k] + B u[k]
   next.noalias() += B_ * ev.input(in_);
   xd = next;
+}
+
+bool DiscreteStateSpace::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                         engine::JacobianSink& J) const {
+  write_discrete_state(J, C_);
+  write_input(J, D_, in_);
+  return true;
+}
+
+bool DiscreteStateSpace::discrete_jacobian(const engine::Eval&, engine::JacobianSink& J) const {
+  write_discrete_state(J, A_);
+  write_input(J, B_, in_);
+  return true;
 }
 
 }  // namespace blocks

@@ -26,6 +26,10 @@ class DiscreteStateSpace final : public engine::Block {
                      Eigen::MatrixXd D, Eigen::VectorXd x0, double period, double offset);
 
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  /// Exact: ∂y/∂x = C, ∂y/∂u = D; ∂x⁺/∂x = A, ∂x⁺/∂u = B.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
   std::unique_ptr<engine::BlockScratch> make_scratch() const override;
 
   const Eigen::MatrixXd& A() const { return A_; }

@@ -3,6 +3,7 @@
 #include "blocks/discrete/sample_period.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -102,6 +103,30 @@ void DiscreteTransferFcn::update_discrete(const engine::Eval& ev, engine::Vector
     for (int i = n_ - 1; i > 0; --i) x[i] = x[i - 1];
     x[0] = w;
   }
+}
+
+bool DiscreteTransferFcn::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                          engine::JacobianSink& J) const {
+  for (int c = 0; c < ev.input_size(in_); ++c) {
+    if (b_[0] != 0.0)
+      J.input(c, in_, c, b_[0]);
+    for (int i = 0; i < n_; ++i)
+      if (c_[i] != 0.0)
+        J.discrete_state(c, c * n_ + i, c_[i]);
+  }
+  return true;
+}
+
+bool DiscreteTransferFcn::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  for (int c = 0; c < ev.input_size(in_) && n_ > 0; ++c) {
+    const int o = c * n_;
+    J.input(o, in_, c, 1.0);  // x⁺[0] = w = u - Σ a_i x[i-1]
+    for (int i = 0; i < n_; ++i)
+      if (a_[i + 1] != 0.0)
+        J.discrete_state(o, o + i, -a_[i + 1]);
+    for (int i = 1; i < n_; ++i) J.discrete_state(o + i, o + i - 1, 1.0);  // shift
+  }
+  return true;
 }
 
 }  // namespace blocks

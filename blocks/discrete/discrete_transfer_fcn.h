@@ -27,6 +27,10 @@ class DiscreteTransferFcn final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
+  /// Exact, per channel: ∂y/∂x = c, ∂y/∂u = b0; x⁺ = A x + B u in controllable canonical form.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
 
   /// Normalised coefficients: a (1, a1..an) and b (b0..bn, padded), descending powers.
   const Eigen::VectorXd& a() const { return a_; }

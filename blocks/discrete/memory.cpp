@@ -78,4 +78,8 @@ bool Memory::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
   return false;
 }
 
+bool Memory::output_jacobian(engine::OutputPort, const engine::Eval&, engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -28,6 +28,10 @@ class Memory final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// The output reads memory alone (the input of the previous major step): at one instant it
+  /// depends on no input and no state, so there is nothing to write.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

@@ -1,6 +1,7 @@
 #include "blocks/discrete/unit_delay.h"
 
 #include "blocks/discrete/sample_period.h"
+#include "blocks/jacobian_kernels.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
 #include "engine/model/registry.h"
@@ -48,6 +49,16 @@ void UnitDelay::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
 
 void UnitDelay::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
   xd = ev.input(in_);  // x[k+1] = u[k]
+}
+
+bool UnitDelay::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                                engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
+}
+
+bool UnitDelay::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  for (int i = 0; i < ev.input_size(in_); ++i) J.input(i, in_, i, 1.0);
+  return true;
 }
 
 }  // namespace blocks

@@ -24,6 +24,11 @@ class UnitDelay final : public engine::Block {
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact: ∂y/∂x = I; x[k+1] = u[k]: ∂x⁺/∂u = I.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 

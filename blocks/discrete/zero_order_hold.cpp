@@ -1,6 +1,7 @@
 #include "blocks/discrete/zero_order_hold.h"
 
 #include "blocks/discrete/sample_period.h"
+#include "blocks/jacobian_kernels.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
 #include "engine/model/registry.h"
@@ -38,6 +39,11 @@ engine::Kernel ZeroOrderHold::kernel(engine::OutputPort) const {
 
 void ZeroOrderHold::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(engine::OutputPort{0}), ev.kernel_args(y));  // y = u(t_k), held
+}
+
+bool ZeroOrderHold::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                                    engine::JacobianSink& J) const {
+  return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
 }
 
 }  // namespace blocks

@@ -18,6 +18,10 @@ class ZeroOrderHold final : public engine::Block {
   ZeroOrderHold(std::string id, double period, double offset);
 
   engine::Kernel kernel(engine::OutputPort) const override;
+  /// Exact: ∂y/∂u = I at a hit (the value the hold passes on).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
 
