@@ -3,6 +3,7 @@
 #include "blocks/discrete/sample_period.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -50,6 +51,22 @@ void BackwardDifference::update_discrete(const engine::Eval& ev, engine::VectorR
   const auto u = ev.input(in_);
   xd.head(u.size()) = u;  // u_prev ← u[k]
   xd[u.size()] = 1.0;     // primed
+}
+
+bool BackwardDifference::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                         engine::JacobianSink& J) const {
+  if (ev.discrete_state(primed_)[0] == 0.0)
+    return true;  // y[0] = 0
+  for (int i = 0; i < ev.input_size(in_); ++i) {
+    J.input(i, in_, i, 1.0 / period_);
+    J.discrete_state(i, i, -1.0 / period_);  // u_prev is the block's first discrete state
+  }
+  return true;
+}
+
+bool BackwardDifference::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  for (int i = 0; i < ev.input_size(in_); ++i) J.input(i, in_, i, 1.0);
+  return true;
 }
 
 }  // namespace blocks

@@ -7,6 +7,7 @@
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -95,6 +96,37 @@ void FirstOrder::calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot
 
 void FirstOrder::update_discrete(const engine::Eval& ev, engine::VectorRef xd) const {
   xd += gain_ * (ev.input(in_) - xd);  // x[k+1] = x[k] + (1 − e^(−T/τ)) (u[k] − x[k])
+}
+
+bool FirstOrder::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                 engine::JacobianSink& J) const {
+  for (int i = 0; i < ev.output_shape(out_).size(); ++i) {
+    if (period_ > 0.0)
+      J.discrete_state(i, i, 1.0);
+    else
+      J.state(i, i, 1.0);
+  }
+  return true;
+}
+
+bool FirstOrder::derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  if (period_ > 0.0)
+    return true;  // no continuous states
+  for (int i = 0; i < ev.input_size(in_); ++i) {
+    J.input(i, in_, i, 1.0 / tau_);
+    J.state(i, i, -1.0 / tau_);
+  }
+  return true;
+}
+
+bool FirstOrder::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  if (period_ == 0.0)
+    return true;  // no discrete states
+  for (int i = 0; i < ev.input_size(in_); ++i) {
+    J.input(i, in_, i, gain_);
+    J.discrete_state(i, i, 1.0 - gain_);
+  }
+  return true;
 }
 
 }  // namespace blocks

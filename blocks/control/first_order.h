@@ -33,6 +33,11 @@ class FirstOrder final : public engine::Block {
   void calc_derivatives(const engine::Eval& ev, engine::VectorRef xdot) const override;
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Exact: y = x; continuous ẋ = (u − x)/τ, discrete x⁺ = x + g (u − x), g = 1 − e^(−T/τ).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

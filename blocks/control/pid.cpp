@@ -7,6 +7,7 @@
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -256,6 +257,105 @@ bool Pid::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
     }
   }
   return changed;
+}
+
+namespace {
+
+// Writes ∂(scale v_i)/∂(e, I, F) for element i of n; `discrete` selects x or xd.
+void write_v(engine::JacobianSink& J, engine::InputPort e, int i, int n, double kp, double kd,
+             double nf, bool filter, bool discrete, double scale) {
+  const double de = kp + (filter ? nf * kd : 0.0);
+  if (de != 0.0)
+    J.input(i, e, i, scale * de);
+  const auto x = [&](int k, double v) {
+    if (discrete)
+      J.discrete_state(i, k, v);
+    else
+      J.state(i, k, v);
+  };
+  x(i, scale);  // ∂v/∂I
+  if (filter)
+    x(n + i, -scale * nf);  // ∂v/∂F
+}
+
+}  // namespace
+
+bool Pid::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                          engine::JacobianSink& J) const {
+  const auto e = ev.input(e_);
+  const int n = static_cast<int>(e.size());
+  for (int i = 0; i < n; ++i) {
+    bool linear = true;
+    if (discrete()) {
+      const double v = v_of(e[i], integral_of(ev, i), filter_of(ev, i));
+      linear = !(v < p_.lower) && !(p_.upper < v);  // std::clamp passes v at the limits
+    } else if (limited_) {
+      linear = ev.memory(saturation_)[i] == 0.0;
+    }
+    if (linear)
+      write_v(J, e_, i, n, p_.kp, p_.kd, p_.n, has_filter_, discrete(), 1.0);
+  }
+  return true;
+}
+
+bool Pid::derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  if (discrete())
+    return true;  // no continuous states
+  const int n = ev.input_size(e_);
+  for (int i = 0; i < n; ++i) {
+    const bool clamped = clamp_modes_ && ev.memory(clamped_)[i] != 0.0;
+    if (!clamped && p_.ki != 0.0)
+      J.input(i, e_, i, p_.ki);  // I' = Ki e
+    if (has_filter_) {           // F' = N (Kd e − F)
+      if (p_.kd != 0.0)
+        J.input(n + i, e_, i, p_.n * p_.kd);
+      J.state(n + i, n + i, -p_.n);
+    }
+  }
+  return true;
+}
+
+bool Pid::discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const {
+  if (!discrete())
+    return true;  // no discrete states
+  const auto e = ev.input(e_);
+  const int n = static_cast<int>(e.size());
+  const double T = p_.period;
+  for (int i = 0; i < n; ++i) {
+    const double v = v_of(e[i], integral_of(ev, i), filter_of(ev, i));
+    const double q = p_.ki * e[i];
+    const bool clamped = p_.anti_windup == AntiWindup::kClamping &&
+                         ((v > p_.upper && q > 0.0) || (v < p_.lower && q < 0.0));
+    J.discrete_state(i, i, 1.0);  // I[k+1] = I[k] (+ T Ki e[k] unless clamped)
+    if (!clamped && p_.ki != 0.0)
+      J.input(i, e_, i, T * p_.ki);
+    if (has_filter_) {  // F[k+1] = F[k] + T N (Kd e[k] − F[k])
+      J.discrete_state(n + i, n + i, 1.0 - T * p_.n);
+      J.input(n + i, e_, i, T * p_.n * p_.kd);
+    }
+  }
+  return true;
+}
+
+std::string Pid::nondifferentiable(const engine::Eval& ev) const {
+  if (!limited_)
+    return "";
+  const auto e = ev.input(e_);
+  for (Eigen::Index i = 0; i < e.size(); ++i) {
+    const double v = v_of(e[i], integral_of(ev, i), filter_of(ev, i));
+    const bool at_hi = v == p_.upper, at_lo = v == p_.lower;
+    if (!at_hi && !at_lo)
+      continue;
+    const bool linear = discrete() || ev.memory(saturation_)[i] == 0.0;
+    return (e.size() == 1 ? std::string("unsaturated output")
+                          : "unsaturated output element " + std::to_string(i + 1)) +
+           " at the " +
+           (at_hi ? "upper limit " + checks::num(p_.upper)
+                  : "lower limit " + checks::num(p_.lower)) +
+           ": " + (linear ? "the linear side (u = v)" : "the saturated side (slope 0)") +
+           " is taken";
+  }
+  return "";
 }
 
 }  // namespace blocks

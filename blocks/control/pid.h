@@ -77,6 +77,15 @@ class Pid final : public engine::Block {
   void update_discrete(const engine::Eval& ev, engine::VectorRef xd) const override;
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// Exact in the current modes: ∂v/∂e = Kp + N Kd, ∂v/∂I = 1, ∂v/∂F = −N; u = v in the
+  /// linear region, a limit (slope 0) when saturated; I' = Ki e (0 while clamped),
+  /// F' = N (Kd e − F); discrete I⁺ = I + T Ki e (I while clamped), F⁺ = F + T N (Kd e − F).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  bool derivative_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
+  bool discrete_jacobian(const engine::Eval& ev, engine::JacobianSink& J) const override;
+  /// The unsaturated output v exactly at a limit: the side the saturation takes.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_u(const engine::Eval& ev, engine::VectorRef u) const;

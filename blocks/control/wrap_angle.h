@@ -30,6 +30,10 @@ inline double wrap_angle(double x) {
 class WrapAngle final : public engine::Block {
  public:
   explicit WrapAngle(std::string id);
+  /// Slope 1; where the wrapped angle jumps (an odd multiple of pi) nondifferentiable says so.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
