@@ -7,6 +7,7 @@
 #include "blocks/math/checks.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -146,6 +147,88 @@ void LookupTable1D::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   if (hint.size() != static_cast<std::size_t>(u.size()))
     hint.assign(static_cast<std::size_t>(u.size()), 0);
   for (Eigen::Index k = 0; k < u.size(); ++k) y[k] = lookup(u[k], hint[k]);
+}
+
+double LookupTable1D::slope_at(double v, int& interval) const {
+  const Eigen::Index n = x_.size();
+  interval = -1;
+  if (std::isnan(v))
+    return 0.0;
+  if (v < x_[0] || v > x_[n - 1]) {
+    const bool below = v < x_[0];
+    if (extrapolation_ == Extrapolation::kClip)
+      return 0.0;
+    if (interpolation_ == Interpolation::kCubic)
+      return below ? slope_first_ : slope_last_;
+    return slope_[below ? 0 : n - 2];
+  }
+  const int i = interp::find_interval(std::span<const double>(x_.data(), size_t(n)), v, 0);
+  interval = i;
+  switch (interpolation_) {
+    case Interpolation::kLinear:
+      return slope_[i];
+    case Interpolation::kCubic:
+      return spline_.slope(i, v, 0);
+    default:
+      return 0.0;  // piecewise constant
+  }
+}
+
+bool LookupTable1D::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                    engine::JacobianSink& J) const {
+  const auto u = ev.input(in_);
+  int interval = 0;
+  for (Eigen::Index k = 0; k < u.size(); ++k) {
+    const double s = slope_at(u[k], interval);
+    if (s != 0.0)
+      J.input(static_cast<int>(k), in_, static_cast<int>(k), s);
+  }
+  return true;
+}
+
+std::string LookupTable1D::nondifferentiable(const engine::Eval& ev) const {
+  const auto u = ev.input(in_);
+  const Eigen::Index n = x_.size();
+  const bool clip = extrapolation_ == Extrapolation::kClip;
+  for (Eigen::Index k = 0; k < u.size(); ++k) {
+    const double v = u[k];
+    const std::string what = u.size() == 1 ? "input" : "input element " + std::to_string(k + 1);
+    int interval = 0;
+    const double s = slope_at(v, interval);
+    if (interpolation_ == Interpolation::kNearest) {
+      if (interval >= 0 && v == 0.5 * (x_[interval] + x_[interval + 1]))
+        return what + " at the midpoint " + checks::num(v) +
+               " of two breakpoints, where the nearest value jumps: the upper value (slope 0) "
+               "is taken";
+      continue;
+    }
+    for (Eigen::Index b = 0; b < n; ++b) {
+      if (v != x_[b])
+        continue;
+      const bool end = b == 0 || b == n - 1;
+      const std::string at =
+          what + " on breakpoint " + std::to_string(b + 1) + " (" + checks::num(v) + ")";
+      switch (interpolation_) {
+        case Interpolation::kLinear:
+        case Interpolation::kCubic:
+          if (end ? clip : interpolation_ == Interpolation::kLinear)
+            return at + ", where the table has a kink: the slope of the segment " +
+                   (b == n - 1 ? "below" : "above") + " (" + checks::num(s) + ") is taken";
+          break;
+        case Interpolation::kPrevious:
+          if (b > 0)
+            return at + ", where the previous value jumps: the value above (slope 0) is taken";
+          break;
+        case Interpolation::kNext:
+          if (b < n - 1)
+            return at + ", where the next value jumps: the value below (slope 0) is taken";
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -35,10 +35,18 @@ class LookupTable1D final : public engine::Block {
   double lookup(double v, int& hint) const;
 
   std::unique_ptr<engine::BlockScratch> make_scratch() const override;
+  /// df/du of the piece the value takes: the active segment's slope (linear), the spline's
+  /// (cubic), 0 (nearest, previous, next, and clipped outside the breakpoints).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  /// An input on a breakpoint where f has a kink or a jump: which side's slope is taken.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   struct Scratch;
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;
+  /// df/du at v, of the piece lookup(v) evaluates; `interval` receives its interval.
+  double slope_at(double v, int& interval) const;
 
   Eigen::VectorXd x_, y_;
   Eigen::VectorXd slope_;  // (y[i+1] - y[i]) / (x[i+1] - x[i]), per interval

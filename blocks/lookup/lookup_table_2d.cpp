@@ -11,6 +11,7 @@
 #include "blocks/math/elementwise.h"
 #include "engine/loading/attributes.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -154,6 +155,89 @@ void LookupTable2D::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
     hint.assign(2 * static_cast<std::size_t>(y.size()), 0);
   for (Eigen::Index k = 0; k < y.size(); ++k)
     y[k] = lookup(expand(u1, k), expand(u2, k), hint[2 * k], hint[2 * k + 1]);
+}
+
+namespace {
+
+// d a / d v of lookup_table_2d_axis (linear interpolation).
+double axis_slope(const Eigen::VectorXd& x, double v, bool clip) {
+  const Eigen::Index n = x.size();
+  if (v <= x[0])
+    return clip ? 0.0 : 1.0 / (x[1] - x[0]);
+  if (v >= x[n - 1])
+    return clip ? 0.0 : 1.0 / (x[n - 1] - x[n - 2]);
+  int hint = 0;
+  const int i = interp::find_interval(std::span<const double>(x.data(), size_t(n)), v, hint);
+  return 1.0 / (x[i + 1] - x[i]);
+}
+
+}  // namespace
+
+bool LookupTable2D::output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                                    engine::JacobianSink& J) const {
+  if (interpolation_ == Interpolation::kNearest)
+    return true;  // piecewise constant
+  const auto u1 = ev.input(in1_);
+  const auto u2 = ev.input(in2_);
+  const bool clip = extrapolation_ == Extrapolation::kClip;
+  const int ny = ev.output_shape(out_).size();
+  for (int k = 0; k < ny; ++k) {
+    const double v1 = expand(u1, k), v2 = expand(u2, k);
+    if (std::isnan(v1) || std::isnan(v2))
+      continue;
+    int rh = 0, ch = 0;
+    const auto [i, a] = lookup_table_2d_axis(r_, v1, rh, clip, false);
+    const auto [j, b] = lookup_table_2d_axis(c_, v2, ch, clip, false);
+    const double lo = (1.0 - a) * t_(i, j) + a * t_(i + 1, j);
+    const double hi = (1.0 - a) * t_(i, j + 1) + a * t_(i + 1, j + 1);
+    const double d1 = axis_slope(r_, v1, clip) * ((1.0 - b) * (t_(i + 1, j) - t_(i, j)) +
+                                                  b * (t_(i + 1, j + 1) - t_(i, j + 1)));
+    const double d2 = axis_slope(c_, v2, clip) * (hi - lo);
+    J.input(k, in1_, u1.size() == 1 ? 0 : k, d1);
+    J.input(k, in2_, u2.size() == 1 ? 0 : k, d2);
+  }
+  return true;
+}
+
+std::string LookupTable2D::nondifferentiable(const engine::Eval& ev) const {
+  const auto u1 = ev.input(in1_);
+  const auto u2 = ev.input(in2_);
+  const bool clip = extrapolation_ == Extrapolation::kClip;
+  const int ny = ev.output_shape(out_).size();
+  const auto on_kink = [&](const Eigen::VectorXd& x, double v) {
+    for (Eigen::Index b = 0; b < x.size(); ++b) {
+      const bool end = b == 0 || b == x.size() - 1;
+      if (v == x[b] && (!end || clip))
+        return static_cast<int>(b);
+    }
+    return -1;
+  };
+  for (int k = 0; k < ny; ++k) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const double v = expand(axis == 0 ? u1 : u2, k);
+      const Eigen::VectorXd& x = axis == 0 ? r_ : c_;
+      const std::string what = std::string(axis == 0 ? "in1" : "in2") +
+                               (ny == 1 ? "" : " element " + std::to_string(k + 1));
+      if (interpolation_ == Interpolation::kNearest) {
+        int hint = 0;
+        const int i =
+            interp::find_interval(std::span<const double>(x.data(), size_t(x.size())), v, hint);
+        if (v == 0.5 * (x[i] + x[i + 1]))
+          return what + " at the midpoint " + checks::num(v) +
+                 " of two breakpoints, where the nearest value jumps: the upper value (slope 0) "
+                 "is taken";
+        continue;
+      }
+      const int b = on_kink(x, v);
+      if (b >= 0)
+        return what + " on breakpoint " + std::to_string(b + 1) + " (" + checks::num(v) +
+               "), where the table has a kink: " +
+               (b == 0 || b == x.size() - 1 ? std::string("the clipped side (slope 0)")
+                                            : std::string("the slope of the cell above")) +
+               " is taken";
+    }
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -33,6 +33,11 @@ class LookupTable2D final : public engine::Block {
 
   void infer_sizes(engine::SizeContext& ctx) const override;
   std::unique_ptr<engine::BlockScratch> make_scratch() const override;
+  /// The bilinear cell's partial derivatives (linear; 0 along a clipped axis), 0 for nearest.
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
+  /// An input on an interior breakpoint (a kink of the bilinear surface) or on a clipped end.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
 
  private:
   struct Scratch;

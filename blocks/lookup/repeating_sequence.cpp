@@ -121,4 +121,9 @@ bool RepeatingSequence::update_major(const engine::Eval& ev, engine::MajorStep& 
   return true;
 }
 
+bool RepeatingSequence::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                        engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -26,6 +26,9 @@ namespace blocks {
 
 class RepeatingSequence final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// times: >= 2, finite, strictly increasing; values: as many finite values.
   RepeatingSequence(std::string id, Eigen::VectorXd times, Eigen::VectorXd values);
 
