@@ -19,6 +19,11 @@ namespace blocks {
 
 class Chirp final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort, const engine::Eval&,
+                       engine::JacobianSink&) const override {
+    return true;
+  }
   Chirp(std::string id, double f0, double f1, double t1)
       : Block(std::move(id), "Chirp"),
         f0_(checks::finite("f0", f0)),

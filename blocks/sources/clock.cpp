@@ -19,4 +19,8 @@ const engine::BlockRegistration kClockRegistration{
       return std::make_unique<Clock>(id);
     }};
 
+bool Clock::output_jacobian(engine::OutputPort, const engine::Eval&, engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

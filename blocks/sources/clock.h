@@ -14,6 +14,9 @@ namespace blocks {
 
 class Clock final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   explicit Clock(std::string id) : Block(std::move(id), "Clock") {
     declare_output("out", engine::Shape::scalar(), &Clock::calc_y, engine::kNoFeedthrough, "s", "t");
   }

@@ -43,4 +43,9 @@ void Constant::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   engine::run_kernel(kernel(engine::OutputPort{0}), ev.kernel_args(y));  // y = value
 }
 
+bool Constant::output_jacobian(engine::OutputPort, const engine::Eval&,
+                               engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -15,6 +15,9 @@ namespace blocks {
 
 class Constant final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// value: any r x c matrix (an n x 1 value is an n-vector). Non-finite entries are rejected.
   Constant(std::string id, Eigen::MatrixXd value);
 

@@ -99,4 +99,9 @@ bool PulseGenerator::update_major(const engine::Eval& ev, engine::MajorStep& m) 
   return true;
 }
 
+bool PulseGenerator::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                     engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

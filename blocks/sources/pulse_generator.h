@@ -19,6 +19,9 @@ namespace blocks {
 
 class PulseGenerator final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// amplitude finite; period > 0; 0 < duty < 1; phase_delay >= 0 (all finite).
   PulseGenerator(std::string id, double amplitude, double period, double duty, double phase_delay);
 

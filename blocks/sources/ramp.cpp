@@ -52,4 +52,8 @@ bool Ramp::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
   return true;
 }
 
+bool Ramp::output_jacobian(engine::OutputPort, const engine::Eval&, engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -16,6 +16,9 @@ namespace blocks {
 
 class Ramp final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// slope [1/s], start_time [s], initial: finite.
   Ramp(std::string id, double slope, double start_time, double initial);
 

@@ -109,4 +109,9 @@ bool SignalGenerator::update_major(const engine::Eval& ev, engine::MajorStep& m)
   return true;
 }
 
+bool SignalGenerator::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                      engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

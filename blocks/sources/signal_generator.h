@@ -19,6 +19,9 @@ namespace blocks {
 
 class SignalGenerator final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   enum class Waveform { kSine, kSquare, kSawtooth };
 
   /// waveform: "sine" | "square" | "sawtooth"; amplitude finite; frequency > 0 (finite).

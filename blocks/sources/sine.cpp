@@ -36,4 +36,8 @@ void Sine::calc_y(const engine::Eval& ev, engine::VectorRef y) const {
   y[0] = amplitude_ * std::sin(frequency_ * ev.t() + phase_) + bias_;
 }
 
+bool Sine::output_jacobian(engine::OutputPort, const engine::Eval&, engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -14,6 +14,9 @@ namespace blocks {
 
 class Sine final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   Sine(std::string id, double amplitude, double frequency, double phase, double bias);
 
 

@@ -51,4 +51,8 @@ bool Step::update_major(const engine::Eval& ev, engine::MajorStep& m) const {
   return true;
 }
 
+bool Step::output_jacobian(engine::OutputPort, const engine::Eval&, engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -17,6 +17,9 @@ namespace blocks {
 
 class Step final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   /// time [s], before, after: finite.
   Step(std::string id, double time, double before, double after);
 

@@ -163,4 +163,9 @@ bool TimeTable::update_major(const engine::Eval& ev, engine::MajorStep& m) const
   return true;
 }
 
+bool TimeTable::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

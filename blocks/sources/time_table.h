@@ -30,6 +30,9 @@ namespace blocks {
 
 class TimeTable final : public engine::Block {
  public:
+  /// No inputs and no states: the output is a function of time alone (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
   enum class Interpolation { kLinear, kZoh, kCubic };
   enum class Extrapolation { kHold, kLinear, kZero, kError };
 
