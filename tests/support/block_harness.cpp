@@ -296,6 +296,37 @@ bool BlockHarness::take_state_reset() {
   return r;
 }
 
+bool BlockHarness::output_jacobian(const std::string& output, engine::JacobianSink& J) {
+  Impl& m = *impl_;
+  m.eval_outputs();
+  J.clear();
+  engine::Eval ev(m.tab, m.rs, 0);
+  return m.block.output_jacobian(engine::OutputPort{m.output(output)}, ev, J);
+}
+
+bool BlockHarness::derivative_jacobian(engine::JacobianSink& J) {
+  Impl& m = *impl_;
+  m.eval_outputs();
+  J.clear();
+  engine::Eval ev(m.tab, m.rs, 0);
+  return m.block.derivative_jacobian(ev, J);
+}
+
+bool BlockHarness::discrete_jacobian(engine::JacobianSink& J) {
+  Impl& m = *impl_;
+  m.eval_outputs();
+  J.clear();
+  engine::Eval ev(m.tab, m.rs, 0);
+  return m.block.discrete_jacobian(ev, J);
+}
+
+std::string BlockHarness::nondifferentiable() {
+  Impl& m = *impl_;
+  m.eval_outputs();
+  engine::Eval ev(m.tab, m.rs, 0);
+  return m.block.nondifferentiable(ev);
+}
+
 std::vector<std::string> BlockHarness::input_names() const {
   std::vector<std::string> v;
   for (const auto& i : impl_->block.inputs()) v.push_back(i.name);

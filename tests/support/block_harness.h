@@ -19,6 +19,7 @@
 
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 
 namespace tests {
 
@@ -63,6 +64,15 @@ class BlockHarness {
   const engine::BlockScratch* scratch();
   /// True if update_major reset a continuous state since the last call to this function.
   bool take_state_reset();
+
+  /// The block's declared local Jacobians at the current point (Block::output_jacobian,
+  /// derivative_jacobian, discrete_jacobian; outputs are evaluated first): false when the
+  /// block declares none. `J` is cleared first.
+  bool output_jacobian(const std::string& output, engine::JacobianSink& J);
+  bool derivative_jacobian(engine::JacobianSink& J);
+  bool discrete_jacobian(engine::JacobianSink& J);
+  /// Block::nondifferentiable at the current point.
+  std::string nondifferentiable();
 
   std::vector<std::string> input_names() const;
   std::vector<std::string> output_names() const;
