@@ -19,6 +19,7 @@
 #include "engine/loading/attributes.h"
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -84,6 +85,16 @@ class Backlash final : public engine::Block {
       }
     }
     return changed;
+  }
+
+  /// Slope 1 while engaged (region memory +1 or -1), 0 while the output is held in the play.
+  bool output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override {
+    const auto region = ev.memory(region_);
+    for (Eigen::Index i = 0; i < region.size(); ++i)
+      if (region[i] != 0.0)
+        J.input(static_cast<int>(i), in_, static_cast<int>(i), 1.0);
+    return true;
   }
 
  private:

@@ -70,4 +70,9 @@ bool HitCrossing::update_major(const engine::Eval& ev, engine::MajorStep& m) con
   return changed;
 }
 
+bool HitCrossing::output_jacobian(engine::OutputPort, const engine::Eval&,
+                                  engine::JacobianSink&) const {
+  return true;
+}
+
 }  // namespace blocks

@@ -23,6 +23,9 @@ class HitCrossing final : public engine::Block {
 
   void calc_zero_crossings(const engine::Eval& ev, engine::VectorRef g) const override;
   bool update_major(const engine::Eval& ev, engine::MajorStep& m) const override;
+  /// The output reads memory and time alone: slope 0 (nothing to write).
+  bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override;
 
  private:
   void calc_y(const engine::Eval& ev, engine::VectorRef y) const;

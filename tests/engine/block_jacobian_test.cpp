@@ -361,6 +361,8 @@ std::vector<Case> cases() {
                {{"in", 2}},
                memory({1, -1})});
   v.push_back({"Quantizer", R{{"interval", "0.5"}}, {{"in", 2}}});
+  v.push_back({"Backlash", R{{"width", "0.4"}}, {{"in", 3}}, memory({1, 0, -1, 0.2, 0.3, -0.1})});
+  v.push_back({"HitCrossing", R{{"level", "0.5"}}, {{"in", 2}}});
   v.push_back(
       {"MultiportSwitch", R{{"inputs", "3"}}, {{"in2", 2}, {"in3", 2}, {"in4", 2}}, memory({2})});
   // lookup
@@ -458,6 +460,8 @@ TEST_CASE("block Jacobians: every declared entry against central differences of 
                                           "CoulombViscousFriction",
                                           "Quantizer",
                                           "MultiportSwitch",
+                                          "Backlash",
+                                          "HitCrossing",
                                           "LookupTable1D",
                                           "LookupTable2D",
                                           "Constant",
