@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "blocks/jacobian_kernels.h"
 #include "blocks/math/checks.h"
 #include "blocks/math/port_names.h"
+#include "engine/infra/errors.h"
 #include "engine/loading/attributes.h"
 #include "engine/loading/muparser_support.h"
 #include "engine/model/eval.h"
 #include "engine/model/expr_taylor.h"
-#include "engine/infra/errors.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -297,6 +298,44 @@ bool Fcn::output_jacobian(engine::OutputPort o, const engine::Eval& ev,
   if (derivative_ != 0 || !differentiable_)
     return false;
   return kernel_jacobian(kernel(o), ev, ev.output_shape(o).size(), J);
+}
+
+std::string Fcn::nondifferentiable(const engine::Eval& ev) const {
+  if (derivative_ != 0 || !tape_)
+    return "";
+  // The branches taken (expr_taylor.h's decision signature) at the point and with one input
+  // element moved to its neighbouring double: a change means the point is on a joint.
+  using T = engine::Taylor<1>;
+  T r[engine::ExprTape::kMaxStack];
+  const auto signature = [&](int moved, double toward) {
+    std::uint64_t h = 1469598103934665603ULL;
+    const auto var = [&](int v) {
+      const int input = tape_vars_[2 * v];
+      double x = input < 0 ? ev.t() : ev.input(in_[input])[tape_vars_[2 * v + 1]];
+      if (v == moved)
+        x = std::nextafter(x, toward);
+      return T::constant(x);
+    };
+    engine::evaluate_taylor<1>(*tape_, var, r, results_, &h);
+    return h;
+  };
+  const std::uint64_t here = signature(-1, 0.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < num_vars_; ++v) {
+    const int input = tape_vars_[2 * v];
+    if (input < 0)
+      continue;
+    if (signature(v, inf) == here && signature(v, -inf) == here)
+      continue;
+    const int element = tape_vars_[2 * v + 1];
+    const std::string name =
+        "u" + std::to_string(input + 1) +
+        (vars_of_[input].count > 1 ? "[" + std::to_string(element + 1) + "]" : std::string());
+    return "'" + expr_ + "' is at a joint of its pieces in " + name + " = " +
+           checks::num(ev.input(in_[input])[element]) +
+           ": the derivatives of the branch the value takes are used";
+  }
+  return "";
 }
 
 }  // namespace blocks

@@ -60,6 +60,10 @@ class Fcn final : public engine::Block {
   /// expression has no derivative rule.
   bool output_jacobian(engine::OutputPort o, const engine::Eval& ev,
                        engine::JacobianSink& J) const override;
+  /// At a joint of a piecewise expression (a comparison, "?:", abs, min, max, floor, ... that
+  /// decides differently just above or below an input element's value): that element and
+  /// that the branch the value takes is differentiated.
+  std::string nondifferentiable(const engine::Eval& ev) const override;
   /// Whether the expression runs as a tape (no parser per workspace).
   bool uses_tape() const { return tape_.has_value(); }
   /// The expression as given.

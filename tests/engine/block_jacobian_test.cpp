@@ -555,6 +555,18 @@ TEST_CASE("block Jacobians: non-differentiable points are named with the side ta
   // Integrator held at a limit.
   CHECK(text("Integrator", R{{"x0", "0"}, {"upper", "1"}}, {m(2)}, v1(1), v1(1)) ==
         "state at the upper limit 1: the held side (dx/dt = 0) is taken");
+  // Fcn on a joint of a piecewise expression (found from its decisions), and off it.
+  CHECK(text("Fcn", R{{"inputs", "2"}, {"expr", "abs(u1) + (u2 > 1 ? u2 : 2 * u2)"}},
+             {m(0.5), m(1)}) ==
+        "'abs(u1) + (u2 > 1 ? u2 : 2 * u2)' is at a joint of its pieces in u2 = 1: the "
+        "derivatives of the branch the value takes are used");
+  CHECK(
+      text("Fcn", R{{"inputs", "2"}, {"expr", "abs(u1) + (u2 > 1 ? u2 : 2 * u2)"}}, {m(0), m(3)}) ==
+      "'abs(u1) + (u2 > 1 ? u2 : 2 * u2)' is at a joint of its pieces in u1 = 0: the "
+      "derivatives of the branch the value takes are used");
+  CHECK(
+      text("Fcn", R{{"inputs", "2"}, {"expr", "abs(u1) + (u2 > 1 ? u2 : 2 * u2)"}}, {m(0.5), m(3)})
+          .empty());
   // A lookup table on an interior breakpoint (kink of the linear interpolation).
   CHECK(text("LookupTable1D", R{{"breakpoints", "[0 1 2]"}, {"table", "[0 2 3]"}}, {m(1)}) ==
         "input on breakpoint 2 (1), where the table has a kink: the slope of the segment above "
