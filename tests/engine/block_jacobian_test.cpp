@@ -272,6 +272,10 @@ std::vector<Case> cases() {
   v.push_back({"Fcn", R{{"expr", "sqrt(u^2 + 1) + cos(u) * tanh(u)"}}, {{"in", 1}}});
   // continuous
   v.push_back({"Integrator", R{{"x0", "[0 0 0]"}}, {{"in", 3}}});
+  // Reset and initial-condition inputs act through major steps only: no entries.
+  v.push_back({"Integrator",
+               R{{"x0", "port"}, {"external_reset", "rising"}, {"reset_value", "port"}},
+               {{"in", 2}, {"reset", 1}, {"reset_value", 2}, {"x0", 2}}});
   v.push_back({"Integrator",
                R{{"x0", "[0 0]"}, {"lower", "-5"}, {"upper", "5"}},
                {{"in", 2}},
@@ -282,6 +286,7 @@ std::vector<Case> cases() {
        {{"in", 2}}});
   v.push_back({"TransferFcn", R{{"num", "[2 3 1]"}, {"den", "[1 4 5 2]"}}, {}});
   v.push_back({"TransferFcn", R{{"num", "[2 3 1]"}, {"den", "[2 3 5]"}}, {}});
+  v.push_back({"TransferFcn", R{{"num", "[2]"}, {"den", "[4]"}}, {}});  // a pure gain
   v.push_back(
       {"ZeroPole", R{{"zeros", "[-1]"}, {"poles", "[-2 1; -2 -1; -3 0]"}, {"gain", "4"}}, {}});
   v.push_back({"ZeroPole", R{{"zeros", "[-1; -4]"}, {"poles", "[-2; -3]"}, {"gain", "4"}}, {}});
