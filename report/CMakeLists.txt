@@ -1,6 +1,8 @@
 # The conformance report (`blocksim report`): its model (model.h, read from diagrams/report.json),
-# the facts files (facts.h), the children that run and draw (jobs.h) and the page (report.h).
+# the facts files (facts.h), the control analyses beside the figures (analysis.h), the children that run and draw (jobs.h) and the page (report.h).
 add_library(blocksim_report
+  analysis.cpp
+  analysis_page.cpp
   facts.cpp
   html.cpp
   jobs.cpp

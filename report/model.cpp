@@ -91,6 +91,42 @@ Document read_document(const Json& j, const std::string& where0, const fs::path&
   return d;
 }
 
+AnalysisEntry read_analysis(const Json& j, const std::string& where0, const fs::path& dir) {
+  ObjectReader r0(j, where0);
+  AnalysisEntry a;
+  a.id = r0.str("id", true, "the HTML id of its section");
+  a.where = where0 + " (" + a.id + ")";
+  ObjectReader r(j, a.where);
+  r.str("id", true);
+  a.kind = r.str("kind", true, "steering_loop or error_dynamics");
+  if (a.kind != "steering_loop" && a.kind != "error_dynamics")
+    r.fail("\"kind\": '" + a.kind + "' is neither steering_loop nor error_dynamics");
+  a.title = r.str("title", true);
+  a.after = r.str("after", true, "the id of the figure section it follows");
+  auto file = [&](const std::string& key, bool required) {
+    const std::string n = r.str(key, required);
+    if (n.empty()) return std::string();
+    const fs::path p = fs::path(n).is_absolute() ? fs::path(n) : dir / n;
+    if (!fs::is_regular_file(p))
+      r.fail("\"" + key + "\": no file '" + p.string() + "' (paths are relative to the report file)");
+    return p.lexically_normal().string();
+  };
+  a.diagram = file("diagram", true);
+  a.experiment = file("experiment", true);
+  a.variant = file("variant", false);
+  if (const Json* v = r.get("sweep")) {
+    if (v->kind != Json::Kind::kArray) r.fail("\"sweep\" must be an array of numbers");
+    for (const Json& e : v->array) {
+      if (e.kind != Json::Kind::kNumber) r.fail("\"sweep\" must be an array of numbers");
+      a.sweep.push_back(e.number);
+    }
+  }
+  if (a.kind == "error_dynamics" && a.sweep.empty())
+    r.fail("missing \"sweep\" (the G3 values of the error_dynamics analysis)");
+  r.finish();
+  return a;
+}
+
 }  // namespace
 
 Model load_model(const std::string& path) {
@@ -106,7 +142,17 @@ Model load_model(const std::string& path) {
   m.other_figures = top.str("other_figures", true, "the note above the figures no section shows");
   const Json* docs = top.get("documents");
   if (!docs || docs->kind != Json::Kind::kArray) top.fail("missing \"documents\" (an array)");
+  const Json* analyses = top.get("analyses");
+  if (analyses && analyses->kind != Json::Kind::kArray) top.fail("\"analyses\" must be an array");
   top.finish();
+  if (analyses)
+    for (std::size_t i = 0; i < analyses->array.size(); ++i) {
+      AnalysisEntry a = read_analysis(analyses->array[i], path + ": analyses[" + std::to_string(i) + "]", dir);
+      for (const auto& e : m.analyses)
+        if (e.id == a.id)
+          throw std::runtime_error(a.where + ": a second analysis with this id");
+      m.analyses.push_back(std::move(a));
+    }
   for (std::size_t i = 0; i < docs->array.size(); ++i) {
     Document d = read_document(docs->array[i], path + ": documents[" + std::to_string(i) + "]", dir);
     for (const auto& e : m.documents)

@@ -15,6 +15,14 @@
 //         "folder": "cobot",
 //         "facts": ["facts_ch5.json"],      // default: every facts_*.json of the folder
 //         "experiments": ["exp_5_3.xml"]    // default: every exp_*.xml of the folder
+//     } ],
+//     "analyses": [ {                        // optional: control analyses (report/analysis.h)
+//         "kind": "steering_loop",           // steering_loop | error_dynamics
+//         "id": "analysis_7_5", "title": "...", "after": "fig_7_5",   // placed after that figure
+//         "diagram": "cobot/analysis_7_5_steering_loop.xml",
+//         "experiment": "cobot/exp_7_3_line_steering_loop.xml",      // whose gains are used
+//         "variant": "cobot/exp_7_3_line_resize_damping.xml",        // error_dynamics, optional
+//         "sweep": [0.5, 1, 2]                                       // error_dynamics: G3 values
 //     } ] }
 //
 // Paths are relative to the report file; an unknown member is an error.
@@ -38,6 +46,20 @@ struct Document {
   std::vector<std::string> experiments;  ///< run even when no fact names them (resolved paths)
 };
 
+/// One analysis of the report file: what it computes, from which files, where it is shown.
+struct AnalysisEntry {
+  std::string kind;        ///< "steering_loop" | "error_dynamics"
+  std::string id;          ///< HTML id of the section and stem of its files
+  std::string title;       ///< section heading
+  std::string after;       ///< figure id whose section it follows ("fig_7_5")
+  std::string diagram;     ///< the analysis diagram (resolved path)
+  std::string experiment;  ///< the experiment whose gains are used (resolved path)
+  std::string variant;     ///< error_dynamics: a second experiment with a resize damping G4
+                           ///< (resolved path; "" = none)
+  std::vector<double> sweep;  ///< error_dynamics: the G3 values linearized
+  std::string where;          ///< "report.json: analyses[0] (id)" for messages
+};
+
 struct Model {
   std::string path;  ///< the report file ("" for builtin_model())
   std::string title = "blocksim conformance report";
@@ -45,6 +67,7 @@ struct Model {
   std::string spec = "SPEC";  ///< the name the page gives the source of the facts
   std::string other_figures;  ///< the note above the figures no figure section shows
   std::vector<Document> documents;
+  std::vector<AnalysisEntry> analyses;  ///< report/analysis.h, each after its figure
 };
 
 /// Read and check a report file: the members' types, every {ID} of the introduction a document,

@@ -15,6 +15,7 @@
 
 #include "engine/output/output.h"
 #include "engine/output/run_record.h"
+#include "report/analysis.h"
 #include "report/facts.h"
 #include "report/html.h"
 #include "report/jobs.h"
@@ -67,10 +68,13 @@ struct Report {
   std::map<const FigureEntry*, std::vector<Row>> rows;
   int checked = 0, passed = 0;
   double wall = 0.0;
+  /// The analysis sections (report/analysis.h), by the id of the figure each follows.
+  std::map<std::string, std::vector<std::pair<const AnalysisEntry*, AnalysisSection>>> analyses;
+  int failed_analyses = 0;
 
   const Experiment& experiment(const std::string& path) const { return exps[by_path.at(path)]; }
   int failed() const { return checked - passed; }
-  bool ok() const { return failed() == 0 && failed_exps == 0; }
+  bool ok() const { return failed() == 0 && failed_exps == 0 && failed_analyses == 0; }
 };
 
 std::string picture_key(const FigureEntry& f) {
@@ -150,7 +154,7 @@ void prepare_folder(const fs::path& out) {
                                " is not empty and holds no earlier report (no " + kMarker +
                                "): give --out a new or empty folder");
   }
-  for (const char* sub : {"runs", "figures", "diagrams"}) fs::remove_all(out / sub);
+  for (const char* sub : {"runs", "figures", "diagrams", "analysis"}) fs::remove_all(out / sub);
   fs::create_directories(out);
   engine::write_file_atomic((out / kMarker).string(),
                             "written by blocksim report; the folder may be replaced by the next report\n");
@@ -257,6 +261,20 @@ void compare_facts(Report& r) {
       }
 }
 
+/// The analyses of the report file whose figure is on the page (with --facts, those of the
+/// chosen chapters only), each computed and drawn into DIR/analysis/<id>/.
+void compute_analyses(Report& r) {
+  for (const auto& a : r.model.analyses) {
+    bool shown = false;
+    for (const auto& f : r.files)
+      for (const auto& fig : f.figures) shown = shown || fig.id == a.after;
+    if (!shown) continue;
+    AnalysisSection sec = build_analysis(a, r.out.string());
+    r.failed_analyses += sec.ok ? 0 : 1;
+    r.analyses[a.after].emplace_back(&a, std::move(sec));
+  }
+}
+
 // ---- the page ---------------------------------------------------------------------------------
 
 void render_head(std::ostream& h, const Report& r) {
@@ -306,6 +324,11 @@ void render_contents(std::ostream& h, const Report& r) {
                        : bad ? "<span class=\"badge fail\">" + std::to_string(bad) + " failed</span>"
                              : "<span class=\"badge pass\">" + std::to_string(rs.size()) + " ok</span>")
         << "</li>\n";
+      if (const auto a = r.analyses.find(fig.id); a != r.analyses.end())
+        for (const auto& [entry, sec] : a->second)
+          h << "<li><a href=\"#" << esc(entry->id) << "\">Analysis</a> " << esc(entry->title) << " "
+            << (sec.ok ? "<span class=\"badge pass\">ok</span>" : "<span class=\"badge fail\">failed</span>")
+            << "</li>\n";
     }
     h << "</ul>\n";
   }
@@ -429,6 +452,8 @@ void render_figure(std::ostream& h, const Report& r, const FactsFile& f, const F
   }
   render_facts_table(h, r, fig, rs);
   h << "</section>\n";
+  if (const auto a = r.analyses.find(fig.id); a != r.analyses.end())
+    for (const auto& [entry, sec] : a->second) h << sec.html;
 }
 
 void render_chapters(std::ostream& h, const Report& r, std::set<std::string>& shown) {
@@ -512,6 +537,9 @@ void print_summary(const Report& r) {
                       << (row.result.error.empty() ? "" : ": " + row.result.error) << "\n";
       }
   }
+  for (const auto& [after, secs] : r.analyses)
+    for (const auto& [entry, sec] : secs)
+      if (!sec.ok) std::cerr << "report: analysis FAIL " << sec.failure << "\n";
   for (const auto& e : r.exps)
     if (!e.completed)
       std::cerr << "report: experiment " << e.path << " failed (exit " << r.jobs[e.job].status
@@ -529,6 +557,7 @@ int build_report(const Model& model, const Settings& s) {
   plan_jobs(r);
   collect_runs(r);
   compare_facts(r);
+  compute_analyses(r);
   r.wall = seconds_since(t0);
   write_page(r);
   print_summary(r);

@@ -10,3 +10,15 @@ set_tests_properties(report.facts PROPERTIES FIXTURES_SETUP report_page TIMEOUT 
 add_test(NAME report.chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/chromium_check.sh ${CMAKE_BINARY_DIR}/report_test)
 set_tests_properties(report.chromium PROPERTIES FIXTURES_REQUIRED report_page TIMEOUT 600 LABELS report)
+
+# The control analyses of the report (report/analysis.h): closed forms against the linearized
+# diagrams, and the page sections they make.
+blocksim_test(report_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+target_link_libraries(report_tests PRIVATE blocksim_report blocksim_plot blocksim::blocksim)
+# report.analysis: `blocksim report` on a facts file with Fig 7.5 alone (no experiment to run):
+# the page has both analysis sections after it, passed, with their figures.
+add_test(NAME report.analysis
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analysis_check.sh $<TARGET_FILE:blocksim>
+                 ${CMAKE_BINARY_DIR}/report_analysis_test
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.analysis PROPERTIES TIMEOUT 600 LABELS report)

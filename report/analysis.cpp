@@ -1,0 +1,372 @@
+#include "report/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "blocksim/blocksim.h"
+#include "engine/output/output.h"
+#include "plot/figure.h"
+#include "plot/gnuplot.h"
+#include "report/html.h"
+
+namespace report {
+namespace {
+
+namespace fs = std::filesystem;
+using cd = std::complex<double>;
+
+std::string g17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string value_text(const Eigen::MatrixXd& v) {
+  if (v.size() == 1) return g17(v(0, 0));
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? " " : "") + g17(v.data()[i]);
+  return s + "]";
+}
+
+/// "[50 50 50]", "0.02", "-0.5235987756" as numbers (a row).
+Eigen::MatrixXd parse_value_text(const std::string& text, bool& ok) {
+  std::string t = text;
+  for (char& c : t)
+    if (c == '[' || c == ']' || c == ',' || c == ';') c = ' ';
+  std::istringstream in(t);
+  std::vector<double> v;
+  std::string tok;
+  ok = true;
+  while (in >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') ok = false;
+    v.push_back(x);
+  }
+  if (v.empty()) ok = false;
+  Eigen::MatrixXd m(1, static_cast<Eigen::Index>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) m(0, static_cast<Eigen::Index>(i)) = v[i];
+  return m;
+}
+
+double scalar(const std::vector<UsedParam>& used, const std::string& name) {
+  for (const auto& u : used)
+    if (u.name == name) return u.value(0, 0);
+  throw std::logic_error("analysis: no parameter " + name);
+}
+
+Eigen::Vector3d vec3(const std::vector<UsedParam>& used, const std::string& name) {
+  for (const auto& u : used)
+    if (u.name == name) {
+      if (u.value.size() == 1) return Eigen::Vector3d::Constant(u.value(0, 0));
+      if (u.value.size() == 3) return Eigen::Vector3d(u.value.data()[0], u.value.data()[1], u.value.data()[2]);
+      throw std::runtime_error("analysis: parameter " + u.path + " = " + u.text +
+                               ": expected 1 or 3 values");
+    }
+  throw std::logic_error("analysis: no parameter " + name);
+}
+
+std::vector<std::pair<std::string, std::string>> sets_of(const std::vector<UsedParam>& used) {
+  std::vector<std::pair<std::string, std::string>> s;
+  for (const auto& u : used) s.emplace_back(u.name, u.text);
+  return s;
+}
+
+/// Smallest singular value of M (the min(rows, cols)-th); with `v`, the last right singular
+/// vector (for a square M, the null vector when M is singular).
+double sigma_min(const Eigen::MatrixXcd& M, Eigen::VectorXcd* v = nullptr) {
+  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullV);
+  if (v) *v = svd.matrixV().col(M.cols() - 1);
+  return svd.singularValues()[std::min(M.rows(), M.cols()) - 1];
+}
+
+std::vector<double> logspace(double lo, double hi, int per_decade) {
+  std::vector<double> w;
+  const int n = static_cast<int>(std::lround((hi - lo) * per_decade));
+  for (int k = 0; k <= n; ++k) w.push_back(std::pow(10.0, lo + (hi - lo) * k / n));
+  return w;
+}
+
+/// Pair each analytic root with the nearest numeric eigenvalue not yet taken; `numeric` is
+/// reordered to follow `analytic`. Returns the largest distance.
+double pair_roots(const std::vector<cd>& analytic, std::vector<cd>& numeric) {
+  std::vector<cd> out;
+  std::vector<bool> used(numeric.size(), false);
+  double worst = 0.0;
+  for (const cd& a : analytic) {
+    std::size_t best = numeric.size();
+    for (std::size_t j = 0; j < numeric.size(); ++j)
+      if (!used[j] && (best == numeric.size() || std::abs(numeric[j] - a) < std::abs(numeric[best] - a)))
+        best = j;
+    if (best == numeric.size()) return std::numeric_limits<double>::infinity();
+    used[best] = true;
+    out.push_back(numeric[best]);
+    worst = std::max(worst, std::abs(numeric[best] - a));
+  }
+  numeric = out;
+  return worst;
+}
+
+}  // namespace
+
+std::vector<UsedParam> read_params(const std::string& experiment,
+                                   const std::vector<std::pair<std::string, std::string>>& paths) {
+  const auto d = blocksim::Model::read(experiment);
+  const engine::ParameterTable& t = *d->parameters;
+  std::vector<UsedParam> out;
+  for (const auto& [name, path] : paths) {
+    const engine::ParameterEntry* e = t.find(path);
+    if (!e)
+      throw std::runtime_error(experiment + ": no parameter '" + path +
+                               "' (the analysis reads its " + name + " there)");
+    UsedParam u{name, path, {}, {}};
+    if (e->kind == engine::ParameterEntry::Kind::kParam && e->type == "number" && e->number.size() > 0) {
+      u.value = e->number;
+    } else {
+      bool ok = false;
+      u.value = parse_value_text(e->value, ok);
+      if (!ok)
+        throw std::runtime_error(experiment + ": parameter '" + path + "' = '" + e->value +
+                                 "': expected a number (the analysis reads its " + name + " there)");
+    }
+    u.text = value_text(u.value);
+    out.push_back(std::move(u));
+  }
+  return out;
+}
+
+// ---- Fig 7.5 ---------------------------------------------------------------------------------------
+
+std::complex<double> steering_loop_hand(const SteeringGains& g, double w) {
+  const cd s(0.0, w);
+  const cd C = g.kp + g.ki / s + g.kd * g.n * s / (s + g.n);
+  return C * g.K * (s + g.K_ff) / (s * (g.tau * s + 1.0));
+}
+
+StateSpace loop_from_sensitivity(const StateSpace& T) {
+  if (T.D.rows() != 1 || T.D.cols() != 1 || T.D(0, 0) == 0.0)
+    throw std::runtime_error("analysis: the closed loop seen from the command has D = 0 "
+                             "(the input point is not where the output is read)");
+  const double d = T.D(0, 0);
+  StateSpace L;
+  L.A = T.A - T.B * T.C / d;
+  L.B = T.B / d;
+  L.C = -T.C / d;
+  L.D = Eigen::MatrixXd::Constant(1, 1, 1.0 / d - 1.0);
+  return L;
+}
+
+bool SteeringLoopResult::pass() const {
+  return max_rel_diff <= tol && op_command < gains.limit &&
+         (run_max_command < 0 || run_max_command < gains.limit);
+}
+
+SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
+                                         bool run_experiment) {
+  SteeringLoopResult r;
+  r.experiment = experiment;
+  r.used = read_params(experiment, {{"K_ff", "loop.loop_1.K_ff"},
+                                    {"kp", "loop.loop_1.kp"},
+                                    {"ki", "loop.loop_1.ki"},
+                                    {"kd", "loop.loop_1.kd"},
+                                    {"n", "loop.loop_1.n"},
+                                    {"limit", "loop.loop_1.limit"},
+                                    {"motor_tau", "loop.motor.tau"},
+                                    {"motor_gain", "loop.motor.gain"}});
+  SteeringGains& g = r.gains;
+  g.K_ff = scalar(r.used, "K_ff");
+  g.kp = scalar(r.used, "kp");
+  g.ki = scalar(r.used, "ki");
+  g.kd = scalar(r.used, "kd");
+  g.n = scalar(r.used, "n");
+  g.limit = scalar(r.used, "limit");
+  g.tau = scalar(r.used, "motor_tau");
+  g.K = scalar(r.used, "motor_gain");
+
+  blocksim::Options opt;
+  opt.sets = sets_of(r.used);
+  const blocksim::Model m = blocksim::Model::load(diagram, opt);
+  const std::string cmd = "loop.limiter.out";
+  r.T = m.linearize({cmd}, {cmd}, 0.0);
+  const Eigen::MatrixXd A(r.T.A), B(r.T.B), C(r.T.C), D(r.T.D);
+  r.L = loop_from_sensitivity({A, B, C, D});
+  r.margins = engine::lti::margins(r.L.A, r.L.B, r.L.C, r.L.D);
+
+  // The operating point: the loop at rest on its reference; the command stays inside the limits.
+  const blocksim::Result run = m.run();
+  const Eigen::VectorXd c = run.column("cmd");
+  r.op_command = c.size() ? c.cwiseAbs().maxCoeff() : 0.0;
+
+  const Eigen::Index n = A.rows();
+  const double scale = std::max(1.0, A.norm() + B.norm() + C.norm());
+  for (const auto& p : engine::lti::poles(A)) {
+    LoopPole lp{p, true, ""};
+    const Eigen::MatrixXcd M = A.cast<cd>() - p.value * Eigen::MatrixXcd::Identity(n, n);
+    Eigen::MatrixXcd ctrb(n, n + 1), obsv(n + 1, n);
+    ctrb << M, B.cast<cd>();
+    obsv << M, C.cast<cd>();
+    Eigen::VectorXcd v;
+    sigma_min(M, &v);
+    Eigen::Index k = 0;
+    v.cwiseAbs().maxCoeff(&k);
+    lp.state = r.T.state_names.at(static_cast<std::size_t>(k));
+    lp.reached = sigma_min(ctrb) > 1e-9 * scale && sigma_min(obsv) > 1e-9 * scale;
+    r.poles.push_back(lp);
+  }
+
+  r.w = logspace(-1.0, 4.0, 50);
+  const auto resp = engine::lti::freqresp(r.L.A, r.L.B, r.L.C, r.L.D, r.w);
+  for (std::size_t k = 0; k < r.w.size(); ++k) {
+    r.L_lin.push_back(resp[k](0, 0));
+    r.L_hand.push_back(steering_loop_hand(g, r.w[k]));
+    r.max_rel_diff = std::max(r.max_rel_diff, std::abs(r.L_lin[k] - r.L_hand[k]) / std::abs(r.L_hand[k]));
+  }
+
+  if (run_experiment) {
+    // Every PID output of the experiment at the controller's sample time: the limiter (and the
+    // PID's own clamp at the same bounds) is reached only if one of them reaches the limit.
+    const auto period = read_params(experiment, {{"period", "loop.period"}});
+    r.run_step = period[0].value(0, 0);
+    blocksim::Options o;
+    o.logs = {{"loop.loop_1.pid.u", "u1"}, {"loop.loop_2.pid.u", "u2"}, {"loop.loop_3.pid.u", "u3"}};
+    const blocksim::Model e = blocksim::Model::load(experiment, o);
+    engine::SimSettings s;
+    s.output_step = r.run_step;
+    const blocksim::Result res = e.run(s);
+    if (!res.completed()) throw std::runtime_error(experiment + ": the run did not complete");
+    r.run_max_command = 0.0;
+    for (const char* col : {"u1", "u2", "u3"})
+      r.run_max_command = std::max(r.run_max_command, res.column(col).cwiseAbs().maxCoeff());
+  }
+  return r;
+}
+
+// ---- chapter-7 error dynamics ----------------------------------------------------------------------
+
+std::vector<std::complex<double>> line_error_roots(const LineGains& g) {
+  auto quad = [](double b, double c, std::vector<cd>& out) {  // mu^2 + b mu + c = 0
+    const cd disc = std::sqrt(cd(b * b - 4.0 * c, 0.0));
+    // the root of larger modulus first, the other from the product c (no cancellation)
+    const cd r1 = (b >= 0 ? -b - disc : -b + disc) / 2.0;
+    const cd r2 = r1 == 0.0 ? cd(0.0) : cd(c) / r1;
+    out.push_back(r1);
+    out.push_back(r2);
+  };
+  std::vector<cd> mu;
+  quad(g.G2[0] / g.L, g.G1[0] / (g.L * g.L), mu);
+  quad(g.G2[2] / g.L, g.G1[2] / (g.L * g.L), mu);
+  quad(g.G4 / g.L, g.G3 / (g.L * g.L), mu);
+  mu.push_back(0.0);
+  std::vector<cd> out;
+  for (const cd& m : mu) out.push_back(g.U * m);
+  std::sort(out.begin(), out.end(), [](cd a, cd b) {
+    return std::abs(a) != std::abs(b) ? std::abs(a) < std::abs(b) : a.imag() < b.imag();
+  });
+  return out;
+}
+
+bool ErrorDynamicsResult::pass() const {
+  for (const auto* sweep : {&printed, &damped})
+    for (const auto& p : *sweep)
+      if (!(p.max_diff <= p.tol)) return false;
+  return !printed.empty();
+}
+
+namespace {
+
+LocusPoint linearize_line(blocksim::Model& m, const LineGains& g) {
+  m.set("G3", g17(g.G3)).set("G4", g17(g.G4));
+  const engine::LinearModel lm = m.linearize({"push.out"}, {"plant.l"}, 0.0);
+  const Eigen::MatrixXd A(lm.A);
+  LocusPoint p;
+  p.G3 = g.G3;
+  p.error_estimate = lm.error_estimate;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k) p.numeric.push_back(es.eigenvalues()[k]);
+  // Bauer-Fike: every eigenvalue of A + E lies within cond2(V) ||E||_2 of one of A; the error of
+  // each entry of the linearization is at most error_estimate (plus rounding), so
+  // ||E||_2 <= ||E||_F <= n max|E_ij|.
+  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(es.eigenvectors());
+  const auto& sv = svd.singularValues();
+  const double cond = sv[0] / sv[sv.size() - 1];
+  const double n = static_cast<double>(A.rows());
+  const double entry_err = lm.error_estimate + 64.0 * std::numeric_limits<double>::epsilon() * A.norm();
+  p.cond = cond;
+  p.tol = cond * n * entry_err;
+  LineGains gg = g;
+  p.analytic = line_error_roots(gg);
+  p.max_diff = pair_roots(p.analytic, p.numeric);
+  return p;
+}
+
+}  // namespace
+
+ErrorDynamicsResult analyse_error_dynamics(const std::string& diagram, const std::string& experiment,
+                                           const std::string& variant,
+                                           const std::vector<double>& sweep) {
+  ErrorDynamicsResult r;
+  r.experiment = experiment;
+  r.variant = variant;
+  {
+    const auto d = blocksim::Model::read(experiment);
+    const engine::ParameterEntry* path = d->parameters->find("loop.path");
+    if (!path || path->value != "line")
+      throw std::runtime_error(experiment + ": loop.path is '" + (path ? path->value : "") +
+                               "': the error-dynamics analysis is for the straight line");
+  }
+  r.used = read_params(experiment, {{"x0", "loop.x0"},
+                                    {"l_u", "loop.l_u"},
+                                    {"l_ref", "loop.l_ref"},
+                                    {"alpha1", "loop.alpha1"},
+                                    {"alpha2", "loop.alpha2"},
+                                    {"alpha3", "loop.alpha3"},
+                                    {"G1", "loop.G1"},
+                                    {"G2", "loop.G2"},
+                                    {"G3", "loop.G3"},
+                                    {"G4", "loop.G4"},
+                                    {"L", "loop.L"},
+                                    {"U", "loop.U1"}});
+  LineGains& g = r.gains;
+  g.G1 = vec3(r.used, "G1");
+  g.G2 = vec3(r.used, "G2");
+  g.G3 = scalar(r.used, "G3");
+  g.G4 = scalar(r.used, "G4");
+  g.L = scalar(r.used, "L");
+  g.U = scalar(r.used, "U");
+
+  blocksim::Options opt;
+  opt.sets = sets_of(r.used);
+  blocksim::Model m = blocksim::Model::load(diagram, opt);
+  std::vector<double> g3s = sweep;
+  g3s.push_back(g.G3);
+  std::sort(g3s.begin(), g3s.end());
+  g3s.erase(std::unique(g3s.begin(), g3s.end()), g3s.end());
+  for (double v : g3s) {
+    LineGains x = g;
+    x.G3 = v;
+    r.printed.push_back(linearize_line(m, x));
+  }
+  if (!variant.empty()) {
+    r.used_variant = read_params(variant, {{"G4", "damped.G4"}});
+    r.damped_G4 = r.used_variant[0].value(0, 0);
+    for (double v : g3s) {
+      LineGains x = g;
+      x.G3 = v;
+      x.G4 = r.damped_G4;
+      r.damped.push_back(linearize_line(m, x));
+    }
+  }
+  return r;
+}
+
+}  // namespace report

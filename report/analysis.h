@@ -1,0 +1,158 @@
+#pragma once
+// The control analysis sections of the conformance report (`blocksim report`): linear models of
+// the dissertation's loops computed from its diagrams, shown next to the figures they belong to.
+//
+//   steering_loop    the Fig 7.5 steering loop closed around the steering drive
+//                    (diagrams/cobot/analysis_7_5_steering_loop.xml) at the gains of an
+//                    experiment: linearized with the loop opened at the command, its Bode plot,
+//                    gain and phase margins with their frequencies, the closed-loop poles with
+//                    damping, and the loop transfer function written by hand beside it.
+//   error_dynamics   the chapter-7 path-following error dynamics on the straight line
+//                    (diagrams/cobot/analysis_7_3_line_error_dynamics.xml) linearized at several
+//                    G3: the poles against G3 (a root locus from the sweep of linearizations),
+//                    with the roots of the characteristic polynomials of the linearized
+//                    chapter-6 laws as markers.
+//
+// The gains, speed and geometry are read from the experiment files the report runs (their
+// parameter tables), never typed here: the analysis diagram is loaded with them as --set values.
+// The report file (report/model.h) lists the analyses under "analyses"; each section is placed
+// after the figure section it names.
+
+#include <complex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/analysis/linearize.h"
+#include "engine/infra/lti.h"
+#include "report/model.h"
+
+namespace report {
+
+/// A parameter of an experiment, read from its parameter table: the path, its value as the run
+/// uses it (full precision), and the text passed on as a --set.
+struct UsedParam {
+  std::string name;  ///< the analysis diagram's parameter it sets
+  std::string path;  ///< the experiment's dotted path ("loop.loop_1.kp")
+  Eigen::MatrixXd value;
+  std::string text;  ///< "20", "[50 50 50]" (17 significant digits)
+};
+
+/// Read `paths` (analysis name, experiment path) from `experiment`'s parameter table. Throws
+/// std::runtime_error naming the file and the path that is missing or not a number.
+std::vector<UsedParam> read_params(const std::string& experiment,
+                                   const std::vector<std::pair<std::string, std::string>>& paths);
+
+// ---- Fig 7.5 steering loop ---------------------------------------------------------------------
+
+/// The gains of the loop: PID, angle-error gain, limiter, steering drive.
+struct SteeringGains {
+  double K_ff = 0, kp = 0, ki = 0, kd = 0, n = 0, limit = 0, tau = 0, K = 0;
+};
+
+/// L(jw) written by hand (analysis_7_5_steering_loop.xml, SPEC 4.13, S-77):
+///   L(s) = C(s) K (s + K_ff) / (s (tau s + 1)),   C(s) = kp + ki/s + kd n s/(s + n).
+std::complex<double> steering_loop_hand(const SteeringGains& g, double w);
+
+/// A state-space SISO model.
+struct StateSpace {
+  Eigen::MatrixXd A, B, C, D;
+};
+
+/// L = 1/T - 1 from T = 1/(1 + L), the closed loop seen from a point where the loop's signal
+/// is both perturbed and read (T's D must be nonzero): T^-1 = (A - B C/D, B/D, -C/D, 1/D).
+StateSpace loop_from_sensitivity(const StateSpace& T);
+
+/// A pole of the closed loop and whether the loop signal reaches it (PBH test: a mode that the
+/// command neither excites nor sees is not a pole of T, e.g. the integrator of a PID with ki = 0).
+struct LoopPole {
+  engine::lti::Pole pole;
+  bool reached = true;
+  std::string state;  ///< the state most involved in the mode (its largest eigenvector entry)
+};
+
+struct SteeringLoopResult {
+  std::string experiment;
+  std::vector<UsedParam> used;
+  SteeringGains gains;
+  engine::LinearModel T;             ///< cmd -> cmd, the loop closed
+  StateSpace L;                      ///< the loop transfer function, opened at cmd
+  engine::lti::Margins margins;
+  std::vector<LoopPole> poles;       ///< eigenvalues of T's A
+  std::vector<double> w;             ///< Bode grid (rad/s)
+  std::vector<std::complex<double>> L_lin, L_hand;
+  double max_rel_diff = 0.0;         ///< max |L_lin - L_hand| / |L_hand| over w
+  double tol = 1e-8;
+  double op_command = 0.0;           ///< |cmd| at the operating point
+  double run_max_command = -1.0;     ///< max |PID output| over the experiment (-1: not run)
+  double run_step = 0.0;             ///< the output step of that run (s)
+  bool pass() const;
+};
+
+/// Linearize `diagram` at the gains of `experiment` (exp_7_3_line_steering_loop.xml) with the
+/// loop opened at the command; `run_experiment`: also run the experiment with every PID output
+/// logged at its sample time, to check that the limiter is never reached.
+SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
+                                         bool run_experiment = true);
+
+// ---- chapter-7 error dynamics on the line ------------------------------------------------------
+
+/// The gains of the error dynamics (diagonal G1, G2 on X, Y, theta; G3, G4 on the size).
+struct LineGains {
+  Eigen::Vector3d G1 = Eigen::Vector3d::Zero(), G2 = Eigen::Vector3d::Zero();
+  double G3 = 0, G4 = 0, L = 1, U = 0;
+};
+
+/// Roots in time of the characteristic polynomial of the linearized laws (6.2), (6.5) on the
+/// line (analysis_7_3_line_error_dynamics.xml): U mu with
+///   mu^2 + (G2_X/L) mu + G1_X/L^2 = 0,  mu^2 + (G2_th/L) mu + G1_th/L^2 = 0,
+///   mu^2 + (G4/L) mu + G3/L^2 = 0,      mu = 0 (along the line);
+/// seven roots, sorted as lti::poles sorts.
+std::vector<std::complex<double>> line_error_roots(const LineGains& g);
+
+/// One linearization of the sweep.
+struct LocusPoint {
+  double G3 = 0;
+  std::vector<std::complex<double>> numeric;   ///< eigenvalues of A
+  std::vector<std::complex<double>> analytic;  ///< line_error_roots, paired with `numeric`
+  double error_estimate = 0;                   ///< of the linearization
+  double cond = 0;                             ///< cond2 of the eigenvectors of A
+  double tol = 0;                              ///< Bauer-Fike bound on the eigenvalues' error
+  double max_diff = 0;                         ///< max |numeric - analytic| of the pairs
+};
+
+struct ErrorDynamicsResult {
+  std::string experiment, variant;
+  std::vector<UsedParam> used, used_variant;
+  LineGains gains;                  ///< the experiment's
+  std::vector<LocusPoint> printed;  ///< the sweep at the experiment's G4
+  std::vector<LocusPoint> damped;   ///< the sweep at the variant's G4 (empty without one)
+  double damped_G4 = 0;
+  bool pass() const;
+};
+
+/// Linearize `diagram` at each G3 of `sweep` and at the experiment's own G3, with the other
+/// gains of `experiment` (exp_7_3_line.xml); with `variant`, also at its G4
+/// (exp_7_3_line_resize_damping.xml, parameter damped.G4).
+ErrorDynamicsResult analyse_error_dynamics(const std::string& diagram,
+                                           const std::string& experiment,
+                                           const std::string& variant,
+                                           const std::vector<double>& sweep);
+
+// ---- the page ----------------------------------------------------------------------------------
+
+/// The section of one analysis, computed and drawn: its HTML, and whether its checks passed.
+struct AnalysisSection {
+  std::string html;
+  bool ok = false;
+  std::string failure;  ///< one line for stderr when !ok
+};
+
+/// Compute `e`, write its CSVs and figures under OUT/analysis/<id>/ (the plot layer, gnuplot)
+/// and return its section. Errors (a diagram that does not load, gnuplot missing) are reported
+/// in the section (ok = false), not thrown.
+AnalysisSection build_analysis(const AnalysisEntry& e, const std::string& out);
+
+}  // namespace report

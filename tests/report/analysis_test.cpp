@@ -1,0 +1,282 @@
+// The control analyses of the report (report/analysis.h) against closed forms written here:
+// the Fig 7.5 loop transfer function by hand and its closed-loop characteristic polynomial, the
+// undamped size poles of the printed law (6.5), the roots of the linearized chapter-6 laws; and
+// the page section: generated, its numbers those the computation gives.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "blocksim/blocksim.h"
+#include "report/analysis.h"
+#include "report/html.h"
+#include "report/model.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cd = std::complex<double>;
+
+const std::string kCobot = std::string(BLOCKSIM_DIAGRAMS_DIR) + "/cobot/";
+const std::string kSteering = kCobot + "analysis_7_5_steering_loop.xml";
+const std::string kSteeringExp = kCobot + "exp_7_3_line_steering_loop.xml";
+const std::string kLine = kCobot + "analysis_7_3_line_error_dynamics.xml";
+const std::string kLineExp = kCobot + "exp_7_3_line.xml";
+const std::string kDamping = kCobot + "exp_7_3_line_resize_damping.xml";
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("blocksim_analysis_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("steering loop: the gains are those of the experiment's parameter table") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
+  // The experiment's own table, read here through the library: every gain the analysis used.
+  const blocksim::Model m = blocksim::Model::load(kSteeringExp);
+  for (const auto& u : r.used) {
+    const engine::ParameterEntry* e = m.parameters().find(u.path);
+    REQUIRE(e != nullptr);
+    INFO(u.path);
+    CHECK(std::stod(e->value) == doctest::Approx(u.value(0, 0)).epsilon(1e-12));
+  }
+  CHECK(r.gains.kp == m.parameters().find("loop.kp")->number(0, 0));
+  CHECK(r.gains.K_ff == m.parameters().find("loop.K_ff")->number(0, 0));
+}
+
+TEST_CASE("steering loop: linearized L(jw) equals L(s) written by hand to 1e-8") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
+  REQUIRE(r.w.size() > 100);
+  // Independent of the report's own comparison: L(s) = C(s) K (s + K_ff) / (s (tau s + 1)) with
+  // C(s) = kp + ki/s + kd n s/(s + n), evaluated from the model's frequency response here.
+  const report::SteeringGains& g = r.gains;
+  const std::vector<double> w = {0.3, 2.0, 17.0, 150.0, 999.0};
+  const auto resp = engine::lti::freqresp(r.L.A, r.L.B, r.L.C, r.L.D, w);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const cd s(0.0, w[k]);
+    const cd C = g.kp + g.ki / s + g.kd * g.n * s / (s + g.n);
+    const cd L = C * g.K * (s + g.K_ff) / (s * (g.tau * s + 1.0));
+    INFO("w = " << w[k] << ", L_lin = " << resp[k](0, 0) << ", L_hand = " << L);
+    // 1e-8 relative: the brief's bound; the diagram is linear there, so central differences
+    // are exact up to rounding (~1e-11 relative at the step cbrt(eps)).
+    CHECK(std::abs(resp[k](0, 0) - L) <= 1e-8 * std::abs(L));
+  }
+  CHECK(r.max_rel_diff <= 1e-8);
+}
+
+TEST_CASE("steering loop: closed-loop poles are the roots of tau s^2 + (1 + K kp) s + K kp K_ff") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
+  const report::SteeringGains& g = r.gains;
+  REQUIRE(g.ki == 0.0);  // the experiments' PID: proportional only, so the closed loop is second order
+  REQUIRE(g.kd == 0.0);
+  // 1 + L = 0  <=>  s (tau s + 1) + K kp (s + K_ff) = 0
+  const double a = g.tau, b = 1.0 + g.K * g.kp, c = g.K * g.kp * g.K_ff;
+  const cd d = std::sqrt(cd(b * b - 4 * a * c, 0.0));
+  const cd r1 = (-b - d) / (2 * a), r2 = (-b + d) / (2 * a);
+  int reached = 0;
+  for (const auto& p : r.poles) {
+    if (!p.reached) {
+      // the PID's integrator with ki = 0: a mode the command does not reach, at 0
+      CHECK(std::abs(p.pole.value) <= 1e-9);
+      CHECK(p.state == "loop.pid.integral");
+      continue;
+    }
+    ++reached;
+    const double dist = std::min(std::abs(p.pole.value - r1), std::abs(p.pole.value - r2));
+    INFO("pole " << p.pole.value << " roots " << r1 << ", " << r2);
+    CHECK(dist <= 1e-8 * std::abs(p.pole.value));  // linear diagram: rounding of the differences
+  }
+  CHECK(reached == 2);
+  // Margins: with ki = kd = 0 the phase of L stays in (-180, -90]: no phase crossover.
+  CHECK(std::isinf(r.margins.gain_margin));
+  // Phase margin by hand: |L(j wc)| = 1, PM = 180 + arg L(j wc) = 90 + atan(wc/K_ff) - atan(wc tau).
+  const double wc = r.margins.gain_crossover;
+  CHECK(std::abs(std::abs(report::steering_loop_hand(g, wc)) - 1.0) <= 1e-9);
+  const double pm = 90.0 + (std::atan(wc / g.K_ff) - std::atan(wc * g.tau)) * 180.0 / std::numbers::pi;
+  CHECK(r.margins.phase_margin == doctest::Approx(pm).epsilon(1e-9));
+}
+
+TEST_CASE("steering loop: the limiter is not reached at the operating point nor during the experiment") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, true);
+  CHECK(r.op_command == 0.0);
+  CHECK(r.run_max_command > 0.0);            // the loop works during the run
+  CHECK(r.run_max_command < r.gains.limit);  // and never saturates
+  CHECK(r.run_step == doctest::Approx(0.001));
+  CHECK(r.pass());
+}
+
+TEST_CASE("line error dynamics: linearized poles are the analytic roots, within Bauer-Fike") {
+  const report::ErrorDynamicsResult r =
+      report::analyse_error_dynamics(kLine, kLineExp, kDamping, {0.5, 4.0, 40.0});
+  REQUIRE(r.printed.size() == 4);  // 0.5, 4, the experiment's 10, 40
+  REQUIRE(r.damped.size() == 4);
+  CHECK(r.gains.G3 == 10.0);
+  CHECK(r.gains.U == doctest::Approx(0.1));
+  CHECK(r.damped_G4 == doctest::Approx(2 * std::sqrt(10.0)));
+  for (const auto* sweep : {&r.printed, &r.damped})
+    for (const auto& p : *sweep) {
+      INFO("G3 = " << p.G3 << " max diff " << p.max_diff << " tol " << p.tol);
+      REQUIRE(p.numeric.size() == 7);
+      CHECK(p.max_diff <= p.tol);
+      if (p.cond > 1e6) continue;  // a double root (G3 = G4^2/4): Bauer-Fike says little there
+      // A tolerance that can fail: well below the smallest nonzero pole (a factor 2 on G3 moves
+      // the size poles by 40 %).
+      double smallest = 1e300;
+      for (const cd& z : p.analytic)
+        if (z != 0.0) smallest = std::min(smallest, std::abs(z));
+      CHECK(p.tol < 0.05 * smallest);
+    }
+  // The printed law (6.5): the size poles are +-j U sqrt(G3)/L, written here (SPEC 2.12).
+  for (const auto& p : r.printed) {
+    const double wn = r.gains.U * std::sqrt(p.G3) / r.gains.L;
+    for (const cd want : {cd(0, wn), cd(0, -wn)}) {
+      double best = 1e300;
+      for (const cd& z : p.numeric) best = std::min(best, std::abs(z - want));
+      INFO("G3 = " << p.G3 << " want " << want);
+      CHECK(best <= p.tol);
+    }
+  }
+  // The workspace channels (G1 = 50, G2 = 20, L = 1): U times -2.929 and -17.071 (SPEC 2.12).
+  const auto& p0 = r.printed.front();
+  for (const double mu : {-10.0 + std::sqrt(50.0), -10.0 - std::sqrt(50.0)}) {
+    int found = 0;
+    for (const cd& z : p0.numeric) found += std::abs(z - cd(r.gains.U * mu, 0)) <= p0.tol ? 1 : 0;
+    CHECK(found == 2);  // once for X, once for theta
+  }
+  CHECK(r.pass());
+}
+
+TEST_CASE("line error dynamics: line_error_roots against the quadratics solved here") {
+  report::LineGains g;
+  g.G1 = Eigen::Vector3d(50, 50, 30);
+  g.G2 = Eigen::Vector3d(20, 20, 4);
+  g.G3 = 10;
+  g.G4 = 1;
+  g.L = 2;
+  g.U = 0.3;
+  const auto roots = report::line_error_roots(g);
+  REQUIRE(roots.size() == 7);
+  // each root makes its polynomial vanish (in time: lambda^2 + U b lambda + U^2 c)
+  auto vanishes = [&](double b, double c) {
+    int n = 0;
+    for (const cd& z : roots)
+      n += std::abs(z * z + g.U * b * z + g.U * g.U * c) <= 1e-12 ? 1 : 0;
+    return n;
+  };
+  CHECK(vanishes(20.0 / 2, 50.0 / 4) == 2);
+  CHECK(vanishes(4.0 / 2, 30.0 / 4) == 2);
+  CHECK(vanishes(1.0 / 2, 10.0 / 4) == 2);
+  int zero = 0;
+  for (const cd& z : roots) zero += z == 0.0 ? 1 : 0;
+  CHECK(zero == 1);
+}
+
+TEST_CASE("the analysis sections: generated, figures drawn, numbers from the computation") {
+  const fs::path out = temp_dir("page");
+  report::AnalysisEntry e;
+  e.kind = "steering_loop";
+  e.id = "analysis_7_5_steering_loop";
+  e.title = "steering loop";
+  e.after = "fig_7_5";
+  e.diagram = kSteering;
+  e.experiment = kSteeringExp;
+  e.where = "test";
+  const report::AnalysisSection s = report::build_analysis(e, out.string());
+  INFO(s.failure);
+  CHECK(s.ok);
+  CHECK(s.html.find("id=\"analysis_7_5_steering_loop\"") != std::string::npos);
+  CHECK(fs::file_size(out / "analysis" / e.id / (e.id + "_bode.png")) > 1000);
+  CHECK(fs::exists(out / "analysis" / e.id / (e.id + "_bode.csv")));
+  // The numbers the page prints are those the analysis computes (formatted as the page does).
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
+  CHECK(s.html.find(report::num(r.margins.phase_margin) + "°") != std::string::npos);
+  CHECK(s.html.find(report::num(r.margins.gain_crossover) + " rad/s") != std::string::npos);
+  CHECK(s.html.find(report::num(r.gains.K_ff)) != std::string::npos);
+  for (const auto& p : r.poles)
+    if (!std::isnan(p.pole.damping)) CHECK(s.html.find(report::num(p.pole.damping)) != std::string::npos);
+
+  report::AnalysisEntry l;
+  l.kind = "error_dynamics";
+  l.id = "analysis_7_3_line_error_dynamics";
+  l.title = "line";
+  l.after = "fig_7_5";
+  l.diagram = kLine;
+  l.experiment = kLineExp;
+  l.variant = kDamping;
+  l.sweep = {1.0, 20.0};
+  l.where = "test";
+  const report::AnalysisSection t = report::build_analysis(l, out.string());
+  INFO(t.failure);
+  CHECK(t.ok);
+  CHECK(fs::file_size(out / "analysis" / l.id / (l.id + "_locus.png")) > 1000);
+  const report::ErrorDynamicsResult q = report::analyse_error_dynamics(kLine, kLineExp, kDamping, {1.0, 20.0});
+  for (const auto& p : q.printed) CHECK(t.html.find(report::num(p.tol)) != std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST_CASE("the analysis sections: a diagram that does not load is a failed section, not a throw") {
+  const fs::path out = temp_dir("bad");
+  report::AnalysisEntry e;
+  e.kind = "steering_loop";
+  e.id = "bad";
+  e.title = "bad";
+  e.diagram = kCobot + "no_such_file.xml";
+  e.experiment = kSteeringExp;
+  e.where = "report.json: analyses[0] (bad)";
+  const report::AnalysisSection s = report::build_analysis(e, out.string());
+  CHECK_FALSE(s.ok);
+  CHECK(s.failure.find("report.json: analyses[0] (bad)") == 0);
+  CHECK(s.html.find("could not be computed") != std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST_CASE("report file: the analyses member is read and checked") {
+  const fs::path d = temp_dir("model");
+  fs::create_directories(d / "docs");
+  auto write = [&](const std::string& analyses) {
+    std::ofstream(d / "report.json")
+        << R"({ "title": "t", "intro": "i", "other_figures": "o",
+                "documents": [ { "id": "A", "title": "A", "folder": "docs" } ], "analyses": )"
+        << analyses << " }";
+    return (d / "report.json").string();
+  };
+  std::ofstream(d / "docs" / "a.xml") << "<diagram/>";
+  const report::Model m = report::load_model(write(
+      R"([ { "kind": "error_dynamics", "id": "x", "title": "T", "after": "fig_1",
+             "diagram": "docs/a.xml", "experiment": "docs/a.xml", "sweep": [1, 2.5] } ])"));
+  REQUIRE(m.analyses.size() == 1);
+  CHECK(m.analyses[0].sweep == std::vector<double>{1, 2.5});
+  CHECK(m.analyses[0].diagram == (d / "docs" / "a.xml").lexically_normal().string());
+  CHECK(m.analyses[0].variant.empty());
+  auto error = [&](const std::string& a) {
+    try {
+      report::load_model(write(a));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(error(R"([ { "kind": "bode", "id": "x", "title": "T", "after": "f", "diagram": "docs/a.xml",
+                     "experiment": "docs/a.xml" } ])")
+            .find("analyses[0] (x): \"kind\": 'bode' is neither steering_loop nor error_dynamics") !=
+        std::string::npos);
+  CHECK(error(R"([ { "kind": "error_dynamics", "id": "x", "title": "T", "after": "f",
+                     "diagram": "docs/a.xml", "experiment": "docs/a.xml" } ])")
+            .find("missing \"sweep\"") != std::string::npos);
+  CHECK(error(R"([ { "kind": "steering_loop", "id": "x", "title": "T", "after": "f",
+                     "diagram": "docs/nope.xml", "experiment": "docs/a.xml" } ])")
+            .find("\"diagram\": no file") != std::string::npos);
+  CHECK(error(R"([ { "kind": "steering_loop", "id": "x", "title": "T", "after": "f", "colour": 1,
+                     "diagram": "docs/a.xml", "experiment": "docs/a.xml" } ])")
+            .find("unknown member \"colour\"") != std::string::npos);
+  fs::remove_all(d);
+}
