@@ -251,6 +251,60 @@ SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::
   return r;
 }
 
+std::vector<ExperimentGains> experiment_gains(const std::string& folder) {
+  std::vector<std::string> files;
+  for (const auto& f : fs::directory_iterator(folder)) {
+    const std::string n = f.path().filename().string();
+    if (n.rfind("exp_", 0) == 0 && f.path().extension() == ".xml") files.push_back(f.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<ExperimentGains> out;
+  for (const auto& file : files) {
+    const auto d = blocksim::Model::read(file);
+    const engine::ParameterTable& t = *d->parameters;
+    std::vector<std::string> instances;
+    for (const auto& e : t.entries()) {
+      const std::string& p = e.path;
+      const auto dot = p.find('.');
+      if (dot == std::string::npos || p.find('.', dot + 1) != std::string::npos) continue;
+      if (p.substr(dot + 1) == "G3" && e.kind == engine::ParameterEntry::Kind::kParam)
+        instances.push_back(p.substr(0, dot));
+    }
+    for (const auto& inst : instances) {
+      auto text = [&](const std::string& name) {
+        const engine::ParameterEntry* e = t.find(inst + "." + name);
+        return e ? e->value : std::string("—");
+      };
+      ExperimentGains g;
+      g.experiment = file;
+      g.instance = inst;
+      g.G1 = text("G1");
+      g.G2 = text("G2");
+      g.G3 = text("G3");
+      g.G4 = text("G4");
+      g.L = text("L");
+      if (t.find(inst + ".kp") && t.find(inst + ".loop_1.kd")) {
+        const auto u = read_params(file, {{"K_ff", inst + ".loop_1.K_ff"},
+                                          {"kp", inst + ".loop_1.kp"},
+                                          {"ki", inst + ".loop_1.ki"},
+                                          {"kd", inst + ".loop_1.kd"},
+                                          {"n", inst + ".loop_1.n"},
+                                          {"limit", inst + ".loop_1.limit"},
+                                          {"motor_tau", inst + ".motor.tau"},
+                                          {"motor_gain", inst + ".motor.gain"}});
+        g.steering_loop = true;
+        g.steering = {scalar(u, "K_ff"), scalar(u, "kp"), scalar(u, "ki"), scalar(u, "kd"),
+                      scalar(u, "n"), scalar(u, "limit"), scalar(u, "motor_tau"), scalar(u, "motor_gain")};
+        const SteeringGains sg = g.steering;
+        g.margins = engine::lti::margins([sg](double w) { return steering_loop_hand(sg, w); },
+                                         logspace(-3.0, 6.0, 200));
+      }
+      out.push_back(std::move(g));
+    }
+  }
+  return out;
+}
+
 // ---- chapter-7 error dynamics ----------------------------------------------------------------------
 
 std::vector<std::complex<double>> line_error_roots(const LineGains& g) {

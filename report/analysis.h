@@ -97,6 +97,21 @@ struct SteeringLoopResult {
 SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
                                          bool run_experiment = true);
 
+/// The feedback gains of one closed loop of an experiment (a subsystem instance with G1..G3, as
+/// closed_loop_7_3*.xml), read from the experiment's parameter table, and, when the instance
+/// closes the Fig 7.5 loop (it has kp), the margins of that loop at its gains (steering_loop_hand).
+struct ExperimentGains {
+  std::string experiment;  ///< path
+  std::string instance;    ///< "loop", "printed", ...
+  std::string G1, G2, G3, G4, L;  ///< values as the table formats them
+  bool steering_loop = false;
+  SteeringGains steering;
+  engine::lti::Margins margins;
+};
+
+/// Every closed loop of the exp_*.xml files of `folder`, in name order.
+std::vector<ExperimentGains> experiment_gains(const std::string& folder);
+
 // ---- chapter-7 error dynamics on the line ------------------------------------------------------
 
 /// The gains of the error dynamics (diagonal G1, G2 on X, Y, theta; G3, G4 on the size).

@@ -182,6 +182,28 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
                     : "not reached from the command (state <code>" + esc(p.state) +
                           "</code>): not a pole of T")
       << "</td></tr>\n";
+  h << "</table>\n";
+  // Which gains the report's experiments use, and the margins of their steering loops.
+  h << "<p>The gains of every closed loop of the report's experiments (<code>"
+    << esc(fs::path(e.experiment).parent_path().string())
+    << "/exp_*.xml</code>, read from their parameter tables); the margins are those of L(s) by hand at "
+       "each experiment's steering gains (the form checked above against the linearized diagram):</p>\n"
+    << "<table class=\"facts\">\n<tr><th>experiment</th><th>loop</th><th>G1</th><th>G2</th><th>G3</th>"
+       "<th>G4</th><th>L</th><th>steering</th><th>gain margin</th><th>phase margin</th></tr>\n";
+  for (const auto& x : experiment_gains(fs::path(e.experiment).parent_path().string())) {
+    h << "<tr><td><code>" << esc(fs::path(x.experiment).filename().string()) << "</code></td><td><code>"
+      << esc(x.instance) << "</code></td><td class=\"num\">" << esc(x.G1) << "</td><td class=\"num\">"
+      << esc(x.G2) << "</td><td class=\"num\">" << esc(x.G3) << "</td><td class=\"num\">" << esc(x.G4)
+      << "</td><td class=\"num\">" << esc(x.L) << "</td>";
+    if (x.steering_loop)
+      h << "<td>Fig. 7.5 loop: K_ff " << num(x.steering.K_ff) << ", kp " << num(x.steering.kp) << ", ki "
+        << num(x.steering.ki) << ", kd " << num(x.steering.kd) << ", limit ±" << num(x.steering.limit)
+        << "; drive τ " << num(x.steering.tau) << " s</td><td class=\"num\">" << db(x.margins.gain_margin)
+        << "</td><td class=\"num\">" << deg(x.margins.phase_margin) << " at " << freq(x.margins.gain_crossover)
+        << "</td></tr>\n";
+    else
+      h << "<td>ideal (Appendix B, P-7)</td><td>—</td><td>—</td></tr>\n";
+  }
   h << "</table>\n<table class=\"facts\">\n<tr><th>check</th><th>measured</th><th>bound</th><th>result</th></tr>\n"
     << check_row("max |L<sub>lin</sub>(jω) − L<sub>hand</sub>(jω)| / |L<sub>hand</sub>(jω)| over " +
                      std::to_string(r.w.size()) + " frequencies 0.1…10<sup>4</sup> rad/s",

@@ -280,3 +280,25 @@ TEST_CASE("report file: the analyses member is read and checked") {
             .find("unknown member \"colour\"") != std::string::npos);
   fs::remove_all(d);
 }
+
+TEST_CASE("experiment gains: every closed loop of the chapter-7 experiments, as their tables say") {
+  const auto rows = report::experiment_gains(kCobot);
+  int steering = 0, line = 0;
+  for (const auto& x : rows) {
+    const blocksim::Model m = blocksim::Model::load(x.experiment);
+    INFO(x.experiment << " " << x.instance);
+    CHECK(x.G3 == m.parameters().find(x.instance + ".G3")->value);
+    CHECK(x.G1 == m.parameters().find(x.instance + ".G1")->value);
+    if (fs::path(x.experiment).filename() == "exp_7_3_line.xml") ++line;
+    if (x.steering_loop) {
+      ++steering;
+      // the same margins as the linearized loop of the analysis diagram at those gains
+      const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, x.experiment, false);
+      CHECK(x.margins.phase_margin == doctest::Approx(r.margins.phase_margin).epsilon(1e-9));
+      CHECK(x.margins.gain_crossover == doctest::Approx(r.margins.gain_crossover).epsilon(1e-9));
+      CHECK(std::isinf(x.margins.gain_margin) == std::isinf(r.margins.gain_margin));
+    }
+  }
+  CHECK(line == 1);
+  CHECK(steering >= 1);  // exp_7_3_line_steering_loop.xml
+}
