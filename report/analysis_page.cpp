@@ -78,7 +78,7 @@ std::string used_table(const std::vector<UsedParam>& used, const std::string& fi
 
 std::string check_row(const std::string& what, const std::string& measured, const std::string& bound,
                       bool pass) {
-  return "<tr class=\"fact " + std::string(pass ? "pass" : "fail") + "\"><td>" + what +
+  return "<tr class=\"check " + std::string(pass ? "pass" : "fail") + "\"><td>" + what +
          "</td><td class=\"num\">" + measured + "</td><td class=\"tol\">" + bound +
          "</td><td class=\"result\">" + (pass ? "pass" : "FAIL") + "</td></tr>\n";
 }
@@ -250,10 +250,10 @@ AnalysisSection error_section(const AnalysisEntry& e, const std::string& out) {
   fig.caption = "Chapter 7, straight line: poles of the linearized closed loop against G3";
   fig.note = "circles: eigenvalues of the linearized diagram; crosses: roots of the linearized laws (6.2), (6.5); U = " +
              num(g.U) + " m/s";
-  fig.width = 1500;
-  fig.height = 600;
-  fig.rows = 1;
-  fig.cols = 3;
+  fig.width = 1100;
+  fig.height = 950;
+  fig.rows = 2;
+  fig.cols = 2;
   plot::Panel plane, re, im;
   plane.xlabel = "Re λ [1/s]";
   plane.ylabel = "Im λ [1/s]";
@@ -323,10 +323,11 @@ AnalysisSection error_section(const AnalysisEntry& e, const std::string& out) {
           ana_s += (ana_s.empty() ? "" : ", ") + cnum(p.analytic[k]);
         }
       const bool pass = p.max_diff <= p.tol;
-      h << "<tr class=\"fact " << (pass ? "pass" : "fail") << "\"><td class=\"num\">" << num(p.G3)
+      h << "<tr class=\"check " << (pass ? "pass" : "fail") << "\"><td class=\"num\">" << num(p.G3)
         << (law == 0 && p.G3 == g.G3 ? " (experiments)" : "") << "</td><td class=\"num\">" << num(x.G4)
         << "</td><td class=\"num\">" << num_s << "</td><td class=\"num\">" << ana_s << "</td><td class=\"num\">"
-        << num(p.max_diff) << "</td><td class=\"num\">" << num(p.tol)
+        << num(p.max_diff) << "</td><td class=\"num\">" << num(p.tol) << "<div class=\"why\">cond(V) "
+        << num(p.cond) << ", error_estimate " << num(p.error_estimate) << "</div>"
         << (p.cond > 1e6 ? "<div class=\"why\">a double root (G3 = G4²/4): A is defective there, "
                            "cond(V) = " + num(p.cond) + ", and the bound is wide; the pair splits by about √ε</div>"
                          : std::string())

@@ -17,6 +17,9 @@ for id in analysis_7_5_steering_loop analysis_7_3_line_error_dynamics; do
   grep -A1 "id=\"$id\">" "$page" | grep -q 'badge pass' || fail "section $id did not pass"
   grep -q "href=\"#$id\"" "$page" || fail "no contents entry for $id"
 done
+# the analysis checks are not fact rows: the summary's fact counts (0 here) stay those of the facts
+[ "$(grep -c '<tr class="fact ' "$page")" = 0 ] || fail "analysis rows counted as facts (tr.fact)"
+grep -q '<tr class="check pass">' "$page" || fail "no analysis check rows"
 # the sections follow the Fig 7.5 section, in the report file's order
 order=$(grep -o 'id="\(fig_7_5\|analysis_7_5_steering_loop\|analysis_7_3_line_error_dynamics\)"' "$page" | tr '\n' ' ')
 [ "$order" = 'id="fig_7_5" id="analysis_7_5_steering_loop" id="analysis_7_3_line_error_dynamics" ' ] ||
