@@ -30,4 +30,22 @@ for f in analysis/analysis_7_5_steering_loop/analysis_7_5_steering_loop_bode \
     [ -s "$out/$f.$ext" ] || fail "missing $f.$ext"
   done
 done
+# An analysis that cannot be computed (an experiment without the Fig 7.5 loop) fails the report:
+# exit 1, the section marked, one line on stderr naming the report file's entry.
+bad=$out.bad
+rm -rf "$bad" "$bad.json"
+cat > "$bad.json" <<EOF_JSON
+{ "title": "t", "intro": "i", "other_figures": "o", "documents": [],
+  "analyses": [ { "kind": "steering_loop", "id": "broken", "title": "t", "after": "fig_7_5",
+    "diagram": "$PWD/diagrams/cobot/analysis_7_5_steering_loop.xml",
+    "experiment": "$PWD/diagrams/cobot/exp_7_3_line.xml" } ] }
+EOF_JSON
+"$exe" report --report-file "$bad.json" --facts tests/report/analysis_facts.json --out "$bad" --quiet \
+  2> "$bad.err"
+status=$?
+[ "$status" -eq 1 ] || fail "a failed analysis: exit $status, expected 1"
+grep -q "report: analysis FAIL $bad.json: analyses\[0\] (broken): .*exp_7_3_line.xml: no parameter 'loop.loop_1.K_ff'" "$bad.err" ||
+  fail "a failed analysis: stderr does not name it: $(cat "$bad.err")"
+grep -A1 'id="broken">' "$bad/index.html" | grep -q 'badge fail' || fail "a failed analysis: section not marked"
+rm -rf "$bad" "$bad.json" "$bad.err"
 echo "report.analysis: ok"
