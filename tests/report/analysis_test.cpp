@@ -39,7 +39,7 @@ fs::path temp_dir(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("steering loop: the gains are those of the experiment's parameter table") {
+TEST_CASE("report analysis: steering loop: the gains are those of the experiment's parameter table") {
   const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
   // The experiment's own table, read here through the library: every gain the analysis used.
   const blocksim::Model m = blocksim::Model::load(kSteeringExp);
@@ -53,7 +53,7 @@ TEST_CASE("steering loop: the gains are those of the experiment's parameter tabl
   CHECK(r.gains.K_ff == m.parameters().find("loop.K_ff")->number(0, 0));
 }
 
-TEST_CASE("steering loop: linearized L(jw) equals L(s) written by hand to 1e-8") {
+TEST_CASE("report analysis: steering loop: linearized L(jw) equals L(s) written by hand to 1e-8") {
   const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
   REQUIRE(r.w.size() > 100);
   // Independent of the report's own comparison: L(s) = C(s) K (s + K_ff) / (s (tau s + 1)) with
@@ -73,7 +73,7 @@ TEST_CASE("steering loop: linearized L(jw) equals L(s) written by hand to 1e-8")
   CHECK(r.max_rel_diff <= 1e-8);
 }
 
-TEST_CASE("steering loop: closed-loop poles are the roots of tau s^2 + (1 + K kp) s + K kp K_ff") {
+TEST_CASE("report analysis: steering loop: closed-loop poles are the roots of tau s^2 + (1 + K kp) s + K kp K_ff") {
   const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
   const report::SteeringGains& g = r.gains;
   REQUIRE(g.ki == 0.0);  // the experiments' PID: proportional only, so the closed loop is second order
@@ -105,7 +105,7 @@ TEST_CASE("steering loop: closed-loop poles are the roots of tau s^2 + (1 + K kp
   CHECK(r.margins.phase_margin == doctest::Approx(pm).epsilon(1e-9));
 }
 
-TEST_CASE("steering loop: the limiter is not reached at the operating point nor during the experiment") {
+TEST_CASE("report analysis: steering loop: the limiter is not reached at the operating point nor during the experiment") {
   const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, true);
   CHECK(r.op_command == 0.0);
   CHECK(r.run_max_command > 0.0);            // the loop works during the run
@@ -114,7 +114,7 @@ TEST_CASE("steering loop: the limiter is not reached at the operating point nor 
   CHECK(r.pass());
 }
 
-TEST_CASE("line error dynamics: linearized poles are the analytic roots, within Bauer-Fike") {
+TEST_CASE("report analysis: line error dynamics: linearized poles are the analytic roots, within Bauer-Fike") {
   const report::ErrorDynamicsResult r =
       report::analyse_error_dynamics(kLine, kLineExp, kDamping, {0.5, 4.0, 40.0});
   REQUIRE(r.printed.size() == 4);  // 0.5, 4, the experiment's 10, 40
@@ -155,7 +155,7 @@ TEST_CASE("line error dynamics: linearized poles are the analytic roots, within 
   CHECK(r.pass());
 }
 
-TEST_CASE("line error dynamics: line_error_roots against the quadratics solved here") {
+TEST_CASE("report analysis: line error dynamics: line_error_roots against the quadratics solved here") {
   report::LineGains g;
   g.G1 = Eigen::Vector3d(50, 50, 30);
   g.G2 = Eigen::Vector3d(20, 20, 4);
@@ -180,7 +180,7 @@ TEST_CASE("line error dynamics: line_error_roots against the quadratics solved h
   CHECK(zero == 1);
 }
 
-TEST_CASE("the analysis sections: generated, figures drawn, numbers from the computation") {
+TEST_CASE("report analysis: the analysis sections: generated, figures drawn, numbers from the computation") {
   const fs::path out = temp_dir("page");
   report::AnalysisEntry e;
   e.kind = "steering_loop";
@@ -223,7 +223,7 @@ TEST_CASE("the analysis sections: generated, figures drawn, numbers from the com
   fs::remove_all(out);
 }
 
-TEST_CASE("the analysis sections: a diagram that does not load is a failed section, not a throw") {
+TEST_CASE("report analysis: the analysis sections: a diagram that does not load is a failed section, not a throw") {
   const fs::path out = temp_dir("bad");
   report::AnalysisEntry e;
   e.kind = "steering_loop";
@@ -239,7 +239,7 @@ TEST_CASE("the analysis sections: a diagram that does not load is a failed secti
   fs::remove_all(out);
 }
 
-TEST_CASE("report file: the analyses member is read and checked") {
+TEST_CASE("report analysis: report file: the analyses member is read and checked") {
   const fs::path d = temp_dir("model");
   fs::create_directories(d / "docs");
   auto write = [&](const std::string& analyses) {
@@ -281,7 +281,7 @@ TEST_CASE("report file: the analyses member is read and checked") {
   fs::remove_all(d);
 }
 
-TEST_CASE("experiment gains: every closed loop of the chapter-7 experiments, as their tables say") {
+TEST_CASE("report analysis: experiment gains: every closed loop of the chapter-7 experiments, as their tables say") {
   const auto rows = report::experiment_gains(kCobot);
   int steering = 0, line = 0;
   for (const auto& x : rows) {
