@@ -167,12 +167,47 @@ StateSpace loop_from_sensitivity(const StateSpace& T) {
 }
 
 bool SteeringLoopResult::pass() const {
-  return max_rel_diff <= tol && op_command < gains.limit &&
+  return max_rel_diff <= tol && (!has_lowpass || max_rel_diff_f <= tol) && op_command < gains.limit &&
          (run_max_command < 0 || run_max_command < gains.limit);
 }
 
+std::complex<double> steering_loop_lowpass_hand(const SteeringGains& g, double tau_f, double w) {
+  return steering_loop_hand(g, w) / (tau_f * cd(0.0, w) + 1.0);
+}
+
+namespace {
+
+/// The loop of `m` opened at its command: T (cmd -> cmd), L = 1/T - 1, margins, poles with
+/// whether the command reaches them.
+void open_loop(const blocksim::Model& m, engine::LinearModel& T, StateSpace& L,
+               engine::lti::Margins& margins, std::vector<LoopPole>& poles) {
+  const std::string cmd = "loop.limiter.out";
+  T = m.linearize({cmd}, {cmd}, 0.0);
+  const Eigen::MatrixXd A(T.A), B(T.B), C(T.C), D(T.D);
+  L = loop_from_sensitivity({A, B, C, D});
+  margins = engine::lti::margins(L.A, L.B, L.C, L.D);
+  const Eigen::Index n = A.rows();
+  const double scale = std::max(1.0, A.norm() + B.norm() + C.norm());
+  for (const auto& p : engine::lti::poles(A)) {
+    LoopPole lp{p, true, ""};
+    const Eigen::MatrixXcd M = A.cast<cd>() - p.value * Eigen::MatrixXcd::Identity(n, n);
+    Eigen::MatrixXcd ctrb(n, n + 1), obsv(n + 1, n);
+    ctrb << M, B.cast<cd>();
+    obsv << M, C.cast<cd>();
+    Eigen::VectorXcd v;
+    sigma_min(M, &v);
+    Eigen::Index k = 0;
+    v.cwiseAbs().maxCoeff(&k);
+    lp.state = T.state_names.at(static_cast<std::size_t>(k));
+    lp.reached = sigma_min(ctrb) > 1e-9 * scale && sigma_min(obsv) > 1e-9 * scale;
+    poles.push_back(lp);
+  }
+}
+
+}  // namespace
+
 SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
-                                         bool run_experiment) {
+                                         bool run_experiment, const std::string& lowpass) {
   SteeringLoopResult r;
   r.experiment = experiment;
   r.used = read_params(experiment, {{"K_ff", "loop.loop_1.K_ff"},
@@ -196,33 +231,12 @@ SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::
   blocksim::Options opt;
   opt.sets = sets_of(r.used);
   const blocksim::Model m = blocksim::Model::load(diagram, opt);
-  const std::string cmd = "loop.limiter.out";
-  r.T = m.linearize({cmd}, {cmd}, 0.0);
-  const Eigen::MatrixXd A(r.T.A), B(r.T.B), C(r.T.C), D(r.T.D);
-  r.L = loop_from_sensitivity({A, B, C, D});
-  r.margins = engine::lti::margins(r.L.A, r.L.B, r.L.C, r.L.D);
+  open_loop(m, r.T, r.L, r.margins, r.poles);
 
   // The operating point: the loop at rest on its reference; the command stays inside the limits.
   const blocksim::Result run = m.run();
   const Eigen::VectorXd c = run.column("cmd");
   r.op_command = c.size() ? c.cwiseAbs().maxCoeff() : 0.0;
-
-  const Eigen::Index n = A.rows();
-  const double scale = std::max(1.0, A.norm() + B.norm() + C.norm());
-  for (const auto& p : engine::lti::poles(A)) {
-    LoopPole lp{p, true, ""};
-    const Eigen::MatrixXcd M = A.cast<cd>() - p.value * Eigen::MatrixXcd::Identity(n, n);
-    Eigen::MatrixXcd ctrb(n, n + 1), obsv(n + 1, n);
-    ctrb << M, B.cast<cd>();
-    obsv << M, C.cast<cd>();
-    Eigen::VectorXcd v;
-    sigma_min(M, &v);
-    Eigen::Index k = 0;
-    v.cwiseAbs().maxCoeff(&k);
-    lp.state = r.T.state_names.at(static_cast<std::size_t>(k));
-    lp.reached = sigma_min(ctrb) > 1e-9 * scale && sigma_min(obsv) > 1e-9 * scale;
-    r.poles.push_back(lp);
-  }
 
   r.w = logspace(-1.0, 4.0, 50);
   const auto resp = engine::lti::freqresp(r.L.A, r.L.B, r.L.C, r.L.D, r.w);
@@ -230,6 +244,24 @@ SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::
     r.L_lin.push_back(resp[k](0, 0));
     r.L_hand.push_back(steering_loop_hand(g, r.w[k]));
     r.max_rel_diff = std::max(r.max_rel_diff, std::abs(r.L_lin[k] - r.L_hand[k]) / std::abs(r.L_hand[k]));
+  }
+
+  if (!lowpass.empty()) {
+    // tau_f of the experiment's encoder chain (Fig 7.2 of wheel 1).
+    const auto tf = read_params(experiment, {{"filter_tau", "loop.enc_1.tau"}});
+    r.has_lowpass = true;
+    r.filter_tau = tf[0].value(0, 0);
+    blocksim::Options o = opt;
+    o.sets.emplace_back("filter_tau", tf[0].text);
+    const blocksim::Model mf = blocksim::Model::load(lowpass, o);
+    open_loop(mf, r.T_f, r.L_f, r.margins_f, r.poles_f);
+    const auto rf = engine::lti::freqresp(r.L_f.A, r.L_f.B, r.L_f.C, r.L_f.D, r.w);
+    for (std::size_t k = 0; k < r.w.size(); ++k) {
+      r.Lf_lin.push_back(rf[k](0, 0));
+      r.Lf_hand.push_back(steering_loop_lowpass_hand(g, r.filter_tau, r.w[k]));
+      r.max_rel_diff_f =
+          std::max(r.max_rel_diff_f, std::abs(r.Lf_lin[k] - r.Lf_hand[k]) / std::abs(r.Lf_hand[k]));
+    }
   }
 
   if (run_experiment) {
@@ -298,6 +330,12 @@ std::vector<ExperimentGains> experiment_gains(const std::string& folder) {
         const SteeringGains sg = g.steering;
         g.margins = engine::lti::margins([sg](double w) { return steering_loop_hand(sg, w); },
                                          logspace(-3.0, 6.0, 200));
+        if (t.find(inst + ".enc_1.tau")) {
+          const double tf = read_params(file, {{"filter_tau", inst + ".enc_1.tau"}})[0].value(0, 0);
+          g.filter_tau = tf;
+          g.margins_f = engine::lti::margins(
+              [sg, tf](double w) { return steering_loop_lowpass_hand(sg, tf, w); }, logspace(-3.0, 6.0, 200));
+        }
       }
       out.push_back(std::move(g));
     }

@@ -88,14 +88,30 @@ struct SteeringLoopResult {
   double op_command = 0.0;           ///< |cmd| at the operating point
   double run_max_command = -1.0;     ///< max |PID output| over the experiment (-1: not run)
   double run_step = 0.0;             ///< the output step of that run (s)
+  /// The same loop measured through the Fig 7.2 low-pass (analyse_steering_loop's `lowpass`
+  /// diagram; absent when not given): tau_f, T, L_f, margins, poles, responses on `w`.
+  bool has_lowpass = false;
+  double filter_tau = 0.0;
+  engine::LinearModel T_f;
+  StateSpace L_f;
+  engine::lti::Margins margins_f;
+  std::vector<LoopPole> poles_f;
+  std::vector<std::complex<double>> Lf_lin, Lf_hand;
+  double max_rel_diff_f = 0.0;
   bool pass() const;
 };
 
+/// L_f(jw) = L(jw) / (tau_f jw + 1): the loop measured through the first-order low-pass of
+/// Fig 7.2 (analysis_7_5_steering_loop_lowpass.xml).
+std::complex<double> steering_loop_lowpass_hand(const SteeringGains& g, double tau_f, double w);
+
 /// Linearize `diagram` at the gains of `experiment` (exp_7_3_line_steering_loop.xml) with the
 /// loop opened at the command; `run_experiment`: also run the experiment with every PID output
-/// logged at its sample time, to check that the limiter is never reached.
+/// logged at its sample time, to check that the limiter is never reached; `lowpass`: also the
+/// loop measured through the low-pass (its tau_f from the experiment's encoder chain).
 SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
-                                         bool run_experiment = true);
+                                         bool run_experiment = true,
+                                         const std::string& lowpass = "");
 
 /// The feedback gains of one closed loop of an experiment (a subsystem instance with G1..G3, as
 /// closed_loop_7_3*.xml), read from the experiment's parameter table, and, when the instance
@@ -107,6 +123,8 @@ struct ExperimentGains {
   bool steering_loop = false;
   SteeringGains steering;
   engine::lti::Margins margins;
+  double filter_tau = 0.0;          ///< its Fig 7.2 low-pass (INSTANCE.enc_1.tau; 0: none)
+  engine::lti::Margins margins_f;   ///< steering_loop_lowpass_hand's, when filter_tau > 0
 };
 
 /// Every closed loop of the exp_*.xml files of `folder`, in name order.

@@ -94,7 +94,7 @@ std::string head(const AnalysisEntry& e, bool ok) {
 // ---- Fig 7.5 -------------------------------------------------------------------------------------
 
 AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out) {
-  const SteeringLoopResult r = analyse_steering_loop(e.diagram, e.experiment, true);
+  const SteeringLoopResult r = analyse_steering_loop(e.diagram, e.experiment, true, e.variant);
   const SteeringGains& g = r.gains;
   const fs::path dir = fs::path(out) / "analysis" / e.id;
   const std::string rel = "analysis/" + e.id;
@@ -102,26 +102,32 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   // Bode data: the linearized L and the hand-written one, the phase unwrapped along w.
   engine::Log log;
   log.columns = {"w", "log10_w", "mag_db", "phase_deg", "mag_db_hand", "phase_deg_hand"};
-  double prev = 0.0, prev_h = 0.0;
+  if (r.has_lowpass)
+    for (const char* c : {"mag_db_f", "phase_deg_f", "mag_db_f_hand", "phase_deg_f_hand"}) log.columns.push_back(c);
+  std::vector<double> prev(4, 0.0);
   for (std::size_t k = 0; k < r.w.size(); ++k) {
-    double ph = std::arg(r.L_lin[k]) * 180.0 / std::numbers::pi;
-    double phh = std::arg(r.L_hand[k]) * 180.0 / std::numbers::pi;
-    if (k) {
-      ph += 360.0 * std::round((prev - ph) / 360.0);
-      phh += 360.0 * std::round((prev_h - phh) / 360.0);
+    std::vector<cd> z = {r.L_lin[k], r.L_hand[k]};
+    if (r.has_lowpass) z.insert(z.end(), {r.Lf_lin[k], r.Lf_hand[k]});
+    std::vector<double> row = {r.w[k], std::log10(r.w[k])};
+    for (std::size_t j = 0; j < z.size(); ++j) {
+      double ph = std::arg(z[j]) * 180.0 / std::numbers::pi;  // unwrapped along w
+      if (k) ph += 360.0 * std::round((prev[j] - ph) / 360.0);
+      prev[j] = ph;
+      row.push_back(20.0 * std::log10(std::abs(z[j])));
+      row.push_back(ph);
     }
-    prev = ph;
-    prev_h = phh;
-    for (double v : {r.w[k], std::log10(r.w[k]), 20.0 * std::log10(std::abs(r.L_lin[k])), ph,
-                     20.0 * std::log10(std::abs(r.L_hand[k])), phh})
-      log.data.push_back(v);
+    log.data.insert(log.data.end(), row.begin(), row.end());
   }
   plot::Figure fig;
   fig.id = e.id + "_bode";
   fig.number = "7.5 (analysis)";
   fig.caption = "Steering loop L(jω), opened at the command";
-  fig.note = "GM " + db(r.margins.gain_margin) + ", PM " + deg(r.margins.phase_margin) + " at " +
-             freq(r.margins.gain_crossover) + "; gains of " + fs::path(e.experiment).stem().string();
+  fig.note = "L: GM " + db(r.margins.gain_margin) + ", PM " + deg(r.margins.phase_margin) + " at " +
+             freq(r.margins.gain_crossover) +
+             (r.has_lowpass ? "; L_f: GM " + db(r.margins_f.gain_margin) + ", PM " + deg(r.margins_f.phase_margin) +
+                                  " at " + freq(r.margins_f.gain_crossover)
+                            : std::string()) +
+             "; gains of " + fs::path(e.experiment).stem().string();
   fig.width = 900;
   fig.height = 800;
   fig.rows = 2;
@@ -129,12 +135,18 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   mag.xlabel = pha.xlabel = "log10(ω / (rad/s))";
   mag.ylabel = "|L| [dB]";
   pha.ylabel = "arg L [deg]";
-  mag.items = {series("log10_w", "mag_db", plot::Style::kLine, "#1f77b4", "linearized diagram"),
-               series("log10_w", "mag_db_hand", plot::Style::kCross, "#d62728", "L(s) by hand", 10),
-               series("log10_w", "0*w", plot::Style::kDashed, "gray40", "0 dB")};
-  pha.items = {series("log10_w", "phase_deg", plot::Style::kLine, "#1f77b4", "linearized diagram"),
-               series("log10_w", "phase_deg_hand", plot::Style::kCross, "#d62728", "L(s) by hand", 10),
-               series("log10_w", "0*w - 180", plot::Style::kDashed, "gray40", "-180°")};
+  mag.items = {series("log10_w", "mag_db", plot::Style::kLine, "#1f77b4", "L: linearized diagram"),
+               series("log10_w", "mag_db_hand", plot::Style::kCross, "#d62728", "L(s) by hand", 10)};
+  pha.items = {series("log10_w", "phase_deg", plot::Style::kLine, "#1f77b4", "L: linearized diagram"),
+               series("log10_w", "phase_deg_hand", plot::Style::kCross, "#d62728", "L(s) by hand", 10)};
+  if (r.has_lowpass) {
+    mag.items.push_back(series("log10_w", "mag_db_f", plot::Style::kLine, "#2ca02c", "L_f: with the low-pass"));
+    mag.items.push_back(series("log10_w", "mag_db_f_hand", plot::Style::kCircle, "#9467bd", "L_f(s) by hand", 10));
+    pha.items.push_back(series("log10_w", "phase_deg_f", plot::Style::kLine, "#2ca02c", "L_f: with the low-pass"));
+    pha.items.push_back(series("log10_w", "phase_deg_f_hand", plot::Style::kCircle, "#9467bd", "L_f(s) by hand", 10));
+  }
+  mag.items.push_back(series("log10_w", "0*w", plot::Style::kDashed, "gray40", "0 dB"));
+  pha.items.push_back(series("log10_w", "0*w - 180", plot::Style::kDashed, "gray40", "-180°"));
   fig.panels = {mag, pha};
   const std::string png = draw(fig, log, dir, rel);
 
@@ -161,35 +173,57 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
     << ": the linearization is that of the unsaturated loop (the Saturation, the PID's clamp and WrapAngle "
        "are linear there).</p>\n";
   h << used_table(r.used, r.experiment);
-  h << "<table class=\"facts\">\n<tr><th>margin</th><th>linearized diagram</th><th>L(s) by hand</th></tr>\n"
-    << "<tr><td>gain margin</td><td class=\"num\">" << db(r.margins.gain_margin) << "</td><td class=\"num\">"
-    << db(hand_margins.gain_margin) << "</td></tr>\n<tr><td>phase crossover</td><td class=\"num\">"
-    << freq(r.margins.phase_crossover) << "</td><td class=\"num\">" << freq(hand_margins.phase_crossover)
-    << "</td></tr>\n<tr><td>phase margin</td><td class=\"num\">" << deg(r.margins.phase_margin)
-    << "</td><td class=\"num\">" << deg(hand_margins.phase_margin)
-    << "</td></tr>\n<tr><td>gain crossover</td><td class=\"num\">" << freq(r.margins.gain_crossover)
-    << "</td><td class=\"num\">" << freq(hand_margins.gain_crossover) << "</td></tr>\n</table>\n";
-  if (std::isinf(r.margins.gain_margin))
-    h << "<p class=\"note\">The phase of L never reaches −180° (it stays between −90° and −180° only "
-         "through the drive's lag, which the zero at −K_ff compensates): the gain margin is infinite.</p>\n";
-  h << "<table class=\"facts\">\n<tr><th>closed-loop pole</th><th>damping ζ</th><th>ωn [rad/s]</th>"
-       "<th>mode</th></tr>\n";
-  for (const auto& p : r.poles)
-    h << "<tr><td class=\"num\">" << cnum(p.pole.value) << "</td><td class=\"num\">"
-      << (std::isnan(p.pole.damping) ? std::string("— (at 0)") : num(p.pole.damping))
-      << "</td><td class=\"num\">" << num(p.pole.natural_frequency) << "</td><td>"
-      << (p.reached ? "a pole of T = 1/(1 + L)"
-                    : "not reached from the command (state <code>" + esc(p.state) +
-                          "</code>): not a pole of T")
-      << "</td></tr>\n";
+  engine::lti::Margins hand_f;
+  if (r.has_lowpass)
+    hand_f = engine::lti::margins([&](double w) { return steering_loop_lowpass_hand(g, r.filter_tau, w); },
+                                  engine::lti::default_grid(r.L_f.A));
+  auto mrow = [&](const std::string& name, auto pick) {
+    h << "<tr><td>" << name << "</td><td class=\"num\">" << pick(r.margins) << "</td><td class=\"num\">"
+      << pick(hand_margins) << "</td>";
+    if (r.has_lowpass)
+      h << "<td class=\"num\">" << pick(r.margins_f) << "</td><td class=\"num\">" << pick(hand_f) << "</td>";
+    h << "</tr>\n";
+  };
+  h << "<table class=\"facts\">\n<tr><th>margin</th><th>L: linearized diagram</th><th>L(s) by hand</th>"
+    << (r.has_lowpass ? "<th>L_f: linearized, with the low-pass</th><th>L_f(s) by hand</th>" : "") << "</tr>\n";
+  mrow("gain margin", [](const engine::lti::Margins& m) { return db(m.gain_margin); });
+  mrow("phase crossover", [](const engine::lti::Margins& m) { return freq(m.phase_crossover); });
+  mrow("phase margin", [](const engine::lti::Margins& m) { return deg(m.phase_margin); });
+  mrow("gain crossover", [](const engine::lti::Margins& m) { return freq(m.gain_crossover); });
   h << "</table>\n";
+  if (std::isinf(r.margins.gain_margin))
+    h << "<p class=\"note\">The phase of L never reaches −180°: the integrator (−90°) and the drive's lag "
+         "(down to −90°) are offset by the zero at −K_ff, so the gain margin is infinite.</p>\n";
+  if (r.has_lowpass)
+    h << "<p>L_f is the same loop measured through the Fig. 7.2 low-pass (P-6, τ_f = " << num(r.filter_tau)
+      << " s from <code>loop.enc_1.tau</code>), made continuous (<code>" << esc(e.variant)
+      << "</code>: filtered angle f, τ_f f′ = φ − f, and its rate f′): L_f(s) = L(s) / (τ_f s + 1). The filter "
+         "costs phase margin; the encoder's quantisation and the 1 ms sampling and backward difference of the "
+         "experiment (about another ω·1.5 ms of delay) are not in it.</p>\n";
+  auto poles_table = [&](const std::vector<LoopPole>& poles, const std::string& label) {
+    h << "<table class=\"facts\">\n<tr><th>closed-loop pole (" << label << ")</th><th>damping ζ</th>"
+         "<th>ωn [rad/s]</th><th>mode</th></tr>\n";
+    for (const auto& p : poles)
+      h << "<tr><td class=\"num\">" << cnum(p.pole.value) << "</td><td class=\"num\">"
+        << (std::isnan(p.pole.damping) ? std::string("— (at 0)") : num(p.pole.damping))
+        << "</td><td class=\"num\">" << num(p.pole.natural_frequency) << "</td><td>"
+        << (p.reached ? "a pole of T = 1/(1 + L)"
+                      : "not reached from the command (state <code>" + esc(p.state) +
+                            "</code>): not a pole of T")
+        << "</td></tr>\n";
+    h << "</table>\n";
+  };
+  poles_table(r.poles, "L");
+  if (r.has_lowpass) poles_table(r.poles_f, "L_f, with the low-pass");
   // Which gains the report's experiments use, and the margins of their steering loops.
   h << "<p>The gains of every closed loop of the report's experiments (<code>"
     << esc(fs::path(e.experiment).parent_path().string())
-    << "/exp_*.xml</code>, read from their parameter tables); the margins are those of L(s) by hand at "
-       "each experiment's steering gains (the form checked above against the linearized diagram):</p>\n"
+    << "/exp_*.xml</code>, read from their parameter tables); the margins are those of L(s) and L_f(s) by "
+       "hand at each experiment's steering gains and low-pass (the forms checked above against the "
+       "linearized diagrams):</p>\n"
     << "<table class=\"facts\">\n<tr><th>experiment</th><th>loop</th><th>G1</th><th>G2</th><th>G3</th>"
-       "<th>G4</th><th>L</th><th>steering</th><th>gain margin</th><th>phase margin</th></tr>\n";
+       "<th>G4</th><th>L</th><th>steering</th><th>gain margin</th><th>phase margin</th>"
+       "<th>phase margin with its low-pass</th></tr>\n";
   for (const auto& x : experiment_gains(fs::path(e.experiment).parent_path().string())) {
     h << "<tr><td><code>" << esc(fs::path(x.experiment).filename().string()) << "</code></td><td><code>"
       << esc(x.instance) << "</code></td><td class=\"num\">" << esc(x.G1) << "</td><td class=\"num\">"
@@ -200,14 +234,22 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
         << num(x.steering.ki) << ", kd " << num(x.steering.kd) << ", limit ±" << num(x.steering.limit)
         << "; drive τ " << num(x.steering.tau) << " s</td><td class=\"num\">" << db(x.margins.gain_margin)
         << "</td><td class=\"num\">" << deg(x.margins.phase_margin) << " at " << freq(x.margins.gain_crossover)
+        << "</td><td class=\"num\">"
+        << (x.filter_tau > 0 ? deg(x.margins_f.phase_margin) + " at " + freq(x.margins_f.gain_crossover) +
+                                   " (τ_f " + num(x.filter_tau) + " s)"
+                             : std::string("—"))
         << "</td></tr>\n";
     else
-      h << "<td>ideal (Appendix B, P-7)</td><td>—</td><td>—</td></tr>\n";
+      h << "<td>ideal (Appendix B, P-7)</td><td>—</td><td>—</td><td>—</td></tr>\n";
   }
   h << "</table>\n<table class=\"facts\">\n<tr><th>check</th><th>measured</th><th>bound</th><th>result</th></tr>\n"
     << check_row("max |L<sub>lin</sub>(jω) − L<sub>hand</sub>(jω)| / |L<sub>hand</sub>(jω)| over " +
                      std::to_string(r.w.size()) + " frequencies 0.1…10<sup>4</sup> rad/s",
-                 num(r.max_rel_diff), "≤ " + num(r.tol), r.max_rel_diff <= r.tol)
+                 num(r.max_rel_diff), "≤ " + num(r.tol), r.max_rel_diff <= r.tol);
+  if (r.has_lowpass)
+    h << check_row("max |L<sub>f,lin</sub>(jω) − L<sub>f,hand</sub>(jω)| / |L<sub>f,hand</sub>(jω)|, the same "
+                   "frequencies", num(r.max_rel_diff_f), "≤ " + num(r.tol), r.max_rel_diff_f <= r.tol);
+  h
     << check_row("|cmd| at the operating point", num(r.op_command), "&lt; " + num(g.limit),
                  r.op_command < g.limit);
   if (r.run_max_command >= 0)

@@ -25,6 +25,7 @@ using cd = std::complex<double>;
 
 const std::string kCobot = std::string(BLOCKSIM_DIAGRAMS_DIR) + "/cobot/";
 const std::string kSteering = kCobot + "analysis_7_5_steering_loop.xml";
+const std::string kLowpass = kCobot + "analysis_7_5_steering_loop_lowpass.xml";
 const std::string kSteeringExp = kCobot + "exp_7_3_line_steering_loop.xml";
 const std::string kLine = kCobot + "analysis_7_3_line_error_dynamics.xml";
 const std::string kLineExp = kCobot + "exp_7_3_line.xml";
@@ -301,4 +302,46 @@ TEST_CASE("report analysis: experiment gains: every closed loop of the chapter-7
   }
   CHECK(line == 1);
   CHECK(steering >= 1);  // exp_7_3_line_steering_loop.xml
+}
+
+TEST_CASE("report analysis: steering loop with the Fig 7.2 low-pass: L_f = L / (tau_f s + 1) to 1e-8") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false, kLowpass);
+  REQUIRE(r.has_lowpass);
+  const blocksim::Model m = blocksim::Model::load(kSteeringExp);
+  CHECK(r.filter_tau == m.parameters().find("loop.filter_tau")->number(0, 0));  // the experiment's P-6 filter
+  const report::SteeringGains& g = r.gains;
+  const std::vector<double> w = {0.3, 2.0, 17.0, 150.0, 999.0};
+  const auto resp = engine::lti::freqresp(r.L_f.A, r.L_f.B, r.L_f.C, r.L_f.D, w);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const cd s(0.0, w[k]);
+    const cd L = (g.kp + g.ki / s + g.kd * g.n * s / (s + g.n)) * g.K * (s + g.K_ff) /
+                 (s * (g.tau * s + 1.0) * (r.filter_tau * s + 1.0));
+    INFO("w = " << w[k] << ", L_f lin = " << resp[k](0, 0) << ", by hand = " << L);
+    CHECK(std::abs(resp[k](0, 0) - L) <= 1e-8 * std::abs(L));  // linear diagram, as above
+  }
+  CHECK(r.max_rel_diff_f <= 1e-8);
+  // Phase margin by hand: PM = 90 + atan(wc/K_ff) - atan(wc tau) - atan(wc tau_f) at |L_f| = 1.
+  const double wc = r.margins_f.gain_crossover;
+  CHECK(std::abs(std::abs(report::steering_loop_lowpass_hand(g, r.filter_tau, wc)) - 1.0) <= 1e-9);
+  const double pm =
+      90.0 + (std::atan(wc / g.K_ff) - std::atan(wc * g.tau) - std::atan(wc * r.filter_tau)) * 180.0 / std::numbers::pi;
+  CHECK(r.margins_f.phase_margin == doctest::Approx(pm).epsilon(1e-9));
+  CHECK(r.margins_f.phase_margin < r.margins.phase_margin);  // the filter costs phase
+  // Closed loop: s (tau s + 1)(tau_f s + 1) + K kp (s + K_ff) = 0 (ki = kd = 0), a cubic; each
+  // reached pole is a root of it.
+  REQUIRE(g.ki == 0.0);
+  REQUIRE(g.kd == 0.0);
+  int reached = 0;
+  for (const auto& p : r.poles_f) {
+    if (!p.reached) continue;
+    ++reached;
+    const cd s = p.pole.value;
+    const cd q = s * (g.tau * s + 1.0) * (r.filter_tau * s + 1.0) + g.K * g.kp * (s + g.K_ff);
+    // relative to the size of the terms at |s|: rounding of the linearization (1e-8 as above)
+    const double scale = std::abs(s) * (g.tau * std::abs(s) + 1) * (r.filter_tau * std::abs(s) + 1) +
+                         g.K * g.kp * (std::abs(s) + g.K_ff);
+    INFO("pole " << s << " residual " << std::abs(q) / scale);
+    CHECK(std::abs(q) <= 1e-8 * scale);
+  }
+  CHECK(reached == 3);
 }
