@@ -1,6 +1,8 @@
 // The analysis sections of the report page (report/analysis.h): CSVs, figures, HTML.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -65,6 +67,13 @@ std::string shown(const Eigen::MatrixXd& v) {
   std::string t = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) t += (i ? " " : "") + num(v.data()[i]);
   return t + "]";
+}
+
+/// A value text as the page shows numbers ("6.324555320336759" -> "6.324555"); other text as is.
+std::string tidy(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return !text.empty() && end && *end == '\0' ? num(v) : text;
 }
 
 std::string used_table(const std::vector<UsedParam>& used, const std::string& file) {
@@ -227,7 +236,7 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   for (const auto& x : experiment_gains(fs::path(e.experiment).parent_path().string())) {
     h << "<tr><td><code>" << esc(fs::path(x.experiment).filename().string()) << "</code></td><td><code>"
       << esc(x.instance) << "</code></td><td class=\"num\">" << esc(x.G1) << "</td><td class=\"num\">"
-      << esc(x.G2) << "</td><td class=\"num\">" << esc(x.G3) << "</td><td class=\"num\">" << esc(x.G4)
+      << esc(x.G2) << "</td><td class=\"num\">" << esc(x.G3) << "</td><td class=\"num\">" << esc(tidy(x.G4))
       << "</td><td class=\"num\">" << esc(x.L) << "</td>";
     if (x.steering_loop)
       h << "<td>Fig. 7.5 loop: K_ff " << num(x.steering.K_ff) << ", kp " << num(x.steering.kp) << ", ki "
@@ -388,6 +397,23 @@ AnalysisSection error_section(const AnalysisEntry& e, const std::string& out) {
     h << "<p class=\"meta\">Poles that do not move with G3 (the X and θ channels, and the motion along the "
          "line), linearized: "
       << list << " 1/s (in s: divide by U).</p>\n";
+    // The experiments' own point: every pole with its damping.
+    for (const auto& p : r.printed)
+      if (p.G3 == g.G3) {
+        h << "<table class=\"facts\">\n<tr><th>pole at the experiments' gains (G3 = " << num(g.G3) << ", G4 = "
+          << num(g.G4) << "), linearized</th><th>damping ζ</th><th>ωn [1/s]</th><th>ωn / U [1/m]</th></tr>\n";
+        std::vector<cd> sorted = p.numeric;
+        std::sort(sorted.begin(), sorted.end(), [](cd a, cd b) {
+          return std::abs(a) != std::abs(b) ? std::abs(a) < std::abs(b) : a.imag() < b.imag();
+        });
+        for (const cd z : sorted) {
+          const double wn = std::abs(z);
+          h << "<tr><td class=\"num\">" << cnum(z) << "</td><td class=\"num\">"
+            << (wn < 1e-12 ? std::string("— (at 0: the motion along the line)") : num(-z.real() / wn))
+            << "</td><td class=\"num\">" << num(wn) << "</td><td class=\"num\">" << num(wn / g.U) << "</td></tr>\n";
+        }
+        h << "</table>\n";
+      }
   }
   h << "</section>\n";
   s.html = h.str();
