@@ -120,10 +120,14 @@ class Model {
   /// A, B, C, D around the simulated state at time `at` (engine/analysis/linearize.h):
   /// `inputs` are signal addresses perturbed where they are read, `outputs` signal addresses
   /// read; run settings as run()'s. Throws engine::DiagramError for an address that is not a
-  /// signal, `at` outside the run, a diagram with discrete states.
+  /// signal, `at` outside the run, a sample time a discrete block does not run at. A diagram
+  /// with discrete states or sample times gives a discrete model of period `sample_time`
+  /// (0: its smallest period); a continuous one with sample_time > 0 its zero-order-hold
+  /// discretisation.
   engine::LinearModel linearize(const std::vector<std::string>& inputs,
                                 const std::vector<std::string>& outputs, double at = 0.0,
-                                const engine::SimSettings& settings = {}) const;
+                                const engine::SimSettings& settings = {},
+                                double sample_time = 0.0) const;
 
   /// A copy that also logs `logs` (address, column name) and the states of `log_states`
   /// (compiled again; the loaded diagram and the values set are shared). Throws

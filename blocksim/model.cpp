@@ -165,11 +165,13 @@ Result Model::run(const engine::SimSettings& settings) const {
 
 engine::LinearModel Model::linearize(const std::vector<std::string>& inputs,
                                      const std::vector<std::string>& outputs, double at,
-                                     const engine::SimSettings& settings) const {
+                                     const engine::SimSettings& settings,
+                                     double sample_time) const {
   engine::LinearizeRequest q;
   q.inputs = inputs;
   q.outputs = outputs;
   q.at = at;
+  q.sample_time = sample_time;
   return engine::linearize(compiled_, engine::resolve_settings(diagram_->settings, settings, file_),
                            q);
 }

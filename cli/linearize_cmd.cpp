@@ -16,7 +16,7 @@ int cmd_linearize(const Options& o) {
   mo.free_inputs = false;  // as run: the diagram as it runs
   const blocksim::Model m = blocksim::Model::load(o.file, mo);
   const engine::LinearModel lm = m.linearize(o.lin_inputs, o.lin_outputs, o.at.value_or(0.0),
-                                             o.settings);
+                                             o.settings, o.sample_time.value_or(0.0));
   for (const std::string& w : lm.warnings) std::cerr << "warning: " << w << "\n";
 
   const std::string dir = o.out.value_or("results");

@@ -264,6 +264,14 @@ std::vector<OptionSpec> make_options() {
        .help = "the operating point: the simulated state at time T [s] (default 0, the initial "
                "state)",
        .apply = [](Options& o, const Str& f, const Str& v) { o.at = parse_number(f, v); }},
+      {.name = "--sample-time", .metavar = "H", .commands = {"linearize"},
+       .help = "the period [s] of the discrete model of a diagram with discrete states or "
+               "sample times (default: its smallest period; every discrete block must run at "
+               "it); on a continuous diagram, its zero-order-hold discretisation",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         o.sample_time = parse_number(f, v);
+         if (!(*o.sample_time > 0.0)) throw UsageError(f + " needs a positive number of seconds, not '" + v + "'");
+       }},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize"},
        .help = "output directory (default: results)",
        .apply = set_out},

@@ -62,6 +62,7 @@ struct Options {
   std::vector<std::string> lin_inputs;   ///< linearize --input ADDR (repeatable)
   std::vector<std::string> lin_outputs;  ///< linearize --output ADDR (repeatable)
   std::optional<double> at;              ///< linearize --at T
+  std::optional<double> sample_time;     ///< linearize --sample-time H
   std::vector<std::string> argv;
 };
 

@@ -34,6 +34,7 @@ add_library(blocksim_engine
   running/failure_report.cpp
   running/workspace.cpp
   analysis/linearize.cpp
+  analysis/linearize_compose.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp
   output/output.cpp

@@ -828,18 +828,48 @@ PYBIND11_MODULE(_blocksim, mod) {
            py::arg("raise_on_error") = true, py::arg("logs") = Pairs{},
            py::arg("log_states") = std::vector<std::string>{},
            py::arg("max_output") = engine::kDefaultMaxOutputBytes)
-      // A, B, C, D (rows x columns arrays) and the names (engine/analysis/linearize.h)
+      // A, B, C, D and the names (engine/analysis/linearize.h): numpy arrays (rows x columns)
+      // up to kDenseLimit states + inputs + outputs, scipy.sparse.csc_matrix above
       .def("linearize", [](const PyModel& m, const std::vector<std::string>& inputs,
                            const std::vector<std::string>& outputs, double at,
-                           const py::dict& settings) {
-        const engine::LinearModel lm =
-            m.model.linearize(inputs, outputs, at, settings_of(settings, "Model.linearize"));
-        const auto array = [](const Eigen::MatrixXd& M) {
-          py::array_t<double> a({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
-          auto v = a.mutable_unchecked<2>();
-          for (Eigen::Index i = 0; i < M.rows(); ++i)
-            for (Eigen::Index j = 0; j < M.cols(); ++j) v(i, j) = M(i, j);
-          return a;
+                           const py::dict& settings, double sample_time) {
+        const engine::LinearModel lm = m.model.linearize(
+            inputs, outputs, at, settings_of(settings, "Model.linearize"), sample_time);
+        constexpr std::size_t kDenseLimit = 1000;
+        const std::size_t size =
+            lm.state_names.size() + lm.input_names.size() + lm.output_names.size();
+        py::object csc;
+        if (size > kDenseLimit) {
+          try {
+            csc = py::module_::import("scipy.sparse").attr("csc_matrix");
+          } catch (const py::error_already_set&) {
+            throw py::import_error(
+                "Model.linearize: this model has " + std::to_string(size) +
+                " states, inputs and outputs (more than " + std::to_string(kDenseLimit) +
+                "), so A, B, C and D are returned as scipy.sparse matrices, but scipy cannot "
+                "be imported; install it (pip install scipy)");
+          }
+        }
+        const auto array = [&](const Eigen::SparseMatrix<double>& S) -> py::object {
+          const auto rows = static_cast<py::ssize_t>(S.rows());
+          const auto cols = static_cast<py::ssize_t>(S.cols());
+          if (csc.is_none()) {
+            py::array_t<double> a({rows, cols});
+            auto v = a.mutable_unchecked<2>();
+            for (py::ssize_t i = 0; i < rows; ++i)
+              for (py::ssize_t j = 0; j < cols; ++j) v(i, j) = 0.0;
+            for (int j = 0; j < S.outerSize(); ++j)
+              for (Eigen::SparseMatrix<double>::InnerIterator it(S, j); it; ++it)
+                v(it.row(), it.col()) += it.value();
+            return std::move(a);
+          }
+          Eigen::SparseMatrix<double> M = S;
+          M.makeCompressed();
+          const auto nnz = static_cast<py::ssize_t>(M.nonZeros());
+          py::array_t<double> data(nnz, M.valuePtr());
+          py::array_t<int> indices(nnz, M.innerIndexPtr());
+          py::array_t<int> indptr(cols + 1, M.outerIndexPtr());
+          return csc(py::make_tuple(data, indices, indptr), py::arg("shape") = py::make_tuple(rows, cols));
         };
         py::dict d;
         d["A"] = array(lm.A);
@@ -855,7 +885,7 @@ PYBIND11_MODULE(_blocksim, mod) {
         d["warnings"] = lm.warnings;
         return d;
       }, py::arg("inputs"), py::arg("outputs"), py::arg("at") = 0.0,
-         py::arg("settings") = py::dict());
+         py::arg("settings") = py::dict(), py::arg("sample_time") = 0.0);
 
   py::class_<engine::Metric>(mod, "Metric")
       .def(py::init(&engine::Metric::parse), py::arg("text"))

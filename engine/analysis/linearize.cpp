@@ -6,9 +6,11 @@
 #include <span>
 #include <tuple>
 
+#include "engine/analysis/linearize_internal.h"
 #include "engine/infra/text.h"
 #include "engine/output/output.h"
 #include "engine/running/simulation.h"
+#include "engine/running/workspace.h"
 
 namespace engine {
 
@@ -23,14 +25,8 @@ namespace {
   throw DiagramError(d);
 }
 
-/// One input or output point: the output it names and its place in u or y.
-struct Point {
-  std::string address;
-  int block = 0, output = 0;
-  int offset = 0;  ///< in the signal buffer
-  int size = 0;
-  int first = 0;  ///< its first element in u or y
-};
+using linearize_detail::Point;
+using linearize_detail::Problem;
 
 std::vector<Point> resolve(const CompiledDiagram& cd, const std::vector<std::string>& addresses,
                            const char* option, std::vector<std::string>& names) {
@@ -60,77 +56,64 @@ std::vector<Point> resolve(const CompiledDiagram& cd, const std::vector<std::str
   return points;
 }
 
-}  // namespace
-
-LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunSettings& settings,
-                      const LinearizeRequest& request) {
-  ENGINE_DEMAND(diagram != nullptr);
-  const CompiledDiagram& cd = *diagram;
+/// The period of the model: 0 (continuous), or H, checked against every discrete block.
+double model_period(const CompiledDiagram& cd, const LinearizeRequest& request) {
   const EvalTables& tab = cd.tables;
-
-  if (tab.num_xd > 0 || !cd.rates.empty()) {
-    std::string blocks;
-    int listed = 0;
-    for (const BlockLayout& L : tab.blocks)
-      if ((L.xd_size > 0 || L.rate >= 0) && listed < 5) {
-        blocks += (listed++ ? ", '" : "'") + L.id + "'";
-      }
-    refuse(cd,
-           "linearize takes continuous diagrams only; this one has discrete states or sample "
-           "times (blocks " + blocks + ")");
+  const double h = request.sample_time;
+  if (!std::isfinite(h) || h < 0.0)
+    refuse(cd, "--sample-time " + text::format_number(h) +
+                   ": the sample time of a discrete model must be a positive number of seconds");
+  const bool discrete = tab.num_xd > 0 || !cd.rates.empty();
+  if (!discrete) return h;
+  double base = h;
+  if (base == 0.0) {
+    for (const Rate& r : cd.rates)
+      if (r.period > 0.0 && (base == 0.0 || r.period < base)) base = r.period;
+    if (base == 0.0)
+      refuse(cd, "the diagram has discrete states but no sample time to linearize them at",
+             "give --sample-time H");
   }
-  if (!std::isfinite(request.at) || request.at < 0.0 || request.at > settings.t_end)
-    refuse(cd, "--at " + text::format_number(request.at) + ": the operating point time must lie in [0, " +
-                   text::format_number(settings.t_end) + "], the run's time span");
-
-  LinearModel lm;
-  lm.t = request.at;
-  lm.state_names = cd.state_names;
-  const std::vector<Point> in = resolve(cd, request.inputs, "--input", lm.input_names);
-  const std::vector<Point> out = resolve(cd, request.outputs, "--output", lm.output_names);
-  const int nx = tab.num_x;
-  const int nu = static_cast<int>(lm.input_names.size());
-  const int ny = static_cast<int>(lm.output_names.size());
-
-  // The operating point: the run's state at `at` (t = 0: the initial state after the first
-  // major step, which the first evaluation performs), with the run's memory there.
-  RunSettings s = settings;
-  if (request.at > 0.0) s.t_end = request.at;
-  Simulation sim(diagram, s);
-  Eigen::VectorXd xop = cd.x0;
-  if (request.at > 0.0) {
-    sim.set_keep_log(false);
-    const RunResult r = sim.run();
-    if (!r.completed)
-      refuse(cd, "the run to the operating point t = " + text::format_number(request.at) +
-                     " did not complete:\n  " +
-                     std::string(r.error ? r.error->what() : "interrupted"));
-    xop = sim.final_state();
+  for (const BlockLayout& L : tab.blocks) {
+    if (L.rate < 0) continue;
+    const double period = cd.rates[L.rate].period;
+    if (std::abs(period - base) > 1e-12 * base)
+      refuse(cd,
+             "--sample-time " + text::format_number(base) + ": block '" + L.id + "' (" +
+                 L.block->type() + ") runs every " + text::format_number(period) +
+                 " s; a discrete model has one sample time, and every discrete block must run "
+                 "at it",
+             "give --sample-time " + text::format_number(period) +
+                 ", or make the blocks' periods equal");
   }
-  const double t = request.at;
-  lm.x = xop;
+  return base;
+}
 
-  // u at the operating point (an offset of zero) and the unperturbed evaluation.
-  std::vector<double> xdot(static_cast<std::size_t>(nx)), x(xop.data(), xop.data() + nx);
-  sim.derivatives(t, x, xdot);
+/// The dense route: central differences of the whole diagram's x' and y, one state or input
+/// at a time (LinearizeRequest::Method::kDense).
+void dense(const Problem& p, LinearModel& lm) {
+  const CompiledDiagram& cd = p.cd;
+  Simulation& sim = p.sim;
+  const int nx = cd.tables.num_x, nu = p.nu, ny = p.ny;
+  const double t = p.t;
+  std::vector<double>& x = p.x;
+  std::vector<double> xdot(static_cast<std::size_t>(nx));
   std::vector<double> u0(static_cast<std::size_t>(nu));
-  for (const Point& p : in)
-    std::copy_n(sim.signals().data() + p.offset, p.size, u0.begin() + p.first);
+  for (const Point& pt : p.in)
+    std::copy_n(sim.signals().data() + pt.offset, pt.size, u0.begin() + pt.first);
 
   std::vector<double> du(static_cast<std::size_t>(std::max(nu, 1)), 0.0);
   std::vector<Simulation::SignalOffset> offsets;
-  for (const Point& p : in)
-    offsets.push_back({p.block, p.output,
-                       std::span<const double>(du.data() + p.first, static_cast<std::size_t>(p.size))});
+  for (const Point& pt : p.in)
+    offsets.push_back({pt.block, pt.output,
+                       std::span<const double>(du.data() + pt.first, static_cast<std::size_t>(pt.size))});
 
   // One evaluation: ẋ and y at (x, u0 + du).
-  Eigen::VectorXd f(nx), g(ny);
   const auto evaluate = [&](Eigen::VectorXd& fo, Eigen::VectorXd& go) {
     sim.derivatives_with_offsets(t, x, offsets, xdot);
     for (int i = 0; i < nx; ++i) fo[i] = xdot[i];
     const double* sig = sim.signals().data();
-    for (const Point& p : out)
-      for (int j = 0; j < p.size; ++j) go[p.first + j] = sig[p.offset + j];
+    for (const Point& pt : p.out)
+      for (int j = 0; j < pt.size; ++j) go[pt.first + j] = sig[pt.offset + j];
   };
   // Central difference of (f, g) along one variable, at step h: column j of [A; C] or [B; D].
   Eigen::VectorXd fp(nx), fm(nx), gp(ny), gm(ny);
@@ -158,28 +141,110 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
     store((4.0 * f2 - f1) / 3.0, (4.0 * g2 - g1) / 3.0);
   };
 
-  lm.A.setZero(nx, nx);
-  lm.B.setZero(nx, nu);
-  lm.C.setZero(ny, nx);
-  lm.D.setZero(ny, nu);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nx, nx), B = Eigen::MatrixXd::Zero(nx, nu);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(ny, nx), D = Eigen::MatrixXd::Zero(ny, nu);
   for (int j = 0; j < nx; ++j)
     column(x[j], x[j], [&](const Eigen::VectorXd& cf, const Eigen::VectorXd& cg) {
-      lm.A.col(j) = cf;
-      lm.C.col(j) = cg;
+      A.col(j) = cf;
+      C.col(j) = cg;
     });
   for (int j = 0; j < nu; ++j)
     column(du[j], u0[j], [&](const Eigen::VectorXd& cf, const Eigen::VectorXd& cg) {
-      lm.B.col(j) = cf;
-      lm.D.col(j) = cg;
+      B.col(j) = cf;
+      D.col(j) = cg;
     });
+  sim.derivatives(t, x, xdot);  // the signals back to the point's
+  lm.A = A.sparseView();
+  lm.B = B.sparseView();
+  lm.C = C.sparseView();
+  lm.D = D.sparseView();
   lm.error_estimate = err;
+  lm.state_names = cd.state_names;
+  lm.x = Eigen::Map<const Eigen::VectorXd>(x.data(), nx);
+}
 
-  for (const Point& p : in) {
+/// "block 'ID' (TYPE) is not differentiable at the operating point: TEXT" for every block
+/// that runs there and says so.
+void nondifferentiable_warnings(const CompiledDiagram& cd, Workspace& ws, double t,
+                                std::vector<std::string>& warnings) {
+  const EvalTables& tab = cd.tables;
+  ws.rs.t = t;
+  ++ws.rs.pass;
+  for (int b = 0; b < cd.num_blocks(); ++b) {
+    if (!cd.groups.empty()) {
+      const int g = cd.calc_group[b];
+      if (g >= 0 && !ws.group_active[g]) continue;
+    }
+    const BlockLayout& L = tab.blocks[b];
+    const std::string why = L.block->nondifferentiable(Eval(tab, ws.rs, b));
+    if (!why.empty())
+      warnings.push_back("block '" + L.id + "' (" + L.block->type() +
+                         ") is not differentiable at the operating point: " + why);
+  }
+}
+
+}  // namespace
+
+LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunSettings& settings,
+                      const LinearizeRequest& request) {
+  ENGINE_DEMAND(diagram != nullptr);
+  const CompiledDiagram& cd = *diagram;
+  const EvalTables& tab = cd.tables;
+
+  if (!std::isfinite(request.at) || request.at < 0.0 || request.at > settings.t_end)
+    refuse(cd, "--at " + text::format_number(request.at) + ": the operating point time must lie in [0, " +
+                   text::format_number(settings.t_end) + "], the run's time span");
+  const double h = model_period(cd, request);
+  if (h > 0.0 && request.method == LinearizeRequest::Method::kDense)
+    refuse(cd, "the dense route linearizes continuous models only; this one is discrete (sample "
+               "time " + text::format_number(h) + ")");
+
+  LinearModel lm;
+  lm.t = request.at;
+  const std::vector<Point> in = resolve(cd, request.inputs, "--input", lm.input_names);
+  const std::vector<Point> out = resolve(cd, request.outputs, "--output", lm.output_names);
+  const int nx = tab.num_x;
+  const int nu = static_cast<int>(lm.input_names.size());
+  const int ny = static_cast<int>(lm.output_names.size());
+
+  // The operating point: the run's state at `at` (t = 0: the initial state after the first
+  // major step, which the first evaluation performs), with the run's memory there.
+  RunSettings s = settings;
+  if (request.at > 0.0) s.t_end = request.at;
+  Simulation sim(diagram, s);
+  Eigen::VectorXd xop = cd.x0;
+  if (request.at > 0.0) {
+    sim.set_keep_log(false);
+    const RunResult r = sim.run();
+    if (!r.completed)
+      refuse(cd, "the run to the operating point t = " + text::format_number(request.at) +
+                     " did not complete:\n  " +
+                     std::string(r.error ? r.error->what() : "interrupted"));
+    xop = sim.final_state();
+  }
+  const double t = request.at;
+
+  // The unperturbed evaluation: the signals are the run's at the point.
+  std::vector<double> xdot(static_cast<std::size_t>(nx)), x(xop.data(), xop.data() + nx);
+  sim.derivatives(t, x, xdot);
+
+  const Problem p{cd, sim, t, x, in, out, nu, ny, h};
+  if (request.method == LinearizeRequest::Method::kDense)
+    dense(p, lm);
+  else
+    linearize_detail::compose(p, lm);
+  nondifferentiable_warnings(cd, sim.workspace(), t, lm.warnings);
+
+  for (const Point& pt : in) {
     bool reaches = false;
-    for (int j = p.first; j < p.first + p.size; ++j)
-      reaches = reaches || (nx > 0 && lm.B.col(j).any()) || (ny > 0 && lm.D.col(j).any());
+    for (int j = pt.first; j < pt.first + pt.size; ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(lm.B, j); it && !reaches; ++it)
+        reaches = it.value() != 0.0;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(lm.D, j); it && !reaches; ++it)
+        reaches = it.value() != 0.0;
+    }
     if (!reaches)
-      lm.warnings.push_back("input '" + p.address +
+      lm.warnings.push_back("input '" + pt.address +
                             "' reaches no state and no output: its columns of B and D are zero");
   }
   return lm;
@@ -188,14 +253,26 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
 namespace {
 std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
 
-std::string json_matrix(const Eigen::MatrixXd& M) {
+/// A sparse matrix as a list of dense rows (row by row through a row-major copy, so a large
+/// sparse matrix is written without forming it densely).
+std::string json_matrix(const Eigen::SparseMatrix<double>& M) {
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(M);
   std::string s = "[";
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+  for (Eigen::Index i = 0; i < R.rows(); ++i) {
     s += i ? ",\n    [" : "\n    [";
-    for (Eigen::Index j = 0; j < M.cols(); ++j) s += (j ? ", " : "") + json_number(M(i, j));
+    Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, i);
+    for (Eigen::Index j = 0; j < R.cols(); ++j) {
+      double v = 0.0;
+      if (it && it.col() == j) {
+        v = it.value();
+        ++it;
+      }
+      if (j) s += ", ";
+      s += v == 0.0 ? std::string("0") : json_number(v);
+    }
     s += "]";
   }
-  return s + (M.rows() ? "\n  ]" : "]");
+  return s + (R.rows() ? "\n  ]" : "]");
 }
 
 std::string json_names(const std::vector<std::string>& names) {

@@ -9,16 +9,33 @@
 /// signals give one input or output per element, named "addr[1]".."addr[n]".
 ///
 /// The operating point is the simulated state at time `at` (0: the initial state, after the
-/// first major step as a run starts), with block memory (e.g. a saturation's region) as it is
-/// there. The derivatives are central differences with the step h_j = cbrt(eps) max(|v_j|, 1)
-/// per variable v_j (a state or an input's value), taken at h_j and h_j / 2 and combined by
-/// Richardson extrapolation ((4 D(h/2) - D(h)) / 3); error_estimate is the largest
-/// |D(h) - D(h/2)| over every entry of A, B, C and D, an upper estimate of the error of the
-/// less accurate of the two (and so of the extrapolated value).
+/// first major step as a run starts), with block memory (e.g. a saturation's region) and the
+/// status of enabled and triggered subsystems as they are there.
 ///
-/// Continuous diagrams only: a diagram with discrete states or sample rates is refused.
+/// The matrices are composed from local Jacobians, in one pass over the execution order: each
+/// signal element gets a sparse row of derivatives with respect to z = [x; xd; du]; an output
+/// adds its block's local derivatives times the rows of its inputs, and its own states'; a
+/// block that does not run at the point (in a subsystem that is disabled there) holds its
+/// outputs (zero rows). ẋ and the new discrete states are composed the same way. A block's
+/// local Jacobian is the one it declares (Block::output_jacobian, derivative_jacobian,
+/// discrete_jacobian); otherwise central differences of that one result, perturbing one of
+/// its inputs or own states v at a time with the step h = cbrt(eps) max(|v|, 1), taken at h
+/// and h / 2 and combined by Richardson extrapolation ((4 D(h/2) - D(h)) / 3). error_estimate
+/// is the largest |D(h) - D(h/2)| over every numerically differentiated local entry (0 when
+/// every block on the way declares its Jacobian), an upper estimate of the error of the less
+/// accurate of the two.
+///
+/// Discrete models: a diagram with discrete states or sample times gives the discrete model of
+/// one period H (LinearizeRequest::sample_time; default the smallest period of the diagram),
+/// as dlinmod does: the state is [x; xd] at the sample instants, the inputs are held over the
+/// period (zero-order hold), the discrete outputs are held from the instant they are computed,
+/// and the continuous part is discretised exactly with the matrix exponential of the block
+/// matrix [[A, B], [0, 0]] H. Every discrete block must run every H (one rate); the discrete
+/// states are as the run leaves them at `at` (after the update of a hit at `at`). A continuous
+/// diagram with sample_time > 0 gives its zero-order-hold discretisation.
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,16 +49,30 @@ struct LinearizeRequest {
   std::vector<std::string> inputs;   ///< signal addresses, B's columns and D's in this order
   std::vector<std::string> outputs;  ///< signal addresses, C's rows and D's in this order
   double at = 0.0;                   ///< operating point time, 0 <= at <= the run's t_end
+  /// Period H of a discrete model; 0: the diagram's smallest period when it has discrete
+  /// states or sample times, else a continuous model.
+  double sample_time = 0.0;
+  /// kCompose: local Jacobians composed over the execution order (sparse, linear in the size
+  /// of the diagram). kDense: central differences of the whole diagram's ẋ and y, one state or
+  /// input at a time (2 x 2 (n + inputs) evaluations of every block; continuous models only),
+  /// kept to compare with.
+  enum class Method { kCompose, kDense };
+  Method method = Method::kCompose;
 };
 
 struct LinearModel {
-  Eigen::MatrixXd A, B, C, D;
+  /// Column major; x' = A x + B u (continuous) or x[k+1] = A x[k] + B u[k] (discrete),
+  /// y = C x + D u. Entries that are exactly zero are not stored.
+  Eigen::SparseMatrix<double> A, B, C, D;
   std::vector<std::string> state_names, input_names, output_names;
   double t = 0.0;
-  Eigen::VectorXd x;         ///< the operating point's state (state_names' order)
+  /// the operating point's state (state_names' order: the continuous states, then in a
+  /// discrete model the discrete states, "blk.name" or "blk.name[k]" as the continuous ones)
+  Eigen::VectorXd x;
   double sample_time = 0.0;  ///< 0: a continuous model
   double error_estimate = 0.0;
-  /// e.g. an input that reaches no state and no output (its columns of B and D are zero)
+  /// e.g. an input that reaches no state and no output (its columns of B and D are zero), a
+  /// block that is not differentiable at the operating point
   std::vector<std::string> warnings;
 };
 
@@ -51,9 +82,10 @@ struct LinearModel {
 std::string linear_model_json(const LinearModel& m);
 
 /// Throws DiagramError for an address that is not a signal (naming the option and the
-/// address), a time outside [0, t_end], a diagram with discrete states or rates, and when
-/// the run to `at` fails (with its SimulationError's text); SimulationError when an
-/// evaluation at the operating point fails.
+/// address), a time outside [0, t_end], a sample time that is not a positive number or that a
+/// discrete block does not run at, a dense request for a discrete model, and when the run to
+/// `at` fails (with its SimulationError's text); SimulationError when an evaluation at the
+/// operating point fails.
 LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunSettings& settings,
                       const LinearizeRequest& request);
 

@@ -812,6 +812,7 @@ void Simulation::derivatives_with_offsets(double t, std::span<const double> x,
 }
 
 std::span<const double> Simulation::signals() const { return impl_->signals; }
+Workspace& Simulation::workspace() { return impl_->ws; }
 
 void Simulation::set_row_sink(RowSink* sink) { impl_->writer.sink = sink; }
 void Simulation::set_keep_log(bool keep) { impl_->writer.keep_log = keep; }

@@ -115,6 +115,11 @@ class Simulation {
                                 std::span<const SignalOffset> offsets, std::span<double> xdot);
   /// The signal buffer as the last evaluation left it (CompiledDiagram's output offsets).
   std::span<const double> signals() const;
+  /// The workspace the evaluations above use, as the last run or evaluation left it (signals,
+  /// states, memory, which subsystems run): for analyses that evaluate one block at a time
+  /// around that point (engine/analysis/linearize.cpp). A caller that changes a value there
+  /// puts it back before the next evaluation.
+  Workspace& workspace();
 
   /// After run(): final continuous state, and a signal's final value by address.
   Eigen::VectorXd final_state() const;
