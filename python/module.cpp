@@ -838,7 +838,7 @@ PYBIND11_MODULE(_blocksim, mod) {
         constexpr std::size_t kDenseLimit = 1000;
         const std::size_t size =
             lm.state_names.size() + lm.input_names.size() + lm.output_names.size();
-        py::object csc;
+        py::object csc = py::none();  // scipy.sparse.csc_matrix above the limit
         if (size > kDenseLimit) {
           try {
             csc = py::module_::import("scipy.sparse").attr("csc_matrix");

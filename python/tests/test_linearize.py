@@ -53,3 +53,44 @@ def test_bad_address_is_a_located_diagram_error(tmp_path):
         m.linearize(inputs=["r.nope"], outputs=["g.out"])
     with pytest.raises(blocksim.DiagramError, match=r"must lie in \[0, 1\]"):
         m.linearize(inputs=["r.out"], outputs=["g.out"], at=2)
+
+
+def chain(n):
+    """x_i' = -x_i + x_{i-1} (x_0 = r): n Integrators, a bidiagonal A."""
+    x = ['<diagram name="chain" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">',
+         '  <block id="r" type="Constant" value="1"/>']
+    prev = "r.out"
+    for i in range(1, n + 1):
+        x.append(f'  <block id="e{i}" type="Sum" signs="+-"/>')
+        x.append(f'  <block id="x{i}" type="Integrator" x0="0"/>')
+        x.append(f'  <connect from="{prev}" to="e{i}.in1"/>')
+        x.append(f'  <connect from="x{i}.out" to="e{i}.in2"/>')
+        x.append(f'  <connect from="e{i}.out" to="x{i}.in"/>')
+        prev = f"x{i}.out"
+    x.append("</diagram>")
+    return "\n".join(x)
+
+
+def test_small_models_are_numpy_large_ones_scipy_sparse(tmp_path):
+    # 998 states + 1 input + 1 output = 1000: numpy arrays; 999 states: scipy.sparse (CSC)
+    expected = lambda n: (np.diag(-np.ones(n)) + np.diag(np.ones(n - 1), -1))
+    small = load(tmp_path, chain(998)).linearize(inputs=["r.out"], outputs=["x998.out"])
+    assert isinstance(small.A, np.ndarray) and small.A.shape == (998, 998)
+    assert np.abs(small.A - expected(998)).max() < TOL
+    sparse = pytest.importorskip("scipy.sparse")
+    big = load(tmp_path, chain(999)).linearize(inputs=["r.out"], outputs=["x999.out"])
+    for M, shape in ((big.A, (999, 999)), (big.B, (999, 1)), (big.C, (1, 999)), (big.D, (1, 1))):
+        assert sparse.isspmatrix_csc(M) and M.shape == shape
+    assert big.A.nnz == 999 + 998
+    assert np.abs(big.A.toarray() - expected(999)).max() < TOL
+    assert abs(big.B[0, 0] - 1) < TOL and big.B.nnz == 1
+    assert abs(big.C[0, 998] - 1) < TOL and big.D.nnz == 0
+
+
+def test_large_model_without_scipy_is_a_clear_error(tmp_path, monkeypatch):
+    import sys
+    m = load(tmp_path, chain(999))
+    monkeypatch.setitem(sys.modules, "scipy.sparse", None)  # import scipy.sparse fails
+    with pytest.raises(ImportError, match=r"1001 states, inputs and outputs .*scipy\.sparse "
+                                          r"matrices, but scipy cannot be imported"):
+        m.linearize(inputs=["r.out"], outputs=["x999.out"])
