@@ -631,3 +631,36 @@ TEST_CASE("linearize: the dense route refuses a discrete model") {
                        doctest::Contains("the dense route linearizes continuous models only"),
                        engine::DiagramError);
 }
+
+TEST_CASE("linearize: a second-order plant under a sampled PI controller against scipy's cont2discrete") {
+  // The reference numbers: tests/engine/linearize_scipy_reference.py (its docstring gives the
+  // model). 1e-10 relative to the largest entry: the numeric local derivatives of these linear
+  // blocks carry rounding only (~1e-11 here), the matrix exponential ~1e-15.
+  const std::string xml = R"(<diagram name="pi2" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="r"  type="Constant" value="0.5"/>
+  <block id="e"  type="Sum" signs="+-"/>
+  <block id="zh" type="ZeroOrderHold" period="0.1"/>
+  <block id="c"  type="DiscreteStateSpace" A="1" B="0.1" C="2.5" D="0.8" period="0.1"/>
+  <block id="p"  type="StateSpace" A="[0 1; -2 -0.7]" B="[0; 1]" C="[1 0]" D="0"/>
+  <connect from="r.out"  to="e.in1"/>
+  <connect from="p.out"  to="e.in2"/>
+  <connect from="e.out"  to="zh.in"/>
+  <connect from="zh.out" to="c.in"/>
+  <connect from="c.out"  to="p.in"/>
+</diagram>)";
+  Eigen::MatrixXd A(3, 3), B(3, 1), C(1, 3);
+  A << 0.9863437052998418, 0.09625867111791606, 0.012193120267998401, -0.2695242791301649,
+      0.9228644340030601, 0.2406466777947901, -0.1, -0.0, 1.0;
+  B << 0.0039017984857594883, 0.07700693689433284, 0.1;
+  C << 1, 0, 0;
+  for (const double at : {0.0, 0.35}) {  // linear: the same model anywhere
+    CAPTURE(at);
+    const Linearized r = lin(xml, {"r.out"}, {"p.out"}, at);
+    CHECK(r.lm.sample_time == 0.1);
+    CHECK(r.lm.state_names == std::vector<std::string>{"p.x[1]", "p.x[2]", "c.x"});
+    CHECK(max_abs_diff(r.lm.A, A) < 1e-10 * A.cwiseAbs().maxCoeff());
+    CHECK(max_abs_diff(r.lm.B, B) < 1e-10 * B.cwiseAbs().maxCoeff());
+    CHECK(max_abs_diff(r.lm.C, C) < 1e-10);
+    CHECK(max_abs_diff(r.lm.D, Eigen::MatrixXd::Zero(1, 1)) < 1e-10);
+  }
+}
