@@ -96,7 +96,8 @@ class Composer {
         sig_(tab_.num_signals),
         xdot_(nx_),
         xnext_(nxd_),
-        acc_(std::max(ncols_, 1)) {}
+        acc_(std::max(ncols_, 1)),
+        var_of_signal_(static_cast<std::size_t>(tab_.num_signals), -1) {}
 
   double error_estimate() const { return err_; }
 
@@ -142,7 +143,9 @@ class Composer {
 
   // Scratch of one local Jacobian (allocated as the largest block needs, reused).
   std::vector<Var> vars_;
-  std::vector<int> port_first_;  ///< per input port: its first variable, -1 not a variable
+  std::vector<int> port_first_;  ///< per input port: its first element in port_var_, -1 none
+  std::vector<int> port_var_;    ///< per input element of the ports differentiated: its variable
+  std::vector<int> var_of_signal_;  ///< per signal element: its variable now, -1 (kept so)
   Eigen::MatrixXd local_;
   std::vector<double> yp_, ym_, d1_, d2_;
   std::vector<int> points_;  ///< columns of the input points on the output composed now
@@ -192,18 +195,26 @@ class Composer {
     const BlockLayout& L = tab_.blocks[b];
     const Block& blk = *L.block;
     vars_.clear();
+    port_var_.clear();
     port_first_.assign(blk.inputs().size(), -1);
     const Feedthrough* ft = r == Result::kOutput ? &blk.outputs()[output].feedthrough : nullptr;
     for (std::size_t pi = 0; pi < blk.inputs().size(); ++pi) {
       const InputPort port{static_cast<int>(pi)};
       if (ft && !ft->contains(port)) continue;  // read later, not now: no derivative
       const int k = L.input_begin + static_cast<int>(pi);
-      port_first_[pi] = static_cast<int>(vars_.size());
+      port_first_[pi] = static_cast<int>(port_var_.size());
       for (int j = 0; j < tab_.input_shape[k].size(); ++j) {
+        // Ports that read the same signal share its variable: perturbing the signal moves
+        // them all, so the derivative found is their sum, as the chain rule wants.
         const int s = tab_.input_offset[k] + j;
-        vars_.push_back({ws_.signals.data() + s, s, -1});
+        if (var_of_signal_[s] < 0) {
+          var_of_signal_[s] = static_cast<int>(vars_.size());
+          vars_.push_back({ws_.signals.data() + s, s, -1});
+        }
+        port_var_.push_back(var_of_signal_[s]);
       }
     }
+    for (const Var& v : vars_) var_of_signal_[v.signal] = -1;
     const int x_first = static_cast<int>(vars_.size());
     for (int k = 0; k < L.x_size; ++k)
       vars_.push_back({const_cast<double*>(p_.x.data()) + L.x_begin + k, -1, L.x_begin + k});
@@ -231,7 +242,7 @@ class Composer {
             if (port_first_[e.port] < 0) continue;  // not fed through now
             const int k = L.input_begin + e.port;
             ENGINE_DEMAND(e.index >= 0 && e.index < tab_.input_shape[k].size());
-            v = port_first_[e.port] + e.index;
+            v = port_var_[port_first_[e.port] + e.index];
             break;
           }
           case JacobianSink::Var::kState:

@@ -664,3 +664,27 @@ TEST_CASE("linearize: a second-order plant under a sampled PI controller against
     CHECK(max_abs_diff(r.lm.D, Eigen::MatrixXd::Zero(1, 1)) < 1e-10);
   }
 }
+
+TEST_CASE("linearize: two ports of one block reading the same signal add their derivatives") {
+  // s = x + x (both inputs of the Sum read x.out), p = x * x, x' = -s - 0.25 p:
+  // A = -2 - 0.5 x = -2.5 at x = 1; the output p: C = 2 x = 2.
+  const std::string xml = R"(<diagram name="twice" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="x" type="Integrator" x0="1"/>
+  <block id="s" type="Sum" signs="++"/>
+  <block id="p" type="Fcn" inputs="2" expr="u1*u2"/>
+  <block id="f" type="Fcn" inputs="2" expr="-u1 - 0.25*u2"/>
+  <connect from="x.out" to="s.in1"/>
+  <connect from="x.out" to="s.in2"/>
+  <connect from="x.out" to="p.in1"/>
+  <connect from="x.out" to="p.in2"/>
+  <connect from="s.out" to="f.in1"/>
+  <connect from="p.out" to="f.in2"/>
+  <connect from="f.out" to="x.in"/>
+</diagram>)";
+  check_against_dense(xml, {}, {"p.out"});
+  const Linearized r = lin(xml, {}, {"p.out", "s.out"});
+  Eigen::MatrixXd C(2, 1);
+  C << 2, 2;
+  CHECK(max_abs_diff(r.lm.A, Eigen::MatrixXd::Constant(1, 1, -2.5)) < 1e-8);
+  CHECK(max_abs_diff(r.lm.C, C) < 1e-8);
+}
