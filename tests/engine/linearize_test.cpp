@@ -1,4 +1,5 @@
-// linearize(): A, B, C, D of continuous diagrams against matrices written by hand.
+// linearize(): A, B, C, D of continuous and discrete diagrams against matrices written by hand,
+// analytic Jacobians, the dense route (global differences) and scipy's cont2discrete.
 #include "engine/analysis/linearize.h"
 
 #include <doctest/doctest.h>
@@ -687,4 +688,17 @@ TEST_CASE("linearize: two ports of one block reading the same signal add their d
   C << 2, 2;
   CHECK(max_abs_diff(r.lm.A, Eigen::MatrixXd::Constant(1, 1, -2.5)) < 1e-8);
   CHECK(max_abs_diff(r.lm.C, C) < 1e-8);
+}
+
+TEST_CASE("linear_model_json: a sparse matrix is written as dense rows, its zeros as 0") {
+  engine::LinearModel m;
+  Eigen::MatrixXd A(2, 3);
+  A << 0, 1.5, 0, -2, 0, 0.25;
+  m.A = A.sparseView();
+  REQUIRE(m.A.nonZeros() == 3);
+  m.B.resize(2, 0);
+  m.C.resize(0, 3);
+  m.D.resize(0, 0);
+  const std::string j = engine::linear_model_json(m);
+  CHECK(j.find("\"A\": [\n    [0, 1.5, 0],\n    [-2, 0, 0.25]\n  ],") != std::string::npos);
 }
