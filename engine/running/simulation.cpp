@@ -786,7 +786,14 @@ void Simulation::derivatives_with_offsets(double t, std::span<const double> x,
     m.prepare(false);
     m.rs.t = 0.0;
     m.compute_constants();
-    m.major_step(false);
+    // the first major step as a run takes it: the rates with zero offset hit at t0
+    bool any_hit = false;
+    for (std::size_t r = 0; r < m.cd.rates.size(); ++r) {
+      m.rate_hit[r] = m.ws.run.next_hit[r] == 0;
+      any_hit = any_hit || m.rate_hit[r];
+    }
+    m.major_step(any_hit);
+    for (std::size_t r = 0; r < m.cd.rates.size(); ++r) m.rate_hit[r] = false;
   }
   int rc = solvers::kCallbackOk;
   m.ws.run.nonfinite_block = -1;

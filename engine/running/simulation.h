@@ -95,7 +95,8 @@ class Simulation {
   RunResult run();
 
   /// x' = f(t, x) of the diagram with memory and discrete outputs as they are now (after a run,
-  /// or as initialised at t = 0 if it has not run): for linearisation, custom solvers and
+  /// or, if it has not run, after the first major step at t = 0 as a run takes it: the rates
+  /// that hit at 0 compute their outputs and update their states): for linearisation, custom solvers and
   /// benchmarks. Allocation-free after the first call. Throws SimulationError naming the
   /// block and state when a block's derivative is not finite or a block fails.
   void derivatives(double t, std::span<const double> x, std::span<double> xdot);

@@ -702,3 +702,19 @@ TEST_CASE("linear_model_json: a sparse matrix is written as dense rows, its zero
   const std::string j = engine::linear_model_json(m);
   CHECK(j.find("\"A\": [\n    [0, 1.5, 0],\n    [-2, 0, 0.25]\n  ],") != std::string::npos);
 }
+
+TEST_CASE("linearize: at t = 0 the discrete outputs are those of the first major step") {
+  // zh holds r = 2 from t = 0 (the first major step is a hit): y = zh^2, D = 2 zh = 4. Without
+  // the hit at t = 0 the held value would be 0 and D = 0.
+  const std::string xml = R"(<diagram name="zoh0" t_end="1" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.1">
+  <block id="r"  type="Constant" value="2"/>
+  <block id="zh" type="ZeroOrderHold" period="0.1"/>
+  <block id="f"  type="Fcn" inputs="1" expr="u1^2"/>
+  <connect from="r.out"  to="zh.in"/>
+  <connect from="zh.out" to="f.in"/>
+</diagram>)";
+  const Linearized r = lin(xml, {"r.out"}, {"f.out"});
+  CHECK(r.lm.sample_time == 0.1);
+  CHECK(r.lm.state_names.empty());
+  CHECK(max_abs_diff(r.lm.D, Eigen::MatrixXd::Constant(1, 1, 4.0)) < 1e-8);
+}
