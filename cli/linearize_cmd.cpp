@@ -57,12 +57,14 @@ std::vector<engine::MatVariable> linear_model_mat(const engine::LinearModel& lm)
 engine::LinearModel linearize_point(const blocksim::Model& m, const Options& o,
                                     const std::vector<std::string>& inputs,
                                     const std::vector<std::string>& outputs) {
-  if (!o.at_op) return m.linearize(inputs, outputs, o.at.value_or(0.0), o.settings);
+  if (!o.at_op)
+    return m.linearize(inputs, outputs, o.at.value_or(0.0), o.settings, o.sample_time.value_or(0.0));
   // --at OP.json: an operating point written by blocksim trim
   engine::LinearizeRequest q;
   q.inputs = inputs;
   q.outputs = outputs;
   q.op = read_operating_point(*o.at_op);
+  q.sample_time = o.sample_time.value_or(0.0);
   return engine::linearize(m.compiled(),
                            engine::resolve_settings(m.diagram().settings, o.settings, o.file), q);
 }

@@ -292,6 +292,14 @@ std::vector<OptionSpec> make_options() {
          else
            o.at = parse_number(f, v);
        }},
+      {.name = "--sample-time", .metavar = "H", .commands = {"linearize", "bode", "poles"},
+       .help = "the period [s] of the discrete model of a diagram with discrete states or "
+               "sample times (default: its smallest period; every discrete block must run at "
+               "it); on a continuous diagram, its zero-order-hold discretisation",
+       .apply = [](Options& o, const Str& f, const Str& v) {
+         o.sample_time = parse_number(f, v);
+         if (!(*o.sample_time > 0.0)) throw UsageError(f + " needs a positive number of seconds, not '" + v + "'");
+       }},
       {.name = "--out", .alias = "-o", .metavar = "DIR", .commands = {"linearize", "bode", "trim"},
        .help = "output directory (default: results)",
        .apply = set_out},

@@ -77,6 +77,7 @@ struct Options {
   std::vector<engine::TrimFix> fix_outputs;  ///< trim --fix-output ADDR=V (repeatable)
   std::optional<double> trim_tolerance;      ///< trim --tolerance R
   std::optional<std::string> initial;        ///< run --initial OP.json
+  std::optional<double> sample_time;     ///< linearize --sample-time H
   std::vector<std::string> argv;
 };
 

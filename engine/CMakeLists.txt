@@ -35,6 +35,7 @@ add_library(blocksim_engine
   running/workspace.cpp
   analysis/linearize.cpp
   analysis/trim.cpp
+  analysis/linearize_compose.cpp
   compiling/plan.cpp
   compiling/jacobian_pattern.cpp
   output/output.cpp

@@ -95,7 +95,8 @@ class Simulation {
   RunResult run();
 
   /// x' = f(t, x) of the diagram with memory and discrete outputs as they are now (after a run,
-  /// or as initialised at t = 0 if it has not run): for linearisation, custom solvers and
+  /// or, if it has not run, after the first major step at t = 0 as a run takes it: the rates
+  /// that hit at 0 compute their outputs and update their states): for linearisation, custom solvers and
   /// benchmarks. Allocation-free after the first call. Throws SimulationError naming the
   /// block and state when a block's derivative is not finite or a block fails.
   void derivatives(double t, std::span<const double> x, std::span<double> xdot);
@@ -115,6 +116,11 @@ class Simulation {
                                 std::span<const SignalOffset> offsets, std::span<double> xdot);
   /// The signal buffer as the last evaluation left it (CompiledDiagram's output offsets).
   std::span<const double> signals() const;
+  /// The workspace the evaluations above use, as the last run or evaluation left it (signals,
+  /// states, memory, which subsystems run): for analyses that evaluate one block at a time
+  /// around that point (engine/analysis/linearize.cpp). A caller that changes a value there
+  /// puts it back before the next evaluation.
+  Workspace& workspace();
 
   // ---- operating points (engine/analysis/trim.h) ------------------------------------------
   /// Start from these states instead of the model's initial values: every later run (and the
