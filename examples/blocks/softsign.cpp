@@ -9,6 +9,7 @@
 #include "engine/loading/attributes.h"
 #include "engine/model/block.h"
 #include "engine/model/eval.h"
+#include "engine/model/jacobian.h"
 #include "engine/model/registry.h"
 
 namespace blocks {
@@ -22,6 +23,18 @@ class Softsign final : public engine::Block {
     in_ = declare_input("in", engine::Shape::inherited(), "-", "u");
     declare_output("out", engine::Shape::inherited(), &Softsign::calc_y, {in_}, "-",
                    "y, |y| < scale", "as in");
+  }
+
+  // Optional: the exact slope, for linearization (without it, linearize differentiates the
+  // block numerically). dy[k]/du[k] = 1 / (1 + |u[k]| / scale)^2, the same on both sides of 0.
+  bool output_jacobian(engine::OutputPort, const engine::Eval& ev,
+                       engine::JacobianSink& J) const override {
+    const auto u = ev.input(in_);
+    for (Eigen::Index k = 0; k < u.size(); ++k) {
+      const double d = 1.0 + std::abs(u[k]) / scale_;
+      J.input(static_cast<int>(k), in_, static_cast<int>(k), 1.0 / (d * d));
+    }
+    return true;
   }
 
  private:

@@ -323,19 +323,23 @@ class Model:
         return Result(raw)
 
     def linearize(self, inputs, outputs, at=0.0, t_end=None, solver=None, rtol=None, atol=None,
-                  max_step=None, step=None):
+                  max_step=None, step=None, sample_time=0.0):
         """A, B, C, D around the simulated state at time ``at`` (default 0, the initial state).
 
-        inputs   signal addresses ("blk.port"): the perturbation is added to the signal
-                 wherever it is read; B's and D's columns follow their order
-        outputs  signal addresses that are read; C's and D's rows follow their order
-        As `blocksim linearize` (continuous diagrams; DiagramError for an address that is not
-        a signal, ``at`` outside the run, a diagram with discrete states)."""
+        inputs       signal addresses ("blk.port"): the perturbation is added to the signal
+                     wherever it is read; B's and D's columns follow their order
+        outputs      signal addresses that are read; C's and D's rows follow their order
+        sample_time  the period H of a discrete model (default: a diagram with discrete states
+                     or sample times gives the model of its smallest period, a continuous one a
+                     continuous model; H > 0 on a continuous diagram: its zero-order-hold
+                     discretisation)
+        As `blocksim linearize` (DiagramError for an address that is not a signal, ``at``
+        outside the run, a discrete block that does not run every H)."""
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, max_step=max_step,
                         step=step)
         d = self._m.linearize(_names("Model.linearize(inputs=...)", inputs, "a signal address"),
                               _names("Model.linearize(outputs=...)", outputs, "a signal address"),
-                              float(at), settings)
+                              float(at), settings, float(sample_time))
         return LinearModel(d)
 
     def trim(self, inputs=(), fix_states=None, fix_inputs=None, fix_outputs=None, outputs=(),

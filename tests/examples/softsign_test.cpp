@@ -8,8 +8,10 @@
 #include <sstream>
 #include <string>
 
+#include "engine/analysis/linearize.h"
 #include "engine/infra/errors.h"
 #include "engine/loading/datasheet.h"
+#include "engine/running/settings.h"
 #include "solvers/solver.h"
 #include "tests/support/make_block.h"
 #include "tests/support/run_diagram.h"
@@ -102,4 +104,27 @@ TEST_CASE("docs/adding-a-block.md shows the example block as it is built") {
   const auto start = at + 7, end = doc.find("```\n", start);
   REQUIRE(end != std::string::npos);
   CHECK(doc.substr(start, end - start) == code);
+}
+
+TEST_CASE("example block Softsign: its declared slope is what linearize uses, exactly") {
+  // y = u / (1 + |u| / scale) at u = 3 sin(2 t): dy/du = 1 / (1 + |u| / scale)^2 on both
+  // sides of 0. A declared Jacobian leaves nothing to differentiate numerically, so the
+  // error estimate is 0 and D is the closed form to rounding (a few ulp: 1e-15 relative).
+  const auto cd = tests::compile_text(diagram("cvode-bdf",
+                                              "<block id=\"u\" type=\"Sine\" amplitude=\"3\" frequency=\"2\"/>"
+                                              "<block id=\"s\" type=\"Softsign\" scale=\"0.5\"/>"
+                                              "<connect from=\"u.out\" to=\"s.in\"/>"));
+  const engine::RunSettings rs = engine::resolve_settings(cd->source->settings, {}, cd->file);
+  for (const double at : {0.0, 0.3, 1.9}) {
+    CAPTURE(at);
+    engine::LinearizeRequest q;
+    q.inputs = {"u.out"};
+    q.outputs = {"s.out"};
+    q.at = at;
+    const engine::LinearModel lm = engine::linearize(cd, rs, q);
+    const double u = 3 * std::sin(2 * at), d = 1 + std::abs(u) / 0.5;
+    REQUIRE(lm.D.rows() == 1);
+    CHECK(lm.D.coeff(0, 0) == doctest::Approx(1 / (d * d)).epsilon(1e-15));
+    CHECK(lm.error_estimate == 0.0);
+  }
 }
