@@ -167,28 +167,61 @@ StateSpace loop_from_sensitivity(const StateSpace& T) {
 }
 
 bool SteeringLoopResult::pass() const {
-  return max_rel_diff <= tol && (!has_lowpass || max_rel_diff_f <= tol) && op_command < gains.limit &&
+  return max_rel_diff <= tol && (!has_lowpass || max_rel_diff_f <= tol) &&
+         (!has_sampled || max_rel_diff_d <= tol) && op_command < gains.limit &&
          (run_max_command < 0 || run_max_command < gains.limit);
+}
+
+std::complex<double> steering_loop_sampled_hand(const SteeringGains& g, double tau_f, double h,
+                                                double pid_period, double w) {
+  if (!(h > 0.0)) throw std::invalid_argument("steering_loop_sampled_hand: the period h must be > 0");
+  if (pid_period != 0.0 && pid_period != h)
+    throw std::invalid_argument("steering_loop_sampled_hand: a PID period " + g17(pid_period) +
+                                " s other than 0 (continuous) or the loop's " + g17(h) + " s");
+  const double th = w * h;
+  const cd z = std::polar(1.0, th);
+  const double sh = std::sin(0.5 * th);
+  const cd zm1(-2.0 * sh * sh, std::sin(th));  // z - 1 without cancellation at small w h
+  const double tau = g.tau, a = std::exp(-h / tau), K = g.K;
+  // ZOH of K/(s (tau s + 1)): K (h/(z-1) - tau + tau (z-1)/(z-a))
+  const cd z1 = K * (h / zm1 - tau + tau * zm1 / (z - a));
+  cd G;
+  if (pid_period == 0.0) {
+    G = g.kp * z1;
+    if (g.ki != 0.0)  // ZOH of K/(s^2 (tau s + 1))
+      G += g.ki * K *
+           (h * h * (z + 1.0) / (2.0 * zm1 * zm1) - tau * h / zm1 + tau * tau - tau * tau * zm1 / (z - a));
+    if (g.kd != 0.0) {  // ZOH of K n/((s + n)(tau s + 1))
+      const double b = 1.0 / tau, n = g.n, p = std::exp(-n * h);
+      if (n == b)
+        throw std::invalid_argument("steering_loop_sampled_hand: n = 1/tau (a double pole) is not written here");
+      G += g.kd * K * n / tau *
+           (1.0 / (n * b) + zm1 / (n * (n - b) * (z - p)) - zm1 / (b * (n - b) * (z - a)));
+    }
+  } else {
+    const cd C = g.kp + g.ki * h / zm1 + g.kd * g.n * zm1 / (zm1 + g.n * h);
+    G = C * z1;
+  }
+  const double gf = -std::expm1(-h / tau_f);
+  const cd F = gf / (zm1 + gf);
+  const cd M = g.K_ff + zm1 / (h * z);
+  return G * F * M;
 }
 
 std::complex<double> steering_loop_lowpass_hand(const SteeringGains& g, double tau_f, double w) {
   return steering_loop_hand(g, w) / (tau_f * cd(0.0, w) + 1.0);
 }
 
-namespace {
-
-/// The loop of `m` opened at its command: T (cmd -> cmd), L = 1/T - 1, margins, poles with
-/// whether the command reaches them.
-void open_loop(const blocksim::Model& m, engine::LinearModel& T, StateSpace& L,
-               engine::lti::Margins& margins, std::vector<LoopPole>& poles) {
-  const std::string cmd = "loop.limiter.out";
-  T = m.linearize({cmd}, {cmd}, 0.0);
-  const Eigen::MatrixXd A(T.A), B(T.B), C(T.C), D(T.D);
-  L = loop_from_sensitivity({A, B, C, D});
-  margins = engine::lti::margins(L.A, L.B, L.C, L.D);
+OpenLoop open_loop_at(const blocksim::Model& m, const std::string& point, double sample_time) {
+  OpenLoop o;
+  o.T = m.linearize({point}, {point}, 0.0, {}, sample_time);
+  const double h = o.T.sample_time;
+  const Eigen::MatrixXd A(o.T.A), B(o.T.B), C(o.T.C), D(o.T.D);
+  o.L = loop_from_sensitivity({A, B, C, D});
+  o.margins = engine::lti::margins(o.L.A, o.L.B, o.L.C, o.L.D, h);
   const Eigen::Index n = A.rows();
   const double scale = std::max(1.0, A.norm() + B.norm() + C.norm());
-  for (const auto& p : engine::lti::poles(A)) {
+  for (const auto& p : engine::lti::poles(A, h)) {
     LoopPole lp{p, true, ""};
     const Eigen::MatrixXcd M = A.cast<cd>() - p.value * Eigen::MatrixXcd::Identity(n, n);
     Eigen::MatrixXcd ctrb(n, n + 1), obsv(n + 1, n);
@@ -198,16 +231,37 @@ void open_loop(const blocksim::Model& m, engine::LinearModel& T, StateSpace& L,
     sigma_min(M, &v);
     Eigen::Index k = 0;
     v.cwiseAbs().maxCoeff(&k);
-    lp.state = T.state_names.at(static_cast<std::size_t>(k));
+    lp.state = o.T.state_names.at(static_cast<std::size_t>(k));
     lp.reached = sigma_min(ctrb) > 1e-9 * scale && sigma_min(obsv) > 1e-9 * scale;
-    poles.push_back(lp);
+    o.poles.push_back(lp);
   }
+  return o;
+}
+
+namespace {
+
+/// The loop of `m` opened at its command: T (cmd -> cmd), L = 1/T - 1, margins, poles with
+/// whether the command reaches them.
+void open_loop(const blocksim::Model& m, engine::LinearModel& T, StateSpace& L,
+               engine::lti::Margins& margins, std::vector<LoopPole>& poles) {
+  OpenLoop o = open_loop_at(m, "loop.limiter.out");
+  T = std::move(o.T);
+  L = std::move(o.L);
+  margins = o.margins;
+  poles = std::move(o.poles);
+}
+
+/// arg(a) - arg(b) in degrees, wrapped to (-180, 180].
+double phase_diff(cd a, cd b) {
+  double d = std::arg(a / b) * 180.0 / std::acos(-1.0);
+  return d;
 }
 
 }  // namespace
 
 SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
-                                         bool run_experiment, const std::string& lowpass) {
+                                         bool run_experiment, const std::string& lowpass,
+                                         const std::string& sampled) {
   SteeringLoopResult r;
   r.experiment = experiment;
   r.used = read_params(experiment, {{"K_ff", "loop.loop_1.K_ff"},
@@ -261,6 +315,61 @@ SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::
       r.Lf_hand.push_back(steering_loop_lowpass_hand(g, r.filter_tau, r.w[k]));
       r.max_rel_diff_f =
           std::max(r.max_rel_diff_f, std::abs(r.Lf_lin[k] - r.Lf_hand[k]) / std::abs(r.Lf_hand[k]));
+    }
+  }
+
+  if (!sampled.empty()) {
+    // The loop as the experiment runs it: its period, its PID's period and its low-pass.
+    const auto sp = read_params(experiment, {{"period", "loop.period"},
+                                             {"pid_period", "loop.loop_1.period"},
+                                             {"filter_tau", "loop.enc_1.tau"}});
+    r.has_sampled = true;
+    r.period = sp[0].value(0, 0);
+    r.pid_period = sp[1].value(0, 0);
+    r.filter_tau = sp[2].value(0, 0);
+    const auto enc = read_params(experiment, {{"counts_per_rev", "loop.enc_1.counts_per_rev"},
+                                              {"ratio", "loop.enc_1.ratio"}});
+    r.quant_step = 2.0 * std::acos(-1.0) / std::abs(enc[0].value(0, 0) * enc[1].value(0, 0));
+    blocksim::Options o = opt;
+    for (const auto& u : sp) o.sets.emplace_back(u.name, u.text);
+    const blocksim::Model md = blocksim::Model::load(sampled, o);
+    OpenLoop ol = open_loop_at(md, "loop.e.out", r.period);
+    r.T_d = std::move(ol.T);
+    r.L_d = std::move(ol.L);
+    r.margins_d = ol.margins;
+    r.poles_d = std::move(ol.poles);
+    const double h = r.period, nyquist = std::acos(-1.0) / h;
+    for (double w : r.w)
+      if (w < nyquist) r.w_d.push_back(w);
+    r.w_d.push_back(nyquist);
+    const auto rd = engine::lti::freqresp(r.L_d.A, r.L_d.B, r.L_d.C, r.L_d.D, r.w_d, h);
+    for (std::size_t k = 0; k < r.w_d.size(); ++k) {
+      r.Ld_lin.push_back(rd[k](0, 0));
+      r.Ld_hand.push_back(steering_loop_sampled_hand(g, r.filter_tau, h, r.pid_period, r.w_d[k]));
+      r.Lf_on_wd.push_back(steering_loop_lowpass_hand(g, r.filter_tau, r.w_d[k]));
+      r.max_rel_diff_d =
+          std::max(r.max_rel_diff_d, std::abs(r.Ld_lin[k] - r.Ld_hand[k]) / std::abs(r.Ld_hand[k]));
+    }
+    // The phase budget at the sampled loop's gain crossover, factor by factor.
+    const double w = r.margins_d.gain_crossover;
+    if (std::isfinite(w)) {
+      const cd s(0.0, w), z = std::polar(1.0, w * h);
+      const double sh = std::sin(0.5 * w * h);
+      const cd zm1(-2.0 * sh * sh, std::sin(w * h));
+      const cd Ld = steering_loop_sampled_hand(g, r.filter_tau, h, r.pid_period, w);
+      const double gf = -std::expm1(-h / r.filter_tau);
+      const cd F = gf / (zm1 + gf), M = g.K_ff + zm1 / (h * z);
+      const cd G = Ld / (F * M);
+      const cd Fc = 1.0 / (r.filter_tau * s + 1.0), Mc = g.K_ff + s;
+      const cd Gc = steering_loop_hand(g, w) / Mc;  // C(s) K / (s (tau s + 1))
+      r.budget.w = w;
+      r.budget.hold = phase_diff(G, Gc);
+      r.budget.filter = phase_diff(F, Fc);
+      r.budget.difference = phase_diff(M, Mc);
+      r.budget.shift = std::isfinite(r.margins_f.gain_crossover)
+                           ? phase_diff(steering_loop_lowpass_hand(g, r.filter_tau, r.margins_f.gain_crossover),
+                                        steering_loop_lowpass_hand(g, r.filter_tau, w))
+                           : std::numeric_limits<double>::quiet_NaN();
     }
   }
 
@@ -335,6 +444,20 @@ std::vector<ExperimentGains> experiment_gains(const std::string& folder) {
           g.filter_tau = tf;
           g.margins_f = engine::lti::margins(
               [sg, tf](double w) { return steering_loop_lowpass_hand(sg, tf, w); }, logspace(-3.0, 6.0, 200));
+          if (t.find(inst + ".period") && t.find(inst + ".loop_1.period")) {
+            const auto p = read_params(file, {{"period", inst + ".period"}, {"pid_period", inst + ".loop_1.period"}});
+            const double h = p[0].value(0, 0), hp = p[1].value(0, 0);
+            if (h > 0.0 && (hp == 0.0 || hp == h)) {
+              g.sampled = true;
+              g.period = h;
+              g.pid_period = hp;
+              // up to the Nyquist frequency pi/h, 200 points per decade
+              std::vector<double> grid = logspace(-3.0, std::log10(std::acos(-1.0) / h), 200);
+              grid.back() = std::acos(-1.0) / h;
+              g.margins_d = engine::lti::margins(
+                  [sg, tf, h, hp](double w) { return steering_loop_sampled_hand(sg, tf, h, hp, w); }, grid);
+            }
+          }
         }
       }
       out.push_back(std::move(g));

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include "engine/analysis/linearize.h"
+#include "blocksim/blocksim.h"
 #include "engine/infra/lti.h"
 #include "report/model.h"
 
@@ -98,8 +99,50 @@ struct SteeringLoopResult {
   std::vector<LoopPole> poles_f;
   std::vector<std::complex<double>> Lf_lin, Lf_hand;
   double max_rel_diff_f = 0.0;
+  /// The loop as the experiment runs it (analyse_steering_loop's `sampled` diagram; absent when
+  /// not given): a discrete model of period h = the experiment's loop.period, opened at the
+  /// PID's input e (held over the period), its margins and poles, and L_d(e^{jwh}) on w_d
+  /// (0.1 rad/s up to pi/h), with L_f(jw) on the same grid for comparison.
+  bool has_sampled = false;
+  double period = 0.0;      ///< h (s)
+  double pid_period = 0.0;  ///< the PID's own period (0: continuous, as the experiment's)
+  double quant_step = 0.0;  ///< the encoder's step 2 pi/(N ratio) (rad), taken as the identity
+  engine::LinearModel T_d;  ///< e -> e, the loop closed
+  StateSpace L_d;
+  engine::lti::Margins margins_d;
+  std::vector<LoopPole> poles_d;
+  std::vector<double> w_d;
+  std::vector<std::complex<double>> Ld_lin, Ld_hand, Lf_on_wd;
+  double max_rel_diff_d = 0.0;
+  /// Where the sampled loop's phase goes, at its gain crossover w (the factors of
+  /// steering_loop_sampled_hand against their continuous counterparts in L_f, in degrees):
+  /// `hold`: ZOH of the drive (and PID) against C(s) P(s), about -w h/2; `filter`: the discrete
+  /// low-pass against 1/(tau_f s + 1), about -w h/2 (it sees the held sample); `difference`: the
+  /// measurement K_ff + (z - 1)/(h z) against K_ff + s (the backward difference lags the rate by
+  /// h/2); `shift`: arg L_f(j w_cf) - arg L_f(j w), the crossover moved from L_f's w_cf.
+  /// PM_f - PM_d = shift - (hold + filter + difference).
+  struct PhaseBudget {
+    double w = 0, hold = 0, filter = 0, difference = 0, shift = 0;
+    double total() const { return hold + filter + difference; }
+  } budget;
   bool pass() const;
 };
+
+/// L_d(e^{jwh}) written by hand (analysis_7_5_steering_loop_sampled.xml): the loop sampled at h
+/// as the experiment runs it, opened at the PID's input e,
+///   L_d(z) = G(z) F(z) M(z),  F(z) = g / (z - 1 + g), g = 1 - e^(-h/tau_f) (the discrete
+///   low-pass), M(z) = K_ff + (z - 1)/(h z) (angle error and backward difference),
+/// G(z) the drive K/(s (tau s + 1)) behind the PID: with a continuous PID (pid_period = 0) the
+/// ZOH discretisation of C(s) K/(s (tau s + 1)) term by term (a = e^(-h/tau), b = 1/tau,
+/// p = e^(-n h)):
+///   kp: K (h/(z-1) - tau + tau (z-1)/(z-a))
+///   ki: K (h^2 (z+1)/(2 (z-1)^2) - tau h/(z-1) + tau^2 - tau^2 (z-1)/(z-a))
+///   kd: K kd n/tau (1/(n b) + (z-1)/(n (n-b) (z-p)) - (z-1)/(b (n-b) (z-a)))   (n != 1/tau)
+/// with a discrete PID at h (forward Euler), C(z) = kp + ki h/(z-1) + kd n (z-1)/(z-1+n h) times
+/// the kp line with kp = 1. Throws std::invalid_argument for a PID period other than 0 or h,
+/// and for kd != 0 with n = 1/tau (continuous PID).
+std::complex<double> steering_loop_sampled_hand(const SteeringGains& g, double tau_f, double h,
+                                                double pid_period, double w);
 
 /// L_f(jw) = L(jw) / (tau_f jw + 1): the loop measured through the first-order low-pass of
 /// Fig 7.2 (analysis_7_5_steering_loop_lowpass.xml).
@@ -109,9 +152,23 @@ std::complex<double> steering_loop_lowpass_hand(const SteeringGains& g, double t
 /// loop opened at the command; `run_experiment`: also run the experiment with every PID output
 /// logged at its sample time, to check that the limiter is never reached; `lowpass`: also the
 /// loop measured through the low-pass (its tau_f from the experiment's encoder chain).
+/// `sampled`: also the loop as the experiment runs it, sampled (its period from the
+/// experiment's loop.period, its PID's from loop.loop_1.period, tau_f as for `lowpass`).
 SteeringLoopResult analyse_steering_loop(const std::string& diagram, const std::string& experiment,
                                          bool run_experiment = true,
-                                         const std::string& lowpass = "");
+                                         const std::string& lowpass = "",
+                                         const std::string& sampled = "");
+
+/// The steering loop of `m` opened at the signal `point`, where it is both perturbed and read:
+/// T = 1/(1 + L) from linearize (a discrete model of period `sample_time` when > 0), L, its
+/// margins (searched on lti::default_grid) and the closed-loop poles (T's A).
+struct OpenLoop {
+  engine::LinearModel T;
+  StateSpace L;
+  engine::lti::Margins margins;
+  std::vector<LoopPole> poles;
+};
+OpenLoop open_loop_at(const blocksim::Model& m, const std::string& point, double sample_time = 0.0);
 
 /// The feedback gains of one closed loop of an experiment (a subsystem instance with G1..G3, as
 /// closed_loop_7_3*.xml), read from the experiment's parameter table, and, when the instance
@@ -125,6 +182,12 @@ struct ExperimentGains {
   engine::lti::Margins margins;
   double filter_tau = 0.0;          ///< its Fig 7.2 low-pass (INSTANCE.enc_1.tau; 0: none)
   engine::lti::Margins margins_f;   ///< steering_loop_lowpass_hand's, when filter_tau > 0
+  /// The loop as the experiment runs it: sampled at INSTANCE.period with its low-pass and
+  /// backward difference (steering_loop_sampled_hand's margins, searched up to pi/h), when it
+  /// has a low-pass and a period.
+  bool sampled = false;
+  double period = 0.0, pid_period = 0.0;
+  engine::lti::Margins margins_d;
 };
 
 /// Every closed loop of the exp_*.xml files of `folder`, in name order.

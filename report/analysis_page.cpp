@@ -97,13 +97,14 @@ std::string head(const AnalysisEntry& e, bool ok) {
          (ok ? "<span class=\"badge pass\">PASS</span>" : "<span class=\"badge fail\">FAIL</span>") +
          "</h3>\n<p class=\"meta\">Diagram <code>" + esc(e.diagram) + "</code>, linearized (engine::linearize) " +
          "at the gains of <code>" + esc(e.experiment) + "</code>" +
-         (e.variant.empty() ? "" : " and <code>" + esc(e.variant) + "</code>") + ".</p>\n";
+         (e.variant.empty() ? "" : " and <code>" + esc(e.variant) + "</code>") +
+         (e.sampled.empty() ? "" : " and <code>" + esc(e.sampled) + "</code>") + ".</p>\n";
 }
 
 // ---- Fig 7.5 -------------------------------------------------------------------------------------
 
 AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out) {
-  const SteeringLoopResult r = analyse_steering_loop(e.diagram, e.experiment, true, e.variant);
+  const SteeringLoopResult r = analyse_steering_loop(e.diagram, e.experiment, true, e.variant, e.sampled);
   const SteeringGains& g = r.gains;
   const fs::path dir = fs::path(out) / "analysis" / e.id;
   const std::string rel = "analysis/" + e.id;
@@ -159,6 +160,51 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   fig.panels = {mag, pha};
   const std::string png = draw(fig, log, dir, rel);
 
+  // The sampled loop's Bode plot, up to the Nyquist frequency pi/h, beside the continuous L_f.
+  std::string png_d;
+  if (r.has_sampled) {
+    engine::Log ld;
+    ld.columns = {"w", "log10_w", "mag_db_d", "phase_deg_d", "mag_db_d_hand", "phase_deg_d_hand", "mag_db_f",
+                  "phase_deg_f"};
+    std::vector<double> pv(3, 0.0);
+    for (std::size_t k = 0; k < r.w_d.size(); ++k) {
+      const cd z[3] = {r.Ld_lin[k], r.Ld_hand[k], r.Lf_on_wd[k]};
+      std::vector<double> row = {r.w_d[k], std::log10(r.w_d[k])};
+      for (std::size_t j = 0; j < 3; ++j) {
+        double ph = std::arg(z[j]) * 180.0 / std::numbers::pi;  // unwrapped along w
+        if (k) ph += 360.0 * std::round((pv[j] - ph) / 360.0);
+        pv[j] = ph;
+        row.push_back(20.0 * std::log10(std::abs(z[j])));
+        row.push_back(ph);
+      }
+      ld.data.insert(ld.data.end(), row.begin(), row.end());
+    }
+    plot::Figure fd;
+    fd.id = e.id + "_bode_sampled";
+    fd.number = "7.5 (sampled)";
+    fd.caption = "Steering loop as run, sampled at h = " + num(r.period) + " s, up to π/h";
+    fd.note = "L_d: GM " + db(r.margins_d.gain_margin) + " at " + freq(r.margins_d.phase_crossover) + ", PM " +
+              deg(r.margins_d.phase_margin) + " at " + freq(r.margins_d.gain_crossover) + "; L_f: PM " +
+              deg(r.margins_f.phase_margin);
+    fd.width = 900;
+    fd.height = 800;
+    fd.rows = 2;
+    plot::Panel m2, p2;
+    m2.xlabel = p2.xlabel = "log10(ω / (rad/s))";
+    m2.ylabel = "|L| [dB]";
+    p2.ylabel = "arg L [deg]";
+    m2.items = {series("log10_w", "mag_db_d", plot::Style::kLine, "#ff7f0e", "L_d: linearized sampled diagram"),
+                series("log10_w", "mag_db_d_hand", plot::Style::kCross, "#d62728", "L_d(z) by hand", 10),
+                series("log10_w", "mag_db_f", plot::Style::kDashed, "#2ca02c", "L_f(s): continuous, with the low-pass"),
+                series("log10_w", "0*w", plot::Style::kDashed, "gray40", "0 dB")};
+    p2.items = {series("log10_w", "phase_deg_d", plot::Style::kLine, "#ff7f0e", "L_d: linearized sampled diagram"),
+                series("log10_w", "phase_deg_d_hand", plot::Style::kCross, "#d62728", "L_d(z) by hand", 10),
+                series("log10_w", "phase_deg_f", plot::Style::kDashed, "#2ca02c", "L_f(s): continuous, with the low-pass"),
+                series("log10_w", "0*w - 180", plot::Style::kDashed, "gray40", "-180°")};
+    fd.panels = {m2, p2};
+    png_d = draw(fd, ld, dir, rel);
+  }
+
   // The hand margins on the same grid, for the table.
   const auto hand_margins = engine::lti::margins(
       [&](double w) { return steering_loop_hand(g, w); }, engine::lti::default_grid(r.L.A));
@@ -166,7 +212,8 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   AnalysisSection s;
   s.ok = r.pass();
   std::ostringstream h;
-  h << head(e, s.ok) << "<div class=\"pictures\">\n" << picture(png, fig.id) << "</div>\n";
+  h << head(e, s.ok) << "<div class=\"pictures\">\n" << picture(png, fig.id)
+    << (r.has_sampled ? picture(png_d, e.id + "_bode_sampled") : std::string()) << "</div>\n";
   h << "<p>The loop of Fig. 7.5 (S-77) closed around the steering drive <code>SteeringMotor</code> "
        "(first-order lag τ ω′ = K cmd − ω, φ′ = ω), measured ideally (the encoder chain of Fig. 7.2 "
        "is left out). Opened at the command, with the references held:</p>\n"
@@ -182,19 +229,26 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
     << ": the linearization is that of the unsaturated loop (the Saturation, the PID's clamp and WrapAngle "
        "are linear there).</p>\n";
   h << used_table(r.used, r.experiment);
-  engine::lti::Margins hand_f;
+  engine::lti::Margins hand_f, hand_d;
   if (r.has_lowpass)
     hand_f = engine::lti::margins([&](double w) { return steering_loop_lowpass_hand(g, r.filter_tau, w); },
                                   engine::lti::default_grid(r.L_f.A));
+  if (r.has_sampled)
+    hand_d = engine::lti::margins(
+        [&](double w) { return steering_loop_sampled_hand(g, r.filter_tau, r.period, r.pid_period, w); },
+        engine::lti::default_grid(r.L_d.A, r.period));
   auto mrow = [&](const std::string& name, auto pick) {
     h << "<tr><td>" << name << "</td><td class=\"num\">" << pick(r.margins) << "</td><td class=\"num\">"
       << pick(hand_margins) << "</td>";
     if (r.has_lowpass)
       h << "<td class=\"num\">" << pick(r.margins_f) << "</td><td class=\"num\">" << pick(hand_f) << "</td>";
+    if (r.has_sampled)
+      h << "<td class=\"num\">" << pick(r.margins_d) << "</td><td class=\"num\">" << pick(hand_d) << "</td>";
     h << "</tr>\n";
   };
   h << "<table class=\"facts\">\n<tr><th>margin</th><th>L: linearized diagram</th><th>L(s) by hand</th>"
-    << (r.has_lowpass ? "<th>L_f: linearized, with the low-pass</th><th>L_f(s) by hand</th>" : "") << "</tr>\n";
+    << (r.has_lowpass ? "<th>L_f: linearized, with the low-pass</th><th>L_f(s) by hand</th>" : "")
+    << (r.has_sampled ? "<th>L_d: linearized, sampled as run</th><th>L_d(z) by hand</th>" : "") << "</tr>\n";
   mrow("gain margin", [](const engine::lti::Margins& m) { return db(m.gain_margin); });
   mrow("phase crossover", [](const engine::lti::Margins& m) { return freq(m.phase_crossover); });
   mrow("phase margin", [](const engine::lti::Margins& m) { return deg(m.phase_margin); });
@@ -207,13 +261,69 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
     h << "<p>L_f is the same loop measured through the Fig. 7.2 low-pass (P-6, τ_f = " << num(r.filter_tau)
       << " s from <code>loop.enc_1.tau</code>), made continuous (<code>" << esc(e.variant)
       << "</code>: filtered angle f, τ_f f′ = φ − f, and its rate f′): L_f(s) = L(s) / (τ_f s + 1). The filter "
-         "costs phase margin; the encoder's quantisation and the 1 ms sampling and backward difference of the "
-         "experiment (about another ω·1.5 ms of delay) are not in it.</p>\n";
-  auto poles_table = [&](const std::vector<LoopPole>& poles, const std::string& label) {
-    h << "<table class=\"facts\">\n<tr><th>closed-loop pole (" << label << ")</th><th>damping ζ</th>"
-         "<th>ωn [rad/s]</th><th>mode</th></tr>\n";
+         "costs phase margin; the encoder's quantisation and the sampling and backward difference of the "
+         "experiment are not in it"
+      << (r.has_sampled ? " (they are in L_d, below)" : " (about another ω·1.5 ms of delay)") << ".</p>\n";
+  if (r.has_sampled) {
+    const auto& b = r.budget;
+    const double wh2 = b.w * r.period / 2.0 * 180.0 / std::numbers::pi;  // ω h/2 in degrees
+    h << "<p>L_d is the loop as <code>" << esc(r.experiment) << "</code> runs it (<code>" << esc(e.sampled)
+      << "</code>), a discrete model of period h = " << num(r.period)
+      << " s (<code>loop.period</code>) linearized by engine::linearize: the drive's angle is sampled every h, "
+         "filtered by the discrete low-pass (exact for a held input, g = 1 − e<sup>−h/τ_f</sup>) and "
+         "differentiated by the backward difference (f[k] − f[k−1])/h; the PID "
+      << (r.pid_period == 0.0 ? "is continuous as in the experiment (<code>loop.loop_1.period</code> = 0) and "
+                                "reads the held samples"
+                              : "runs at h (forward Euler)")
+      << ", and the continuous part (PID and drive) is discretised exactly by the zero-order hold. The loop is "
+         "opened at the PID's input e (<code>loop.e.out</code>), which is held over the period:</p>\n"
+      << "<p class=\"meta\"><code>L_d(z) = G(z) F(z) (K_ff + (z − 1)/(h z)),  F(z) = g/(z − 1 + g),  "
+         "G(z) = ZOH[C(s) K/(s (τ s + 1))]</code>"
+      << (g.ki == 0.0 && g.kd == 0.0 && r.pid_period == 0.0
+              ? "<br><code>= kp K (h/(z − 1) − τ + τ (z − 1)/(z − a)),  a = e<sup>−h/τ</sup></code>"
+              : "")
+      << " (report/analysis.h, steering_loop_sampled_hand).";
+    if (g.ki == 0.0 && g.kd == 0.0 && r.pid_period == 0.0) {
+      // The zero of G(z): the sampling zero of the drive's ZOH discretisation, near z = -1.
+      const double a = std::exp(-r.period / g.tau), t1a = -g.tau * std::expm1(-r.period / g.tau);
+      h << " The zero of G(z), z = " << num(-(t1a - a * r.period) / (r.period - t1a))
+        << ", is the sampling zero of the zero-order hold: it makes the dip of |L_d| at π/h.";
+    }
+    h << "</p>\n"
+      << "<p>The encoder's quantisation (a step of 2π/(N·ratio) = " << num(r.quant_step)
+      << " rad, from <code>loop.enc_1</code>) is taken as the identity: its slope is 0 "
+         "between its steps, which would cut the measurement out of the loop (L = 0, a loop that does not "
+         "exist), while for angles large against the step it is the identity plus a bounded error, a "
+         "measurement noise that does not change the loop's gain (it is the noise of the measured rates of "
+         "Fig. 7.10: one step over h = "
+      << num(r.quant_step / r.period) << " rad/s).</p>\n"
+      << "<p>Where the phase margin goes: at L_d's gain crossover ω = " << freq(b.w)
+      << " (ω h/2 = " << num(wh2) << "°), each factor of L_d against its continuous counterpart in L_f:</p>\n"
+      << "<table class=\"facts\">\n<tr><th>factor</th><th>phase change at ω</th><th>estimate</th></tr>\n"
+      << "<tr><td>zero-order hold of the command: G(z) against C(s) K/(s (τ s + 1))</td><td class=\"num\">"
+      << deg(b.hold) << "</td><td class=\"num\">−ω h/2 = " << deg(-wh2) << "</td></tr>\n"
+      << "<tr><td>discrete low-pass F(z) against 1/(τ_f s + 1) (it filters the held sample)</td><td class=\"num\">"
+      << deg(b.filter) << "</td><td class=\"num\">−ω h/2 = " << deg(-wh2) << "</td></tr>\n"
+      << "<tr><td>backward difference: K_ff + (z − 1)/(h z) against K_ff + s (the rate lags by h/2)</td>"
+         "<td class=\"num\">"
+      << deg(b.difference) << "</td><td class=\"num\">arg(K_ff + jω e<sup>−jωh/2</sup>) − arg(K_ff + jω) = "
+      << deg((std::arg(g.K_ff + cd(0.0, b.w) * std::polar(1.0, -b.w * r.period / 2.0)) -
+              std::arg(cd(g.K_ff, b.w))) * 180.0 / std::numbers::pi)
+      << "</td></tr>\n"
+      << "<tr><td>the sampling, in all</td><td class=\"num\">" << deg(b.total()) << "</td><td></td></tr>\n"
+      << "<tr><td>L_f's phase from its own crossover " << freq(r.margins_f.gain_crossover)
+      << " to ω (the crossover moves)</td><td class=\"num\">" << deg(b.shift) << "</td><td></td></tr>\n"
+      << "<tr><td>PM of L_f − PM of L_d</td><td class=\"num\">"
+      << deg(r.margins_f.phase_margin - r.margins_d.phase_margin) << "</td><td class=\"num\">"
+      << deg(b.shift - b.total()) << " (the two rows above)</td></tr>\n</table>\n";
+  }
+  auto poles_table = [&](const std::vector<LoopPole>& poles, const std::string& label, bool discrete = false) {
+    h << "<table class=\"facts\">\n<tr><th>closed-loop pole (" << label << ")</th>"
+      << (discrete ? "<th>|z|</th>" : "") << "<th>damping ζ</th><th>ωn [rad/s]</th><th>mode</th></tr>\n";
     for (const auto& p : poles)
-      h << "<tr><td class=\"num\">" << cnum(p.pole.value) << "</td><td class=\"num\">"
+      h << "<tr><td class=\"num\">" << cnum(p.pole.value) << "</td>"
+        << (discrete ? "<td class=\"num\">" + num(std::abs(p.pole.value)) + "</td>" : std::string())
+        << "<td class=\"num\">"
         << (std::isnan(p.pole.damping) ? std::string("— (at 0)") : num(p.pole.damping))
         << "</td><td class=\"num\">" << num(p.pole.natural_frequency) << "</td><td>"
         << (p.reached ? "a pole of T = 1/(1 + L)"
@@ -224,15 +334,22 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   };
   poles_table(r.poles, "L");
   if (r.has_lowpass) poles_table(r.poles_f, "L_f, with the low-pass");
+  if (r.has_sampled) {
+    h << "<p class=\"meta\">The sampled loop's poles are z, the eigenvalues of T's A at h = " << num(r.period)
+      << " s; ζ and ωn are those of s = ln(z)/h (a pole at z = 0 has ωn = ∞).</p>\n";
+    poles_table(r.poles_d, "L_d, sampled: z", true);
+  }
   // Which gains the report's experiments use, and the margins of their steering loops.
   h << "<p>The gains of every closed loop of the report's experiments (<code>"
     << esc(fs::path(e.experiment).parent_path().string())
-    << "/exp_*.xml</code>, read from their parameter tables); the margins are those of L(s) and L_f(s) by "
-       "hand at each experiment's steering gains and low-pass (the forms checked above against the "
-       "linearized diagrams):</p>\n"
+    << "/exp_*.xml</code>, read from their parameter tables); the margins are those of the loop as each "
+       "experiment runs it, sampled at its period with its low-pass and backward difference (L_d(z) by hand), "
+       "and of its continuous copies L(s) and L_f(s) by hand (the forms checked above against the linearized "
+       "diagrams):</p>\n"
     << "<table class=\"facts\">\n<tr><th>experiment</th><th>loop</th><th>G1</th><th>G2</th><th>G3</th>"
-       "<th>G4</th><th>L</th><th>steering</th><th>gain margin</th><th>phase margin</th>"
-       "<th>phase margin with its low-pass</th></tr>\n";
+       "<th>G4</th><th>L</th><th>steering</th><th>gain margin as run (sampled)</th>"
+       "<th>phase margin as run (sampled)</th><th>continuous copy: phase margin</th>"
+       "<th>continuous copy: phase margin with its low-pass</th></tr>\n";
   for (const auto& x : experiment_gains(fs::path(e.experiment).parent_path().string())) {
     h << "<tr><td><code>" << esc(fs::path(x.experiment).filename().string()) << "</code></td><td><code>"
       << esc(x.instance) << "</code></td><td class=\"num\">" << esc(x.G1) << "</td><td class=\"num\">"
@@ -241,7 +358,13 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
     if (x.steering_loop)
       h << "<td>Fig. 7.5 loop: K_ff " << num(x.steering.K_ff) << ", kp " << num(x.steering.kp) << ", ki "
         << num(x.steering.ki) << ", kd " << num(x.steering.kd) << ", limit ±" << num(x.steering.limit)
-        << "; drive τ " << num(x.steering.tau) << " s</td><td class=\"num\">" << db(x.margins.gain_margin)
+        << "; drive τ " << num(x.steering.tau) << " s</td><td class=\"num\">"
+        << (x.sampled ? db(x.margins_d.gain_margin) + " at " + freq(x.margins_d.phase_crossover)
+                      : std::string("—"))
+        << "</td><td class=\"num\">"
+        << (x.sampled ? deg(x.margins_d.phase_margin) + " at " + freq(x.margins_d.gain_crossover) + " (h " +
+                            num(x.period) + " s)"
+                      : std::string("—"))
         << "</td><td class=\"num\">" << deg(x.margins.phase_margin) << " at " << freq(x.margins.gain_crossover)
         << "</td><td class=\"num\">"
         << (x.filter_tau > 0 ? deg(x.margins_f.phase_margin) + " at " + freq(x.margins_f.gain_crossover) +
@@ -249,7 +372,7 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
                              : std::string("—"))
         << "</td></tr>\n";
     else
-      h << "<td>ideal (Appendix B, P-7)</td><td>—</td><td>—</td><td>—</td></tr>\n";
+      h << "<td>ideal (Appendix B, P-7)</td><td>—</td><td>—</td><td>—</td><td>—</td></tr>\n";
   }
   h << "</table>\n<table class=\"facts\">\n<tr><th>check</th><th>measured</th><th>bound</th><th>result</th></tr>\n"
     << check_row("max |L<sub>lin</sub>(jω) − L<sub>hand</sub>(jω)| / |L<sub>hand</sub>(jω)| over " +
@@ -258,6 +381,11 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
   if (r.has_lowpass)
     h << check_row("max |L<sub>f,lin</sub>(jω) − L<sub>f,hand</sub>(jω)| / |L<sub>f,hand</sub>(jω)|, the same "
                    "frequencies", num(r.max_rel_diff_f), "≤ " + num(r.tol), r.max_rel_diff_f <= r.tol);
+  if (r.has_sampled)
+    h << check_row("max |L<sub>d,lin</sub>(e<sup>jωh</sup>) − L<sub>d,hand</sub>(e<sup>jωh</sup>)| / "
+                   "|L<sub>d,hand</sub>(e<sup>jωh</sup>)| over " +
+                       std::to_string(r.w_d.size()) + " frequencies 0.1 rad/s…π/h",
+                   num(r.max_rel_diff_d), "≤ " + num(r.tol), r.max_rel_diff_d <= r.tol);
   h
     << check_row("|cmd| at the operating point", num(r.op_command), "&lt; " + num(g.limit),
                  r.op_command < g.limit);

@@ -114,6 +114,9 @@ AnalysisEntry read_analysis(const Json& j, const std::string& where0, const fs::
   a.diagram = file("diagram", true);
   a.experiment = file("experiment", true);
   a.variant = file("variant", false);
+  a.sampled = file("sampled", false);
+  if (!a.sampled.empty() && a.kind != "steering_loop")
+    r.fail("\"sampled\": only a steering_loop analysis has a sampled variant");
   if (const Json* v = r.get("sweep")) {
     if (v->kind != Json::Kind::kArray) r.fail("\"sweep\" must be an array of numbers");
     for (const Json& e : v->array) {

@@ -22,6 +22,7 @@
 //         "diagram": "cobot/analysis_7_5_steering_loop.xml",
 //         "experiment": "cobot/exp_7_3_line_steering_loop.xml",      // whose gains are used
 //         "variant": "cobot/exp_7_3_line_resize_damping.xml",        // error_dynamics, optional
+//         "sampled": "cobot/analysis_7_5_steering_loop_sampled.xml", // steering_loop, optional
 //         "sweep": [0.5, 1, 2]                                       // error_dynamics: G3 values
 //     } ] }
 //
@@ -56,6 +57,8 @@ struct AnalysisEntry {
   std::string experiment;  ///< the experiment whose gains are used (resolved path)
   std::string variant;     ///< error_dynamics: a second experiment with a resize damping G4
                            ///< (resolved path; "" = none)
+  std::string sampled;     ///< steering_loop: the loop as the experiment runs it, sampled
+                           ///< (a discrete analysis diagram; resolved path; "" = none)
   std::vector<double> sweep;  ///< error_dynamics: the G3 values linearized
   std::string where;          ///< "report.json: analyses[0] (id)" for messages
 };

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,7 @@ using cd = std::complex<double>;
 const std::string kCobot = std::string(BLOCKSIM_DIAGRAMS_DIR) + "/cobot/";
 const std::string kSteering = kCobot + "analysis_7_5_steering_loop.xml";
 const std::string kLowpass = kCobot + "analysis_7_5_steering_loop_lowpass.xml";
+const std::string kSampled = kCobot + "analysis_7_5_steering_loop_sampled.xml";
 const std::string kSteeringExp = kCobot + "exp_7_3_line_steering_loop.xml";
 const std::string kLine = kCobot + "analysis_7_3_line_error_dynamics.xml";
 const std::string kLineExp = kCobot + "exp_7_3_line.xml";
@@ -190,6 +192,8 @@ TEST_CASE("report analysis: the analysis sections: generated, figures drawn, num
   e.after = "fig_7_5";
   e.diagram = kSteering;
   e.experiment = kSteeringExp;
+  e.variant = kLowpass;
+  e.sampled = kSampled;
   e.where = "test";
   const report::AnalysisSection s = report::build_analysis(e, out.string());
   INFO(s.failure);
@@ -197,6 +201,8 @@ TEST_CASE("report analysis: the analysis sections: generated, figures drawn, num
   CHECK(s.html.find("id=\"analysis_7_5_steering_loop\"") != std::string::npos);
   CHECK(fs::file_size(out / "analysis" / e.id / (e.id + "_bode.png")) > 1000);
   CHECK(fs::exists(out / "analysis" / e.id / (e.id + "_bode.csv")));
+  CHECK(fs::file_size(out / "analysis" / e.id / (e.id + "_bode_sampled.png")) > 1000);
+  CHECK(fs::exists(out / "analysis" / e.id / (e.id + "_bode_sampled.csv")));
   // The numbers the page prints are those the analysis computes (formatted as the page does).
   const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false);
   CHECK(s.html.find(report::num(r.margins.phase_margin) + "°") != std::string::npos);
@@ -204,6 +210,18 @@ TEST_CASE("report analysis: the analysis sections: generated, figures drawn, num
   CHECK(s.html.find(report::num(r.gains.K_ff)) != std::string::npos);
   for (const auto& p : r.poles)
     if (!std::isnan(p.pole.damping)) CHECK(s.html.find(report::num(p.pole.damping)) != std::string::npos);
+  // the sampled loop's margins, its poles' |z| and damping, and its phase budget
+  const report::SteeringLoopResult d = report::analyse_steering_loop(kSteering, kSteeringExp, false, kLowpass, kSampled);
+  REQUIRE(d.has_sampled);
+  CHECK(s.html.find(report::num(d.margins_d.phase_margin) + "°") != std::string::npos);
+  CHECK(s.html.find(report::num(d.margins_d.gain_crossover) + " rad/s") != std::string::npos);
+  CHECK(s.html.find(report::num(20.0 * std::log10(d.margins_d.gain_margin)) + " dB") != std::string::npos);
+  for (const auto& p : d.poles_d) {
+    CHECK(s.html.find(report::num(std::abs(p.pole.value))) != std::string::npos);
+    if (!std::isnan(p.pole.damping)) CHECK(s.html.find(report::num(p.pole.damping)) != std::string::npos);
+  }
+  CHECK(s.html.find(report::num(d.budget.hold) + "°") != std::string::npos);
+  CHECK(s.html.find(report::num(d.margins_f.phase_margin - d.margins_d.phase_margin) + "°") != std::string::npos);
 
   report::AnalysisEntry l;
   l.kind = "error_dynamics";
@@ -344,4 +362,142 @@ TEST_CASE("report analysis: steering loop with the Fig 7.2 low-pass: L_f = L / (
     CHECK(std::abs(q) <= 1e-8 * scale);
   }
   CHECK(reached == 3);
+}
+
+// The sampled loop by hand, in its factored form (not the term-by-term form of
+// steering_loop_sampled_hand): the ZOH discretisation of the drive K/(s (tau s + 1)) with a = e^(-h/tau),
+//   G(z) = K ((h - tau (1 - a)) z + tau (1 - a) - a h) / ((z - 1)(z - a)),
+// the discrete low-pass g/(z - 1 + g), g = 1 - e^(-h/tau_f), the angle error and the backward
+// difference K_ff + (z - 1)/(h z), and the proportional PID kp.
+static cd sampled_by_hand(const report::SteeringGains& g, double tau_f, double h, double w) {
+  const cd z = std::exp(cd(0.0, w * h));
+  const double a = std::exp(-h / g.tau), gf = 1.0 - std::exp(-h / tau_f);
+  const cd G = g.K * ((h - g.tau * (1.0 - a)) * z + g.tau * (1.0 - a) - a * h) / ((z - 1.0) * (z - a));
+  return g.kp * G * (gf / (z - 1.0 + gf)) * (g.K_ff + (z - 1.0) / (h * z));
+}
+
+TEST_CASE("report analysis: steering loop sampled as the experiment runs it: L_d(z) by hand to 1e-8") {
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false, kLowpass, kSampled);
+  REQUIRE(r.has_sampled);
+  const blocksim::Model m = blocksim::Model::load(kSteeringExp);
+  const double h = m.parameters().find("loop.period")->number(0, 0);
+  CHECK(r.period == h);                                   // the experiment's sampling
+  CHECK(r.T_d.sample_time == h);                           // a discrete model of that period
+  CHECK(r.pid_period == 0.0);                              // the experiment's PID is continuous
+  const report::SteeringGains& g = r.gains;
+  REQUIRE(g.ki == 0.0);
+  REQUIRE(g.kd == 0.0);
+  // The linearized discrete loop against L_d(z) by hand, up to the Nyquist frequency. Tolerance
+  // 1e-8 relative: every block of the loop declares its exact Jacobian (error_estimate 0); what
+  // remains is the rounding of the matrix exponential and of inverting T = 1/(1 + L) where |L| is
+  // large (|L| ~ 1e5 at 0.1 rad/s: 1e-16 x 1e5 x a few).
+  CHECK(r.T_d.error_estimate == 0.0);
+  const double nyq = std::numbers::pi / h;
+  const std::vector<double> w = {0.1, 1.0, 10.0, 60.0, 100.0, 300.0, 1000.0, 2500.0, nyq};
+  const auto resp = engine::lti::freqresp(r.L_d.A, r.L_d.B, r.L_d.C, r.L_d.D, w, h);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const cd want = sampled_by_hand(g, r.filter_tau, h, w[k]);
+    INFO("w = " << w[k] << ", L_d lin = " << resp[k](0, 0) << ", by hand = " << want);
+    CHECK(std::abs(resp[k](0, 0) - want) <= 1e-8 * std::abs(want));
+    // the report's term-by-term form is the same function
+    CHECK(std::abs(report::steering_loop_sampled_hand(g, r.filter_tau, h, 0.0, w[k]) - want) <= 1e-10 * std::abs(want));
+  }
+  CHECK(r.max_rel_diff_d <= 1e-8);
+  REQUIRE(r.w_d.back() == doctest::Approx(nyq).epsilon(1e-15));  // the Bode plot reaches pi/h
+  // Margins: |L_d| = 1 at the gain crossover, PM = 180 + arg L_d there; a finite gain margin
+  // (sampling adds phase without bound up to pi/h) where L_d is real and negative.
+  const double wc = r.margins_d.gain_crossover;
+  CHECK(std::abs(std::abs(sampled_by_hand(g, r.filter_tau, h, wc)) - 1.0) <= 1e-9);
+  CHECK(r.margins_d.phase_margin ==
+        doctest::Approx(180.0 + std::arg(sampled_by_hand(g, r.filter_tau, h, wc)) * 180.0 / std::numbers::pi)
+            .epsilon(1e-9));
+  REQUIRE(std::isfinite(r.margins_d.gain_margin));
+  const cd Lpc = sampled_by_hand(g, r.filter_tau, h, r.margins_d.phase_crossover);
+  CHECK(std::abs(Lpc.imag()) <= 1e-9 * std::abs(Lpc));
+  CHECK(Lpc.real() < 0.0);
+  CHECK(r.margins_d.gain_margin == doctest::Approx(1.0 / std::abs(Lpc)).epsilon(1e-9));
+  // The sampling costs phase: less margin than the continuous loop through the same low-pass.
+  CHECK(r.margins_d.phase_margin < r.margins_f.phase_margin);
+  // The budget: the zero-order hold and the discrete filter each lag by about w h/2, the backward
+  // difference lags the rate by h/2; and the parts add up to the margin lost (an identity).
+  const double wh2 = wc * h / 2.0 * 180.0 / std::numbers::pi;
+  CHECK(r.budget.w == wc);
+  // O((w h)^3) from w h/2 for the hold and for the filter (w h ~ 0.1 here): within 2% of w h/2
+  CHECK(std::abs(r.budget.hold + wh2) <= 0.02 * wh2);
+  CHECK(std::abs(r.budget.filter + wh2) <= 0.02 * wh2);
+  CHECK(r.budget.difference < 0.0);
+  CHECK(r.budget.difference > -wh2);  // only the rate path lags, the angle path K_ff does not
+  CHECK(r.margins_f.phase_margin - r.margins_d.phase_margin ==
+        doctest::Approx(r.budget.shift - r.budget.total()).epsilon(1e-9));
+  // Closed-loop poles: the roots of the numerator of 1 + L_d(z),
+  //   h z (z - 1)(z - a)(z - 1 + g) + kp K g ((h - tau (1 - a)) z + tau (1 - a) - a h) ((K_ff h + 1) z - 1),
+  // a quartic; each pole the command reaches is a root of it, with |z| < 1 (the loop is stable).
+  const double a = std::exp(-h / g.tau), gf = 1.0 - std::exp(-h / r.filter_tau);
+  int reached = 0;
+  for (const auto& p : r.poles_d) {
+    if (!p.reached) continue;
+    ++reached;
+    const cd z = p.pole.value;
+    const cd q1 = h * z * (z - 1.0) * (z - a) * (z - 1.0 + gf);
+    const cd q2 = g.kp * g.K * gf * ((h - g.tau * (1.0 - a)) * z + g.tau * (1.0 - a) - a * h) *
+                  ((g.K_ff * h + 1.0) * z - 1.0);
+    const double scale = std::abs(q1) + std::abs(q2);
+    INFO("pole " << z << " residual " << std::abs(q1 + q2) / scale);
+    CHECK(std::abs(q1 + q2) <= 1e-8 * scale);
+    CHECK(std::abs(z) < 1.0);
+    // damping and natural frequency of s = ln(z)/h
+    const cd sp = std::log(z) / h;
+    CHECK(p.pole.natural_frequency == doctest::Approx(std::abs(sp)).epsilon(1e-12));
+  }
+  CHECK(reached == 4);
+}
+
+TEST_CASE("report analysis: sampled steering loop with integral and derivative action, continuous and discrete PID") {
+  // The term-by-term ZOH of C(s) K/(s (tau s + 1)) (ki, kd lines) and the discrete PID's C(z)
+  // against the linearized sampled diagram at gains other than the experiment's. Tolerance as
+  // above (1e-8 relative; exact Jacobians, rounding only).
+  const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, kSteeringExp, false, kLowpass, kSampled);
+  report::SteeringGains g = r.gains;
+  g.ki = 4.0;
+  g.kd = 0.02;
+  const double h = r.period;
+  auto t17 = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  for (const double pid_period : {0.0, h}) {
+    blocksim::Options o;
+    o.sets = {{"K_ff", t17(g.K_ff)}, {"kp", t17(g.kp)}, {"ki", "4"}, {"kd", "0.02"},
+              {"n", t17(g.n)}, {"motor_tau", t17(g.tau)},
+              {"motor_gain", t17(g.K)}, {"filter_tau", t17(r.filter_tau)},
+              {"period", t17(h)}, {"pid_period", pid_period == 0.0 ? "0" : t17(h)}};
+    const blocksim::Model m = blocksim::Model::load(kSampled, o);
+    const report::OpenLoop ol = report::open_loop_at(m, "loop.e.out", h);
+    CHECK(ol.T.sample_time == h);
+    const std::vector<double> w = {0.1, 3.0, 30.0, 100.0, 700.0, std::numbers::pi / h};
+    const auto resp = engine::lti::freqresp(ol.L.A, ol.L.B, ol.L.C, ol.L.D, w, h);
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      const cd want = report::steering_loop_sampled_hand(g, r.filter_tau, h, pid_period, w[k]);
+      INFO("PID period " << pid_period << ", w = " << w[k] << ", lin = " << resp[k](0, 0) << ", by hand = " << want);
+      CHECK(std::abs(resp[k](0, 0) - want) <= 1e-8 * std::abs(want));
+    }
+  }
+  CHECK_THROWS_AS(report::steering_loop_sampled_hand(g, r.filter_tau, h, 2 * h, 1.0), std::invalid_argument);
+}
+
+TEST_CASE("report analysis: experiment gains: the steering loop's margins as run are the sampled loop's") {
+  int sampled = 0;
+  for (const auto& x : report::experiment_gains(kCobot)) {
+    if (!x.sampled) continue;
+    ++sampled;
+    INFO(x.experiment);
+    const report::SteeringLoopResult r = report::analyse_steering_loop(kSteering, x.experiment, false, kLowpass, kSampled);
+    CHECK(x.period == r.period);
+    CHECK(x.margins_d.phase_margin == doctest::Approx(r.margins_d.phase_margin).epsilon(1e-9));
+    CHECK(x.margins_d.gain_crossover == doctest::Approx(r.margins_d.gain_crossover).epsilon(1e-9));
+    CHECK(x.margins_d.gain_margin == doctest::Approx(r.margins_d.gain_margin).epsilon(1e-9));
+    CHECK(x.margins_d.phase_crossover == doctest::Approx(r.margins_d.phase_crossover).epsilon(1e-9));
+  }
+  CHECK(sampled >= 1);  // exp_7_3_line_steering_loop.xml
 }
