@@ -6,7 +6,10 @@
 //                    (diagrams/cobot/analysis_7_5_steering_loop.xml) at the gains of an
 //                    experiment: linearized with the loop opened at the command, its Bode plot,
 //                    gain and phase margins with their frequencies, the closed-loop poles with
-//                    damping, and the loop transfer function written by hand beside it.
+//                    damping, and the loop transfer function written by hand beside it; also
+//                    through the Fig 7.2 low-pass (continuous), and sampled as the experiment
+//                    runs it (analysis_7_5_steering_loop_sampled.xml: a discrete model of its
+//                    period, Bode plot up to pi/h, margins, poles in z, L(z) by hand).
 //   error_dynamics   the chapter-7 path-following error dynamics on the straight line
 //                    (diagrams/cobot/analysis_7_3_line_error_dynamics.xml) linearized at several
 //                    G3: the poles against G3 (a root locus from the sweep of linearizations),

@@ -17,6 +17,9 @@ for id in analysis_7_5_steering_loop analysis_7_3_line_error_dynamics; do
   grep -A1 "id=\"$id\">" "$page" | grep -q 'badge pass' || fail "section $id did not pass"
   grep -q "href=\"#$id\"" "$page" || fail "no contents entry for $id"
 done
+# the sampled steering loop (the report file's "sampled" diagram) is in the section, checked
+grep -q 'analysis_7_5_steering_loop_sampled.xml' "$page" || fail "no sampled steering loop"
+grep -q '<tr class="check pass"><td>max |L<sub>d,lin</sub>' "$page" || fail "no passed check of the sampled L_d(z)"
 # the analysis checks are not fact rows: the summary's fact counts (0 here) stay those of the facts
 [ "$(grep -c '<tr class="fact ' "$page")" = 0 ] || fail "analysis rows counted as facts (tr.fact)"
 grep -q '<tr class="check pass">' "$page" || fail "no analysis check rows"
@@ -25,6 +28,7 @@ order=$(grep -o 'id="\(fig_7_5\|analysis_7_5_steering_loop\|analysis_7_3_line_er
 [ "$order" = 'id="fig_7_5" id="analysis_7_5_steering_loop" id="analysis_7_3_line_error_dynamics" ' ] ||
   fail "sections out of order: $order"
 for f in analysis/analysis_7_5_steering_loop/analysis_7_5_steering_loop_bode \
+         analysis/analysis_7_5_steering_loop/analysis_7_5_steering_loop_bode_sampled \
          analysis/analysis_7_3_line_error_dynamics/analysis_7_3_line_error_dynamics_locus; do
   for ext in png svg csv gp; do
     [ -s "$out/$f.$ext" ] || fail "missing $f.$ext"

@@ -297,6 +297,18 @@ TEST_CASE("report analysis: report file: the analyses member is read and checked
   CHECK(error(R"([ { "kind": "steering_loop", "id": "x", "title": "T", "after": "f", "colour": 1,
                      "diagram": "docs/a.xml", "experiment": "docs/a.xml" } ])")
             .find("unknown member \"colour\"") != std::string::npos);
+  // "sampled": a steering_loop's discrete analysis diagram, resolved; not for error_dynamics
+  const report::Model ms = report::load_model(write(
+      R"([ { "kind": "steering_loop", "id": "x", "title": "T", "after": "f", "diagram": "docs/a.xml",
+             "experiment": "docs/a.xml", "sampled": "docs/a.xml" } ])"));
+  REQUIRE(ms.analyses.size() == 1);
+  CHECK(ms.analyses[0].sampled == (d / "docs" / "a.xml").lexically_normal().string());
+  CHECK(error(R"([ { "kind": "error_dynamics", "id": "x", "title": "T", "after": "f", "diagram": "docs/a.xml",
+                     "experiment": "docs/a.xml", "sweep": [1], "sampled": "docs/a.xml" } ])")
+            .find("\"sampled\": only a steering_loop analysis has a sampled variant") != std::string::npos);
+  CHECK(error(R"([ { "kind": "steering_loop", "id": "x", "title": "T", "after": "f", "diagram": "docs/a.xml",
+                     "experiment": "docs/a.xml", "sampled": "docs/no.xml" } ])")
+            .find("\"sampled\": no file") != std::string::npos);
   fs::remove_all(d);
 }
 
