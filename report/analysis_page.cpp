@@ -261,9 +261,12 @@ AnalysisSection steering_section(const AnalysisEntry& e, const std::string& out)
     h << "<p>L_f is the same loop measured through the Fig. 7.2 low-pass (P-6, τ_f = " << num(r.filter_tau)
       << " s from <code>loop.enc_1.tau</code>), made continuous (<code>" << esc(e.variant)
       << "</code>: filtered angle f, τ_f f′ = φ − f, and its rate f′): L_f(s) = L(s) / (τ_f s + 1). The filter "
-         "costs phase margin; the encoder's quantisation and the sampling and backward difference of the "
-         "experiment are not in it"
-      << (r.has_sampled ? " (they are in L_d, below)" : " (about another ω·1.5 ms of delay)") << ".</p>\n";
+         "costs phase margin; "
+      << (r.has_sampled ? "the sampling and backward difference of the experiment are not in it (they are in "
+                          "L_d, below; the encoder's quantisation is in neither)"
+                        : "the encoder's quantisation and the 1 ms sampling and backward difference of the "
+                          "experiment (about another ω·1.5 ms of delay) are not in it")
+      << ".</p>\n";
   if (r.has_sampled) {
     const auto& b = r.budget;
     const double wh2 = b.w * r.period / 2.0 * 180.0 / std::numbers::pi;  // ω h/2 in degrees
