@@ -19,11 +19,11 @@
 /// outputs (zero rows). ẋ and the new discrete states are composed the same way. A block's
 /// local Jacobian is the one it declares (Block::output_jacobian, derivative_jacobian,
 /// discrete_jacobian); otherwise central differences of that one result, perturbing one of
-/// its inputs or own states v at a time with the step h = cbrt(eps) max(|v|, 1), taken at h
-/// and h / 2 and combined by Richardson extrapolation ((4 D(h/2) - D(h)) / 3). error_estimate
-/// is the largest |D(h) - D(h/2)| over every numerically differentiated local entry (0 when
-/// every block on the way declares its Jacobian), an upper estimate of the error of the less
-/// accurate of the two.
+/// its inputs or own states v at a time with the step h = cbrt(eps) max(|v|, 1), taken at h,
+/// h / 2 and h / 4; the value is the Richardson extrapolation R(h) = (4 D(h/2) - D(h)) / 3, and
+/// error_estimate the largest |R(h) - R(h/2)| over every numerically differentiated local
+/// entry (0 when every block on the way declares its Jacobian): an estimate of the error of
+/// R(h), whose leading truncation term is 16 times R(h/2)'s.
 ///
 /// Discrete models: a diagram with discrete states or sample times gives the discrete model of
 /// one period H (LinearizeRequest::sample_time; default the smallest period of the diagram),

@@ -147,7 +147,7 @@ class Composer {
   std::vector<int> port_var_;    ///< per input element of the ports differentiated: its variable
   std::vector<int> var_of_signal_;  ///< per signal element: its variable now, -1 (kept so)
   Eigen::MatrixXd local_;
-  std::vector<double> yp_, ym_, d1_, d2_;
+  std::vector<double> yp_, ym_, d1_, d2_, d3_;
   std::vector<int> points_;  ///< columns of the input points on the output composed now
   JacobianSink sink_;
   const double h0_ = std::cbrt(std::numeric_limits<double>::epsilon());
@@ -258,12 +258,14 @@ class Composer {
       }
       return;
     }
-    // Numeric: central differences at h and h/2, Richardson.
+    // Numeric: central differences at h, h/2 and h/4; Richardson on (h, h/2) is the value,
+    // its distance to Richardson on (h/2, h/4) the error estimate.
     const std::size_t um = static_cast<std::size_t>(m);
     yp_.resize(um);
     ym_.resize(um);
     d1_.resize(um);
     d2_.resize(um);
+    d3_.resize(um);
     const auto central = [&](double* v, double v0, double h, std::vector<double>& d) {
       *v = v0 + h;
       evaluate(b, r, output, yp_);
@@ -280,13 +282,15 @@ class Composer {
       try {
         central(v, v0, h, d1_);
         central(v, v0, h / 2, d2_);
+        central(v, v0, h / 4, d3_);
       } catch (...) {
         *v = v0;
         throw;
       }
       for (int i = 0; i < m; ++i) {
-        local_(i, j) = (4.0 * d2_[i] - d1_[i]) / 3.0;
-        err_ = std::max(err_, std::abs(d1_[i] - d2_[i]));
+        const double r1 = (4.0 * d2_[i] - d1_[i]) / 3.0, r2 = (4.0 * d3_[i] - d2_[i]) / 3.0;
+        local_(i, j) = r1;
+        err_ = std::max(err_, std::abs(r1 - r2));
       }
     }
   }
