@@ -153,12 +153,15 @@ std::vector<double> default_frequencies(const engine::lti::StateSpace& g, double
     for (Eigen::Index j = 0; j < g.B.cols(); ++j)
       for (const cd z : engine::lti::zeros(g.A, g.B.col(j), g.C.row(i), g.D.block(i, j, 1, 1)))
         add(h > 0 ? (z == cd(0.0, 0.0) ? 0.0 : std::abs(std::log(z) / h)) : std::abs(z));
-  // A pole or zero at the origin comes out of the arithmetic (L = 1/T - 1) as a rounding
-  // residue, ~1e-16 of the others: those below 1e-9 of the fastest count as zero.
+  // A pole or zero at the origin (at z = 1 when discrete) comes out of the arithmetic
+  // (L = 1/T - 1) as a rounding residue, ~1e-16 of the others: those below 1e-9 of the fastest
+  // count as zero. A discrete model's frequencies are measured against pi/h as well: its
+  // only poles may be such residues (an integrator, z = 1) and poles at z = 0 (wn infinite).
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (const double wn : wns) hi = std::max(hi, wn);
+  const double scale = h > 0 ? std::max(hi, std::numbers::pi / h) : hi;
   for (const double wn : wns)
-    if (wn >= 1e-9 * hi) lo = std::min(lo, wn);
+    if (wn >= 1e-9 * scale) lo = std::min(lo, wn);
   if (!std::isfinite(lo)) lo = hi = 1.0;
   double a = std::floor(std::log10(lo)) - 1.0, b = std::ceil(std::log10(hi)) + 1.0;
   const double nyquist = h > 0 ? std::numbers::pi / h : 0.0;
