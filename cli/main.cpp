@@ -85,8 +85,10 @@ int cmd_run(const cli::Options& o) {
       throw std::runtime_error("--format " + o.format + ": " + why);
 
   engine::Simulation sim(m.compiled(), settings);
+  std::string initial_sha256;  // recorded, so that `blocksim rerun` starts from the same point
   if (o.initial) {  // --initial OP.json: its states replace the diagram's initial values
     const engine::OperatingPoint op = cli::read_operating_point(*o.initial);
+    initial_sha256 = engine::file_sha256(*o.initial);
     const auto [x0, xd0] = engine::initial_state_of(*m.compiled(), op, *o.initial);
     sim.set_initial_state(x0, xd0);
     if (!op.inputs.empty()) {
@@ -130,6 +132,10 @@ int cmd_run(const cli::Options& o) {
   info.start_time = start_time;
   info.argv.assign(o.argv.begin() + (o.argv.empty() ? 0 : 1), o.argv.end());
   info.overrides = o.sets;
+  if (o.initial) {
+    info.initial = *o.initial;
+    info.initial_sha256 = initial_sha256;
+  }
   auto fields = engine::record_fields(m.diagram(), info);
   // The JSON names the CSV it belongs to by its SHA-256 (engine/output/output.h).
   if (csv) {

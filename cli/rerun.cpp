@@ -164,6 +164,33 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
       std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
     }
   }
+  // The recorded operating point (run --initial OP.json) still has its hash.
+  const Json* initial = rec.get("initial");
+  const Json* initial_path = nullptr;
+  if (initial) {
+    initial_path = initial->kind == Json::Kind::kObject ? initial->get("path") : nullptr;
+    const Json* h = initial->kind == Json::Kind::kObject ? initial->get("sha256") : nullptr;
+    if (!initial_path || !h || initial_path->kind != Json::Kind::kString ||
+        h->kind != Json::Kind::kString)
+      refuse(o.file, "the record's \"initial\" lacks its \"path\" or \"sha256\"",
+             "\"initial\" names the operating point the run started from (--initial), with its "
+             "SHA-256");
+    std::string now, msg;
+    try {
+      now = engine::sha256_hex(engine::read_regular_file(
+          initial_path->string, engine::kMaxDataFileBytes, "recorded operating point"));
+      msg = "operating point " + initial_path->string + " (--initial) changed since the run " +
+            "(sha256 recorded " + h->string.substr(0, 12) + "..., now " + now.substr(0, 12) +
+            "...)";
+    } catch (const std::exception& e) {
+      msg = "cannot check operating point " + initial_path->string +
+            " (--initial) against its recorded sha256: " + e.what();
+    }
+    if (now != h->string) {
+      if (!o.force) refuse(o.file, msg, "pass --force to run it anyway");
+      std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+    }
+  }
   if (!diagram_listed)
     refuse(o.file,
            "the record's \"files\" do not list its \"diagram\" '" + diagram->string +
@@ -209,6 +236,16 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
            "the record's \"argv\" runs '" + again.file + "' but its \"diagram\" is '" +
                diagram->string + "', the file whose sha256 is checked",
            "the record was edited or is damaged; run the diagram with blocksim run instead");
+  // The operating point it starts from is the recorded one.
+  if (again.initial && !(initial_path && same_file(*again.initial, initial_path->string))) {
+    const std::string msg =
+        "the recorded command starts from --initial " + *again.initial + ", " +
+        (initial_path ? "but the record's \"initial\" is " + initial_path->string
+                      : std::string("which the record does not list with its sha256"));
+    if (!o.force)
+      refuse(o.file, msg, "the operating point cannot be checked; pass --force to run it anyway");
+    std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
+  }
   // The files this load reads are the recorded ones: an include the search now finds elsewhere
   // (a new file beside the including one, another include directory) is not the file checked.
   {

@@ -78,6 +78,13 @@ std::vector<std::pair<std::string, std::string>> record_fields(const Diagram& to
     if (!ps.empty()) plugins += "\n  ";
   }
   f.emplace_back("plugins", plugins + "]");
+  if (!info.initial.empty()) {
+    std::error_code iec;
+    const std::filesystem::path canon = std::filesystem::canonical(info.initial, iec);
+    f.emplace_back("initial", "{\"file\": " + json_string(info.initial) + ", \"path\": " +
+                                  json_string(iec ? info.initial : canon.string()) +
+                                  ", \"sha256\": " + json_string(info.initial_sha256) + "}");
+  }
   std::string dirs = "[";
   if (top.parameters)
     for (std::size_t i = 0; i < top.parameters->include_dirs.size(); ++i)

@@ -10,6 +10,9 @@
 ///   "plugins"           every block plugin loaded (--plugin, <plugin file=...>): "file" as
 ///                       given, "path" canonical, "sha256" (`blocksim rerun` refuses a changed
 ///                       one, as a changed file)
+///   "initial"           only after `run --initial OP.json`: the operating point the run started
+///                       from, "file" as given, "path" canonical, "sha256" (`blocksim rerun`
+///                       refuses a changed one, as a changed file)
 ///   "include_paths"     the include directories the load searched, absolute, in order: the
 ///                       --include-path values, then BLOCKSIM_PATH's (`blocksim rerun` passes
 ///                       them back, so a rerun needs neither)
@@ -39,6 +42,8 @@ struct RecordInfo {
   std::string start_time;
   std::vector<std::string> argv;  ///< the command without the program name
   std::vector<std::pair<std::string, std::string>> overrides;
+  std::string initial;         ///< the --initial OP.json as given; empty without it
+  std::string initial_sha256;  ///< its SHA-256 (hex)
 };
 
 /// The fields above as (key, JSON text) pairs.
