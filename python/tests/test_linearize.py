@@ -219,3 +219,35 @@ def test_large_model_without_scipy_is_a_clear_error(tmp_path, monkeypatch):
     with pytest.raises(ImportError, match=r"1001 states, inputs and outputs .*scipy\.sparse "
                                           r"matrices, but scipy cannot be imported"):
         m.linearize(inputs=["r.out"], outputs=["x999.out"])
+
+
+def test_sample_time_gives_the_model_the_cli_writes(tmp_path, exe, source):
+    # A continuous plant under a zero-order hold and a discrete PI controller (h = 0.1 s):
+    # Model.linearize(..., sample_time=0.1) and `blocksim linearize --sample-time 0.1` are one
+    # discrete model, the same names and sample time, the same matrices (the JSON holds
+    # shortest round-trip decimals: equal to 1e-14 relative, a margin for the two processes'
+    # identical arithmetic).
+    import json
+    import subprocess
+    diagram = source / "tests" / "data" / "bode" / "sampled_pi.xml"
+    subprocess.run([exe, "linearize", str(diagram), "--input", "r.out", "--output", "plant.out",
+                    "--sample-time", "0.1", "--out", str(tmp_path), "--quiet"], check=True)
+    j = json.loads((tmp_path / "sampled_pi.linear.json").read_text())
+    assert j["sample_time"] == 0.1
+    assert j["states"] == ["plant.x", "c.x"]
+    m = blocksim.load(str(diagram))
+    for lin in (m.linearize(inputs=["r.out"], outputs=["plant.out"], sample_time=0.1),
+                m.linearize(inputs=["r.out"], outputs=["plant.out"])):  # default: the period
+        assert lin.sample_time == 0.1
+        assert lin.state_names == j["states"]
+        assert lin.input_names == ["r.out"] and lin.output_names == ["plant.out"]
+        for k in ("A", "B", "C", "D"):
+            ref = np.array(j[k])
+            got = np.asarray(getattr(lin, k))
+            assert got.shape == ref.shape
+            assert np.abs(got - ref).max() <= 1e-14 * max(1.0, np.abs(ref).max())
+        # Its poles are the roots of the hand characteristic polynomial
+        # (z - 1)(z - a) + (1 - a)(0.8 z - 0.6), a = exp(-h).
+        a = np.exp(-0.1)
+        ref = np.sort_complex(np.roots([1.0, -(1 + a) + 0.8 * (1 - a), a - 0.6 * (1 - a)]))
+        assert rel_err(np.sort_complex(lin.poles()), ref) < 1e-10
