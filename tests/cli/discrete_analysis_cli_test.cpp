@@ -354,3 +354,27 @@ TEST_CASE("blocksim linearize --sample-time H on a continuous diagram: its zero-
   CHECK(rel_close(at(A, 0, 0) * at(A, 1, 1) - at(A, 0, 1) * at(A, 1, 0), std::exp(2 * sigma * H), 1e-12));
   fs::remove_all(dir);
 }
+
+// dint.xml: L(z) = K h/(z - 1), h = 0.1. On the unit circle, L = K h e^{-jθ/2}/(2j sin(θ/2)):
+//   |L| = K h/(2 sin(θ/2)), arg L = -90 deg - θ/2.
+// Phase crossover at θ = π only, the Nyquist frequency w = π/h (the end of the grid), where
+// |L| = K h/2: GM = 2/(K h). Gain crossover: sin(θ/2) = K h/2, w = 2 asin(K h/2)/h,
+// PM = 90 deg - asin(K h/2). Closed loop: z = 1 - K h.
+TEST_CASE("blocksim bode --loop on a discrete integrator: the phase crossover at pi/h is found") {
+  const fs::path dir = fresh_dir("dint_margins");
+  const auto r = blocksim("bode " + data("bode/dint.xml") + " --loop e.out --set K=5 --out " +
+                          dir.string() + " --quiet");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const report::Json j = report::parse_json(tests::read_file(dir / "dint__K=5.margins.json"));
+  const double kh = 0.5;
+  CHECK(rel_close(j.get("phase_crossover")->number, std::numbers::pi / kH, kMarginTol));
+  CHECK(rel_close(j.get("gain_margin")->number, 2.0 / kh, kMarginTol));
+  CHECK(rel_close(j.get("gain_crossover")->number, 2 * std::asin(kh / 2) / kH, kMarginTol));
+  CHECK(rel_close(j.get("phase_margin_deg")->number,
+                  90.0 - std::asin(kh / 2) * 180 / std::numbers::pi, kMarginTol));
+  REQUIRE(j.get("closed_loop_poles")->array.size() == 1);
+  CHECK(rel_close(j.get("closed_loop_poles")->array[0].get("re")->number, 1.0 - kh, kMarginTol));
+  CHECK(j.get("closed_loop_stable")->boolean);
+  fs::remove_all(dir);
+}
