@@ -85,6 +85,27 @@ double model_period(const CompiledDiagram& cd, const LinearizeRequest& request) 
              "give --sample-time " + text::format_number(period) +
                  ", or make the blocks' periods equal");
   }
+  // The model steps from one sampling instant to the next: every discrete block must sample
+  // at the same instants, at the same offset within the period (a block at another offset
+  // holds its output over part of a period, which one step of the model cannot state).
+  const BlockLayout* first = nullptr;
+  double first_offset = 0.0;
+  for (const BlockLayout& L : tab.blocks) {
+    if (L.rate < 0) continue;
+    const double offset = std::fmod(cd.rates[L.rate].offset, cd.rates[L.rate].period);
+    if (!first) {
+      first = &L;
+      first_offset = offset;
+    } else if (std::abs(offset - first_offset) > 1e-12 * base) {
+      refuse(cd,
+             "block '" + L.id + "' (" + L.block->type() + ") samples at offset " +
+                 text::format_number(offset) + " s within its period, block '" + first->id +
+                 "' (" + first->block->type() + ") at " + text::format_number(first_offset) +
+                 " s; a discrete model steps from one sampling instant to the next, and every "
+                 "discrete block must sample at the same instants",
+             "give the discrete blocks the same offset");
+    }
+  }
   return base;
 }
 
