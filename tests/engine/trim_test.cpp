@@ -289,10 +289,10 @@ TEST_CASE("linearize at an operating point: its states, and its inputs added to 
   const engine::RunSettings s = engine::resolve_settings(t.cd->source->settings, {}, t.cd->file);
   const engine::LinearModel lm = engine::linearize(t.cd, s, lq);
   CHECK(lm.x[0] == doctest::Approx(4.0).epsilon(1e-12));
-  CHECK(std::abs(lm.A(0, 0) + 1.0) < 1e-8);
-  CHECK(std::abs(lm.B(0, 0) - 3.0) < 1e-8);
-  CHECK(std::abs(lm.D(0, 0) - 3.0) < 1e-8);
-  CHECK(std::abs(lm.C(0, 0) + 1.0) < 1e-8);
+  CHECK(std::abs(lm.A.coeff(0, 0) + 1.0) < 1e-8);
+  CHECK(std::abs(lm.B.coeff(0, 0) - 3.0) < 1e-8);
+  CHECK(std::abs(lm.D.coeff(0, 0) - 3.0) < 1e-8);
+  CHECK(std::abs(lm.C.coeff(0, 0) + 1.0) < 1e-8);
 }
 
 TEST_CASE("trim: a block's state vector: ID[k] fixes one element, a list fixes them all") {
