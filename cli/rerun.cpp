@@ -237,13 +237,17 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
                diagram->string + "', the file whose sha256 is checked",
            "the record was edited or is damaged; run the diagram with blocksim run instead");
   // The operating point it starts from is the recorded one.
-  if (again.initial && !(initial_path && same_file(*again.initial, initial_path->string))) {
+  if (again.initial ? !(initial_path && same_file(*again.initial, initial_path->string))
+                    : initial_path != nullptr) {
     const std::string msg =
-        "the recorded command starts from --initial " + *again.initial + ", " +
-        (initial_path ? "but the record's \"initial\" is " + initial_path->string
-                      : std::string("which the record does not list with its sha256"));
+        !again.initial
+            ? "the record's \"initial\" is " + initial_path->string +
+                  ", but the recorded command does not start from it (no --initial)"
+            : "the recorded command starts from --initial " + *again.initial + ", " +
+                  (initial_path ? "but the record's \"initial\" is " + initial_path->string
+                                : std::string("which the record does not list with its sha256"));
     if (!o.force)
-      refuse(o.file, msg, "the operating point cannot be checked; pass --force to run it anyway");
+      refuse(o.file, msg, "the record's \"argv\" and \"initial\" disagree; pass --force to run it anyway");
     std::cerr << "blocksim: rerun: " << msg << " (--force: running anyway)\n";
   }
   // The files this load reads are the recorded ones: an include the search now finds elsewhere
