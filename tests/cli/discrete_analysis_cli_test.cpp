@@ -378,3 +378,26 @@ TEST_CASE("blocksim bode --loop on a discrete integrator: the phase crossover at
   CHECK(j.get("closed_loop_stable")->boolean);
   fs::remove_all(dir);
 }
+
+// A second-order DiscreteTransferFcn and a UnitDelay: one name per discrete state, in block
+// order, the vector state indexed from 1. Its characteristic polynomial is T's denominator
+// z^3 - 0.6 z^2 + 0.6 z + 0.2 (discrete_loop.xml): trace 0.6, determinant -0.2.
+TEST_CASE("blocksim linearize --sample-time H: the discrete states of a loop, each named") {
+  const fs::path dir = fresh_dir("lin_names");
+  const auto r = blocksim("linearize " + data("linearize/discrete_loop.xml") +
+                          " --input r.out --output dtf.out --sample-time 0.1 --quiet --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const report::Json j = report::parse_json(tests::read_file(dir / "discrete_loop.linear.json"));
+  CHECK(j.get("sample_time")->number == 0.1);
+  CHECK(names(*j.get("states")) == std::vector<std::string>{"dtf.x[1]", "dtf.x[2]", "d.x"});
+  const report::Json& A = *j.get("A");
+  REQUIRE(A.array.size() == 3);
+  CHECK(rel_close(at(A, 0, 0) + at(A, 1, 1) + at(A, 2, 2), 0.6, 1e-12));
+  const auto m = [&](int i, int k) { return at(A, static_cast<std::size_t>(i), static_cast<std::size_t>(k)); };
+  const double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+                     m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+                     m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+  CHECK(rel_close(det, -0.2, 1e-12));
+  fs::remove_all(dir);
+}
