@@ -1,26 +1,15 @@
 #include "plot/bode.h"
 
-#include <filesystem>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 
 #include "engine/infra/quoting.h"
 #include "engine/output/output.h"
+#include "plot/style.h"
 
 namespace plot {
 
-namespace fs = std::filesystem;
-
 namespace {
-
-// The figures' colour cycle and fonts (plot/gnuplot.cpp).
-const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
-                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
-constexpr const char* kPngFont = "sans,11";
-constexpr const char* kSvgFont = "sans-serif,11";
-
-std::string num(double v) { return engine::format_double(v); }
 
 // One panel's plot command: every curve's `column` against w.
 std::string plot_command(const BodeFigure& fig, bool magnitude) {
@@ -36,13 +25,8 @@ std::string plot_command(const BodeFigure& fig, bool magnitude) {
 }
 
 std::string vertical(int tag, double w, const char* dash) {
-  return "  set arrow " + std::to_string(tag) + " from " + num(w) + ", graph 0 to " + num(w) +
+  return "  set arrow " + std::to_string(tag) + " from " + engine::format_double(w) + ", graph 0 to " + engine::format_double(w) +
          ", graph 1 nohead back lw 1 " + dash + " lc rgb '#707070'\n";
-}
-
-void remove_quietly(const std::string& path) {
-  std::error_code ec;
-  fs::remove(path, ec);
 }
 
 }  // namespace
@@ -123,41 +107,8 @@ std::string bode_script(const BodeFigure& fig, const ScriptPaths& paths) {
 
 Rendered render_bode(const BodeFigure& fig, const std::string& csv_path, const std::string& dir,
                      const RunInfo& run) {
-  const std::string what = "the Bode figure '" + fig.id + "'";
-  const fs::path here = fs::absolute(dir).lexically_normal();
-  const fs::path csv = fs::absolute(csv_path).lexically_normal();
-  Rendered r;
-  r.script = (here / (fig.id + ".gp")).string();
-  r.png = (here / (fig.id + ".png")).string();
-  r.svg = (here / (fig.id + ".svg")).string();
-  const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg", "",
-                          footer_text(run)};
-  const std::string png_part = engine::part_path(r.png), svg_part = engine::part_path(r.svg);
-  std::string script, commands;
-  try {
-    script = bode_script(fig, paths);
-    commands = "png_out=" + engine::gnuplot_path(png_part, "image") +
-               "; svg_out=" + engine::gnuplot_path(svg_part, "image");
-  } catch (const engine::QuotingError& e) {
-    throw std::runtime_error(what + ": " + e.what());
-  }
-  fs::create_directories(here);
-  engine::write_file_atomic(r.script, script);
-  try {
-    r.warnings = run_gnuplot(r.script, commands);
-    for (const auto& part : {png_part, svg_part}) {
-      std::error_code ec;
-      if (fs::file_size(part, ec) == 0 || ec)
-        throw std::runtime_error("gnuplot wrote no image '" + part + "' from '" + r.script + "'");
-    }
-    fs::rename(png_part, r.png);
-    fs::rename(svg_part, r.svg);
-  } catch (const std::exception& e) {
-    remove_quietly(png_part);
-    remove_quietly(svg_part);
-    throw std::runtime_error(what + ": " + e.what());
-  }
-  return r;
+  return render_script("the Bode figure '" + fig.id + "'", fig.id, csv_path, dir, "", run,
+                       [&](const ScriptPaths& paths) { return bode_script(fig, paths); });
 }
 
 }  // namespace plot

@@ -1,4 +1,5 @@
 #include "plot/gnuplot.h"
+#include "plot/style.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -25,9 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Colour cycle for elements without a colour (MATLAB's, which prints well in colour and grey).
-const std::vector<std::string> kCycle = {"#0072bd", "#d95319", "#edb120", "#7e2f8e",
-                                         "#77ac30", "#4dbeee", "#a2142f", "#404040"};
 
 constexpr double kSeriesWidth = 1.5;
 constexpr double kMarkerWidth = 1.2;
@@ -37,8 +35,6 @@ constexpr double kPointSize = 1.2;
 constexpr double kDotSize = 0.5;
 constexpr const char* kDefaultLegend = "above";
 constexpr const char* kDefaultEqualLegend = "outside right top";  // a path leaves room beside it
-constexpr const char* kPngFont = "sans,11";         // fontconfig: DejaVu Sans or the like
-constexpr const char* kSvgFont = "sans-serif,11";   // CSS generic family: browsers know it
 
 std::string num(double v) {
   return engine::format_double(v);
@@ -398,24 +394,34 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
                              "' does not match the run's columns (expected \"" +
                              header.substr(0, 200) + "\", found \"" + found.substr(0, 200) + "\")");
 
-  const fs::path base = fs::absolute(dir).lexically_normal() / fig.id;
-  Rendered r;
-  r.script = base.string() + ".gp";
-  r.png = base.string() + ".png";
-  r.svg = base.string() + ".svg";
+  return render_script(what, fig.id, csv.string(), dir, fig.loc.str(), run,
+                       [&](const ScriptPaths& paths) {
+                         return gnuplot_script(fig, log.columns, paths);
+                       });
+}
+
+Rendered render_script(const std::string& what, const std::string& id,
+                       const std::string& csv_path, const std::string& dir,
+                       const std::string& source, const RunInfo& run,
+                       const std::function<std::string(const ScriptPaths&)>& make_script) {
   const fs::path here = fs::absolute(dir).lexically_normal();
-  const ScriptPaths paths{fs::relative(csv, here).string(), fig.id + ".png", fig.id + ".svg",
-                          fig.loc.str(), footer_text(run)};
+  const fs::path csv = fs::absolute(csv_path).lexically_normal();
+  Rendered r;
+  r.script = (here / (id + ".gp")).string();
+  r.png = (here / (id + ".png")).string();
+  r.svg = (here / (id + ".svg")).string();
+  const ScriptPaths paths{fs::relative(csv, here).string(), id + ".png", id + ".svg", source,
+                          footer_text(run)};
   const std::string png_part = engine::part_path(r.png), svg_part = engine::part_path(r.svg);
   std::string script, commands;
   try {  // a path gnuplot could not take (a control character in it) is refused here
-    script = gnuplot_script(fig, log.columns, paths);
+    script = make_script(paths);
     commands = "png_out=" + engine::gnuplot_path(png_part, "image") +
                "; svg_out=" + engine::gnuplot_path(svg_part, "image");
   } catch (const engine::QuotingError& e) {
     throw std::runtime_error(what + ": " + e.what());
   }
-  fs::create_directories(dir);
+  fs::create_directories(here);
   engine::write_file_atomic(r.script, script);
 
   try {

@@ -15,6 +15,7 @@
 /// gnuplot (>= 5.2, with the pngcairo and svg terminals: Debian package gnuplot-nox) is found
 /// on PATH, or taken from the environment variable BLOCKSIM_GNUPLOT when set.
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -74,6 +75,16 @@ std::string run_gnuplot(const std::string& script, const std::string& commands =
 /// footer_text(run).
 Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
                 const std::string& dir, const RunInfo& run = {});
+
+/// The step every figure ends with: write DIR/<id>.gp with make_script(paths) (paths relative
+/// to DIR: the CSV at csv_path, the images, `source` and the footer of `run`), then run gnuplot
+/// on it to DIR/<id>.png and DIR/<id>.svg through temporary names, so a failure leaves no image
+/// behind. Errors (a path gnuplot cannot take, gnuplot failing) are std::runtime_error
+/// prefixed with `what`.
+Rendered render_script(const std::string& what, const std::string& id,
+                       const std::string& csv_path, const std::string& dir,
+                       const std::string& source, const RunInfo& run,
+                       const std::function<std::string(const ScriptPaths&)>& make_script);
 
 /// The CSV columns a run of `cd` will write: "t", then every logged signal's columns, in order
 /// (the same list Simulation puts in Log::columns). For checking figures before a run.

@@ -505,83 +505,15 @@ struct Simulation::Impl {
     return restart;
   }
 
-  /// rhs() through each output's calc function, with additive offsets on some outputs
-  /// (Simulation::derivatives_with_offsets). A constant output's slot gets its offset for
-  /// the evaluation and its value back afterwards.
-  int rhs_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
-                       double* xdot) {
-    ++stats.rhs_calls;
-    rs.t = t;
-    rs.x = xs;
-    rs.major = false;
-    ++rs.pass;
-    ws.run.roots_valid = false;
-    const bool groups = !cd.groups.empty();
-    const auto slot = [&](const Simulation::SignalOffset& o) {
-      return rs.signals + tab.output_offset[tab.blocks[o.block].output_begin + o.output];
-    };
-    std::vector<double> saved;  // constant outputs' values, restored below
-    std::vector<char> is_constant(offs.size(), 0);
-    for (std::size_t i = 0; i < offs.size(); ++i)
-      for (const ExecEntry& e : cd.order)
-        if (e.rate == -2 && e.block == offs[i].block && e.output == offs[i].output) {
-          is_constant[i] = 1;
-          double* y = slot(offs[i]);
-          for (std::size_t j = 0; j < offs[i].du.size(); ++j) {
-            saved.push_back(y[j]);
-            y[j] += offs[i].du[j];
-          }
-        }
-    const auto restore = [&] {  // the last saved first: two offsets on one output undo in turn
-      std::size_t at = saved.size();
-      for (std::size_t i = offs.size(); i-- > 0;)
-        if (is_constant[i]) {
-          double* y = slot(offs[i]);
-          at -= offs[i].du.size();
-          for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at + j];
-        }
-    };
-    try {
-      for (const int i : cd.minor_order) {
-        const ExecEntry& e = cd.order[i];
-        if (groups && !outputs_run(e.block)) continue;
-        calc_output(e);
-        for (const Simulation::SignalOffset& o : offs)
-          if (o.block == e.block && o.output == e.output) {
-            double* y = slot(o);
-            for (std::size_t j = 0; j < o.du.size(); ++j) y[j] += o.du[j];
-          }
-      }
-      for (int b : cd.state_blocks) {
-        if (groups && !outputs_run(b)) continue;
-        const BlockLayout& L = tab.blocks[b];
-        ws.run.current_block = b;
-        L.block->calc_derivatives(Eval(tab, rs, b), VectorRef(xdot + L.x_begin, L.x_size));
-      }
-    } catch (...) {
-      restore();
-      throw;
-    }
-    restore();
-    ws.run.current_block = -1;
-    if (groups) hold_disabled_states(xdot);
-    bool finite = true;
-    for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
-    return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
-  }
-
-  // ---- operating points (Simulation::set_initial_state, sample_hit_with_offsets) ----------
-
-  Eigen::VectorXd initial_x, initial_xd;  ///< overrides of the model's initial states (empty: none)
-
-  void apply_initial_state() {
-    if (initial_x.size() > 0) std::copy_n(initial_x.data(), tab.num_x, x.begin());
-    if (initial_xd.size() > 0) std::copy_n(initial_xd.data(), tab.num_xd, xd.begin());
-  }
-
-  /// Every output as at a hit of every rate, ẋ, then the discrete updates in place in xd.
-  void hit_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
-                        double* xdot) {
+  /// One evaluation through each output's calc function, with additive offsets on some
+  /// outputs (Simulation::derivatives_with_offsets, sample_hit_with_offsets): the outputs
+  /// computed at every minor evaluation (`hit`: every output that is not constant, as at a hit
+  /// of every rate), each followed by its offsets, then ẋ, then (`hit`) the discrete updates in
+  /// place in xd. A constant output is computed once, before: its offsets are added to its slot
+  /// for the evaluation and its value is put back afterwards.
+  void evaluate_with_offsets(double t, const double* xs,
+                             std::span<const Simulation::SignalOffset> offs, double* xdot,
+                             bool hit) {
     ++stats.rhs_calls;
     rs.t = t;
     rs.x = xs;
@@ -596,9 +528,7 @@ struct Simulation::Impl {
       double* y = slot(o);
       for (std::size_t j = 0; j < o.du.size(); ++j) y[j] += o.du[j];
     };
-    // Constant outputs are computed once: their offsets are added now, their values put back
-    // below.
-    std::vector<double> saved;
+    std::vector<double> saved;  // constant outputs' values, restored below
     std::vector<char> is_constant(offs.size(), 0);
     for (std::size_t i = 0; i < offs.size(); ++i)
       for (const ExecEntry& e : cd.order)
@@ -617,12 +547,18 @@ struct Simulation::Impl {
           for (std::size_t j = 0; j < offs[i].du.size(); ++j) y[j] = saved[at + j];
         }
     };
+    const auto output = [&](const ExecEntry& e) {
+      if (groups && !outputs_run(e.block)) return;
+      calc_output(e);
+      for (const Simulation::SignalOffset& o : offs)
+        if (o.block == e.block && o.output == e.output) add(o);
+    };
     try {
-      for (const ExecEntry& e : cd.order) {
-        if (e.rate == -2 || (groups && !outputs_run(e.block))) continue;
-        calc_output(e);
-        for (const Simulation::SignalOffset& o : offs)
-          if (o.block == e.block && o.output == e.output) add(o);
+      if (hit) {
+        for (const ExecEntry& e : cd.order)
+          if (e.rate != -2) output(e);
+      } else {
+        for (const int i : cd.minor_order) output(cd.order[i]);
       }
       for (int b : cd.state_blocks) {
         if (groups && !outputs_run(b)) continue;
@@ -630,13 +566,15 @@ struct Simulation::Impl {
         ws.run.current_block = b;
         L.block->calc_derivatives(Eval(tab, rs, b), VectorRef(xdot + L.x_begin, L.x_size));
       }
-      for (const std::vector<int>& blocks : cd.discrete_blocks)
-        for (int b : blocks) {
-          const BlockLayout& L = tab.blocks[b];
-          if (L.xd_size == 0 || (groups && !block_active(b))) continue;
-          ws.run.current_block = b;
-          L.block->update_discrete(Eval(tab, rs, b), VectorRef(xd.data() + L.xd_begin, L.xd_size));
-        }
+      if (hit)
+        for (const std::vector<int>& blocks : cd.discrete_blocks)
+          for (int b : blocks) {
+            const BlockLayout& L = tab.blocks[b];
+            if (L.xd_size == 0 || (groups && !block_active(b))) continue;
+            ws.run.current_block = b;
+            L.block->update_discrete(Eval(tab, rs, b),
+                                     VectorRef(xd.data() + L.xd_begin, L.xd_size));
+          }
     } catch (...) {
       restore();
       throw;
@@ -644,6 +582,28 @@ struct Simulation::Impl {
     restore();
     ws.run.current_block = -1;
     if (groups) hold_disabled_states(xdot);
+  }
+
+  int rhs_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
+                       double* xdot) {
+    evaluate_with_offsets(t, xs, offs, xdot, false);
+    bool finite = true;
+    for (int i = 0; i < tab.num_x; ++i) finite &= std::isfinite(xdot[i]);
+    return finite ? solvers::kCallbackOk : report_nonfinite(t, xdot);
+  }
+
+  // ---- operating points (Simulation::set_initial_state, sample_hit_with_offsets) ----------
+
+  Eigen::VectorXd initial_x, initial_xd;  ///< overrides of the model's initial states (empty: none)
+
+  void apply_initial_state() {
+    if (initial_x.size() > 0) std::copy_n(initial_x.data(), tab.num_x, x.begin());
+    if (initial_xd.size() > 0) std::copy_n(initial_xd.data(), tab.num_xd, xd.begin());
+  }
+
+  void hit_with_offsets(double t, const double* xs, std::span<const Simulation::SignalOffset> offs,
+                        double* xdot) {
+    evaluate_with_offsets(t, xs, offs, xdot, true);
   }
 
   SimulationError make_error(const std::string& flag, int flag_value, double t,
