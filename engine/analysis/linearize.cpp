@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "engine/analysis/linearize_internal.h"
+#include "engine/analysis/refuse.h"
 #include "engine/infra/text.h"
 #include "engine/output/output.h"
 #include "engine/running/simulation.h"
@@ -15,15 +16,6 @@
 namespace engine {
 
 namespace {
-
-[[noreturn]] void refuse(const CompiledDiagram& cd, const std::string& message,
-                         const std::string& hint = "") {
-  Diagnostic d;
-  d.loc.file = cd.file.empty() ? cd.name : cd.file;
-  d.message = message;
-  d.hint = hint;
-  throw DiagramError(d);
-}
 
 using linearize_detail::Point;
 using linearize_detail::Problem;
@@ -38,7 +30,7 @@ std::vector<Point> resolve(const CompiledDiagram& cd, const std::vector<std::str
     try {
       std::tie(p.block, p.output) = cd.find_output(a);
     } catch (const DiagramError&) {
-      refuse(cd, std::string(option) + " '" + a + "': no such signal in the diagram",
+      refuse_diagram(cd, std::string(option) + " '" + a + "': no such signal in the diagram",
              "a signal is 'block.port' with the block's qualified id, e.g. 'sub.gain.out'");
     }
     const int k = cd.tables.blocks[p.block].output_begin + p.output;
@@ -61,7 +53,7 @@ double model_period(const CompiledDiagram& cd, const LinearizeRequest& request) 
   const EvalTables& tab = cd.tables;
   const double h = request.sample_time;
   if (!std::isfinite(h) || h < 0.0)
-    refuse(cd, "--sample-time " + text::format_number(h) +
+    refuse_diagram(cd, "--sample-time " + text::format_number(h) +
                    ": the sample time of a discrete model must be a positive number of seconds");
   const bool discrete = tab.num_xd > 0 || !cd.rates.empty();
   if (!discrete) return h;
@@ -70,14 +62,14 @@ double model_period(const CompiledDiagram& cd, const LinearizeRequest& request) 
     for (const Rate& r : cd.rates)
       if (r.period > 0.0 && (base == 0.0 || r.period < base)) base = r.period;
     if (base == 0.0)
-      refuse(cd, "the diagram has discrete states but no sample time to linearize them at",
+      refuse_diagram(cd, "the diagram has discrete states but no sample time to linearize them at",
              "give --sample-time H");
   }
   for (const BlockLayout& L : tab.blocks) {
     if (L.rate < 0) continue;
     const double period = cd.rates[L.rate].period;
     if (std::abs(period - base) > 1e-12 * base)
-      refuse(cd,
+      refuse_diagram(cd,
              "--sample-time " + text::format_number(base) + ": block '" + L.id + "' (" +
                  L.block->type() + ") runs every " + text::format_number(period) +
                  " s; a discrete model has one sample time, and every discrete block must run "
@@ -97,7 +89,7 @@ double model_period(const CompiledDiagram& cd, const LinearizeRequest& request) 
       first = &L;
       first_offset = offset;
     } else if (std::abs(offset - first_offset) > 1e-12 * base) {
-      refuse(cd,
+      refuse_diagram(cd,
              "block '" + L.id + "' (" + L.block->type() + ") samples at offset " +
                  text::format_number(offset) + " s within its period, block '" + first->id +
                  "' (" + first->block->type() + ") at " + text::format_number(first_offset) +
@@ -214,11 +206,11 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
   const EvalTables& tab = cd.tables;
 
   if (!std::isfinite(request.at) || request.at < 0.0 || request.at > settings.t_end)
-    refuse(cd, "--at " + text::format_number(request.at) + ": the operating point time must lie in [0, " +
+    refuse_diagram(cd, "--at " + text::format_number(request.at) + ": the operating point time must lie in [0, " +
                    text::format_number(settings.t_end) + "], the run's time span");
   const double h = model_period(cd, request);
   if (h > 0.0 && request.method == LinearizeRequest::Method::kDense)
-    refuse(cd, "the dense route linearizes continuous models only; this one is discrete (sample "
+    refuse_diagram(cd, "the dense route linearizes continuous models only; this one is discrete (sample "
                "time " + text::format_number(h) + ")");
 
   LinearModel lm;
@@ -239,7 +231,7 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
     sim.set_keep_log(false);
     const RunResult r = sim.run();
     if (!r.completed)
-      refuse(cd, "the run to the operating point t = " + text::format_number(request.at) +
+      refuse_diagram(cd, "the run to the operating point t = " + text::format_number(request.at) +
                      " did not complete:\n  " +
                      std::string(r.error ? r.error->what() : "interrupted"));
     xop = sim.final_state();
@@ -255,7 +247,7 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
       std::vector<std::string> ignored;
       const Point pt = resolve(cd, {address}, "the operating point's input", ignored).front();
       if (static_cast<int>(v.size()) != pt.size)
-        refuse(cd, "the operating point's input '" + address + "' has " + std::to_string(v.size()) +
+        refuse_diagram(cd, "the operating point's input '" + address + "' has " + std::to_string(v.size()) +
                        " values; the signal has " + std::to_string(pt.size));
       op_offsets.push_back({pt.block, pt.output, std::span<const double>(v)});
     }

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "engine/analysis/refuse.h"
 #include "engine/infra/text.h"
 #include "engine/loading/expression.h"
 #include "engine/output/output.h"
@@ -39,15 +40,6 @@ std::vector<double> parse_trim_value(const std::string& option, const std::strin
 
 namespace {
 
-[[noreturn]] void refuse(const CompiledDiagram& cd, const std::string& message,
-                         const std::string& hint = "") {
-  Diagnostic d;
-  d.loc.file = cd.file.empty() ? cd.name : cd.file;
-  d.message = message;
-  d.hint = hint;
-  throw DiagramError(d);
-}
-
 /// A signal address resolved: its output and where its value is in the signal buffer.
 struct Signal {
   std::string address;
@@ -60,7 +52,7 @@ Signal resolve(const CompiledDiagram& cd, const std::string& address, const std:
   try {
     std::tie(s.block, s.output) = cd.find_output(address);
   } catch (const DiagramError&) {
-    refuse(cd, option + ": '" + address + "' is no signal in the diagram",
+    refuse_diagram(cd, option + ": '" + address + "' is no signal in the diagram",
            "a signal is 'block.port' with the block's qualified id, e.g. 'sub.gain.out'");
   }
   const int k = cd.tables.blocks[s.block].output_begin + s.output;
@@ -73,7 +65,7 @@ Signal resolve(const CompiledDiagram& cd, const std::string& address, const std:
 std::vector<double> fit(const CompiledDiagram& cd, const TrimFix& f, int n, const std::string& what) {
   if (f.values.size() == 1) return std::vector<double>(static_cast<std::size_t>(n), f.values[0]);
   if (static_cast<int>(f.values.size()) != n)
-    refuse(cd, f.option + ": " + what + " has " + std::to_string(n) + " element" +
+    refuse_diagram(cd, f.option + ": " + what + " has " + std::to_string(n) + " element" +
                    (n == 1 ? "" : "s") + " but " + std::to_string(f.values.size()) +
                    " values are given",
            "give one value (used for every element) or one per element");
@@ -102,7 +94,7 @@ std::vector<std::string> discrete_state_names(const CompiledDiagram& cd) {
 }
 
 /// Where the unknowns and the equations are.
-struct Problem {
+struct TrimProblem {
   const CompiledDiagram& cd;
   Simulation& sim;
   bool hit = false;  ///< evaluate as at a sample hit (the diagram has rates)
@@ -116,7 +108,7 @@ struct Problem {
   std::vector<Simulation::SignalOffset> offsets;
   int n = 0, m = 0;  ///< unknowns, equations
 
-  Problem(const CompiledDiagram& c, Simulation& s) : cd(c), sim(s) {}
+  TrimProblem(const CompiledDiagram& c, Simulation& s) : cd(c), sim(s) {}
 
   void set(const Eigen::VectorXd& z) {
     int k = 0;
@@ -167,7 +159,7 @@ struct Problem {
 // ---- KINSOL (square systems) --------------------------------------------------------------
 
 struct KinsolData {
-  Problem* p = nullptr;
+  TrimProblem* p = nullptr;
   Eigen::VectorXd z, f;
   Eigen::MatrixXd J;
   std::exception_ptr error;  ///< an evaluation that threw: rethrown after KINSOL returns
@@ -205,7 +197,7 @@ int kin_jacobian(N_Vector uv, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Ve
 void kin_silent(int, const char*, const char*, char*, void*) {}
 
 /// KINSOL's Newton iteration from z (updated to where it stopped); returns its iterations.
-long solve_kinsol(Problem& p, Eigen::VectorXd& z, double tolerance, int max_iterations) {
+long solve_kinsol(TrimProblem& p, Eigen::VectorXd& z, double tolerance, int max_iterations) {
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("KINSOL: no SUNDIALS context");
   KinsolData d;
@@ -248,7 +240,7 @@ long solve_kinsol(Problem& p, Eigen::VectorXd& z, double tolerance, int max_iter
 
 // ---- Gauss-Newton with minimum-norm steps (any shape) -------------------------------------
 
-long solve_gauss_newton(Problem& p, Eigen::VectorXd& z, double tolerance, int max_iterations) {
+long solve_gauss_newton(TrimProblem& p, Eigen::VectorXd& z, double tolerance, int max_iterations) {
   Eigen::VectorXd f(p.m), ft(p.m), zt(p.n);
   Eigen::MatrixXd J;
   p.residual(z, f);
@@ -290,7 +282,7 @@ TrimResult trim(std::shared_ptr<const CompiledDiagram> diagram, const RunSetting
   const CompiledDiagram& cd = *diagram;
   const EvalTables& tab = cd.tables;
   Simulation sim(diagram, settings);
-  Problem p(cd, sim);
+  TrimProblem p(cd, sim);
   p.hit = !cd.rates.empty() || tab.num_xd > 0;
   p.x.assign(cd.x0.data(), cd.x0.data() + tab.num_x);
   p.xd.assign(cd.xd0.data(), cd.xd0.data() + tab.num_xd);
@@ -311,20 +303,20 @@ TrimResult trim(std::shared_ptr<const CompiledDiagram> diagram, const RunSetting
                           std::all_of(index.begin(), index.end(),
                                       [](char c) { return c >= '0' && c <= '9'; });
       if (!digits)
-        refuse(cd, f.option + ": '" + f.target + "' is not ID or ID[k]",
+        refuse_diagram(cd, f.option + ": '" + f.target + "' is not ID or ID[k]",
                "k is a whole number from 1, e.g. pend.theta[1]");
       k = std::stoi(index);
       element = true;
       id = id.substr(0, open);
     }
     const int b = cd.find_block(id);
-    if (b < 0) refuse(cd, f.option + ": no block '" + id + "' in the diagram",
+    if (b < 0) refuse_diagram(cd, f.option + ": no block '" + id + "' in the diagram",
                       "give the block's qualified id, e.g. sub.integ");
     const BlockLayout& L = tab.blocks[b];
     const int n = state_size(L);
-    if (n == 0) refuse(cd, f.option + ": block '" + id + "' has no states");
+    if (n == 0) refuse_diagram(cd, f.option + ": block '" + id + "' has no states");
     if (element && (k < 1 || k > n))
-      refuse(cd, f.option + ": block '" + id + "' has " + std::to_string(n) + " state" +
+      refuse_diagram(cd, f.option + ": block '" + id + "' has " + std::to_string(n) + " state" +
                      (n == 1 ? "" : "s") + "; [" + std::to_string(k) + "] is out of range",
              "k runs from 1 to " + std::to_string(n));
     const int first = element ? k - 1 : 0, count = element ? 1 : n;
@@ -354,7 +346,7 @@ TrimResult trim(std::shared_ptr<const CompiledDiagram> diagram, const RunSetting
   std::vector<int> input_first;
   for (const std::string& a : request.inputs) {
     for (const Signal& s : p.inputs)
-      if (s.address == a) refuse(cd, "--input '" + a + "' is given twice");
+      if (s.address == a) refuse_diagram(cd, "--input '" + a + "' is given twice");
     p.inputs.push_back(resolve(cd, a, "--input"));
     input_first.push_back(nu);
     nu += p.inputs.back().size;
@@ -365,7 +357,7 @@ TrimResult trim(std::shared_ptr<const CompiledDiagram> diagram, const RunSetting
     std::size_t i = 0;
     while (i < p.inputs.size() && p.inputs[i].address != f.target) ++i;
     if (i == p.inputs.size())
-      refuse(cd, f.option + ": '" + f.target + "' is not among the --input points",
+      refuse_diagram(cd, f.option + ": '" + f.target + "' is not among the --input points",
              "name it with --input " + f.target + " too");
     const std::vector<double> v = fit(cd, f, p.inputs[i].size, "input '" + f.target + "'");
     for (int j = 0; j < p.inputs[i].size; ++j) {
