@@ -71,8 +71,6 @@ std::string complex_text(cd p) {
   return g6(p.real()) + (p.imag() < 0 ? " - " : " + ") + g6(std::abs(p.imag())) + "j";
 }
 
-std::string json_number(double v) { return std::isfinite(v) ? engine::format_double(v) : "null"; }
-
 std::string json_names(const std::vector<std::string>& names) {
   std::string s = "[";
   for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + engine::json_string(names[i]);
@@ -114,10 +112,10 @@ std::string poles_json(const std::vector<engine::lti::Pole>& ps, double h, const
   std::string s = "[";
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const auto& p = ps[i];
-    s += (i ? ",\n" : "\n") + pad + "  {\"re\": " + json_number(p.value.real()) +
-         ", \"im\": " + json_number(p.value.imag()) + ", \"damping\": " + json_number(p.damping) +
-         ", \"natural_frequency\": " + json_number(p.natural_frequency);
-    if (h > 0) s += ", \"magnitude\": " + json_number(std::abs(p.value));
+    s += (i ? ",\n" : "\n") + pad + "  {\"re\": " + engine::json_number(p.value.real()) +
+         ", \"im\": " + engine::json_number(p.value.imag()) + ", \"damping\": " + engine::json_number(p.damping) +
+         ", \"natural_frequency\": " + engine::json_number(p.natural_frequency);
+    if (h > 0) s += ", \"magnitude\": " + engine::json_number(std::abs(p.value));
     s += "}";
   }
   return s + (ps.empty() ? "]" : "\n" + pad + "]");
@@ -298,26 +296,26 @@ std::string margins_json(const std::string& loop, const engine::LinearModel& lm,
   std::string s = "{\n";
   s += "  \"loop\": " + engine::json_string(loop) + ",\n";
   s += "  \"convention\": \"L = -(return)/(injection), the loop opened at the signal; closed by negative unit feedback\",\n";
-  s += "  \"t\": " + json_number(lm.t) + ",\n";
-  s += "  \"sample_time\": " + json_number(h) + ",\n";
+  s += "  \"t\": " + engine::json_number(lm.t) + ",\n";
+  s += "  \"sample_time\": " + engine::json_number(h) + ",\n";
   const bool gm_inf = std::isinf(mg.gain_margin), pm_inf = std::isinf(mg.phase_margin);
-  s += "  \"gain_margin\": " + (gm_inf ? std::string("null") : json_number(mg.gain_margin)) + ",\n";
-  s += "  \"gain_margin_db\": " + (gm_inf ? std::string("null") : json_number(20 * std::log10(mg.gain_margin))) + ",\n";
-  s += "  \"phase_crossover\": " + (gm_inf ? std::string("null") : json_number(mg.phase_crossover)) + ",\n";
+  s += "  \"gain_margin\": " + (gm_inf ? std::string("null") : engine::json_number(mg.gain_margin)) + ",\n";
+  s += "  \"gain_margin_db\": " + (gm_inf ? std::string("null") : engine::json_number(20 * std::log10(mg.gain_margin))) + ",\n";
+  s += "  \"phase_crossover\": " + (gm_inf ? std::string("null") : engine::json_number(mg.phase_crossover)) + ",\n";
   if (gm_inf)
     s += "  \"gain_margin_reason\": \"infinite: no phase crossover (the phase of L never reaches -180 deg)\",\n";
-  s += "  \"phase_margin_deg\": " + (pm_inf ? std::string("null") : json_number(mg.phase_margin)) + ",\n";
-  s += "  \"gain_crossover\": " + (pm_inf ? std::string("null") : json_number(mg.gain_crossover)) + ",\n";
+  s += "  \"phase_margin_deg\": " + (pm_inf ? std::string("null") : engine::json_number(mg.phase_margin)) + ",\n";
+  s += "  \"gain_crossover\": " + (pm_inf ? std::string("null") : engine::json_number(mg.gain_crossover)) + ",\n";
   if (pm_inf)
     s += "  \"phase_margin_reason\": \"infinite: no gain crossover (|L| never crosses 1)\",\n";
   s += "  \"phase_crossovers\": [";
   for (std::size_t i = 0; i < mg.phase_crossovers.size(); ++i)
-    s += std::string(i ? ", " : "") + "{\"frequency\": " + json_number(mg.phase_crossovers[i].frequency) +
-         ", \"gain_margin\": " + json_number(mg.phase_crossovers[i].margin) + "}";
+    s += std::string(i ? ", " : "") + "{\"frequency\": " + engine::json_number(mg.phase_crossovers[i].frequency) +
+         ", \"gain_margin\": " + engine::json_number(mg.phase_crossovers[i].margin) + "}";
   s += "],\n  \"gain_crossovers\": [";
   for (std::size_t i = 0; i < mg.gain_crossovers.size(); ++i)
-    s += std::string(i ? ", " : "") + "{\"frequency\": " + json_number(mg.gain_crossovers[i].frequency) +
-         ", \"phase_margin_deg\": " + json_number(mg.gain_crossovers[i].margin) + "}";
+    s += std::string(i ? ", " : "") + "{\"frequency\": " + engine::json_number(mg.gain_crossovers[i].frequency) +
+         ", \"phase_margin_deg\": " + engine::json_number(mg.gain_crossovers[i].margin) + "}";
   s += "],\n";
   s += "  \"closed_loop_stable\": " + std::string(stable(cl, h) ? "true" : "false") + ",\n";
   s += "  \"closed_loop_poles\": " + poles_json(cl, h, "  ") + ",\n";
@@ -454,7 +452,7 @@ int cmd_poles(const Options& o) {
   if (o.out) {
     std::filesystem::create_directories(*o.out);
     const std::string path = (std::filesystem::path(*o.out) / (run_name(o) + ".poles.json")).string();
-    std::string s = "{\n  \"t\": " + json_number(lm.t) + ",\n  \"sample_time\": " + json_number(h) +
+    std::string s = "{\n  \"t\": " + engine::json_number(lm.t) + ",\n  \"sample_time\": " + engine::json_number(h) +
                     ",\n  \"states\": " + json_names(lm.state_names) + ",\n  \"stable\": " +
                     (stable(ps, h) ? "true" : "false") + ",\n  \"poles\": " + poles_json(ps, h, "  ") +
                     "\n}\n";

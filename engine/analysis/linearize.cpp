@@ -293,7 +293,6 @@ LinearModel linearize(std::shared_ptr<const CompiledDiagram> diagram, const RunS
 }
 
 namespace {
-std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
 
 /// A sparse matrix as a list of dense rows (row by row through a row-major copy, so a large
 /// sparse matrix is written without forming it densely).

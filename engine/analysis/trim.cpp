@@ -468,7 +468,6 @@ TrimResult trim(std::shared_ptr<const CompiledDiagram> diagram, const RunSetting
 }
 
 namespace {
-std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
 
 std::string json_vector(const std::vector<double>& v, bool scalar_if_one) {
   if (scalar_if_one && v.size() == 1) return json_number(v[0]);

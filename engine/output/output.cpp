@@ -311,6 +311,8 @@ std::size_t utf8_sequence(const std::string& s, std::size_t i) {
 
 }  // namespace
 
+std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
+
 std::string json_string(const std::string& s) {
   std::string o = "\"";
   o.reserve(s.size() + 2);

@@ -125,5 +125,7 @@ std::string format_double(double v);
 /// (U+DC80..U+DCFF, Python's "surrogateescape"), which report/json_read.cpp and Python's
 /// os.fsencode() turn back into the byte.
 std::string json_string(const std::string& s);
+/// A number as JSON: format_double (reads back to the same double), null when not finite.
+std::string json_number(double v);
 
 }  // namespace engine
