@@ -926,7 +926,7 @@ PYBIND11_MODULE(_blocksim, mod) {
             for (int j = 0; j < S.outerSize(); ++j)
               for (Eigen::SparseMatrix<double>::InnerIterator it(S, j); it; ++it)
                 v(it.row(), it.col()) += it.value();
-            return std::move(a);
+            return py::object(std::move(a));
           }
           Eigen::SparseMatrix<double> M = S;
           M.makeCompressed();
