@@ -52,7 +52,7 @@ Run run_text(const std::string& xml, const engine::SimSettings& overrides, const
 Run run_file(const std::string& path, const engine::SimSettings& overrides, const Sets& sets) {
   engine::LoadOptions lo;
   lo.overrides = sets;
-  lo.extra_tags = {"figure"};
+  lo.extra_tags = {"figure", "animation"};
   return finish(engine::load_diagram(source_path(path), registry(), lo), overrides);
 }
 

@@ -1,0 +1,149 @@
+#pragma once
+/// Animation declarations of an experiment: the `<animation>` elements of a diagram file,
+/// parsed (parse_animation), then resolved against the columns a run logs (resolve): every
+/// quantity a scene draws becomes a column of the run or a constant.
+///
+///   <animation id="anim_5_3" kind="cobot" fps="30" speed="0.5" trail="1"/>
+///   <animation id="anim_7_3" kind="cobot" l="l" phi="phi1_world phi2_world phi3_world"
+///              reference="X_ref Y_ref theta_ref" l_ref="l_ref"/>
+///   <animation id="anim_2_6" kind="arm" chain="fk" q="q" planned="p_ref"/>
+///
+/// Attributes of every animation
+///   id      required; output file stem (letters, digits, '_', '-', '.'; unique per diagram)
+///   kind    required; cobot (top view of the resizable robot) or arm (3-D view of a DH chain)
+///   fps     frames per second of the video, > 0 (default 30)
+///   speed   simulated seconds per second of video, > 0 (default 1)
+///   trail   seconds of path drawn behind the robot (centre or TCP), > 0; default: all of it
+///   size    "WxH" frame size in pixels, 16..7680 x 16..4320 (default 1280x720)
+///
+/// An entry below is a column name of the run or a constant ("0.2", "-pi/6", "7*pi/6");
+/// a column name takes precedence. A list has one entry per wheel (or joint), or one entry
+/// for all of them.
+///
+/// kind="cobot" (defaults fit the chapter 5-7 experiments; the first logged one is used)
+///   X, Y, theta   centre and heading of the robot (default X, Y, theta)
+///   l             the three wheel distances l_i (default E{i}[1], else l{i}, else l)
+///   alpha         the three module angles alpha_i (default E{i}[2], else the prototype's
+///                 -pi/6 pi/2 7*pi/6)
+///   phi           the three world steering angles phi_i (default phi{i}_world, else phi{i})
+///   s             the arc length shown in the corner (default s, else s_hat; none if neither)
+///   reference     "X_ref Y_ref theta_ref": the reference pose, drawn as the reference path
+///                 and as a ghost outline, or "none" (default X_ref Y_ref theta_ref when
+///                 logged, else X Y theta: the kinematic experiments follow their reference)
+///   l_ref         the wheel distances of the ghost (default l_ref when logged, else l)
+///   l_u           the unit constant of theta in R_3 = l_u theta [m/rad] (default 1)
+/// kind="arm"
+///   chain         id (dotted for a subsystem's block) of the DhChain whose table the arm is
+///                 drawn with (default: a DhChain with id fk, else the first DhChain)
+///   q             the joint values [rad, m]: a vector column's name (q gives q[1] .. q[n]) or
+///                 n entries (default q)
+///   planned       the planned TCP path: a vector column's name or three entries, or "none"
+///                 (default p_ref when logged, else none)
+///   tcp           the logged TCP position (checked against FK of q by the tests): a vector
+///                 column's name or three entries, or "none" (default p when logged)
+///
+/// Every problem is a engine::DiagramError at the element's file:line naming the animation id:
+/// an unknown attribute (with the known ones), a malformed or out-of-range value, a column the
+/// run does not log (with a did-you-mean), an arm animation on a run without joint angles.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "blocks/arm/kinematics.h"
+#include "engine/infra/errors.h"
+#include "engine/model/diagram.h"
+#include "engine/running/row_writer.h"
+
+namespace anim {
+
+/// One quantity a scene reads: a column of the run (index into the columns) or a constant.
+struct Value {
+  std::string text;  ///< as written (or the default)
+  int column = -1;   ///< >= 0: a column of the run
+  double constant = 0;
+  double at(const engine::Log& log, long long row) const {
+    return column >= 0 ? log.at(row, column) : constant;
+  }
+};
+
+/// One <animation> element as written.
+struct AnimationSpec {
+  std::string id, kind;
+  double fps = 30, speed = 1;
+  std::optional<double> trail;  ///< seconds; absent: the whole path so far
+  int width = 1280, height = 720;
+  /// The attributes that name quantities (X, l, q, ...), as written; absent: the default.
+  std::vector<std::pair<std::string, std::string>> entries;
+  engine::SourceLoc loc;
+  /// Attribute text or nullopt when absent.
+  std::optional<std::string> entry(const std::string& name) const;
+};
+
+/// Every quantity of a cobot animation, resolved.
+struct CobotInputs {
+  Value X, Y, theta;
+  Value l[3], alpha[3], phi[3];
+  std::optional<Value> s;
+  bool reference = false;
+  Value X_ref, Y_ref, theta_ref;
+  Value l_ref[3];
+  double l_u = 1;
+};
+
+/// Every quantity of an arm animation, resolved.
+struct ArmInputs {
+  std::string chain;  ///< qualified id of the DhChain
+  blocks::arm::DhTable table;
+  std::vector<Value> q;  ///< one per joint
+  std::optional<std::vector<Value>> planned, tcp;  ///< three each
+};
+
+/// A declaration resolved against a run's columns.
+struct ResolvedAnimation {
+  AnimationSpec spec;
+  std::optional<CobotInputs> cobot;
+  std::optional<ArmInputs> arm;
+};
+
+/// Parse one <animation> element (attributes, fps, speed, trail, size); columns are not looked
+/// at. Throws engine::DiagramError located at the element.
+AnimationSpec parse_animation(const engine::ExtraElement& e);
+
+/// Every <animation> of the diagram's extras, in file order; duplicate ids are an error.
+std::vector<AnimationSpec> parse_animations(const engine::Diagram& d);
+
+/// Resolve `spec` against the run's `columns` (t first); `d`: the diagram, where an arm
+/// animation finds its DhChain (nullptr: no arm animation can be resolved). Throws one
+/// engine::DiagramError listing every problem of this animation.
+ResolvedAnimation resolve(const AnimationSpec& spec, const std::vector<std::string>& columns,
+                          const engine::Diagram* d);
+
+/// parse_animations + resolve of each; one engine::DiagramError listing every problem of all.
+/// What `blocksim run` and `check` call before the run starts.
+std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
+                                                const std::vector<std::string>& columns);
+
+/// The frame times of a run from t0 to t1: t_k = t0 + k speed / fps, k = 0 .. floor((t1 - t0)
+/// fps / speed) (a frame count off by rounding is kept: k stops where t_k would pass t1 by more
+/// than 1e-9 of a frame).
+std::vector<double> frame_times(double t0, double t1, double fps, double speed);
+
+/// Linear interpolation in a log's rows by time (column 0, increasing; equal times keep the
+/// later row). Not thread-safe across callers: each scene builder holds its own.
+class Sampler {
+ public:
+  explicit Sampler(const engine::Log& log);
+  /// Position for time t (clamped to the log's first and last time).
+  void seek(double t);
+  /// `v` at the time of the last seek.
+  double operator()(const Value& v) const;
+  const engine::Log& log() const { return log_; }
+
+ private:
+  const engine::Log& log_;
+  long long row_ = 0;  ///< row at or before the time
+  double w_ = 0;       ///< weight of row_ + 1
+};
+
+}  // namespace anim

@@ -1,0 +1,401 @@
+// Tests of anim/: the <animation> format (parse_animation, resolve), the frame times, and the
+// geometry of the scenes checked against real experiment runs: wheel i's contact point is the
+// logged (x_i, y_i) (or r_i) at every row, the arm's TCP is FK(q) = the logged p.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <string>
+
+#include "anim/animation_spec.h"
+#include "anim/arm_scene.h"
+#include "anim/cobot_scene.h"
+#include "engine/compiling/compile.h"
+#include "engine/loading/xml_loader.h"
+#include "engine/output/output.h"
+#include "engine/running/row_writer.h"
+#include "tests/support/run_diagram.h"
+
+namespace {
+
+using engine::DiagramError;
+
+#define CHECK_CONTAINS(text, part)                                  \
+  do {                                                              \
+    const std::string text_ = (text);                               \
+    CHECK_MESSAGE(text_.find(part) != std::string::npos, text_);    \
+  } while (false)
+
+engine::ExtraElement element(std::vector<std::pair<std::string, std::string>> attrs) {
+  engine::ExtraElement e;
+  e.tag = "animation";
+  e.attributes = std::move(attrs);
+  e.loc = {"exp.xml", 7, 3};
+  return e;
+}
+
+// The DiagramError message of parsing and resolving `attrs` against `columns`, or "(no error)".
+std::string error_of(std::vector<std::pair<std::string, std::string>> attrs,
+                     const std::vector<std::string>& columns = {"t"},
+                     const engine::Diagram* d = nullptr) {
+  try {
+    anim::resolve(anim::parse_animation(element(std::move(attrs))), columns, d);
+  } catch (const DiagramError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::vector<std::string> kCobotColumns = {
+    "t", "s", "X", "Y", "theta", "l1", "l2", "l3", "phi1", "phi2", "phi3"};
+
+// The run's CSV as `blocksim run` writes it (engine::csv_text: shortest round-trip numbers),
+// read back: the scenes and the checks below read what a CSV file holds.
+engine::Log csv_of(const engine::Log& run) {
+  const std::string text = engine::csv_text(run);
+  engine::Log log;
+  std::size_t pos = text.find('\n');
+  REQUIRE(pos != std::string::npos);
+  std::string header = text.substr(0, pos);
+  for (std::size_t a = 0;;) {
+    const std::size_t b = header.find(',', a);
+    log.columns.push_back(header.substr(a, b == std::string::npos ? b : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  const char* p = text.c_str() + pos + 1;
+  const char* end = text.c_str() + text.size();
+  while (p < end) {
+    char* next = nullptr;
+    log.data.push_back(std::strtod(p, &next));
+    REQUIRE(next != p);
+    p = next + 1;  // past ',' or '\n'
+  }
+  REQUIRE(log.data.size() == run.data.size());
+  return log;
+}
+
+const anim::Marker* marker(const anim::Frame& f, const std::string& role) {
+  for (const auto& m : f.markers)
+    if (m.role == role) return &m;
+  return nullptr;
+}
+
+const anim::Polyline* line(const anim::Frame& f, const std::string& role) {
+  for (const auto& l : f.lines)
+    if (l.role == role) return &l;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("parse_animation: attributes, defaults and every malformed value located") {
+  const auto s = anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}}));
+  CHECK(s.fps == 30);
+  CHECK(s.speed == 1);
+  CHECK(!s.trail);
+  CHECK(s.width == 1280);
+  CHECK(s.height == 720);
+  const auto t = anim::parse_animation(element(
+      {{"id", "b"}, {"kind", "arm"}, {"fps", "25"}, {"speed", "0.5"}, {"trail", "2"},
+       {"size", "640x360"}, {"q", "q_meas"}}));
+  CHECK(t.fps == 25);
+  CHECK(t.speed == 0.5);
+  CHECK(t.trail == 2.0);
+  CHECK(t.width == 640);
+  CHECK(t.height == 360);
+  CHECK(t.entry("q") == "q_meas");
+
+  const std::vector<std::pair<std::vector<std::pair<std::string, std::string>>, std::string>>
+      bad = {
+          {{{"id", "a"}, {"kind", "cobot"}, {"fps", "0"}},
+           "exp.xml:7:3: animation 'a' (cobot): fps must be a number > 0, found '0'"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"fps", "-30"}}, "fps must be a number > 0"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"speed", "0"}}, "speed must be a number > 0"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"speed", "fast"}}, "speed must be a number > 0"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"trail", "0"}}, "trail must be a number > 0"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"size", "10x10"}}, "size must be \"WxH\""},
+          {{{"kind", "cobot"}}, "attribute 'id' is required"},
+          {{{"id", "a b"}, {"kind", "cobot"}}, "may hold only letters"},
+          {{{"id", "a"}}, "attribute 'kind' is required"},
+          {{{"id", "a"}, {"kind", "robot"}}, "kind 'robot' is not one of cobot, arm"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"fsp", "30"}},
+           "unknown attribute 'fsp'; did you mean 'fps'"},
+          {{{"id", "a"}, {"kind", "cobot"}, {"chain", "fk"}}, "unknown attribute 'chain'"},
+      };
+  for (const auto& [attrs, want] : bad) {
+    CAPTURE(want);
+    CHECK_THROWS_WITH_AS(anim::parse_animation(element(attrs)), doctest::Contains(want.c_str()),
+                         DiagramError);
+  }
+}
+
+TEST_CASE("resolve: cobot defaults follow the logged columns; an unlogged column is named") {
+  const auto r = anim::resolve(anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}})),
+                               kCobotColumns, nullptr);
+  REQUIRE(r.cobot);
+  CHECK(r.cobot->l[1].text == "l2");
+  CHECK(r.cobot->phi[2].text == "phi3");
+  CHECK(r.cobot->alpha[0].column == -1);
+  CHECK(r.cobot->alpha[0].constant == doctest::Approx(-std::numbers::pi / 6).epsilon(1e-15));
+  CHECK(r.cobot->alpha[2].constant == doctest::Approx(7 * std::numbers::pi / 6).epsilon(1e-15));
+  REQUIRE(r.cobot->s);
+  CHECK(r.cobot->s->text == "s");
+  CHECK(r.cobot->reference);  // no X_ref: the kinematic experiments' reference is X, Y, theta
+  CHECK(r.cobot->X_ref.text == "X");
+
+  // chapter 7 names: one size l, world steering angles, the reference pose
+  const std::vector<std::string> ch7 = {"t",  "s_hat", "X", "Y", "theta", "X_ref", "Y_ref",
+                                        "theta_ref", "l", "l_ref", "phi1", "phi1_world",
+                                        "phi2", "phi2_world", "phi3", "phi3_world"};
+  const auto r7 = anim::resolve(anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}})),
+                                ch7, nullptr);
+  CHECK(r7.cobot->l[0].text == "l");
+  CHECK(r7.cobot->phi[0].text == "phi1_world");
+  CHECK(r7.cobot->s->text == "s_hat");
+  CHECK(r7.cobot->X_ref.text == "X_ref");
+  CHECK(r7.cobot->l_ref[2].text == "l_ref");
+
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "cobot"}, {"phi", "phi1 phi2 phi4"}}, kCobotColumns),
+               "exp.xml:7:3: animation 'a' (cobot): attribute 'phi': the run logs "
+                          "no column 'phi4'; did you mean 'phi1'");
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "cobot"}, {"l", "l1 l2"}}, kCobotColumns),
+               "attribute 'l' has 2 entries, expected 3 (or one for all)");
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "cobot"}}, {"t", "X", "Y", "theta"}),
+               "the run logs no column 'l'");
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "cobot"}, {"reference", "X_ref Y_ref"}}, kCobotColumns),
+               "attribute 'reference' is \"X Y theta\"");
+  CHECK(error_of({{"id", "a"}, {"kind", "cobot"}, {"reference", "none"}, {"l", "0.2"},
+                  {"alpha", "0 2*pi/3 4*pi/3"}},
+                 kCobotColumns) == "(no error)");
+}
+
+TEST_CASE("resolve: an arm animation needs a DhChain and the joint angles") {
+  const std::string xml =
+      "<diagram t_end='1' output_step='0.5'>\n"
+      "  <block id='q' type='Constant' value='[0.1 -0.2]'/>\n"
+      "  <block id='fk' type='DhChain' dh='[0.5 0 0 0 1; 0.4 0 0 0 1]'/>\n"
+      "  <connect from='q.out' to='fk.q'/>\n"
+      "  <log signal='fk.p' name='p'/>\n"
+      "  <animation id='arm' kind='arm'/>\n"
+      "</diagram>\n";
+  engine::LoadOptions lo;
+  lo.extra_tags = {"animation"};
+  const std::shared_ptr<const engine::Diagram> d =
+      engine::load_diagram_text(xml, "arm.xml", tests::registry(), lo);
+  const auto cd = engine::compile(d);
+  const auto columns = engine::log_columns(*cd);
+  CHECK_THROWS_WITH_AS(anim::check_animations(*d, columns),
+                       doctest::Contains("arm.xml:6: animation 'arm' (arm): the run logs no "
+                                         "joint angles (no column 'q[1]')"),
+                       DiagramError);
+  auto with_q = columns;
+  with_q.insert(with_q.end(), {"q[1]", "q[2]"});
+  const auto r = anim::check_animations(*d, with_q);
+  REQUIRE(r.size() == 1);
+  REQUIRE(r[0].arm);
+  CHECK(r[0].arm->chain == "fk");
+  CHECK(r[0].arm->q.size() == 2);
+  CHECK(r[0].arm->tcp);
+  CHECK(!r[0].arm->planned);
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "arm"}, {"chain", "kf"}}, with_q, d.get()),
+               "attribute 'chain': no DhChain 'kf' in the diagram; did you mean 'fk'");
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "arm"}}, with_q, nullptr),
+               "the diagram has no DhChain block");
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "arm"}, {"q", "qq"}}, with_q, d.get()),
+               "the run logs no column 'qq[1]'");
+}
+
+TEST_CASE("frame_times: t_k = k speed / fps, k = 0 .. floor(duration fps / speed)") {
+  CHECK(anim::frame_times(0, 10, 30, 1).size() == 301);  // 10 s at 30 fps: 300 intervals
+  CHECK(anim::frame_times(0, 2, 30, 0.5).size() == 121);
+  CHECK(anim::frame_times(0, 2, 30, 4).size() == 16);    // floor(15) + 1
+  CHECK(anim::frame_times(0, 1, 7, 1).size() == 8);
+  const auto t = anim::frame_times(1, 2, 4, 1);
+  REQUIRE(t.size() == 5);
+  CHECK(t[1] == 1.25);
+  CHECK(t[4] == 2.0);
+  CHECK(anim::frame_times(0, 0.99, 1, 1).size() == 1);
+}
+
+TEST_CASE("Sampler: values interpolated linearly between rows, clamped at the ends") {
+  engine::Log log;
+  log.columns = {"t", "x"};
+  log.data = {0, 1, 1, 3, 2, 7};
+  anim::Value x;
+  x.column = 1;
+  anim::Sampler at(log);
+  at.seek(0.25);
+  CHECK(at(x) == doctest::Approx(1.5));
+  at.seek(1.5);
+  CHECK(at(x) == doctest::Approx(5));
+  at.seek(0.5);  // backwards
+  CHECK(at(x) == doctest::Approx(2));
+  at.seek(9);
+  CHECK(at(x) == 7);
+  at.seek(-1);
+  CHECK(at(x) == 1);
+}
+
+// Tolerance: the CSV prints every double in its shortest round-trip form, so it adds no
+// rounding; the tolerance is the kinematics' own agreement: E-5.3's integrated wheel paths match the
+// reference wheel positions L_i(R, E_i) to ~1e-11 m (the experiment file's comment; RK4 at
+// 1 ms), l_i is |r_i - [X, Y]| of the integrated path, and E_i[2] is the reference module angle.
+// 1e-9 m is 100 times that and a thousandth of a pixel at any sensible zoom.
+TEST_CASE("cobot: wheel i's contact point is the logged (x_i, y_i) at every row of E-5.3") {
+  const auto run = tests::run_file("diagrams/cobot/exp_5_3_line_free_resize.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto r = anim::resolve(
+      anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}, {"fps", "100"}})),
+      log.columns, run.diagram.get());
+  REQUIRE(r.cobot);
+  CHECK(r.cobot->l[0].text == "E1[1]");
+  CHECK(r.cobot->alpha[0].text == "E1[2]");
+  CHECK(r.cobot->phi[0].text == "phi1");
+  REQUIRE(log.rows() > 100);
+  double worst = 0;
+  for (long long row = 0; row < log.rows(); ++row) {
+    anim::Sampler at(log);
+    at.seek(log.at(row, 0));
+    const auto c = anim::wheel_contacts(*r.cobot, at);
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      const Eigen::Vector2d csv(log.at(row, log.find("x" + n)), log.at(row, log.find("y" + n)));
+      worst = std::max(worst, (c[i] - csv).norm());
+    }
+  }
+  CHECK(worst < 1e-9);
+
+  // The frames draw those points: at fps 100 the frame times are the rows' (output_step 0.01).
+  const anim::Animation a = anim::cobot_animation(r, log);
+  CHECK(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
+  for (std::size_t k = 0; k < a.frames.size(); k += 10) {
+    const anim::Frame& f = a.frames[k];
+    const long long row = static_cast<long long>(k);
+    REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
+    const anim::Polyline* body = line(f, "body");
+    REQUIRE(body);
+    CHECK(body->closed);
+    REQUIRE(body->points.size() == 3);
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      const Eigen::Vector3d csv(log.at(row, log.find("x" + n)), log.at(row, log.find("y" + n)), 0);
+      const anim::Marker* m = marker(f, "contact_" + n);
+      REQUIRE(m);
+      CHECK((m->p - csv).norm() < 1e-9);
+      CHECK((body->points[i] - csv).norm() < 1e-9);
+      const anim::Polyline* w = line(f, "wheel_" + n);
+      REQUIRE(w);
+      REQUIRE(w->points.size() == 2);
+      // the wheel segment lies along phi_i, centred on the contact point
+      const double phi = log.at(row, log.find("phi" + n));
+      const Eigen::Vector3d d = w->points[1] - w->points[0];
+      CHECK(d.norm() == doctest::Approx(anim::kWheelLength));
+      CHECK(std::atan2(d.y(), d.x()) == doctest::Approx(std::remainder(phi, 2 * std::numbers::pi)));
+      CHECK(((w->points[0] + w->points[1]) / 2 - csv).norm() < 1e-9);
+    }
+    const anim::Marker* centre = marker(f, "centre");
+    REQUIRE(centre);
+    CHECK(centre->p.x() == doctest::Approx(log.at(row, log.find("X"))));
+    REQUIRE(line(f, "path"));
+    REQUIRE(line(f, "reference"));
+    REQUIRE(line(f, "ghost"));
+    REQUIRE(f.labels.size() == 1);
+    CHECK(f.labels[0].text.rfind("t = ", 0) == 0);
+  }
+  CHECK(a.view.kind == anim::ViewKind::kTop);
+  CHECK(a.view.lo.x() < a.view.hi.x());
+}
+
+// Chapter 7: the plant's wheel positions r_i (CobotPlant's operator at the actual pose and
+// size) against the contact point from X, Y, theta, the shared size l and the module angles
+// of closed_loop_7_3.xml (the prototype's -pi/6, pi/2, 7 pi/6, the defaults): the same
+// formula evaluated twice, so the agreement is rounding, 1e-12 m.
+TEST_CASE("cobot: wheel i's contact point is the logged r_i at every row of E-7.3L") {
+  const auto run = tests::run_file("diagrams/cobot/exp_7_3_line.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto r = anim::resolve(
+      anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}, {"trail", "1"}})),
+      log.columns, run.diagram.get());
+  REQUIRE(r.cobot);
+  CHECK(r.cobot->l[0].text == "l");
+  CHECK(r.cobot->phi[0].text == "phi1_world");
+  double worst = 0;
+  for (long long row = 0; row < log.rows(); ++row) {
+    anim::Sampler at(log);
+    at.seek(log.at(row, 0));
+    const auto c = anim::wheel_contacts(*r.cobot, at);
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      const Eigen::Vector2d csv(log.at(row, log.find("r" + n + "[1]")),
+                                log.at(row, log.find("r" + n + "[2]")));
+      worst = std::max(worst, (c[i] - csv).norm());
+    }
+  }
+  CHECK(worst < 1e-12);
+  const anim::Animation a = anim::cobot_animation(r, log);
+  REQUIRE(!a.frames.empty());
+  // the trail keeps one second of the centre's path: 100 rows at output_step 0.01, plus now
+  const anim::Polyline* path = line(a.frames.back(), "path");
+  REQUIRE(path);
+  CHECK(path->points.size() <= 102);
+  CHECK(path->points.size() >= 100);
+  const anim::Polyline* ghost = line(a.frames.front(), "ghost");
+  REQUIRE(ghost);
+  // the ghost is the reference configuration: X_ref, Y_ref, theta_ref, l_ref
+  const Eigen::Vector2d g = anim::wheel_contact(log.at(0, log.find("X_ref")),
+                                                log.at(0, log.find("Y_ref")),
+                                                log.at(0, log.find("theta_ref")),
+                                                log.at(0, log.find("l_ref")), -std::numbers::pi / 6);
+  CHECK((ghost->points[0].head<2>() - g).norm() < 1e-12);
+}
+
+// Tolerance: fk.p is DhChain's output, blocks::arm::forward of the same q, so FK(q) of the
+// logged q is the logged p up to rounding; 1e-12 m.
+TEST_CASE("arm: the TCP is FK(q) of the logged joint angles = the logged p (E-2.6)") {
+  const auto run = tests::run_file("diagrams/arm/exp_2_6_joint_quintic.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto r = anim::resolve(
+      anim::parse_animation(element({{"id", "a"}, {"kind", "arm"}, {"fps", "100"}})),
+      log.columns, run.diagram.get());
+  REQUIRE(r.arm);
+  CHECK(r.arm->chain == "fk");
+  REQUIRE(r.arm->table.size() == 6);
+  REQUIRE(r.arm->tcp);
+  REQUIRE(r.arm->planned);
+  double worst = 0;
+  for (long long row = 0; row < log.rows(); ++row) {
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j) q[j] = log.at(row, log.find("q[" + std::to_string(j + 1) + "]"));
+    const Eigen::Vector3d tcp = anim::joint_positions(r.arm->table, q).back();
+    const Eigen::Vector3d p(log.at(row, log.find("p[1]")), log.at(row, log.find("p[2]")),
+                            log.at(row, log.find("p[3]")));
+    worst = std::max(worst, (tcp - p).norm());
+  }
+  CHECK(worst < 1e-12);
+
+  const anim::Animation a = anim::arm_animation(r, log);
+  CHECK(a.view.kind == anim::ViewKind::kPerspective);
+  REQUIRE(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
+  for (std::size_t k = 0; k < a.frames.size(); k += 25) {
+    const anim::Frame& f = a.frames[k];
+    const long long row = static_cast<long long>(k);
+    REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
+    const anim::Marker* tcp = marker(f, "tcp");
+    REQUIRE(tcp);
+    const Eigen::Vector3d p(log.at(row, log.find("p[1]")), log.at(row, log.find("p[2]")),
+                            log.at(row, log.find("p[3]")));
+    CHECK((tcp->p - p).norm() < 1e-12);
+    const anim::Polyline* last = line(f, "link_6");
+    REQUIRE(last);
+    CHECK((last->points[1] - p).norm() < 1e-12);
+    const anim::Polyline* first = line(f, "link_1");
+    REQUIRE(first);
+    CHECK(first->points[0].norm() == 0);  // from the base
+    CHECK(line(f, "base_x"));
+    CHECK(line(f, "grid"));
+    CHECK(line(f, "trail"));
+    CHECK(line(f, "planned"));
+  }
+}
