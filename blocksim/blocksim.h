@@ -43,8 +43,9 @@
 namespace blocksim {
 
 struct Options {
-  /// Keep the <figure> elements of experiment files (Diagram::extras, plot/figure.h); when
-  /// false they are an error like any other element the engine does not know.
+  /// Keep the <figure> and <animation> elements of experiment files (Diagram::extras,
+  /// plot/figure.h, anim/animation_spec.h); when false they are an error like any other
+  /// element the engine does not know.
   bool figures = true;
   /// Extra signals to log: (address, column name), as `--log ADDR=NAME`.
   std::vector<std::pair<std::string, std::string>> logs;

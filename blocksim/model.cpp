@@ -56,7 +56,7 @@ std::shared_ptr<engine::Diagram> Model::load_with(
     const std::vector<std::pair<std::string, std::string>>& sets) const {
   engine::LoadOptions lo;
   lo.overrides = sets;
-  if (options_.figures) lo.extra_tags = {"figure"};
+  if (options_.figures) lo.extra_tags = {"figure", "animation"};
   lo.include_paths = options_.include_paths;
   lo.plugins = options_.plugins;
   lo.plugin_origin = options_.plugin_origin;

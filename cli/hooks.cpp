@@ -6,6 +6,7 @@
 
 #include "cli/model_options.h"
 #include "cli/options.h"
+#include "anim/animation_spec.h"
 #include "plot/gnuplot.h"
 
 namespace cli {
@@ -34,6 +35,8 @@ std::string figure_dir(const Options& o, const std::string& base) {
 }
 
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd) {
+  // A misspelt column or a bad value of an <animation> fails now, not after the simulation.
+  anim::check_animations(d, plot::logged_columns(cd));
   if (!o.figures) return;
   // A misspelt column in a figure fails now, not after the whole simulation.
   if (plot::check_figures(d, plot::logged_columns(cd)).empty())
@@ -63,6 +66,7 @@ void after_run(const Options& o, const engine::Diagram& d, const engine::Compile
 std::vector<std::string> check_warnings(const engine::Diagram& d,
                                         const engine::CompiledDiagram& cd) {
   plot::check_figures(d, plot::logged_columns(cd));  // throws DiagramError per problem
+  anim::check_animations(d, plot::logged_columns(cd));
   std::vector<std::string> out;
   for (int b = 0; b < cd.num_blocks(); ++b) {
     const auto& L = cd.layout(b);
