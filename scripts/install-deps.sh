@@ -14,6 +14,7 @@ PACKAGES=(
   libeigen3-dev libsundials-dev libsuitesparse-dev libboost-graph-dev libpugixml-dev libmuparser-dev
   doctest-dev
   gnuplot-nox
+  libcairo2-dev ffmpeg
   libmatio-dev python3-scipy
   graphviz
   chromium
