@@ -1,0 +1,15 @@
+# Animations: scenes (scene.h) drawn to pixels with Cairo (raster.h) and encoded to MP4 or GIF by
+# an ffmpeg child process (video.h; ffmpeg is a run-time dependency, Debian package ffmpeg, found
+# on PATH). Like plot/, linked into programs that get the engine from elsewhere (libblocksim.so,
+# or the static libraries of a test executable).
+add_library(blocksim_anim
+  raster.cpp
+)
+target_include_directories(blocksim_anim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(blocksim_anim PUBLIC blocksim_engine_headers
+  PRIVATE blocksim_warnings)
+
+# Cairo (Debian: libcairo2-dev) for raster.cpp.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(blocksim_anim PRIVATE PkgConfig::CAIRO)
