@@ -4,6 +4,7 @@
 # or the static libraries of a test executable).
 add_library(blocksim_anim
   raster.cpp
+  video.cpp
 )
 target_include_directories(blocksim_anim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_anim PUBLIC blocksim_engine_headers
