@@ -17,6 +17,7 @@ PACKAGES=(
   libmatio-dev python3-scipy
   graphviz
   chromium
+  libjs-three python3-pil
   python3-dev pybind11-dev python3-numpy python3-pytest
   python3-matplotlib python3-distributed
 )
