@@ -29,6 +29,7 @@ add_subdirectory(engine)
 add_subdirectory(blocks)
 add_subdirectory(blocksim ${PROJECT_BINARY_DIR}/blocksim_api)  # build/blocksim is the command
 add_subdirectory(plot)
+add_subdirectory(anim)
 add_subdirectory(report)
 add_subdirectory(cli)
 add_subdirectory(examples)

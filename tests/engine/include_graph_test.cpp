@@ -24,7 +24,7 @@ const std::vector<std::string>& floors() {
       "solvers/",          "engine/infra/",  "engine/model/", "engine/loading/",
       "engine/compiling/", "engine/running/", "engine/output/", "engine/analysis/",
       "blocks/",
-      "blocksim/",         "plot/",           "report/",        "cli/",
+      "blocksim/",         "plot/",           "anim/",          "report/",        "cli/",
       "python/"};
   return kFloors;
 }
@@ -116,7 +116,7 @@ std::string find_cycle(const std::map<std::string, std::vector<Include>>& graph)
 std::map<std::string, std::vector<Include>> library_graph() {
   const fs::path root = BLOCKSIM_SOURCE_DIR;
   std::map<std::string, std::vector<Include>> graph;
-  for (const char* top : {"solvers", "engine", "blocks", "blocksim", "plot", "report", "cli", "python"})
+  for (const char* top : {"solvers", "engine", "blocks", "blocksim", "plot", "anim", "report", "cli", "python"})
     for (const auto& e : fs::recursive_directory_iterator(root / top)) {
       const std::string ext = e.path().extension().string();
       if (!e.is_regular_file() || (ext != ".h" && ext != ".cpp")) continue;
