@@ -11,7 +11,9 @@
 #      them: the canvas is not empty, the marker's colour is at its pixel in its frame, the
 #      pictures differ around the marker's two positions and nowhere else;
 #   4. checks that the comparison can fail: against a picture of a copy with the grid drawn in
-#      black, it must report differences away from the marker.
+#      black, it must report differences away from the marker;
+#   5. zooms with a wheel event (step 2's probe), with three.js' OrbitControls and, in a copy
+#      without OrbitControls.js, with the page's own controls.
 # Exit 77 (ctest: skipped) when chromium or libjs-three is not installed.
 # usage: viewer_check.sh ANIM_VIEWER_PAGE_EXE WORK_DIR
 set -euo pipefail
@@ -73,6 +75,15 @@ window.addEventListener("load", function () {
       var k = parseInt(p.get(name), 10), m = marker(k), q = v.project(m[1], m[2], m[3]);
       out.push("marker " + name + " " + q[0].toFixed(1) + " " + q[1].toFixed(1) + " " + m[4]);
     });
+  }
+  if (v && v.ready && track >= 0) {
+    // Zoom: a wheel turn on the canvas (towards the screen) moves the marker away from the
+    // canvas' centre.
+    var m = marker(v.frame()), c0 = v.project(m[1], m[2], m[3]);
+    view.querySelector("canvas").dispatchEvent(new WheelEvent("wheel", { deltaY: -120, bubbles: true, cancelable: true }));
+    var c1 = v.project(m[1], m[2], m[3]);
+    var d0 = Math.hypot(c0[0] - 640, c0[1] - 360), d1 = Math.hypot(c1[0] - 640, c1[1] - 360);
+    out.push("zoom " + (d1 > d0 + 1 ? "in" : "none") + " " + d0.toFixed(1) + " " + d1.toFixed(1));
   }
   var pre = document.createElement("pre");
   pre.id = "viewer-check";
@@ -162,6 +173,7 @@ for name in top perspective; do
   if echo "$result" | grep -q '^error'; then echo "viewer_check: $page: $result"; exit 1; fi
   echo "$result" | grep -qx "canvas 0 0 $W $H" || { echo "viewer_check: $page: $result (expected a $W x $H canvas at 0 0)"; exit 1; }
   echo "$result" | grep -qx "frames 21 10 10" || { echo "viewer_check: $page: ?t=1 should show frame 10 of 21: $result"; exit 1; }
+  echo "$result" | grep -q "^zoom in" || { echo "viewer_check: $page: the wheel did not zoom: $result"; exit 1; }
   read -r _ _ xa ya colour <<< "$(echo "$result" | grep '^marker A')"
   read -r _ _ xb yb _ <<< "$(echo "$result" | grep '^marker B')"
   # 3. two pictures at two slider positions.
@@ -183,5 +195,18 @@ for name in top perspective; do
   if ! echo "$verdict" | grep -q 'pixels differ away from the marker'; then
     echo "viewer_check: $name: the comparison did not see the grid's new colour: $verdict"; exit 1
   fi
+  # 5. the page's own orbit/zoom, used where OrbitControls.js is not installed: the same page
+  #    without it loads without a console message and zooms.
+  own="$dir/.check_${name}_own.html"
+  grep -v '^<script src="OrbitControls.js"></script>$' "$page" > "$work/own.html"
+  cmp -s "$page" "$work/own.html" && { echo "viewer_check: $page does not load OrbitControls.js"; exit 1; }
+  inject "$work/own.html" "$work/probe.html" "$own"
+  run_chrome "$work/own_err.txt" --virtual-time-budget=3000 --dump-dom \
+    "file://$own?ui=0&t=1&A=$A&B=$B" > "$work/dom.html"
+  if grep -q 'CONSOLE' "$work/own_err.txt"; then
+    echo "viewer_check: console messages in $page without OrbitControls.js:"; grep 'CONSOLE' "$work/own_err.txt"; exit 1
+  fi
+  result=$(sed -n '/CHECK-BEGIN/,/CHECK-END/p' "$work/dom.html" | sed '1d;$d')
+  echo "$result" | grep -q "^zoom in" || { echo "viewer_check: $page without OrbitControls.js: the wheel did not zoom: $result"; exit 1; }
 done
-echo "viewer_check: ok (no console message while playing; the marker drawn where the page projects it; two frames differ only around it; pictures in $dir)"
+echo "viewer_check: ok (no console message while playing; the marker drawn where the page projects it; two frames differ only around it; the wheel zooms, with and without OrbitControls.js; pictures in $dir)"
