@@ -54,6 +54,7 @@ endif()
 add_subdirectory(package)
 add_subdirectory(bad)
 add_subdirectory(report)
+add_subdirectory(anim)
 
 option(BLOCKSIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; see scripts/sanitize.sh)" OFF)
 if(BLOCKSIM_FUZZ)
