@@ -131,7 +131,7 @@ TEST_CASE("parse_animation: attributes, defaults and every malformed value locat
   }
 }
 
-TEST_CASE("resolve: cobot defaults follow the logged columns; an unlogged column is named") {
+TEST_CASE("resolve: cobot defaults follow the logged columns, an unlogged column is named") {
   const auto r = anim::resolve(anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}})),
                                kCobotColumns, nullptr);
   REQUIRE(r.cobot);
