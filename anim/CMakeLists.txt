@@ -11,6 +11,7 @@ add_library(blocksim_anim
   raster.cpp
   video.cpp
   html.cpp
+  render.cpp
 )
 target_include_directories(blocksim_anim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(blocksim_anim PUBLIC blocksim_engine_headers
