@@ -542,34 +542,78 @@ std::string viewer_json(const Animation& a) {
   return o;
 }
 
-std::string viewer_html(const Animation& a, bool orbit_controls) {
+namespace {
+
+std::string page_with(const Animation& a, const std::string& scripts) {
   std::string page = kPage;
   const std::string data = js_escape_json(viewer_json(a));
-  std::string scripts = "<script src=\"three.min.js\"></script>";
-  if (orbit_controls) scripts += "\n<script src=\"OrbitControls.js\"></script>";
   replace_once(page, "@TITLE@", html_escape(a.id.empty() ? std::string("blocksim animation") : a.id));
   replace_once(page, "@SCRIPTS@", scripts);
   replace_once(page, "@DATA@", data);
   return page;
 }
 
-void write_viewer(const Animation& a, const fs::path& path, const ViewerOptions& options) {
-  fs::path three = options.three_dir / "three.min.js";
-  if (!fs::is_regular_file(three)) three = options.three_dir / "build" / "three.min.js";
-  if (!fs::is_regular_file(three))
+struct ThreeFiles {
+  fs::path three, orbit;  // orbit empty when not installed
+};
+
+ThreeFiles find_three(const ViewerOptions& options) {
+  ThreeFiles f;
+  f.three = options.three_dir / "three.min.js";
+  if (!fs::is_regular_file(f.three)) f.three = options.three_dir / "build" / "three.min.js";
+  if (!fs::is_regular_file(f.three))
     throw std::runtime_error("three.js not found (no three.min.js in " + options.three_dir.string() +
                              "): install the Debian package libjs-three");
   const fs::path orbit = options.three_dir / "examples" / "js" / "controls" / "OrbitControls.js";
-  const bool with_orbit = fs::is_regular_file(orbit);
-  const std::string page = viewer_html(a, with_orbit);  // throws before anything is written
+  if (fs::is_regular_file(orbit)) f.orbit = orbit;
+  return f;
+}
+
+std::string read_script(const fs::path& from) {
+  return engine::read_regular_file(from.string(), engine::kMaxDataFileBytes, "three.js file");
+}
+
+// A script's text inside <script>: "</script" (any case) would end the element; "<\/" is the
+// same string to JavaScript.
+std::string inline_script(const std::string& text) {
+  std::string o;
+  o.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
+      o += "<\\/";
+      ++i;
+    } else {
+      o += text[i];
+    }
+  }
+  return "<script>" + o + "</script>";
+}
+
+}  // namespace
+
+std::string viewer_html(const Animation& a, bool orbit_controls) {
+  std::string scripts = "<script src=\"three.min.js\"></script>";
+  if (orbit_controls) scripts += "\n<script src=\"OrbitControls.js\"></script>";
+  return page_with(a, scripts);
+}
+
+std::string standalone_viewer_html(const Animation& a, const ViewerOptions& options) {
+  const ThreeFiles f = find_three(options);
+  std::string scripts = inline_script(read_script(f.three));
+  if (!f.orbit.empty()) scripts += "\n" + inline_script(read_script(f.orbit));
+  return page_with(a, scripts);
+}
+
+void write_viewer(const Animation& a, const fs::path& path, const ViewerOptions& options) {
+  const ThreeFiles f = find_three(options);
+  const std::string page = viewer_html(a, !f.orbit.empty());  // throws before anything is written
 
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   auto copy = [&](const fs::path& from, const char* name) {
-    const std::string text = engine::read_regular_file(from.string(), engine::kMaxDataFileBytes, "three.js file");
-    engine::write_file_atomic((dir / name).string(), text);
+    engine::write_file_atomic((dir / name).string(), read_script(from));
   };
-  copy(three, "three.min.js");
-  if (with_orbit) copy(orbit, "OrbitControls.js");
+  copy(f.three, "three.min.js");
+  if (!f.orbit.empty()) copy(f.orbit, "OrbitControls.js");
   engine::write_file_atomic(path.string(), page);
 }
 

@@ -51,6 +51,11 @@ std::string viewer_json(const Animation& a);
 // folder. Throws as viewer_json does.
 std::string viewer_html(const Animation& a, bool orbit_controls);
 
+// The page with three.js (and OrbitControls) inside it instead of beside it: one self-contained
+// document, ~600 KB larger, for places that cannot hold a second file (a notebook's output cell,
+// an iframe's srcdoc). Throws as write_viewer does when three.js is not installed.
+std::string standalone_viewer_html(const Animation& a, const ViewerOptions& options = {});
+
 // Writes three.js beside `path`, then the page to `path`, each through a temporary name renamed
 // on success (no half-written file is left). Throws std::invalid_argument as viewer_json does,
 // std::runtime_error when three.js is not installed (naming libjs-three), both before anything

@@ -246,3 +246,24 @@ TEST_CASE("viewer page: with Debian's libjs-three, its files are copied as they 
   const fs::path orbit = debian / "examples/js/controls/OrbitControls.js";
   CHECK(fs::exists(out.parent_path() / "OrbitControls.js") == fs::is_regular_file(orbit));
 }
+
+TEST_CASE("standalone viewer page: three.js inside the page, a '</' in a script cannot end it") {
+  const fs::path three = fresh_dir("standalone_three");
+  spit(three / "three.min.js", "var THREE = {s: \"</script><b>\"};\n");
+  spit(three / "examples/js/controls/OrbitControls.js", "/* orbit */ THREE.OrbitControls = 1;\n");
+  const std::string page = anim::standalone_viewer_html(small_scene(), {.three_dir = three});
+  CHECK(page.find("src=\"three.min.js\"") == std::string::npos);
+  CHECK(page.find("src=\"OrbitControls.js\"") == std::string::npos);
+  CHECK(page.find("var THREE = {s: \"<\\/script><b>\"};") != std::string::npos);
+  CHECK(page.find("/* orbit */ THREE.OrbitControls = 1;") != std::string::npos);
+  // Only the page's own elements close a script: the stand-in's "</script>" was escaped.
+  std::size_t closers = 0;
+  for (std::size_t p = page.find("</script>"); p != std::string::npos; p = page.find("</script>", p + 1))
+    ++closers;
+  std::size_t openers = 0;
+  for (std::size_t p = page.find("<script"); p != std::string::npos; p = page.find("<script", p + 1))
+    ++openers;
+  CHECK(closers == openers);
+  CHECK_THROWS_WITH_AS(anim::standalone_viewer_html(small_scene(), {.three_dir = fresh_dir("none")}),
+                       doctest::Contains("libjs-three"), std::runtime_error);
+}
