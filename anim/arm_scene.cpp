@@ -12,13 +12,6 @@ namespace {
 
 constexpr double kAxisLength = 0.3;  // m, base frame axes
 constexpr double kGridStep = 0.5;    // m
-constexpr std::size_t kMaxPathPoints = 4000;
-
-void grow(Eigen::Vector3d& lo, Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
-  if (!p.allFinite()) return;
-  lo = lo.cwiseMin(p);
-  hi = hi.cwiseMax(p);
-}
 
 Eigen::VectorXd joints_at(const ArmInputs& in, const Sampler& at) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(in.q.size()));
@@ -84,7 +77,7 @@ Animation arm_animation(const ResolvedAnimation& a, const engine::Log& log) {
   tcp_rows.reserve(static_cast<std::size_t>(rows));
   for (long long r = 0; r < rows; ++r) {
     tcp_rows.push_back(joint_positions(in.table, joints_of_row(in, log, r)).back());
-    grow(lo, hi, tcp_rows.back());
+    grow_bounds(lo, hi, tcp_rows.back());
   }
   Polyline planned;
   if (in.planned) {
@@ -97,7 +90,7 @@ Animation arm_animation(const ResolvedAnimation& a, const engine::Log& log) {
     planned.width = 1.5;
     planned.dashed = true;
     planned.role = "planned";
-    for (const auto& p : planned.points) grow(lo, hi, p);
+    for (const auto& p : planned.points) grow_bounds(lo, hi, p);
   }
 
   Sampler at(log);
@@ -107,7 +100,7 @@ Animation arm_animation(const ResolvedAnimation& a, const engine::Log& log) {
   for (double t : times) {
     at.seek(t);
     poses.push_back(joint_positions(in.table, joints_at(in, at)));
-    for (const auto& p : poses.back()) grow(lo, hi, p);
+    for (const auto& p : poses.back()) grow_bounds(lo, hi, p);
   }
 
   // The floor grid over the bounds so far (base included), on kGridStep lines.
@@ -122,8 +115,8 @@ Animation arm_animation(const ResolvedAnimation& a, const engine::Log& log) {
   for (double y = gy0; y <= gy1 + 1e-9; y += kGridStep)
     grid.push_back({{Eigen::Vector3d(gx0, y, 0.0), Eigen::Vector3d(gx1, y, 0.0)}, "#d0d0d0", 1.0,
                      false, false, "grid"});
-  grow(lo, hi, Eigen::Vector3d(gx0, gy0, 0.0));
-  grow(lo, hi, Eigen::Vector3d(gx1, gy1, 0.0));
+  grow_bounds(lo, hi, Eigen::Vector3d(gx0, gy0, 0.0));
+  grow_bounds(lo, hi, Eigen::Vector3d(gx1, gy1, 0.0));
   const std::vector<Polyline> axes = {
       {{Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(kAxisLength, 0.0, 0.0)}, "#e41a1c", 3.0, false, false, "base_x"},
       {{Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.0, kAxisLength, 0.0)}, "#4daf4a", 3.0, false, false, "base_y"},

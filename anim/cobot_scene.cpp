@@ -15,7 +15,6 @@ namespace {
 
 const char* const kWheelColor[3] = {"#1f77b4", "#d62728", "#2ca02c"};
 constexpr double kMargin = 0.1;          // m around everything drawn
-constexpr std::size_t kMaxPathPoints = 4000;
 
 Eigen::Vector3d lift(const Eigen::Vector2d& p) { return {p.x(), p.y(), 0.0}; }
 
@@ -38,12 +37,6 @@ std::vector<Eigen::Vector3d> row_path(const engine::Log& log, const Value& x, co
   for (long long r = from; r < to; r += step) out.emplace_back(x.at(log, r), y.at(log, r), 0.0);
   if ((n - 1) % step != 0) out.emplace_back(x.at(log, to - 1), y.at(log, to - 1), 0.0);
   return out;
-}
-
-void grow(Eigen::Vector3d& lo, Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
-  if (!p.allFinite()) return;
-  lo = lo.cwiseMin(p);
-  hi = hi.cwiseMax(p);
 }
 
 }  // namespace
@@ -87,7 +80,7 @@ Animation cobot_animation(const ResolvedAnimation& a, const engine::Log& log) {
     reference.width = 1.5;
     reference.dashed = true;
     reference.role = "reference";
-    for (const auto& p : reference.points) grow(lo, hi, p);
+    for (const auto& p : reference.points) grow_bounds(lo, hi, p);
   }
 
   Sampler at(log);
@@ -108,7 +101,7 @@ Animation cobot_animation(const ResolvedAnimation& a, const engine::Log& log) {
       ghost.closed = true;
       ghost.dashed = true;
       ghost.role = "ghost";
-      for (const auto& p : ghost.points) grow(lo, hi, p);
+      for (const auto& p : ghost.points) grow_bounds(lo, hi, p);
       f.lines.push_back(std::move(ghost));
     }
     // The centre's path: the rows inside the trail window, then the current point.
@@ -150,11 +143,11 @@ Animation cobot_animation(const ResolvedAnimation& a, const engine::Log& log) {
       wheel.role = "wheel_" + n;
       f.lines.push_back(std::move(wheel));
       f.markers.push_back({lift(r[i]), kWheelColor[i], 3.0, "contact_" + n});
-      grow(lo, hi, lift(r[i]) - half);
-      grow(lo, hi, lift(r[i]) + half);
+      grow_bounds(lo, hi, lift(r[i]) - half);
+      grow_bounds(lo, hi, lift(r[i]) + half);
     }
     f.markers.push_back({c, "#000000", 4.0, "centre"});
-    grow(lo, hi, c);
+    grow_bounds(lo, hi, c);
     f.labels.push_back({label_text(t, in.s ? std::optional<double>(at(*in.s)) : std::nullopt),
                         "top-left"});
     out.frames.push_back(std::move(f));

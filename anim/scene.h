@@ -5,6 +5,7 @@
 // "base_x"), so tests and viewers can find it.
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,17 @@ struct View {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // world bounds of all frames
   Eigen::Vector3d eye{3, -3, 2}, target{0, 0, 0.5};  // kPerspective
 };
+
+/// Most points a path (trail, reference, planned path) keeps: a longer one is decimated to every
+/// k-th point plus its last, k = n / kMaxPathPoints.
+inline constexpr std::size_t kMaxPathPoints = 4000;
+
+/// Widen the bounds [lo, hi] to hold p (a point that is not finite is skipped).
+inline void grow_bounds(Eigen::Vector3d& lo, Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
+  if (!p.allFinite()) return;
+  lo = lo.cwiseMin(p);
+  hi = hi.cwiseMax(p);
+}
 
 struct Animation {
   std::string id, kind;  // kind: "cobot" or "arm"
