@@ -42,16 +42,7 @@ std::string bode_script(const BodeFigure& fig, const ScriptPaths& paths) {
   for (std::size_t i = 0; i < fig.columns.size(); ++i)
     s << (i ? ", " : "") << i + 1 << " " << engine::gnuplot_comment(fig.columns[i]);
   s << "\n\n"
-    << "# Relative paths are relative to this script's folder (found from ARG0).\n"
-    << "script_dir = ''\n"
-    << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
-       "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
-    << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
-    << "if (!exists(\"csv\")) csv = here(" << engine::gnuplot_path(paths.csv, "data file") << ")\n"
-    << "if (!exists(\"png_out\")) png_out = here(" << engine::gnuplot_path(paths.png, "image") << ")\n"
-    << "if (!exists(\"svg_out\")) svg_out = here(" << engine::gnuplot_path(paths.svg, "image") << ")\n\n"
-    << "set encoding utf8\n"
-    << "set datafile separator ','\n"
+    << script_preamble(paths)
     << "set logscale x 10\n"
     << "set format x '10^{%T}'\n"
     << "set mxtics 10\n"
@@ -70,15 +61,7 @@ std::string bode_script(const BodeFigure& fig, const ScriptPaths& paths) {
 
   const std::string size = std::to_string(fig.width) + "," + std::to_string(fig.height);
   const bool titled = !fig.curves.empty() && !fig.curves.front().title.empty();
-  s << "\ndo for [pass = 1:2] {\n"
-    << "  if (pass == 1) {\n"
-    << "    set terminal pngcairo size " << size << " enhanced font '" << kPngFont << "'\n"
-    << "    set output png_out\n"
-    << "  } else {\n"
-    << "    set terminal svg size " << size << " enhanced font '" << kSvgFont
-    << "' background rgb 'white'\n"
-    << "    set output svg_out\n"
-    << "  }\n"
+  s << two_pass_terminals(size)
     << "  set multiplot layout 2,1 rowsfirst" << title << "\n"
     << (titled ? "  set key default\n  set key above Left reverse noenhanced samplen 2.5 spacing 1.1\n"
                : "  unset key\n");

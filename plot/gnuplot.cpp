@@ -188,16 +188,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
   for (std::size_t i = 0; i < columns.size(); ++i)
     s << (i ? ", " : "") << i + 1 << " " << engine::gnuplot_comment(columns[i]);
   s << "\n\n"
-    << "# Relative paths are relative to this script's folder (found from ARG0).\n"
-    << "script_dir = ''\n"
-    << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
-       "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
-    << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
-    << "if (!exists(\"csv\")) csv = here(" << engine::gnuplot_path(paths.csv, "data file") << ")\n"
-    << "if (!exists(\"png_out\")) png_out = here(" << engine::gnuplot_path(paths.png, "image") << ")\n"
-    << "if (!exists(\"svg_out\")) svg_out = here(" << engine::gnuplot_path(paths.svg, "image") << ")\n\n"
-    << "set encoding utf8\n"
-    << "set datafile separator ','\n"
+    << script_preamble(paths)
     << "set grid back lt 1 lc rgb '#e0e0e0' lw 1\n"
     << "set border lw 1\n";
 
@@ -273,15 +264,7 @@ std::string gnuplot_script(const Figure& fig, const std::vector<std::string>& co
     s << "unset table\nundefine $tic_discard\n";
 
   const std::string size = std::to_string(fig.width) + "," + std::to_string(fig.height);
-  s << "\ndo for [pass = 1:2] {\n"
-    << "  if (pass == 1) {\n"
-    << "    set terminal pngcairo size " << size << " enhanced font '" << kPngFont << "'\n"
-    << "    set output png_out\n"
-    << "  } else {\n"
-    << "    set terminal svg size " << size << " enhanced font '" << kSvgFont
-    << "' background rgb 'white'\n"
-    << "    set output svg_out\n"
-    << "  }\n"
+  s << two_pass_terminals(size)
     << "  set multiplot layout " << fig.rows << "," << fig.cols << " rowsfirst"
     << multiplot_title(fig, !paths.footer.empty()) << "\n";
   for (std::size_t i = 0; i < fig.panels.size(); ++i) {
@@ -398,6 +381,35 @@ Rendered render(const Figure& fig, const engine::Log& log, const std::string& cs
                        [&](const ScriptPaths& paths) {
                          return gnuplot_script(fig, log.columns, paths);
                        });
+}
+
+std::string script_preamble(const ScriptPaths& paths) {
+  std::ostringstream s;
+  s << "# Relative paths are relative to this script's folder (found from ARG0).\n"
+    << "script_dir = ''\n"
+    << "if (exists(\"ARG0\")) { do for [k = strlen(ARG0):1:-1] { "
+       "if (script_dir eq '' && ARG0[k:k] eq '/') { script_dir = ARG0[1:k] } } }\n"
+    << "here(p) = p[1:1] eq '/' ? p : script_dir.p\n"
+    << "if (!exists(\"csv\")) csv = here(" << engine::gnuplot_path(paths.csv, "data file") << ")\n"
+    << "if (!exists(\"png_out\")) png_out = here(" << engine::gnuplot_path(paths.png, "image") << ")\n"
+    << "if (!exists(\"svg_out\")) svg_out = here(" << engine::gnuplot_path(paths.svg, "image") << ")\n\n"
+    << "set encoding utf8\n"
+    << "set datafile separator ','\n";
+  return s.str();
+}
+
+std::string two_pass_terminals(const std::string& size) {
+  std::ostringstream s;
+  s << "\ndo for [pass = 1:2] {\n"
+    << "  if (pass == 1) {\n"
+    << "    set terminal pngcairo size " << size << " enhanced font '" << kPngFont << "'\n"
+    << "    set output png_out\n"
+    << "  } else {\n"
+    << "    set terminal svg size " << size << " enhanced font '" << kSvgFont
+    << "' background rgb 'white'\n"
+    << "    set output svg_out\n"
+    << "  }\n";
+  return s.str();
 }
 
 Rendered render_script(const std::string& what, const std::string& id,

@@ -76,6 +76,15 @@ std::string run_gnuplot(const std::string& script, const std::string& commands =
 Rendered render(const Figure& fig, const engine::Log& log, const std::string& csv_path,
                 const std::string& dir, const RunInfo& run = {});
 
+/// The lines every script starts with after its header comment: script_dir from ARG0, here(p),
+/// the defaults of csv, png_out and svg_out from `paths` (relative to the script's folder),
+/// UTF-8 and comma-separated data.
+std::string script_preamble(const ScriptPaths& paths);
+
+/// The opening of the loop that draws a figure twice, PNG (pass 1) then SVG (pass 2), both at
+/// `size` ("W,H" pixels) in the figure style's fonts; the caller closes the loop with "}".
+std::string two_pass_terminals(const std::string& size);
+
 /// The step every figure ends with: write DIR/<id>.gp with make_script(paths) (paths relative
 /// to DIR: the CSV at csv_path, the images, `source` and the footer of `run`), then run gnuplot
 /// on it to DIR/<id>.png and DIR/<id>.svg through temporary names, so a failure leaves no image
