@@ -803,12 +803,52 @@ static void bind_lti(py::module_& mod) {
 
 PYBIND11_MODULE(_blocksim, mod) {
   mod.doc() = "blocksim engine bindings (use the blocksim package)";
-  g_diagram_error = PyErr_NewException("blocksim.DiagramError", PyExc_ValueError, nullptr);
-  g_simulation_error = PyErr_NewException("blocksim.SimulationError", PyExc_RuntimeError, nullptr);
+  // The exceptions' docstrings are their help() and the Python API reference (docs/python.md);
+  // python/tests/test_docstrings.py runs their examples.
+  g_diagram_error = PyErr_NewExceptionWithDoc("blocksim.DiagramError", R"doc(A diagram that cannot be loaded, compiled or run as asked (a ValueError).
+
+The message names the file and line (or the argument) and says what was expected and what
+was found: an unknown block type or parameter path, a bad attribute value, a missing file::
+
+    >>> blocksim.Builder("d").add("g", "Gian").load()
+    Traceback (most recent call last):
+    ...
+    blocksim.DiagramError: ...unknown block type 'Gian'...
+)doc", PyExc_ValueError, nullptr);
+  g_simulation_error = PyErr_NewExceptionWithDoc("blocksim.SimulationError", R"doc(A run that stopped with an error (a RuntimeError): the solver failed, a signal became
+NaN, a block raised.
+
+The exception's ``result`` is the Result of the rows computed before the failure
+(``completed`` False, ``error`` the message); Model.run(raise_on_error=False) returns that
+Result instead of raising. x' = sqrt(c - t) is NaN from t = c::
+
+    >>> b = blocksim.Builder("sq", t_end=2, solver="rk4", step=0.01, output_step=0.1)
+    >>> b = b.param("c", 1)
+    >>> b = b.add("clock", "Clock").add("f", "Fcn", inputs=1, expr="sqrt(c-u)")
+    >>> b = b.add("x", "Integrator").connect("clock.out", "f.in").connect("f.out", "x.in")
+    >>> try:
+    ...     b.log("x.out", "x").load().run()
+    ... except blocksim.SimulationError as e:
+    ...     print(e.result.completed, e.result.rows > 0)
+    False True
+)doc", PyExc_RuntimeError, nullptr);
   mod.attr("DiagramError") = py::handle(g_diagram_error);
   mod.attr("SimulationError") = py::handle(g_simulation_error);
-  g_metric_error = PyErr_NewException("blocksim.MetricError", PyExc_ValueError, nullptr);
-  g_sweep_error = PyErr_NewException("blocksim.SweepError", PyExc_ValueError, nullptr);
+  g_metric_error = PyErr_NewExceptionWithDoc("blocksim.MetricError", R"doc(A metric that cannot be parsed or evaluated (a ValueError), located in its text::
+
+    >>> blocksim.Metric("max(x,,)")
+    Traceback (most recent call last):
+    ...
+    blocksim.MetricError: metric "max(x,,)" at character 7: expected an expression, found ','
+)doc", PyExc_ValueError, nullptr);
+  g_sweep_error = PyErr_NewExceptionWithDoc("blocksim.SweepError", R"doc(A sweep that cannot run as given (a ValueError): an empty grid, axes of different
+lengths with zip=True, a metric named like a column of the table::
+
+    >>> blocksim.sweep("demo/van_der_pol.xml", {"mu": [1, 2], "x1.x0": [1, 2, 3]}, zip=True)
+    Traceback (most recent call last):
+    ...
+    blocksim.SweepError: ...
+)doc", PyExc_ValueError, nullptr);
   mod.attr("MetricError") = py::handle(g_metric_error);
   mod.attr("SweepError") = py::handle(g_sweep_error);
   py::register_exception_translator([](std::exception_ptr p) {

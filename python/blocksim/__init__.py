@@ -1,16 +1,28 @@
 """blocksim from Python: load an experiment, set parameters by dotted path, run, read numpy views.
 
-    import blocksim
-    m = blocksim.load("diagrams/cobot/exp_7_3_line.xml")
-    m.params["loop.G3"]                 # 10.0 (numbers as float, vectors as numpy arrays)
-    m.params["loop.G3"] = 5             # same as m.set("loop.G3", 5)
-    r = m.run(t_end=4, set={"loop.G4": 2})   # set= applies to this run only
-    r["l1"], r.t                        # read-only numpy views of the log, no copy
-    r.columns, r.stats, r.record        # column names, solver statistics, the JSON record
-    r.to_csv("l.csv"); r.to_json("l.json"); r.to_mat("l.mat")
+    >>> import blocksim
+    >>> m = blocksim.load("cobot/exp_7_3_line.xml")
+    >>> m.params["loop.G3"]                       # numbers as float, vectors as numpy arrays
+    10.0
+    >>> m.params["loop.G3"] = 5                   # same as m.set("loop.G3", 5)
+    >>> r = m.run(t_end=1, set={"loop.G4": 2})    # set= applies to this run only
+    >>> r["l"].shape, float(r.t[-1])              # read-only numpy views of the log, no copy
+    ((101,), 1.0)
+    >>> r.columns[:4]
+    ['t', 's_hat', 'U_push', 'U']
+    >>> round(r.metric("final(l - l_ref)"), 3)    # the metrics of `blocksim sweep`
+    0.025
+    >>> t = blocksim.sweep(m, {"loop.G3": [2, 5, 10]}, metrics={"e": "final(l - l_ref)"},
+    ...                    t_end=1, jobs=2)
+    >>> t["status"].tolist()
+    ['completed', 'completed', 'completed']
 
-    blocksim.Metric("final(l1-l1_ref)").evaluate(r)      # the metrics of `blocksim sweep`
-    t = blocksim.sweep(m, {"loop.G3": [2, 5, 10]}, metrics={"e": "final(l1-l1_ref)"}, jobs=2)
+``r.stats`` holds the solver statistics, ``r.record`` the run record (the JSON file
+`blocksim run` writes); ``r.to_csv("l.csv")``, ``r.to_json("l.json")`` and
+``r.to_mat("l.mat")`` write the run's files.
+
+The examples of this module's help load the thesis diagrams by their paths relative to the
+folder that holds them (``diagrams/`` in the source tree): run them from that folder.
 
 Blocks written in Python: a subclass of ``blocksim.PythonBlock`` declares its ports,
 parameters and states as class attributes and computes in ``outputs(t, x, u, p)``,
@@ -25,9 +37,12 @@ The GIL is released while a run integrates, so runs on several Python threads (o
 of several) proceed in parallel.
 """
 
+from __future__ import annotations
+
 import json as _json
 import os as _os
 import re as _re
+import typing as _t
 
 import numpy as _np
 
@@ -140,7 +155,21 @@ def _value(text):
 
 
 class Params:
-    """Every settable parameter and block attribute of a model, by dotted path (a live view)."""
+    """Every settable parameter and block attribute of a model, by dotted path (a live view).
+
+    ``Model.params`` is a mapping {path: value}: numbers read as float, vectors and matrices as
+    numpy arrays, anything else (an expression over other parameters) as its text; assigning
+    to a path is ``Model.set``::
+
+        >>> m = blocksim.load("demo/van_der_pol.xml")
+        >>> m.params["mu"]
+        1.0
+        >>> m.params["mu"] = 2
+        >>> m.params["mu"], len(m.params) > 0, "mu" in m.params
+        (2.0, True, True)
+        >>> m.params.items()[:3]
+        [('mu', 2.0), ('x1.x0', 2.0), ('x2.x0', 0.0)]
+    """
 
     def __init__(self, model):
         self._model = model
@@ -155,29 +184,73 @@ class Params:
                 return e
         raise KeyError(self._model._m.unknown_parameter(path))
 
-    def __getitem__(self, path):
+    def __getitem__(self, path: str) -> float | _np.ndarray | str:
+        """The value of one path: a float, a numpy array or text; KeyError (naming the nearest
+        paths) for an unknown one::
+
+            >>> blocksim.load("demo/van_der_pol.xml").params["x1.x0"]
+            2.0
+        """
         return _value(self._entry(path)["value"])
 
-    def __setitem__(self, path, value):
+    def __setitem__(self, path: str, value: float | str | list | _np.ndarray) -> None:
+        """``params[path] = value`` is ``Model.set(path, value)``::
+
+            >>> m = blocksim.load("demo/van_der_pol.xml")
+            >>> m.params["x1.x0"] = 1.5
+            >>> m.overrides()
+            [('x1.x0', '1.5')]
+        """
         self._model.set(path, value)
 
-    def __contains__(self, path):
+    def __contains__(self, path: object) -> bool:
+        """Whether a path names a parameter or attribute of the model::
+
+            >>> "mu" in blocksim.load("demo/van_der_pol.xml").params
+            True
+        """
         return isinstance(path, str) and any(e["path"] == path for e in self._entries())
 
-    def __iter__(self):
+    def __iter__(self) -> _t.Iterator[str]:
+        """The paths, in the order of the file::
+
+            >>> list(blocksim.load("demo/van_der_pol.xml").params)[:3]
+            ['mu', 'x1.x0', 'x2.x0']
+        """
         return iter([e["path"] for e in self._entries()])
 
-    def __len__(self):
+    def __len__(self) -> int:
+        """The number of paths::
+
+            >>> len(blocksim.load("demo/van_der_pol.xml").params)
+            5
+        """
         return len(self._entries())
 
-    def keys(self):
+    def keys(self) -> list[str]:
+        """The paths, as a list::
+
+            >>> blocksim.load("demo/van_der_pol.xml").params.keys()[:2]
+            ['mu', 'x1.x0']
+        """
         return list(self)
 
-    def items(self):
+    def items(self) -> list[tuple[str, float | _np.ndarray | str]]:
+        """(path, value) pairs, as a list::
+
+            >>> blocksim.load("demo/van_der_pol.xml").params.items()[0]
+            ('mu', 1.0)
+        """
         return [(e["path"], _value(e["value"])) for e in self._entries()]
 
-    def info(self, path):
-        """Everything known about one path: type, unit, expression, origin, defined (file:line), feeds."""
+    def info(self, path: str) -> dict:
+        """Everything known about one path: type, unit, expression, origin, defined (file:line),
+        feeds (the block attributes it sets)::
+
+            >>> i = blocksim.load("cobot/exp_7_3_line.xml").params.info("loop.G3")
+            >>> i["expression"], i["defined"], i["feeds"]
+            ('10', 'cobot/closed_loop_7_3.xml:23', ['loop.ctrl.G3'])
+        """
         return dict(self._entry(path))
 
     def __repr__(self):
@@ -185,47 +258,183 @@ class Params:
 
 
 class Result:
-    """One run: logged columns as read-only numpy views of the engine's log (no copy)."""
+    """One run: logged columns as read-only numpy views of the engine's log (no copy).
+
+    ``r[name]`` is a column (a vector signal's columns "name[1]", "name[2]", ... together, as
+    rows x elements); KeyError, naming the nearest columns, for a name that is not logged::
+
+        >>> r = blocksim.load("cobot/exp_7_3_line.xml").run(t_end=1)
+        >>> r
+        <blocksim.Result exp_7_3_line: 101 rows, 43 columns, completed>
+        >>> r["l"].shape, r["r1"].shape, "l_ref" in r
+        ((101,), (101, 2), True)
+        >>> r["l1"]
+        Traceback (most recent call last):
+        ...
+        KeyError: "no logged column 'l1' (did you mean 'l', ...?); columns: t, s_hat, ..."
+    """
 
     def __init__(self, raw):
         self._r = raw
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> _np.ndarray:
+        """A logged column by name (a vector signal: rows x elements), read-only::
+
+            >>> r = blocksim.load("demo/van_der_pol.xml").run(t_end=1)
+            >>> float(r["x"][0]), r["x"].flags.writeable
+            (2.0, False)
+        """
         return self._r[_str("Result[...]", name)]
 
-    def __contains__(self, name):
+    def __contains__(self, name: object) -> bool:
+        """Whether a column (or a vector signal's columns) of that name is logged::
+
+            >>> "v" in blocksim.load("demo/van_der_pol.xml").run(t_end=1)
+            True
+        """
         return isinstance(name, str) and name in self._r
 
-    t = property(lambda self: self._r.t)
-    columns = property(lambda self: list(self._r.columns))
-    completed = property(lambda self: self._r.completed)
-    interrupted = property(lambda self: self._r.interrupted)
-    t_reached = property(lambda self: self._r.t_reached)
-    error = property(lambda self: self._r.error)
-    stats = property(lambda self: self._r.stats)
-    run_name = property(lambda self: self._r.run_name)
-    rows = property(lambda self: self._r.rows)
+    @property
+    def t(self) -> _np.ndarray:
+        """The time column (s), a read-only numpy view::
+
+            >>> t = blocksim.load("demo/van_der_pol.xml").run(t_end=1).t
+            >>> len(t), float(t[0]), float(t[-1])
+            (101, 0.0, 1.0)
+        """
+        return self._r.t
 
     @property
-    def record(self):
-        """The run record (what `blocksim run` writes as <name>.json), as a dict."""
+    def columns(self) -> list[str]:
+        """The logged column names, "t" first (a vector signal's elements as "name[k]")::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).columns
+            ['t', 'x', 'v']
+        """
+        return list(self._r.columns)
+
+    @property
+    def completed(self) -> bool:
+        """Whether the run reached t_end (False after an error with raise_on_error=False, or
+        an interruption)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).completed
+            True
+        """
+        return self._r.completed
+
+    @property
+    def interrupted(self) -> bool:
+        """Whether Ctrl-C (or SIGTERM) stopped the run::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).interrupted
+            False
+        """
+        return self._r.interrupted
+
+    @property
+    def t_reached(self) -> float:
+        """The time the run got to (t_end when it completed)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).t_reached
+            1.0
+        """
+        return self._r.t_reached
+
+    @property
+    def error(self) -> str | None:
+        """The message of the error that stopped the run, None when it completed::
+
+            >>> print(blocksim.load("demo/van_der_pol.xml").run(t_end=1).error)
+            None
+        """
+        return self._r.error
+
+    @property
+    def stats(self) -> dict:
+        """Solver statistics: steps, rhs_evals, major_steps, zero_crossing_events,
+        discrete_hits, rhs_calls, output_rows, wall_seconds, t_reached, integrator::
+
+            >>> s = blocksim.load("demo/van_der_pol.xml").run(t_end=1).stats
+            >>> s["integrator"], s["output_rows"], s["steps"] > 0
+            ('cvode-bdf', 101, True)
+        """
+        return self._r.stats
+
+    @property
+    def run_name(self) -> str:
+        """The run's name: the diagram's, with the values set on the model (the file names
+        `blocksim run` would give its outputs)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").set("mu", 2).run(t_end=1).run_name
+            'van_der_pol__mu=2'
+        """
+        return self._r.run_name
+
+    @property
+    def rows(self) -> int:
+        """The number of logged rows::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).rows
+            101
+        """
+        return self._r.rows
+
+    @property
+    def record(self) -> dict:
+        """The run record (what `blocksim run` writes as <name>.json), as a dict::
+
+            >>> rec = blocksim.load("demo/van_der_pol.xml").run(t_end=1).record
+            >>> rec["name"], rec["completed"], rec["solver"]["method"]
+            ('van_der_pol', True, 'cvode-bdf')
+        """
         return _json.loads(self._r.json)
 
-    def data(self):
-        """The whole log, rows x columns (column 0 is t), a read-only view."""
+    def data(self) -> _np.ndarray:
+        """The whole log, rows x columns (column 0 is t), a read-only view::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).data().shape
+            (101, 3)
+        """
         return self._r.data()
 
-    def to_csv(self, path):
+    def to_csv(self, path: str | _os.PathLike) -> None:
+        """Write the log as CSV (what `blocksim run` writes as <name>.csv; atomically)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).to_csv("vdp.csv")
+            >>> open("vdp.csv").readline()
+            't,x,v\\n'
+        """
         self._r.to_csv(_path("Result.to_csv(path=...)", path))
 
-    def to_json(self, path):
+    def to_json(self, path: str | _os.PathLike) -> None:
+        """Write the run record (``record``) as JSON (atomically)::
+
+            >>> import json
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).to_json("vdp.json")
+            >>> json.load(open("vdp.json"))["run_name"]
+            'van_der_pol'
+        """
         self._r.to_json(_path("Result.to_json(path=...)", path))
 
-    def to_mat(self, path):
+    def to_mat(self, path: str | _os.PathLike) -> None:
+        """Write a MATLAB .mat file: one variable per column and a ``run`` struct with the
+        record (RuntimeError when blocksim was built without matio)::
+
+            >>> import os
+            >>> blocksim.load("demo/van_der_pol.xml").run(t_end=1).to_mat("vdp.mat")
+            >>> os.path.getsize("vdp.mat") > 0
+            True
+        """
         self._r.to_mat(_path("Result.to_mat(path=...)", path))
 
-    def metric(self, text):
-        """A metric over this run's log (the language of sweep's metrics): a float."""
+    def metric(self, text: str) -> float:
+        """A metric over this run's log (the language of sweep's metrics): a float::
+
+            >>> r = blocksim.load("demo/van_der_pol.xml").run(t_end=1)
+            >>> r.metric("at(0, x)"), round(r.metric("max(abs(v))"), 3)
+            (2.0, 0.78)
+        """
         return Metric(_str("Result.metric(text=...)", text)).evaluate(self)
 
     def __repr__(self):
@@ -234,17 +443,50 @@ class Result:
 
 
 class Metric:
-    """A scalar over a run's log, parsed once (engine/output/metrics.h: final, max, rms, integral, at,
-    cross, settle, ...); MetricError, located, for a bad expression or an unknown column."""
+    """A scalar over a run's log, parsed once; MetricError, located, for a bad expression.
 
-    def __init__(self, text):
+    The language of `blocksim sweep --metric`: numbers, column names, + - * / ^, abs sqrt exp
+    log sin cos tan atan2, and reductions over the rows: final(e), initial(e), max(e),
+    min(e), mean(e), rms(e), integral(e) (trapezoids in t), at(T, e) (e at time T),
+    cross(x, x0, e) (e where x first reaches x0), settle(e, tol) (the time after which
+    |e| <= tol). A column that is not an identifier is written in double quotes ("r1[1]")::
+
+        >>> e = blocksim.Metric("max(abs(v)) * 1000")
+        >>> e.columns
+        ['v']
+        >>> round(e.evaluate(blocksim.load("demo/van_der_pol.xml").run(t_end=1)))
+        780
+    """
+
+    def __init__(self, text: str) -> None:
         self._m = _blocksim.Metric(_str("Metric(text=...)", text))
 
-    text = property(lambda self: self._m.text)
-    columns = property(lambda self: list(self._m.columns))
+    @property
+    def text(self) -> str:
+        """The metric's text, as given::
 
-    def evaluate(self, result):
-        """The metric over the kept rows of a Result: a float."""
+            >>> blocksim.Metric("final(x)").text
+            'final(x)'
+        """
+        return self._m.text
+
+    @property
+    def columns(self) -> list[str]:
+        """The columns the metric reads (a run must log each)::
+
+            >>> blocksim.Metric("final(l - l_ref)").columns
+            ['l', 'l_ref']
+        """
+        return list(self._m.columns)
+
+    def evaluate(self, result: Result) -> float:
+        """The metric over the kept rows of a Result: a float (MetricError for a column the
+        run did not log)::
+
+            >>> r = blocksim.load("demo/van_der_pol.xml").run(t_end=1)
+            >>> blocksim.Metric("initial(x) + final(t)").evaluate(r)
+            3.0
+        """
         if not isinstance(result, Result):
             raise _type_error("Metric.evaluate(result=...)", "a blocksim.Result", result)
         return self._m.evaluate(result._r)
@@ -260,52 +502,135 @@ def _wrap_partial(exc):
 
 
 class Model:
-    """A loaded, compiled diagram. Use blocksim.load(path)."""
+    """A loaded, compiled diagram (blocksim.load(path) makes one): set parameters, run it,
+    linearize it, find an operating point. The values set on it apply to every later run::
+
+        >>> m = blocksim.load("demo/van_der_pol.xml")
+        >>> m
+        <blocksim.Model van_der_pol from demo/van_der_pol.xml>
+        >>> r = m.set("mu", 2).run(t_end=1)
+        >>> r.run_name, r.completed
+        ('van_der_pol__mu=2', True)
+    """
 
     def __init__(self, raw):
         self._m = raw
 
-    file = property(lambda self: self._m.file)
-    name = property(lambda self: self._m.name)
-    include_path = property(lambda self: list(self._m.include_paths))
-    plugins = property(lambda self: list(self._m.plugins))
+    @property
+    def file(self) -> str:
+        """The diagram file, as given to load()::
+
+            >>> blocksim.load("demo/van_der_pol.xml").file
+            'demo/van_der_pol.xml'
+        """
+        return self._m.file
 
     @property
-    def params(self):
+    def name(self) -> str:
+        """The diagram's name (its name attribute)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").name
+            'van_der_pol'
+        """
+        return self._m.name
+
+    @property
+    def include_path(self) -> list[str]:
+        """The include_path given to load(), as a list::
+
+            >>> blocksim.load("demo/van_der_pol.xml", include_path="cobot").include_path
+            ['cobot']
+        """
+        return list(self._m.include_paths)
+
+    @property
+    def plugins(self) -> list[str]:
+        """The block plugins given to load() (absolute paths)::
+
+            >>> blocksim.load("demo/van_der_pol.xml").plugins
+            []
+        """
+        return list(self._m.plugins)
+
+    @property
+    def params(self) -> Params:
+        """Every settable parameter and attribute by dotted path: a live Params mapping::
+
+            >>> blocksim.load("demo/van_der_pol.xml").params["f.expr"]
+            'mu*(1-u1^2)*u2-u1'
+        """
         return Params(self)
 
-    def set(self, path, value=None):
+    def set(self, path: str | dict[str, float | str | list | _np.ndarray],
+            value: float | str | list | _np.ndarray | None = None) -> Model:
         """Set a parameter or attribute by dotted path; DiagramError for an unknown path.
 
         The value is a number, an expression, or a sequence / numpy array (a vector, or a
         matrix of rows), passed as the shortest text that reads back as the same doubles.
         ``set({path: value, ...})`` makes several changes as one (e.g. a TimeSeries' ``t``
-        and ``values`` changing length together)."""
+        and ``values`` changing length together). Returns the model::
+
+            >>> m = blocksim.load("demo/van_der_pol.xml")
+            >>> m.set("mu", 0.5).set({"x1.x0": 1, "x2.x0": "mu/2"}).overrides()
+            [('mu', '0.5'), ('x1.x0', '1'), ('x2.x0', 'mu/2')]
+            >>> m.set("nu", 1)
+            Traceback (most recent call last):
+            ...
+            blocksim.DiagramError: ...unknown parameter 'nu'...
+        """
         if value is None and hasattr(path, "items") and not isinstance(path, str):
             self._m.set_many(path)
         else:
             self._m.set(path, value)
         return self
 
-    def describe(self):
-        """The flattened blocks and evaluation order (what `blocksim check` prints)."""
+    def describe(self) -> str:
+        """The flattened blocks and evaluation order (what `blocksim check` prints)::
+
+            >>> print(blocksim.load("demo/van_der_pol.xml").describe().splitlines()[0])
+            diagram 'van_der_pol' (demo/van_der_pol.xml): 3 blocks, 2 continuous states, ...
+        """
         return self._m.describe()
 
-    def overrides(self):
-        """The values set on this model so far, as (path, expression text) pairs."""
+    def overrides(self) -> list[tuple[str, str]]:
+        """The values set on this model so far, as (path, expression text) pairs::
+
+            >>> blocksim.load("demo/van_der_pol.xml").set("mu", 2).overrides()
+            [('mu', '2')]
+        """
         return list(self._m.overrides())
 
-    def run(self, t_end=None, solver=None, rtol=None, atol=None, output_step=None,
-            max_step=None, step=None, set=None, raise_on_error=True, restart=None,
-            linear_solver=None, log=None, log_state=None, max_output=None):
+    def run(self, t_end: float | None = None, solver: str | None = None,
+            rtol: float | None = None, atol: float | None = None,
+            output_step: float | None = None, max_step: float | None = None,
+            step: float | None = None, set: dict[str, float | str | list | _np.ndarray] | None = None,
+            raise_on_error: bool = True, restart: str | None = None,
+            linear_solver: str | None = None,
+            log: str | dict[str, str] | _t.Sequence[str | tuple[str, str]] | None = None,
+            log_state: str | _t.Sequence[str] | None = None,
+            max_output: float | None = None) -> Result:
         """Run with the file's settings, each overridden where given; ``set`` applies to this run.
 
+        The settings t_end, solver, rtol, atol, output_step, max_step, step, restart and
+        linear_solver are those of `blocksim run` (--t-end, --solver, ...); None keeps the
+        file's.
+
+        set        {path: value}: values for this run only (the model keeps its own)
+        raise_on_error  False: a failed run returns its Result (completed False, error
+                   the message) instead of raising SimulationError
         log        more signals to log: "f.out", "f.out=force", {"f.out": "force"} or a list of
                    addresses and (address, name) pairs (as `blocksim run --log ADDR[=NAME]`)
         log_state  blocks whose internal states are logged: an id or a list of ids (as
                    `--log-state ID`), columns "<id>.<state>"
         max_output a run whose log, written as CSV, may exceed this many bytes (default 2 GiB;
                    0: no cap) is refused before it starts with a DiagramError
+
+            >>> m = blocksim.load("demo/van_der_pol.xml")
+            >>> r = m.run(t_end=2, solver="rk4", step=1e-3, set={"mu": 0.5}, log="f.out=acc")
+            >>> r.columns, r.rows
+            (['t', 'x', 'v', 'acc'], 201)
+            >>> r.record["overrides"]
+            {'mu': '0.5'}
         """
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, output_step=output_step,
                         max_step=max_step, step=step, restart=restart, linear_solver=linear_solver)
@@ -322,8 +647,11 @@ class Model:
             raise
         return Result(raw)
 
-    def linearize(self, inputs, outputs, at=0.0, t_end=None, solver=None, rtol=None, atol=None,
-                  max_step=None, step=None, sample_time=0.0):
+    def linearize(self, inputs: str | _t.Sequence[str], outputs: str | _t.Sequence[str], at: float = 0.0,
+                  t_end: float | None = None, solver: str | None = None,
+                  rtol: float | None = None, atol: float | None = None,
+                  max_step: float | None = None, step: float | None = None,
+                  sample_time: float = 0.0) -> LinearModel:
         """A, B, C, D around the simulated state at time ``at`` (default 0, the initial state).
 
         inputs       signal addresses ("blk.port"): the perturbation is added to the signal
@@ -333,8 +661,17 @@ class Model:
                      or sample times gives the model of its smallest period, a continuous one a
                      continuous model; H > 0 on a continuous diagram: its zero-order-hold
                      discretisation)
+
         As `blocksim linearize` (DiagramError for an address that is not a signal, ``at``
-        outside the run, a discrete block that does not run every H)."""
+        outside the run, a discrete block that does not run every H). The Van der Pol
+        oscillator at x = 2, v = 0 (mu = 1)::
+
+            >>> import numpy as np
+            >>> lin = blocksim.load("demo/van_der_pol.xml").linearize(inputs="f.out", outputs="x1.out")
+            >>> lin.state_names, np.round(lin.A, 6) + 0.0
+            (['x1.x', 'x2.x'], array([[ 0.,  1.],
+                   [-1., -3.]]))
+        """
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, max_step=max_step,
                         step=step)
         d = self._m.linearize(_names("Model.linearize(inputs=...)", inputs, "a signal address"),
@@ -342,9 +679,13 @@ class Model:
                               float(at), settings, float(sample_time))
         return LinearModel(d)
 
-    def trim(self, inputs=(), fix_states=None, fix_inputs=None, fix_outputs=None, outputs=(),
-             tolerance=1e-9, t_end=None, solver=None, rtol=None, atol=None, max_step=None,
-             step=None):
+    def trim(self, inputs: str | _t.Sequence[str] = (), fix_states: dict[str, float | list | str] | None = None,
+             fix_inputs: dict[str, float | list | str] | None = None,
+             fix_outputs: dict[str, float | list | str] | None = None,
+             outputs: str | _t.Sequence[str] = (), tolerance: float = 1e-9,
+             t_end: float | None = None, solver: str | None = None, rtol: float | None = None,
+             atol: float | None = None, max_step: float | None = None,
+             step: float | None = None) -> dict:
         """An operating point, as `blocksim trim`: x' = 0, discrete states at a fixed point,
         each fixed output at its value.
 
@@ -353,11 +694,19 @@ class Model:
         fix_inputs   {input address: value}: inputs given instead of solved for
         fix_outputs  {signal address: value}: one more equation each
         outputs      more signals whose values at the point are returned
+
         A value is a number, a list of numbers or expression text ("pi/4").
         Returns a dict: "states" (block id -> list: continuous states, then discrete ones),
         "inputs" and "outputs" (address -> float, a list for a vector signal), "residual",
         "t", "converged", "iterations", "method", "worst" (the largest residuals when not
-        converged) and "warnings". DiagramError for a fix that names nothing."""
+        converged) and "warnings". DiagramError for a fix that names nothing. The Van der
+        Pol oscillator held at x = 0.5 by a force added to its acceleration::
+
+            >>> m = blocksim.load("demo/van_der_pol.xml")
+            >>> op = m.trim(inputs="f.out", fix_states={"x1": 0.5})
+            >>> op["converged"], op["states"]["x2"], round(op["inputs"]["f.out"], 6)
+            (True, [0.0], 0.5)
+        """
         settings = dict(t_end=t_end, solver=solver, rtol=rtol, atol=atol, max_step=max_step,
                         step=step)
 
@@ -387,6 +736,10 @@ class LinearModel:
     """x' = A x + B u, y = C x + D u around an operating point (Model.linearize); for a
     discrete model (sample_time h > 0) x[k+1] = A x[k] + B u[k].
 
+    Attributes: A, B, C, D (numpy arrays; scipy.sparse matrices above 1000 states, inputs and
+    outputs), state_names, input_names, output_names, t (the time of the operating point),
+    sample_time (0: continuous), error_estimate (of the finite differences) and warnings.
+
     The methods compute through blocksim's own LTI numerics (the same as `blocksim bode` and
     `blocksim poles`). A model written by hand works too::
 
@@ -407,7 +760,8 @@ class LinearModel:
         self.warnings = list(d["warnings"])
 
     @classmethod
-    def from_matrices(cls, A, B, C, D, sample_time=0.0):
+    def from_matrices(cls, A: _t.Sequence | _np.ndarray, B: _t.Sequence | _np.ndarray, C: _t.Sequence | _np.ndarray, D: _t.Sequence | _np.ndarray,
+                      sample_time: float = 0.0) -> LinearModel:
         """A LinearModel of given matrices (states x1.., inputs u1.., outputs y1..)::
 
             >>> blocksim.LinearModel.from_matrices([[0, 1], [-2, -3]], [[0], [1]], [[1, 0]], [[0]])
@@ -430,7 +784,7 @@ class LinearModel:
                              f"one has {nu} input{'s' if nu != 1 else ''} and {ny} output"
                              f"{'s' if ny != 1 else ''} (linearize with one input and one output)")
 
-    def poles(self):
+    def poles(self) -> _np.ndarray:
         """Eigenvalues of A (complex numpy array), sorted by natural frequency, then by imaginary
         part; for a discrete model the eigenvalues z of A (their damping is that of log(z)/h)::
 
@@ -441,7 +795,7 @@ class LinearModel:
         values, _, _ = _blocksim._lti.poles(_dense(self.A), float(self.sample_time))
         return values
 
-    def damping(self):
+    def damping(self) -> tuple[_np.ndarray, _np.ndarray, _np.ndarray]:
         """(poles, damping ratios, natural frequencies in rad/s) as three numpy arrays, as
         `blocksim poles` prints them (a pole at s = 0 has damping NaN)::
 
@@ -452,7 +806,7 @@ class LinearModel:
         """
         return _blocksim._lti.poles(_dense(self.A), float(self.sample_time))
 
-    def zeros(self):
+    def zeros(self) -> _np.ndarray:
         """Finite invariant zeros of a SISO model (complex numpy array, sorted by modulus);
         ValueError for a model with more than one input or output::
 
@@ -463,7 +817,7 @@ class LinearModel:
         self._siso("zeros()")
         return _blocksim._lti.zeros(*self._abcd())
 
-    def freqresp(self, w):
+    def freqresp(self, w: float | _t.Sequence[float] | _np.ndarray) -> _np.ndarray:
         """The frequency response at the frequencies w (rad/s): G(jw) = C (jw I - A)^-1 B + D,
         or G(e^{jwh}) for a discrete model. A complex array of shape (len(w),) for a SISO model,
         (len(w), outputs, inputs) otherwise::
@@ -476,7 +830,7 @@ class LinearModel:
                                     float(self.sample_time))
         return G[:, 0, 0] if G.shape[1:] == (1, 1) else G
 
-    def step(self, t):
+    def step(self, t: float | _t.Sequence[float] | _np.ndarray) -> _np.ndarray:
         """The unit step response from the zero state at the times t (ascending, >= 0): entry
         [k, i, j] is output i at t[k] when input j steps from 0 to 1 at t = 0 (the others stay
         0). Shape (len(t),) for a SISO model, (len(t), outputs, inputs) otherwise; a discrete
@@ -491,7 +845,7 @@ class LinearModel:
                                 float(self.sample_time))
         return Y[:, 0, 0] if Y.shape[1:] == (1, 1) else Y
 
-    def dcgain(self):
+    def dcgain(self) -> float | _np.ndarray:
         """The steady-state gain -C A^-1 B + D (discrete: C (I - A)^-1 B + D): a float for a
         SISO model, an (outputs, inputs) array otherwise; inf in a channel that sees a pole at
         s = 0 (z = 1)::
@@ -507,13 +861,22 @@ class LinearModel:
                 f"{len(self.input_names)} inputs, {len(self.output_names)} outputs at t = {self.t}>")
 
 
-def load(path, include_path=None, plugins=None):
+def load(path: str | _os.PathLike, include_path: str | _os.PathLike | _t.Sequence[str | _os.PathLike] | None = None,
+         plugins: str | _os.PathLike | _t.Sequence[str | _os.PathLike] | None = None) -> Model:
     """Load and compile an experiment or diagram file (DiagramError, located, if it is wrong).
 
     include_path  a directory or a list of directories <subsystem file=...> may read besides
                   the file's own directory tree (as `--include-path DIR`)
     plugins       a block plugin file or a list of them, loaded before the file (as
                   `--plugin FILE`): their block types join the built-in ones for this model
+
+        >>> m = blocksim.load("cobot/exp_7_3_line.xml")
+        >>> m.name, m.params["loop.G3"]
+        ('exp_7_3_line', 10.0)
+        >>> blocksim.load("no_such_file.xml")
+        Traceback (most recent call last):
+        ...
+        blocksim.DiagramError: cannot open 'no_such_file.xml': no such file
     """
     return Model(_blocksim.Model.load(_path("load(path=...)", path),
                                       _paths("load(include_path=...)", include_path),
@@ -524,18 +887,29 @@ def load(path, include_path=None, plugins=None):
 from ._sweep import sweep  # noqa: E402,F401
 
 
-def blocks(plugins=None):
+def blocks(plugins: str | _os.PathLike | _t.Sequence[str | _os.PathLike] | None = None) -> list[dict]:
     """Datasheets of every block type: list of dicts (type, category, summary, equation, ..., text).
 
     plugins  a block plugin file or a list of them: their types are listed too
+
+        >>> gain = [d for d in blocksim.blocks() if d["type"] == "Gain"][0]
+        >>> gain["category"], [p["name"] for p in gain["params"]][:1]
+        ('math', ['k'])
     """
     return _blocksim.blocks(_paths("blocks(plugins=...)", plugins))
 
 
-def doc(type_name, plugins=None):
+def doc(type_name: str | type, plugins: str | _os.PathLike | _t.Sequence[str | _os.PathLike] | None = None) -> dict:
     """The datasheet of one block type (the text `blocksim blocks TYPE` prints, under 'text');
     plugins as in blocks(). For a subclass of PythonBlock, its datasheet from its docstring and
-    class attributes."""
+    class attributes::
+
+        >>> d = blocksim.doc("Integrator")
+        >>> d["type"], d["category"]
+        ('Integrator', 'continuous')
+        >>> print(d["text"].splitlines()[0])
+        Integrator (continuous)
+    """
     if isinstance(type_name, type) and issubclass(type_name, PythonBlock):
         from ._pyblock import datasheet
         return datasheet(type_name)

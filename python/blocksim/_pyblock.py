@@ -54,6 +54,27 @@ class PythonBlock:
       zero_crossings(t, x, u, p)  functions whose sign changes are events located in time
       on_zero_crossing(t, x, u, p, fired)  at such an event (fired: the direction, +1, -1
                          or 0, of each function): a new state, or None to keep it
+
+    A first-order lag y' = (u - y) / tau, run from Python::
+
+        >>> class Lag(blocksim.PythonBlock):
+        ...     '''A first-order lag.'''
+        ...     input_ports = {"u": 1}
+        ...     output_ports = {"y": 1}
+        ...     parameters = {"tau": 0.5}
+        ...     continuous_states = 1
+        ...     feedthrough = []
+        ...     def outputs(self, t, x, u, p):
+        ...         return {"y": x[0]}
+        ...     def derivatives(self, t, x, u, p):
+        ...         return [(u["u"][0] - x[0]) / p["tau"]]
+        >>> b = blocksim.Builder("lag", t_end=1, solver="rk4", step=1e-3, output_step=0.01)
+        >>> b = b.add("one", "Constant", value=1).add("lag", Lag, tau=0.25)
+        >>> b = b.connect("one.out", "lag.u").log("lag.y", "y")
+        >>> round(float(b.load().run()["y"][-1]), 4)     # 1 - exp(-1 / 0.25)
+        0.9817
+        >>> blocksim.doc(Lag)["inputs"], blocksim.doc(Lag)["params"]
+        ({'u': '1'}, [{'name': 'tau', 'type': 'double', 'default': 0.5}])
     """
 
     input_ports = {}

@@ -5,11 +5,18 @@ The grid, the point order, the run names, the runs and the metrics are the C++ s
 table and hands points to Dask.
 """
 
+from __future__ import annotations
+
 import collections
 import os
 import threading
+import typing as _t
 
 import numpy as _np
+
+if _t.TYPE_CHECKING:
+    import pandas
+    from . import Model
 
 from . import _blocksim
 
@@ -162,16 +169,22 @@ def _run_dask(client, spec, n):
         raise
 
 
-def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set=None,
-          t_end=None, solver=None, rtol=None, atol=None, output_step=None, max_step=None,
-          step=None, restart=None, linear_solver=None, runs=False, as_frame=None,
-          max_output=None):
+def sweep(model_or_file: Model | str | os.PathLike,
+          grid: dict[str, float | str | _t.Sequence] | _t.Sequence[tuple[str, float | str | _t.Sequence]],
+          metrics: dict[str, str] | _t.Sequence[str] | None = None, jobs: int = 1,
+          client: object | None = None, zip: bool = False,
+          set: dict[str, float | str | _t.Sequence] | None = None,
+          t_end: float | None = None, solver: str | None = None, rtol: float | None = None,
+          atol: float | None = None, output_step: float | None = None,
+          max_step: float | None = None, step: float | None = None, restart: str | None = None,
+          linear_solver: str | None = None, runs: bool = False, as_frame: bool | None = None,
+          max_output: float | None = None) -> _np.ndarray | pandas.DataFrame | tuple:
     """Run a parameter sweep and return its table.
 
     model_or_file  a blocksim.Model (its file and the values set on it) or a diagram file
     grid           {"loop.G3": [2, 5, 10], "U": "0.05:0.05:0.2"}: each varied dotted path with
                    its values (numbers, expressions, vectors, or one `--vary` string)
-    metrics        {"name": "final(l1-l1_ref)", ...}, each evaluated over every run's log
+    metrics        {"name": "final(l - l_ref)", ...}, each evaluated over every run's log
     jobs           threads sharing the compiled model (0: one per hardware thread; never more
                    than the hardware threads)
     client         a dask.distributed.Client: each point is a task; each worker process loads
@@ -190,7 +203,16 @@ def sweep(model_or_file, grid, metrics=None, jobs=1, client=None, zip=False, set
     wall_s, one column per metric (NaN where it could not be evaluated), message. A failed
     point does not stop the sweep. Errors found before any run (an unknown path, a bad metric)
     raise DiagramError or SweepError. Ctrl-C stops the sweep and raises KeyboardInterrupt whose
-    ``table`` holds the points finished so far.
+    ``table`` holds the points finished so far::
+
+        >>> t = blocksim.sweep("demo/van_der_pol.xml", {"mu": [0.5, 1, 2]},
+        ...                    metrics={"x_end": "final(x)"}, t_end=1, as_frame=False)
+        >>> t.dtype.names
+        ('index', 'run', 'mu', 'status', 'wall_s', 'x_end', 'message')
+        >>> t["run"].tolist()
+        ['van_der_pol__mu=0.5', 'van_der_pol__mu=1', 'van_der_pol__mu=2']
+        >>> [round(x, 3) for x in t["x_end"].tolist()]
+        [1.335, 1.508, 1.698]
     """
     from . import Model, Result, _path
     if isinstance(model_or_file, Model):

@@ -10,6 +10,8 @@
     inner.param("k", 1).inport("u").add("g", "Gain", k="k").connect("u", "g.in").outport("y", "g.out")
     b.save("vdp.xml"); m = b.load()          # m is a blocksim.Model of the saved file
 
+(help(blocksim.Builder) runs the same example.)
+
 Names (the diagram's name, block and subsystem ids, param, port and attribute names) are
 identifiers: letters, digits and '_', not starting with a digit. Attribute values: numbers are
 written in their shortest round-trip form, sequences of numbers as "[a b c]" (rows of numbers
@@ -21,15 +23,22 @@ load() without a path writes the file into one temporary folder of this process;
 removed when the Model is no longer referenced, the folder when the process exits.
 """
 
+from __future__ import annotations
+
 import atexit
 import builtins
+import inspect
 import os
 import shutil
 import tempfile
 import threading
+import typing as _t
 import weakref
 
 from . import _blocksim
+
+if _t.TYPE_CHECKING:
+    from . import Model
 
 _SETTINGS = ("t_end", "solver", "rtol", "atol", "output_step", "max_step", "step")
 
@@ -141,7 +150,28 @@ def _remove_file_folder(sub, pid):
 
 
 class Builder:
-    def __init__(self, name=None, title=None, **settings):
+    """A diagram built in code: params, blocks, connections, logs and subsystems, written as
+    the XML the loader reads (save, xml) or loaded as a Model (load).
+
+    The settings are the diagram's run settings: t_end, solver, rtol, atol, output_step,
+    max_step, step. Names are identifiers; a value is a number, an expression over the params
+    (a string), a sequence of numbers (a vector) or rows of numbers (a matrix). Every call
+    returns the builder, except subsystem() without a file, which returns the inline
+    subsystem's builder::
+
+        >>> b = blocksim.Builder("vdp", t_end=20, solver="cvode-bdf", rtol=1e-8, atol=1e-10,
+        ...                      output_step=0.01)
+        >>> b = b.param("mu", 1).add("x1", "Integrator", x0=2).add("x2", "Integrator", x0=0)
+        >>> b = b.add("f", "Fcn", inputs=2, expr="mu*(1-u1^2)*u2-u1")
+        >>> b = b.connect("x2.out", "x1.in").connect("x1.out", "f.in1").connect("x2.out", "f.in2")
+        >>> b = b.connect("f.out", "x2.in").log("x1.out", "x")
+        >>> r = b.load().run(t_end=1)
+        >>> round(float(r["x"][-1]), 3)
+        1.508
+    """
+
+    def __init__(self, name: str | None = None, title: str | None = None,
+                 **settings: float | str) -> None:
         unknown = set(settings) - set(_SETTINGS)
         if unknown:
             raise TypeError(f"unknown run setting(s) {sorted(unknown)}; known: {', '.join(_SETTINGS)}")
@@ -166,15 +196,29 @@ class Builder:
             raise ValueError(f"id {id_!r} is already used in this diagram")
         self._ids.add(id_)
 
-    def param(self, name, value, unit=None):
-        """<param name=... value=...>: an expression over the params before it."""
+    def param(self, name: str, value: float | str | _t.Sequence, unit: str | None = None) -> Builder:
+        """<param name=... value=...>: an expression over the params before it::
+
+            >>> print(blocksim.Builder("d").param("k", 2, unit="N/m").param("k2", "2*k").xml())
+            <?xml version="1.0"?>
+            <diagram name="d">
+              <param name="k" value="2" unit="N/m" />
+              <param name="k2" value="2*k" />
+            </diagram>
+            <BLANKLINE>
+        """
         _identifier("a param name", name)
         return self._element("param", [("name", name), ("value", value), ("unit", unit)])
 
-    def add(self, id, type, **attrs):
+    def add(self, id: str, type: str | builtins.type, **attrs: float | str | _t.Sequence) -> Builder:
         """<block id=... type=... attrs...>; the types and their parameters are listed below.
         A subclass of blocksim.PythonBlock as `type` writes type="python"
-        class="module:Class" and each of the class's parameters (its default unless given)."""
+        class="module:Class" and each of the class's parameters (its default unless given)::
+
+            >>> b = blocksim.Builder("d").add("g", "Gain", k=[1, 2]).add("m", "Gain", k=[[1, 0], [0, 1]])
+            >>> print(b.xml().splitlines()[2])
+              <block id="g" type="Gain" k="[1 2]" />
+        """
         self._new_id(id)
         if isinstance(type, builtins.type):
             from ._pyblock import PythonBlock, spec_of
@@ -194,33 +238,68 @@ class Builder:
             raise TypeError(f"Builder.add(type=...): expected a block type name, got {type.__class__.__name__}")
         return self._element("block", [("id", id), ("type", type)] + list(attrs.items()))
 
-    def connect(self, src, dst):
-        """<connect from="blk.port" to="blk.port">."""
+    def connect(self, src: str, dst: str) -> Builder:
+        """<connect from="blk.port" to="blk.port">::
+
+            >>> b = blocksim.Builder("d").add("c", "Constant", value=1).add("g", "Gain", k=2)
+            >>> print(b.connect("c.out", "g.in").xml().splitlines()[4])
+              <connect from="c.out" to="g.in" />
+        """
         for what, a in (("src", src), ("dst", dst)):
             if not isinstance(a, str):
                 raise TypeError(f"Builder.connect({what}=...): expected an address 'block.port', got {a.__class__.__name__}")
         return self._element("connect", [("from", src), ("to", dst)])
 
-    def log(self, signal, name=None):
-        """<log signal="blk.port" name=...>: a logged column."""
+    def log(self, signal: str, name: str | None = None) -> Builder:
+        """<log signal="blk.port" name=...>: a logged column (named after the signal when
+        no name is given)::
+
+            >>> b = blocksim.Builder("d", t_end=1, solver="rk4", step=0.1, output_step=0.1)
+            >>> b = b.add("c", "Constant", value=3).log("c.out", "y")
+            >>> b.load().run()["y"][-1]
+            3.0
+        """
         if not isinstance(signal, str):
             raise TypeError(f"Builder.log(signal=...): expected an address 'block.port', got {signal.__class__.__name__}")
         if name is not None and not isinstance(name, str):
             raise TypeError(f"Builder.log(name=...): expected a column name, got {name.__class__.__name__}")
         return self._element("log", [("signal", signal), ("name", name)])
 
-    def inport(self, name):
+    def inport(self, name: str) -> Builder:
+        """<inport name=...>: an input of an inline subsystem, read as the address "name"::
+
+            >>> b = blocksim.Builder("d")
+            >>> sub = b.subsystem("amp").inport("u").add("g", "Gain", k=3).connect("u", "g.in")
+            >>> print(sub.xml().splitlines()[1])
+            <subsystem id="amp">
+        """
         _identifier("an inport name", name)
         return self._element("inport", [("name", name)])
 
-    def outport(self, name, src):
+    def outport(self, name: str, src: str) -> Builder:
+        """<outport name=... from="blk.port">: an output of an inline subsystem::
+
+            >>> b = blocksim.Builder("d", t_end=1, solver="rk4", step=0.1, output_step=0.1)
+            >>> amp = b.add("c", "Constant", value=2).subsystem("amp", k=3)
+            >>> amp = amp.param("k", 1).inport("u").add("g", "Gain", k="k").connect("u", "g.in")
+            >>> amp = amp.outport("y", "g.out")
+            >>> b.connect("c.out", "amp.u").log("amp.y", "y").load().run()["y"][-1]
+            6.0
+        """
         _identifier("an outport name", name)
         if not isinstance(src, str):
             raise TypeError(f"Builder.outport(src=...): expected an address 'block.port', got {src.__class__.__name__}")
         return self._element("outport", [("name", name), ("from", src)])
 
-    def subsystem(self, id, file=None, **attrs):
-        """A subsystem instance: from `file` (returns this builder) or inline (returns its builder)."""
+    def subsystem(self, id: str, file: str | os.PathLike | None = None,
+                  **attrs: float | str | _t.Sequence) -> Builder:
+        """A subsystem instance: from `file` (returns this builder) or inline (returns its
+        builder); attrs set the subsystem's params::
+
+            >>> b = blocksim.Builder("d").subsystem("k1", file="sub.xml", alpha=1)
+            >>> print(b.xml().splitlines()[2])
+              <subsystem id="k1" file="sub.xml" alpha="1" />
+        """
         self._new_id(id)
         if file is not None:
             if not isinstance(file, (str, os.PathLike)):
@@ -236,12 +315,26 @@ class Builder:
         children = [p._node() if isinstance(p, Builder) else (tag, p, []) for tag, p in self._items]
         return (self._tag, self._head_attrs, children)
 
-    def xml(self):
-        """The diagram as XML text."""
+    def xml(self) -> str:
+        """The diagram as XML text::
+
+            >>> print(blocksim.Builder("d", t_end=2).add("c", "Constant", value=1).xml())
+            <?xml version="1.0"?>
+            <diagram name="d" t_end="2">
+              <block id="c" type="Constant" value="1" />
+            </diagram>
+            <BLANKLINE>
+        """
         return _blocksim._write_diagram(self._node())
 
-    def save(self, path):
-        """Write the XML to `path` (atomically: a temporary file renamed)."""
+    def save(self, path: str | os.PathLike) -> str:
+        """Write the XML to `path` (atomically: a temporary file renamed); returns the path::
+
+            >>> blocksim.Builder("d", t_end=1).add("c", "Constant", value=1).save("d.xml")
+            'd.xml'
+            >>> blocksim.load("d.xml").name
+            'd'
+        """
         if not isinstance(path, (str, os.PathLike)):
             raise TypeError(f"Builder.save(path=...): expected a path, got {type(path).__name__}")
         path = os.fspath(path)
@@ -258,10 +351,17 @@ class Builder:
             raise
         return path
 
-    def load(self, path=None, include_path=None, plugins=None):
+    def load(self, path: str | os.PathLike | None = None,
+             include_path: str | os.PathLike | _t.Sequence[str | os.PathLike] | None = None,
+             plugins: str | os.PathLike | _t.Sequence[str | os.PathLike] | None = None) -> Model:
         """Save (to `path`, or a file in this process's temporary folder) and load it as a
         blocksim.Model. The temporary file lives as long as the Model (a set() may read it again).
-        include_path and plugins as in blocksim.load."""
+        include_path and plugins as in blocksim.load::
+
+            >>> m = blocksim.Builder("d", t_end=1).add("c", "Constant", value=1).load()
+            >>> m.name, m.params["c.value"]
+            ('d', 1.0)
+        """
         from . import load
         if path is not None:
             return load(self.save(path), include_path=include_path, plugins=plugins)
@@ -279,7 +379,7 @@ class Builder:
 def _add_help():
     """Builder.add's help: every block type with its parameters and defaults, from the blocks'
     declarations (the datasheets `blocksim blocks TYPE` prints; blocksim.doc(TYPE) here)."""
-    lines = [Builder.add.__doc__.strip(), "",
+    lines = [inspect.cleandoc(Builder.add.__doc__), "",
              "Block types (blocksim.doc(TYPE) gives the datasheet: ports, units, equation):", ""]
     for d in _blocksim.blocks():
         params = ", ".join(p["name"] + ("=" + p["default"] if p["default"] else "")
