@@ -418,7 +418,8 @@ class Result:
         self._r.to_json(_path("Result.to_json(path=...)", path))
 
     def to_mat(self, path: str | _os.PathLike) -> None:
-        """Write a MATLAB .mat file: one variable per column and a ``run`` struct with the
+        """Write a MATLAB .mat file (v5, as `blocksim run --format mat`): ``t``, one variable
+        per logged signal (a vector signal as rows x elements) and a ``run`` struct with the
         record (RuntimeError when blocksim was built without matio)::
 
             >>> import os

@@ -84,10 +84,15 @@ def test_every_public_signature_has_types():
 def test_the_walk_covers_all_and_the_other_exports():
     names = {e.name for e in ENTRIES}
     assert set(blocksim.__all__) <= names
-    # Exported but not in __all__: found all the same, with its methods.
-    assert "LinearModel" not in blocksim.__all__
     assert {"LinearModel", "LinearModel.poles", "Model.run", "Result.__getitem__", "Result.t"} <= names
     assert not any(e.name.startswith("_") and e.kind != "data" for e in ENTRIES)
+    # A package's own function or class is public without being in __all__; what it
+    # imports from elsewhere and its private names are not.
+    import types
+    pkg = types.ModuleType("fakepkg")
+    exec("import os\nfrom os.path import join\n__all__ = ['a']\n"
+         "def a(): pass\ndef b(): pass\nclass C: pass\ndef _d(): pass\n", pkg.__dict__)
+    assert GEN.public_names(pkg) == ["a", "C", "b"]
 
 
 def test_a_broken_example_fails(diagrams_cwd):

@@ -125,8 +125,10 @@ def _callable_entry(name, func, kind, drop_first):
         text = m.group(1)
         if drop_first:
             text = re.sub(r"^\(self(: [^,)]*)?(, )?", "(", text)
-        return Entry(name, func, kind, inspect.cleandoc(rest), name + _clean(text),
-                     "->" in text and not re.search(r"[(,] *\w+ *[,)=]", text))
+        # Typed when it has a result type, every parameter a type and a name (py::arg;
+        # pybind11 calls an unnamed one arg0).
+        typed = "->" in text and not re.search(r"[(,] *\w+ *[,)=]|\barg\d+:", text)
+        return Entry(name, func, kind, inspect.cleandoc(rest), name + _clean(text), typed)
     return Entry(name, func, kind, doc, name + sig, annotated)
 
 
