@@ -307,10 +307,10 @@ def render(pkg):
             body.append(f"## {titles[top]}")
             index.append(f"\n- **{titles[top]}:** ")
         if e.kind in ("method", "property"):
-            heading = f"#### {e.name}"
+            heading = f"#### `{e.name}`"  # in backticks: __getitem__ is not bold
         else:
-            heading = f"### {'class ' if e.kind in ('class', 'exception') else ''}blocksim.{e.name}"
-            index.append(f"[{e.name}](#{_slug(heading.lstrip('#'))}) ")
+            heading = f"### {'class ' if e.kind in ('class', 'exception') else ''}`blocksim.{e.name}`"
+            index.append(f"[`{e.name}`](#{_slug(heading.lstrip('#'))}) ")
         text = markdown(e.doc) if e.doc else ""
         body.append(f"{heading}\n\n```python\n{wrap(e.signature)}\n```" + (f"\n\n{text}" if text else ""))
     contents = "".join(index).strip().replace(") \n", ")\n").replace(") [", "), [")
