@@ -7,7 +7,9 @@
 #include "cli/model_options.h"
 #include "cli/options.h"
 #include "anim/animation_spec.h"
+#include "anim/render.h"
 #include "plot/gnuplot.h"
+#include "report/facts.h"
 
 namespace cli {
 
@@ -34,9 +36,19 @@ std::string figure_dir(const Options& o, const std::string& base) {
   return (std::filesystem::path(o.figures.value_or("figures")) / run_name_of(base)).string();
 }
 
+std::string animation_dir(const Options& o, const std::string& base) {
+  return (std::filesystem::path(o.animations.value_or("animations")) / run_name_of(base)).string();
+}
+
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd) {
   // A misspelt column or a bad value of an <animation> fails now, not after the simulation.
   anim::check_animations(d, plot::logged_columns(cd));
+  if (o.animations && anim::parse_animations(d).empty())
+    std::cerr << "blocksim: warning: " << o.file << " declares no <animation>: --animations "
+              << *o.animations << " draws nothing\n";
+  if (!o.animations && !o.animation_formats.empty())
+    std::cerr << "blocksim: warning: --animation-format without --animations DIR: no "
+                 "animation is drawn\n";
   if (!o.figures) return;
   // A misspelt column in a figure fails now, not after the whole simulation.
   if (plot::check_figures(d, plot::logged_columns(cd)).empty())
@@ -61,6 +73,66 @@ void after_run(const Options& o, const engine::Diagram& d, const engine::Compile
     if (r.completed) throw;  // an incomplete run's own error is the one to report
     std::cerr << "blocksim: figures not drawn: " << e.what() << "\n";
   }
+}
+
+int render_animations(const Options& o, const engine::Diagram& d, const engine::RunResult& r,
+                      const std::string& base, const std::atomic<bool>* stop) {
+  namespace fs = std::filesystem;
+  if (!o.animations || anim::parse_animations(d).empty()) return 0;
+  const auto stopped = [&] { return stop && stop->load(); };
+  if (stopped()) {  // the run itself was interrupted: nothing more is started
+    std::cerr << "blocksim: interrupted: animations not drawn\n";
+    return 130;
+  }
+  if (r.log.rows() == 0) {
+    std::cerr << "blocksim: no rows logged: animations not drawn\n";
+    return 0;
+  }
+  std::vector<anim::ResolvedAnimation> animations;
+  engine::Log csv_log;  // --format csv keeps no row in memory: the CSV is read back
+  const engine::Log* log = &r.log;
+  try {
+    if (!r.log.kept()) {
+      csv_log = report::read_csv_log(base + ".csv");
+      log = &csv_log;
+    }
+    animations = anim::check_animations(d, log->columns);
+    fs::create_directories(animation_dir(o, base));
+  } catch (const std::exception& e) {
+    std::cerr << "blocksim: animations not drawn: " << e.what() << "\n";
+    return 1;
+  }
+  const std::vector<std::string> formats =
+      o.animation_formats.empty() ? std::vector<std::string>{"mp4", "html"} : o.animation_formats;
+  anim::RenderOptions options;
+  options.stop = stop;
+  int status = 0;
+  for (const auto& a : animations)
+    for (const auto& format : formats) {
+      const std::string path = (fs::path(animation_dir(o, base)) / (a.spec.id + "." + format)).string();
+      const auto interrupted = [&] {
+        std::cerr << "blocksim: interrupted: animation '" << a.spec.id << "' not written to "
+                  << path << "\n";
+        return 130;
+      };
+      try {
+        anim::render(a, *log, path, options);
+      } catch (const std::exception& e) {
+        // ffmpeg stopped by the same Ctrl-C (its process group) fails the render: an interrupt
+        if (stopped() || dynamic_cast<const anim::Interrupted*>(&e)) return interrupted();
+        std::cerr << "blocksim: animation '" << a.spec.id << "' not written to " << path << ": "
+                  << e.what() << "\n";
+        status = 1;
+        continue;
+      }
+      if (stopped()) {  // the signal came after the last frame: the render is not kept
+        std::error_code ec;
+        fs::remove(path, ec);
+        return interrupted();
+      }
+      if (!o.quiet) std::cout << "wrote " << path << "\n";
+    }
+  return status;
 }
 
 std::vector<std::string> check_warnings(const engine::Diagram& d,

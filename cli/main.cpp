@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "engine/output/mat_output.h"
+#include "cli/animate_cmd.h"
 #include "cli/bode_cmd.h"
 #include "cli/draw.h"
 #include "cli/linearize_cmd.h"
@@ -178,6 +179,8 @@ int cmd_run(const cli::Options& o) {
   if (csv) csv->committed();
   if (mat_error) std::rethrow_exception(mat_error);
   cli::after_run(o, m.diagram(), *m.compiled(), r, base);
+  // 1: a render failed; 130: Ctrl-C during a render. The CSV and JSON are written either way.
+  const int animations = cli::render_animations(o, m.diagram(), r, base, &g_stop);
 
   if (!r.completed) {
     std::cerr << "blocksim: " << r.error->what() << "\n";
@@ -185,7 +188,7 @@ int cmd_run(const cli::Options& o) {
     std::cerr << "blocksim: results are INCOMPLETE (t = " << r.t_reached << " of "
               << settings.t_end << " s, " << r.log.rows() << " rows): " << base << ".csv, "
               << base << ".json\n";
-    return r.interrupted ? 130 : 3;
+    return r.interrupted || animations == 130 ? 130 : 3;
   }
   if (!o.quiet) {
     const std::string data = o.format == "csv"   ? base + ".csv"
@@ -196,7 +199,7 @@ int cmd_run(const cli::Options& o) {
               << r.stats.solver.steps << " steps, " << r.stats.solver.rhs_evals
               << " rhs evaluations)\n";
   }
-  return 0;
+  return animations;
 }
 
 int cmd_check(const cli::Options& o) {
@@ -349,6 +352,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (o.command == "plot") return cmd_plot(o);
+    if (o.command == "animate") {
+      std::signal(SIGINT, on_sigint);  // Ctrl-C stops the render between frames
+      std::signal(SIGTERM, on_sigint);
+      return cli::cmd_animate(o, g_stop);
+    }
     if (o.command == "run") return cmd_run(o);
     if (o.command == "check") return cmd_check(o);
     if (o.command == "graph") return cmd_graph(o);
@@ -367,6 +375,9 @@ int main(int argc, char** argv) {
     if (o.command == "bode") return cli::cmd_bode(o);
     if (o.command == "poles") return cli::cmd_poles(o);
     if (o.command == "trim") return cli::cmd_trim(o);
+  } catch (const cli::UsageError& e) {  // options that do not fit together (animate)
+    std::cerr << "blocksim: " << e.what() << "\n\n" << cli::short_usage(e.command);
+    return 2;
   } catch (const engine::DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -63,6 +63,28 @@ void add_include_path(Options& o, const Str& flag, const Str& dir) {
 
 void set_out(Options& o, const Str&, const Str& v) { o.out = v; }
 
+// --fps, --speed, --trail: a number > 0, kept as the <animation> attribute `name`.
+void set_positive(Options& o, const Str& flag, const Str& v, const char* name) {
+  if (!(parse_number(flag, v) > 0)) throw UsageError(flag + " expects a number > 0, got '" + v + "'");
+  o.anim_overrides.emplace_back(name, v);
+}
+
+// --animation-format LIST: a comma-separated subset of mp4, gif, html (each once, in order).
+void set_animation_formats(Options& o, const Str& flag, const Str& list) {
+  std::vector<Str> formats;
+  std::size_t i = 0;
+  while (i <= list.size()) {
+    const auto comma = std::min(list.find(',', i), list.size());
+    const Str f = list.substr(i, comma - i);
+    if (f != "mp4" && f != "gif" && f != "html")
+      throw UsageError(flag + " expects a comma-separated list of mp4, gif and html (e.g. "
+                       "mp4,html), got '" + list + "'");
+    if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
+    i = comma + 1;
+  }
+  o.animation_formats = formats;
+}
+
 std::pair<Str, Str> split_eq(const Str& kv) {
   const auto eq = kv.find('=');
   return {kv.substr(0, eq), eq == Str::npos ? Str() : kv.substr(eq + 1)};
@@ -85,7 +107,7 @@ engine::TrimFix parse_fix(const Str& flag, const Str& kv, const char* what) {
 }
 
 // Command groups of the option table.
-const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "sweep",
+const std::vector<Str> kLoading{"run", "check", "graph", "params", "draw", "animate", "sweep",
                                 "linearize", "bode", "poles", "trim"};  // --set too
 const std::vector<Str> kSimulating{"run", "check", "sweep"};  // run settings, --log
 const std::vector<Str> kRunSettings{"run", "check", "sweep", "linearize", "bode", "poles", "trim"};
@@ -108,6 +130,8 @@ std::vector<CommandSpec> make_commands() {
        "SVG picture of the diagram, subsystems nested (Graphviz)"},
       {"plot", "RUN.csv...", Operands::kMany, "one or more RUN.csv files",
        "overlay columns of run CSVs in one figure (.png or .svg)"},
+      {"animate", "RUN.csv", Operands::kOne, "a run's RUN.csv (written by blocksim run)",
+       "the robot of a run as a video (.mp4, .gif) or an interactive 3-D page (.html)"},
       {"sweep", "FILE", Operands::kOne, "a diagram FILE",
        "run a parameter grid; DIR/sweep.csv lists every run"},
       {"sweep-merge", "DIR...", Operands::kMany, "one or more sweep DIRs",
@@ -157,7 +181,7 @@ std::vector<OptionSpec> make_options() {
        .help = "passed on to every run and draw of the report",
        .repeatable = true,
        .apply = add_include_path},
-      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "sweep", "blocks", "linearize", "bode", "poles", "trim"},
+      {.name = "--plugin", .metavar = "FILE", .commands = {"run", "check", "graph", "params", "draw", "animate", "sweep", "blocks", "linearize", "bode", "poles", "trim"},
        .help = "load the block plugin FILE (a shared library built with "
                "blocksim_add_block_library) before the diagram: its block types join the "
                "built-in ones (blocks: their datasheets are listed too)",
@@ -200,6 +224,18 @@ std::vector<OptionSpec> make_options() {
                "instead of the recorded folder",
        .refusals = {{"sweep", "sweep writes no figures"}},
        .apply = [](Options& o, const Str&, const Str& v) { o.figures = v; }},
+      {.name = "--animations", .metavar = "DIR", .commands = {"run", "rerun"},
+       .help = "after the run, render the diagram's <animation>s into DIR/<run name>/<id>.mp4 "
+               "and .html (see --animation-format); on rerun, instead of the recorded folder",
+       .refusals = {{"sweep", "sweep writes no animations"}},
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         if (v.empty()) throw UsageError(flag + " needs a directory");
+         o.animations = v;
+       }},
+      {.name = "--animation-format", .metavar = "LIST", .commands = {"run", "rerun"},
+       .help = "the files --animations writes of each animation: a comma-separated subset of "
+               "mp4, gif and html (default mp4,html); on rerun, instead of the recorded list",
+       .apply = set_animation_formats},
       {.name = "--run-name", .metavar = "NAME", .commands = {"run", "linearize", "bode", "poles", "trim"},
        .help = "base name of the result files (default: the file stem, followed by the --set "
                "values when any are given)",
@@ -477,6 +513,77 @@ std::vector<OptionSpec> make_options() {
       {.name = "--ylabel", .metavar = "TEXT", .commands = {"plot"},
        .help = "the y axis label",
        .apply = [](Options& o, const Str&, const Str& v) { o.ylabel = v; }},
+      // ---- animate --------------------------------------------------------------------------
+      {.name = "--kind", .metavar = "cobot|arm", .commands = {"animate"},
+       .help = "cobot: top view of the resizable robot; arm: 3-D view of a DH chain (needs "
+               "--from, whose DhChain gives the DH table)",
+       .required = "--kind cobot|arm",
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         if (v != "cobot" && v != "arm")
+           throw UsageError(flag + " expects cobot or arm, got '" + v + "'");
+         o.anim_kind = v;
+       }},
+      {.name = "--out", .alias = "-o", .metavar = "FILE", .commands = {"animate"},
+       .help = "the file: FILE.mp4, FILE.gif or FILE.html (three.min.js is copied beside an "
+               "HTML page)",
+       .required = "-o FILE.mp4 (or .gif, .html)",
+       .apply = set_out},
+      {.name = "--from", .metavar = "EXPERIMENT.xml", .commands = {"animate"},
+       .help = "the diagram the run was made with: its <animation> of --kind is drawn (the "
+               "defaults when it declares none), with the DH table of its DhChain for an arm",
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         if (v.empty()) throw UsageError(flag + " needs a diagram file");
+         o.anim_from = v;
+       }},
+      {.name = "--id", .metavar = "ID", .commands = {"animate"},
+       .help = "the <animation> of --from to draw when it declares several of --kind",
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         if (v.empty()) throw UsageError(flag + " needs an animation id");
+         o.anim_id = v;
+       }},
+      {.name = "--fps", .metavar = "N", .commands = {"animate"},
+       .help = "frames per second of the video (default: the declared one, else 30)",
+       .apply = [](Options& o, const Str& f, const Str& v) { set_positive(o, f, v, "fps"); }},
+      {.name = "--speed", .metavar = "FACTOR", .commands = {"animate"},
+       .help = "simulated seconds per second of video (default: the declared one, else 1)",
+       .apply = [](Options& o, const Str& f, const Str& v) { set_positive(o, f, v, "speed"); }},
+      {.name = "--trail", .metavar = "SECONDS", .commands = {"animate"},
+       .help = "seconds of path drawn behind the robot (default: the declared one, else all "
+               "of it)",
+       .apply = [](Options& o, const Str& f, const Str& v) { set_positive(o, f, v, "trail"); }},
+      {.name = "--size", .metavar = "WxH", .commands = {"animate"},
+       .help = "frame size in pixels, e.g. 640x360 (default: the declared one, else 1280x720)",
+       .apply = [](Options& o, const Str& flag, const Str& v) {
+         const auto digits = [](const Str& t) {  // a whole number of at most 5 digits, or -1
+           if (t.empty() || t.size() > 5) return -1;
+           for (char c : t)
+             if (!std::isdigit(static_cast<unsigned char>(c))) return -1;
+           return std::atoi(t.c_str());
+         };
+         const auto x = v.find_first_of("xX");
+         const int w = x == Str::npos ? -1 : digits(v.substr(0, x));
+         const int h = x == Str::npos ? -1 : digits(v.substr(x + 1));
+         if (w < 16 || w > 7680 || h < 16 || h > 4320)
+           throw UsageError(flag + " expects WxH with 16 <= W <= 7680 and 16 <= H <= 4320 (e.g. "
+                            "640x360), got '" + v + "'");
+         o.anim_overrides.emplace_back("size", v);
+       }},
+      {.name = "--column", .metavar = "NAME=VALUE", .commands = {"animate"},
+       .help = "give the attribute NAME of the <animation> the value VALUE, a column of the "
+               "CSV or a constant, e.g. --column l=l_hat or --column reference=none "
+               "(docs/animations.md lists them)",
+       .repeatable = true,
+       .apply = [](Options& o, const Str& flag, const Str& kv) {
+         const auto eq = kv.find('=');
+         if (eq == Str::npos || eq == 0 || eq + 1 == kv.size())
+           throw UsageError(flag + " expects NAME=VALUE (an attribute of <animation>, e.g. "
+                            "l=l_hat), got '" + kv + "'");
+         const Str name = kv.substr(0, eq);
+         if (name == "id" || name == "kind")
+           throw UsageError(flag + " " + kv + ": the animation's " + name + " is given with --" +
+                            name);
+         o.anim_overrides.emplace_back(name, kv.substr(eq + 1));
+       }},
       // ---- report ---------------------------------------------------------------------------
       {.name = "--facts", .metavar = "FILE", .commands = {"report"},
        .help = "a facts file to check (default: those of the report file's documents, with "
@@ -497,7 +604,7 @@ std::vector<OptionSpec> make_options() {
        }},
       // ---- every command --------------------------------------------------------------------
       {.name = "--quiet", .alias = "-q",
-       .commands = {"run", "rerun", "draw", "plot", "sweep", "sweep-merge", "report",
+       .commands = {"run", "rerun", "draw", "plot", "animate", "sweep", "sweep-merge", "report",
                     "linearize", "bode", "poles", "trim"},
        .help = "no progress bar or 'wrote' lines",
        .apply = [](Options& o, const Str&, const Str&) { o.quiet = true; }},
@@ -591,7 +698,7 @@ constexpr std::size_t kCommandColumn = 22;  // a command's summary
 Str wrap(const Str& lead, const Str& text, std::size_t column = kHelpColumn) {
   Str out = lead;
   std::size_t col = lead.size();
-  if (col >= column) {
+  if (col + 2 > column) {  // at least two spaces between a lead and its text, or a new line
     out += "\n";
     col = 0;
   }

@@ -2,6 +2,7 @@
 // Command-line options of `blocksim` and the hooks through which domain features (figures,
 // check warnings) join the run and check commands.
 
+#include <atomic>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -30,6 +31,15 @@ struct Options {
   std::string file;     ///< diagram file (or block type for `blocks`)
   std::optional<std::string> out;
   std::optional<std::string> figures;  ///< --figures DIR
+  std::optional<std::string> animations;  ///< run --animations DIR
+  /// run --animation-format LIST: the formats --animations writes (empty: mp4 and html)
+  std::vector<std::string> animation_formats;
+  std::optional<std::string> anim_kind;  ///< animate --kind cobot | arm
+  std::optional<std::string> anim_from;  ///< animate --from EXPERIMENT.xml
+  std::optional<std::string> anim_id;    ///< animate --id ID
+  /// animate --fps, --speed, --trail, --size and --column NAME=VALUE, in order: attributes of
+  /// the <animation> that replace the declared (or default) ones
+  std::vector<std::pair<std::string, std::string>> anim_overrides;
   std::vector<std::pair<std::string, std::string>> sets;
   std::vector<std::pair<std::string, std::string>> logs;  ///< address, name
   std::vector<std::string> include_paths;  ///< --include-path DIR (repeatable)
@@ -151,12 +161,23 @@ std::string run_name_of(const std::string& base);
 /// Where a run's figures go: <--figures DIR>/<run name>/, so no run overwrites another's.
 std::string figure_dir(const Options& o, const std::string& base);
 
+/// Where a run's animations go: <--animations DIR>/<run name>/, as figure_dir.
+std::string animation_dir(const Options& o, const std::string& base);
+
 /// After compile, before the run: validate what the run will need (figure columns).
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd);
 
 /// After a run (complete or not) and after the CSV/JSON are written: render figures etc.
 void after_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd,
                const engine::RunResult& r, const std::string& base);
+
+/// After after_run (the CSV and JSON written): with --animations, every <animation> of the
+/// diagram in every --animation-format, from the run's kept log or its CSV read back. One line
+/// per file written on stdout unless --quiet. Returns 0; 1 when a render failed (each failure
+/// said on stderr, the other files still written); 130 when `stop` was set (before or during a
+/// render: the file being rendered is not left, the rest are not started).
+int render_animations(const Options& o, const engine::Diagram& d, const engine::RunResult& r,
+                      const std::string& base, const std::atomic<bool>* stop);
 
 /// Extra warnings for `blocksim check`.
 std::vector<std::string> check_warnings(const engine::Diagram& d,

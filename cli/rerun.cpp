@@ -102,9 +102,10 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
   // Paths given to rerun itself are relative to the current directory; the record's relative
   // paths (diagram, argv) to the directory it was run from ("cwd"): the check and the run below
   // happen there, whatever the current directory.
-  std::optional<std::string> out = o.out, figures = o.figures;
+  std::optional<std::string> out = o.out, figures = o.figures, animations = o.animations;
   if (out) out = fs::absolute(*out).lexically_normal().string();
   if (figures) figures = fs::absolute(*figures).lexically_normal().string();
+  if (animations) animations = fs::absolute(*animations).lexically_normal().string();
   std::vector<std::string> more_includes;  // searched after the recorded directories
   for (const auto& d : o.include_paths)
     more_includes.push_back(fs::absolute(d).lexically_normal().string());
@@ -204,6 +205,14 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
   if (!figures && out && recorded_figures)
     figures = (fs::path(*out) / "figures").string();  // not the recorded folder
   if (figures) drop.push_back("--figures");
+  const std::optional<std::string> recorded_animations = value_of(args, {"--animations"});
+  if (!animations && out && recorded_animations)
+    animations = (fs::path(*out) / "animations").string();  // not the recorded folder
+  if (animations) drop.push_back("--animations");
+  std::string animation_formats;  // rerun --animation-format: instead of the recorded list
+  for (const auto& f : o.animation_formats)
+    animation_formats += (animation_formats.empty() ? "" : ",") + f;
+  if (!animation_formats.empty()) drop.push_back("--animation-format");
   if (o.run_name) drop.push_back("--run-name");
   const Json* include = rec.get("include_paths");
   const bool recorded_includes = include && include->kind == Json::Kind::kArray;
@@ -211,6 +220,8 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
   args = without(args, drop);
   if (out) args.insert(args.end(), {"--out", *out});
   if (figures) args.insert(args.end(), {"--figures", *figures});
+  if (animations) args.insert(args.end(), {"--animations", *animations});
+  if (!animation_formats.empty()) args.insert(args.end(), {"--animation-format", animation_formats});
   if (o.run_name) args.insert(args.end(), {"--run-name", *o.run_name});
   if (recorded_includes) {
     for (const Json& d : include->array)

@@ -50,6 +50,8 @@ const std::map<std::string, std::string> kSample{
     {"NAME=EXPR", "m=final(x)"}, {"N", "2"},     {"K/N", "1/2"},      {"COLUMN", "x"},
     {"TEXT", "t"},         {"ADDR", "x.y"},      {"A:B:N", "-1:2:50"},
     {"ID=V", "b=1"},       {"ADDR=V", "x.y=[1, 2]"}, {"OP.json", "op.json"},
+    {"LIST", "mp4,html"},  {"cobot|arm", "cobot"}, {"EXPERIMENT.xml", "e.xml"},
+    {"FACTOR", "0.5"},     {"SECONDS", "1"},     {"WxH", "640x360"},  {"NAME=VALUE", "l=l_hat"},
 };
 
 // argv of `blocksim COMMAND` with its operand and required options, then `extra`.
@@ -89,7 +91,7 @@ bool takes(const cli::OptionSpec& row, const std::string& command) {
 TEST_CASE("options table: every command it names exists, no command has one option twice") {
   std::set<std::string> commands;
   for (const auto& c : cli::command_table()) commands.insert(c.name);
-  CHECK(commands.size() == 15);
+  CHECK(commands.size() == 16);
   std::set<std::pair<std::string, std::string>> seen;  // (command, spelling)
   for (const auto& row : cli::option_table()) {
     CAPTURE(row.name);
@@ -214,9 +216,59 @@ TEST_CASE("options: a misspelt option gets the closest one of its command") {
   CHECK(usage_error({"blocksim", "sweep", "f.xml", "--vary", "a=1", "--out", "d", "--figures",
                      "x"}) == "--figures is an option of run and rerun; sweep writes no figures");
   CHECK(usage_error({"blocksim", "blocks", "--include-path", "x"}) ==
-        "--include-path is an option of run, check, graph, params, rerun, draw, sweep, report, linearize, bode, poles and trim");
+        "--include-path is an option of run, check, graph, params, rerun, draw, animate, sweep, report, linearize, bode, poles and trim");
   const auto r = blocksim("run --t_end 5");
   CHECK(r.status == 2);
   CHECK(r.out.find("usage: blocksim run FILE [options]\nrun 'blocksim run --help' for its "
                    "options") != std::string::npos);
+}
+
+TEST_CASE("options: --animations, --animation-format and animate's options reach the Options") {
+  const cli::Options r = parse({"blocksim", "run", "f.xml", "--animations", "a",
+                                "--animation-format", "html,gif,html"});
+  CHECK(r.animations == "a");
+  CHECK(r.animation_formats == std::vector<std::string>{"html", "gif"});  // each once, in order
+  CHECK(parse({"blocksim", "rerun", "r.json", "--animations", "a"}).animations == "a");
+  const cli::Options a =
+      parse({"blocksim", "animate", "run.csv", "--kind", "arm", "--from", "e.xml", "--id", "x",
+             "--fps", "12", "--column", "q=q_ref", "--speed", "0.5", "--trail", "2", "--size",
+             "320X180", "-o", "a.mp4"});
+  CHECK(a.file == "run.csv");
+  CHECK(a.anim_kind == "arm");
+  CHECK(a.anim_from == "e.xml");
+  CHECK(a.anim_id == "x");
+  CHECK(a.out == "a.mp4");
+  CHECK(a.anim_overrides == std::vector<std::pair<std::string, std::string>>{
+                                {"fps", "12"}, {"q", "q_ref"}, {"speed", "0.5"},
+                                {"trail", "2"}, {"size", "320X180"}});
+  CHECK(usage_error({"blocksim", "animate", "r.csv", "-o", "a.mp4"}) == "animate needs --kind cobot|arm");
+  CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "cobot"}) ==
+        "animate needs -o FILE.mp4 (or .gif, .html)");
+  CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "robot", "-o", "a.mp4"}) ==
+        "--kind expects cobot or arm, got 'robot'");
+  for (const std::string bad : {"0", "-1"}) {
+    CAPTURE(bad);
+    CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "cobot", "-o", "a.mp4", "--speed",
+                       bad}) == "--speed expects a number > 0, got '" + bad + "'");
+  }
+  for (const std::string bad : {"640", "640x", "x360", "15x360", "7681x360", "640x4321", " 640x360",
+                                "640x 360", "+640x360", "99999999x360"}) {
+    CAPTURE(bad);
+    CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "cobot", "-o", "a.mp4", "--size",
+                       bad}) == "--size expects WxH with 16 <= W <= 7680 and 16 <= H <= 4320 "
+                                "(e.g. 640x360), got '" + bad + "'");
+  }
+  CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "cobot", "-o", "a.mp4", "--column",
+                     "l"}) == "--column expects NAME=VALUE (an attribute of <animation>, e.g. "
+                              "l=l_hat), got 'l'");
+  CHECK(usage_error({"blocksim", "animate", "r.csv", "--kind", "cobot", "-o", "a.mp4", "--column",
+                     "id=x"}) == "--column id=x: the animation's id is given with --id");
+  for (const std::string bad : {"", "mp4,", "png", "mp4,,html", "MP4"}) {
+    CAPTURE(bad);
+    CHECK(usage_error({"blocksim", "run", "f.xml", "--animation-format", bad}) ==
+          "--animation-format expects a comma-separated list of mp4, gif and html (e.g. "
+          "mp4,html), got '" + bad + "'");
+  }
+  CHECK(usage_error({"blocksim", "sweep", "f.xml", "--vary", "a=1", "--out", "d", "--animations",
+                     "x"}) == "--animations is an option of run and rerun; sweep writes no animations");
 }
