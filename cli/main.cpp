@@ -31,6 +31,7 @@
 #include "cli/linearize_cmd.h"
 #include "cli/model_options.h"
 #include "cli/options.h"
+#include "cli/reference.h"
 #include "cli/report.h"
 #include "cli/rerun.h"
 #include "cli/sweep_cmd.h"
@@ -340,6 +341,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (o.command == "help") {
+    if (!o.help_format.empty()) {  // help --format markdown | man | bash
+      std::cout << cli::reference(o.help_format);
+      return 0;
+    }
     std::cout << (o.help_command.empty() ? cli::help_text() : cli::command_help(o.help_command));
     return 0;
   }

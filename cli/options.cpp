@@ -715,6 +715,33 @@ std::string short_usage(const std::string& command) {
          "run 'blocksim --help' for every option\n";
 }
 
+bool takes_option(const OptionSpec& row, const std::string& command) {
+  return takes(row, command);
+}
+
+std::string option_usage(const OptionSpec& row) { return option_lead(row).substr(2); }
+
+std::string option_description(const OptionSpec& row) { return option_help(row); }
+
+std::string command_synopsis(const CommandSpec& command) { return synopsis(command); }
+
+// The paragraph at the end of help_text(), its lines joined: one text for both.
+std::string exit_status_text() {
+  const Str help = help_text();
+  const Str head = "\nexit status: ";
+  const auto at = help.rfind(head);
+  if (at == Str::npos) return "";
+  Str s;
+  for (const char ch : help.substr(at + head.size())) s += ch == '\n' ? ' ' : ch;
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+const std::vector<std::string>& help_formats() {
+  static const std::vector<Str> formats{"markdown", "man", "bash"};
+  return formats;
+}
+
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 0; i < argc; ++i) o.argv.emplace_back(argv[i]);
@@ -722,6 +749,19 @@ Options parse(int argc, char** argv) {
   const Str cmd = argv[1];
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     o.command = "help";
+    if (cmd == "help" && argc > 2 && Str(argv[2]) == "--format") {  // help --format F
+      const auto& formats = help_formats();
+      if (argc < 4) throw UsageError("--format needs a value");
+      if (argc > 4) throw UsageError("unexpected argument '" + Str(argv[4]) + "'");
+      o.help_format = argv[3];
+      if (std::find(formats.begin(), formats.end(), o.help_format) == formats.end()) {
+        Str names;  // "markdown, man or bash"
+        for (std::size_t i = 0; i < formats.size(); ++i)
+          names += (i == 0 ? "" : i + 1 == formats.size() ? " or " : ", ") + formats[i];
+        throw UsageError("help --format expects " + names + ", got '" + o.help_format + "'");
+      }
+      return o;
+    }
     if (cmd == "help" && argc > 2) {
       o.help_command = argv[2];
       if (!find_command(o.help_command))

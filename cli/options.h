@@ -27,6 +27,7 @@ class UsageError : public std::runtime_error {
 struct Options {
   std::string command;  ///< a command of command_table(), or help | version
   std::string help_command;  ///< command "help": the command asked about ("" for all)
+  std::string help_format;   ///< `help --format F`: the reference as F (help_formats()), or ""
   std::string file;     ///< diagram file (or block type for `blocks`)
   std::optional<std::string> out;
   std::optional<std::string> figures;  ///< --figures DIR
@@ -143,6 +144,23 @@ std::string command_help(const std::string& command);
 /// After a usage error: the synopsis of `command` and where its options are listed, or the
 /// list of commands when `command` is "" or unknown.
 std::string short_usage(const std::string& command);
+
+// ---- what the reference generators read (cli/reference.h) ------------------------------------
+
+/// Does `command` take the option of this row?
+bool takes_option(const OptionSpec& row, const std::string& command);
+/// How the help texts write the option, without their indent: "-o, --out DIR".
+std::string option_usage(const OptionSpec& row);
+/// The option's description as the help texts print it: its help, then "(repeatable)" and
+/// "(required)" when they apply.
+std::string option_description(const OptionSpec& row);
+/// The synopsis of `blocksim COMMAND --help`: "blocksim sweep FILE --vary PATH=VALUES... --out
+/// DIR [options]".
+std::string command_synopsis(const CommandSpec& command);
+/// The exit-status paragraph at the end of `blocksim --help` (without "exit status: ").
+std::string exit_status_text();
+/// The formats of `blocksim help --format F`: markdown, man, bash.
+const std::vector<std::string>& help_formats();
 
 /// The run's name: the base name of its result files (`base` is DIR/<run name>, the file stem
 /// or the name given with --run-name).
