@@ -13,6 +13,7 @@ PACKAGES=(
   cmake g++ make
   libeigen3-dev libsundials-dev libsuitesparse-dev libboost-graph-dev libpugixml-dev libmuparser-dev
   doctest-dev
+  groff-base
   gnuplot-nox
   libcairo2-dev ffmpeg
   libmatio-dev python3-scipy

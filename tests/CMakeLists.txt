@@ -47,6 +47,11 @@ add_dependencies(cli_tests blocksim)
 # tests/cli/options_table_test.cpp reads the option table itself (and parses with it).
 target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.cpp)
 target_link_libraries(cli_tests PRIVATE blocksim_report)  # record_json_test.cpp: the JSON reader
+# tests/cli/reference_test.cpp renders the reference itself; completion_test.sh sources the
+# completion that cli/CMakeLists.txt writes (target blocksim_man).
+target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/reference.cpp)
+add_test(NAME cli.completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/completion_test.sh
+  $<TARGET_PROPERTY:blocksim_man,BLOCKSIM_COMPLETION>)
 if(TARGET blocksim_mat)  # tests/cli/lazy_load_test.cpp
   target_compile_definitions(cli_tests PRIVATE BLOCKSIM_MAT_PLUGIN="$<TARGET_FILE:blocksim_mat>")
 endif()
