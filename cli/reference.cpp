@@ -381,6 +381,17 @@ std::string reference(const std::string& format) {
 
 std::vector<std::string> option_choices(const OptionSpec& row) {
   if (row.metavar.empty()) return {};
+  if (row.metavar.find('|') != Str::npos) {  // the metavar lists them: cobot|arm
+    std::vector<Str> choices;
+    std::size_t i = 0;
+    while (i <= row.metavar.size()) {
+      const auto bar = std::min(row.metavar.find('|', i), row.metavar.size());
+      choices.push_back(row.metavar.substr(i, bar - i));
+      i = bar + 1;
+    }
+    if (std::all_of(choices.begin(), choices.end(), is_word)) return choices;
+    return {};
+  }
   std::vector<Str> tokens;
   std::istringstream in(row.help);
   for (Str t; in >> t;) tokens.push_back(t);

@@ -20,8 +20,9 @@ std::string bash_completion();
 /// The reference in the format of help_formats() named `format` ("" for an unknown one).
 std::string reference(const std::string& format);
 
-/// The values of an option that takes one of a fixed set, as its help lists them
-/// ("csv | mat | both (default csv)" gives csv, mat, both); empty for any other option.
+/// The values of an option that takes one of a fixed set, as its metavar ("cobot|arm") or else
+/// its help lists them ("csv | mat | both (default csv)" gives csv, mat, both); empty for any
+/// other option.
 std::vector<std::string> option_choices(const OptionSpec& row);
 
 /// What the completion offers for a value or an operand.

@@ -346,3 +346,48 @@ TEST_CASE("an option whose help lists its values completes to them, and the pars
     CHECK(sorted(got) == sorted(cli::option_choices(*asked[i].first)));
   }
 }
+
+TEST_CASE("what the completion offers follows the metavar, for options the table may gain") {
+  using K = cli::ValueCompletion::Kind;
+  const auto option = [](const std::string& metavar, const std::string& help) {
+    cli::OptionSpec row;
+    row.name = "--new";
+    row.metavar = metavar;
+    row.help = help;
+    return row;
+  };
+  const auto choices = cli::value_completion(option("cobot|arm", "the robot"));
+  CHECK(choices.kind == K::kWords);
+  CHECK(choices.words == std::vector<std::string>{"cobot", "arm"});
+  const auto listed = cli::value_completion(option("F", "(a | b-c | d_e) the style"));
+  CHECK(listed.kind == K::kWords);
+  CHECK(listed.words == std::vector<std::string>{"a", "b-c", "d_e"});
+  CHECK(cli::value_completion(option("X", "x | y/z")).kind == K::kNothing);  // not words
+  CHECK(cli::value_completion(option("DIR", "a folder")).kind == K::kDirectories);
+  CHECK(cli::value_completion(option("DIR...", "folders")).kind == K::kDirectories);
+  const auto any = cli::value_completion(option("FILE", "a file"));
+  CHECK(any.kind == K::kFiles);
+  CHECK(any.extension.empty());
+  const auto xml = cli::value_completion(option("EXPERIMENT.xml", "a diagram"));
+  CHECK(xml.kind == K::kFiles);
+  CHECK(xml.extension == "xml");
+  CHECK(cli::value_completion(option("N", "a number")).kind == K::kNothing);
+  CHECK(cli::value_completion(option("", "a flag")).kind == K::kNothing);
+
+  cli::CommandSpec command;
+  command.name = "new";
+  command.operands = "RUN.csv";
+  command.operand_message = "a run's RUN.csv";
+  const auto csv = cli::operand_completion(command);
+  CHECK(csv.kind == K::kFiles);
+  CHECK(csv.extension == "csv");
+  command.operands = "FILE";
+  command.operand_message = "a diagram FILE";
+  CHECK(cli::operand_completion(command).extension == "xml");
+  command.operands = "[TYPE]";
+  command.operand_message = "";
+  CHECK(cli::operand_completion(command).kind == K::kBlockTypes);
+  command.operands = "";
+  command.kind = cli::Operands::kNone;
+  CHECK(cli::operand_completion(command).kind == K::kNothing);
+}
