@@ -335,6 +335,8 @@ std::string bash_completion() {
        "    _blocksim_words '" + join(commands) + " help --help -h --version'\n"
        "    return 0\n"
        "  fi\n"
+       "  # Inside NAME=VALUE or A:B:N, which bash splits at = and : (COMP_WORDBREAKS): a free value.\n"
+       "  [[ $cur == [=:]* || $prev == [=:] ]] && return 0\n"
        "  local opts\n"
        "  case ${COMP_WORDS[1]} in\n"
        "    help)\n"

@@ -61,6 +61,10 @@ expect $'cvode-bdf\ncvode-adams' blocksim sweep --solver cvode
 expect $'markdown\nman' blocksim help --format ma
 # A free value (a number): nothing is offered.
 expect "" blocksim run --t-end ''
+# Bash splits --set mu=1 and --w -2:3:400 at = and : (COMP_WORDBREAKS): still a free value.
+expect "" blocksim run --set mu = ''
+expect "" blocksim run --set mu =
+expect "" blocksim bode --w -2 : ''
 
 # Files and directories, in a temporary folder.
 tmp=$(mktemp -d)
