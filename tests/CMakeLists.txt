@@ -51,7 +51,7 @@ target_link_libraries(cli_tests PRIVATE blocksim_report)  # record_json_test.cpp
 # completion that cli/CMakeLists.txt writes (target blocksim_man).
 target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/reference.cpp)
 add_test(NAME cli.completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/completion_test.sh
-  $<TARGET_PROPERTY:blocksim_man,BLOCKSIM_COMPLETION>)
+  $<TARGET_PROPERTY:blocksim_man,BLOCKSIM_COMPLETION> $<TARGET_FILE:blocksim>)
 if(TARGET blocksim_mat)  # tests/cli/lazy_load_test.cpp
   target_compile_definitions(cli_tests PRIVATE BLOCKSIM_MAT_PLUGIN="$<TARGET_FILE:blocksim_mat>")
 endif()

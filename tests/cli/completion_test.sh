@@ -4,9 +4,10 @@
 # does when Tab is pressed, call the completion function, compare COMPREPLY with what a user
 # expects there.
 #
-#   bash tests/cli/completion_test.sh build/cli/blocksim.bash
+#   bash tests/cli/completion_test.sh build/cli/blocksim.bash build/blocksim
 set -u
-completion=${1:?usage: completion_test.sh BLOCKSIM.bash}
+completion=${1:?usage: completion_test.sh BLOCKSIM.bash BLOCKSIM}
+exe=${2:?usage: completion_test.sh BLOCKSIM.bash BLOCKSIM}
 # shellcheck source=/dev/null
 source "$completion" || { echo "FAIL: cannot source $completion"; exit 1; }
 
@@ -65,6 +66,10 @@ expect "" blocksim run --t-end ''
 expect "" blocksim run --set mu = ''
 expect "" blocksim run --set mu =
 expect "" blocksim bode --w -2 : ''
+
+# Block types, from the blocksim being completed (`blocksim blocks --list`).
+expect "$("$exe" blocks --list | cut -f2 | grep '^Ste')" "$exe" blocks Ste
+expect --list "$exe" blocks --li
 
 # Files and directories, in a temporary folder.
 tmp=$(mktemp -d)
