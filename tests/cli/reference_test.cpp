@@ -304,6 +304,9 @@ TEST_CASE("the manual page renders without warnings") {
   const std::string text = man_text(page);
   CHECK(text.find("blocksim - simulate, analyse and draw block diagrams") != std::string::npos);
   CHECK(text.find("EXIT STATUS") != std::string::npos);
+  // The forms outside the table: help --format and its values.
+  CHECK(text.find("blocksim help --format markdown|man|bash") != std::string::npos);
+  CHECK(text.find("130") != std::string::npos);  // the exit statuses of blocksim --help
 }
 
 TEST_CASE("an option whose help lists its values completes to them, and the parser takes each") {
