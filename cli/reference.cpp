@@ -159,10 +159,9 @@ std::string markdown_reference() {
   s += Str(kIntro) + "\n\n" + kOptionRules + "\n\n";
   s += "## Help, manual page and completion\n\n| command | prints |\n|---|---|\n";
   for (const auto& [form, what] : meta_forms()) {
-    Str code = form;  // a | inside a code span of a table cell is escaped too
-    Str escaped;
-    for (const char ch : code) escaped += ch == '|' ? Str("\\|") : Str(1, ch);
-    s += "| `" + escaped + "` | " + md(what, true) + " |\n";
+    Str code;  // a | in a code span of a table cell is escaped too
+    for (const char ch : form) code += ch == '|' ? Str("\\|") : Str(1, ch);
+    s += "| `" + code + "` | " + md(what, true) + " |\n";
   }
   s += "\n" + Str(kInstalled) + "\n\n";
   s += "## Commands\n\n| command | what it does |\n|---|---|\n";
