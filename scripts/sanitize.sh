@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer stage (issue 7): one clang build in build-san/ with AddressSanitizer, LeakSanitizer
+# Sanitizer stage: one clang build in build-san/ with AddressSanitizer, LeakSanitizer
 # and UndefinedBehaviorSanitizer (float-cast-overflow included, nothing recoverable), which runs
 #   1. the engine's and the solvers' unit tests,
 #   2. the bad-input corpus tests/bad/ (ctest -L bad),

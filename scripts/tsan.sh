@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ThreadSanitizer stage (issue 8): a clang-16 build in build-tsan/ of tests/concurrency/ only
+# ThreadSanitizer stage: a clang-16 build in build-tsan/ of tests/concurrency/ only
 # (the engine, the block libraries, the test support and concurrency_tests) with
 # -fsanitize=thread, then runs it (4 threads x 10 runs per diagram sharing one CompiledDiagram,
 # each run equal to the serial one bit for bit). Exits non-zero on any reported race.

@@ -34,7 +34,7 @@ namespace engine {
 const char* blocksim_version();
 const char* blocksim_source_commit();
 
-/// The current time, UTC, ISO 8601 with seconds: "2026-12-16T23:05:00Z".
+/// The current time, UTC, ISO 8601 with seconds: "YYYY-MM-DDThh:mm:ssZ".
 std::string utc_now_iso8601();
 
 struct RecordInfo {

@@ -1,4 +1,4 @@
-# The bad-input corpus (issue 7; format in README.md here): every tests/bad/<class>/<name>.case
+# The bad-input corpus (format in README.md here): every tests/bad/<class>/<name>.case
 # is one ctest test bad.<class>.<name>, run by bad_corpus_runner against the blocksim binary.
 # tests/bad/meta/ holds the runner's own tests: cases wrong on purpose, run with --meta against
 # bad_corpus_fake, each of which must make the runner report a failure (bad_meta.<name>).

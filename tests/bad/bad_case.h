@@ -10,7 +10,7 @@
 
 namespace badcorpus {
 
-/// Limits every case obeys, whatever it says (issue 7: every message <= 30 lines, 16 KiB).
+/// Limits every case obeys, whatever it says: every message <= 30 lines, 16 KiB.
 inline constexpr int kMaxStderrLines = 30;
 inline constexpr std::size_t kMaxStderrBytes = 16 * 1024;
 inline constexpr double kDefaultTimeout = 20.0;

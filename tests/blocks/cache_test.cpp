@@ -1,4 +1,4 @@
-// Per-evaluation caches (issue 8, item 3): WheelKinematics evaluates its closed form once per
+// Per-evaluation caches: WheelKinematics evaluates its closed form once per
 // evaluation (two cached stages instead of once per output), ArcLengthEstimator its S-61
 // iteration once (instead of once per output); the outputs are unchanged bit for bit.
 

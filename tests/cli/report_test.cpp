@@ -1,4 +1,4 @@
-// `blocksim report` end to end on small facts files written here (issue 12): a wrong fact and a
+// `blocksim report` end to end on small facts files written here: a wrong fact and a
 // fact whose metric names no column show as failures, on the page and in the exit status; a
 // failed experiment fails its facts and is marked; a malformed facts file is an error naming
 // the element; another report file (tests/data/report/) changes what the page covers, a

@@ -1,4 +1,4 @@
-// A parameter sweep on threads (issue 9, item 2; blocksim/blocksim.h "Threads"): one base
+// A parameter sweep on threads (blocksim/blocksim.h "Threads"): one base
 // blocksim::Model copied per point, set() and run() on the copies concurrently. Every copy
 // shares the base's compiled model, Diagram, blocks and ParameterTable; set() must only build
 // new ones. Each point must equal, bit for bit, the same point done serially.

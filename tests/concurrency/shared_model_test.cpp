@@ -1,4 +1,4 @@
-// One CompiledDiagram shared by many simulations on many threads (issue 8, item 1): every run
+// One CompiledDiagram shared by many simulations on many threads: every run
 // must equal the serial run bit for bit. Each Simulation has its own Workspace (signals,
 // states, memory, block scratch such as Fcn's parser, caches); the model is read only.
 // Also built with -fsanitize=thread by scripts/tsan.sh (a separate build, build-tsan/).

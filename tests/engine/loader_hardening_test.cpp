@@ -1,4 +1,4 @@
-// Hostile and huge inputs to the loader (issue 7): nesting limit, non-regular and oversized
+// Hostile and huge inputs to the loader: nesting limit, non-regular and oversized
 // files, the include policy, bounded "did you mean" work, linear parameter chains, capped
 // echoes, and messages that name every cause. Each case checks the message a user would read.
 

@@ -1,4 +1,4 @@
-// What a major step and an output row evaluate (issue 8, Van der Pol): a major step with
+// What a major step and an output row evaluate (Van der Pol): a major step with
 // nothing to read its outputs (no major-step block, hit, event, output row at that time, and not
 // the last step) evaluates none; an Integrator output that is logged is read from its state;
 // a plain Integrator is not called at major steps. None of it may change a bit of the result.

@@ -1,5 +1,5 @@
-// The execution plan's devirtualised kernels against the generic calc functions (issue 8,
-// item 2): random diagrams of the primitives, from a fixed seed, run both ways; the logs
+// The execution plan's devirtualised kernels against the generic calc functions:
+// random diagrams of the primitives, from a fixed seed, run both ways; the logs
 // must be equal to the last bit (same kernel code, same order, same solver path).
 
 #include <cstring>

@@ -1,4 +1,4 @@
-// Issue 7, runtime half: the time grid is checked before anything runs (no wrapped tick
+// Run contracts: the time grid is checked before anything runs (no wrapped tick
 // product, no cast of a huge double), settings errors are located and print numbers in
 // round-trip form, rows stream to a sink, and the engine contracts of update_major,
 // Feedthrough and Simulation::derivatives.

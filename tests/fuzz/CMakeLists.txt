@@ -1,4 +1,4 @@
-# libFuzzer target over load -> compile -> settings -> a bounded run (issue 7). Needs clang;
+# libFuzzer target over load -> compile -> settings -> a bounded run. Needs clang;
 # scripts/sanitize.sh configures build-san/ with BLOCKSIM_FUZZ=ON, the libraries compiled with
 # -fsanitize=...,fuzzer-no-link, and this target linked with -fsanitize=fuzzer.
 add_executable(blocksim_fuzz fuzz_diagram.cpp)

@@ -1,4 +1,4 @@
-// blocksim::Model::set without loading the files again (engine::reparameterize, issue 9): the
+// blocksim::Model::set without loading the files again (engine::reparameterize): the
 // run after a set() must equal, bit for bit, the run of a fresh load with `--set` of the same
 // value, for every kind of parameter; only the dependents are evaluated again and only their
 // blocks made again; a size or structure change compiles anew, a run setting loads anew.

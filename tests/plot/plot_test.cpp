@@ -431,7 +431,7 @@ TEST_CASE("render: PNG and SVG of the requested size, and a script that reads co
 
   const std::string gp = read(r.script);
   CAPTURE(gp);
-  // paths relative to the script's folder (issue #12): figures/ is beside the CSV
+  // paths relative to the script's folder: figures/ is beside the CSV
   CHECK(contains(gp, "csv = here('../run.csv')"));
   CHECK(contains(gp, "png_out = here('fig_5_9.png')"));
   CHECK(!contains(gp, dir.string()));
@@ -602,7 +602,7 @@ TEST_CASE("run_gnuplot: a missing gnuplot binary says what to install") {
   CHECK(contains(msg, "gnuplot not found: install gnuplot-nox"));
 }
 
-// ---- run information: parameters in captions, footer, relative paths (issue #12) -------------
+// ---- run information: parameters in captions, footer, relative paths ---------------------
 
 TEST_CASE("parse_figures: ${a} and {a} in captions, notes, labels and titles take the values used") {
   const std::string body =

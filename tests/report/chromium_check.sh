@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The conformance report in a real browser (issue 12, ctest report.chromium): headless Chromium
+# The conformance report in a real browser (ctest report.chromium): headless Chromium
 # (Debian package chromium; --no-sandbox because CI runs as root; no network is used: every
 # resource of the page is a relative file) renders REPORT_DIR/index.html and
 #   1. takes a screenshot (REPORT_DIR/screenshot.png) and records the console: the page has no
