@@ -55,6 +55,7 @@ add_subdirectory(package)
 add_subdirectory(bad)
 add_subdirectory(report)
 add_subdirectory(anim)
+add_subdirectory(docs)  # the doc-test and the history test (tests/docs/README.md)
 
 option(BLOCKSIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; see scripts/sanitize.sh)" OFF)
 if(BLOCKSIM_FUZZ)
