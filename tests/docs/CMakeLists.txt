@@ -19,6 +19,9 @@ if(TARGET _blocksim)
     if(_name IN_LIST _doc_generated)
       continue()
     endif()
+    if(page STREQUAL "${PROJECT_SOURCE_DIR}/docs/README.md")
+      set(_stem index)  # docs.README is the top-level README
+    endif()
     add_test(NAME docs.${_stem}
       COMMAND ${Python3_EXECUTABLE} ${_doc_test} --blocksim $<TARGET_FILE:blocksim>
               --pythonpath ${PROJECT_BINARY_DIR}/python --python ${Python3_EXECUTABLE}
