@@ -22,8 +22,10 @@ PATTERNS = [
     ("load average", re.compile(r"\bload\s+averages?\b", re.I)),
 ]
 
-# (path, kind, reason): hits of that kind in that file are not history.
+# (path, kind, reason): hits of that kind ("*": any) in that file are not history.
 ALLOWED = [
+    ("tests/docs/history_test.py", "*", "the patterns' own examples, quoted on purpose"),
+    ("tests/docs/README.md", "*", "describes the patterns with examples of what they flag"),
     ("bench/bench_threads.cpp", "load average",
      "the benchmark measures the machine's current load and prints it beside its figures"),
     ("bench/bench_sweep.sh", "load average",
@@ -40,7 +42,7 @@ def hits_in_line(path, line):
     for kind, rx in PATTERNS:
         if not rx.search(line):
             continue
-        if any(path == p and kind == k for p, k, _ in ALLOWED):
+        if any(path == p and k in (kind, "*") for p, k, _ in ALLOWED):
             continue
         if kind == "ISO date" and os.path.basename(path) == "CHANGELOG.md" and \
                 RELEASE_HEADING.match(line):
