@@ -1,5 +1,5 @@
 #pragma once
-// `blocksim sweep` and `blocksim sweep-merge` (README "Parameter sweeps"; the library part is
+// `blocksim sweep` and `blocksim sweep-merge` (docs/scripting.md, "Sweeps"; the library part is
 // blocksim/sweep.h).
 //
 //   DIR/<run name>.csv, .json   each run's files, as `blocksim run` writes them

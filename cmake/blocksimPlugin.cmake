@@ -1,5 +1,5 @@
 # blocksim_add_block_library(NAME [SOURCES] source...): a block plugin, a shared library of block
-# types for blocksim (README "Blocks", docs/adding-a-block.md "As a plugin"). Each source
+# types for blocksim (docs/writing-blocks.md, docs/adding-a-block.md "As a plugin"). Each source
 # declares its types exactly as a built-in block does (engine::BlockRegistration); the plugin
 # is loaded with `<plugin file="libNAME.so"/>` in a diagram, `blocksim run --plugin libNAME.so`,
 # blocksim::Options::plugins or blocksim.load(..., plugins=[...]).

@@ -2,8 +2,8 @@
 // The facts of the conformance report (`blocksim report`): one JSON file per chapter (the report
 // file diagrams/report.json names their folders: diagrams/cobot/facts_ch5.json, ...,
 // diagrams/arm/facts_ch2.json), read by the report and, through it, by the test suite (ctest
-// `report.facts`), so that each check of a SPEC number is written once, as data. Schema (README
-// "Conformance report"):
+// `report.facts`), so that each check of a SPEC number is written once, as data. Schema (docs/dissertation.md,
+// "Facts files"):
 //
 //   { "chapter": "5", "title": "...", "source": "SPEC.md ...",
 //     "errata": { "ER-11": "units of beta(s): ...", "P-1": "...", ... },   ids -> one line each

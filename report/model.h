@@ -1,6 +1,6 @@
 #pragma once
 // What a conformance report covers (`blocksim report`), read from a report file
-// (diagrams/report.json; README "Conformance report"): the page's title and introduction, the
+// (diagrams/report.json; docs/dissertation.md, "The report file"): the page's title and introduction, the
 // documents it checks and, for each, the folder of its facts files (report/facts.h) and
 // experiments. The report file documents its own format in its "format" member:
 //

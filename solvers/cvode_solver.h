@@ -48,7 +48,7 @@
 /// see similar dynamics, so it rarely fails (it then shrinks as usual). A first step cut short
 /// by the stop time teaches nothing, and reinitialize() (a state reset, a memory change, a
 /// root) lets CVODE estimate the step and teaches nothing either. The step is never grown:
-/// growing it by 1.5 per sample cost accuracy on the chapter-7 experiments (README).
+/// growing it by 1.5 per sample cost accuracy on the chapter-7 experiments (bench/README.md).
 ///
 /// Failures: every SUNDIALS call is checked and a negative flag becomes a `SolverError` with the
 /// CVODE flag name, the flag and the time reached. Exceptions thrown by the callbacks are caught
@@ -98,7 +98,7 @@ class CvodeSolver final : public Solver {
   enum class Restart { kAlways, kReuse, kAuto };
 
   /// "auto" uses a sparse solver from this many states on: measured with `bench_jacobian
-  /// --crossover` (README, Performance), whole runs of a lag chain and of a ring, dense
+  /// --crossover` (bench/README.md), whole runs of a lag chain and of a ring, dense
   /// against band and KLU: from 20 states the better sparse one costs >= 15 % less CPU on
   /// both, at 10-15 states the three are within 10 % (dense ahead on the ring).
   static constexpr int kSparseCrossover = 20;

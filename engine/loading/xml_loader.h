@@ -1,5 +1,5 @@
 #pragma once
-/// Load a diagram from XML (format: README "XML diagram format").
+/// Load a diagram from XML (format: docs/xml-format.md).
 ///
 ///   <diagram name="..." t_end="20" solver="cvode-bdf" rtol="1e-8" atol="1e-10" output_step="0.01">
 ///     <param name="mu" value="1"/>
@@ -18,7 +18,7 @@
 /// top Diagram (Diagram::parameters).
 /// Every problem throws DiagramError with file:line[:column], block id/type and a hint.
 ///
-/// Limits and include policy (README "Limits and include policy"):
+/// Limits and include policy (docs/xml-format.md, "Limits and include policy"):
 /// - subsystems (inline or file) nest at most kMaxNesting levels below the top diagram;
 /// - a diagram file is a regular file of at most kMaxFileBytes (no directory, device, FIFO);
 /// - `<plugin file=...>` (a block plugin, engine/loading/plugins.h) is found and allowed as a

@@ -150,7 +150,7 @@ class NodeAttrs {
   }
   SourceLoc loc() const { return src_.at(node_); }
 
-  // The same with every `${name}` substituted from `scope` (README: in any attribute).
+  // The same with every `${name}` substituted from `scope` (docs/xml-format.md: in any attribute).
   std::string require(const std::string& name, const ExpressionScope& scope) const {
     return substituted(name, require(name), scope);
   }

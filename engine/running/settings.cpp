@@ -102,7 +102,7 @@ RunSettings resolve_settings(const SimSettings& d, const SimSettings& o, const s
   r.solver.atol = atol.v.value_or(0.0);
   r.solver.max_step = max_step.v.value_or(0.0);
   r.solver.fixed_step = step.v.value_or(0.0);
-  // Documented defaults (README, root attributes; measurements under Performance).
+  // Documented defaults (docs/xml-format.md, <diagram>; measurements in bench/README.md).
   r.solver.restart = restart.value_or("auto");
   r.solver.linear_solver = linear_solver.value_or("auto");
   return r;

@@ -14,7 +14,7 @@
 // path; default: diagrams/cobot/fuzz-input.xml of the source tree), so the seeds taken from
 // diagrams/cobot/ load their figure subsystems.
 //
-// Build and run: scripts/sanitize.sh (README "Testing").
+// Build and run: scripts/sanitize.sh (docs/testing.md).
 
 #include <atomic>
 #include <chrono>

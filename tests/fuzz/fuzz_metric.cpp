@@ -5,7 +5,7 @@
 // unknown column, at() outside the log, ...). Any other exception, a crash (a stack overflow
 // from deep nesting, say), a leak, a sanitizer report or a timeout is a finding.
 //
-// Build and run: scripts/sanitize.sh (README "Testing").
+// Build and run: scripts/sanitize.sh (docs/testing.md).
 
 #include <cstddef>
 #include <cstdint>
