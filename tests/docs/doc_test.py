@@ -163,6 +163,8 @@ class Page:
         if args.pythonpath:
             self.env["PYTHONPATH"] = os.path.abspath(args.pythonpath)
         self.env["MPLBACKEND"] = "Agg"
+        self.env["LC_COLLATE"] = "C"  # `ls` and `sort` in shown outputs: one order everywhere
+        self.env.pop("LC_ALL", None)
         self.failures = []
         self.last_stdout = None
         self.counts = {"run": 0, "skipped": 0, "shown": 0}
