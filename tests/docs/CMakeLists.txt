@@ -48,14 +48,9 @@ add_test(NAME docs.history.meta
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/history_test.py --self-test)
 set_tests_properties(docs.history.meta PROPERTIES LABELS docs TIMEOUT 60)
 # Every relative link of README.md, docs/, bench/README.md leads to a file (and heading).
-# docs/cli.md, docs/python.md and docs/animations.md are written on other branches: until all
-# three are in the tree the links to them cannot resolve, so the test waits for them.
-if(EXISTS ${PROJECT_SOURCE_DIR}/docs/cli.md AND EXISTS ${PROJECT_SOURCE_DIR}/docs/python.md
-   AND EXISTS ${PROJECT_SOURCE_DIR}/docs/animations.md)
-  add_test(NAME docs.links
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/links_test.py ${PROJECT_SOURCE_DIR})
-  set_tests_properties(docs.links PROPERTIES LABELS docs TIMEOUT 60)
-endif()
+add_test(NAME docs.links
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/links_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links PROPERTIES LABELS docs TIMEOUT 60)
 add_test(NAME docs.links.meta
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/links_test.py --self-test)
 set_tests_properties(docs.links.meta PROPERTIES LABELS docs TIMEOUT 60)
