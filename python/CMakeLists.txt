@@ -2,13 +2,17 @@
 # the pure-Python part. In the build tree it is build/python/blocksim, so
 #   PYTHONPATH=build/python python3 -c "import blocksim"
 # works without installing; cmake --install puts it in the interpreter's site directory.
-pybind11_add_module(_blocksim module.cpp python_block.cpp)
+pybind11_add_module(_blocksim module.cpp python_block.cpp animate.cpp)
 # python_block.cpp: the block type "python" (blocks written in Python), registered with the
 # built-in types when the module is imported.
 # The engine comes from libblocksim.so (blocksim/CMakeLists.txt): Python loads extension modules
 # RTLD_LOCAL, so a block plugin loaded from Python resolves the engine's symbols in that shared
 # library, the one copy the module uses too.
 target_link_libraries(_blocksim PRIVATE blocksim_shared pugixml::pugixml blocksim_warnings)
+# animate.cpp: blocksim.animate draws through the animation library (anim/render.h), a static
+# archive linked into the module, so it is compiled position-independent.
+target_link_libraries(_blocksim PRIVATE blocksim_anim)
+set_target_properties(blocksim_anim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_target_properties(_blocksim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/blocksim)
 if(TARGET blocksim_mat)
   # to_mat (engine/output/mat_output.h) loads the .mat plugin (engine/output/mat_plugin/) from

@@ -45,6 +45,7 @@
 #include "engine/loading/xml_loader.h"
 #include "engine/output/mat_output.h"
 #include "engine/infra/lti.h"
+#include "python/animate.h"
 
 namespace py = pybind11;
 
@@ -862,6 +863,11 @@ PYBIND11_MODULE(_blocksim, mod) {
           throw std::runtime_error(path + ": this blocksim was built without matio (Debian: libmatio-dev)");
         engine::write_mat(path, *r.compiled, r.result.log, r.record);
       });
+  // blocksim.animate (python/animate.cpp) reads a Result's log and the diagram it ran.
+  pyanim::bind(mod, [](const py::handle& result) {
+    const RunOutput& r = *result.cast<ResultPtr>();
+    return pyanim::RunView{&r.result.log, r.compiled->source};
+  });
 
   py::class_<PyModel>(mod, "Model")
       .def_static("load", [](const std::string& path, const std::vector<std::string>& include_paths,

@@ -540,3 +540,149 @@ def doc(type_name, plugins=None):
         from ._pyblock import datasheet
         return datasheet(type_name)
     return _blocksim.doc(_str("doc(type_name=...)", type_name), _paths("doc(plugins=...)", plugins))
+
+
+# --- Animations (python/animate.cpp): the <animation> of a run as a video, a page or inline ---
+
+def _attribute_text(name, value):
+    """An animate() keyword value as the text of the <animation> attribute (None: removed)."""
+    where = f"blocksim.animate({name}=...)"
+    expected = "a column name, a number or a list of them"
+
+    def one(v):
+        if isinstance(v, str):
+            return v
+        if isinstance(v, (bool, _np.bool_)):
+            raise _type_error(where, expected, v)
+        if isinstance(v, (int, _np.integer)):
+            return str(int(v))
+        if isinstance(v, (float, _np.floating)):
+            return repr(float(v))
+        raise _type_error(where, expected, v)
+
+    if value is None:
+        return None
+    if isinstance(value, (str, bool, int, float, _np.generic)):
+        return one(value)
+    if isinstance(value, (list, tuple, _np.ndarray)):
+        items = [one(v) for v in (value.tolist() if isinstance(value, _np.ndarray) else value)]
+        if name == "size" and len(items) == 2:
+            return "x".join(items)
+        return " ".join(items)
+    raise _type_error(where, expected, value)
+
+
+class Animation:
+    """An animation of a run (``blocksim.animate(result)`` without ``file``): the robot drawn
+    frame by frame from the logged columns. In Jupyter and other HTML front ends it shows
+    inline as the interactive viewer (play/pause, time slider), with three.js inside the page:
+    nothing is loaded from the network. ``save(path)`` writes it as .mp4, .gif or .html.
+
+        >>> import blocksim
+        >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+        >>> a = blocksim.animate(r, kind="cobot", fps=10, size=(640, 360))
+        >>> a
+        <blocksim.Animation 'cobot' (cobot): 11 frames, 10 fps, speed 1, 640x360>
+        >>> a.frames, a.fps, a.speed, a.size
+        (11, 10.0, 1.0, (640, 360))
+    """
+
+    def __init__(self, raw):
+        self._a = raw
+
+    id = property(lambda self: self._a.id, doc="The animation's id (the declared one, else its kind).")
+    kind = property(lambda self: self._a.kind, doc='"cobot" or "arm".')
+    fps = property(lambda self: self._a.fps, doc="Frames per second of video.")
+    speed = property(lambda self: self._a.speed, doc="Simulated seconds per second of video.")
+    trail = property(lambda self: self._a.trail,
+                     doc="Seconds of path drawn behind the robot (None: all of it).")
+    size = property(lambda self: tuple(self._a.size), doc="(width, height) of a frame in pixels.")
+    frames = property(lambda self: self._a.frames,
+                      doc="How many frames: duration * fps / speed + 1 (a frame at t = 0 too).")
+
+    def html(self):
+        """The viewer as one self-contained HTML page (three.js inside it), as a str::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> page = blocksim.animate(r, kind="cobot", fps=10).html()
+            >>> page.startswith("<!DOCTYPE html>"), "<script src=" in page
+            (True, False)
+
+        Ctrl-C stops the drawing (KeyboardInterrupt)."""
+        return self._a.html()
+
+    def save(self, path):
+        """Write the animation to ``path``: .mp4 or .gif (a video, ffmpeg), or .html (the viewer,
+        three.min.js copied beside it). Returns the path as str. Ctrl-C stops the drawing
+        (KeyboardInterrupt) and leaves no file; an older file at ``path`` stays as it was
+        unless the new one is complete::
+
+            >>> import os, tempfile
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> out = os.path.join(tempfile.mkdtemp(), "line.gif")
+            >>> blocksim.animate(r, kind="cobot", fps=5, size=(320, 180)).save(out) == out
+            True
+        """
+        p = _path("Animation.save(path=...)", path)
+        self._a.save(p)
+        return p
+
+    def _repr_html_(self):
+        """The viewer in an <iframe srcdoc="..."> (the page HTML-escaped), as wide as the cell
+        allows and at most 60% of the window's height, at the animation's aspect ratio."""
+        import html as _html
+        w, h = self.size
+        return (f'<iframe srcdoc="{_html.escape(self.html(), quote=True)}" width="{w}" height="{h}" '
+                f'style="width: min(100%, calc(60vh * {w} / {h})); height: auto; '
+                f'aspect-ratio: {w} / {h}; border: 0" '
+                f'title="{_html.escape(self.id, quote=True)}" sandbox="allow-scripts"></iframe>')
+
+    def __repr__(self):
+        w, h = self.size
+        return (f"<blocksim.Animation {self.id!r} ({self.kind}): {self.frames} frames, "
+                f"{self.fps:g} fps, speed {self.speed:g}, {w}x{h}>")
+
+
+def animate(result, kind=None, file=None, id=None, **attributes):
+    """Animate a run: the cobot from above or the arm in 3-D, frame by frame from the logged
+    columns (docs/animations.md).
+
+    result      a Result (Model.run); its model's diagram gives the <animation> declarations
+                and, for an arm, the DH table of its DhChain
+    kind        "cobot" or "arm"; default: the declared animation's. A kind the diagram does not
+                declare is drawn with the defaults of that kind
+    file        .mp4, .gif or .html: written there, and its path returned; None: an Animation
+                is returned (shown inline in Jupyter)
+    id          which declared <animation> (default: the first of ``kind``, else the first)
+    attributes  attributes of <animation> overriding the declared ones: the columns it reads
+                (``l="l_hat"``, ``phi=["phi1", "phi2", "phi3"]``), ``fps``, ``speed``, ``trail``,
+                ``size=(640, 360)``; None removes one (back to its default)
+
+    A column the run did not log, a bad value or an arm animation without joint angles raise
+    DiagramError (a ValueError) with the message `blocksim run` gives; a bad file extension
+    ValueError. Ctrl-C stops the drawing (KeyboardInterrupt) and leaves no file::
+
+        >>> import os, tempfile
+        >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+        >>> blocksim.animate(r, kind="cobot", fps=10).frames
+        11
+        >>> out = os.path.join(tempfile.mkdtemp(), "line.html")
+        >>> blocksim.animate(r, kind="cobot", file=out, fps=10) == out
+        True
+        >>> blocksim.animate(r, kind="cobot", l="l_hat")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+          ...
+        blocksim.DiagramError: blocksim.animate(kind='cobot', l=...): animation 'cobot' (cobot): attribute 'l': the run logs no column 'l_hat'...
+    """
+    if not isinstance(result, Result):
+        raise _type_error("blocksim.animate(result=...)", "a blocksim.Result", result)
+    if kind is not None:
+        _str("blocksim.animate(kind=...)", kind)
+    if id is not None:
+        _str("blocksim.animate(id=...)", id)
+    attrs = [(name, _attribute_text(name, v)) for name, v in attributes.items()]
+    a = Animation(_blocksim._animation(result._r, kind, id, attrs))
+    return a if file is None else a.save(file)
+
+
+__all__ += ["animate", "Animation"]
