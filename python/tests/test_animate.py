@@ -322,3 +322,33 @@ def test_keyboard_interrupt_leaves_no_file(source_dir, tmp_path):
     assert out.read_bytes() == b"an older file"  # the older file as it was
     assert os.listdir(tmp_path) == ["long.mp4"], os.listdir(tmp_path)  # no partial file
     print(f"interrupted after {elapsed:.2f} s")
+
+
+def test_other_threads_run_while_it_draws(line, tmp_path):
+    need("ffmpeg")
+    # The GIL is released while a video is drawn: a Python thread keeps counting meanwhile.
+    a = blocksim.animate(line, kind="cobot", fps=60, speed=0.5, size=(640, 360))
+    assert a.frames == 121
+    ticks = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        time.sleep(0.05)
+        before = ticks[0]
+        start = time.monotonic()
+        a.save(tmp_path / "line.mp4")
+        elapsed = time.monotonic() - start
+        during = ticks[0] - before
+    finally:
+        done.set()
+        t.join()
+    # At most one tick per millisecond; with the GIL held by the drawing there would be none.
+    # A tenth of that leaves room for a busy machine.
+    assert elapsed > 0.1 and during >= 0.1 * elapsed * 1000, (during, elapsed)
