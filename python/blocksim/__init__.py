@@ -590,15 +590,75 @@ class Animation:
     def __init__(self, raw):
         self._a = raw
 
-    id = property(lambda self: self._a.id, doc="The animation's id (the declared one, else its kind).")
-    kind = property(lambda self: self._a.kind, doc='"cobot" or "arm".')
-    fps = property(lambda self: self._a.fps, doc="Frames per second of video.")
-    speed = property(lambda self: self._a.speed, doc="Simulated seconds per second of video.")
-    trail = property(lambda self: self._a.trail,
-                     doc="Seconds of path drawn behind the robot (None: all of it).")
-    size = property(lambda self: tuple(self._a.size), doc="(width, height) of a frame in pixels.")
-    frames = property(lambda self: self._a.frames,
-                      doc="How many frames: duration * fps / speed + 1 (a frame at t = 0 too).")
+    @property
+    def id(self):
+        """The animation's id: the declared one, else its kind::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot").id
+            'cobot'
+        """
+        return self._a.id
+
+    @property
+    def kind(self):
+        """What it draws: "cobot" (top view) or "arm" (3-D)::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot").kind
+            'cobot'
+        """
+        return self._a.kind
+
+    @property
+    def fps(self):
+        """Frames per second of video::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot", fps=10).fps
+            10.0
+        """
+        return self._a.fps
+
+    @property
+    def speed(self):
+        """Simulated seconds per second of video::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot", speed=0.5).speed
+            0.5
+        """
+        return self._a.speed
+
+    @property
+    def trail(self):
+        """Seconds of path drawn behind the robot (None: all of it)::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot", trail=0.5).trail
+            0.5
+        """
+        return self._a.trail
+
+    @property
+    def size(self):
+        """(width, height) of a frame in pixels::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot").size
+            (1280, 720)
+        """
+        return tuple(self._a.size)
+
+    @property
+    def frames(self):
+        """How many frames: duration * fps / speed + 1 (t = 0 has one too)::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot", fps=10, speed=0.5).frames
+            21
+        """
+        return self._a.frames
 
     def html(self):
         """The viewer as one self-contained HTML page (three.js inside it), as a str::
@@ -629,7 +689,13 @@ class Animation:
 
     def _repr_html_(self):
         """The viewer in an <iframe srcdoc="..."> (the page HTML-escaped), as wide as the cell
-        allows and at most 60% of the window's height, at the animation's aspect ratio."""
+        allows and at most 60% of the window's height, at the animation's aspect ratio: what
+        Jupyter and other HTML front ends show for an Animation::
+
+            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> blocksim.animate(r, kind="cobot", fps=10)._repr_html_()[:37]
+            '<iframe srcdoc="&lt;!DOCTYPE html&gt;'
+        """
         import html as _html
         w, h = self.size
         return (f'<iframe srcdoc="{_html.escape(self.html(), quote=True)}" width="{w}" height="{h}" '
