@@ -579,7 +579,7 @@ class Animation:
     nothing is loaded from the network. ``save(path)`` writes it as .mp4, .gif or .html.
 
         >>> import blocksim
-        >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+        >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
         >>> a = blocksim.animate(r, kind="cobot", fps=10, size=(640, 360))
         >>> a
         <blocksim.Animation 'cobot' (cobot): 11 frames, 10 fps, speed 1, 640x360>
@@ -591,79 +591,79 @@ class Animation:
         self._a = raw
 
     @property
-    def id(self):
+    def id(self) -> str:
         """The animation's id: the declared one, else its kind::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot").id
             'cobot'
         """
         return self._a.id
 
     @property
-    def kind(self):
+    def kind(self) -> str:
         """What it draws: "cobot" (top view) or "arm" (3-D)::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot").kind
             'cobot'
         """
         return self._a.kind
 
     @property
-    def fps(self):
+    def fps(self) -> float:
         """Frames per second of video::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot", fps=10).fps
             10.0
         """
         return self._a.fps
 
     @property
-    def speed(self):
+    def speed(self) -> float:
         """Simulated seconds per second of video::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot", speed=0.5).speed
             0.5
         """
         return self._a.speed
 
     @property
-    def trail(self):
+    def trail(self) -> float | None:
         """Seconds of path drawn behind the robot (None: all of it)::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot", trail=0.5).trail
             0.5
         """
         return self._a.trail
 
     @property
-    def size(self):
+    def size(self) -> tuple[int, int]:
         """(width, height) of a frame in pixels::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot").size
             (1280, 720)
         """
         return tuple(self._a.size)
 
     @property
-    def frames(self):
+    def frames(self) -> int:
         """How many frames: duration * fps / speed + 1 (t = 0 has one too)::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot", fps=10, speed=0.5).frames
             21
         """
         return self._a.frames
 
-    def html(self):
+    def html(self) -> str:
         """The viewer as one self-contained HTML page (three.js inside it), as a str::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> page = blocksim.animate(r, kind="cobot", fps=10).html()
             >>> page.startswith("<!DOCTYPE html>"), "<script src=" in page
             (True, False)
@@ -671,14 +671,14 @@ class Animation:
         Ctrl-C stops the drawing (KeyboardInterrupt)."""
         return self._a.html()
 
-    def save(self, path):
+    def save(self, path: str | _os.PathLike) -> str:
         """Write the animation to ``path``: .mp4 or .gif (a video, ffmpeg), or .html (the viewer,
         three.min.js copied beside it). Returns the path as str. Ctrl-C stops the drawing
         (KeyboardInterrupt) and leaves no file; an older file at ``path`` stays as it was
         unless the new one is complete::
 
             >>> import os, tempfile
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> out = os.path.join(tempfile.mkdtemp(), "line.gif")
             >>> blocksim.animate(r, kind="cobot", fps=5, size=(320, 180)).save(out) == out
             True
@@ -687,12 +687,12 @@ class Animation:
         self._a.save(p)
         return p
 
-    def _repr_html_(self):
+    def _repr_html_(self) -> str:
         """The viewer in an <iframe srcdoc="..."> (the page HTML-escaped), as wide as the cell
         allows and at most 60% of the window's height, at the animation's aspect ratio: what
         Jupyter and other HTML front ends show for an Animation::
 
-            >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+            >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot", fps=10)._repr_html_()[:37]
             '<iframe srcdoc="&lt;!DOCTYPE html&gt;'
         """
@@ -709,7 +709,9 @@ class Animation:
                 f"{self.fps:g} fps, speed {self.speed:g}, {w}x{h}>")
 
 
-def animate(result, kind=None, file=None, id=None, **attributes):
+def animate(result: Result, kind: str | None = None, file: str | _os.PathLike | None = None,
+            id: str | None = None, **attributes: str | float | list | tuple | None
+            ) -> Animation | str:
     """Animate a run: the cobot from above or the arm in 3-D, frame by frame from the logged
     columns (docs/animations.md).
 
@@ -729,7 +731,7 @@ def animate(result, kind=None, file=None, id=None, **attributes):
     ValueError. Ctrl-C stops the drawing (KeyboardInterrupt) and leaves no file::
 
         >>> import os, tempfile
-        >>> r = blocksim.load("diagrams/cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
+        >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
         >>> blocksim.animate(r, kind="cobot", fps=10).frames
         11
         >>> out = os.path.join(tempfile.mkdtemp(), "line.html")
