@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -189,8 +190,10 @@ PyAnimation make_animation(const py::object& result, const RunSource& source,
   if (rows == 0)
     throw py::value_error("blocksim.animate: animation " + quote(spec.id) +
                           ": the run kept no rows, there is nothing to draw");
-  out.frames = static_cast<long long>(
-      anim::frame_times(log.at(0, 0), log.at(rows - 1, 0), spec.fps, spec.speed).size());
+  // The size of anim::frame_times(t0, t1, fps, speed), by its formula: a count far too large to
+  // draw is reported, not allocated.
+  const double n = std::floor((log.at(rows - 1, 0) - log.at(0, 0)) / (spec.speed / spec.fps) + 1e-9);
+  out.frames = n >= 0 && n < 9e18 ? static_cast<long long>(n) + 1 : 1;
   return out;
 }
 

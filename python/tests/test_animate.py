@@ -272,6 +272,12 @@ def test_bad_values(line):
         blocksim.animate("run.csv", kind="cobot")
 
 
+def test_frame_count_is_not_drawn_to_be_known(line):
+    # 10^12 frames: counted, not built (drawing them is refused or interrupted later).
+    a = blocksim.animate(line, kind="cobot", fps=1e6, speed=1e-6)
+    assert a.frames == 10**12 + 1
+
+
 def test_list_and_constant_entries(line):
     need_three()
     # Three steering angles, one a constant: wheel 3's segment is then along the x axis.
