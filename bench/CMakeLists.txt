@@ -14,5 +14,5 @@ target_compile_definitions(bench_vdp PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(bench_vdp blocksim)
 # bench_transport_delay drives the block alone through the test harness for its history size.
 target_sources(bench_transport_delay PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/block_harness.cpp)
-# bench_animation draws frames (anim/raster.h) and encodes them with ffmpeg (anim/video.h).
+# bench_animation renders a cobot run through anim::render (anim/render.h).
 target_link_libraries(bench_animation PRIVATE blocksim_anim)

@@ -1,17 +1,19 @@
-// bench_animation: a 10-s run at 30 fps (300 frames, 1280x720) drawn with anim/raster.h and
-// encoded by anim/video.h: time and peak memory.
+// bench_animation: a 10-s cobot run at 30 fps (300 frames, 1280x720) rendered to MP4 through
+// anim::render(), the entry point `blocksim run --animations` and `blocksim animate` use: time
+// and peak memory.
 //
-//   build/bench/bench_animation [--frames N] [--gif] [--out FILE]
+//   build/bench/bench_animation [--frames N] [--gif] [--html] [--out FILE]
 //
-// The scene is made here, of the size of a cobot animation: a reference path of 2,000 points,
-// the robot centre's trail (growing to one point per frame), a ghost and a body outline of
-// three wheel modules, three wheel segments, four markers and two labels per frame. Printed:
-// the frames, the seconds to make the scene, the wall seconds of write_video(), the CPU seconds
-// of this process (drawing and piping) and of ffmpeg, the peak RSS of this process and of
-// ffmpeg, the file's size, and the heap allocations inside write_video() for N and for N/10
-// frames: operator new (this program's and the C++ library's: equal for both, drawing and
-// piping a frame allocate nothing; the program exits 1 otherwise) and malloc, calloc and
-// realloc (Cairo's own too: its path and stroke buffers, per drawing call).
+// The run is made here: a log at 1 ms rows (10,000 rows for 300 frames) of the columns a
+// chapter 5 experiment logs (X, Y, theta, l1..l3, phi1..phi3, X_ref, Y_ref, theta_ref, s),
+// the robot following a figure eight while its modules resize, resolved against
+// <animation id="bench" kind="cobot" fps="30"/> with its defaults (the reference path and the
+// ghost drawn, the whole centre path as trail). Printed: the frames, the wall seconds of
+// render(), the CPU seconds of this process (scene, drawing, piping) and of ffmpeg, the peak
+// RSS of this process before render() (the log) and after it, and of ffmpeg, the file's size,
+// and the heap allocations inside render() for N and for N/10 frames: operator new (this
+// program's and the C++ library's) and malloc, calloc and realloc (Cairo's own too: its path
+// and stroke buffers, per drawing call).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -25,7 +27,8 @@
 #include <new>
 #include <string>
 
-#include "anim/video.h"
+#include "anim/animation_spec.h"
+#include "anim/render.h"
 
 // ---- allocation counting (glibc): every heap allocation, C and C++ (Cairo's too), goes
 // through malloc; this program's C++ code and the C++ library's through operator new --------
@@ -61,124 +64,87 @@ extern "C" void* realloc(void* p, std::size_t n) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kRowStep = 1e-3;  // s between logged rows
+
+// A cobot run of `duration` seconds at kRowStep, under the chapter 5 column names.
+engine::Log cobot_run(double duration) {
+  engine::Log log;
+  log.columns = {"t", "s", "X", "Y", "theta", "l1", "l2", "l3", "phi1", "phi2", "phi3",
+                 "X_ref", "Y_ref", "theta_ref"};
+  const long long rows = std::llround(duration / kRowStep) + 1;
+  log.data.reserve(static_cast<std::size_t>(rows) * log.columns.size());
+  for (long long r = 0; r < rows; ++r) {
+    const double t = r * kRowStep;
+    const double X = 1.5 * std::sin(0.4 * t), Y = 1.0 * std::sin(0.8 * t);  // a figure eight
+    const double theta = 0.3 * t;
+    log.data.insert(log.data.end(), {t, 0.1 * t, X, Y, theta});
+    for (int i = 0; i < 3; ++i) log.data.push_back(0.35 + 0.1 * std::sin(t + i));  // resizing
+    for (int i = 0; i < 3; ++i) log.data.push_back(theta + i * 2 * kPi / 3 + 0.5 * std::sin(2 * t));
+    log.data.insert(log.data.end(), {X + 0.02 * std::sin(3 * t), Y, theta});
+  }
+  return log;
+}
+
+anim::ResolvedAnimation declaration(const engine::Log& log) {
+  engine::ExtraElement e;
+  e.tag = "animation";
+  e.attributes = {{"id", "bench"}, {"kind", "cobot"}, {"fps", "30"}};
+  return anim::resolve(anim::parse_animation(e), log.columns, nullptr);
+}
 
 double seconds(const timeval& tv) { return tv.tv_sec + tv.tv_usec * 1e-6; }
-
-Vector3d path_at(double t) {  // a figure eight, 3 m by 2 m
-  return {1.5 * std::sin(0.4 * t), 1.0 * std::sin(0.8 * t), 0};
-}
-
-anim::Animation scene(int frames) {
-  anim::Animation a;
-  a.id = "bench";
-  a.kind = "cobot";
-  a.fps = 30;
-  a.view.kind = anim::ViewKind::kTop;
-  a.view.lo = {-2.2, -1.6, 0};
-  a.view.hi = {2.2, 1.6, 0};
-  anim::Polyline reference;
-  reference.role = "reference";
-  reference.color = "#9e9e9e";
-  reference.dashed = true;
-  for (int i = 0; i < 2000; ++i) reference.points.push_back(path_at(i * 10.0 / 1999));
-  anim::Polyline trail;
-  trail.role = "path";
-  trail.color = "#1f77b4";
-  trail.width = 2;
-  for (int k = 0; k < frames; ++k) {
-    const double t = k / a.fps;
-    anim::Frame f;
-    f.t = t;
-    const Vector3d c = path_at(t);
-    trail.points.push_back(c);
-    f.lines.push_back(reference);
-    f.lines.push_back(trail);
-    anim::Polyline ghost, body;
-    ghost.role = "ghost";
-    ghost.color = "#bdbdbd";
-    ghost.dashed = true;
-    ghost.closed = true;
-    body.role = "body";
-    body.color = "#d62728";
-    body.width = 3;
-    body.closed = true;
-    const double heading = 0.3 * t;
-    for (int i = 0; i < 3; ++i) {
-      const double alpha = heading + i * 2 * kPi / 3;
-      const double l = 0.35 + 0.1 * std::sin(t + i);  // resizing modules
-      const Vector3d w = c + l * Vector3d(std::cos(alpha), std::sin(alpha), 0);
-      ghost.points.push_back(c + 0.35 * Vector3d(std::cos(alpha), std::sin(alpha), 0));
-      body.points.push_back(w);
-      anim::Polyline wheel;
-      wheel.role = "wheel_" + std::to_string(i + 1);
-      wheel.width = 5;
-      wheel.color = "#212121";
-      const double phi = alpha + 0.5 * std::sin(2 * t);
-      const Vector3d half = 0.06 * Vector3d(std::cos(phi), std::sin(phi), 0);
-      wheel.points = {w - half, w + half};
-      f.lines.push_back(std::move(wheel));
-      f.markers.push_back(anim::Marker{w, "#212121", 3, "contact_" + std::to_string(i + 1)});
-    }
-    f.lines.push_back(std::move(ghost));
-    f.lines.push_back(std::move(body));
-    f.markers.push_back(anim::Marker{c, "#1f77b4", 5, "centre"});
-    char text[64];
-    std::snprintf(text, sizeof text, "t = %.2f s", t);
-    f.labels.push_back(anim::Label{text, "top-left"});
-    std::snprintf(text, sizeof text, "s = %.3f", t / 10);
-    f.labels.push_back(anim::Label{text, "top-right"});
-    a.frames.push_back(std::move(f));
-  }
-  return a;
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 300;
-  bool gif = false;
+  std::string ext = ".mp4";
   std::string out;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
       frames = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--gif") == 0) {
-      gif = true;
+      ext = ".gif";
+    } else if (std::strcmp(argv[i], "--html") == 0) {
+      ext = ".html";
     } else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
       out = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: bench_animation [--frames N] [--gif] [--out FILE]\n");
+      std::fprintf(stderr, "usage: bench_animation [--frames N] [--gif] [--html] [--out FILE]\n");
       return 2;
     }
   }
   if (frames < 10) frames = 10;
   namespace fs = std::filesystem;
   const bool keep = !out.empty();
-  if (!keep)
-    out = (fs::temp_directory_path() /
-           ("blocksim_bench_animation_" + std::to_string(::getpid()) + (gif ? ".gif" : ".mp4")))
-              .string();
+  const fs::path dir = fs::temp_directory_path() / ("blocksim_bench_animation_" + std::to_string(::getpid()));
+  if (!keep) {
+    fs::create_directories(dir);
+    out = (dir / ("bench" + ext)).string();
+  }
 
   try {
-    // Allocations inside write_video() for a tenth of the frames: the fixed part.
-    const anim::Animation small = scene(frames / 10);
+    // frames N = duration * fps + 1 at fps 30, speed 1
+    const double fps = 30;
+    const engine::Log small_log = cobot_run((frames / 10 - 1) / fps);
+    const engine::Log log = cobot_run((frames - 1) / fps);
+    const anim::ResolvedAnimation small = declaration(small_log), a = declaration(log);
+
+    // Allocations inside render() for a tenth of the frames: the fixed part.
     long news0 = g_news.load(), mallocs0 = g_mallocs.load();
-    anim::write_video(small, out);
+    anim::render(small, small_log, out);
     const long small_news = g_news.load() - news0, small_mallocs = g_mallocs.load() - mallocs0;
 
-    const auto t0 = Clock::now();
-    const anim::Animation a = scene(frames);
-    const double make_s = std::chrono::duration<double>(Clock::now() - t0).count();
     rusage self0{}, kids0{};
     getrusage(RUSAGE_SELF, &self0);
     getrusage(RUSAGE_CHILDREN, &kids0);
     news0 = g_news.load();
     mallocs0 = g_mallocs.load();
     const auto t1 = Clock::now();
-    anim::write_video(a, out);
-    const double write_s = std::chrono::duration<double>(Clock::now() - t1).count();
+    anim::render(a, log, out);
+    const double render_s = std::chrono::duration<double>(Clock::now() - t1).count();
     const long news = g_news.load() - news0, mallocs = g_mallocs.load() - mallocs0;
     rusage self1{}, kids1{};
     getrusage(RUSAGE_SELF, &self1);
@@ -187,23 +153,26 @@ int main(int argc, char** argv) {
                             seconds(self0.ru_utime) - seconds(self0.ru_stime);
     const double kids_cpu = seconds(kids1.ru_utime) + seconds(kids1.ru_stime) -
                             seconds(kids0.ru_utime) - seconds(kids0.ru_stime);
-    std::printf("%d frames %dx%d -> %s\n", frames, a.width, a.height, gif ? "GIF" : "MP4");
-    std::printf("scene made in      %8.3f s\n", make_s);
-    std::printf("write_video wall   %8.3f s\n", write_s);
-    std::printf("CPU this process   %8.3f s (drawing, piping)\n", self_cpu);
-    std::printf("CPU ffmpeg         %8.3f s%s\n", kids_cpu, gif ? " (both passes)" : "");
-    std::printf("peak RSS process   %8.1f MiB\n", self1.ru_maxrss / 1024.0);
+    std::printf("%d frames %dx%d -> %s (log: %lld rows)\n", frames, a.spec.width, a.spec.height,
+                ext.c_str() + 1, log.rows());
+    std::printf("render wall        %8.3f s\n", render_s);
+    std::printf("CPU this process   %8.3f s (scene, drawing, piping)\n", self_cpu);
+    std::printf("CPU ffmpeg         %8.3f s%s\n", kids_cpu, ext == ".gif" ? " (both passes)" : "");
+    std::printf("peak RSS process   %8.1f MiB (%.1f MiB before render)\n", self1.ru_maxrss / 1024.0,
+                self0.ru_maxrss / 1024.0);
     std::printf("peak RSS ffmpeg    %8.1f MiB (largest child)\n", kids1.ru_maxrss / 1024.0);
     std::printf("file size          %8.2f MiB\n", fs::file_size(out) / (1024.0 * 1024.0));
-    std::printf("operator new in write_video   %ld for %d frames, %ld for %d\n", news, frames,
-                small_news, frames / 10);
-    std::printf("malloc (Cairo's too)          %ld for %d frames, %ld for %d: %.1f a frame\n",
-                mallocs, frames, small_mallocs, frames / 10,
+    std::printf("operator new in render   %ld for %d frames, %ld for %d: %.1f a frame\n", news,
+                frames, small_news, frames / 10,
+                static_cast<double>(news - small_news) / (frames - frames / 10));
+    std::printf("malloc (Cairo's too)     %ld for %d frames, %ld for %d: %.1f a frame\n", mallocs,
+                frames, small_mallocs, frames / 10,
                 static_cast<double>(mallocs - small_mallocs) / (frames - frames / 10));
-    if (!keep) fs::remove(out);
-    return news == small_news ? 0 : 1;
+    if (!keep) fs::remove_all(dir);
+    return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_animation: %s\n", e.what());
+    if (!keep) fs::remove_all(dir);
     return 1;
   }
 }
