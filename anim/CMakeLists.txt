@@ -6,6 +6,7 @@
 # from elsewhere (libblocksim.so, or the static libraries of a test executable).
 add_library(blocksim_anim
   animation_spec.cpp
+  scene.cpp
   cobot_scene.cpp
   arm_scene.cpp
   raster.cpp

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include "blocks/arm/dh_chain.h"
@@ -27,7 +28,7 @@ using engine::text::trim;
 const std::vector<std::string> kCommonAttrs = {"id", "kind", "fps", "speed", "trail", "size"};
 const std::vector<std::string> kCobotAttrs = {"X",         "Y",     "theta", "l",  "alpha", "phi",
                                               "s",         "reference", "l_ref", "l_u"};
-const std::vector<std::string> kArmAttrs = {"chain", "q", "planned", "tcp"};
+const std::vector<std::string> kArmAttrs = {"chain", "q", "planned", "tcp", "cuboid", "cuboid_after"};
 const std::vector<std::string> kKinds = {"cobot", "arm"};
 // The prototype's module angles (SPEC 5.1): wheel i at alpha_i in the body frame.
 const char* const kPrototypeAlpha[3] = {"-pi/6", "pi/2", "7*pi/6"};
@@ -197,6 +198,37 @@ class Resolver {
     return out;
   }
 
+  // The corners of a cuboid: a logged matrix NAME[r][c], r = 1..3 (x, y, z), c = 1..8.
+  // Returns nullopt (and a problem) when not logged.
+  std::optional<std::vector<Value>> corners(const std::string& attr, const std::string& text) {
+    const auto words = split_ws(text);
+    if (words.size() != 1) {
+      problems.push_back(problem(s_, "attribute '" + attr + "' takes the name of a logged 3 x 8 "
+                                     "(or 4 x 8) matrix of corners, or none, found " + quote(text)));
+      return std::nullopt;
+    }
+    const std::string& m = words[0];
+    const auto cell = [&](int r, int c) {
+      return m + "[" + std::to_string(r) + "][" + std::to_string(c) + "]";
+    };
+    if (!logged(cell(1, 1))) {
+      unknown_column(attr, cell(1, 1));
+      return std::nullopt;
+    }
+    std::vector<Value> out;
+    for (int c = 1; c <= 8; ++c)
+      for (int r = 1; r <= 3; ++r) {
+        if (!logged(cell(r, c))) {
+          problems.push_back(problem(s_, "attribute '" + attr + "': " + quote(m) +
+                                             " has no column " + quote(cell(r, c)) +
+                                             " (a 3 x 8 or 4 x 8 matrix of corners expected)"));
+          return std::nullopt;
+        }
+        out.push_back(value(attr, cell(r, c)));
+      }
+    return out;
+  }
+
   std::vector<Diagnostic> problems;
 
  private:
@@ -277,6 +309,16 @@ void find_chains(const engine::Diagram& d, const std::string& prefix,
 
 ArmInputs resolve_arm(const AnimationSpec& s, Resolver& r, const engine::Diagram* d) {
   ArmInputs a;
+  const auto cuboid = [&](const std::string& attr, const std::string& fallback) {
+    const auto text = s.entry(attr);
+    if (text && trim(*text) == "none") return std::optional<std::vector<Value>>();
+    if (!text && !r.logged(fallback + "[1][1]")) return std::optional<std::vector<Value>>();
+    return r.corners(attr, text ? trim(*text) : fallback);
+  };
+  a.cuboid = cuboid("cuboid", "P_s");
+  a.cuboid_after = cuboid("cuboid_after", "P_n");
+  // A cuboid on its own (no DhChain in the diagram, none asked for): no arm is drawn.
+  const bool cuboid_only = (a.cuboid || a.cuboid_after) && !s.entry("chain") && !s.entry("q");
   std::vector<std::pair<std::string, const blocks::arm::DhChain*>> chains;
   if (d) find_chains(*d, "", chains);
   std::vector<std::string> ids;
@@ -302,6 +344,7 @@ ArmInputs resolve_arm(const AnimationSpec& s, Resolver& r, const engine::Diagram
       }
     }
     if (!chain && !chains.empty()) chain = chains.front().second, a.chain = chains.front().first;
+    if (!chain && cuboid_only) return a;
     if (!chain) {
       r.problems.push_back(problem(s, "the diagram has no DhChain block to draw the arm with",
                                    "an arm animation draws the DH table of a DhChain block"));
@@ -420,6 +463,12 @@ ResolvedAnimation resolve(const AnimationSpec& spec, const std::vector<std::stri
 
 std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
                                                 const std::vector<std::string>& columns) {
+  return check_animations(d, columns, std::nullopt);
+}
+
+std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
+                                                const std::vector<std::string>& columns,
+                                                std::optional<double> duration) {
   std::vector<ResolvedAnimation> out;
   std::vector<Diagnostic> problems;
   for (const auto& s : parse_animations(d)) {
@@ -428,18 +477,75 @@ std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
     } catch (const DiagramError& e) {
       problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
     }
+    if (duration)
+      if (auto p = frame_count_problem(s, 0.0, *duration)) problems.push_back(std::move(*p));
   }
   if (!problems.empty()) throw DiagramError(problems);
   return out;
 }
 
+namespace {
+
+// floor((t1 - t0) fps / speed), as frame_times counts (nullopt: not a count).
+std::optional<double> last_frame(double t0, double t1, double fps, double speed) {
+  const double n = std::floor((t1 - t0) / (speed / fps) + 1e-9);
+  if (!(n >= 0) || !std::isfinite(n)) return std::nullopt;
+  return n;
+}
+
+// The smallest speed of 3 significant digits at which `duration` at `fps` has at most
+// kMaxFrames frames.
+double fitting_speed(double duration, double fps) {
+  const double want = duration * fps / static_cast<double>(kMaxFrames - 1);
+  const int e = static_cast<int>(std::floor(std::log10(want))) - 2;
+  const auto round_up = [&](double v, int bump) {
+    // v rounded up to 3 digits, plus `bump` units of the last digit; powers of ten that are
+    // integers scale without rounding error
+    if (e >= 0) {
+      const double u = std::pow(10.0, e);
+      return (std::ceil(v / u * (1 - 1e-12)) + bump) * u;
+    }
+    const double p = std::pow(10.0, -e);
+    return (std::ceil(v * p * (1 - 1e-12)) + bump) / p;
+  };
+  double s = round_up(want, 0);
+  for (int bump = 1; frame_count(0.0, duration, fps, s) > kMaxFrames && bump < 10; ++bump)
+    s = round_up(want, bump);
+  return s;
+}
+
+}  // namespace
+
+long long frame_count(double t0, double t1, double fps, double speed) {
+  const auto n = last_frame(t0, t1, fps, speed);
+  if (!n) return 1;
+  if (*n >= 9e18) return std::numeric_limits<long long>::max();
+  return static_cast<long long>(*n) + 1;
+}
+
+std::optional<Diagnostic> frame_count_problem(const AnimationSpec& spec, double t0, double t1) {
+  const long long n = frame_count(t0, t1, spec.fps, spec.speed);
+  if (n <= kMaxFrames) return std::nullopt;
+  const double duration = t1 - t0;
+  const std::string count = n == std::numeric_limits<long long>::max()
+                                ? std::string("more than 9e18")
+                                : std::to_string(n);
+  return problem(spec,
+                 count + " frames (duration " + engine::text::format_number(duration) +
+                     " s x fps " + engine::text::format_number(spec.fps) + " / speed " +
+                     engine::text::format_number(spec.speed) + ", + 1) are more than the limit of " +
+                     std::to_string(kMaxFrames) + " (20 minutes of video at 30 fps); speed=\"" +
+                     engine::text::format_number(fitting_speed(duration, spec.fps)) + "\" fits",
+                 "the frames number duration x fps / speed + 1: raise speed or lower fps");
+}
+
 std::vector<double> frame_times(double t0, double t1, double fps, double speed) {
+  const auto n = last_frame(t0, t1, fps, speed);
+  if (!n) return {t0};
   const double step = speed / fps;
-  const double n = std::floor((t1 - t0) / step + 1e-9);
   std::vector<double> out;
-  if (!(n >= 0) || !std::isfinite(n)) return {t0};
-  out.reserve(static_cast<std::size_t>(n) + 1);
-  for (long long k = 0; k <= static_cast<long long>(n); ++k) out.push_back(t0 + k * step);
+  out.reserve(static_cast<std::size_t>(*n) + 1);
+  for (long long k = 0; k <= static_cast<long long>(*n); ++k) out.push_back(t0 + k * step);
   return out;
 }
 

@@ -41,10 +41,24 @@
 ///                 (default p_ref when logged, else none)
 ///   tcp           the logged TCP position (checked against FK of q by the tests): a vector
 ///                 column's name or three entries, or "none" (default p when logged)
+///   cuboid        a cuboid drawn as a wireframe (role cuboid_before): the name of a logged
+///                 3 x 8 or 4 x 8 matrix of its corners as columns (NAME[r][c], row r = x, y,
+///                 z, column c = corner P_0 .. P_7 as CuboidSource orders them: P_0..P_3 one
+///                 face, P_4..P_7 the opposite one, P_i joined to P_i+4), or "none"
+///                 (default P_s when logged)
+///   cuboid_after  the same cuboid after it was moved (role cuboid_after), same form
+///                 (default P_n when logged)
+///   An arm animation with a cuboid on a diagram without a DhChain (and no chain or q
+///   attribute) draws the cuboids, the base frame and the grid, and no arm.
 ///
 /// Every problem is a engine::DiagramError at the element's file:line naming the animation id:
 /// an unknown attribute (with the known ones), a malformed or out-of-range value, a column the
 /// run does not log (with a did-you-mean), an arm animation on a run without joint angles.
+///
+/// The frames of a run from t0 to t1 number floor((t1 - t0) fps / speed) + 1; more than
+/// kMaxFrames (20 minutes of video at 30 fps) is refused, naming the speed that
+/// would fit: before the run when its duration is known (check_animations), else when the
+/// animation is rendered.
 
 #include <optional>
 #include <string>
@@ -56,6 +70,9 @@
 #include "engine/running/row_writer.h"
 
 namespace anim {
+
+/// Most frames an animation may have: 20 minutes of video at 30 fps.
+inline constexpr long long kMaxFrames = 36000;
 
 /// One quantity a scene reads: a column of the run (index into the columns) or a constant.
 struct Value {
@@ -97,6 +114,8 @@ struct ArmInputs {
   blocks::arm::DhTable table;
   std::vector<Value> q;  ///< one per joint
   std::optional<std::vector<Value>> planned, tcp;  ///< three each
+  /// Corners of the cuboid before and after: 24 each, corner c's x, y, z at 3 c, 3 c + 1, 3 c + 2.
+  std::optional<std::vector<Value>> cuboid, cuboid_after;
 };
 
 /// A declaration resolved against a run's columns.
@@ -123,6 +142,22 @@ ResolvedAnimation resolve(const AnimationSpec& spec, const std::vector<std::stri
 /// What `blocksim run` and `check` call before the run starts.
 std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
                                                 const std::vector<std::string>& columns);
+
+/// The same, for a run of `duration` seconds (its t_end: the run starts at 0) when known: an
+/// animation of more than kMaxFrames frames is one more located problem.
+std::vector<ResolvedAnimation> check_animations(const engine::Diagram& d,
+                                                const std::vector<std::string>& columns,
+                                                std::optional<double> duration);
+
+/// The number of frames of a run from t0 to t1: floor((t1 - t0) fps / speed) + 1, the size of
+/// frame_times() (1 for an empty or reversed range).
+long long frame_count(double t0, double t1, double fps, double speed);
+
+/// The problem of an animation of `spec` over a run from t0 to t1 with more than kMaxFrames
+/// frames, located at the element: its frame count and the speed that fits; nullopt when it
+/// fits.
+std::optional<engine::Diagnostic> frame_count_problem(const AnimationSpec& spec, double t0,
+                                                      double t1);
 
 /// The frame times of a run from t0 to t1: t_k = t0 + k speed / fps, k = 0 .. floor((t1 - t0)
 /// fps / speed) (a frame count off by rounding is kept: k stops where t_k would pass t1 by more

@@ -7,14 +7,23 @@
 ///   "link_i"     the segment from the origin of frame i-1 to that of frame i (i = 1 .. n)
 ///   "joint_i"    marker at the origin of frame i-1 (joint i's axis passes through it)
 ///   "tcp"        marker at the flange, the origin of frame n: FK of q (blocks/arm forward)
-///   "trail"      the TCP's path so far (the last `trail` seconds, or all of it)
+///   "trail"      the TCP's path so far (the last `trail` seconds, or all of it): a reveal of
+///                the header's path "trail" (rows decimated to kMaxPathPoints), then the TCP
+///   a label "t = … s" in the top-left corner
+/// and the header's static lines:
 ///   "planned"    the planned TCP path over the whole run (dashed), when the run logs it
 ///   "base_x", "base_y", "base_z"   the base frame's axes (red, green, blue)
 ///   "grid"       the floor grid at z = 0 (one polyline per grid line)
-///   a label "t = … s" in the top-left corner
+/// The cuboids (attributes cuboid, cuboid_after), each as six polylines of one role: the faces
+/// P_0 P_1 P_2 P_3 and P_4 P_5 P_6 P_7 (closed), then the edges P_i P_i+4, i = 0 .. 3:
+///   "cuboid_before"   dashed grey
+///   "cuboid_after"    solid red
+/// static lines when their corners are the same in every row, else lines of each frame. An
+/// animation without a DhChain (a cuboid on its own) has no links, joints, tcp or trail.
 /// The view is kPerspective: its bounds those of everything drawn, the camera looking at
 /// their centre from the front right, above.
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,8 +40,17 @@ namespace anim {
 std::vector<Eigen::Vector3d> joint_positions(const blocks::arm::DhTable& table,
                                              const Eigen::VectorXd& q);
 
-/// The animation of a resolved arm declaration over the rows of `log` (kept in memory).
-/// Throws std::invalid_argument when `a` is not an arm animation or the log has no rows.
+/// The eight corners P_0 .. P_7 of a cuboid (ArmInputs::cuboid or cuboid_after) at the
+/// sampler's current time. Every cuboid drawn comes from this function.
+std::array<Eigen::Vector3d, 8> cuboid_corners(const std::vector<Value>& corners, const Sampler& at);
+
+/// The animation of a resolved arm declaration over the rows of `log` (kept in memory), its
+/// frames made when asked; the stream reads `log`, which must outlive it. Throws
+/// std::invalid_argument when `a` is not an arm animation, the log has no rows, or the run has
+/// more than kMaxFrames frames (naming the speed that fits).
+AnimationStream arm_stream(const ResolvedAnimation& a, const engine::Log& log);
+
+/// arm_stream with every frame made (collect()).
 Animation arm_animation(const ResolvedAnimation& a, const engine::Log& log);
 
 }  // namespace anim

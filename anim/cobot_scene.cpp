@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "anim/frame_fill.h"
 #include "blocks/cobot/wheel_geometry.h"
 
 namespace anim {
@@ -18,26 +19,103 @@ constexpr double kMargin = 0.1;          // m around everything drawn
 
 Eigen::Vector3d lift(const Eigen::Vector2d& p) { return {p.x(), p.y(), 0.0}; }
 
-std::string label_text(double t, std::optional<double> s) {
-  char buf[96];
-  if (s)
-    std::snprintf(buf, sizeof buf, "t = %.2f s   s = %.3f m", t, *s);
-  else
-    std::snprintf(buf, sizeof buf, "t = %.2f s", t);
-  return buf;
+// Every `step`-th row of (x, y), plus the last one, with the rows' times.
+void row_path(const engine::Log& log, const Value& x, const Value& y, std::vector<Eigen::Vector3d>& points,
+              std::vector<double>* times) {
+  const long long n = log.rows();
+  if (n <= 0) return;
+  const long long step = std::max<long long>(1, n / static_cast<long long>(kMaxPathPoints));
+  const auto add = [&](long long r) {
+    points.emplace_back(x.at(log, r), y.at(log, r), 0.0);
+    if (times) times->push_back(log.at(r, 0));
+  };
+  for (long long r = 0; r < n; r += step) add(r);
+  if ((n - 1) % step != 0) add(n - 1);
 }
 
-// Every `step`-th point of rows [from, to) of (x, y), plus the last one.
-std::vector<Eigen::Vector3d> row_path(const engine::Log& log, const Value& x, const Value& y,
-                                      long long from, long long to) {
-  std::vector<Eigen::Vector3d> out;
-  if (to <= from) return out;
-  const long long n = to - from;
-  const long long step = std::max<long long>(1, n / static_cast<long long>(kMaxPathPoints));
-  for (long long r = from; r < to; r += step) out.emplace_back(x.at(log, r), y.at(log, r), 0.0);
-  if ((n - 1) % step != 0) out.emplace_back(x.at(log, to - 1), y.at(log, to - 1), 0.0);
-  return out;
-}
+bool constant(const Value& v) { return v.column < 0; }
+
+// The frames of one cobot animation, each made when asked from the log.
+class CobotFrames final : public FrameSource {
+ public:
+  CobotFrames(const ResolvedAnimation& a, const engine::Log& log, std::size_t frames, double t0,
+              std::vector<double> path_times, bool static_ghost)
+      : in_(*a.cobot), at_(log), frames_(frames), t0_(t0),
+        step_(a.spec.speed / a.spec.fps), trail_(a.spec.trail), path_times_(std::move(path_times)),
+        static_ghost_(static_ghost) {
+    for (int i = 0; i < 3; ++i) {
+      module_role_[i] = "module_" + std::to_string(i + 1);
+      wheel_role_[i] = "wheel_" + std::to_string(i + 1);
+      contact_role_[i] = "contact_" + std::to_string(i + 1);
+    }
+  }
+
+  std::size_t size() const override { return frames_; }
+
+  void frame(std::size_t k, Frame& f) override {
+    const double t = t0_ + static_cast<double>(k) * step_;
+    at_.seek(t);
+    FrameFill fill(f, t);
+    const Eigen::Vector3d c(at_(in_.X), at_(in_.Y), 0.0);
+    const auto r = wheel_contacts(in_, at_);
+    if (in_.reference && !static_ghost_) {
+      Polyline& ghost = fill.line("ghost", "#9e9e9e", 1.5);
+      ghost.closed = true;
+      ghost.dashed = true;
+      for (int i = 0; i < 3; ++i) ghost.points.push_back(ghost_point(i));
+    }
+    // The centre's path: the rows inside the trail window, then the current point.
+    const double from_t = trail_ ? t - *trail_ : t0_;
+    const auto first = std::lower_bound(path_times_.begin(), path_times_.end(), from_t);
+    const auto last = std::upper_bound(first, path_times_.end(), t);
+    fill.reveal(0, static_cast<std::size_t>(first - path_times_.begin()),
+                static_cast<std::size_t>(last - first), c);
+
+    Polyline& body = fill.line("body", "#404040", 2.5);
+    body.closed = true;
+    for (const auto& p : r) body.points.push_back(lift(p));
+    for (int i = 0; i < 3; ++i) {
+      Polyline& module = fill.line(module_role_[i], "#a0a0a0", 1.0);
+      module.points.push_back(c);
+      module.points.push_back(lift(r[i]));
+      const Eigen::Vector3d half = wheel_half(i);
+      Polyline& wheel = fill.line(wheel_role_[i], kWheelColor[i], 5.0);
+      wheel.points.push_back(lift(r[i]) - half);
+      wheel.points.push_back(lift(r[i]) + half);
+      fill.marker(contact_role_[i], kWheelColor[i], 3.0, lift(r[i]));
+    }
+    fill.marker("centre", "#000000", 4.0, c);
+    char buf[96];
+    if (in_.s)
+      std::snprintf(buf, sizeof buf, "t = %.2f s   s = %.3f m", t, at_(*in_.s));
+    else
+      std::snprintf(buf, sizeof buf, "t = %.2f s", t);
+    fill.label(buf, "top-left");
+  }
+
+  /// Corner i of the ghost at the sampler's time.
+  Eigen::Vector3d ghost_point(int i) const {
+    return lift(wheel_contact(at_(in_.X_ref), at_(in_.Y_ref), at_(in_.theta_ref), at_(in_.l_ref[i]),
+                              at_(in_.alpha[i]), in_.l_u));
+  }
+  /// Half of wheel i's segment along its steering angle at the sampler's time.
+  Eigen::Vector3d wheel_half(int i) const {
+    const double phi = at_(in_.phi[i]);
+    return {0.5 * kWheelLength * std::cos(phi), 0.5 * kWheelLength * std::sin(phi), 0.0};
+  }
+  Sampler& sampler() { return at_; }
+  double time_of(std::size_t k) const { return t0_ + static_cast<double>(k) * step_; }
+
+ private:
+  const CobotInputs in_;
+  Sampler at_;
+  std::size_t frames_;
+  double t0_, step_;
+  std::optional<double> trail_;
+  std::vector<double> path_times_;
+  bool static_ghost_;
+  std::string module_role_[3], wheel_role_[3], contact_role_[3];
+};
 
 }  // namespace
 
@@ -54,110 +132,85 @@ std::array<Eigen::Vector2d, 3> wheel_contacts(const CobotInputs& in, const Sampl
   return r;
 }
 
-Animation cobot_animation(const ResolvedAnimation& a, const engine::Log& log) {
+AnimationStream cobot_stream(const ResolvedAnimation& a, const engine::Log& log) {
   if (!a.cobot) throw std::invalid_argument("animation '" + a.spec.id + "' is not a cobot animation");
   if (log.rows() == 0 || !log.kept())
     throw std::invalid_argument("animation '" + a.spec.id + "': the run has no rows in memory");
   const CobotInputs& in = *a.cobot;
   const long long rows = log.rows();
   const double t0 = log.at(0, 0), t1 = log.at(rows - 1, 0);
+  if (const auto p = frame_count_problem(a.spec, t0, t1)) throw std::invalid_argument(p->str());
+  const auto frames = static_cast<std::size_t>(frame_count(t0, t1, a.spec.fps, a.spec.speed));
 
-  Animation out;
-  out.id = a.spec.id;
-  out.kind = "cobot";
-  out.fps = a.spec.fps;
-  out.speed = a.spec.speed;
-  out.width = a.spec.width;
-  out.height = a.spec.height;
-  out.view.kind = ViewKind::kTop;
+  AnimationStream out;
+  Animation& h = out.header;
+  h.id = a.spec.id;
+  h.kind = "cobot";
+  h.fps = a.spec.fps;
+  h.speed = a.spec.speed;
+  h.width = a.spec.width;
+  h.height = a.spec.height;
+  h.view.kind = ViewKind::kTop;
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(inf), hi = Eigen::Vector3d::Constant(-inf);
 
-  Polyline reference;
+  bool static_ghost = false;
   if (in.reference) {
-    reference.points = row_path(log, in.X_ref, in.Y_ref, 0, rows);
+    Polyline reference;
+    row_path(log, in.X_ref, in.Y_ref, reference.points, nullptr);
     reference.color = "#888888";
     reference.width = 1.5;
     reference.dashed = true;
     reference.role = "reference";
     for (const auto& p : reference.points) grow_bounds(lo, hi, p);
+    h.static_lines.push_back(std::move(reference));
+    static_ghost = constant(in.X_ref) && constant(in.Y_ref) && constant(in.theta_ref);
+    for (int i = 0; i < 3; ++i) static_ghost = static_ghost && constant(in.l_ref[i]) && constant(in.alpha[i]);
   }
+  Polyline path;
+  std::vector<double> path_times;
+  row_path(log, in.X, in.Y, path.points, &path_times);
+  path.color = "#000000";
+  path.width = 2.5;
+  path.role = "path";
+  h.paths.push_back(std::move(path));
 
-  Sampler at(log);
-  for (double t : frame_times(t0, t1, a.spec.fps, a.spec.speed)) {
-    at.seek(t);
-    Frame f;
-    f.t = t;
-    const Eigen::Vector3d c(at(in.X), at(in.Y), 0.0);
+  auto source = std::make_unique<CobotFrames>(a, log, frames, t0, std::move(path_times), static_ghost);
+  // The bounds: everything any frame draws (one pass over the frame times, nothing kept).
+  Sampler& at = source->sampler();
+  for (std::size_t k = 0; k < frames; ++k) {
+    at.seek(source->time_of(k));
+    grow_bounds(lo, hi, Eigen::Vector3d(at(in.X), at(in.Y), 0.0));
     const auto r = wheel_contacts(in, at);
-    if (in.reference) {
-      f.lines.push_back(reference);
-      Polyline ghost;
-      for (int i = 0; i < 3; ++i)
-        ghost.points.push_back(lift(wheel_contact(at(in.X_ref), at(in.Y_ref), at(in.theta_ref),
-                                                  at(in.l_ref[i]), at(in.alpha[i]), in.l_u)));
-      ghost.color = "#9e9e9e";
-      ghost.width = 1.5;
-      ghost.closed = true;
-      ghost.dashed = true;
-      ghost.role = "ghost";
-      for (const auto& p : ghost.points) grow_bounds(lo, hi, p);
-      f.lines.push_back(std::move(ghost));
-    }
-    // The centre's path: the rows inside the trail window, then the current point.
-    const double from_t = a.spec.trail ? t - *a.spec.trail : t0;
-    long long first = 0;
-    while (first < rows && log.at(first, 0) < from_t) ++first;
-    long long last = first;
-    while (last < rows && log.at(last, 0) <= t) ++last;
-    Polyline path;
-    path.points = row_path(log, in.X, in.Y, first, last);
-    path.points.push_back(c);
-    path.color = "#000000";
-    path.width = 2.5;
-    path.role = "path";
-    f.lines.push_back(std::move(path));
-
-    Polyline body;
-    for (const auto& p : r) body.points.push_back(lift(p));
-    body.color = "#404040";
-    body.width = 2.5;
-    body.closed = true;
-    body.role = "body";
-    f.lines.push_back(std::move(body));
     for (int i = 0; i < 3; ++i) {
-      const std::string n = std::to_string(i + 1);
-      Polyline module;
-      module.points = {c, lift(r[i])};
-      module.color = "#a0a0a0";
-      module.width = 1.0;
-      module.role = "module_" + n;
-      f.lines.push_back(std::move(module));
-      const double phi = at(in.phi[i]);
-      const Eigen::Vector3d half(0.5 * kWheelLength * std::cos(phi),
-                                 0.5 * kWheelLength * std::sin(phi), 0.0);
-      Polyline wheel;
-      wheel.points = {lift(r[i]) - half, lift(r[i]) + half};
-      wheel.color = kWheelColor[i];
-      wheel.width = 5.0;
-      wheel.role = "wheel_" + n;
-      f.lines.push_back(std::move(wheel));
-      f.markers.push_back({lift(r[i]), kWheelColor[i], 3.0, "contact_" + n});
+      const Eigen::Vector3d half = source->wheel_half(i);
       grow_bounds(lo, hi, lift(r[i]) - half);
       grow_bounds(lo, hi, lift(r[i]) + half);
+      if (in.reference) grow_bounds(lo, hi, source->ghost_point(i));
     }
-    f.markers.push_back({c, "#000000", 4.0, "centre"});
-    grow_bounds(lo, hi, c);
-    f.labels.push_back({label_text(t, in.s ? std::optional<double>(at(*in.s)) : std::nullopt),
-                        "top-left"});
-    out.frames.push_back(std::move(f));
+  }
+  if (static_ghost) {
+    at.seek(t0);
+    Polyline ghost;
+    for (int i = 0; i < 3; ++i) ghost.points.push_back(source->ghost_point(i));
+    ghost.color = "#9e9e9e";
+    ghost.width = 1.5;
+    ghost.closed = true;
+    ghost.dashed = true;
+    ghost.role = "ghost";
+    h.static_lines.push_back(std::move(ghost));
   }
   if (!lo.allFinite() || !hi.allFinite()) lo = hi = Eigen::Vector3d::Zero();
   const Eigen::Vector3d m(kMargin, kMargin, 0.0);
-  out.view.lo = lo - m;
-  out.view.hi = hi + m;
-  out.view.lo.z() = out.view.hi.z() = 0.0;
+  h.view.lo = lo - m;
+  h.view.hi = hi + m;
+  h.view.lo.z() = h.view.hi.z() = 0.0;
+  out.frames = std::move(source);
   return out;
+}
+
+Animation cobot_animation(const ResolvedAnimation& a, const engine::Log& log) {
+  return collect(cobot_stream(a, log));
 }
 
 }  // namespace anim

@@ -1,12 +1,15 @@
 #include "anim/html.h"
 
 #include <algorithm>
+#include <atomic>
+#include <limits>
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
 #include "engine/infra/file_read.h"
+#include "engine/infra/text.h"
 #include "engine/output/output.h"
 
 namespace anim {
@@ -35,33 +38,40 @@ void put_vec(std::string& o, const Eigen::Vector3d& p) {
   o += ']';
 }
 
-std::string frame_name(const Animation& a, std::size_t k) {
+std::string frame_name(const Animation& a, std::size_t k, double t) {
   return "animation '" + a.id + "': frame " + std::to_string(k) + " (t = " +
-         engine::format_double(a.frames[k].t) + " s)";
+         engine::format_double(t) + " s)";
 }
 
-void demand_finite(const Animation& a, std::size_t k, const std::string& what,
-                   const Eigen::Vector3d& p) {
+void demand_finite(const std::string& where, const std::string& what, const Eigen::Vector3d& p) {
   if (!p.allFinite())
-    throw std::invalid_argument(frame_name(a, k) + ": " + what + " has a point that is not finite (" +
+    throw std::invalid_argument(where + ": " + what + " has a point that is not finite (" +
                                 engine::format_double(p.x()) + ", " + engine::format_double(p.y()) +
                                 ", " + engine::format_double(p.z()) + ")");
 }
+
+// The style of a track: its first appearance's.
+struct TrackStyle {
+  std::string role, color;
+  double width = 1;
+  bool dashed = false;
+};
 
 // The matching of primitives across frames: the n-th primitive of a role in a frame is the
 // n-th of that role in every other frame.
 struct Tracks {
   std::map<std::pair<std::string, int>, int> index;
-  std::vector<int> first_frame, first_item, max_points;
+  std::vector<TrackStyle> style;
+  std::vector<int> max_points;
 
-  // The track of item `item` of frame `k`, given the counts of roles seen so far in that frame.
-  int track(const std::string& role, std::map<std::string, int>& seen, std::size_t k, std::size_t item,
-            int points) {
+  // The track of a primitive of `role` in the frame, given the counts of roles seen so far in
+  // that frame.
+  int track(const std::string& role, std::map<std::string, int>& seen, const std::string& color,
+            double width, bool dashed, int points) {
     const int rank = seen[role]++;
-    auto [it, added] = index.try_emplace({role, rank}, static_cast<int>(first_frame.size()));
+    auto [it, added] = index.try_emplace({role, rank}, static_cast<int>(style.size()));
     if (added) {
-      first_frame.push_back(static_cast<int>(k));
-      first_item.push_back(static_cast<int>(item));
+      style.push_back({role, color, width, dashed});
       max_points.push_back(0);
     }
     max_points[it->second] = std::max(max_points[it->second], points);
@@ -193,12 +203,13 @@ constexpr const char* kPage = R"PAGE(<!DOCTYPE html>
                    : new THREE.Vector3(A.view.target[0], A.view.target[1], A.view.target[2]);
 
   var scene = new THREE.Scene();
-  var lines = A.lines.map(function (spec) {
+  // A line of room for `count` points, hidden.
+  function lineObject(spec, count) {
     var g = new THREE.BufferGeometry();
-    g.setAttribute("position", new THREE.BufferAttribute(new Float32Array(spec.max * 3), 3));
+    g.setAttribute("position", new THREE.BufferAttribute(new Float32Array(count * 3), 3));
     var mat;
     if (spec.dashed) {
-      g.setAttribute("lineDistance", new THREE.BufferAttribute(new Float32Array(spec.max), 1));
+      g.setAttribute("lineDistance", new THREE.BufferAttribute(new Float32Array(count), 1));
       mat = new THREE.LineDashedMaterial({ color: spec.color, linewidth: spec.width,
                                            dashSize: span * 0.012, gapSize: span * 0.008 });
     } else {
@@ -210,7 +221,42 @@ constexpr const char* kPage = R"PAGE(<!DOCTYPE html>
     line.visible = false;
     scene.add(line);
     return line;
+  }
+  // The distances along a dashed line of its points [from, to), from those before.
+  function setDistances(line, from, to) {
+    var dist = line.geometry.attributes.lineDistance;
+    if (!dist) return;
+    var arr = line.geometry.attributes.position.array, d = from > 0 ? dist.array[from - 1] : 0;
+    for (var j = from; j < to; ++j) {
+      if (j > 0) {
+        var dx = arr[3 * j] - arr[3 * j - 3], dy = arr[3 * j + 1] - arr[3 * j - 2],
+            dz = arr[3 * j + 2] - arr[3 * j - 1];
+        d += Math.sqrt(dx * dx + dy * dy + dz * dz);
+      }
+      dist.array[j] = d;
+    }
+    dist.needsUpdate = true;
+  }
+  // The static lines: written once, shown in every frame.
+  A.static.forEach(function (spec) {
+    var n = spec.points.length / 3, line = lineObject(spec, n);
+    line.geometry.attributes.position.array.set(spec.points);
+    setDistances(line, 0, n);
+    line.geometry.setDrawRange(0, n);
+    line.visible = n > 1;
   });
+  // The paths: the whole path written once, one slot more for the head; a frame shows
+  // [first, first + count) and the head in the slot after them (the path's own point there is
+  // put back when the head moves on).
+  var paths = A.paths.map(function (spec) {
+    var n = spec.points.length / 3, line = lineObject(spec, n + 1);
+    line.geometry.attributes.position.array.set(spec.points);
+    setDistances(line, 0, n);
+    line.userData.n = n;
+    line.userData.headAt = -1;
+    return line;
+  });
+  var lines = A.lines.map(function (spec) { return lineObject(spec, spec.max); });
   var sphere = new THREE.SphereGeometry(1, 20, 14);
   var markers = A.markers.map(function (spec) {
     var mesh = new THREE.Mesh(sphere, new THREE.MeshBasicMaterial({ color: spec.color }));
@@ -227,24 +273,28 @@ constexpr const char* kPage = R"PAGE(<!DOCTYPE html>
     var f = A.frames[k], i, j;
     for (i = 0; i < lines.length; ++i) lines[i].visible = false;
     for (i = 0; i < markers.length; ++i) markers[i].visible = false;
+    for (i = 0; i < paths.length; ++i) paths[i].visible = false;
+    for (i = 0; i < f.paths.length; ++i) {
+      var r = f.paths[i], path = paths[r[0]], src = A.paths[r[0]].points;
+      var ppos = path.geometry.attributes.position, parr = ppos.array, h = path.userData.headAt;
+      if (h >= 0 && h < path.userData.n) {
+        parr[3 * h] = src[3 * h]; parr[3 * h + 1] = src[3 * h + 1]; parr[3 * h + 2] = src[3 * h + 2];
+        setDistances(path, h, h + 1);
+      }
+      var at = r[1] + r[2];
+      parr[3 * at] = r[3]; parr[3 * at + 1] = r[4]; parr[3 * at + 2] = r[5];
+      setDistances(path, at, at + 1);
+      path.userData.headAt = at;
+      ppos.needsUpdate = true;
+      path.geometry.setDrawRange(r[1], r[2] + 1);
+      path.visible = true;
+    }
     for (i = 0; i < f.lines.length; ++i) {
       var e = f.lines[i], line = lines[e[0]], pts = e[1];
       var pos = line.geometry.attributes.position, arr = pos.array, n = pts.length / 3;
       for (j = 0; j < pts.length; ++j) arr[j] = pts[j];
       pos.needsUpdate = true;
-      var dist = line.geometry.attributes.lineDistance;
-      if (dist) {
-        var d = 0;
-        for (j = 0; j < n; ++j) {
-          if (j > 0) {
-            var dx = arr[3 * j] - arr[3 * j - 3], dy = arr[3 * j + 1] - arr[3 * j - 2],
-                dz = arr[3 * j + 2] - arr[3 * j - 1];
-            d += Math.sqrt(dx * dx + dy * dy + dz * dz);
-          }
-          dist.array[j] = d;
-        }
-        dist.needsUpdate = true;
-      }
+      setDistances(line, 0, n);
       line.geometry.setDrawRange(0, n);
       line.material.color.set(e[2]);
       line.visible = n > 0;
@@ -438,119 +488,216 @@ std::string colour_or_default(const std::string& c) { return c.empty() ? "#33333
 
 }  // namespace
 
-std::string viewer_json(const Animation& a) {
-  if (a.frames.empty()) throw std::invalid_argument("animation '" + a.id + "' has no frames");
+namespace {
+
+// A whole polyline's points, flat x, y, z (a closed one's first point again at its end).
+void put_points(std::string& o, const Polyline& l) {
+  o += '[';
+  for (std::size_t j = 0; j < l.points.size(); ++j) {
+    if (j) o += ',';
+    put_xyz(o, l.points[j]);
+  }
+  if (l.closed && !l.points.empty()) {
+    o += ',';
+    put_xyz(o, l.points.front());
+  }
+  o += ']';
+}
+
+void put_fixed(std::string& o, const std::vector<Polyline>& lines) {
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const Polyline& l = lines[i];
+    if (i) o += ',';
+    o += "{\"role\":" + engine::json_string(l.role) +
+         ",\"color\":" + engine::json_string(colour_or_default(l.color)) + ",\"width\":";
+    put_number(o, l.width);
+    o += std::string(",\"dashed\":") + (l.dashed ? "true" : "false") + ",\"points\":";
+    put_points(o, l);
+    o += '}';
+  }
+}
+
+// `x` rounded up to 3 significant digits.
+double round_up_3(double x) {
+  if (!(x > 0) || !std::isfinite(x)) return x;
+  const int e = static_cast<int>(std::floor(std::log10(x))) - 2;
+  if (e >= 0) {
+    const double u = std::pow(10.0, e);
+    return std::ceil(x / u * (1 - 1e-12)) * u;
+  }
+  const double p = std::pow(10.0, -e);
+  return std::ceil(x * p * (1 - 1e-12)) / p;
+}
+
+std::string mib(std::size_t bytes) {
+  return engine::text::format_number(std::round(bytes / (1024.0 * 1024.0) * 10) / 10) + " MiB";
+}
+
+std::string json_of(const Animation& a, FrameSource& frames, const std::atomic<bool>* stop,
+                    std::size_t max_bytes) {
+  const std::size_t n = frames.size();
+  if (n == 0) throw std::invalid_argument("animation '" + a.id + "' has no frames");
   if (!(a.fps > 0) || !std::isfinite(a.fps))
     throw std::invalid_argument("animation '" + a.id + "': fps must be positive, got " +
                                 engine::format_double(a.fps));
   if (!(a.speed > 0) || !std::isfinite(a.speed))
     throw std::invalid_argument("animation '" + a.id + "': speed must be positive, got " +
                                 engine::format_double(a.speed));
+  const std::string where = "animation '" + a.id + "'";
+  for (const Polyline& l : a.static_lines)
+    for (const auto& p : l.points) demand_finite(where, "static line '" + l.role + "'", p);
+  for (const Polyline& l : a.paths)
+    for (const auto& p : l.points) demand_finite(where, "path '" + l.role + "'", p);
 
+  // The part before the tracks: written first, counted in the size.
+  std::string head;
+  head += "{\"id\":" + engine::json_string(a.id) + ",\"kind\":" + engine::json_string(a.kind);
+  head += ",\"fps\":";
+  put_number(head, a.fps);
+  head += ",\"speed\":";
+  put_number(head, a.speed);
+  head += ",\"width\":" + std::to_string(a.width) + ",\"height\":" + std::to_string(a.height);
+  head += ",\"view\":{\"kind\":";
+  head += a.view.kind == ViewKind::kTop ? "\"top\"" : "\"perspective\"";
+  head += ",\"lo\":";
+  put_vec(head, a.view.lo);
+  head += ",\"hi\":";
+  put_vec(head, a.view.hi);
+  head += ",\"eye\":";
+  put_vec(head, a.view.eye);
+  head += ",\"target\":";
+  put_vec(head, a.view.target);
+  head += "},\"static\":[";
+  put_fixed(head, a.static_lines);
+  head += "],\"paths\":[";
+  put_fixed(head, a.paths);
+  head += "]";
+
+  // The frames, one at a time; their tracks found on the way.
   Tracks lt, mt;
-  std::vector<std::vector<int>> line_track(a.frames.size()), marker_track(a.frames.size());
-  for (std::size_t k = 0; k < a.frames.size(); ++k) {
-    const Frame& f = a.frames[k];
+  std::string body;
+  Frame f;
+  const auto too_large = [&](std::size_t k) {
+    // bytes a frame so far: the frames that fit, and the speed that makes that many
+    const double per_frame = static_cast<double>(body.size()) / static_cast<double>(k + 1);
+    const double room = static_cast<double>(max_bytes) - static_cast<double>(head.size());
+    std::string fit;
+    if (room > per_frame && n > 1) {
+      const double frames_fit = std::floor(room / per_frame);
+      if (frames_fit >= 2)
+        fit = "; speed=\"" +
+              engine::text::format_number(round_up_3(a.speed * static_cast<double>(n - 1) / (frames_fit - 1))) +
+              "\" fits";
+    }
+    return std::invalid_argument(where + ": the viewer page of its " + std::to_string(n) +
+                                 " frames would be larger than " + mib(max_bytes) +
+                                 " (reached at frame " + std::to_string(k) + ")" + fit);
+  };
+  if (head.size() > max_bytes) throw too_large(0);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (stop && stop->load()) throw Interrupted(where + " interrupted");
+    frames.frame(k, f);
+    const std::string at = frame_name(a, k, f.t);
+    if (k) body += ',';
+    body += "\n{\"t\":";
+    put_number(body, f.t);
+    body += ",\"lines\":[";
     std::map<std::string, int> seen;
     for (std::size_t i = 0; i < f.lines.size(); ++i) {
       const Polyline& l = f.lines[i];
-      for (const auto& p : l.points) demand_finite(a, k, "line '" + l.role + "'", p);
-      const int n = static_cast<int>(l.points.size()) + (l.closed && !l.points.empty() ? 1 : 0);
-      line_track[k].push_back(lt.track(l.role, seen, k, i, n));
+      for (const auto& p : l.points) demand_finite(at, "line '" + l.role + "'", p);
+      const int np = static_cast<int>(l.points.size()) + (l.closed && !l.points.empty() ? 1 : 0);
+      const int track = lt.track(l.role, seen, colour_or_default(l.color), l.width, l.dashed, np);
+      if (i) body += ',';
+      body += '[' + std::to_string(track) + ',';
+      put_points(body, l);
+      body += ',' + engine::json_string(colour_or_default(l.color)) + ']';
     }
+    body += "],\"markers\":[";
     seen.clear();
     for (std::size_t i = 0; i < f.markers.size(); ++i) {
       const Marker& m = f.markers[i];
-      demand_finite(a, k, "marker '" + m.role + "'", m.p);
-      marker_track[k].push_back(mt.track(m.role, seen, k, i, 1));
+      demand_finite(at, "marker '" + m.role + "'", m.p);
+      const int track = mt.track(m.role, seen, colour_or_default(m.color), m.radius, false, 1);
+      if (i) body += ',';
+      body += '[' + std::to_string(track) + ',';
+      put_xyz(body, m.p);
+      body += ',' + engine::json_string(colour_or_default(m.color)) + ']';
     }
+    body += "],\"labels\":[";
+    for (std::size_t i = 0; i < f.labels.size(); ++i) {
+      if (i) body += ',';
+      body += '[' + engine::json_string(f.labels[i].corner) + ',' + engine::json_string(f.labels[i].text) + ']';
+    }
+    body += "],\"paths\":[";
+    for (std::size_t i = 0; i < f.reveals.size(); ++i) {
+      const PathReveal& r = f.reveals[i];
+      if (r.path >= a.paths.size() || r.first + r.count > a.paths[r.path].points.size())
+        throw std::invalid_argument(at + ": reveals points the path does not have");
+      demand_finite(at, "the head of path '" + a.paths[r.path].role + "'", r.head);
+      if (i) body += ',';
+      body += '[' + std::to_string(r.path) + ',' + std::to_string(r.first) + ',' +
+              std::to_string(r.count) + ',';
+      put_xyz(body, r.head);
+      body += ']';
+    }
+    body += "]}";
+    if (head.size() + body.size() > max_bytes) throw too_large(k);
   }
 
-  std::string o;
-  o += "{\"id\":" + engine::json_string(a.id) + ",\"kind\":" + engine::json_string(a.kind);
-  o += ",\"fps\":";
-  put_number(o, a.fps);
-  o += ",\"speed\":";
-  put_number(o, a.speed);
-  o += ",\"width\":" + std::to_string(a.width) + ",\"height\":" + std::to_string(a.height);
-  o += ",\"view\":{\"kind\":";
-  o += a.view.kind == ViewKind::kTop ? "\"top\"" : "\"perspective\"";
-  o += ",\"lo\":";
-  put_vec(o, a.view.lo);
-  o += ",\"hi\":";
-  put_vec(o, a.view.hi);
-  o += ",\"eye\":";
-  put_vec(o, a.view.eye);
-  o += ",\"target\":";
-  put_vec(o, a.view.target);
-  o += "},\"lines\":[";
-  for (std::size_t t = 0; t < lt.first_frame.size(); ++t) {
-    const Polyline& l = a.frames[lt.first_frame[t]].lines[lt.first_item[t]];
+  std::string o = std::move(head);
+  o += ",\"lines\":[";
+  for (std::size_t t = 0; t < lt.style.size(); ++t) {
+    const TrackStyle& l = lt.style[t];
     if (t) o += ',';
-    o += "{\"role\":" + engine::json_string(l.role) +
-         ",\"color\":" + engine::json_string(colour_or_default(l.color)) + ",\"width\":";
+    o += "{\"role\":" + engine::json_string(l.role) + ",\"color\":" + engine::json_string(l.color) +
+         ",\"width\":";
     put_number(o, l.width);
     o += std::string(",\"dashed\":") + (l.dashed ? "true" : "false") +
          ",\"max\":" + std::to_string(lt.max_points[t]) + "}";
   }
   o += "],\"markers\":[";
-  for (std::size_t t = 0; t < mt.first_frame.size(); ++t) {
-    const Marker& m = a.frames[mt.first_frame[t]].markers[mt.first_item[t]];
+  for (std::size_t t = 0; t < mt.style.size(); ++t) {
+    const TrackStyle& m = mt.style[t];
     if (t) o += ',';
-    o += "{\"role\":" + engine::json_string(m.role) +
-         ",\"color\":" + engine::json_string(colour_or_default(m.color)) + ",\"radius\":";
-    put_number(o, m.radius);
+    o += "{\"role\":" + engine::json_string(m.role) + ",\"color\":" + engine::json_string(m.color) +
+         ",\"radius\":";
+    put_number(o, m.width);
     o += '}';
   }
   o += "],\"frames\":[";
-  for (std::size_t k = 0; k < a.frames.size(); ++k) {
-    const Frame& f = a.frames[k];
-    if (k) o += ',';
-    o += "\n{\"t\":";
-    put_number(o, f.t);
-    o += ",\"lines\":[";
-    for (std::size_t i = 0; i < f.lines.size(); ++i) {
-      const Polyline& l = f.lines[i];
-      if (i) o += ',';
-      o += '[' + std::to_string(line_track[k][i]) + ",[";
-      for (std::size_t j = 0; j < l.points.size(); ++j) {
-        if (j) o += ',';
-        put_xyz(o, l.points[j]);
-      }
-      if (l.closed && !l.points.empty()) {
-        o += ',';
-        put_xyz(o, l.points.front());
-      }
-      o += "]," + engine::json_string(colour_or_default(l.color)) + ']';
-    }
-    o += "],\"markers\":[";
-    for (std::size_t i = 0; i < f.markers.size(); ++i) {
-      const Marker& m = f.markers[i];
-      if (i) o += ',';
-      o += '[' + std::to_string(marker_track[k][i]) + ',';
-      put_xyz(o, m.p);
-      o += ',' + engine::json_string(colour_or_default(m.color)) + ']';
-    }
-    o += "],\"labels\":[";
-    for (std::size_t i = 0; i < f.labels.size(); ++i) {
-      if (i) o += ',';
-      o += '[' + engine::json_string(f.labels[i].corner) + ',' + engine::json_string(f.labels[i].text) + ']';
-    }
-    o += "]}";
-  }
+  o += body;
   o += "]}";
   return o;
 }
 
+}  // namespace
+
+std::string viewer_json(const Animation& a) {
+  StoredFrames frames(a.frames);
+  return json_of(a, frames, nullptr, std::numeric_limits<std::size_t>::max());
+}
+
+std::string viewer_json(const Animation& header, FrameSource& frames, const std::atomic<bool>* stop,
+                        std::size_t max_bytes) {
+  return json_of(header, frames, stop, max_bytes);
+}
+
 namespace {
 
-std::string page_with(const Animation& a, const std::string& scripts) {
+std::string page_with(const std::string& json, const std::string& id, const std::string& scripts) {
   std::string page = kPage;
-  const std::string data = js_escape_json(viewer_json(a));
-  replace_once(page, "@TITLE@", html_escape(a.id.empty() ? std::string("blocksim animation") : a.id));
+  const std::string data = js_escape_json(json);
+  replace_once(page, "@TITLE@", html_escape(id.empty() ? std::string("blocksim animation") : id));
   replace_once(page, "@SCRIPTS@", scripts);
   replace_once(page, "@DATA@", data);
   return page;
+}
+
+std::string viewer_scripts(bool orbit_controls) {
+  std::string scripts = "<script src=\"three.min.js\"></script>";
+  if (orbit_controls) scripts += "\n<script src=\"OrbitControls.js\"></script>";
+  return scripts;
 }
 
 struct ThreeFiles {
@@ -592,21 +739,34 @@ std::string inline_script(const std::string& text) {
 }  // namespace
 
 std::string viewer_html(const Animation& a, bool orbit_controls) {
-  std::string scripts = "<script src=\"three.min.js\"></script>";
-  if (orbit_controls) scripts += "\n<script src=\"OrbitControls.js\"></script>";
-  return page_with(a, scripts);
+  return page_with(viewer_json(a), a.id, viewer_scripts(orbit_controls));
 }
 
 std::string standalone_viewer_html(const Animation& a, const ViewerOptions& options) {
+  StoredFrames frames(a.frames);
+  return standalone_viewer_html(a, frames, options);
+}
+
+std::string standalone_viewer_html(const Animation& header, FrameSource& frames,
+                                   const ViewerOptions& options, const std::atomic<bool>* stop) {
   const ThreeFiles f = find_three(options);
   std::string scripts = inline_script(read_script(f.three));
   if (!f.orbit.empty()) scripts += "\n" + inline_script(read_script(f.orbit));
-  return page_with(a, scripts);
+  const std::size_t room = options.max_bytes > scripts.size() ? options.max_bytes - scripts.size() : 0;
+  return page_with(json_of(header, frames, stop, room), header.id, scripts);
 }
 
 void write_viewer(const Animation& a, const fs::path& path, const ViewerOptions& options) {
+  StoredFrames frames(a.frames);
+  write_viewer(a, frames, path, options);
+}
+
+void write_viewer(const Animation& header, FrameSource& frames, const fs::path& path,
+                  const ViewerOptions& options, const std::atomic<bool>* stop) {
   const ThreeFiles f = find_three(options);
-  const std::string page = viewer_html(a, !f.orbit.empty());  // throws before anything is written
+  // throws before anything is written
+  const std::string page =
+      page_with(json_of(header, frames, stop, options.max_bytes), header.id, viewer_scripts(!f.orbit.empty()));
 
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   auto copy = [&](const fs::path& from, const char* name) {

@@ -205,6 +205,7 @@ Raster::Raster(int width, int height) : width_(width), height_(height) {
 Raster::~Raster() {
   cairo_destroy(cr_);
   cairo_surface_destroy(surface_);
+  if (static_) cairo_surface_destroy(static_);
 }
 
 const unsigned char* Raster::data() const {
@@ -220,67 +221,129 @@ std::uint32_t Raster::pixel(int x, int y) const {
   return v;  // native-endian ARGB32
 }
 
-void Raster::draw(const Frame& f, const Projection& pr) {
-  cairo_t* cr = cr_;
-  const double s = height_ / kReferenceHeight;
+namespace {
+
+// Strokes the polyline of n points point(0) .. point(n - 1) (closed: back to point(0)) with the
+// style of `style`. In a perspective view each segment is clipped at the near plane first.
+template <class Point>
+void stroke(cairo_t* cr, const Projection& pr, int width, int height, double s, std::size_t n,
+            bool closed, const Polyline& style, Point&& point) {
+  if (n < 2) return;
+  cairo_new_path(cr);
+  if (pr.kind != ViewKind::kPerspective) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d q = world_to_pixel(pr, point(i));
+      if (i == 0)
+        cairo_move_to(cr, q.x(), q.y());
+      else
+        cairo_line_to(cr, q.x(), q.y());
+    }
+    if (closed) cairo_close_path(cr);
+  } else {
+    const std::size_t segments = closed ? n : n - 1;
+    bool open = false;  // a subpath is being drawn, its pen at the end of the last segment
+    for (std::size_t i = 0; i < segments; ++i) {
+      Eigen::Vector3d a = point(i), b = point((i + 1) % n);
+      const double za = camera_depth(pr, a), zb = camera_depth(pr, b);
+      if (za < kNear && zb < kNear) {
+        open = false;
+        continue;
+      }
+      const bool a_cut = za < kNear, b_cut = zb < kNear;
+      if (a_cut) a = a + (b - a) * ((kNear - za) / (zb - za));
+      if (b_cut) b = b + (a - b) * ((kNear - zb) / (za - zb));
+      Eigen::Vector2d qa = world_to_pixel(pr, a), qb = world_to_pixel(pr, b);
+      // Then to a rectangle a little larger than the image: a point just past the near
+      // plane projects thousands of pixels away, where Cairo's fixed-point coordinates would
+      // bend the visible part of the line.
+      bool qa_cut = false, qb_cut = false;
+      if (!clip_to_box(qa, qb, -kClipPad, -kClipPad, width + kClipPad, height + kClipPad,
+                       qa_cut, qb_cut)) {
+        open = false;
+        continue;
+      }
+      if (!open || a_cut || qa_cut) cairo_move_to(cr, qa.x(), qa.y());
+      cairo_line_to(cr, qb.x(), qb.y());
+      open = !b_cut && !qb_cut;
+    }
+  }
+  cairo_set_line_width(cr, style.width * s);
+  if (style.dashed) {  // butt caps: round ones would close the gaps of a thick line
+    const double dash[] = {kDash[0] * s, kDash[1] * s};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  } else {
+    cairo_set_dash(cr, nullptr, 0, 0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  }
+  set_color(cr, parse_color(style.color, kDefaultColor));
+  cairo_stroke(cr);
+}
+
+void stroke_line(cairo_t* cr, const Projection& pr, int width, int height, double s,
+                 const Polyline& l) {
+  stroke(cr, pr, width, height, s, l.points.size(), l.closed, l,
+         [&](std::size_t i) -> const Eigen::Vector3d& { return l.points[i]; });
+}
+
+}  // namespace
+
+void Raster::prepare_static(const Animation& header, const Projection& pr) {
+  if (!static_) {
+    static_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_, height_);
+    if (cairo_surface_status(static_) != CAIRO_STATUS_SUCCESS) {
+      cairo_surface_destroy(static_);
+      static_ = nullptr;
+      static_of_ = nullptr;
+      return;  // draw() then draws the static lines itself
+    }
+  }
+  cairo_t* cr = cairo_create(static_);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   set_color(cr, kBackground);
   cairo_paint(cr);
+  const double s = height_ / kReferenceHeight;
+  for (const Polyline& l : header.static_lines) stroke_line(cr, pr, width_, height_, s, l);
+  cairo_destroy(cr);
+  cairo_surface_flush(static_);
+  static_of_ = &header;
+}
 
-  // Lines. In a perspective view each segment is clipped at the near plane first.
-  const bool persp = pr.kind == ViewKind::kPerspective;
-  for (const Polyline& l : f.lines) {
-    const std::size_t n = l.points.size();
-    if (n < 2) continue;
-    cairo_new_path(cr);
-    if (!persp) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector2d q = world_to_pixel(pr, l.points[i]);
-        if (i == 0)
-          cairo_move_to(cr, q.x(), q.y());
-        else
-          cairo_line_to(cr, q.x(), q.y());
-      }
-      if (l.closed) cairo_close_path(cr);
-    } else {
-      const std::size_t segments = l.closed ? n : n - 1;
-      bool open = false;  // a subpath is being drawn, its pen at the end of the last segment
-      for (std::size_t i = 0; i < segments; ++i) {
-        Eigen::Vector3d a = l.points[i], b = l.points[(i + 1) % n];
-        const double za = camera_depth(pr, a), zb = camera_depth(pr, b);
-        if (za < kNear && zb < kNear) {
-          open = false;
-          continue;
-        }
-        const bool a_cut = za < kNear, b_cut = zb < kNear;
-        if (a_cut) a = a + (b - a) * ((kNear - za) / (zb - za));
-        if (b_cut) b = b + (a - b) * ((kNear - zb) / (za - zb));
-        Eigen::Vector2d qa = world_to_pixel(pr, a), qb = world_to_pixel(pr, b);
-        // Then to a rectangle a little larger than the image: a point just past the near
-        // plane projects thousands of pixels away, where Cairo's fixed-point coordinates would
-        // bend the visible part of the line.
-        bool qa_cut = false, qb_cut = false;
-        if (!clip_to_box(qa, qb, -kClipPad, -kClipPad, width_ + kClipPad, height_ + kClipPad,
-                         qa_cut, qb_cut)) {
-          open = false;
-          continue;
-        }
-        if (!open || a_cut || qa_cut) cairo_move_to(cr, qa.x(), qa.y());
-        cairo_line_to(cr, qb.x(), qb.y());
-        open = !b_cut && !qb_cut;
-      }
-    }
-    cairo_set_line_width(cr, l.width * s);
-    if (l.dashed) {  // butt caps: round ones would close the gaps of a thick line
-      const double dash[] = {kDash[0] * s, kDash[1] * s};
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-    } else {
-      cairo_set_dash(cr, nullptr, 0, 0);
-      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    }
-    set_color(cr, parse_color(l.color, kDefaultColor));
-    cairo_stroke(cr);
+void Raster::draw(const Frame& f, const Projection& pr) { draw_frame(nullptr, f, pr); }
+
+void Raster::draw(const Animation& header, const Frame& f, const Projection& pr) {
+  draw_frame(&header, f, pr);
+}
+
+void Raster::draw_frame(const Animation* header, const Frame& f, const Projection& pr) {
+  cairo_t* cr = cr_;
+  const double s = height_ / kReferenceHeight;
+  if (header && static_ && static_of_ == header) {
+    cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
+    cairo_set_source_surface(cr, static_, 0, 0);
+    cairo_paint(cr);
+    cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
+  } else {
+    set_color(cr, kBackground);
+    cairo_paint(cr);
+    if (header)
+      for (const Polyline& l : header->static_lines) stroke_line(cr, pr, width_, height_, s, l);
   }
+  if (header) {
+    for (const PathReveal& r : f.reveals) {
+      if (r.path >= header->paths.size()) continue;
+      const Polyline& p = header->paths[r.path];
+      const std::size_t first = std::min(r.first, p.points.size());
+      const std::size_t count = std::min(r.count, p.points.size() - first);
+      stroke(cr, pr, width_, height_, s, count + 1, false, p,
+             [&](std::size_t i) -> const Eigen::Vector3d& {
+               return i < count ? p.points[first + i] : r.head;
+             });
+    }
+  }
+  for (const Polyline& l : f.lines) stroke_line(cr, pr, width_, height_, s, l);
+  const bool persp = pr.kind == ViewKind::kPerspective;
   cairo_set_dash(cr, nullptr, 0, 0);
 
   for (const Marker& m : f.markers) {

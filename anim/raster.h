@@ -69,8 +69,17 @@ class Raster {
   Raster& operator=(const Raster&) = delete;
 
   /// Clear to kBackground and draw `f`: its lines, then its markers (filled circles), then its
-  /// labels in their corners.
+  /// labels in their corners (its reveals are not drawn: they need the header).
   void draw(const Frame& f, const Projection& pr);
+
+  /// Clear to kBackground and draw frame `f` of `header`: the header's static lines, the parts
+  /// of its paths f reveals (each followed by its head), then f as above.
+  void draw(const Animation& header, const Frame& f, const Projection& pr);
+
+  /// Draw the static lines of `header` once, into a picture of their own: draw(header, ...)
+  /// with this same header (the same object, unchanged since) then starts from a copy of that
+  /// picture instead of drawing them again. The pixels are the same either way.
+  void prepare_static(const Animation& header, const Projection& pr);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -81,9 +90,13 @@ class Raster {
   std::uint32_t pixel(int x, int y) const;
 
  private:
+  void draw_frame(const Animation* header, const Frame& f, const Projection& pr);
+
   int width_, height_;
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
+  cairo_surface_t* static_ = nullptr;     // the static lines of static_of_, prepare_static()
+  const Animation* static_of_ = nullptr;
 };
 
 }  // namespace anim

@@ -8,10 +8,14 @@
 
 namespace anim {
 
-Animation build_animation(const ResolvedAnimation& a, const engine::Log& log) {
-  if (a.cobot) return cobot_animation(a, log);
-  if (a.arm) return arm_animation(a, log);
+AnimationStream stream_animation(const ResolvedAnimation& a, const engine::Log& log) {
+  if (a.cobot) return cobot_stream(a, log);
+  if (a.arm) return arm_stream(a, log);
   throw std::invalid_argument("animation '" + a.spec.id + "' is neither a cobot nor an arm");
+}
+
+Animation build_animation(const ResolvedAnimation& a, const engine::Log& log) {
+  return collect(stream_animation(a, log));
 }
 
 std::string output_format(const std::filesystem::path& path) {
@@ -24,12 +28,12 @@ std::string output_format(const std::filesystem::path& path) {
 void render(const ResolvedAnimation& a, const engine::Log& log, const std::filesystem::path& path,
             const RenderOptions& options) {
   const std::string format = output_format(path);
-  const Animation scene = build_animation(a, log);
+  AnimationStream scene = stream_animation(a, log);
   if (options.stop && options.stop->load()) throw Interrupted("animation '" + a.spec.id + "' interrupted");
   if (format == "html")
-    write_viewer(scene, path, options.viewer);
+    write_viewer(scene.header, *scene.frames, path, options.viewer, options.stop);
   else
-    write_video(scene, path.string());
+    write_video(scene.header, *scene.frames, path.string(), options.stop);
 }
 
 }  // namespace anim

@@ -8,6 +8,7 @@
 
 #include <pthread.h>
 
+#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -200,14 +201,18 @@ std::vector<std::string> input_options(const Animation& a) {
           "-framerate", engine::format_double(a.fps), "-i", "-"};
 }
 
-// Draws every frame and pipes it to one ffmpeg process with `args`; throws when ffmpeg fails.
-void pipe_frames(const Animation& a, Raster& raster, const Projection& pr,
-                 std::vector<std::string> args) {
+// Makes, draws and pipes every frame, one at a time, to one ffmpeg process with `args`; throws
+// when ffmpeg fails, Interrupted when `stop` is set (checked before each frame).
+void pipe_frames(const Animation& a, FrameSource& frames, Raster& raster, const Projection& pr,
+                 std::vector<std::string> args, const std::atomic<bool>* stop) {
   SigpipeBlocked no_sigpipe;
   Ffmpeg ff(std::move(args));
   const std::size_t bytes = static_cast<std::size_t>(a.width) * a.height * 4;
-  for (const Frame& f : a.frames) {
-    raster.draw(f, pr);
+  Frame f;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (stop && stop->load()) throw Interrupted("animation '" + a.id + "' interrupted");
+    frames.frame(k, f);
+    raster.draw(a, f, pr);
     if (!ff.write(raster.data(), bytes)) break;  // ffmpeg exited: finish() says why
   }
   ff.finish();
@@ -240,12 +245,18 @@ std::string ffmpeg_program() {
 }
 
 void write_video(const Animation& a, const std::string& path) {
+  StoredFrames frames(a.frames);
+  write_video(a, frames, path);
+}
+
+void write_video(const Animation& a, FrameSource& frames, const std::string& path,
+                 const std::atomic<bool>* stop) {
   const std::string what = "video '" + path + "'";
   const bool mp4 = ends_with(path, ".mp4"), gif = ends_with(path, ".gif");
   if (!mp4 && !gif)
     throw std::runtime_error(what + ": the format is taken from the file name, which must end in "
                              ".mp4 or .gif");
-  if (a.frames.empty()) throw std::runtime_error(what + ": the animation has no frames");
+  if (frames.size() == 0) throw std::runtime_error(what + ": the animation has no frames");
   if (!std::isfinite(a.fps) || a.fps <= 0)
     throw std::runtime_error(what + ": fps must be a positive number, found " +
                              engine::format_double(a.fps));
@@ -256,6 +267,7 @@ void write_video(const Animation& a, const std::string& path) {
     throw std::runtime_error(what + ": " + e.what());
   }
   const Projection pr = make_projection(a.view, a.width, a.height);
+  raster->prepare_static(a, pr);
 
   const std::string part = engine::part_path(path);
   std::string palette;
@@ -267,23 +279,27 @@ void write_video(const Animation& a, const std::string& path) {
       args.insert(args.end(), {"-an", "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
                                "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
                                part});
-      pipe_frames(a, *raster, pr, std::move(args));
+      pipe_frames(a, frames, *raster, pr, std::move(args), stop);
     } else {
       palette = palette_path();
       std::vector<std::string> first = input_options(a);
       first.insert(first.end(), {"-vf", "palettegen", "-frames:v", "1", "-update", "1", "-f",
                                  "image2", "-c:v", "png", palette});
-      pipe_frames(a, *raster, pr, std::move(first));
+      pipe_frames(a, frames, *raster, pr, std::move(first), stop);
       std::vector<std::string> second = input_options(a);
       second.insert(second.end(), {"-i", palette, "-lavfi", "[0:v][1:v]paletteuse", "-loop", "0",
                                    "-f", "gif", part});
-      pipe_frames(a, *raster, pr, std::move(second));
+      pipe_frames(a, frames, *raster, pr, std::move(second), stop);
       remove_quietly(palette);
     }
     std::error_code ec;
     if (fs::file_size(part, ec) == 0 || ec)
       throw std::runtime_error("ffmpeg wrote no file '" + part + "'");
     fs::rename(part, path);
+  } catch (const Interrupted&) {
+    remove_quietly(part);
+    if (!palette.empty()) remove_quietly(palette);
+    throw;
   } catch (const std::exception& e) {
     remove_quietly(part);
     if (!palette.empty()) remove_quietly(palette);

@@ -248,3 +248,57 @@ TEST_CASE("raster: colours and sizes") {
   Raster r(3, 2);
   CHECK_THROWS_AS(r.pixel(3, 0), std::out_of_range);
 }
+
+// A header's static lines and a frame's reveal of a path: drawn as the same lines would be in
+// the frame itself (flattened), with the static picture prepared once or drawn each time; and
+// the revealed part only: a point of the path after the reveal is background.
+TEST_CASE("raster: static lines and revealed paths draw as the flattened frame, pixel for pixel") {
+  anim::Animation h;
+  h.view = top_view({0, 0, 0}, {16, 9, 0});
+  Polyline grid;
+  grid.role = "grid";
+  grid.color = "#bbbbbb";
+  grid.points = {{1, 1, 0}, {15, 1, 0}};
+  Polyline ref;
+  ref.role = "reference";
+  ref.color = "#555555";
+  ref.dashed = true;
+  ref.closed = true;
+  ref.points = {{2, 2, 0}, {14, 2, 0}, {14, 8, 0}};
+  h.static_lines = {grid, ref};
+  Polyline path;
+  path.role = "path";
+  path.color = "#ff0000";
+  path.width = 16;  // 4 pixels at 180 high: its centre pixels fully covered
+  for (int i = 0; i <= 10; ++i) path.points.emplace_back(3 + i, 5, 0);  // x = 3 .. 13 at y = 5
+  h.paths = {path};
+  Frame f;
+  f.reveals = {{0, 0, 4, Vector3d(6.5, 5, 0)}};  // x = 3 .. 6, then the head at 6.5
+  f.markers = {Marker{Vector3d(8, 7, 0), "#0000ff", 6, "centre"}};
+
+  const Projection pr = anim::make_projection(h.view, 320, 180);
+  Raster direct(320, 180), cached(320, 180), flat(320, 180);
+  direct.draw(h, f, pr);
+  cached.prepare_static(h, pr);
+  cached.draw(h, f, pr);
+  flat.draw(anim::flattened(h, f), pr);
+  int differ_cached = 0, differ_flat = 0;
+  for (int y = 0; y < 180; ++y)
+    for (int x = 0; x < 320; ++x) {
+      differ_cached += direct.pixel(x, y) != cached.pixel(x, y);
+      differ_flat += direct.pixel(x, y) != flat.pixel(x, y);
+    }
+  CHECK(differ_cached == 0);
+  CHECK(differ_flat == 0);
+  CHECK(at(direct, world_to_pixel(pr, {4.5, 5, 0})) == kRed);     // revealed
+  CHECK(at(direct, world_to_pixel(pr, {6.3, 5, 0})) == kRed);     // towards the head
+  CHECK(at(direct, world_to_pixel(pr, {9, 5, 0})) == anim::kBackground);  // not yet revealed
+  CHECK(at(direct, world_to_pixel(pr, {8, 1, 0})) != anim::kBackground);  // the grid line
+  CHECK(at(direct, world_to_pixel(pr, {8, 7, 0})) == kBlue);
+
+  // The frame alone (no header): neither the static lines nor the path.
+  Raster alone(320, 180);
+  alone.draw(f, pr);
+  CHECK(at(alone, world_to_pixel(pr, {4.5, 5, 0})) == anim::kBackground);
+  CHECK(at(alone, world_to_pixel(pr, {8, 1, 0})) == anim::kBackground);
+}

@@ -3,6 +3,7 @@
 // logged (x_i, y_i) (or r_i) at every row, the arm's TCP is FK(q) = the logged p.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -271,7 +272,7 @@ TEST_CASE("cobot: wheel i's contact point is the logged (x_i, y_i) at every row 
   const anim::Animation a = anim::cobot_animation(r, log);
   CHECK(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
   for (std::size_t k = 0; k < a.frames.size(); k += 10) {
-    const anim::Frame& f = a.frames[k];
+    const anim::Frame f = anim::flattened(a, a.frames[k]);
     const long long row = static_cast<long long>(k);
     REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
     const anim::Polyline* body = line(f, "body");
@@ -337,11 +338,13 @@ TEST_CASE("cobot: wheel i's contact point is the logged r_i at every row of E-7.
   const anim::Animation a = anim::cobot_animation(r, log);
   REQUIRE(!a.frames.empty());
   // the trail keeps one second of the centre's path: 100 rows at output_step 0.01, plus now
-  const anim::Polyline* path = line(a.frames.back(), "path");
+  const anim::Frame last = anim::flattened(a, a.frames.back());
+  const anim::Polyline* path = line(last, "path");
   REQUIRE(path);
   CHECK(path->points.size() <= 102);
   CHECK(path->points.size() >= 100);
-  const anim::Polyline* ghost = line(a.frames.front(), "ghost");
+  const anim::Frame first = anim::flattened(a, a.frames.front());
+  const anim::Polyline* ghost = line(first, "ghost");
   REQUIRE(ghost);
   // the ghost is the reference configuration: X_ref, Y_ref, theta_ref, l_ref
   const Eigen::Vector2d g = anim::wheel_contact(log.at(0, log.find("X_ref")),
@@ -379,7 +382,7 @@ TEST_CASE("arm: the TCP is FK(q) of the logged joint angles = the logged p (E-2.
   CHECK(a.view.kind == anim::ViewKind::kPerspective);
   REQUIRE(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
   for (std::size_t k = 0; k < a.frames.size(); k += 25) {
-    const anim::Frame& f = a.frames[k];
+    const anim::Frame f = anim::flattened(a, a.frames[k]);
     const long long row = static_cast<long long>(k);
     REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
     const anim::Marker* tcp = marker(f, "tcp");
@@ -397,5 +400,98 @@ TEST_CASE("arm: the TCP is FK(q) of the logged joint angles = the logged p (E-2.
     CHECK(line(f, "grid"));
     CHECK(line(f, "trail"));
     CHECK(line(f, "planned"));
+  }
+}
+
+namespace {
+
+// Two frames hold the same primitives (roles, points, colours, labels, reveals) exactly.
+void check_same_frame(const anim::Frame& a, const anim::Frame& b) {
+  CHECK(a.t == b.t);
+  REQUIRE(a.lines.size() == b.lines.size());
+  for (std::size_t i = 0; i < a.lines.size(); ++i) {
+    CHECK(a.lines[i].role == b.lines[i].role);
+    CHECK(a.lines[i].color == b.lines[i].color);
+    CHECK(a.lines[i].closed == b.lines[i].closed);
+    CHECK(a.lines[i].dashed == b.lines[i].dashed);
+    REQUIRE(a.lines[i].points.size() == b.lines[i].points.size());
+    for (std::size_t j = 0; j < a.lines[i].points.size(); ++j)
+      CHECK(a.lines[i].points[j] == b.lines[i].points[j]);
+  }
+  REQUIRE(a.markers.size() == b.markers.size());
+  for (std::size_t i = 0; i < a.markers.size(); ++i) {
+    CHECK(a.markers[i].role == b.markers[i].role);
+    CHECK(a.markers[i].p == b.markers[i].p);
+  }
+  REQUIRE(a.labels.size() == b.labels.size());
+  for (std::size_t i = 0; i < a.labels.size(); ++i) CHECK(a.labels[i].text == b.labels[i].text);
+  REQUIRE(a.reveals.size() == b.reveals.size());
+  for (std::size_t i = 0; i < a.reveals.size(); ++i) {
+    CHECK(a.reveals[i].first == b.reveals[i].first);
+    CHECK(a.reveals[i].count == b.reveals[i].count);
+    CHECK(a.reveals[i].head == b.reveals[i].head);
+  }
+}
+
+// The most points of a line in any frame.
+std::size_t longest_frame_line(const anim::Animation& a) {
+  std::size_t most = 0;
+  for (const auto& f : a.frames)
+    for (const auto& l : f.lines) most = std::max(most, l.points.size());
+  return most;
+}
+
+}  // namespace
+
+// Frames on demand: what does not move and the whole paths are in the header, once; a frame
+// holds only what moves (a few points a line), so the frames' memory does not grow with the
+// run's length; a frame made into a Frame that held another one equals a fresh one.
+TEST_CASE("cobot and arm: the reference and the trail are in the header once, a frame holds what moves") {
+  {
+    const auto run = tests::run_file("diagrams/cobot/exp_5_3_line_free_resize.xml");
+    const engine::Log& log = run.result.log;
+    const auto r = anim::resolve(
+        anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}})), log.columns, run.diagram.get());
+    const anim::Animation a = anim::cobot_animation(r, log);
+    REQUIRE(a.static_lines.size() >= 1);
+    CHECK(a.static_lines[0].role == "reference");
+    CHECK(a.static_lines[0].points.size() > 100);
+    REQUIRE(a.paths.size() == 1);
+    CHECK(a.paths[0].role == "path");
+    CHECK(a.paths[0].points.size() == static_cast<std::size_t>(log.rows()));  // < kMaxPathPoints rows
+    CHECK(longest_frame_line(a) <= 3);  // the body (3), modules and wheels (2 each)
+    // the last frame reveals the whole path, the first only its first point
+    REQUIRE(a.frames.back().reveals.size() == 1);
+    CHECK(a.frames.front().reveals[0].count == 1);
+    CHECK(a.frames.back().reveals[0].count == a.paths[0].points.size());
+
+    anim::AnimationStream s = anim::cobot_stream(r, log);
+    REQUIRE(s.frames->size() == a.frames.size());
+    anim::Frame f;
+    s.frames->frame(a.frames.size() - 1, f);  // a full frame first, then a smaller one into it
+    s.frames->frame(3, f);
+    check_same_frame(f, a.frames[3]);
+  }
+  {
+    const auto run = tests::run_file("diagrams/arm/exp_2_6_joint_quintic.xml");
+    const engine::Log& log = run.result.log;
+    const auto r = anim::resolve(
+        anim::parse_animation(element({{"id", "a"}, {"kind", "arm"}})), log.columns, run.diagram.get());
+    const anim::Animation a = anim::arm_animation(r, log);
+    const auto roles = [&](const std::string& role) {
+      return std::count_if(a.static_lines.begin(), a.static_lines.end(),
+                           [&](const anim::Polyline& l) { return l.role == role; });
+    };
+    CHECK(roles("grid") > 2);
+    CHECK(roles("base_z") == 1);
+    CHECK(roles("planned") == 1);
+    REQUIRE(a.paths.size() == 1);
+    CHECK(a.paths[0].role == "trail");
+    CHECK(longest_frame_line(a) == 2);  // the links
+    anim::AnimationStream s = anim::arm_stream(r, log);
+    anim::Frame f;
+    s.frames->frame(a.frames.size() - 1, f);
+    s.frames->frame(7, f);
+    check_same_frame(f, a.frames[7]);
   }
 }
