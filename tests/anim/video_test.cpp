@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -271,4 +272,55 @@ TEST_CASE("video: refused before ffmpeg starts: the file name, no frames, fps, t
   a.frames.clear();
   CHECK(message(a, "x.gif").find("the animation has no frames") != std::string::npos);
   CHECK(fs::is_empty(dir.path));
+}
+
+namespace {
+
+// The frames of an animation, one at a time, counting the frames asked for; sets `stop` once
+// frame `stop_after` has been made (-1: never).
+class CountingFrames final : public anim::FrameSource {
+ public:
+  CountingFrames(const anim::Animation& a, std::atomic<bool>& stop, long stop_after)
+      : a_(a), stop_(stop), stop_after_(stop_after) {}
+  std::size_t size() const override { return a_.frames.size(); }
+  void frame(std::size_t k, anim::Frame& out) override {
+    out = a_.frames.at(k);
+    if (static_cast<long>(made) == stop_after_) stop_.store(true);
+    ++made;
+  }
+  std::size_t made = 0;
+
+ private:
+  const anim::Animation& a_;
+  std::atomic<bool>& stop_;
+  long stop_after_;
+};
+
+}  // namespace
+
+// RenderOptions::stop (a SIGINT handler's flag): checked between frames; set after 5 frames,
+// the video stops there (the sixth is never made), ffmpeg is stopped, no file (no .part, no
+// palette) is left and an older file stays as it was.
+TEST_CASE("video: a stop flag set after 5 frames stops the render: Interrupted, no file") {
+  TempDir dir;
+  const anim::Animation a = moving_marker(2.0, 15, 1, 320, 180);  // 31 frames
+  for (const char* name : {"stop.mp4", "stop.gif"}) {
+    const fs::path file = dir.path / name;
+    {
+      std::ofstream older(file);
+      older << "older";
+    }
+    std::atomic<bool> stop{false};
+    CountingFrames frames(a, stop, 4);
+    CHECK_THROWS_AS(anim::write_video(a, frames, file.string(), &stop), anim::Interrupted);
+    CHECK(frames.made == 5);
+    CHECK(tests::read_file(file) == "older");
+    CHECK_FALSE(any_part_file(dir.path));
+    // not stopped: every frame is made once (twice for the GIF's two passes) and the file written
+    std::atomic<bool> never{false};
+    CountingFrames all(a, never, -1);
+    anim::write_video(a, all, file.string(), &never);
+    CHECK(all.made == (std::string(name).ends_with(".gif") ? 2 : 1) * a.frames.size());
+    CHECK(probe(file, "nb_read_frames") == "31");
+  }
 }
