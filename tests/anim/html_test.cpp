@@ -5,12 +5,16 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "anim/animation_spec.h"
 #include "anim/html.h"
+#include "anim/render.h"
+#include "tests/support/run_diagram.h"
 #include "report/json_read.h"
 
 namespace fs = std::filesystem;
@@ -266,4 +270,138 @@ TEST_CASE("standalone viewer page: three.js inside the page, a '</' in a script 
   CHECK(closers == openers);
   CHECK_THROWS_WITH_AS(anim::standalone_viewer_html(small_scene(), {.three_dir = fresh_dir("none")}),
                        doctest::Contains("libjs-three"), std::runtime_error);
+}
+
+namespace {
+
+// The frames of an animation, one at a time; sets `stop` once frame `stop_after` is made.
+class StoppingFrames final : public anim::FrameSource {
+ public:
+  StoppingFrames(const anim::Animation& a, std::atomic<bool>& stop, std::size_t stop_after)
+      : a_(a), stop_(stop), stop_after_(stop_after) {}
+  std::size_t size() const override { return a_.frames.size(); }
+  void frame(std::size_t k, anim::Frame& out) override {
+    out = a_.frames.at(k);
+    if (made++ == stop_after_) stop_.store(true);
+  }
+  std::size_t made = 0;
+
+ private:
+  const anim::Animation& a_;
+  std::atomic<bool>& stop_;
+  std::size_t stop_after_;
+};
+
+// A scene of `n` frames with a static grid line and a trail written once, revealed a point more
+// every frame.
+anim::Animation trail_scene(int n) {
+  anim::Animation a;
+  a.id = "trail";
+  a.kind = "arm";
+  a.fps = 10;
+  a.view.kind = anim::ViewKind::kPerspective;
+  a.view.hi = {4, 4, 1};
+  a.static_lines = {line("grid", {{0, 0, 0}, {4, 0, 0}})};
+  a.static_lines[0].color = "#d0d0d0";
+  anim::Polyline trail = line("trail", {});
+  for (int k = 0; k < n; ++k) trail.points.emplace_back(0.1 * k, 1, 0.5);
+  a.paths = {trail};
+  for (int k = 0; k < n; ++k) {
+    anim::Frame f;
+    f.t = 0.1 * k;
+    f.reveals = {{0, 0, static_cast<std::size_t>(k), Eigen::Vector3d(0.1 * k, 1, 0.5)}};
+    f.markers = {{Eigen::Vector3d(0.1 * k, 1, 0.5), "#ff7f0e", 5, "tcp"}};
+    a.frames.push_back(std::move(f));
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("viewer JSON: static lines and paths written once, a frame gives the reveal count") {
+  const report::Json j = report::parse_json(anim::viewer_json(trail_scene(4)));
+  const auto& st = at(j, "static").array;
+  REQUIRE(st.size() == 1);
+  CHECK(at(st[0], "role").string == "grid");
+  CHECK(at(st[0], "color").string == "#d0d0d0");
+  CHECK(at(st[0], "points").array.size() == 6);
+  const auto& paths = at(j, "paths").array;
+  REQUIRE(paths.size() == 1);
+  CHECK(at(paths[0], "role").string == "trail");
+  CHECK(at(paths[0], "points").array.size() == 12);  // 4 points, x y z
+  CHECK(at(j, "lines").array.empty());  // no line of its own in any frame
+  const auto& frames = at(j, "frames").array;
+  REQUIRE(frames.size() == 4);
+  const auto& r = at(frames[3], "paths").array;
+  REQUIRE(r.size() == 1);
+  REQUIRE(r[0].array.size() == 6);  // [path, first, count, head x, y, z]
+  CHECK(r[0].array[0].number == 0);
+  CHECK(r[0].array[1].number == 0);
+  CHECK(r[0].array[2].number == 3);
+  CHECK(r[0].array[3].number == doctest::Approx(0.3).epsilon(5e-7));
+  CHECK(r[0].array[5].number == 0.5);
+  // a reveal past the path's end is refused
+  anim::Animation bad = trail_scene(4);
+  bad.frames[2].reveals[0].count = 5;
+  CHECK_THROWS_AS(anim::viewer_json(bad), std::invalid_argument);
+}
+
+// The arm page of E-2.6 repeated the whole trail so far in every frame (3.4 MB); written once
+// with reveal counts it is a fraction. The limit: under 1 MB (the page without the trail
+// repeated is about 0.4 MB).
+TEST_CASE("viewer page: the arm page of E-2.6 is under 1 MB") {
+  const auto run = tests::run_file("diagrams/arm/exp_2_6_joint_quintic.xml");
+  engine::ExtraElement e;
+  e.tag = "animation";
+  e.attributes = {{"id", "anim_2_6"}, {"kind", "arm"}};
+  const auto r = anim::resolve(anim::parse_animation(e), run.result.log.columns, run.diagram.get());
+  const std::string json = anim::viewer_json(anim::build_animation(r, run.result.log));
+  MESSAGE("E-2.6 viewer JSON: " << json.size() << " bytes");
+  CHECK(json.size() < 1000000);
+}
+
+TEST_CASE("viewer page: a stop flag set after 3 frames: Interrupted, nothing written") {
+  const fs::path three = fake_three("three_stop", true);
+  const fs::path out = fresh_dir("stop") / "page.html";
+  spit(out, "older");
+  const anim::Animation a = trail_scene(20);
+  std::atomic<bool> stop{false};
+  StoppingFrames frames(a, stop, 2);
+  CHECK_THROWS_AS(anim::write_viewer(a, frames, out, {three}, &stop), anim::Interrupted);
+  CHECK(frames.made == 3);
+  CHECK(slurp(out) == "older");
+  CHECK_FALSE(fs::exists(out.parent_path() / "three.min.js"));
+  std::atomic<bool> stop2{false};
+  StoppingFrames frames2(a, stop2, 2);
+  CHECK_THROWS_AS(anim::standalone_viewer_html(a, frames2, {three}, &stop2), anim::Interrupted);
+}
+
+TEST_CASE("viewer page: larger than ViewerOptions::max_bytes is refused with the speed that fits") {
+  const fs::path three = fake_three("three_limit", true);
+  const fs::path out = fresh_dir("limit") / "page.html";
+  const anim::Animation a = trail_scene(200);
+  anim::ViewerOptions small{three};
+  small.max_bytes = 8000;
+  try {
+    anim::StoredFrames frames(a.frames);
+    anim::write_viewer(a, frames, out, small);
+    FAIL("no error");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    CHECK_MESSAGE(msg.find("animation 'trail': the viewer page of its 200 frames would be larger than") !=
+                      std::string::npos, msg);
+    CHECK_MESSAGE(msg.find("speed=\"") != std::string::npos, msg);
+    // the speed named fits: the same scene with every k-th frame (k = that speed) is small enough
+    const auto q = msg.find("speed=\"") + 7;
+    const double speed = std::stod(msg.substr(q));
+    CHECK(speed > 1);
+    anim::Animation fewer = a;
+    fewer.frames.clear();
+    for (double k = 0; k < a.frames.size(); k += speed) fewer.frames.push_back(a.frames[static_cast<std::size_t>(k)]);
+    CHECK(anim::viewer_json(fewer).size() <= small.max_bytes);
+  }
+  CHECK_FALSE(fs::exists(out));
+  anim::StoredFrames frames(a.frames);
+  anim::write_viewer(a, frames, out, {three});  // the default limit: fine
+  CHECK(fs::exists(out));
 }
