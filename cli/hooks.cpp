@@ -35,8 +35,10 @@ std::string figure_dir(const Options& o, const std::string& base) {
 }
 
 void before_run(const Options& o, const engine::Diagram& d, const engine::CompiledDiagram& cd) {
-  // A misspelt column or a bad value of an <animation> fails now, not after the simulation.
-  anim::check_animations(d, plot::logged_columns(cd));
+  // A misspelt column or a bad value of an <animation> fails now, not after the simulation
+  // (so does one of more frames than an animation may have, from the run's t_end).
+  anim::check_animations(d, plot::logged_columns(cd),
+                         o.settings.t_end ? o.settings.t_end : d.settings.t_end);
   if (!o.figures) return;
   // A misspelt column in a figure fails now, not after the whole simulation.
   if (plot::check_figures(d, plot::logged_columns(cd)).empty())
@@ -66,7 +68,7 @@ void after_run(const Options& o, const engine::Diagram& d, const engine::Compile
 std::vector<std::string> check_warnings(const engine::Diagram& d,
                                         const engine::CompiledDiagram& cd) {
   plot::check_figures(d, plot::logged_columns(cd));  // throws DiagramError per problem
-  anim::check_animations(d, plot::logged_columns(cd));
+  anim::check_animations(d, plot::logged_columns(cd), d.settings.t_end);
   std::vector<std::string> out;
   for (int b = 0; b < cd.num_blocks(); ++b) {
     const auto& L = cd.layout(b);

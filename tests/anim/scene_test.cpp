@@ -495,3 +495,45 @@ TEST_CASE("cobot and arm: the reference and the trail are in the header once, a 
     check_same_frame(f, a.frames[7]);
   }
 }
+
+// The frame limit: frames = floor(duration fps / speed) + 1 <= kMaxFrames (36000); more is
+// refused naming the count and the speed (3 digits, rounded up) that fits, located before the
+// run by check_animations when t_end is known, and by the scene builders otherwise.
+TEST_CASE("frame limit: more than kMaxFrames frames is refused with the speed that fits") {
+  CHECK(anim::frame_count(0, 1199.9, 30, 1) == 35998);
+  CHECK(anim::frame_count(0, 1200, 30, 1) == 36001);
+  CHECK(anim::frame_count(0, 10, 30, 1) == 301);
+  CHECK(anim::frame_count(0, 10, 30, 2) == 151);
+  CHECK(anim::frame_count(5, 1, 30, 1) == 1);
+  const auto spec = anim::parse_animation(element({{"id", "long"}, {"kind", "cobot"}}));
+  CHECK_FALSE(anim::frame_count_problem(spec, 0, 1199.9));
+  const auto p = anim::frame_count_problem(spec, 0, 2000);
+  REQUIRE(p);
+  CHECK_CONTAINS(p->str(), "exp.xml:7:3: animation 'long' (cobot): 60001 frames (duration 2000 s x fps "
+                           "30 / speed 1, + 1) are more than the limit of 36000");
+  CHECK_CONTAINS(p->str(), "speed=\"1.67\" fits");
+  CHECK(anim::frame_count(0, 2000, 30, 1.67) <= anim::kMaxFrames);  // the speed named fits
+  CHECK(anim::frame_count(0, 2000, 30, 1.66) > anim::kMaxFrames);   // and one digit less does not
+  // a duration no speed of 3 digits at the limit fits exactly: still one that fits
+  const auto q = anim::frame_count_problem(spec, 0, 123456.789);
+  REQUIRE(q);
+  const auto at = q->message.find("speed=\"") + 7;
+  const double speed = std::stod(q->message.substr(at));
+  CHECK(anim::frame_count(0, 123456.789, 30, speed) <= anim::kMaxFrames);
+
+  // The scene builders refuse a run that long (blocksim animate of a CSV: no t_end before).
+  engine::Log log;
+  log.columns = kCobotColumns;
+  for (double t : {0.0, 2000.0}) {
+    log.data.push_back(t);
+    for (std::size_t c = 1; c < kCobotColumns.size(); ++c) log.data.push_back(c == 5 || c == 6 || c == 7 ? 0.2 : 0.0);
+  }
+  const auto r = anim::resolve(spec, log.columns, nullptr);
+  try {
+    (void)anim::cobot_stream(r, log);
+    FAIL("no error");
+  } catch (const std::invalid_argument& e) {
+    CHECK_CONTAINS(e.what(), "60001 frames");
+    CHECK_CONTAINS(e.what(), "speed=\"1.67\" fits");
+  }
+}
