@@ -580,7 +580,8 @@ std::string json_of(const Animation& a, FrameSource& frames, const std::atomic<b
   const auto too_large = [&](std::size_t k) {
     // bytes a frame so far: the frames that fit, and the speed that makes that many
     const double per_frame = static_cast<double>(body.size()) / static_cast<double>(k + 1);
-    const double room = static_cast<double>(max_bytes) - static_cast<double>(head.size());
+    const double tracks = 96.0 * static_cast<double>(lt.style.size() + mt.style.size() + 1);
+    const double room = static_cast<double>(max_bytes) - static_cast<double>(head.size()) - tracks;
     std::string fit;
     if (room > per_frame && n > 1) {
       const double frames_fit = std::floor(room / per_frame);
@@ -668,6 +669,7 @@ std::string json_of(const Animation& a, FrameSource& frames, const std::atomic<b
   o += "],\"frames\":[";
   o += body;
   o += "]}";
+  if (o.size() > max_bytes) throw too_large(n - 1);
   return o;
 }
 
