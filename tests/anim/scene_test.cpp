@@ -12,6 +12,8 @@
 #include "anim/animation_spec.h"
 #include "anim/arm_scene.h"
 #include "anim/cobot_scene.h"
+#include "anim/raster.h"
+#include "anim/render.h"
 #include "engine/compiling/compile.h"
 #include "engine/loading/xml_loader.h"
 #include "engine/output/output.h"
@@ -535,5 +537,130 @@ TEST_CASE("frame limit: more than kMaxFrames frames is refused with the speed th
   } catch (const std::invalid_argument& e) {
     CHECK_CONTAINS(e.what(), "60001 frames");
     CHECK_CONTAINS(e.what(), "speed=\"1.67\" fits");
+  }
+}
+
+// E-2.2, the cuboid before and after T (a copy of diagrams/arm/exp_2_2_cuboid_transform.xml
+// declaring <animation kind="arm" cuboid="P_s" cuboid_after="P_n"/>): no DhChain, so no arm;
+// the two wireframes are static lines (the corners do not change over the run) through the
+// logged corners. Tolerance 1e-12 m: the drawn corners are the CSV's numbers (read back
+// exactly), and P_n = T P_s recomputed here from the logged T and P_s differs from
+// ApplyTransform's product only by rounding; P_s against the closed form of K-5 exactly.
+TEST_CASE("arm: the cuboid of E-2.2 before and after, through the logged corners and T P_s") {
+  const auto run = tests::run_file("tests/anim/exp_2_2_cuboid_animation.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto all = anim::check_animations(*run.diagram, log.columns);
+  REQUIRE(all.size() == 1);
+  const anim::ResolvedAnimation& r = all[0];
+  REQUIRE(r.arm);
+  CHECK(r.arm->table.empty());
+  REQUIRE(r.arm->cuboid);
+  REQUIRE(r.arm->cuboid_after);
+  CHECK((*r.arm->cuboid)[3 * 7 + 2].text == "P_s[3][8]");
+
+  const anim::Animation a = anim::arm_animation(r, log);
+  REQUIRE(a.frames.size() == 1);  // 0.01 s at 30 fps
+  CHECK(a.paths.empty());         // no trail without an arm
+  for (const auto& l : a.frames[0].lines) CHECK(l.role.rfind("link_", 0) != 0);
+  CHECK(a.frames[0].markers.empty());
+
+  const auto csv = [&](const std::string& m, int c) {  // corner c (0..7) of matrix m, row 0
+    return Eigen::Vector3d(log.at(0, log.find(m + "[1][" + std::to_string(c + 1) + "]")),
+                           log.at(0, log.find(m + "[2][" + std::to_string(c + 1) + "]")),
+                           log.at(0, log.find(m + "[3][" + std::to_string(c + 1) + "]")));
+  };
+  Eigen::Matrix4d T;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      T(i, j) = log.at(0, log.find("T[" + std::to_string(i + 1) + "][" + std::to_string(j + 1) + "]"));
+  const double A = 0.3, B = 0.2, C = 0.1;  // K-5: P_0 .. P_7
+  const Eigen::Vector3d closed_form[8] = {{0, 0, 0}, {0, B, 0}, {A, B, 0}, {A, 0, 0},
+                                          {0, 0, C}, {0, B, C}, {A, B, C}, {A, 0, C}};
+  // The six lines of a cuboid: faces P_0..P_3 and P_4..P_7 (closed), edges P_i P_i+4.
+  const int expect[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 4, -1, -1}, {1, 5, -1, -1},
+                            {2, 6, -1, -1}, {3, 7, -1, -1}};
+  for (const char* role : {"cuboid_before", "cuboid_after"}) {
+    const bool after = std::string(role) == "cuboid_after";
+    std::vector<const anim::Polyline*> lines;
+    for (const auto& l : a.static_lines)
+      if (l.role == role) lines.push_back(&l);
+    REQUIRE(lines.size() == 6);
+    CHECK(lines[0]->dashed == !after);
+    double worst_csv = 0, worst_formula = 0;
+    for (int i = 0; i < 6; ++i) {
+      CHECK(lines[i]->closed == (i < 2));
+      const std::size_t n = i < 2 ? 4 : 2;
+      REQUIRE(lines[i]->points.size() == n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const int c = expect[i][j];
+        const Eigen::Vector3d& p = lines[i]->points[j];
+        worst_csv = std::max(worst_csv, (p - csv(after ? "P_n" : "P_s", c)).norm());
+        const Eigen::Vector3d formula =
+            after ? Eigen::Vector3d(T.topLeftCorner<3, 3>() * closed_form[c] + T.topRightCorner<3, 1>())
+                  : closed_form[c];
+        worst_formula = std::max(worst_formula, (p - formula).norm());
+      }
+    }
+    CHECK(worst_csv < 1e-12);
+    CHECK(worst_formula < 1e-12);
+    if (!after) CHECK(worst_formula == 0);
+  }
+  // the view holds both cuboids
+  for (int c = 0; c < 8; ++c)
+    for (const char* m : {"P_s", "P_n"}) {
+      const Eigen::Vector3d p = csv(m, c);
+      CHECK((p.array() >= a.view.lo.array() - 1e-12).all());
+      CHECK((p.array() <= a.view.hi.array() + 1e-12).all());
+    }
+
+  // Drawn: the one frame as a picture, the after-cuboid's edge red where the projection puts it.
+  {
+    const anim::Projection pr = anim::make_projection(a.view, a.width, a.height);
+    anim::Raster raster(a.width, a.height);
+    raster.draw(a, a.frames[0], pr);
+    const Eigen::Vector2d q = anim::world_to_pixel(pr, 0.5 * (csv("P_n", 2) + csv("P_n", 6)));
+    const std::uint32_t px = raster.pixel(static_cast<int>(q.x()), static_cast<int>(q.y()));
+    const int red = (px >> 16) & 0xff, green = (px >> 8) & 0xff;
+    CHECK_MESSAGE(red > 150, std::hex << px);
+    CHECK_MESSAGE(green < 120, std::hex << px);
+    if (const char* keep = std::getenv("BLOCKSIM_ANIM_TEST_KEEP"))  // for a look at it
+      anim::render(r, log, std::string(keep) + "/cuboid.mp4");
+  }
+
+  // Named wrongly: located, with the logged matrices suggested.
+  const std::string msg = error_of({{"id", "c"}, {"kind", "arm"}, {"cuboid", "P_x"}}, log.columns,
+                                   run.diagram.get());
+  CHECK_CONTAINS(msg, "exp.xml:7:3: animation 'c' (arm): attribute 'cuboid': the run logs no column 'P_x[1][1]'");
+  // Without a cuboid, an arm animation on this diagram is refused as before.
+  CHECK_CONTAINS(error_of({{"id", "c"}, {"kind", "arm"}, {"cuboid", "none"}, {"cuboid_after", "none"}},
+                          log.columns, run.diagram.get()),
+                 "the diagram has no DhChain block to draw the arm with");
+}
+
+// A cuboid that moves (its corners change between rows) is drawn in each frame, from the
+// corners at that frame's time.
+TEST_CASE("arm: a moving cuboid is drawn in each frame at its corners then") {
+  engine::Log log;
+  log.columns = {"t"};
+  for (int c = 1; c <= 8; ++c)
+    for (int rr = 1; rr <= 3; ++rr) log.columns.push_back("B[" + std::to_string(rr) + "][" + std::to_string(c) + "]");
+  for (int row = 0; row <= 10; ++row) {
+    const double t = 0.1 * row;
+    log.data.push_back(t);
+    for (int c = 0; c < 8; ++c)
+      for (int rr = 0; rr < 3; ++rr) log.data.push_back(c + 10 * rr + (rr == 0 ? t : 0.0));  // moves along x
+  }
+  const auto r = anim::resolve(
+      anim::parse_animation(element({{"id", "m"}, {"kind", "arm"}, {"cuboid", "B"}, {"fps", "10"}})),
+      log.columns, nullptr);
+  const anim::Animation a = anim::arm_animation(r, log);
+  REQUIRE(a.frames.size() == 11);
+  for (const auto& l : a.static_lines) CHECK(l.role.rfind("cuboid", 0) != 0);
+  for (std::size_t k = 0; k < a.frames.size(); k += 5) {
+    const anim::Polyline* face = line(a.frames[k], "cuboid_before");
+    REQUIRE(face);
+    REQUIRE(face->points.size() == 4);
+    CHECK(face->points[2].x() == doctest::Approx(2 + a.frames[k].t).epsilon(1e-12));
+    CHECK(face->points[2].z() == 22);  // corner 2, row z: 2 + 10 * 2
   }
 }
