@@ -355,9 +355,18 @@ TEST_CASE("viewer page: the arm page of E-2.6 is under 1 MB") {
   e.tag = "animation";
   e.attributes = {{"id", "anim_2_6"}, {"kind", "arm"}};
   const auto r = anim::resolve(anim::parse_animation(e), run.result.log.columns, run.diagram.get());
-  const std::string json = anim::viewer_json(anim::build_animation(r, run.result.log));
-  MESSAGE("E-2.6 viewer JSON: " << json.size() << " bytes");
+  const anim::Animation a = anim::build_animation(r, run.result.log);
+  const std::string json = anim::viewer_json(a);
+  // The same frames with every line in every frame (static lines and trails so far repeated),
+  // as the page was written before.
+  anim::Animation flat = a;
+  flat.static_lines.clear();
+  flat.paths.clear();
+  for (auto& f : flat.frames) f = anim::flattened(a, f);
+  const std::size_t repeated = anim::viewer_json(flat).size();
+  MESSAGE("E-2.6 viewer JSON: " << json.size() << " bytes; every line in every frame: " << repeated);
   CHECK(json.size() < 1000000);
+  CHECK(repeated > 3000000);
 }
 
 TEST_CASE("viewer page: a stop flag set after 3 frames: Interrupted, nothing written") {
