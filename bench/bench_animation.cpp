@@ -12,8 +12,9 @@
 // render(), the CPU seconds of this process (scene, drawing, piping) and of ffmpeg, the peak
 // RSS of this process before render() (the log) and after it, and of ffmpeg, the file's size,
 // and the heap allocations inside render() for N and for N/10 frames: operator new (this
-// program's and the C++ library's) and malloc, calloc and realloc (Cairo's own too: its path
-// and stroke buffers, per drawing call).
+// program's and the C++ library's: the same for both but for the fixed part, which grows with
+// the log; the program exits 1 when frames allocate) and malloc, calloc and realloc (Cairo's
+// own too: its path and stroke buffers, per drawing call).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -169,7 +170,9 @@ int main(int argc, char** argv) {
                 frames, small_mallocs, frames / 10,
                 static_cast<double>(mallocs - small_mallocs) / (frames - frames / 10));
     if (!keep) fs::remove_all(dir);
-    return 0;
+    // Exit 1 when making and drawing frames allocates through operator new: more than one
+    // allocation in ten frames beyond the fixed part (which grows with the log's length only).
+    return (news - small_news) * 10 < frames - frames / 10 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_animation: %s\n", e.what());
     if (!keep) fs::remove_all(dir);
