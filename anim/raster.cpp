@@ -342,17 +342,44 @@ void Raster::draw_frame(const Animation* header, const Frame& f, const Projectio
              });
     }
   }
-  for (const Polyline& l : f.lines) stroke_line(cr, pr, width_, height_, s, l);
   const bool persp = pr.kind == ViewKind::kPerspective;
-  cairo_set_dash(cr, nullptr, 0, 0);
-
-  for (const Marker& m : f.markers) {
-    if (persp && camera_depth(pr, m.p) < kNear) continue;
+  const auto fill_marker = [&](const Marker& m) {
+    if (persp && camera_depth(pr, m.p) < kNear) return;
     const Eigen::Vector2d q = world_to_pixel(pr, m.p);
     cairo_new_path(cr);
     cairo_arc(cr, q.x(), q.y(), m.radius * s, 0, 2 * kPi);
     set_color(cr, parse_color(m.color, kDefaultColor));
     cairo_fill(cr);
+  };
+  if (!persp) {
+    for (const Polyline& l : f.lines) stroke_line(cr, pr, width_, height_, s, l);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    for (const Marker& m : f.markers) fill_marker(m);
+  } else {
+    // Painter's order: the frame's lines and markers from the farthest to the nearest (a
+    // line's depth is the mean of its points'), so that what is nearer covers what is behind.
+    order_.clear();
+    for (std::size_t i = 0; i < f.lines.size(); ++i) {
+      const auto& pts = f.lines[i].points;
+      double d = 0;
+      for (const auto& p : pts) d += camera_depth(pr, p);
+      order_.push_back({pts.empty() ? 0.0 : d / static_cast<double>(pts.size()), i, false});
+    }
+    for (std::size_t i = 0; i < f.markers.size(); ++i)
+      order_.push_back({camera_depth(pr, f.markers[i].p), i, true});
+    std::sort(order_.begin(), order_.end(), [](const DepthItem& a, const DepthItem& b) {
+      if (a.depth != b.depth) return a.depth > b.depth;
+      if (a.marker != b.marker) return !a.marker;  // at one depth, lines under markers
+      return a.index < b.index;
+    });
+    for (const DepthItem& item : order_) {
+      if (item.marker) {
+        fill_marker(f.markers[item.index]);
+      } else {
+        stroke_line(cr, pr, width_, height_, s, f.lines[item.index]);
+        cairo_set_dash(cr, nullptr, 0, 0);
+      }
+    }
   }
 
   // Labels: the lines of a corner stacked from its edge in their order (bottom corners upwards

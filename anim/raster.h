@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "anim/scene.h"
 
@@ -69,7 +70,9 @@ class Raster {
   Raster& operator=(const Raster&) = delete;
 
   /// Clear to kBackground and draw `f`: its lines, then its markers (filled circles), then its
-  /// labels in their corners (its reveals are not drawn: they need the header).
+  /// labels in their corners (its reveals are not drawn: they need the header). In a
+  /// perspective view the lines and markers are drawn from the farthest to the nearest (a
+  /// line at the mean depth of its points; at one depth lines first, then in their order).
   void draw(const Frame& f, const Projection& pr);
 
   /// Clear to kBackground and draw frame `f` of `header`: the header's static lines, the parts
@@ -97,6 +100,12 @@ class Raster {
   cairo_t* cr_ = nullptr;
   cairo_surface_t* static_ = nullptr;     // the static lines of static_of_, prepare_static()
   const Animation* static_of_ = nullptr;
+  struct DepthItem {
+    double depth;
+    std::size_t index;
+    bool marker;
+  };
+  std::vector<DepthItem> order_;  // a perspective frame's drawing order (memory reused)
 };
 
 }  // namespace anim

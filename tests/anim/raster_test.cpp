@@ -302,3 +302,43 @@ TEST_CASE("raster: static lines and revealed paths draw as the flattened frame, 
   CHECK(at(alone, world_to_pixel(pr, {4.5, 5, 0})) == anim::kBackground);
   CHECK(at(alone, world_to_pixel(pr, {8, 1, 0})) == anim::kBackground);
 }
+
+// Painter's order in a perspective view: of two markers on one line of sight, and of a marker
+// and a line crossing it, the nearer covers the farther whatever their order in the frame.
+TEST_CASE("raster: perspective frames are drawn from the farthest to the nearest") {
+  View v;
+  v.kind = ViewKind::kPerspective;
+  v.lo = {-1, -1, 0};
+  v.hi = {1, 1, 1.2};
+  v.eye = {3, -3, 2};
+  v.target = {0, 0, 0.5};
+  const Projection pr = anim::make_projection(v, 320, 180);
+  const Vector3d toward_eye = (v.eye - v.target).normalized();
+  const Vector3d near = v.target + 0.8 * toward_eye, far = v.target - 0.8 * toward_eye;
+  const Vector2d q = world_to_pixel(pr, v.target);
+  CHECK((world_to_pixel(pr, near) - q).norm() < 1e-9);  // one line of sight
+  CHECK((world_to_pixel(pr, far) - q).norm() < 1e-9);
+  for (bool near_first : {true, false}) {
+    Frame f;
+    const Marker n{near, "#ff0000", 8, "near"}, fa{far, "#0000ff", 40, "far"};  // 2 and 10 px
+    f.markers = near_first ? std::vector<Marker>{n, fa} : std::vector<Marker>{fa, n};
+    Raster r(320, 180);
+    r.draw(f, pr);
+    CHECK(at(r, q) == kRed);
+    // the far marker is larger: its rim shows around the near one
+    CHECK(at(r, q + Vector2d(0, 6)) == kBlue);
+  }
+  // A thick line behind a marker, listed after it: the marker stays on top.
+  const Vector3d side = Vector3d(1, 1, 0).normalized();
+  Frame f;
+  f.markers = {Marker{near, "#ff0000", 8, "near"}};
+  Polyline l;
+  l.role = "link";
+  l.color = "#0000ff";
+  l.width = 12;
+  l.points = {far - side, far + side};
+  f.lines = {l};
+  Raster r(320, 180);
+  r.draw(f, pr);
+  CHECK(at(r, q) == kRed);
+}
