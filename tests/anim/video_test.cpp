@@ -3,6 +3,8 @@
 // showing the moving marker where world_to_pixel() puts it.
 #include <doctest/doctest.h>
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -323,4 +325,43 @@ TEST_CASE("video: a stop flag set after 5 frames stops the render: Interrupted, 
     CHECK(all.made == (std::string(name).ends_with(".gif") ? 2 : 1) * a.frames.size());
     CHECK(probe(file, "nb_read_frames") == "31");
   }
+}
+
+// ffmpeg dying in the middle of the frames (a stand-in that reads 1 MB, then kills itself):
+// the next write fails with EPIPE, not a SIGPIPE that would end this process (SIGPIPE at its
+// default action here, as in blocksim), the error gives the signal, no file is left, and no
+// SIGPIPE stays pending or blocked afterwards.
+TEST_CASE("video: ffmpeg killed in the middle: its signal in the error, no file, SIGPIPE not fatal") {
+  TempDir dir;
+  const fs::path fake = dir.path / "dying-ffmpeg";
+  {
+    std::ofstream s(fake);
+    s << "#!/bin/sh\nhead -c 1000000 > /dev/null\nkill -9 $$\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  struct sigaction old_action{}, dfl{};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(SIGPIPE, &dfl, &old_action);
+  const anim::Animation a = moving_marker(2.0, 15, 1, 320, 180);  // 31 frames of 230 KB
+  const fs::path file = dir.path / "dies.mp4";
+  {
+    EnvVar env("BLOCKSIM_FFMPEG", fake.string());
+    try {
+      anim::write_video(a, file.string());
+      FAIL("no error");
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      CHECK_MESSAGE(msg.find("ffmpeg failed (killed by signal 9)") != std::string::npos, msg);
+      CHECK_MESSAGE(msg.find(file.string()) != std::string::npos, msg);
+    }
+  }
+  CHECK_FALSE(fs::exists(file));
+  CHECK_FALSE(any_part_file(dir.path));
+  sigset_t pending, blocked;
+  sigpending(&pending);
+  CHECK(sigismember(&pending, SIGPIPE) == 0);
+  pthread_sigmask(SIG_BLOCK, nullptr, &blocked);
+  CHECK(sigismember(&blocked, SIGPIPE) == 0);
+  sigaction(SIGPIPE, &old_action, nullptr);
 }
