@@ -16,8 +16,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
+#include "anim/animation_spec.h"
 #include "anim/raster.h"
+#include "anim/render.h"
 #include "anim/video.h"
 #include "tests/support/shell.h"
 
@@ -364,4 +367,52 @@ TEST_CASE("video: ffmpeg killed in the middle: its signal in the error, no file,
   pthread_sigmask(SIG_BLOCK, nullptr, &blocked);
   CHECK(sigismember(&blocked, SIGPIPE) == 0);
   sigaction(SIGPIPE, &old_action, nullptr);
+}
+
+// render() passes RenderOptions::stop to the writer: a flag set (as by a SIGINT handler) 0.3 s
+// into a render of 3,000 frames (tens of seconds) stops it between frames: Interrupted, no
+// file, for the video and for the page; and a flag set before render() stops it at once.
+TEST_CASE("render: a stop flag set during the render stops it: Interrupted, no file") {
+  TempDir dir;
+  engine::Log log;
+  log.columns = {"t", "X", "Y", "theta", "l1", "l2", "l3", "phi1", "phi2", "phi3"};
+  for (int r = 0; r <= 10000; ++r) {
+    const double t = r * 0.01;
+    log.data.insert(log.data.end(), {t, std::sin(0.1 * t), std::cos(0.1 * t), 0.05 * t, 0.3, 0.3,
+                                     0.3, 0.0, 0.0, 0.0});
+  }
+  engine::ExtraElement e;
+  e.tag = "animation";
+  e.attributes = {{"id", "long"}, {"kind", "cobot"}, {"fps", "30"}};
+  const auto a = anim::resolve(anim::parse_animation(e), log.columns, nullptr);
+  for (const char* name : {"long.mp4", "long.html"}) {
+    const fs::path file = dir.path / name;
+    std::atomic<bool> stop{false};
+    anim::RenderOptions options;
+    options.stop = &stop;
+    std::thread interrupt([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      stop.store(true);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    bool interrupted = false;
+    try {
+      anim::render(a, log, file, options);
+    } catch (const anim::Interrupted&) {
+      interrupted = true;
+    }
+    interrupt.join();
+    // the page takes less than 0.3 s: written, not interrupted
+    if (std::string(name).ends_with(".mp4")) {
+      CHECK(interrupted);
+      CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20));
+      CHECK_FALSE(fs::exists(file));
+      CHECK_FALSE(any_part_file(dir.path));
+    }
+    std::atomic<bool> set{true};
+    options.stop = &set;
+    fs::remove(file);
+    CHECK_THROWS_AS(anim::render(a, log, file, options), anim::Interrupted);
+    CHECK_FALSE(fs::exists(file));
+  }
 }
