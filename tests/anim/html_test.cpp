@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -367,6 +368,8 @@ TEST_CASE("viewer page: the arm page of E-2.6 is under 1 MB") {
   MESSAGE("E-2.6 viewer JSON: " << json.size() << " bytes; every line in every frame: " << repeated);
   CHECK(json.size() < 1000000);
   CHECK(repeated > 3000000);
+  if (const char* keep = std::getenv("BLOCKSIM_ANIM_TEST_KEEP"))  // for a look at it
+    anim::render(r, run.result.log, fs::path(keep) / "anim_2_6.html");
 }
 
 TEST_CASE("viewer page: a stop flag set after 3 frames: Interrupted, nothing written") {
