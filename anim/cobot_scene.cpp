@@ -33,7 +33,7 @@ void row_path(const engine::Log& log, const Value& x, const Value& y, std::vecto
   if ((n - 1) % step != 0) add(n - 1);
 }
 
-bool constant(const Value& v) { return v.column < 0; }
+bool is_constant(const Value& v) { return v.column < 0; }
 
 // The frames of one cobot animation, each made when asked from the log.
 class CobotFrames final : public FrameSource {
@@ -164,8 +164,8 @@ AnimationStream cobot_stream(const ResolvedAnimation& a, const engine::Log& log)
     reference.role = "reference";
     for (const auto& p : reference.points) grow_bounds(lo, hi, p);
     h.static_lines.push_back(std::move(reference));
-    static_ghost = constant(in.X_ref) && constant(in.Y_ref) && constant(in.theta_ref);
-    for (int i = 0; i < 3; ++i) static_ghost = static_ghost && constant(in.l_ref[i]) && constant(in.alpha[i]);
+    static_ghost = is_constant(in.X_ref) && is_constant(in.Y_ref) && is_constant(in.theta_ref);
+    for (int i = 0; i < 3; ++i) static_ghost = static_ghost && is_constant(in.l_ref[i]) && is_constant(in.alpha[i]);
   }
   Polyline path;
   std::vector<double> path_times;
