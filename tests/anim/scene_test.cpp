@@ -3,6 +3,7 @@
 // logged (x_i, y_i) (or r_i) at every row, the arm's TCP is FK(q) = the logged p.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -11,6 +12,8 @@
 #include "anim/animation_spec.h"
 #include "anim/arm_scene.h"
 #include "anim/cobot_scene.h"
+#include "anim/raster.h"
+#include "anim/render.h"
 #include "engine/compiling/compile.h"
 #include "engine/loading/xml_loader.h"
 #include "engine/output/output.h"
@@ -271,7 +274,7 @@ TEST_CASE("cobot: wheel i's contact point is the logged (x_i, y_i) at every row 
   const anim::Animation a = anim::cobot_animation(r, log);
   CHECK(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
   for (std::size_t k = 0; k < a.frames.size(); k += 10) {
-    const anim::Frame& f = a.frames[k];
+    const anim::Frame f = anim::flattened(a, a.frames[k]);
     const long long row = static_cast<long long>(k);
     REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
     const anim::Polyline* body = line(f, "body");
@@ -337,11 +340,13 @@ TEST_CASE("cobot: wheel i's contact point is the logged r_i at every row of E-7.
   const anim::Animation a = anim::cobot_animation(r, log);
   REQUIRE(!a.frames.empty());
   // the trail keeps one second of the centre's path: 100 rows at output_step 0.01, plus now
-  const anim::Polyline* path = line(a.frames.back(), "path");
+  const anim::Frame last = anim::flattened(a, a.frames.back());
+  const anim::Polyline* path = line(last, "path");
   REQUIRE(path);
   CHECK(path->points.size() <= 102);
   CHECK(path->points.size() >= 100);
-  const anim::Polyline* ghost = line(a.frames.front(), "ghost");
+  const anim::Frame first = anim::flattened(a, a.frames.front());
+  const anim::Polyline* ghost = line(first, "ghost");
   REQUIRE(ghost);
   // the ghost is the reference configuration: X_ref, Y_ref, theta_ref, l_ref
   const Eigen::Vector2d g = anim::wheel_contact(log.at(0, log.find("X_ref")),
@@ -379,7 +384,7 @@ TEST_CASE("arm: the TCP is FK(q) of the logged joint angles = the logged p (E-2.
   CHECK(a.view.kind == anim::ViewKind::kPerspective);
   REQUIRE(a.frames.size() == anim::frame_times(0, log.at(log.rows() - 1, 0), 100, 1).size());
   for (std::size_t k = 0; k < a.frames.size(); k += 25) {
-    const anim::Frame& f = a.frames[k];
+    const anim::Frame f = anim::flattened(a, a.frames[k]);
     const long long row = static_cast<long long>(k);
     REQUIRE(std::abs(log.at(row, 0) - f.t) < 1e-9);
     const anim::Marker* tcp = marker(f, "tcp");
@@ -397,5 +402,265 @@ TEST_CASE("arm: the TCP is FK(q) of the logged joint angles = the logged p (E-2.
     CHECK(line(f, "grid"));
     CHECK(line(f, "trail"));
     CHECK(line(f, "planned"));
+  }
+}
+
+namespace {
+
+// Two frames hold the same primitives (roles, points, colours, labels, reveals) exactly.
+void check_same_frame(const anim::Frame& a, const anim::Frame& b) {
+  CHECK(a.t == b.t);
+  REQUIRE(a.lines.size() == b.lines.size());
+  for (std::size_t i = 0; i < a.lines.size(); ++i) {
+    CHECK(a.lines[i].role == b.lines[i].role);
+    CHECK(a.lines[i].color == b.lines[i].color);
+    CHECK(a.lines[i].closed == b.lines[i].closed);
+    CHECK(a.lines[i].dashed == b.lines[i].dashed);
+    REQUIRE(a.lines[i].points.size() == b.lines[i].points.size());
+    for (std::size_t j = 0; j < a.lines[i].points.size(); ++j)
+      CHECK(a.lines[i].points[j] == b.lines[i].points[j]);
+  }
+  REQUIRE(a.markers.size() == b.markers.size());
+  for (std::size_t i = 0; i < a.markers.size(); ++i) {
+    CHECK(a.markers[i].role == b.markers[i].role);
+    CHECK(a.markers[i].p == b.markers[i].p);
+  }
+  REQUIRE(a.labels.size() == b.labels.size());
+  for (std::size_t i = 0; i < a.labels.size(); ++i) CHECK(a.labels[i].text == b.labels[i].text);
+  REQUIRE(a.reveals.size() == b.reveals.size());
+  for (std::size_t i = 0; i < a.reveals.size(); ++i) {
+    CHECK(a.reveals[i].first == b.reveals[i].first);
+    CHECK(a.reveals[i].count == b.reveals[i].count);
+    CHECK(a.reveals[i].head == b.reveals[i].head);
+  }
+}
+
+// The most points of a line in any frame.
+std::size_t longest_frame_line(const anim::Animation& a) {
+  std::size_t most = 0;
+  for (const auto& f : a.frames)
+    for (const auto& l : f.lines) most = std::max(most, l.points.size());
+  return most;
+}
+
+}  // namespace
+
+// Frames on demand: what does not move and the whole paths are in the header, once; a frame
+// holds only what moves (a few points a line), so the frames' memory does not grow with the
+// run's length; a frame made into a Frame that held another one equals a fresh one.
+TEST_CASE("cobot and arm: the reference and the trail are in the header once, a frame holds what moves") {
+  {
+    const auto run = tests::run_file("diagrams/cobot/exp_5_3_line_free_resize.xml");
+    const engine::Log& log = run.result.log;
+    const auto r = anim::resolve(
+        anim::parse_animation(element({{"id", "a"}, {"kind", "cobot"}})), log.columns, run.diagram.get());
+    const anim::Animation a = anim::cobot_animation(r, log);
+    REQUIRE(a.static_lines.size() >= 1);
+    CHECK(a.static_lines[0].role == "reference");
+    CHECK(a.static_lines[0].points.size() > 100);
+    REQUIRE(a.paths.size() == 1);
+    CHECK(a.paths[0].role == "path");
+    CHECK(a.paths[0].points.size() == static_cast<std::size_t>(log.rows()));  // < kMaxPathPoints rows
+    CHECK(longest_frame_line(a) <= 3);  // the body (3), modules and wheels (2 each)
+    // the last frame reveals the whole path, the first only its first point
+    REQUIRE(a.frames.back().reveals.size() == 1);
+    CHECK(a.frames.front().reveals[0].count == 1);
+    CHECK(a.frames.back().reveals[0].count == a.paths[0].points.size());
+
+    anim::AnimationStream s = anim::cobot_stream(r, log);
+    REQUIRE(s.frames->size() == a.frames.size());
+    anim::Frame f;
+    s.frames->frame(a.frames.size() - 1, f);  // a full frame first, then a smaller one into it
+    s.frames->frame(3, f);
+    check_same_frame(f, a.frames[3]);
+  }
+  {
+    const auto run = tests::run_file("diagrams/arm/exp_2_6_joint_quintic.xml");
+    const engine::Log& log = run.result.log;
+    const auto r = anim::resolve(
+        anim::parse_animation(element({{"id", "a"}, {"kind", "arm"}})), log.columns, run.diagram.get());
+    const anim::Animation a = anim::arm_animation(r, log);
+    const auto roles = [&](const std::string& role) {
+      return std::count_if(a.static_lines.begin(), a.static_lines.end(),
+                           [&](const anim::Polyline& l) { return l.role == role; });
+    };
+    CHECK(roles("grid") > 2);
+    CHECK(roles("base_z") == 1);
+    CHECK(roles("planned") == 1);
+    REQUIRE(a.paths.size() == 1);
+    CHECK(a.paths[0].role == "trail");
+    CHECK(longest_frame_line(a) == 2);  // the links
+    anim::AnimationStream s = anim::arm_stream(r, log);
+    anim::Frame f;
+    s.frames->frame(a.frames.size() - 1, f);
+    s.frames->frame(7, f);
+    check_same_frame(f, a.frames[7]);
+  }
+}
+
+// The frame limit: frames = floor(duration fps / speed) + 1 <= kMaxFrames (36000); more is
+// refused naming the count and the speed (3 digits, rounded up) that fits, located before the
+// run by check_animations when t_end is known, and by the scene builders otherwise.
+TEST_CASE("frame limit: more than kMaxFrames frames is refused with the speed that fits") {
+  CHECK(anim::frame_count(0, 1199.9, 30, 1) == 35998);
+  CHECK(anim::frame_count(0, 1200, 30, 1) == 36001);
+  CHECK(anim::frame_count(0, 10, 30, 1) == 301);
+  CHECK(anim::frame_count(0, 10, 30, 2) == 151);
+  CHECK(anim::frame_count(5, 1, 30, 1) == 1);
+  const auto spec = anim::parse_animation(element({{"id", "long"}, {"kind", "cobot"}}));
+  CHECK_FALSE(anim::frame_count_problem(spec, 0, 1199.9));
+  const auto p = anim::frame_count_problem(spec, 0, 2000);
+  REQUIRE(p);
+  CHECK_CONTAINS(p->str(), "exp.xml:7:3: animation 'long' (cobot): 60001 frames (duration 2000 s x fps "
+                           "30 / speed 1, + 1) are more than the limit of 36000");
+  CHECK_CONTAINS(p->str(), "speed=\"1.67\" fits");
+  CHECK(anim::frame_count(0, 2000, 30, 1.67) <= anim::kMaxFrames);  // the speed named fits
+  CHECK(anim::frame_count(0, 2000, 30, 1.66) > anim::kMaxFrames);   // and one digit less does not
+  // a duration no speed of 3 digits at the limit fits exactly: still one that fits
+  const auto q = anim::frame_count_problem(spec, 0, 123456.789);
+  REQUIRE(q);
+  const auto at = q->message.find("speed=\"") + 7;
+  const double speed = std::stod(q->message.substr(at));
+  CHECK(anim::frame_count(0, 123456.789, 30, speed) <= anim::kMaxFrames);
+
+  // The scene builders refuse a run that long (blocksim animate of a CSV: no t_end before).
+  engine::Log log;
+  log.columns = kCobotColumns;
+  for (double t : {0.0, 2000.0}) {
+    log.data.push_back(t);
+    for (std::size_t c = 1; c < kCobotColumns.size(); ++c) log.data.push_back(c == 5 || c == 6 || c == 7 ? 0.2 : 0.0);
+  }
+  const auto r = anim::resolve(spec, log.columns, nullptr);
+  try {
+    (void)anim::cobot_stream(r, log);
+    FAIL("no error");
+  } catch (const std::invalid_argument& e) {
+    CHECK_CONTAINS(e.what(), "60001 frames");
+    CHECK_CONTAINS(e.what(), "speed=\"1.67\" fits");
+  }
+}
+
+// E-2.2, the cuboid before and after T (a copy of diagrams/arm/exp_2_2_cuboid_transform.xml
+// declaring <animation kind="arm" cuboid="P_s" cuboid_after="P_n"/>): no DhChain, so no arm;
+// the two wireframes are static lines (the corners do not change over the run) through the
+// logged corners. Tolerance 1e-12 m: the drawn corners are the CSV's numbers (read back
+// exactly), and P_n = T P_s recomputed here from the logged T and P_s differs from
+// ApplyTransform's product only by rounding; P_s against the closed form of K-5 exactly.
+TEST_CASE("arm: the cuboid of E-2.2 before and after, through the logged corners and T P_s") {
+  const auto run = tests::run_file("tests/anim/exp_2_2_cuboid_animation.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto all = anim::check_animations(*run.diagram, log.columns);
+  REQUIRE(all.size() == 1);
+  const anim::ResolvedAnimation& r = all[0];
+  REQUIRE(r.arm);
+  CHECK(r.arm->table.empty());
+  REQUIRE(r.arm->cuboid);
+  REQUIRE(r.arm->cuboid_after);
+  CHECK((*r.arm->cuboid)[3 * 7 + 2].text == "P_s[3][8]");
+
+  const anim::Animation a = anim::arm_animation(r, log);
+  REQUIRE(a.frames.size() == 1);  // 0.01 s at 30 fps
+  CHECK(a.paths.empty());         // no trail without an arm
+  for (const auto& l : a.frames[0].lines) CHECK(l.role.rfind("link_", 0) != 0);
+  CHECK(a.frames[0].markers.empty());
+
+  const auto csv = [&](const std::string& m, int c) {  // corner c (0..7) of matrix m, row 0
+    return Eigen::Vector3d(log.at(0, log.find(m + "[1][" + std::to_string(c + 1) + "]")),
+                           log.at(0, log.find(m + "[2][" + std::to_string(c + 1) + "]")),
+                           log.at(0, log.find(m + "[3][" + std::to_string(c + 1) + "]")));
+  };
+  Eigen::Matrix4d T;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      T(i, j) = log.at(0, log.find("T[" + std::to_string(i + 1) + "][" + std::to_string(j + 1) + "]"));
+  const double A = 0.3, B = 0.2, C = 0.1;  // K-5: P_0 .. P_7
+  const Eigen::Vector3d closed_form[8] = {{0, 0, 0}, {0, B, 0}, {A, B, 0}, {A, 0, 0},
+                                          {0, 0, C}, {0, B, C}, {A, B, C}, {A, 0, C}};
+  // The six lines of a cuboid: faces P_0..P_3 and P_4..P_7 (closed), edges P_i P_i+4.
+  const int expect[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 4, -1, -1}, {1, 5, -1, -1},
+                            {2, 6, -1, -1}, {3, 7, -1, -1}};
+  for (const char* role : {"cuboid_before", "cuboid_after"}) {
+    const bool after = std::string(role) == "cuboid_after";
+    std::vector<const anim::Polyline*> lines;
+    for (const auto& l : a.static_lines)
+      if (l.role == role) lines.push_back(&l);
+    REQUIRE(lines.size() == 6);
+    CHECK(lines[0]->dashed == !after);
+    double worst_csv = 0, worst_formula = 0;
+    for (int i = 0; i < 6; ++i) {
+      CHECK(lines[i]->closed == (i < 2));
+      const std::size_t n = i < 2 ? 4 : 2;
+      REQUIRE(lines[i]->points.size() == n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const int c = expect[i][j];
+        const Eigen::Vector3d& p = lines[i]->points[j];
+        worst_csv = std::max(worst_csv, (p - csv(after ? "P_n" : "P_s", c)).norm());
+        const Eigen::Vector3d formula =
+            after ? Eigen::Vector3d(T.topLeftCorner<3, 3>() * closed_form[c] + T.topRightCorner<3, 1>())
+                  : closed_form[c];
+        worst_formula = std::max(worst_formula, (p - formula).norm());
+      }
+    }
+    CHECK(worst_csv < 1e-12);
+    CHECK(worst_formula < 1e-12);
+    if (!after) CHECK(worst_formula == 0);
+  }
+  // the view holds both cuboids
+  for (int c = 0; c < 8; ++c)
+    for (const char* m : {"P_s", "P_n"}) {
+      const Eigen::Vector3d p = csv(m, c);
+      CHECK((p.array() >= a.view.lo.array() - 1e-12).all());
+      CHECK((p.array() <= a.view.hi.array() + 1e-12).all());
+    }
+
+  // Drawn: the one frame as a picture, the after-cuboid's edge red where the projection puts it.
+  {
+    const anim::Projection pr = anim::make_projection(a.view, a.width, a.height);
+    anim::Raster raster(a.width, a.height);
+    raster.draw(a, a.frames[0], pr);
+    const Eigen::Vector2d q = anim::world_to_pixel(pr, 0.5 * (csv("P_n", 2) + csv("P_n", 6)));
+    const std::uint32_t px = raster.pixel(static_cast<int>(q.x()), static_cast<int>(q.y()));
+    const int red = (px >> 16) & 0xff, green = (px >> 8) & 0xff;
+    CHECK_MESSAGE(red > 150, std::hex << px);
+    CHECK_MESSAGE(green < 120, std::hex << px);
+    if (const char* keep = std::getenv("BLOCKSIM_ANIM_TEST_KEEP"))  // for a look at it
+      anim::render(r, log, std::string(keep) + "/cuboid.mp4");
+  }
+
+  // Named wrongly: located, with the logged matrices suggested.
+  const std::string msg = error_of({{"id", "c"}, {"kind", "arm"}, {"cuboid", "P_x"}}, log.columns,
+                                   run.diagram.get());
+  CHECK_CONTAINS(msg, "exp.xml:7:3: animation 'c' (arm): attribute 'cuboid': the run logs no column 'P_x[1][1]'");
+  // Without a cuboid, an arm animation on this diagram is refused as before.
+  CHECK_CONTAINS(error_of({{"id", "c"}, {"kind", "arm"}, {"cuboid", "none"}, {"cuboid_after", "none"}},
+                          log.columns, run.diagram.get()),
+                 "the diagram has no DhChain block to draw the arm with");
+}
+
+// A cuboid that moves (its corners change between rows) is drawn in each frame, from the
+// corners at that frame's time.
+TEST_CASE("arm: a moving cuboid is drawn in each frame at its corners then") {
+  engine::Log log;
+  log.columns = {"t"};
+  for (int c = 1; c <= 8; ++c)
+    for (int rr = 1; rr <= 3; ++rr) log.columns.push_back("B[" + std::to_string(rr) + "][" + std::to_string(c) + "]");
+  for (int row = 0; row <= 10; ++row) {
+    const double t = 0.1 * row;
+    log.data.push_back(t);
+    for (int c = 0; c < 8; ++c)
+      for (int rr = 0; rr < 3; ++rr) log.data.push_back(c + 10 * rr + (rr == 0 ? t : 0.0));  // moves along x
+  }
+  const auto r = anim::resolve(
+      anim::parse_animation(element({{"id", "m"}, {"kind", "arm"}, {"cuboid", "B"}, {"fps", "10"}})),
+      log.columns, nullptr);
+  const anim::Animation a = anim::arm_animation(r, log);
+  REQUIRE(a.frames.size() == 11);
+  for (const auto& l : a.static_lines) CHECK(l.role.rfind("cuboid", 0) != 0);
+  for (std::size_t k = 0; k < a.frames.size(); k += 5) {
+    const anim::Polyline* face = line(a.frames[k], "cuboid_before");
+    REQUIRE(face);
+    REQUIRE(face->points.size() == 4);
+    CHECK(face->points[2].x() == doctest::Approx(2 + a.frames[k].t).epsilon(1e-12));
+    CHECK(face->points[2].z() == 22);  // corner 2, row z: 2 + 10 * 2
   }
 }

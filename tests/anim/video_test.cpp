@@ -3,8 +3,11 @@
 // showing the moving marker where world_to_pixel() puts it.
 #include <doctest/doctest.h>
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -13,8 +16,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
+#include "anim/animation_spec.h"
 #include "anim/raster.h"
+#include "anim/render.h"
 #include "anim/video.h"
 #include "tests/support/shell.h"
 
@@ -271,4 +277,142 @@ TEST_CASE("video: refused before ffmpeg starts: the file name, no frames, fps, t
   a.frames.clear();
   CHECK(message(a, "x.gif").find("the animation has no frames") != std::string::npos);
   CHECK(fs::is_empty(dir.path));
+}
+
+namespace {
+
+// The frames of an animation, one at a time, counting the frames asked for; sets `stop` once
+// frame `stop_after` has been made (-1: never).
+class CountingFrames final : public anim::FrameSource {
+ public:
+  CountingFrames(const anim::Animation& a, std::atomic<bool>& stop, long stop_after)
+      : a_(a), stop_(stop), stop_after_(stop_after) {}
+  std::size_t size() const override { return a_.frames.size(); }
+  void frame(std::size_t k, anim::Frame& out) override {
+    out = a_.frames.at(k);
+    if (static_cast<long>(made) == stop_after_) stop_.store(true);
+    ++made;
+  }
+  std::size_t made = 0;
+
+ private:
+  const anim::Animation& a_;
+  std::atomic<bool>& stop_;
+  long stop_after_;
+};
+
+}  // namespace
+
+// RenderOptions::stop (a SIGINT handler's flag): checked between frames; set after 5 frames,
+// the video stops there (the sixth is never made), ffmpeg is stopped, no file (no .part, no
+// palette) is left and an older file stays as it was.
+TEST_CASE("video: a stop flag set after 5 frames stops the render: Interrupted, no file") {
+  TempDir dir;
+  const anim::Animation a = moving_marker(2.0, 15, 1, 320, 180);  // 31 frames
+  for (const char* name : {"stop.mp4", "stop.gif"}) {
+    const fs::path file = dir.path / name;
+    {
+      std::ofstream older(file);
+      older << "older";
+    }
+    std::atomic<bool> stop{false};
+    CountingFrames frames(a, stop, 4);
+    CHECK_THROWS_AS(anim::write_video(a, frames, file.string(), &stop), anim::Interrupted);
+    CHECK(frames.made == 5);
+    CHECK(tests::read_file(file) == "older");
+    CHECK_FALSE(any_part_file(dir.path));
+    // not stopped: every frame is made once (twice for the GIF's two passes) and the file written
+    std::atomic<bool> never{false};
+    CountingFrames all(a, never, -1);
+    anim::write_video(a, all, file.string(), &never);
+    CHECK(all.made == (std::string(name).ends_with(".gif") ? 2 : 1) * a.frames.size());
+    CHECK(probe(file, "nb_read_frames") == "31");
+  }
+}
+
+// ffmpeg dying in the middle of the frames (a stand-in that reads 1 MB, then kills itself):
+// the next write fails with EPIPE, not a SIGPIPE that would end this process (SIGPIPE at its
+// default action here, as in blocksim), the error gives the signal, no file is left, and no
+// SIGPIPE stays pending or blocked afterwards.
+TEST_CASE("video: ffmpeg killed in the middle: its signal in the error, no file, SIGPIPE not fatal") {
+  TempDir dir;
+  const fs::path fake = dir.path / "dying-ffmpeg";
+  {
+    std::ofstream s(fake);
+    s << "#!/bin/sh\nhead -c 1000000 > /dev/null\nkill -9 $$\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  struct sigaction old_action{}, dfl{};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(SIGPIPE, &dfl, &old_action);
+  const anim::Animation a = moving_marker(2.0, 15, 1, 320, 180);  // 31 frames of 230 KB
+  const fs::path file = dir.path / "dies.mp4";
+  {
+    EnvVar env("BLOCKSIM_FFMPEG", fake.string());
+    try {
+      anim::write_video(a, file.string());
+      FAIL("no error");
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      CHECK_MESSAGE(msg.find("ffmpeg failed (killed by signal 9)") != std::string::npos, msg);
+      CHECK_MESSAGE(msg.find(file.string()) != std::string::npos, msg);
+    }
+  }
+  CHECK_FALSE(fs::exists(file));
+  CHECK_FALSE(any_part_file(dir.path));
+  sigset_t pending, blocked;
+  sigpending(&pending);
+  CHECK(sigismember(&pending, SIGPIPE) == 0);
+  pthread_sigmask(SIG_BLOCK, nullptr, &blocked);
+  CHECK(sigismember(&blocked, SIGPIPE) == 0);
+  sigaction(SIGPIPE, &old_action, nullptr);
+}
+
+// render() passes RenderOptions::stop to the writer: a flag set (as by a SIGINT handler) 0.3 s
+// into a render of 3,000 frames (tens of seconds) stops it between frames: Interrupted, no
+// file, for the video and for the page; and a flag set before render() stops it at once.
+TEST_CASE("render: a stop flag set during the render stops it: Interrupted, no file") {
+  TempDir dir;
+  engine::Log log;
+  log.columns = {"t", "X", "Y", "theta", "l1", "l2", "l3", "phi1", "phi2", "phi3"};
+  for (int r = 0; r <= 10000; ++r) {
+    const double t = r * 0.01;
+    log.data.insert(log.data.end(), {t, std::sin(0.1 * t), std::cos(0.1 * t), 0.05 * t, 0.3, 0.3,
+                                     0.3, 0.0, 0.0, 0.0});
+  }
+  engine::ExtraElement e;
+  e.tag = "animation";
+  e.attributes = {{"id", "long"}, {"kind", "cobot"}, {"fps", "30"}};
+  const auto a = anim::resolve(anim::parse_animation(e), log.columns, nullptr);
+  for (const char* name : {"long.mp4", "long.html"}) {
+    const fs::path file = dir.path / name;
+    std::atomic<bool> stop{false};
+    anim::RenderOptions options;
+    options.stop = &stop;
+    std::thread interrupt([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      stop.store(true);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    bool interrupted = false;
+    try {
+      anim::render(a, log, file, options);
+    } catch (const anim::Interrupted&) {
+      interrupted = true;
+    }
+    interrupt.join();
+    // the page takes less than 0.3 s: written, not interrupted
+    if (std::string(name).ends_with(".mp4")) {
+      CHECK(interrupted);
+      CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20));
+      CHECK_FALSE(fs::exists(file));
+      CHECK_FALSE(any_part_file(dir.path));
+    }
+    std::atomic<bool> set{true};
+    options.stop = &set;
+    fs::remove(file);
+    CHECK_THROWS_AS(anim::render(a, log, file, options), anim::Interrupted);
+    CHECK_FALSE(fs::exists(file));
+  }
 }
