@@ -18,6 +18,7 @@
 #include "blocks/register_all.h"
 #include "engine/compiling/compile.h"
 #include "engine/compiling/reinit.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 #ifndef BLOCKSIM_SOURCE_DIR
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
   engine::Registry reg;
   blocks::register_all(reg);
   engine::LoadOptions lo;
-  lo.extra_tags = {"figure"};
+  lo.extra_tags = engine::kDiagramExtraTags;
   auto value = [](int k) { return std::to_string(5 + k % 10); };
   auto load = [&](int k) {
     lo.overrides = {{"loop.G3", value(k)}};

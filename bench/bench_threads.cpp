@@ -27,6 +27,7 @@
 #include "engine/compiling/compile.h"
 #include "engine/model/registry.h"
 #include "engine/running/simulation.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 namespace {
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   engine::Registry reg;
   blocks::register_all(reg);
   engine::LoadOptions lo;
-  lo.extra_tags = {"figure"};
+  lo.extra_tags = engine::kDiagramExtraTags;
   std::shared_ptr<engine::Diagram> d = engine::load_diagram(file, reg, lo);
   const auto model = engine::compile(d);
   engine::SimSettings shorter;

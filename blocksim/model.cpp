@@ -5,6 +5,7 @@
 #include "blocks/register_all.h"
 #include "blocksim/free_inputs.h"
 #include "engine/output/output.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 namespace blocksim {
@@ -56,7 +57,7 @@ std::shared_ptr<engine::Diagram> Model::load_with(
     const std::vector<std::pair<std::string, std::string>>& sets) const {
   engine::LoadOptions lo;
   lo.overrides = sets;
-  if (options_.figures) lo.extra_tags = {"figure", "animation"};
+  if (options_.figures) lo.extra_tags = engine::kDiagramExtraTags;
   lo.include_paths = options_.include_paths;
   lo.plugins = options_.plugins;
   lo.plugin_origin = options_.plugin_origin;

@@ -33,6 +33,7 @@
 #include "engine/infra/errors.h"
 #include "engine/output/output.h"
 #include "engine/running/simulation.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 namespace {
@@ -86,7 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     engine::LoadOptions lo;
-    lo.extra_tags = {"figure"};  // as the CLI does (cli::extra_tags)
+    lo.extra_tags = engine::kDiagramExtraTags;  // as the CLI does
     std::shared_ptr<engine::Diagram> d(engine::load_diagram_text(text, anchor(), registry(), lo));
     const auto cd = engine::compile(d);
     (void)cd->describe();

@@ -14,6 +14,7 @@
 #include "blocks/register_all.h"
 #include "blocksim/blocksim.h"
 #include "engine/loading/parameters.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 namespace {
@@ -31,7 +32,7 @@ Fresh fresh_run(const Sets& sets) {
   blocks::register_all(reg);
   engine::LoadOptions lo;
   lo.overrides = sets;
-  lo.extra_tags = {"figure"};
+  lo.extra_tags = engine::kDiagramExtraTags;
   Fresh f;
   f.diagram = std::shared_ptr<engine::Diagram>(engine::load_diagram(kTop, reg, lo));
   engine::Simulation sim(engine::compile(f.diagram),

@@ -13,6 +13,7 @@
 #include <doctest/doctest.h>
 
 #include "engine/infra/errors.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 #include "plot/figure.h"
 #include "tests/support/run_diagram.h"
@@ -29,7 +30,7 @@ bool contains(const std::string& text, const std::string& part) {
 // The figures of a shipped file (relative to the source tree) with `sets` applied.
 std::vector<plot::Figure> figures_of(const std::string& file, const Sets& sets = {}) {
   engine::LoadOptions lo;
-  lo.extra_tags = {"figure"};
+  lo.extra_tags = engine::kDiagramExtraTags;
   lo.overrides = sets;
   return plot::parse_figures(
       *engine::load_diagram(tests::source_path(file), tests::registry(), lo));
@@ -68,7 +69,7 @@ std::string joined(const std::vector<std::string>& lines) {
 // Load `body` as the children of a diagram in "figs.xml" (body line 1 is file line 2).
 std::unique_ptr<engine::Diagram> load(const std::string& body, const Sets& sets = {}) {
   engine::LoadOptions options;
-  options.extra_tags = {"figure"};
+  options.extra_tags = engine::kDiagramExtraTags;
   options.overrides = sets;
   return engine::load_diagram_text("<diagram name=\"figs\">\n" + body + "</diagram>\n", "figs.xml",
                                    tests::registry(), options);

@@ -18,6 +18,7 @@
 #include "engine/output/output.h"
 #include "engine/model/registry.h"
 #include "engine/running/simulation.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 #include "plot/figure.h"
 #include "plot/gnuplot.h"
@@ -32,7 +33,7 @@ using engine::DiagramError;
 std::unique_ptr<engine::Diagram> load(const std::string& body) {
   static const engine::Registry registry;
   engine::LoadOptions options;
-  options.extra_tags = {"figure"};
+  options.extra_tags = engine::kDiagramExtraTags;
   return engine::load_diagram_text("<diagram name=\"figs\">\n" + body + "</diagram>\n", "figs.xml",
                                    registry, options);
 }
@@ -619,7 +620,7 @@ TEST_CASE("parse_figures: ${a} and {a} in captions, notes, labels and titles tak
   // --set overrides are what the caption shows
   static const engine::Registry registry;
   engine::LoadOptions options;
-  options.extra_tags = {"figure"};
+  options.extra_tags = engine::kDiagramExtraTags;
   options.overrides = {{"a", "0.3"}, {"c", "0.5"}};
   figs = plot::parse_figures(*engine::load_diagram_text(
       "<diagram name='figs'>\n" + body + "</diagram>\n", "figs.xml", registry, options));
@@ -653,7 +654,7 @@ TEST_CASE("parse_figures: ${loop.c} shows the value a subsystem instance used (e
 
   static const engine::Registry registry;
   engine::LoadOptions options;
-  options.extra_tags = {"figure"};
+  options.extra_tags = engine::kDiagramExtraTags;
   options.overrides = {{"loop.c", "1"}};
   figs = plot::parse_figures(*engine::load_diagram_text(
       "<diagram name='figs'>\n" + body + "</diagram>\n", "figs.xml", registry, options));

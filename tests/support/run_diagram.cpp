@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "blocks/register_all.h"
+#include "engine/loading/extra_tags.h"
 #include "engine/loading/xml_loader.h"
 
 namespace tests {
@@ -52,7 +53,7 @@ Run run_text(const std::string& xml, const engine::SimSettings& overrides, const
 Run run_file(const std::string& path, const engine::SimSettings& overrides, const Sets& sets) {
   engine::LoadOptions lo;
   lo.overrides = sets;
-  lo.extra_tags = {"figure", "animation"};
+  lo.extra_tags = engine::kDiagramExtraTags;
   return finish(engine::load_diagram(source_path(path), registry(), lo), overrides);
 }
 
