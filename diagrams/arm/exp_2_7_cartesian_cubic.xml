@@ -87,4 +87,5 @@
     <series x="t" y="1000*err" color="black" width="2" title="position error"/>
     <series x="t" y="0.1" style="dotted" color="#d62728" title="tolerance"/>
   </figure>
+  <animation id="anim_2_7" kind="arm" fps="30" speed="0.5"/>
 </diagram>

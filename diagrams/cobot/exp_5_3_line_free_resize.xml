@@ -115,4 +115,5 @@
     <series x="s" y="E2[1]" style="cross" every="5" color="#d62728" title="l2 reference"/>
     <series x="s" y="E3[1]" style="cross" every="5" color="#2ca02c" title="l3 reference"/>
   </figure>
+  <animation id="anim_5_3" kind="cobot" fps="30" speed="0.2"/>
 </diagram>

@@ -109,4 +109,5 @@
     <series x="s" y="phi2_ref" style="cross" every="25" color="#d62728" title="phi2 unwrapped atan2"/>
     <series x="s" y="phi3_ref" style="cross" every="25" color="#2ca02c" title="phi3 unwrapped atan2"/>
   </figure>
+  <animation id="anim_5_4_1_c1" kind="cobot" fps="30" speed="1"/>
 </diagram>

@@ -130,4 +130,5 @@
     <series x="s" y="E2[1]" style="cross" every="40" color="#d62728" title="l2 reference"/>
     <series x="s" y="E3[1]" style="cross" every="40" color="#2ca02c" title="l3 reference"/>
   </figure>
+  <animation id="anim_5_4_2" kind="cobot" fps="30" speed="1"/>
 </diagram>

@@ -126,4 +126,5 @@
     <series x="t" y="l" title="l (simulated)"/>
     <series x="t" y="l_ref" style="cross" every="40" title="l reference"/>
   </figure>
+  <animation id="anim_7_3_helix" kind="cobot" fps="30" speed="1"/>
 </diagram>

@@ -131,4 +131,5 @@
     <series x="t" y="l" title="l (simulated)"/>
     <series x="t" y="l_ref" style="cross" every="25" title="l reference"/>
   </figure>
+  <animation id="anim_7_3_line" kind="cobot" fps="30" speed="0.5"/>
 </diagram>
