@@ -604,8 +604,22 @@ std::string standalone_viewer_html(const Animation& a, const ViewerOptions& opti
   return page_with(a, scripts);
 }
 
+void copy_three(const fs::path& dir, const ViewerOptions& options) {
+  const ThreeFiles f = find_three(options);
+  engine::write_file_atomic((dir / "three.min.js").string(), read_script(f.three));
+  if (!f.orbit.empty())
+    engine::write_file_atomic((dir / "OrbitControls.js").string(), read_script(f.orbit));
+}
+
 void write_viewer(const Animation& a, const fs::path& path, const ViewerOptions& options) {
   const ThreeFiles f = find_three(options);
+  if (!options.three_url.empty()) {  // the scripts are shared (copy_three): the page alone
+    const std::string& u = options.three_url;
+    std::string scripts = "<script src=\"" + html_escape(u) + "three.min.js\"></script>";
+    if (!f.orbit.empty()) scripts += "\n<script src=\"" + html_escape(u) + "OrbitControls.js\"></script>";
+    engine::write_file_atomic(path.string(), page_with(a, scripts));
+    return;
+  }
   const std::string page = viewer_html(a, !f.orbit.empty());  // throws before anything is written
 
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();

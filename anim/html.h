@@ -34,6 +34,10 @@ struct ViewerOptions {
   // Where three.js is installed: three.min.js (or build/three.min.js) and, optionally,
   // examples/js/controls/OrbitControls.js below it.
   std::filesystem::path three_dir = "/usr/share/javascript/three";
+  // Empty: write_viewer copies three.js beside the page. Otherwise the page loads three.min.js
+  // (and OrbitControls.js) from this relative URL prefix ("../": the folder above the page) and
+  // write_viewer copies nothing: copy_three puts one copy there for many pages.
+  std::string three_url;
 };
 
 // The animation as the page's JSON: {"id", "kind", "fps", "speed", "width", "height",
@@ -62,5 +66,10 @@ std::string standalone_viewer_html(const Animation& a, const ViewerOptions& opti
 // is written, and std::runtime_error when a file cannot be written.
 void write_viewer(const Animation& a, const std::filesystem::path& path,
                   const ViewerOptions& options = {});
+
+// Copies three.min.js (and OrbitControls.js when installed) from options.three_dir into `dir`,
+// each through a temporary name: the scripts that pages written with a three_url load. Throws
+// std::runtime_error when three.js is not installed or a file cannot be written.
+void copy_three(const std::filesystem::path& dir, const ViewerOptions& options = {});
 
 }  // namespace anim
