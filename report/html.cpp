@@ -62,6 +62,9 @@ tr.fail td.result { background: #f8d0d0; color: #8b0000; font-weight: bold; }
 .pictures { display: flex; flex-wrap: wrap; gap: 1em; align-items: flex-start; }
 .pictures figure { margin: 0; max-width: 100%; }
 .pictures img.plot { max-width: 100%; width: 760px; height: auto; border: 1px solid #ddd; }
+.pictures iframe.viewer { width: 760px; max-width: 100%; height: 472px; border: 1px solid #ddd;
+                          display: block; background: #fff; }
+.warning { color: #8a5a00; font-weight: bold; }
 img.diagram { max-width: 100%; max-height: 520px; border: 1px solid #ddd; background: #fff; }
 blockquote { margin: 0.5em 0; padding: 0.3em 0.9em; border-left: 4px solid #9ab; background: #f6f8fa; }
 .why { color: #555; font-size: 0.85em; }

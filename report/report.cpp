@@ -16,6 +16,7 @@
 #include "engine/output/output.h"
 #include "engine/output/run_record.h"
 #include "report/analysis.h"
+#include "report/animations.h"
 #include "report/facts.h"
 #include "report/html.h"
 #include "report/jobs.h"
@@ -40,6 +41,7 @@ struct Experiment {
   double wall = 0.0;      ///< wall_seconds of the run record, else the child's time
   bool completed = false;
   std::vector<std::string> figures;  ///< <figure> ids rendered (PNG found)
+  std::vector<RunAnimation> animations;  ///< its <animation>s, drawn or why not
 };
 
 struct Picture {
@@ -154,7 +156,8 @@ void prepare_folder(const fs::path& out) {
                                " is not empty and holds no earlier report (no " + kMarker +
                                "): give --out a new or empty folder");
   }
-  for (const char* sub : {"runs", "figures", "diagrams", "analysis"}) fs::remove_all(out / sub);
+  for (const char* sub : {"runs", "figures", "diagrams", "analysis", kAnimationsDir})
+    fs::remove_all(out / sub);
   fs::create_directories(out);
   engine::write_file_atomic((out / kMarker).string(),
                             "written by blocksim report; the folder may be replaced by the next report\n");
@@ -243,6 +246,22 @@ void collect_runs(Report& r) {
     for (const auto& f : fs::directory_iterator(r.out / "figures" / e.stem, ec))
       if (f.path().extension() == ".png") e.figures.push_back(f.path().stem().string());
     std::sort(e.figures.begin(), e.figures.end());
+  }
+}
+
+/// The viewers of every run's declared animations (report/animations.h), drawn from its CSV;
+/// each one not drawn is a warning on stderr (and on the page).
+void draw_animations(Report& r) {
+  const std::string three = prepare_animations(r.out);
+  if (!three.empty()) std::cerr << "report: warning: no animation viewers: " << three << "\n";
+  for (auto& e : r.exps) {
+    e.animations = render_animations(e.path, e.stem, e.log ? &*e.log : nullptr,
+                                     r.settings.include_paths, r.out);
+    for (const auto& a : e.animations)
+      if (!a.warning.empty() && three.empty())
+        std::cerr << "report: warning: " << e.path << ": animation "
+                  << (a.id.empty() ? std::string("declarations") : "'" + a.id + "'")
+                  << " not drawn: " << a.warning << "\n";
   }
 }
 
@@ -361,6 +380,25 @@ void render_figures(std::ostream& h, const Report& r, const FigureEntry& fig,
   }
 }
 
+/// The viewers of an experiment's animations (each an iframe sized like a figure, with a link
+/// to open it), once per experiment: in the first section that shows it. `shown` collects the
+/// experiment's run name (figures are "stem/figure").
+void render_animations_of(std::ostream& h, const Experiment& e, std::set<std::string>& shown) {
+  if (!shown.insert(e.stem).second) return;
+  for (const auto& a : e.animations) {
+    const std::string what = (a.id.empty() ? std::string("animations") : "animation " + a.id) +
+                             " of " + e.stem;
+    if (a.rel.empty()) {
+      h << "<p class=\"warning\">" << esc(what) << ": not drawn: " << esc(a.warning) << "</p>\n";
+      continue;
+    }
+    h << "<figure class=\"animation\"><iframe class=\"viewer\" src=\"" << url(a.rel)
+      << "\" title=\"" << esc(what) << "\" loading=\"lazy\"></iframe><figcaption class=\"meta\">"
+      << esc(e.stem + " / " + a.id) << ": animation, " << a.frames << " frames (<a href=\""
+      << url(a.rel) << "\" target=\"_blank\">open</a>)</figcaption></figure>\n";
+  }
+}
+
 /// The block picture of a figure's diagram, or why it is missing.
 void render_picture(std::ostream& h, const Report& r, const FigureEntry& fig) {
   const auto pit = r.pictures.find(picture_key(fig));
@@ -433,6 +471,7 @@ void render_figure(std::ostream& h, const Report& r, const FactsFile& f, const F
   }
   h << "<div class=\"pictures\">\n";
   render_figures(h, r, fig, shown);
+  for (const auto& ep : fig.experiments) render_animations_of(h, r.experiment(ep), shown);
   render_picture(h, r, fig);
   h << "</div>\n";
   h << "<blockquote><b>" << esc(r.model.spec) << " " << esc(fig.spec_section) << ":</b> "
@@ -478,6 +517,8 @@ void render_experiments(std::ostream& h, const Report& r) {
       << "</td><td><a href=\"" << url("runs/" + e.stem + ".csv") << "\">CSV</a> · <a href=\""
       << url("runs/" + e.stem + ".json") << "\">JSON</a> · <a href=\"" << url("runs/" + e.stem + ".log")
       << "\">log</a>";
+    for (const auto& a : e.animations)
+      if (!a.rel.empty()) h << " · <a href=\"" << url(a.rel) << "\">animation " << esc(a.id) << "</a>";
     if (!e.completed)
       h << "<pre>" << esc(tail_lines(read_text_file(j.log), 6)) << "</pre>";
     h << "</td></tr>\n";
@@ -485,8 +526,8 @@ void render_experiments(std::ostream& h, const Report& r) {
   h << "</table>\n";
 }
 
-/// The figures the experiments render that no figure section shows.
-void render_other_figures(std::ostream& h, const Report& r, const std::set<std::string>& shown) {
+/// The figures (and animations) of the experiments that no figure section shows.
+void render_other_figures(std::ostream& h, const Report& r, std::set<std::string>& shown) {
   h << "<h2 id=\"other\">Other figures</h2>\n<p class=\"meta\">" << esc(r.model.other_figures)
     << "</p>\n";
   bool any_other = false;
@@ -500,13 +541,19 @@ void render_other_figures(std::ostream& h, const Report& r, const std::set<std::
         << "\" alt=\"" << esc(id + " of " + e.stem) << "\"></a><figcaption class=\"meta\">"
         << esc(e.stem + " / " + id) << "</figcaption></figure>\n";
     }
+  for (const auto& e : r.exps) {
+    if (shown.count(e.stem) || e.animations.empty()) continue;
+    if (!any_other) h << "<div class=\"pictures\">\n";
+    any_other = true;
+    render_animations_of(h, e, shown);
+  }
   h << (any_other ? "</div>\n" : "<p>None.</p>\n");
 }
 
 /// DIR/index.html, written whole (never a half-written page).
 void write_page(const Report& r) {
   std::ostringstream h;
-  std::set<std::string> shown;  // "stem/figure" already in a figure section
+  std::set<std::string> shown;  // "stem/figure" (and "stem": its animations) already shown
   render_head(h, r);
   render_summary(h, r);
   render_contents(h, r);
@@ -556,6 +603,7 @@ int build_report(const Model& model, const Settings& s) {
   prepare_folder(r.out);
   plan_jobs(r);
   collect_runs(r);
+  draw_animations(r);
   compare_facts(r);
   compute_analyses(r);
   r.wall = seconds_since(t0);

@@ -7,8 +7,10 @@
 // on the runs' CSVs, and writes DIR/index.html: a summary (facts checked, passed, failed;
 // experiments run; wall time), then one section per figure with the regenerated figure, the
 // block picture, the facts' source's description, the facts table and the errata and proposals
-// that apply. Static HTML with relative links only (the folder can be moved or zipped), no
-// script, no external resource.
+// that apply, and the interactive viewer of every animation the experiments declare
+// (report/animations.h: DIR/animations/<run>/<id>.html, in an iframe beside the figures).
+// Static HTML with relative links only (the folder can be moved or zipped), no external
+// resource; the page itself has no script (the viewers are three.js pages).
 //
 // The facts files are the model's documents' (each document's folder), and with them every
 // experiment of those folders is run, also those no fact names (their figures are listed under
