@@ -27,8 +27,8 @@ struct RunAnimation {
 /// The folder of the viewers below the report folder.
 inline constexpr const char* kAnimationsDir = "animations";
 
-/// Copy three.js once into out/animations (before the first viewer). Returns "" or why not
-/// (a warning: then no viewer is drawn).
+/// Copy three.js once into out/animations, where the viewers load it from. Returns "" or why
+/// not (then the viewers cannot play: a warning).
 std::string prepare_animations(const std::filesystem::path& out);
 
 /// Draw every animation that `experiment` (a diagram file; `include_paths` as the run's) declares

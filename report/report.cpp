@@ -252,17 +252,23 @@ void collect_runs(Report& r) {
 /// The viewers of every run's declared animations (report/animations.h), drawn from its CSV;
 /// each one not drawn is a warning on stderr (and on the page).
 void draw_animations(Report& r) {
-  const std::string three = prepare_animations(r.out);
-  if (!three.empty()) std::cerr << "report: warning: no animation viewers: " << three << "\n";
+  bool any = false;
   for (auto& e : r.exps) {
     e.animations = render_animations(e.path, e.stem, e.log ? &*e.log : nullptr,
                                      r.settings.include_paths, r.out);
+    for (const auto& a : e.animations) any = any || !a.rel.empty();
+  }
+  // three.js once beside the viewers' folders, when there is a viewer to load it
+  if (const std::string three = any ? prepare_animations(r.out) : ""; !three.empty())
+    for (auto& e : r.exps)
+      for (auto& a : e.animations)
+        if (!a.rel.empty()) a.rel.clear(), a.warning = "three.js not copied: " + three;
+  for (const auto& e : r.exps)
     for (const auto& a : e.animations)
-      if (!a.warning.empty() && three.empty())
+      if (!a.warning.empty())
         std::cerr << "report: warning: " << e.path << ": animation "
                   << (a.id.empty() ? std::string("declarations") : "'" + a.id + "'")
                   << " not drawn: " << a.warning << "\n";
-  }
 }
 
 /// Evaluate every fact. A fact of an experiment that did not complete fails, even if its

@@ -122,4 +122,6 @@ TEST_CASE("report animations: a run without rows, an unreadable diagram, no decl
 
   const engine::Log log = cobot_log();
   CHECK(report::render_animations(experiment(out, ""), "exp", &log, {}, out).empty());
+  // no folder for three.js (the report folder is a file): the reason, not an exception
+  CHECK(report::prepare_animations(out / "exp.xml") != "");
 }
