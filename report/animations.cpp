@@ -43,7 +43,9 @@ std::vector<RunAnimation> render_animations(const std::string& experiment, const
     d = blocksim::Model::read(experiment, o);
     specs = anim::parse_animations(*d);
   } catch (const std::exception& e) {
-    result.push_back({"", "", std::string("animations not read: ") + e.what(), 0});
+    // A run without rows failed on its own (a diagram that does not load): its error says it.
+    if (log && log->rows() > 0)
+      result.push_back({"", "", std::string("animations not read: ") + e.what(), 0});
     return result;
   }
   for (const auto& spec : specs) {

@@ -34,7 +34,8 @@ std::string prepare_animations(const std::filesystem::path& out);
 /// Draw every animation that `experiment` (a diagram file; `include_paths` as the run's) declares
 /// from its run's rows `log` (nullptr: the run left none) into out/animations/<run>/<id>.html.
 /// Never throws: a problem is the `warning` of its entry (of the only entry, id "", when the
-/// declarations cannot be read).
+/// declarations of a run with rows cannot be read; without rows, none: the run's own error
+/// says why).
 std::vector<RunAnimation> render_animations(const std::string& experiment, const std::string& run,
                                             const engine::Log* log,
                                             const std::vector<std::string>& include_paths,

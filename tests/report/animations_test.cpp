@@ -115,12 +115,14 @@ TEST_CASE("report animations: a run without rows, an unreadable diagram, no decl
   CHECK(drawn[0].warning == "the run left no rows");
   CHECK_FALSE(fs::exists(out / "animations" / "exp" / "top.html"));
 
-  drawn = report::render_animations((out / "missing.xml").string(), "exp", nullptr, {}, out);
+  const engine::Log log = cobot_log();
+  drawn = report::render_animations((out / "missing.xml").string(), "exp", &log, {}, out);
   REQUIRE(drawn.size() == 1);
   CHECK(drawn[0].id == "");
   CHECK(drawn[0].warning.find("animations not read: ") == 0);
+  // a run that left nothing because its diagram does not load says so itself: no second warning
+  CHECK(report::render_animations((out / "missing.xml").string(), "exp", nullptr, {}, out).empty());
 
-  const engine::Log log = cobot_log();
   CHECK(report::render_animations(experiment(out, ""), "exp", &log, {}, out).empty());
   // no folder for three.js (the report folder is a file): the reason, not an exception
   CHECK(report::prepare_animations(out / "exp.xml") != "");
