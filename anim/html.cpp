@@ -696,9 +696,12 @@ std::string page_with(const std::string& json, const std::string& id, const std:
   return page;
 }
 
-std::string viewer_scripts(bool orbit_controls) {
-  std::string scripts = "<script src=\"three.min.js\"></script>";
-  if (orbit_controls) scripts += "\n<script src=\"OrbitControls.js\"></script>";
+// The <script> elements loading three.js from `url` (a relative URL prefix; "" = the page's
+// folder).
+std::string viewer_scripts(bool orbit_controls, const std::string& url = "") {
+  const std::string u = html_escape(url);
+  std::string scripts = "<script src=\"" + u + "three.min.js\"></script>";
+  if (orbit_controls) scripts += "\n<script src=\"" + u + "OrbitControls.js\"></script>";
   return scripts;
 }
 
@@ -758,6 +761,13 @@ std::string standalone_viewer_html(const Animation& header, FrameSource& frames,
   return page_with(json_of(header, frames, stop, room), header.id, scripts);
 }
 
+void copy_three(const fs::path& dir, const ViewerOptions& options) {
+  const ThreeFiles f = find_three(options);
+  engine::write_file_atomic((dir / "three.min.js").string(), read_script(f.three));
+  if (!f.orbit.empty())
+    engine::write_file_atomic((dir / "OrbitControls.js").string(), read_script(f.orbit));
+}
+
 void write_viewer(const Animation& a, const fs::path& path, const ViewerOptions& options) {
   StoredFrames frames(a.frames);
   write_viewer(a, frames, path, options);
@@ -767,8 +777,12 @@ void write_viewer(const Animation& header, FrameSource& frames, const fs::path& 
                   const ViewerOptions& options, const std::atomic<bool>* stop) {
   const ThreeFiles f = find_three(options);
   // throws before anything is written
-  const std::string page =
-      page_with(json_of(header, frames, stop, options.max_bytes), header.id, viewer_scripts(!f.orbit.empty()));
+  const std::string page = page_with(json_of(header, frames, stop, options.max_bytes), header.id,
+                                     viewer_scripts(!f.orbit.empty(), options.three_url));
+  if (!options.three_url.empty()) {  // the scripts are shared (copy_three): the page alone
+    engine::write_file_atomic(path.string(), page);
+    return;
+  }
 
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   auto copy = [&](const fs::path& from, const char* name) {

@@ -43,6 +43,10 @@ struct ViewerOptions {
   // A page that would be larger is refused (std::invalid_argument naming the animation, its
   // frames and the speed that would fit), before anything is written.
   std::size_t max_bytes = kMaxViewerBytes;
+  // Empty: write_viewer copies three.js beside the page. Otherwise the page loads three.min.js
+  // (and OrbitControls.js) from this relative URL prefix ("../": the folder above the page) and
+  // write_viewer copies nothing: copy_three puts one copy there for many pages.
+  std::string three_url;
 };
 
 // The animation as the page's JSON: {"id", "kind", "fps", "speed", "width", "height",
@@ -91,5 +95,9 @@ void write_viewer(const Animation& a, const std::filesystem::path& path,
 // (checked before each frame) anim::Interrupted is thrown and nothing is written.
 void write_viewer(const Animation& header, FrameSource& frames, const std::filesystem::path& path,
                   const ViewerOptions& options = {}, const std::atomic<bool>* stop = nullptr);
+// Copies three.min.js (and OrbitControls.js when installed) from options.three_dir into `dir`,
+// each through a temporary name: the scripts that pages written with a three_url load. Throws
+// std::runtime_error when three.js is not installed or a file cannot be written.
+void copy_three(const std::filesystem::path& dir, const ViewerOptions& options = {});
 
 }  // namespace anim
