@@ -33,10 +33,17 @@ fs::path fresh_dir(const std::string& name) {
 
 const char* const kExperiment = "exp_5_3_line_free_resize";
 
-// A copy of E-5.3 in `dir` that declares one small animation: 5 fps at half speed, 160x90.
+// A copy of E-5.3 in `dir` that declares one small animation instead of the experiment's own:
+// 5 fps at half speed, 160x90.
 fs::path experiment_copy(const fs::path& dir) {
   std::string xml = tests::read_file(
       tests::source_path(std::string("diagrams/cobot/") + kExperiment + ".xml"));
+  for (auto a = xml.find("<animation "); a != std::string::npos; a = xml.find("<animation ")) {
+    const auto line = xml.rfind('\n', a);
+    const auto stop = xml.find("/>", a);
+    REQUIRE(stop != std::string::npos);
+    xml.erase(line == std::string::npos ? a : line, stop + 2 - (line == std::string::npos ? a : line));
+  }
   const auto end = xml.rfind("</diagram>");
   REQUIRE(end != std::string::npos);
   xml.insert(end, "  <animation id=\"anim_5_3\" kind=\"cobot\" fps=\"5\" speed=\"0.5\" "
