@@ -955,9 +955,9 @@ class Animation:
 
         >>> import blocksim
         >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
-        >>> a = blocksim.animate(r, kind="cobot", fps=10, size=(640, 360))
+        >>> a = blocksim.animate(r, kind="cobot", fps=10, speed=1, size=(640, 360))
         >>> a
-        <blocksim.Animation 'cobot' (cobot): 11 frames, 10 fps, speed 1, 640x360>
+        <blocksim.Animation 'anim_5_3' (cobot): 11 frames, 10 fps, speed 1, 640x360>
         >>> a.frames, a.fps, a.speed, a.size
         (11, 10.0, 1.0, (640, 360))
     """
@@ -971,7 +971,7 @@ class Animation:
 
             >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
             >>> blocksim.animate(r, kind="cobot").id
-            'cobot'
+            'anim_5_3'
         """
         return self._a.id
 
@@ -1107,7 +1107,9 @@ def animate(result: Result, kind: str | None = None, file: str | _os.PathLike | 
 
         >>> import os, tempfile
         >>> r = blocksim.load("cobot/exp_5_3_line_free_resize.xml").run(t_end=1)
-        >>> blocksim.animate(r, kind="cobot", fps=10).frames
+        >>> blocksim.animate(r).id                 # the experiment declares one
+        'anim_5_3'
+        >>> blocksim.animate(r, fps=10, speed=1).frames
         11
         >>> out = os.path.join(tempfile.mkdtemp(), "line.html")
         >>> blocksim.animate(r, kind="cobot", file=out, fps=10) == out
@@ -1115,7 +1117,7 @@ def animate(result: Result, kind: str | None = None, file: str | _os.PathLike | 
         >>> blocksim.animate(r, kind="cobot", l="l_hat")  # doctest: +ELLIPSIS
         Traceback (most recent call last):
           ...
-        blocksim.DiagramError: blocksim.animate(kind='cobot', l=...): animation 'cobot' (cobot): attribute 'l': the run logs no column 'l_hat'...
+        blocksim.DiagramError: cobot/exp_5_3_line_free_resize.xml:... with blocksim.animate(l=...): animation 'anim_5_3' (cobot): attribute 'l': the run logs no column 'l_hat'...
     """
     if not isinstance(result, Result):
         raise _type_error("blocksim.animate(result=...)", "a blocksim.Result", result)
