@@ -27,18 +27,35 @@ def source_dir():
     return pathlib.Path(os.environ.get("BLOCKSIM_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 
 
+def without_animations(text):
+    """A diagram's text without its <animation> elements: the tests below declare their own."""
+    return re.sub(r"\n[ \t]*<animation [^>]*/>", "", text)
+
+
 @pytest.fixture(scope="module")
-def line(source_dir):
+def undeclared(source_dir, tmp_path_factory):
+    """load(folder, name): a copy of an experiment without its <animation> declarations, its
+    subsystems found in the experiment's folder."""
+    work = tmp_path_factory.mktemp("undeclared")
+
+    def load(folder, name):
+        src = source_dir / "diagrams" / folder
+        p = work / name
+        p.write_text(without_animations((src / name).read_text()))
+        return blocksim.load(str(p), include_path=str(src))
+    return load
+
+
+@pytest.fixture(scope="module")
+def line(undeclared):
     """E-5.3 (straight line, free resize) for its first second: 101 rows at 0.01 s."""
-    m = blocksim.load(str(source_dir / "diagrams" / "cobot" / "exp_5_3_line_free_resize.xml"))
-    return m.run(t_end=1)
+    return undeclared("cobot", "exp_5_3_line_free_resize.xml").run(t_end=1)
 
 
 @pytest.fixture(scope="module")
-def arm(source_dir):
+def arm(undeclared):
     """E-2.6 (joint quintic of the KR 125) for its first 1.5 s (the move starts at 0.5 s)."""
-    m = blocksim.load(str(source_dir / "diagrams" / "arm" / "exp_2_6_joint_quintic.xml"))
-    return m.run(t_end=1.5)
+    return undeclared("arm", "exp_2_6_joint_quintic.xml").run(t_end=1.5)
 
 
 def need(tool):
@@ -188,7 +205,7 @@ DECLARED = ('  <animation id="anim_5_3" kind="cobot" fps="5" trail="0.5" size="3
 def declared(source_dir, tmp_path_factory):
     """E-5.3 with two <animation> declarations (a copy; its subsystems from the include path)."""
     cobot = source_dir / "diagrams" / "cobot"
-    text = (cobot / "exp_5_3_line_free_resize.xml").read_text()
+    text = without_animations((cobot / "exp_5_3_line_free_resize.xml").read_text())
     text = text.replace("</diagram>", DECLARED + "</diagram>")
     p = tmp_path_factory.mktemp("declared") / "exp_5_3_declared.xml"
     p.write_text(text)
@@ -308,9 +325,9 @@ def test_unwritable_directory_names_the_file(line, tmp_path):
 
 # ---- Ctrl-C -----------------------------------------------------------------------------------
 
-def test_keyboard_interrupt_leaves_no_file(source_dir, tmp_path):
+def test_keyboard_interrupt_leaves_no_file(undeclared, tmp_path):
     need("ffmpeg")
-    r = blocksim.load(str(source_dir / "diagrams" / "cobot" / "exp_5_3_line_free_resize.xml")).run()
+    r = undeclared("cobot", "exp_5_3_line_free_resize.xml").run()
     out = tmp_path / "long.mp4"
     out.write_bytes(b"an older file")
     # The whole 2 s run at 30 fps, speed 0.1: 601 frames, several seconds of drawing.
