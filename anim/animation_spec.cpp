@@ -27,7 +27,7 @@ using engine::text::trim;
 
 const std::vector<std::string> kCommonAttrs = {"id", "kind", "fps", "speed", "trail", "size"};
 const std::vector<std::string> kCobotAttrs = {"X",         "Y",     "theta", "l",  "alpha", "phi",
-                                              "s",         "reference", "l_ref", "l_u"};
+                                              "s",         "reference", "l_ref", "l_u", "phi_frame"};
 const std::vector<std::string> kArmAttrs = {"chain", "q", "planned", "tcp", "cuboid", "cuboid_after"};
 const std::vector<std::string> kKinds = {"cobot", "arm"};
 // The prototype's module angles (SPEC 5.1): wheel i at alpha_i in the body frame.
@@ -257,13 +257,23 @@ CobotInputs resolve_cobot(const AnimationSpec& s, Resolver& r) {
     const std::string e = "E" + std::to_string(i + 1) + "[2]";
     return r.logged(e) ? e : std::string(kPrototypeAlpha[i]);
   });
-  const auto phi = r.list("phi", 3, [&](int i) {
-    return first_logged(r, {wheel("phi", i) + "_world", wheel("phi", i)});
-  });
+  c.wheels = trim(s.entry("phi").value_or("")) != "none";
+  if (c.wheels) {
+    const auto phi = r.list("phi", 3, [&](int i) {
+      return first_logged(r, {wheel("phi", i) + "_world", wheel("phi", i)});
+    });
+    for (int i = 0; i < 3; ++i) c.phi[i] = phi[i];
+  }
   for (int i = 0; i < 3; ++i) {
     c.l[i] = l[i];
     c.alpha[i] = alpha[i];
-    c.phi[i] = phi[i];
+  }
+  if (const auto f = s.entry("phi_frame")) {
+    const std::string frame = trim(*f);
+    if (frame == "body")
+      c.phi_body = true;
+    else if (frame != "world")
+      r.problems.push_back(problem(s, "attribute 'phi_frame' is world or body, found " + quote(frame)));
   }
   if (const auto t = s.entry("s"))
     c.s = r.single("s", *t);

@@ -25,7 +25,12 @@
 ///   l             the three wheel distances l_i (default E{i}[1], else l{i}, else l)
 ///   alpha         the three module angles alpha_i (default E{i}[2], else the prototype's
 ///                 -pi/6 pi/2 7*pi/6)
-///   phi           the three world steering angles phi_i (default phi{i}_world, else phi{i})
+///   phi           the three steering angles phi_i (default phi{i}_world, else phi{i}), or
+///                 "none": the run has no steering angles, the wheels are drawn as contact
+///                 points only
+///   phi_frame     world (default): phi is the world angle; body: phi is the body-frame angle
+///                 phi_i^C that the steering encoders measure, drawn at theta + phi_i^C
+///                 (SPEC 1: phi_i = theta + phi_i^C)
 ///   s             the arc length shown in the corner (default s, else s_hat; none if neither)
 ///   reference     "X_ref Y_ref theta_ref": the reference pose, drawn as the reference path
 ///                 and as a ghost outline, or "none" (default X_ref Y_ref theta_ref when
@@ -101,6 +106,8 @@ struct AnimationSpec {
 struct CobotInputs {
   Value X, Y, theta;
   Value l[3], alpha[3], phi[3];
+  bool wheels = true;     ///< phi="none": no steering angles, no wheel segments
+  bool phi_body = false;  ///< phi_frame="body": the world angle is theta + phi
   std::optional<Value> s;
   bool reference = false;
   Value X_ref, Y_ref, theta_ref;

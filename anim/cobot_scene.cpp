@@ -78,10 +78,12 @@ class CobotFrames final : public FrameSource {
       Polyline& module = fill.line(module_role_[i], "#a0a0a0", 1.0);
       module.points.push_back(c);
       module.points.push_back(lift(r[i]));
-      const Eigen::Vector3d half = wheel_half(i);
-      Polyline& wheel = fill.line(wheel_role_[i], kWheelColor[i], 5.0);
-      wheel.points.push_back(lift(r[i]) - half);
-      wheel.points.push_back(lift(r[i]) + half);
+      if (in_.wheels) {
+        const Eigen::Vector3d half = wheel_half(i);
+        Polyline& wheel = fill.line(wheel_role_[i], kWheelColor[i], 5.0);
+        wheel.points.push_back(lift(r[i]) - half);
+        wheel.points.push_back(lift(r[i]) + half);
+      }
       fill.marker(contact_role_[i], kWheelColor[i], 3.0, lift(r[i]));
     }
     fill.marker("centre", "#000000", 4.0, c);
@@ -100,7 +102,8 @@ class CobotFrames final : public FrameSource {
   }
   /// Half of wheel i's segment along its steering angle at the sampler's time.
   Eigen::Vector3d wheel_half(int i) const {
-    const double phi = at_(in_.phi[i]);
+    if (!in_.wheels) return Eigen::Vector3d::Zero();
+    const double phi = at_(in_.phi[i]) + (in_.phi_body ? at_(in_.theta) : 0.0);
     return {0.5 * kWheelLength * std::cos(phi), 0.5 * kWheelLength * std::sin(phi), 0.0};
   }
   Sampler& sampler() { return at_; }

@@ -52,4 +52,7 @@
       <polygon x="P_n[1][4] P_n[1][8]" y="P_n[3][4] P_n[3][8]" every="1000" style="line" color="#d62728" width="2"/>
     </panel>
   </figure>
+  <!-- The cuboid before (P_s, dashed) and after the transform (P_n); the 10 ms run shown over
+       10 s of video. -->
+  <animation id="anim_2_2" kind="arm" fps="30" speed="0.001" cuboid="P_s" cuboid_after="P_n"/>
 </diagram>

@@ -35,4 +35,10 @@
     <series x="0.1*t" y="0.001" style="dotted" color="gray40" title="+-1 mm"/>
     <series x="0.1*t" y="-0.001" style="dotted" color="gray40"/>
   </figure>
+  <!-- The two robots from above, the printed gains and the damped ones: their poses and sizes
+       (no steering angles are logged: the wheels are drawn as contact points). -->
+  <animation id="anim_7_3_printed" kind="cobot" fps="30" speed="2" X="R_printed[1]"
+             Y="R_printed[2]" theta="R_printed[3]" l="l_printed" phi="none" reference="none"/>
+  <animation id="anim_7_3_damped" kind="cobot" fps="30" speed="2" X="R_damped[1]"
+             Y="R_damped[2]" theta="R_damped[3]" l="l_damped" phi="none" reference="none"/>
 </diagram>

@@ -42,4 +42,8 @@
     <series x="t" y="phidot2" style="cross" every="20" color="#d62728" title="wheel 2 reference"/>
     <series x="t" y="phidot3" style="cross" every="20" color="#2ca02c" title="wheel 3 reference"/>
   </figure>
+  <!-- The robot from above; phi{i} are the body-frame angles the encoders measure, drawn at
+       theta + phi{i}. -->
+  <animation id="anim_7_3_steering_loop" kind="cobot" fps="30" speed="0.5" phi="phi1 phi2 phi3"
+             phi_frame="body"/>
 </diagram>

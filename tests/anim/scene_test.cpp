@@ -664,3 +664,46 @@ TEST_CASE("arm: a moving cuboid is drawn in each frame at its corners then") {
     CHECK(face->points[2].z() == 22);  // corner 2, row z: 2 + 10 * 2
   }
 }
+
+// E-7.3L logs both the body-frame angles phi{i} (what the encoders measure) and the world angles
+// phi{i}_world of the same plant, phi_i = theta + phi_i^C (SPEC 1): drawn at theta + phi{i}, the
+// wheels are the world-angle wheels up to rounding in the sum (1e-9 m on a 4 cm segment).
+TEST_CASE("cobot: phi_frame=\"body\" draws the body-frame angles at theta + phi, phi=\"none\" no wheels") {
+  const auto run = tests::run_file("diagrams/cobot/exp_7_3_line.xml");
+  const engine::Log log = csv_of(run.result.log);
+  const auto scene = [&](std::vector<std::pair<std::string, std::string>> extra) {
+    std::vector<std::pair<std::string, std::string>> attrs = {{"id", "a"}, {"kind", "cobot"}, {"fps", "10"}};
+    attrs.insert(attrs.end(), extra.begin(), extra.end());
+    return anim::cobot_animation(anim::resolve(anim::parse_animation(element(attrs)), log.columns,
+                                               run.diagram.get()),
+                                 log);
+  };
+  const anim::Animation world = scene({});
+  const anim::Animation body = scene({{"phi", "phi1 phi2 phi3"}, {"phi_frame", "body"}});
+  const anim::Animation raw = scene({{"phi", "phi1 phi2 phi3"}});  // body angles taken as world
+  REQUIRE(world.frames.size() == body.frames.size());
+  double worst = 0, raw_worst = 0;
+  for (std::size_t k = 0; k < world.frames.size(); ++k)
+    for (const char* role : {"wheel_1", "wheel_2", "wheel_3"}) {
+      const anim::Polyline* w = line(world.frames[k], role);
+      const anim::Polyline* b = line(body.frames[k], role);
+      const anim::Polyline* r = line(raw.frames[k], role);
+      REQUIRE(w);
+      REQUIRE(b);
+      REQUIRE(r);
+      for (std::size_t p = 0; p < 2; ++p) {
+        worst = std::max(worst, (w->points[p] - b->points[p]).norm());
+        raw_worst = std::max(raw_worst, (w->points[p] - r->points[p]).norm());
+      }
+    }
+  CHECK(worst < 1e-9);
+  CHECK(raw_worst > 1e-3);  // theta is not 0 on this run: the frame matters
+
+  const anim::Animation none = scene({{"phi", "none"}});
+  const anim::Frame f = anim::flattened(none, none.frames.back());
+  CHECK(line(f, "wheel_1") == nullptr);
+  CHECK(line(f, "body") != nullptr);
+  CHECK(marker(f, "contact_1") != nullptr);
+  CHECK_CONTAINS(error_of({{"id", "a"}, {"kind", "cobot"}, {"phi_frame", "robot"}}, kCobotColumns),
+                 "exp.xml:7:3: animation 'a' (cobot): attribute 'phi_frame' is world or body, found 'robot'");
+}
