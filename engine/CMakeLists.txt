@@ -66,6 +66,14 @@ set_source_files_properties(compiling/compile_report.cpp PROPERTIES COMPILE_OPTI
 # GCC 12 sees a maybe-uninitialized value inside Eigen's triangular product (Hessenberg's Q).
 set_source_files_properties(infra/lti.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
+# The installed diagrams (engine::installed_diagrams_dir, engine/loading/xml_loader.h): DATADIR/
+# blocksim/diagrams relative to LIBDIR, where libblocksim.so is installed (cmake/install.cmake).
+include(GNUInstallDirs)
+file(RELATIVE_PATH _blocksim_diagrams_reldir ${CMAKE_INSTALL_FULL_LIBDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/blocksim/diagrams)
+set_source_files_properties(loading/xml_loader_source.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BLOCKSIM_DIAGRAMS_RELDIR=\"${_blocksim_diagrams_reldir}\"")
+
 # Version and source commit for the run record (engine/output/run_record.h), fixed at configure time.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE BLOCKSIM_SOURCE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE

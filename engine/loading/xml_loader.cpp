@@ -115,9 +115,10 @@ std::size_t load_heap_estimate(const std::string& text) {
 
 std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
                                       const LoadOptions& options) {
-  std::string text = loader_detail::read_diagram_file(path, SourceLoc{});
+  const std::string file = find_diagram_file(path, options);
+  std::string text = loader_detail::read_diagram_file(file, SourceLoc{});
   const HugeHeap heap(load_heap_estimate(text));
-  return loader_detail::Loader(registry, options).load_top(std::move(text), path);
+  return loader_detail::Loader(registry, options).load_top(std::move(text), file);
 }
 
 std::unique_ptr<Diagram> load_diagram_text(const std::string& text, const std::string& path,

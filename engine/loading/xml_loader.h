@@ -26,7 +26,10 @@
 /// - `<subsystem file=...>` is found relative to the including file, else in the include
 ///   directories in order; after canonicalisation (symlinks, `..`) it must lie inside the top
 ///   diagram's directory tree or an include directory: LoadOptions::include_paths (the CLI's
-///   `--include-path DIR`), then the colon-separated `BLOCKSIM_PATH` environment variable.
+///   `--include-path DIR`), then the colon-separated `BLOCKSIM_PATH` environment variable,
+///   then the installed diagrams (installed_diagrams_dir());
+/// - a relative top file that is not in the current directory is looked for in the same
+///   directories, in that order (`blocksim run cobot/exp_7_3_line.xml` anywhere, once installed).
 
 #include <memory>
 #include <set>
@@ -57,7 +60,8 @@ struct LoadOptions {
   /// be an existing directory.
   std::vector<std::string> include_paths;
   /// Also allow (and search) the directories of the `BLOCKSIM_PATH` environment variable
-  /// (colon-separated; empty and non-existent entries are skipped), after include_paths.
+  /// (colon-separated; empty and non-existent entries are skipped), after include_paths, and
+  /// after them the installed diagrams (installed_diagrams_dir()).
   bool use_blocksim_path = true;
   /// Block plugins to load before the diagram (engine/loading/plugins.h), as `--plugin FILE`:
   /// paths as given (relative to the current directory). Their types, and those of the
@@ -68,7 +72,24 @@ struct LoadOptions {
   std::string plugin_origin = "plugins";
 };
 
-/// Load `path` and every subsystem file it includes (relative to the including file).
+/// The diagrams installed with blocksim: `share/blocksim/diagrams` of the prefix the engine is
+/// installed in, found relative to libblocksim.so (or the program the engine is linked into),
+/// so an installed tree works wherever it is unpacked; in a pip-installed Python package the
+/// same layout lies inside the package directory. Canonical; "" when there is no such directory
+/// (a build tree).
+std::string installed_diagrams_dir();
+
+/// The directories a load with `options` searches, in order: the existing include_paths, then
+/// (with use_blocksim_path) BLOCKSIM_PATH's existing entries and installed_diagrams_dir(), all
+/// canonical.
+std::vector<std::string> diagram_search_dirs(const LoadOptions& options);
+
+/// `path` itself when it is empty, absolute or exists; else the first regular file
+/// `dir/path` over diagram_search_dirs(options); else `path` (whose load then says it is missing).
+std::string find_diagram_file(const std::string& path, const LoadOptions& options);
+
+/// Load `path` and every subsystem file it includes (relative to the including file). A
+/// relative `path` that does not exist is looked for with find_diagram_file().
 std::unique_ptr<Diagram> load_diagram(const std::string& path, const Registry& registry,
                                       const LoadOptions& options = {});
 

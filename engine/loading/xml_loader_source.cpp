@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <cstring>
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include "engine/infra/file_read.h"
 #include "engine/infra/sha256.h"
 #include "engine/loading/xml_loader_internal.h"
@@ -94,18 +97,51 @@ std::string Loader::canonical(const std::string& path) {
   return ec ? fs::absolute(path).lexically_normal().string() : p.string();
 }
 
-// The directories includes may read: the top file's directory tree, then
-// LoadOptions::include_paths, then BLOCKSIM_PATH (all canonical).
-void Loader::set_roots(const std::string& top_path) {
-  const fs::path parent = fs::path(top_path).parent_path();
-  roots_.push_back(canonical(parent.empty() ? "." : parent.string()));
-  for (const auto& dir : options_.include_paths) {
-    std::error_code ec;
-    if (dir.empty() || !fs::is_directory(dir, ec))
-      fail(SourceLoc{}, "include path " + quote(dir) + " is not a directory");
-    search_.push_back(canonical(dir));
-  }
-  if (options_.use_blocksim_path) {
+}  // namespace engine::loader_detail
+
+namespace engine {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The directory of the file this code is in: libblocksim.so (the blocksim command and the
+// Python module use it), or the program the engine is linked into.
+fs::path diagrams_host_dir() {
+  Dl_info info{};
+  link_map* map = nullptr;
+  if (dladdr1(reinterpret_cast<void*>(&diagrams_host_dir), &info, reinterpret_cast<void**>(&map),
+              RTLD_DL_LINKMAP) != 0 &&
+      map && map->l_name && map->l_name[0] != '\0')
+    return fs::path(map->l_name).parent_path();
+  std::error_code ec;  // the main program: its link map has no name
+  return fs::read_symlink("/proc/self/exe", ec).parent_path();
+}
+
+std::string canonical_search_dir(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(dir, ec);
+  return ec ? fs::absolute(dir).lexically_normal().string() : c.string();
+}
+
+}  // namespace
+
+std::string installed_diagrams_dir() {
+  const fs::path dir = diagrams_host_dir();
+  if (dir.empty())
+    return "";
+  const fs::path p = dir / BLOCKSIM_DIAGRAMS_RELDIR;
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? canonical_search_dir(p) : "";
+}
+
+std::vector<std::string> diagram_search_dirs(const LoadOptions& options) {
+  std::vector<std::string> dirs;
+  std::error_code ec;
+  for (const auto& dir : options.include_paths)
+    if (!dir.empty() && fs::is_directory(dir, ec))
+      dirs.push_back(canonical_search_dir(dir));
+  if (options.use_blocksim_path) {
     if (const char* env = std::getenv("BLOCKSIM_PATH")) {
       const std::string all = env;
       std::size_t b = 0;
@@ -114,13 +150,47 @@ void Loader::set_roots(const std::string& top_path) {
         if (e == std::string::npos)
           e = all.size();
         const std::string dir = all.substr(b, e - b);
-        std::error_code ec;
         if (!dir.empty() && fs::is_directory(dir, ec))
-          search_.push_back(canonical(dir));
+          dirs.push_back(canonical_search_dir(dir));
         b = e + 1;
       }
     }
+    const std::string installed = installed_diagrams_dir();
+    if (!installed.empty() && std::find(dirs.begin(), dirs.end(), installed) == dirs.end())
+      dirs.push_back(installed);
   }
+  return dirs;
+}
+
+std::string find_diagram_file(const std::string& path, const LoadOptions& options) {
+  const fs::path f(path);
+  std::error_code ec;
+  if (path.empty() || f.is_absolute() || fs::exists(f, ec))
+    return path;
+  for (const auto& dir : diagram_search_dirs(options)) {
+    const fs::path p = (fs::path(dir) / f).lexically_normal();
+    if (fs::is_regular_file(p, ec))
+      return p.string();
+  }
+  return path;
+}
+
+}  // namespace engine
+
+namespace engine::loader_detail {
+
+// The directories includes may read: the top file's directory tree, then
+// LoadOptions::include_paths, then BLOCKSIM_PATH, then the installed diagrams (all canonical;
+// engine::diagram_search_dirs).
+void Loader::set_roots(const std::string& top_path) {
+  const fs::path parent = fs::path(top_path).parent_path();
+  roots_.push_back(canonical(parent.empty() ? "." : parent.string()));
+  for (const auto& dir : options_.include_paths) {
+    std::error_code ec;
+    if (dir.empty() || !fs::is_directory(dir, ec))
+      fail(SourceLoc{}, "include path " + quote(dir) + " is not a directory");
+  }
+  search_ = diagram_search_dirs(options_);
   roots_.insert(roots_.end(), search_.begin(), search_.end());
 }
 

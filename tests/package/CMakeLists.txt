@@ -52,6 +52,6 @@ add_dependencies(plugin_tests blocksim_test_plugins)
 doctest_discover_tests(plugin_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The library entry point itself.
-add_executable(model_tests model_test.cpp sweep_test.cpp model_reinit_test.cpp)
+add_executable(model_tests model_test.cpp sweep_test.cpp model_reinit_test.cpp search_path_test.cpp)
 target_link_libraries(model_tests PRIVATE blocksim::blocksim blocksim_test_support blocksim_warnings)
 doctest_discover_tests(model_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
