@@ -344,7 +344,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (o.command == "version") {
-    std::cout << "blocksim 0.1.0\n";
+    std::cout << "blocksim " << engine::blocksim_version() << "\n";  // the CMake project version
     return 0;
   }
   try {
