@@ -53,6 +53,7 @@ if(BLOCKSIM_PYTHON)
   endif()
 endif()
 include(cmake/install.cmake)
+include(cmake/package.cmake)  # cpack -G DEB
 # blocksim_add_block_library (a block plugin, docs/adding-a-block.md) in this build too: against
 # the shared library target itself (tests/package/plugins/, or a project that adds blocksim as
 # a subdirectory).

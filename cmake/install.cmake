@@ -1,5 +1,7 @@
 # `cmake --install build --prefix P`: headers under P/include/blocksim, the shared library
-# P/lib/libblocksim.so (with its version symlinks), the blocksim command, and the package files
+# P/lib/libblocksim.so (with its version symlinks), the blocksim command, the thesis diagrams in
+# P/share/blocksim/diagrams (searched after BLOCKSIM_PATH: engine::installed_diagrams_dir, found
+# relative to libblocksim.so, so the tree may be moved or unpacked anywhere), and the package files
 # P/lib/cmake/blocksim/blocksim{Config,ConfigVersion,Targets}.cmake, so that a consumer writes
 # find_package(blocksim REQUIRED) and target_link_libraries(app PRIVATE blocksim::blocksim)
 # (examples/consumer/), and a block plugin blocksim_add_block_library(NAME SOURCES...)
@@ -32,3 +34,6 @@ install(FILES ${PROJECT_BINARY_DIR}/blocksimConfig.cmake
   ${PROJECT_SOURCE_DIR}/cmake/blocksimPlugin.cmake
   ${PROJECT_SOURCE_DIR}/cmake/plugin_entry.cpp
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/blocksim)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/diagrams/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/blocksim/diagrams)
+install(FILES ${PROJECT_SOURCE_DIR}/CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

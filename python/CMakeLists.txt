@@ -40,13 +40,45 @@ else:
   set(BLOCKSIM_PYTHON_INSTALL_DIR ${_py_site} CACHE STRING
       "Where cmake --install puts the blocksim package, relative to the install prefix")
 endif()
-# Installed, the module finds libblocksim.so in the prefix's libdir, relative to its own directory.
+# Installed, the module finds libblocksim.so in the prefix's libdir, relative to its own directory:
+# first in a wheel's own copy (`pip install .`, pyproject.toml: the package directory holds a small
+# prefix, LIBDIR/libblocksim.so and DATADIR/blocksim/diagrams), then in the prefix of
+# `cmake --install`, then in that of the Debian package (cmake/package.cmake).
 include(GNUInstallDirs)
+set(BLOCKSIM_PYTHON_DEB_DIR lib/python3/dist-packages)  # Debian's directory for modules of /usr
 file(RELATIVE_PATH _blocksim_py_lib_rel /${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim /${CMAKE_INSTALL_LIBDIR})
-set_target_properties(_blocksim PROPERTIES INSTALL_RPATH "$ORIGIN/${_blocksim_py_lib_rel}")
-install(TARGETS _blocksim LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
-if(TARGET blocksim_mat)
-  install(TARGETS blocksim_mat LIBRARY DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+file(RELATIVE_PATH _blocksim_deb_lib_rel /${BLOCKSIM_PYTHON_DEB_DIR}/blocksim /${CMAKE_INSTALL_LIBDIR})
+set(_blocksim_py_rpath "$ORIGIN/${CMAKE_INSTALL_LIBDIR}" "$ORIGIN/${_blocksim_py_lib_rel}")
+if(NOT _blocksim_deb_lib_rel STREQUAL _blocksim_py_lib_rel)
+  list(APPEND _blocksim_py_rpath "$ORIGIN/${_blocksim_deb_lib_rel}")
 endif()
-install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION ${BLOCKSIM_PYTHON_INSTALL_DIR}/blocksim)
+set_target_properties(_blocksim PROPERTIES INSTALL_RPATH "${_blocksim_py_rpath}")
+# The module's directory below the prefix, read when installing: BLOCKSIM_PYTHON_INSTALL_DIR,
+# unless the install sets BLOCKSIM_PYTHON_DIR (the Debian package sets Debian's dist-packages).
+install(CODE "if(NOT DEFINED BLOCKSIM_PYTHON_DIR)
+  set(BLOCKSIM_PYTHON_DIR \"${BLOCKSIM_PYTHON_INSTALL_DIR}\")
+endif()")
+install(TARGETS _blocksim LIBRARY DESTINATION \${BLOCKSIM_PYTHON_DIR}/blocksim)
+if(TARGET blocksim_mat)
+  install(TARGETS blocksim_mat LIBRARY DESTINATION \${BLOCKSIM_PYTHON_DIR}/blocksim)
+endif()
+install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION \${BLOCKSIM_PYTHON_DIR}/blocksim)
+
+# The wheel of `pip install .` (setup.py): `cmake --install BUILD --component blocksim_wheel
+# --prefix DIR` writes DIR/blocksim, the whole package: the module, libblocksim.so and the .mat
+# plugin in blocksim/LIBDIR, the thesis diagrams in blocksim/DATADIR/blocksim/diagrams (where
+# engine::installed_diagrams_dir() finds them from libblocksim.so). Not part of a plain install.
+install(TARGETS _blocksim LIBRARY DESTINATION blocksim
+  COMPONENT blocksim_wheel EXCLUDE_FROM_ALL)
+install(TARGETS blocksim_shared LIBRARY DESTINATION blocksim/${CMAKE_INSTALL_LIBDIR}
+  COMPONENT blocksim_wheel EXCLUDE_FROM_ALL NAMELINK_SKIP)
+if(TARGET blocksim_mat)
+  install(TARGETS blocksim_mat LIBRARY DESTINATION blocksim/${CMAKE_INSTALL_LIBDIR}
+    COMPONENT blocksim_wheel EXCLUDE_FROM_ALL)
+endif()
+install(FILES ${BLOCKSIM_PY_SOURCES} DESTINATION blocksim
+  COMPONENT blocksim_wheel EXCLUDE_FROM_ALL)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/diagrams/
+  DESTINATION blocksim/${CMAKE_INSTALL_DATADIR}/blocksim/diagrams
+  COMPONENT blocksim_wheel EXCLUDE_FROM_ALL)
 # The pytest suite is registered from tests/python (after enable_testing).

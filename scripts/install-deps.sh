@@ -3,7 +3,9 @@
 # is installed it changes nothing and needs no network; `apt-get update` runs only when a
 # package is missing. Runs apt-get as root, or through sudo when not root.
 #
-#   bash scripts/install-deps.sh            the packages to build and test
+#   bash scripts/install-deps.sh            the packages to build and test (with those of the
+#                                           packaging tests: `pip install .` in a venv with
+#                                           Debian's setuptools, `cpack -G DEB` with dpkg-shlibdeps)
 #   bash scripts/install-deps.sh sanitize   those plus the optional group for scripts/sanitize.sh
 #                                           (clang 16, its sanitizer/libFuzzer runtimes, OpenMP
 #                                           for SUNDIALS' CMake config, llvm-symbolizer)
@@ -21,6 +23,7 @@ PACKAGES=(
   libjs-three python3-pil
   python3-dev pybind11-dev python3-numpy python3-pytest
   python3-matplotlib python3-distributed
+  python3-venv python3-pip python3-setuptools python3-wheel dpkg-dev
 )
 for group in "$@"; do
   case "$group" in

@@ -55,3 +55,47 @@ doctest_discover_tests(plugin_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_executable(model_tests model_test.cpp sweep_test.cpp model_reinit_test.cpp search_path_test.cpp)
 target_link_libraries(model_tests PRIVATE blocksim::blocksim blocksim_test_support blocksim_warnings)
 doctest_discover_tests(model_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The three ways in besides the source tree: `pip install .` into a venv (pip_test.sh), the
+# Debian package from `cpack -G DEB` unpacked with `dpkg -x` (deb_test.sh), and one version
+# across them (versions_test.sh). They use what the suite's build made (this build tree): run
+# after it, one at a time.
+set(_pkg_python 0)
+if(TARGET _blocksim AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import venv, ensurepip, setuptools, wheel"
+    RESULT_VARIABLE _pip_rc OUTPUT_QUIET ERROR_QUIET)
+  if(_pip_rc EQUAL 0)
+    set(_pkg_python 1)
+    add_test(NAME package_pip_install_in_venv_runs_example
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/pip /usr/bin/python3)
+    set_tests_properties(package_pip_install_in_venv_runs_example PROPERTIES
+      TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_SETUP blocksim_pip LABELS package)
+  else()
+    message(STATUS "python3-venv, python3-setuptools or python3-wheel missing: no pip test")
+  endif()
+endif()
+find_program(BLOCKSIM_DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(CMAKE_CPACK_COMMAND AND BLOCKSIM_DPKG_SHLIBDEPS)
+  set(_pkg_man 0)
+  if(TARGET blocksim_man)
+    set(_pkg_man 1)
+  endif()
+  add_test(NAME package_deb_unpacked_runs_example_and_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/deb ${_pkg_python} ${_pkg_man})
+  set_tests_properties(package_deb_unpacked_runs_example_and_consumer PROPERTIES
+    TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_SETUP blocksim_deb LABELS package)
+  add_test(NAME package_versions_agree_with_the_cmake_project_version
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/versions_test.sh ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip ${CMAKE_CURRENT_BINARY_DIR}/deb
+            ${_pkg_python})
+  set(_fixtures blocksim_deb)
+  if(_pkg_python)
+    list(APPEND _fixtures blocksim_pip)
+  endif()
+  set_tests_properties(package_versions_agree_with_the_cmake_project_version PROPERTIES
+    FIXTURES_REQUIRED "${_fixtures}" LABELS package)
+else()
+  message(STATUS "cpack or dpkg-shlibdeps (dpkg-dev) missing: no Debian package test")
+endif()
