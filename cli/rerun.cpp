@@ -15,6 +15,7 @@
 #include "engine/infra/errors.h"
 #include "engine/infra/file_read.h"
 #include "engine/loading/parameters.h"
+#include "engine/loading/xml_loader.h"
 #include "engine/infra/sha256.h"
 
 namespace cli {
@@ -231,7 +232,11 @@ int cmd_rerun(const Options& o, int (*run)(const Options&)) {
            "the record's \"argv\" is the command blocksim run was given");
   }
   if (again.command != "run") throw std::runtime_error(o.file + ": the recorded command is not a run");
-  if (!same_file(again.file, diagram->string))
+  // A relative diagram the run found on the search path (the installed diagrams, BLOCKSIM_PATH)
+  // is found there again (engine::find_diagram_file).
+  engine::LoadOptions search;
+  search.include_paths = again.include_paths;
+  if (!same_file(engine::find_diagram_file(again.file, search), diagram->string))
     refuse(o.file,
            "the record's \"argv\" runs '" + again.file + "' but its \"diagram\" is '" +
                diagram->string + "', the file whose sha256 is checked",

@@ -151,7 +151,8 @@ class ParameterTable {
 
   std::vector<FileRecord> files;  ///< every file read, in load order
   /// The include directories the load searched (LoadOptions::include_paths, then
-  /// BLOCKSIM_PATH's existing entries), canonical, in search order.
+  /// BLOCKSIM_PATH's existing entries, then the installed diagrams), canonical, in search order
+  /// (engine::diagram_search_dirs).
   std::vector<std::string> include_dirs;
   /// The block plugins the load used (--plugin first, then <plugin> elements), in load order.
   std::vector<PluginRecord> plugins;

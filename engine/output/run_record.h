@@ -14,8 +14,8 @@
 ///                       from, "file" as given, "path" canonical, "sha256" (`blocksim rerun`
 ///                       refuses a changed one, as a changed file)
 ///   "include_paths"     the include directories the load searched, absolute, in order: the
-///                       --include-path values, then BLOCKSIM_PATH's (`blocksim rerun` passes
-///                       them back, so a rerun needs neither)
+///                       --include-path values, then BLOCKSIM_PATH's, then the installed
+///                       diagrams (`blocksim rerun` passes them back, so a rerun needs neither)
 ///   "resolved"          every parameter and block attribute by path, as evaluated
 ///
 /// Each field comes pre-rendered as JSON for metadata_json (engine/output/output.h); strings are valid

@@ -63,6 +63,9 @@ grep -q "\"diagram\": \"$(realpath "$ROOT")/usr/share/blocksim/diagrams/cobot/ex
   D/exp_7_3_line.json || { grep '"diagram"' D/exp_7_3_line.json; fail "not the installed diagram"; }
 "$BUILD/blocksim" run "$SRC/diagrams/cobot/exp_7_3_line.xml" --out ref --quiet
 cmp D/exp_7_3_line.csv ref/exp_7_3_line.csv || fail "the packaged command's CSV differs from the build tree's"
+# Its record reruns: the diagram is found on the installed path again.
+"$ROOT/usr/bin/blocksim" rerun D/exp_7_3_line.json --out D2 --quiet
+cmp D/exp_7_3_line.csv D2/exp_7_3_line.csv || fail "the rerun's CSV differs"
 
 # The packaged Python module (Debian's dist-packages of the root) with Debian's interpreter.
 if [ "$HAVE_PYTHON" = 1 ]; then
