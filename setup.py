@@ -14,6 +14,7 @@ same version as the one pip runs). The version is the CMake project version.
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -74,7 +75,16 @@ class BuildWithCMake(build_py):
                                f"interpreter ({sys.executable}); was the tree configured with "
                                "another Python version?")
         out = Path(self.build_lib).resolve()
+        shutil.rmtree(out / "blocksim", ignore_errors=True)  # nothing left from an earlier build
         run(["cmake", "--install", build, "--component", "blocksim_wheel", "--prefix", out])
+        # A wheel stores no symbolic link: keep one copy of libblocksim.so, under the name the
+        # module links (its SONAME, libblocksim.so.MAJOR.MINOR), instead of two.
+        for link in (out / "blocksim").rglob("*.so*"):
+            if link.is_symlink():
+                target = link.resolve()
+                link.unlink()
+                if target.parent == link.parent.resolve() and target.exists():
+                    target.rename(link)
 
 
 # setuptools' own files (build/lib..., blocksim.egg-info) beside the CMake tree, not in the checkout.

@@ -33,6 +33,9 @@ for f in "blocksim/__init__.py" "blocksim/lib[^ ]*/libblocksim\.so\." "blocksim/
          "blocksim/share/blocksim/diagrams/cobot/exp_7_3_line\.xml"; do
   grep -Eq "$f" "$WORK/wheel.txt" || { cat "$WORK/wheel.txt"; echo "the wheel lacks $f"; exit 1; }
 done
+# One copy of the library, under the name the module links (a wheel keeps no symbolic link).
+[ "$(grep -c 'libblocksim\.so' "$WORK/wheel.txt")" = 1 ] ||
+  { grep libblocksim "$WORK/wheel.txt"; echo "the wheel holds libblocksim.so more than once"; exit 1; }
 
 cd "$WORK/elsewhere"
 "$BUILD/blocksim" run "$SRC/diagrams/cobot/exp_7_3_line.xml" --out "$WORK/ref" --run-name ref --quiet
