@@ -33,12 +33,19 @@ std::string variant_text(const std::string& file,
   std::stringstream ss;
   ss << in.rdbuf();
   std::string xml = ss.str();
-  // Drop the <figure ...> ... </figure> elements (not needed to run).
+  // Drop the <figure ...> ... </figure> elements (not needed to run),
   for (std::size_t at = xml.find("<figure"); at != std::string::npos; at = xml.find("<figure")) {
     const std::size_t end = xml.find("</figure>", at);
     if (end == std::string::npos)
       throw std::runtime_error(file + ": unterminated <figure>");
     xml.erase(at, end + std::string("</figure>").size() - at);
+  }
+  // And the <animation .../> elements.
+  for (std::size_t at = xml.find("<animation"); at != std::string::npos; at = xml.find("<animation")) {
+    const std::size_t end = xml.find("/>", at);
+    if (end == std::string::npos)
+      throw std::runtime_error(file + ": unterminated <animation>");
+    xml.erase(at, end + 2 - at);
   }
   for (const auto& [from, to] : edits) {
     const std::size_t at = xml.find(from);
