@@ -2,7 +2,7 @@
 # the pure-Python part. In the build tree it is build/python/blocksim, so
 #   PYTHONPATH=build/python python3 -c "import blocksim"
 # works without installing; cmake --install puts it in the interpreter's site directory.
-pybind11_add_module(_blocksim module.cpp python_block.cpp animate.cpp)
+pybind11_add_module(_blocksim module.cpp python_block.cpp animate.cpp interruptible.cpp)
 # python_block.cpp: the block type "python" (blocks written in Python), registered with the
 # built-in types when the module is imported.
 # The engine comes from libblocksim.so (blocksim/CMakeLists.txt): Python loads extension modules

@@ -1,6 +1,7 @@
 // blocksim.animate (python/animate.h): which <animation> of the diagram, the keyword overrides,
 // resolve() against the Result's columns, and the drawing on a thread of its own.
 #include "python/animate.h"
+#include "python/interruptible.h"
 
 #include <pybind11/stl.h>
 
@@ -55,39 +56,12 @@ struct PyAnimation {
 // of `work` is rethrown here.
 void interruptible(const std::function<void(const std::atomic<bool>& stop)>& work) {
   std::atomic<bool> stop{false};
-  std::mutex mu;
-  std::condition_variable cv;
-  bool finished = false;
-  std::exception_ptr error;
   PyObject* pending[3] = {nullptr, nullptr, nullptr};
-  {
-    py::gil_scoped_release release;
-    std::thread runner([&] {
-      try {
-        work(stop);
-      } catch (...) {
-        error = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      finished = true;
-      cv.notify_all();
-    });
-    std::unique_lock<std::mutex> lock(mu);
-    while (!finished) {
-      cv.wait_for(lock, std::chrono::milliseconds(50));
-      if (finished || stop.load()) continue;
-      lock.unlock();
-      {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) {
-          PyErr_Fetch(&pending[0], &pending[1], &pending[2]);
-          stop.store(true);
-        }
-      }
-      lock.lock();
-    }
-    lock.unlock();
-    runner.join();
+  std::exception_ptr error;
+  try {
+    pyinterrupt::run([&] { work(stop); }, stop, pending);
+  } catch (...) {
+    error = std::current_exception();
   }
   if (pending[0]) {
     PyErr_Restore(pending[0], pending[1], pending[2]);

@@ -44,6 +44,7 @@
 #include "engine/loading/plugins.h"
 #include "engine/loading/xml_loader.h"
 #include "engine/output/mat_output.h"
+#include "python/interruptible.h"
 #include "engine/infra/lti.h"
 #include "python/animate.h"
 
@@ -417,46 +418,10 @@ void run_in_python_frame(const std::function<void()>& work) {
   if (error) std::rethrow_exception(error);
 }
 
-// Runs `work` with the GIL released on a thread of its own while this (the calling) thread
-// polls Python's signal handlers every 50 ms: Ctrl-C sets `stop` (the work stops early) and
-// leaves the KeyboardInterrupt fetched in `*pending` (null when none). Any exception of the
-// work is rethrown here once the GIL is back.
+// pyinterrupt::run of `work` inside a Python frame (blocks written in Python may run in it).
 void run_interruptible(const std::function<void()>& work, std::atomic<bool>& stop,
                        PyObject* pending[3]) {
-  std::mutex mu;
-  std::condition_variable cv;
-  bool finished = false;
-  std::exception_ptr error;
-  {
-    py::gil_scoped_release release;
-    std::thread runner([&] {
-      try {
-        run_in_python_frame(work);
-      } catch (...) {
-        error = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      finished = true;
-      cv.notify_all();
-    });
-    std::unique_lock<std::mutex> lock(mu);
-    while (!finished) {
-      cv.wait_for(lock, std::chrono::milliseconds(50));
-      if (finished || stop.load()) continue;
-      lock.unlock();
-      {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) {
-          PyErr_Fetch(&pending[0], &pending[1], &pending[2]);
-          stop.store(true);
-        }
-      }
-      lock.lock();
-    }
-    lock.unlock();
-    runner.join();
-  }
-  if (error) std::rethrow_exception(error);
+  pyinterrupt::run([&] { run_in_python_frame(work); }, stop, pending);
 }
 
 // Raise the fetched KeyboardInterrupt with `attr` = `value` attached.
