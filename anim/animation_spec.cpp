@@ -526,6 +526,17 @@ double fitting_speed(double duration, double fps) {
 
 }  // namespace
 
+FrameSpan frame_span(const AnimationSpec& spec, const engine::Log& log) {
+  if (log.rows() == 0 || !log.kept())
+    throw std::invalid_argument("animation '" + spec.id + "': the run has no rows in memory");
+  FrameSpan f;
+  f.t0 = log.at(0, 0);
+  f.t1 = log.at(log.rows() - 1, 0);
+  if (const auto p = frame_count_problem(spec, f.t0, f.t1)) throw std::invalid_argument(p->str());
+  f.frames = static_cast<std::size_t>(frame_count(f.t0, f.t1, spec.fps, spec.speed));
+  return f;
+}
+
 long long frame_count(double t0, double t1, double fps, double speed) {
   const auto n = last_frame(t0, t1, fps, speed);
   if (!n) return 1;

@@ -166,6 +166,15 @@ long long frame_count(double t0, double t1, double fps, double speed);
 std::optional<engine::Diagnostic> frame_count_problem(const AnimationSpec& spec, double t0,
                                                       double t1);
 
+/// The frames a scene of `spec` draws over the rows of `log`: the first and last time and the
+/// frame count. Throws std::invalid_argument when the log has no rows in memory, and (the
+/// message of frame_count_problem) when the frames are more than kMaxFrames.
+struct FrameSpan {
+  double t0 = 0, t1 = 0;
+  std::size_t frames = 0;
+};
+FrameSpan frame_span(const AnimationSpec& spec, const engine::Log& log);
+
 /// The frame times of a run from t0 to t1: t_k = t0 + k speed / fps, k = 0 .. floor((t1 - t0)
 /// fps / speed) (a frame count off by rounding is kept: k stops where t_k would pass t1 by more
 /// than 1e-9 of a frame).

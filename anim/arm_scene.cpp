@@ -160,13 +160,11 @@ std::array<Eigen::Vector3d, 8> cuboid_corners(const std::vector<Value>& corners,
 
 AnimationStream arm_stream(const ResolvedAnimation& a, const engine::Log& log) {
   if (!a.arm) throw std::invalid_argument("animation '" + a.spec.id + "' is not an arm animation");
-  if (log.rows() == 0 || !log.kept())
-    throw std::invalid_argument("animation '" + a.spec.id + "': the run has no rows in memory");
   const ArmInputs& in = *a.arm;
+  const FrameSpan span = frame_span(a.spec, log);
   const long long rows = log.rows();
-  const double t0 = log.at(0, 0), t1 = log.at(rows - 1, 0);
-  if (const auto p = frame_count_problem(a.spec, t0, t1)) throw std::invalid_argument(p->str());
-  const auto frames = static_cast<std::size_t>(frame_count(t0, t1, a.spec.fps, a.spec.speed));
+  const double t0 = span.t0;
+  const std::size_t frames = span.frames;
   const bool has_arm = !in.table.empty();
 
   AnimationStream out;

@@ -137,13 +137,10 @@ std::array<Eigen::Vector2d, 3> wheel_contacts(const CobotInputs& in, const Sampl
 
 AnimationStream cobot_stream(const ResolvedAnimation& a, const engine::Log& log) {
   if (!a.cobot) throw std::invalid_argument("animation '" + a.spec.id + "' is not a cobot animation");
-  if (log.rows() == 0 || !log.kept())
-    throw std::invalid_argument("animation '" + a.spec.id + "': the run has no rows in memory");
   const CobotInputs& in = *a.cobot;
-  const long long rows = log.rows();
-  const double t0 = log.at(0, 0), t1 = log.at(rows - 1, 0);
-  if (const auto p = frame_count_problem(a.spec, t0, t1)) throw std::invalid_argument(p->str());
-  const auto frames = static_cast<std::size_t>(frame_count(t0, t1, a.spec.fps, a.spec.speed));
+  const FrameSpan span = frame_span(a.spec, log);
+  const double t0 = span.t0;
+  const std::size_t frames = span.frames;
 
   AnimationStream out;
   Animation& h = out.header;
