@@ -46,7 +46,8 @@ cmake --build "$BUILD" -j"$JOBS" --target blocksim bad_corpus_runner engine_test
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
-export LSAN_OPTIONS="exitcode=23"
+# scripts/lsan.supp: what a library keeps allocated until the process ends, by design.
+export LSAN_OPTIONS="exitcode=23:suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export ASAN_SYMBOLIZER_PATH="$CLANG_BIN/llvm-symbolizer"
 
 stage "unit tests: engine_tests, solver_tests"
