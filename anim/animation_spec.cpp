@@ -526,6 +526,18 @@ double fitting_speed(double duration, double fps) {
 
 }  // namespace
 
+Animation animation_header(const AnimationSpec& spec, ViewKind view) {
+  Animation h;
+  h.id = spec.id;
+  h.kind = spec.kind;
+  h.fps = spec.fps;
+  h.speed = spec.speed;
+  h.width = spec.width;
+  h.height = spec.height;
+  h.view.kind = view;
+  return h;
+}
+
 FrameSpan frame_span(const AnimationSpec& spec, const engine::Log& log) {
   if (log.rows() == 0 || !log.kept())
     throw std::invalid_argument("animation '" + spec.id + "': the run has no rows in memory");

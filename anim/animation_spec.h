@@ -69,6 +69,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/scene.h"
 #include "blocks/arm/kinematics.h"
 #include "engine/infra/errors.h"
 #include "engine/model/diagram.h"
@@ -174,6 +175,10 @@ struct FrameSpan {
   std::size_t frames = 0;
 };
 FrameSpan frame_span(const AnimationSpec& spec, const engine::Log& log);
+
+/// The header of a scene of `spec`: its id, kind, fps, speed and size, the view of `view`
+/// kind; bounds, lines and frames empty.
+Animation animation_header(const AnimationSpec& spec, ViewKind view);
 
 /// The frame times of a run from t0 to t1: t_k = t0 + k speed / fps, k = 0 .. floor((t1 - t0)
 /// fps / speed) (a frame count off by rounding is kept: k stops where t_k would pass t1 by more

@@ -168,14 +168,8 @@ AnimationStream arm_stream(const ResolvedAnimation& a, const engine::Log& log) {
   const bool has_arm = !in.table.empty();
 
   AnimationStream out;
+  out.header = animation_header(a.spec, ViewKind::kPerspective);
   Animation& h = out.header;
-  h.id = a.spec.id;
-  h.kind = "arm";
-  h.fps = a.spec.fps;
-  h.speed = a.spec.speed;
-  h.width = a.spec.width;
-  h.height = a.spec.height;
-  h.view.kind = ViewKind::kPerspective;
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // the base
 
   // The TCP's path over every row (decimated), with the rows' times.

@@ -143,14 +143,8 @@ AnimationStream cobot_stream(const ResolvedAnimation& a, const engine::Log& log)
   const std::size_t frames = span.frames;
 
   AnimationStream out;
+  out.header = animation_header(a.spec, ViewKind::kTop);
   Animation& h = out.header;
-  h.id = a.spec.id;
-  h.kind = "cobot";
-  h.fps = a.spec.fps;
-  h.speed = a.spec.speed;
-  h.width = a.spec.width;
-  h.height = a.spec.height;
-  h.view.kind = ViewKind::kTop;
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(inf), hi = Eigen::Vector3d::Constant(-inf);
 
